@@ -1,0 +1,49 @@
+# plan2evolve: one config for every stage. `python -m pipeline stage=NAME key=value ...`
+defaults:
+  - planner: ff
+  - _self_
+  - optional experiment: null
+
+stage: null            # which stage to run (see the README for the list)
+run: default           # outputs go to <outputs_dir>/<run>/<stage>/
+outputs_dir: outputs   # root of all runs
+families: [blocksworld]  # task families: a folder name under domains/ or a path to a domain folder
+force: false           # redo work a rerun would otherwise skip
+workers: 2             # worker processes for parallel stages
+plugins: []            # extra modules to import before the stage is looked up (they may register stages)
+
+hydra:
+  run:
+    dir: ${outputs_dir}/${run}
+  sweep:
+    dir: ${outputs_dir}/${run}
+    subdir: multirun/${hydra.job.num}
+  output_subdir: .hydra
+  job:
+    name: pipeline
+    chdir: false
+  job_logging:
+    version: 1
+    formatters:
+      plain:
+        format: "%(message)s"
+      stamped:
+        format: "[%(asctime)s][%(name)s][%(levelname)s] %(message)s"
+    handlers:
+      console:
+        class: logging.StreamHandler
+        formatter: plain
+        stream: ext://sys.stderr
+      file:
+        class: logging.FileHandler
+        formatter: stamped
+        filename: ${hydra.runtime.output_dir}/pipeline.log
+    root:
+      level: INFO
+      handlers: [console, file]
+    disable_existing_loggers: false
+  hydra_logging:
+    version: 1
+    root:
+      level: WARNING
+    disable_existing_loggers: false

@@ -1,0 +1,4 @@
+# Symbolic planner used by the stages (see pipeline/planners/__init__.py for the modes).
+mode: lama
+timeout: 60        # seconds per call
+memory_mb: 4096    # per call

@@ -1,0 +1,78 @@
+"""One exception tree for everything the pipeline reports to a user.
+
+Library code raises these; only the command-line entry points turn them into
+exit codes (2 for bad input or configuration), so helpers never call sys.exit.
+"""
+
+from __future__ import annotations
+
+
+class PipelineError(Exception):
+    """Root of every error the pipeline reports as a clear message (no traceback)."""
+
+    exit_code = 2
+
+
+class ConfigError(PipelineError):
+    """The configuration is invalid; carries every problem found, not just the first."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = list(problems)
+        lines = "\n".join(f"  - {p}" for p in self.problems)
+        super().__init__(f"invalid configuration ({len(self.problems)} problem(s)):\n{lines}")
+
+
+class UnknownStageError(PipelineError):
+    def __init__(self, name: str | None, valid: list[str]):
+        self.name = name
+        self.valid = sorted(valid)
+        listing = ", ".join(self.valid) if self.valid else "(none registered)"
+        if name is None:
+            super().__init__(f"no stage given: pass stage=NAME; valid stages: {listing}")
+        else:
+            super().__init__(f"unknown stage '{name}'; valid stages: {listing}")
+
+
+class MissingUpstreamError(PipelineError):
+    """A stage needs the output of an earlier stage that has not been run (or did not finish)."""
+
+    def __init__(self, stage: str, upstream: str, run: str, path: str):
+        self.stage, self.upstream, self.run, self.path = stage, upstream, run, path
+        super().__init__(
+            f"stage '{stage}' needs the output of stage '{upstream}' for run '{run}', "
+            f"but {path} does not exist: run `python -m pipeline stage={upstream} run={run}` first"
+        )
+
+
+class PDDLError(PipelineError):
+    """Malformed or unreadable PDDL: the message starts with FILE:LINE:COL."""
+
+    def __init__(self, file: str, line: int, col: int, message: str):
+        self.file, self.line, self.col, self.detail = file, line, col, message
+        super().__init__(f"{file}:{line}:{col}: {message}")
+
+
+class UnsupportedRequirementError(PipelineError):
+    """The PDDL uses a feature outside the supported STRIPS fragment."""
+
+    def __init__(self, file: str, requirement: str, detail: str = ""):
+        self.file, self.requirement = file, requirement
+        extra = f" ({detail})" if detail else ""
+        super().__init__(
+            f"{file}: requirement {requirement} is not supported{extra}; supported: "
+            ":strips :typing :negative-preconditions :equality (and constants)"
+        )
+
+
+class InputFileError(PipelineError):
+    """An input file is missing or unreadable."""
+
+
+class PlannerError(PipelineError):
+    """The planner could not be run at all (not: it found no plan)."""
+
+
+class StageFailed(PipelineError):
+    """The stage ran to the end but could not do its job (say, every family failed): exit 1."""
+
+    exit_code = 1

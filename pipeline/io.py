@@ -1,0 +1,83 @@
+"""Small file helpers: atomic writes, JSONL, content hashes."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Iterable, Iterator
+
+from pipeline.errors import InputFileError
+
+
+def atomic_write_text(path: str | Path, text: str) -> None:
+    """Write via a temporary file in the same folder and rename: readers never see half a file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def atomic_write_json(path: str | Path, obj: Any) -> None:
+    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=False, default=str) + "\n")
+
+
+def atomic_write_jsonl(path: str | Path, records: Iterable[dict]) -> None:
+    atomic_write_text(path, "".join(json.dumps(r, default=str) + "\n" for r in records))
+
+
+def read_jsonl(path: str | Path, repair: bool = False) -> Iterator[dict]:
+    """Records of a JSONL file.
+
+    With ``repair``, a last line cut short by an interrupted append is dropped
+    (and the file truncated to its last complete line) instead of raising.
+    """
+    path = Path(path)
+    if not path.exists():
+        return
+    data = path.read_bytes()
+    good_end = 0
+    pos = 0
+    for line in data.splitlines(keepends=True):
+        end = pos + len(line)
+        text = line.strip()
+        if text:
+            try:
+                record = json.loads(text)
+            except json.JSONDecodeError:
+                if repair and end == len(data):
+                    with open(path, "r+b") as f:
+                        f.truncate(good_end)
+                    return
+                lineno = data.count(b"\n", 0, pos) + 1
+                raise InputFileError(f"{path}:{lineno}: expected one JSON object a line") from None
+            if not line.endswith(b"\n") and repair:
+                # A complete object without its newline: keep it, finish the line.
+                with open(path, "ab") as f:
+                    f.write(b"\n")
+            yield record
+        good_end = end
+        pos = end
+
+
+def canonical_json(obj: Any) -> str:
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), default=str)
+
+
+def content_hash(obj: Any, length: int = 16) -> str:
+    """A stable short hash of any JSON-able value (keys sorted), used as a record key."""
+    return hashlib.sha256(canonical_json(obj).encode()).hexdigest()[:length]
+
+
+def file_hash(path: str | Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()

@@ -1,0 +1,378 @@
+"""A compact grounded STRIPS form of a parsed task, for the hot loops.
+
+States are Python ints used as bit sets: bit i is set when atom i is true. An
+action is applicable when ``state & pre == pre and not state & neg``; its
+successor is ``(state & ~delete) | add`` (PDDL semantics: deletes first, then
+adds, so an atom both deleted and added stays true). Validating thousands of
+plans or running random walks this way is far faster than going through
+unified-planning's expression trees; tests check it against unified-planning's
+own validator.
+
+Atoms are ``(predicate, args)`` tuples and get ids on first use, so atoms that
+only a bad plan mentions (say, a static atom that is false) still get a bit.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Iterator, Sequence
+
+if TYPE_CHECKING:
+    from unified_planning.model import FNode, Problem
+
+Atom = tuple[str, tuple[str, ...]]
+
+
+def format_atom(atom: Atom) -> str:
+    pred, args = atom
+    return f"({pred}{''.join(' ' + a for a in args)})"
+
+
+# An argument reference in a lifted atom: a parameter index (int) or a constant name (str).
+ArgRef = int | str
+
+
+@dataclass(frozen=True)
+class LiftedAtom:
+    predicate: str
+    args: tuple[ArgRef, ...]
+
+    def bind(self, binding: Sequence[str]) -> Atom:
+        return (self.predicate, tuple(binding[a] if isinstance(a, int) else a for a in self.args))
+
+
+@dataclass(frozen=True)
+class Schema:
+    """A STRIPS action schema: conjunctive preconditions of literals, add and delete lists."""
+
+    name: str
+    params: tuple[str, ...]  # parameter names without '?'
+    param_types: tuple[str, ...]
+    pre_pos: tuple[LiftedAtom, ...]
+    pre_neg: tuple[LiftedAtom, ...]
+    equal: tuple[tuple[ArgRef, ArgRef], ...]
+    not_equal: tuple[tuple[ArgRef, ArgRef], ...]
+    add: tuple[LiftedAtom, ...]
+    delete: tuple[LiftedAtom, ...]
+
+
+@dataclass(frozen=True)
+class GroundAction:
+    name: str
+    args: tuple[str, ...]
+    pre: int
+    neg: int
+    add: int
+    delete: int
+    # Equality constraints that failed for these arguments (such an action is never applicable).
+    violated_equalities: tuple[str, ...] = ()
+
+    @property
+    def text(self) -> str:
+        return f"({self.name}{''.join(' ' + a for a in self.args)})"
+
+    def applicable(self, state: int) -> bool:
+        return not self.violated_equalities and state & self.pre == self.pre and not state & self.neg
+
+    def apply(self, state: int) -> int:
+        return (state & ~self.delete) | self.add
+
+
+def _resolve(ref: ArgRef, binding: Sequence[str]) -> str:
+    return binding[ref] if isinstance(ref, int) else ref
+
+
+class SchemaError(ValueError):
+    """The action is outside the STRIPS fragment (should have been refused at parse time)."""
+
+
+def _literals(node: "FNode", params: dict[str, int], out: dict[str, list]) -> None:
+    """Flatten a precondition into positive, negative and (in)equality literals."""
+    if node.is_and():
+        for arg in node.args:
+            _literals(arg, params, out)
+    elif node.is_true():
+        return
+    elif node.is_fluent_exp():
+        out["pos"].append(_lifted(node, params))
+    elif node.is_not():
+        inner = node.arg(0)
+        if inner.is_fluent_exp():
+            out["neg"].append(_lifted(inner, params))
+        elif inner.is_equals():
+            out["neq"].append(tuple(_ref(a, params) for a in inner.args))
+        else:
+            raise SchemaError(f"unsupported negated expression {node}")
+    elif node.is_equals():
+        out["eq"].append(tuple(_ref(a, params) for a in node.args))
+    else:
+        raise SchemaError(f"unsupported precondition {node}")
+
+
+def _ref(node: "FNode", params: dict[str, int]) -> ArgRef:
+    if node.is_parameter_exp():
+        return params[node.parameter().name]
+    if node.is_object_exp():
+        return node.object().name
+    raise SchemaError(f"unsupported argument {node}")
+
+
+def _lifted(node: "FNode", params: dict[str, int]) -> LiftedAtom:
+    return LiftedAtom(node.fluent().name, tuple(_ref(a, params) for a in node.args))
+
+
+def schema_from_up(action) -> Schema:
+    params = {p.name: i for i, p in enumerate(action.parameters)}
+    lits: dict[str, list] = {"pos": [], "neg": [], "eq": [], "neq": []}
+    for pre in action.preconditions:
+        _literals(pre, params, lits)
+    add, delete = [], []
+    for eff in action.effects:
+        if eff.is_conditional() or not eff.is_assignment():
+            raise SchemaError(f"unsupported effect {eff}")
+        target = _lifted(eff.fluent, params)
+        (add if eff.value.is_true() else delete).append(target)
+    return Schema(
+        name=action.name,
+        params=tuple(p.name for p in action.parameters),
+        param_types=tuple(p.type.name for p in action.parameters),
+        pre_pos=tuple(lits["pos"]),
+        pre_neg=tuple(lits["neg"]),
+        equal=tuple(lits["eq"]),
+        not_equal=tuple(lits["neq"]),
+        add=tuple(add),
+        delete=tuple(delete),
+    )
+
+
+@dataclass
+class StripsTask:
+    """Grounded view of a task. Build with :meth:`from_up`."""
+
+    schemas: dict[str, Schema]
+    predicates: dict[str, int]  # name -> arity
+    objects: dict[str, str]  # object (and constant) name -> its type
+    type_ancestors: dict[str, tuple[str, ...]]  # type -> itself and every supertype
+    init_atoms: frozenset[Atom]
+    goal_pos: tuple[Atom, ...]
+    goal_neg: tuple[Atom, ...]
+    atoms: list[Atom] = field(default_factory=list)
+    atom_ids: dict[Atom, int] = field(default_factory=dict)
+    _grounded: list[GroundAction] | None = field(default=None, repr=False)
+    _instances: dict[tuple[str, tuple[str, ...]], GroundAction] = field(default_factory=dict, repr=False)
+
+    # ---- construction -------------------------------------------------------------------
+    @classmethod
+    def from_up(cls, problem: "Problem") -> "StripsTask":
+        ancestors: dict[str, tuple[str, ...]] = {"object": ("object",)}
+        for t in problem.user_types:
+            chain, cur = [], t
+            while cur is not None:
+                chain.append(cur.name)
+                cur = cur.father
+            chain.append("object")
+            ancestors[t.name] = tuple(dict.fromkeys(chain))
+        objects = {o.name: (o.type.name if o.type.is_user_type() else "object") for o in problem.all_objects}
+        init = frozenset(
+            (f.fluent().name, tuple(a.object().name for a in f.args))
+            for f, v in problem.explicit_initial_values.items()
+            if v.is_true()
+        )
+        goal: dict[str, list] = {"pos": [], "neg": [], "eq": [], "neq": []}
+        for g in problem.goals:
+            _literals(g, {}, goal)
+        if goal["eq"] or goal["neq"]:
+            # Ground equality goals are constant; keep them out of the atom sets.
+            bad = [g for g in goal["eq"] if g[0] != g[1]] + [g for g in goal["neq"] if g[0] == g[1]]
+            if bad:
+                goal["pos"].append(LiftedAtom("__false_equality__", ()))
+        task = cls(
+            schemas={a.name: schema_from_up(a) for a in problem.actions},
+            predicates={f.name: f.arity for f in problem.fluents},
+            objects=objects,
+            type_ancestors=ancestors,
+            init_atoms=init,
+            goal_pos=tuple(a.bind(()) for a in goal["pos"]),
+            goal_neg=tuple(a.bind(()) for a in goal["neg"]),
+        )
+        for atom in sorted(init):
+            task.atom_id(atom)
+        return task
+
+    # ---- atoms and states -----------------------------------------------------------------
+    def atom_id(self, atom: Atom) -> int:
+        i = self.atom_ids.get(atom)
+        if i is None:
+            i = len(self.atoms)
+            self.atoms.append(atom)
+            self.atom_ids[atom] = i
+        return i
+
+    def mask(self, atoms) -> int:
+        m = 0
+        for a in atoms:
+            m |= 1 << self.atom_id(a)
+        return m
+
+    @property
+    def init(self) -> int:
+        return self.mask(self.init_atoms)
+
+    @property
+    def goal_mask(self) -> tuple[int, int]:
+        return self.mask(self.goal_pos), self.mask(self.goal_neg)
+
+    def is_goal(self, state: int) -> bool:
+        pos, neg = self.goal_mask
+        return state & pos == pos and not state & neg
+
+    def state_atoms(self, state: int) -> list[Atom]:
+        out, i = [], 0
+        while state:
+            if state & 1:
+                out.append(self.atoms[i])
+            state >>= 1
+            i += 1
+        return sorted(out)
+
+    def state_strings(self, state: int) -> list[str]:
+        return [format_atom(a) for a in self.state_atoms(state)]
+
+    def holds(self, state: int, atom: Atom) -> bool:
+        i = self.atom_ids.get(atom)
+        return i is not None and bool(state >> i & 1)
+
+    # ---- typing ---------------------------------------------------------------------------
+    def is_of_type(self, obj: str, type_name: str) -> bool:
+        t = self.objects.get(obj)
+        return t is not None and type_name in self.type_ancestors.get(t, (t, "object"))
+
+    def objects_of_type(self, type_name: str) -> list[str]:
+        return sorted(o for o in self.objects if self.is_of_type(o, type_name))
+
+    # ---- actions --------------------------------------------------------------------------
+    def instantiate(self, name: str, args: Sequence[str]) -> GroundAction:
+        """The ground action for a schema and arguments. Arity and object names must be checked first."""
+        key = (name, tuple(args))
+        inst = self._instances.get(key)
+        if inst is not None:
+            return inst
+        s = self.schemas[name]
+        binding = tuple(args)
+        violated = tuple(
+            f"(= {_resolve(a, binding)} {_resolve(b, binding)})"
+            for a, b in s.equal
+            if _resolve(a, binding) != _resolve(b, binding)
+        ) + tuple(
+            f"(not (= {_resolve(a, binding)} {_resolve(b, binding)}))"
+            for a, b in s.not_equal
+            if _resolve(a, binding) == _resolve(b, binding)
+        )
+        inst = GroundAction(
+            name=name,
+            args=binding,
+            pre=self.mask(a.bind(binding) for a in s.pre_pos),
+            neg=self.mask(a.bind(binding) for a in s.pre_neg),
+            add=self.mask(a.bind(binding) for a in s.add),
+            delete=self.mask(a.bind(binding) for a in s.delete),
+            violated_equalities=violated,
+        )
+        self._instances[key] = inst
+        return inst
+
+    def unmet_preconditions(self, action: GroundAction, state: int) -> list[str]:
+        """Precondition literals of ``action`` that are false in ``state``, as PDDL text."""
+        s = self.schemas[action.name]
+        unmet = list(action.violated_equalities)
+        for la in s.pre_pos:
+            atom = la.bind(action.args)
+            if not self.holds(state, atom):
+                unmet.append(format_atom(atom))
+        for la in s.pre_neg:
+            atom = la.bind(action.args)
+            if self.holds(state, atom):
+                unmet.append(f"(not {format_atom(atom)})")
+        return unmet
+
+    def _static_predicates(self) -> set[str]:
+        changed = {la.predicate for s in self.schemas.values() for la in s.add + s.delete}
+        return set(self.predicates) - changed
+
+    def _bindings(self, s: Schema, static: set[str]) -> Iterator[tuple[str, ...]]:
+        """Parameter bindings that satisfy the static preconditions and (in)equalities.
+
+        Backtracking binds one parameter at a time and checks each constraint as
+        soon as all its parameters are bound, so the cross product is never built.
+        """
+        n = len(s.params)
+        domains = [self.objects_of_type(t) for t in s.param_types]
+        init = self.init_atoms
+
+        def last_param(refs) -> int:
+            return max((r for r in refs if isinstance(r, int)), default=0)
+
+        # checks[k]: constraints whose last parameter is k (constant-only ones go first).
+        checks: list[list] = [[] for _ in range(max(n, 1))]
+        for a in s.pre_pos:
+            if a.predicate in static:
+                checks[last_param(a.args)].append(("pos", a))
+        for a in s.pre_neg:
+            if a.predicate in static:
+                checks[last_param(a.args)].append(("neg", a))
+        for pair in s.equal:
+            checks[last_param(pair)].append(("eq", pair))
+        for pair in s.not_equal:
+            checks[last_param(pair)].append(("neq", pair))
+
+        def ok(kind, item, binding) -> bool:
+            if kind == "pos":
+                return item.bind(binding) in init
+            if kind == "neg":
+                return item.bind(binding) not in init
+            a, b = (_resolve(r, binding) for r in item)
+            return (a == b) if kind == "eq" else (a != b)
+
+        if n == 0:
+            if all(ok(kind, item, ()) for kind, item in checks[0]):
+                yield ()
+            return
+        binding: list[str] = [""] * n
+
+        def extend(k: int):
+            for obj in domains[k]:
+                binding[k] = obj
+                if all(ok(kind, item, binding) for kind, item in checks[k]):
+                    if k + 1 == n:
+                        yield tuple(binding)
+                    else:
+                        yield from extend(k + 1)
+
+        yield from extend(0)
+
+    def ground_actions(self) -> list[GroundAction]:
+        """Every ground action whose static preconditions hold (computed once)."""
+        if self._grounded is None:
+            static = self._static_predicates()
+            out = []
+            for s in self.schemas.values():
+                for binding in self._bindings(s, static):
+                    out.append(self.instantiate(s.name, binding))
+            self._grounded = out
+        return self._grounded
+
+    def applicable(self, state: int) -> list[GroundAction]:
+        return [a for a in self.ground_actions() if a.applicable(state)]
+
+    def random_walk(self, state: int, steps: int, rng: random.Random) -> tuple[list[GroundAction], list[int]]:
+        """A walk of up to ``steps`` random applicable actions; stops early at a dead end."""
+        actions, states = [], [state]
+        for _ in range(steps):
+            choices = self.applicable(state)
+            if not choices:
+                break
+            a = rng.choice(choices)
+            state = a.apply(state)
+            actions.append(a)
+            states.append(state)
+        return actions, states

@@ -1,0 +1,102 @@
+"""Read plans written by planners, people and language models.
+
+Lenient (default) accepts what models actually write::
+
+    (pick-up a)        pick-up a        pick-up(a, b)       1. (stack a b)
+    Step 2: unstack b a                 0.000: (stack a b) [1]
+
+plus blank lines, ``;`` comments and an optional ``<FINAL>...</FINAL>`` wrapper
+(the last one wins, as in the paper's extraction). Strict accepts only PDDL
+action lines ``(name arg ...)``. A line that cannot be read is still a step: it
+carries an ``error`` so the validator reports it as the first invalid step with
+its index, instead of raising.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+_FINAL = re.compile(r"<FINAL>(.*?)(?:</FINAL>|\Z)", re.IGNORECASE | re.DOTALL)
+_TIMESTAMP = re.compile(r"^\d+(?:\.\d+)?\s*:\s*(?=\()")  # "0.000: (a b)" from temporal planners / VAL
+_DURATION = re.compile(r"\s*\[\d+(?:\.\d+)?\]\s*$")
+_NUMBERING = re.compile(r"^(?:step\s*)?\d+\s*[.):\-]\s*|^[-*\u2022]\s+", re.IGNORECASE)
+_PAREN = re.compile(r"^\(\s*([^()\s]+)((?:\s+[^()\s]+)*)\s*\)$")
+_CALL = re.compile(r"^([^()\s,]+)\s*\((.*)\)$")
+_TOKEN = re.compile(r"^[A-Za-z_][\w\-]*$")
+
+
+@dataclass(frozen=True)
+class PlanStep:
+    index: int  # 0-based position in the plan
+    line: int  # 1-based line in the text
+    raw: str
+    name: str | None
+    args: tuple[str, ...]
+    error: str | None = None
+
+    @property
+    def text(self) -> str:
+        if self.name is None:
+            return self.raw
+        return f"({self.name}{''.join(' ' + a for a in self.args)})"
+
+
+def extract_final(text: str) -> str | None:
+    """The content of the last <FINAL> block, or None when there is none.
+
+    An unterminated last block (truncated generation) counts up to the end of the text.
+    """
+    blocks = _FINAL.findall(text)
+    return blocks[-1] if blocks else None
+
+
+def _read_lenient(line: str) -> tuple[str | None, tuple[str, ...], str | None]:
+    s = line.strip().strip("`").strip()
+    s = _TIMESTAMP.sub("", s)
+    s = _NUMBERING.sub("", s)
+    s = _DURATION.sub("", s).strip().rstrip(".,;").strip()
+    m = _PAREN.match(s)
+    if m:
+        return m.group(1).lower(), tuple(m.group(2).lower().split()), None
+    m = _CALL.match(s)
+    if m:
+        args = tuple(a.strip().lower() for a in m.group(2).split(",") if a.strip())
+        if all(_TOKEN.match(a) for a in args):
+            return m.group(1).lower(), args, None
+    tokens = s.replace(",", " ").split()
+    if tokens and all(_TOKEN.match(t) for t in tokens):
+        return tokens[0].lower(), tuple(t.lower() for t in tokens[1:]), None
+    return None, (), f"cannot read an action from {line.strip()!r}"
+
+
+def _read_strict(line: str) -> tuple[str | None, tuple[str, ...], str | None]:
+    m = _PAREN.match(line.strip())
+    if m:
+        return m.group(1).lower(), tuple(m.group(2).lower().split()), None
+    return None, (), f"expected a PDDL action line '(name arg ...)', got {line.strip()!r}"
+
+
+def parse_plan(text: str, strict: bool = False) -> list[PlanStep]:
+    """Split plan text into steps; see the module docstring for the accepted forms."""
+    body = text
+    first_line = 1
+    if not strict:
+        final = extract_final(text)
+        if final is not None:
+            first_line = text[: text.rfind(final)].count("\n") + 1 if final else 1
+            body = final
+    steps: list[PlanStep] = []
+    for offset, raw in enumerate(body.splitlines()):
+        line = raw.split(";", 1)[0]
+        if not line.strip():
+            continue
+        reader = _read_strict if strict else _read_lenient
+        name, args, error = reader(line)
+        steps.append(PlanStep(len(steps), first_line + offset, raw.strip(), name, args, error))
+    return steps
+
+
+def format_plan(actions) -> str:
+    """One ``(action arg ...)`` per line, the format planners write and VAL reads."""
+    return "".join(f"{a}\n" for a in actions)

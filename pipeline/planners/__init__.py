@@ -1,0 +1,127 @@
+"""One interface to the symbolic planners: ``solve(task, mode, timeout) -> SolveResult``.
+
+Modes are named configurations kept as data (``MODES``), in the manner of Fast
+Downward's aliases:
+
+- ``ff``: FF-style search in Fast Downward: enforced hill-climbing with the FF
+  heuristic and helpful actions (preferred operators), falling back to greedy
+  best-first search with the same heuristic when hill-climbing gets stuck;
+- ``lama``: LAMA 2011 (anytime), returns the best plan found within the time limit;
+- ``optimal``: A* with LM-cut (admissible, so the plan is optimal);
+- ``pyperplan``: the pure-Python fallback, pyperplan's enforced hill-climbing
+  with hFF and helpful actions, falling back to greedy best-first;
+- ``pyperplan-optimal``: pyperplan's A* with LM-cut (the baseline for benchmarks).
+
+Every call runs in its own process group with a time and memory limit; on
+timeout the whole group is killed. Found plans are re-validated by the
+pipeline's validator, which also produces the state trace.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from pipeline.pddl import PlanningTask, load_task
+
+
+class SolveStatus(str, enum.Enum):
+    SOLVED = "solved"
+    UNSOLVABLE = "unsolvable"  # proved: no plan exists
+    NOT_FOUND = "not_found"  # an incomplete search gave up; a plan may exist
+    TIMEOUT = "timeout"
+    MEMOUT = "memout"
+    ERROR = "error"
+
+    @property
+    def found(self) -> bool:
+        return self is SolveStatus.SOLVED
+
+
+@dataclass(frozen=True)
+class Mode:
+    name: str
+    backend: str  # "fast_downward" or "pyperplan"
+    optimal: bool  # a found plan is guaranteed optimal
+    description: str
+
+
+MODES: dict[str, Mode] = {
+    m.name: m
+    for m in (
+        Mode("ff", "fast_downward", False, "Fast Downward: enforced hill-climbing, hFF, helpful actions; GBFS fallback"),
+        Mode("lama", "fast_downward", False, "Fast Downward: LAMA 2011 anytime, best plan within the time limit"),
+        Mode("optimal", "fast_downward", True, "Fast Downward: A* with LM-cut"),
+        Mode("pyperplan", "pyperplan", False, "pyperplan: enforced hill-climbing with hFF; GBFS fallback"),
+        Mode("pyperplan-optimal", "pyperplan", True, "pyperplan: A* with LM-cut"),
+    )
+}
+
+
+@dataclass
+class SolveResult:
+    status: SolveStatus
+    mode: str
+    planner: str
+    plan: list[str] = field(default_factory=list)
+    states: list[list[str]] = field(default_factory=list)  # initial state, then one per step
+    optimal: bool = False  # the plan is proved optimal
+    seconds: float = 0.0
+    stats: dict = field(default_factory=dict)
+    message: str = ""
+
+    @property
+    def length(self) -> int | None:
+        return len(self.plan) if self.status.found else None
+
+    def to_dict(self, with_states: bool = True) -> dict:
+        d = asdict(self)
+        d["status"] = self.status.value
+        d["length"] = self.length
+        if not with_states:
+            d.pop("states")
+        return d
+
+
+def solve(
+    task: PlanningTask | tuple[str | Path, str | Path],
+    mode: str = "ff",
+    timeout: float = 60.0,
+    memory_mb: int = 4096,
+) -> SolveResult:
+    """Solve a task (a parsed task, or a (domain file, problem file) pair)."""
+    if mode not in MODES:
+        raise ValueError(f"unknown planner mode '{mode}'; choose one of {', '.join(MODES)}")
+    if not isinstance(task, PlanningTask):
+        task = load_task(*task)
+    spec = MODES[mode]
+    if spec.backend == "fast_downward":
+        from pipeline.planners.fast_downward import run_fast_downward as backend
+    else:
+        from pipeline.planners.pyperplan import run_pyperplan as backend
+    result = backend(task, mode, timeout, memory_mb)
+    if result.status.found:
+        _attach_trace(task, result, spec)
+    return result
+
+
+def _attach_trace(task: PlanningTask, result: SolveResult, spec: Mode) -> None:
+    """Replay the plan in the pipeline's simulator: the trace, and a check that the planner was right."""
+    from pipeline.pddl import simulate
+
+    strips = task.strips
+    try:
+        states = simulate(strips, result.plan)
+        if not strips.is_goal(states[-1]):
+            raise ValueError("the plan does not reach the goal")
+    except ValueError as exc:
+        # The planner and our simulator disagree: never pass such a plan on.
+        result.status = SolveStatus.ERROR
+        result.message = f"planner returned a plan the validator rejects: {exc}"
+        return
+    result.states = [strips.state_strings(s) for s in states]
+    result.optimal = spec.optimal
+
+
+__all__ = ["MODES", "Mode", "SolveResult", "SolveStatus", "solve"]
