@@ -115,11 +115,44 @@ def _translate_up_error(exc: Exception, file: str, text: str) -> PDDLError:
     return PDDLError(file, 1, 1, message)
 
 
-def _check_features(problem: "Problem", file: str) -> None:
+# Where an undeclared feature shows in the text, to point at its line.
+REQUIREMENT_KEYWORDS = {
+    ":conditional-effects": ("(when", "(forall"),
+    ":disjunctive-preconditions": ("(or", "(imply"),
+    ":existential-preconditions": ("(exists",),
+    ":universal-preconditions": ("(forall",),
+    ":numeric-fluents": ("(:functions", "(increase", "(decrease", "(assign"),
+    ":object-fluents": ("(:functions",),
+    ":durative-actions": ("(:durative-action",),
+    ":action-costs": ("(:metric", "(increase"),
+}
+
+
+def _requirement_for(feature: str) -> str:
+    if feature in FEATURE_TO_REQUIREMENT:
+        return FEATURE_TO_REQUIREMENT[feature]
+    if "NUMERIC" in feature or feature.startswith(("INCREASE", "DECREASE")) or feature.endswith("_NUMBERS"):
+        return ":numeric-fluents"
+    return feature.lower()
+
+
+def _locate(text: str, requirement: str) -> tuple[int, int] | None:
+    lowered = strip_comments(text).lower()
+    hits = []
+    for kw in REQUIREMENT_KEYWORDS.get(requirement, ()):
+        m = re.search(re.escape(kw[0]) + r"\s*" + re.escape(kw[1:]) + r"\b", lowered)
+        if m:
+            hits.append(m.start())
+    return _line_col(text, min(hits)) if hits else None
+
+
+def _check_features(problem: "Problem", file: str, text: str) -> None:
     for feature in sorted(problem.kind.features):
         if feature not in ALLOWED_FEATURES:
-            req = FEATURE_TO_REQUIREMENT.get(feature, feature.lower())
-            raise UnsupportedRequirementError(file, req, f"the PDDL uses {feature.lower().replace('_', ' ')}")
+            req = _requirement_for(feature)
+            where = _locate(text, req)
+            place = f"{file}:{where[0]}:{where[1]}" if where else file
+            raise UnsupportedRequirementError(place, req, f"the PDDL uses {feature.lower().replace('_', ' ')}")
 
 
 @dataclass
@@ -160,7 +193,7 @@ def parse_domain(domain_text: str, domain_file: str = "domain.pddl") -> "Problem
         problem = _reader().parse_problem_string(domain_text.lower())
     except Exception as exc:  # unified-planning raises many unrelated types; all mean bad input
         raise _translate_up_error(exc, domain_file, domain_text) from None
-    _check_features(problem, domain_file)
+    _check_features(problem, domain_file, domain_text)
     return problem
 
 
@@ -177,7 +210,7 @@ def parse_task(
         problem = _reader().parse_problem_string(domain_text.lower(), problem_text.lower())
     except Exception as exc:
         raise _translate_up_error(exc, problem_file, problem_text) from None
-    _check_features(problem, problem_file)
+    _check_features(problem, problem_file, problem_text)
     return PlanningTask(domain_text, problem_text, domain_file, problem_file, problem)
 
 

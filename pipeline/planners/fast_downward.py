@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 
 from pipeline.errors import PlannerError
-from pipeline.pddl import PlanningTask
+from pipeline.pddl import PlanningTask, parse_plan
 from pipeline.planners import SolveResult, SolveStatus
 from pipeline.planners.procgroup import run_in_group
 
@@ -60,7 +60,8 @@ def _stats(log: str) -> dict:
 
 
 def _read_plan(path: Path) -> list[str]:
-    return [ln.strip() for ln in path.read_text().splitlines() if ln.strip().startswith("(")]
+    # parse_plan normalises spacing: Fast Downward writes "(move )" for an action without arguments.
+    return [step.text for step in parse_plan(path.read_text(), strict=True)]
 
 
 def _best_plan(workdir: Path) -> list[str] | None:

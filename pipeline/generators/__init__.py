@@ -1,0 +1,1 @@
+"""Problem generators for task families."""

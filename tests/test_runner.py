@@ -1,0 +1,129 @@
+"""The stage runner through the real command line, with stages registered only by the tests."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from conftest import TESTS
+
+
+def pipeline(tmp_path: Path, *overrides: str, env: dict | None = None):
+    full_env = {**os.environ, "PYTHONPATH": str(TESTS), **(env or {})}
+    return subprocess.run(
+        [sys.executable, "-m", "pipeline", "plugins=[support.stages]", f"outputs_dir={tmp_path / 'out'}", *overrides],
+        capture_output=True, text=True, cwd=tmp_path, env=full_env, timeout=120,
+    )  # fmt: skip
+
+
+COUNT = ("stage=count", "+count.n=6", "+count.power=2")
+
+
+def records(path: Path) -> list[dict]:
+    return [json.loads(line) for line in path.read_text().splitlines()]
+
+
+def test_stage_writes_records_rejects_and_manifest_last(tmp_path):
+    r = pipeline(tmp_path, *COUNT, "run=demo")
+    assert r.returncode == 0, r.stderr
+    stage = tmp_path / "out" / "demo" / "count"
+    kept = records(stage / "records.jsonl")
+    assert [x["result"] for x in kept] == [0, 4, 16]
+    rejected = records(stage / "rejected.jsonl")
+    assert [x["value"] for x in rejected] == [1, 3, 5] and all(x["reason"] == "odd number" for x in rejected)
+    manifest = json.loads((stage / "manifest.json").read_text())
+    assert manifest["counts"] == {"records": 3, "rejected": 3, "computed": 6, "reused": 0}
+    assert manifest["config"] == {"count": {"n": 6, "power": 2}} and len(manifest["config_hash"]) == 64
+    assert manifest["versions"]["unified-planning"] and manifest["timings"]["seconds"] >= 0
+    # The manifest is the last file written.
+    newest = max(stage.iterdir(), key=lambda p: p.stat().st_mtime_ns)
+    assert newest.name == "manifest.json"
+
+
+def test_no_litter_outside_the_run_folder(tmp_path):
+    pipeline(tmp_path, *COUNT, "run=demo")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["demo"]
+    assert sorted(p.name for p in (tmp_path / "out" / "demo").iterdir()) == [".hydra", "count", "pipeline.log"]
+
+
+def test_rerun_skips_done_work_and_interrupted_run_resumes(tmp_path):
+    crashed = pipeline(tmp_path, *COUNT, "run=demo", env={"COUNT_CRASH_AT": "3"})
+    assert crashed.returncode == 130 and "rerun the same command to resume" in crashed.stderr
+    stage = tmp_path / "out" / "demo" / "count"
+    assert not (stage / "manifest.json").exists()
+    assert len(records(stage / "records.jsonl")) == 2  # 0 and 2 kept before the crash
+    resumed = pipeline(tmp_path, *COUNT, "run=demo")
+    assert resumed.returncode == 0
+    assert (stage / "computed.txt").read_text() == "3 4 5"
+    again = pipeline(tmp_path, *COUNT, "run=demo")
+    assert (stage / "computed.txt").read_text() == ""
+    assert json.loads((stage / "manifest.json").read_text())["counts"]["reused"] == 6
+    forced = pipeline(tmp_path, *COUNT, "run=demo", "force=true")
+    assert forced.returncode == 0 and (stage / "computed.txt").read_text() == "0 1 2 3 4 5"
+
+
+def test_truncated_last_line_is_dropped_on_resume(tmp_path):
+    pipeline(tmp_path, *COUNT, "run=demo", env={"COUNT_CRASH_AT": "3"})
+    path = tmp_path / "out" / "demo" / "count" / "records.jsonl"
+    path.write_text(path.read_text() + '{"key": "cut sho')
+    r = pipeline(tmp_path, *COUNT, "run=demo")
+    assert r.returncode == 0
+    assert [x["result"] for x in records(path)] == [0, 4, 16]
+
+
+def test_changed_parameters_drop_stale_records(tmp_path):
+    pipeline(tmp_path, *COUNT, "run=demo")
+    pipeline(tmp_path, "stage=count", "+count.n=6", "+count.power=3", "run=demo")
+    kept = records(tmp_path / "out" / "demo" / "count" / "records.jsonl")
+    assert [x["result"] for x in kept] == [0, 8, 64]
+
+
+def test_unknown_stage_lists_valid_ones(tmp_path):
+    r = pipeline(tmp_path, "stage=nope")
+    assert r.returncode == 2 and "unknown stage 'nope'" in r.stderr
+    assert "count" in r.stderr and "after_count" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_missing_upstream_names_the_stage_to_run(tmp_path):
+    r = pipeline(tmp_path, "stage=after_count", "run=x")
+    assert r.returncode == 2
+    assert "python -m pipeline stage=count run=x" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_upstream_then_downstream(tmp_path):
+    pipeline(tmp_path, *COUNT, "run=x")
+    r = pipeline(tmp_path, "stage=after_count", "run=x")
+    assert r.returncode == 0
+    m = json.loads((tmp_path / "out" / "x" / "after_count" / "manifest.json").read_text())
+    assert set(m["upstream"]) == {"count"} and m["summary"] == {"upstream_records": 3}
+
+
+def test_invalid_config_reports_every_problem(tmp_path):
+    r = pipeline(tmp_path, "stage=count", "+count.n=-1", "workers=0", "families=[nope]", "planner.timeout=0", "run=x")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "5 problem(s)" in r.stderr
+    for fragment in ("count.n=-1", "count.power", "workers=0", "family 'nope'", "planner.timeout=0"):
+        assert fragment in r.stderr
+
+
+def test_unknown_key_is_bad_input(tmp_path):
+    r = pipeline(tmp_path, "stage=count", "nosuchkey=1")
+    assert r.returncode == 2 and "nosuchkey" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_stage_failure_exits_1(tmp_path):
+    pipeline(tmp_path, *COUNT, "run=x")
+    r = pipeline(tmp_path, "stage=after_count", "run=x", env={"AFTER_COUNT_FAIL": "1"})
+    assert r.returncode == 1 and "every input failed" in r.stderr
+
+
+def test_stage_all_skips_complete_stages(tmp_path):
+    first = pipeline(tmp_path, "stage=all", "+count.n=3", "+count.power=1", "run=x")
+    assert first.returncode == 0 and "timings:" in first.stderr
+    second = pipeline(tmp_path, "stage=all", "+count.n=3", "+count.power=1", "run=x")
+    assert "stage count: complete, skipped" in second.stderr
+    assert "stage after_count: complete, skipped" in second.stderr
