@@ -38,8 +38,14 @@ class LiftedAtom:
     predicate: str
     args: tuple[ArgRef, ...]
 
+    def __post_init__(self):
+        # Hot path in validation: most atoms use parameters only, bound by a C-level map.
+        object.__setattr__(self, "_params_only", all(isinstance(a, int) for a in self.args))
+
     def bind(self, binding: Sequence[str]) -> Atom:
-        return (self.predicate, tuple(binding[a] if isinstance(a, int) else a for a in self.args))
+        if self._params_only:
+            return (self.predicate, tuple(map(binding.__getitem__, self.args)))
+        return (self.predicate, tuple([binding[a] if isinstance(a, int) else a for a in self.args]))
 
 
 @dataclass(frozen=True)
@@ -211,8 +217,10 @@ class StripsTask:
 
     def mask(self, atoms) -> int:
         m = 0
+        ids = self.atom_ids
         for a in atoms:
-            m |= 1 << self.atom_id(a)
+            i = ids.get(a)
+            m |= 1 << (self.atom_id(a) if i is None else i)
         return m
 
     @property
@@ -228,12 +236,11 @@ class StripsTask:
         return state & pos == pos and not state & neg
 
     def state_atoms(self, state: int) -> list[Atom]:
-        out, i = [], 0
+        out = []
         while state:
-            if state & 1:
-                out.append(self.atoms[i])
-            state >>= 1
-            i += 1
+            low = state & -state  # lowest set bit
+            out.append(self.atoms[low.bit_length() - 1])
+            state ^= low
         return sorted(out)
 
     def state_strings(self, state: int) -> list[str]:
@@ -272,10 +279,10 @@ class StripsTask:
         inst = GroundAction(
             name=name,
             args=binding,
-            pre=self.mask(a.bind(binding) for a in s.pre_pos),
-            neg=self.mask(a.bind(binding) for a in s.pre_neg),
-            add=self.mask(a.bind(binding) for a in s.add),
-            delete=self.mask(a.bind(binding) for a in s.delete),
+            pre=self.mask([a.bind(binding) for a in s.pre_pos]),
+            neg=self.mask([a.bind(binding) for a in s.pre_neg]),
+            add=self.mask([a.bind(binding) for a in s.add]),
+            delete=self.mask([a.bind(binding) for a in s.delete]),
             violated_equalities=violated,
         )
         self._instances[key] = inst

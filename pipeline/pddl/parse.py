@@ -204,13 +204,18 @@ def parse_task(
     problem_file: str = "problem.pddl",
 ) -> PlanningTask:
     """Parse a domain and a problem from text. Names are case-insensitive, as in PDDL."""
-    # Parse the domain on its own first, so that an error is blamed on the right file.
-    parse_domain(domain_text, domain_file)
+    check_declared_requirements(domain_text, domain_file)
     try:
         problem = _reader().parse_problem_string(domain_text.lower(), problem_text.lower())
     except Exception as exc:
+        # Blame the right file: if the domain alone fails, the error is the domain's.
+        parse_domain(domain_text, domain_file)
         raise _translate_up_error(exc, problem_file, problem_text) from None
-    _check_features(problem, problem_file, problem_text)
+    try:
+        _check_features(problem, problem_file, problem_text)
+    except UnsupportedRequirementError:
+        parse_domain(domain_text, domain_file)  # raises with the domain's position if it is the domain's
+        raise
     return PlanningTask(domain_text, problem_text, domain_file, problem_file, problem)
 
 

@@ -52,6 +52,9 @@ def extract_final(text: str) -> str | None:
 
 
 def _read_lenient(line: str) -> tuple[str | None, tuple[str, ...], str | None]:
+    m = _PAREN.match(line.strip())
+    if m:  # fast path: already a PDDL action line
+        return m.group(1).lower(), tuple(m.group(2).lower().split()), None
     s = line.strip().strip("`").strip()
     s = _TIMESTAMP.sub("", s)
     s = _NUMBERING.sub("", s)

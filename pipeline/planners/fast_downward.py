@@ -115,8 +115,9 @@ def run_fast_downward(task: PlanningTask, mode: str, timeout: float, memory_mb: 
                 code = None  # out of time
         result.stats.update(_stats(log))
         result.seconds = time.monotonic() - start
-        plan = _best_plan(workdir) if code in FOUND or code is None else None
-    if plan is not None and (code in FOUND or proc.timed_out):
+        # Anytime search (LAMA) ends with an out-of-time code after writing its plans: take the best.
+        plan = _best_plan(workdir) if code in FOUND | OUT_OF_TIME | OUT_OF_MEMORY or code is None else None
+    if plan is not None:
         result.status, result.plan = SolveStatus.SOLVED, plan
         if code != 0:
             result.message = "best plan found before the time or memory limit"

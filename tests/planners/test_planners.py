@@ -116,3 +116,10 @@ def test_backstop_kills_planner_children_when_its_own_limit_is_too_late(tmp_path
 def test_run_in_group_kills_grandchildren():
     r = run_in_group(["bash", "-c", "sleep 60 & sleep 60 & wait"], timeout=0.5)
     assert r.timed_out and _group_gone(r.pgid)
+
+
+def test_lama_returns_its_best_plan_at_the_time_limit():
+    # LAMA 2011 is anytime: on a 12-block problem it is still improving when time runs out.
+    task = parse_task(BW_DOMAIN, random_problem(12, 0))
+    r = solve(task, mode="lama", timeout=3)
+    assert r.status is SolveStatus.SOLVED and validate_actions(task.strips, r.plan).success
