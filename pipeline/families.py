@@ -1,11 +1,34 @@
-"""Task families: a folder under ``domains/`` named in ``families=[...]``, or any path to one."""
+"""Task families: a folder under ``domains/`` named in ``families=[...]``, or any path to one.
+
+A folder holds ``domain.pddl``, ``description.md``, example problems under
+``problems/``, optional ``demos.jsonl`` and an optional ``family.yaml``::
+
+    split: seen            # seen (train and eval) or unseen (eval only); default seen
+    generator: pipeline.generators.blocksworld:generate   # "module:function"; default: the generic sampler
+    optimal_solver: blocksworld   # optional domain-specific optimal solver; default Fast Downward A*+LM-cut
+    sizes: {min: 3, max: 30}      # range of the generator's size knob (objects, blocks, ...)
+    task_types: [stack, unstack, reorder]
+    vocabulary: {objects: [...], furniture: [...]}   # names the generator may use
+    length: {max: 60}             # optional: drop problems whose optimal length exceeds this
+
+Only ``domain.pddl``, ``description.md`` and one example problem are required.
+"""
 
 from __future__ import annotations
 
+import importlib
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Callable
+
+import yaml
+
+from pipeline.errors import InputFileError
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 DOMAINS_DIR = REPO_ROOT / "domains"
+
+FAMILY_KEYS = {"split", "generator", "optimal_solver", "sizes", "task_types", "vocabulary", "length", "description"}
 
 
 def resolve_family(name: str) -> Path:
@@ -26,3 +49,83 @@ def family_name(name: str) -> str:
 
 def bundled_families() -> list[str]:
     return sorted(p.name for p in DOMAINS_DIR.iterdir() if p.is_dir()) if DOMAINS_DIR.is_dir() else []
+
+
+@dataclass
+class Family:
+    name: str
+    path: Path
+    split: str = "seen"
+    generator: str | None = None
+    optimal_solver: str | None = None
+    sizes: dict[str, int] = field(default_factory=dict)
+    task_types: list[str] = field(default_factory=list)
+    vocabulary: dict[str, list[str]] = field(default_factory=dict)
+    length: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def domain_file(self) -> Path:
+        return self.path / "domain.pddl"
+
+    @property
+    def description_file(self) -> Path:
+        return self.path / "description.md"
+
+    @property
+    def example_problems(self) -> list[Path]:
+        folder = self.path / "problems"
+        return sorted(folder.glob("*.pddl")) if folder.is_dir() else []
+
+    @property
+    def demos_file(self) -> Path:
+        return self.path / "demos.jsonl"
+
+    @property
+    def unseen(self) -> bool:
+        return self.split == "unseen"
+
+    def generator_fn(self) -> Callable | None:
+        """The family's problem generator ("module:function"), or None for the generic sampler."""
+        if not self.generator:
+            return None
+        module, _, attr = self.generator.partition(":")
+        try:
+            return getattr(importlib.import_module(module), attr or "generate")
+        except (ImportError, AttributeError) as exc:
+            raise InputFileError(f"{self.path / 'family.yaml'}: generator '{self.generator}' cannot be loaded: {exc}") from None
+
+
+def load_family(name: str, require_domain: bool = True) -> Family:
+    """Read a family folder and check it has what sampling, solving and evaluation need."""
+    try:
+        path = resolve_family(name)
+    except FileNotFoundError as exc:
+        raise InputFileError(str(exc)) from None
+    spec: dict[str, Any] = {}
+    yaml_file = path / "family.yaml"
+    if yaml_file.exists():
+        try:
+            spec = yaml.safe_load(yaml_file.read_text()) or {}
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, "problem_mark", None)
+            where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
+            raise InputFileError(f"{yaml_file}{where}: not valid YAML ({getattr(exc, 'problem', exc)})") from None
+        if not isinstance(spec, dict):
+            raise InputFileError(f"{yaml_file}: expected a mapping of keys such as split, sizes, vocabulary")
+        unknown = sorted(set(spec) - FAMILY_KEYS)
+        if unknown:
+            raise InputFileError(f"{yaml_file}: unknown key(s) {', '.join(unknown)}; known: {', '.join(sorted(FAMILY_KEYS))}")
+    spec.pop("description", None)
+    family = Family(name=path.name, path=path, **spec)
+    if family.split not in ("seen", "unseen"):
+        raise InputFileError(f"{yaml_file}: split must be 'seen' or 'unseen', got {family.split!r}")
+    missing = []
+    if require_domain and not family.domain_file.exists():
+        missing.append("domain.pddl (the reference domain)")
+    if not family.description_file.exists():
+        missing.append("description.md (what the objects, actions and goals are)")
+    if not family.example_problems and not family.generator:
+        missing.append("problems/*.pddl (at least one example problem, since family.yaml names no generator)")
+    if missing:
+        raise InputFileError(f"family folder {path} is missing: " + "; ".join(missing))
+    return family

@@ -1,1 +1,32 @@
-"""Problem generators for task families."""
+"""Problem generators for task families.
+
+A family's ``family.yaml`` may name a generator as ``module:function`` with the signature::
+
+    generate(rng: random.Random, size: int, task_type: str, family: Family) -> Draft
+
+``size`` is the family's size knob (within ``family.sizes``); ``task_type`` is
+one of ``family.task_types`` (or "" when the family lists none). The sampler
+labels each draft with its optimal plan length, bins it and deduplicates it;
+generators only have to produce valid, solvable problems with varied sizes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class Draft:
+    problem: str  # PDDL problem text, for the family's domain.pddl
+    task_type: str
+    size: int
+    meta: dict = field(default_factory=dict)
+
+
+def pddl_name(text: str) -> str:
+    """A vocabulary entry as a PDDL name: lower case, spaces and odd characters become '-'."""
+    out = "".join(c if c.isalnum() else "-" for c in text.strip().lower())
+    out = "-".join(part for part in out.split("-") if part)
+    if not out or not out[0].isalpha():
+        out = "o-" + out
+    return out
