@@ -1,6 +1,8 @@
 # plan2evolve: one config for every stage. `python -m pipeline stage=NAME key=value ...`
 defaults:
   - planner: ff
+  - sample: default
+  - solve: default
   - _self_
   - optional experiment: null
 

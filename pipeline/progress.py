@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from contextlib import contextmanager
 from typing import Iterable, Iterator
 
 from rich.console import Console
@@ -32,14 +33,27 @@ def make_progress() -> Progress:
     )
 
 
+class Bar:
+    def __init__(self, progress: Progress, task_id):
+        self._progress, self._task = progress, task_id
+
+    def advance(self, n: int = 1) -> None:
+        self._progress.advance(self._task, n)
+        t = self._progress.tasks[self._task]
+        if t.speed:
+            self._progress.update(self._task, rate=f"{t.speed:.1f}/s")
+
+
+@contextmanager
+def progress_bar(total: int | None, description: str) -> Iterator[Bar]:
+    with make_progress() as progress:
+        yield Bar(progress, progress.add_task(description, total=total, rate=""))
+
+
 def track(items: Iterable, total: int | None = None, description: str = "") -> Iterator:
     if total is None and hasattr(items, "__len__"):
         total = len(items)  # type: ignore[arg-type]
-    with make_progress() as progress:
-        task = progress.add_task(description, total=total, rate="")
+    with progress_bar(total, description) as bar:
         for item in items:
             yield item
-            progress.advance(task)
-            t = progress.tasks[task]
-            if t.speed:
-                progress.update(task, rate=f"{t.speed:.1f}/s")
+            bar.advance()

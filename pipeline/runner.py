@@ -77,7 +77,7 @@ class StageContext:
     @property
     def store(self) -> RecordStore:
         if self._store is None:
-            self._store = RecordStore(self.dir, self.stage.records_file)
+            self._store = RecordStore(self.dir, self.stage.records_file, self.stage.rejected_file)
         return self._store
 
     def upstream_dir(self, name: str) -> Path:
@@ -170,8 +170,8 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
     t0 = time.monotonic()
     log.info("stage %s: run '%s' -> %s", stage.name, cfg.run, stage_dir)
     summary = stage.run(ctx) or {}
-    counts = {}
-    if ctx._store is not None:  # a stage may finalize itself (to choose order and keys); else keep all
+    counts = summary.pop("counts", None) or {}
+    if not counts and ctx._store is not None:  # a stage may finalize itself (to choose order and keys); else keep all
         counts = ctx.store.counts() if ctx.store.finalized else ctx.store.finalize()
     seconds = time.monotonic() - t0
     config = stage_config(cfg, stage.config_keys)
@@ -193,7 +193,7 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
     }
     atomic_write_json(stage_dir / MANIFEST, manifest)
     c = manifest["counts"]
-    detail = f" ({c.get('records', 0)} records, {c.get('rejected', 0)} rejected, {c.get('reused', 0)} reused)" if c else ""
+    detail = f" ({', '.join(f'{v} {k.replace(chr(95), chr(32))}' for k, v in c.items())})" if c else ""
     log.info("stage %s: done in %.1fs%s", stage.name, seconds, detail)
     return manifest
 

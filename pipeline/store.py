@@ -21,13 +21,18 @@ REJECTED_FILE = "rejected.jsonl"
 
 
 class RecordStore:
-    def __init__(self, stage_dir: str | Path, records_file: str = "records.jsonl"):
+    def __init__(
+        self, stage_dir: str | Path, records_file: str = "records.jsonl", rejected_file: str | None = REJECTED_FILE
+    ):
+        """``rejected_file=None``: the stage writes its own rejected.jsonl (the store only caches work)."""
         self.dir = Path(stage_dir)
         self.dir.mkdir(parents=True, exist_ok=True)
         self.records_path = self.dir / records_file
-        self.rejected_path = self.dir / REJECTED_FILE
+        self.rejected_path = self.dir / rejected_file if rejected_file else None
         self._records: dict[str, dict] = {r["key"]: r for r in read_jsonl(self.records_path, repair=True)}
-        self._rejected: dict[str, dict] = {r["key"]: r for r in read_jsonl(self.rejected_path, repair=True)}
+        self._rejected: dict[str, dict] = (
+            {r["key"]: r for r in read_jsonl(self.rejected_path, repair=True)} if self.rejected_path else {}
+        )
         self.reused: set[str] = set()
         self.computed: Counter = Counter()
         self.finalized = False
@@ -69,6 +74,8 @@ class RecordStore:
         return record
 
     def reject(self, key: str, reason: str, **info) -> dict:
+        if self.rejected_path is None:
+            raise ValueError("this store keeps no rejected records")
         record = {"key": key, "reason": reason, **info}
         self._records.pop(key, None)
         self._rejected[key] = record
@@ -83,7 +90,8 @@ class RecordStore:
             self._records = {k: self._records[k] for k in order if k in self._records}
             self._rejected = {k: self._rejected[k] for k in order if k in self._rejected}
         atomic_write_jsonl(self.records_path, self._records.values())
-        atomic_write_jsonl(self.rejected_path, self._rejected.values())
+        if self.rejected_path is not None:
+            atomic_write_jsonl(self.rejected_path, self._rejected.values())
         self.finalized = True
         return self.counts()
 

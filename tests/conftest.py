@@ -16,7 +16,9 @@ if str(TESTS) not in sys.path:
 
 
 def fixture_pair(name: str, problem: str = "problem.pddl") -> tuple[Path, Path]:
-    return FIXTURES / name / "domain.pddl", FIXTURES / name / problem
+    folder = FIXTURES / name
+    path = folder / problem if (folder / problem).exists() else folder / "problems" / problem
+    return folder / "domain.pddl", path
 
 
 @pytest.fixture

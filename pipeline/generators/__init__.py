@@ -17,10 +17,21 @@ from dataclasses import dataclass, field
 
 @dataclass
 class Draft:
+    """A generated problem: PDDL text, and optionally its objects and atoms.
+
+    Generators that also fill ``objects``/``init``/``goal_pos`` (atoms as
+    ``(predicate, args)`` tuples) spare the sampler a parse of the text, which
+    dominates the cost of cheap-to-solve families.
+    """
+
     problem: str  # PDDL problem text, for the family's domain.pddl
     task_type: str
     size: int
     meta: dict = field(default_factory=dict)
+    objects: dict[str, str] | None = None  # problem objects (not domain constants) -> type
+    init: list | None = None
+    goal_pos: list | None = None
+    goal_neg: list = field(default_factory=list)
 
 
 def pddl_name(text: str) -> str:

@@ -1,18 +1,70 @@
-"""Blocksworld problems as PDDL text (the 4-operator domain in domains/blocksworld)."""
+"""Blocksworld problems: uniformly random states, the paper's task types, PDDL text.
+
+Uniform states follow the counting argument behind Slaney & Thiebaux's
+bwstates: a state of n labelled blocks is a set of towers (a set of non-empty
+lists), and there are L(n, k) = C(n-1, k-1) n!/k! states with k towers (Lah
+numbers). Draw k with probability L(n, k) / sum_k L(n, k), then a random
+permutation cut at k-1 distinct random gaps: every set of k towers arises from
+exactly k! (permutation, cuts) pairs, so the state is uniform. Naive random
+towers (put each block on a random tower or the table) favour few tall towers.
+
+Task types (the paper's B.2.1):
+- ``stack``: every block starts on the table; the goal is a random state with a tower;
+- ``unstack``: a random state; the goal is every block on the table;
+- ``reorder``: a random state to another random state.
+
+Goals list the full target configuration (``on`` and ``on-table`` atoms), so
+goal satisfaction and the paper's state equality agree. ``bw_align`` adds
+orientations: every block faces north, east, south or west; goals ask some
+blocks to face a given way, and ``rotate`` turns a held block by a quarter.
+"""
 
 from __future__ import annotations
 
+import math
 import random
+from functools import lru_cache
+
+from pipeline.generators import Draft
+from pipeline.pddl.write import problem_text as write_problem
 
 Towers = list[list[str]]  # each tower bottom to top
+ORIENTATIONS = ("north", "east", "south", "west")  # clockwise; a quarter turn moves one step either way
+
+
+@lru_cache(maxsize=None)
+def lah_weights(n: int) -> tuple[int, ...]:
+    """L(n, k) for k = 1..n: the number of states of n blocks with k towers."""
+    return tuple(math.comb(n - 1, k - 1) * math.factorial(n) // math.factorial(k) for k in range(1, n + 1))
+
+
+def state_count(n: int) -> int:
+    return sum(lah_weights(n)) if n else 1
+
+
+def uniform_towers(blocks: list[str], rng: random.Random) -> Towers:
+    """A state drawn uniformly from all states of these blocks."""
+    n = len(blocks)
+    if n == 0:
+        return []
+    weights = lah_weights(n)
+    # Exact integer draw: rng.choices with float weights loses precision for large n.
+    r = rng.randrange(sum(weights))
+    k = 1
+    for w in weights:
+        if r < w:
+            break
+        r -= w
+        k += 1
+    order = list(blocks)
+    rng.shuffle(order)
+    cuts = sorted(rng.sample(range(1, n), k - 1))
+    bounds = [0, *cuts, n]
+    return [order[a:b] for a, b in zip(bounds, bounds[1:])]
 
 
 def random_towers(blocks: list[str], rng: random.Random) -> Towers:
-    """Shuffle the blocks and cut them into towers at random points.
-
-    Not uniform over states (it favours some tower counts); good enough for
-    benchmarks and tests that only need varied, solvable problems.
-    """
+    """Naive random towers (not uniform): shuffle and cut at random. Kept for benchmarks and tests."""
     order = list(blocks)
     rng.shuffle(order)
     towers: Towers = [[]]
@@ -23,30 +75,108 @@ def random_towers(blocks: list[str], rng: random.Random) -> Towers:
     return towers
 
 
-def state_atoms(towers: Towers) -> list[str]:
+def canonical(towers: Towers) -> tuple[tuple[str, ...], ...]:
+    return tuple(sorted(tuple(t) for t in towers))
+
+
+def _atom(text: str):
+    parts = text.strip("()").split()
+    return parts[0], tuple(parts[1:])
+
+
+def state_atoms(towers: Towers, orientation: dict[str, str] | None = None) -> list[str]:
     atoms = ["(arm-empty)"]
     for tower in towers:
         atoms.append(f"(on-table {tower[0]})")
         atoms += [f"(on {up} {down})" for down, up in zip(tower, tower[1:])]
         atoms.append(f"(clear {tower[-1]})")
+    if orientation:
+        atoms += [f"(facing {b} {o})" for b, o in sorted(orientation.items())]
+        atoms += [
+            f"(quarter-turn {a} {b})"
+            for i, a in enumerate(ORIENTATIONS)
+            for b in (ORIENTATIONS[(i + 1) % 4], ORIENTATIONS[(i - 1) % 4])
+        ]
     return atoms
 
 
-def goal_atoms(towers: Towers) -> list[str]:
-    """The goal the paper uses: every (on x y) of the target configuration."""
-    return [f"(on {up} {down})" for tower in towers for down, up in zip(tower, tower[1:])]
+def goal_atoms(towers: Towers, orientation: dict[str, str] | None = None) -> list[str]:
+    """The full target configuration: every (on-table x) and (on x y), plus orientation goals."""
+    atoms = []
+    for tower in towers:
+        atoms.append(f"(on-table {tower[0]})")
+        atoms += [f"(on {up} {down})" for down, up in zip(tower, tower[1:])]
+    if orientation:
+        atoms += [f"(facing {b} {o})" for b, o in sorted(orientation.items())]
+    return atoms
+
+
+def make_draft(
+    name: str,
+    task_type: str,
+    init: Towers,
+    goal: Towers,
+    domain: str = "blocksworld",
+    init_facing: dict[str, str] | None = None,
+    goal_facing: dict[str, str] | None = None,
+) -> Draft:
+    blocks = sorted(b for t in init for b in t)
+    objects = {b: ("block" if init_facing is not None else "object") for b in blocks}
+    init_atoms = [_atom(a) for a in state_atoms(init, init_facing)]
+    goal_list = [_atom(a) for a in goal_atoms(goal, goal_facing)]
+    text = write_problem(name, domain, objects, init_atoms, goal_list, typed=init_facing is not None)
+    meta = {"init_towers": init, "goal_towers": goal}
+    return Draft(text, task_type, len(blocks), meta, objects, init_atoms, goal_list)
 
 
 def problem_text(name: str, init: Towers, goal: Towers, domain: str = "blocksworld") -> str:
-    blocks = sorted(b for t in init for b in t)
-    goal_lits = goal_atoms(goal) or [f"(on-table {b})" for b in blocks]
-    return (
-        f"(define (problem {name})\n  (:domain {domain})\n  (:objects {' '.join(blocks)})\n"
-        f"  (:init {' '.join(state_atoms(init))})\n  (:goal (and {' '.join(goal_lits)})))\n"
-    )
+    return make_draft(name, "", init, goal, domain).problem
 
 
 def random_problem(n: int, seed: int, name: str | None = None) -> str:
+    """A reorder problem between two naive random states (for benchmarks and tests)."""
     rng = random.Random(seed)
     blocks = [f"b{i}" for i in range(1, n + 1)]
     return problem_text(name or f"bw-{n}-{seed}", random_towers(blocks, rng), random_towers(blocks, rng))
+
+
+def block_names(n: int) -> list[str]:
+    return [f"b{i}" for i in range(1, n + 1)]
+
+
+def sample_task(rng: random.Random, n: int, task_type: str) -> tuple[Towers, Towers]:
+    """Initial and goal towers of one task of the given type; the goal never equals the start."""
+    blocks = block_names(n)
+    if n < 2:
+        raise ValueError("blocksworld tasks need at least 2 blocks")
+    for _ in range(1000):
+        if task_type == "stack":
+            init, goal = [[b] for b in blocks], uniform_towers(blocks, rng)
+        elif task_type == "unstack":
+            init, goal = uniform_towers(blocks, rng), [[b] for b in blocks]
+        elif task_type == "reorder":
+            init, goal = uniform_towers(blocks, rng), uniform_towers(blocks, rng)
+        else:
+            raise ValueError(f"unknown blocksworld task type '{task_type}' (stack, unstack, reorder)")
+        if canonical(init) != canonical(goal):
+            return init, goal
+    raise RuntimeError("could not draw a non-trivial task")  # pragma: no cover - needs n < 2
+
+
+def generate(rng: random.Random, size: int, task_type: str, family) -> Draft:
+    """Generator for bw_classic and bw_hard (family.yaml names it)."""
+    task_type = task_type or "reorder"
+    init, goal = sample_task(rng, size, task_type)
+    return make_draft(f"{family.name}-{task_type}-{size}", task_type, init, goal)
+
+
+def generate_align(rng: random.Random, size: int, task_type: str, family) -> Draft:
+    """Generator for bw_align: a blocksworld task plus orientation goals for some blocks."""
+    task_type = task_type or "reorder"
+    init, goal = sample_task(rng, size, task_type)
+    blocks = block_names(size)
+    init_facing = {b: rng.choice(ORIENTATIONS) for b in blocks}
+    chosen = rng.sample(blocks, rng.randint(1, size))
+    goal_facing = {b: rng.choice(ORIENTATIONS) for b in chosen}
+    name = f"{family.name}-{task_type}-{size}"
+    return make_draft(name, task_type, init, goal, "bw-align", init_facing, goal_facing)

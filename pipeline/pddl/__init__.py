@@ -1,7 +1,7 @@
 """PDDL core: parsing (unified-planning), grounding, plan text, validation."""
 
 from pipeline.pddl.ground import GroundAction, StripsTask, format_atom
-from pipeline.pddl.parse import PlanningTask, load_task, parse_domain, parse_task
+from pipeline.pddl.parse import PlanningTask, domain_task, load_task, parse_domain, parse_task
 from pipeline.pddl.plan_text import PlanStep, extract_final, format_plan, parse_plan
 from pipeline.pddl.validate import Verdict, simulate, trace, validate_actions, validate_plan_text, validate_steps
 
@@ -14,6 +14,7 @@ __all__ = [
     "extract_final",
     "format_atom",
     "format_plan",
+    "domain_task",
     "load_task",
     "parse_domain",
     "parse_plan",

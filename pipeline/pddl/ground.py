@@ -163,6 +163,7 @@ class StripsTask:
     init_atoms: frozenset[Atom]
     goal_pos: tuple[Atom, ...]
     goal_neg: tuple[Atom, ...]
+    constants: frozenset[str] = frozenset()  # the domain's constants (not declared in problems)
     atoms: list[Atom] = field(default_factory=list)
     atom_ids: dict[Atom, int] = field(default_factory=dict)
     _grounded: list[GroundAction] | None = field(default=None, repr=False)
@@ -170,7 +171,7 @@ class StripsTask:
 
     # ---- construction -------------------------------------------------------------------
     @classmethod
-    def from_up(cls, problem: "Problem") -> "StripsTask":
+    def from_up(cls, problem: "Problem", constants: frozenset[str] = frozenset()) -> "StripsTask":
         ancestors: dict[str, tuple[str, ...]] = {"object": ("object",)}
         for t in problem.user_types:
             chain, cur = [], t
@@ -201,8 +202,48 @@ class StripsTask:
             init_atoms=init,
             goal_pos=tuple(a.bind(()) for a in goal["pos"]),
             goal_neg=tuple(a.bind(()) for a in goal["neg"]),
+            constants=constants,
         )
         for atom in sorted(init):
+            task.atom_id(atom)
+        return task
+
+    def instance(
+        self,
+        objects: dict[str, str],
+        init: list[Atom],
+        goal_pos: list[Atom],
+        goal_neg: list[Atom] = (),
+    ) -> "StripsTask":
+        """A new problem of this task's domain, built without parsing.
+
+        ``objects`` maps problem objects to types; this task's constants are kept.
+        Generated problems (thousands in a sampling run) take this path; a test
+        checks it against parsing the written PDDL with unified-planning.
+        """
+        constants = {o: t for o, t in self.objects.items() if o in self.constants}
+        all_objects = {**constants, **objects}
+        for o, t in objects.items():
+            if t not in self.type_ancestors:
+                raise ValueError(f"object {o}: unknown type '{t}'")
+        for atom in [*init, *goal_pos, *goal_neg]:
+            pred, args = atom
+            if self.predicates.get(pred) != len(args):
+                raise ValueError(f"{format_atom(atom)}: unknown predicate or wrong arity")
+            missing = [a for a in args if a not in all_objects]
+            if missing:
+                raise ValueError(f"{format_atom(atom)}: unknown object(s) {missing}")
+        task = StripsTask(
+            schemas=self.schemas,
+            predicates=self.predicates,
+            objects=all_objects,
+            type_ancestors=self.type_ancestors,
+            init_atoms=frozenset(init),
+            goal_pos=tuple(goal_pos),
+            goal_neg=tuple(goal_neg),
+            constants=self.constants,
+        )
+        for atom in sorted(task.init_atoms):
             task.atom_id(atom)
         return task
 
@@ -383,3 +424,17 @@ class StripsTask:
             actions.append(a)
             states.append(state)
         return actions, states
+
+
+def parse_atom(text: str) -> Atom:
+    """'(on a b)' -> ('on', ('a', 'b')): the inverse of format_atom."""
+    parts = text.strip().strip("()").split()
+    return parts[0].lower(), tuple(p.lower() for p in parts[1:])
+
+
+def parse_literal(text: str) -> tuple[bool, Atom]:
+    """'(on a b)' -> (True, atom); '(not (on a b))' -> (False, atom)."""
+    t = text.strip()
+    if t.lower().startswith("(not"):
+        return False, parse_atom(t[4:-1])
+    return True, parse_atom(t)

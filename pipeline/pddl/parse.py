@@ -171,13 +171,27 @@ class PlanningTask:
         if self._strips is None:
             from pipeline.pddl.ground import StripsTask
 
-            self._strips = StripsTask.from_up(self.problem)
+            self._strips = StripsTask.from_up(self.problem, self.constants)
         return self._strips
+
+    @property
+    def constants(self) -> frozenset[str]:
+        """Objects declared by the domain (its :constants), as opposed to the problem's :objects."""
+        m = re.search(r"\(\s*:constants\b([^)]*)\)", strip_comments(self.domain_text).lower())
+        if not m:
+            return frozenset()
+        return frozenset(t for t in m.group(1).split() if t != "-") - set(_declared_types(m.group(1)))
 
     @property
     def domain_name(self) -> str:
         m = re.search(r"\(\s*domain\s+([^\s()]+)", strip_comments(self.domain_text), re.IGNORECASE)
         return m.group(1).lower() if m else "domain"
+
+
+def _declared_types(decl: str) -> list[str]:
+    """The type names in a typed list 'a b - t c - u' (the token after each '-')."""
+    toks = decl.split()
+    return [toks[i + 1] for i, t in enumerate(toks[:-1]) if t == "-"]
 
 
 def _reader():
@@ -234,3 +248,11 @@ def read_text(path: str | Path) -> str:
 def load_task(domain_file: str | Path, problem_file: str | Path) -> PlanningTask:
     """Parse a domain file and a problem file."""
     return parse_task(read_text(domain_file), read_text(problem_file), str(domain_file), str(problem_file))
+
+
+def domain_task(domain_text: str, domain_file: str = "domain.pddl") -> "StripsTask":
+    """The grounded view of a domain alone: schemas, types, constants; new problems via ``instance``."""
+    from pipeline.pddl.ground import StripsTask
+
+    problem = parse_domain(domain_text, domain_file)
+    return StripsTask.from_up(problem, frozenset(o.name for o in problem.all_objects))

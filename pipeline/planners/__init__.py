@@ -8,9 +8,13 @@ Downward's aliases:
   best-first search with the same heuristic when hill-climbing gets stuck;
 - ``lama``: LAMA 2011 (anytime), returns the best plan found within the time limit;
 - ``optimal``: A* with LM-cut (admissible, so the plan is optimal);
+- ``wastar``, ``gbfs-add``, ``gbfs-cg``: other satisficing searches, which
+  give other plans (the solve stage's suboptimal variants);
 - ``pyperplan``: the pure-Python fallback, pyperplan's enforced hill-climbing
   with hFF and helpful actions, falling back to greedy best-first;
-- ``pyperplan-optimal``: pyperplan's A* with LM-cut (the baseline for benchmarks).
+- ``pyperplan-optimal``: pyperplan's A* with LM-cut (the baseline for benchmarks);
+- ``bw-optimal``: blocksworld and bw_align only, an optimal search over block
+  moves that reaches 30+ blocks (see ``blocksworld_optimal``).
 
 Every call runs in its own process group with a time and memory limit; on
 timeout the whole group is killed. Found plans are re-validated by the
@@ -53,8 +57,12 @@ MODES: dict[str, Mode] = {
         Mode("ff", "fast_downward", False, "Fast Downward: enforced hill-climbing, hFF, helpful actions; GBFS fallback"),
         Mode("lama", "fast_downward", False, "Fast Downward: LAMA 2011 anytime, best plan within the time limit"),
         Mode("optimal", "fast_downward", True, "Fast Downward: A* with LM-cut"),
+        Mode("wastar", "fast_downward", False, "Fast Downward: lazy weighted A* (w=3), hFF, helpful actions"),
+        Mode("gbfs-add", "fast_downward", False, "Fast Downward: eager greedy best-first with h_add"),
+        Mode("gbfs-cg", "fast_downward", False, "Fast Downward: lazy greedy best-first with the causal-graph heuristic"),
         Mode("pyperplan", "pyperplan", False, "pyperplan: enforced hill-climbing with hFF; GBFS fallback"),
         Mode("pyperplan-optimal", "pyperplan", True, "pyperplan: A* with LM-cut"),
+        Mode("bw-optimal", "blocksworld", True, "blocksworld only: A* over block moves (Gupta & Nau pruning)"),
     )
 }
 
@@ -84,6 +92,47 @@ class SolveResult:
         return d
 
 
+class Session:
+    """Several planner calls on one task, sharing Fast Downward's translation.
+
+    ``with Session(task) as s: s.solve("ff", 30); s.solve("wastar", 30)``
+    """
+
+    def __init__(self, task: PlanningTask | tuple[str | Path, str | Path], memory_mb: int = 4096):
+        self.task = task if isinstance(task, PlanningTask) else load_task(*task)
+        self.memory_mb = memory_mb
+        self._fd = None
+
+    def __enter__(self) -> "Session":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._fd is not None:
+            self._fd.__exit__(*exc)
+
+    def solve(self, mode: str = "ff", timeout: float = 60.0) -> SolveResult:
+        if mode not in MODES:
+            raise ValueError(f"unknown planner mode '{mode}'; choose one of {', '.join(MODES)}")
+        spec = MODES[mode]
+        if spec.backend == "fast_downward":
+            if self._fd is None:
+                from pipeline.planners.fast_downward import FastDownwardSession
+
+                self._fd = FastDownwardSession(self.task, self.memory_mb)
+            result = self._fd.solve(mode, timeout)
+        elif spec.backend == "pyperplan":
+            from pipeline.planners.pyperplan import run_pyperplan
+
+            result = run_pyperplan(self.task, mode, timeout, self.memory_mb)
+        else:
+            from pipeline.planners.blocksworld_optimal import run_blocksworld_optimal
+
+            result = run_blocksworld_optimal(self.task, mode, timeout, self.memory_mb)
+        if result.status.found:
+            _attach_trace(self.task, result, spec)
+        return result
+
+
 def solve(
     task: PlanningTask | tuple[str | Path, str | Path],
     mode: str = "ff",
@@ -91,19 +140,8 @@ def solve(
     memory_mb: int = 4096,
 ) -> SolveResult:
     """Solve a task (a parsed task, or a (domain file, problem file) pair)."""
-    if mode not in MODES:
-        raise ValueError(f"unknown planner mode '{mode}'; choose one of {', '.join(MODES)}")
-    if not isinstance(task, PlanningTask):
-        task = load_task(*task)
-    spec = MODES[mode]
-    if spec.backend == "fast_downward":
-        from pipeline.planners.fast_downward import run_fast_downward as backend
-    else:
-        from pipeline.planners.pyperplan import run_pyperplan as backend
-    result = backend(task, mode, timeout, memory_mb)
-    if result.status.found:
-        _attach_trace(task, result, spec)
-    return result
+    with Session(task, memory_mb) as session:
+        return session.solve(mode, timeout)
 
 
 def _attach_trace(task: PlanningTask, result: SolveResult, spec: Mode) -> None:
@@ -124,4 +162,4 @@ def _attach_trace(task: PlanningTask, result: SolveResult, spec: Mode) -> None:
     result.optimal = spec.optimal
 
 
-__all__ = ["MODES", "Mode", "SolveResult", "SolveStatus", "solve"]
+__all__ = ["MODES", "Mode", "Session", "SolveResult", "SolveStatus", "solve"]

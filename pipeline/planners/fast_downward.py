@@ -21,6 +21,10 @@ CONFIGS = {
     "ff": FF_EHC,
     "lama": ["--alias", "seq-sat-lama-2011"],
     "optimal": ["--search", "astar(lmcut())"],
+    # Other satisficing searches: different plans for the same problem (the solve stage's variants).
+    "wastar": ["--evaluator", "h=ff()", "--search", "lazy_wastar([h], preferred=[h], w=3)"],
+    "gbfs-add": ["--evaluator", "h=add()", "--search", "eager_greedy([h])"],
+    "gbfs-cg": ["--evaluator", "h=cg()", "--search", "lazy_greedy([h], preferred=[h])"],
 }
 
 # Fast Downward's exit codes (driver/returncodes.py), grouped by what a caller does with them.
@@ -73,7 +77,14 @@ def _best_plan(workdir: Path) -> list[str] | None:
     return _read_plan(numbered[-1]) if numbered else None
 
 
-def _call(args: list[str], workdir: Path, timeout: float, memory_mb: int):
+def search_binary() -> Path:
+    path = driver_path().parent / "builds" / "release" / "bin" / "downward"
+    if not path.exists():
+        raise PlannerError(f"Fast Downward search binary not found at {path}: reinstall up-fast-downward")
+    return path
+
+
+def _driver(args: list[str], workdir: Path, timeout: float, memory_mb: int):
     cmd = [
         sys.executable,
         str(driver_path()),
@@ -83,40 +94,86 @@ def _call(args: list[str], workdir: Path, timeout: float, memory_mb: int):
         f"{memory_mb}M",
         *args,
     ]
-    # Fast Downward enforces the memory limit itself; our wall-clock limit is the backstop.
+    # Fast Downward enforces its own limits; our wall-clock limit is the backstop.
     return run_in_group(cmd, timeout=timeout + GRACE_SECONDS, cwd=str(workdir))
 
 
-def run_fast_downward(task: PlanningTask, mode: str, timeout: float, memory_mb: int) -> SolveResult:
-    start = time.monotonic()
-    result = SolveResult(status=SolveStatus.ERROR, mode=mode, planner=f"fast-downward:{mode}")
-    with tempfile.TemporaryDirectory(prefix="p2e-fd-") as tmp:
-        workdir = Path(tmp)
-        (workdir / "domain.pddl").write_text(task.domain_text)
-        (workdir / "problem.pddl").write_text(task.problem_text)
-        inputs = ["domain.pddl", "problem.pddl"]
-        config = CONFIGS[mode]
-        if config[0] == "--alias":  # driver options go before the input files
-            args = config + inputs
-        else:
-            args = (["--keep-sas-file"] if mode == "ff" else []) + inputs + config
-        proc = _call(args, workdir, timeout, memory_mb)
-        log = proc.stdout + proc.stderr
-        code = proc.returncode
-        if mode == "ff" and code in INCOMPLETE:
-            # Enforced hill-climbing hit a dead end: FF falls back to a complete best-first search.
+class FastDownwardSession:
+    """One task, translated once, searched with as many configurations as wanted.
+
+    The translator (Python) costs far more than a search on small tasks, and the
+    driver adds a Python start-up per call; so a session translates once and
+    runs the search binary directly on ``output.sas`` for each configuration
+    (LAMA, an alias of the driver, still goes through the driver). Each call has
+    its own time and memory limit and runs in its own process group.
+    """
+
+    def __init__(self, task: PlanningTask, memory_mb: int):
+        self.task, self.memory_mb = task, memory_mb
+        self._tmp = tempfile.TemporaryDirectory(prefix="p2e-fd-")
+        self.dir = Path(self._tmp.name)
+        self.translated: int | None = None  # exit code of the translator, once run
+        self.translate_log = ""
+        self.translate_seconds = 0.0
+
+    def __enter__(self) -> "FastDownwardSession":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._tmp.cleanup()
+
+    def _translate(self, timeout: float) -> int | None:
+        if self.translated is None:
+            (self.dir / "domain.pddl").write_text(self.task.domain_text)
+            (self.dir / "problem.pddl").write_text(self.task.problem_text)
+            t0 = time.monotonic()
+            proc = _driver(["--translate", "domain.pddl", "problem.pddl"], self.dir, timeout, self.memory_mb)
+            self.translate_seconds = time.monotonic() - t0
+            self.translate_log = proc.stdout + proc.stderr
+            self.translated = proc.returncode if proc.returncode is not None else 21  # out of time
+        return self.translated
+
+    def _search(self, args: list[str], timeout: float):
+        for old in self.dir.glob("sas_plan*"):
+            old.unlink()
+        if args[0] == "--alias":
+            return _driver(args + ["output.sas"], self.dir, timeout, self.memory_mb)
+        return run_in_group(
+            [str(search_binary()), *args],
+            timeout=timeout,
+            memory_mb=self.memory_mb,
+            cwd=str(self.dir),
+            stdin_path=str(self.dir / "output.sas"),
+        )
+
+    def solve(self, mode: str, timeout: float) -> SolveResult:
+        start = time.monotonic()
+        result = SolveResult(status=SolveStatus.ERROR, mode=mode, planner=f"fast-downward:{mode}")
+        code = self._translate(timeout)
+        log = self.translate_log
+        if code == 0:
             left = timeout - (time.monotonic() - start)
-            if left > 0.5 and (workdir / "output.sas").exists():
-                proc = _call(["output.sas"] + FF_GBFS, workdir, left, memory_mb)
-                log += proc.stdout + proc.stderr
-                code = proc.returncode
-                result.stats["fallback"] = "lazy_greedy"
-            else:
-                code = None  # out of time
+            proc = self._search(CONFIGS[mode], max(left, 0.1))
+            log += proc.stdout + proc.stderr
+            code = proc.returncode
+            if mode == "ff" and code in INCOMPLETE:
+                # Enforced hill-climbing hit a dead end: FF falls back to a complete best-first search.
+                left = timeout - (time.monotonic() - start)
+                if left > 0.1:
+                    proc = self._search(FF_GBFS, left)
+                    log += proc.stdout + proc.stderr
+                    code = proc.returncode
+                    result.stats["fallback"] = "lazy_greedy"
+                else:
+                    code = None  # out of time
         result.stats.update(_stats(log))
         result.seconds = time.monotonic() - start
         # Anytime search (LAMA) ends with an out-of-time code after writing its plans: take the best.
-        plan = _best_plan(workdir) if code in FOUND | OUT_OF_TIME | OUT_OF_MEMORY or code is None else None
+        plan = _best_plan(self.dir) if code in FOUND | OUT_OF_TIME | OUT_OF_MEMORY or code is None else None
+        return _result(result, code, plan, log, timeout, self.memory_mb)
+
+
+def _result(result: SolveResult, code, plan, log: str, timeout: float, memory_mb: int) -> SolveResult:
     if plan is not None:
         result.status, result.plan = SolveStatus.SOLVED, plan
         if code != 0:
@@ -125,7 +182,7 @@ def run_fast_downward(task: PlanningTask, mode: str, timeout: float, memory_mb: 
         result.status, result.message = SolveStatus.UNSOLVABLE, "proved unsolvable"
     elif code in INCOMPLETE:
         result.status, result.message = SolveStatus.NOT_FOUND, "incomplete search found no plan"
-    elif code in OUT_OF_MEMORY:
+    elif code in OUT_OF_MEMORY or code == -9:
         result.status, result.message = SolveStatus.MEMOUT, f"out of memory ({memory_mb} MB)"
     elif code in OUT_OF_TIME or code is None:
         result.status, result.message = SolveStatus.TIMEOUT, f"no plan within {timeout:g}s"
@@ -133,3 +190,8 @@ def run_fast_downward(task: PlanningTask, mode: str, timeout: float, memory_mb: 
         tail = "\n".join(log.strip().splitlines()[-5:])
         result.status, result.message = SolveStatus.ERROR, f"fast downward exit code {code}: {tail}"
     return result
+
+
+def run_fast_downward(task: PlanningTask, mode: str, timeout: float, memory_mb: int) -> SolveResult:
+    with FastDownwardSession(task, memory_mb) as session:
+        return session.solve(mode, timeout)

@@ -50,17 +50,24 @@ def run_in_group(
     memory_mb: int | None = None,
     cwd: str | None = None,
     env: dict[str, str] | None = None,
+    stdin_path: str | None = None,
 ) -> ProcResult:
     start = time.monotonic()
-    proc = subprocess.Popen(
-        cmd,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=cwd,
-        env=env,
-        preexec_fn=_limit_memory(memory_mb),
-    )
+    stdin = open(stdin_path, "rb") if stdin_path else subprocess.DEVNULL
+    try:
+        proc = subprocess.Popen(
+            cmd,
+            stdin=stdin,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            cwd=cwd,
+            env=env,
+            preexec_fn=_limit_memory(memory_mb),
+        )
+    finally:
+        if stdin_path:
+            stdin.close()
     pgid = proc.pid  # setsid() made the child the leader of a new group with its own pid
     timed_out = False
     try:

@@ -18,7 +18,10 @@ if TYPE_CHECKING:
     from pipeline.runner import StageContext
 
 # Built-in stage modules, in the order of the chain (`stage=all` runs them in this order).
-STAGE_MODULES: list[str] = []
+STAGE_MODULES: list[str] = [
+    "pipeline.stages.sample_problems",
+    "pipeline.stages.solve",
+]
 
 _REGISTRY: dict[str, type["Stage"]] = {}
 _loaded = False
@@ -30,6 +33,8 @@ class Stage:
     # Top-level config keys whose values change this stage's results; None means all but the shared ones.
     config_keys: ClassVar[tuple[str, ...] | None] = None
     records_file: ClassVar[str] = "records.jsonl"
+    # None: the store is only a cache of finished work and the stage writes rejected.jsonl itself.
+    rejected_file: ClassVar[str | None] = "rejected.jsonl"
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         """Every problem with the stage's part of the config (empty when fine)."""

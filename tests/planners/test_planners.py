@@ -22,7 +22,10 @@ def p03():
     return load_task(BLOCKSWORLD / "domain.pddl", BLOCKSWORLD / "problems" / "p03.pddl")
 
 
-@pytest.mark.parametrize("mode", list(MODES))
+GENERAL_MODES = [m for m in MODES if m != "bw-optimal"]  # bw-optimal has tests of its own
+
+
+@pytest.mark.parametrize("mode", GENERAL_MODES)
 def test_every_mode_solves_and_traces(p03, mode):
     r = solve(p03, mode=mode, timeout=30)
     assert r.status is SolveStatus.SOLVED, r.message

@@ -1,0 +1,16 @@
+# sample_problems: problems per family with plan-length control.
+n: 200                 # problems per family (train + eval)
+seed: 0
+eval_ratio: 0.1        # share of a seen family's problems held out for evaluation
+bins: [0, 10, 20, 30, .inf]   # plan-length bin edges: [0,10) [10,20) [20,30) [30,inf)
+train_ratio: [6, 2, 1, 1]     # training problems per bin (the paper's 6:2:1:1); evaluation is uniform
+max_draws_per_problem: 25     # draw budget: at most n * this draws per family
+give_up_after: 300     # stop a family after this many draws in a row that fill no bin
+batch: 8               # draws handed to the workers at a time
+dedupe: renaming       # exact | renaming (also drops problems equal up to renaming objects)
+optimal_timeout: 10    # seconds for the optimal planner per draw
+fallback_mode: lama    # when the optimal budget runs out: best plan of this planner, optimal=false
+fallback_timeout: 10
+generic:               # families without a generator: random walks from an example problem
+  goal_atoms: {min: 1, max: 12}   # size knob: atoms of the goal's predicates the walk must make true
+  max_walk: 400        # steps at most per walk

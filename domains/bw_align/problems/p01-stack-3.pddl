@@ -1,0 +1,5 @@
+(define (problem bw_align-stack-3)
+  (:domain bw-align)
+  (:objects b1 b2 b3 - block)
+  (:init (arm-empty) (on-table b1) (clear b1) (on-table b2) (clear b2) (on-table b3) (clear b3) (facing b1 north) (facing b2 north) (facing b3 east) (quarter-turn north east) (quarter-turn north west) (quarter-turn east south) (quarter-turn east north) (quarter-turn south west) (quarter-turn south east) (quarter-turn west north) (quarter-turn west south))
+  (:goal (and (on-table b2) (on b3 b2) (on-table b1) (facing b2 south) (facing b3 north))))

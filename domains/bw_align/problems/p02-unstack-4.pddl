@@ -1,0 +1,5 @@
+(define (problem bw_align-unstack-4)
+  (:domain bw-align)
+  (:objects b1 b2 b3 b4 - block)
+  (:init (arm-empty) (on-table b4) (on b1 b4) (clear b1) (on-table b2) (clear b2) (on-table b3) (clear b3) (facing b1 north) (facing b2 south) (facing b3 east) (facing b4 west) (quarter-turn north east) (quarter-turn north west) (quarter-turn east south) (quarter-turn east north) (quarter-turn south west) (quarter-turn south east) (quarter-turn west north) (quarter-turn west south))
+  (:goal (and (on-table b1) (on-table b2) (on-table b3) (on-table b4) (facing b1 east) (facing b3 east))))

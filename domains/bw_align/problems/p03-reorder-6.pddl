@@ -1,0 +1,5 @@
+(define (problem bw_align-reorder-6)
+  (:domain bw-align)
+  (:objects b1 b2 b3 b4 b5 b6 - block)
+  (:init (arm-empty) (on-table b6) (on b5 b6) (on b3 b5) (on b2 b3) (on b1 b2) (on b4 b1) (clear b4) (facing b1 east) (facing b2 south) (facing b3 north) (facing b4 west) (facing b5 east) (facing b6 east) (quarter-turn north east) (quarter-turn north west) (quarter-turn east south) (quarter-turn east north) (quarter-turn south west) (quarter-turn south east) (quarter-turn west north) (quarter-turn west south))
+  (:goal (and (on-table b5) (on-table b6) (on b1 b6) (on b3 b1) (on b4 b3) (on b2 b4) (facing b1 south) (facing b2 north) (facing b3 west) (facing b4 north) (facing b6 south))))

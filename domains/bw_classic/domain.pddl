@@ -1,0 +1,24 @@
+; Blocksworld with four operators and a single hand (the IPC-2000 formulation).
+(define (domain blocksworld)
+  (:requirements :strips)
+  (:predicates (clear ?x) (on-table ?x) (arm-empty) (holding ?x) (on ?x ?y))
+
+  (:action pick-up
+    :parameters (?x)
+    :precondition (and (clear ?x) (on-table ?x) (arm-empty))
+    :effect (and (holding ?x) (not (clear ?x)) (not (on-table ?x)) (not (arm-empty))))
+
+  (:action put-down
+    :parameters (?x)
+    :precondition (holding ?x)
+    :effect (and (clear ?x) (arm-empty) (on-table ?x) (not (holding ?x))))
+
+  (:action stack
+    :parameters (?x ?y)
+    :precondition (and (clear ?y) (holding ?x))
+    :effect (and (arm-empty) (clear ?x) (on ?x ?y) (not (clear ?y)) (not (holding ?x))))
+
+  (:action unstack
+    :parameters (?x ?y)
+    :precondition (and (on ?x ?y) (clear ?x) (arm-empty))
+    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (on ?x ?y)) (not (arm-empty)))))

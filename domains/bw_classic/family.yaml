@@ -1,0 +1,8 @@
+# Blocks World Classic: stack, unstack and reorder tasks with short plans.
+split: seen
+generator: pipeline.generators.blocksworld:generate
+optimal_solver: bw-optimal
+# 3-8 blocks gives optimal lengths of about 2-20 steps, bunched in the middle.
+sizes: {min: 3, max: 8}
+task_types: [stack, unstack, reorder]
+length: {max: 20, bins: [0, 10, 20], train_ratio: [1, 1]}

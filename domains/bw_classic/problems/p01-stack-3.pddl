@@ -1,0 +1,5 @@
+(define (problem bw_classic-stack-3)
+  (:domain blocksworld)
+  (:objects b1 b2 b3)
+  (:init (arm-empty) (on-table b1) (clear b1) (on-table b2) (clear b2) (on-table b3) (clear b3))
+  (:goal (and (on-table b3) (on-table b2) (on b1 b2))))

@@ -1,0 +1,5 @@
+(define (problem bw_classic-unstack-4)
+  (:domain blocksworld)
+  (:objects b1 b2 b3 b4)
+  (:init (arm-empty) (on-table b1) (on b4 b1) (clear b4) (on-table b2) (on b3 b2) (clear b3))
+  (:goal (and (on-table b1) (on-table b2) (on-table b3) (on-table b4))))

@@ -1,0 +1,5 @@
+(define (problem bw_classic-reorder-5)
+  (:domain blocksworld)
+  (:objects b1 b2 b3 b4 b5)
+  (:init (arm-empty) (on-table b4) (on b1 b4) (on b5 b1) (clear b5) (on-table b3) (clear b3) (on-table b2) (clear b2))
+  (:goal (and (on-table b5) (on b4 b5) (on-table b3) (on b1 b3) (on b2 b1))))

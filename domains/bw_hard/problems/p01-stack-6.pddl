@@ -1,0 +1,5 @@
+(define (problem bw_hard-stack-6)
+  (:domain blocksworld)
+  (:objects b1 b2 b3 b4 b5 b6)
+  (:init (arm-empty) (on-table b1) (clear b1) (on-table b2) (clear b2) (on-table b3) (clear b3) (on-table b4) (clear b4) (on-table b5) (clear b5) (on-table b6) (clear b6))
+  (:goal (and (on-table b3) (on b5 b3) (on b1 b5) (on b4 b1) (on b2 b4) (on b6 b2))))

@@ -1,0 +1,5 @@
+(define (problem bw_hard-unstack-12)
+  (:domain blocksworld)
+  (:objects b1 b10 b11 b12 b2 b3 b4 b5 b6 b7 b8 b9)
+  (:init (arm-empty) (on-table b2) (on b11 b2) (clear b11) (on-table b9) (on b5 b9) (on b12 b5) (on b3 b12) (on b4 b3) (on b7 b4) (on b10 b7) (on b8 b10) (on b1 b8) (on b6 b1) (clear b6))
+  (:goal (and (on-table b1) (on-table b2) (on-table b3) (on-table b4) (on-table b5) (on-table b6) (on-table b7) (on-table b8) (on-table b9) (on-table b10) (on-table b11) (on-table b12))))

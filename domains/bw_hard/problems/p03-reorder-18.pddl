@@ -1,0 +1,5 @@
+(define (problem bw_hard-reorder-18)
+  (:domain blocksworld)
+  (:objects b1 b10 b11 b12 b13 b14 b15 b16 b17 b18 b2 b3 b4 b5 b6 b7 b8 b9)
+  (:init (arm-empty) (on-table b3) (on b2 b3) (on b7 b2) (on b17 b7) (on b8 b17) (on b15 b8) (clear b15) (on-table b12) (on b14 b12) (on b16 b14) (clear b16) (on-table b6) (on b4 b6) (on b11 b4) (clear b11) (on-table b5) (clear b5) (on-table b9) (on b18 b9) (clear b18) (on-table b13) (on b1 b13) (on b10 b1) (clear b10))
+  (:goal (and (on-table b4) (on-table b5) (on b9 b5) (on-table b2) (on b12 b2) (on-table b3) (on-table b14) (on b16 b14) (on b8 b16) (on b1 b8) (on-table b11) (on b6 b11) (on b10 b6) (on b15 b10) (on-table b17) (on b18 b17) (on b7 b18) (on b13 b7))))

@@ -1,0 +1,1 @@
+"""The data engine's pieces: problem drafts, length bins and quotas, labelling, deduplication."""
