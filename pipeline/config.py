@@ -11,7 +11,7 @@ from pipeline.families import resolve_family
 _RUN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 
 # Keys that never change what a stage computes: excluded from its config hash.
-SHARED_KEYS = ("stage", "run", "outputs_dir", "force", "workers", "plugins")
+SHARED_KEYS = ("stage", "run", "outputs_dir", "force", "workers", "plugins", "stages")
 
 
 def check_shared(cfg: DictConfig) -> list[str]:

@@ -202,7 +202,11 @@ def run(cfg: DictConfig) -> list[dict]:
     """Entry point of ``python -m pipeline``: one stage, or ``stage=all`` for the chain."""
     if cfg.get("stage") == "all":
         _import_plugins(cfg)
-        stages = [registry()[name]() for name in chain()]
+        names = list(cfg.get("stages") or chain())
+        unknown = [n for n in names if n not in registry()]
+        if unknown:
+            raise ConfigError([f"stages: unknown stage(s) {', '.join(unknown)}; registered: {', '.join(registry())}"])
+        stages = [registry()[name]() for name in names]
         check_config(cfg, stages)
         manifests, timings = [], []
         for stage in stages:

@@ -122,8 +122,9 @@ def test_stage_failure_exits_1(tmp_path):
 
 
 def test_stage_all_skips_complete_stages(tmp_path):
-    first = pipeline(tmp_path, "stage=all", "+count.n=3", "+count.power=1", "run=x")
+    chain = "stages=[count,after_count]"
+    first = pipeline(tmp_path, "stage=all", chain, "+count.n=3", "+count.power=1", "run=x")
     assert first.returncode == 0 and "timings:" in first.stderr
-    second = pipeline(tmp_path, "stage=all", "+count.n=3", "+count.power=1", "run=x")
+    second = pipeline(tmp_path, "stage=all", chain, "+count.n=3", "+count.power=1", "run=x")
     assert "stage count: complete, skipped" in second.stderr
     assert "stage after_count: complete, skipped" in second.stderr

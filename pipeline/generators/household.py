@@ -106,14 +106,29 @@ def tops(piles: Sequence[Pile]) -> list[str]:
     return [stack[-1] for _, stack in piles]
 
 
-def random_towers(rng: random.Random, items: Sequence[str], max_height: int) -> list[list[str]]:
-    """Cut the items (in random order) into towers of 1..max_height."""
-    order = list(items)
-    rng.shuffle(order)
+def move_order(rng: random.Random, piles: Sequence[Pile]) -> list[str]:
+    """A random order to clear the piles in: each step takes the top of a random pile."""
+    stacks = [list(stack) for _, stack in piles]
+    order = []
+    while any(stacks):
+        stack = rng.choice([s for s in stacks if s])
+        order.append(stack.pop())
+    return order
+
+
+def sort_piles(piles: Sequence[Pile], rank: dict[str, int]) -> list[Pile]:
+    """The same piles, each reordered so that the item with the lowest rank is on top."""
+    return [(furn, sorted(stack, key=lambda x: -rank[x])) for furn, stack in piles]
+
+
+def towers_in_order(rng: random.Random, order: Sequence[str], max_height: int) -> list[list[str]]:
+    """Cut items into towers of at most ``max_height``; within a tower, items keep ``order``
+    (a tower's lower item comes earlier in it)."""
     towers: list[list[str]] = []
     for item in order:
-        if towers and len(towers[-1]) < max_height and rng.random() < 0.5:
-            towers[-1].append(item)
+        growable = [t for t in towers if len(t) < max_height]
+        if growable and rng.random() < 0.5:
+            rng.choice(growable).append(item)
         else:
             towers.append([item])
     return towers
@@ -143,49 +158,64 @@ def _draft(prefix, domain, size, task_type, objects, init, goal, meta) -> Draft:
 def prepare_experiment(rng: random.Random, size: int, task_type: str, family) -> Draft:
     """``size`` pieces of equipment to fetch from storage and set up on the platform.
 
-    Init: the required equipment plus a few distractors in piles on 2-4 storage
-    furniture (a distractor may also stand on the platform); the robot at a
-    random furniture. Goal: the required equipment on the platform as a layout
-    of small towers (``(on-furniture base platform)``, ``(on up down)``); with
-    task type ``fetch`` every piece stands on the platform surface itself.
+    Init: the required equipment in piles (up to three high) on 2-4 storage
+    furniture, plus a few other pieces that never block anything (at the bottom
+    of a pile or on their own, in storage or on the platform). Goal: the
+    required equipment on the platform as a layout of towers,
+    ``(on-furniture base platform)`` and ``(on up down)``: up to three high with
+    task type ``arrange`` (the default), one high with ``fetch``.
+
+    The layout is cut from an order in which the piles can be cleared, so each
+    piece is moved exactly once: the optimal plan has ``2 * size`` steps
+    (pick-up or unstack, then put-down or stack), and the goal is free of the
+    blocksworld cycles that would make A* explode on large sizes.
     """
     k = max(1, int(size))
     furniture_pool, object_pool = _furniture_and_objects(family)
-    n_storage = min(4, 2 + k // 6)
+    n_storage = min(4, 2 + k // 8)
     furniture = draw_names(rng, furniture_pool, 1 + n_storage)
     platform, storage = furniture[0], furniture[1:]
-    n_extra = rng.randint(0, 1 + k // 4)
+    n_extra = rng.randint(0, 2 + k // 5)
     equipment = draw_names(rng, object_pool, k + n_extra)
     required, extra = equipment[:k], equipment[k:]
 
-    piles = random_piles(rng, required + extra[: max(0, len(extra) - 1)], storage)
-    if extra:  # the last distractor: on the platform or in storage
-        piles.append((rng.choice([platform] + storage), [extra[-1]]))
+    piles = random_piles(rng, required, storage)
+    order = move_order(rng, piles)
+    for x in extra:  # distractors: under a pile, or on their own
+        if rng.random() < 0.6:
+            rng.choice(piles)[1].insert(0, x)
+        else:
+            piles.append((rng.choice(furniture), [x]))
     init = ["(hand-empty)"] + pile_atoms(piles) + [f"(clear {x})" for x in tops(piles)]
 
     height = 1 if task_type == "fetch" else rng.choice([2, 3])
-    layout = random_towers(rng, required, height)
+    layout = towers_in_order(rng, order, height)
     goal = []
     for tower in layout:
         goal.append(f"(on-furniture {tower[0]} {platform})")
         goal += [f"(on {up} {down})" for down, up in zip(tower, tower[1:])]
     objects = {"equipment": equipment, "furniture": furniture}
-    meta = {"platform": platform, "equipment": len(equipment), "required": k, "furniture": len(furniture)}
-    return _draft("prepare-experiment", "prepare-experiment", k, task_type, objects, init, goal, meta)
+    meta = {"platform": platform, "required": k, "extra": n_extra, "furniture": len(furniture),
+            "towers": len(layout), "expected_length": 2 * k}
+    return _draft("prepare-experiment", "prepare-experiment", k, task_type or "arrange", objects, init, goal, meta)
 
 
 # ---- reorganize_room --------------------------------------------------------------------------
 def reorganize_room(rng: random.Random, size: int, task_type: str, family) -> Draft:
-    """``size`` household items to put at their designated places or pack.
+    """``size`` household items to put at their designated furniture or pack.
 
     Task types: ``tidy`` (every item goes to a designated furniture), ``pack``
-    (every item goes into a designated container), ``mixed`` (either; the
-    default). Containers (vocabulary objects named like a box, bin, basket,
-    bag, crate, case, ...) have designated furniture too and must end closed
-    when something is packed in them. Init: items and containers in piles over
-    the furniture, containers open (only on top of a pile) or closed, in
-    ``mixed`` some items packed in the wrong container. Each item's designated
-    place differs from where it starts.
+    (every item into a designated container), ``mixed`` (either; the default).
+    Containers are the vocabulary's objects named like a box, bin, basket, bag,
+    crate, case, hamper, bucket or organizer. The containers to pack into stand
+    open on a furniture surface and must end ``(closed ...)``; with some luck a
+    closed container also holds items that belong elsewhere (open it, unpack).
+    Items start in piles (a closed container only at the bottom of one), each
+    away from its designated place.
+
+    Every item is handled exactly once (its designated place is never blocked),
+    so the optimal plan has ``2 * size`` steps plus one ``close-container`` per
+    container packed into and one ``open-container`` per closed one unpacked.
     """
     k = max(1, int(size))
     kind = task_type or "mixed"
@@ -200,54 +230,55 @@ def reorganize_room(rng: random.Random, size: int, task_type: str, family) -> Dr
     else:
         packed = [rng.random() < 0.4 for _ in range(k)]
     n_packed = sum(packed)
-    n_cont = 0 if n_packed == 0 else max(1, min(3, (n_packed + 2) // 3))
-    if kind == "tidy" and rng.random() < 0.5:
-        n_cont = 1  # a closed container that only has to be put in its place
-    n_furn = min(5, 3 + k // 6)
+    n_target = 0 if n_packed == 0 else max(1, min(4, (n_packed + 3) // 4))
+    n_closed = 1 if k >= 2 and rng.random() < 0.5 else 0
+    n_furn = min(5, 3 + k // 8)
 
     taken: set[str] = set()
     furniture = draw_names(rng, furniture_pool, n_furn, taken)
-    containers = draw_names(rng, container_pool, n_cont, taken)
+    containers = draw_names(rng, container_pool, n_target + n_closed, taken)
+    targets, closed_boxes = containers[:n_target], containers[n_target:]
     things = draw_names(rng, thing_pool, k, taken)
 
-    # Initial state: some items (mixed only) start packed in a container.
+    # Where each item starts: packed in a container (closed, or an open target it
+    # must leave), or loose in a pile.
     start_in: dict[str, str] = {}
-    if kind == "mixed" and containers:
-        for t, pack in zip(things, packed):
-            # An item to be packed starts in a container only if another one can take it.
-            if rng.random() < 0.2 and (not pack or len(containers) > 1):
-                start_in[t] = rng.choice(containers)
+    for i, (t, pack) in enumerate(zip(things, packed)):
+        if closed_boxes and (i == 0 or rng.random() < 0.2):
+            start_in[t] = closed_boxes[0]
+        elif len(targets) > 1 and rng.random() < 0.1:
+            start_in[t] = rng.choice(targets)
     loose = [t for t in things if t not in start_in]
-    piles = random_piles(rng, loose + containers, furniture)
+    piles = random_piles(rng, loose, furniture) if loose else []
+    for c in closed_boxes:
+        if piles and rng.random() < 0.6:
+            rng.choice(piles)[1].insert(0, c)
+        else:
+            piles.append((rng.choice(furniture), [c]))
     where = {x: f for f, stack in piles for x in stack}
-    is_open = {c: False for c in containers}
-    for _, stack in piles:
-        if stack[-1] in is_open and rng.random() < 0.5:
-            is_open[stack[-1]] = True
-    init = ["(hand-empty)"] + pile_atoms(piles)
-    init += [f"(clear {x})" for x in tops(piles) if not is_open.get(x)]
+    init = ["(hand-empty)"] + pile_atoms(piles) + [f"(clear {x})" for x in tops(piles)]
+    init += [f"(on-furniture {c} {rng.choice(furniture)})" for c in targets]
+    init += [f"(open {c})" for c in targets] + [f"(closed {c})" for c in closed_boxes]
     init += [f"(in {t} {c})" for t, c in start_in.items()]
-    init += [f"({'open' if is_open[c] else 'closed'} {c})" for c in containers]
 
-    # Goal: a designated place for every item and container.
+    # Goal: a designated place for every item; every container packed into ends closed.
     goal = []
     filled: list[str] = []
     for t, pack in zip(things, packed):
-        if pack:
-            choices = [c for c in containers if c != start_in.get(t)]
-            c = rng.choice(choices)
+        choices = [c for c in targets if c != start_in.get(t)] if pack else []
+        if choices:
+            c = targets[len(filled)] if len(filled) < n_target and targets[len(filled)] in choices else rng.choice(choices)
             goal.append(f"(in {t} {c})")
             if c not in filled:
                 filled.append(c)
         else:
-            choices = [f for f in furniture if t in start_in or f != where[t]]
-            goal.append(f"(on-furniture {t} {rng.choice(choices)})")
-    for c in containers:
-        goal.append(f"(on-furniture {c} {rng.choice(furniture)})")
-        if c in filled:
-            goal.append(f"(closed {c})")
+            places = [f for f in furniture if f != where.get(t)]
+            goal.append(f"(on-furniture {t} {rng.choice(places)})")
+    goal += [f"(closed {c})" for c in targets if c in filled]
+    opened = sum(1 for c in closed_boxes if c in start_in.values())
     objects = {"thing": things, "container": containers, "furniture": furniture}
-    meta = {"things": k, "packed": n_packed, "containers": n_cont, "furniture": n_furn}
+    meta = {"things": k, "packed": sum(g.startswith("(in ") for g in goal), "containers": len(containers),
+            "furniture": n_furn, "expected_length": 2 * k + len(filled) + opened}
     return _draft("reorganize-room", "reorganize-room", k, kind, objects, init, goal, meta)
 
 
@@ -256,11 +287,13 @@ def machine_parts_assembly(rng: random.Random, size: int, task_type: str, family
     """``size`` parts to collect and assemble, split over one to three products.
 
     Each product has an assembly station (a furniture) and an order of parts:
-    ``(base-part p1 station)``, ``(next-part p1 p2)``, ... Init: the parts and
-    some other stock (items that only get in the way) piled in random order on
-    2-4 storage furniture, so a part may lie under a later one. Goal: every
-    part ``(assembled ...)``. Task type ``single`` makes one product, ``multi``
-    two or three (from two parts on), anything else draws the number.
+    ``(base-part p1 station)``, ``(next-part p1 p2)``, ... Task type ``single``
+    makes one product, ``multi`` two or three (from two parts on), anything
+    else draws the number. Init: the parts piled on 2-4 storage furniture so
+    that a part never lies on a part needed after it, plus other stock: under a
+    pile or on its own, and up to two pieces on top of a pile, in the way (each
+    costs a put-down and its pick-up). Goal: every part ``(assembled ...)``.
+    The optimal plan has ``2 * size`` steps plus two per piece in the way.
     """
     k = max(1, int(size))
     furniture_pool, object_pool = _furniture_and_objects(family)
@@ -275,20 +308,35 @@ def machine_parts_assembly(rng: random.Random, size: int, task_type: str, family
     n_storage = min(4, 2 + k // 8)
     furniture = draw_names(rng, furniture_pool, n_prod + n_storage)
     stations, storage = furniture[:n_prod], furniture[n_prod:]
-    n_stock = rng.randint(0, k // 3)
+    n_stock = rng.randint(0, 2 + k // 4)
     names = draw_names(rng, object_pool, k + n_stock)
     parts, stock = names[:k], names[k:]
 
-    # Cut the parts (already in random order) into n_prod chains.
+    # Cut the parts (already in random order) into n_prod chains; interleave them
+    # at random into the order the robot will fetch them in.
     cuts = sorted(rng.sample(range(1, k), n_prod - 1)) if n_prod > 1 else []
     chains = [parts[a:b] for a, b in zip([0] + cuts, cuts + [k])]
+    queues = [list(c) for c in chains]
+    order = []
+    while any(queues):
+        order.append(rng.choice([q for q in queues if q]).pop(0))
+    piles = sort_piles(random_piles(rng, parts, storage), {p: i for i, p in enumerate(order)})
 
-    piles = random_piles(rng, parts + stock, storage)
+    n_block = min(n_stock, rng.randint(0, 2))
+    blocked = rng.sample(range(len(piles)), min(n_block, len(piles)))
+    for i, x in zip(blocked, stock):
+        piles[i][1].append(x)
+    for x in stock[len(blocked):]:
+        if rng.random() < 0.5:
+            rng.choice(piles)[1].insert(0, x)
+        else:
+            piles.append((rng.choice(furniture), [x]))
     init = ["(hand-empty)"] + pile_atoms(piles) + [f"(clear {x})" for x in tops(piles)]
     for chain, station in zip(chains, stations):
         init.append(f"(base-part {chain[0]} {station})")
         init += [f"(next-part {a} {b})" for a, b in zip(chain, chain[1:])]
     goal = [f"(assembled {p})" for p in parts]
     objects = {"part": parts, "item": stock, "furniture": furniture}
-    meta = {"parts": k, "products": n_prod, "stock": n_stock, "furniture": len(furniture)}
+    meta = {"parts": k, "products": n_prod, "stock": n_stock, "in_the_way": len(blocked),
+            "furniture": len(furniture), "expected_length": 2 * k + 2 * len(blocked)}
     return _draft("machine-parts-assembly", "machine-parts-assembly", k, task_type, objects, init, goal, meta)

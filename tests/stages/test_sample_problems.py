@@ -117,7 +117,8 @@ def _user_folder(tmp_path: Path) -> Path:
 def test_a_folder_someone_else_wrote_by_path(tmp_path):
     folder = _user_folder(tmp_path)
     m = run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder}]", "sample.n=8",
-                  "sample.bins=[0,4,8,inf]", "sample.train_ratio=[1,1,1]", "sample.generic.goal_atoms.max=4")  # fmt: skip
+                  "sample.bins=[0,4,8,inf]", "sample.train_ratio=[1,1,1]", "sample.generic.goal_atoms.max=4",
+                  "sample.max_draws_per_problem=4")  # fmt: skip
     fam = m["summary"]["families"]["depot"]
     recs = problems(tmp_path)
     assert recs and fam["problems"] == len(recs)
