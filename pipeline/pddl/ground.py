@@ -164,6 +164,7 @@ class StripsTask:
     goal_pos: tuple[Atom, ...]
     goal_neg: tuple[Atom, ...]
     constants: frozenset[str] = frozenset()  # the domain's constants (not declared in problems)
+    predicate_types: dict[str, tuple[str, ...]] = field(default_factory=dict)
     atoms: list[Atom] = field(default_factory=list)
     atom_ids: dict[Atom, int] = field(default_factory=dict)
     _grounded: list[GroundAction] | None = field(default=None, repr=False)
@@ -197,6 +198,7 @@ class StripsTask:
         task = cls(
             schemas={a.name: schema_from_up(a) for a in problem.actions},
             predicates={f.name: f.arity for f in problem.fluents},
+            predicate_types={f.name: tuple(p.type.name for p in f.signature) for f in problem.fluents},
             objects=objects,
             type_ancestors=ancestors,
             init_atoms=init,
@@ -242,6 +244,7 @@ class StripsTask:
             goal_pos=tuple(goal_pos),
             goal_neg=tuple(goal_neg),
             constants=self.constants,
+            predicate_types=self.predicate_types,
         )
         for atom in sorted(task.init_atoms):
             task.atom_id(atom)

@@ -57,6 +57,12 @@ _REQUIREMENTS = re.compile(r"\(\s*:requirements\b([^)]*)\)", re.IGNORECASE)
 _UP_POSITION = re.compile(r"line:?\s*(\d+),?\s*col:?\s*(\d+)", re.IGNORECASE)
 
 
+def domain_name_of(domain_text: str) -> str:
+    """The name in ``(define (domain NAME) ...)``, lower case ("domain" when there is none)."""
+    m = re.search(r"\(\s*domain\s+([^\s()]+)", strip_comments(domain_text), re.IGNORECASE)
+    return m.group(1).lower() if m else "domain"
+
+
 def strip_comments(text: str) -> str:
     """Blank out `;` comments, keeping every other character where it was (positions stay valid)."""
     return _COMMENT.sub(lambda m: " " * len(m.group(0)), text)
@@ -184,8 +190,7 @@ class PlanningTask:
 
     @property
     def domain_name(self) -> str:
-        m = re.search(r"\(\s*domain\s+([^\s()]+)", strip_comments(self.domain_text), re.IGNORECASE)
-        return m.group(1).lower() if m else "domain"
+        return domain_name_of(self.domain_text)
 
 
 def _declared_types(decl: str) -> list[str]:

@@ -125,7 +125,7 @@ class FastDownwardSession:
     def _translate(self, timeout: float) -> int | None:
         if self.translated is None:
             (self.dir / "domain.pddl").write_text(self.task.domain_text)
-            (self.dir / "problem.pddl").write_text(self.task.problem_text)
+            (self.dir / "problem.pddl").write_text(_with_domain_name(self.task.problem_text, self.task.domain_name))
             t0 = time.monotonic()
             proc = _driver(["--translate", "domain.pddl", "problem.pddl"], self.dir, timeout, self.memory_mb)
             self.translate_seconds = time.monotonic() - t0
@@ -171,6 +171,17 @@ class FastDownwardSession:
         # Anytime search (LAMA) ends with an out-of-time code after writing its plans: take the best.
         plan = _best_plan(self.dir) if code in FOUND | OUT_OF_TIME | OUT_OF_MEMORY or code is None else None
         return _result(result, code, plan, log, timeout, self.memory_mb)
+
+
+_PROBLEM_DOMAIN = re.compile(r"\(\s*:domain\s+[^\s()]+\s*\)", re.IGNORECASE)
+
+
+def _with_domain_name(problem_text: str, domain_name: str) -> str:
+    """The problem naming the given domain: Fast Downward refuses a mismatch that PDDL readers ignore.
+
+    Generated and pruned domains need not keep the name their example problems use.
+    """
+    return _PROBLEM_DOMAIN.sub(f"(:domain {domain_name})", problem_text, count=1)
 
 
 def _result(result: SolveResult, code, plan, log: str, timeout: float, memory_mb: int) -> SolveResult:

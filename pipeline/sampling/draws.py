@@ -18,6 +18,7 @@ from pipeline.families import Family, load_family
 from pipeline.generators import Draft
 from pipeline.pddl import PlanningTask, domain_task, load_task
 from pipeline.pddl.ground import StripsTask, format_atom
+from pipeline.pddl.parse import domain_name_of
 from pipeline.pddl.write import problem_text
 from pipeline.planners import SolveStatus, solve
 from pipeline.sampling.canonical import exact_key, renaming_key
@@ -94,12 +95,7 @@ def generic_draft(rng: random.Random, size: int, family_ref: str, domain_file: s
 
 @lru_cache(maxsize=None)
 def _domain_name(domain_file: str) -> str:
-    import re
-
-    from pipeline.pddl.parse import strip_comments
-
-    m = re.search(r"\(\s*domain\s+([^\s()]+)", strip_comments(_domain(domain_file)[0]), re.IGNORECASE)
-    return m.group(1).lower() if m else "domain"
+    return domain_name_of(_domain(domain_file)[0])
 
 
 def make_draft(spec: DrawSpec) -> Draft:

@@ -19,6 +19,7 @@ if TYPE_CHECKING:
 
 # Built-in stage modules, in the order of the chain (`stage=all` runs them in this order).
 STAGE_MODULES: list[str] = [
+    "pipeline.stages.gen_domains",
     "pipeline.stages.sample_problems",
     "pipeline.stages.solve",
 ]
