@@ -1,6 +1,7 @@
 # plan2evolve: one config for every stage. `python -m pipeline stage=NAME key=value ...`
 defaults:
   - planner: ff
+  - llm: replay
   - gen_domains: default
   - sample: default
   - solve: default

@@ -76,3 +76,12 @@ class StageFailed(PipelineError):
     """The stage ran to the end but could not do its job (say, every family failed): exit 1."""
 
     exit_code = 1
+
+
+class LLMError(PipelineError):
+    """An LLM backend cannot be used at all.
+
+    Server unreachable, model folder missing, optional extra not installed, no
+    recorded answer for a replayed request. One failed request of a batch is
+    not this: it is a Generation with finish_reason "error".
+    """

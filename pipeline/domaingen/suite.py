@@ -38,13 +38,19 @@ class Suite:
     demos: list[dict] = field(default_factory=list)  # {"objects", "states", "actions"}
     timeout: float = 10.0
     planner: str = "ff"
-    trusted_domain: str | None = None  # when set: plans must also be valid here
+    trusted_domain: str | None = None  # when set: the domain may not allow more than this one
+    walks: int = 10  # random walks per problem for the comparison with the trusted domain
+    walk_length: int = 25
 
     def run(self, domain: str) -> SuiteFailure | None:
         try:
             parse_domain(domain, "domain.pddl")
         except PipelineError as exc:
             return SuiteFailure("parse", str(exc))
+        if self.trusted_domain is not None:
+            failure = self._no_more_permissive(domain)
+            if failure:
+                return failure
         for name, text in self.problems:
             failure = self._problem(domain, name, text)
             if failure:
@@ -69,6 +75,40 @@ class Suite:
             verdict = validate_actions(trusted, result.plan)
             if not verdict.success:
                 return SuiteFailure("soundness", f"plan for {name} is invalid in the trusted domain: {verdict.reason}", text)
+        return None
+
+    def _no_more_permissive(self, domain: str) -> SuiteFailure | None:
+        """On states reached by random walks in the trusted domain, the candidate allows no action the
+        trusted one forbids, and its actions have the same effects (on the predicates it keeps).
+
+        Cheap (no planner) and strong: dropping a needed precondition or effect shows within a few steps.
+        """
+        import random
+
+        rng = random.Random(0)
+        for name, text in self.problems:
+            try:
+                ref = parse_task(self.trusted_domain, text).strips
+                cand = parse_task(domain, text).strips
+            except PipelineError:
+                continue  # the problem checks below report it
+            keep = set(cand.predicates)
+            for _ in range(self.walks):
+                state = ref.init
+                for _ in range(self.walk_length):
+                    allowed = {a.text: a for a in ref.applicable(state)}
+                    cstate = cand.mask(a for a in ref.state_atoms(state) if a[0] in keep)
+                    for act in cand.applicable(cstate):
+                        if act.text not in allowed:
+                            return SuiteFailure("soundness", f"{act.text} is applicable in a state of {name} where "
+                                                f"the validated domain forbids it", text)  # fmt: skip
+                        want = sorted(a for a in ref.state_atoms(allowed[act.text].apply(state)) if a[0] in keep)
+                        if cand.state_atoms(act.apply(cstate)) != want:
+                            return SuiteFailure("soundness", f"{act.text} has other effects than in the validated "
+                                                f"domain (in {name})", text)  # fmt: skip
+                    if not allowed:
+                        break
+                    state = allowed[rng.choice(sorted(allowed))].apply(state)
         return None
 
     def _demo(self, domain: str, index: int, demo: dict) -> SuiteFailure | None:

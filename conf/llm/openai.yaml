@@ -1,0 +1,18 @@
+# Any OpenAI-compatible server: vLLM or SGLang servers, llama.cpp, Ollama, hosted APIs.
+backend: openai
+model: null                        # the model name the server knows; required
+base_url: http://127.0.0.1:8000/v1 # as an OpenAI client takes it; /chat/completions is added
+api_key_env: OPENAI_API_KEY        # environment variable holding the key (may be unset for local servers)
+concurrency: 8                     # requests in flight at once
+timeout: 120                       # seconds per request
+max_retries: 4                     # extra tries on 429, 5xx, timeouts and dropped connections
+retry_backoff: 1.0                 # seconds before the first retry, doubled for each next one
+retry_backoff_max: 30.0            # longest wait between tries
+record: null                       # a JSONL path: also append every answer to it, for llm=replay later
+cache_dir: null                    # a folder: cache answers on disk, one JSON file per request
+sampling:
+  temperature: 0.0   # 0: greedy
+  top_p: 1.0
+  max_new_tokens: 512
+  seed: 0            # sent per request; the k-th copy of one chat in a batch gets seed + k
+  stop: []           # answers are cut before the first of these strings

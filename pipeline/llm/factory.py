@@ -1,0 +1,51 @@
+"""make_llm: from an llm config to a ready LLM, with its cache and recorder around it.
+
+Layers, inside out: the backend, then the disk cache (``cache_dir``), then the
+recorder (``record``). The recorder is outermost so that a recording holds
+every answer the run was given, cache hits included, and replays it whole.
+All layers share one ``Usage``, exposed as ``llm.usage``.
+"""
+
+from __future__ import annotations
+
+from pipeline.llm.cache import CachedLLM
+from pipeline.llm.config import resolve
+from pipeline.llm.record import RecordingLLM
+
+
+def make_backend(cfg: dict):
+    b = cfg["backend"]
+    if b == "replay":
+        from pipeline.llm.replay import ReplayBackend
+
+        return ReplayBackend(cfg["replay_file"], model=cfg.get("model"))
+    if b == "transformers":
+        from pipeline.llm.transformers_backend import TransformersBackend
+
+        return TransformersBackend(cfg["model"], cfg["device"], cfg["dtype"], cfg["batch_size"])
+    if b == "openai":
+        from pipeline.llm.openai_backend import OpenAIBackend
+
+        return OpenAIBackend(
+            cfg["model"], cfg["base_url"], cfg.get("api_key_env"), cfg["concurrency"], cfg["timeout"],
+            cfg["max_retries"], cfg["retry_backoff"], cfg["retry_backoff_max"],
+        )
+    if b == "vllm":
+        from pipeline.llm.vllm_backend import VLLMBackend
+
+        return VLLMBackend(
+            cfg["model"], cfg["dtype"], cfg["tensor_parallel_size"], cfg["gpu_memory_utilization"],
+            cfg.get("max_model_len"),
+        )
+    raise AssertionError(b)  # resolve() admits only the backends above
+
+
+def make_llm(cfg):
+    """An LLM for an llm config (DictConfig or dict shaped like conf/llm/*.yaml, or a run config with ``llm``)."""
+    cfg = resolve(cfg)
+    llm = make_backend(cfg)
+    if cfg.get("cache_dir"):
+        llm = CachedLLM(llm, cfg["cache_dir"])
+    if cfg.get("record"):
+        llm = RecordingLLM(llm, cfg["record"])
+    return llm

@@ -1,0 +1,78 @@
+"""vLLM backend: the offline ``vllm.LLM`` engine, for fast batched generation on GPUs.
+
+vLLM is an optional extra (``pip install -e ".[vllm]"`` on a GPU machine), so it
+is imported only when this backend is chosen, and its absence is a clear
+``LLMError`` rather than an ImportError at import time of the pipeline. Every
+row gets its own seed (``SamplingParams.seed``), so answers do not depend on
+what else is in the batch.
+"""
+
+from __future__ import annotations
+
+from pipeline.errors import LLMError
+from pipeline.llm.base import Backend
+from pipeline.llm.types import Generation, apply_stop
+from pipeline.llm.usage import Usage
+
+INSTALL_HINT = (
+    "install the vllm extra on a GPU machine (pip install -e \".[vllm]\"), "
+    "or use llm=transformers or llm=openai"
+)
+
+
+def import_vllm():
+    try:
+        import vllm
+    except ImportError:
+        raise LLMError(f"the vllm backend needs the vllm package, which is not installed: {INSTALL_HINT}") from None
+    except Exception as exc:  # vllm present but broken (CUDA/driver mismatch): still one clear line
+        raise LLMError(f"the vllm package failed to import ({type(exc).__name__}: {exc}): {INSTALL_HINT}") from None
+    return vllm
+
+
+class VLLMBackend(Backend):
+    backend = "vllm"
+
+    def __init__(
+        self,
+        model: str,
+        dtype: str,
+        tensor_parallel_size: int,
+        gpu_memory_utilization: float,
+        max_model_len: int | None,
+        usage: Usage | None = None,
+    ):
+        self.vllm = import_vllm()
+        super().__init__(str(model), usage)
+        engine_args = dict(
+            model=str(model),
+            dtype=dtype,
+            tensor_parallel_size=tensor_parallel_size,
+            gpu_memory_utilization=gpu_memory_utilization,
+        )
+        if max_model_len is not None:
+            engine_args["max_model_len"] = max_model_len
+        try:
+            self.engine = self.vllm.LLM(**engine_args)
+        except (OSError, ValueError) as exc:  # unknown model folder / id, bad engine settings
+            raise LLMError(f"vllm cannot load llm.model={model}: {exc}".splitlines()[0]) from None
+
+    def _generate(self, chats, params, seeds):
+        sampling = [
+            self.vllm.SamplingParams(
+                temperature=params.temperature,
+                top_p=params.top_p,
+                max_tokens=params.max_new_tokens,
+                seed=seed,
+                stop=list(params.stop) or None,
+            )
+            for seed in seeds
+        ]
+        outputs = self.engine.chat(chats, sampling_params=sampling, use_tqdm=False, add_generation_prompt=True)
+        gens = []
+        for out in outputs:
+            best = out.outputs[0]
+            text, stopped = apply_stop(best.text, params.stop)
+            reason = "length" if best.finish_reason == "length" and not stopped else "stop"
+            gens.append(Generation(text, len(out.prompt_token_ids or []), len(best.token_ids), reason))
+        return gens

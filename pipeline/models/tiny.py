@@ -1,0 +1,113 @@
+"""A tiny random Llama with a real tokenizer and chat template, built offline.
+
+Tests (and training smoke runs) need a model directory that loads with
+``AutoTokenizer`` / ``AutoModelForCausalLM`` exactly like a downloaded one, but
+no weights can be downloaded. So we train a small byte-level BPE tokenizer on a
+few texts and save a randomly initialised ``LlamaForCausalLM`` next to it. Its
+answers are gibberish; its shapes, padding, chat template and generation path
+are the real ones.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+# Special tokens, in id order (ids 0..len-1). "<|end|>" closes every turn and is
+# the eos token, so generation stops where an assistant turn ends.
+PAD, BOS, EOS = "<pad>", "<s>", "<|end|>"
+ROLE_TOKENS = ("<|system|>", "<|user|>", "<|assistant|>")
+SPECIAL_TOKENS = [PAD, BOS, EOS, *ROLE_TOKENS]
+
+# One turn is "<|role|>\n{content}<|end|>\n". The {% generation %} markers let
+# TRL compute an assistant-only loss mask (return_assistant_tokens_mask).
+CHAT_TEMPLATE = (
+    "{{ bos_token }}"
+    "{% for message in messages %}"
+    "{% if message['role'] not in ['system', 'user', 'assistant'] %}"
+    "{{ raise_exception('unknown role: ' + message['role']) }}"
+    "{% endif %}"
+    "{{ '<|' + message['role'] + '|>\n' }}"
+    "{% if message['role'] == 'assistant' %}"
+    "{% generation %}{{ message['content'] + '<|end|>' }}{% endgeneration %}{{ '\n' }}"
+    "{% else %}"
+    "{{ message['content'] + '<|end|>\n' }}"
+    "{% endif %}"
+    "{% endfor %}"
+    "{% if add_generation_prompt %}{{ '<|assistant|>\n' }}{% endif %}"
+)
+
+
+def build_tiny_model(
+    out_dir: str | Path,
+    texts: list[str],
+    vocab_size: int = 512,
+    hidden_size: int = 64,
+    layers: int = 2,
+    heads: int = 4,
+    seed: int = 0,
+    max_positions: int = 2048,
+    init_std: float = 0.02,
+) -> Path:
+    """Train a tokenizer on ``texts``, make a random Llama of the given size, save both in ``out_dir``.
+
+    ``vocab_size`` is the BPE target; byte-level BPE always has the 256 byte
+    symbols plus the special tokens, so the real size may be smaller when the
+    texts are too few to learn that many merges. ``init_std`` is the weight
+    init scale: the usual 0.02 suits training; a random model that large
+    mostly repeats one token, so tests that want varied (still meaningless)
+    answers pass about 0.2. Returns ``out_dir``.
+    """
+    import torch
+    from tokenizers import Tokenizer, decoders, models, pre_tokenizers, trainers
+    from transformers import GenerationConfig, LlamaConfig, LlamaForCausalLM, PreTrainedTokenizerFast
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+
+    # Byte-level BPE: every string is encodable, no unknown token needed.
+    core = Tokenizer(models.BPE())
+    core.pre_tokenizer = pre_tokenizers.ByteLevel(add_prefix_space=False)
+    core.decoder = decoders.ByteLevel()
+    trainer = trainers.BpeTrainer(
+        vocab_size=max(vocab_size, 256 + len(SPECIAL_TOKENS)),
+        special_tokens=SPECIAL_TOKENS,
+        initial_alphabet=pre_tokenizers.ByteLevel.alphabet(),
+        show_progress=False,
+    )
+    core.train_from_iterator(list(texts) or [""], trainer=trainer)
+
+    tokenizer = PreTrainedTokenizerFast(
+        tokenizer_object=core,
+        bos_token=BOS,
+        eos_token=EOS,
+        pad_token=PAD,
+        additional_special_tokens=list(ROLE_TOKENS),
+        padding_side="left",  # decoder-only generation pads on the left
+        model_max_length=max_positions,
+    )
+    tokenizer.chat_template = CHAT_TEMPLATE
+    tokenizer.save_pretrained(out)
+
+    config = LlamaConfig(
+        vocab_size=len(tokenizer),
+        hidden_size=hidden_size,
+        intermediate_size=hidden_size * 2,
+        num_hidden_layers=layers,
+        num_attention_heads=heads,
+        num_key_value_heads=heads,
+        max_position_embeddings=max_positions,
+        bos_token_id=tokenizer.bos_token_id,
+        eos_token_id=tokenizer.eos_token_id,
+        pad_token_id=tokenizer.pad_token_id,
+        tie_word_embeddings=True,
+        initializer_range=init_std,
+    )
+    torch.manual_seed(seed)
+    model = LlamaForCausalLM(config)
+    model.generation_config = GenerationConfig(
+        bos_token_id=tokenizer.bos_token_id,
+        eos_token_id=tokenizer.eos_token_id,
+        pad_token_id=tokenizer.pad_token_id,
+    )
+    model.save_pretrained(out)
+    return out

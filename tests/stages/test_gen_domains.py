@@ -1,0 +1,97 @@
+"""gen_domains with scripted LLM answers (replay), a tiny real model, and the reference source."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from conftest import BLOCKSWORLD
+from pipeline.errors import StageFailed
+from pipeline.pddl import domain_task, load_task
+from support.pipeline_run import run_stage
+
+BW = (BLOCKSWORLD / "domain.pddl").read_text()
+# Broken: stack also demands (holding ?y), so no tower can ever be built.
+BROKEN = BW.replace("(and (clear ?y) (holding ?x))", "(and (clear ?y) (holding ?x) (holding ?y))")
+# Fixed, with clutter for the pruning to remove: an unused predicate and an unused action.
+FIXED = BW.replace("(:predicates", "(:predicates (sparkly ?x)").replace(
+    "(:action stack",
+    "(:action polish\n    :parameters (?x)\n    :precondition (and (holding ?x))\n    :effect (and (sparkly ?x)))\n\n  (:action stack",
+)
+
+
+def _replay(tmp_path: Path, answers: list[dict]) -> Path:
+    path = tmp_path / "answers.jsonl"
+    path.write_text("".join(json.dumps(a) + "\n" for a in answers))
+    return path
+
+
+def _attempts(out: Path) -> list[dict]:
+    return [json.loads(x) for x in (out / "g" / "gen_domains" / "attempts.jsonl").read_text().splitlines()]
+
+
+def test_llm_loop_repairs_then_prunes(tmp_path):
+    replay = _replay(tmp_path, [
+        {"match": "### Task description", "answer": "Let me think about blocks. I would use predicates on and clear."},
+        {"match": "no PDDL domain in the answer", "answer": f"Here it is:\n```pddl\n{BROKEN}```"},
+        {"match": "An error occurred during solving", "answer": f"Fixed:\n```pddl\n{FIXED}```"},
+    ])  # fmt: skip
+    m = run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[blocksworld]", "gen_domains.source=llm",
+                  f"llm.replay_file={replay}", "gen_domains.validation.sampled_problems=0",
+                  "gen_domains.quality.problems=10")  # fmt: skip
+    fam = m["summary"]["families"]["blocksworld"]
+    assert fam["status"] == "ok" and fam["rounds"] == 3
+    attempts = _attempts(tmp_path)
+    assert [a["kind"] for a in attempts] == ["generate", "repair", "repair"]
+    assert attempts[0]["error"].startswith("extract: no PDDL domain")
+    assert attempts[1]["error"].startswith("problem: no plan found")
+    assert "An error occurred during solving planning problem" in attempts[2]["messages"][-1]["content"]
+    assert attempts[2]["error"] is None
+    # pruning removed the clutter and nothing that matters
+    assert any("polish" in r for r in fam["pruned"]) and any("sparkly" in r for r in fam["pruned"])
+    final = domain_task((tmp_path / "g" / "gen_domains" / "blocksworld" / "domain.pddl").read_text())
+    assert set(final.schemas) == {"pick-up", "put-down", "stack", "unstack"}
+    assert "sparkly" not in final.predicates
+    assert fam["quality"]["soundness"] == 1.0 and fam["quality"]["completeness"] == 1.0
+    assert m["summary"]["llm_usage"]["requests"] == 3
+
+
+def test_a_family_that_never_validates_fails_plainly(tmp_path):
+    replay = _replay(tmp_path, [{"match": "", "answer": f"```pddl\n{BROKEN}```"}])
+    with pytest.raises(StageFailed, match="no family got a valid domain"):
+        run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[blocksworld]", "gen_domains.source=llm",
+                  f"llm.replay_file={replay}", "gen_domains.max_repairs=1",
+                  "gen_domains.validation.sampled_problems=0")  # fmt: skip
+    attempts = _attempts(tmp_path)
+    assert len(attempts) == 2 and all(a["error"].startswith("problem:") for a in attempts)
+
+
+def test_tiny_random_model_runs_to_the_end(tmp_path):
+    from pipeline.models.tiny import build_tiny_model
+
+    model = build_tiny_model(tmp_path / "tiny", [BW, "(define (domain x))", "stack unstack pick-up put-down"])
+    with pytest.raises(StageFailed):
+        run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[blocksworld]", "gen_domains.source=llm",
+                  "llm=transformers", f"llm.model={model}", "llm.sampling.max_new_tokens=24",
+                  "gen_domains.max_repairs=1", "gen_domains.validation.sampled_problems=0")  # fmt: skip
+    attempts = _attempts(tmp_path)
+    assert len(attempts) == 2
+    assert all(a["error"] and a["completion_tokens"] > 0 for a in attempts)
+
+
+def test_reference_source_copies_the_domain(tmp_path):
+    m = run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[bw_hard]")
+    assert m["summary"]["families"]["bw_hard"]["status"] == "ok"
+    out = tmp_path / "g" / "gen_domains" / "bw_hard" / "domain.pddl"
+    assert out.read_text() == (BLOCKSWORLD.parent / "bw_hard" / "domain.pddl").read_text()
+
+
+def test_later_stages_use_the_generated_domain(tmp_path):
+    run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[bw_classic]")
+    m = run_stage(tmp_path, "stage=sample_problems", "run=g", "families=[bw_classic]", "sample.n=4")
+    assert m["summary"]["families"]["bw_classic"]["domain"].endswith("gen_domains/bw_classic/domain.pddl")
+    stage = tmp_path / "g" / "sample_problems"
+    rec = json.loads((stage / "problems.jsonl").read_text().splitlines()[0])
+    load_task(stage / rec["domain_file"], stage / rec["problem_file"])
