@@ -2,11 +2,12 @@
 # The robot collects machining parts piled across the factory and assembles each
 # product at its station in the required order. Vocabulary: the paper's B.2.2
 # "Factory Objects" and "Factory Furniture".
-# size: parts to assemble (optimal plans of about 4 steps each).
+# size: parts to assemble (two steps each in an optimal plan).
 split: unseen
 generator: pipeline.generators.household:machine_parts_assembly
-sizes: {min: 1, max: 15}
+sizes: {min: 1, max: 28}
 task_types: [single, multi]
+length: {max: 60}
 vocabulary:
   objects: [pallet, crate, ingot, brick, block, mold, drum, barrel, tray, spool, battery, foam, plate,
     rod, beam, sheet, coil, carton, gearbox, motor, casing, bearingbox, brickpack, cablebox, metalbox,

@@ -1,11 +1,12 @@
 # Prepare Experiment: an unseen (evaluation-only) task family of PLAN2EVOLVE (B.2.1).
 # The robot fetches laboratory equipment from storage furniture and sets it up on
 # the experiment platform. Vocabulary: the paper's B.2.2 "Lab Objects" and "Lab Furniture".
-# size: pieces of equipment to set up (optimal plans of about 3-4 steps each).
+# size: pieces of equipment to set up (two steps each in an optimal plan).
 split: unseen
 generator: pipeline.generators.household:prepare_experiment
-sizes: {min: 1, max: 16}
+sizes: {min: 1, max: 30}
 task_types: [fetch, arrange]
+length: {max: 60}
 vocabulary:
   objects: [rack, cylinder, labbox, carton, container, samplebox, tipbox, cryobox, pack, dish, slidebox,
     capsule, pouch, filterbox, tray, case, testbox, bufferbox, kit, bag, tubecrate, platebox, mediumbottle,

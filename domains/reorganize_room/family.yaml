@@ -2,11 +2,12 @@
 # The robot collects household items, puts them at their designated furniture and
 # packs some into containers, which it closes. Vocabulary: the paper's B.2.2
 # "HouseKeeping Objects" and "Housekeeping Furniture".
-# size: household items to put away or pack (optimal plans of about 3-4 steps each).
+# size: household items to put away or pack (two steps each in an optimal plan).
 split: unseen
 generator: pipeline.generators.household:reorganize_room
-sizes: {min: 1, max: 16}
+sizes: {min: 1, max: 27}
 task_types: [tidy, pack, mixed]
+length: {max: 60}
 vocabulary:
   objects: [shoebox, book, towel, cushion, pillow, blanket, toyblock, jar, canister, bin, basket,
     tilepack, box, storagebox, detergent, soapbar, tissuebox, magazine, photoalbum, cuttingboard,

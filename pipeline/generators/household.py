@@ -1,21 +1,35 @@
 """Generators for the paper's three unseen task families (PLAN2EVOLVE B.2.1, B.2.2).
 
 - :func:`prepare_experiment`: fetch lab equipment from storage furniture and set
-  it up (on the platform surface or stacked on other equipment) on the
-  experiment platform (``domains/prepare_experiment``);
+  it up on the experiment platform, standing on it or stacked on other
+  equipment (``domains/prepare_experiment``);
 - :func:`reorganize_room`: put household items at their designated furniture
   and pack some into containers, which end closed (``domains/reorganize_room``);
 - :func:`machine_parts_assembly`: collect parts piled across the factory and
   assemble each product at its station in the required order
   (``domains/machine_parts_assembly``).
 
-All three share blocksworld's pick-up / put-down / stack / unstack with the
-furniture the single robot stands at, plus ``move`` between furniture. Object
-and furniture names come from ``family.vocabulary`` (``objects`` and
+All three share blocksworld's pick-up / put-down / stack / unstack for a
+single gripper, with the furniture an item is taken from or put on (every
+furniture is in reach, as in the paper's example domain in B.6). Object and
+furniture names come from ``family.vocabulary`` (``objects`` and
 ``furniture``) through :func:`pddl_name`; when a list runs out, names repeat
 with a numeric suffix (``beakers-2``). ``size`` is the number of items or parts
-the robot has to handle; an optimal plan takes about three to four steps per
-item (move, pick, move, place), a little more for items buried under others.
+the robot has to handle, each taking two steps (take, place) in an optimal
+plan, plus a few container or put-aside steps: sizes 1-30 give plans of about
+2-60 steps. ``Draft.meta["expected_length"]`` is the optimal length where the
+construction fixes it (None for tangled problems).
+
+Why the problems look the way they do: Fast Downward's A* with LM-cut must
+expand every state whose f is below the optimum, and with many independent
+items any step that LM-cut fails to foresee (putting an item aside, moving a
+blocker nobody asked about, walking between furniture) is multiplied by every
+order of the other items. So large problems are built so that each item is
+moved once, straight to its place; only small ones (``TANGLED_MAX``) may be
+tangled like real blocksworld. A variant where the robot has to ``move``
+between furniture was tried and dropped: with seven items, A* with LM-cut
+timed out at 20 s on all three problems tried in two families and took 7-18 s
+(24-29 steps) in the third.
 
 Every goal is built from a reachable target state (all actions but assembly
 are reversible, and assembly follows the parts' order), so every problem is
@@ -32,10 +46,19 @@ from typing import Iterable, Sequence
 
 from pipeline.generators import Draft, pddl_name
 
+Atom = tuple[str, tuple[str, ...]]
 Pile = tuple[str, list[str]]  # (furniture, items bottom to top)
+
+# Up to these sizes, half the problems are tangled (see each generator); larger
+# tangled problems are often too hard for A* with LM-cut within 20 s.
+TANGLED_MAX = 8
+TANGLED_MAX_PARTS = 8
 
 # Household objects that hold other objects: the containers of reorganize_room.
 CONTAINER_WORDS = re.compile(r"(box|boxes|bin|bins|basket|baskets|hamper|crate|bag|case|bucket|organizer)$")
+
+# Never used as object names: PDDL's own words and the domains' type names.
+RESERVED = frozenset({"object", "either", "and", "not", "equipment", "furniture", "item", "part", "thing", "container"})
 
 
 # ---- names ----------------------------------------------------------------------------------
@@ -45,7 +68,8 @@ def vocabulary_names(values: Iterable[str]) -> list[str]:
 
 
 def draw_names(rng: random.Random, pool: Sequence[str], k: int, taken: set[str] | None = None) -> list[str]:
-    """``k`` distinct names from ``pool`` in random order; once it runs out, ``name-2``, ``name-3``..."""
+    """``k`` distinct names from ``pool`` in random order, none in ``taken`` (which
+    gets them); once the pool runs out, ``name-2``, then ``name-3``, ..."""
     taken = set() if taken is None else taken
     if k > 0 and not pool:
         raise ValueError("the family's vocabulary list is empty")
@@ -67,7 +91,7 @@ def draw_names(rng: random.Random, pool: Sequence[str], k: int, taken: set[str] 
 
 def _vocab(family, key: str) -> list[str]:
     vocab = getattr(family, "vocabulary", None) or {}
-    names = vocabulary_names(vocab.get(key) or [])
+    names = [n for n in vocabulary_names(vocab.get(key) or []) if n not in RESERVED]
     if not names:
         raise ValueError(f"family '{getattr(family, 'name', '?')}' has no vocabulary.{key} to draw names from")
     return names
@@ -75,7 +99,10 @@ def _vocab(family, key: str) -> list[str]:
 
 def _furniture_and_objects(family) -> tuple[list[str], list[str]]:
     furniture = _vocab(family, "furniture")
-    objects = [n for n in _vocab(family, "objects") if n not in set(furniture)]
+    taken = set(furniture)
+    objects = [n for n in _vocab(family, "objects") if n not in taken]
+    if not objects:
+        raise ValueError(f"family '{getattr(family, 'name', '?')}': every vocabulary object is also a furniture name")
     return furniture, objects
 
 
@@ -94,11 +121,12 @@ def random_piles(rng: random.Random, items: Sequence[str], furniture: Sequence[s
     return piles
 
 
-def pile_atoms(piles: Sequence[Pile]) -> list[str]:
-    atoms = []
+def pile_atoms(piles: Sequence[Pile]) -> list[Atom]:
+    """``on-furniture`` and ``on`` atoms of the piles, then ``clear`` for each top."""
+    atoms: list[Atom] = []
     for furn, stack in piles:
-        atoms.append(f"(on-furniture {stack[0]} {furn})")
-        atoms += [f"(on {up} {down})" for down, up in zip(stack, stack[1:])]
+        atoms.append(("on-furniture", (stack[0], furn)))
+        atoms += [("on", (up, down)) for down, up in zip(stack, stack[1:])]
     return atoms
 
 
@@ -122,8 +150,8 @@ def sort_piles(piles: Sequence[Pile], rank: dict[str, int]) -> list[Pile]:
 
 
 def towers_in_order(rng: random.Random, order: Sequence[str], max_height: int) -> list[list[str]]:
-    """Cut items into towers of at most ``max_height``; within a tower, items keep ``order``
-    (a tower's lower item comes earlier in it)."""
+    """Cut items into towers of at most ``max_height``; within a tower, items keep
+    ``order`` (a tower's lower item comes earlier in it)."""
     towers: list[list[str]] = []
     for item in order:
         growable = [t for t in towers if len(t) < max_height]
@@ -134,24 +162,36 @@ def towers_in_order(rng: random.Random, order: Sequence[str], max_height: int) -
     return towers
 
 
-def problem_text(name: str, domain: str, objects: dict[str, list[str]], init: list[str], goal: list[str]) -> str:
+# ---- output ---------------------------------------------------------------------------------
+def _fmt(atom: Atom) -> str:
+    pred, args = atom
+    return f"({pred}{''.join(' ' + a for a in args)})"
+
+
+def problem_text(name: str, domain: str, objects: dict[str, list[str]], init: list[Atom], goal: list[Atom]) -> str:
+    """PDDL for a problem, one atom a line; ``objects`` maps each type to its objects."""
     decl = "\n".join(f"    {' '.join(names)} - {typ}" for typ, names in objects.items() if names)
-    init_text = "\n".join(f"    {a}" for a in init)
-    goal_text = "\n".join(f"      {a}" for a in goal)
+    init_text = "\n".join(f"    {_fmt(a)}" for a in init)
+    goal_text = "\n".join(f"      {_fmt(a)}" for a in goal)
     return (
         f"(define (problem {name})\n  (:domain {domain})\n  (:objects\n{decl})\n"
         f"  (:init\n{init_text})\n  (:goal (and\n{goal_text})))\n"
     )
 
 
-def _name(prefix: str, size: int, parts: Sequence[str]) -> str:
-    digest = hashlib.sha1("\n".join(parts).encode()).hexdigest()[:8]
-    return f"{prefix}-{size}-{digest}"
-
-
-def _draft(prefix, domain, size, task_type, objects, init, goal, meta) -> Draft:
-    name = _name(prefix, size, init + ["|"] + goal)
-    return Draft(problem=problem_text(name, domain, objects, init, goal), task_type=task_type, size=size, meta=meta)
+def _draft(domain: str, size: int, task_type: str, objects: dict[str, list[str]],
+           init: list[Atom], goal: list[Atom], meta: dict) -> Draft:  # fmt: skip
+    digest = hashlib.sha1(repr((init, goal)).encode()).hexdigest()[:8]
+    name = f"{domain}-{size}-{digest}"
+    return Draft(
+        problem=problem_text(name, domain, objects, init, goal),
+        task_type=task_type,
+        size=size,
+        meta=meta,
+        objects={o: typ for typ, names in objects.items() for o in names},
+        init=list(init),
+        goal_pos=list(goal),
+    )
 
 
 # ---- prepare_experiment -----------------------------------------------------------------------
@@ -168,36 +208,44 @@ def prepare_experiment(rng: random.Random, size: int, task_type: str, family) ->
     The layout is cut from an order in which the piles can be cleared, so each
     piece is moved exactly once: the optimal plan has ``2 * size`` steps
     (pick-up or unstack, then put-down or stack), and the goal is free of the
-    blocksworld cycles that would make A* explode on large sizes.
+    blocksworld cycles that make A* explode on large sizes. Up to
+    ``TANGLED_MAX`` pieces, half the problems take the layout from a random
+    order instead (tangled: some pieces must be put aside first, so the
+    optimal plan may be longer).
     """
     k = max(1, int(size))
     furniture_pool, object_pool = _furniture_and_objects(family)
+    taken: set[str] = set()
     n_storage = min(4, 2 + k // 8)
-    furniture = draw_names(rng, furniture_pool, 1 + n_storage)
+    furniture = draw_names(rng, furniture_pool, 1 + n_storage, taken)
     platform, storage = furniture[0], furniture[1:]
     n_extra = rng.randint(0, 2 + k // 5)
-    equipment = draw_names(rng, object_pool, k + n_extra)
+    equipment = draw_names(rng, object_pool, k + n_extra, taken)
     required, extra = equipment[:k], equipment[k:]
 
     piles = random_piles(rng, required, storage)
-    order = move_order(rng, piles)
+    # Small problems may be tangled, as in blocksworld: a piece may have to be put
+    # aside because it lies on one that goes below it. Large ones stay untangled,
+    # which keeps A* with LM-cut fast (LM-cut is far from exact on tangles).
+    tangled = k <= TANGLED_MAX and rng.random() < 0.5
+    order = rng.sample(required, k) if tangled else move_order(rng, piles)
     for x in extra:  # distractors: under a pile, or on their own
         if rng.random() < 0.6:
             rng.choice(piles)[1].insert(0, x)
         else:
             piles.append((rng.choice(furniture), [x]))
-    init = ["(hand-empty)"] + pile_atoms(piles) + [f"(clear {x})" for x in tops(piles)]
+    init = [("hand-empty", ())] + pile_atoms(piles) + [("clear", (x,)) for x in tops(piles)]
 
     height = 1 if task_type == "fetch" else rng.choice([2, 3])
     layout = towers_in_order(rng, order, height)
-    goal = []
+    goal: list[Atom] = []
     for tower in layout:
-        goal.append(f"(on-furniture {tower[0]} {platform})")
-        goal += [f"(on {up} {down})" for down, up in zip(tower, tower[1:])]
+        goal.append(("on-furniture", (tower[0], platform)))
+        goal += [("on", (up, down)) for down, up in zip(tower, tower[1:])]
     objects = {"equipment": equipment, "furniture": furniture}
     meta = {"platform": platform, "required": k, "extra": n_extra, "furniture": len(furniture),
-            "towers": len(layout), "expected_length": 2 * k}
-    return _draft("prepare-experiment", "prepare-experiment", k, task_type or "arrange", objects, init, goal, meta)
+            "towers": len(layout), "tangled": tangled, "expected_length": None if tangled else 2 * k}  # fmt: skip
+    return _draft("prepare-experiment", k, task_type or "arrange", objects, init, goal, meta)
 
 
 # ---- reorganize_room --------------------------------------------------------------------------
@@ -208,7 +256,7 @@ def reorganize_room(rng: random.Random, size: int, task_type: str, family) -> Dr
     (every item into a designated container), ``mixed`` (either; the default).
     Containers are the vocabulary's objects named like a box, bin, basket, bag,
     crate, case, hamper, bucket or organizer. The containers to pack into stand
-    open on a furniture surface and must end ``(closed ...)``; with some luck a
+    open on a furniture surface and must end ``(closed ...)``; half the time a
     closed container also holds items that belong elsewhere (open it, unpack).
     Items start in piles (a closed container only at the bottom of one), each
     away from its designated place.
@@ -216,12 +264,15 @@ def reorganize_room(rng: random.Random, size: int, task_type: str, family) -> Dr
     Every item is handled exactly once (its designated place is never blocked),
     so the optimal plan has ``2 * size`` steps plus one ``close-container`` per
     container packed into and one ``open-container`` per closed one unpacked.
+    Up to ``TANGLED_MAX`` items, half the problems with packing are tangled:
+    the containers to pack into start closed, maybe under a pile (open them
+    first; an item lying on its own container must be put aside).
     """
     k = max(1, int(size))
     kind = task_type or "mixed"
     furniture_pool, object_pool = _furniture_and_objects(family)
-    container_pool = [n for n in object_pool if CONTAINER_WORDS.search(n)]
-    thing_pool = [n for n in object_pool if not CONTAINER_WORDS.search(n)]
+    container_pool = [n for n in object_pool if CONTAINER_WORDS.search(n)] or object_pool
+    thing_pool = [n for n in object_pool if not CONTAINER_WORDS.search(n)] or object_pool
 
     if kind == "tidy":
         packed = [False] * k
@@ -240,46 +291,55 @@ def reorganize_room(rng: random.Random, size: int, task_type: str, family) -> Dr
     targets, closed_boxes = containers[:n_target], containers[n_target:]
     things = draw_names(rng, thing_pool, k, taken)
 
-    # Where each item starts: packed in a container (closed, or an open target it
-    # must leave), or loose in a pile.
+    # Where each item starts: packed in a container (the closed one, or an open
+    # target it must leave), or loose in a pile.
     start_in: dict[str, str] = {}
-    for i, (t, pack) in enumerate(zip(things, packed)):
+    for i, t in enumerate(things):
         if closed_boxes and (i == 0 or rng.random() < 0.2):
             start_in[t] = closed_boxes[0]
         elif len(targets) > 1 and rng.random() < 0.1:
             start_in[t] = rng.choice(targets)
     loose = [t for t in things if t not in start_in]
-    piles = random_piles(rng, loose, furniture) if loose else []
-    for c in closed_boxes:
+    piles = random_piles(rng, loose, furniture)
+    # Tangled (small problems only): the containers to pack into start closed,
+    # maybe under a pile that holds items going into them.
+    tangled = bool(targets) and k <= TANGLED_MAX and rng.random() < 0.5
+    closed_at_start = closed_boxes + (targets if tangled else [])
+    for c in closed_at_start:
         if piles and rng.random() < 0.6:
             rng.choice(piles)[1].insert(0, c)
         else:
             piles.append((rng.choice(furniture), [c]))
     where = {x: f for f, stack in piles for x in stack}
-    init = ["(hand-empty)"] + pile_atoms(piles) + [f"(clear {x})" for x in tops(piles)]
-    init += [f"(on-furniture {c} {rng.choice(furniture)})" for c in targets]
-    init += [f"(open {c})" for c in targets] + [f"(closed {c})" for c in closed_boxes]
-    init += [f"(in {t} {c})" for t, c in start_in.items()]
+    init = [("hand-empty", ())] + pile_atoms(piles) + [("clear", (x,)) for x in tops(piles)]
+    if not tangled:  # open, alone on a furniture surface
+        init += [("on-furniture", (c, rng.choice(furniture))) for c in targets]
+        init += [("open", (c,)) for c in targets]
+    init += [("closed", (c,)) for c in closed_at_start]
+    init += [("in", (t, c)) for t, c in start_in.items()]
 
     # Goal: a designated place for every item; every container packed into ends closed.
-    goal = []
+    goal: list[Atom] = []
     filled: list[str] = []
     for t, pack in zip(things, packed):
         choices = [c for c in targets if c != start_in.get(t)] if pack else []
         if choices:
-            c = targets[len(filled)] if len(filled) < n_target and targets[len(filled)] in choices else rng.choice(choices)
-            goal.append(f"(in {t} {c})")
+            # Fill every target at least once, then at random.
+            empty = [c for c in choices if c not in filled]
+            c = empty[0] if empty and len(filled) < n_target else rng.choice(choices)
+            goal.append(("in", (t, c)))
             if c not in filled:
                 filled.append(c)
         else:
             places = [f for f in furniture if f != where.get(t)]
-            goal.append(f"(on-furniture {t} {rng.choice(places)})")
-    goal += [f"(closed {c})" for c in targets if c in filled]
+            goal.append(("on-furniture", (t, rng.choice(places))))
+    goal += [("closed", (c,)) for c in targets if c in filled]
     opened = sum(1 for c in closed_boxes if c in start_in.values())
     objects = {"thing": things, "container": containers, "furniture": furniture}
-    meta = {"things": k, "packed": sum(g.startswith("(in ") for g in goal), "containers": len(containers),
-            "furniture": n_furn, "expected_length": 2 * k + len(filled) + opened}
-    return _draft("reorganize-room", "reorganize-room", k, kind, objects, init, goal, meta)
+    meta = {"things": k, "packed": sum(g[0] == "in" for g in goal), "containers": len(containers),
+            "furniture": n_furn, "tangled": tangled,
+            "expected_length": None if tangled else 2 * k + len(filled) + opened}  # fmt: skip
+    return _draft("reorganize-room", k, kind, objects, init, goal, meta)
 
 
 # ---- machine_parts_assembly ---------------------------------------------------------------------
@@ -293,7 +353,10 @@ def machine_parts_assembly(rng: random.Random, size: int, task_type: str, family
     that a part never lies on a part needed after it, plus other stock: under a
     pile or on its own, and up to two pieces on top of a pile, in the way (each
     costs a put-down and its pick-up). Goal: every part ``(assembled ...)``.
-    The optimal plan has ``2 * size`` steps plus two per piece in the way.
+    The optimal plan has ``2 * size`` steps plus two per piece in the way. Up
+    to ``TANGLED_MAX_PARTS`` parts, half the problems keep the piles in random
+    order (tangled: a later part may lie on an earlier one and must be put
+    aside, two more steps each).
     """
     k = max(1, int(size))
     furniture_pool, object_pool = _furniture_and_objects(family)
@@ -305,11 +368,12 @@ def machine_parts_assembly(rng: random.Random, size: int, task_type: str, family
             n_prod += 1
         if k >= 12 and rng.random() < 0.3:
             n_prod += 1
+    taken: set[str] = set()
     n_storage = min(4, 2 + k // 8)
-    furniture = draw_names(rng, furniture_pool, n_prod + n_storage)
+    furniture = draw_names(rng, furniture_pool, n_prod + n_storage, taken)
     stations, storage = furniture[:n_prod], furniture[n_prod:]
     n_stock = rng.randint(0, 2 + k // 4)
-    names = draw_names(rng, object_pool, k + n_stock)
+    names = draw_names(rng, object_pool, k + n_stock, taken)
     parts, stock = names[:k], names[k:]
 
     # Cut the parts (already in random order) into n_prod chains; interleave them
@@ -320,7 +384,10 @@ def machine_parts_assembly(rng: random.Random, size: int, task_type: str, family
     order = []
     while any(queues):
         order.append(rng.choice([q for q in queues if q]).pop(0))
-    piles = sort_piles(random_piles(rng, parts, storage), {p: i for i, p in enumerate(order)})
+    piles = random_piles(rng, parts, storage)
+    tangled = k <= TANGLED_MAX_PARTS and rng.random() < 0.5
+    if not tangled:
+        piles = sort_piles(piles, {p: i for i, p in enumerate(order)})
 
     n_block = min(n_stock, rng.randint(0, 2))
     blocked = rng.sample(range(len(piles)), min(n_block, len(piles)))
@@ -331,12 +398,12 @@ def machine_parts_assembly(rng: random.Random, size: int, task_type: str, family
             rng.choice(piles)[1].insert(0, x)
         else:
             piles.append((rng.choice(furniture), [x]))
-    init = ["(hand-empty)"] + pile_atoms(piles) + [f"(clear {x})" for x in tops(piles)]
+    init = [("hand-empty", ())] + pile_atoms(piles) + [("clear", (x,)) for x in tops(piles)]
     for chain, station in zip(chains, stations):
-        init.append(f"(base-part {chain[0]} {station})")
-        init += [f"(next-part {a} {b})" for a, b in zip(chain, chain[1:])]
-    goal = [f"(assembled {p})" for p in parts]
+        init.append(("base-part", (chain[0], station)))
+        init += [("next-part", (a, b)) for a, b in zip(chain, chain[1:])]
+    goal: list[Atom] = [("assembled", (p,)) for p in parts]
     objects = {"part": parts, "item": stock, "furniture": furniture}
-    meta = {"parts": k, "products": n_prod, "stock": n_stock, "in_the_way": len(blocked),
-            "furniture": len(furniture), "expected_length": 2 * k + 2 * len(blocked)}
-    return _draft("machine-parts-assembly", "machine-parts-assembly", k, task_type, objects, init, goal, meta)
+    meta = {"parts": k, "products": n_prod, "stock": n_stock, "in_the_way": len(blocked), "tangled": tangled,
+            "furniture": len(furniture), "expected_length": None if tangled else 2 * k + 2 * len(blocked)}  # fmt: skip
+    return _draft("machine-parts-assembly", k, task_type, objects, init, goal, meta)

@@ -1,0 +1,35 @@
+; Made by pipeline.generators.household:prepare_experiment(random.Random(2), size=8, task_type='arrange').
+; Optimal plan: 16 steps (Fast Downward, A* with LM-cut).
+(define (problem prepare-experiment-8-4cb88f38)
+  (:domain prepare-experiment)
+  (:objects
+    rack kits masks stands aprons chips labbox cryobox bufferbox tubecrate - equipment
+    specimen-table experiment-bench lab-table fume-table - furniture)
+  (:init
+    (hand-empty)
+    (on-furniture tubecrate experiment-bench)
+    (on stands tubecrate)
+    (on chips stands)
+    (on-furniture aprons experiment-bench)
+    (on-furniture cryobox experiment-bench)
+    (on-furniture rack experiment-bench)
+    (on-furniture masks experiment-bench)
+    (on-furniture labbox experiment-bench)
+    (on kits labbox)
+    (on-furniture bufferbox specimen-table)
+    (clear chips)
+    (clear aprons)
+    (clear cryobox)
+    (clear rack)
+    (clear masks)
+    (clear kits)
+    (clear bufferbox))
+  (:goal (and
+      (on-furniture chips specimen-table)
+      (on cryobox chips)
+      (on masks cryobox)
+      (on-furniture rack specimen-table)
+      (on kits rack)
+      (on labbox kits)
+      (on-furniture aprons specimen-table)
+      (on stands aprons))))
