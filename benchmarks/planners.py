@@ -25,14 +25,32 @@ REPO = Path(__file__).resolve().parents[1]
 DOMAIN = (REPO / "domains" / "blocksworld" / "domain.pddl").read_text()
 
 
+def table(rows: list[dict], timeout: float, seeds: int) -> str:
+    out = [f"timeout {timeout:g}s per problem, {seeds} problems per size", "",
+           "| blocks | mode | solved | median s | mean length | time vs pyperplan |",
+           "| ---: | --- | ---: | ---: | ---: | ---: |"]  # fmt: skip
+    for row in rows:
+        base = next((r for r in rows if r["blocks"] == row["blocks"] and r["mode"] == "pyperplan"), None)
+        ratio = f"{row['median_seconds'] / base['median_seconds']:.3g}" if base else "-"
+        length = f"{row['mean_length']:.1f}" if row["mean_length"] is not None else "-"
+        out.append(f"| {row['blocks']} | {row['mode']} | {row['solved']}/{row['problems']} | "
+                   f"{row['median_seconds']:.3g} | {length} | {ratio} |")  # fmt: skip
+    return "\n".join(out)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sizes", type=int, nargs="+", default=[6, 10, 14, 18])
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--timeout", type=float, default=30.0)
     ap.add_argument("--modes", nargs="+", default=list(MODES), choices=list(MODES))
-    ap.add_argument("--json", type=Path)
+    ap.add_argument("--json", type=Path, help="also write the rows to this file")
+    ap.add_argument("--render", type=Path, help="print the table of a JSON file written earlier, run nothing")
     args = ap.parse_args(argv)
+    if args.render:
+        rows = json.loads(args.render.read_text())
+        print(table(rows, args.timeout, args.seeds))
+        return 0
 
     rows = []
     for n in args.sizes:
@@ -51,15 +69,7 @@ def main(argv=None) -> int:
             })  # fmt: skip
             print(f"{n:>3} blocks {mode:<18} {rows[-1]['statuses']}", file=sys.stderr)
 
-    print(f"timeout {args.timeout:g}s per problem, {args.seeds} problems per size\n")
-    print("| blocks | mode | solved | median s | mean length | time vs pyperplan |")
-    print("| ---: | --- | ---: | ---: | ---: | ---: |")
-    for row in rows:
-        base = next((r for r in rows if r["blocks"] == row["blocks"] and r["mode"] == "pyperplan"), None)
-        ratio = f"{row['median_seconds'] / base['median_seconds']:.2f}" if base else "-"
-        length = f"{row['mean_length']:.1f}" if row["mean_length"] is not None else "-"
-        print(f"| {row['blocks']} | {row['mode']} | {row['solved']}/{row['problems']} | "
-              f"{row['median_seconds']:.2f} | {length} | {ratio} |")  # fmt: skip
+    print(table(rows, args.timeout, args.seeds))
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(rows, indent=2))

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from hydra import compose, initialize_config_dir
 
-from conftest import REPO
+from support.paths import REPO
 from pipeline.config import check_shared
 
 CONF = REPO / "conf"

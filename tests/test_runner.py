@@ -8,7 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from conftest import TESTS
+from support.paths import TESTS
 
 
 def pipeline(tmp_path: Path, *overrides: str, env: dict | None = None):

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from conftest import BLOCKSWORLD, FIXTURES, fixture_pair
+from support.paths import BLOCKSWORLD, FIXTURES, fixture_pair
 
 DOMAIN = str(BLOCKSWORLD / "domain.pddl")
 P03 = str(BLOCKSWORLD / "problems" / "p03.pddl")

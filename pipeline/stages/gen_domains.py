@@ -166,7 +166,7 @@ class GenDomains(Stage):
         g = ctx.cfg.gen_domains
         from pipeline.learn.sam import read_demos
 
-        demos = read_demos(family.demos_file) if family.demos_file.exists() else []
+        demos = [d.to_json() for d in read_demos(family.demos_file)] if family.demos_file.exists() else []
         suite = self._suite(ref, family, g, demos)
         params = sampling_params(ctx.cfg.llm)
         messages = render_chat(
@@ -220,9 +220,9 @@ class GenDomains(Stage):
     def _learn(self, ref: str, family: Family, g) -> tuple[str, dict]:
         from pipeline.learn import sam
 
-        demos = sam.read_demos(family.demos_file) if family.demos_file.exists() else sam.make_demos(
-            family, int(g.demos), seed=0)  # fmt: skip
-        signature = sam.signature_from_domain(family.domain_file.read_text())
+        # The family's demos.jsonl, else problems sampled and solved with the reference domain.
+        demos = sam.family_demos(ref, int(g.demos), seed=0)
+        signature = sam.Signature.from_domain(family.domain_file.read_text(), str(family.domain_file))
         domain = sam.learn_from_demos(signature, demos)
         return domain, {"demos": len(demos), "demos_source": "demos.jsonl" if family.demos_file.exists() else "sampled"}
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 import random
 from collections import Counter
 
-from conftest import REPO
+from support.paths import REPO
 from pipeline.generators.blocksworld import (
     canonical,
     generate,

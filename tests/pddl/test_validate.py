@@ -8,7 +8,7 @@ import pytest
 from unified_planning.io import PDDLWriter
 from unified_planning.test.examples import get_example_problems
 
-from conftest import BLOCKSWORLD, fixture_pair
+from support.paths import BLOCKSWORLD, fixture_pair
 from pipeline.pddl import load_task, parse_task, validate_actions, validate_plan_text
 from support.up_oracle import up_validate
 

@@ -6,7 +6,7 @@ import random
 
 import pytest
 
-from conftest import REPO
+from support.paths import REPO
 from pipeline.generators.blocksworld import generate_align, make_draft, sample_task
 from pipeline.pddl import parse_task, validate_actions
 from pipeline.planners import SolveStatus, solve

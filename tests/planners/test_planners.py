@@ -7,7 +7,7 @@ import time
 import psutil
 import pytest
 
-from conftest import BLOCKSWORLD, fixture_pair
+from support.paths import BLOCKSWORLD, fixture_pair
 from pipeline.generators.blocksworld import random_problem
 from pipeline.pddl import load_task, parse_task, validate_actions
 from pipeline.planners import MODES, SolveStatus, solve

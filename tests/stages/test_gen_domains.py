@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import BLOCKSWORLD
+from support.paths import BLOCKSWORLD
 from pipeline.errors import StageFailed
 from pipeline.pddl import domain_task, load_task
 from support.pipeline_run import run_stage
@@ -95,3 +95,29 @@ def test_later_stages_use_the_generated_domain(tmp_path):
     stage = tmp_path / "g" / "sample_problems"
     rec = json.loads((stage / "problems.jsonl").read_text().splitlines()[0])
     load_task(stage / rec["domain_file"], stage / rec["problem_file"])
+
+
+def test_learn_is_sound_and_complete_on_100_problems(tmp_path):
+    m = run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[bw_hard]", "gen_domains.source=learn",
+                  "gen_domains.quality.problems=100")  # fmt: skip
+    fam = m["summary"]["families"]["bw_hard"]
+    assert fam["status"] == "ok" and fam["demos"] == 30 and fam["demos_source"] == "sampled"
+    assert fam["quality"]["problems"] == 100
+    assert fam["quality"]["soundness"] == 1.0 and fam["quality"]["completeness"] == 1.0
+    learned = domain_task((tmp_path / "g" / "gen_domains" / "bw_hard" / "domain.pddl").read_text())
+    assert set(learned.schemas) == {"pick-up", "put-down", "stack", "unstack"}
+
+
+@pytest.mark.slow
+def test_learn_on_typed_logistics_through_the_generic_sampler(tmp_path):
+    """A folder without a generator: demos and test problems are random walks from its one example.
+
+    Learning stays sound; walks rarely need the airplane, so load-airplane may go unobserved and the
+    learned domain rejects the few reference plans that use it (pipeline.learn's own tests reach 1.0
+    with a logistics generator).
+    """
+    folder = BLOCKSWORLD.parent.parent / "tests" / "fixtures" / "logistics_typed"
+    m = run_stage(tmp_path, "stage=gen_domains", "run=g", f"families=[{folder}]", "gen_domains.source=learn",
+                  "gen_domains.demos=60", "gen_domains.quality.problems=100")  # fmt: skip
+    q = m["summary"]["families"]["logistics_typed"]["quality"]
+    assert q["soundness"] == 1.0 and q["completeness"] >= 0.9

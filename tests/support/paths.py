@@ -1,0 +1,20 @@
+"""Paths and fixture helpers shared by the tests (import from here, not from conftest)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+TESTS = Path(__file__).resolve().parents[1]
+REPO = TESTS.parent
+FIXTURES = TESTS / "fixtures"
+BLOCKSWORLD = REPO / "domains" / "blocksworld"
+
+
+def fixture_pair(name: str, problem: str = "problem.pddl") -> tuple[Path, Path]:
+    folder = FIXTURES / name
+    path = folder / problem if (folder / problem).exists() else folder / "problems" / problem
+    return folder / "domain.pddl", path
+BW_HARD = REPO / "domains" / "bw_hard"
+BW_ALIGN = REPO / "domains" / "bw_align"
+LOGISTICS = FIXTURES / "logistics_typed"
+KEYS = FIXTURES / "keys_neg"
