@@ -60,6 +60,7 @@ def test_rerun_skips_done_work_and_interrupted_run_resumes(tmp_path):
     assert resumed.returncode == 0
     assert (stage / "computed.txt").read_text() == "3 4 5"
     again = pipeline(tmp_path, *COUNT, "run=demo")
+    assert again.returncode == 0
     assert (stage / "computed.txt").read_text() == ""
     assert json.loads((stage / "manifest.json").read_text())["counts"]["reused"] == 6
     forced = pipeline(tmp_path, *COUNT, "run=demo", "force=true")

@@ -83,7 +83,7 @@ def _solve(task: PlanningTask, mode: str, timeout: float) -> tuple[list[str] | N
 
     try:
         result = solve(task, mode, timeout=timeout)
-    except PipelineError as exc:
+    except PipelineError:
         return None, "error"
     return (result.plan if result.status.found else None), result.status.value
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import hashlib
 from collections import defaultdict
 
-from pipeline.pddl.ground import Atom, StripsTask
+from pipeline.pddl.ground import StripsTask
 
 
 def _h(obj) -> str:

@@ -49,7 +49,8 @@ def _family(name: str) -> Family:
 
 
 @lru_cache(maxsize=None)
-def _domain(domain_file: str) -> tuple[str, StripsTask]:
+def cached_domain(domain_file: str) -> tuple[str, StripsTask]:
+    """A domain file's text and grounded domain, read once per process."""
     with open(domain_file, encoding="utf-8") as f:
         text = f.read()
     return text, domain_task(text, domain_file)
@@ -95,7 +96,7 @@ def generic_draft(rng: random.Random, size: int, family_ref: str, domain_file: s
 
 @lru_cache(maxsize=None)
 def _domain_name(domain_file: str) -> str:
-    return domain_name_of(_domain(domain_file)[0])
+    return domain_name_of(cached_domain(domain_file)[0])
 
 
 def make_draft(spec: DrawSpec) -> Draft:
@@ -108,7 +109,7 @@ def make_draft(spec: DrawSpec) -> Draft:
 
 
 def _task(draft: Draft, domain_file: str) -> PlanningTask:
-    domain_text, dom = _domain(domain_file)
+    domain_text, dom = cached_domain(domain_file)
     if draft.objects is not None and draft.init is not None and draft.goal_pos is not None:
         strips = dom.instance(draft.objects, draft.init, draft.goal_pos, draft.goal_neg)
         return PlanningTask(domain_text, draft.problem, domain_file, "<generated>", None, strips)

@@ -21,14 +21,13 @@ per family, quotas, what was filled, and the bins that could not be filled.
 from __future__ import annotations
 
 import logging
-import math
 import random
 import shutil
-from collections import Counter, defaultdict
+from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
 from pipeline.errors import PipelineError, StageFailed
 from pipeline.families import Family, load_family
@@ -39,7 +38,6 @@ from pipeline.sampling.bins import bin_labels, bin_of, family_quotas
 from pipeline.sampling.draws import DrawSpec, run_draw
 from pipeline.stages import Stage, register
 from pipeline.progress import progress_bar
-from pipeline.store import RecordStore
 
 log = logging.getLogger("pipeline.sample_problems")
 

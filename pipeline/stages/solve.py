@@ -19,36 +19,28 @@ their status; a problem without any plan).
 
 from __future__ import annotations
 
-import json
 import logging
 import time
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
-from functools import lru_cache
 
 from omegaconf import DictConfig, OmegaConf
 
-from pipeline.errors import InputFileError, StageFailed
+from pipeline.errors import StageFailed
 from pipeline.io import atomic_write_jsonl, content_hash, read_jsonl
-from pipeline.pddl import PlanningTask, domain_task, simulate
-from pipeline.pddl.ground import StripsTask, parse_literal
+from pipeline.pddl import PlanningTask, simulate
+from pipeline.pddl.ground import parse_literal
 from pipeline.planners import MODES, Session
 from pipeline.progress import progress_bar
+from pipeline.sampling.draws import cached_domain
 from pipeline.stages import Stage, register
 
 log = logging.getLogger("pipeline.solve")
 
 
-@lru_cache(maxsize=None)
-def _domain(path: str) -> tuple[str, StripsTask]:
-    with open(path, encoding="utf-8") as f:
-        text = f.read()
-    return text, domain_task(text, path)
-
-
 def problem_task(problem: dict, stage_dir: str) -> PlanningTask:
     """The problem's task, built from its record's atoms (the PDDL file is for the planners)."""
-    domain_text, dom = _domain(f"{stage_dir}/{problem['domain_file']}")
+    domain_text, dom = cached_domain(f"{stage_dir}/{problem['domain_file']}")
     with open(f"{stage_dir}/{problem['problem_file']}", encoding="utf-8") as f:
         problem_text = f.read()
     goal = [parse_literal(g) for g in problem["goal"]]
@@ -157,10 +149,7 @@ class Solve(Stage):
 
     def run(self, ctx) -> dict:
         upstream = ctx.upstream_dir("sample_problems")
-        try:
-            problems = list(read_jsonl(upstream / "problems.jsonl"))
-        except InputFileError:
-            raise
+        problems = list(read_jsonl(upstream / "problems.jsonl"))
         solve_cfg = OmegaConf.to_container(ctx.cfg.solve, resolve=True)
         planner_cfg = OmegaConf.to_container(ctx.cfg.planner, resolve=True)
         store = ctx.store

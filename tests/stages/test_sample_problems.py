@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import unified_planning
 
-from support.paths import FIXTURES, REPO
+from support.paths import REPO
 from pipeline.errors import ConfigError
 from pipeline.pddl import load_task, validate_actions
 from support.pipeline_run import run_stage
