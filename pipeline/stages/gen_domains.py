@@ -88,6 +88,8 @@ class GenDomains(Stage):
         problems = []
         if g.source not in SOURCES:
             problems.append(f"gen_domains.source={g.source!r}: expected one of {', '.join(SOURCES)}")
+        if g.sam_regime not in ("auto", "positive", "exact"):
+            problems.append(f"gen_domains.sam_regime={g.sam_regime!r}: expected auto, positive or exact")
         if not isinstance(g.max_repairs, int) or g.max_repairs < 0:
             problems.append(f"gen_domains.max_repairs={g.max_repairs!r}: expected a whole number >= 0")
         for ref in cfg.families or []:
@@ -223,8 +225,16 @@ class GenDomains(Stage):
         # The family's demos.jsonl, else problems sampled and solved with the reference domain.
         demos = sam.family_demos(ref, int(g.demos), seed=0)
         signature = sam.Signature.from_domain(family.domain_file.read_text(), str(family.domain_file))
-        domain = sam.learn_from_demos(signature, demos)
-        return domain, {"demos": len(demos), "demos_source": "demos.jsonl" if family.demos_file.exists() else "sampled"}
+        regime = g.sam_regime
+        if regime == "auto":
+            # Untyped domains make the positive regime's conservative deletes explode (every lifted atom
+            # over the parameters, type predicates included) and Fast Downward chokes on the result;
+            # classic SAM (exact effects, injective bindings) learns them cleanly.
+            typed = any(t != "object" for t in signature.types)
+            regime = "exact" if signature.negative_preconditions or not typed else "positive"
+        domain = sam.learn_from_demos(signature, demos, exact=regime == "exact")
+        return domain, {"demos": len(demos), "regime": regime,
+                        "demos_source": "demos.jsonl" if family.demos_file.exists() else "sampled"}  # fmt: skip
 
     def _quality(self, ref: str, family: Family, domain: str, g) -> dict:
         from pipeline.learn.quality import domain_quality

@@ -121,3 +121,23 @@ def test_learn_on_typed_logistics_through_the_generic_sampler(tmp_path):
                   "gen_domains.demos=60", "gen_domains.quality.problems=100")  # fmt: skip
     q = m["summary"]["families"]["logistics_typed"]["quality"]
     assert q["soundness"] == 1.0 and q["completeness"] >= 0.9
+
+
+@pytest.mark.slow
+def test_learn_on_an_untyped_domain_someone_else_wrote(tmp_path):
+    """unified-planning's depot benchmark (untyped, type predicates): auto picks classic SAM."""
+    import shutil
+
+    import unified_planning
+
+    src = Path(unified_planning.__file__).parent / "test" / "pddl" / "depot"
+    folder = tmp_path / "depot"
+    (folder / "problems").mkdir(parents=True)
+    shutil.copy(src / "domain.pddl", folder / "domain.pddl")
+    shutil.copy(src / "problem.pddl", folder / "problems" / "p1.pddl")
+    (folder / "description.md").write_text("Depot: trucks and hoists move crates.\n")
+    m = run_stage(tmp_path, "stage=gen_domains", "run=g", f"families=[{folder}]", "gen_domains.source=learn",
+                  "gen_domains.quality.problems=100")  # fmt: skip
+    fam = m["summary"]["families"]["depot"]
+    assert fam["regime"] == "exact"
+    assert fam["quality"]["soundness"] == 1.0 and fam["quality"]["completeness"] == 1.0
