@@ -14,3 +14,4 @@ fallback_timeout: 10
 generic:               # families without a generator: random walks from an example problem
   goal_atoms: {min: 1, max: 12}   # size knob: atoms of the goal's predicates the walk must make true
   max_walk: 400        # steps at most per walk
+  pre_walk: 30         # the initial state is reached from the example's by a random walk of 0..this many steps

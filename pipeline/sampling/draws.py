@@ -38,6 +38,7 @@ class DrawSpec:
     fallback_timeout: float
     memory_mb: int
     max_walk: int = 400
+    pre_walk: int = 30
 
     def key_parts(self) -> dict:
         return asdict(self)
@@ -62,7 +63,9 @@ def _examples(name: str, domain_file: str) -> tuple[StripsTask, ...]:
     return tuple(load_task(domain_file, p).strips for p in fam.example_problems)
 
 
-def generic_draft(rng: random.Random, size: int, family_ref: str, domain_file: str, max_walk: int) -> Draft:
+def generic_draft(
+    rng: random.Random, size: int, family_ref: str, domain_file: str, max_walk: int, pre_walk: int = 30
+) -> Draft:
     """For folders without a generator: walk randomly from an example's initial state.
 
     ``size`` is how many atoms of the goal's predicates the walk must make true
@@ -73,7 +76,9 @@ def generic_draft(rng: random.Random, size: int, family_ref: str, domain_file: s
     family = _family(family_ref)
     base = rng.choice(_examples(family_ref, domain_file))
     goal_preds = {p for p, _ in base.goal_pos} | {p for p, _ in base.goal_neg}
-    start = base.init
+    # A first walk picks the initial state among the states reachable from the example's, so that one
+    # example yields many different problems (every reachable state is a valid initial state).
+    start = base.random_walk(base.init, rng.randint(0, int(pre_walk)), rng)[1][-1]
     state, steps, achieved = start, 0, []
     while steps < max_walk:
         choices = base.applicable(state)
@@ -90,8 +95,9 @@ def generic_draft(rng: random.Random, size: int, family_ref: str, domain_file: s
     objects = {o: t for o, t in base.objects.items() if o not in base.constants}
     typed = any(t != "object" for t in base.objects.values())
     name = f"{family.name}-walk-{size}"
-    text = problem_text(name, _domain_name(domain_file), objects, sorted(base.init_atoms), goal, typed=typed)
-    return Draft(text, "walk", size, {"walk_length": steps}, objects, sorted(base.init_atoms), goal)
+    init = base.state_atoms(start)
+    text = problem_text(name, _domain_name(domain_file), objects, init, goal, typed=typed)
+    return Draft(text, "walk", size, {"walk_length": steps}, objects, init, goal)
 
 
 @lru_cache(maxsize=None)
@@ -104,7 +110,7 @@ def make_draft(spec: DrawSpec) -> Draft:
     rng = random.Random(f"{spec.seed}/{family.name}/{spec.index}")
     gen = family.generator_fn()
     if gen is None:
-        return generic_draft(rng, spec.size, spec.family, spec.domain_file, spec.max_walk)
+        return generic_draft(rng, spec.size, spec.family, spec.domain_file, spec.max_walk, spec.pre_walk)
     return gen(rng, spec.size, spec.task_type, family)
 
 

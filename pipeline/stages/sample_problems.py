@@ -231,6 +231,7 @@ class FamilySampler:
             optimal_mode=self.optimal_mode, optimal_timeout=float(s.optimal_timeout),
             fallback_mode=s.fallback_mode, fallback_timeout=float(s.fallback_timeout),
             memory_mb=int(self.ctx.cfg.planner.memory_mb), max_walk=int(s.generic.max_walk),
+            pre_walk=int(s.generic.pre_walk),
         )  # fmt: skip
         self.index += 1
         return spec
