@@ -101,9 +101,11 @@ def test_make_demos_for_a_folder_without_generator(logistics_reference):
     # The fixture folder has only a domain, a description and one example: random-walk goals.
     demos = make_demos(str(LOGISTICS), 3, seed=0, timeout=10)
     assert len(demos) == 3
+    example = parse_task(logistics_reference, (LOGISTICS / "problems").glob("*.pddl").__next__().read_text())
     for d in demos:
         assert d.actions and len(d.states) == len(d.actions) + 1
-        task = parse_task(logistics_reference, (LOGISTICS / "problems").glob("*.pddl").__next__().read_text())
-        assert d.states[0] == task.strips.init_atoms
-        states = simulate(task.strips, [f"({n} {' '.join(a)})" for n, a in d.actions])
-        assert [frozenset(task.strips.state_atoms(s)) for s in states] == d.states
+        # The generic sampler starts from a state reached from the example's; replay from there.
+        objects = {o: t for o, t in example.strips.objects.items() if o not in example.strips.constants}
+        strips = example.strips.instance(objects, sorted(d.states[0]), [])
+        states = simulate(strips, [f"({n} {' '.join(a)})" for n, a in d.actions])
+        assert [frozenset(strips.state_atoms(s)) for s in states] == d.states
