@@ -19,7 +19,6 @@ fail on it.
 
 from __future__ import annotations
 
-import re
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -29,15 +28,10 @@ from typing import Sequence
 from pipeline.errors import PipelineError
 from pipeline.pddl import PlanningTask, domain_task, parse_task, validate_actions
 from pipeline.pddl.ground import StripsTask
-from pipeline.pddl.parse import strip_comments
+from pipeline.pddl.parse import domain_name_of
 from pipeline.pddl.write import problem_text
 
 MAX_FAILURES = 10
-
-
-def _domain_name(text: str) -> str:
-    m = re.search(r"\(\s*domain\s+([^\s()]+)", strip_comments(text), re.IGNORECASE)
-    return m.group(1).lower() if m else "domain"
 
 
 @dataclass
@@ -74,7 +68,7 @@ def candidate_task(cand: StripsTask, cand_text: str, ref: StripsTask) -> Plannin
         raise ValueError(f"goal atom ({p}{''.join(' ' + a for a in args)}): the candidate has no predicate {p}/{len(args)}")
     init = sorted(a for a in ref.init_atoms if known(a))
     strips = cand.instance(objects, init, list(ref.goal_pos), list(ref.goal_neg))
-    text = problem_text("candidate-problem", _domain_name(cand_text), objects, init, list(ref.goal_pos), list(ref.goal_neg), typed)
+    text = problem_text("candidate-problem", domain_name_of(cand_text), objects, init, list(ref.goal_pos), list(ref.goal_neg), typed)
     return PlanningTask(cand_text, text, "<candidate>", "<candidate problem>", None, strips)
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from support.paths import BLOCKSWORLD
+from support.paths import BLOCKSWORLD, depot_folder
 from pipeline.errors import StageFailed
 from pipeline.pddl import domain_task, load_task
 from support.pipeline_run import run_stage
@@ -126,16 +126,7 @@ def test_learn_on_typed_logistics_through_the_generic_sampler(tmp_path):
 @pytest.mark.slow
 def test_learn_on_an_untyped_domain_someone_else_wrote(tmp_path):
     """unified-planning's depot benchmark (untyped, type predicates): auto picks classic SAM."""  # noqa: D401
-    import shutil
-
-    import unified_planning
-
-    src = Path(unified_planning.__file__).parent / "test" / "pddl" / "depot"
-    folder = tmp_path / "depot"
-    (folder / "problems").mkdir(parents=True)
-    shutil.copy(src / "domain.pddl", folder / "domain.pddl")
-    shutil.copy(src / "problem.pddl", folder / "problems" / "p1.pddl")
-    (folder / "description.md").write_text("Depot: trucks and hoists move crates.\n")
+    folder = depot_folder(tmp_path)
     m = run_stage(tmp_path, "stage=gen_domains", "run=g", f"families=[{folder}]", "gen_domains.source=learn",
                   "gen_domains.demos=80", "gen_domains.quality.problems=100")  # fmt: skip
     fam = m["summary"]["families"]["depot"]

@@ -6,9 +6,8 @@ import shutil
 from pathlib import Path
 
 import pytest
-import unified_planning
 
-from support.paths import REPO
+from support.paths import REPO, depot_folder
 from pipeline.errors import ConfigError
 from pipeline.pddl import load_task, validate_actions
 from support.pipeline_run import run_stage
@@ -103,19 +102,8 @@ def test_unseen_family_is_eval_only_with_uniform_bins(tmp_path):
     assert {r["split"] for r in problems(tmp_path)} == {"eval"}
 
 
-def _user_folder(tmp_path: Path) -> Path:
-    """A folder with only domain.pddl, description.md and one example: unified-planning's depot benchmark."""
-    src = Path(unified_planning.__file__).parent / "test" / "pddl" / "depot"
-    folder = tmp_path / "depot"
-    (folder / "problems").mkdir(parents=True)
-    shutil.copy(src / "domain.pddl", folder / "domain.pddl")
-    shutil.copy(src / "problem.pddl", folder / "problems" / "p1.pddl")
-    (folder / "description.md").write_text("Depot: trucks and hoists move crates between depots.\n")
-    return folder
-
-
 def test_a_folder_someone_else_wrote_by_path(tmp_path):
-    folder = _user_folder(tmp_path)
+    folder = depot_folder(tmp_path)
     m = run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder}]", "sample.n=8",
                   "sample.bins=[0,4,8,inf]", "sample.train_ratio=[1,1,1]", "sample.generic.goal_atoms.max=4",
                   "sample.max_draws_per_problem=4")  # fmt: skip
@@ -130,14 +118,14 @@ def test_a_folder_someone_else_wrote_by_path(tmp_path):
 
 
 def test_missing_example_problem_is_a_clear_error(tmp_path):
-    folder = _user_folder(tmp_path)
+    folder = depot_folder(tmp_path)
     shutil.rmtree(folder / "problems")
     with pytest.raises(ConfigError, match=r"problems/\*\.pddl"):
         run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder}]")
 
 
 def test_example_that_does_not_parse_is_a_clear_error(tmp_path):
-    folder = _user_folder(tmp_path)
+    folder = depot_folder(tmp_path)
     p = folder / "problems" / "p1.pddl"
     p.write_text(p.read_text().replace("(:init", "(:init (", 1))
     with pytest.raises(ConfigError, match=r"p1\.pddl:\d+:\d+"):

@@ -18,3 +18,18 @@ BW_HARD = REPO / "domains" / "bw_hard"
 BW_ALIGN = REPO / "domains" / "bw_align"
 LOGISTICS = FIXTURES / "logistics_typed"
 KEYS = FIXTURES / "keys_neg"
+
+
+def depot_folder(tmp_path: Path) -> Path:
+    """A family folder with only domain.pddl, description.md and one example: unified-planning's depot benchmark."""
+    import shutil
+
+    import unified_planning
+
+    src = Path(unified_planning.__file__).parent / "test" / "pddl" / "depot"
+    folder = tmp_path / "depot"
+    (folder / "problems").mkdir(parents=True)
+    shutil.copy(src / "domain.pddl", folder / "domain.pddl")
+    shutil.copy(src / "problem.pddl", folder / "problems" / "p1.pddl")
+    (folder / "description.md").write_text("Depot: trucks and hoists move crates between depots.\n")
+    return folder
