@@ -5,6 +5,7 @@ defaults:
   - gen_domains: default
   - sample: default
   - solve: default
+  - cot: default
   - _self_
   - optional experiment: null
 
@@ -15,6 +16,8 @@ families: [blocksworld]  # task families: a folder name under domains/ or a path
 force: false           # redo work a rerun would otherwise skip
 workers: 2             # worker processes for parallel stages
 plugins: []            # extra modules to import before the stage is looked up (they may register stages)
+model:
+  path: null           # the base model: a local folder (a hub id where online); null with train=tiny builds the tiny model
 stages: null           # stage=all runs these, in order (null: every registered stage, in chain order)
 
 hydra:

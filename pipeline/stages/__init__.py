@@ -22,6 +22,7 @@ STAGE_MODULES: list[str] = [
     "pipeline.stages.gen_domains",
     "pipeline.stages.sample_problems",
     "pipeline.stages.solve",
+    "pipeline.stages.make_cot",
 ]
 
 _REGISTRY: dict[str, type["Stage"]] = {}

@@ -1,0 +1,110 @@
+"""The dataset card: counts per family, bin and style, token-length statistics and sample records.
+
+Token lengths use the target model's tokenizer when one is given
+(``cot.tokenizer`` or ``model.path``); otherwise a stated fallback: regex
+word and punctuation pieces, a rough stand-in for subword tokens.
+"""
+
+from __future__ import annotations
+
+import re
+import statistics
+from collections import Counter
+
+_PIECES = re.compile(r"\w+|[^\w\s]")
+FALLBACK = "fallback: regex word/punctuation pieces (no tokenizer given)"
+
+
+def token_counter(path: str | None):
+    """(name, function from a chat to its token count)."""
+    if path:
+        from transformers import AutoTokenizer
+
+        tok = AutoTokenizer.from_pretrained(path)
+
+        def count(messages: list[dict]) -> int:
+            if tok.chat_template:
+                return len(tok.apply_chat_template(messages, tokenize=True))
+            return len(tok("\n".join(m["content"] for m in messages))["input_ids"])
+
+        return str(path), count
+    return FALLBACK, lambda messages: sum(
+        len(_PIECES.findall(m["content"])) for m in messages
+    )
+
+
+def _describe(values: list[int]) -> dict:
+    if not values:
+        return {"n": 0}
+    ordered = sorted(values)
+    return {
+        "n": len(values),
+        "mean": round(statistics.fmean(values), 1),
+        "median": statistics.median(values),
+        "p95": ordered[min(len(ordered) - 1, int(0.95 * len(ordered)))],
+        "max": ordered[-1],
+    }
+
+
+def stats(sft: list[dict], preference: list[dict], tokenizer: str | None) -> dict:
+    name, count = token_counter(tokenizer)
+    lengths = [count(r["messages"]) for r in sft]
+    return {
+        "counts": {
+            "sft": dict(Counter(r["split"] for r in sft)),
+            "preference": dict(Counter(r["split"] for r in preference)),
+        },
+        "by_family": dict(Counter(r["family"] for r in sft)),
+        "by_bin": dict(Counter(r["length_bin"] for r in sft)),
+        "by_style": dict(Counter(r["style"] for r in sft)),
+        "by_plan_kind": dict(Counter(r["plan_kind"] for r in sft)),
+        "rejected_kinds": dict(Counter(r["rejected_kind"] for r in preference)),
+        "tokens": {"tokenizer": name, **_describe(lengths)},
+    }
+
+
+def _table(title: str, counts: dict) -> str:
+    rows = "".join(f"| {k} | {v} |\n" for k, v in sorted(counts.items()))
+    return f"| {title} | records |\n| --- | --- |\n{rows}"
+
+
+def card_text(
+    run: str, st: dict, sft: list[dict], preference: list[dict], samples: int
+) -> str:
+    tok = st["tokens"]
+    parts = [
+        f"# make_cot datasets (run `{run}`)\n",
+        (
+            "Chain-of-thought records for supervised fine-tuning (`sft/`, TRL `messages` shape) and preference "
+            "pairs (`preference/`, TRL `prompt`/`chosen`/`rejected` shape). Every record's final plan was replayed "
+            "by the pipeline's validator; the train/eval split is sample_problems'.\n"
+        ),
+        "## Counts\n",
+        f"SFT: {st['counts']['sft']}; preference pairs: {st['counts']['preference']}.\n",
+        _table("family", st["by_family"]),
+        _table("plan-length bin", st["by_bin"]),
+        _table("style", st["by_style"]),
+        _table("plan kind", st["by_plan_kind"]),
+        _table("rejected answer", st["rejected_kinds"]),
+        "## Token lengths (whole chat)\n",
+        f"Tokenizer: {tok['tokenizer']}.\n",
+        "| n | mean | median | p95 | max |\n| --- | --- | --- | --- | --- |\n"
+        + (
+            f"| {tok['n']} | {tok['mean']} | {tok['median']} | {tok['p95']} | {tok['max']} |\n"
+            if tok["n"]
+            else "| 0 | | | | |\n"
+        ),
+        "## Sample records\n",
+    ]
+    for r in sft[:samples]:
+        parts.append(
+            f"### SFT: {r['problem_id']} ({r['style']}, {r['plan_kind']} plan)\n"
+        )
+        for m in r["messages"]:
+            parts.append(f"**{m['role']}**\n\n```\n{m['content']}\n```\n")
+    for r in preference[:samples]:
+        parts.append(
+            f"### Preference: {r['problem_id']} (rejected: {r['rejected_kind']})\n"
+        )
+        parts.append(f"**rejected**\n\n```\n{r['rejected'][0]['content']}\n```\n")
+    return "\n".join(parts)

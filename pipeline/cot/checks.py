@@ -1,0 +1,113 @@
+"""What can be checked mechanically in a chain of thought written by someone else (an LLM).
+
+- ``actions_in_order``: the ground-truth plan's actions are mentioned in the
+  reasoning, in plan order (as ``(name a b)``, ``name(a, b)`` or ``name a b``);
+- ``false_precondition_claims``: in the part of the text about step k (from the
+  mention of action k to that of action k+1), a sentence that says an atom
+  holds (``holds``, ``is true``, ``satisfied``, ``✓`` ..., with no negation word)
+  while that atom is false both before and after step k. Both states are
+  allowed because a step's paragraph speaks of its preconditions and of its
+  effects. The check is conservative: an unclear sentence is not flagged, a
+  flagged one is a real contradiction of the simulator;
+- ``final_plan_mismatch``: when the text states a plan in ``<FINAL>`` tags, it
+  must be the ground truth.
+"""
+
+from __future__ import annotations
+
+import re
+
+from pipeline.pddl.ground import StripsTask
+from pipeline.pddl.plan_text import extract_final, parse_plan
+from pipeline.pddl.validate import simulate
+
+_ATOM = re.compile(r"\(\s*([a-z][\w\-]*)((?:\s+[\w\-]+)*)\s*\)")
+_TRUE = re.compile(
+    r"\b(holds?|is true|are true|is satisfied|are satisfied|satisfied|is met|are met)\b|✓|✔"
+)
+_NEGATION = re.compile(r"\b(not|no|never|false|unmet|fails?|failed|lacks?|missing|isn't|aren't|doesn't|"
+                       r"don't|cannot|can't|without|unless|if|would|could|instead)\b|n't")  # fmt: skip
+_SENTENCE = re.compile(r"[^.!?\n;]+")
+
+
+def _action_regex(action: str) -> re.Pattern:
+    name, *args = action.strip().strip("()").lower().split()
+    n, a = re.escape(name), [re.escape(x) for x in args]
+    paren = r"\(\s*" + n + "".join(r"\s+" + x for x in a) + r"\s*\)"
+    call = n + r"\s*\(\s*" + r"\s*,\s*".join(a) + r"\s*\)"
+    bare = r"(?<![\w\-])" + n + "".join(r"\s+" + x for x in a) + r"(?![\w\-])"
+    return re.compile(f"{paren}|{call}|{bare}")
+
+
+def action_positions(text: str, plan: list[str]) -> list[int] | None:
+    """Start offsets of the plan's actions mentioned in order in ``text``; None if one is missing."""
+    low = text.lower()
+    positions, cursor = [], 0
+    for action in plan:
+        m = _action_regex(action).search(low, cursor)
+        if m is None:
+            return None
+        positions.append(m.start())
+        cursor = m.end()
+    return positions
+
+
+_STEP_HEADER = re.compile(r"^[\s#*>\-]*step\s*(\d+)\b", re.IGNORECASE | re.MULTILINE)
+
+
+def step_sections(text: str, plan: list[str]) -> list[int] | None:
+    """Start offsets of lines headed "Step 1", "Step 2", ... "Step n" (in order), or None when not all are there.
+
+    Step headers mark where a step's paragraph starts more reliably than the
+    first mention of its action, which often comes earlier ("this sets up step 3").
+    """
+    starts, want = [], 1
+    for m in _STEP_HEADER.finditer(text):
+        if int(m.group(1)) == want:
+            starts.append(m.start())
+            want += 1
+    return starts if len(starts) == len(plan) else None
+
+
+def false_precondition_claims(
+    task: StripsTask, plan: list[str], text: str, positions: list[int]
+) -> list[str]:
+    states = simulate(task, plan)
+    low = text.lower()
+    problems = []
+    bounds = positions + [len(low)]
+    for k, action in enumerate(plan):
+        segment = low[bounds[k] : bounds[k + 1]]
+        for sentence in _SENTENCE.findall(segment):
+            if not _TRUE.search(sentence) or _NEGATION.search(sentence):
+                continue
+            for m in _ATOM.finditer(sentence):
+                name, args = m.group(1), tuple(m.group(2).split())
+                if task.predicates.get(name) != len(args):
+                    continue  # an action mention or not an atom of this domain
+                atom = (name, args)
+                if not task.holds(states[k], atom) and not task.holds(
+                    states[k + 1], atom
+                ):
+                    problems.append(f"step {k + 1} {action}: says {m.group(0)} holds, but it is false "
+                                    "before and after the step")  # fmt: skip
+    return problems
+
+
+def check_reasoning(task: StripsTask, plan: list[str], text: str) -> list[str]:
+    """Every mechanical problem with a CoT for ``plan`` (empty when it passes)."""
+    final = extract_final(text)
+    if final is not None:
+        stated = [s.text for s in parse_plan(final)]
+        if stated != [a.lower() for a in plan]:
+            return [(f"final plan mismatch: the text's <FINAL> plan has {len(stated)} steps and differs from "
+                    f"the ground truth ({len(plan)} steps)")]  # fmt: skip
+        text = text[: text.lower().rfind("<final>")]
+    positions = action_positions(text, plan)
+    if positions is None:
+        return [
+            "actions out of order: the reasoning does not mention the plan's actions in plan order"
+        ]
+    return false_precondition_claims(
+        task, plan, text, step_sections(text, plan) or positions
+    )

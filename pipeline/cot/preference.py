@@ -1,0 +1,84 @@
+"""Rejected answers for preference pairs, each checked to be worse than the chosen one by the validator.
+
+- ``corrupt``: the chosen answer with one step replaced, in its paragraph and
+  in the final plan, by an action whose preconditions do not hold there;
+- ``longer``: a verified answer for a longer valid plan of the same problem;
+- ``short``: the chosen answer cut before step m, with the plan prefix as the
+  final plan (it does not reach the goal).
+"""
+
+from __future__ import annotations
+
+import random
+
+from pipeline.cot.checks import action_positions, step_sections
+from pipeline.cot.template import assemble
+from pipeline.pddl.ground import StripsTask
+from pipeline.pddl.plan_text import extract_final
+from pipeline.pddl.validate import simulate, validate_plan_text
+
+KINDS = ("corrupt", "longer", "short")
+
+
+def _reasoning(answer: str) -> str:
+    cut = answer.lower().rfind("<final>")
+    return answer[:cut].rstrip() if cut >= 0 else answer
+
+
+def _bounds(reasoning: str, plan: list[str]) -> list[int] | None:
+    return step_sections(reasoning, plan) or action_positions(reasoning, plan)
+
+
+def corrupt(
+    task: StripsTask, plan: list[str], answer: str, rng: random.Random
+) -> tuple[str, dict] | None:
+    if not plan:
+        return None
+    reasoning = _reasoning(answer)
+    bounds = _bounds(reasoning, plan)
+    if bounds is None:
+        return None
+    states = simulate(task, plan)
+    k = rng.randrange(len(plan))
+    chosen = task.instantiate(*_split(plan[k]))
+    bad = [a for a in task.ground_actions() if not a.applicable(states[k])]
+    same = [a for a in bad if a.name == chosen.name]
+    if not (same or bad):
+        return None
+    wrong = rng.choice(same or bad).text
+    end = bounds[k + 1] if k + 1 < len(bounds) else len(reasoning)
+    text = (
+        reasoning[: bounds[k]]
+        + reasoning[bounds[k] : end].replace(plan[k], wrong)
+        + reasoning[end:]
+    )
+    new_plan = plan[:k] + [wrong] + plan[k + 1 :]
+    return assemble(text, new_plan), {"step": k, "action": wrong}
+
+
+def short(
+    task: StripsTask, plan: list[str], answer: str, rng: random.Random
+) -> tuple[str, dict] | None:
+    if not plan:
+        return None
+    reasoning = _reasoning(answer)
+    bounds = _bounds(reasoning, plan)
+    if bounds is None:
+        return None
+    m = rng.randrange(1, len(plan)) if len(plan) > 1 else 0
+    return assemble(reasoning[: bounds[m]], plan[:m]), {"steps_kept": m}
+
+
+def _split(action: str) -> tuple[str, list[str]]:
+    name, *args = action.strip("()").split()
+    return name, args
+
+
+def is_worse(task: StripsTask, kind: str, answer: str, chosen_length: int) -> bool:
+    """The validator's word that a rejected answer is worse: invalid, short of the goal, or longer."""
+    verdict = validate_plan_text(task, extract_final(answer) or "")
+    if kind == "corrupt":
+        return not verdict.valid
+    if kind == "short":
+        return not verdict.success
+    return verdict.success and verdict.plan_length > chosen_length
