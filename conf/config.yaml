@@ -6,6 +6,7 @@ defaults:
   - sample: default
   - solve: default
   - cot: default
+  - eval: default
   - _self_
   - optional experiment: null
 

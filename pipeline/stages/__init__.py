@@ -23,6 +23,7 @@ STAGE_MODULES: list[str] = [
     "pipeline.stages.sample_problems",
     "pipeline.stages.solve",
     "pipeline.stages.make_cot",
+    "pipeline.stages.evaluate",
 ]
 
 _REGISTRY: dict[str, type["Stage"]] = {}

@@ -1,0 +1,19 @@
+# evaluate: the models plan held-out problems; the validator scores every answer.
+models: [sft]          # rows to compare: sft | dpo | cpo (that stage's model), base (model.path, or the tiny base sft built),
+                       # planner (the symbolic planner: the upper reference), llm (the run's llm config as it is: an
+                       # endpoint with llm=openai, recorded answers with llm=replay), or a local model folder path
+baselines: [plain]     # per model row: plain | prompt_cot (a think-step-by-step instruction added) |
+                       # majority (vote over k sampled answers) | pass_k (success when any of k samples succeeds)
+k: 5                   # samples for majority and pass_k
+sample_temperature: 0.7  # temperature of those samples (plain and prompt_cot are greedy)
+prompt_cot_instruction: "Think step by step: track the state after every action and check each action's preconditions before you give the final plan."
+max_new_tokens: 16384  # the paper's generation limit for real models
+backend: transformers  # how model folders run: transformers (CPU or GPU) | vllm (GPU, the vllm extra)
+device: auto           # transformers: auto | cpu | cuda | cuda:N
+dtype: auto
+batch_size: 8          # chats per generate() call
+chunk: 32              # problems per call to a model (answers are stored after each, so an interrupted run resumes)
+planner_mode: ${planner.mode}   # the planner row's search
+planner_timeout: 30
+limit: null            # at most this many problems per family (null: all of the evaluation set)
+seed: 0

@@ -1,0 +1,149 @@
+"""evaluate: model rows and the planner row on the held-out problems, scored by the validator."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import pytest
+from support.pipeline_run import run_stage
+
+from pipeline.errors import LLMError, MissingUpstreamError
+from pipeline.pddl import load_task
+
+FAMILIES = "families=[bw_classic,prepare_experiment]"
+
+
+@pytest.fixture(scope="module")
+def sampled(tmp_path_factory):
+    out = tmp_path_factory.mktemp("eval")
+    run_stage(out, "stage=sample_problems", "run=t", FAMILIES, "sample.n=10")
+    problems = [
+        json.loads(x)
+        for x in (out / "t" / "sample_problems" / "problems.jsonl")
+        .read_text()
+        .splitlines()
+    ]
+    return out, problems
+
+
+def _results(out: Path) -> list[dict]:
+    return [
+        json.loads(x)
+        for x in (out / "t" / "evaluate" / "results.jsonl").read_text().splitlines()
+    ]
+
+
+def _eval_set(problems: list[dict]) -> list[dict]:
+    return [
+        p for p in problems if p["family_split"] == "unseen" or p["split"] == "eval"
+    ]
+
+
+def test_the_planner_row_succeeds_on_every_problem_it_solves(sampled):
+    out, problems = sampled
+    manifest = run_stage(
+        out, "stage=evaluate", "run=t", FAMILIES, "eval.models=[planner]"
+    )
+    results = _results(out)
+    assert {r["problem_id"] for r in results} == {p["id"] for p in _eval_set(problems)}
+    solved = [r for r in results if r["finish_reason"] == "solved"]
+    assert solved and all(r["success"] for r in solved)
+    summary = json.loads((out / "t" / "evaluate" / "summary.json").read_text())
+    assert summary["families"] == {"bw_classic": "seen", "prepare_experiment": "unseen"}
+    assert summary["models"]["planner"]["overall"]["success_rate"] == len(solved) / len(
+        results
+    )
+    assert manifest["summary"]["models"]["planner"]["n"] == len(results)
+
+
+def test_model_answers_are_scored_by_the_validator(sampled, tmp_path):
+    out, problems = sampled
+    target = next(p for p in _eval_set(problems) if p["family"] == "bw_classic")
+    right = "<FINAL>\n" + "\n".join(target["reference_plan"]) + "\n</FINAL>"
+    goal = " ".join(target["goal"])
+    replay = tmp_path / "answers.jsonl"
+    replay.write_text("".join(json.dumps(x) + "\n" for x in [
+        {"match": f"Goal State: {goal}\n", "answer": "Thinking...\n" + right},
+        {"match": "", "answer": "I am not sure. <FINAL>\n(teleport everything)\n</FINAL>"},
+    ]))  # fmt: skip
+    args = ["stage=evaluate", "run=t", FAMILIES, "eval.models=[llm]", f"llm.replay_file={replay}",
+            "eval.baselines=[plain,prompt_cot,pass_k]", "eval.k=2"]  # fmt: skip
+    run_stage(out, *args, "force=true")
+    results = _results(out)
+    plain = {r["problem_id"]: r for r in results if r["model"] == "replay"}
+    assert plain[target["id"]]["success"] and plain[target["id"]]["tokens"] > 0
+    others = [r for pid, r in plain.items() if pid != target["id"]]
+    assert others and not any(r["success"] for r in others)
+    assert all("unknown action" in r["reason"] for r in others)
+    assert {r["model"] for r in results} == {
+        "replay",
+        "replay+prompt_cot",
+        "replay+pass@2",
+    }
+    assert sum(1 for r in results if r["model"] == "replay+pass@2") == 2 * len(plain)
+    summary = json.loads((out / "t" / "evaluate" / "summary.json").read_text())
+    assert summary["models"]["replay"]["overall"]["success_rate"] == pytest.approx(
+        1 / len(plain), abs=1e-4
+    )
+    fam = summary["models"]["replay"]["by_family"]["bw_classic"]
+    n_bw = sum(1 for p in _eval_set(problems) if p["family"] == "bw_classic")
+    assert fam["n"] == n_bw and fam["success_rate"] == pytest.approx(1 / n_bw, abs=1e-4)
+    # a rerun resumes from the stored answers: the replay file is not read again
+    replay.unlink()
+    run_stage(out, *args)
+    assert _results(out) == results
+
+
+def test_a_tiny_model_folder_answers_and_is_scored(sampled, tmp_path):
+    from pipeline.models.tiny import build_tiny_model
+
+    out, _problems = sampled
+    model = build_tiny_model(
+        tmp_path / "tiny",
+        ["(pick-up a) <FINAL> </FINAL> (on a b)"],
+        vocab_size=300,
+        init_std=0.2,
+    )
+    run_stage(out, "stage=evaluate", "run=t", FAMILIES, f"eval.models=[{model}]", "eval.max_new_tokens=8",
+              "eval.limit=2", "force=true")  # fmt: skip
+    results = _results(out)
+    assert len(results) == 3 and all(
+        r["model"] == "tiny" and r["model_kind"] == "path" for r in results
+    )
+    assert all(
+        0 < r["tokens"] <= 8 and r["reason"] for r in results
+    )  # gibberish fails, with a reason
+
+
+def test_an_unreachable_endpoint_fails_fast(sampled):
+    out, _ = sampled
+    t0 = time.monotonic()
+    with pytest.raises(LLMError, match="cannot reach|refused|connect"):
+        run_stage(out, "stage=evaluate", "run=t", FAMILIES, "eval.models=[llm]", "llm=openai", "llm.model=m",
+                  "llm.base_url=http://127.0.0.1:9/v1", "eval.limit=1", "force=true")  # fmt: skip
+    assert time.monotonic() - t0 < 20
+
+
+def test_a_trained_row_without_its_stage_names_it(sampled):
+    out, _ = sampled
+    with pytest.raises(MissingUpstreamError, match="stage=dpo"):
+        run_stage(out, "stage=evaluate", "run=t", FAMILIES, "eval.models=[dpo]")
+
+
+def test_the_prompt_is_the_papers_evaluation_prompt(sampled, tmp_path):
+    out, problems = sampled
+    replay = tmp_path / "answers.jsonl"
+    replay.write_text(json.dumps({"match": "### General request###\n\nYour task is to predict a set of actions",
+                                  "answer": "<FINAL></FINAL>"}) + "\n")  # fmt: skip
+    run_stage(out, "stage=evaluate", "run=t", FAMILIES, "eval.models=[llm]", f"llm.replay_file={replay}",
+              "eval.limit=1", "force=true")  # fmt: skip
+    results = _results(out)
+    assert results and all(r["reason"].startswith("empty plan") for r in results)
+    p = next(p for p in problems if p["id"] == results[0]["problem_id"])
+    task = load_task(
+        out / "t" / "sample_problems" / p["domain_file"],
+        out / "t" / "sample_problems" / p["problem_file"],
+    )
+    assert not task.strips.is_goal(task.strips.init)
