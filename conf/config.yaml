@@ -7,6 +7,7 @@ defaults:
   - solve: default
   - cot: default
   - eval: default
+  - report: default
   - _self_
   - optional experiment: null
 

@@ -24,6 +24,7 @@ STAGE_MODULES: list[str] = [
     "pipeline.stages.solve",
     "pipeline.stages.make_cot",
     "pipeline.stages.evaluate",
+    "pipeline.stages.report",
 ]
 
 _REGISTRY: dict[str, type["Stage"]] = {}

@@ -1,0 +1,158 @@
+"""The report's tables, built as neutral blocks from evaluate's summary.
+
+Every value is taken as evaluate computed it (the validator's verdicts,
+aggregated there); this module only chooses rows, columns and rounding.
+"""
+
+from __future__ import annotations
+
+from pipeline.report import published
+from pipeline.report.document import MISSING, Block, GroupLabel, Heading, Row, Table, Text, fmt
+from pipeline.report.inputs import ReportInputs, order_families
+
+PUBLISHED_LABEL = "published figures (paper Table 1), not measured here"
+
+
+def family_label(family: str) -> str:
+    return published.DISPLAY_NAMES.get(family, family)
+
+
+def _group(m: dict, part: str, key: str) -> dict:
+    return (m.get(part) or {}).get(key) or {}
+
+
+def overall_table(inputs: ReportInputs, digits: int) -> Table:
+    header = ["model", "kind", "baseline", "n", "success rate", "progress score", "valid rate", "mean tokens"]
+    rows = []
+    for name, m in inputs.models.items():
+        o = m["overall"]
+        rows.append(Row([name, str(m.get("kind", MISSING)), str(m.get("baseline", MISSING)), fmt(o.get("n"), 0),
+                         fmt(o.get("success_rate"), digits), fmt(o.get("progress_score"), digits),
+                         fmt(o.get("valid_rate"), digits), fmt(o.get("mean_tokens"), 1)]))  # fmt: skip
+    return Table(header, rows)
+
+
+def _split_groups(families: dict[str, str]) -> list[tuple[str, int]]:
+    groups: list[tuple[str, int]] = []
+    for split in families.values():
+        label = split if split in ("seen", "unseen") else "other"
+        if groups and groups[-1][0] == label:
+            groups[-1] = (label, groups[-1][1] + 1)
+        else:
+            groups.append((label, 1))
+    return groups
+
+
+def table1(inputs: ReportInputs, digits: int, with_published: bool) -> Table:
+    """Shaped like the paper's Table 1: success per family (seen, then unseen), then overall success and progress."""
+    families = dict(inputs.families)
+    if with_published:  # the paper's families get columns even when this run has no problems of theirs
+        for fam, split in published.SPLITS.items():
+            families.setdefault(fam, split)
+        families = order_families(families)
+    header = ["model"] + [family_label(f) for f in families] + ["success rate", "progress score"]
+    groups = [("", 1)] + _split_groups(families) + [("overall", 2)]
+    rows: list[Row | GroupLabel] = []
+    for name, m in inputs.models.items():
+        cells = [fmt(_group(m, "by_family", f).get("success_rate"), digits) for f in families]
+        o = m["overall"]
+        rows.append(Row([name, *cells, fmt(o.get("success_rate"), digits), fmt(o.get("progress_score"), digits)]))
+    note = ""
+    if with_published:
+        rows.append(GroupLabel(PUBLISHED_LABEL))
+        for model, p in published.table1().items():
+            cells = [fmt(p["by_family"].get(f), 2) for f in families]
+            rows.append(Row([published.display_label(model), *cells, fmt(p["success_rate"], 2),
+                             fmt(p["progress_score"], 2)]))  # fmt: skip
+        note = (f"Rows marked [paper] are {PUBLISHED_LABEL}: {published.SOURCE}, measured by the paper's "
+                "authors with their models and problem sets.")  # fmt: skip
+    return Table(header, rows, groups=groups, note=note)
+
+
+def per_family_table(inputs: ReportInputs, metric: str, digits: int) -> Table:
+    """One metric per family and overall (the paper's B.4 tables: progress score, tokens)."""
+    families = inputs.families
+    header = ["model"] + [family_label(f) for f in families] + ["overall"]
+    groups = [("", 1)] + _split_groups(families) + [("", 1)]
+    rows = []
+    for name, m in inputs.models.items():
+        cells = [fmt(_group(m, "by_family", f).get(metric), digits) for f in families]
+        rows.append(Row([name, *cells, fmt(m["overall"].get(metric), digits)]))
+    return Table(header, rows, groups=groups)
+
+
+def bin_table(inputs: ReportInputs, digits: int) -> Table:
+    """Success per optimal-plan-length bin; n beside each rate, since bins hold very different counts."""
+    rows = []
+    for name, m in inputs.models.items():
+        cells = []
+        for b in inputs.bins:
+            g = _group(m, "by_bin", b)
+            if not g.get("n"):
+                cells.append(MISSING)
+            else:
+                cells.append(f"{fmt(g.get('success_rate'), digits)} (n={g['n']})")
+        rows.append(Row([name, *cells]))
+    return Table(
+        ["model"] + list(inputs.bins), rows, note="Bins are optimal plan lengths; – marks a bin without problems."
+    )
+
+
+def split_table(inputs: ReportInputs, digits: int) -> Table:
+    header = ["model"]
+    for split in ("seen", "unseen"):
+        header += [f"{split} n", f"{split} success rate", f"{split} progress score"]
+    rows = []
+    for name, m in inputs.models.items():
+        cells = [name]
+        for split in ("seen", "unseen"):
+            g = _group(m, "by_split", split)
+            cells += [fmt(g.get("n"), 0), fmt(g.get("success_rate"), digits), fmt(g.get("progress_score"), digits)]
+        rows.append(Row(cells))
+    return Table(header, rows)
+
+
+def quality_blocks(inputs: ReportInputs, digits: int) -> list[Block]:
+    if not inputs.quality:
+        if inputs.domain_source is None:
+            return [Text("gen_domains has not run for this run: no domain quality to show.")]
+        return [Text(f"gen_domains ran with source={inputs.domain_source} and measured no domain quality "
+                     "(quality is measured for generated or learned domains that have a reference domain).")]  # fmt: skip
+    header = ["family", "source", "status", "soundness", "completeness", "problems"]
+    rows = []
+    for fam, result in inputs.quality.items():
+        q = result["quality"]
+        rows.append(Row([fam, str(result.get("source", MISSING)), str(result.get("status", MISSING)),
+                         fmt(q.get("soundness"), digits), fmt(q.get("completeness"), digits),
+                         fmt(q.get("problems"), 0)]))  # fmt: skip
+    note = ("Soundness: share of problems where the reference domain accepts the generated domain's plans; "
+            "completeness: share where the generated domain accepts the reference plans.")  # fmt: skip
+    return [Table(header, rows, note=note)]
+
+
+def _counter_table(title: str, counts: dict, key: str) -> list[Block]:
+    rows = [Row([str(k), fmt(v, 0)]) for k, v in counts.items()]
+    return [Heading(title, 3), Table([key, "records"], rows)]
+
+
+def dataset_blocks(stats: dict | None, digits: int) -> list[Block]:
+    """make_cot's stats.json, showing whichever of its parts exist."""
+    if stats is None:
+        return [Text("make_cot has not run for this run (or wrote no stats.json): no dataset statistics to show.")]
+    blocks: list[Block] = []
+    counts = stats.get("counts")
+    if isinstance(counts, dict) and counts:
+        splits = list(dict.fromkeys(s for c in counts.values() if isinstance(c, dict) for s in c))
+        rows = [Row([name, *[fmt((c or {}).get(s) if isinstance(c, dict) else None, 0) for s in splits]])
+                for name, c in counts.items()]  # fmt: skip
+        blocks += [Heading("Datasets", 3), Table(["dataset", *splits], rows)]
+    for part, title, key in (("by_family", "Records per family", "family"),
+                             ("by_bin", "Records per plan-length bin", "bin"),
+                             ("by_style", "Records per chain-of-thought style", "style")):  # fmt: skip
+        if isinstance(stats.get(part), dict) and stats[part]:
+            blocks += _counter_table(title, stats[part], key)
+    tokens = stats.get("tokens")
+    if isinstance(tokens, dict) and tokens:
+        rows = [Row([str(k), fmt(v, 1) if isinstance(v, float) else str(v)]) for k, v in tokens.items()]
+        blocks += [Heading("Tokens per training answer", 3), Table(["statistic", "value"], rows)]
+    return blocks or [Text("make_cot's stats.json holds no statistics this report knows how to show.")]

@@ -1,0 +1,109 @@
+"""Reading evaluate's summary strictly, the optional inputs tolerantly; the sections they feed."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from pipeline.errors import InputFileError
+from pipeline.report.document import GroupLabel, Row, Table, fmt, table_markdown
+from pipeline.report.inputs import add_optional, order_families, read_evaluate
+from pipeline.report.results import build_results
+from pipeline.report.tables import dataset_blocks, overall_table, quality_blocks
+from report import md
+from report.helpers import make_report
+from report.synthetic import write_evaluate, write_gen_domains, write_make_cot
+
+
+def test_fmt():
+    assert fmt(0.125, 2) == "0.12" and fmt(1, 2) == "1.00" and fmt(0.0, 2) == "0.00" and fmt(12, 0) == "12"
+    assert fmt(None, 2) == fmt(math.nan, 2) == fmt(math.inf, 2) == "–"
+
+
+def test_markdown_table_escapes_and_labels_groups():
+    t = Table(["model", "x"], [Row(["a|b", "1"]), GroupLabel("published")], groups=[("", 1), ("seen", 1)])
+    text = table_markdown(t)
+    assert text.splitlines()[0] == "| model | x (seen) |"
+    assert "| a\\|b | 1 |" in text and "| *published* |  |" in text
+
+
+def test_family_order_seen_then_unseen_paper_order_first():
+    fams = {"zoo": "unseen", "reorganize_room": "unseen", "bw_hard": "seen", "mine": "seen", "bw_classic": "seen",
+            "odd": "?"}  # fmt: skip
+    assert list(order_families(fams)) == ["bw_classic", "bw_hard", "mine", "reorganize_room", "zoo", "odd"]
+
+
+def test_malformed_summary_names_the_file(tmp_path):
+    folder = write_evaluate(tmp_path)
+    (folder / "summary.json").write_text('{"models": {"sft": ')
+    with pytest.raises(InputFileError, match=r"summary\.json:1: not valid JSON"):
+        read_evaluate(folder, "demo")
+    (folder / "summary.json").write_text(json.dumps({"models": {"sft": {"kind": "stage"}}}))
+    with pytest.raises(InputFileError, match="model 'sft' has no \"overall\""):
+        read_evaluate(folder, "demo")
+    (folder / "summary.json").unlink()
+    with pytest.raises(InputFileError, match="summary.json: missing"):
+        read_evaluate(folder, "demo")
+
+
+def test_optional_inputs_absent(tmp_path):
+    folder = make_report(tmp_path)
+    text = (folder / "report.md").read_text()
+    assert "gen_domains has not run for this run" in text
+    assert "make_cot has not run for this run" in text
+
+
+def test_optional_inputs_present(tmp_path):
+    write_gen_domains(tmp_path)
+    write_make_cot(tmp_path)
+    folder = make_report(tmp_path)
+    text = (folder / "report.md").read_text()
+    quality = md.tables(text)["Domain quality (gen_domains)"]
+    assert quality == [{"family": "bw_classic", "source": "learn", "status": "ok", "soundness": "0.90",
+                        "completeness": "0.88", "problems": "100"}]  # fmt: skip
+    t = md.tables(text)
+    assert t["Datasets"] == [{"dataset": "sft", "train": "120", "eval": "12"},
+                             {"dataset": "preference", "train": "40", "eval": "4"}]  # fmt: skip
+    assert {"family": "bw_hard", "records": "62"} in t["Records per family"]
+    assert "Records per plan-length bin" not in t  # by_bin absent from these stats: left out, no crash
+    assert {"statistic": "tokenizer", "value": "tiny"} in t["Tokens per training answer"]
+
+
+def test_make_cot_stats_without_manifest_are_ignored(tmp_path):
+    write_make_cot(tmp_path)
+    (tmp_path / "demo" / "make_cot" / "manifest.json").unlink()  # an unfinished stage
+    inputs = read_evaluate(write_evaluate(tmp_path), "demo")
+    add_optional(inputs, tmp_path / "demo")
+    assert inputs.dataset is None
+
+
+def test_partial_or_odd_stats_are_tolerated():
+    blocks = dataset_blocks({"counts": {"sft": {"train": 3}, "preference": None}, "tokens": {}}, 2)
+    text = table_markdown(next(b for b in blocks if isinstance(b, Table)))
+    assert "| sft | 3 |" in text and "| preference | – |" in text
+    assert "holds no statistics" in dataset_blocks({"unknown": 1}, 2)[0].text
+
+
+def test_quality_message_when_gen_domains_measured_none(tmp_path):
+    inputs = read_evaluate(write_evaluate(tmp_path), "demo")
+    gen = tmp_path / "demo" / "gen_domains"
+    gen.mkdir()
+    (gen / "manifest.json").write_text(json.dumps({"summary": {"source": "reference", "families": {
+        "bw_classic": {"status": "ok", "source": "reference"}}}}))  # fmt: skip
+    add_optional(inputs, tmp_path / "demo")
+    assert "source=reference" in quality_blocks(inputs, 2)[0].text
+
+
+def test_integer_rates_read_as_rates(tmp_path):
+    """An aggregate of bools can arrive as int 1 or 0: still a rate (1.00, float in results.json)."""
+    folder = write_evaluate(tmp_path)
+    summary = json.loads((folder / "summary.json").read_text().replace("NaN", "null"))
+    summary["models"]["planner"]["overall"]["success_rate"] = 1
+    (folder / "summary.json").write_text(json.dumps(summary))
+    inputs = read_evaluate(folder, "demo")
+    row = next(r for r in overall_table(inputs, 2).rows if r.cells[0] == "planner")
+    assert row.cells[4] == "1.00" and row.cells[3] == "16"
+    value = build_results(inputs, False)["models"]["planner"]["success_rate"]
+    assert value == 1.0 and isinstance(value, float)

@@ -1,0 +1,150 @@
+"""report.md and results.json hold the validator's numbers: checked against an independent count of results.jsonl."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import pytest
+
+from pipeline.report import published
+from pipeline.report.tables import PUBLISHED_LABEL
+from report import md
+from report.helpers import make_report
+from report.synthetic import BINS, FAMILIES, LAYOUT, MODELS
+
+OVERALL = "Overall"
+TABLE1 = "Success per task family (shaped like the paper's Table 1)"
+BINS_H = "Success per plan-length bin"
+SPLITS_H = "Seen vs unseen families"
+PROGRESS_H = "Progress score per task family"
+
+
+def _records(folder) -> list[dict]:
+    return [json.loads(x) for x in (folder.parent / "evaluate" / "results.jsonl").read_text().splitlines()]
+
+
+def _count(recs: list[dict], model: str, **where) -> tuple[int, int, float, int, int]:
+    """(records, successes, progress sum, valid, tokens) of one model's records matching `where`, by plain counting."""
+    n = s = v = t = 0
+    p = 0.0
+    for r in recs:
+        if r["model"] != model or any(r[k] != val for k, val in where.items()):
+            continue
+        n += 1
+        s += r["success"] is True
+        v += r["valid"] is True
+        p += r["progress_score"]
+        t += r["tokens"]
+    return n, s, p, v, t
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    folder = make_report(tmp_path_factory.mktemp("numbers"))
+    return (
+        folder,
+        (folder / "report.md").read_text(),
+        json.loads((folder / "results.json").read_text()),
+        _records(folder),
+    )
+
+
+def test_overall_table_equals_independent_count(report):
+    _, text, results, recs = report
+    for model in MODELS:
+        n, s, p, v, t = _count(recs, model)
+        row = md.row(text, OVERALL, model)
+        assert row["n"] == str(n)
+        assert row["success rate"] == f"{s / n:.2f}"
+        assert row["progress score"] == f"{p / n:.2f}"
+        assert row["valid rate"] == f"{v / n:.2f}"
+        assert row["mean tokens"] == f"{t / n:.1f}"
+        entry = results["models"][model]
+        assert entry["n"] == n and entry["success_rate"] == pytest.approx(s / n)
+        assert entry["progress_score"] == pytest.approx(p / n) and entry["mean_tokens"] == pytest.approx(t / n)
+    assert md.row(text, OVERALL, "base")["success rate"] == "0.00"  # the zero-success model is shown, not dropped
+    assert md.row(text, OVERALL, "planner")["success rate"] == "1.00"
+
+
+def test_table1_per_family_success_and_missing_families(report):
+    _, text, results, recs = report
+    for model in MODELS:
+        row = md.row(text, TABLE1, model)
+        for fam, split in FAMILIES.items():
+            n, s, *_ = _count(recs, model, family=fam)
+            label = published.DISPLAY_NAMES.get(fam, fam)
+            assert row[f"{label} ({split})"] == f"{s / n:.2f}", (model, fam)
+            assert results["models"][model]["by_family"][fam]["success_rate"] == pytest.approx(s / n)
+        assert row["BW Align (seen)"] == "–"  # a paper family this run did not evaluate
+        n, s, p, *_ = _count(recs, model)
+        assert row["success rate (overall)"] == f"{s / n:.2f}" and row["progress score (overall)"] == f"{p / n:.2f}"
+
+
+def test_table1_columns_seen_before_unseen(report):
+    _, text, *_ = report
+    header = list(md.tables(text)[TABLE1][0])
+    family_cols = header[1:-2]
+    splits = [c.rsplit("(", 1)[1].rstrip(")") for c in family_cols]
+    assert splits == sorted(splits, key=["seen", "unseen"].index)
+    assert family_cols[:3] == ["BW Classic (seen)", "BW Hard (seen)", "BW Align (seen)"]
+
+
+def test_published_rows_follow_our_rows_and_are_marked(report):
+    _, text, results, _ = report
+    rows = md.tables(text)[TABLE1]
+    models = [r["model"] for r in rows]
+    marker = models.index(f"*{PUBLISHED_LABEL}*")
+    assert models[:marker] == list(MODELS)
+    assert models[marker + 1 :] == [published.display_label(m) for m in published.table1()]
+    assert md.row(text, TABLE1, "Qwen3-8B [paper]")["BW Align (seen)"] == "0.69"
+    assert "not measured here" in text
+    assert results["published"]["models"]["P2E-4B (ours)"]["by_family"]["machine_parts_assembly"] == 0.49
+
+
+def test_bins_with_counts_and_an_empty_bin(report):
+    _, text, results, recs = report
+    for model in MODELS:
+        row = md.row(text, BINS_H, model)
+        for b in BINS:
+            n, s, *_ = _count(recs, model, length_bin=b)
+            assert row[b] == (f"{s / n:.2f} (n={n})" if n else "–"), (model, b)
+        # the empty bin: evaluate wrote NaN there; results.json carries null, never NaN
+        assert results["models"][model]["by_bin"]["20-30"]["success_rate"] is None
+    assert all("20-30" not in bins for bins in LAYOUT.values())
+
+
+def test_seen_unseen_and_progress_per_family(report):
+    _, text, _, recs = report
+    for model in MODELS:
+        row = md.row(text, SPLITS_H, model)
+        for split in ("seen", "unseen"):
+            n, s, p, *_ = _count(recs, model, family_split=split)
+            assert row[f"{split} n"] == str(n)
+            assert row[f"{split} success rate"] == f"{s / n:.2f}" and row[f"{split} progress score"] == f"{p / n:.2f}"
+        prog = md.row(text, PROGRESS_H, model)
+        n, _, p, *_ = _count(recs, model, family="bw_hard")
+        assert prog["BW Hard (seen)"] == f"{p / n:.2f}"
+
+
+def test_no_nan_anywhere(report):
+    folder, *_ = report
+
+    def refuse(token):
+        raise AssertionError(f"results.json holds {token}")
+
+    json.loads((folder / "results.json").read_text(), parse_constant=refuse)
+    for name in ("report.md", "report.html"):
+        body = re.sub(r"base64,[A-Za-z0-9+/=]+", "", (folder / name).read_text())  # images are not text
+        assert not re.search(r"\b(nan|inf|-inf|none|null)\b", body, re.IGNORECASE), name
+
+
+def test_digits_and_published_off(tmp_path):
+    folder = make_report(tmp_path, digits=3, published=False, plots=False, html=False)
+    text = (folder / "report.md").read_text()
+    assert md.row(text, OVERALL, "sft")["progress score"] == "0.750"
+    assert "[paper]" not in text and PUBLISHED_LABEL not in text
+    assert "BW Align (seen)" not in md.tables(text)[TABLE1][0]  # without the paper, only our families
+    results = json.loads((folder / "results.json").read_text())
+    assert "published" not in results
+    assert not list(folder.glob("*.png")) and not (folder / "report.html").exists() and "![" not in text
