@@ -1,5 +1,7 @@
 """``python -m pipeline stage=NAME [key=value ...]``: run one stage of a run (or ``stage=all``).
 
+With no arguments at all it runs the quickstart: ``stage=all experiment=quickstart run=quickstart``.
+
 Exit status: 0 done; 1 the stage ran but failed its job; 2 bad input or
 configuration (clear message, no traceback); 3 an internal error (a bug: the
 traceback is printed and logged).
@@ -43,7 +45,12 @@ def _main(cfg: DictConfig) -> None:
         sys.exit(EXIT_INTERNAL)
 
 
+QUICKSTART = ["stage=all", "experiment=quickstart", "run=quickstart"]
+
+
 def entry() -> None:
+    if len(sys.argv) == 1:  # a bare `python -m pipeline` is the quickstart
+        sys.argv += QUICKSTART
     try:
         _main()
     except SystemExit as exc:

@@ -17,11 +17,12 @@ import logging
 import platform
 import shutil
 import time
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from importlib import metadata
 from pathlib import Path
-from typing import Any, Iterable, Iterator
+from typing import Any
 
 from omegaconf import DictConfig
 
@@ -166,7 +167,7 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
     # The manifest marks a finished stage: remove it first so a crash never leaves a stale one.
     (stage_dir / MANIFEST).unlink(missing_ok=True)
     ctx = StageContext(cfg, stage, stage_dir.parent, stage_dir, upstream, hashes)
-    started = datetime.now(timezone.utc)
+    started = datetime.now(UTC)
     t0 = time.monotonic()
     log.info("stage %s: run '%s' -> %s", stage.name, cfg.run, stage_dir)
     summary = stage.run(ctx) or {}
@@ -186,7 +187,7 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
         "summary": summary,
         "timings": {
             "started": started.isoformat(timespec="seconds"),
-            "finished": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+            "finished": datetime.now(UTC).isoformat(timespec="seconds"),
             "seconds": round(seconds, 3),
         },
         "versions": package_versions(),
@@ -218,6 +219,9 @@ def run(cfg: DictConfig) -> list[dict]:
             manifests.append(m)
             timings.append((stage.name, f"{m['timings']['seconds']:.1f}s"))
         log.info("timings: %s", ", ".join(f"{n} {t}" for n, t in timings) or "no stages registered")
+        report = _stage_dir(cfg, "report") / "report.md"
+        if "report" in names and report.exists():
+            log.info("report: %s", report)
         return manifests
     stage = resolve_stage(cfg)
     check_config(cfg, [stage])

@@ -28,9 +28,7 @@ def token_counter(path: str | None):
             return len(tok("\n".join(m["content"] for m in messages))["input_ids"])
 
         return str(path), count
-    return FALLBACK, lambda messages: sum(
-        len(_PIECES.findall(m["content"])) for m in messages
-    )
+    return FALLBACK, lambda messages: sum(len(_PIECES.findall(m["content"])) for m in messages)
 
 
 def _describe(values: list[int]) -> dict:
@@ -68,9 +66,7 @@ def _table(title: str, counts: dict) -> str:
     return f"| {title} | records |\n| --- | --- |\n{rows}"
 
 
-def card_text(
-    run: str, st: dict, sft: list[dict], preference: list[dict], samples: int
-) -> str:
+def card_text(run: str, st: dict, sft: list[dict], preference: list[dict], samples: int) -> str:
     tok = st["tokens"]
     parts = [
         f"# make_cot datasets (run `{run}`)\n",
@@ -97,14 +93,10 @@ def card_text(
         "## Sample records\n",
     ]
     for r in sft[:samples]:
-        parts.append(
-            f"### SFT: {r['problem_id']} ({r['style']}, {r['plan_kind']} plan)\n"
-        )
+        parts.append(f"### SFT: {r['problem_id']} ({r['style']}, {r['plan_kind']} plan)\n")
         for m in r["messages"]:
             parts.append(f"**{m['role']}**\n\n```\n{m['content']}\n```\n")
     for r in preference[:samples]:
-        parts.append(
-            f"### Preference: {r['problem_id']} (rejected: {r['rejected_kind']})\n"
-        )
+        parts.append(f"### Preference: {r['problem_id']} (rejected: {r['rejected_kind']})\n")
         parts.append(f"**rejected**\n\n```\n{r['rejected'][0]['content']}\n```\n")
     return "\n".join(parts)

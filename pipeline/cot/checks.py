@@ -22,9 +22,7 @@ from pipeline.pddl.plan_text import extract_final, parse_plan
 from pipeline.pddl.validate import simulate
 
 _ATOM = re.compile(r"\(\s*([a-z][\w\-]*)((?:\s+[\w\-]+)*)\s*\)")
-_TRUE = re.compile(
-    r"\b(holds?|is true|are true|is satisfied|are satisfied|satisfied|is met|are met)\b|✓|✔"
-)
+_TRUE = re.compile(r"\b(holds?|is true|are true|is satisfied|are satisfied|satisfied|is met|are met)\b|✓|✔")
 _NEGATION = re.compile(r"\b(not|no|never|false|unmet|fails?|failed|lacks?|missing|isn't|aren't|doesn't|"
                        r"don't|cannot|can't|without|unless|if|would|could|instead)\b|n't")  # fmt: skip
 _SENTENCE = re.compile(r"[^.!?\n;]+")
@@ -69,9 +67,7 @@ def step_sections(text: str, plan: list[str]) -> list[int] | None:
     return starts if len(starts) == len(plan) else None
 
 
-def false_precondition_claims(
-    task: StripsTask, plan: list[str], text: str, positions: list[int]
-) -> list[str]:
+def false_precondition_claims(task: StripsTask, plan: list[str], text: str, positions: list[int]) -> list[str]:
     states = simulate(task, plan)
     low = text.lower()
     problems = []
@@ -86,9 +82,7 @@ def false_precondition_claims(
                 if task.predicates.get(name) != len(args):
                     continue  # an action mention or not an atom of this domain
                 atom = (name, args)
-                if not task.holds(states[k], atom) and not task.holds(
-                    states[k + 1], atom
-                ):
+                if not task.holds(states[k], atom) and not task.holds(states[k + 1], atom):
                     problems.append(f"step {k + 1} {action}: says {m.group(0)} holds, but it is false "
                                     "before and after the step")  # fmt: skip
     return problems
@@ -105,9 +99,5 @@ def check_reasoning(task: StripsTask, plan: list[str], text: str) -> list[str]:
         text = text[: text.lower().rfind("<final>")]
     positions = action_positions(text, plan)
     if positions is None:
-        return [
-            "actions out of order: the reasoning does not mention the plan's actions in plan order"
-        ]
-    return false_precondition_claims(
-        task, plan, text, step_sections(text, plan) or positions
-    )
+        return ["actions out of order: the reasoning does not mention the plan's actions in plan order"]
+    return false_precondition_claims(task, plan, text, step_sections(text, plan) or positions)

@@ -21,9 +21,7 @@ from pipeline.prompts import render_chat
 _REASON = re.compile(r"<REASON>(.*?)</REASON>", re.IGNORECASE | re.DOTALL)
 
 
-def alignment_chat(
-    description: str, prompt: ProblemPrompt, plan: list[str]
-) -> list[dict]:
+def alignment_chat(description: str, prompt: ProblemPrompt, plan: list[str]) -> list[dict]:
     setting = f"{description.strip()}\n\nPredicates: {prompt.predicates}\n\nActions:\n{prompt.actions}"
     return render_chat(
         "cot_alignment",
@@ -47,18 +45,14 @@ def extract_reason(text: str) -> tuple[str | None, str | None]:
     return None, "answer has no <REASON> block"
 
 
-def judge(
-    task: StripsTask, plan: list[str], answer: str
-) -> tuple[str | None, str | None]:
+def judge(task: StripsTask, plan: list[str], answer: str) -> tuple[str | None, str | None]:
     """(training answer, None) when the LLM's CoT passes every check, else (None, reason)."""
     reasoning, why = extract_reason(answer)
     if reasoning is None:
         return None, why
     problems = check_reasoning(task, plan, reasoning)
     if problems:
-        return None, problems[0] + (
-            f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
-        )
+        return None, problems[0] + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
     # A <FINAL> block inside the reasoning was checked equal to the plan; one block at the end is enough.
     cut = reasoning.lower().rfind("<final>")
     body = reasoning[:cut].rstrip() if cut >= 0 else reasoning

@@ -25,19 +25,20 @@ def _reasoning(answer: str) -> str:
     return answer[:cut].rstrip() if cut >= 0 else answer
 
 
-def _bounds(reasoning: str, plan: list[str]) -> list[int] | None:
-    return step_sections(reasoning, plan) or action_positions(reasoning, plan)
-
-
-def corrupt(
-    task: StripsTask, plan: list[str], answer: str, rng: random.Random
-) -> tuple[str, dict] | None:
+def _split_answer(plan: list[str], answer: str) -> tuple[str, list[int]] | None:
+    """The reasoning of an answer and where each step's paragraph starts (None when that cannot be told)."""
     if not plan:
         return None
     reasoning = _reasoning(answer)
-    bounds = _bounds(reasoning, plan)
-    if bounds is None:
+    bounds = step_sections(reasoning, plan) or action_positions(reasoning, plan)
+    return None if bounds is None else (reasoning, bounds)
+
+
+def corrupt(task: StripsTask, plan: list[str], answer: str, rng: random.Random) -> tuple[str, dict] | None:
+    split = _split_answer(plan, answer)
+    if split is None:
         return None
+    reasoning, bounds = split
     states = simulate(task, plan)
     k = rng.randrange(len(plan))
     chosen = task.instantiate(*_split(plan[k]))
@@ -47,24 +48,16 @@ def corrupt(
         return None
     wrong = rng.choice(same or bad).text
     end = bounds[k + 1] if k + 1 < len(bounds) else len(reasoning)
-    text = (
-        reasoning[: bounds[k]]
-        + reasoning[bounds[k] : end].replace(plan[k], wrong)
-        + reasoning[end:]
-    )
+    text = reasoning[: bounds[k]] + reasoning[bounds[k] : end].replace(plan[k], wrong) + reasoning[end:]
     new_plan = plan[:k] + [wrong] + plan[k + 1 :]
     return assemble(text, new_plan), {"step": k, "action": wrong}
 
 
-def short(
-    task: StripsTask, plan: list[str], answer: str, rng: random.Random
-) -> tuple[str, dict] | None:
-    if not plan:
+def short(task: StripsTask, plan: list[str], answer: str, rng: random.Random) -> tuple[str, dict] | None:
+    split = _split_answer(plan, answer)
+    if split is None:
         return None
-    reasoning = _reasoning(answer)
-    bounds = _bounds(reasoning, plan)
-    if bounds is None:
-        return None
+    reasoning, bounds = split
     m = rng.randrange(1, len(plan)) if len(plan) > 1 else 0
     return assemble(reasoning[: bounds[m]], plan[:m]), {"steps_kept": m}
 

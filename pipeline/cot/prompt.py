@@ -79,9 +79,7 @@ def domain_sections(domain_text: str) -> tuple[str, str]:
 
 
 def goal_literals(task: StripsTask) -> list[str]:
-    return [format_atom(a) for a in task.goal_pos] + [
-        f"(not {format_atom(a)})" for a in task.goal_neg
-    ]
+    return [format_atom(a) for a in task.goal_pos] + [f"(not {format_atom(a)})" for a in task.goal_neg]
 
 
 def problem_prompt(domain_text: str, task: StripsTask) -> ProblemPrompt:
@@ -121,6 +119,4 @@ def with_request(chat: list[dict], request: str) -> list[dict]:
 def template_paraphrase(chat: list[dict], rng: random.Random) -> list[dict]:
     """One of the fixed rewordings (or the original), chosen by ``rng``."""
     choice = rng.randrange(len(PARAPHRASES) + 1)
-    return (
-        chat if choice == len(PARAPHRASES) else with_request(chat, PARAPHRASES[choice])
-    )
+    return chat if choice == len(PARAPHRASES) else with_request(chat, PARAPHRASES[choice])

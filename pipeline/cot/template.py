@@ -32,15 +32,11 @@ class Claim:
     """The text says ``atom`` has truth ``value`` in trace state ``state`` (after ``hypothetical``, if set)."""
 
     step: int  # 0-based plan step the statement belongs to
-    state: (
-        int  # index into the trace: 0 is the initial state, k+1 the state after step k
-    )
+    state: int  # index into the trace: 0 is the initial state, k+1 the state after step k
     atom: str
     value: bool
     kind: str  # precondition | effect | goal | alternative | backtrack
-    hypothetical: str | None = (
-        None  # an action applied to the trace state first (alternatives)
-    )
+    hypothetical: str | None = None  # an action applied to the trace state first (alternatives)
 
 
 @dataclass
@@ -65,9 +61,7 @@ def assemble(reasoning: str, plan: list[str]) -> str:
 
 
 def _atoms(task: StripsTask, mask: int) -> list[str]:
-    return sorted(
-        format_atom(task.atoms[i]) for i in range(mask.bit_length()) if mask >> i & 1
-    )
+    return sorted(format_atom(task.atoms[i]) for i in range(mask.bit_length()) if mask >> i & 1)
 
 
 def _be(items: list[str], singular: str = "is", plural: str = "are") -> str:
@@ -120,20 +114,14 @@ class _Writer:
             (unsat if self.t.holds(state, a) else sat).append(f"(not {format_atom(a)})")
         return sat, unsat
 
-    def goal_literal_claims(
-        self, step: int, state_index: int, literals: list[str], kind: str = "goal"
-    ) -> None:
+    def goal_literal_claims(self, step: int, state_index: int, literals: list[str], kind: str = "goal") -> None:
         state = self.states[state_index]
         for lit in literals:
             if lit.startswith("(not "):
                 atom = lit[5:-1]
-                self.claim(
-                    step, state_index, atom, self.t.holds(state, _parse(atom)), kind
-                )
+                self.claim(step, state_index, atom, self.t.holds(state, _parse(atom)), kind)
             else:
-                self.claim(
-                    step, state_index, lit, self.t.holds(state, _parse(lit)), kind
-                )
+                self.claim(step, state_index, lit, self.t.holds(state, _parse(lit)), kind)
 
     # ---- sections ---------------------------------------------------------------------------
     def intro(self) -> str:
@@ -159,9 +147,7 @@ class _Writer:
             ))  # fmt: skip
         n = len(self.plan)
         if n == 0:
-            lines.append(
-                "Nothing has to be done: the empty plan already reaches the goal."
-            )
+            lines.append("Nothing has to be done: the empty plan already reaches the goal.")
         else:
             lines.append(self.pick(
                 f"I will build the plan step by step ({n} steps), checking each action's preconditions "
@@ -175,9 +161,7 @@ class _Writer:
     def why(self, k: int) -> str:
         """Plan explanation: which goal facts the step achieves, or which later step needs what it provides."""
         t, s0, s1, _a = self.t, self.states[k], self.states[k + 1], self.actions[k]
-        achieved = [
-            g for g in self.goal_status(s1)[0] if g not in self.goal_status(s0)[0]
-        ]
+        achieved = [g for g in self.goal_status(s1)[0] if g not in self.goal_status(s0)[0]]
         parts = []
         if achieved:
             self.goal_literal_claims(k, k + 1, achieved)
@@ -204,9 +188,7 @@ class _Writer:
                 break
         if not parts:
             lost = s0 & ~s1
-            later_neg = [
-                j for j in range(k + 1, len(self.actions)) if lost & self.actions[j].neg
-            ]
+            later_neg = [j for j in range(k + 1, len(self.actions)) if lost & self.actions[j].neg]
             if later_neg:
                 j = later_neg[0]
                 parts.append(f"It makes {_join(_atoms(t, lost & self.actions[j].neg))} false, "
@@ -222,10 +204,7 @@ class _Writer:
         """State-transition check: every precondition confirmed, then the effects."""
         t, a, s0, s1 = self.t, self.actions[k], self.states[k], self.states[k + 1]
         schema = t.schemas[a.name]
-        pos = [
-            self.claim(k, k, format_atom(la.bind(a.args)), True, "precondition")
-            for la in schema.pre_pos
-        ]
+        pos = [self.claim(k, k, format_atom(la.bind(a.args)), True, "precondition") for la in schema.pre_pos]
         neg = [format_atom(la.bind(a.args)) for la in schema.pre_neg]
         for atom in neg:
             self.claim(k, k, atom, False, "precondition")
@@ -237,15 +216,11 @@ class _Writer:
                 f"Check: {' '.join(p + ' ✓' for p in pos)}.",
             ))  # fmt: skip
         if neg:
-            pre.append(
-                f"It also needs {_join(neg)} to be false, and {'they are' if len(neg) > 1 else 'it is'}."
-            )
+            pre.append(f"It also needs {_join(neg)} to be false, and {'they are' if len(neg) > 1 else 'it is'}.")
         if not pre:
             pre.append("It has no preconditions.")
         added = [self.claim(k, k + 1, x, True, "effect") for x in _atoms(t, s1 & ~s0)]
-        removed = [
-            self.claim(k, k + 1, x, False, "effect") for x in _atoms(t, s0 & ~s1)
-        ]
+        removed = [self.claim(k, k + 1, x, False, "effect") for x in _atoms(t, s0 & ~s1)]
         eff = []
         if added:
             eff.append(self.pick(f"Now true: {_join(added)}.", f"After it, {_join(added)} {_be(added, 'becomes', 'become')} true.",
@@ -273,11 +248,7 @@ class _Writer:
             for g in new_goals:
                 self._hyp_literal(k, alt, g, True)
             when = self._achieved_at(new_goals[0])
-            later = (
-                f"; the plan reaches {new_goals[0]} at step {when + 1} instead"
-                if when is not None
-                else ""
-            )
+            later = f"; the plan reaches {new_goals[0]} at step {when + 1} instead" if when is not None else ""
             reasons.append(f"it would achieve {_join(new_goals)} at once{later}")
         if not reasons:
             # Useless: nothing it adds is a goal atom or a precondition of any remaining step of the plan.
@@ -285,9 +256,7 @@ class _Writer:
             for a in self.actions[k:]:
                 needed |= a.pre
             if not s_alt & ~s0 & needed:
-                reasons.append(
-                    "nothing it adds is a goal fact or a precondition of the remaining steps"
-                )
+                reasons.append("nothing it adds is a goal fact or a precondition of the remaining steps")
         if not reasons and not chosen.applicable(s_alt):
             broken = _atoms(t, chosen.pre & ~s_alt)
             for x in broken:
@@ -297,9 +266,7 @@ class _Writer:
                                f"would be false")  # fmt: skip
         return s_alt, reasons
 
-    def _hyp_literal(
-        self, k: int, alt: GroundAction, literal: str, satisfied: bool
-    ) -> None:
+    def _hyp_literal(self, k: int, alt: GroundAction, literal: str, satisfied: bool) -> None:
         if literal.startswith("(not "):
             self.claim(k, k, literal[5:-1], not satisfied, "alternative", alt.text)
         else:
@@ -330,9 +297,7 @@ class _Writer:
         # Failure backtracking: prefer an action that looks good now (achieves a goal fact) but breaks the plan.
         if self.rng.random() < self.p_back:
             sat0 = set(self.goal_status(s0)[0])
-            tempting = [
-                a for a in others if set(self.goal_status(a.apply(s0))[0]) - sat0
-            ]
+            tempting = [a for a in others if set(self.goal_status(a.apply(s0))[0]) - sat0]
             for alt in tempting + self.rng.sample(others, len(others)):
                 s_alt = alt.apply(s0)
                 broken = _atoms(t, chosen.pre & ~s_alt)
@@ -367,14 +332,8 @@ class _Writer:
         for alt in self.rng.sample(pool, min(self.n_alt, len(pool))):
             mentioned.add(alt.text)
             s_alt, reasons = self._alternative_facts(k, alt)
-            gains = [
-                self.claim(k, k, x, True, "alternative", alt.text)
-                for x in _atoms(t, s_alt & ~s0)
-            ]
-            losses = [
-                self.claim(k, k, x, False, "alternative", alt.text)
-                for x in _atoms(t, s0 & ~s_alt)
-            ]
+            gains = [self.claim(k, k, x, True, "alternative", alt.text) for x in _atoms(t, s_alt & ~s0)]
+            losses = [self.claim(k, k, x, False, "alternative", alt.text) for x in _atoms(t, s0 & ~s_alt)]
             change = []
             if gains:
                 change.append(f"make {_join(gains)} true")
@@ -407,11 +366,7 @@ class _Writer:
         head = self.pick(f"Step {k + 1}: {self.plan[k]}.", f"Step {k + 1} is {self.plan[k]}.",
                          f"Step {k + 1}. Action: {self.plan[k]}.")  # fmt: skip
         explored, _ = self.explore(k)
-        return "\n".join(
-            x
-            for x in (head, self.why(k), self.check(k), explored, self.progress(k))
-            if x
-        )
+        return "\n".join(x for x in (head, self.why(k), self.check(k), explored, self.progress(k)) if x)
 
     def conclusion(self) -> str:
         n = len(self.plan)
@@ -457,15 +412,11 @@ def check_claims(task: StripsTask, plan: list[str], claims: list[Claim]) -> list
             name, *args = c.hypothetical.strip("()").split()
             alt = task.instantiate(name, args)
             if not alt.applicable(state):
-                problems.append(
-                    f"step {c.step + 1}: {c.hypothetical} is said to be possible but is not"
-                )
+                problems.append(f"step {c.step + 1}: {c.hypothetical} is said to be possible but is not")
                 continue
             state = alt.apply(state)
         if task.holds(state, _parse(c.atom)) != c.value:
-            where = (
-                f"after {c.hypothetical}" if c.hypothetical else f"in state {c.state}"
-            )
+            where = f"after {c.hypothetical}" if c.hypothetical else f"in state {c.state}"
             problems.append(f"step {c.step + 1}: {c.atom} is said to be {c.value} {where} ({c.kind}), "
                             "but the simulator disagrees")  # fmt: skip
     return problems

@@ -44,16 +44,12 @@ def resolve_row(spec: str, cfg: DictConfig, run_dir: Path) -> Row:
         return _folder_row(spec, "stage", run_dir / spec / "model", file_hash(manifest))
     if spec == "base":
         if cfg.model.path:
-            return _folder_row(
-                "base", "path", Path(cfg.model.path).expanduser(), str(cfg.model.path)
-            )
+            return _folder_row("base", "path", Path(cfg.model.path).expanduser(), str(cfg.model.path))
         tiny = run_dir / "sft" / "base_model"
         if not (run_dir / "sft" / "manifest.json").exists() or not tiny.is_dir():
             raise ConfigError([("eval.models: 'base' needs model.path, or a finished sft stage that built the "
                                f"tiny base model ({tiny})")])  # fmt: skip
-        return _folder_row(
-            "base", "path", tiny, file_hash(run_dir / "sft" / "manifest.json")
-        )
+        return _folder_row("base", "path", tiny, file_hash(run_dir / "sft" / "manifest.json"))
     if spec == "planner":
         return Row(
             "planner",
@@ -76,9 +72,7 @@ def resolve_rows(cfg: DictConfig, run_dir: Path) -> list[Row]:
     names = [r.name for r in rows]
     dupes = sorted({n for n in names if names.count(n) > 1})
     if dupes:
-        raise ConfigError(
-            [f"eval.models: two rows are both named {d!r}" for d in dupes]
-        )
+        raise ConfigError([f"eval.models: two rows are both named {d!r}" for d in dupes])
     return rows
 
 

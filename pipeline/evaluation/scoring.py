@@ -55,9 +55,7 @@ def majority(outputs: list[str]) -> int:
     plans = []
     for out in outputs:
         final = extract_final(out)
-        plans.append(
-            None if final is None else tuple(s.text for s in parse_plan(final))
-        )
+        plans.append(None if final is None else tuple(s.text for s in parse_plan(final)))
     counts = Counter(p for p in plans if p is not None)
     if not counts:
         return 0

@@ -49,14 +49,10 @@ def metrics(problems: list[dict]) -> dict:
 
 def _group(problems: list[dict], key: str, order: list[str]) -> dict:
     present = {p[key] for p in problems}
-    return {
-        k: metrics([p for p in problems if p[key] == k]) for k in order if k in present
-    }
+    return {k: metrics([p for p in problems if p[key] == k]) for k in order if k in present}
 
 
-def summarize(
-    records: list[dict], rows: list[dict], families: dict[str, str], bins: list[str]
-) -> dict:
+def summarize(records: list[dict], rows: list[dict], families: dict[str, str], bins: list[str]) -> dict:
     """``rows``: [{"name", "kind", "baseline", "source"}] in report order."""
     models = {}
     for row in rows:

@@ -61,9 +61,7 @@ class Evaluate(Stage):
     name = "evaluate"
     requires = ("sample_problems",)
     config_keys = ("eval", "model", "llm", "planner")
-    records_file = (
-        "work.jsonl"  # answers per (row, problem); results.jsonl is the output
-    )
+    records_file = "work.jsonl"  # answers per (row, problem); results.jsonl is the output
     rejected_file = None
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
@@ -75,21 +73,15 @@ class Evaluate(Stage):
             problems.append("eval.models: name at least one model row")
         for b in e.baselines:
             if b not in BASELINES:
-                problems.append(
-                    f"eval.baselines: unknown '{b}'; choose from {', '.join(BASELINES)}"
-                )
+                problems.append(f"eval.baselines: unknown '{b}'; choose from {', '.join(BASELINES)}")
         if not isinstance(e.k, int) or e.k < 1:
             problems.append(f"eval.k={e.k!r}: a whole number >= 1")
         if not isinstance(e.max_new_tokens, int) or e.max_new_tokens < 1:
-            problems.append(
-                f"eval.max_new_tokens={e.max_new_tokens!r}: a whole number >= 1"
-            )
+            problems.append(f"eval.max_new_tokens={e.max_new_tokens!r}: a whole number >= 1")
         if e.backend not in ("transformers", "vllm"):
             problems.append(f"eval.backend={e.backend!r}: transformers | vllm")
         if e.planner_mode not in MODES:
-            problems.append(
-                f"eval.planner_mode={e.planner_mode!r}: choose from {', '.join(MODES)}"
-            )
+            problems.append(f"eval.planner_mode={e.planner_mode!r}: choose from {', '.join(MODES)}")
         if e.limit is not None and (not isinstance(e.limit, int) or e.limit < 1):
             problems.append(f"eval.limit={e.limit!r}: null or a whole number >= 1")
         return problems
@@ -112,23 +104,15 @@ class Evaluate(Stage):
         rows = resolve_rows(ctx.cfg, ctx.run_dir)
         problems = self._problems(ctx)
         if not problems:
-            raise StageFailed(
-                "the evaluation set is empty: sample_problems kept no eval-split or unseen problem"
-            )
+            raise StageFailed("the evaluation set is empty: sample_problems kept no eval-split or unseen problem")
         stage_sample = str(ctx.run_dir / "sample_problems")
         tasks = {p["id"]: problem_task(p, stage_sample) for p in problems}
         chats = {p["id"]: evaluation_chat(problem_prompt(tasks[p["id"]].domain_text, tasks[p["id"]].strips))
                  for p in problems}  # fmt: skip
-        plan_rows = [
-            (row, b)
-            for row in rows
-            for b in (["planner"] if row.kind == "planner" else e.baselines)
-        ]
+        plan_rows = [(row, b) for row in rows for b in (["planner"] if row.kind == "planner" else e.baselines)]
         labels = [row_label(row, b, int(e.k)) for row, b in plan_rows]
         if len(set(labels)) != len(labels):
-            raise ConfigError(
-                ["eval.models x eval.baselines: two rows get the same label"]
-            )
+            raise ConfigError(["eval.models x eval.baselines: two rows get the same label"])
         store = ctx.store
         all_keys = []
         with progress_bar(len(plan_rows) * len(problems), "evaluate") as bar:
@@ -208,18 +192,14 @@ class Evaluate(Stage):
             float(e.planner_timeout),
             int(ctx.cfg.planner.memory_mb),
         )
-        output = (
-            f"<FINAL>\n{format_plan(r.plan or [])}</FINAL>" if r.status.found else ""
-        )
+        output = f"<FINAL>\n{format_plan(r.plan or [])}</FINAL>" if r.status.found else ""
         rec = {"sample": 0, "output": output, **score(task.strips, output), "tokens": 0, "prompt_tokens": 0,
                "finish_reason": r.status.value}  # fmt: skip
         if not r.status.found:
             rec["reason"] = f"planner: {r.status.value} {r.message}".strip()
         return rec
 
-    def _answer_row(
-        self, ctx, row: Row, baseline: str, todo, tasks, chats, store, bar
-    ) -> None:
+    def _answer_row(self, ctx, row: Row, baseline: str, todo, tasks, chats, store, bar) -> None:
         from pipeline.llm import make_llm, sampling_params
 
         e = ctx.cfg.eval
@@ -251,18 +231,12 @@ class Evaluate(Stage):
                     batch += [chat] * k
                 gens = llm.generate(batch, sp)
                 if all(g.finish_reason == "error" for g in gens):
-                    raise LLMError(
-                        f"model row '{row.name}' ({row.source}): every request failed: {gens[0].error}"
-                    )
+                    raise LLMError(f"model row '{row.name}' ({row.source}): every request failed: {gens[0].error}")
                 for j, (key, p) in enumerate(part):
                     samples = gens[j * k : (j + 1) * k]
                     store.add(
                         key,
-                        {
-                            "records": self._records(
-                                tasks[p["id"]].strips, baseline, samples
-                            )
-                        },
+                        {"records": self._records(tasks[p["id"]].strips, baseline, samples)},
                     )
                     bar.advance()
         finally:

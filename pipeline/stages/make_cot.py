@@ -107,25 +107,14 @@ class MakeCot(Stage):
         if c.style not in STYLES:
             problems.append(f"cot.style={c.style!r}: choose from {', '.join(STYLES)}")
         if c.paraphrase not in PARAPHRASE:
-            problems.append(
-                f"cot.paraphrase={c.paraphrase!r}: choose from {', '.join(PARAPHRASE)}"
-            )
+            problems.append(f"cot.paraphrase={c.paraphrase!r}: choose from {', '.join(PARAPHRASE)}")
         bad = [k for k in c.plans if k not in PLAN_KINDS]
         if bad or not c.plans:
-            problems.append(
-                f"cot.plans={list(c.plans)}: a non-empty list of {', '.join(PLAN_KINDS)}"
-            )
+            problems.append(f"cot.plans={list(c.plans)}: a non-empty list of {', '.join(PLAN_KINDS)}")
         mix = c.preference.mix
-        if any(k not in preference.KINDS for k in mix) or any(
-            float(w) < 0 for w in mix.values()
-        ):
-            problems.append(
-                f"cot.preference.mix: weights >= 0 for {', '.join(preference.KINDS)}"
-            )
-        if (
-            not isinstance(c.preference.pairs_per_problem, int)
-            or c.preference.pairs_per_problem < 0
-        ):
+        if any(k not in preference.KINDS for k in mix) or any(float(w) < 0 for w in mix.values()):
+            problems.append(f"cot.preference.mix: weights >= 0 for {', '.join(preference.KINDS)}")
+        if not isinstance(c.preference.pairs_per_problem, int) or c.preference.pairs_per_problem < 0:
             problems.append("cot.preference.pairs_per_problem: a whole number >= 0")
         if not isinstance(c.template.alternatives, int) or c.template.alternatives < 0:
             problems.append("cot.template.alternatives: a whole number >= 0")
@@ -160,9 +149,7 @@ class MakeCot(Stage):
                 skipped["same_plan_twice"] += 1
                 continue
             seen.add((p["id"], tuple(sol["plan"])))
-            key = ctx.key(
-                "make_cot", content_hash(p), sol["plan"], sol["kind"], cot_cfg, llm_id
-            )
+            key = ctx.key("make_cot", content_hash(p), sol["plan"], sol["kind"], cot_cfg, llm_id)
             items.append(_Item(p, sol, key))
         return items, skipped
 
@@ -178,22 +165,14 @@ class MakeCot(Stage):
             return with_request(chat, paraphrases[item.key])
         return chat
 
-    def _answer(
-        self, ctx, item: _Item, task, llm_text: str | None
-    ) -> tuple[str | None, str | None]:
+    def _answer(self, ctx, item: _Item, task, llm_text: str | None) -> tuple[str | None, str | None]:
         style, plan = ctx.cfg.cot.style, item.plan
         if style == "template":
             t = ctx.cfg.cot.template
             cot = template_cot(task.strips, plan, item.rng, optimal=item.solution["kind"] == "optimal",
                                alternatives=int(t.alternatives), backtrack=float(t.backtrack))  # fmt: skip
-            problems = check_claims(task.strips, plan, cot.claims) + check_reasoning(
-                task.strips, plan, cot.text
-            )
-            return (
-                (None, "template claims contradict the simulator: " + problems[0])
-                if problems
-                else (cot.text, None)
-            )
+            problems = check_claims(task.strips, plan, cot.claims) + check_reasoning(task.strips, plan, cot.text)
+            return (None, "template claims contradict the simulator: " + problems[0]) if problems else (cot.text, None)
         if style == "symbolic":
             return symbolic_cot(plan, item.solution["states"]), None
         return judge(task.strips, plan, llm_text or "")
@@ -215,16 +194,10 @@ class MakeCot(Stage):
         chunk = int(ctx.cfg.cot.llm.chunk)
         for i in range(0, len(wanted), chunk):
             part = wanted[i : i + chunk]
-            gens = self._generate(
-                ctx, [render_chat("paraphrase", request=REQUEST) for _ in part]
-            )
+            gens = self._generate(ctx, [render_chat("paraphrase", request=REQUEST) for _ in part])
             for it, g in zip(part, gens):
                 text = g.text.strip().strip('"')
-                if (
-                    g.finish_reason == "stop"
-                    and 20 <= len(text) <= 4 * len(REQUEST)
-                    and "<" not in text
-                ):
+                if g.finish_reason == "stop" and 20 <= len(text) <= 4 * len(REQUEST) and "<" not in text:
                     out[it.key] = text
         return out
 
@@ -243,16 +216,10 @@ class MakeCot(Stage):
 
         with progress_bar(len(items), f"make_cot ({c.style})") as bar:
             bar.advance(len(items) - len(todo))
-            chunk = (
-                int(c.llm.chunk)
-                if (c.style == "llm" or c.paraphrase == "llm")
-                else max(len(todo), 1)
-            )
+            chunk = int(c.llm.chunk) if (c.style == "llm" or c.paraphrase == "llm") else max(len(todo), 1)
             for i in range(0, len(todo), chunk):
                 part = [(it, task_of(it.problem)) for it in todo[i : i + chunk]]
-                paraphrases = (
-                    self._paraphrases(ctx, part) if c.paraphrase == "llm" else {}
-                )
+                paraphrases = self._paraphrases(ctx, part) if c.paraphrase == "llm" else {}
                 llm_texts: list[str | None] = [None] * len(part)
                 if c.style == "llm":
                     descriptions = self._descriptions(ctx)
@@ -313,9 +280,7 @@ class MakeCot(Stage):
             card.card_text(ctx.cfg.run, st, sft, pairs, int(c.card_samples)),
         )
         if items and not sft:
-            raise StageFailed(
-                f"make_cot kept no record; see {ctx.dir / 'rejected.jsonl'}"
-            )
+            raise StageFailed(f"make_cot kept no record; see {ctx.dir / 'rejected.jsonl'}")
         log.info("make_cot: %d SFT records, %d preference pairs, %d rejected; card %s",
                  len(sft), len(pairs), len(rejected), ctx.dir / "README.md")  # fmt: skip
         return {
@@ -328,24 +293,17 @@ class MakeCot(Stage):
             },
         }
 
-    def _pairs(
-        self, ctx, by_problem: dict[str, list[dict]], task_of, rejected: list[dict]
-    ) -> list[dict]:
+    def _pairs(self, ctx, by_problem: dict[str, list[dict]], task_of, rejected: list[dict]) -> list[dict]:
         pc = ctx.cfg.cot.preference
         weights = {k: float(w) for k, w in pc.mix.items() if float(w) > 0}
-        problems = {
-            p["id"]: p
-            for p in read_jsonl(ctx.run_dir / "sample_problems" / "problems.jsonl")
-        }
+        problems = {p["id"]: p for p in read_jsonl(ctx.run_dir / "sample_problems" / "problems.jsonl")}
         pairs = []
         for pid, recs in by_problem.items():
             chosen = next((r for r in recs if r["plan_kind"] == "optimal"), None)
             if chosen is None:  # best known plan when no optimal one was proved
                 chosen = min(recs, key=lambda r: r["length"])
             task = task_of(problems[pid]).strips
-            rng = random.Random(
-                content_hash([pid, chosen["plan"], int(ctx.cfg.cot.seed)])
-            )
+            rng = random.Random(content_hash([pid, chosen["plan"], int(ctx.cfg.cot.seed)]))
             answer = chosen["messages"][-1]["content"]
             options = dict(weights)
             made = 0
@@ -416,9 +374,7 @@ def _save_datasets(stage_dir: Path, sft: list[dict], pairs: list[dict]) -> None:
         for split in ("train", "eval"):
             chosen = [r for r in rows if r["split"] == split]
             # from_dict with explicit features: an empty split still has its columns
-            splits[split] = Dataset.from_dict(
-                {k: [r[k] for r in chosen] for k in features}, features=features
-            )
+            splits[split] = Dataset.from_dict({k: [r[k] for r in chosen] for k in features}, features=features)
         tmp = stage_dir / f".{name}.tmp"
         shutil.rmtree(tmp, ignore_errors=True)
         DatasetDict(splits).save_to_disk(str(tmp))

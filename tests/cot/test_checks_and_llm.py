@@ -48,23 +48,13 @@ def test_a_claim_that_a_false_precondition_holds_is_caught(case):
                       if a != b and f"(on {a} {b})" not in states[1] + states[2])  # fmt: skip
     lie = good.replace("Step 2", f"Step 2\nHere {false_atom} is true.", 1)
     problems = check_reasoning(task.strips, plan, lie)
-    assert (
-        len(problems) == 1
-        and false_atom in problems[0]
-        and problems[0].startswith("step 2 ")
-    )
-    hedged = good.replace(
-        "Step 2", f"Step 2\nIf {false_atom} were true it would help.", 1
-    )
+    assert len(problems) == 1 and false_atom in problems[0] and problems[0].startswith("step 2 ")
+    hedged = good.replace("Step 2", f"Step 2\nIf {false_atom} were true it would help.", 1)
     assert check_reasoning(task.strips, plan, hedged) == []
     action = good.replace("Step 2", "Step 2\nHere (pick-up a) holds.", 1)
-    assert (
-        check_reasoning(task.strips, plan, action) == []
-    )  # an action mention is not an atom
+    assert check_reasoning(task.strips, plan, action) == []  # an action mention is not an atom
     invented = good.replace("Step 2", "Step 2\nHere (on zz yy) is true.", 1)
-    assert (
-        "(on zz yy)" in check_reasoning(task.strips, plan, invented)[0]
-    )  # nor is a made-up object true
+    assert "(on zz yy)" in check_reasoning(task.strips, plan, invented)[0]  # nor is a made-up object true
 
 
 def test_a_stated_final_plan_must_be_the_ground_truth(case):
@@ -90,18 +80,14 @@ def test_judge_keeps_a_faithful_cot_and_rejects_a_wrong_one(case):
     answer, why = judge(task.strips, plan, f"<REASON>{good}</REASON>")
     assert why is None and answer.endswith("</FINAL>")
     assert answer.count("<FINAL>") == 1 and "\n".join(plan) in answer
-    out_of_order = "\n".join(
-        [f"Step {i + 1}: {a}" for i, a in enumerate(reversed(plan))]
-    )
+    out_of_order = "\n".join([f"Step {i + 1}: {a}" for i, a in enumerate(reversed(plan))])
     answer, why = judge(task.strips, plan, f"<REASON>{out_of_order}</REASON>")
     assert answer is None and why.startswith("actions out of order")
 
 
 def test_alignment_prompt_carries_the_plan_and_states(case):
     task, plan = case
-    chat = alignment_chat(
-        "Blocks on a table.", problem_prompt(task.domain_text, task.strips), plan
-    )
+    chat = alignment_chat("Blocks on a table.", problem_prompt(task.domain_text, task.strips), plan)
     assert [m["role"] for m in chat] == ["system", "user"]
     user = chat[1]["content"]
     assert user.startswith("Problem Setting: ### Blocks on a table.")

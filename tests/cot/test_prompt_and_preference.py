@@ -40,18 +40,12 @@ def test_the_evaluation_prompt_is_the_papers(case):
     assert "Possible Actions ###: (:action pick-up" in text
     assert "Problem to Solve ###: Initial State: (arm-empty) (clear" in text
     assert " Goal State: (on " in text
-    assert text.endswith(
-        "Output ###: Always output the final plan inside <FINAL> ... </FINAL>"
-    )
+    assert text.endswith("Output ###: Always output the final plan inside <FINAL> ... </FINAL>")
     assert ";" not in text  # comments removed
 
 
 def test_negative_goals_are_shown_as_not():
-    task = (
-        load_task(KEYS / "domain.pddl", KEYS / "problem.pddl")
-        if (KEYS / "problem.pddl").exists()
-        else None
-    )
+    task = load_task(KEYS / "domain.pddl", KEYS / "problem.pddl") if (KEYS / "problem.pddl").exists() else None
     if task is None or not task.strips.goal_neg:
         pytest.skip("fixture has no negative goal")
     assert "(not (" in problem_prompt(task.domain_text, task.strips).goal_state
@@ -76,16 +70,12 @@ def test_rejected_answers_are_worse_by_the_validator(case, kind):
     plan = plans["optimal"]
     answer = template_cot(task.strips, plan, random.Random(0)).text
     for seed in range(10):
-        bad, detail = getattr(preference, kind)(
-            task.strips, plan, answer, random.Random(seed)
-        )
+        bad, detail = getattr(preference, kind)(task.strips, plan, answer, random.Random(seed))
         verdict = validate_plan_text(task.strips, extract_final(bad))
         assert not verdict.success
         if kind == "corrupt":
             assert verdict.first_invalid_step == detail["step"]
-            assert (
-                detail["action"] in bad.split("<FINAL>")[0]
-            )  # the reasoning names the wrong step too
+            assert detail["action"] in bad.split("<FINAL>")[0]  # the reasoning names the wrong step too
         else:
             assert verdict.valid and verdict.plan_length == detail["steps_kept"]
         assert preference.is_worse(task.strips, kind, bad, len(plan))

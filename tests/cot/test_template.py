@@ -25,9 +25,7 @@ def _cases():
     return out
 
 
-@pytest.fixture(
-    scope="module", params=_cases(), ids=lambda c: f"{c[0].parent.name}-{c[1].stem}"
-)
+@pytest.fixture(scope="module", params=_cases(), ids=lambda c: f"{c[0].parent.name}-{c[1].stem}")
 def solved(request):
     domain, problem = request.param
     task = load_task(domain, problem)
@@ -60,9 +58,7 @@ def test_the_claim_checker_catches_a_false_statement(solved):
     plan = plans["optimal"]
     cot = template_cot(task.strips, plan, random.Random(0))
     pre = next(c for c in cot.claims if c.kind == "precondition")
-    flipped = [replace(pre, value=not pre.value)] + [
-        c for c in cot.claims if c is not pre
-    ]
+    flipped = [replace(pre, value=not pre.value)] + [c for c in cot.claims if c is not pre]
     assert check_claims(task.strips, plan, flipped)
     hyp = next((c for c in cot.claims if c.hypothetical), None)
     if hyp is not None:
@@ -82,14 +78,8 @@ def test_phrasing_varies_with_the_seed_but_the_facts_do_not(solved):
 def test_optimality_is_claimed_only_when_asked():
     task = load_task(BLOCKSWORLD / "domain.pddl", BLOCKSWORLD / "problems" / "p01.pddl")
     plan = solve(task, "optimal", 30).plan
-    assert (
-        "fewest possible"
-        in template_cot(task.strips, plan, random.Random(0), optimal=True).text
-    )
-    assert (
-        "fewest possible"
-        not in template_cot(task.strips, plan, random.Random(0), optimal=False).text
-    )
+    assert "fewest possible" in template_cot(task.strips, plan, random.Random(0), optimal=True).text
+    assert "fewest possible" not in template_cot(task.strips, plan, random.Random(0), optimal=False).text
 
 
 def test_a_plan_that_misses_the_goal_is_refused():

@@ -20,12 +20,7 @@ def case():
 def test_a_right_answer_succeeds(case):
     task, plan = case
     out = score(task, "Let me think... <FINAL>\n" + "\n".join(plan) + "\n</FINAL>")
-    assert (
-        out["success"]
-        and out["valid"]
-        and out["plan"] == plan
-        and out["first_invalid_step"] is None
-    )
+    assert out["success"] and out["valid"] and out["plan"] == plan and out["first_invalid_step"] is None
 
 
 @pytest.mark.parametrize(
@@ -47,20 +42,12 @@ def test_failures_are_records_with_reasons(case, answer, reason):
 
 def test_the_last_final_block_counts_and_a_cut_off_one_too(case):
     task, plan = case
-    two = (
-        "<FINAL>(fly a)</FINAL> on second thought <FINAL>\n"
-        + "\n".join(plan)
-        + "\n</FINAL>"
-    )
+    two = "<FINAL>(fly a)</FINAL> on second thought <FINAL>\n" + "\n".join(plan) + "\n</FINAL>"
     assert score(task, two)["success"]
     cut = "<FINAL>\n" + "\n".join(plan)  # generation stopped before </FINAL>
     assert score(task, cut)["success"]
     half = score(task, "<FINAL>\n" + "\n".join(plan[:-1]) + "\n</FINAL>")
-    assert (
-        half["valid"]
-        and not half["success"]
-        and half["reason"].startswith("goal not reached")
-    )
+    assert half["valid"] and not half["success"] and half["reason"].startswith("goal not reached")
 
 
 def test_majority_vote_picks_the_most_common_plan():
@@ -83,9 +70,4 @@ def test_pass_at_k_counts_a_problem_once_with_its_best_sample():
         ["0-10"],
     )
     o = out["models"]["m"]["overall"]
-    assert (
-        o["n"] == 1
-        and o["success_rate"] == 1.0
-        and o["progress_score"] == 1.0
-        and o["mean_tokens"] == 20.0
-    )
+    assert o["n"] == 1 and o["success_rate"] == 1.0 and o["progress_score"] == 1.0 and o["mean_tokens"] == 20.0

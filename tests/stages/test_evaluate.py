@@ -19,42 +19,28 @@ FAMILIES = "families=[bw_classic,prepare_experiment]"
 def sampled(tmp_path_factory):
     out = tmp_path_factory.mktemp("eval")
     run_stage(out, "stage=sample_problems", "run=t", FAMILIES, "sample.n=10")
-    problems = [
-        json.loads(x)
-        for x in (out / "t" / "sample_problems" / "problems.jsonl")
-        .read_text()
-        .splitlines()
-    ]
+    problems = [json.loads(x) for x in (out / "t" / "sample_problems" / "problems.jsonl").read_text().splitlines()]
     return out, problems
 
 
 def _results(out: Path) -> list[dict]:
-    return [
-        json.loads(x)
-        for x in (out / "t" / "evaluate" / "results.jsonl").read_text().splitlines()
-    ]
+    return [json.loads(x) for x in (out / "t" / "evaluate" / "results.jsonl").read_text().splitlines()]
 
 
 def _eval_set(problems: list[dict]) -> list[dict]:
-    return [
-        p for p in problems if p["family_split"] == "unseen" or p["split"] == "eval"
-    ]
+    return [p for p in problems if p["family_split"] == "unseen" or p["split"] == "eval"]
 
 
 def test_the_planner_row_succeeds_on_every_problem_it_solves(sampled):
     out, problems = sampled
-    manifest = run_stage(
-        out, "stage=evaluate", "run=t", FAMILIES, "eval.models=[planner]"
-    )
+    manifest = run_stage(out, "stage=evaluate", "run=t", FAMILIES, "eval.models=[planner]")
     results = _results(out)
     assert {r["problem_id"] for r in results} == {p["id"] for p in _eval_set(problems)}
     solved = [r for r in results if r["finish_reason"] == "solved"]
     assert solved and all(r["success"] for r in solved)
     summary = json.loads((out / "t" / "evaluate" / "summary.json").read_text())
     assert summary["families"] == {"bw_classic": "seen", "prepare_experiment": "unseen"}
-    assert summary["models"]["planner"]["overall"]["success_rate"] == len(solved) / len(
-        results
-    )
+    assert summary["models"]["planner"]["overall"]["success_rate"] == len(solved) / len(results)
     assert manifest["summary"]["models"]["planner"]["n"] == len(results)
 
 
@@ -84,9 +70,7 @@ def test_model_answers_are_scored_by_the_validator(sampled, tmp_path):
     }
     assert sum(1 for r in results if r["model"] == "replay+pass@2") == 2 * len(plain)
     summary = json.loads((out / "t" / "evaluate" / "summary.json").read_text())
-    assert summary["models"]["replay"]["overall"]["success_rate"] == pytest.approx(
-        1 / len(plain), abs=1e-4
-    )
+    assert summary["models"]["replay"]["overall"]["success_rate"] == pytest.approx(1 / len(plain), abs=1e-4)
     fam = summary["models"]["replay"]["by_family"]["bw_classic"]
     n_bw = sum(1 for p in _eval_set(problems) if p["family"] == "bw_classic")
     assert fam["n"] == n_bw and fam["success_rate"] == pytest.approx(1 / n_bw, abs=1e-4)
@@ -109,12 +93,8 @@ def test_a_tiny_model_folder_answers_and_is_scored(sampled, tmp_path):
     run_stage(out, "stage=evaluate", "run=t", FAMILIES, f"eval.models=[{model}]", "eval.max_new_tokens=8",
               "eval.limit=2", "force=true")  # fmt: skip
     results = _results(out)
-    assert len(results) == 3 and all(
-        r["model"] == "tiny" and r["model_kind"] == "path" for r in results
-    )
-    assert all(
-        0 < r["tokens"] <= 8 and r["reason"] for r in results
-    )  # gibberish fails, with a reason
+    assert len(results) == 3 and all(r["model"] == "tiny" and r["model_kind"] == "path" for r in results)
+    assert all(0 < r["tokens"] <= 8 and r["reason"] for r in results)  # gibberish fails, with a reason
 
 
 def test_an_unreachable_endpoint_fails_fast(sampled):

@@ -46,10 +46,7 @@ def template_run(solved):
 def test_every_sft_record_is_verified_and_its_plan_checks_out(template_run):
     run, manifest = template_run
     problems = {p["id"]: p for p in _jsonl(run / "sample_problems" / "problems.jsonl")}
-    plans = {
-        (s["problem_id"], tuple(s["plan"]))
-        for s in _jsonl(run / "solve" / "solutions.jsonl")
-    }
+    plans = {(s["problem_id"], tuple(s["plan"])) for s in _jsonl(run / "solve" / "solutions.jsonl")}
     sft = _jsonl(run / "make_cot" / "sft.jsonl")
     assert sft and manifest["counts"]["records"] == len(sft)
     for r in sft:
@@ -57,22 +54,15 @@ def test_every_sft_record_is_verified_and_its_plan_checks_out(template_run):
         assert r["verified"] is True and r["style"] == "template"
         assert p["family_split"] == "seen" and r["split"] == p["split"]
         assert [m["role"] for m in r["messages"]] == ["system", "user", "assistant"]
-        final = [
-            s.text for s in parse_plan(extract_final(r["messages"][-1]["content"]))
-        ]
+        final = [s.text for s in parse_plan(extract_final(r["messages"][-1]["content"]))]
         assert final == r["plan"] and (r["problem_id"], tuple(final)) in plans
-    for r in random.Random(0).sample(
-        sft, 5
-    ):  # an independent check with unified-planning's validator
+    for r in random.Random(0).sample(sft, 5):  # an independent check with unified-planning's validator
         p = problems[r["problem_id"]]
         task = load_task(
             run / "sample_problems" / p["domain_file"],
             run / "sample_problems" / p["problem_file"],
         )
-        steps = [
-            (a.strip("()").split()[0], tuple(a.strip("()").split()[1:]))
-            for a in r["plan"]
-        ]
+        steps = [(a.strip("()").split()[0], tuple(a.strip("()").split()[1:])) for a in r["plan"]]
         assert up_validate(task.problem, steps).success
     # eval prompts are the paper's exactly; train prompts may be paraphrased
     assert all("### General request###\n\nYour task is to predict" in r["messages"][1]["content"]
@@ -102,12 +92,8 @@ def test_preference_pairs_have_a_verified_chosen_and_a_worse_rejected(template_r
             run / "sample_problems" / p["domain_file"],
             run / "sample_problems" / p["problem_file"],
         )
-        chosen = validate_plan_text(
-            task.strips, extract_final(pair["chosen"][0]["content"])
-        )
-        rejected = validate_plan_text(
-            task.strips, extract_final(pair["rejected"][0]["content"])
-        )
+        chosen = validate_plan_text(task.strips, extract_final(pair["chosen"][0]["content"]))
+        rejected = validate_plan_text(task.strips, extract_final(pair["rejected"][0]["content"]))
         assert chosen.success and chosen.plan_length == p["optimal_length"]
         assert not rejected.success or rejected.plan_length > chosen.plan_length
         assert [m["role"] for m in pair["prompt"]] == ["system", "user"]
@@ -121,15 +107,10 @@ def test_datasets_load_in_trl_shapes(template_run):
     sft = load_from_disk(str(run / "make_cot" / "sft"))
     pref = load_from_disk(str(run / "make_cot" / "preference"))
     assert set(sft) == {"train", "eval"} and set(pref) == {"train", "eval"}
-    counts = {
-        s: sum(1 for r in _jsonl(run / "make_cot" / "sft.jsonl") if r["split"] == s)
-        for s in ("train", "eval")
-    }
+    counts = {s: sum(1 for r in _jsonl(run / "make_cot" / "sft.jsonl") if r["split"] == s) for s in ("train", "eval")}
     assert {s: len(sft[s]) for s in sft} == counts
     assert is_conversational(sft["train"][0]) and is_conversational(pref["train"][0])
-    assert {"prompt", "chosen", "rejected", "problem_id", "family"} <= set(
-        pref["train"].column_names
-    )
+    assert {"prompt", "chosen", "rejected", "problem_id", "family"} <= set(pref["train"].column_names)
     assert {"messages", "problem_id", "family"} <= set(sft["train"].column_names)
 
 
@@ -139,8 +120,7 @@ def test_the_dataset_card_states_counts_and_tokens(template_run):
     stats = json.loads((run / "make_cot" / "stats.json").read_text())
     assert f"| bw_classic | {stats['by_family']['bw_classic']} |" in card
     assert (
-        "fallback: regex word/punctuation pieces" in card
-        and stats["tokens"]["n"] == stats["by_family"]["bw_classic"]
+        "fallback: regex word/punctuation pieces" in card and stats["tokens"]["n"] == stats["by_family"]["bw_classic"]
     )
     assert "### SFT:" in card and "### Preference:" in card
 
@@ -149,9 +129,7 @@ def test_the_target_tokenizer_counts_tokens_when_given(solved, tmp_path):
     from pipeline.models.tiny import build_tiny_model
 
     out = _copy_run(solved, tmp_path)
-    model = build_tiny_model(
-        tmp_path / "tiny", ["(on a b) (clear a) step"], vocab_size=300
-    )
+    model = build_tiny_model(tmp_path / "tiny", ["(on a b) (clear a) step"], vocab_size=300)
     run_stage(
         out,
         "stage=make_cot",
@@ -176,9 +154,7 @@ def test_symbolic_style_lists_states_and_actions(solved, tmp_path):
     )
     sft = _jsonl(out / "t" / "make_cot" / "sft.jsonl")
     answer = sft[0]["messages"][-1]["content"]
-    assert (
-        answer.startswith("State 0: (") and "Action 1: " + sft[0]["plan"][0] in answer
-    )
+    assert answer.startswith("State 0: (") and "Action 1: " + sft[0]["plan"][0] in answer
     assert {r["plan_kind"] for r in sft} == {"optimal"}
 
 
@@ -202,13 +178,7 @@ def _llm_answers(run: Path) -> tuple[list[dict], dict]:
             text = f"<REASON>{template_cot(task.strips, s['plan'], random.Random(i)).reasoning}</REASON>"
             expect[s["problem_id"]] = None
         elif i % 3 == 1:  # the plan told backwards: wrong order
-            text = (
-                "<REASON>"
-                + "\n".join(
-                    f"Step {k + 1}: {a}" for k, a in enumerate(reversed(s["plan"]))
-                )
-                + "</REASON>"
-            )
+            text = "<REASON>" + "\n".join(f"Step {k + 1}: {a}" for k, a in enumerate(reversed(s["plan"]))) + "</REASON>"
             expect[s["problem_id"]] = "actions out of order"
         else:
             text = "Here is my reasoning, without tags."
@@ -229,9 +199,7 @@ def test_llm_style_keeps_faithful_cots_and_rejects_wrong_ones(solved, tmp_path):
     sft = _jsonl(out / "t" / "make_cot" / "sft.jsonl")
     rejected = {r["problem_id"]: r["reason"] for r in _jsonl(out / "t" / "make_cot" / "rejected.jsonl")
                 if "plan" in r}  # fmt: skip
-    assert {r["problem_id"] for r in sft} == {
-        pid for pid, why in expect.items() if why is None
-    }
+    assert {r["problem_id"] for r in sft} == {pid for pid, why in expect.items() if why is None}
     for pid, why in expect.items():
         if why is not None:
             assert rejected[pid].startswith(why), (pid, rejected[pid])
@@ -246,3 +214,19 @@ def test_llm_style_keeps_faithful_cots_and_rejects_wrong_ones(solved, tmp_path):
 def test_missing_solve_names_the_stage_to_run(tmp_path):
     with pytest.raises(MissingUpstreamError, match="solve"):
         run_stage(tmp_path, "stage=make_cot", "run=nothing")
+
+
+def test_llm_paraphrase_rewords_train_prompts_only(solved, tmp_path):
+    out = _copy_run(solved, tmp_path)
+    reworded = (
+        "Plan the actions that take the initial state to the goal; states are sets of static or dynamic predicates."
+    )
+    replay = tmp_path / "answers.jsonl"
+    replay.write_text(json.dumps({"match": "Rewrite this instruction", "answer": reworded}) + "\n")
+    run_stage(out, "stage=make_cot", "run=t", FAMILIES, "cot.paraphrase=llm", f"llm.replay_file={replay}",
+              "cot.plans=[optimal]")  # fmt: skip
+    sft = _jsonl(out / "t" / "make_cot" / "sft.jsonl")
+    train = [r for r in sft if r["split"] == "train"]
+    assert train and all(reworded in r["messages"][1]["content"] for r in train)
+    assert all(reworded not in r["messages"][1]["content"] for r in sft if r["split"] == "eval")
+    assert all("Possible Actions ###: (:action" in r["messages"][1]["content"] for r in sft)
