@@ -6,6 +6,7 @@ defaults:
   - sample: default
   - solve: default
   - cot: default
+  - train: tiny
   - eval: default
   - report: default
   - _self_

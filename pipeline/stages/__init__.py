@@ -23,6 +23,9 @@ STAGE_MODULES: list[str] = [
     "pipeline.stages.sample_problems",
     "pipeline.stages.solve",
     "pipeline.stages.make_cot",
+    "pipeline.stages.sft",
+    "pipeline.stages.dpo",
+    "pipeline.stages.cpo",
     "pipeline.stages.evaluate",
     "pipeline.stages.report",
 ]
@@ -36,6 +39,8 @@ class Stage:
     requires: ClassVar[tuple[str, ...]] = ()
     # Top-level config keys whose values change this stage's results; None means all but the shared ones.
     config_keys: ClassVar[tuple[str, ...] | None] = None
+    # Dotted keys inside config_keys that do not change this stage's results (not hashed).
+    config_ignore: ClassVar[tuple[str, ...]] = ()
     records_file: ClassVar[str] = "records.jsonl"
     # None: the store is only a cache of finished work and the stage writes rejected.jsonl itself.
     rejected_file: ClassVar[str | None] = "rejected.jsonl"
@@ -43,6 +48,14 @@ class Stage:
     def validate_config(self, cfg: DictConfig) -> list[str]:
         """Every problem with the stage's part of the config (empty when fine)."""
         return []
+
+    def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
+        """The stages whose outputs this run of the stage reads: ``requires`` plus any the config adds.
+
+        Their manifests must exist, and their hashes go into this stage's manifest, so that
+        ``stage=all`` reruns it when one of them changed (e.g. evaluate after sft was retrained).
+        """
+        return self.requires
 
     def run(self, ctx: "StageContext") -> dict | None:
         """Do the work; may return a summary dict that goes into the manifest."""

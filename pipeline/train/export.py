@@ -1,0 +1,44 @@
+"""The final model folder: LoRA merged into its base, with the tokenizer and chat template.
+
+``trainer.save_model`` is called on every process (under DeepSpeed ZeRO-3 it
+gathers the sharded weights); the merge then runs on the main process alone, on
+a fresh copy of the base loaded on the CPU, so it never depends on how the
+training copy was sharded or quantized (a QLoRA adapter is merged into the
+unquantized base). The folder is written under a temporary name and renamed,
+so ``model/`` is either complete or absent.
+"""
+
+from __future__ import annotations
+
+import logging
+import shutil
+from pathlib import Path
+
+log = logging.getLogger("pipeline.train")
+
+
+def save_final(trainer, tokenizer, base_path: str, dtype, is_peft: bool, stage_dir: Path) -> Path:
+    """Write ``<stage>/model`` (and ``<stage>/adapter`` for LoRA); returns the model folder."""
+    model_dir, tmp = stage_dir / "model", stage_dir / ".model.tmp"
+    adapter_dir = stage_dir / "adapter"
+    target = adapter_dir if is_peft else tmp
+    trainer.save_model(str(target))  # collective: every process takes part
+    if trainer.accelerator.is_main_process:
+        if is_peft:
+            _merge(base_path, adapter_dir, dtype, tmp)
+        tokenizer.save_pretrained(tmp)  # with its chat template, so the model folder stands alone
+        if model_dir.exists():
+            shutil.rmtree(model_dir)
+        tmp.rename(model_dir)
+        log.info("model saved to %s", model_dir)
+    trainer.accelerator.wait_for_everyone()
+    return model_dir
+
+
+def _merge(base_path: str, adapter_dir: Path, dtype, out: Path) -> None:
+    from peft import PeftModel
+    from transformers import AutoModelForCausalLM
+
+    base = AutoModelForCausalLM.from_pretrained(base_path, dtype=dtype)
+    merged = PeftModel.from_pretrained(base, str(adapter_dir)).merge_and_unload()
+    merged.save_pretrained(out)

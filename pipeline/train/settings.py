@@ -1,0 +1,170 @@
+"""The ``train`` config: its checks, and its mapping onto TRL's TrainingArguments.
+
+Every default lives in ``conf/train/*.yaml``; this module only reads keys, so a
+missing key is a config problem reported with the others, not a silent default.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from dataclasses import fields
+from pathlib import Path
+
+from omegaconf import DictConfig
+
+METHODS = ("lora", "full", "qlora")
+INITS = ("base", "sft")
+PRECISIONS = ("auto", "bf16", "fp16", "fp32")
+
+# Keys every preset must have (the stage-specific blocks are checked by their stages).
+REQUIRED = (
+    "method", "init", "max_length", "epochs", "max_steps", "learning_rate", "per_device_batch_size",
+    "gradient_accumulation_steps", "optimizer", "weight_decay", "lr_scheduler", "warmup", "max_grad_norm",
+    "seed", "precision", "activation_checkpointing", "logging_steps", "save_steps", "save_total_limit",
+    "eval", "lora", "qlora", "tiny",
+)  # fmt: skip
+
+
+def _whole(value, minimum: int) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= minimum
+
+
+def _number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def cuda_available() -> bool:
+    import torch
+
+    return torch.cuda.is_available()
+
+
+def check(cfg: DictConfig, stage: str) -> list[str]:
+    """Every problem with ``train`` (and ``model.path``) for ``stage``; empty when fine."""
+    t = cfg.get("train")
+    if t is None:
+        return ["train: missing (pick a preset: train=tiny, train=qwen3_4b, train=qwen3_8b)"]
+    missing = [k for k in REQUIRED if k not in t]
+    if missing:
+        return [f"train.{k}: missing from the preset (conf/train/)" for k in missing]
+    problems: list[str] = []
+    if t.method not in METHODS:
+        problems.append(f"train.method={t.method!r}: expected one of {', '.join(METHODS)}")
+    elif t.method == "qlora":
+        problems += _qlora_problems()
+    if stage != "sft" and t.init not in INITS:
+        problems.append(f"train.init={t.init!r}: expected base (model.path or the tiny model) "
+                        "or sft (the sft stage's model)")  # fmt: skip
+    minimums = {"max_length": 8, "epochs": 1, "per_device_batch_size": 1, "gradient_accumulation_steps": 1,
+                "logging_steps": 1, "save_steps": 1, "seed": 0}  # fmt: skip
+    for key, minimum in minimums.items():
+        if not _whole(t[key], minimum):
+            problems.append(f"train.{key}={t[key]!r}: expected a whole number >= {minimum}")
+    if not _whole(t.max_steps, -1) or t.max_steps == 0:
+        problems.append(f"train.max_steps={t.max_steps!r}: expected -1 (use epochs) or a whole number >= 1")
+    if t.save_total_limit is not None and not _whole(t.save_total_limit, 1):
+        problems.append(f"train.save_total_limit={t.save_total_limit!r}: expected null (keep all) "
+                        "or a whole number >= 1")  # fmt: skip
+    for key in ("learning_rate", "weight_decay", "warmup", "max_grad_norm"):
+        if not _number(t[key]) or t[key] < 0:
+            problems.append(f"train.{key}={t[key]!r}: expected a number >= 0")
+    if not _number(t.learning_rate) or t.learning_rate <= 0:
+        problems.append(f"train.learning_rate={t.learning_rate!r}: expected a number > 0")
+    if t.precision not in PRECISIONS:
+        problems.append(f"train.precision={t.precision!r}: expected one of {', '.join(PRECISIONS)}")
+    elif t.precision in ("bf16", "fp16") and not cuda_available():
+        problems.append(f"train.precision={t.precision}: needs a CUDA GPU; on CPU use auto or fp32")
+    for key in ("activation_checkpointing", "eval"):
+        if not isinstance(t[key], bool):
+            problems.append(f"train.{key}={t[key]!r}: expected true or false")
+    if t.method in ("lora", "qlora"):
+        lora = t.lora
+        if not _whole(lora.get("r"), 1) or not _number(lora.get("alpha")):
+            problems.append("train.lora: expected r (a whole number >= 1) and alpha (a number)")
+    problems += model_path_problems(cfg, stage)
+    return problems
+
+
+def _qlora_problems() -> list[str]:
+    """QLoRA quantizes the frozen base with bitsandbytes, which needs a CUDA GPU."""
+    problems = []
+    if importlib.util.find_spec("bitsandbytes") is None:
+        problems.append("train.method=qlora: needs bitsandbytes (pip install bitsandbytes); use train.method=lora")
+    if not cuda_available():
+        problems.append("train.method=qlora: needs a CUDA GPU (bitsandbytes 4-bit layers); "
+                        "on CPU use train.method=lora or full")  # fmt: skip
+    return problems
+
+
+def model_path_problems(cfg: DictConfig, stage: str) -> list[str]:
+    """``model.path`` must be usable when this stage starts from the base model (checked before anything loads)."""
+    from pipeline.train.base_model import check_model_path
+
+    if stage != "sft" and cfg.train.init == "sft":
+        return []  # the model is the sft stage's output, checked when the stage starts
+    path = (cfg.get("model") or {}).get("path")
+    if path is None:
+        if cfg.train.tiny is None:
+            hint = cfg.train.get("suggested_model") or "a base model"
+            return [f"model.path: required with this train preset (a local folder of {hint}); only train=tiny "
+                    "builds its own model"]  # fmt: skip
+        tiny = cfg.train.tiny
+        if _whole(cfg.train.max_length, 1) and cfg.train.max_length > tiny.get("max_positions", 0):
+            return [f"train.max_length={cfg.train.max_length}: longer than the tiny model's "
+                    f"train.tiny.max_positions={tiny.get('max_positions')}; raise that too"]  # fmt: skip
+        return []
+    problem = check_model_path(str(path))
+    return [problem] if problem else []
+
+
+def precision(cfg: DictConfig) -> str:
+    """bf16 on a GPU that has it (auto), else fp32; CPU training is always fp32."""
+    p = cfg.train.precision
+    if p != "auto":
+        return p
+    if cuda_available():
+        import torch
+
+        return "bf16" if torch.cuda.is_bf16_supported() else "fp16"
+    return "fp32"
+
+
+def training_arguments(cfg: DictConfig, output_dir: Path) -> dict:
+    """Keyword arguments shared by SFTConfig, DPOConfig and CPOConfig (all TrainingArguments)."""
+    from transformers import TrainingArguments
+
+    t = cfg.train
+    prec = precision(cfg)
+    kwargs = dict(
+        output_dir=str(output_dir),
+        num_train_epochs=t.epochs,
+        max_steps=t.max_steps,
+        learning_rate=float(t.learning_rate),
+        per_device_train_batch_size=t.per_device_batch_size,
+        per_device_eval_batch_size=t.per_device_batch_size,
+        gradient_accumulation_steps=t.gradient_accumulation_steps,
+        optim=t.optimizer,
+        weight_decay=float(t.weight_decay),
+        lr_scheduler_type=t.lr_scheduler,
+        warmup_steps=t.warmup,  # steps, or a fraction < 1 of all steps
+        max_grad_norm=float(t.max_grad_norm),
+        seed=t.seed,
+        data_seed=t.seed,
+        bf16=prec == "bf16",
+        fp16=prec == "fp16",
+        use_cpu=not cuda_available(),
+        logging_steps=t.logging_steps,
+        logging_first_step=True,  # train_loss_first is the loss before any update has had much effect
+        save_strategy="steps",
+        save_steps=t.save_steps,
+        save_total_limit=t.save_total_limit,
+        eval_strategy="no",  # evaluated once at the end (train.eval), so checkpoints stay cheap
+        report_to=[],
+        disable_tqdm=True,  # our progress bar (pipeline.train.progress) replaces transformers' tqdm
+        dataloader_num_workers=0,
+    )
+    # transformers 5.23 renamed gradient_checkpointing to activation_checkpointing (the old name warns).
+    names = {f.name for f in fields(TrainingArguments)}
+    key = "activation_checkpointing" if "activation_checkpointing" in names else "gradient_checkpointing"
+    kwargs[key] = t.activation_checkpointing
+    return kwargs

@@ -1,0 +1,82 @@
+"""Config checks of the training stages: every problem reported before anything loads."""
+
+from __future__ import annotations
+
+import pytest
+
+from pipeline.errors import ConfigError
+from pipeline.train.settings import check, training_arguments
+from support.cot_data import write_make_cot
+from support.pipeline_run import config, run_stage
+
+
+def _problems(tmp_path, *overrides) -> list[str]:
+    with pytest.raises(ConfigError) as err:
+        run_stage(tmp_path, "run=demo", *overrides)
+    return err.value.problems
+
+
+def test_qlora_is_refused_without_a_gpu(tmp_path):
+    write_make_cot(tmp_path, "demo")
+    problems = _problems(tmp_path, "stage=sft", "train.method=qlora")
+    assert any("qlora" in p and "CUDA GPU" in p for p in problems)
+
+
+def test_missing_model_folder_is_reported_before_anything_loads(tmp_path):
+    write_make_cot(tmp_path, "demo")
+    problems = _problems(tmp_path, "stage=sft", f"model.path={tmp_path / 'nope'}")
+    assert problems == [f"model.path={tmp_path / 'nope'}: no such folder (expected a local model folder "
+                        "with config.json and a tokenizer)"]  # fmt: skip
+    assert not (tmp_path / "demo" / "sft").exists()  # the stage never started
+
+
+def test_model_folder_without_tokenizer_is_reported(tmp_path):
+    write_make_cot(tmp_path, "demo")
+    folder = tmp_path / "weights_only"
+    folder.mkdir()
+    (folder / "config.json").write_text("{}")
+    problems = _problems(tmp_path, "stage=dpo", "train.init=base", f"model.path={folder}")
+    assert len(problems) == 1 and "has no tokenizer" in problems[0]
+
+
+def test_qwen_preset_needs_a_model_path_and_every_problem_is_listed(tmp_path):
+    write_make_cot(tmp_path, "demo")
+    problems = _problems(tmp_path, "stage=cpo", "train=qwen3_4b", "train.init=base", "train.epochs=0",
+                         "train.cpo.beta=-1", "train.method=adapter")  # fmt: skip
+    text = "\n".join(problems)
+    assert "model.path: required" in text and "Qwen/Qwen3-4B" in text
+    assert "train.epochs=0" in text and "train.cpo.beta=-1" in text and "train.method='adapter'" in text
+
+
+def test_tiny_model_must_be_long_enough_for_max_length(tmp_path):
+    problems = _problems(tmp_path, "stage=sft", "train.max_length=4096")
+    assert problems == ["train.max_length=4096: longer than the tiny model's train.tiny.max_positions=2048; "
+                        "raise that too"]  # fmt: skip
+    longer = config(tmp_path, "stage=sft", "train.max_length=4096", "train.tiny.max_positions=4096")
+    assert check(longer, "sft") == []
+
+
+def test_init_must_be_base_or_sft(tmp_path):
+    problems = _problems(tmp_path, "stage=dpo", "train.init=scratch")
+    assert any(p.startswith("train.init='scratch'") for p in problems)
+
+
+def test_paper_presets_map_onto_the_paper_settings(tmp_path):
+    for preset in ("qwen3_4b", "qwen3_8b"):
+        cfg = config(tmp_path, f"train={preset}")
+        args = training_arguments(cfg, tmp_path / "ck")
+        assert (args["learning_rate"], args["num_train_epochs"]) == (1e-5, 5)
+        assert (args["per_device_train_batch_size"], args["gradient_accumulation_steps"]) == (2, 2)
+        assert args["optim"] == "adamw_torch" and args["weight_decay"] == 0.0  # Adam
+        assert cfg.train.method == "lora" and cfg.train.tiny is None
+    args = training_arguments(config(tmp_path), tmp_path / "ck")
+    assert args["use_cpu"] and not args["bf16"] and not args["fp16"]  # this machine has no GPU
+
+
+def test_teacher_student_experiment_composes_teacher_and_student(tmp_path):
+    cfg = config(tmp_path, "experiment=teacher_student", "llm.model=teacher", f"model.path={tmp_path}")
+    assert cfg.llm.backend == "openai" and cfg.llm.model == "teacher"  # the teacher writes domains and CoT
+    assert cfg.cot.style == "llm"
+    assert cfg.train.learning_rate == 1e-5 and cfg.model.path == str(tmp_path)  # the student
+    problems = _problems(tmp_path, "stage=sft", "experiment=teacher_student", "llm.model=teacher")
+    assert any(p.startswith("model.path: required") for p in problems)
