@@ -53,11 +53,24 @@ def check_shared(cfg: DictConfig) -> list[str]:
     return problems
 
 
-def stage_config(cfg: DictConfig, keys: tuple[str, ...] | None) -> dict:
-    """The resolved part of the config that determines a stage's results (hashed into its manifest)."""
+def stage_config(cfg: DictConfig, keys: tuple[str, ...] | None, ignore: tuple[str, ...] = ()) -> dict:
+    """The resolved part of the config that determines a stage's results (hashed into its manifest).
+
+    ``ignore`` lists dotted keys inside those (``train.dpo``) that do not change this stage's
+    results, so that, say, a DPO setting does not make a finished sft stage look out of date.
+    """
     full = OmegaConf.to_container(cfg, resolve=True)
     assert isinstance(full, dict)
     full.pop("hydra", None)
     if keys is None:
-        return {k: v for k, v in full.items() if k not in SHARED_KEYS}
-    return {k: full[k] for k in keys if k in full}
+        out = {k: v for k, v in full.items() if k not in SHARED_KEYS}
+    else:
+        out = {k: full[k] for k in keys if k in full}
+    for dotted in ignore:
+        *parents, last = dotted.split(".")
+        node = out
+        for part in parents:
+            node = node.get(part) if isinstance(node, dict) else None
+        if isinstance(node, dict):
+            node.pop(last, None)
+    return out

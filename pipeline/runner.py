@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import importlib
 import logging
+import os
 import platform
 import shutil
 import time
@@ -113,7 +114,7 @@ def _upstream(cfg: DictConfig, stage: Stage) -> tuple[dict[str, dict], dict[str,
     import json
 
     manifests, hashes = {}, {}
-    for name in stage.requires:
+    for name in stage.upstream(cfg):
         path = _stage_dir(cfg, name) / MANIFEST
         if not path.exists():
             raise MissingUpstreamError(stage.name, name, cfg.run, str(path))
@@ -153,19 +154,30 @@ def is_complete(cfg: DictConfig, stage: Stage) -> bool:
         _, hashes = _upstream(cfg, stage)
     except (ValueError, PipelineError):
         return False
-    config_hash = content_hash(stage_config(cfg, stage.config_keys), length=64)
+    config_hash = content_hash(stage_config(cfg, stage.config_keys, stage.config_ignore), length=64)
     return manifest.get("config_hash") == config_hash and manifest.get("upstream") == hashes
 
 
+def is_main_process() -> bool:
+    """False in the non-zero ranks of a multi-process launch (``accelerate launch``, torchrun)."""
+    return int(os.environ.get("RANK", "0")) == 0
+
+
 def execute(cfg: DictConfig, stage: Stage) -> dict:
-    """Run one stage (config already checked); returns its manifest."""
+    """Run one stage (config already checked); returns its manifest.
+
+    Under a multi-process launch every rank runs the stage (training shards its batches over
+    them), but only the main process clears the folder and writes the manifest.
+    """
     upstream, hashes = _upstream(cfg, stage)
     stage_dir = _stage_dir(cfg, stage.name)
-    if cfg.force and stage_dir.exists():
+    main = is_main_process()
+    if main and cfg.force and stage_dir.exists():
         shutil.rmtree(stage_dir)
     stage_dir.mkdir(parents=True, exist_ok=True)
     # The manifest marks a finished stage: remove it first so a crash never leaves a stale one.
-    (stage_dir / MANIFEST).unlink(missing_ok=True)
+    if main:
+        (stage_dir / MANIFEST).unlink(missing_ok=True)
     ctx = StageContext(cfg, stage, stage_dir.parent, stage_dir, upstream, hashes)
     started = datetime.now(UTC)
     t0 = time.monotonic()
@@ -175,7 +187,7 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
     if not counts and ctx._store is not None:  # a stage may finalize itself (to choose order and keys); else keep all
         counts = ctx.store.counts() if ctx.store.finalized else ctx.store.finalize()
     seconds = time.monotonic() - t0
-    config = stage_config(cfg, stage.config_keys)
+    config = stage_config(cfg, stage.config_keys, stage.config_ignore)
     manifest = {
         "stage": stage.name,
         "run": cfg.run,
@@ -192,7 +204,8 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
         },
         "versions": package_versions(),
     }
-    atomic_write_json(stage_dir / MANIFEST, manifest)
+    if main:
+        atomic_write_json(stage_dir / MANIFEST, manifest)
     c = manifest["counts"]
     detail = f" ({', '.join(f'{v} {k.replace(chr(95), chr(32))}' for k, v in c.items())})" if c else ""
     log.info("stage %s: done in %.1fs%s", stage.name, seconds, detail)

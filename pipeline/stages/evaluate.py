@@ -25,7 +25,7 @@ from omegaconf import DictConfig
 
 from pipeline.cot.prompt import evaluation_chat, problem_prompt
 from pipeline.errors import ConfigError, LLMError, StageFailed
-from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows
+from pipeline.evaluation.rows import TRAINED, Row, model_llm_config, resolve_rows
 from pipeline.evaluation.scoring import majority, score
 from pipeline.evaluation.summary import summarize
 from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, read_jsonl
@@ -63,6 +63,14 @@ class Evaluate(Stage):
     config_keys = ("eval", "model", "llm", "planner")
     records_file = "work.jsonl"  # answers per (row, problem); results.jsonl is the output
     rejected_file = None
+
+    def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
+        # Trained models are inputs too: a retrained sft must make a finished evaluation out of date.
+        models = [str(m) for m in cfg.eval.models]
+        trained = [m for m in TRAINED if m in models]
+        if "base" in models and not cfg.model.path and "sft" not in trained:
+            trained.append("sft")  # the tiny base model lives in the sft stage's folder
+        return (*self.requires, *trained)
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         e = cfg.get("eval")

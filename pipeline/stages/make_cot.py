@@ -377,7 +377,8 @@ def _save_datasets(stage_dir: Path, sft: list[dict], pairs: list[dict]) -> None:
             splits[split] = Dataset.from_dict({k: [r[k] for r in chosen] for k in features}, features=features)
         tmp = stage_dir / f".{name}.tmp"
         shutil.rmtree(tmp, ignore_errors=True)
-        DatasetDict(splits).save_to_disk(str(tmp))
+        # one shard per split: datasets writes an empty split as 0 shards, which load_from_disk cannot read
+        DatasetDict(splits).save_to_disk(str(tmp), num_shards={split: 1 for split in splits})
         final = stage_dir / name
         shutil.rmtree(final, ignore_errors=True)
         tmp.rename(final)

@@ -230,3 +230,18 @@ def test_llm_paraphrase_rewords_train_prompts_only(solved, tmp_path):
     assert train and all(reworded in r["messages"][1]["content"] for r in train)
     assert all(reworded not in r["messages"][1]["content"] for r in sft if r["split"] == "eval")
     assert all("Possible Actions ###: (:action" in r["messages"][1]["content"] for r in sft)
+
+
+def test_an_empty_eval_split_saves_and_loads_back(tmp_path):
+    from datasets import load_from_disk
+
+    from pipeline.stages.make_cot import _save_datasets
+
+    msg = [{"role": "system", "content": "s"}, {"role": "user", "content": "u"}]
+    sft = [{"messages": [*msg, {"role": "assistant", "content": "a"}], "problem_id": "p", "family": "f",
+            "length_bin": "0-10", "style": "template", "plan_kind": "optimal", "split": "train"}]  # fmt: skip
+    _save_datasets(tmp_path, sft, [])
+    loaded = load_from_disk(str(tmp_path / "sft"))
+    assert len(loaded["train"]) == 1 and len(loaded["eval"]) == 0
+    assert "messages" in loaded["eval"].column_names
+    assert len(load_from_disk(str(tmp_path / "preference"))["train"]) == 0
