@@ -42,6 +42,10 @@ def test_the_quickstart_chain_runs_end_to_end_and_resumes(tmp_path):
     for m in results["models"].values():
         assert 0.0 <= m["success_rate"] <= 1.0 and 0.0 <= m["progress_score"] <= 1.0
     assert results["models"]["planner"]["success_rate"] == 1.0
+    # base (the tiny model before training) and sft answer for themselves: one stored answer per row and problem
+    answers = (run / "evaluate" / "results.jsonl").read_text().splitlines()
+    stored = {json.loads(x)["key"] for x in (run / "evaluate" / "work.jsonl").read_text().splitlines()}
+    assert len(stored) == len(answers) == 3 * len({json.loads(a)["problem_id"] for a in answers})
     assert "| planner |" in (run / "report" / "report.md").read_text()
     # stage=all again: every stage is complete and skipped
     before = {s: (run / s / "manifest.json").stat().st_mtime_ns for s in ("sft", "evaluate", "report")}

@@ -20,13 +20,13 @@ cot:
     alternatives: 0    # shorter answers for a 2-layer model: plan explanation, state checks, some backtracking
     backtrack: 0.3
 train:
-  epochs: 4
+  epochs: 12           # the 2-layer model needs many passes over ~50 rows (loss 6.8 -> about 1.4)
   max_length: 4096     # longer rows are dropped and counted (the card and sft/metrics.json say how many)
   tiny:
     vocab_size: 2048   # a larger vocabulary makes the PDDL-heavy prompts shorter in tokens
     max_positions: 4096
 eval:
   models: [base, sft, planner]   # the tiny model before and after training, and the planner's reference row
-  max_new_tokens: 1024
+  max_new_tokens: 1536
   limit: 6             # problems per family
   batch_size: 16

@@ -56,6 +56,15 @@ def row_label(row: Row, baseline: str, k: int) -> str:
     return f"{row.name}+{suffix}"
 
 
+def answer_key(ctx, row: Row, baseline: str, problem: dict, params: dict) -> str:
+    """The store key of one row's answers to one problem.
+
+    The row's name and source are part of it, not only its fingerprint: ``base`` (the tiny
+    base model) and ``sft`` share the sft manifest's hash, and must not share answers.
+    """
+    return ctx.key("evaluate", row.name, row.kind, row.source, row.fingerprint, baseline, content_hash(problem), params)
+
+
 @register
 class Evaluate(Stage):
     name = "evaluate"
@@ -125,8 +134,7 @@ class Evaluate(Stage):
         all_keys = []
         with progress_bar(len(plan_rows) * len(problems), "evaluate") as bar:
             for (row, baseline), label in zip(plan_rows, labels):
-                keys = [ctx.key("evaluate", row.fingerprint, baseline, content_hash(p), self._params(ctx, baseline))
-                        for p in problems]  # fmt: skip
+                keys = [answer_key(ctx, row, baseline, p, self._params(ctx, baseline)) for p in problems]
                 all_keys += keys
                 todo = [(k, p) for k, p in zip(keys, problems) if not store.has(k)]
                 bar.advance(len(problems) - len(todo))
@@ -146,13 +154,7 @@ class Evaluate(Stage):
         records = []
         for (row, baseline), label in zip(plan_rows, labels):
             for p in problems:
-                key = ctx.key(
-                    "evaluate",
-                    row.fingerprint,
-                    baseline,
-                    content_hash(p),
-                    self._params(ctx, baseline),
-                )
+                key = answer_key(ctx, row, baseline, p, self._params(ctx, baseline))
                 for r in store.get(key)["records"]:
                     records.append({**self._base(p), "model": label, "model_kind": row.kind, "baseline": baseline,
                                     **r})  # fmt: skip
