@@ -24,6 +24,7 @@ an interrupted LLM run resumes.
 
 from __future__ import annotations
 
+import gc
 import logging
 import random
 import shutil
@@ -240,6 +241,9 @@ class MakeCot(Stage):
                                        "reason": reason})  # fmt: skip
                     bar.advance()
         store.finalize([it.key for it in items])
+        if hasattr(self, "_llm"):  # free the model (GPU memory) before later stages run in this process
+            del self._llm
+            gc.collect()
         return self._write(ctx, items, skipped, task_of)
 
     def _descriptions(self, ctx) -> dict[str, str]:
