@@ -154,13 +154,13 @@ def is_complete(cfg: DictConfig, stage: Stage) -> bool:
         _, hashes = _upstream(cfg, stage)
     except (ValueError, PipelineError):
         return False
-    config_hash = content_hash(stage_config(cfg, stage.config_keys, stage.config_ignore), length=64)
+    config_hash = content_hash(stage_config(cfg, stage.config_keys, stage.config_ignored(cfg)), length=64)
     return manifest.get("config_hash") == config_hash and manifest.get("upstream") == hashes
 
 
 def is_main_process() -> bool:
     """False in the non-zero ranks of a multi-process launch (``accelerate launch``, torchrun)."""
-    return int(os.environ.get("RANK", "0")) == 0
+    return int(os.environ.get("RANK") or "0") == 0
 
 
 def execute(cfg: DictConfig, stage: Stage) -> dict:
@@ -187,7 +187,7 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
     if not counts and ctx._store is not None:  # a stage may finalize itself (to choose order and keys); else keep all
         counts = ctx.store.counts() if ctx.store.finalized else ctx.store.finalize()
     seconds = time.monotonic() - t0
-    config = stage_config(cfg, stage.config_keys, stage.config_ignore)
+    config = stage_config(cfg, stage.config_keys, stage.config_ignored(cfg))
     manifest = {
         "stage": stage.name,
         "run": cfg.run,

@@ -56,6 +56,12 @@ def test_the_quickstart_chain_runs_end_to_end_and_resumes(tmp_path):
     rerun = runner.run(config(tmp_path, *[o for o in overrides if not o.startswith("train.max_steps")],
                               "train.max_steps=3"))  # fmt: skip
     assert [m["stage"] for m in rerun] == ["sft", "evaluate", "report"]
+    # dpo and cpo train on make_cot's real preference pairs from the sft model, and evaluate loads both
+    for stage in ("dpo", "cpo"):
+        m = run_stage(tmp_path, *overrides, f"stage={stage}")
+        assert m["counts"]["rows_trained"] > 0
+    m = run_stage(tmp_path, *overrides, "stage=evaluate", "eval.models=[dpo,cpo]")
+    assert set(m["summary"]["models"]) == {"dpo", "cpo"}
 
 
 @pytest.mark.slow

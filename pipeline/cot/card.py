@@ -24,7 +24,8 @@ def token_counter(path: str | None):
 
         def count(messages: list[dict]) -> int:
             if tok.chat_template:
-                return len(tok.apply_chat_template(messages, tokenize=True))
+                # return_dict: transformers 5 returns a BatchEncoding, whose len() is its number of keys
+                return len(tok.apply_chat_template(messages, tokenize=True, return_dict=True)["input_ids"])
             return len(tok("\n".join(m["content"] for m in messages))["input_ids"])
 
         return str(path), count

@@ -2,15 +2,18 @@
 
 - ``actions_in_order``: the ground-truth plan's actions are mentioned in the
   reasoning, in plan order (as ``(name a b)``, ``name(a, b)`` or ``name a b``);
-- ``false_precondition_claims``: in the part of the text about step k (from the
-  mention of action k to that of action k+1), a sentence that says an atom
-  holds (``holds``, ``is true``, ``satisfied``, ``✓`` ..., with no negation word)
-  while that atom is false both before and after step k. Both states are
-  allowed because a step's paragraph speaks of its preconditions and of its
-  effects. The check is conservative: an unclear sentence is not flagged, a
-  flagged one is a real contradiction of the simulator;
-- ``final_plan_mismatch``: when the text states a plan in ``<FINAL>`` tags, it
-  must be the ground truth.
+- ``false_precondition_claims``: in the part of the text about step k (from its
+  "Step k" header, or else the mention of action k, to the next), a sentence
+  that says an atom holds (``holds``, ``is true``, ``satisfied``, ``✓`` ...) and
+  has no negation or hypothetical word. A sentence with a precondition cue
+  (``precondition``, ``requires``, ``check``, ``current``, ``✓`` ...) is checked
+  against the state before the step, one with an effect cue (``now``,
+  ``after``, ``becomes`` ...) against the state after it, one with neither
+  against both; sentences about the goal or the future are skipped. So
+  calling an effect a precondition is caught. The check is conservative: an
+  unclear sentence is not flagged;
+- ``final_plan_mismatch``: every plan the text states in ``<FINAL>`` tags must
+  be the ground truth.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from __future__ import annotations
 import re
 
 from pipeline.pddl.ground import StripsTask
-from pipeline.pddl.plan_text import extract_final, parse_plan
+from pipeline.pddl.plan_text import parse_plan
 from pipeline.pddl.validate import simulate
 
 _ATOM = re.compile(r"\(\s*([a-z][\w\-]*)((?:\s+[\w\-]+)*)\s*\)")
@@ -26,6 +29,11 @@ _TRUE = re.compile(r"\b(holds?|is true|are true|is satisfied|are satisfied|satis
 _NEGATION = re.compile(r"\b(not|no|never|false|unmet|fails?|failed|lacks?|missing|isn't|aren't|doesn't|"
                        r"don't|cannot|can't|without|unless|if|would|could|instead)\b|n't")  # fmt: skip
 _SENTENCE = re.compile(r"[^.!?\n;]+")
+# Which state a sentence speaks of: before the step (its preconditions) or after it (its effects).
+_BEFORE = re.compile(r"\b(preconditions?|requires?|needs?|checks?|current(?:ly)?|before)\b|✓|✔")
+_AFTER = re.compile(r"\b(now|after|afterwards|becomes?|results?|resulting)\b")
+# Sentences about the goal or the future are not about this step's states.
+_ELSEWHERE = re.compile(r"\b(goal|will|eventually|end|later|final(?:ly)?)\b")
 
 
 def _action_regex(action: str) -> re.Pattern:
@@ -75,28 +83,45 @@ def false_precondition_claims(task: StripsTask, plan: list[str], text: str, posi
     for k, action in enumerate(plan):
         segment = low[bounds[k] : bounds[k + 1]]
         for sentence in _SENTENCE.findall(segment):
-            if not _TRUE.search(sentence) or _NEGATION.search(sentence):
+            if not _TRUE.search(sentence) or _NEGATION.search(sentence) or _ELSEWHERE.search(sentence):
                 continue
+            before, after = bool(_BEFORE.search(sentence)), bool(_AFTER.search(sentence))
+            if before == after:  # no cue, or both: either state will do
+                states_to_check, when = (states[k], states[k + 1]), "before and after"
+            elif before:
+                states_to_check, when = (states[k],), "before"
+            else:
+                states_to_check, when = (states[k + 1],), "after"
             for m in _ATOM.finditer(sentence):
                 name, args = m.group(1), tuple(m.group(2).split())
                 if task.predicates.get(name) != len(args):
                     continue  # an action mention or not an atom of this domain
                 atom = (name, args)
-                if not task.holds(states[k], atom) and not task.holds(states[k + 1], atom):
-                    problems.append(f"step {k + 1} {action}: says {m.group(0)} holds, but it is false "
-                                    "before and after the step")  # fmt: skip
+                if not any(task.holds(state, atom) for state in states_to_check):
+                    problems.append(f"step {k + 1} {action}: says {m.group(0)} holds, but it is false {when} the step")
     return problems
+
+
+_FINAL_BLOCK = re.compile(r"<FINAL>(.*?)(?:</FINAL>|\Z)", re.IGNORECASE | re.DOTALL)
+
+
+def final_blocks(text: str) -> list[str]:
+    return _FINAL_BLOCK.findall(text)
+
+
+def strip_final(text: str) -> str:
+    """The text without its <FINAL> blocks (a kept answer gets exactly one, the ground truth, at the end)."""
+    return _FINAL_BLOCK.sub("", text)
 
 
 def check_reasoning(task: StripsTask, plan: list[str], text: str) -> list[str]:
     """Every mechanical problem with a CoT for ``plan`` (empty when it passes)."""
-    final = extract_final(text)
-    if final is not None:
-        stated = [s.text for s in parse_plan(final)]
+    for block in final_blocks(text):
+        stated = [s.text for s in parse_plan(block)]
         if stated != [a.lower() for a in plan]:
-            return [(f"final plan mismatch: the text's <FINAL> plan has {len(stated)} steps and differs from "
-                    f"the ground truth ({len(plan)} steps)")]  # fmt: skip
-        text = text[: text.lower().rfind("<final>")]
+            return [(f"final plan mismatch: a <FINAL> plan of the text has {len(stated)} steps and differs from "
+                     f"the ground truth ({len(plan)} steps)")]  # fmt: skip
+    text = strip_final(text)
     positions = action_positions(text, plan)
     if positions is None:
         return ["actions out of order: the reasoning does not mention the plan's actions in plan order"]

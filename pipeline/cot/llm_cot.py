@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import re
 
-from pipeline.cot.checks import check_reasoning
+from pipeline.cot.checks import check_reasoning, strip_final
 from pipeline.cot.prompt import ProblemPrompt
 from pipeline.cot.template import assemble
 from pipeline.pddl.ground import StripsTask
@@ -34,11 +34,12 @@ def alignment_chat(description: str, prompt: ProblemPrompt, plan: list[str]) -> 
 
 def extract_reason(text: str) -> tuple[str | None, str | None]:
     """(reasoning, None) from the last complete <REASON> block, or (None, why not)."""
-    blocks = _REASON.findall(text)
+    blocks = [b.strip() for b in _REASON.findall(text)]
     if blocks:
-        reason = blocks[-1].strip()
-        if reason and reason != "<ANSWER_HERE>":
-            return reason, None
+        # A model may echo the prompt's "<REASON><ANSWER_HERE></REASON>" after its real answer.
+        real = [b for b in blocks if b and b != "<ANSWER_HERE>"]
+        if real:
+            return real[-1], None
         return None, "empty <REASON> block"
     if re.search(r"<REASON>", text, re.IGNORECASE):
         return None, "unterminated <REASON> block (answer cut off?)"
@@ -53,7 +54,5 @@ def judge(task: StripsTask, plan: list[str], answer: str) -> tuple[str | None, s
     problems = check_reasoning(task, plan, reasoning)
     if problems:
         return None, problems[0] + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
-    # A <FINAL> block inside the reasoning was checked equal to the plan; one block at the end is enough.
-    cut = reasoning.lower().rfind("<final>")
-    body = reasoning[:cut].rstrip() if cut >= 0 else reasoning
-    return assemble(body, plan), None
+    # Every <FINAL> block inside the reasoning was checked equal to the plan; the answer ends with one.
+    return assemble(strip_final(reasoning).rstrip(), plan), None

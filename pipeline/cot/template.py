@@ -248,8 +248,8 @@ class _Writer:
             for g in new_goals:
                 self._hyp_literal(k, alt, g, True)
             when = self._achieved_at(new_goals[0])
-            later = f"; the plan reaches {new_goals[0]} at step {when + 1} instead" if when is not None else ""
-            reasons.append(f"it would achieve {_join(new_goals)} at once{later}")
+            if when is not None:
+                reasons.append(f"the plan I follow makes {new_goals[0]} true at step {when + 1}")
         if not reasons:
             # Useless: nothing it adds is a goal atom or a precondition of any remaining step of the plan.
             needed = self.goal_mask | 0
@@ -322,8 +322,7 @@ class _Writer:
                     trouble = f"then {_join(undone)} would be undone and would have to be achieved again"
                 parts.append(self.pick(
                     f"Suppose I tried {alt.text} instead.{lure} Its preconditions hold, but {trouble}. "
-                    f"That is a dead end for this line of reasoning: I undo {alt.text} and go back to the state "
-                    "before it.",
+                    f"So this line does not work as planned: I undo {alt.text} and go back to the state before it.",
                     f"What about {alt.text}?{lure} Trying it: {trouble}. So I backtrack, undoing {alt.text}, "
                     "and return to the previous state.",
                 ))  # fmt: skip

@@ -16,7 +16,7 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from pipeline.errors import ConfigError, MissingUpstreamError
-from pipeline.io import file_hash
+from pipeline.io import content_hash, file_hash
 
 TRAINED = ("sft", "dpo", "cpo")
 
@@ -29,11 +29,17 @@ class Row:
     fingerprint: str  # changes when the model does (a trained stage's manifest hash, the llm config, ...)
 
 
+def folder_fingerprint(path: Path) -> str:
+    """Changes when the model in the folder does: name, size and mtime of every file (weights are not read)."""
+    files = sorted(p for p in path.rglob("*") if p.is_file())
+    return content_hash([(str(p.relative_to(path)), p.stat().st_size, p.stat().st_mtime_ns) for p in files])
+
+
 def _folder_row(name: str, kind: str, path: Path, fingerprint: str) -> Row:
     from pipeline.llm.transformers_backend import check_model_dir
 
     check_model_dir(str(path))  # a clear error before anything loads
-    return Row(name, kind, str(path), fingerprint)
+    return Row(name, kind, str(path), f"{fingerprint}:{folder_fingerprint(path)}")
 
 
 def resolve_row(spec: str, cfg: DictConfig, run_dir: Path) -> Row:

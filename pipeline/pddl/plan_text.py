@@ -18,6 +18,7 @@ import re
 from dataclasses import dataclass
 
 _FINAL = re.compile(r"<FINAL>(.*?)(?:</FINAL>|\Z)", re.IGNORECASE | re.DOTALL)
+_COMPLETE_FINAL = re.compile(r"<FINAL>((?:(?!<FINAL>).)*?)</FINAL>", re.IGNORECASE | re.DOTALL)
 _TIMESTAMP = re.compile(r"^\d+(?:\.\d+)?\s*:\s*(?=\()")  # "0.000: (a b)" from temporal planners / VAL
 _DURATION = re.compile(r"\s*\[\d+(?:\.\d+)?\]\s*$")
 _NUMBERING = re.compile(r"^(?:step\s*)?\d+\s*[.):\-]\s*|^[-*\u2022]\s+", re.IGNORECASE)
@@ -43,10 +44,15 @@ class PlanStep:
 
 
 def extract_final(text: str) -> str | None:
-    """The content of the last <FINAL> block, or None when there is none.
+    """The content of the last complete <FINAL>...</FINAL> block (the paper's extraction), or None.
 
-    An unterminated last block (truncated generation) counts up to the end of the text.
+    With no complete block, an unterminated one (a generation cut off at its
+    token limit) counts up to the end of the text. A complete block wins over a
+    later stray "<FINAL>", say one the model mentions in prose after its answer.
     """
+    complete = _COMPLETE_FINAL.findall(text)
+    if complete:
+        return complete[-1]
     blocks = _FINAL.findall(text)
     return blocks[-1] if blocks else None
 

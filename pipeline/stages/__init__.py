@@ -49,6 +49,10 @@ class Stage:
         """Every problem with the stage's part of the config (empty when fine)."""
         return []
 
+    def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
+        """Dotted keys not hashed for this stage: ``config_ignore`` plus any the config makes irrelevant."""
+        return self.config_ignore
+
     def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
         """The stages whose outputs this run of the stage reads: ``requires`` plus any the config adds.
 

@@ -118,6 +118,7 @@ class Evaluate(Stage):
 
     def run(self, ctx) -> dict:
         e = ctx.cfg.eval
+        self._transient: dict[str, dict] = {}
         rows = resolve_rows(ctx.cfg, ctx.run_dir)
         problems = self._problems(ctx)
         if not problems:
@@ -150,12 +151,12 @@ class Evaluate(Stage):
                         bar.advance()
                     continue
                 self._answer_row(ctx, row, baseline, todo, tasks, chats, store, bar)
-        store.finalize(all_keys)
+        store.finalize([k for k in all_keys if store.has(k)])
         records = []
         for (row, baseline), label in zip(plan_rows, labels):
             for p in problems:
                 key = answer_key(ctx, row, baseline, p, self._params(ctx, baseline))
-                for r in store.get(key)["records"]:
+                for r in (store.get(key) if store.has(key) else self._transient[key])["records"]:
                     records.append({**self._base(p), "model": label, "model_kind": row.kind, "baseline": baseline,
                                     **r})  # fmt: skip
         families = {}
@@ -172,20 +173,19 @@ class Evaluate(Stage):
             log.info("evaluate %s: success %.3f, progress %.3f, valid %.3f on %d problems, %.0f tokens/answer",
                      name, o["success_rate"], o["progress_score"], o["valid_rate"], o["n"], o["mean_tokens"])  # fmt: skip
         overall = {name: m["overall"] for name, m in summary["models"].items()}
-        return {
-            "models": overall,
-            "counts": {
-                "records": len(records),
-                "problems": len(problems),
-                "rows": len(labels),
-            },
-        }
+        errors = sum(1 for r in records if r.get("finish_reason") == "error")
+        if errors:
+            log.warning("evaluate: %d answers failed to generate (scored as failures, not stored: rerun to retry)",
+                        errors)  # fmt: skip
+        counts = {"records": len(records), "problems": len(problems), "rows": len(labels), "generation_errors": errors}
+        return {"models": overall, "counts": counts}
 
     # ---- answering ---------------------------------------------------------------------------
     def _params(self, ctx, baseline: str) -> dict:
         e = ctx.cfg.eval
         sampled = baseline in ("majority", "pass_k")
         return {"max_new_tokens": int(e.max_new_tokens), "k": int(e.k) if sampled else 1, "seed": int(e.seed),
+                "backend": str(e.backend), "dtype": str(e.dtype),
                 "temperature": float(e.sample_temperature) if sampled else 0.0,
                 "instruction": e.prompt_cot_instruction if baseline == "prompt_cot" else None}  # fmt: skip
 
@@ -244,10 +244,12 @@ class Evaluate(Stage):
                     raise LLMError(f"model row '{row.name}' ({row.source}): every request failed: {gens[0].error}")
                 for j, (key, p) in enumerate(part):
                     samples = gens[j * k : (j + 1) * k]
-                    store.add(
-                        key,
-                        {"records": self._records(tasks[p["id"]].strips, baseline, samples)},
-                    )
+                    records = self._records(tasks[p["id"]].strips, baseline, samples)
+                    if any(g.finish_reason == "error" for g in samples):
+                        # Kept for this run's results but not stored: a rerun asks again (rate limits, timeouts).
+                        self._transient[key] = {"records": records}
+                    else:
+                        store.add(key, {"records": records})
                     bar.advance()
         finally:
             del llm

@@ -79,7 +79,12 @@ def _demo_lines(demo: dict) -> list[str]:
 class GenDomains(Stage):
     name = "gen_domains"
     config_keys = ("families", "gen_domains", "llm")
+
     records_file = "domains.jsonl"
+
+    def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
+        # Only an LLM-written domain depends on the llm settings.
+        return () if cfg.gen_domains.source == "llm" else ("llm",)
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         g = cfg.get("gen_domains")

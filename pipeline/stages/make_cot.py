@@ -51,6 +51,7 @@ from pipeline.io import (
     atomic_write_jsonl,
     atomic_write_text,
     content_hash,
+    file_hash,
     read_jsonl,
 )
 from pipeline.pddl.plan_text import extract_final, parse_plan
@@ -128,8 +129,7 @@ class MakeCot(Stage):
         sample_dir = ctx.run_dir / "sample_problems"
         problems = {p["id"]: p for p in read_jsonl(sample_dir / "problems.jsonl")}
         cot_cfg = OmegaConf.to_container(ctx.cfg.cot, resolve=True)
-        llm_id = OmegaConf.to_container(ctx.cfg.llm, resolve=True) if cot_cfg["style"] == "llm" or \
-            cot_cfg["paraphrase"] == "llm" else None  # fmt: skip
+        answer_cfg = self._answer_settings(ctx, cot_cfg)
         skipped: Counter = Counter()
         items, seen = [], set()
         for sol in read_jsonl(ctx.upstream_dir("solve") / "solutions.jsonl"):
@@ -150,9 +150,31 @@ class MakeCot(Stage):
                 skipped["same_plan_twice"] += 1
                 continue
             seen.add((p["id"], tuple(sol["plan"])))
-            key = ctx.key("make_cot", content_hash(p), sol["plan"], sol["kind"], cot_cfg, llm_id)
+            key = ctx.key("make_cot", content_hash(p), sol["plan"], sol["kind"], answer_cfg)
             items.append(_Item(p, sol, key))
         return items, skipped
+
+    def _answer_settings(self, ctx, cot_cfg: dict) -> dict:
+        """What an answer depends on (its cache key): the style's settings, and for LLM answers the
+        model, the prompts and the family descriptions; not the preference mix or the card's settings."""
+        out = {"style": cot_cfg["style"], "paraphrase": cot_cfg["paraphrase"], "seed": cot_cfg["seed"]}
+        if cot_cfg["style"] == "template":
+            out["template"] = cot_cfg["template"]
+        if self._uses_llm(ctx.cfg):
+            from pipeline.prompts import PROMPTS_DIR
+
+            out["llm"] = OmegaConf.to_container(ctx.cfg.llm, resolve=True)
+            out["prompts"] = {n: file_hash(PROMPTS_DIR / f"{n}.j2") for n in ("cot_alignment", "paraphrase")}
+            out["descriptions"] = {k: content_hash(v) for k, v in self._descriptions(ctx).items()}
+        return out
+
+    @staticmethod
+    def _uses_llm(cfg: DictConfig) -> bool:
+        return cfg.cot.style == "llm" or cfg.cot.paraphrase == "llm"
+
+    def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
+        # With template or symbolic answers (and no LLM paraphrase) the llm config changes nothing here.
+        return () if self._uses_llm(cfg) else ("llm",)
 
     # ---- answers --------------------------------------------------------------------------------
     def _chat(self, ctx, item: _Item, task, paraphrases: dict) -> list[dict]:
@@ -178,12 +200,15 @@ class MakeCot(Stage):
             return symbolic_cot(plan, item.solution["states"]), None
         return judge(task.strips, plan, llm_text or "")
 
-    def _generate(self, ctx, chats: list[list[dict]]) -> list:
+    def _generate(self, ctx, chats: list[list[dict]], seed_offset: int = 0) -> list:
+        from dataclasses import replace
+
         from pipeline.llm import make_llm, sampling_params
 
         if not hasattr(self, "_llm"):
             self._llm = make_llm(ctx.cfg.llm)
-        return self._llm.generate(chats, sampling_params(ctx.cfg.llm))
+        params = sampling_params(ctx.cfg.llm)
+        return self._llm.generate(chats, replace(params, seed=params.seed + seed_offset))
 
     def _paraphrases(self, ctx, todo: list[tuple[_Item, object]]) -> dict:
         """LLM rewordings of the request paragraph for train-split items (cot.paraphrase=llm)."""
@@ -195,7 +220,10 @@ class MakeCot(Stage):
         chunk = int(ctx.cfg.cot.llm.chunk)
         for i in range(0, len(wanted), chunk):
             part = wanted[i : i + chunk]
-            gens = self._generate(ctx, [render_chat("paraphrase", request=REQUEST) for _ in part])
+            # The same chat for every item: the k-th copy in a call is sampled with seed + k, and each
+            # call starts where the last one ended (by the item's hash), so rewordings do not repeat.
+            offset = int(part[0].key[:8], 16)
+            gens = self._generate(ctx, [render_chat("paraphrase", request=REQUEST) for _ in part], offset)
             for it, g in zip(part, gens):
                 text = g.text.strip().strip('"')
                 if g.finish_reason == "stop" and 20 <= len(text) <= 4 * len(REQUEST) and "<" not in text:
@@ -204,6 +232,7 @@ class MakeCot(Stage):
 
     def run(self, ctx) -> dict:
         c = ctx.cfg.cot
+        self._llm_failures = 0
         items, skipped = self._items(ctx)
         store = ctx.store
         todo = [it for it in items if not store.has(it.key)]
@@ -230,17 +259,24 @@ class MakeCot(Stage):
                     for g in self._generate(ctx, chats):
                         llm_texts.append(g.text if g.finish_reason != "error" else None)
                 for (it, task), text in zip(part, llm_texts):
-                    answer, reason = self._answer(ctx, it, task, text)
+                    if c.style == "llm" and text is None:
+                        # Not stored: a failed call (rate limit, timeout) is retried when the stage is rerun.
+                        self._llm_failures += 1
+                        bar.advance()
+                        continue
+                    verdict = validate_steps(task.strips, parse_plan("\n".join(it.plan), strict=True))
+                    if not verdict.success:
+                        answer, reason = None, f"solve's plan does not succeed: {verdict.reason}"
+                    else:
+                        answer, reason = self._answer(ctx, it, task, text)
                     if answer is not None:
                         reason = verify_answer(task.strips, it.plan, answer)
-                    if c.style == "llm" and text is None:
-                        reason = "LLM call failed (see the LLM layer's log)"
                     store.add(it.key, {"messages": None if reason else
                                        [*self._chat(ctx, it, task, paraphrases),
                                         {"role": "assistant", "content": answer}],
                                        "reason": reason})  # fmt: skip
                     bar.advance()
-        store.finalize([it.key for it in items])
+        store.finalize([it.key for it in items if store.has(it.key)])
         if hasattr(self, "_llm"):  # free the model (GPU memory) before later stages run in this process
             del self._llm
             gc.collect()
@@ -259,6 +295,11 @@ class MakeCot(Stage):
         sft, rejected = [], []
         by_problem: dict[str, list[dict]] = {}
         for it in items:
+            if not ctx.store.has(it.key):
+                rejected.append({"problem_id": it.problem["id"], "family": it.problem["family"],
+                                 "split": it.problem["split"], "plan": it.plan,
+                                 "reason": "LLM call failed (see the log); rerun the stage to retry"})  # fmt: skip
+                continue
             work = ctx.store.get(it.key)
             base = {"problem_id": it.problem["id"], "family": it.problem["family"], "split": it.problem["split"],
                     "length_bin": it.problem["length_bin"], "style": c.style, "plan_kind": it.solution["kind"]}  # fmt: skip
@@ -291,6 +332,7 @@ class MakeCot(Stage):
             "stats": st,
             "counts": {
                 "records": len(sft),
+                "llm_failures": self._llm_failures,
                 "preference_pairs": len(pairs),
                 "rejected": len(rejected),
                 **{f"sft_{k}": v for k, v in st["counts"]["sft"].items()},

@@ -47,7 +47,7 @@ class Recipe:
 
 
 def _stamp(ctx, init_hash: str | None) -> str:
-    return content_hash({"config": stage_config(ctx.cfg, ctx.stage.config_keys, ctx.stage.config_ignore), "upstream": ctx.upstream_hashes,
+    return content_hash({"config": stage_config(ctx.cfg, ctx.stage.config_keys, ctx.stage.config_ignored(ctx.cfg)), "upstream": ctx.upstream_hashes,
                          "init": init_hash}, length=64)  # fmt: skip
 
 
@@ -177,8 +177,11 @@ def run(ctx, recipe: Recipe) -> dict:
         "steps": trainer.state.global_step,
         "epochs": trainer.state.epoch,
         "resumed_from_step": int(Path(last).name.split("-")[-1]) if last else 0,
-        "rows": {"train": train.kept, "eval": evals.kept,
-                 "dropped_too_long": {"train": train.dropped, "eval": evals.dropped}},  # fmt: skip
+        "rows": {
+            "train": train.kept,
+            "eval": evals.kept,
+            "dropped_too_long": {"train": train.dropped, "eval": evals.dropped},
+        },
         "max_length": max_length,
         "longest_row_tokens": max(train.longest, evals.longest),
         "tokens_per_epoch": train.tokens,

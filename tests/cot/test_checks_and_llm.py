@@ -94,3 +94,37 @@ def test_alignment_prompt_carries_the_plan_and_states(case):
     assert "Correct plan of actions: " + "\n".join(plan) in user
     assert "{ <REASON><ANSWER_HERE></REASON> }" in user
     assert "Explore a few applicable actions" in chat[0]["content"]
+
+
+def test_an_effect_called_a_precondition_is_caught(case):
+    task, plan = case
+    states = trace(task.strips, plan)
+    effect = next(a for a in states[1] if a not in states[0])  # true only after step 1
+    text = f"Step 1: {plan[0]}. Precondition check: {effect} holds.\n" + "\n".join(
+        f"Step {k + 1}: {a}." for k, a in enumerate(plan) if k
+    )
+    problems = check_reasoning(task.strips, plan, text)
+    assert problems and effect in problems[0] and "false before the step" in problems[0]
+    after = text.replace(f"Precondition check: {effect} holds", f"Now {effect} is true")
+    assert check_reasoning(task.strips, plan, after) == []
+    goal = text.replace(f"Precondition check: {effect} holds", f"The goal requires {effect} to hold at the end")
+    assert check_reasoning(task.strips, plan, goal) == []
+
+
+def test_every_stated_final_plan_must_be_the_ground_truth_and_only_one_is_kept(case):
+    task, plan = case
+    good = _good_reasoning(task, plan)
+    wrong_first = (
+        f"{good}\n<FINAL>\n{plan[0]}\n</FINAL>\nOops, the full plan:\n<FINAL>\n" + "\n".join(plan) + "\n</FINAL>"
+    )
+    assert "final plan mismatch" in check_reasoning(task.strips, plan, wrong_first)[0]
+    twice = good + "".join("\n<FINAL>\n" + "\n".join(plan) + "\n</FINAL>" for _ in range(2))
+    answer, why = judge(task.strips, plan, f"<REASON>{twice}</REASON>")
+    assert why is None and answer.count("<FINAL>") == 1
+
+
+def test_an_echoed_placeholder_does_not_hide_the_answer(case):
+    task, plan = case
+    good = _good_reasoning(task, plan)
+    answer, why = judge(task.strips, plan, f"<REASON>{good}</REASON>\n{{ <REASON><ANSWER_HERE></REASON> }}")
+    assert why is None and answer.startswith(good[:40])

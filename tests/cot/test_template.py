@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import random
+import re
 from dataclasses import replace
 
 import pytest
@@ -89,3 +90,51 @@ def test_a_plan_that_misses_the_goal_is_refused():
         template_cot(task.strips, plan[:-1], random.Random(0))
     with pytest.raises(ValueError):
         template_cot(task.strips, ["(no-such-action a)"], random.Random(0))
+
+
+_ATOM_TEXT = re.compile(r"\([^()]*\)")
+
+
+def _check_line_sets(line: str) -> dict[str, set[str]]:
+    """The atoms a step's state-check line states, by what it says of them (every phrasing the writer has)."""
+    out = {"pre": set(), "neg": set(), "add": set(), "del": set()}
+    for sentence in re.split(r"(?<=[.)✓])\s+(?=[A-Z(])", line):
+        atoms = set(_ATOM_TEXT.findall(sentence))
+        if sentence.startswith(("Preconditions:", "Its precondition", "Check:")):
+            out["pre"] |= atoms
+        elif sentence.startswith("It also needs"):
+            out["neg"] |= atoms
+        elif sentence.startswith(("Now true:", "After it,", "It adds")):
+            out["add"] |= atoms
+        elif sentence.startswith(("No longer true:", "It removes")) or sentence.rstrip(".").endswith("false"):
+            out["del"] |= atoms
+    return out
+
+
+def test_the_text_states_what_unified_planning_simulates(solved):
+    """Read preconditions and effects back out of the text (not the claims) and check them with UP."""
+    from unified_planning.engines.sequential_simulator import UPSequentialSimulator
+
+    task, plans = solved
+    problem = task.problem
+    plan = plans["optimal"]
+    cot = template_cot(task.strips, plan, random.Random(3), alternatives=1, backtrack=0.5)
+    sim = UPSequentialSimulator(problem)
+    state = sim.get_initial_state()
+
+    def holds(st, atom: str) -> bool:
+        name, *args = atom.strip("()").split()
+        return st.get_value(problem.fluent(name)(*[problem.object(a) for a in args])).is_true()
+
+    for k, action in enumerate(plan):
+        name, *args = action.strip("()").split()
+        nxt = sim.apply(state, problem.action(name), [problem.object(a) for a in args])
+        assert nxt is not None, action
+        check_line = cot.sections[k + 1].splitlines()[2]
+        stated = _check_line_sets(check_line)
+        assert stated["pre"] or stated["neg"] or check_line.startswith("It has no preconditions"), check_line
+        assert all(holds(state, a) for a in stated["pre"]), (k, check_line)
+        assert not any(holds(state, a) for a in stated["neg"]), (k, check_line)
+        assert all(holds(nxt, a) and not holds(state, a) for a in stated["add"]), (k, check_line)
+        assert all(not holds(nxt, a) and holds(state, a) for a in stated["del"]), (k, check_line)
+        state = nxt

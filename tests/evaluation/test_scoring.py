@@ -71,3 +71,9 @@ def test_pass_at_k_counts_a_problem_once_with_its_best_sample():
     )
     o = out["models"]["m"]["overall"]
     assert o["n"] == 1 and o["success_rate"] == 1.0 and o["progress_score"] == 1.0 and o["mean_tokens"] == 20.0
+
+
+def test_a_complete_final_block_wins_over_a_later_stray_tag(case):
+    task, plan = case
+    answer = "<FINAL>\n" + "\n".join(plan) + "\n</FINAL>\nThe plan above is inside <FINAL> tags."
+    assert score(task, answer)["success"]

@@ -127,3 +127,19 @@ def test_the_prompt_is_the_papers_evaluation_prompt(sampled, tmp_path):
         out / "t" / "sample_problems" / p["problem_file"],
     )
     assert not task.strips.is_goal(task.strips.init)
+
+
+def test_a_failed_request_is_scored_but_asked_again_on_the_next_run(sampled):
+    from llm.llm_server import ScriptedServer
+
+    out, problems = sampled
+    n = len(_eval_set(problems))
+    args = ["stage=evaluate", "run=t", FAMILIES, "eval.models=[llm]", "llm=openai", "llm.model=m",
+            "llm.max_retries=0", "llm.concurrency=1"]  # fmt: skip
+    with ScriptedServer(script=[("status", 500)], default=("ok", "no plan here")) as srv:
+        m = run_stage(out, *args, f"llm.base_url={srv.url}", "force=true")
+        assert len(srv.requests) == n and m["counts"]["generation_errors"] == 1
+        failed = [r for r in _results(out) if r["finish_reason"] == "error"]
+        assert len(failed) == 1 and failed[0]["reason"].startswith("generation failed")
+        m = run_stage(out, *args, f"llm.base_url={srv.url}")
+        assert len(srv.requests) == n + 1 and m["counts"]["generation_errors"] == 0  # only the failed one again

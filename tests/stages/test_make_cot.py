@@ -139,7 +139,13 @@ def test_the_target_tokenizer_counts_tokens_when_given(solved, tmp_path):
         "cot.preference.pairs_per_problem=0",
     )
     stats = json.loads((out / "t" / "make_cot" / "stats.json").read_text())
-    assert stats["tokens"]["tokenizer"] == str(model) and stats["tokens"]["mean"] > 0
+    assert stats["tokens"]["tokenizer"] == str(model)
+    from transformers import AutoTokenizer
+
+    tok = AutoTokenizer.from_pretrained(model)
+    sft = _jsonl(out / "t" / "make_cot" / "sft.jsonl")
+    direct = [len(tok(tok.apply_chat_template(r["messages"], tokenize=False))["input_ids"]) for r in sft]
+    assert stats["tokens"]["max"] == max(direct) and stats["tokens"]["n"] == len(sft)
 
 
 def test_symbolic_style_lists_states_and_actions(solved, tmp_path):
@@ -245,3 +251,17 @@ def test_an_empty_eval_split_saves_and_loads_back(tmp_path):
     assert len(loaded["train"]) == 1 and len(loaded["eval"]) == 0
     assert "messages" in loaded["eval"].column_names
     assert len(load_from_disk(str(tmp_path / "preference"))["train"]) == 0
+
+
+def test_a_solution_whose_plan_does_not_validate_is_rejected_not_a_crash(solved, tmp_path):
+    out = _copy_run(solved, tmp_path)
+    path = out / "t" / "solve" / "solutions.jsonl"
+    sols = _jsonl(path)
+    bad = next(s for s in sols if s["family"] == "bw_classic" and s["kind"] == "optimal" and s["length"] > 1)
+    bad["plan"] = bad["plan"][1:]  # drops the first step: the rest cannot start
+    path.write_text("".join(json.dumps(s) + "\n" for s in sols))
+    run_stage(out, "stage=make_cot", "run=t", FAMILIES, "cot.plans=[optimal]")
+    rejected = _jsonl(out / "t" / "make_cot" / "rejected.jsonl")
+    mine = [r for r in rejected if r.get("plan") == bad["plan"]]
+    assert len(mine) == 1 and mine[0]["reason"].startswith("solve's plan does not succeed")
+    assert all(r["plan"] != bad["plan"] for r in _jsonl(out / "t" / "make_cot" / "sft.jsonl"))
