@@ -14,11 +14,9 @@ from __future__ import annotations
 import os
 from functools import partial
 
-from omegaconf import DictConfig
-
-from pipeline.stages import Stage, register
-from pipeline.stages.dpo import check_preference_block
-from pipeline.train import driver, settings
+from pipeline.stages import register
+from pipeline.stages.dpo import PreferenceStage
+from pipeline.train import driver
 from pipeline.train.data import preference_length
 
 
@@ -41,19 +39,7 @@ RECIPE = driver.Recipe("cpo", "preference", lambda ds: ds, partial(preference_le
 
 
 @register
-class CPO(Stage):
+class CPO(PreferenceStage):
     name = "cpo"
-    requires = ("make_cot",)  # and sft with train.init=sft (see upstream)
-    config_keys = ("train", "model")
-    config_ignore = ("train.dpo",)  # the other preference stage's settings
-
-    def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
-        return ("make_cot", "sft") if cfg.train.init == "sft" else ("make_cot",)
-    rejected_file = None
-
-    def validate_config(self, cfg: DictConfig) -> list[str]:
-        keys = ("beta", "loss_type", "cpo_alpha", "simpo_gamma")
-        return settings.check(cfg, self.name) + check_preference_block(cfg, self.name, keys)
-
-    def run(self, ctx) -> dict:
-        return driver.run(ctx, RECIPE)
+    recipe = RECIPE
+    block_keys = ("beta", "loss_type", "cpo_alpha", "simpo_gamma")

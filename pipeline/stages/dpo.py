@@ -8,6 +8,8 @@ off, so no second copy is held. Output as for sft, under ``<run>/dpo/``.
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 from omegaconf import DictConfig
 
 from pipeline.stages import Stage, register
@@ -38,19 +40,30 @@ def check_preference_block(cfg: DictConfig, stage: str, keys: tuple[str, ...]) -
     return problems
 
 
-@register
-class DPO(Stage):
-    name = "dpo"
+class PreferenceStage(Stage):
+    """dpo and cpo: the same inputs, bookkeeping and checks; only the trainer (the recipe) differs."""
+
     requires = ("make_cot",)  # and sft with train.init=sft (see upstream)
     config_keys = ("train", "model")
-    config_ignore = ("train.cpo",)  # the other preference stage's settings
+    rejected_file = None
+    recipe: ClassVar[driver.Recipe]
+    block_keys: ClassVar[tuple[str, ...]]  # the keys of train.<stage> the preset must have
 
     def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
         return ("make_cot", "sft") if cfg.train.init == "sft" else ("make_cot",)
-    rejected_file = None
+
+    def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
+        return tuple(f"train.{other}" for other in ("dpo", "cpo") if other != self.name)  # the other one's settings
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
-        return settings.check(cfg, self.name) + check_preference_block(cfg, self.name, ("beta", "loss_type"))
+        return settings.check(cfg, self.name) + check_preference_block(cfg, self.name, self.block_keys)
 
     def run(self, ctx) -> dict:
-        return driver.run(ctx, RECIPE)
+        return driver.run(ctx, self.recipe)
+
+
+@register
+class DPO(PreferenceStage):
+    name = "dpo"
+    recipe = RECIPE
+    block_keys = ("beta", "loss_type")
