@@ -19,6 +19,7 @@ from pipeline.report.tables import (
     quality_blocks,
     split_table,
     table1,
+    training_blocks,
 )
 
 IMAGE_ALT = {
@@ -59,6 +60,7 @@ def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str]) -> list[Bl
         out += [Image(images[k], IMAGE_ALT[k]) for k in ("by_bin", "vs_tokens", "by_family") if k in images]
     out += [Heading("Domain quality (gen_domains)"), *quality_blocks(inputs, d)]
     out += [Heading("Dataset statistics (make_cot)"), *dataset_blocks(inputs.dataset, d)]
+    out += [Heading("Training (sft, dpo, cpo)"), *training_blocks(inputs.training, d)]
     return out
 
 

@@ -19,6 +19,7 @@ from pipeline.report import published
 
 MANIFEST = "manifest.json"
 SPLIT_ORDER = ("seen", "unseen")
+TRAINING_STAGES = ("sft", "dpo", "cpo")
 
 
 @dataclass
@@ -30,6 +31,7 @@ class ReportInputs:
     quality: dict[str, dict] = field(default_factory=dict)  # family -> gen_domains result (with "quality")
     domain_source: str | None = None  # gen_domains.source, when gen_domains ran
     dataset: dict | None = None  # make_cot's stats.json
+    training: dict[str, dict] = field(default_factory=dict)  # sft/dpo/cpo -> that stage's metrics.json
 
 
 def clean(value):
@@ -91,7 +93,8 @@ def read_evaluate(evaluate_dir: Path, run: str) -> ReportInputs:
 
 
 def add_optional(inputs: ReportInputs, run_dir: Path) -> None:
-    """Domain quality from gen_domains and dataset statistics from make_cot, when those stages finished."""
+    """Domain quality from gen_domains, dataset statistics from make_cot and training metrics, when those stages
+    finished."""
     gen = run_dir / "gen_domains" / MANIFEST
     if gen.exists():
         summary = _read_json(gen, "gen_domains' manifest").get("summary") or {}
@@ -102,3 +105,7 @@ def add_optional(inputs: ReportInputs, run_dir: Path) -> None:
     stats = run_dir / "make_cot" / "stats.json"
     if (run_dir / "make_cot" / MANIFEST).exists() and stats.exists():
         inputs.dataset = clean(_read_json(stats, "make_cot's dataset statistics"))
+    for stage in TRAINING_STAGES:
+        metrics = run_dir / stage / "metrics.json"
+        if (run_dir / stage / MANIFEST).exists() and metrics.exists():
+            inputs.training[stage] = clean(_read_json(metrics, f"{stage}'s training metrics"))

@@ -154,5 +154,24 @@ def dataset_blocks(stats: dict | None, digits: int) -> list[Block]:
     tokens = stats.get("tokens")
     if isinstance(tokens, dict) and tokens:
         rows = [Row([str(k), fmt(v, 1) if isinstance(v, float) else str(v)]) for k, v in tokens.items()]
-        blocks += [Heading("Tokens per training answer", 3), Table(["statistic", "value"], rows)]
+        blocks += [Heading("Tokens per training record (whole chat)", 3), Table(["statistic", "value"], rows)]
     return blocks or [Text("make_cot's stats.json holds no statistics this report knows how to show.")]
+
+
+def training_blocks(training: dict[str, dict], digits: int) -> list[Block]:
+    """One row per training stage that ran: its method, start, rows, steps and losses (from metrics.json)."""
+    if not training:
+        return [Text("No training stage (sft, dpo, cpo) has run for this run.")]
+    header = ["stage", "method", "starts from", "rows trained", "dropped too long", "steps",
+              "train loss first", "train loss last", "eval loss", "tokens/s"]  # fmt: skip
+    rows = []
+    for stage, m in training.items():
+        r = m.get("rows") if isinstance(m.get("rows"), dict) else {}
+        dropped = r.get("dropped_too_long") if isinstance(r.get("dropped_too_long"), dict) else {}
+        rows.append(Row([stage, str(m.get("method", MISSING)), str(m.get("init", MISSING)), fmt(r.get("train"), 0),
+                         fmt(dropped.get("train"), 0), fmt(m.get("steps"), 0), fmt(m.get("train_loss_first"), digits),
+                         fmt(m.get("train_loss_last"), digits), fmt(m.get("eval_loss"), digits),
+                         fmt(m.get("tokens_per_second"), 0)]))  # fmt: skip
+    return [
+        Table(header, rows, note="Losses are per token of the answers (cross-entropy), from each stage's metrics.json.")
+    ]

@@ -68,7 +68,7 @@ def test_optional_inputs_present(tmp_path):
                              {"dataset": "preference", "train": "40", "eval": "4"}]  # fmt: skip
     assert {"family": "bw_hard", "records": "62"} in t["Records per family"]
     assert "Records per plan-length bin" not in t  # by_bin absent from these stats: left out, no crash
-    assert {"statistic": "tokenizer", "value": "tiny"} in t["Tokens per training answer"]
+    assert {"statistic": "tokenizer", "value": "tiny"} in t["Tokens per training record (whole chat)"]
 
 
 def test_make_cot_stats_without_manifest_are_ignored(tmp_path):
@@ -107,3 +107,20 @@ def test_integer_rates_read_as_rates(tmp_path):
     assert row.cells[4] == "1.00" and row.cells[3] == "16"
     value = build_results(inputs, False)["models"]["planner"]["success_rate"]
     assert value == 1.0 and isinstance(value, float)
+
+
+def test_training_metrics_are_shown_when_a_training_stage_finished(tmp_path):
+    stage = tmp_path / "demo" / "sft"
+    stage.mkdir(parents=True)
+    (stage / "metrics.json").write_text(json.dumps({
+        "method": "full", "init": "tiny", "steps": 156, "train_loss_first": 6.8385, "train_loss_last": 1.4214,
+        "eval_loss": 1.4624, "tokens_per_second": 8950.1,
+        "rows": {"train": 52, "eval": 5, "dropped_too_long": {"train": 2, "eval": 0}}}))  # fmt: skip
+    (tmp_path / "demo" / "dpo").mkdir()
+    (tmp_path / "demo" / "dpo" / "metrics.json").write_text("{}")  # no manifest: an unfinished stage, left out
+    assert "No training stage" in (make_report(tmp_path) / "report.md").read_text()
+    (stage / "manifest.json").write_text("{}")
+    rows = md.tables((make_report(tmp_path) / "report.md").read_text())["Training (sft, dpo, cpo)"]
+    assert rows == [{"stage": "sft", "method": "full", "starts from": "tiny", "rows trained": "52",
+                     "dropped too long": "2", "steps": "156", "train loss first": "6.84", "train loss last": "1.42",
+                     "eval loss": "1.46", "tokens/s": "8950"}]  # fmt: skip
