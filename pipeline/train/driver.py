@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import json
 import logging
+import os
 import shutil
 import time
 from collections.abc import Callable
@@ -26,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pipeline.config import stage_config
+from pipeline.errors import ConfigError
 from pipeline.io import atomic_write_json, content_hash
 from pipeline.train import base_model, data, report, settings
 
@@ -100,6 +102,12 @@ def run(ctx, recipe: Recipe) -> dict:
 
     cfg, stage_dir = ctx.cfg, ctx.dir
     state = PartialState()
+    launched = int(os.environ.get("WORLD_SIZE") or "1")
+    if launched > 1 and state.num_processes != launched:
+        # e.g. torchrun on CPU: every process would think it is the only one and they would overwrite each other.
+        raise ConfigError([(f"{launched} processes were launched but accelerate sees {state.num_processes}: "
+                            "on CPU train in one process; on GPUs start the stage with `accelerate launch` "
+                            "(see the README, 'Many GPUs')")])  # fmt: skip
     make_cot = ctx.upstream_dir("make_cot")
     dd = data.load(make_cot, recipe.dataset)
     from_sft = recipe.stage != "sft" and cfg.train.init == "sft"

@@ -7,11 +7,11 @@ import json
 import pytest
 import torch
 from safetensors.torch import load_file
+from support.cot_data import FAST, write_make_cot
+from support.pipeline_run import run_stage
 
 from pipeline.errors import MissingUpstreamError
 from pipeline.train.progress import ProgressBar
-from support.cot_data import FAST, write_make_cot
-from support.pipeline_run import run_stage
 
 
 @pytest.fixture(scope="module")
@@ -119,3 +119,13 @@ def test_too_long_rows_are_counted_in_the_manifest(tmp_path):
 def test_missing_dataset_names_make_cot(tmp_path):
     with pytest.raises(MissingUpstreamError, match="stage=make_cot run=demo"):
         run_stage(tmp_path, "stage=sft", "run=demo")
+
+
+def test_several_processes_that_accelerate_cannot_see_are_refused(tmp_path, monkeypatch):
+    """torchrun on CPU: each process would think it is alone and they would overwrite each other's files."""
+    from pipeline.errors import ConfigError
+
+    write_make_cot(tmp_path, "demo")
+    monkeypatch.setenv("WORLD_SIZE", "2")  # what a launcher sets; accelerate here still sees one process
+    with pytest.raises(ConfigError, match="2 processes were launched but accelerate sees 1"):
+        run_stage(tmp_path, "stage=sft", "run=demo", *FAST, "train.max_steps=1")
