@@ -21,7 +21,7 @@ from __future__ import annotations
 import re
 
 from pipeline.pddl.ground import StripsTask
-from pipeline.pddl.plan_text import parse_plan
+from pipeline.pddl.plan_text import final_blocks, parse_plan, strip_final
 from pipeline.pddl.validate import simulate
 
 _ATOM = re.compile(r"\(\s*([a-z][\w\-]*)((?:\s+[\w\-]+)*)\s*\)")
@@ -75,6 +75,11 @@ def step_sections(text: str, plan: list[str]) -> list[int] | None:
     return starts if len(starts) == len(plan) else None
 
 
+def step_starts(text: str, plan: list[str]) -> list[int] | None:
+    """Where each step's paragraph starts: its "Step k" header, else the first mention of its action."""
+    return step_sections(text, plan) or action_positions(text, plan)
+
+
 def false_precondition_claims(task: StripsTask, plan: list[str], text: str, positions: list[int]) -> list[str]:
     states = simulate(task, plan)
     low = text.lower()
@@ -100,18 +105,6 @@ def false_precondition_claims(task: StripsTask, plan: list[str], text: str, posi
                 if not any(task.holds(state, atom) for state in states_to_check):
                     problems.append(f"step {k + 1} {action}: says {m.group(0)} holds, but it is false {when} the step")
     return problems
-
-
-_FINAL_BLOCK = re.compile(r"<FINAL>(.*?)(?:</FINAL>|\Z)", re.IGNORECASE | re.DOTALL)
-
-
-def final_blocks(text: str) -> list[str]:
-    return _FINAL_BLOCK.findall(text)
-
-
-def strip_final(text: str) -> str:
-    """The text without its <FINAL> blocks (a kept answer gets exactly one, the ground truth, at the end)."""
-    return _FINAL_BLOCK.sub("", text)
 
 
 def check_reasoning(task: StripsTask, plan: list[str], text: str) -> list[str]:

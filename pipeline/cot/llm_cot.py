@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import re
 
-from pipeline.cot.checks import check_reasoning, strip_final
+from pipeline.cot.checks import check_reasoning
 from pipeline.cot.prompt import ProblemPrompt
 from pipeline.cot.template import assemble
 from pipeline.pddl.ground import StripsTask
-from pipeline.pddl.plan_text import format_plan
+from pipeline.pddl.plan_text import format_plan, strip_final
 from pipeline.prompts import render_chat
 
 _REASON = re.compile(r"<REASON>(.*?)</REASON>", re.IGNORECASE | re.DOTALL)

@@ -11,26 +11,21 @@ from __future__ import annotations
 
 import random
 
-from pipeline.cot.checks import action_positions, step_sections
+from pipeline.cot.checks import step_starts
 from pipeline.cot.template import assemble
-from pipeline.pddl.ground import StripsTask
-from pipeline.pddl.plan_text import extract_final
+from pipeline.pddl.ground import StripsTask, parse_atom
+from pipeline.pddl.plan_text import extract_final, strip_final
 from pipeline.pddl.validate import simulate, validate_plan_text
 
 KINDS = ("corrupt", "longer", "short")
-
-
-def _reasoning(answer: str) -> str:
-    cut = answer.lower().rfind("<final>")
-    return answer[:cut].rstrip() if cut >= 0 else answer
 
 
 def _split_answer(plan: list[str], answer: str) -> tuple[str, list[int]] | None:
     """The reasoning of an answer and where each step's paragraph starts (None when that cannot be told)."""
     if not plan:
         return None
-    reasoning = _reasoning(answer)
-    bounds = step_sections(reasoning, plan) or action_positions(reasoning, plan)
+    reasoning = strip_final(answer).rstrip()
+    bounds = step_starts(reasoning, plan)
     return None if bounds is None else (reasoning, bounds)
 
 
@@ -41,7 +36,7 @@ def corrupt(task: StripsTask, plan: list[str], answer: str, rng: random.Random) 
     reasoning, bounds = split
     states = simulate(task, plan)
     k = rng.randrange(len(plan))
-    chosen = task.instantiate(*_split(plan[k]))
+    chosen = task.instantiate(*parse_atom(plan[k]))
     bad = [a for a in task.ground_actions() if not a.applicable(states[k])]
     same = [a for a in bad if a.name == chosen.name]
     if not (same or bad):
@@ -60,11 +55,6 @@ def short(task: StripsTask, plan: list[str], answer: str, rng: random.Random) ->
     reasoning, bounds = split
     m = rng.randrange(1, len(plan)) if len(plan) > 1 else 0
     return assemble(reasoning[: bounds[m]], plan[:m]), {"steps_kept": m}
-
-
-def _split(action: str) -> tuple[str, list[str]]:
-    name, *args = action.strip("()").split()
-    return name, args
 
 
 def is_worse(task: StripsTask, kind: str, answer: str, chosen_length: int) -> bool:

@@ -23,7 +23,7 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass, field
 
-from pipeline.pddl.ground import Atom, GroundAction, StripsTask, format_atom
+from pipeline.pddl.ground import GroundAction, StripsTask, format_atom, parse_atom, parse_literal
 from pipeline.pddl.validate import simulate
 
 
@@ -86,8 +86,7 @@ class _Writer:
         self.goal_mask = task.mask(self.goal_pos)
 
     def _ground(self, text: str) -> GroundAction:
-        name, *args = text.strip("()").split()
-        return self.t.instantiate(name, args)
+        return self.t.instantiate(*parse_atom(text))
 
     def pick(self, *options: str) -> str:
         return self.rng.choice(options)
@@ -117,11 +116,8 @@ class _Writer:
     def goal_literal_claims(self, step: int, state_index: int, literals: list[str], kind: str = "goal") -> None:
         state = self.states[state_index]
         for lit in literals:
-            if lit.startswith("(not "):
-                atom = lit[5:-1]
-                self.claim(step, state_index, atom, self.t.holds(state, _parse(atom)), kind)
-            else:
-                self.claim(step, state_index, lit, self.t.holds(state, _parse(lit)), kind)
+            atom = parse_literal(lit)[1]
+            self.claim(step, state_index, format_atom(atom), self.t.holds(state, atom), kind)
 
     # ---- sections ---------------------------------------------------------------------------
     def intro(self) -> str:
@@ -267,10 +263,9 @@ class _Writer:
         return s_alt, reasons
 
     def _hyp_literal(self, k: int, alt: GroundAction, literal: str, satisfied: bool) -> None:
-        if literal.startswith("(not "):
-            self.claim(k, k, literal[5:-1], not satisfied, "alternative", alt.text)
-        else:
-            self.claim(k, k, literal, satisfied, "alternative", alt.text)
+        positive, atom = parse_literal(literal)
+        # (not p) is satisfied exactly when p is false
+        self.claim(k, k, format_atom(atom), satisfied == positive, "alternative", alt.text)
 
     def _achieved_at(self, literal: str) -> int | None:
         """The plan step after which ``literal`` holds for good, or None."""
@@ -381,11 +376,6 @@ class _Writer:
         return text
 
 
-def _parse(atom: str) -> Atom:
-    name, *args = atom.strip("()").split()
-    return (name, tuple(args))
-
-
 def template_cot(task: StripsTask, plan: list[str], rng: random.Random, optimal: bool = False,
                  alternatives: int = 2, backtrack: float = 0.5) -> TemplateCot:  # fmt: skip
     """The template CoT of a valid plan that reaches the goal (ValueError otherwise).
@@ -408,13 +398,12 @@ def check_claims(task: StripsTask, plan: list[str], claims: list[Claim]) -> list
     for c in claims:
         state = states[c.state]
         if c.hypothetical is not None:
-            name, *args = c.hypothetical.strip("()").split()
-            alt = task.instantiate(name, args)
+            alt = task.instantiate(*parse_atom(c.hypothetical))
             if not alt.applicable(state):
                 problems.append(f"step {c.step + 1}: {c.hypothetical} is said to be possible but is not")
                 continue
             state = alt.apply(state)
-        if task.holds(state, _parse(c.atom)) != c.value:
+        if task.holds(state, parse_atom(c.atom)) != c.value:
             where = f"after {c.hypothetical}" if c.hypothetical else f"in state {c.state}"
             problems.append(f"step {c.step + 1}: {c.atom} is said to be {c.value} {where} ({c.kind}), "
                             "but the simulator disagrees")  # fmt: skip

@@ -73,14 +73,16 @@ def main(argv: list[str] | None = None) -> int:
         if not family_required:
             p.add_argument("--family")
 
-    p = sub.add_parser("learn", help="learn a domain from demonstrations")
-    p.add_argument("family")
-    common(p, True)
-    p.add_argument("--demos", type=int, default=40)
-    p.add_argument("--demos-file")
-    p.add_argument("--fresh", action="store_true", help="ignore the family's demos.jsonl")
-    p.add_argument("--save-demos")
-    p.add_argument("--out")
+    def demo_options(p):  # learn and eval both learn from demonstrations first
+        p.add_argument("family")
+        common(p, True)
+        p.add_argument("--demos", type=int, default=40)
+        p.add_argument("--demos-file")
+        p.add_argument("--fresh", action="store_true", help="ignore the family's demos.jsonl")
+        p.add_argument("--save-demos")
+        p.add_argument("--out")
+
+    demo_options(sub.add_parser("learn", help="learn a domain from demonstrations"))
 
     p = sub.add_parser("quality", help="score a candidate domain against a reference")
     p.add_argument("candidate")
@@ -92,13 +94,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--reference-mode")
 
     p = sub.add_parser("eval", help="learn from a family's demos, then score on fresh problems")
-    p.add_argument("family")
-    common(p, True)
-    p.add_argument("--demos", type=int, default=40)
-    p.add_argument("--demos-file")
-    p.add_argument("--fresh", action="store_true")
-    p.add_argument("--save-demos")
-    p.add_argument("--out")
+    demo_options(p)
     p.add_argument("--problems", type=int, default=100)
     p.add_argument("--problem-seed", type=int, default=1)
     p.add_argument("--reference-mode")

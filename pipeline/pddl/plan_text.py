@@ -57,6 +57,16 @@ def extract_final(text: str) -> str | None:
     return blocks[-1] if blocks else None
 
 
+def final_blocks(text: str) -> list[str]:
+    """The contents of every <FINAL> block, in order (an unterminated last one runs to the end)."""
+    return _FINAL.findall(text)
+
+
+def strip_final(text: str) -> str:
+    """The text without its <FINAL> blocks."""
+    return _FINAL.sub("", text)
+
+
 def _read_lenient(line: str) -> tuple[str | None, tuple[str, ...], str | None]:
     m = _PAREN.match(line.strip())
     if m:  # fast path: already a PDDL action line

@@ -132,11 +132,13 @@ class Evaluate(Stage):
         if len(set(labels)) != len(labels):
             raise ConfigError(["eval.models x eval.baselines: two rows get the same label"])
         store = ctx.store
-        all_keys = []
+        # one list of keys per row, in problem order (answers are stored and read back by them)
+        row_keys = []
+        for row, baseline in plan_rows:
+            params = self._params(ctx, baseline)
+            row_keys.append([answer_key(ctx, row, baseline, p, params) for p in problems])
         with progress_bar(len(plan_rows) * len(problems), "evaluate") as bar:
-            for (row, baseline), label in zip(plan_rows, labels):
-                keys = [answer_key(ctx, row, baseline, p, self._params(ctx, baseline)) for p in problems]
-                all_keys += keys
+            for (row, baseline), label, keys in zip(plan_rows, labels, row_keys):
                 todo = [(k, p) for k, p in zip(keys, problems) if not store.has(k)]
                 bar.advance(len(problems) - len(todo))
                 if not todo:
@@ -151,11 +153,10 @@ class Evaluate(Stage):
                         bar.advance()
                     continue
                 self._answer_row(ctx, row, baseline, todo, tasks, chats, store, bar)
-        store.finalize([k for k in all_keys if store.has(k)])
+        store.finalize([k for keys in row_keys for k in keys if store.has(k)])
         records = []
-        for (row, baseline), label in zip(plan_rows, labels):
-            for p in problems:
-                key = answer_key(ctx, row, baseline, p, self._params(ctx, baseline))
+        for (row, baseline), label, keys in zip(plan_rows, labels, row_keys):
+            for p, key in zip(problems, keys):
                 for r in (store.get(key) if store.has(key) else self._transient[key])["records"]:
                     records.append({**self._base(p), "model": label, "model_kind": row.kind, "baseline": baseline,
                                     **r})  # fmt: skip
@@ -210,19 +211,15 @@ class Evaluate(Stage):
         return rec
 
     def _answer_row(self, ctx, row: Row, baseline: str, todo, tasks, chats, store, bar) -> None:
-        from pipeline.llm import make_llm, sampling_params
+        from pipeline.llm import SamplingParams, make_llm, sampling_params
 
         e = ctx.cfg.eval
         params = self._params(ctx, baseline)
         llm = make_llm(model_llm_config(row, ctx.cfg))
-        base = sampling_params(ctx.cfg.llm) if row.kind in ("llm", "endpoint") else None
+        # The run's llm rows keep their own top_p and stop strings; model folders sample plainly.
+        base = sampling_params(ctx.cfg.llm) if row.kind in ("llm", "endpoint") else SamplingParams()
         sp = replace(base, max_new_tokens=params["max_new_tokens"], temperature=params["temperature"],
-                     seed=params["seed"]) if base else None  # fmt: skip
-        if sp is None:
-            from pipeline.llm import SamplingParams
-
-            sp = SamplingParams(temperature=params["temperature"], top_p=1.0,
-                                max_new_tokens=params["max_new_tokens"], seed=params["seed"])  # fmt: skip
+                     seed=params["seed"])  # fmt: skip
         k = params["k"]
         try:
             for i in range(0, len(todo), int(e.chunk)):

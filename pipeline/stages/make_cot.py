@@ -55,7 +55,7 @@ from pipeline.io import (
     read_jsonl,
 )
 from pipeline.pddl.plan_text import extract_final, parse_plan
-from pipeline.pddl.validate import validate_steps
+from pipeline.pddl.validate import validate_actions, validate_steps
 from pipeline.progress import progress_bar
 from pipeline.stages import Stage, register
 from pipeline.stages.solve import problem_task
@@ -143,13 +143,11 @@ class MakeCot(Stage):
             if sol["kind"] not in cot_cfg["plans"]:
                 skipped[f"kind_{sol['kind']}_not_in_cot.plans"] += 1
                 continue
-            if (
-                p["id"],
-                tuple(sol["plan"]),
-            ) in seen:  # the FF plan is often the optimal one
+            plan_id = (p["id"], tuple(sol["plan"]))
+            if plan_id in seen:  # the FF plan is often the optimal one
                 skipped["same_plan_twice"] += 1
                 continue
-            seen.add((p["id"], tuple(sol["plan"])))
+            seen.add(plan_id)
             key = ctx.key("make_cot", content_hash(p), sol["plan"], sol["kind"], answer_cfg)
             items.append(_Item(p, sol, key))
         return items, skipped
@@ -165,7 +163,7 @@ class MakeCot(Stage):
 
             out["llm"] = OmegaConf.to_container(ctx.cfg.llm, resolve=True)
             out["prompts"] = {n: file_hash(PROMPTS_DIR / f"{n}.j2") for n in ("cot_alignment", "paraphrase")}
-            out["descriptions"] = {k: content_hash(v) for k, v in self._descriptions(ctx).items()}
+            out["descriptions"] = {k: content_hash(v) for k, v in self._family_descriptions.items()}
         return out
 
     @staticmethod
@@ -233,6 +231,8 @@ class MakeCot(Stage):
     def run(self, ctx) -> dict:
         c = ctx.cfg.cot
         self._llm_failures = 0
+        # read once: the LLM prompts and the answer keys both use them
+        self._family_descriptions = self._descriptions(ctx) if self._uses_llm(ctx.cfg) else {}
         items, skipped = self._items(ctx)
         store = ctx.store
         todo = [it for it in items if not store.has(it.key)]
@@ -246,14 +246,13 @@ class MakeCot(Stage):
 
         with progress_bar(len(items), f"make_cot ({c.style})") as bar:
             bar.advance(len(items) - len(todo))
-            chunk = int(c.llm.chunk) if (c.style == "llm" or c.paraphrase == "llm") else max(len(todo), 1)
+            chunk = int(c.llm.chunk) if self._uses_llm(ctx.cfg) else max(len(todo), 1)
             for i in range(0, len(todo), chunk):
                 part = [(it, task_of(it.problem)) for it in todo[i : i + chunk]]
                 paraphrases = self._paraphrases(ctx, part) if c.paraphrase == "llm" else {}
                 llm_texts: list[str | None] = [None] * len(part)
                 if c.style == "llm":
-                    descriptions = self._descriptions(ctx)
-                    chats = [alignment_chat(descriptions.get(it.problem["family"], ""),
+                    chats = [alignment_chat(self._family_descriptions.get(it.problem["family"], ""),
                                             problem_prompt(t.domain_text, t.strips), it.plan) for it, t in part]  # fmt: skip
                     llm_texts = []
                     for g in self._generate(ctx, chats):
@@ -264,7 +263,7 @@ class MakeCot(Stage):
                         self._llm_failures += 1
                         bar.advance()
                         continue
-                    verdict = validate_steps(task.strips, parse_plan("\n".join(it.plan), strict=True))
+                    verdict = validate_actions(task.strips, it.plan)
                     if not verdict.success:
                         answer, reason = None, f"solve's plan does not succeed: {verdict.reason}"
                     else:
@@ -310,7 +309,8 @@ class MakeCot(Stage):
                    "length": len(it.plan), "verified": True, "messages": work["messages"]}  # fmt: skip
             sft.append(rec)
             by_problem.setdefault(it.problem["id"], []).append(rec)
-        pairs = self._pairs(ctx, by_problem, task_of, rejected)
+        problem_of = {it.problem["id"]: it.problem for it in items}
+        pairs = self._pairs(ctx, by_problem, problem_of, task_of, rejected)
         atomic_write_jsonl(ctx.dir / "sft.jsonl", sft)
         atomic_write_jsonl(ctx.dir / "preference.jsonl", pairs)
         atomic_write_jsonl(ctx.dir / "rejected.jsonl", rejected)
@@ -339,16 +339,16 @@ class MakeCot(Stage):
             },
         }
 
-    def _pairs(self, ctx, by_problem: dict[str, list[dict]], task_of, rejected: list[dict]) -> list[dict]:
+    def _pairs(self, ctx, by_problem: dict[str, list[dict]], problem_of: dict[str, dict], task_of,
+               rejected: list[dict]) -> list[dict]:  # fmt: skip
         pc = ctx.cfg.cot.preference
         weights = {k: float(w) for k, w in pc.mix.items() if float(w) > 0}
-        problems = {p["id"]: p for p in read_jsonl(ctx.run_dir / "sample_problems" / "problems.jsonl")}
         pairs = []
         for pid, recs in by_problem.items():
             chosen = next((r for r in recs if r["plan_kind"] == "optimal"), None)
             if chosen is None:  # best known plan when no optimal one was proved
                 chosen = min(recs, key=lambda r: r["length"])
-            task = task_of(problems[pid]).strips
+            task = task_of(problem_of[pid]).strips
             rng = random.Random(content_hash([pid, chosen["plan"], int(ctx.cfg.cot.seed)]))
             answer = chosen["messages"][-1]["content"]
             options = dict(weights)
