@@ -5,18 +5,10 @@ from __future__ import annotations
 import json
 
 import pytest
-
-from pipeline.errors import MissingUpstreamError
 from support.cot_data import FAST, write_make_cot
 from support.pipeline_run import run_stage
 
-
-@pytest.fixture(scope="module")
-def after_sft(tmp_path_factory):
-    out = tmp_path_factory.mktemp("cpo")
-    write_make_cot(out, "demo")
-    run_stage(out, "stage=sft", "run=demo", *FAST)
-    return out
+from pipeline.errors import MissingUpstreamError
 
 
 def test_cpo_from_sft_trains_and_the_model_generates(after_sft):
