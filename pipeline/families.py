@@ -3,10 +3,11 @@
 A folder holds ``domain.pddl``, ``description.md``, example problems under
 ``problems/``, optional ``demos.jsonl`` and an optional ``family.yaml``::
 
-    split: seen            # seen (train and eval) or unseen (eval only); default seen
+    kind: pddl             # the task kind (pipeline.kinds); default pddl
+    family_split: seen     # seen (train and eval) or unseen (eval only); default seen
     generator: pipeline.generators.blocksworld:generate   # "module:function"; default: the generic sampler
-    optimal_solver: blocksworld   # optional domain-specific optimal solver; default Fast Downward A*+LM-cut
-    sizes: {min: 3, max: 30}      # range of the generator's size knob (objects, blocks, ...)
+    labeler: bw-optimal    # optional planner mode that labels optimal lengths; default sample.labeler
+    sizes: {min: 3, max: 30}      # range of the size knob (objects, blocks, ...); required with a generator
     task_types: [stack, unstack, reorder]
     vocabulary: {objects: [...], furniture: [...]}   # names the generator may use
     length: {max: 60}             # optional: drop problems whose optimal length exceeds this
@@ -28,7 +29,8 @@ from pipeline.errors import InputFileError
 REPO_ROOT = Path(__file__).resolve().parents[1]
 DOMAINS_DIR = REPO_ROOT / "domains"
 
-FAMILY_KEYS = {"split", "generator", "optimal_solver", "sizes", "task_types", "vocabulary", "length", "description"}
+FAMILY_KEYS = {"kind", "family_split", "generator", "labeler", "sizes", "task_types", "vocabulary", "length",
+               "description"}  # fmt: skip
 
 
 def resolve_family(name: str) -> Path:
@@ -55,10 +57,11 @@ def bundled_families() -> list[str]:
 class Family:
     name: str
     path: Path
-    split: str = "seen"
+    kind: str = "pddl"
+    family_split: str = "seen"  # seen | unseen
     generator: str | None = None
-    optimal_solver: str | None = None
-    sizes: dict[str, int] = field(default_factory=dict)
+    labeler: str | None = None
+    sizes: dict[str, int] | None = None
     task_types: list[str] = field(default_factory=list)
     vocabulary: dict[str, list[str]] = field(default_factory=dict)
     length: dict[str, Any] = field(default_factory=dict)
@@ -82,7 +85,13 @@ class Family:
 
     @property
     def unseen(self) -> bool:
-        return self.split == "unseen"
+        return self.family_split == "unseen"
+
+    def size_range(self, default: tuple[int, int]) -> tuple[int, int]:
+        """The size knob's range: family.yaml's ``sizes``, else ``default`` (the config's, for the generic sampler)."""
+        if not self.sizes:
+            return int(default[0]), int(default[1])
+        return int(self.sizes.get("min", default[0])), int(self.sizes.get("max", default[1]))
 
     def generator_fn(self) -> Callable | None:
         """The family's problem generator ("module:function"), or None for the generic sampler."""
@@ -117,8 +126,10 @@ def load_family(name: str, require_domain: bool = True) -> Family:
             raise InputFileError(f"{yaml_file}: unknown key(s) {', '.join(unknown)}; known: {', '.join(sorted(FAMILY_KEYS))}")
     spec.pop("description", None)
     family = Family(name=path.name, path=path, **spec)
-    if family.split not in ("seen", "unseen"):
-        raise InputFileError(f"{yaml_file}: split must be 'seen' or 'unseen', got {family.split!r}")
+    if family.family_split not in ("seen", "unseen"):
+        raise InputFileError(f"{yaml_file}: family_split must be 'seen' or 'unseen', got {family.family_split!r}")
+    if family.generator and not (family.sizes and "min" in family.sizes and "max" in family.sizes):
+        raise InputFileError(f"{yaml_file}: a family with a generator gives its size range: sizes: {{min: N, max: M}}")
     missing = []
     if require_domain and not family.domain_file.exists():
         missing.append("domain.pddl (the reference domain)")

@@ -57,3 +57,10 @@ def track(items: Iterable, total: int | None = None, description: str = "") -> I
         for item in items:
             yield item
             bar.advance()
+
+
+class NullBar:
+    """A bar that shows nothing (a map inside a stage that keeps its own bar)."""
+
+    def advance(self, n: int = 1) -> None:
+        pass

@@ -18,7 +18,9 @@ import os
 import platform
 import shutil
 import time
-from collections.abc import Iterable, Iterator
+from collections import Counter
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from importlib import metadata
@@ -29,9 +31,14 @@ from omegaconf import DictConfig
 
 from pipeline.config import check_shared, stage_config
 from pipeline.errors import ConfigError, MissingUpstreamError, PipelineError, UnknownStageError
-from pipeline.io import atomic_write_json, content_hash, file_hash
+from pipeline.executor import LocalExecutor, make_executor
+from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash
+from pipeline.outputs import Output, read_output, write_output
+from pipeline.progress import Bar
+from pipeline.records import Rejection
 from pipeline.stages import Stage, chain, registry
-from pipeline.store import RecordStore
+from pipeline.store import REJECTED_FILE, RecordStore, WorkCache
+from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline")
 
@@ -64,6 +71,8 @@ def package_versions() -> dict[str, str]:
 
 @dataclass
 class StageContext:
+    """What a running stage sees: its config, its folder, its upstream outputs, and the runner's services."""
+
     cfg: DictConfig
     stage: Stage
     run_dir: Path
@@ -71,6 +80,11 @@ class StageContext:
     upstream: dict[str, dict] = field(default_factory=dict)  # name -> manifest
     upstream_hashes: dict[str, str] = field(default_factory=dict)
     _store: RecordStore | None = None
+    _cache: WorkCache | None = None
+    _executor: LocalExecutor | None = None
+    rejections: list[Rejection] = field(default_factory=list)
+    written: dict[str, int] = field(default_factory=dict)  # output name -> records written
+    tally: Counter = field(default_factory=Counter)  # computed, reused, transient
 
     @property
     def force(self) -> bool:
@@ -82,20 +96,141 @@ class StageContext:
             self._store = RecordStore(self.dir, self.stage.records_file, self.stage.rejected_file)
         return self._store
 
+    @property
+    def cache(self) -> WorkCache:
+        if self._cache is None:
+            self._cache = WorkCache(self.dir)
+        return self._cache
+
+    @property
+    def executor(self) -> LocalExecutor:
+        if self._executor is None:
+            self._executor = make_executor(self.cfg)
+        return self._executor
+
     def upstream_dir(self, name: str) -> Path:
         if name not in self.upstream:
             raise PipelineError(f"stage '{self.stage.name}' did not declare '{name}' in requires")
         return self.run_dir / name
 
+    # ---- declared outputs ------------------------------------------------------------------
+    def _declared(self, stage_name: str, output: str) -> Output:
+        if stage_name != self.stage.name and stage_name not in self.upstream:
+            optional = stage_name in self.stage.optional
+            why = "did not finish in this run" if optional else "is not among its upstream stages"
+            raise PipelineError(f"stage '{self.stage.name}' reads '{stage_name}', which {why}")
+        cls = registry().get(stage_name)
+        if cls is None:
+            raise PipelineError(f"stage '{self.stage.name}' reads unknown stage '{stage_name}'")
+        for out in cls.outputs:
+            if out.name == output:
+                return out
+        names = ", ".join(o.name for o in cls.outputs) or "none"
+        raise PipelineError(f"stage '{stage_name}' declares no output '{output}' (it declares: {names})")
+
+    def finished(self, stage_name: str) -> bool:
+        """True when an upstream (or optional upstream) stage's outputs can be read in this run."""
+        return stage_name in self.upstream
+
+    def read(self, stage_name: str, output: str):
+        """An upstream stage's declared output: records (jsonl), a dict (json), a text, or a folder's path."""
+        out = self._declared(stage_name, output)
+        return read_output(self.run_dir / stage_name / out.file, out)
+
+    def path(self, stage_name: str, output: str) -> Path:
+        """Where an upstream stage's declared output lies (for folders, and files another library reads)."""
+        return self.run_dir / stage_name / self._declared(stage_name, output).file
+
+    def output_path(self, output: str) -> Path:
+        """Where this stage's own declared output goes (the stage fills folders itself)."""
+        return self.dir / self._declared(self.stage.name, output).file
+
+    def write(self, output: str, value) -> Path:
+        """Write one of this stage's declared outputs, atomically."""
+        out = self._declared(self.stage.name, output)
+        if out.format == "jsonl":
+            value = list(value)
+            self.written[output] = len(value)
+        else:
+            self.written[output] = 1
+        return write_output(self.dir, out, value)
+
+    # ---- work ------------------------------------------------------------------------------
     def key(self, *parts: Any) -> str:
         """Content hash of a record's inputs and parameters."""
         return content_hash(parts)
+
+    def reject(self, rejection: Rejection) -> None:
+        """Drop something in the stage's own selection step (map outcomes' rejections are collected already)."""
+        self.rejections.append(rejection)
+
+    def map(self, fn: Callable, items: Sequence[Item], *, progress: str | Bar | None = None, batch: int | None = None,
+            chunksize: int = 1, collect: bool = True) -> list[Outcome]:  # fmt: skip
+        """The outcome of every item, in item order: cached ones read back, the others computed.
+
+        ``fn`` is pure: one payload -> :class:`Outcome`, fanned out over ``workers``
+        processes; with ``batch`` it takes a list of payloads and returns their outcomes,
+        in this process (LLM generation batches its own way). Outcomes are cached by key
+        as they arrive, except transient ones. ``progress``: a bar's title, or a bar to
+        advance. ``collect``: add the outcomes' rejections to rejected.jsonl.
+        """
+        cache = self.cache
+        outcomes: dict[str, Outcome] = {}
+        for it in items:
+            if it.key not in outcomes:
+                hit = None if self.force else cache.get(it.key)
+                if hit is not None:
+                    outcomes[it.key] = hit
+        todo = list({it.key: it for it in items if it.key not in outcomes}.values())
+        self.tally["reused"] += len(outcomes)
+        with _bar(progress, len(items)) as bar:
+            bar.advance(len(items) - len(todo))
+            if batch:
+                results = (o for i in range(0, len(todo), batch) for o in fn([t.payload for t in todo[i : i + batch]]))
+            else:
+                results = self.executor.map(fn, [t.payload for t in todo], chunksize)
+            for it, outcome in zip(todo, results):
+                for r in outcome.rejections:
+                    r.key = r.key or it.key
+                if outcome.transient:
+                    self.tally["transient"] += 1
+                else:
+                    cache.put(it.key, outcome)
+                    self.tally["computed"] += 1
+                outcomes[it.key] = outcome
+                bar.advance()
+        cache.use(it.key for it in items)
+        ordered = [outcomes[it.key] for it in items]
+        if collect:
+            seen: set[str] = set()
+            for it, outcome in zip(items, ordered):
+                if it.key not in seen:
+                    seen.add(it.key)
+                    self.rejections += outcome.rejections
+        return ordered
 
     def progress(self, items: Iterable, total: int | None = None, description: str = "") -> Iterator:
         """Iterate with a progress bar (rate and ETA) on the console."""
         from pipeline.progress import track
 
         yield from track(items, total=total, description=description or self.stage.name)
+
+    def close(self) -> None:
+        if self._executor is not None:
+            self._executor.close()
+
+
+@contextmanager
+def _bar(progress, total: int):
+    from pipeline.progress import Bar, NullBar, progress_bar
+
+    if isinstance(progress, (Bar, NullBar)):
+        yield progress
+    elif progress:
+        with progress_bar(total, progress) as bar:
+            yield bar
+    else:
+        yield NullBar()
 
 
 def _import_plugins(cfg: DictConfig) -> None:
@@ -111,6 +246,7 @@ def _stage_dir(cfg: DictConfig, name: str) -> Path:
 
 
 def _upstream(cfg: DictConfig, stage: Stage) -> tuple[dict[str, dict], dict[str, str]]:
+    """Manifests and hashes of the stages this one reads: every required one, and optional ones that finished."""
     import json
 
     manifests, hashes = {}, {}
@@ -120,6 +256,11 @@ def _upstream(cfg: DictConfig, stage: Stage) -> tuple[dict[str, dict], dict[str,
             raise MissingUpstreamError(stage.name, name, cfg.run, str(path))
         manifests[name] = json.loads(path.read_text())
         hashes[name] = file_hash(path)
+    for name in stage.optional:
+        path = _stage_dir(cfg, name) / MANIFEST
+        if name not in manifests and path.exists():
+            manifests[name] = json.loads(path.read_text())
+            hashes[name] = file_hash(path)
     return manifests, hashes
 
 
@@ -182,10 +323,11 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
     started = datetime.now(UTC)
     t0 = time.monotonic()
     log.info("stage %s: run '%s' -> %s", stage.name, cfg.run, stage_dir)
-    summary = stage.run(ctx) or {}
-    counts = summary.pop("counts", None) or {}
-    if not counts and ctx._store is not None:  # a stage may finalize itself (to choose order and keys); else keep all
-        counts = ctx.store.counts() if ctx.store.finalized else ctx.store.finalize()
+    try:
+        summary = stage.run(ctx) or {}
+    finally:
+        ctx.close()
+    counts = _finish_contract(ctx, summary)
     seconds = time.monotonic() - t0
     config = stage_config(cfg, stage.config_keys, stage.config_ignored(cfg))
     manifest = {
@@ -195,6 +337,7 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
         "config": config,
         "config_hash": content_hash(config, length=64),
         "upstream": hashes,
+        "outputs": {o.name: o.file for o in stage.outputs if (stage_dir / o.file).exists()},
         "counts": counts,
         "summary": summary,
         "timings": {
@@ -206,10 +349,46 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
     }
     if main:
         atomic_write_json(stage_dir / MANIFEST, manifest)
-    c = manifest["counts"]
+    c = {k: v for k, v in manifest["counts"].items() if isinstance(v, int) and v}
     detail = f" ({', '.join(f'{v} {k.replace(chr(95), chr(32))}' for k, v in c.items())})" if c else ""
     log.info("stage %s: done in %.1fs%s", stage.name, seconds, detail)
     return manifest
+
+
+def _finish_contract(ctx: StageContext, summary: dict) -> dict:
+    """What the runner does for every stage once it returns: rejected.jsonl, the cache, the counts.
+
+    Counts are the same for every stage: items computed and reused (and transient, not cached),
+    records kept in the first declared output, rejections by reason. A stage on the new contract
+    declares outputs; an old-style stage that still keeps its own store gets its counts as before.
+    """
+    stage = ctx.stage
+    legacy = summary.pop("counts", None)
+    if not stage.outputs:  # not yet on the declared-output contract
+        if not legacy and ctx._store is not None:
+            legacy = ctx.store.counts() if ctx.store.finalized else ctx.store.finalize()
+        return legacy or {}
+    missing = [o.name for o in stage.outputs if not o.optional and not (ctx.dir / o.file).exists()]
+    if missing:
+        raise PipelineError(f"stage '{stage.name}' finished without writing its declared output(s) "
+                            f"{', '.join(missing)} (a bug in the stage)")  # fmt: skip
+    if ctx._cache is not None:
+        ctx.cache.compact()
+    if is_main_process():
+        atomic_write_jsonl(ctx.dir / REJECTED_FILE, (r.to_json() for r in ctx.rejections))
+    primary = stage.outputs[0]
+    by_reason = Counter(str(r.reason) for r in ctx.rejections)
+    counts = {
+        "computed": ctx.tally["computed"],
+        "reused": ctx.tally["reused"],
+        "transient": ctx.tally["transient"],
+        "kept": ctx.written.get(primary.name, 0) if primary.format == "jsonl" else int((ctx.dir / primary.file).exists()),
+        "rejected": len(ctx.rejections),
+        "rejected_by_reason": dict(sorted(by_reason.items())),
+    }
+    if legacy:
+        summary["counts"] = legacy  # a stage's own counts stay in its summary
+    return counts
 
 
 def run(cfg: DictConfig) -> list[dict]:

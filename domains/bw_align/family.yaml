@@ -1,7 +1,7 @@
 # Blocks World Align: blocksworld plus orientations and a rotate action.
-split: seen
+family_split: seen
 generator: pipeline.generators.blocksworld:generate_align
-optimal_solver: bw-optimal
+labeler: bw-optimal
 sizes: {min: 2, max: 20}
 task_types: [stack, unstack, reorder]
 length: {max: 60}

@@ -1,7 +1,7 @@
 # Blocks World Classic: stack, unstack and reorder tasks with short plans.
-split: seen
+family_split: seen
 generator: pipeline.generators.blocksworld:generate
-optimal_solver: bw-optimal
+labeler: bw-optimal
 # 3-8 blocks gives optimal lengths of about 2-20 steps, bunched in the middle.
 sizes: {min: 3, max: 8}
 task_types: [stack, unstack, reorder]

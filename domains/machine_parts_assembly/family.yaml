@@ -3,7 +3,7 @@
 # product at its station in the required order. Vocabulary: the paper's B.2.2
 # "Factory Objects" and "Factory Furniture".
 # size: parts to assemble (two steps each in an optimal plan).
-split: unseen
+family_split: unseen
 generator: pipeline.generators.household:machine_parts_assembly
 sizes: {min: 1, max: 28}
 task_types: [single, multi]

@@ -2,7 +2,7 @@
 # The robot fetches laboratory equipment from storage furniture and sets it up on
 # the experiment platform. Vocabulary: the paper's B.2.2 "Lab Objects" and "Lab Furniture".
 # size: pieces of equipment to set up (two steps each in an optimal plan).
-split: unseen
+family_split: unseen
 generator: pipeline.generators.household:prepare_experiment
 sizes: {min: 1, max: 30}
 task_types: [fetch, arrange]

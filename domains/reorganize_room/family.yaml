@@ -3,7 +3,7 @@
 # packs some into containers, which it closes. Vocabulary: the paper's B.2.2
 # "HouseKeeping Objects" and "Housekeeping Furniture".
 # size: household items to put away or pack (two steps each in an optimal plan).
-split: unseen
+family_split: unseen
 generator: pipeline.generators.household:reorganize_room
 sizes: {min: 1, max: 27}
 task_types: [tidy, pack, mixed]

@@ -617,8 +617,7 @@ def family_tasks(
     domain_file = str(fam.domain_file)
     domain_text = fam.domain_file.read_text(encoding="utf-8")
     if sizes is None:
-        lo = fam.sizes.get("min", 1 if fam.generator is None else 3)
-        hi = fam.sizes.get("max", 3 if fam.generator is None else 6)
+        lo, hi = fam.size_range((1, 3))
         sizes = (lo, hi)
     rng = random.Random(f"demos/{seed}/{fam.name}")
     for index in range(max_draws):

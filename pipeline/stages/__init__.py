@@ -1,21 +1,36 @@
-"""The stage registry.
+"""The stage registry and the stage contract.
 
-A stage is a small class: a ``name``, the stages it ``requires``, the config
-keys that change its results (``config_keys``, hashed into the manifest), an
-optional ``validate_config`` returning every problem found, and ``run(ctx)``.
-Stage modules register themselves with :func:`register`; ``STAGE_MODULES``
-lists the built-in ones, imported when the registry is first read.
+A stage is a small class: a ``name``, the stages it ``requires`` (and the
+``optional`` ones it reads when they finished), the ``outputs`` it declares
+(name, file, record type), the config keys that change its results
+(``config_keys``, hashed into the manifest), an optional ``validate_config``
+returning every problem found, and its work:
+
+- ``items(ctx)``: the items to do, each with its content key;
+- ``work``: a pure, module-level function from one item's payload to an
+  :class:`~pipeline.work.Outcome` (kept records, rejections), fanned out by the runner;
+- ``finish(ctx, items, outcomes)``: writes the declared outputs and returns a summary.
+
+The default ``run`` is exactly that; a stage whose items depend on earlier
+outcomes (sample_problems steers its draws) overrides ``run`` and calls
+``ctx.map`` itself. The runner owns the rest: the cache by content key,
+fan-out, progress, ``rejected.jsonl``, the manifest. Stage modules register
+themselves with :func:`register`; ``STAGE_MODULES`` lists the built-in ones,
+imported when the registry is first read.
 """
 
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 from typing import TYPE_CHECKING, ClassVar
 
 from omegaconf import DictConfig
 
 if TYPE_CHECKING:
+    from pipeline.outputs import Output
     from pipeline.runner import StageContext
+    from pipeline.work import Item, Outcome
 
 # Built-in stage modules, in the order of the chain (`stage=all` runs them in this order).
 STAGE_MODULES: list[str] = [
@@ -37,6 +52,12 @@ _loaded = False
 class Stage:
     name: ClassVar[str]
     requires: ClassVar[tuple[str, ...]] = ()
+    # Stages read only when they finished in this run (their manifests then join the upstream hashes).
+    optional: ClassVar[tuple[str, ...]] = ()
+    # What the stage writes; the first is its main output (its records are the manifest's "kept").
+    outputs: ClassVar[tuple["Output", ...]] = ()
+    # The pure per-item function of the default run (module-level, so worker processes can pickle it).
+    work: ClassVar[Callable[..., "Outcome"] | None] = None
     # Top-level config keys whose values change this stage's results; None means all but the shared ones.
     config_keys: ClassVar[tuple[str, ...] | None] = None
     # Dotted keys inside config_keys that do not change this stage's results (not hashed).
@@ -61,9 +82,19 @@ class Stage:
         """
         return self.requires
 
+    def items(self, ctx: "StageContext") -> list["Item"]:
+        """The items of this run, each keyed by a content hash of what determines its outcome."""
+        raise NotImplementedError(f"stage {self.name} has no items(); override run() or items()")
+
+    def finish(self, ctx: "StageContext", items: list["Item"], outcomes: list["Outcome"]) -> dict | None:
+        """Write the declared outputs from the outcomes; return a summary for the manifest."""
+        raise NotImplementedError(f"stage {self.name} has no finish()")
+
     def run(self, ctx: "StageContext") -> dict | None:
-        """Do the work; may return a summary dict that goes into the manifest."""
-        raise NotImplementedError
+        """Do the work; returns a summary dict that goes into the manifest."""
+        items = self.items(ctx)
+        outcomes = ctx.map(type(self).work, items, progress=self.name)
+        return self.finish(ctx, items, outcomes)
 
 
 def register(cls: type[Stage]) -> type[Stage]:

@@ -56,8 +56,8 @@ def sampled_problems(family_ref: str, family: Family, n: int, seed: int) -> list
         return []
     from pipeline.sampling.draws import DrawSpec, make_draft
 
-    lo = int(family.sizes.get("min", 1)) if family.generator else 1
-    hi = int(family.sizes.get("max", lo + 4)) if family.generator else 4
+    lo = family.size_range((1, 1))[0] if family.generator else 1
+    hi = family.size_range((lo, lo + 4))[1] if family.generator else 4
     out = []
     for i in range(n):
         size = lo + (i % max(1, min(hi - lo + 1, 4)))

@@ -59,10 +59,10 @@ class FamilyPlan:
         self.quotas = family_quotas(s.n, len(self.labels), ratio, s.eval_ratio, family.unseen)
         self.filled = {split: [0] * len(self.labels) for split in self.quotas}
         if family.generator:
-            lo, hi = int(family.sizes.get("min", 2)), int(family.sizes.get("max", 10))
+            lo, hi = family.size_range((2, 10))
         else:
             lo, hi = int(s.generic.goal_atoms.min), int(s.generic.goal_atoms.max)
-            lo, hi = int(family.sizes.get("min", lo)), int(family.sizes.get("max", hi))
+            lo, hi = family.size_range((lo, hi))
         self.sizes = list(range(lo, hi + 1))
         self.hits = {size: [0] * len(self.labels) for size in self.sizes}
         self.tries = Counter()
@@ -197,7 +197,7 @@ class FamilySampler:
         self.domain_src = _domain_for(ctx, self.family)
         self.domain_dst = ctx.dir / "domains" / self.family.name / "domain.pddl"
         self.domain_hash = content_hash(self.domain_src.read_text())
-        self.optimal_mode = self.family.optimal_solver or "optimal"
+        self.optimal_mode = self.family.labeler or "optimal"
         self.rng = random.Random(f"{self.s.seed}/{self.family.name}/steering")
         self.task_types = list(self.family.task_types) or [""]
         self.budget = self.s.n * int(self.s.max_draws_per_problem)
@@ -296,7 +296,7 @@ class FamilySampler:
         return {
             "id": pid,
             "family": family.name,
-            "family_split": family.split,
+            "family_split": family.family_split,
             "split": split,
             "task_type": result["task_type"],
             "size": result["size"],
@@ -325,7 +325,7 @@ class FamilySampler:
     def summary(self) -> dict:
         plan = self.plan
         return {
-            "split": self.family.split,
+            "split": self.family.family_split,
             "domain": str(self.domain_src),
             "labeler": self.optimal_mode,
             "problems": len(self.kept),

@@ -33,7 +33,7 @@ def _vocab_names(family: Family, key: str) -> set[str]:
 @pytest.mark.parametrize("name", sorted(FAMILIES))
 def test_family_loads_as_unseen_with_its_generator(name):
     fam = load_family(name)
-    assert fam.split == "unseen" and fam.unseen
+    assert fam.family_split == "unseen" and fam.unseen
     assert fam.generator_fn() is FAMILIES[name]
     assert 1 <= fam.sizes["min"] < fam.sizes["max"]
     assert set(fam.vocabulary) == {"objects", "furniture"}

@@ -95,7 +95,7 @@ def test_rerun_reuses_draws_and_gives_the_same_problems(bw_hard, tmp_path):
 def test_unseen_family_is_eval_only_with_uniform_bins(tmp_path):
     folder = tmp_path / "unseen_bw"
     shutil.copytree(REPO / "domains" / "bw_classic", folder)
-    (folder / "family.yaml").write_text((folder / "family.yaml").read_text().replace("split: seen", "split: unseen"))
+    (folder / "family.yaml").write_text((folder / "family.yaml").read_text().replace("family_split: seen", "family_split: unseen"))
     m = run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder}]", "sample.n=10")
     fam = m["summary"]["families"]["unseen_bw"]
     assert fam["quotas"]["train"] == {"0-10": 0, "10-20": 0} and fam["quotas"]["eval"] == {"0-10": 5, "10-20": 5}

@@ -1,13 +1,38 @@
-"""Stages registered only by the tests (imported with plugins=[support.stages])."""
+"""Stages registered only by the tests (imported with plugins=[support.stages]).
+
+They use the same contract as the production stages: declared outputs, items
+with content keys, a pure per-item function, and a finish step.
+"""
 
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
 
 from omegaconf import DictConfig
 
 from pipeline.errors import StageFailed
+from pipeline.outputs import Output
+from pipeline.records import Reason, Record, Rejection
 from pipeline.stages import Stage, register
+from pipeline.work import Item, Outcome
+
+
+@dataclass
+class Square(Record):
+    value: int
+    result: int
+
+
+def square(payload: tuple[int, int]) -> Outcome:
+    i, power = payload
+    if i == int(os.environ.get("COUNT_CRASH_AT", "-1")):
+        raise KeyboardInterrupt
+    with open(os.environ["COUNT_LOG"], "a") if os.environ.get("COUNT_LOG") else open(os.devnull, "w") as f:
+        f.write(f"{i} ")
+    if i % 2:
+        return Outcome.reject(Rejection(Reason.OTHER, "odd number", info={"value": i}))
+    return Outcome.keep(Square(i, i**power))
 
 
 @register
@@ -16,6 +41,8 @@ class CountStage(Stage):
 
     name = "count"
     config_keys = ("count",)
+    outputs = (Output("squares", "squares.jsonl", Square),)
+    work = square
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         problems = []
@@ -26,25 +53,13 @@ class CountStage(Stage):
             problems.append(f"count.power={c.get('power')!r}: expected a whole number")
         return problems
 
-    def run(self, ctx):
-        crash_at = int(os.environ.get("COUNT_CRASH_AT", "-1"))
-        computed = []
-        keys = []
-        for i in ctx.progress(range(ctx.cfg.count.n), description="count"):
-            key = ctx.key("count", i, ctx.cfg.count.power)
-            keys.append(key)
-            if ctx.store.has(key):
-                continue
-            if i == crash_at:
-                raise KeyboardInterrupt
-            computed.append(i)
-            if i % 2:
-                ctx.store.reject(key, "odd number", value=i)
-            else:
-                ctx.store.add(key, {"value": i, "result": i ** ctx.cfg.count.power})
-        ctx.store.finalize(keys)
-        (ctx.dir / "computed.txt").write_text(" ".join(map(str, computed)))
-        return {"computed_values": computed}
+    def items(self, ctx):
+        power = int(ctx.cfg.count.power)
+        return [Item(ctx.key("count", i, power), (i, power)) for i in range(ctx.cfg.count.n)]
+
+    def finish(self, ctx, items, outcomes):
+        ctx.write("squares", [r for o in outcomes for r in o.records])
+        return {"items": len(items)}
 
 
 @register
@@ -52,9 +67,27 @@ class AfterCountStage(Stage):
     name = "after_count"
     requires = ("count",)
     config_keys = ()
+    outputs = (Output("summary", "summary.json", format="json"),)
 
     def run(self, ctx):
-        n = sum(1 for _ in open(ctx.upstream_dir("count") / "records.jsonl"))
+        n = len(ctx.read("count", "squares"))
         if os.environ.get("AFTER_COUNT_FAIL"):
             raise StageFailed("every input failed")
+        ctx.write("summary", {"upstream_records": n})
         return {"upstream_records": n}
+
+
+@register
+class PeekStage(Stage):
+    """Reads what it may not: another stage's undeclared output, and a stage it does not require."""
+
+    name = "peek"
+    requires = ("count",)
+    config_keys = ()
+    outputs = (Output("summary", "summary.json", format="json"),)
+
+    def run(self, ctx):
+        target = os.environ.get("PEEK", "count:nothing")
+        stage, output = target.split(":")
+        ctx.read(stage, output)
+        ctx.write("summary", {})

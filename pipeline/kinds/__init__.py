@@ -1,0 +1,151 @@
+"""Task kinds: what a family's kind supplies to the stages, found through one registry.
+
+A family names its kind in ``family.yaml`` (``kind: pddl`` by default). The
+stages keep the contract (items, cache, rejections, outputs) and ask the kind
+for what depends on the task:
+
+- ``sample_problems``: :meth:`TaskKind.sample` draws one family's problems;
+- ``solve``: :meth:`TaskKind.solve`, a pure function from one problem to its
+  solutions (it runs in worker processes);
+- ``make_cot``: :meth:`TaskKind.prompt` (the question), :meth:`TaskKind.cot_answer`
+  (a verified answer for one solution in a style), :meth:`TaskKind.cot_request`
+  and :meth:`TaskKind.cot_judge` (LLM-written answers), :meth:`TaskKind.preference_pairs`;
+- ``evaluate``: :meth:`TaskKind.episode`, a closed loop of prompts and answers
+  that ends in a score (one turn for PDDL, many for embodied kinds), and
+  :meth:`TaskKind.oracle_answer`, the reference row's answer.
+
+A kind of your own is a subclass registered with :func:`register_kind`, in a
+module named in ``plugins=[...]`` (see docs/adding-a-task-kind.md).
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, ClassVar
+
+from pipeline.errors import ConfigError
+
+if TYPE_CHECKING:
+    import random
+
+    from pipeline.families import Family
+    from pipeline.records import CotRecord, PreferencePair, Problem, Rejection, Solution
+    from pipeline.runner import StageContext
+    from pipeline.work import Outcome
+
+# Built-in kinds, imported when the registry is first read.
+KIND_MODULES = ["pipeline.kinds.pddl"]
+
+_KINDS: dict[str, "TaskKind"] = {}
+_loaded = False
+
+
+@dataclass
+class Sampled:
+    """One family's problems, in a stable order, and a summary for the manifest (quotas, fills, ...)."""
+
+    problems: list["Problem"]
+    summary: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class Score:
+    """What the scorer says of one answer (the fields of an evaluation record)."""
+
+    plan: list[str]
+    valid: bool
+    goal_reached: bool
+    success: bool
+    goal_fraction: float
+    progress_score: float
+    first_invalid_step: int | None
+    reason: str | None
+    metrics: dict[str, Any] = field(default_factory=dict)  # a kind's own scores
+
+
+class Episode:
+    """One problem being answered: a closed loop of prompts and answers that ends in a score.
+
+    ``messages()`` is the next chat to answer (None once the episode is over), ``feed(text)``
+    gives it the answer, ``score()`` scores the whole episode. PDDL episodes have one turn.
+    """
+
+    def messages(self) -> list[dict[str, str]] | None:
+        raise NotImplementedError
+
+    def feed(self, text: str) -> None:
+        raise NotImplementedError
+
+    def score(self) -> Score:
+        raise NotImplementedError
+
+
+class TaskKind:
+    name: ClassVar[str]
+
+    # ---- sample_problems ---------------------------------------------------------------------
+    def sample(self, ctx: "StageContext", family: "Family") -> Sampled:
+        """Draw the family's problems (with ``ctx.map`` for the pure part); rejections go to ``ctx.reject``."""
+        raise NotImplementedError
+
+    # ---- solve (pure: runs in worker processes) ------------------------------------------------
+    def solve(self, problem: "Problem", files: Path, settings: dict) -> "Outcome":
+        """Every solution of one problem (``Solution`` records) and what failed (rejections)."""
+        raise NotImplementedError
+
+    # ---- make_cot and evaluate ---------------------------------------------------------------
+    def prompt(self, problem: "Problem", files: Path) -> list[dict[str, str]]:
+        """The question: the system and user messages a model answers (evaluation and training alike)."""
+        raise NotImplementedError
+
+    def cot_answer(self, problem: "Problem", files: Path, solution: "Solution", style: str, settings: dict,
+                   rng: "random.Random") -> tuple[str | None, "Rejection | None"]:  # fmt: skip
+        """A verified assistant answer for one solution in ``style`` (not ``llm``), or why there is none."""
+        raise NotImplementedError
+
+    def cot_request(self, problem: "Problem", files: Path, solution: "Solution", description: str) -> list[dict]:
+        """The chat that asks an LLM to explain the solution (``cot.style=llm``)."""
+        raise NotImplementedError
+
+    def cot_judge(self, problem: "Problem", files: Path, solution: "Solution",
+                  text: str) -> tuple[str | None, "Rejection | None"]:  # fmt: skip
+        """An LLM's explanation, checked: the answer to keep, or why not."""
+        raise NotImplementedError
+
+    def preference_pairs(self, problem: "Problem", files: Path, records: list["CotRecord"], settings: dict,
+                         rng: "random.Random") -> tuple[list["PreferencePair"], list["Rejection"]]:  # fmt: skip
+        """Pairs of a chosen (verified) and a rejected (checked worse) answer; none by default."""
+        return [], []
+
+    def episode(self, problem: "Problem", files: Path, settings: dict) -> Episode:
+        raise NotImplementedError
+
+    def oracle_answer(self, problem: "Problem", files: Path, settings: dict) -> tuple[str, str, str | None]:
+        """The reference row's answer: (output, finish_reason, reason when it failed)."""
+        raise NotImplementedError
+
+
+def register_kind(cls: type[TaskKind]) -> type[TaskKind]:
+    if not getattr(cls, "name", None):
+        raise TypeError(f"{cls.__name__} has no kind name")
+    _KINDS[cls.name] = cls()
+    return cls
+
+
+def kinds() -> dict[str, TaskKind]:
+    global _loaded
+    if not _loaded:
+        _loaded = True
+        for module in KIND_MODULES:
+            importlib.import_module(module)
+    return dict(_KINDS)
+
+
+def kind(name: str) -> TaskKind:
+    known = kinds()
+    if name not in known:
+        raise ConfigError([f"task kind '{name}' is not registered; known: {', '.join(sorted(known))} "
+                           "(a kind of your own is registered by a module named in plugins=[...])"])  # fmt: skip
+    return known[name]

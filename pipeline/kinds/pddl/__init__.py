@@ -1,0 +1,62 @@
+"""The PDDL task kind: the paper's families and any user domain folder.
+
+Sampling and solving live in :mod:`pipeline.kinds.pddl.sample` and
+:mod:`pipeline.kinds.pddl.solve`; chains of thought and preference pairs in
+:mod:`pipeline.kinds.pddl.cot`; the one-turn episode and the planner's answer
+in :mod:`pipeline.kinds.pddl.episode`.
+"""
+
+from __future__ import annotations
+
+from pipeline.kinds import TaskKind, register_kind
+
+
+@register_kind
+class PddlKind(TaskKind):
+    name = "pddl"
+
+    def sample(self, ctx, family):
+        from pipeline.kinds.pddl.sample import sample_family
+
+        return sample_family(ctx, family)
+
+    def solve(self, problem, files, settings):
+        from pipeline.kinds.pddl.solve import solve_problem
+
+        return solve_problem(problem, files, settings)
+
+    def prompt(self, problem, files):
+        from pipeline.kinds.pddl.cot import prompt
+
+        return prompt(problem, files)
+
+    def cot_answer(self, problem, files, solution, style, settings, rng):
+        from pipeline.kinds.pddl.cot import cot_answer
+
+        return cot_answer(problem, files, solution, style, settings, rng)
+
+    def cot_request(self, problem, files, solution, description):
+        from pipeline.kinds.pddl.cot import cot_request
+
+        return cot_request(problem, files, solution, description)
+
+    def cot_judge(self, problem, files, solution, text):
+        from pipeline.kinds.pddl.cot import cot_judge
+
+        return cot_judge(problem, files, solution, text)
+
+    def preference_pairs(self, problem, files, records, settings, rng):
+        from pipeline.kinds.pddl.cot import preference_pairs
+
+        return preference_pairs(problem, files, records, settings, rng)
+
+    def episode(self, problem, files, settings):
+        from pipeline.kinds.pddl.episode import PddlEpisode
+
+        return PddlEpisode(problem, files)
+
+    def oracle_answer(self, problem, files, settings):
+        from pipeline.kinds.pddl.episode import planner_answer
+
+        return planner_answer(problem, files, settings)
+

@@ -1,0 +1,48 @@
+"""Problems as tasks: a problem record and its files become a grounded planning task, once per process."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+from pipeline.pddl import PlanningTask, domain_task
+from pipeline.pddl.ground import StripsTask, parse_literal
+from pipeline.records import Problem
+
+
+@lru_cache(maxsize=None)
+def cached_domain(domain_file: str) -> tuple[str, StripsTask]:
+    """A domain file's text and grounded domain, read once per process."""
+    with open(domain_file, encoding="utf-8") as f:
+        text = f.read()
+    return text, domain_task(text, domain_file)
+
+
+_TASKS: dict[tuple[str, str], PlanningTask] = {}
+
+
+def problem_task(problem: Problem, files: str | Path) -> PlanningTask:
+    """The problem's task, built from its record's atoms (the PDDL file is for the planners).
+
+    ``files`` is the folder the record's ``domain_file`` and ``problem_file`` are relative to
+    (sample_problems' ``pddl`` output). Tasks are cached per process by problem id and folder.
+    """
+    cache_key = (str(files), problem.id)
+    task = _TASKS.get(cache_key)
+    if task is not None:
+        return task
+    domain_text, dom = cached_domain(f"{files}/{problem.domain_file}")
+    with open(f"{files}/{problem.problem_file}", encoding="utf-8") as f:
+        problem_text = f.read()
+    goal = [parse_literal(g) for g in problem.goal]
+    strips = dom.instance(
+        problem.objects,
+        [parse_literal(a)[1] for a in problem.init],
+        [a for pos, a in goal if pos],
+        [a for pos, a in goal if not pos],
+    )
+    task = PlanningTask(domain_text, problem_text, problem.domain_file, problem.problem_file, None, strips)
+    if len(_TASKS) > 4096:  # one evaluation set at a time is plenty
+        _TASKS.clear()
+    _TASKS[cache_key] = task
+    return task

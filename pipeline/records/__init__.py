@@ -1,0 +1,30 @@
+"""Typed records: one dataclass per record kind, one name per concept, one JSON adapter.
+
+Every record a stage writes or caches is a :class:`Record`. ``to_json`` and
+``from_json`` are the only serialisation: field names are the interface of the
+JSONL files (see DESIGN.md, "Records"). Reading refuses unknown and missing
+fields with the file and line, so a renamed field never passes silently.
+"""
+
+from pipeline.records.base import Record, record_type, from_json_line
+from pipeline.records.problem import Problem
+from pipeline.records.solution import Solution
+from pipeline.records.cot import CotRecord, PreferencePair
+from pipeline.records.evaluation import EvalAnswer
+from pipeline.records.domain import DomainAttempt, DomainResult
+from pipeline.records.rejection import Reason, Rejection
+
+__all__ = [
+    "CotRecord",
+    "DomainAttempt",
+    "DomainResult",
+    "EvalAnswer",
+    "PreferencePair",
+    "Problem",
+    "Reason",
+    "Record",
+    "Rejection",
+    "Solution",
+    "from_json_line",
+    "record_type",
+]

@@ -1,0 +1,37 @@
+"""One scored answer of one evaluation row to one problem, as evaluate writes it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from pipeline.records.base import Record
+
+
+@dataclass
+class EvalAnswer(Record):
+    """The answer, its plan, and the validator's verdict (or a task kind's scorer's)."""
+
+    problem_id: str
+    family: str
+    family_split: str
+    length_bin: str
+    reference_length: int
+    model: str  # the row's label
+    model_kind: str  # stage | path | endpoint | llm | planner
+    baseline: str
+    sample: int
+    output: str
+    plan: list[str]
+    valid: bool
+    goal_reached: bool
+    success: bool
+    goal_fraction: float
+    progress_score: float
+    first_invalid_step: int | None
+    reason: str | None
+    tokens: int
+    prompt_tokens: int
+    finish_reason: str
+    votes: int | None = None
+    metrics: dict[str, Any] = field(default_factory=dict)  # a task kind's own scores

@@ -1,0 +1,32 @@
+"""A plan of a problem, with its state trace, as solve writes it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from pipeline.records.base import Record
+
+PLAN_KINDS = ("optimal", "ff", "suboptimal")
+
+
+@dataclass
+class Solution(Record):
+    """One valid plan. ``plan_kind``: optimal | ff | suboptimal; ``states``: the trace, one atom list a step.
+
+    ``best_known``: a suboptimal plan that is the problem's reference (its labeller could not prove
+    optimality); ``same_as``: this plan equals the one of that kind (the FF plan is often optimal).
+    """
+
+    problem_id: str
+    family: str
+    split: str
+    length_bin: str
+    reference_length: int
+    plan_kind: str
+    plan: list[str]
+    length: int
+    states: list[list[str]]
+    planner: str
+    seconds: float
+    best_known: bool = False
+    same_as: str | None = None

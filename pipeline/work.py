@@ -1,0 +1,55 @@
+"""The unit of a stage's work: an item with its content key, and the outcome of doing it.
+
+A stage lists its items; a pure (picklable, module-level) function turns one
+item's payload into an :class:`Outcome`; the runner does the rest (cache by
+key, fan-out, progress, rejections, manifest). See :meth:`StageContext.map`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from pipeline.records import Record, Rejection, record_type
+
+
+@dataclass(frozen=True)
+class Item:
+    key: str  # content hash of everything that determines the outcome
+    payload: Any  # what the work function gets (picklable)
+
+
+@dataclass
+class Outcome:
+    """What one item gave: kept records, rejections, or a transient failure.
+
+    A transient outcome (``transient`` set: a rate limit, a timeout of a server)
+    is used for this run but never cached, so a rerun tries the item again.
+    """
+
+    records: list[Record] = field(default_factory=list)
+    rejections: list[Rejection] = field(default_factory=list)
+    transient: str | None = None
+    reused: bool = False  # read back from the cache, not computed in this run
+
+    @classmethod
+    def keep(cls, *records: Record) -> "Outcome":
+        return cls(records=list(records))
+
+    @classmethod
+    def reject(cls, rejection: Rejection) -> "Outcome":
+        return cls(rejections=[rejection])
+
+    def to_json(self) -> dict:
+        return {
+            "records": [{"type": r.type_name, **r.to_json()} for r in self.records],
+            "rejections": [r.to_json() for r in self.rejections],
+        }
+
+    @classmethod
+    def from_json(cls, data: dict, where: str = "") -> "Outcome":
+        records = []
+        for r in data["records"]:
+            r = dict(r)
+            records.append(record_type(r.pop("type")).from_json(r, where))
+        return cls(records=records, rejections=[Rejection.from_json(r, where) for r in data["rejections"]], reused=True)
