@@ -17,7 +17,7 @@ class Problem(Record):
     is the length of ``reference_plan``, proved optimal when ``optimal`` is true;
     ``optimal_length`` is that length when it is proved, else None.
     ``labeler`` is the planner (mode) that labelled it. File paths are relative
-    to the sample_problems stage folder. PDDL fields are empty for kinds that are
+    to sample_problems' ``pddl`` output folder. PDDL fields are empty for kinds that are
     not PDDL; such kinds keep what they need in ``data``.
     """
 
