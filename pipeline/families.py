@@ -130,13 +130,11 @@ def load_family(name: str, require_domain: bool = True) -> Family:
         raise InputFileError(f"{yaml_file}: family_split must be 'seen' or 'unseen', got {family.family_split!r}")
     if family.generator and not (family.sizes and "min" in family.sizes and "max" in family.sizes):
         raise InputFileError(f"{yaml_file}: a family with a generator gives its size range: sizes: {{min: N, max: M}}")
-    missing = []
-    if require_domain and not family.domain_file.exists():
-        missing.append("domain.pddl (the reference domain)")
-    if not family.description_file.exists():
-        missing.append("description.md (what the objects, actions and goals are)")
-    if not family.example_problems and not family.generator:
-        missing.append("problems/*.pddl (at least one example problem, since family.yaml names no generator)")
+    from pipeline.kinds import kind
+
+    missing = kind(family.kind).required_files(family)
+    if not require_domain:  # the domain is to be generated (gen_domains.source=llm)
+        missing = [m for m in missing if not m.startswith("domain.pddl")]
     if missing:
         raise InputFileError(f"family folder {path} is missing: " + "; ".join(missing))
     return family

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from pipeline.pddl import PlanningTask, domain_task
@@ -10,7 +10,7 @@ from pipeline.pddl.ground import StripsTask, parse_literal
 from pipeline.records import Problem
 
 
-@lru_cache(maxsize=None)
+@cache
 def cached_domain(domain_file: str) -> tuple[str, StripsTask]:
     """A domain file's text and grounded domain, read once per process."""
     with open(domain_file, encoding="utf-8") as f:

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import json
 from collections import Counter
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Iterable
 
 from pipeline.io import atomic_write_jsonl, read_jsonl
 

@@ -33,11 +33,11 @@ class Outcome:
     reused: bool = False  # read back from the cache, not computed in this run
 
     @classmethod
-    def keep(cls, *records: Record) -> "Outcome":
+    def keep(cls, *records: Record) -> Outcome:
         return cls(records=list(records))
 
     @classmethod
-    def reject(cls, rejection: Rejection) -> "Outcome":
+    def reject(cls, rejection: Rejection) -> Outcome:
         return cls(rejections=[rejection])
 
     def to_json(self) -> dict:
@@ -47,7 +47,7 @@ class Outcome:
         }
 
     @classmethod
-    def from_json(cls, data: dict, where: str = "") -> "Outcome":
+    def from_json(cls, data: dict, where: str = "") -> Outcome:
         records = []
         for r in data["records"]:
             r = dict(r)

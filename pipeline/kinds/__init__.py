@@ -12,7 +12,10 @@ for what depends on the task:
   and :meth:`TaskKind.cot_judge` (LLM-written answers), :meth:`TaskKind.preference_pairs`;
 - ``evaluate``: :meth:`TaskKind.episode`, a closed loop of prompts and answers
   that ends in a score (one turn for PDDL, many for embodied kinds), and
-  :meth:`TaskKind.oracle_answer`, the reference row's answer.
+  :meth:`TaskKind.oracle_answer`, the reference row's answer to each turn.
+
+``required_files`` says what a family folder of the kind must hold (PDDL:
+``domain.pddl``, ``description.md`` and an example problem or a generator).
 
 A kind of your own is a subclass registered with :func:`register_kind`, in a
 module named in ``plugins=[...]`` (see docs/adding-a-task-kind.md).
@@ -38,7 +41,7 @@ if TYPE_CHECKING:
 # Built-in kinds, imported when the registry is first read.
 KIND_MODULES = ["pipeline.kinds.pddl"]
 
-_KINDS: dict[str, "TaskKind"] = {}
+_KINDS: dict[str, TaskKind] = {}
 _loaded = False
 
 
@@ -46,7 +49,7 @@ _loaded = False
 class Sampled:
     """One family's problems, in a stable order, and a summary for the manifest (quotas, fills, ...)."""
 
-    problems: list["Problem"]
+    problems: list[Problem]
     summary: dict[str, Any] = field(default_factory=dict)
 
 
@@ -86,43 +89,46 @@ class TaskKind:
     name: ClassVar[str]
 
     # ---- sample_problems ---------------------------------------------------------------------
-    def sample(self, ctx: "StageContext", family: "Family") -> Sampled:
+    def sample(self, ctx: StageContext, family: Family) -> Sampled:
         """Draw the family's problems (with ``ctx.map`` for the pure part); rejections go to ``ctx.reject``."""
         raise NotImplementedError
 
     # ---- solve (pure: runs in worker processes) ------------------------------------------------
-    def solve(self, problem: "Problem", files: Path, settings: dict) -> "Outcome":
+    def solve(self, problem: Problem, files: Path, settings: dict) -> Outcome:
         """Every solution of one problem (``Solution`` records) and what failed (rejections)."""
         raise NotImplementedError
 
     # ---- make_cot and evaluate ---------------------------------------------------------------
-    def prompt(self, problem: "Problem", files: Path) -> list[dict[str, str]]:
+    def prompt(self, problem: Problem, files: Path) -> list[dict[str, str]]:
         """The question: the system and user messages a model answers (evaluation and training alike)."""
         raise NotImplementedError
 
-    def cot_answer(self, problem: "Problem", files: Path, solution: "Solution", style: str, settings: dict,
-                   rng: "random.Random") -> tuple[str | None, "Rejection | None"]:  # fmt: skip
+    def cot_answer(self, problem: Problem, files: Path, solution: Solution, style: str, settings: dict,
+                   rng: random.Random) -> tuple[str | None, Rejection | None]:  # fmt: skip
         """A verified assistant answer for one solution in ``style`` (not ``llm``), or why there is none."""
         raise NotImplementedError
 
-    def cot_request(self, problem: "Problem", files: Path, solution: "Solution", description: str) -> list[dict]:
+    def cot_request(self, problem: Problem, files: Path, solution: Solution, description: str) -> list[dict]:
         """The chat that asks an LLM to explain the solution (``cot.style=llm``)."""
         raise NotImplementedError
 
-    def cot_judge(self, problem: "Problem", files: Path, solution: "Solution",
-                  text: str) -> tuple[str | None, "Rejection | None"]:  # fmt: skip
+    def cot_judge(self, problem: Problem, files: Path, solution: Solution,
+                  text: str) -> tuple[str | None, Rejection | None]:  # fmt: skip
         """An LLM's explanation, checked: the answer to keep, or why not."""
         raise NotImplementedError
 
-    def preference_pairs(self, problem: "Problem", files: Path, records: list["CotRecord"], settings: dict,
-                         rng: "random.Random") -> tuple[list["PreferencePair"], list["Rejection"]]:  # fmt: skip
-        """Pairs of a chosen (verified) and a rejected (checked worse) answer; none by default."""
+    def preference_pairs(self, problem: Problem, files: Path, records: list[CotRecord],
+                         settings: dict) -> tuple[list[PreferencePair], list[Rejection]]:  # fmt: skip
+        """Pairs of a chosen (verified) and a rejected (checked worse) answer; none by default.
+
+        ``settings`` is ``cot.preference`` plus ``seed``; choices are drawn from a generator seeded by them.
+        """
         return [], []
 
-    def episode(self, problem: "Problem", files: Path, settings: dict) -> Episode:
+    def episode(self, problem: Problem, files: Path, settings: dict) -> Episode:
         raise NotImplementedError
 
-    def oracle_answer(self, problem: "Problem", files: Path, settings: dict) -> tuple[str, str, str | None]:
+    def oracle_answer(self, problem: Problem, files: Path, settings: dict) -> tuple[str, str, str | None]:
         """The reference row's answer: (output, finish_reason, reason when it failed)."""
         raise NotImplementedError
 
@@ -146,6 +152,6 @@ def kinds() -> dict[str, TaskKind]:
 def kind(name: str) -> TaskKind:
     known = kinds()
     if name not in known:
-        raise ConfigError([f"task kind '{name}' is not registered; known: {', '.join(sorted(known))} "
-                           "(a kind of your own is registered by a module named in plugins=[...])"])  # fmt: skip
+        raise ConfigError([(f"task kind '{name}' is not registered; known: {', '.join(sorted(known))} "
+                            "(a kind of your own is registered by a module named in plugins=[...])")])
     return known[name]

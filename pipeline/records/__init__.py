@@ -6,13 +6,13 @@ JSONL files (see DESIGN.md, "Records"). Reading refuses unknown and missing
 fields with the file and line, so a renamed field never passes silently.
 """
 
-from pipeline.records.base import Record, record_type, from_json_line
-from pipeline.records.problem import Problem
-from pipeline.records.solution import Solution
+from pipeline.records.base import Record, from_json_line, record_type
 from pipeline.records.cot import CotRecord, PreferencePair
-from pipeline.records.evaluation import EvalAnswer
 from pipeline.records.domain import DomainAttempt, DomainResult
+from pipeline.records.evaluation import EvalAnswer
+from pipeline.records.problem import Problem
 from pipeline.records.rejection import Reason, Rejection
+from pipeline.records.solution import Solution
 
 __all__ = [
     "CotRecord",

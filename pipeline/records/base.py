@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, ClassVar, TypeVar
+from typing import Any, ClassVar, Self, TypeVar
 
 from pipeline.errors import InputFileError
 
 R = TypeVar("R", bound="Record")
 
-_TYPES: dict[str, type["Record"]] = {}
+_TYPES: dict[str, type[Record]] = {}
 
 
 @dataclasses.dataclass
@@ -29,7 +29,7 @@ class Record:
         return {f.name: _plain(getattr(self, f.name)) for f in dataclasses.fields(self)}
 
     @classmethod
-    def from_json(cls: type[R], data: dict, where: str = "") -> R:
+    def from_json(cls, data: dict, where: str = "") -> Self:
         """The record from a JSON object; unknown or missing fields are an error naming ``where``."""
         if not isinstance(data, dict):
             raise InputFileError(f"{where or cls.__name__}: expected a JSON object ({cls.__name__})")
@@ -46,7 +46,7 @@ class Record:
                                  f"for a {cls.__name__} record")  # fmt: skip
         return cls(**data)
 
-    def replace(self: R, **changes) -> R:
+    def replace(self, **changes) -> Self:
         """A copy with some fields changed (records are treated as values: never mutate a stored one)."""
         return dataclasses.replace(self, **changes)
 

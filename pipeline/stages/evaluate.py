@@ -2,16 +2,20 @@
 
 The evaluation set is the ``eval`` split of the seen families plus every
 problem of the unseen families (``sample_problems``), at most ``eval.limit``
-per family. Prompts are the paper's B.2.3 system and user prompts
-(``prompt_cot`` adds one instruction); the answer is the last
-``<FINAL>...</FINAL>`` block, read by the lenient plan parser and scored by
-the validator (success, goal fraction, progress score, first invalid step).
+per family. Each problem is an episode of its task kind: for PDDL one turn,
+the paper's B.2.3 system and user prompts (``prompt_cot`` adds one
+instruction), the answer's last ``<FINAL>...</FINAL>`` block read by the
+lenient plan parser and scored by the validator (success, goal fraction,
+progress score, first invalid step).
 
 Rows are ``eval.models`` x ``eval.baselines`` (see :mod:`pipeline.evaluation.rows`);
-the planner row answers with the symbolic planner. Answers are stored per
-(row, problem) in ``work.jsonl`` after each chunk, so an interrupted run
-resumes. Outputs: ``results.jsonl`` (one record per answer) and
-``summary.json`` (per row: overall, per family, per bin, seen vs unseen).
+the planner row answers with the kind's oracle (the symbolic planner) in
+parallel worker processes; model rows generate in chunks of ``eval.chunk`` in
+this process. Answers are cached per (row, problem) by the runner, so an
+interrupted run resumes; an answer whose generation failed is transient
+(scored as a failure in this run, asked again on a rerun). Outputs:
+``results.jsonl`` (one record per answer) and ``summary.json`` (per row:
+overall, per family, per bin, seen vs unseen).
 """
 
 from __future__ import annotations
@@ -19,21 +23,22 @@ from __future__ import annotations
 import gc
 import logging
 import re
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from pathlib import Path
 
 from omegaconf import DictConfig
 
-from pipeline.cot.prompt import evaluation_chat, problem_prompt
 from pipeline.errors import ConfigError, LLMError, StageFailed
-from pipeline.evaluation.rows import TRAINED, Row, model_llm_config, resolve_rows
-from pipeline.evaluation.scoring import majority, score
+from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows, row_stages
+from pipeline.evaluation.scoring import majority
 from pipeline.evaluation.summary import summarize
-from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, read_jsonl
-from pipeline.pddl.plan_text import format_plan
-from pipeline.planners import MODES, solve
-from pipeline.progress import progress_bar
+from pipeline.io import content_hash
+from pipeline.kinds import Score, kind
+from pipeline.outputs import Output
+from pipeline.planners import MODES
+from pipeline.records import EvalAnswer, Problem
 from pipeline.stages import Stage, register
-from pipeline.stages.solve import problem_task
+from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.evaluate")
 
@@ -48,21 +53,117 @@ def _bin_start(label: str) -> float:
 def row_label(row: Row, baseline: str, k: int) -> str:
     if row.kind == "planner" or baseline == "plain":
         return row.name
-    suffix = {
-        "prompt_cot": "prompt_cot",
-        "majority": f"majority@{k}",
-        "pass_k": f"pass@{k}",
-    }[baseline]
+    suffix = {"prompt_cot": "prompt_cot", "majority": f"majority@{k}", "pass_k": f"pass@{k}"}[baseline]
     return f"{row.name}+{suffix}"
 
 
-def answer_key(ctx, row: Row, baseline: str, problem: dict, params: dict) -> str:
-    """The store key of one row's answers to one problem.
+@dataclass(frozen=True)
+class EvalJob:
+    """One row's answers to one problem (the payload of a map)."""
 
-    The row's name and source are part of it, not only its fingerprint: ``base`` (the tiny
-    base model) and ``sft`` share the sft manifest's hash, and must not share answers.
-    """
-    return ctx.key("evaluate", row.name, row.kind, row.source, row.fingerprint, baseline, content_hash(problem), params)
+    problem: Problem
+    files: Path
+    label: str
+    model_kind: str
+    baseline: str
+    params: dict  # generation settings (tokens, k, temperature, instruction) or the planner's
+
+
+def _answer(job: EvalJob, sample: int, output: str, score: Score, tokens: int, prompt_tokens: int,
+            finish_reason: str, **extra) -> EvalAnswer:  # fmt: skip
+    p = job.problem
+    return EvalAnswer(problem_id=p.id, family=p.family, family_split=p.family_split, length_bin=p.length_bin,
+                      reference_length=p.reference_length, model=job.label, model_kind=job.model_kind,
+                      baseline=job.baseline, sample=sample, output=output, plan=score.plan, valid=score.valid,
+                      goal_reached=score.goal_reached, success=score.success, goal_fraction=score.goal_fraction,
+                      progress_score=score.progress_score, first_invalid_step=score.first_invalid_step,
+                      reason=score.reason, tokens=tokens, prompt_tokens=prompt_tokens, finish_reason=finish_reason,
+                      metrics=score.metrics, **extra)  # fmt: skip
+
+
+def planner_one(job: EvalJob) -> Outcome:
+    """The reference row: the kind's oracle answers, and is scored like any answer (pure: runs in workers)."""
+    k = kind(job.problem.task_kind)
+    episode = k.episode(job.problem, job.files, job.params)
+    outputs, finish, why = [], "", None
+    while (messages := episode.messages()) is not None:
+        output, finish, why = k.oracle_answer(job.problem, job.files, job.params, messages)
+        outputs.append(output)
+        episode.feed(output)
+        if why:
+            break  # the oracle failed: the episode is scored as it stands
+    score = episode.score()
+    if why:
+        score = replace(score, reason=why)
+    return Outcome.keep(_answer(job, 0, "\n".join(outputs), score, 0, 0, finish))
+
+
+class _ModelAnswers:
+    """A model row's answers to chunks of jobs: every episode of the chunk advances one turn per generate call."""
+
+    def __init__(self, row: Row, cfg: DictConfig, params: dict):
+        from pipeline.llm import SamplingParams, make_llm, sampling_params
+
+        self.row = row
+        self.llm = make_llm(model_llm_config(row, cfg))
+        # The run's llm rows keep their own top_p and stop strings; model folders sample plainly.
+        base = sampling_params(cfg.llm) if row.kind in ("llm", "endpoint") else SamplingParams()
+        self.sp = replace(base, max_new_tokens=params["max_new_tokens"], temperature=params["temperature"],
+                          seed=params["seed"])  # fmt: skip
+        self.k, self.instruction = params["k"], params["instruction"]
+
+    def _chat(self, chat: list[dict]) -> list[dict]:
+        if not self.instruction:
+            return chat
+        return [chat[0], {"role": "user", "content": f"{chat[1]['content']}\n\n{self.instruction}"}, *chat[2:]]
+
+    def __call__(self, jobs: list[EvalJob]) -> list[Outcome]:
+        episodes = [[kind(j.problem.task_kind).episode(j.problem, j.files, j.params) for _ in range(self.k)]
+                    for j in jobs]  # fmt: skip
+        usage = [[{"tokens": 0, "prompt_tokens": 0, "finish": "", "error": None, "text": ""} for _ in range(self.k)]
+                 for _ in jobs]  # fmt: skip
+        while True:
+            live = [(i, s) for i, eps in enumerate(episodes) for s, ep in enumerate(eps) if ep.messages() is not None]
+            if not live:
+                break
+            gens = self.llm.generate([self._chat(episodes[i][s].messages()) for i, s in live], self.sp)
+            if all(g.finish_reason == "error" for g in gens):
+                raise LLMError(f"model row '{self.row.name}' ({self.row.source}): every request failed: {gens[0].error}")
+            for (i, s), g in zip(live, gens):
+                u = usage[i][s]
+                u["tokens"] += g.completion_tokens
+                u["prompt_tokens"] += g.prompt_tokens
+                u["finish"] = g.finish_reason
+                u["text"] = g.text if not u["text"] else f"{u['text']}\n{g.text}"  # every turn's answer
+                if g.finish_reason == "error":
+                    u["error"] = g.error
+                    episodes[i][s].feed("")  # a failed turn ends the episode as a failure
+                else:
+                    episodes[i][s].feed(g.text)
+        return [self._outcome(job, eps, uses) for job, eps, uses in zip(jobs, episodes, usage)]
+
+    def _outcome(self, job: EvalJob, episodes, usage) -> Outcome:
+        def record(s: int, **extra) -> EvalAnswer:
+            u = usage[s]
+            score = episodes[s].score()
+            if u["error"]:
+                score = replace(score, reason=f"generation failed: {u['error']}")
+            values = {"tokens": u["tokens"], "prompt_tokens": u["prompt_tokens"], **extra}
+            return _answer(job, s, u["text"], score, finish_reason=u["finish"], **values)
+
+        if job.baseline == "majority":
+            i = majority([u["text"] for u in usage])
+            # the cost of the vote: every sample's tokens
+            records = [record(i, tokens=sum(u["tokens"] for u in usage), votes=len(usage))]
+        else:
+            records = [record(s) for s in range(len(usage))]
+        if any(u["error"] for u in usage):  # used in this run, not cached: a rerun asks again
+            return Outcome(records=records, transient="generation failed")
+        return Outcome(records=records)
+
+    def close(self) -> None:
+        del self.llm
+        gc.collect()
 
 
 @register
@@ -70,16 +171,11 @@ class Evaluate(Stage):
     name = "evaluate"
     requires = ("sample_problems",)
     config_keys = ("eval", "model", "llm", "planner")
-    records_file = "work.jsonl"  # answers per (row, problem); results.jsonl is the output
-    rejected_file = None
+    outputs = (Output("results", "results.jsonl", EvalAnswer), Output("summary", "summary.json", format="json"))
 
     def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
         # Trained models are inputs too: a retrained sft must make a finished evaluation out of date.
-        models = [str(m) for m in cfg.eval.models]
-        trained = [m for m in TRAINED if m in models]
-        if "base" in models and not cfg.model.path and "sft" not in trained:
-            trained.append("sft")  # the tiny base model lives in the sft stage's folder
-        return (*self.requires, *trained)
+        return (*self.requires, *row_stages(cfg))
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         e = cfg.get("eval")
@@ -103,173 +199,82 @@ class Evaluate(Stage):
             problems.append(f"eval.limit={e.limit!r}: null or a whole number >= 1")
         return problems
 
-    def _problems(self, ctx) -> list[dict]:
+    def _problems(self, ctx) -> list[Problem]:
         limit = ctx.cfg.eval.limit
         out, per_family = [], {}
-        for p in read_jsonl(ctx.upstream_dir("sample_problems") / "problems.jsonl"):
-            if p["family_split"] == "seen" and p["split"] != "eval":
+        for p in ctx.read("sample_problems", "problems"):
+            if p.family_split == "seen" and p.split != "eval":
                 continue
-            n = per_family.get(p["family"], 0)
+            n = per_family.get(p.family, 0)
             if limit is not None and n >= limit:
                 continue
-            per_family[p["family"]] = n + 1
+            per_family[p.family] = n + 1
             out.append(p)
         return out
 
-    def run(self, ctx) -> dict:
+    def _params(self, ctx, row: Row, baseline: str) -> dict:
         e = ctx.cfg.eval
-        self._transient: dict[str, dict] = {}
-        rows = resolve_rows(ctx.cfg, ctx.run_dir)
-        problems = self._problems(ctx)
-        if not problems:
-            raise StageFailed("the evaluation set is empty: sample_problems kept no eval-split or unseen problem")
-        stage_sample = str(ctx.run_dir / "sample_problems")
-        tasks = {p["id"]: problem_task(p, stage_sample) for p in problems}
-        chats = {p["id"]: evaluation_chat(problem_prompt(tasks[p["id"]].domain_text, tasks[p["id"]].strips))
-                 for p in problems}  # fmt: skip
-        plan_rows = [(row, b) for row in rows for b in (["planner"] if row.kind == "planner" else e.baselines)]
-        labels = [row_label(row, b, int(e.k)) for row, b in plan_rows]
-        if len(set(labels)) != len(labels):
-            raise ConfigError(["eval.models x eval.baselines: two rows get the same label"])
-        store = ctx.store
-        # one list of keys per row, in problem order (answers are stored and read back by them)
-        row_keys = []
-        for row, baseline in plan_rows:
-            params = self._params(ctx, baseline)
-            row_keys.append([answer_key(ctx, row, baseline, p, params) for p in problems])
-        with progress_bar(len(plan_rows) * len(problems), "evaluate") as bar:
-            for (row, baseline), label, keys in zip(plan_rows, labels, row_keys):
-                todo = [(k, p) for k, p in zip(keys, problems) if not store.has(k)]
-                bar.advance(len(problems) - len(todo))
-                if not todo:
-                    continue
-                log.info("evaluate %s: %d problems (%s)", label, len(todo), row.source)
-                if row.kind == "planner":
-                    for key, p in todo:
-                        store.add(
-                            key,
-                            {"records": [self._planner_record(ctx, p, tasks[p["id"]])]},
-                        )
-                        bar.advance()
-                    continue
-                self._answer_row(ctx, row, baseline, todo, tasks, chats, store, bar)
-        store.finalize([k for keys in row_keys for k in keys if store.has(k)])
-        records = []
-        for (row, baseline), label, keys in zip(plan_rows, labels, row_keys):
-            for p, key in zip(problems, keys):
-                for r in (store.get(key) if store.has(key) else self._transient[key])["records"]:
-                    records.append({**self._base(p), "model": label, "model_kind": row.kind, "baseline": baseline,
-                                    **r})  # fmt: skip
-        families = {}
-        for p in problems:
-            families.setdefault(p["family"], p["family_split"])
-        bins = sorted({p["length_bin"] for p in problems}, key=_bin_start)
-        meta = [{"name": label, "kind": row.kind, "baseline": b, "source": row.source}
-                for (row, b), label in zip(plan_rows, labels)]  # fmt: skip
-        summary = summarize(records, meta, families, bins)
-        atomic_write_jsonl(ctx.dir / "results.jsonl", records)
-        atomic_write_json(ctx.dir / "summary.json", summary)
-        for name, m in summary["models"].items():
-            o = m["overall"]
-            log.info("evaluate %s: success %.3f, progress %.3f, valid %.3f on %d problems, %.0f tokens/answer",
-                     name, o["success_rate"], o["progress_score"], o["valid_rate"], o["n"], o["mean_tokens"])  # fmt: skip
-        overall = {name: m["overall"] for name, m in summary["models"].items()}
-        errors = sum(1 for r in records if r.get("finish_reason") == "error")
-        if errors:
-            log.warning("evaluate: %d answers failed to generate (scored as failures, not stored: rerun to retry)",
-                        errors)  # fmt: skip
-        counts = {"records": len(records), "problems": len(problems), "rows": len(labels), "generation_errors": errors}
-        return {"models": overall, "counts": counts}
-
-    # ---- answering ---------------------------------------------------------------------------
-    def _params(self, ctx, baseline: str) -> dict:
-        e = ctx.cfg.eval
+        if row.kind == "planner":
+            return {"planner_mode": str(e.planner_mode), "planner_timeout": float(e.planner_timeout),
+                    "memory_mb": int(ctx.cfg.planner.memory_mb)}  # fmt: skip
         sampled = baseline in ("majority", "pass_k")
         return {"max_new_tokens": int(e.max_new_tokens), "k": int(e.k) if sampled else 1, "seed": int(e.seed),
                 "backend": str(e.backend), "dtype": str(e.dtype),
                 "temperature": float(e.sample_temperature) if sampled else 0.0,
                 "instruction": e.prompt_cot_instruction if baseline == "prompt_cot" else None}  # fmt: skip
 
-    @staticmethod
-    def _base(p: dict) -> dict:
-        return {"problem_id": p["id"], "family": p["family"], "family_split": p["family_split"],
-                "length_bin": p["length_bin"], "optimal_length": p["optimal_length"]}  # fmt: skip
+    def _items(self, ctx, row: Row, baseline: str, label: str, problems: list[Problem]) -> list[Item]:
+        """One item per problem. The key holds the row's name and source, not only its fingerprint:
+        ``base`` and ``sft`` may share a fingerprint and must not share answers."""
+        files = ctx.path("sample_problems", "pddl")
+        params = self._params(ctx, row, baseline)
+        fixed = ("evaluate", row.name, row.kind, row.source, row.fingerprint, baseline, params)
+        return [Item(ctx.key(*fixed, content_hash(p.to_json())), EvalJob(p, files, label, row.kind, baseline, params))
+                for p in problems]  # fmt: skip
 
-    def _planner_record(self, ctx, p: dict, task) -> dict:
+    def run(self, ctx) -> dict:
         e = ctx.cfg.eval
-        r = solve(
-            task,
-            str(e.planner_mode),
-            float(e.planner_timeout),
-            int(ctx.cfg.planner.memory_mb),
-        )
-        output = f"<FINAL>\n{format_plan(r.plan or [])}</FINAL>" if r.status.found else ""
-        rec = {"sample": 0, "output": output, **score(task.strips, output), "tokens": 0, "prompt_tokens": 0,
-               "finish_reason": r.status.value}  # fmt: skip
-        if not r.status.found:
-            rec["reason"] = f"planner: {r.status.value} {r.message}".strip()
-        return rec
+        rows = resolve_rows(ctx)
+        problems = self._problems(ctx)
+        if not problems:
+            raise StageFailed("the evaluation set is empty: sample_problems kept no eval-split or unseen problem")
+        plan_rows = [(row, b) for row in rows for b in (["planner"] if row.kind == "planner" else e.baselines)]
+        labels = [row_label(row, b, int(e.k)) for row, b in plan_rows]
+        if len(set(labels)) != len(labels):
+            raise ConfigError(["eval.models x eval.baselines: two rows get the same label"])
+        records: list[EvalAnswer] = []
+        transient = 0
+        for (row, baseline), label in zip(plan_rows, labels):
+            items = self._items(ctx, row, baseline, label, problems)
+            log.info("evaluate %s: %d problems (%s)", label, len(items), row.source)
+            if row.kind == "planner":
+                outcomes = ctx.map(planner_one, items, progress=f"evaluate {label}")
+            else:
+                answers = _ModelAnswers(row, ctx.cfg, items[0].payload.params)
+                try:
+                    outcomes = ctx.map(answers, items, progress=f"evaluate {label}", batch=int(e.chunk))
+                finally:
+                    answers.close()
+            records += [r for o in outcomes for r in o.records]
+            transient += sum(1 for o in outcomes if o.transient)
+        return self.finish(ctx, problems, plan_rows, labels, records, transient)
 
-    def _answer_row(self, ctx, row: Row, baseline: str, todo, tasks, chats, store, bar) -> None:
-        from pipeline.llm import SamplingParams, make_llm, sampling_params
-
-        e = ctx.cfg.eval
-        params = self._params(ctx, baseline)
-        llm = make_llm(model_llm_config(row, ctx.cfg))
-        # The run's llm rows keep their own top_p and stop strings; model folders sample plainly.
-        base = sampling_params(ctx.cfg.llm) if row.kind in ("llm", "endpoint") else SamplingParams()
-        sp = replace(base, max_new_tokens=params["max_new_tokens"], temperature=params["temperature"],
-                     seed=params["seed"])  # fmt: skip
-        k = params["k"]
-        try:
-            for i in range(0, len(todo), int(e.chunk)):
-                part = todo[i : i + int(e.chunk)]
-                batch = []
-                for _, p in part:
-                    chat = chats[p["id"]]
-                    if params["instruction"]:
-                        chat = [
-                            chat[0],
-                            {
-                                "role": "user",
-                                "content": f"{chat[1]['content']}\n\n{params['instruction']}",
-                            },
-                        ]
-                    batch += [chat] * k
-                gens = llm.generate(batch, sp)
-                if all(g.finish_reason == "error" for g in gens):
-                    raise LLMError(f"model row '{row.name}' ({row.source}): every request failed: {gens[0].error}")
-                for j, (key, p) in enumerate(part):
-                    samples = gens[j * k : (j + 1) * k]
-                    records = self._records(tasks[p["id"]].strips, baseline, samples)
-                    if any(g.finish_reason == "error" for g in samples):
-                        # Kept for this run's results but not stored: a rerun asks again (rate limits, timeouts).
-                        self._transient[key] = {"records": records}
-                    else:
-                        store.add(key, {"records": records})
-                    bar.advance()
-        finally:
-            del llm
-            gc.collect()
-
-    @staticmethod
-    def _records(task, baseline: str, samples) -> list[dict]:
-        def rec(i, g, **extra):
-            out = {"sample": i, "output": g.text, **score(task, g.text), "tokens": g.completion_tokens,
-                   "prompt_tokens": g.prompt_tokens, "finish_reason": g.finish_reason, **extra}  # fmt: skip
-            if g.finish_reason == "error":
-                out["reason"] = f"generation failed: {g.error}"
-            return out
-
-        if baseline == "majority":
-            i = majority([g.text for g in samples])
-            # cost of the vote: every sample's tokens
-            return [
-                rec(
-                    i,
-                    samples[i],
-                    tokens=sum(g.completion_tokens for g in samples),
-                    votes=len(samples),
-                )
-            ]
-        return [rec(i, g) for i, g in enumerate(samples)]
+    def finish(self, ctx, problems, plan_rows, labels, records: list[EvalAnswer], transient: int) -> dict:
+        families = {}
+        for p in problems:
+            families.setdefault(p.family, p.family_split)
+        bins = sorted({p.length_bin for p in problems}, key=_bin_start)
+        meta = [{"name": label, "kind": row.kind, "baseline": b, "source": row.source}
+                for (row, b), label in zip(plan_rows, labels)]  # fmt: skip
+        summary = summarize([r.to_json() for r in records], meta, families, bins)
+        ctx.write("results", records)
+        ctx.write("summary", summary)
+        for name, m in summary["models"].items():
+            o = m["overall"]
+            log.info("evaluate %s: success %.3f, progress %.3f, valid %.3f on %d problems, %.0f tokens/answer",
+                     name, o["success_rate"], o["progress_score"], o["valid_rate"], o["n"], o["mean_tokens"])  # fmt: skip
+        if transient:
+            log.warning("evaluate: %d answers failed to generate (scored as failures, not stored: rerun to retry)",
+                        transient)  # fmt: skip
+        return {"models": {name: m["overall"] for name, m in summary["models"].items()}, "problems": len(problems),
+                "rows": len(labels), "generation_errors": transient}  # fmt: skip

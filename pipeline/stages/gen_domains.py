@@ -15,16 +15,18 @@ Whenever a reference domain exists, the manifest gets the generated domain's
 soundness (share of its plans the reference accepts) and completeness (share
 of reference plans it accepts) on ``quality.problems`` sampled problems.
 
-Output per family: ``gen_domains/<family>/domain.pddl``; every LLM attempt
-(prompt, answer, error, tokens) in ``attempts.jsonl``; a summary per family in
-the manifest. A family that never validates is marked failed and the others go
-on; the stage exits non-zero only when every family failed.
+Outputs: ``domains.jsonl`` (a DomainResult per family), ``pddl/<family>/domain.pddl``,
+every LLM attempt (prompt, answer, error, tokens) in ``attempts.jsonl``, and a
+summary per family in the manifest. A family that never validates is rejected
+(``no_valid_domain``) and the others go on; the stage exits non-zero only when
+every family failed. Reference and learned domains are made in parallel worker
+processes; LLM domains one family at a time in this process.
 """
 
 from __future__ import annotations
 
 import logging
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -33,10 +35,13 @@ from pipeline.domaingen.prune import prune
 from pipeline.domaingen.suite import Suite
 from pipeline.errors import PipelineError, StageFailed
 from pipeline.families import Family, load_family
-from pipeline.io import atomic_write_jsonl, atomic_write_text, content_hash
+from pipeline.io import atomic_write_text, content_hash
+from pipeline.outputs import Output
 from pipeline.pddl.parse import domain_name_of
 from pipeline.prompts import render_chat
+from pipeline.records import DomainAttempt, DomainResult, Reason, Rejection
 from pipeline.stages import Stage, register
+from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.gen_domains")
 
@@ -75,12 +80,67 @@ def _demo_lines(demo: dict) -> list[str]:
     return lines
 
 
+@dataclass(frozen=True)
+class DomainJob:
+    """One family's domain to make (the payload of the map)."""
+
+    ref: str  # the family as named in families=[...]
+    family: Family
+    settings: dict  # gen_domains
+
+
+def _outcome(result: DomainResult, attempts: list[DomainAttempt]) -> Outcome:
+    out = Outcome(records=[result, *attempts])
+    if result.status != "ok":
+        out.rejections.append(Rejection(Reason.NO_VALID_DOMAIN, result.reason or "no valid domain",
+                                        family=result.family))  # fmt: skip
+    return out
+
+
+def domain_one(job: DomainJob) -> Outcome:
+    """The reference or learned domain of one family (pure: no LLM, so it runs in worker processes)."""
+    g, family = job.settings, job.family
+    if g["source"] == "reference":
+        return _outcome(DomainResult(family.name, "reference", "ok", domain=family.domain_file.read_text()), [])
+    domain, info = _learn(job.ref, family, g)
+    return _outcome(_with_quality(job, DomainResult(family.name, "learn", "ok", domain=domain, learned=info)), [])
+
+
+def _with_quality(job: DomainJob, result: DomainResult) -> DomainResult:
+    if result.domain and job.family.domain_file.exists():
+        return result.replace(quality=_quality(job.ref, job.family, result.domain, job.settings))
+    return result
+
+
+class _LLMDomains:
+    """gen_domains.source=llm: one family at a time through the LLM, in this process."""
+
+    def __init__(self, cfg: DictConfig):
+        from pipeline.llm import make_llm, sampling_params
+
+        self.llm = make_llm(cfg.llm)
+        self.params = sampling_params(cfg.llm)
+
+    def __call__(self, jobs: list[DomainJob]) -> list[Outcome]:
+        outcomes = []
+        for job in jobs:
+            attempts: list[DomainAttempt] = []
+            domain, info = _llm_domain(job, self.llm, self.params, attempts)
+            status = "ok" if domain else "failed"
+            result = DomainResult(job.family.name, "llm", status, domain=domain, rounds=len(attempts), **info)
+            outcomes.append(_outcome(_with_quality(job, result), attempts))
+        return outcomes
+
+
 @register
 class GenDomains(Stage):
     name = "gen_domains"
     config_keys = ("families", "gen_domains", "llm")
-
-    records_file = "domains.jsonl"
+    outputs = (
+        Output("domains", "domains.jsonl", DomainResult),
+        Output("attempts", "attempts.jsonl", DomainAttempt),
+        Output("domain_files", "pddl", format="folder"),
+    )
 
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         # Only an LLM-written domain depends on the llm settings.
@@ -109,142 +169,130 @@ class GenDomains(Stage):
             problems.append("gen_domains.source=llm needs an llm config (llm=replay|transformers|openai|vllm)")
         return problems
 
-    def run(self, ctx) -> dict:
+    def items(self, ctx) -> list[Item]:
         cfg = ctx.cfg
-        g = cfg.gen_domains
-        llm = None
-        attempts: list[dict] = []
-        summary: dict = {"source": g.source, "families": {}}
-        settings = OmegaConf.to_container(g, resolve=True)
-        llm_settings = OmegaConf.to_container(cfg.llm, resolve=True) if g.source == "llm" else None
+        settings = OmegaConf.to_container(cfg.gen_domains, resolve=True)
+        llm_settings = OmegaConf.to_container(cfg.llm, resolve=True) if settings["source"] == "llm" else None
+        items = []
         for ref in cfg.families:
-            family = load_family(ref, require_domain=g.source != "llm")
+            family = load_family(ref, require_domain=settings["source"] != "llm")
             key = ctx.key("gen_domains", family.name, _family_files_hash(family), settings, llm_settings)
-            if not ctx.store.has(key):
-                if g.source == "llm" and llm is None:
-                    from pipeline.llm import make_llm
+            items.append(Item(key, DomainJob(str(ref), family, settings)))
+        return items
 
-                    llm = make_llm(cfg.llm)
-                result = self._family(ctx, ref, family, llm)
-                ctx.store.add(key, result)
-            result = ctx.store.get(key)
-            attempts += result.pop("attempts", [])
-            if result.get("domain"):
-                atomic_write_text(ctx.dir / family.name / "domain.pddl", result["domain"])
-            summary["families"][family.name] = {k: v for k, v in result.items() if k != "domain"}
-            log.info("gen_domains %s: %s", family.name, result["status"])
-        atomic_write_jsonl(ctx.dir / "attempts.jsonl", attempts)
-        if llm is not None:
-            summary["llm_usage"] = llm.usage.to_dict()
-        failed = [f for f, r in summary["families"].items() if r["status"] != "ok"]
+    def run(self, ctx) -> dict:
+        items = self.items(ctx)
+        if ctx.cfg.gen_domains.source == "llm":
+            answer = _LLMDomains(ctx.cfg)
+            outcomes = ctx.map(answer, items, progress="gen_domains", batch=1)
+            usage = answer.llm.usage.to_dict()
+        else:
+            outcomes, usage = ctx.map(domain_one, items, progress="gen_domains"), None
+        return self.finish(ctx, items, outcomes, usage)
+
+    def finish(self, ctx, items, outcomes, usage=None) -> dict:
+        results = [r for o in outcomes for r in o.records if isinstance(r, DomainResult)]
+        attempts = [r for o in outcomes for r in o.records if isinstance(r, DomainAttempt)]
+        folder = ctx.output_path("domain_files")
+        folder.mkdir(parents=True, exist_ok=True)
+        for r in results:
+            if r.domain:
+                atomic_write_text(folder / r.family / "domain.pddl", r.domain)
+            log.info("gen_domains %s: %s", r.family, r.status)
+        ctx.write("domains", results)
+        ctx.write("attempts", attempts)
+        summary: dict = {"source": ctx.cfg.gen_domains.source,
+                         "families": {r.family: {k: v for k, v in r.to_json().items() if k != "domain"}
+                                      for r in results}}  # fmt: skip
+        if usage is not None:
+            summary["llm_usage"] = usage
+        failed = [r.family for r in results if r.status != "ok"]
         summary["failed_families"] = failed
-        if failed and len(failed) == len(summary["families"]):
+        if failed and len(failed) == len(results):
             raise StageFailed(f"no family got a valid domain ({', '.join(failed)}); see {ctx.dir / 'attempts.jsonl'}")
         return summary
 
-    # ---- one family ------------------------------------------------------------------------
-    def _family(self, ctx, ref: str, family: Family, llm) -> dict:
-        g = ctx.cfg.gen_domains
-        source = g.source
-        result: dict = {"family": family.name, "source": source, "attempts": []}
-        if source == "reference":
-            domain = family.domain_file.read_text()
-            result.update(status="ok", domain=domain)
-            return result
-        if source == "learn":
-            domain, info = self._learn(ref, family, g)
-            result.update(info)
-        else:
-            domain = self._llm(ctx, ref, family, llm, result)
-        result["domain"] = domain
-        result["status"] = "ok" if domain else "failed"
-        if domain and family.domain_file.exists():
-            result["quality"] = self._quality(ref, family, domain, g)
-        return result
+# ---- one family ----------------------------------------------------------------------------
+def _suite(ref: str, family: Family, g: dict, demos: list[dict]) -> Suite:
+    problems = [(p.name, p.read_text()) for p in family.example_problems]
+    problems += sampled_problems(ref, family, int(g["validation"]["sampled_problems"]), seed=0)
+    return Suite(problems, demos, float(g["validation"]["timeout"]), g["validation"]["planner"])
 
-    def _suite(self, ref: str, family: Family, g, demos: list[dict]) -> Suite:
-        problems = [(p.name, p.read_text()) for p in family.example_problems]
-        problems += sampled_problems(ref, family, int(g.validation.sampled_problems), seed=0)
-        return Suite(problems, demos, float(g.validation.timeout), g.validation.planner)
 
-    def _llm(self, ctx, ref: str, family: Family, llm, result: dict) -> str | None:
-        from pipeline.llm import sampling_params
+def _llm_domain(job: DomainJob, llm, params, attempts: list[DomainAttempt]) -> tuple[str | None, dict]:
+    """Generate, validate, repair and prune one family's domain: (domain or None, result fields)."""
+    from pipeline.learn.sam import read_demos
 
-        g = ctx.cfg.gen_domains
-        from pipeline.learn.sam import read_demos
+    g, family = job.settings, job.family
+    demos = [d.to_json() for d in read_demos(family.demos_file)] if family.demos_file.exists() else []
+    suite = _suite(job.ref, family, g, demos)
+    messages = render_chat(
+        "gen_domain",
+        description=family.description_file.read_text(),
+        examples=[p.read_text() for p in family.example_problems[:2]],
+        demos=[_demo_lines(d) for d in demos[: int(g["prompt_demos"])]],
+        domain_name=family.name,
+    )
+    validated = None
+    rounds = 1 + int(g["max_repairs"])
+    for rnd in range(rounds):
+        # A new seed each round: a cached or replayed answer to the same request would repeat itself.
+        gen = llm.generate([messages], replace(params, seed=params.seed + rnd))[0]
+        attempt = DomainAttempt(family.name, rnd, "generate" if rnd == 0 else "repair", messages, gen.text,
+                                gen.finish_reason, gen.prompt_tokens, gen.completion_tokens)  # fmt: skip
+        attempts.append(attempt)
+        if gen.error:
+            attempt.error = f"llm error: {gen.error}"
+            continue
+        try:
+            domain = extract_domain(gen.text, gen.finish_reason)
+        except ExtractionError as exc:
+            attempt.error = f"extract: {exc}"
+            messages = messages + [
+                {"role": "assistant", "content": gen.text},
+                {"role": "user", "content": f"{exc}. Return the complete domain in one ```pddl code block."},
+            ]
+            continue
+        failure = suite.run(domain)
+        if failure is None:
+            validated = domain
+            break
+        attempt.error = f"{failure.check}: {failure.error}"
+        messages = render_chat("repair_domain", domain=domain, problem=failure.problem or "(none)",
+                               error=failure.error)  # fmt: skip
+    if validated is None:
+        return None, {"reason": f"no valid domain after {rounds} round(s): {attempts[-1].error}"}
+    if not g["prune"]:
+        return validated, {}
+    trusted = replace(suite, trusted_domain=validated)
+    pruned, removed = prune(validated, domain_name_of(validated), lambda text: trusted.run(text) is None,
+                            int(g["max_prune_checks"]))  # fmt: skip
+    return pruned, {"pruned": removed}
 
-        demos = [d.to_json() for d in read_demos(family.demos_file)] if family.demos_file.exists() else []
-        suite = self._suite(ref, family, g, demos)
-        params = sampling_params(ctx.cfg.llm)
-        messages = render_chat(
-            "gen_domain",
-            description=family.description_file.read_text(),
-            examples=[p.read_text() for p in family.example_problems[:2]],
-            demos=[_demo_lines(d) for d in demos[: int(g.prompt_demos)]],
-            domain_name=family.name,
-        )
-        validated = None
-        rounds = 1 + int(g.max_repairs)
-        for rnd in range(rounds):
-            # A new seed each round: a cached or replayed answer to the same request would repeat itself.
-            gen = llm.generate([messages], replace(params, seed=params.seed + rnd))[0]
-            attempt = {"family": family.name, "round": rnd, "kind": "generate" if rnd == 0 else "repair",
-                       "messages": messages, "answer": gen.text, "finish_reason": gen.finish_reason,
-                       "prompt_tokens": gen.prompt_tokens, "completion_tokens": gen.completion_tokens}  # fmt: skip
-            result["attempts"].append(attempt)
-            if gen.error:
-                attempt["error"] = f"llm error: {gen.error}"
-                continue
-            try:
-                domain = extract_domain(gen.text, gen.finish_reason)
-            except ExtractionError as exc:
-                attempt["error"] = f"extract: {exc}"
-                messages = messages + [
-                    {"role": "assistant", "content": gen.text},
-                    {"role": "user", "content": f"{exc}. Return the complete domain in one ```pddl code block."},
-                ]
-                continue
-            failure = suite.run(domain)
-            if failure is None:
-                attempt["error"] = None
-                validated = domain
-                break
-            attempt["error"] = f"{failure.check}: {failure.error}"
-            messages = render_chat("repair_domain", domain=domain, problem=failure.problem or "(none)",
-                                   error=failure.error)  # fmt: skip
-        result["rounds"] = len(result["attempts"])
-        if validated is None:
-            result["reason"] = f"no valid domain after {rounds} round(s): {result['attempts'][-1].get('error')}"
-            return None
-        if g.prune:
-            trusted = replace(suite, trusted_domain=validated)
-            pruned, removed = prune(validated, domain_name_of(validated), lambda text: trusted.run(text) is None,
-                                    int(g.max_prune_checks))  # fmt: skip
-            result["pruned"] = removed
-            return pruned
-        return validated
 
-    def _learn(self, ref: str, family: Family, g) -> tuple[str, dict]:
-        from pipeline.learn import sam
+def _learn(ref: str, family: Family, g: dict) -> tuple[str, dict]:
+    from pipeline.learn import sam
 
-        # The family's demos.jsonl, else problems sampled and solved with the reference domain.
-        demos = sam.family_demos(ref, int(g.demos), seed=0)
-        signature = sam.Signature.from_domain(family.domain_file.read_text(), str(family.domain_file))
-        regime = g.sam_regime
-        if regime == "auto":
-            # Untyped domains make the positive regime's conservative deletes explode (every lifted atom
-            # over the parameters, type predicates included) and Fast Downward chokes on the result;
-            # classic SAM (exact effects, injective bindings) learns them cleanly.
-            typed = any(t != "object" for t in signature.types)
-            regime = "exact" if signature.negative_preconditions or not typed else "positive"
-        domain = sam.learn_from_demos(signature, demos, exact=regime == "exact")
-        return domain, {"demos": len(demos), "regime": regime,
-                        "demos_source": "demos.jsonl" if family.demos_file.exists() else "sampled"}  # fmt: skip
+    # The family's demos.jsonl, else problems sampled and solved with the reference domain.
+    demos = sam.family_demos(ref, int(g["demos"]), seed=0)
+    signature = sam.Signature.from_domain(family.domain_file.read_text(), str(family.domain_file))
+    regime = g["sam_regime"]
+    if regime == "auto":
+        # Untyped domains make the positive regime's conservative deletes explode (every lifted atom
+        # over the parameters, type predicates included) and Fast Downward chokes on the result;
+        # classic SAM (exact effects, injective bindings) learns them cleanly.
+        typed = any(t != "object" for t in signature.types)
+        regime = "exact" if signature.negative_preconditions or not typed else "positive"
+    domain = sam.learn_from_demos(signature, demos, exact=regime == "exact")
+    return domain, {"demos": len(demos), "regime": regime,
+                    "demos_source": "demos.jsonl" if family.demos_file.exists() else "sampled"}  # fmt: skip
 
-    def _quality(self, ref: str, family: Family, domain: str, g) -> dict:
-        from pipeline.learn.quality import domain_quality
 
-        problems = [text for _, text in sampled_problems(ref, family, int(g.quality.problems), int(g.quality.seed))]
-        q = domain_quality(domain, family.domain_file.read_text(), problems, timeout=float(g.quality.timeout))
-        return {k: v for k, v in q.items() if k in ("soundness", "completeness", "problems", "candidate_solved",
-                                                        "reference_solved")}  # fmt: skip
+def _quality(ref: str, family: Family, domain: str, g: dict) -> dict:
+    from pipeline.learn.quality import domain_quality
+
+    q = g["quality"]
+    problems = [text for _, text in sampled_problems(ref, family, int(q["problems"]), int(q["seed"]))]
+    result = domain_quality(domain, family.domain_file.read_text(), problems, timeout=float(q["timeout"]))
+    keep = ("soundness", "completeness", "problems", "candidate_solved", "reference_solved")
+    return {k: v for k, v in result.items() if k in keep}

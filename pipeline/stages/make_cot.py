@@ -1,25 +1,23 @@
 """make_cot: verified chain-of-thought records and the training datasets (SFT and preference pairs).
 
-For every plan of ``solve`` (kinds in ``cot.plans``) of a seen family's
-problem, one SFT record: the paper's evaluation prompt (B.2.3; its request
-reworded on the train split when ``cot.paraphrase`` is set) and an assistant
-answer in ``cot.style``, ending with the plan in ``<FINAL>`` tags. A record is
-kept only when its final plan replays valid and reaches the goal under the
-pipeline's validator and equals the ground truth, and (template) every
-statement agrees with the simulator or (llm) the mechanical checks pass;
-otherwise it goes to ``rejected.jsonl`` with the reason. Unseen families are
-evaluation-only and get no records.
+For every plan of ``solve`` (plan kinds in ``cot.plans``) of a seen family's
+problem, one SFT record: the task kind's question (for PDDL the paper's B.2.3
+evaluation prompt; its request reworded on the train split when
+``cot.paraphrase`` is set) and an assistant answer in ``cot.style`` that ends
+with the plan in ``<FINAL>`` tags. A record is kept only when its final plan
+replays valid, reaches the goal and equals the ground truth, and (template)
+every statement agrees with the simulator or (llm) the mechanical checks pass;
+otherwise it is rejected with the reason. Unseen families are evaluation-only.
 
-Preference pairs per problem: chosen is the verified answer for its optimal
-(or best known) plan; rejected is drawn from ``cot.preference.mix``
-(``corrupt``, ``longer``, ``short``, see :mod:`pipeline.cot.preference`), and is
-checked worse by the validator.
+Answers without an LLM are made in parallel by a pure function (``cot_one``);
+LLM answers are generated in chunks of ``cot.llm.chunk`` in this process, and a
+failed call is transient: not cached, so a rerun asks again. Preference pairs
+per problem come from the kind (PDDL: chosen is the answer for the optimal or
+best known plan; rejected is drawn from ``cot.preference.mix`` and checked worse).
 
 Outputs: ``sft.jsonl``, ``preference.jsonl``, the same as ``datasets`` folders
-``sft/`` and ``preference/`` (splits ``train`` and ``eval``), ``rejected.jsonl``,
-``stats.json`` and a dataset card ``README.md``. Answers are cached per plan in
-``work.jsonl`` (keyed by problem, plan, style settings and LLM), so a rerun or
-an interrupted LLM run resumes.
+``sft/`` and ``preference/`` (splits ``train`` and ``eval``), ``stats.json`` and
+a dataset card ``README.md``.
 """
 
 from __future__ import annotations
@@ -27,79 +25,143 @@ from __future__ import annotations
 import gc
 import logging
 import random
-import shutil
 from collections import Counter
+from dataclasses import dataclass
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
 from pipeline.cot import card, preference
-from pipeline.cot.checks import check_reasoning
-from pipeline.cot.llm_cot import alignment_chat, judge
-from pipeline.cot.prompt import (
-    evaluation_chat,
-    problem_prompt,
-    template_paraphrase,
-    with_request,
-)
-from pipeline.cot.symbolic import symbolic_cot
-from pipeline.cot.template import check_claims, template_cot
+from pipeline.cot.datasets import save_datasets
+from pipeline.cot.prompt import REQUEST, template_paraphrase, with_request
 from pipeline.errors import PipelineError, StageFailed
 from pipeline.families import load_family
-from pipeline.io import (
-    atomic_write_json,
-    atomic_write_jsonl,
-    atomic_write_text,
-    content_hash,
-    file_hash,
-    read_jsonl,
-)
-from pipeline.pddl.plan_text import extract_final, parse_plan
-from pipeline.pddl.validate import validate_actions, validate_steps
-from pipeline.progress import progress_bar
+from pipeline.io import content_hash, file_hash
+from pipeline.kinds import kind
+from pipeline.outputs import Output
+from pipeline.records import CotRecord, PreferencePair, Problem, Reason, Rejection, Solution
+from pipeline.records.solution import PLAN_KINDS
 from pipeline.stages import Stage, register
-from pipeline.stages.solve import problem_task
+from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.make_cot")
 
 STYLES = ("template", "llm", "symbolic")
 PARAPHRASE = ("none", "template", "llm")
-PLAN_KINDS = ("optimal", "ff", "suboptimal")
 
 
-def verify_answer(task, plan: list[str], answer: str) -> str | None:
-    """Why an assistant answer cannot be kept (None when its final plan is the ground truth and succeeds)."""
-    final = extract_final(answer)
-    if final is None:
-        return "no <FINAL> block"
-    steps = parse_plan(final)
-    verdict = validate_steps(task, steps)
-    if not verdict.success:
-        return f"final plan does not succeed: {verdict.reason}"
-    if [s.text for s in steps] != plan:
-        return "final plan differs from the ground truth"
-    return None
+@dataclass(frozen=True)
+class CotJob:
+    """One plan of one problem on its way to an SFT record (the payload of ``cot_one``)."""
+
+    problem: Problem
+    solution: Solution
+    files: Path
+    style: str
+    paraphrase: str
+    settings: dict  # cot.template and the like: what the answer depends on
+    seed: str  # the record's own random choices (phrasing, paraphrase) are drawn from it
 
 
-class _Item:
-    """One plan of one problem on its way to an SFT record."""
+def _record(job: CotJob, chat: list[dict], answer: str) -> CotRecord:
+    p, s = job.problem, job.solution
+    return CotRecord(problem_id=p.id, family=p.family, split=p.split, length_bin=p.length_bin, style=job.style,
+                     plan_kind=s.plan_kind, reference_length=p.reference_length, plan=s.plan, length=len(s.plan),
+                     verified=True, messages=[*chat, {"role": "assistant", "content": answer}])  # fmt: skip
 
-    def __init__(self, problem: dict, solution: dict, key: str):
-        self.problem, self.solution, self.key = problem, solution, key
-        self.plan: list[str] = solution["plan"]
 
-    @property
-    def rng(self) -> random.Random:
-        return random.Random(self.key)
+def _chat(job: CotJob, reworded: str | None = None) -> list[dict]:
+    chat = kind(job.problem.task_kind).prompt(job.problem, job.files)
+    if job.problem.split != "train" or REQUEST not in chat[1]["content"]:
+        return chat  # evaluation prompts stay exactly the paper's
+    if job.paraphrase == "template":
+        return template_paraphrase(chat, random.Random(job.seed + "paraphrase"))
+    if job.paraphrase == "llm" and reworded:
+        return with_request(chat, reworded)
+    return chat
+
+
+def cot_one(job: CotJob) -> Outcome:
+    """The verified SFT record of one plan (template and symbolic styles: no LLM, so it runs in any process)."""
+    answer, rejection = kind(job.problem.task_kind).cot_answer(job.problem, job.files, job.solution, job.style,
+                                                               job.settings, random.Random(job.seed))  # fmt: skip
+    if rejection is not None:
+        return Outcome.reject(rejection)
+    return Outcome.keep(_record(job, _chat(job), answer))
+
+
+class _LLMAnswers:
+    """cot.style=llm and/or cot.paraphrase=llm: chunks of jobs answered by one LLM in this process."""
+
+    def __init__(self, cfg: DictConfig, descriptions: dict[str, str]):
+        from pipeline.llm import make_llm, sampling_params
+
+        self.cfg, self.descriptions = cfg, descriptions
+        self.llm = make_llm(cfg.llm)
+        self.params = sampling_params(cfg.llm)
+        self.failures = 0
+
+    def generate(self, chats: list[list[dict]], seed_offset: int = 0) -> list:
+        from dataclasses import replace
+
+        return self.llm.generate(chats, replace(self.params, seed=self.params.seed + seed_offset))
+
+    def paraphrases(self, jobs: list[CotJob]) -> dict[int, str]:
+        """LLM rewordings of the request paragraph for the train-split jobs (index -> text)."""
+        from pipeline.prompts import render_chat
+
+        wanted = [i for i, j in enumerate(jobs) if j.problem.split == "train"]
+        if not wanted:
+            return {}
+        # The same chat for every job: the k-th copy in a call is sampled with seed + k, and each
+        # call starts where the last one ended (by the first job's hash), so rewordings do not repeat.
+        offset = int(content_hash(jobs[wanted[0]].seed)[:8], 16)
+        gens = self.generate([render_chat("paraphrase", request=REQUEST) for _ in wanted], offset)
+        out = {}
+        for i, g in zip(wanted, gens):
+            text = g.text.strip().strip('"')
+            if g.finish_reason == "stop" and 20 <= len(text) <= 4 * len(REQUEST) and "<" not in text:
+                out[i] = text
+        return out
+
+    def __call__(self, jobs: list[CotJob]) -> list[Outcome]:
+        reworded = self.paraphrases(jobs) if self.cfg.cot.paraphrase == "llm" else {}
+        if self.cfg.cot.style != "llm":  # template or symbolic answers, LLM rewordings of the request
+            outcomes = []
+            for i, job in enumerate(jobs):
+                o = cot_one(job)
+                if o.records and i in reworded:
+                    rec = o.records[0]
+                    o = Outcome.keep(rec.replace(messages=[*_chat(job, reworded[i]), rec.messages[-1]]))
+                outcomes.append(o)
+            return outcomes
+        chats = [kind(j.problem.task_kind).cot_request(j.problem, j.files, j.solution,
+                                                       self.descriptions.get(j.problem.family, "")) for j in jobs]  # fmt: skip
+        outcomes = []
+        for i, (job, gen) in enumerate(zip(jobs, self.generate(chats))):
+            if gen.finish_reason == "error":
+                self.failures += 1  # not cached: a failed call (rate limit, timeout) is retried on a rerun
+                outcomes.append(Outcome(transient=f"LLM call failed: {gen.error}"))
+                continue
+            answer, rejection = kind(job.problem.task_kind).cot_judge(job.problem, job.files, job.solution, gen.text)
+            outcomes.append(Outcome.reject(rejection) if rejection else
+                            Outcome.keep(_record(job, _chat(job, reworded.get(i)), answer)))  # fmt: skip
+        return outcomes
 
 
 @register
 class MakeCot(Stage):
     name = "make_cot"
-    requires = ("solve",)
+    requires = ("sample_problems", "solve")
     config_keys = ("cot", "llm", "model")
-    records_file = "work.jsonl"  # cache of answers per plan; sft.jsonl and preference.jsonl are the outputs
-    rejected_file = None
+    outputs = (
+        Output("sft", "sft.jsonl", CotRecord),
+        Output("preference", "preference.jsonl", PreferencePair),
+        Output("sft_dataset", "sft", format="folder"),
+        Output("preference_dataset", "preference", format="folder"),
+        Output("stats", "stats.json", format="json"),
+        Output("card", "README.md", format="text"),
+    )
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         c = cfg.get("cot")
@@ -124,48 +186,6 @@ class MakeCot(Stage):
             problems.append("cot.template.backtrack: a share between 0 and 1")
         return problems
 
-    # ---- inputs -------------------------------------------------------------------------------
-    def _items(self, ctx) -> tuple[list[_Item], Counter]:
-        sample_dir = ctx.run_dir / "sample_problems"
-        problems = {p["id"]: p for p in read_jsonl(sample_dir / "problems.jsonl")}
-        cot_cfg = OmegaConf.to_container(ctx.cfg.cot, resolve=True)
-        answer_cfg = self._answer_settings(ctx, cot_cfg)
-        skipped: Counter = Counter()
-        items, seen = [], set()
-        for sol in read_jsonl(ctx.upstream_dir("solve") / "solutions.jsonl"):
-            p = problems.get(sol["problem_id"])
-            if p is None:
-                raise PipelineError(f"solve's solution for {sol['problem_id']} has no problem in {sample_dir}; "
-                                    "rerun solve (force=true)")  # fmt: skip
-            if p["family_split"] == "unseen":
-                skipped["unseen_family"] += 1
-                continue
-            if sol["kind"] not in cot_cfg["plans"]:
-                skipped[f"kind_{sol['kind']}_not_in_cot.plans"] += 1
-                continue
-            plan_id = (p["id"], tuple(sol["plan"]))
-            if plan_id in seen:  # the FF plan is often the optimal one
-                skipped["same_plan_twice"] += 1
-                continue
-            seen.add(plan_id)
-            key = ctx.key("make_cot", content_hash(p), sol["plan"], sol["kind"], answer_cfg)
-            items.append(_Item(p, sol, key))
-        return items, skipped
-
-    def _answer_settings(self, ctx, cot_cfg: dict) -> dict:
-        """What an answer depends on (its cache key): the style's settings, and for LLM answers the
-        model, the prompts and the family descriptions; not the preference mix or the card's settings."""
-        out = {"style": cot_cfg["style"], "paraphrase": cot_cfg["paraphrase"], "seed": cot_cfg["seed"]}
-        if cot_cfg["style"] == "template":
-            out["template"] = cot_cfg["template"]
-        if self._uses_llm(ctx.cfg):
-            from pipeline.prompts import PROMPTS_DIR
-
-            out["llm"] = OmegaConf.to_container(ctx.cfg.llm, resolve=True)
-            out["prompts"] = {n: file_hash(PROMPTS_DIR / f"{n}.j2") for n in ("cot_alignment", "paraphrase")}
-            out["descriptions"] = {k: content_hash(v) for k, v in self._family_descriptions.items()}
-        return out
-
     @staticmethod
     def _uses_llm(cfg: DictConfig) -> bool:
         return cfg.cot.style == "llm" or cfg.cot.paraphrase == "llm"
@@ -174,257 +194,110 @@ class MakeCot(Stage):
         # With template or symbolic answers (and no LLM paraphrase) the llm config changes nothing here.
         return () if self._uses_llm(cfg) else ("llm",)
 
-    # ---- answers --------------------------------------------------------------------------------
-    def _chat(self, ctx, item: _Item, task, paraphrases: dict) -> list[dict]:
-        chat = evaluation_chat(problem_prompt(task.domain_text, task.strips))
-        if item.problem["split"] != "train":
-            return chat  # evaluation prompts stay exactly the paper's
-        mode = ctx.cfg.cot.paraphrase
-        if mode == "template":
-            return template_paraphrase(chat, random.Random(item.key + "paraphrase"))
-        if mode == "llm" and item.key in paraphrases:
-            return with_request(chat, paraphrases[item.key])
-        return chat
+    # ---- items ------------------------------------------------------------------------------
+    def _answer_settings(self, cfg: DictConfig, descriptions: dict[str, str]) -> dict:
+        """What an answer depends on (part of its key): the style's settings, and for LLM answers the model,
+        the prompts and the family descriptions; not the preference mix or the card's settings."""
+        c = OmegaConf.to_container(cfg.cot, resolve=True)
+        out = {"style": c["style"], "paraphrase": c["paraphrase"], "seed": c["seed"]}
+        if c["style"] == "template":
+            out["template"] = c["template"]
+        if self._uses_llm(cfg):
+            from pipeline.prompts import PROMPTS_DIR
 
-    def _answer(self, ctx, item: _Item, task, llm_text: str | None) -> tuple[str | None, str | None]:
-        style, plan = ctx.cfg.cot.style, item.plan
-        if style == "template":
-            t = ctx.cfg.cot.template
-            cot = template_cot(task.strips, plan, item.rng, optimal=item.solution["kind"] == "optimal",
-                               alternatives=int(t.alternatives), backtrack=float(t.backtrack))  # fmt: skip
-            problems = check_claims(task.strips, plan, cot.claims) + check_reasoning(task.strips, plan, cot.text)
-            return (None, "template claims contradict the simulator: " + problems[0]) if problems else (cot.text, None)
-        if style == "symbolic":
-            return symbolic_cot(plan, item.solution["states"]), None
-        return judge(task.strips, plan, llm_text or "")
-
-    def _generate(self, ctx, chats: list[list[dict]], seed_offset: int = 0) -> list:
-        from dataclasses import replace
-
-        from pipeline.llm import make_llm, sampling_params
-
-        if not hasattr(self, "_llm"):
-            self._llm = make_llm(ctx.cfg.llm)
-        params = sampling_params(ctx.cfg.llm)
-        return self._llm.generate(chats, replace(params, seed=params.seed + seed_offset))
-
-    def _paraphrases(self, ctx, todo: list[tuple[_Item, object]]) -> dict:
-        """LLM rewordings of the request paragraph for train-split items (cot.paraphrase=llm)."""
-        from pipeline.cot.prompt import REQUEST
-        from pipeline.prompts import render_chat
-
-        wanted = [it for it, _ in todo if it.problem["split"] == "train"]
-        out = {}
-        chunk = int(ctx.cfg.cot.llm.chunk)
-        for i in range(0, len(wanted), chunk):
-            part = wanted[i : i + chunk]
-            # The same chat for every item: the k-th copy in a call is sampled with seed + k, and each
-            # call starts where the last one ended (by the item's hash), so rewordings do not repeat.
-            offset = int(part[0].key[:8], 16)
-            gens = self._generate(ctx, [render_chat("paraphrase", request=REQUEST) for _ in part], offset)
-            for it, g in zip(part, gens):
-                text = g.text.strip().strip('"')
-                if g.finish_reason == "stop" and 20 <= len(text) <= 4 * len(REQUEST) and "<" not in text:
-                    out[it.key] = text
+            out["llm"] = OmegaConf.to_container(cfg.llm, resolve=True)
+            out["prompts"] = {n: file_hash(PROMPTS_DIR / f"{n}.j2") for n in ("cot_alignment", "paraphrase")}
+            out["descriptions"] = {k: content_hash(v) for k, v in descriptions.items()}
         return out
 
+    def items(self, ctx, descriptions: dict[str, str] | None = None) -> list[Item]:
+        cfg = ctx.cfg
+        problems = {p.id: p for p in ctx.read("sample_problems", "problems")}
+        files = ctx.path("sample_problems", "pddl")
+        settings = self._answer_settings(cfg, descriptions or {})
+        plans = list(cfg.cot.plans)
+        self.skipped: Counter = Counter()
+        items, seen = [], set()
+        for sol in ctx.read("solve", "solutions"):
+            p = problems.get(sol.problem_id)
+            if p is None:
+                raise PipelineError(f"solve's solution for {sol.problem_id} has no problem in sample_problems; "
+                                    "rerun solve (force=true)")  # fmt: skip
+            if p.family_split == "unseen":
+                self.skipped["unseen_family"] += 1
+                continue
+            if sol.plan_kind not in plans:
+                self.skipped[f"plan_kind_{sol.plan_kind}_not_in_cot.plans"] += 1
+                continue
+            if (p.id, tuple(sol.plan)) in seen:  # the FF plan is often the optimal one
+                self.skipped["same_plan_twice"] += 1
+                continue
+            seen.add((p.id, tuple(sol.plan)))
+            seed = content_hash(["make_cot", p.id, sol.plan, sol.plan_kind, settings])
+            job = CotJob(p, sol, files, str(cfg.cot.style), str(cfg.cot.paraphrase), settings, seed)
+            items.append(Item(ctx.key("make_cot", seed, content_hash(p.to_json()), sol.to_json()), job))
+        return items
+
     def run(self, ctx) -> dict:
-        c = ctx.cfg.cot
-        self._llm_failures = 0
-        # read once: the LLM prompts and the answer keys both use them
-        self._family_descriptions = self._descriptions(ctx) if self._uses_llm(ctx.cfg) else {}
-        items, skipped = self._items(ctx)
-        store = ctx.store
-        todo = [it for it in items if not store.has(it.key)]
-        stage_sample = str(ctx.run_dir / "sample_problems")
-        tasks: dict[str, object] = {}
-
-        def task_of(problem):
-            if problem["id"] not in tasks:
-                tasks[problem["id"]] = problem_task(problem, stage_sample)
-            return tasks[problem["id"]]
-
-        with progress_bar(len(items), f"make_cot ({c.style})") as bar:
-            bar.advance(len(items) - len(todo))
-            chunk = int(c.llm.chunk) if self._uses_llm(ctx.cfg) else max(len(todo), 1)
-            for i in range(0, len(todo), chunk):
-                part = [(it, task_of(it.problem)) for it in todo[i : i + chunk]]
-                paraphrases = self._paraphrases(ctx, part) if c.paraphrase == "llm" else {}
-                llm_texts: list[str | None] = [None] * len(part)
-                if c.style == "llm":
-                    chats = [alignment_chat(self._family_descriptions.get(it.problem["family"], ""),
-                                            problem_prompt(t.domain_text, t.strips), it.plan) for it, t in part]  # fmt: skip
-                    llm_texts = []
-                    for g in self._generate(ctx, chats):
-                        llm_texts.append(g.text if g.finish_reason != "error" else None)
-                for (it, task), text in zip(part, llm_texts):
-                    if c.style == "llm" and text is None:
-                        # Not stored: a failed call (rate limit, timeout) is retried when the stage is rerun.
-                        self._llm_failures += 1
-                        bar.advance()
-                        continue
-                    verdict = validate_actions(task.strips, it.plan)
-                    if not verdict.success:
-                        answer, reason = None, f"solve's plan does not succeed: {verdict.reason}"
-                    else:
-                        answer, reason = self._answer(ctx, it, task, text)
-                    if answer is not None:
-                        reason = verify_answer(task.strips, it.plan, answer)
-                    store.add(it.key, {"messages": None if reason else
-                                       [*self._chat(ctx, it, task, paraphrases),
-                                        {"role": "assistant", "content": answer}],
-                                       "reason": reason})  # fmt: skip
-                    bar.advance()
-        store.finalize([it.key for it in items if store.has(it.key)])
-        if hasattr(self, "_llm"):  # free the model (GPU memory) before later stages run in this process
-            del self._llm
+        descriptions = self._descriptions(ctx.cfg) if self._uses_llm(ctx.cfg) else {}
+        items = self.items(ctx, descriptions)
+        title = f"make_cot ({ctx.cfg.cot.style})"
+        if self._uses_llm(ctx.cfg):
+            answer = _LLMAnswers(ctx.cfg, descriptions)
+            outcomes = ctx.map(answer, items, progress=title, batch=int(ctx.cfg.cot.llm.chunk))
+            failures = answer.failures
+            del answer  # free the model (GPU memory) before later stages run in this process
             gc.collect()
-        return self._write(ctx, items, skipped, task_of)
+        else:
+            outcomes, failures = ctx.map(cot_one, items, progress=title, chunksize=4), 0
+        for it, o in zip(items, outcomes):
+            if o.transient:
+                job = it.payload
+                ctx.reject(Rejection(Reason.LLM_FAILED, "LLM call failed (see the log); rerun the stage to retry",
+                                     family=job.problem.family, problem_id=job.problem.id, key=it.key,
+                                     info={"split": job.problem.split, "plan": job.solution.plan}))  # fmt: skip
+        return self.finish(ctx, items, outcomes, failures)
 
-    def _descriptions(self, ctx) -> dict[str, str]:
+    @staticmethod
+    def _descriptions(cfg: DictConfig) -> dict[str, str]:
         out = {}
-        for ref in ctx.cfg.families:
+        for ref in cfg.families:
             fam = load_family(str(ref), require_domain=False)
             out[fam.name] = fam.description_file.read_text(encoding="utf-8")
         return out
 
-    # ---- outputs --------------------------------------------------------------------------------
-    def _write(self, ctx, items: list[_Item], skipped: Counter, task_of) -> dict:
+    # ---- outputs ----------------------------------------------------------------------------
+    def finish(self, ctx, items: list[Item], outcomes: list[Outcome], failures: int = 0) -> dict:
         c = ctx.cfg.cot
-        sft, rejected = [], []
-        by_problem: dict[str, list[dict]] = {}
-        for it in items:
-            if not ctx.store.has(it.key):
-                rejected.append({"problem_id": it.problem["id"], "family": it.problem["family"],
-                                 "split": it.problem["split"], "plan": it.plan,
-                                 "reason": "LLM call failed (see the log); rerun the stage to retry"})  # fmt: skip
-                continue
-            work = ctx.store.get(it.key)
-            base = {"problem_id": it.problem["id"], "family": it.problem["family"], "split": it.problem["split"],
-                    "length_bin": it.problem["length_bin"], "style": c.style, "plan_kind": it.solution["kind"]}  # fmt: skip
-            if work["reason"]:
-                rejected.append({**base, "plan": it.plan, "reason": work["reason"]})
-                continue
-            rec = {**base, "optimal_length": it.problem["optimal_length"], "plan": it.plan,
-                   "length": len(it.plan), "verified": True, "messages": work["messages"]}  # fmt: skip
-            sft.append(rec)
-            by_problem.setdefault(it.problem["id"], []).append(rec)
-        problem_of = {it.problem["id"]: it.problem for it in items}
-        pairs = self._pairs(ctx, by_problem, problem_of, task_of, rejected)
-        atomic_write_jsonl(ctx.dir / "sft.jsonl", sft)
-        atomic_write_jsonl(ctx.dir / "preference.jsonl", pairs)
-        atomic_write_jsonl(ctx.dir / "rejected.jsonl", rejected)
-        _save_datasets(ctx.dir, sft, pairs)
+        sft = [r for o in outcomes for r in o.records]
+        pairs = self._pairs(ctx, items, sft)
+        ctx.write("sft", sft)
+        ctx.write("preference", pairs)
+        save_datasets(ctx.output_path("sft_dataset"), ctx.output_path("preference_dataset"), sft, pairs)
         tokenizer = c.tokenizer or ctx.cfg.model.path
-        st = card.stats(sft, pairs, tokenizer)
-        st["rejected"] = dict(Counter(r["reason"].split(":")[0] for r in rejected))
-        st["skipped"] = dict(skipped)
-        atomic_write_json(ctx.dir / "stats.json", st)
-        atomic_write_text(
-            ctx.dir / "README.md",
-            card.card_text(ctx.cfg.run, st, sft, pairs, int(c.card_samples)),
-        )
+        st = card.stats([r.to_json() for r in sft], [p.to_json() for p in pairs], tokenizer)
+        st["rejected"] = dict(Counter(str(r.reason) for r in ctx.rejections))
+        st["skipped"] = dict(self.skipped)
+        ctx.write("stats", st)
+        ctx.write("card", card.card_text(ctx.cfg.run, st, [r.to_json() for r in sft], [p.to_json() for p in pairs],
+                                         int(c.card_samples)))  # fmt: skip
         if items and not sft:
             raise StageFailed(f"make_cot kept no record; see {ctx.dir / 'rejected.jsonl'}")
         log.info("make_cot: %d SFT records, %d preference pairs, %d rejected; card %s",
-                 len(sft), len(pairs), len(rejected), ctx.dir / "README.md")  # fmt: skip
-        return {
-            "stats": st,
-            "counts": {
-                "records": len(sft),
-                "llm_failures": self._llm_failures,
-                "preference_pairs": len(pairs),
-                "rejected": len(rejected),
-                **{f"sft_{k}": v for k, v in st["counts"]["sft"].items()},
-            },
-        }
+                 len(sft), len(pairs), len(ctx.rejections), ctx.output_path("card"))  # fmt: skip
+        return {"stats": st, "llm_failures": failures, "preference_pairs": len(pairs)}
 
-    def _pairs(self, ctx, by_problem: dict[str, list[dict]], problem_of: dict[str, dict], task_of,
-               rejected: list[dict]) -> list[dict]:  # fmt: skip
-        pc = ctx.cfg.cot.preference
-        weights = {k: float(w) for k, w in pc.mix.items() if float(w) > 0}
+    def _pairs(self, ctx, items: list[Item], sft: list[CotRecord]) -> list[PreferencePair]:
+        settings = {**OmegaConf.to_container(ctx.cfg.cot.preference, resolve=True), "seed": int(ctx.cfg.cot.seed)}
+        problems = {it.payload.problem.id: it.payload for it in items}
+        by_problem: dict[str, list[CotRecord]] = {}
+        for r in sft:
+            by_problem.setdefault(r.problem_id, []).append(r)
         pairs = []
-        for pid, recs in by_problem.items():
-            chosen = next((r for r in recs if r["plan_kind"] == "optimal"), None)
-            if chosen is None:  # best known plan when no optimal one was proved
-                chosen = min(recs, key=lambda r: r["length"])
-            task = task_of(problem_of[pid]).strips
-            rng = random.Random(content_hash([pid, chosen["plan"], int(ctx.cfg.cot.seed)]))
-            answer = chosen["messages"][-1]["content"]
-            options = dict(weights)
-            made = 0
-            while options and made < int(pc.pairs_per_problem):
-                kind = rng.choices(list(options), weights=list(options.values()))[0]
-                options.pop(kind)
-                if kind == "longer":
-                    longer = [r for r in recs if r["length"] > chosen["length"]]
-                    out = (
-                        (
-                            longer[0]["messages"][-1]["content"],
-                            {"length": longer[0]["length"]},
-                        )
-                        if longer
-                        else None
-                    )
-                else:
-                    out = getattr(preference, kind)(task, chosen["plan"], answer, rng)
-                if out is None:
-                    continue
-                bad_answer, detail = out
-                if not preference.is_worse(task, kind, bad_answer, chosen["length"]):
-                    rejected.append({"problem_id": pid, "family": chosen["family"], "split": chosen["split"],
-                                     "kind": f"preference_{kind}",
-                                     "reason": f"rejected answer ({kind}) is not worse by the validator"})  # fmt: skip
-                    continue
-                pairs.append({
-                    "problem_id": pid, "family": chosen["family"], "split": chosen["split"],
-                    "length_bin": chosen["length_bin"], "style": chosen["style"], "rejected_kind": kind,
-                    "detail": detail, "prompt": chosen["messages"][:-1],
-                    "chosen": [chosen["messages"][-1]], "rejected": [{"role": "assistant", "content": bad_answer}],
-                })  # fmt: skip
-                made += 1
+        for pid, records in by_problem.items():
+            job = problems[pid]
+            made, rejected = kind(job.problem.task_kind).preference_pairs(job.problem, job.files, records, settings)
+            pairs += made
+            for r in rejected:
+                ctx.reject(r)
         return pairs
-
-
-def _features(kind: str):
-    from datasets import Features, Value
-
-    msg = [{"role": Value("string"), "content": Value("string")}]
-    common = {"problem_id": Value("string"), "family": Value("string"), "length_bin": Value("string"),
-              "style": Value("string")}  # fmt: skip
-    if kind == "sft":
-        return Features({"messages": msg, **common, "plan_kind": Value("string")})
-    return Features(
-        {
-            "prompt": msg,
-            "chosen": msg,
-            "rejected": msg,
-            **common,
-            "rejected_kind": Value("string"),
-        }
-    )
-
-
-def _save_datasets(stage_dir: Path, sft: list[dict], pairs: list[dict]) -> None:
-    """``sft/`` and ``preference/`` as datasets folders (train and eval splits), replaced atomically."""
-    try:
-        import datasets
-        from datasets import Dataset, DatasetDict
-    except ImportError:
-        raise PipelineError("make_cot writes `datasets` folders: install the train extra "
-                            "(pip install torch==2.13.0 -e \".[train]\")") from None  # fmt: skip
-    datasets.disable_progress_bars()  # the stage has its own progress line
-    for name, rows in (("sft", sft), ("preference", pairs)):
-        features = _features(name)
-        splits = {}
-        for split in ("train", "eval"):
-            chosen = [r for r in rows if r["split"] == split]
-            # from_dict with explicit features: an empty split still has its columns
-            splits[split] = Dataset.from_dict({k: [r[k] for r in chosen] for k in features}, features=features)
-        tmp = stage_dir / f".{name}.tmp"
-        shutil.rmtree(tmp, ignore_errors=True)
-        # one shard per split: datasets writes an empty split as 0 shards, which load_from_disk cannot read
-        DatasetDict(splits).save_to_disk(str(tmp), num_shards={split: 1 for split in splits})
-        final = stage_dir / name
-        shutil.rmtree(final, ignore_errors=True)
-        tmp.rename(final)

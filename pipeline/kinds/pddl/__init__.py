@@ -45,18 +45,28 @@ class PddlKind(TaskKind):
 
         return cot_judge(problem, files, solution, text)
 
-    def preference_pairs(self, problem, files, records, settings, rng):
+    def preference_pairs(self, problem, files, records, settings):
         from pipeline.kinds.pddl.cot import preference_pairs
 
-        return preference_pairs(problem, files, records, settings, rng)
+        return preference_pairs(problem, files, records, settings)
 
     def episode(self, problem, files, settings):
         from pipeline.kinds.pddl.episode import PddlEpisode
 
         return PddlEpisode(problem, files)
 
-    def oracle_answer(self, problem, files, settings):
+    def oracle_answer(self, problem, files, settings, messages):
         from pipeline.kinds.pddl.episode import planner_answer
 
         return planner_answer(problem, files, settings)
+
+    def required_files(self, family):
+        missing = []
+        if not family.domain_file.exists():
+            missing.append("domain.pddl (the reference domain)")
+        if not family.description_file.exists():
+            missing.append("description.md (what the objects, actions and goals are)")
+        if not family.example_problems and not family.generator:
+            missing.append("problems/*.pddl (at least one example problem, since family.yaml names no generator)")
+        return missing
 

@@ -1,0 +1,127 @@
+"""PDDL chains of thought: the paper's prompt, verified answers in each style, and preference pairs.
+
+Every answer kept ends in ``<FINAL>`` with the solution's plan; before it is
+kept, that final plan is read back, replayed by the validator and compared
+with the solution (one validation for the one hop that can change the plan:
+the answer text). The solution's own plan is trusted: solve replayed it.
+"""
+
+from __future__ import annotations
+
+import random
+from pathlib import Path
+
+from pipeline.cot import preference
+from pipeline.cot.checks import check_reasoning
+from pipeline.cot.llm_cot import alignment_chat, judge
+from pipeline.cot.prompt import evaluation_chat, problem_prompt
+from pipeline.cot.symbolic import symbolic_cot
+from pipeline.cot.template import check_claims, template_cot
+from pipeline.io import content_hash
+from pipeline.pddl.ground import StripsTask
+from pipeline.pddl.plan_text import extract_final, parse_plan
+from pipeline.pddl.validate import validate_steps
+from pipeline.problems import problem_task
+from pipeline.records import CotRecord, PreferencePair, Problem, Reason, Rejection, Solution
+
+
+def prompt(problem: Problem, files: Path) -> list[dict[str, str]]:
+    task = problem_task(problem, files)
+    return evaluation_chat(problem_prompt(task.domain_text, task.strips))
+
+
+def _reject(problem: Problem, reason: Reason, detail: str, solution: Solution | None = None, **info) -> Rejection:
+    extra = {"split": problem.split, **({"plan": solution.plan, "plan_kind": solution.plan_kind} if solution else {})}
+    return Rejection(reason, detail, family=problem.family, problem_id=problem.id, info={**extra, **info})
+
+
+def verify_answer(task: StripsTask, plan: list[str], answer: str) -> tuple[Reason, str] | None:
+    """Why an assistant answer cannot be kept (None when its final plan is the ground truth and succeeds)."""
+    final = extract_final(answer)
+    if final is None:
+        return Reason.NO_FINAL, "no <FINAL> block"
+    steps = parse_plan(final)
+    verdict = validate_steps(task, steps)
+    if not verdict.success:
+        return Reason.FINAL_FAILS, f"final plan does not succeed: {verdict.reason}"
+    if [s.text for s in steps] != plan:
+        return Reason.FINAL_DIFFERS, "final plan differs from the ground truth"
+    return None
+
+
+def _checked(problem: Problem, task: StripsTask, solution: Solution, answer: str) -> tuple[str | None, Rejection | None]:
+    why = verify_answer(task, solution.plan, answer)
+    return (answer, None) if why is None else (None, _reject(problem, *why, solution))
+
+
+def cot_answer(problem: Problem, files: Path, solution: Solution, style: str, settings: dict,
+               rng: random.Random) -> tuple[str | None, Rejection | None]:  # fmt: skip
+    task = problem_task(problem, files).strips
+    plan = solution.plan
+    if style == "template":
+        t = settings["template"]
+        cot = template_cot(task, plan, rng, optimal=solution.plan_kind == "optimal",
+                           alternatives=int(t["alternatives"]), backtrack=float(t["backtrack"]))  # fmt: skip
+        problems = check_claims(task, plan, cot.claims) + check_reasoning(task, plan, cot.text)
+        if problems:
+            return None, _reject(problem, Reason.CLAIMS_CONTRADICT, problems[0], solution)
+        return _checked(problem, task, solution, cot.text)
+    if style == "symbolic":
+        return _checked(problem, task, solution, symbolic_cot(plan, solution.states))
+    raise ValueError(f"cot style {style!r} is not made without an LLM")
+
+
+def cot_request(problem: Problem, files: Path, solution: Solution, description: str) -> list[dict]:
+    task = problem_task(problem, files)
+    return alignment_chat(description, problem_prompt(task.domain_text, task.strips), solution.plan)
+
+
+def cot_judge(problem: Problem, files: Path, solution: Solution, text: str) -> tuple[str | None, Rejection | None]:
+    task = problem_task(problem, files).strips
+    answer, why = judge(task, solution.plan, text)
+    if answer is None:
+        return None, _reject(problem, Reason.LLM_CHECK_FAILED, why or "the explanation fails the checks", solution)
+    return _checked(problem, task, solution, answer)
+
+
+def _chosen(records: list[CotRecord]) -> CotRecord:
+    """The answer for the optimal plan, else for the shortest (the best known) one."""
+    optimal = next((r for r in records if r.plan_kind == "optimal"), None)
+    return optimal if optimal is not None else min(records, key=lambda r: r.length)
+
+
+def _rejected_answer(kind: str, task: StripsTask, chosen: CotRecord, records: list[CotRecord],
+                     rng: random.Random) -> tuple[str, dict] | None:  # fmt: skip
+    if kind == "longer":
+        longer = [r for r in records if r.length > chosen.length]
+        return (longer[0].messages[-1]["content"], {"length": longer[0].length}) if longer else None
+    return getattr(preference, kind)(task, chosen.plan, chosen.messages[-1]["content"], rng)
+
+
+def preference_pairs(problem: Problem, files: Path, records: list[CotRecord],
+                     settings: dict) -> tuple[list[PreferencePair], list[Rejection]]:  # fmt: skip
+    """Chosen: the verified answer for the best plan; rejected: kinds drawn from ``mix``, each checked worse."""
+    if not records:
+        return [], []
+    task = problem_task(problem, files).strips
+    chosen = _chosen(records)
+    rng = random.Random(content_hash([problem.id, chosen.plan, int(settings["seed"])]))
+    options = {k: float(w) for k, w in settings["mix"].items() if float(w) > 0}
+    pairs, rejected = [], []
+    while options and len(pairs) < int(settings["pairs_per_problem"]):
+        kind = rng.choices(list(options), weights=list(options.values()))[0]
+        options.pop(kind)
+        out = _rejected_answer(kind, task, chosen, records, rng)
+        if out is None:
+            continue
+        bad_answer, detail = out
+        if not preference.is_worse(task, kind, bad_answer, chosen.length):
+            rejected.append(_reject(problem, Reason.PREFERENCE_NOT_WORSE,
+                                    f"rejected answer ({kind}) is not worse by the validator", kind=kind))  # fmt: skip
+            continue
+        pairs.append(PreferencePair(
+            problem_id=problem.id, family=problem.family, split=problem.split, length_bin=problem.length_bin,
+            style=chosen.style, rejected_kind=kind, prompt=chosen.messages[:-1], chosen=[chosen.messages[-1]],
+            rejected=[{"role": "assistant", "content": bad_answer}], detail=detail,
+        ))  # fmt: skip
+    return pairs, rejected

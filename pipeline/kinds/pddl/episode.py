@@ -1,0 +1,43 @@
+"""PDDL evaluation: one turn (the paper's prompt, the model's plan), scored by the validator; the planner's answer."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pipeline.evaluation.scoring import score
+from pipeline.kinds import Episode, Score
+from pipeline.kinds.pddl.cot import prompt
+from pipeline.pddl.plan_text import format_plan
+from pipeline.problems import problem_task
+from pipeline.records import Problem
+
+
+class PddlEpisode(Episode):
+    def __init__(self, problem: Problem, files: Path):
+        self.problem, self.files = problem, files
+        self.answer: str | None = None
+        self._chat: list[dict[str, str]] | None = None
+
+    def messages(self) -> list[dict[str, str]] | None:
+        if self.answer is not None:
+            return None
+        if self._chat is None:
+            self._chat = prompt(self.problem, self.files)
+        return self._chat
+
+    def feed(self, text: str) -> None:
+        self.answer = text
+
+    def score(self) -> Score:
+        return Score(**score(problem_task(self.problem, self.files).strips, self.answer or ""))
+
+
+def planner_answer(problem: Problem, files: Path, settings: dict) -> tuple[str, str, str | None]:
+    """The symbolic planner's plan as an answer: (output, finish_reason = planner status, reason when none)."""
+    from pipeline.planners import solve
+
+    task = problem_task(problem, files)
+    r = solve(task, str(settings["planner_mode"]), float(settings["planner_timeout"]), int(settings["memory_mb"]))
+    if not r.status.found:
+        return "", r.status.value, f"planner: {r.status.value} {r.message}".strip()
+    return f"<FINAL>\n{format_plan(r.plan or [])}</FINAL>", r.status.value, None

@@ -1,0 +1,119 @@
+"""A task kind from outside the package (loaded with plugins=[support.toy_kind]): a counter on a number line.
+
+A problem is a start and a goal; the actions are ``(inc)`` and ``(dec)``, and
+``(stop)`` ends an episode. Evaluation is closed loop: every turn the model
+sees where the counter is and answers one action, until it stops or runs out
+of turns. It is what docs/adding-a-task-kind.md walks through.
+"""
+
+from __future__ import annotations
+
+import random
+import re
+
+from pipeline.kinds import Episode, Sampled, Score, TaskKind, register_kind
+from pipeline.records import Problem, Reason, Rejection, Solution
+from pipeline.sampling.bins import bin_labels, bin_of
+from pipeline.work import Item, Outcome
+
+ACTIONS = {"(inc)": 1, "(dec)": -1}
+
+
+def draw(payload: tuple[str, int, int, list[float]]) -> Outcome:
+    """One problem of the family (pure: the runner fans it out and caches it)."""
+    family, seed, index, edges = payload
+    rng = random.Random(f"{seed}/{family}/{index}")
+    start, goal = rng.randint(0, 9), rng.randint(0, 9)
+    plan = ["(inc)" if goal > start else "(dec)"] * abs(goal - start)
+    b = bin_of(len(plan), edges)
+    if b is None:
+        return Outcome.reject(Rejection(Reason.OUTSIDE_BINS, f"length {len(plan)}", family=family))
+    return Outcome.keep(Problem(
+        id=f"{family}-{start}-{goal}", family=family, family_split="seen", split="eval" if index % 4 == 0 else "train",
+        task_kind="counter", task_type="count", size=abs(goal - start), reference_length=len(plan),
+        optimal_length=len(plan), optimal=True, length_bin=bin_labels(edges)[b], labeler="counter",
+        reference_plan=plan, key="", data={"start": start, "goal": goal},
+    ))  # fmt: skip
+
+
+def _question(at: int, goal: int) -> list[dict[str, str]]:
+    return [{"role": "system", "content": "You move a counter on a number line, one step a turn."},
+            {"role": "user", "content": f"The counter is at {at}. The goal is {goal}. "
+                                        "Answer with one action: (inc), (dec) or (stop)."}]  # fmt: skip
+
+
+class CounterEpisode(Episode):
+    def __init__(self, problem: Problem):
+        self.at, self.goal, self.start = problem.data["start"], problem.data["goal"], problem.data["start"]
+        self.actions: list[str] = []
+        self.stopped = False
+        self.turns = 2 * abs(self.goal - self.start) + 2
+        self.invalid: int | None = None
+
+    def messages(self):
+        if self.stopped or len(self.actions) >= self.turns:
+            return None
+        return _question(self.at, self.goal)
+
+    def feed(self, text: str) -> None:
+        action = text.strip()
+        if action == "(stop)":
+            self.stopped = True
+            return
+        self.actions.append(action)
+        if action in ACTIONS:
+            self.at += ACTIONS[action]
+        elif self.invalid is None:
+            self.invalid = len(self.actions) - 1
+
+    def score(self) -> Score:
+        there = self.at == self.goal
+        span = max(1, abs(self.goal - self.start))
+        return Score(plan=self.actions, valid=self.invalid is None, goal_reached=there,
+                     success=there and self.stopped and self.invalid is None, goal_fraction=float(there),
+                     progress_score=max(0.0, 1 - abs(self.goal - self.at) / span), first_invalid_step=self.invalid,
+                     reason=None if there and self.stopped else "did not stop at the goal")  # fmt: skip
+
+
+@register_kind
+class CounterKind(TaskKind):
+    name = "counter"
+
+    def sample(self, ctx, family):
+        s = ctx.cfg.sample
+        edges = [float(e) for e in s.bins]
+        items = [Item(ctx.key("counter", family.name, int(s.seed), i), (family.name, int(s.seed), i, edges))
+                 for i in range(int(s.n))]  # fmt: skip
+        problems, seen = [], set()
+        for item, outcome in zip(items, ctx.map(draw, items, progress=f"sample {family.name}")):
+            for p in (r.replace(key=item.key) for r in outcome.records):
+                if p.id in seen:
+                    ctx.reject(Rejection(Reason.DUPLICATE, "same start and goal", family=p.family, problem_id=p.id))
+                    continue
+                seen.add(p.id)
+                problems.append(p)
+        return Sampled(problems, {"problems": len(problems)})
+
+    def solve(self, problem, files, settings):
+        at, states = problem.data["start"], [[f"(at {problem.data['start']})"]]
+        for a in problem.reference_plan:
+            at += ACTIONS[a]
+            states.append([f"(at {at})"])
+        return Outcome.keep(Solution(problem.id, problem.family, problem.split, problem.length_bin,
+                                     problem.reference_length, "optimal", problem.reference_plan,
+                                     len(problem.reference_plan), states, "counter", 0.0))  # fmt: skip
+
+    def prompt(self, problem, files):
+        return _question(problem.data["start"], problem.data["goal"])
+
+    def cot_answer(self, problem, files, solution, style, settings, rng):
+        first = solution.plan[0] if solution.plan else "(stop)"
+        return f"The goal is {problem.data['goal'] - problem.data['start']:+d} away, so: {first}", None
+
+    def episode(self, problem, files, settings):
+        return CounterEpisode(problem)
+
+    def oracle_answer(self, problem, files, settings, messages):
+        at, goal = (int(x) for x in re.findall(r"-?\d+", messages[-1]["content"])[:2])
+        return ("(inc)" if goal > at else "(dec)" if goal < at else "(stop)"), "stop", None
+
