@@ -85,3 +85,22 @@ class LLMError(PipelineError):
     recorded answer for a replayed request. One failed request of a batch is
     not this: it is a Generation with finish_reason "error".
     """
+
+
+class InconsistentDemosError(PipelineError):
+    """The demonstrations cannot come from one STRIPS model with the given signature (action-model learning)."""
+
+
+# ---- signals that library code catches itself (ValueError too, for callers that catch that) --------------
+
+
+class ExtractionError(PipelineError, ValueError):
+    """An LLM answer holds no usable PDDL domain (the reason is the message); gen_domains asks again."""
+
+
+class SchemaError(PipelineError, ValueError):
+    """An action is outside the STRIPS fragment (the parser refuses such domains first; this is a guard)."""
+
+
+class NotBlocksworld(PipelineError, ValueError):
+    """The optimal blocksworld solver was given a task it cannot solve (the caller falls back or reports it)."""

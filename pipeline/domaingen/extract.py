@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import re
 
+from pipeline.errors import ExtractionError
+
 _FENCE = re.compile(r"```[ \t]*([A-Za-z]*)[ \t]*\n(.*?)(?:```|\Z)", re.DOTALL)
 _DEFINE = re.compile(r"\(\s*define\s*\(\s*domain\b", re.IGNORECASE)
 
-
-class ExtractionError(ValueError):
-    """The answer holds no usable domain (the reason is the message)."""
 
 
 def _balanced_from(text: str, start: int) -> str | None:

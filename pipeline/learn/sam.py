@@ -99,12 +99,13 @@ import itertools
 import json
 import random
 import re
+from collections.abc import Iterable, Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterable, Iterator, Sequence
+from typing import TYPE_CHECKING
 
-from pipeline.errors import InputFileError, PipelineError
+from pipeline.errors import InconsistentDemosError, InputFileError, PipelineError
 from pipeline.pddl.ground import Atom, LiftedAtom, StripsTask, format_atom, parse_atom
 
 if TYPE_CHECKING:
@@ -113,9 +114,6 @@ if TYPE_CHECKING:
 Param = tuple[str, str]  # (name without '?', type)
 GroundStep = tuple[str, tuple[str, ...]]  # (action name, args)
 
-
-class InconsistentDemosError(PipelineError):
-    """The demonstrations cannot come from one STRIPS model with the given signature."""
 
 
 # ---- signature -----------------------------------------------------------------------------
@@ -172,7 +170,7 @@ class Signature:
         predicate_types: dict[str, Sequence[str]] | None = None,
         negative_preconditions: bool | None = None,
         equality: bool | None = None,
-    ) -> "Signature":
+    ) -> Signature:
         """A signature from a grounded reference task.
 
         A ``StripsTask`` keeps predicate arities, not their parameter types:
@@ -202,7 +200,7 @@ class Signature:
         return cls(name, types, constants, preds, actions, neg, eq)
 
     @classmethod
-    def from_domain(cls, domain_text: str, domain_file: str = "domain.pddl") -> "Signature":
+    def from_domain(cls, domain_text: str, domain_file: str = "domain.pddl") -> Signature:
         """The signature of a PDDL domain (parsed with unified-planning; predicate types exact).
 
         The flags are set when the domain declares the requirement or uses it.
@@ -239,7 +237,7 @@ class Signature:
         }
 
     @classmethod
-    def from_dict(cls, d: dict) -> "Signature":
+    def from_dict(cls, d: dict) -> Signature:
         return cls(
             name=d["name"],
             types=dict(d["types"]),
@@ -312,7 +310,7 @@ class Demo:
         }
 
     @classmethod
-    def from_json(cls, d: dict) -> "Demo":
+    def from_json(cls, d: dict) -> Demo:
         if not isinstance(d, dict):
             raise ValueError("expected a JSON object with objects, states and actions")
         missing = [k for k in ("states", "actions") if k not in d]
@@ -336,7 +334,7 @@ class Demo:
         )
 
 
-def _as_demo(d: "Demo | dict") -> Demo:
+def _as_demo(d: Demo | dict) -> Demo:
     return d if isinstance(d, Demo) else Demo.from_json(d)
 
 
@@ -360,7 +358,7 @@ def read_demos(path: str | Path) -> list[Demo]:
     return demos
 
 
-def write_demos(path: str | Path, demos: Iterable["Demo | dict"]) -> None:
+def write_demos(path: str | Path, demos: Iterable[Demo | dict]) -> None:
     from pipeline.io import atomic_write_jsonl
 
     atomic_write_jsonl(path, [_as_demo(d).to_json() for d in demos])
@@ -473,7 +471,7 @@ def _learn_positive(sig: Signature, name: str, params, obs, static: frozenset[st
                 equal.append((a, b))
             elif not any(same):
                 not_equal.append((a, b))
-    pick = lambda ks: _sorted_atoms(cands[k] for k in ks)  # noqa: E731
+    pick = lambda ks: _sorted_atoms(cands[k] for k in ks)
     return LearnedAction(name, tuple(params), pick(pre), [], equal, not_equal, pick(certain_add), pick(delete), len(obs))
 
 
@@ -494,7 +492,7 @@ def _learn_exact(sig: Signature, name: str, params, obs, static: frozenset[str] 
             f"action {name}: {format_atom(cands[k].bind(tuple('?' + p for p, _ in params)))} "
             "is an effect in one observation and not in another"
         )
-    pick = lambda ks: _sorted_atoms(cands[k] for k in ks)  # noqa: E731
+    pick = lambda ks: _sorted_atoms(cands[k] for k in ks)
     return LearnedAction(
         name, tuple(params), pick(pre_pos), pick(pre_neg), [], _ref_pairs(sig, params), pick(add), pick(delete), len(obs)
     )
@@ -504,7 +502,7 @@ def _sorted_atoms(atoms: Iterable[LiftedAtom]) -> list[LiftedAtom]:
     return sorted(atoms, key=lambda la: (la.predicate, [(isinstance(a, str), str(a)) for a in la.args]))
 
 
-def learn_model(signature: Signature, demos: Iterable["Demo | dict"], exact: bool | None = None) -> LearnedModel:
+def learn_model(signature: Signature, demos: Iterable[Demo | dict], exact: bool | None = None) -> LearnedModel:
     """SAM over the demonstrations' transitions; ``exact`` defaults to ``signature.negative_preconditions``."""
     sig = signature
     exact = sig.negative_preconditions if exact is None else exact
@@ -532,7 +530,7 @@ def learn_model(signature: Signature, demos: Iterable["Demo | dict"], exact: boo
     return LearnedModel(sig, actions, exact, observed, skipped, static)
 
 
-def learn_from_demos(signature: Signature, demos: Iterable["Demo | dict"], exact: bool | None = None) -> str:
+def learn_from_demos(signature: Signature, demos: Iterable[Demo | dict], exact: bool | None = None) -> str:
     """The learned domain as PDDL text (see the module docstring for what is learned and why it is safe)."""
     return learn_model(signature, demos, exact).to_pddl()
 
@@ -540,92 +538,64 @@ def learn_from_demos(signature: Signature, demos: Iterable["Demo | dict"], exact
 # ---- writing -------------------------------------------------------------------------------
 
 
-def _typed_list(items: Sequence[Param], typed: bool, prefix: str = "?") -> str:
-    if not typed:
-        return " ".join(prefix + n for n, _ in items)
-    return " ".join(f"{prefix}{n} - {t}" for n, t in items)
-
-
 def write_domain(sig: Signature, actions: Sequence[LearnedAction], exact: bool = False) -> str:
-    typed = sig.typed
-    uses_eq = any(a.equal or a.not_equal for a in actions)
-    uses_neg = any(a.pre_neg for a in actions)
-    reqs = [":strips"] + [":typing"] * typed + [":negative-preconditions"] * uses_neg + [":equality"] * uses_eq
-    lines = [f"; Learned by SAM (pipeline.learn.sam) from demonstrations; {'exact' if exact else 'positive'} regime.",
-             f"(define (domain {sig.name})", f"  (:requirements {' '.join(reqs)})"]
-    if typed:
-        by_parent: dict[str, list[str]] = {}
-        for t, parent in sig.types.items():
-            if t != "object":
-                by_parent.setdefault(parent or "object", []).append(t)
-        decl = " ".join(f"{' '.join(sorted(ts))} - {p}" for p, ts in sorted(by_parent.items()))
-        lines.append(f"  (:types {decl})")
-    if sig.constants:
-        if typed:
-            by_type: dict[str, list[str]] = {}
-            for c, t in sorted(sig.constants.items()):
-                by_type.setdefault(t, []).append(c)
-            decl = " ".join(f"{' '.join(cs)} - {t}" for t, cs in sorted(by_type.items()))
-        else:
-            decl = " ".join(sorted(sig.constants))
-        lines.append(f"  (:constants {decl})")
-    preds = " ".join(
-        f"({p}{' ' if ps else ''}{_typed_list(ps, typed)})" for p, ps in sorted(sig.predicates.items())
-    )
-    lines.append(f"  (:predicates {preds})")
+    from pipeline.pddl.write import ActionText
+    from pipeline.pddl.write import write_domain as write_pddl
+
+    texts = []
     for a in actions:
         names = tuple(p for p, _ in a.params)
 
-        def ref(r) -> str:
+        def ref(r, names=names) -> str:
             return "?" + names[r] if isinstance(r, int) else r
 
-        def atom(la: LiftedAtom) -> str:
+        def atom(la: LiftedAtom, ref=ref) -> str:
             return f"({la.predicate}{''.join(' ' + ref(x) for x in la.args)})"
 
         pre = [atom(la) for la in a.pre_pos] + [f"(not {atom(la)})" for la in a.pre_neg]
         pre += [f"(= {ref(x)} {ref(y)})" for x, y in a.equal]
         pre += [f"(not (= {ref(x)} {ref(y)}))" for x, y in a.not_equal]
         eff = [atom(la) for la in a.add] + [f"(not {atom(la)})" for la in a.delete]
-        lines += [
-            f"  (:action {a.name}",
-            f"    :parameters ({_typed_list(a.params, typed)})",
-            f"    :precondition (and {' '.join(pre)})",
-            f"    :effect (and {' '.join(eff)}))",
-        ]
-    lines[-1] += ")"
-    return "\n".join(lines) + "\n"
+        texts.append(ActionText(a.name, list(a.params), pre, eff))
+    types = {t: parent or "object" for t, parent in sig.types.items() if t != "object"} if sig.typed else {}
+    comment = f"Learned by SAM (pipeline.learn.sam) from demonstrations; {'exact' if exact else 'positive'} regime."
+    return write_pddl(sig.name, types, dict(sig.constants), {p: list(ps) for p, ps in sig.predicates.items()},
+                      texts, comment=comment)  # fmt: skip
 
 
 # ---- demonstrations from a family ------------------------------------------------------------
 
 
+# The generic sampler's walks for families without a generator (conf/sample/default.yaml's sample.generic).
+WALK = {"max_walk": 400, "pre_walk": 30}
+
+
 def family_tasks(
-    family: str, seed: int = 0, sizes: tuple[int, int] | None = None, max_draws: int = 1000
+    family: str, seed: int = 0, sizes: tuple[int, int] | None = None, max_draws: int = 1000, walk: dict | None = None
 ) -> Iterator[PlanningTask]:
     """Problems of a family as parsed tasks, from ``pipeline.sampling.draws.make_draft``.
 
     The family's generator, or random walks from an example problem for
-    folders without one; ``sizes`` (inclusive) overrides ``family.yaml``'s size
+    folders without one (``walk``: ``max_walk`` and ``pre_walk``, as in
+    ``sample.generic``); ``sizes`` (inclusive) overrides ``family.yaml``'s size
     range (the generic walk's size is its number of goal atoms). Drafts that
     do not parse or whose goal already holds are skipped; at most
     ``max_draws`` drafts are tried. Deterministic in ``seed``.
     """
     from pipeline.families import load_family
-    from pipeline.sampling.draws import DrawSpec, make_draft
+    from pipeline.sampling.draws import DraftSpec, make_draft
 
+    walk = walk or WALK
     fam = load_family(family)
     domain_file = str(fam.domain_file)
     domain_text = fam.domain_file.read_text(encoding="utf-8")
     if sizes is None:
-        lo, hi = fam.size_range((1, 3))
-        sizes = (lo, hi)
+        sizes = fam.size_range((1, 3))
     rng = random.Random(f"demos/{seed}/{fam.name}")
     for index in range(max_draws):
-        spec = DrawSpec(
-            family=family, domain_file=domain_file, seed=seed, index=index,
-            size=rng.randint(*sizes), task_type=rng.choice(fam.task_types) if fam.task_types else "",
-            optimal_mode="ff", optimal_timeout=10.0, fallback_mode="ff", fallback_timeout=10.0, memory_mb=2048,
-        )  # fmt: skip
+        spec = DraftSpec(family, domain_file, seed, index, rng.randint(*sizes),
+                         rng.choice(fam.task_types) if fam.task_types else "",
+                         int(walk["max_walk"]), int(walk["pre_walk"]))  # fmt: skip
         try:
             task = _draft_task(domain_text, domain_file, make_draft(spec))
         except (PipelineError, ValueError):

@@ -15,8 +15,11 @@ only a bad plan mentions (say, a static atom that is false) still get a bit.
 from __future__ import annotations
 
 import random
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Iterator, Sequence
+from typing import TYPE_CHECKING
+
+from pipeline.errors import SchemaError
 
 if TYPE_CHECKING:
     from unified_planning.model import FNode, Problem
@@ -89,11 +92,8 @@ def _resolve(ref: ArgRef, binding: Sequence[str]) -> str:
     return binding[ref] if isinstance(ref, int) else ref
 
 
-class SchemaError(ValueError):
-    """The action is outside the STRIPS fragment (should have been refused at parse time)."""
 
-
-def _literals(node: "FNode", params: dict[str, int], out: dict[str, list]) -> None:
+def _literals(node: FNode, params: dict[str, int], out: dict[str, list]) -> None:
     """Flatten a precondition into positive, negative and (in)equality literals."""
     if node.is_and():
         for arg in node.args:
@@ -116,7 +116,7 @@ def _literals(node: "FNode", params: dict[str, int], out: dict[str, list]) -> No
         raise SchemaError(f"unsupported precondition {node}")
 
 
-def _ref(node: "FNode", params: dict[str, int]) -> ArgRef:
+def _ref(node: FNode, params: dict[str, int]) -> ArgRef:
     if node.is_parameter_exp():
         return params[node.parameter().name]
     if node.is_object_exp():
@@ -124,7 +124,7 @@ def _ref(node: "FNode", params: dict[str, int]) -> ArgRef:
     raise SchemaError(f"unsupported argument {node}")
 
 
-def _lifted(node: "FNode", params: dict[str, int]) -> LiftedAtom:
+def _lifted(node: FNode, params: dict[str, int]) -> LiftedAtom:
     return LiftedAtom(node.fluent().name, tuple(_ref(a, params) for a in node.args))
 
 
@@ -172,7 +172,7 @@ class StripsTask:
 
     # ---- construction -------------------------------------------------------------------
     @classmethod
-    def from_up(cls, problem: "Problem", constants: frozenset[str] = frozenset()) -> "StripsTask":
+    def from_up(cls, problem: Problem, constants: frozenset[str] = frozenset()) -> StripsTask:
         ancestors: dict[str, tuple[str, ...]] = {"object": ("object",)}
         for t in problem.user_types:
             chain, cur = [], t
@@ -216,7 +216,7 @@ class StripsTask:
         init: list[Atom],
         goal_pos: list[Atom],
         goal_neg: list[Atom] = (),
-    ) -> "StripsTask":
+    ) -> StripsTask:
         """A new problem of this task's domain, built without parsing.
 
         ``objects`` maps problem objects to types; this task's constants are kept.

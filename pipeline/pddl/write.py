@@ -1,6 +1,12 @@
-"""Write PDDL problem text from objects and atoms (the inverse of parsing, for generated problems)."""
+"""Write PDDL text: problems from objects and atoms, domains from schemas (the inverse of parsing).
+
+The one PDDL writer: generated problems, pruned domains and learned (SAM) domains all go through it.
+"""
 
 from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 from pipeline.pddl.ground import Atom, format_atom
 
@@ -30,55 +36,83 @@ def problem_text(
     )
 
 
+@dataclass
+class ActionText:
+    """One action schema as PDDL pieces: typed parameters (name without '?', type), literal texts."""
+
+    name: str
+    params: list[tuple[str, str]]
+    pre: list[str]
+    eff: list[str]
+
+
+def _typed(items: Sequence[tuple[str, str]], typed: bool, prefix: str = "") -> str:
+    if not typed:
+        return " ".join(prefix + n for n, _ in items)
+    return " ".join(f"{prefix}{n} - {t}" for n, t in items)
+
+
+def _grouped(names_types: dict[str, str]) -> str:
+    """``a b - t1 c - t2``: names grouped by their type (or parent type), both sorted."""
+    by: dict[str, list[str]] = {}
+    for n, t in names_types.items():
+        by.setdefault(t, []).append(n)
+    return " ".join(f"{' '.join(sorted(ns))} - {t}" for t, ns in sorted(by.items()))
+
+
+def write_domain(name: str, types: dict[str, str], constants: dict[str, str],
+                 predicates: dict[str, list[tuple[str, str]]], actions: Sequence[ActionText],
+                 requirements: list[str] | None = None, comment: str | None = None) -> str:  # fmt: skip
+    """PDDL for a STRIPS domain: ``types`` maps each type to its parent, ``constants`` each constant to its type,
+    ``predicates`` each predicate to its typed parameters. Requirements follow from what is used unless given."""
+    typed = bool(types)
+    uses_neg = any(lit.startswith("(not (") and not lit.startswith("(not (= ") for a in actions for lit in a.pre)
+    uses_eq = any(lit.startswith("(= ") or lit.startswith("(not (= ") for a in actions for lit in a.pre)
+    reqs = requirements or [":strips"] + [":typing"] * typed + [":negative-preconditions"] * uses_neg + [
+        ":equality"] * uses_eq  # fmt: skip
+    lines = [f"; {comment}"] if comment else []
+    lines += [f"(define (domain {name})", f"  (:requirements {' '.join(reqs)})"]
+    if typed:
+        lines.append(f"  (:types {_grouped(types)})")
+    if constants:
+        lines.append(f"  (:constants {_grouped(constants) if typed else ' '.join(sorted(constants))})")
+    preds = " ".join(f"({p}{' ' if ps else ''}{_typed(ps, typed, '?')})" for p, ps in sorted(predicates.items()))
+    lines.append(f"  (:predicates {preds})")
+    for a in actions:
+        lines += [
+            f"  (:action {a.name}",
+            f"    :parameters ({_typed(a.params, typed, '?')})",
+            f"    :precondition (and {' '.join(a.pre)})",
+            f"    :effect (and {' '.join(a.eff)}))",
+        ]
+    lines[-1] += ")"
+    return "\n".join(lines) + "\n"
+
+
 def _lifted(atom, params: tuple[str, ...]) -> str:
     args = " ".join(f"?{params[a]}" if isinstance(a, int) else a for a in atom.args)
     return f"({atom.predicate}{' ' + args if args else ''})"
 
 
-def _typed(names: list[str], types: list[str], typed: bool) -> str:
-    if not typed:
-        return " ".join(names)
-    return " ".join(f"{n} - {t}" for n, t in zip(names, types))
-
-
 def domain_text(task, name: str, requirements: list[str] | None = None) -> str:
     """PDDL for the domain of a grounded task (schemas, predicates, types, constants).
 
-    Used to write domains the pipeline edits (pruning) or learns; the result
-    parses back to the same schemas (tested).
+    Used to write domains the pipeline edits (pruning); the result parses back to the same schemas (tested).
     """
     typed = any(t != "object" for t in task.type_ancestors)
-    uses_neg = any(s.pre_neg for s in task.schemas.values())
-    uses_eq = any(s.equal or s.not_equal for s in task.schemas.values())
-    reqs = requirements or [":strips"] + ([":typing"] if typed else []) + (
-        [":negative-preconditions"] if uses_neg else []) + ([":equality"] if uses_eq else [])  # fmt: skip
-    lines = [f"(define (domain {name})", f"  (:requirements {' '.join(reqs)})"]
-    if typed:
-        decl = []
-        for t, chain in sorted(task.type_ancestors.items()):
-            if t == "object":
-                continue
-            parent = chain[1] if len(chain) > 1 else "object"
-            decl.append(f"{t} - {parent}")
-        lines.append(f"  (:types {' '.join(decl)})")
-    if task.constants:
-        consts = sorted(task.constants)
-        lines.append(f"  (:constants {_typed(consts, [task.objects[c] for c in consts], typed)})")
-    preds = []
-    for p in sorted(task.predicates):
-        types = task.predicate_types.get(p, ("object",) * task.predicates[p])
-        params = [f"?x{i}" for i in range(len(types))]
-        preds.append(f"({p}{' ' + _typed(params, list(types), typed) if params else ''})")
-    lines.append(f"  (:predicates {' '.join(preds)})")
+    types = {t: (chain[1] if len(chain) > 1 else "object") for t, chain in task.type_ancestors.items()
+             if t != "object"} if typed else {}  # fmt: skip
+    constants = {c: task.objects[c] for c in task.constants}
+    predicates = {}
+    for p in task.predicates:
+        ptypes = task.predicate_types.get(p, ("object",) * task.predicates[p])
+        predicates[p] = [(f"x{i}", t) for i, t in enumerate(ptypes)]
+    actions = []
     for s in task.schemas.values():
-        pre = [_lifted(a, s.params) for a in s.pre_pos] + [f"(not {_lifted(a, s.params)})" for a in s.pre_neg]
         ref = lambda r: f"?{s.params[r]}" if isinstance(r, int) else r  # noqa: E731
+        pre = [_lifted(a, s.params) for a in s.pre_pos] + [f"(not {_lifted(a, s.params)})" for a in s.pre_neg]
         pre += [f"(= {ref(a)} {ref(b)})" for a, b in s.equal]
         pre += [f"(not (= {ref(a)} {ref(b)}))" for a, b in s.not_equal]
         eff = [_lifted(a, s.params) for a in s.add] + [f"(not {_lifted(a, s.params)})" for a in s.delete]
-        lines.append(f"  (:action {s.name}")
-        lines.append(f"    :parameters ({_typed(['?' + p for p in s.params], list(s.param_types), typed)})")
-        lines.append(f"    :precondition (and {' '.join(pre)})")
-        lines.append(f"    :effect (and {' '.join(eff)}))")
-    lines.append(")")
-    return "\n".join(lines) + "\n"
+        actions.append(ActionText(s.name, list(zip(s.params, s.param_types)), pre, eff))
+    return write_domain(name, types, constants, predicates, actions, requirements)

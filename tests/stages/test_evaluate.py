@@ -122,10 +122,8 @@ def test_the_prompt_is_the_papers_evaluation_prompt(sampled, tmp_path):
     results = _results(out)
     assert results and all(r["reason"].startswith("empty plan") for r in results)
     p = next(p for p in problems if p["id"] == results[0]["problem_id"])
-    task = load_task(
-        out / "t" / "sample_problems" / p["domain_file"],
-        out / "t" / "sample_problems" / p["problem_file"],
-    )
+    files = out / "t" / "sample_problems" / "pddl"
+    task = load_task(files / p["domain_file"], files / p["problem_file"])
     assert not task.strips.is_goal(task.strips.init)
 
 
@@ -138,8 +136,9 @@ def test_a_failed_request_is_scored_but_asked_again_on_the_next_run(sampled):
             "llm.max_retries=0", "llm.concurrency=1"]  # fmt: skip
     with ScriptedServer(script=[("status", 500)], default=("ok", "no plan here")) as srv:
         m = run_stage(out, *args, f"llm.base_url={srv.url}", "force=true")
-        assert len(srv.requests) == n and m["counts"]["generation_errors"] == 1
+        assert len(srv.requests) == n and m["counts"]["transient"] == 1
         failed = [r for r in _results(out) if r["finish_reason"] == "error"]
         assert len(failed) == 1 and failed[0]["reason"].startswith("generation failed")
         m = run_stage(out, *args, f"llm.base_url={srv.url}")
-        assert len(srv.requests) == n + 1 and m["counts"]["generation_errors"] == 0  # only the failed one again
+        assert len(srv.requests) == n + 1 and m["counts"]["transient"] == 0  # only the failed one again
+        assert m["counts"]["reused"] == n - 1 and m["counts"]["computed"] == 1

@@ -44,18 +44,26 @@ def test_llm_loop_repairs_then_prunes(tmp_path):
     fam = m["summary"]["families"]["blocksworld"]
     assert fam["status"] == "ok" and fam["rounds"] == 3
     attempts = _attempts(tmp_path)
-    assert [a["kind"] for a in attempts] == ["generate", "repair", "repair"]
+    assert [a["attempt"] for a in attempts] == ["generate", "repair", "repair"]
     assert attempts[0]["error"].startswith("extract: no PDDL domain")
     assert attempts[1]["error"].startswith("problem: no plan found")
     assert "An error occurred during solving planning problem" in attempts[2]["messages"][-1]["content"]
     assert attempts[2]["error"] is None
     # pruning removed the clutter and nothing that matters
     assert any("polish" in r for r in fam["pruned"]) and any("sparkly" in r for r in fam["pruned"])
-    final = domain_task((tmp_path / "g" / "gen_domains" / "blocksworld" / "domain.pddl").read_text())
+    final = domain_task((tmp_path / "g" / "gen_domains" / "pddl" / "blocksworld" / "domain.pddl").read_text())
     assert set(final.schemas) == {"pick-up", "put-down", "stack", "unstack"}
     assert "sparkly" not in final.predicates
     assert fam["quality"]["soundness"] == 1.0 and fam["quality"]["completeness"] == 1.0
     assert m["summary"]["llm_usage"]["requests"] == 3
+    # A rerun reuses the family's result and writes the same attempts (once lost: the stage popped
+    # them out of the stored record, so the second run wrote an empty attempts.jsonl).
+    replay.unlink()
+    again = run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[blocksworld]", "gen_domains.source=llm",
+                      f"llm.replay_file={replay}", "gen_domains.validation.sampled_problems=0",
+                      "gen_domains.quality.problems=10")  # fmt: skip
+    assert again["counts"]["reused"] == 1 and again["counts"]["computed"] == 0
+    assert _attempts(tmp_path) == attempts
 
 
 def test_a_family_that_never_validates_fails_plainly(tmp_path):
@@ -84,17 +92,17 @@ def test_tiny_random_model_runs_to_the_end(tmp_path):
 def test_reference_source_copies_the_domain(tmp_path):
     m = run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[bw_hard]")
     assert m["summary"]["families"]["bw_hard"]["status"] == "ok"
-    out = tmp_path / "g" / "gen_domains" / "bw_hard" / "domain.pddl"
+    out = tmp_path / "g" / "gen_domains" / "pddl" / "bw_hard" / "domain.pddl"
     assert out.read_text() == (BLOCKSWORLD.parent / "bw_hard" / "domain.pddl").read_text()
 
 
 def test_later_stages_use_the_generated_domain(tmp_path):
     run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[bw_classic]")
     m = run_stage(tmp_path, "stage=sample_problems", "run=g", "families=[bw_classic]", "sample.n=4")
-    assert m["summary"]["families"]["bw_classic"]["domain"].endswith("gen_domains/bw_classic/domain.pddl")
+    assert m["summary"]["families"]["bw_classic"]["domain"].endswith("gen_domains/pddl/bw_classic/domain.pddl")
     stage = tmp_path / "g" / "sample_problems"
     rec = json.loads((stage / "problems.jsonl").read_text().splitlines()[0])
-    load_task(stage / rec["domain_file"], stage / rec["problem_file"])
+    load_task(stage / "pddl" / rec["domain_file"], stage / "pddl" / rec["problem_file"])
 
 
 def test_learn_is_sound_and_complete_on_100_problems(tmp_path):

@@ -48,7 +48,7 @@ def test_every_sft_record_is_verified_and_its_plan_checks_out(template_run):
     problems = {p["id"]: p for p in _jsonl(run / "sample_problems" / "problems.jsonl")}
     plans = {(s["problem_id"], tuple(s["plan"])) for s in _jsonl(run / "solve" / "solutions.jsonl")}
     sft = _jsonl(run / "make_cot" / "sft.jsonl")
-    assert sft and manifest["counts"]["records"] == len(sft)
+    assert sft and manifest["counts"]["kept"] == len(sft)
     for r in sft:
         p = problems[r["problem_id"]]
         assert r["verified"] is True and r["style"] == "template"
@@ -58,10 +58,7 @@ def test_every_sft_record_is_verified_and_its_plan_checks_out(template_run):
         assert final == r["plan"] and (r["problem_id"], tuple(final)) in plans
     for r in random.Random(0).sample(sft, 5):  # an independent check with unified-planning's validator
         p = problems[r["problem_id"]]
-        task = load_task(
-            run / "sample_problems" / p["domain_file"],
-            run / "sample_problems" / p["problem_file"],
-        )
+        task = load_task(run / "sample_problems" / "pddl" / p["domain_file"], run / "sample_problems" / "pddl" / p["problem_file"])
         steps = [(a.strip("()").split()[0], tuple(a.strip("()").split()[1:])) for a in r["plan"]]
         assert up_validate(task.problem, steps).success
     # eval prompts are the paper's exactly; train prompts may be paraphrased
@@ -88,13 +85,10 @@ def test_preference_pairs_have_a_verified_chosen_and_a_worse_rejected(template_r
     assert len({p["rejected_kind"] for p in pairs}) >= 2
     for pair in pairs:
         p = problems[pair["problem_id"]]
-        task = load_task(
-            run / "sample_problems" / p["domain_file"],
-            run / "sample_problems" / p["problem_file"],
-        )
+        task = load_task(run / "sample_problems" / "pddl" / p["domain_file"], run / "sample_problems" / "pddl" / p["problem_file"])
         chosen = validate_plan_text(task.strips, extract_final(pair["chosen"][0]["content"]))
         rejected = validate_plan_text(task.strips, extract_final(pair["rejected"][0]["content"]))
-        assert chosen.success and chosen.plan_length == p["optimal_length"]
+        assert chosen.success and chosen.plan_length == p["reference_length"]
         assert not rejected.success or rejected.plan_length > chosen.plan_length
         assert [m["role"] for m in pair["prompt"]] == ["system", "user"]
 
@@ -170,15 +164,12 @@ def _llm_answers(run: Path) -> tuple[list[dict], dict]:
     lines, expect = [], {}
     seen = set()
     for i, s in enumerate(x for x in _jsonl(run / "solve" / "solutions.jsonl")
-                          if x["family"] == "bw_classic" and x["kind"] == "optimal"):  # fmt: skip
+                          if x["family"] == "bw_classic" and x["plan_kind"] == "optimal"):  # fmt: skip
         if (s["problem_id"], tuple(s["plan"])) in seen:
             continue
         seen.add((s["problem_id"], tuple(s["plan"])))
         p = problems[s["problem_id"]]
-        task = load_task(
-            run / "sample_problems" / p["domain_file"],
-            run / "sample_problems" / p["problem_file"],
-        )
+        task = load_task(run / "sample_problems" / "pddl" / p["domain_file"], run / "sample_problems" / "pddl" / p["problem_file"])
         match = "Correct plan of actions: " + "\n".join(s["plan"]) + "\n\nSolution"
         if i % 3 == 0:
             text = f"<REASON>{template_cot(task.strips, s['plan'], random.Random(i)).reasoning}</REASON>"
@@ -203,8 +194,8 @@ def test_llm_style_keeps_faithful_cots_and_rejects_wrong_ones(solved, tmp_path):
                  f"llm.replay_file={replay}", "cot.paraphrase=none"]  # fmt: skip
     manifest = run_stage(out, *overrides)
     sft = _jsonl(out / "t" / "make_cot" / "sft.jsonl")
-    rejected = {r["problem_id"]: r["reason"] for r in _jsonl(out / "t" / "make_cot" / "rejected.jsonl")
-                if "plan" in r}  # fmt: skip
+    rejected = {r["problem_id"]: r["detail"] for r in _jsonl(out / "t" / "make_cot" / "rejected.jsonl")
+                if "plan" in r["info"]}  # fmt: skip
     assert {r["problem_id"] for r in sft} == {pid for pid, why in expect.items() if why is None}
     for pid, why in expect.items():
         if why is not None:
@@ -241,12 +232,14 @@ def test_llm_paraphrase_rewords_train_prompts_only(solved, tmp_path):
 def test_an_empty_eval_split_saves_and_loads_back(tmp_path):
     from datasets import load_from_disk
 
-    from pipeline.stages.make_cot import _save_datasets
+    from pipeline.cot.datasets import save_datasets
+    from pipeline.records import CotRecord
 
     msg = [{"role": "system", "content": "s"}, {"role": "user", "content": "u"}]
-    sft = [{"messages": [*msg, {"role": "assistant", "content": "a"}], "problem_id": "p", "family": "f",
-            "length_bin": "0-10", "style": "template", "plan_kind": "optimal", "split": "train"}]  # fmt: skip
-    _save_datasets(tmp_path, sft, [])
+    sft = [CotRecord(problem_id="p", family="f", split="train", length_bin="0-10", style="template",
+                     plan_kind="optimal", reference_length=1, plan=["(a)"], length=1, verified=True,
+                     messages=[*msg, {"role": "assistant", "content": "a"}])]  # fmt: skip
+    save_datasets(tmp_path / "sft", tmp_path / "preference", sft, [])
     loaded = load_from_disk(str(tmp_path / "sft"))
     assert len(loaded["train"]) == 1 and len(loaded["eval"]) == 0
     assert "messages" in loaded["eval"].column_names
@@ -257,11 +250,12 @@ def test_a_solution_whose_plan_does_not_validate_is_rejected_not_a_crash(solved,
     out = _copy_run(solved, tmp_path)
     path = out / "t" / "solve" / "solutions.jsonl"
     sols = _jsonl(path)
-    bad = next(s for s in sols if s["family"] == "bw_classic" and s["kind"] == "optimal" and s["length"] > 1)
+    bad = next(s for s in sols if s["family"] == "bw_classic" and s["plan_kind"] == "optimal" and s["length"] > 1)
     bad["plan"] = bad["plan"][1:]  # drops the first step: the rest cannot start
     path.write_text("".join(json.dumps(s) + "\n" for s in sols))
     run_stage(out, "stage=make_cot", "run=t", FAMILIES, "cot.plans=[optimal]")
     rejected = _jsonl(out / "t" / "make_cot" / "rejected.jsonl")
-    mine = [r for r in rejected if r.get("plan") == bad["plan"]]
-    assert len(mine) == 1 and mine[0]["reason"].startswith("solve's plan does not succeed")
+    mine = [r for r in rejected if r["info"].get("plan") == bad["plan"]]
+    assert len(mine) == 1 and mine[0]["reason"] == "plan_invalid"
+    assert mine[0]["detail"].startswith("solve's plan does not succeed")
     assert all(r["plan"] != bad["plan"] for r in _jsonl(out / "t" / "make_cot" / "sft.jsonl"))

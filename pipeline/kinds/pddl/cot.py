@@ -60,8 +60,11 @@ def cot_answer(problem: Problem, files: Path, solution: Solution, style: str, se
     plan = solution.plan
     if style == "template":
         t = settings["template"]
-        cot = template_cot(task, plan, rng, optimal=solution.plan_kind == "optimal",
-                           alternatives=int(t["alternatives"]), backtrack=float(t["backtrack"]))  # fmt: skip
+        try:
+            cot = template_cot(task, plan, rng, optimal=solution.plan_kind == "optimal",
+                               alternatives=int(t["alternatives"]), backtrack=float(t["backtrack"]))  # fmt: skip
+        except ValueError as exc:  # a solutions file edited by hand: the template replays the plan and says so
+            return None, _reject(problem, Reason.PLAN_INVALID, f"solve's plan does not succeed: {exc}", solution)
         problems = check_claims(task, plan, cot.claims) + check_reasoning(task, plan, cot.text)
         if problems:
             return None, _reject(problem, Reason.CLAIMS_CONTRADICT, problems[0], solution)
