@@ -62,8 +62,8 @@ def test_llm_loop_repairs_then_prunes(tmp_path):
     again = run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[blocksworld]", "gen_domains.source=llm",
                       f"llm.replay_file={replay}", "gen_domains.validation.sampled_problems=0",
                       "gen_domains.quality.problems=10")  # fmt: skip
-    assert again["counts"]["reused"] == 1 and again["counts"]["computed"] == 0
     assert _attempts(tmp_path) == attempts
+    assert again["counts"]["reused"] == 1 and again["counts"]["computed"] == 0
 
 
 def test_a_family_that_never_validates_fails_plainly(tmp_path):
