@@ -23,24 +23,12 @@ pipeline's validator, which also produces the state trace.
 
 from __future__ import annotations
 
-import enum
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Self
 
 from pipeline.pddl import PlanningTask, load_task
-
-
-class SolveStatus(str, enum.Enum):
-    SOLVED = "solved"
-    UNSOLVABLE = "unsolvable"  # proved: no plan exists
-    NOT_FOUND = "not_found"  # an incomplete search gave up; a plan may exist
-    TIMEOUT = "timeout"
-    MEMOUT = "memout"
-    ERROR = "error"
-
-    @property
-    def found(self) -> bool:
-        return self is SolveStatus.SOLVED
+from pipeline.planners.types import SolveResult, SolveStatus
 
 
 @dataclass(frozen=True)
@@ -67,31 +55,6 @@ MODES: dict[str, Mode] = {
 }
 
 
-@dataclass
-class SolveResult:
-    status: SolveStatus
-    mode: str
-    planner: str
-    plan: list[str] = field(default_factory=list)
-    states: list[list[str]] = field(default_factory=list)  # initial state, then one per step
-    optimal: bool = False  # the plan is proved optimal
-    seconds: float = 0.0
-    stats: dict = field(default_factory=dict)
-    message: str = ""
-
-    @property
-    def length(self) -> int | None:
-        return len(self.plan) if self.status.found else None
-
-    def to_dict(self, with_states: bool = True) -> dict:
-        d = asdict(self)
-        d["status"] = self.status.value
-        d["length"] = self.length
-        if not with_states:
-            d.pop("states")
-        return d
-
-
 class Session:
     """Several planner calls on one task, sharing Fast Downward's translation.
 
@@ -103,7 +66,7 @@ class Session:
         self.memory_mb = memory_mb
         self._fd = None
 
-    def __enter__(self) -> "Session":
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -32,7 +32,7 @@ import time
 from collections import deque
 
 from pipeline.pddl import PlanningTask
-from pipeline.planners import SolveResult, SolveStatus
+from pipeline.planners.types import SolveResult, SolveStatus
 
 TABLE = -1
 
@@ -207,7 +207,7 @@ def moves_to_actions(moves, blocks, init_below, turns) -> list[str]:
         actions.append(f"(pick-up {blocks[x]})" if src == TABLE else f"(unstack {blocks[x]} {blocks[src]})")
         if x in turns and x not in turned:
             path = turns[x]
-            actions += [f"(rotate {blocks[x]} {a} {b})" for a, b in zip(path, path[1:])]
+            actions += [f"(rotate {blocks[x]} {a} {b})" for a, b in itertools.pairwise(path)]
             turned.add(x)
         actions.append(f"(put-down {blocks[x]})" if dest == TABLE else f"(stack {blocks[x]} {blocks[dest]})")
         below[x] = dest

@@ -8,11 +8,12 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Self
 
 from pipeline.errors import PlannerError
 from pipeline.pddl import PlanningTask, parse_plan
-from pipeline.planners import SolveResult, SolveStatus
 from pipeline.planners.procgroup import run_in_group
+from pipeline.planners.types import SolveResult, SolveStatus
 
 # Search configurations, as Fast Downward's own aliases keep them: data, not code.
 FF_EHC = ["--evaluator", "h=ff()", "--search", "ehc(h, preferred=[h])"]
@@ -116,7 +117,7 @@ class FastDownwardSession:
         self.translate_log = ""
         self.translate_seconds = 0.0
 
-    def __enter__(self) -> "FastDownwardSession":
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(self, *exc) -> None:

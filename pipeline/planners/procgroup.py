@@ -8,6 +8,7 @@ timeout, the whole group is killed.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import resource
 import signal
@@ -53,8 +54,9 @@ def run_in_group(
     stdin_path: str | None = None,
 ) -> ProcResult:
     start = time.monotonic()
-    stdin = open(stdin_path, "rb") if stdin_path else subprocess.DEVNULL
-    try:
+    with open(stdin_path, "rb") if stdin_path else contextlib.nullcontext(subprocess.DEVNULL) as stdin:
+        # The group and the memory limit must be set between fork and exec, which only preexec_fn does;
+        # it calls setsid and setrlimit alone, taking no lock another thread of the parent could hold.
         proc = subprocess.Popen(
             cmd,
             stdin=stdin,
@@ -63,11 +65,8 @@ def run_in_group(
             text=True,
             cwd=cwd,
             env=env,
-            preexec_fn=_limit_memory(memory_mb),
+            preexec_fn=_limit_memory(memory_mb),  # noqa: PLW1509
         )
-    finally:
-        if stdin_path:
-            stdin.close()
     pgid = proc.pid  # setsid() made the child the leader of a new group with its own pid
     timed_out = False
     try:

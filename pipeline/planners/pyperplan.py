@@ -9,8 +9,8 @@ import time
 from pathlib import Path
 
 from pipeline.pddl import PlanningTask
-from pipeline.planners import SolveResult, SolveStatus
 from pipeline.planners.procgroup import run_in_group
+from pipeline.planners.types import SolveResult, SolveStatus
 
 CONFIGS = {
     "pyperplan": ("ehs", "hff"),

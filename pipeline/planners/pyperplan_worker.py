@@ -21,7 +21,7 @@ def main(argv: list[str]) -> int:
     try:
         parsed = planner._parse(domain, problem)
         task = planner._ground(parsed)
-    except Exception as exc:  # pyperplan's parser raises plain exceptions for unsupported PDDL
+    except Exception as exc:  # noqa: BLE001 - pyperplan's parser raises plain exceptions for unsupported PDDL
         print(json.dumps({"status": "error", "message": f"pyperplan cannot read the task: {exc}"}))
         return 0
     start = time.process_time()

@@ -5,8 +5,8 @@ from __future__ import annotations
 import random
 
 import pytest
-
 from support.paths import REPO
+
 from pipeline.generators.blocksworld import generate_align, make_draft, sample_task
 from pipeline.pddl import parse_task, validate_actions
 from pipeline.planners import SolveStatus, solve

@@ -6,12 +6,11 @@ import time
 
 import psutil
 import pytest
-
 from support.paths import BLOCKSWORLD, fixture_pair
+
 from pipeline.generators.blocksworld import random_problem
 from pipeline.pddl import load_task, parse_task, validate_actions
-from pipeline.planners import MODES, SolveStatus, solve
-from pipeline.planners import fast_downward
+from pipeline.planners import MODES, SolveStatus, fast_downward, solve
 from pipeline.planners.procgroup import run_in_group
 
 BW_DOMAIN = (BLOCKSWORLD / "domain.pddl").read_text()
@@ -126,3 +125,17 @@ def test_lama_returns_its_best_plan_at_the_time_limit():
     task = parse_task(BW_DOMAIN, random_problem(12, 0))
     r = solve(task, mode="lama", timeout=3)
     assert r.status is SolveStatus.SOLVED and validate_actions(task.strips, r.plan).success
+
+
+def test_every_failed_status_has_a_rejection_reason():
+    from pipeline.records import Reason
+
+    assert {s: s.reason for s in SolveStatus if not s.found} == {
+        SolveStatus.UNSOLVABLE: Reason.UNSOLVABLE,
+        SolveStatus.NOT_FOUND: Reason.NOT_FOUND,
+        SolveStatus.TIMEOUT: Reason.TIMEOUT,
+        SolveStatus.MEMOUT: Reason.TIMEOUT,  # out of budget, as a timeout; the detail says memory
+        SolveStatus.ERROR: Reason.PLANNER_ERROR,
+    }
+    with pytest.raises(ValueError):
+        _ = SolveStatus.SOLVED.reason
