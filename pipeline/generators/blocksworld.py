@@ -21,9 +21,10 @@ blocks to face a given way, and ``rotate`` turns a held block by a quarter.
 
 from __future__ import annotations
 
+import itertools
 import math
 import random
-from functools import lru_cache
+from functools import cache
 
 from pipeline.generators import Draft
 from pipeline.pddl.write import problem_text as write_problem
@@ -32,7 +33,7 @@ Towers = list[list[str]]  # each tower bottom to top
 ORIENTATIONS = ("north", "east", "south", "west")  # clockwise; a quarter turn moves one step either way
 
 
-@lru_cache(maxsize=None)
+@cache
 def lah_weights(n: int) -> tuple[int, ...]:
     """L(n, k) for k = 1..n: the number of states of n blocks with k towers."""
     return tuple(math.comb(n - 1, k - 1) * math.factorial(n) // math.factorial(k) for k in range(1, n + 1))
@@ -60,7 +61,7 @@ def uniform_towers(blocks: list[str], rng: random.Random) -> Towers:
     rng.shuffle(order)
     cuts = sorted(rng.sample(range(1, n), k - 1))
     bounds = [0, *cuts, n]
-    return [order[a:b] for a, b in zip(bounds, bounds[1:])]
+    return [order[a:b] for a, b in itertools.pairwise(bounds)]
 
 
 def random_towers(blocks: list[str], rng: random.Random) -> Towers:
@@ -88,7 +89,7 @@ def state_atoms(towers: Towers, orientation: dict[str, str] | None = None) -> li
     atoms = ["(arm-empty)"]
     for tower in towers:
         atoms.append(f"(on-table {tower[0]})")
-        atoms += [f"(on {up} {down})" for down, up in zip(tower, tower[1:])]
+        atoms += [f"(on {up} {down})" for down, up in itertools.pairwise(tower)]
         atoms.append(f"(clear {tower[-1]})")
     if orientation:
         atoms += [f"(facing {b} {o})" for b, o in sorted(orientation.items())]
@@ -105,7 +106,7 @@ def goal_atoms(towers: Towers, orientation: dict[str, str] | None = None) -> lis
     atoms = []
     for tower in towers:
         atoms.append(f"(on-table {tower[0]})")
-        atoms += [f"(on {up} {down})" for down, up in zip(tower, tower[1:])]
+        atoms += [f"(on {up} {down})" for down, up in itertools.pairwise(tower)]
     if orientation:
         atoms += [f"(facing {b} {o})" for b, o in sorted(orientation.items())]
     return atoms

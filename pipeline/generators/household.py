@@ -40,9 +40,10 @@ depends only on ``rng``: nothing iterates over a set or a hash.
 from __future__ import annotations
 
 import hashlib
+import itertools
 import random
 import re
-from typing import Iterable, Sequence
+from collections.abc import Iterable, Sequence
 
 from pipeline.generators import Draft, pddl_name
 
@@ -126,7 +127,7 @@ def pile_atoms(piles: Sequence[Pile]) -> list[Atom]:
     atoms: list[Atom] = []
     for furn, stack in piles:
         atoms.append(("on-furniture", (stack[0], furn)))
-        atoms += [("on", (up, down)) for down, up in zip(stack, stack[1:])]
+        atoms += [("on", (up, down)) for down, up in itertools.pairwise(stack)]
     return atoms
 
 
@@ -241,7 +242,7 @@ def prepare_experiment(rng: random.Random, size: int, task_type: str, family) ->
     goal: list[Atom] = []
     for tower in layout:
         goal.append(("on-furniture", (tower[0], platform)))
-        goal += [("on", (up, down)) for down, up in zip(tower, tower[1:])]
+        goal += [("on", (up, down)) for down, up in itertools.pairwise(tower)]
     objects = {"equipment": equipment, "furniture": furniture}
     meta = {"platform": platform, "required": k, "extra": n_extra, "furniture": len(furniture),
             "towers": len(layout), "tangled": tangled, "expected_length": None if tangled else 2 * k}  # fmt: skip
@@ -401,7 +402,7 @@ def machine_parts_assembly(rng: random.Random, size: int, task_type: str, family
     init = [("hand-empty", ())] + pile_atoms(piles) + [("clear", (x,)) for x in tops(piles)]
     for chain, station in zip(chains, stations):
         init.append(("base-part", (chain[0], station)))
-        init += [("next-part", (a, b)) for a, b in zip(chain, chain[1:])]
+        init += [("next-part", (a, b)) for a, b in itertools.pairwise(chain)]
     goal: list[Atom] = [("assembled", (p,)) for p in parts]
     objects = {"part": parts, "item": stock, "furniture": furniture}
     meta = {"parts": k, "products": n_prod, "stock": n_stock, "in_the_way": len(blocked), "tangled": tangled,

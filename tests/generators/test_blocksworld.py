@@ -4,6 +4,7 @@ import random
 from collections import Counter
 
 from support.paths import REPO
+
 from pipeline.generators.blocksworld import (
     canonical,
     generate,

@@ -9,8 +9,8 @@ import re
 import pytest
 
 from pipeline.families import Family, load_family
-from pipeline.generators import pddl_name
 from pipeline.generators import household as hh
+from pipeline.generators import pddl_name
 from pipeline.pddl import parse_task
 from pipeline.planners import solve
 
