@@ -9,19 +9,20 @@ evaluation uniformly.
 
 from __future__ import annotations
 
+import itertools
 import math
 from fractions import Fraction
 
 
 def bin_labels(edges: list[float]) -> list[str]:
     labels = []
-    for lo, hi in zip(edges, edges[1:]):
+    for lo, hi in itertools.pairwise(edges):
         labels.append(f"{int(lo)}+" if math.isinf(hi) else f"{int(lo)}-{int(hi)}")
     return labels
 
 
 def bin_of(length: int, edges: list[float]) -> int | None:
-    for i, (lo, hi) in enumerate(zip(edges, edges[1:])):
+    for i, (lo, hi) in enumerate(itertools.pairwise(edges)):
         if lo <= length < hi:
             return i
     return None
