@@ -6,17 +6,32 @@ import shutil
 from pathlib import Path
 
 import pytest
-
 from support.paths import REPO, depot_folder
-from pipeline.errors import ConfigError
-from pipeline.pddl import load_task, validate_actions
 from support.pipeline_run import run_stage
 from support.up_oracle import up_validate
 
+from pipeline.errors import ConfigError
+from pipeline.pddl import load_task, validate_actions
+from pipeline.records import Problem, Reason, Rejection
 
-def problems(tmp_path: Path, run: str = "t") -> list[dict]:
-    path = tmp_path / run / "sample_problems" / "problems.jsonl"
-    return [json.loads(line) for line in path.read_text().splitlines()]
+
+def stage_dir(out: Path, run: str = "t") -> Path:
+    return out / run / "sample_problems"
+
+
+def problems(out: Path, run: str = "t") -> list[Problem]:
+    path = stage_dir(out, run) / "problems.jsonl"
+    return [Problem.from_json(json.loads(line)) for line in path.read_text().splitlines()]
+
+
+def rejected(out: Path, run: str = "t") -> list[Rejection]:
+    path = stage_dir(out, run) / "rejected.jsonl"
+    return [Rejection.from_json(json.loads(line)) for line in path.read_text().splitlines()]
+
+
+def task_of(out: Path, p: Problem):
+    files = stage_dir(out) / "pddl"
+    return load_task(files / p.domain_file, files / p.problem_file)
 
 
 @pytest.fixture(scope="module")
@@ -34,72 +49,87 @@ def test_every_bin_is_filled_to_its_quota(bw_hard):
                              "eval": {"0-10": 2, "10-20": 2, "20-30": 1, "30+": 1}}  # fmt: skip
     assert fam["filled"] == fam["quotas"]
     recs = problems(out)
-    assert len(recs) == 60
+    assert len(recs) == 60 == manifest["counts"]["kept"]
     for r in recs:
-        assert r["optimal"] is True
-        lo, hi = {"0-10": (0, 10), "10-20": (10, 20), "20-30": (20, 30), "30+": (30, 10**9)}[r["length_bin"]]
-        assert lo <= r["optimal_length"] < hi
-        assert len(r["reference_plan"]) == r["optimal_length"] <= 60
+        assert r.optimal is True and r.optimal_length == r.reference_length
+        lo, hi = {"0-10": (0, 10), "10-20": (10, 20), "20-30": (20, 30), "30+": (30, 10**9)}[r.length_bin]
+        assert lo <= r.reference_length < hi
+        assert len(r.reference_plan) == r.reference_length <= 60
+        assert r.task_kind == "pddl" and r.family_split == "seen" and r.labeler == "blocksworld-optimal"
 
 
-def test_records_have_the_interface_fields_and_files(bw_hard):
+def test_files_are_in_the_pddl_folder(bw_hard):
     out, _ = bw_hard
-    stage = out / "t" / "sample_problems"
+    files = stage_dir(out) / "pddl"
     for r in problems(out):
-        for key in ("id", "family", "problem_file", "optimal_length", "optimal", "length_bin", "split",
-                    "domain_file", "objects", "init", "goal"):  # fmt: skip
-            assert key in r
-        assert (stage / r["problem_file"]).exists() and (stage / r["domain_file"]).exists()
+        assert r.domain_file == "domains/bw_hard/domain.pddl"
+        assert (files / r.problem_file).exists() and r.problem_file.startswith("problems/bw_hard/")
+    assert (files / "domains" / "bw_hard" / "domain.pddl").read_text() == (REPO / "domains/bw_hard/domain.pddl").read_text()
 
 
 def test_reference_plans_check_out_with_unified_planning(bw_hard):
     out, _ = bw_hard
-    stage = out / "t" / "sample_problems"
     for r in random.Random(0).sample(problems(out), 12):
-        task = load_task(stage / r["domain_file"], stage / r["problem_file"])
-        pairs = [(a.strip("()").split()[0], tuple(a.strip("()").split()[1:])) for a in r["reference_plan"]]
-        assert up_validate(task.problem, pairs).success
+        pairs = [(a.strip("()").split()[0], tuple(a.strip("()").split()[1:])) for a in r.reference_plan]
+        assert up_validate(task_of(out, r).problem, pairs).success
 
 
 def test_no_duplicates_and_no_problem_in_both_splits(bw_hard):
     out, _ = bw_hard
     recs = problems(out)
-    assert len({r["id"] for r in recs}) == len(recs)
+    assert len({r.id for r in recs}) == len(recs)
     texts = {}
     for r in recs:
-        text = (out / "t" / "sample_problems" / r["problem_file"]).read_text()
+        text = (stage_dir(out) / "pddl" / r.problem_file).read_text()
         body = text[text.index("(:objects"):]
         assert body not in texts, "exact duplicate"
-        texts[body] = r["split"]
-    assert {r["split"] for r in recs} == {"train", "eval"}
+        texts[body] = r.split
+    assert {r.split for r in recs} == {"train", "eval"}
 
 
 def test_rejected_draws_say_why(bw_hard):
     out, manifest = bw_hard
-    rejected = [json.loads(x) for x in (out / "t" / "sample_problems" / "rejected.jsonl").read_text().splitlines()]
-    assert rejected and all(r["reason"] for r in rejected)
-    assert manifest["counts"]["rejected"] == len(rejected)
+    rows = rejected(out)
+    assert rows and all(r.detail and r.key and r.family == "bw_hard" for r in rows)
+    assert {r.reason for r in rows} <= {Reason.DUPLICATE, Reason.BIN_FULL, Reason.TOO_LONG, Reason.OUTSIDE_BINS}
+    assert manifest["counts"]["rejected"] == len(rows)
+    by_reason = {str(k): v for k, v in manifest["counts"]["rejected_by_reason"].items()}
+    assert by_reason == manifest["summary"]["families"]["bw_hard"]["dropped"]
+    assert all(r.info["size"] >= 3 and isinstance(r.info["draw"], int) for r in rows)
 
 
 def test_rerun_reuses_draws_and_gives_the_same_problems(bw_hard, tmp_path):
     out, first = bw_hard
-    before = (out / "t" / "sample_problems" / "problems.jsonl").read_text()
+    before = (stage_dir(out) / "problems.jsonl").read_text()
+    draws = len((stage_dir(out) / "cache.jsonl").read_text().splitlines())
+    assert draws == first["counts"]["computed"] == first["summary"]["families"]["bw_hard"]["draws"]
     again = run_stage(out, "stage=sample_problems", "run=t", "families=[bw_hard]", "sample.n=60")
-    assert again["counts"]["draws_computed"] == 0 and again["counts"]["draws_reused"] > 0
-    assert (out / "t" / "sample_problems" / "problems.jsonl").read_text() == before
+    assert again["counts"]["computed"] == 0 and again["counts"]["reused"] == draws
+    assert (stage_dir(out) / "problems.jsonl").read_text() == before
+    assert again["counts"]["rejected_by_reason"] == first["counts"]["rejected_by_reason"]
     # Two workers draw the same problems as one.
     run_stage(tmp_path, "stage=sample_problems", "run=t", "families=[bw_hard]", "sample.n=60", "workers=2")
-    assert (tmp_path / "t" / "sample_problems" / "problems.jsonl").read_text() == before
+    assert (stage_dir(tmp_path) / "problems.jsonl").read_text() == before
+
+
+def test_a_generated_domain_replaces_the_reference(tmp_path):
+    """With gen_domains finished, the problems are written for its domain (here a copy of the reference one)."""
+    run_stage(tmp_path, "stage=gen_domains", "run=t", "families=[bw_classic]", "gen_domains.source=reference")
+    m = run_stage(tmp_path, "stage=sample_problems", "run=t", "families=[bw_classic]", "sample.n=4")
+    assert m["summary"]["families"]["bw_classic"]["domain"].startswith(str(tmp_path / "t" / "gen_domains"))
+    assert "gen_domains" in m["upstream"]
 
 
 def test_unseen_family_is_eval_only_with_uniform_bins(tmp_path):
     folder = tmp_path / "unseen_bw"
     shutil.copytree(REPO / "domains" / "bw_classic", folder)
-    (folder / "family.yaml").write_text((folder / "family.yaml").read_text().replace("family_split: seen", "family_split: unseen"))
+    yaml = (folder / "family.yaml").read_text()
+    (folder / "family.yaml").write_text(yaml.replace("family_split: seen", "family_split: unseen"))
     m = run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder}]", "sample.n=10")
     fam = m["summary"]["families"]["unseen_bw"]
     assert fam["quotas"]["train"] == {"0-10": 0, "10-20": 0} and fam["quotas"]["eval"] == {"0-10": 5, "10-20": 5}
-    assert {r["split"] for r in problems(tmp_path)} == {"eval"}
+    assert fam["family_split"] == "unseen"
+    assert {(r.split, r.family_split) for r in problems(tmp_path)} == {("eval", "unseen")}
 
 
 def test_a_folder_someone_else_wrote_by_path(tmp_path):
@@ -110,11 +140,11 @@ def test_a_folder_someone_else_wrote_by_path(tmp_path):
     fam = m["summary"]["families"]["depot"]
     recs = problems(tmp_path)
     assert recs and fam["problems"] == len(recs)
-    stage = tmp_path / "t" / "sample_problems"
     for r in recs:
-        task = load_task(stage / r["domain_file"], stage / r["problem_file"])
-        assert validate_actions(task.strips, r["reference_plan"]).success
+        task = task_of(tmp_path, r)
+        assert validate_actions(task.strips, r.reference_plan).success
         assert not task.strips.is_goal(task.strips.init)
+        assert r.task_type == "walk" and 1 <= r.size <= 4
 
 
 def test_missing_example_problem_is_a_clear_error(tmp_path):
@@ -132,7 +162,14 @@ def test_example_that_does_not_parse_is_a_clear_error(tmp_path):
         run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder}]")
 
 
-def test_unsolvable_family_is_reported_and_others_go_on(tmp_path):
+def test_unknown_labeler_is_a_clear_error(tmp_path):
+    folder = depot_folder(tmp_path)
+    (folder / "family.yaml").write_text("labeler: optimall\n")
+    with pytest.raises(ConfigError, match="labeler 'optimall' is not a planner mode"):
+        run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder}]")
+
+
+def _stuck_family(tmp_path: Path) -> Path:
     folder = tmp_path / "stuck"
     (folder / "problems").mkdir(parents=True)
     (folder / "domain.pddl").write_text(
@@ -142,10 +179,26 @@ def test_unsolvable_family_is_reported_and_others_go_on(tmp_path):
         "(define (problem s) (:domain stuck) (:objects o) (:init (p o)) (:goal (q o)))")
     (folder / "description.md").write_text("Nothing reaches q.\n")
     (folder / "family.yaml").write_text("generator: support.stuck_family:generate\nsizes: {min: 1, max: 1}\n")
+    return folder
+
+
+def test_unsolvable_family_is_reported_and_others_go_on(tmp_path):
+    folder = _stuck_family(tmp_path)
     m = run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder},bw_classic]", "sample.n=6",
                   "sample.max_draws_per_problem=2")  # fmt: skip
     fams = m["summary"]["families"]
     assert fams["stuck"]["problems"] == 0 and fams["stuck"]["unfilled"]
-    assert "unsolvable" in fams["stuck"]["dropped"]
+    assert fams["stuck"]["dropped"] == {"unsolvable": 12} and fams["stuck"]["draws"] == 12
     assert fams["bw_classic"]["problems"] == 6
     assert m["summary"]["failed_families"] == ["stuck"]
+    stuck = [r for r in rejected(tmp_path) if r.family == "stuck"]
+    assert len(stuck) == 12 and all(r.reason is Reason.UNSOLVABLE and "unsolvable" in r.detail for r in stuck)
+
+
+def test_every_family_failing_fails_the_stage(tmp_path):
+    from pipeline.errors import StageFailed
+
+    folder = _stuck_family(tmp_path)
+    with pytest.raises(StageFailed, match="no family produced a problem.*unsolvable"):
+        run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder}]", "sample.n=2",
+                  "sample.max_draws_per_problem=2")  # fmt: skip

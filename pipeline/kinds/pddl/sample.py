@@ -1,0 +1,184 @@
+"""The PDDL kind's sampler: draws, labels and selects one family's problems.
+
+Draws (the family's generator, or random walks from its example problem,
+labelled by the family's ``labeler`` within ``sample.optimal_timeout``, else the
+best plan of ``sample.fallback_mode`` with ``optimal: false``) are pure: they go
+through ``ctx.map`` in batches of ``sample.batch``, so the runner caches them by
+content key and fans them out. Which draws are made depends on what earlier
+ones filled (size steering, :class:`~pipeline.sampling.quotas.FamilyPlan`), so
+the sampler maps one batch at a time and takes the results in draw order:
+the selection (bins, quotas, dedupe, split) is recomputed on every run and is
+the same every time. Draws not kept are rejected with their reason.
+
+Files go under the stage's ``pddl`` output: ``domains/<family>/domain.pddl`` (the
+domain the problems are written for) and ``problems/<family>/<id>.pddl``.
+"""
+
+from __future__ import annotations
+
+import logging
+import random
+import shutil
+from collections import Counter
+from pathlib import Path
+
+from pipeline.families import Family
+from pipeline.io import atomic_write_text, content_hash
+from pipeline.kinds import Sampled
+from pipeline.progress import NullBar, progress_bar
+from pipeline.records import Problem, Reason, Rejection
+from pipeline.records.draw import Draw
+from pipeline.sampling.draws import DraftSpec, DrawSpec, run_draw
+from pipeline.sampling.quotas import FamilyPlan
+from pipeline.work import Item
+
+log = logging.getLogger("pipeline.sample_problems")
+
+
+def sample_family(ctx, family: Family) -> Sampled:
+    sampler = FamilySampler(ctx, family)
+    sampler.run()
+    return Sampled(sampler.kept, sampler.summary())
+
+
+def domain_source(ctx, family: Family) -> Path:
+    """The domain the problems are written for: the run's generated one if gen_domains made it, else the reference."""
+    if ctx.finished("gen_domains"):
+        generated = ctx.path("gen_domains", "domain_files") / family.name / "domain.pddl"
+        if generated.exists():
+            return generated
+    return family.domain_file
+
+
+def draw_key(spec: DrawSpec, domain_hash: str) -> str:
+    """Content hash of everything that determines a draw (its spec and the domain's text)."""
+    return content_hash(("draw", spec.key_parts(), domain_hash))
+
+
+class FamilySampler:
+    """Draws, labels and selects the problems of one family."""
+
+    def __init__(self, ctx, family: Family):
+        self.ctx, self.family = ctx, family
+        self.s = s = ctx.cfg.sample
+        self.plan = FamilyPlan.for_family(family, s)
+        self.domain_src = domain_source(ctx, family)
+        self.files = ctx.output_path("pddl")
+        self.domain_file = f"domains/{family.name}/domain.pddl"  # relative to the pddl folder
+        self.domain_hash = content_hash(self.domain_src.read_text())
+        self.labeler = family.labeler or s.labeler
+        self.rng = random.Random(f"{s.seed}/{family.name}/steering")
+        self.task_types = list(family.task_types) or [""]
+        self.budget = s.n * int(s.max_draws_per_problem)
+        self.index = 0
+        self.seen: set[str] = set()
+        self.kept: list[Problem] = []
+        self.reasons: Counter = Counter()
+        self.stale = 0  # draws in a row that filled nothing
+
+    def run(self) -> None:
+        target = self.files / self.domain_file
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(self.domain_src, target)
+        give_up = int(self.s.give_up_after)
+        with progress_bar(self.s.n, f"sample {self.family.name}") as bar:
+            while not self.plan.done() and self.index < self.budget and self.stale < give_up:
+                self._batch(bar)
+        unfilled = self.plan.unfilled()
+        name = self.family.name
+        if unfilled:
+            why = f"no draw filled a bin for the last {self.stale} draws" if self.stale >= give_up \
+                else "the draw budget ran out"  # fmt: skip
+            log.warning("sample %s: bins not filled after %d draws (%s): %s", name, self.index, why, unfilled)
+        else:
+            log.info("sample %s: %d problems, every bin filled (%d draws)", name, len(self.kept), self.index)
+
+    def _spec(self) -> DrawSpec:
+        s, generic = self.s, self.s.generic
+        draft = DraftSpec(
+            family=str(self.family.path), domain_file=str(self.domain_src), seed=int(s.seed), index=self.index,
+            size=self.plan.choose_size(self.rng), task_type=self.rng.choice(self.task_types),
+            max_walk=int(generic.max_walk), pre_walk=int(generic.pre_walk),
+        )  # fmt: skip
+        self.index += 1
+        return DrawSpec(draft, self.labeler, float(s.optimal_timeout), s.fallback_mode, float(s.fallback_timeout),
+                        int(self.ctx.cfg.planner.memory_mb))  # fmt: skip
+
+    def _batch(self, bar) -> None:
+        """Draw one batch (the runner fans it out and caches it), then take the results in draw order."""
+        specs = [self._spec() for _ in range(min(int(self.s.batch), self.budget - self.index))]
+        items = [Item(draw_key(spec, self.domain_hash), spec) for spec in specs]
+        # The family's bar counts kept problems, not draws: the map advances none of its own.
+        outcomes = self.ctx.map(run_draw, items, progress=NullBar())
+        for item, outcome in zip(items, outcomes):
+            if self.plan.done():
+                continue  # drawn in this batch but not needed: cached for later runs
+            self._take(item.key, outcome.records[0], bar)
+
+    def _take(self, key: str, draw: Draw, bar) -> None:
+        plan = self.plan
+        plan.record(draw.size, draw.reference_length)
+        verdict = self._verdict(draw)
+        self.stale = self.stale + 1 if verdict else 0
+        if verdict:
+            reason, detail = verdict
+            self.reasons[reason] += 1
+            info = {"draw": draw.index, "size": draw.size, "reference_length": draw.reference_length}
+            self.ctx.reject(Rejection(reason, detail, key=key, family=self.family.name, info=info))
+            return
+        b = plan.bin(draw.reference_length)
+        split = plan.place(b)
+        plan.fill(split, b)
+        self.seen.add(self._fingerprint(draw))
+        self.kept.append(self._problem(draw, key, split, plan.labels[b]))
+        bar.advance()
+
+    def _fingerprint(self, draw: Draw) -> str:
+        return draw.renaming_key if self.s.dedupe == "renaming" else draw.exact_key
+
+    def _verdict(self, draw: Draw) -> tuple[Reason, str] | None:
+        """Why a draw is not kept, or None to keep it."""
+        plan = self.plan
+        if not draw.labelled:
+            return draw.failure, draw.detail
+        length = draw.reference_length
+        if plan.max_length is not None and length > plan.max_length:
+            return Reason.TOO_LONG, f"reference length {length} > {plan.max_length}"
+        b = plan.bin(length)
+        if b is None:
+            return Reason.OUTSIDE_BINS, f"reference length {length} is outside the bins"
+        if self._fingerprint(draw) in self.seen:
+            upto = " (up to renaming)" if self.s.dedupe == "renaming" else ""
+            return Reason.DUPLICATE, f"same problem as one already kept{upto}"
+        if plan.place(b) is None:
+            return Reason.BIN_FULL, f"bin {plan.labels[b]} already has its quota"
+        return None
+
+    def _problem(self, draw: Draw, key: str, split: str, label: str) -> Problem:
+        family = self.family
+        pid = f"{family.name}-{draw.renaming_key[:12]}"
+        problem_file = f"problems/{family.name}/{pid}.pddl"
+        atomic_write_text(self.files / problem_file, draw.problem)
+        return Problem(
+            id=pid, family=family.name, family_split=family.family_split, split=split, task_kind=family.kind,
+            task_type=draw.task_type, size=draw.size, reference_length=draw.reference_length,
+            optimal_length=draw.reference_length if draw.optimal else None, optimal=draw.optimal,
+            length_bin=label, labeler=draw.labeler, reference_plan=draw.plan, key=key,
+            domain_file=self.domain_file, problem_file=problem_file,
+            objects=draw.objects, init=draw.init, goal=draw.goal,
+        )  # fmt: skip
+
+    def summary(self) -> dict:
+        plan, kept = self.plan, self.kept
+        return {
+            "family_split": self.family.family_split,
+            "domain": str(self.domain_src),
+            "labeler": self.labeler,
+            "problems": len(kept),
+            "quotas": plan.by_label(plan.quotas),
+            "filled": plan.by_label(plan.filled),
+            "unfilled": plan.unfilled(),
+            "draws": self.index,
+            "dropped": {str(r): n for r, n in self.reasons.items()},
+            "optimal_share": round(sum(p.optimal for p in kept) / len(kept), 4) if kept else None,
+        }
