@@ -1,0 +1,72 @@
+"""The PDDL kind's solve: one problem's plans as Solution records, every failure as a rejection."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+from support.paths import REPO
+
+from pipeline.kinds import kind
+from pipeline.records import Problem, Reason, Solution
+from pipeline.sampling.draws import DraftSpec, DrawSpec, draw
+
+SETTINGS = {"solve": {"variants": 2, "variant_modes": ["wastar", "gbfs-add", "gbfs-cg"]},
+            "planner": {"mode": "ff", "timeout": 30, "memory_mb": 2048}}  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    """A pddl folder as sample_problems writes it, with one labelled bw_classic problem."""
+    folder = tmp_path_factory.mktemp("pddl")
+    (folder / "domains" / "bw").mkdir(parents=True)
+    (folder / "problems").mkdir()
+    shutil.copy(REPO / "domains" / "bw_classic" / "domain.pddl", folder / "domains" / "bw" / "domain.pddl")
+    return folder
+
+
+@pytest.fixture(scope="module")
+def problem(files) -> Problem:
+    domain = str(REPO / "domains" / "bw_classic" / "domain.pddl")
+    d = draw(DrawSpec(DraftSpec("bw_classic", domain, 0, 7, 6, "reorder", 400, 30), "bw-optimal", 10, "ff", 10, 2048))
+    (files / "problems" / "p.pddl").write_text(d.problem)
+    return Problem(id="p", family="bw", family_split="seen", split="train", task_kind="pddl", task_type=d.task_type,
+                   size=d.size, reference_length=d.reference_length, optimal_length=d.reference_length, optimal=True,
+                   length_bin="0-10", labeler=d.labeler, reference_plan=d.plan, key="k",
+                   domain_file="domains/bw/domain.pddl", problem_file="problems/p.pddl", objects=d.objects,
+                   init=d.init, goal=d.goal)  # fmt: skip
+
+
+def test_reference_ff_and_variants(problem, files):
+    out = kind("pddl").solve(problem, files, SETTINGS)
+    assert not out.rejections
+    by_kind = {}
+    for s in out.records:
+        assert isinstance(s, Solution) and s.problem_id == "p" and s.reference_length == problem.reference_length
+        assert len(s.states) == s.length + 1 == len(s.plan) + 1
+        by_kind.setdefault(s.plan_kind, []).append(s)
+    (opt,), (ff,) = by_kind["optimal"], by_kind["ff"]
+    assert opt.plan == problem.reference_plan and opt.planner == problem.labeler and not opt.best_known
+    assert (ff.same_as == "optimal") == (ff.plan == opt.plan)
+    variants = [tuple(s.plan) for s in by_kind.get("suboptimal", [])]
+    assert len(variants) == len(set(variants)) <= 2 and tuple(opt.plan) not in variants
+
+
+def test_a_reference_not_proved_optimal_is_the_best_known_suboptimal_plan(problem, files):
+    p = problem.replace(optimal=False, optimal_length=None)
+    out = kind("pddl").solve(p, files, {**SETTINGS, "solve": {"variants": 0, "variant_modes": []}})
+    (ref,) = [s for s in out.records if s.plan == p.reference_plan and s.plan_kind != "ff"]
+    assert ref.plan_kind == "suboptimal" and ref.best_known
+
+
+def test_failures_are_rejections_with_reasons(problem, files):
+    broken = problem.replace(reference_plan=problem.reference_plan[1:])
+    # pyperplan cannot even start within a millisecond: both of its calls time out.
+    settings = {"solve": {"variants": 1, "variant_modes": ["pyperplan"]},
+                "planner": {"mode": "pyperplan", "timeout": 0.001, "memory_mb": 2048}}  # fmt: skip
+    out = kind("pddl").solve(broken, files, settings)
+    assert out.records == []
+    reasons = [(r.reason, r.info["plan_kind"]) for r in out.rejections]
+    assert reasons == [(Reason.INVALID_REFERENCE, "optimal"), (Reason.TIMEOUT, "ff"), (Reason.TIMEOUT, "suboptimal")]
+    assert all(r.problem_id == "p" and r.family == "bw" and r.detail for r in out.rejections)
+    assert out.rejections[1].detail.startswith("pyperplan: no plan within")
