@@ -59,6 +59,7 @@ def run_ours(n: int, out: Path, workers: int) -> dict:
 
 def run_baseline(out: Path, per_bin: int, timeout: float, workers: int) -> dict:
     stage = out / "bench" / "sample_problems"
+    files = stage / "pddl"  # the records' domain_file and problem_file are relative to it
     problems = [json.loads(x) for x in (stage / "problems.jsonl").read_text().splitlines()]
     by_bin = defaultdict(list)
     for p in problems:
@@ -66,7 +67,7 @@ def run_baseline(out: Path, per_bin: int, timeout: float, workers: int) -> dict:
     subset = [p for b in sorted(by_bin) for p in by_bin[b][:per_bin]]
 
     def work(p):
-        task = load_task(stage / p["domain_file"], stage / p["problem_file"])
+        task = load_task(files / p["domain_file"], files / p["problem_file"])
         label = solve(task, "pyperplan-optimal", timeout=timeout)
         ff = solve(task, "pyperplan", timeout=timeout)
         return p, label, ff
@@ -81,7 +82,7 @@ def run_baseline(out: Path, per_bin: int, timeout: float, workers: int) -> dict:
         s["problems"] += 1
         if label.status.found:
             s["labelled"] += 1
-            s["agree"] += label.length == p["optimal_length"]
+            s["agree"] += label.length == p["reference_length"]
     return {
         "problems": len(subset),
         "seconds": seconds,
