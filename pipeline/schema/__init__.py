@@ -1,0 +1,95 @@
+"""The config schema: one dataclass per config group, registered with Hydra's ConfigStore.
+
+The schemas say what each key accepts (its type, an Enum of choices, bounds,
+and small declarative rules: :mod:`pipeline.schema.fields`) and which keys only
+change speed (not hashed). They have no defaults: those live in ``conf/``.
+
+The ConfigStore is the registry: the built-in groups are stored under
+``schema/<group>`` (the llm group's backends under ``schema/llm/<backend>``),
+the shared top-level keys as ``schema``. A plugin registers the schema of its
+own top-level group the same way, ``register("count", CountSchema)``, and its
+keys are then checked like the built-in ones; a plugin stage that registers
+none may still have its group, when it lists it in ``config_keys`` (its own
+``validate_config`` checks it then).
+
+The composed config is not merged onto these schemas (Hydra's structured-config
+way): that stops at the first problem and converts values. Instead
+:func:`check_run` walks the plain config once and reports every problem.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import OmegaConf
+
+from pipeline.schema import cot, gen_domains, llm, planner, report, root, sample, solve, train
+from pipeline.schema import eval as eval_
+from pipeline.schema.check import Variants, Walker, unhashed
+
+GROUP = "schema"
+TAG = "backend"  # the key that picks one of a group's variants (the llm group's only, today)
+
+
+def register(name: str, schema: type) -> None:
+    """Register the schema of the top-level config group ``name`` (a plugin's, or a built-in one)."""
+    ConfigStore.instance().store(group=GROUP, name=name, node=schema)
+
+
+def register_variants(name: str, options: Mapping[str, type]) -> None:
+    """Register a group whose schema is picked by its ``backend`` key: one schema per value."""
+    for option, schema in options.items():
+        ConfigStore.instance().store(group=f"{GROUP}/{name}", name=option, node=schema)
+
+
+def groups() -> dict[str, type | Variants]:
+    """Every registered group's schema, by top-level key."""
+    out: dict[str, type | Variants] = {}
+    for entry, node in ConfigStore.instance().repo.get(GROUP, {}).items():
+        if isinstance(node, dict):  # a folder of variants
+            options = {name.removesuffix(".yaml"): OmegaConf.get_type(n.node) for name, n in node.items()}
+            out[entry] = Variants(TAG, options)
+        else:
+            out[entry.removesuffix(".yaml")] = OmegaConf.get_type(node.node)
+    return out
+
+
+def root_schema() -> type:
+    return OmegaConf.get_type(ConfigStore.instance().repo[f"{GROUP}.yaml"].node)
+
+
+def check_run(config: Mapping[str, Any], free: Iterable[str] = (), unresolved: Iterable[str] = ()) -> list[str]:
+    """Every problem of a whole run config (plain, resolved). ``free``: top-level keys that a stage checks
+    itself (a plugin's group without a schema); ``unresolved``: keys left out because they did not resolve."""
+    schemas = groups()
+    skip = set(unresolved)
+    w = Walker()
+    w.fields(config, root_schema(), "", also=[*schemas, *free], quiet=["hydra", *skip])
+    for name, schema in schemas.items():
+        if name in skip:
+            continue
+        if name not in config:
+            w.problems.append(f"{name}: missing (the {name} group of conf/config.yaml)")
+        else:
+            w.node(config[name], schema, {}, name)
+    return w.problems
+
+
+def unhashed_keys(config: Mapping[str, Any]) -> list[str]:
+    """Dotted paths of the keys in ``config`` that are marked speed or control (not hashed)."""
+    out = [f.name for f in dataclasses.fields(root_schema()) if f.metadata.get("speed") or f.metadata.get("control")]
+    for name, schema in groups().items():
+        if name in config:
+            out += [f"{name}.{p}" for p in unhashed(config[name], schema)]
+    return out
+
+
+ConfigStore.instance().store(name=GROUP, node=root.Root)
+for _name, _schema in {"model": root.Model, "planner": planner.Planner, "gen_domains": gen_domains.GenDomains,
+                       "sample": sample.Sample, "solve": solve.Solve, "cot": cot.Cot, "train": train.Train,
+                       "eval": eval_.Eval, "report": report.Report}.items():  # fmt: skip
+    register(_name, _schema)
+register_variants("llm", llm.BACKENDS)

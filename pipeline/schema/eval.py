@@ -1,0 +1,32 @@
+"""eval: which model rows plan the held-out problems, and how they generate (conf/eval/default.yaml)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from pipeline.schema.fields import choices, rule
+from pipeline.schema.llm import DEVICE, DType
+from pipeline.schema.planner import PlannerMode
+
+Baseline = choices("Baseline", ("plain", "prompt_cot", "majority", "pass_k"))
+Backend = choices("EvalBackend", ("transformers", "vllm"))
+
+
+@dataclass
+class Eval:
+    # Row names (sft, base, planner, ...) or model folders: evaluate resolves them.
+    models: list[str] = field(metadata=rule(min_len=1))
+    baselines: list[Baseline]
+    k: int = field(metadata=rule(min=1))
+    sample_temperature: float = field(metadata=rule(min=0))
+    prompt_cot_instruction: str = field(metadata=rule(min_len=1))
+    max_new_tokens: int = field(metadata=rule(min=1))
+    backend: Backend
+    # Speed only: stored answers are keyed by row, problem and generation settings, not by these.
+    device: str = field(metadata=rule(**DEVICE, speed=True))
+    dtype: DType
+    batch_size: int = field(metadata=rule(min=1, speed=True))
+    chunk: int = field(metadata=rule(min=1, speed=True))
+    planner_mode: PlannerMode
+    limit: int | None = field(metadata=rule(min=1))
+    seed: int

@@ -1,0 +1,39 @@
+"""gen_domains: where each family's domain comes from, and how generated ones are checked (conf/gen_domains/)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from pipeline.schema.fields import choices, rule
+from pipeline.schema.planner import PlannerMode
+
+Source = choices("Source", ("reference", "llm", "learn"))
+SamRegime = choices("SamRegime", ("auto", "positive", "exact"))
+
+
+@dataclass
+class Validation:
+    sampled_problems: int = field(metadata=rule(min=0))
+    # Not speed: a domain whose check times out fails the suite.
+    timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    planner: PlannerMode
+
+
+@dataclass
+class Quality:
+    problems: int = field(metadata=rule(min=0))
+    timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    seed: int
+
+
+@dataclass
+class GenDomains:
+    source: Source
+    max_repairs: int = field(metadata=rule(min=0))
+    prune: bool
+    max_prune_checks: int = field(metadata=rule(min=0))
+    demos: int = field(metadata=rule(min=1))
+    sam_regime: SamRegime
+    prompt_demos: int = field(metadata=rule(min=0))
+    validation: Validation
+    quality: Quality

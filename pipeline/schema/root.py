@@ -1,0 +1,37 @@
+"""The shared top-level keys of every run (conf/config.yaml), and the ``model`` group."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from pipeline.schema.fields import rule
+
+
+def _family_problem(name: str) -> str | None:
+    from pipeline.families import resolve_family
+
+    try:
+        resolve_family(name)
+    except FileNotFoundError as exc:
+        return str(exc)
+    return None
+
+
+@dataclass
+class Root:
+    stage: str | None = field(metadata=rule(control=True))
+    run: str = field(metadata=rule(pattern=r"[A-Za-z0-9][A-Za-z0-9._-]*", control=True,
+                    expect="a name of letters, digits, '.', '_' or '-'"))  # fmt: skip
+    outputs_dir: str = field(metadata=rule(min_len=1, control=True, expect="a folder path"))
+    families: list[str] = field(
+        metadata=rule(min_len=1, each=_family_problem, expect="a non-empty list such as [blocksworld]")
+    )
+    force: bool = field(metadata=rule(control=True))
+    workers: int = field(metadata=rule(min=1, speed=True))  # the runner gives the same outputs for 1 and N workers
+    plugins: list[str] = field(metadata=rule(control=True))
+    stages: list[str] | None = field(metadata=rule(control=True))
+
+
+@dataclass
+class Model:
+    path: str | None = field(metadata=rule(min_len=1, expect="a model folder (a hub id where online)"))

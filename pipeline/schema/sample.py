@@ -1,0 +1,50 @@
+"""sample: problems per family with plan-length control (conf/sample/default.yaml)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from itertools import pairwise
+
+from pipeline.schema.fields import choices, rule
+from pipeline.schema.planner import PlannerMode
+
+Dedupe = choices("Dedupe", ("exact", "renaming"))
+
+
+def _increasing(edges: list[float]) -> str | None:
+    if len(edges) >= 2 and all(b > a for a, b in pairwise(edges)):
+        return None
+    return "expected increasing bin edges such as [0, 10, 20, 30, .inf]"
+
+
+@dataclass
+class GoalAtoms:
+    min: int = field(metadata=rule(min=1))
+    max: int = field(metadata=rule(min=1))
+
+
+@dataclass
+class Generic:
+    goal_atoms: GoalAtoms
+    max_walk: int = field(metadata=rule(min=1))
+    pre_walk: int = field(metadata=rule(min=0))
+
+
+@dataclass
+class Sample:
+    n: int = field(metadata=rule(min=1))
+    seed: int
+    eval_ratio: float = field(metadata=rule(min=0, lt=1))
+    bins: list[float] = field(metadata=rule(check=_increasing))
+    train_ratio: list[float] = field(metadata=rule(min=0, min_len=1))
+    max_draws_per_problem: int = field(metadata=rule(min=1))
+    give_up_after: int = field(metadata=rule(min=1))
+    # Not speed: a batch's sizes are steered by what the draws before the batch filled, so the
+    # batch size changes which problems are drawn.
+    batch: int = field(metadata=rule(min=1))
+    dedupe: Dedupe
+    labeler: PlannerMode  # labels optimal lengths, for a family whose family.yaml names no labeler
+    optimal_timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    fallback_mode: PlannerMode
+    fallback_timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    generic: Generic

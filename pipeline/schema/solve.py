@@ -1,0 +1,17 @@
+"""solve: optimal, FF-style and suboptimal plans with state traces (conf/solve/default.yaml).
+
+The per-call time limit is the planner's (``planner.timeout``), shared with evaluate's planner row.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from pipeline.schema.fields import rule
+from pipeline.schema.planner import PlannerMode
+
+
+@dataclass
+class Solve:
+    variants: int = field(metadata=rule(min=0))
+    variant_modes: list[PlannerMode]

@@ -1,0 +1,98 @@
+"""train: the settings of every training stage (conf/train/*.yaml presets; each method's own block below).
+
+The checks that need more than the config (a CUDA GPU for qlora and bf16/fp16,
+bitsandbytes, a usable model.path) stay with the training stages.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from pipeline.schema.fields import choices, rule
+
+Method = choices("Method", ("lora", "full", "qlora"))
+Init = choices("Init", ("base", "sft"))
+Precision = choices("Precision", ("auto", "bf16", "fp16", "fp32"))
+QuantType = choices("QuantType", ("nf4", "fp4"))
+CpoLoss = choices("CpoLoss", ("sigmoid", "hinge", "ipo", "simpo", "alphapo"))
+
+
+def _modules(value: Any) -> str | None:
+    if isinstance(value, str) and value or isinstance(value, list) and value and all(isinstance(m, str) for m in value):
+        return None
+    return "expected all-linear or a list of module names"
+
+
+def _steps(value: int) -> str | None:
+    return None if value == -1 or value >= 1 else "expected -1 (use epochs) or a whole number >= 1"
+
+
+@dataclass
+class Lora:
+    r: int = field(metadata=rule(min=1))
+    alpha: float
+    dropout: float = field(metadata=rule(min=0, lt=1))
+    target_modules: Any = field(metadata=rule(check=_modules))
+
+
+@dataclass
+class Qlora:
+    quant_type: QuantType
+    double_quant: bool
+
+
+@dataclass
+class Dpo:
+    beta: float = field(metadata=rule(gt=0))
+    loss_type: str = field(metadata=rule(min_len=1))  # TRL's DPO losses: sigmoid, ipo, hinge, ...
+
+
+@dataclass
+class Cpo:
+    beta: float = field(metadata=rule(gt=0))
+    loss_type: CpoLoss
+    cpo_alpha: float = field(metadata=rule(min=0))
+    simpo_gamma: float
+
+
+@dataclass
+class Tiny:
+    vocab_size: int = field(metadata=rule(min=1))
+    hidden_size: int = field(metadata=rule(min=1))
+    layers: int = field(metadata=rule(min=1))
+    heads: int = field(metadata=rule(min=1))
+    max_positions: int = field(metadata=rule(min=1))
+    init_std: float = field(metadata=rule(gt=0))
+    seed: int
+
+
+@dataclass
+class Train:
+    method: Method
+    init: Init
+    max_length: int = field(metadata=rule(min=8))
+    epochs: int = field(metadata=rule(min=1))
+    max_steps: int = field(metadata=rule(check=_steps))
+    learning_rate: float = field(metadata=rule(gt=0))
+    per_device_batch_size: int = field(metadata=rule(min=1))  # not speed: the effective batch changes the updates
+    gradient_accumulation_steps: int = field(metadata=rule(min=1))
+    optimizer: str = field(metadata=rule(min_len=1))  # a TrainingArguments optim name
+    weight_decay: float = field(metadata=rule(min=0))
+    lr_scheduler: str = field(metadata=rule(min_len=1))
+    warmup: float = field(metadata=rule(min=0))  # optimizer steps, or a fraction < 1 of all steps
+    max_grad_norm: float = field(metadata=rule(min=0))
+    seed: int = field(metadata=rule(min=0))
+    precision: Precision
+    # Recomputes the same activations in the backward pass: memory for time.
+    activation_checkpointing: bool = field(metadata=rule(speed=True))
+    logging_steps: int = field(metadata=rule(min=1))  # not speed: the loss curve in metrics.json has this resolution
+    save_steps: int = field(metadata=rule(min=1, speed=True))  # checkpoints only decide how much a resume redoes
+    save_total_limit: int | None = field(metadata=rule(min=1, speed=True))  # null keeps all
+    eval: bool
+    lora: Lora
+    qlora: Qlora
+    dpo: Dpo
+    cpo: Cpo
+    suggested_model: str | None = field(metadata=rule(min_len=1, expect="a model name"))
+    tiny: Tiny | None
