@@ -1,74 +1,66 @@
-"""Checks of the shared config keys. Every problem is collected, then reported at once."""
+"""The run config: its check against the schema (every problem at once), and the part each stage hashes."""
 
 from __future__ import annotations
 
-import re
+from typing import Any
 
-from omegaconf import DictConfig, ListConfig, OmegaConf
+from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
 
-from pipeline.families import resolve_family
-
-_RUN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
-
-# Keys that never change what a stage computes: excluded from its config hash.
-SHARED_KEYS = ("stage", "run", "outputs_dir", "force", "workers", "plugins", "stages")
+from pipeline import schema
 
 
-def check_shared(cfg: DictConfig) -> list[str]:
-    problems: list[str] = []
-    run = cfg.get("run")
-    if not isinstance(run, str) or not _RUN_NAME.match(run):
-        problems.append(f"run={run!r}: expected a name of letters, digits, '.', '_' or '-'")
-    if not isinstance(cfg.get("outputs_dir"), str) or not cfg.outputs_dir:
-        problems.append(f"outputs_dir={cfg.get('outputs_dir')!r}: expected a folder path")
-    if not isinstance(cfg.get("force"), bool):
-        problems.append(f"force={cfg.get('force')!r}: expected true or false")
-    workers = cfg.get("workers")
-    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
-        problems.append(f"workers={workers!r}: expected a whole number >= 1")
-    families = cfg.get("families")
-    if not isinstance(families, (list, ListConfig)) or not families:
-        problems.append(f"families={families!r}: expected a non-empty list such as [blocksworld]")
-    else:
-        for i, fam in enumerate(families):
-            if not isinstance(fam, str):
-                problems.append(f"families[{i}]={fam!r}: expected a family name or path")
-                continue
-            try:
-                resolve_family(fam)
-            except FileNotFoundError as exc:
-                problems.append(f"families[{i}]: {exc}")
-    planner = cfg.get("planner")
-    if planner is not None:
-        from pipeline.planners import MODES
+def plain(cfg: DictConfig) -> tuple[dict[str, Any], dict[str, str]]:
+    """The config as plain resolved values, without Hydra's own node; and the problem of each top-level
+    key whose interpolation failed (such a key is left out)."""
+    out: dict[str, Any] = {}
+    failed: dict[str, str] = {}
+    for key in cfg:
+        if key == "hydra":  # resolves only inside a Hydra run, and is no stage's input
+            continue
+        try:
+            value = cfg[key]
+            out[key] = OmegaConf.to_container(value, resolve=True) if OmegaConf.is_config(value) else value
+        except OmegaConfBaseException as exc:
+            failed[key] = f"{getattr(exc, 'full_key', None) or key}: {str(exc).splitlines()[0]}"
+    return out, failed
 
-        if planner.get("mode") not in MODES:
-            problems.append(f"planner.mode={planner.get('mode')!r}: expected one of {', '.join(MODES)}")
-        timeout = planner.get("timeout")
-        if not isinstance(timeout, (int, float)) or isinstance(timeout, bool) or timeout <= 0:
-            problems.append(f"planner.timeout={timeout!r}: expected seconds > 0")
-        memory = planner.get("memory_mb")
-        if not isinstance(memory, int) or isinstance(memory, bool) or memory < 64:
-            problems.append(f"planner.memory_mb={memory!r}: expected a whole number of MB >= 64")
-    return problems
+
+def _stage_keys() -> set[str]:
+    """Top-level keys some registered stage hashes (a plugin stage's own group among them)."""
+    from pipeline.stages import registry
+
+    return {k for cls in registry().values() for k in (cls.config_keys or ())}
+
+
+def check_schema(cfg: DictConfig) -> list[str]:
+    """Every problem of the config against the schema (pipeline.schema), each naming its dotted key.
+
+    A top-level key without a schema is refused unless a registered stage lists it in
+    ``config_keys`` (a plugin stage's own group, which its validate_config checks).
+    """
+    values, failed = plain(cfg)
+    return [*failed.values(), *schema.check_run(values, free=_stage_keys(), unresolved=failed)]
+
+
+# The runner's check_config still calls the old name; it goes once the runner calls check_schema.
+check_shared = check_schema
 
 
 def stage_config(cfg: DictConfig, keys: tuple[str, ...] | None, ignore: tuple[str, ...] = ()) -> dict:
     """The resolved part of the config that determines a stage's results (hashed into its manifest).
 
-    ``ignore`` lists dotted keys inside those (``train.dpo``) that do not change this stage's
-    results, so that, say, a DPO setting does not make a finished sft stage look out of date.
+    ``keys``: the stage's top-level keys (None: all). Keys the schema marks as speed or
+    control are dropped (``eval.batch_size`` does not rerun evaluate), and so are the
+    dotted keys in ``ignore`` (``train.dpo``: a DPO setting does not make sft stale).
     """
-    full = OmegaConf.to_container(cfg, resolve=True)
-    assert isinstance(full, dict)
-    full.pop("hydra", None)
-    if keys is None:
-        out = {k: v for k, v in full.items() if k not in SHARED_KEYS}
-    else:
-        out = {k: full[k] for k in keys if k in full}
-    for dotted in ignore:
+    full, failed = plain(cfg)
+    if failed:  # check_schema reports these before any stage runs; here only a bug
+        raise ValueError(f"the config does not resolve: {'; '.join(failed.values())}")
+    out = full if keys is None else {k: full[k] for k in keys if k in full}
+    for dotted in (*schema.unhashed_keys(out), *ignore):
         *parents, last = dotted.split(".")
-        node = out
+        node: Any = out
         for part in parents:
             node = node.get(part) if isinstance(node, dict) else None
         if isinstance(node, dict):

@@ -9,11 +9,10 @@ sample_temperature: 0.7  # temperature of those samples (plain and prompt_cot ar
 prompt_cot_instruction: "Think step by step: track the state after every action and check each action's preconditions before you give the final plan."
 max_new_tokens: 16384  # the paper's generation limit for real models
 backend: transformers  # how model folders run: transformers (CPU or GPU) | vllm (GPU, the vllm extra)
-device: auto           # transformers: auto | cpu | cuda | cuda:N
+device: auto           # transformers: auto | cpu | cuda | cuda:N (device, batch_size, chunk: speed only, not hashed)
 dtype: auto
 batch_size: 8          # chats per generate() call
 chunk: 32              # problems per call to a model (answers are stored after each, so an interrupted run resumes)
-planner_mode: ${planner.mode}   # the planner row's search
-planner_timeout: 30
+planner_mode: ${planner.mode}   # the planner row's search (each call has planner.timeout seconds)
 limit: null            # at most this many problems per family (null: all of the evaluation set)
 seed: 0

@@ -14,7 +14,8 @@ sample:
   fallback_timeout: 5
 solve:
   variants: 1
-  timeout: 10
+planner:
+  timeout: 10          # per call of solve and of evaluate's planner row
 cot:
   template:
     alternatives: 0    # shorter answers for a 2-layer model: plan explanation, state checks, some backtracking

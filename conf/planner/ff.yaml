@@ -1,4 +1,5 @@
 # Symbolic planner used by the stages (see pipeline/planners/__init__.py for the modes).
+# ff is the default; lama, optimal and pyperplan inherit these settings and change only the mode.
 mode: ff
-timeout: 60        # seconds per call
-memory_mb: 4096    # per call
+timeout: 30        # seconds per call: solve's plans and evaluate's planner row
+memory_mb: 4096    # per call (sample_problems' labelling calls too)

@@ -1,4 +1,6 @@
-# Symbolic planner used by the stages (see pipeline/planners/__init__.py for the modes).
+# The ff settings (planner/ff.yaml) with the lama search.
+defaults:
+  - ff
+  - _self_
+
 mode: lama
-timeout: 60        # seconds per call
-memory_mb: 4096    # per call

@@ -6,8 +6,9 @@ bins: [0, 10, 20, 30, .inf]   # plan-length bin edges: [0,10) [10,20) [20,30) [3
 train_ratio: [6, 2, 1, 1]     # training problems per bin (the paper's 6:2:1:1); evaluation is uniform
 max_draws_per_problem: 25     # draw budget: at most n * this draws per family
 give_up_after: 300     # stop a family after this many draws in a row that fill no bin
-batch: 8               # draws handed to the workers at a time
+batch: 8               # draws handed to the workers at a time (it changes the draws: sizes are steered batch by batch)
 dedupe: renaming       # exact | renaming (also drops problems equal up to renaming objects)
+labeler: optimal       # planner mode that labels optimal lengths, for families whose family.yaml names none
 optimal_timeout: 10    # seconds for the optimal planner per draw
 fallback_mode: lama    # when the optimal budget runs out: best plan of this planner, optimal=false
 fallback_timeout: 10

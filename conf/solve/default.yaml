@@ -1,4 +1,3 @@
-# solve: optimal, FF-style and suboptimal plans with state traces.
+# solve: optimal, FF-style and suboptimal plans with state traces. Each planner call has planner.timeout seconds.
 variants: 2            # distinct suboptimal plans per problem, beyond the optimal and FF plans
 variant_modes: [wastar, gbfs-add, gbfs-cg]   # satisficing configurations tried for variants, in order
-timeout: 30            # seconds per planner call
