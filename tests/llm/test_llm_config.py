@@ -1,4 +1,4 @@
-"""conf/llm/*.yaml, make_llm's checks and sampling_params; the vllm backend without vllm."""
+"""conf/llm/*.yaml checked by the llm schema through make_llm, and sampling_params; the vllm backend without vllm."""
 
 from __future__ import annotations
 
@@ -47,6 +47,14 @@ def test_keys_of_another_backend_are_ignored(tmp_path):
                           {"backend": "replay", "replay_file": str(script)})
     llm = make_llm(cfg)
     assert isinstance(llm, LLM) and llm.backend == "replay" and llm.model == "replay"
+    assert "base_url" in cfg and "base_url" not in resolve(cfg)  # the resolved config has the backend's keys only
+
+
+def test_problems_are_listed_before_any_llm_is_built():
+    from pipeline.llm.config import problems
+
+    assert problems({"backend": "openai"}) == ["llm.model=None: needs the served model's name"]
+    assert problems(OmegaConf.create({"run": "x", "llm": {"backend": "openai", "model": "m"}})) == []
 
 
 def test_sampling_params_from_each_shape():
@@ -83,7 +91,7 @@ def test_vllm_without_the_extra_is_a_clear_error():
 
 
 def test_without_the_conf_folder_the_callers_config_is_taken_whole(tmp_path, monkeypatch):
-    import pipeline.llm.config as config
+    from pipeline.llm import config
 
     monkeypatch.setattr(config, "CONF_DIR", tmp_path)
     script = tmp_path / "s.jsonl"
