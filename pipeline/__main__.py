@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import logging
 import sys
-import traceback
 
 import hydra
 from omegaconf import DictConfig
@@ -40,8 +39,8 @@ def _main(cfg: DictConfig) -> None:
     except KeyboardInterrupt:
         log.error("interrupted: finished records are kept; rerun the same command to resume")
         sys.exit(130)
-    except Exception:  # a bug: keep the traceback, but in our exit-code band
-        log.error("internal error:\n%s", traceback.format_exc())
+    except Exception:  # a bug: keep the traceback (logged with it), but in our exit-code band
+        log.exception("internal error:")
         sys.exit(EXIT_INTERNAL)
 
 
