@@ -26,21 +26,22 @@ def plain(cfg: DictConfig) -> tuple[dict[str, Any], dict[str, str]]:
     return out, failed
 
 
-def _stage_keys() -> set[str]:
-    """Top-level keys some registered stage hashes (a plugin stage's own group among them)."""
+def _stage_keys() -> dict[str, tuple[str, ...]]:
+    """Each registered stage's hashed top-level keys (a plugin stage's own group among them)."""
     from pipeline.stages import registry
 
-    return {k for cls in registry().values() for k in (cls.config_keys or ())}
+    return {name: tuple(cls.config_keys or ()) for name, cls in registry().items()}
 
 
 def check_schema(cfg: DictConfig) -> list[str]:
     """Every problem of the config against the schema (pipeline.schema), each naming its dotted key.
 
     A top-level key without a schema is refused unless a registered stage lists it in
-    ``config_keys`` (a plugin stage's own group, which its validate_config checks).
+    ``config_keys`` (a plugin stage's own group, which its validate_config checks); a block
+    ``train.<stage>`` likewise, when that stage hashes ``train`` (a training method's own settings).
     """
     values, failed = plain(cfg)
-    return [*failed.values(), *schema.check_run(values, free=_stage_keys(), unresolved=failed)]
+    return [*failed.values(), *schema.check_run(values, _stage_keys(), unresolved=failed)]
 
 
 # The runner's check_config still calls the old name; it goes once the runner calls check_schema.

@@ -93,6 +93,25 @@ def test_a_plugin_group_passes_when_a_stage_hashes_it_or_a_schema_is_registered(
         del schema.ConfigStore.instance().repo[schema.GROUP]["toy.yaml"]
 
 
+def test_a_block_of_train_is_allowed_for_a_stage_that_hashes_train():
+    from pipeline.stages import Stage, register, unregister
+
+    cfg = compose_with("+train.toy_trainer.beta=2")
+    assert check_schema(cfg)[0].startswith("train.toy_trainer: unknown key; known: ")
+    assert "dpo" in check_schema(cfg)[0]  # the training methods' own blocks are listed
+
+    @register
+    class ToyTrainer(Stage):
+        name = "toy_trainer"
+        config_keys = ("train",)
+
+    try:
+        assert check_schema(cfg) == []  # its block is its own to check
+        assert check_schema(compose_with("+eval.toy_trainer=1")) != []  # only where the schema allows stage blocks
+    finally:
+        unregister("toy_trainer")
+
+
 def _root_keys():
     return list(schema.root_schema().__dataclass_fields__)
 

@@ -10,7 +10,7 @@ the shared top-level keys as ``schema``. A plugin registers the schema of its
 own top-level group the same way, ``register("count", CountSchema)``, and its
 keys are then checked like the built-in ones; a plugin stage that registers
 none may still have its group, when it lists it in ``config_keys`` (its own
-``validate_config`` checks it then).
+``validate_config`` checks it then); likewise a training stage's block ``train.<stage>``.
 
 The composed config is not merged onto these schemas (Hydra's structured-config
 way): that stops at the first problem and converts values. Instead
@@ -61,13 +61,25 @@ def root_schema() -> type:
     return OmegaConf.get_type(ConfigStore.instance().repo[f"{GROUP}.yaml"].node)
 
 
-def check_run(config: Mapping[str, Any], free: Iterable[str] = (), unresolved: Iterable[str] = ()) -> list[str]:
-    """Every problem of a whole run config (plain, resolved). ``free``: top-level keys that a stage checks
-    itself (a plugin's group without a schema); ``unresolved``: keys left out because they did not resolve."""
+def check_run(config: Mapping[str, Any], stage_keys: Mapping[str, Iterable[str]] | None = None,
+              unresolved: Iterable[str] = ()) -> list[str]:  # fmt: skip
+    """Every problem of a whole run config (plain, resolved); ``unresolved``: top-level keys left out
+    because they did not resolve (reported already).
+
+    ``stage_keys``: each registered stage's ``config_keys``. A top-level group that has no schema
+    is allowed when a stage hashes it (a plugin stage's own group: its validate_config checks it);
+    so is ``<group>.<stage>`` when the stage hashes a group whose schema has ``STAGE_BLOCKS``.
+    """
     schemas = groups()
+    hashed_by: dict[str, set[str]] = {}
+    for stage, keys in (stage_keys or {}).items():
+        for key in keys:
+            hashed_by.setdefault(key, set()).add(stage)
+    extra = {"": [k for k in hashed_by if k not in schemas]}
+    extra |= {g: sorted(hashed_by.get(g, ())) for g, s in schemas.items() if getattr(s, "STAGE_BLOCKS", False)}
     skip = set(unresolved)
-    w = Walker()
-    w.fields(config, root_schema(), "", also=[*schemas, *free], quiet=["hydra", *skip])
+    w = Walker(extra=extra)
+    w.fields(config, root_schema(), "", also=schemas, quiet=["hydra", *skip])
     for name, schema in schemas.items():
         if name in skip:
             continue

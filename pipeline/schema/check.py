@@ -87,8 +87,12 @@ def _join(path: str, key: Any) -> str:
 
 
 class Walker:
-    def __init__(self, needed: bool = False):
+    """``needed``: require the keys marked needed; ``extra``: per mapping path (``""`` is the root), more
+    keys that are allowed there and checked by someone else (a stage's own group or block)."""
+
+    def __init__(self, needed: bool = False, extra: Mapping[str, Iterable[str]] | None = None):
         self.needed = needed
+        self.extra = extra or {}
         self.problems: list[str] = []
 
     def node(self, value: Any, hint: Any, meta: Mapping, path: str) -> None:
@@ -118,7 +122,7 @@ class Walker:
         if not isinstance(value, Mapping):
             self.problems.append(f"{path}={value!r}: expected a mapping of {', '.join(names)}")
             return
-        allowed, quiet = {*names, *also}, set(quiet)
+        allowed, quiet = {*names, *also, *self.extra.get(path, ())}, set(quiet)
         for key in value:
             if key not in allowed and key not in quiet:
                 self.problems.append(f"{_join(path, key)}: unknown key; known: {', '.join(sorted(allowed))}")

@@ -1,4 +1,4 @@
-"""train: the settings of every training stage (conf/train/*.yaml presets; each method's own block below).
+"""train: the settings every training stage shares (conf/train/*.yaml presets).
 
 The checks that need more than the config (a CUDA GPU for qlora and bf16/fp16,
 bitsandbytes, a usable model.path) stay with the training stages.
@@ -7,15 +7,13 @@ bitsandbytes, a usable model.path) stay with the training stages.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 from pipeline.schema.fields import choices, rule
 
-Method = choices("Method", ("lora", "full", "qlora"))
-Init = choices("Init", ("base", "sft"))
+Tuning = choices("Tuning", ("lora", "full", "qlora"))  # which weights train (train.method)
 Precision = choices("Precision", ("auto", "bf16", "fp16", "fp32"))
 QuantType = choices("QuantType", ("nf4", "fp4"))
-CpoLoss = choices("CpoLoss", ("sigmoid", "hinge", "ipo", "simpo", "alphapo"))
 
 
 def _modules(value: Any) -> str | None:
@@ -43,20 +41,6 @@ class Qlora:
 
 
 @dataclass
-class Dpo:
-    beta: float = field(metadata=rule(gt=0))
-    loss_type: str = field(metadata=rule(min_len=1))  # TRL's DPO losses: sigmoid, ipo, hinge, ...
-
-
-@dataclass
-class Cpo:
-    beta: float = field(metadata=rule(gt=0))
-    loss_type: CpoLoss
-    cpo_alpha: float = field(metadata=rule(min=0))
-    simpo_gamma: float
-
-
-@dataclass
 class Tiny:
     vocab_size: int = field(metadata=rule(min=1))
     hidden_size: int = field(metadata=rule(min=1))
@@ -69,8 +53,12 @@ class Tiny:
 
 @dataclass
 class Train:
-    method: Method
-    init: Init
+    # train.<name> is the own block of the stage <name> when that stage hashes train (a training method's
+    # settings, e.g. train.dpo): the method declares and checks it, so adding a method does not touch this file.
+    STAGE_BLOCKS: ClassVar[bool] = True
+
+    method: Tuning
+    init: str = field(metadata=rule(min_len=1))  # base or an earlier method: the method's own starts decide
     max_length: int = field(metadata=rule(min=8))
     epochs: int = field(metadata=rule(min=1))
     max_steps: int = field(metadata=rule(check=_steps))
@@ -92,7 +80,5 @@ class Train:
     eval: bool
     lora: Lora
     qlora: Qlora
-    dpo: Dpo
-    cpo: Cpo
     suggested_model: str | None = field(metadata=rule(min_len=1, expect="a model name"))
     tiny: Tiny | None
