@@ -3,7 +3,8 @@
     python benchmarks/train.py [--rows 256] [--epochs 2] [--methods full lora]
 
 Ours: ``stage=sft train=tiny`` in-process on synthetic make_cot data (the
-tests' short blocksworld-like chains of thought), timed by the stage around
+tests' short blocksworld-like chains of thought) from the base_model stage's
+tiny model, timed by the stage around
 ``trainer.train()``; tokens are the non-padding tokens of the rows trained
 (``metrics.json``: ``tokens_per_second``). Baseline: TRL's SFTTrainer called
 directly on the same rows, the same tiny base model and the same arguments,
@@ -25,7 +26,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests"))  # the synthetic make_cot writer lives with the tests
 
 
-def ours(out: Path, method: str, epochs: int, rows: int) -> dict:
+def ours(out: Path, method: str, epochs: int) -> dict:
     from support.pipeline_run import run_stage
 
     run_stage(out, "stage=sft", f"run={method}", f"train.method={method}", f"train.epochs={epochs}",
@@ -36,15 +37,16 @@ def ours(out: Path, method: str, epochs: int, rows: int) -> dict:
 def bare_trl(out: Path, method: str, epochs: int) -> float:
     """Tokens per second of SFTTrainer on the stage's own prepared rows and base model, without the stage."""
     import datasets
+    from support.pipeline_run import config
     from transformers import AutoModelForCausalLM, AutoTokenizer, PrinterCallback
     from trl import SFTConfig, SFTTrainer
 
-    from pipeline.train import base_model, data
-    from support.pipeline_run import config
+    from pipeline.train import data
+    from pipeline.train.model import peft_config
 
     cfg = config(out, "stage=sft", f"run={method}", f"train.method={method}", f"train.epochs={epochs}",
                  "train.max_length=512")  # fmt: skip
-    base = out / method / "sft" / "base_model"
+    base = out / method / "base_model" / "model"
     tok = AutoTokenizer.from_pretrained(base)
     train = data.to_prompt_completion(datasets.load_from_disk(str(out / method / "make_cot" / "sft"))["train"])
     tokens = sum(data.sft_length(tok)(row)[0] for row in train) * epochs
@@ -55,7 +57,7 @@ def bare_trl(out: Path, method: str, epochs: int) -> float:
                      bf16=False, activation_checkpointing=False, save_strategy="no", report_to=[],
                      logging_steps=1, disable_tqdm=True, seed=0)  # fmt: skip
     trainer = SFTTrainer(model=AutoModelForCausalLM.from_pretrained(base), args=args, train_dataset=train,
-                         processing_class=tok, peft_config=base_model.peft_config(cfg))  # fmt: skip
+                         processing_class=tok, peft_config=peft_config(cfg))  # fmt: skip
     trainer.remove_callback(PrinterCallback)
     t0 = time.monotonic()
     trainer.train()
@@ -70,17 +72,16 @@ def main() -> None:
     a = ap.parse_args()
     os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
     import torch
-
-    from support.cot_data import write_make_cot
+    from support.cot_data import ready_to_train
 
     results = []
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp)
         for method in a.methods:
-            write_make_cot(out, method, n_train=a.rows, n_eval=0)
-            ours(out, method, 1, a.rows)  # warm-up: builds the tiny base, pays first-call costs
+            ready_to_train(out, method, n_train=a.rows, n_eval=0)  # make_cot's stand-in and the tiny base model
+            ours(out, method, 1)  # warm-up: pays first-call costs
             baseline = bare_trl(out, method, a.epochs)
-            m = ours(out, method, a.epochs, a.rows)
+            m = ours(out, method, a.epochs)
             results.append({"method": method, "rows": m["rows"]["train"], "steps": m["steps"],
                             "tokens": m["session_tokens"], "seconds": m["seconds"],
                             "tokens_per_second": m["tokens_per_second"],

@@ -1,9 +1,9 @@
 # qwen3_4b: the paper's settings (B.3.2) for Qwen3-4B: lr 1e-5, 5 epochs, per-device batch 2,
 # gradient accumulation 2, Adam. Pass model.path=<local folder of Qwen/Qwen3-4B> (a hub id where online).
-# Applies to the stages sft, dpo and cpo (TRL's SFTTrainer, DPOTrainer and, for cpo, TRL's
-# Contrastive Preference Optimization: not the paper's "Constrained Policy Optimization").
+# Applies to every training stage (pipeline/train/methods.py: sft, dpo, cpo); each method's own settings are
+# its block train.<method>. The other presets inherit from this one (defaults:) and hold only what differs.
 method: lora            # lora | full | qlora (qlora: bitsandbytes and a CUDA GPU only)
-init: sft               # dpo/cpo start from: sft (the sft stage's model) | base (model.path, or the tiny model)
+init: sft               # dpo/cpo start from: sft (the sft stage's model) | base (the base_model stage's model)
 max_length: 8192        # tokens of a row (prompt + answer); longer rows are dropped and counted, never cut
 epochs: 5
 max_steps: -1           # > 0: stop after this many optimizer steps (overrides epochs)
@@ -33,10 +33,11 @@ qlora:                  # method qlora: the frozen base in 4 bits (bitsandbytes,
 dpo:                    # stage dpo: TRL DPOTrainer
   beta: 0.1             # strength of the pull towards the reference (starting) model
   loss_type: sigmoid    # DPO's own loss; TRL lists the others (ipo, hinge, ...)
-cpo:                    # stage cpo: TRL's Contrastive Preference Optimization (trl.experimental.cpo)
+cpo:                    # stage cpo: TRL's Contrastive Preference Optimization (trl.experimental.cpo),
+                        # not the paper's "Constrained Policy Optimization"
   beta: 0.1
   loss_type: sigmoid    # sigmoid (CPO) | hinge | ipo | simpo | alphapo
   cpo_alpha: 1.0        # weight of the behaviour-cloning (NLL) term on the chosen answer
   simpo_gamma: 0.5      # target reward margin, only for loss_type=simpo
 suggested_model: Qwen/Qwen3-4B # the base model the preset was tuned for (only named in error messages)
-tiny: null              # no tiny model: model.path is required
+tiny: null              # no tiny model: model.path is required (the base_model stage checks it)

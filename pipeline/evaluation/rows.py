@@ -1,11 +1,14 @@
 """The rows of an evaluation: which model answers, from where, and a fingerprint of what it is.
 
 ``eval.models`` entries:
-- ``sft`` | ``dpo`` | ``cpo``: the model that stage saved under ``<run>/<stage>/model``;
-- ``base``: ``model.path``, or (train=tiny, no model.path) the tiny base model sft built;
+- a training method (``sft``, ``dpo``, ``cpo``, any registered one): the model that stage saved;
+- ``base``: the base_model stage's model (``model.path``, or the tiny model it built);
 - ``planner``: the symbolic planner (``eval.planner_mode``), the upper reference;
 - ``llm``: the run's ``llm`` config as it is (an OpenAI-compatible endpoint, recorded answers, ...);
 - anything else: a local model folder.
+
+Model folders of the run are read only through ``ctx.path``: the stages they come from are
+evaluate's upstream (:func:`row_stages`), so a retrained model makes the evaluation stale.
 """
 
 from __future__ import annotations
@@ -15,10 +18,12 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from pipeline.errors import ConfigError, MissingUpstreamError
-from pipeline.io import content_hash, file_hash
+from pipeline.errors import ConfigError
+from pipeline.models.base import base_model_path
+from pipeline.models.folder import folder_fingerprint
+from pipeline.train.methods import methods
 
-TRAINED = ("sft", "dpo", "cpo")
+BASE_ROW = "base"
 
 
 @dataclass(frozen=True)
@@ -29,10 +34,16 @@ class Row:
     fingerprint: str  # changes when the model does (a trained stage's manifest hash, the llm config, ...)
 
 
-def folder_fingerprint(path: Path) -> str:
-    """Changes when the model in the folder does: name, size and mtime of every file (weights are not read)."""
-    files = sorted(p for p in path.rglob("*") if p.is_file())
-    return content_hash([(str(p.relative_to(path)), p.stat().st_size, p.stat().st_mtime_ns) for p in files])
+def row_stages(cfg: DictConfig) -> tuple[str, ...]:
+    """The stages whose models the rows read: the trained methods named, and base_model for ``base``."""
+    trained = methods()
+    stages = []
+    for spec in (str(s) for s in cfg.eval.models):
+        if spec in trained:
+            stages.append(spec)
+        elif spec == BASE_ROW:
+            stages.append("base_model")
+    return tuple(dict.fromkeys(stages))
 
 
 def _folder_row(name: str, kind: str, path: Path, fingerprint: str) -> Row:
@@ -42,27 +53,16 @@ def _folder_row(name: str, kind: str, path: Path, fingerprint: str) -> Row:
     return Row(name, kind, str(path), f"{fingerprint}:{folder_fingerprint(path)}")
 
 
-def resolve_row(spec: str, cfg: DictConfig, run_dir: Path) -> Row:
-    if spec in TRAINED:
-        manifest = run_dir / spec / "manifest.json"
-        if not manifest.exists():
-            raise MissingUpstreamError("evaluate", spec, cfg.run, str(manifest))
-        return _folder_row(spec, "stage", run_dir / spec / "model", file_hash(manifest))
-    if spec == "base":
-        if cfg.model.path:
-            return _folder_row("base", "path", Path(cfg.model.path).expanduser(), str(cfg.model.path))
-        tiny = run_dir / "sft" / "base_model"
-        if not (run_dir / "sft" / "manifest.json").exists() or not tiny.is_dir():
-            raise ConfigError([("eval.models: 'base' needs model.path, or a finished sft stage that built the "
-                               f"tiny base model ({tiny})")])  # fmt: skip
-        return _folder_row("base", "path", tiny, file_hash(run_dir / "sft" / "manifest.json"))
+def resolve_row(spec: str, ctx) -> Row:
+    cfg = ctx.cfg
+    if spec in methods():
+        return _folder_row(spec, "stage", ctx.path(spec, "model"), ctx.upstream_hashes[spec])
+    if spec == BASE_ROW:
+        path = Path(base_model_path(ctx))
+        return _folder_row(BASE_ROW, "path", path, str(path))
     if spec == "planner":
-        return Row(
-            "planner",
-            "planner",
-            str(cfg.eval.planner_mode),
-            f"{cfg.eval.planner_mode}:{cfg.eval.planner_timeout}",
-        )
+        e = cfg.eval
+        return Row("planner", "planner", str(e.planner_mode), f"{e.planner_mode}:{e.planner_timeout}")
     if spec == "llm":
         llm = OmegaConf.to_container(cfg.llm, resolve=True)
         kind = "endpoint" if llm.get("backend") == "openai" else "llm"
@@ -73,8 +73,9 @@ def resolve_row(spec: str, cfg: DictConfig, run_dir: Path) -> Row:
     return _folder_row(path.name or spec, "path", path, f"{path.resolve()}")
 
 
-def resolve_rows(cfg: DictConfig, run_dir: Path) -> list[Row]:
-    rows = [resolve_row(str(spec), cfg, run_dir) for spec in cfg.eval.models]
+def resolve_rows(ctx) -> list[Row]:
+    """The rows of ``eval.models``, in order; two rows of one name are refused."""
+    rows = [resolve_row(str(spec), ctx) for spec in ctx.cfg.eval.models]
     names = [r.name for r in rows]
     dupes = sorted({n for n in names if names.count(n) > 1})
     if dupes:

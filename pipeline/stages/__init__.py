@@ -38,9 +38,8 @@ STAGE_MODULES: list[str] = [
     "pipeline.stages.sample_problems",
     "pipeline.stages.solve",
     "pipeline.stages.make_cot",
-    "pipeline.stages.sft",
-    "pipeline.stages.dpo",
-    "pipeline.stages.cpo",
+    "pipeline.stages.base_model",
+    "pipeline.stages.training",  # one stage per training method (pipeline.train.methods): sft, dpo, cpo
     "pipeline.stages.evaluate",
     "pipeline.stages.report",
 ]

@@ -1,11 +1,11 @@
-"""The make_cot datasets, shaped for TRL and measured against ``max_length``.
+"""make_cot's datasets, shaped for TRL and measured against ``max_length``.
 
-- ``sft/``: rows of ``messages`` (system, user, assistant). They become TRL's
-  conversational prompt-completion rows (prompt: system and user; completion:
-  the assistant turn), so SFTTrainer's completion-only loss trains on the
-  assistant part with any chat template (Qwen3's has no ``{% generation %}``
-  markers, which ``assistant_only_loss`` would need).
-- ``preference/``: TRL's conversational preference rows (prompt, chosen, rejected).
+- ``sft_dataset``: rows of ``messages`` (system, user, assistant). They become
+  TRL's conversational prompt-completion rows (prompt: system and user;
+  completion: the assistant turn), so SFTTrainer's completion-only loss trains
+  on the assistant part with any chat template (Qwen3's has no
+  ``{% generation %}`` markers, which ``assistant_only_loss`` would need).
+- ``preference_dataset``: TRL's conversational preference rows (prompt, chosen, rejected), as they are.
 
 A row longer than ``max_length`` tokens (as the chat template renders it) would
 be cut by the trainers, so its answer would lose its ``<FINAL>`` plan: such rows
@@ -16,37 +16,26 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable
-from dataclasses import dataclass
-from pathlib import Path
+from dataclasses import dataclass, field
 
+from pipeline.cot.datasets import load_datasets
 from pipeline.errors import InputFileError, StageFailed
 
 log = logging.getLogger("pipeline.train")
 
-SPLITS = ("train", "eval")
-COLUMNS = {"sft": ("messages",), "preference": ("prompt", "chosen", "rejected")}
+# make_cot's datasets outputs -> their schema in pipeline.cot.datasets
+DATASETS = {"sft_dataset": "sft", "preference_dataset": "preference"}
 
 
-def load(make_cot_dir: Path, name: str):
-    """The DatasetDict ``make_cot/<name>/`` with its two splits and the columns training needs."""
-    import datasets
+def load(ctx, output: str):
+    """make_cot's DatasetDict ``output`` (splits train and eval), read through ``ctx.path``."""
+    hint = f"rerun `python -m pipeline stage=make_cot run={ctx.cfg.run} force=true`"
+    return load_datasets(ctx.path("make_cot", output), DATASETS[output], hint)
 
-    folder = make_cot_dir / name
-    run = make_cot_dir.parent.name
-    if not folder.is_dir():
-        raise InputFileError(f"{folder}: missing (make_cot finished without its {name} dataset); "
-                             f"rerun `python -m pipeline stage=make_cot run={run} force=true`")  # fmt: skip
-    try:
-        dd = datasets.load_from_disk(str(folder))
-    except Exception as exc:  # not a saved dataset: say which folder
-        raise InputFileError(f"{folder}: not a saved datasets folder: {exc}".splitlines()[0]) from None
-    if not isinstance(dd, datasets.DatasetDict) or any(s not in dd for s in SPLITS):
-        raise InputFileError(f"{folder}: expected a DatasetDict with splits {', '.join(SPLITS)}")
-    for split in SPLITS:
-        lacking = [c for c in COLUMNS[name] if c not in dd[split].column_names]
-        if lacking:
-            raise InputFileError(f"{folder} ({split}): missing column(s) {', '.join(lacking)}")
-    return dd
+
+def unchanged(ds):
+    """Preference rows go to TRL as make_cot wrote them."""
+    return ds
 
 
 def to_prompt_completion(ds):
@@ -59,21 +48,6 @@ def to_prompt_completion(ds):
         return {"prompt": msgs[:-1], "completion": msgs[-1:]}
 
     return ds.map(split, remove_columns=["messages"])
-
-
-def tiny_texts(make_cot_dir: Path) -> Callable[[], list[str]]:
-    """The texts the tiny tokenizer learns from: every message of both train splits (same for sft, dpo, cpo)."""
-
-    def texts() -> list[str]:
-        out: list[str] = []
-        sft, pref = load(make_cot_dir, "sft")["train"], load(make_cot_dir, "preference")["train"]
-        for row in sft:
-            out += [m["content"] for m in row["messages"]]
-        for row in pref:
-            out += [m["content"] for key in ("prompt", "chosen", "rejected") for m in row[key]]
-        return out
-
-    return texts
 
 
 def _ids(tok, messages: list[dict]) -> list[int]:
@@ -104,12 +78,26 @@ def preference_length(tok, adds_eos: bool = False) -> Callable[[dict], list[int]
 
 
 @dataclass
+class TooLong:
+    """A row dropped for its length: which one, and how long its longest sequence is."""
+
+    problem_id: str | None
+    family: str | None
+    split: str
+    tokens: int
+
+
+@dataclass
 class Filtered:
     dataset: object
     kept: int
-    dropped: int
     longest: int  # tokens of the longest sequence seen (kept or not)
     tokens: int  # tokens of the kept rows (every sequence of a row): what one epoch trains on
+    too_long: list[TooLong] = field(default_factory=list)
+
+    @property
+    def dropped(self) -> int:
+        return len(self.too_long)
 
 
 def fit_length(ds, length: Callable[[dict], list[int]], max_length: int, split: str) -> Filtered:
@@ -117,15 +105,17 @@ def fit_length(ds, length: Callable[[dict], list[int]], max_length: int, split: 
     sequences = [length(row) for row in ds]
     lengths = [max(seq) for seq in sequences]
     keep = [i for i, n in enumerate(lengths) if n <= max_length]
-    dropped = len(lengths) - len(keep)
-    if dropped:
-        ids = [str(ds[i].get("problem_id", i)) for i, n in enumerate(lengths) if n > max_length]
+    too_long = [TooLong(ds[i].get("problem_id"), ds[i].get("family"), split, n)
+                for i, n in enumerate(lengths) if n > max_length]  # fmt: skip
+    if too_long:
+        ids = [str(t.problem_id) for t in too_long]
         shown = ", ".join(ids[:5]) + (" ..." if len(ids) > 5 else "")
         log.warning("%s split: %d of %d rows are longer than train.max_length=%d tokens (longest %d) and are "
                     "dropped, not truncated: %s",
-                    split, dropped, len(lengths), max_length, max(lengths), shown)  # fmt: skip
+                    split, len(too_long), len(lengths), max_length, max(lengths), shown)  # fmt: skip
     tokens = sum(sum(sequences[i]) for i in keep)
-    return Filtered(ds.select(keep) if dropped else ds, len(keep), dropped, max(lengths, default=0), tokens)
+    dataset = ds.select(keep) if too_long else ds
+    return Filtered(dataset, len(keep), max(lengths, default=0), tokens, too_long)
 
 
 def require_rows(train: Filtered, max_length: int, name: str) -> None:

@@ -1,87 +1,91 @@
 """One training stage from start to finish: data, model, resume, TRL trainer, export, metrics.
 
-The stage modules (sft, dpo, cpo) give a :class:`Recipe`: which make_cot
-dataset, how to measure a row, and how to build their TRL trainer. The rest is
-the same for all three:
+Every stage made from a :class:`~pipeline.train.methods.Method` runs :func:`run`.
+The training is one item of the runner's contract, keyed by what the manifest
+hashes (the stage's config and its upstream manifests):
 
-- a *stamp* (hash of the stage's config, the upstream manifests and, for
-  ``train.init=sft``, the sft manifest) is written next to the checkpoints; a
-  rerun with the same stamp resumes from the last checkpoint, a rerun with a
-  different one starts over (the checkpoints belong to another experiment);
-- a finished stage (``metrics.json`` with the same stamp and a model folder)
-  is not trained again; ``force=true`` wipes the stage folder (the runner does) and retrains;
-- rows too long for ``train.max_length`` are dropped and counted (``data``);
-- output: ``model/`` (merged), ``adapter/`` (LoRA only), ``checkpoints/``,
-  ``metrics.json``, ``loss.png``.
+- ``stage=all`` skips a complete stage from its manifest; a direct rerun with the
+  same key finds the finished training in the runner's cache and trains nothing;
+- checkpoints lie under ``checkpoints/<key>/``: a rerun with the same key resumes
+  from the last one; with another key it starts over and removes the other key's
+  checkpoints (they belong to another experiment); ``force=true`` wipes the stage
+  folder (the runner does) and retrains;
+- rows too long for ``train.max_length`` are dropped and counted (metrics.json,
+  the manifest summary) and listed in rejected.jsonl with reason ``too_long``;
+- outputs: ``model/`` (merged), ``metrics.json``, ``adapter/`` (LoRA only),
+  ``loss.png``, ``checkpoints/``.
 """
 
 from __future__ import annotations
 
-import json
 import logging
 import os
 import shutil
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from pipeline.config import stage_config
-from pipeline.errors import ConfigError
-from pipeline.io import atomic_write_json, content_hash
-from pipeline.train import base_model, data, report, settings
+from pipeline.errors import ConfigError, PipelineError
+from pipeline.models.folder import folder_fingerprint
+from pipeline.records import Reason, Record, Rejection
+from pipeline.train import data, report, settings
+from pipeline.train.methods import Method, TrainerParts
+from pipeline.train.model import Start, load_model, load_tokenizer, peft_config, starting_model, torch_dtype
+from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.train")
 
-CHECKPOINTS = "checkpoints"
-STAMP = "stamp.json"
-METRICS = "metrics.json"
+# Outputs of an earlier training that a new one replaces (the checkpoints are sorted out by key).
+FINAL_OUTPUTS = ("model", "adapter", "metrics", "loss_plot")
 
 
 @dataclass
-class Recipe:
-    stage: str  # sft | dpo | cpo
-    dataset: str  # make_cot/<dataset>: "sft" or "preference"
-    prepare: Callable  # Dataset -> Dataset in the shape the trainer reads
-    length: Callable  # tokenizer -> (row -> tokens)
-    # (cfg, model, tokenizer, train, eval or None, TrainingArguments kwargs, peft config, callbacks) -> trainer
-    make_trainer: Callable
+class TrainingRun(Record):
+    """A finished training as the runner's cache keeps it: its metrics and the model folder it wrote."""
+
+    metrics: dict[str, Any]
+    model_fingerprint: str
 
 
-def _stamp(ctx, init_hash: str | None) -> str:
-    return content_hash({"config": stage_config(ctx.cfg, ctx.stage.config_keys, ctx.stage.config_ignored(ctx.cfg)), "upstream": ctx.upstream_hashes,
-                         "init": init_hash}, length=64)  # fmt: skip
+@dataclass
+class Fit:
+    trainer: Any
+    output: Any  # what trainer.train() returned
+    resumed_from: str | None  # the checkpoint it resumed from
+    epoch_before: float  # epochs done before this session
+    seconds: float
+    eval_loss: float | None
+    precision: str
 
 
-def _start_over_if_stale(stage_dir: Path, stamp: str) -> None:
-    """Keep checkpoints and the tiny base only when they were made for this very stamp."""
-    path = stage_dir / CHECKPOINTS / STAMP
-    if path.exists() and json.loads(path.read_text()).get("stamp") == stamp:
-        return
-    outputs = ("checkpoints", "base_model", "adapter", "model", METRICS, "loss.png")
-    stale = [p for p in outputs if (stage_dir / p).exists()]
-    if stale:
-        log.warning("the config or inputs changed since %s was written: starting over (removing %s)",
-                    stage_dir, ", ".join(stale))  # fmt: skip
-    for name in stale:
-        p = stage_dir / name
-        shutil.rmtree(p) if p.is_dir() else p.unlink()
-    atomic_write_json(path, {"stamp": stamp})
+def run(ctx, method: Method) -> dict:
+    """Train (or find trained) this stage's model; returns the manifest summary."""
+    _refuse_unseen_processes()
+    stage = ctx.stage
+    key = ctx.key("train", stage_config(ctx.cfg, stage.config_keys, stage.config_ignored(ctx.cfg)), ctx.upstream_hashes)
+    [outcome] = ctx.map(lambda keys: [_train(ctx, method, k) for k in keys], [Item(key, key)], batch=1)
+    done = outcome.records[0]
+    if outcome.reused:
+        model_dir = ctx.output_path("model")
+        if not model_dir.is_dir() or folder_fingerprint(model_dir) != done.model_fingerprint:
+            raise PipelineError(f"{model_dir}: changed or removed since stage {method.name} trained it with this "
+                                f"config; rerun with force=true to train it again")  # fmt: skip
+        log.info("stage %s: already trained with this config (%s); force=true retrains", method.name, model_dir)
+    return _summary(done.metrics)
 
 
-def _finished(stage_dir: Path, stamp: str) -> dict | None:
-    path = stage_dir / METRICS
-    if not path.exists() or base_model.check_model_path(str(stage_dir / "model")):
-        return None
-    metrics = json.loads(path.read_text())
-    return metrics if metrics.get("stamp") == stamp else None
+def _refuse_unseen_processes() -> None:
+    from accelerate import PartialState
 
-
-def _epoch_at(checkpoint: str | None) -> float:
-    if checkpoint is None:
-        return 0.0
-    state = json.loads((Path(checkpoint) / "trainer_state.json").read_text())
-    return float(state.get("epoch") or 0.0)
+    launched = int(os.environ.get("WORLD_SIZE") or "1")
+    seen = PartialState().num_processes
+    if launched > 1 and seen != launched:
+        # e.g. torchrun on CPU: every process would think it is the only one and they would overwrite each other.
+        raise ConfigError([(f"{launched} processes were launched but accelerate sees {seen}: "
+                            "on CPU train in one process; on GPUs start the stage with `accelerate launch` "
+                            "(see docs/training.md, 'Many GPUs')")])  # fmt: skip
 
 
 def _summary(metrics: dict) -> dict:
@@ -94,117 +98,119 @@ def _summary(metrics: dict) -> dict:
     }  # fmt: skip
 
 
-def run(ctx, recipe: Recipe) -> dict:
-    import datasets
+def _start_clean(ctx, key: str) -> None:
+    """Keep only this key's checkpoints; remove the final outputs of any earlier training."""
+    checkpoints = ctx.output_path("checkpoints")
+    stale = [p for p in checkpoints.iterdir() if p.name != key] if checkpoints.is_dir() else []
+    stale += [p for p in (ctx.output_path(name) for name in FINAL_OUTPUTS) if p.exists()]
+    if stale:
+        log.warning("stage %s: starting a training for this config and inputs; removing what an earlier one "
+                    "left: %s", ctx.stage.name, ", ".join(str(p.relative_to(ctx.dir)) for p in stale))  # fmt: skip
+    for p in stale:
+        shutil.rmtree(p) if p.is_dir() else p.unlink()
+
+
+def _train(ctx, method: Method, key: str) -> Outcome:
     from accelerate import PartialState
 
-    datasets.disable_progress_bars()  # TRL's tokenizing passes would print a bar each; the stage has its own
-
-    cfg, stage_dir = ctx.cfg, ctx.dir
     state = PartialState()
-    launched = int(os.environ.get("WORLD_SIZE") or "1")
-    if launched > 1 and state.num_processes != launched:
-        # e.g. torchrun on CPU: every process would think it is the only one and they would overwrite each other.
-        raise ConfigError([(f"{launched} processes were launched but accelerate sees {state.num_processes}: "
-                            "on CPU train in one process; on GPUs start the stage with `accelerate launch` "
-                            "(see the README, 'Many GPUs')")])  # fmt: skip
-    make_cot = ctx.upstream_dir("make_cot")
-    dd = data.load(make_cot, recipe.dataset)
-    from_sft = recipe.stage != "sft" and cfg.train.init == "sft"
-    init = base_model.sft_source(ctx.run_dir, recipe.stage, cfg.run) if from_sft else None
-    stamp = _stamp(ctx, init.manifest_hash if init else None)
     if state.is_main_process:
-        _start_over_if_stale(stage_dir, stamp)
+        _start_clean(ctx, key)
     state.wait_for_everyone()
-    done = _finished(stage_dir, stamp)
-    if done is not None:
-        log.info("stage %s: already trained with this config (%s); force=true retrains",
-                 recipe.stage, stage_dir / "model")  # fmt: skip
-        return _summary(done)
+    start = starting_model(ctx, method)
+    tok = load_tokenizer(start.path)
+    max_length = ctx.cfg.train.max_length
+    dd = data.load(ctx, method.dataset)
+    measure = method.length(tok)
+    train = data.fit_length(method.prepare(dd["train"]), measure, max_length, "train")
+    data.require_rows(train, max_length, data.DATASETS[method.dataset])
+    evals = data.fit_length(method.prepare(dd["eval"]), measure, max_length, "eval")
+    fit = _fit(ctx, method, start, tok, train, evals, ctx.output_path("checkpoints") / key)
+    metrics = _metrics(ctx, method, start, fit, train, evals)
+    if state.is_main_process:
+        train_losses, eval_losses = report.losses(fit.trainer.state.log_history)
+        report.plot_losses(ctx.output_path("loss_plot"), f"{method.name} ({ctx.cfg.train.method}, {start.kind})",
+                           train_losses, eval_losses)  # fmt: skip
+        ctx.write("metrics", metrics)
+    state.wait_for_everyone()
+    rejections = [Rejection(Reason.TOO_LONG, f"{t.tokens} tokens > train.max_length={max_length} ({t.split} split)",
+                            family=t.family, problem_id=t.problem_id, info={"split": t.split, "tokens": t.tokens})
+                  for t in train.too_long + evals.too_long]  # fmt: skip
+    fingerprint = folder_fingerprint(ctx.output_path("model"))
+    return Outcome(records=[TrainingRun(metrics, fingerprint)], rejections=rejections)
 
-    with state.main_process_first():  # the main process builds the tiny model, the others then read it
-        source = init or base_model.resolve(cfg, recipe.stage, ctx.run_dir, stage_dir, data.tiny_texts(make_cot))
-    tok = base_model.load_tokenizer(source.path)
-    max_length = cfg.train.max_length
-    measure = recipe.length(tok)
-    train = data.fit_length(recipe.prepare(dd["train"]), measure, max_length, "train")
-    data.require_rows(train, max_length, recipe.dataset)
-    evals = data.fit_length(recipe.prepare(dd["eval"]), measure, max_length, "eval")
-    eval_ds = evals.dataset if cfg.train.eval and evals.kept else None
 
-    from transformers import TrainerCallback, set_seed
+def _fit(ctx, method: Method, start: Start, tok, train: data.Filtered, evals: data.Filtered, ckpt_dir: Path) -> Fit:
+    """Build the method's trainer, train (resuming from the last checkpoint of this key), evaluate, export."""
+    from transformers import set_seed
+    from transformers.trainer_callback import PrinterCallback
     from transformers.trainer_utils import get_last_checkpoint
 
     from pipeline.train.export import save_final
     from pipeline.train.progress import ProgressBar
 
+    cfg = ctx.cfg
     precision = settings.precision(cfg)
     set_seed(cfg.train.seed)  # the LoRA init and the shuffling order follow the seed
-    model = base_model.load_model(source.path, cfg, precision)
-    peft = base_model.peft_config(cfg)
-    ckpt_dir = stage_dir / CHECKPOINTS
-    bar = ProgressBar(recipe.stage)
-    callbacks: list[TrainerCallback] = [bar]
-    trainer = recipe.make_trainer(cfg, model, tok, train.dataset, eval_ds, settings.training_arguments(cfg, ckpt_dir),
-                                  peft, callbacks)  # fmt: skip
-    from transformers.trainer_callback import PrinterCallback
-
+    model = load_model(start.path, cfg, precision)
+    peft = peft_config(cfg)
+    eval_ds = evals.dataset if cfg.train.eval and evals.kept else None
+    bar = ProgressBar(method.name)
+    parts = TrainerParts(cfg, cfg.train.get(method.name), model, tok, train.dataset, eval_ds,
+                         settings.training_arguments(cfg, ckpt_dir), peft, [bar])  # fmt: skip
+    trainer = method.make_trainer(parts)
     trainer.remove_callback(PrinterCallback)  # the progress bar logs the losses instead of printing dicts
-
     last = get_last_checkpoint(str(ckpt_dir)) if ckpt_dir.is_dir() else None
     if last:
-        log.info("stage %s: resuming from %s", recipe.stage, last)
-    epoch_before = _epoch_at(last)
+        log.info("stage %s: resuming from %s", method.name, last)
+    epoch_before = report.epoch_at(last)
     t0 = time.monotonic()
     try:
-        out = trainer.train(resume_from_checkpoint=last)
+        output = trainer.train(resume_from_checkpoint=last)
     finally:
         bar.close()
     seconds = time.monotonic() - t0
     eval_loss = trainer.evaluate()["eval_loss"] if eval_ds is not None else None
-    save_final(trainer, tok, source.path, base_model.torch_dtype(precision), peft is not None, stage_dir)
+    save_final(trainer, tok, start.path, torch_dtype(precision), peft is not None, ctx.output_path("model"),
+               ctx.output_path("adapter"))  # fmt: skip
+    return Fit(trainer, output, last, epoch_before, seconds, eval_loss, precision)
 
-    history = trainer.state.log_history
-    train_losses, eval_losses = report.losses(history)
-    # Tokens (no padding) from our own row lengths, the same way for all three trainers
+
+def _metrics(ctx, method: Method, start: Start, fit: Fit, train: data.Filtered, evals: data.Filtered) -> dict:
+    trainer = fit.trainer
+    train_losses, _ = report.losses(trainer.state.log_history)
+    # Tokens (no padding) from our own row lengths, the same way for every trainer
     # (transformers' counter cannot see CPO's batches): one epoch is train.tokens.
     epochs_done = float(trainer.state.epoch or 0.0)
-    session_tokens = round(train.tokens * (epochs_done - epoch_before))
-    metrics = {
-        "stage": recipe.stage,
-        "stamp": stamp,
+    session_tokens = round(train.tokens * (epochs_done - fit.epoch_before))
+    return {
+        "stage": method.name,
         "model": "model",
-        "method": cfg.train.method,
-        "init": source.kind,
-        "base_model": source.path,
-        "init_manifest": source.manifest_hash,
+        "method": ctx.cfg.train.method,
+        "init": start.kind,
+        "base_model": start.path,
+        "init_manifest": ctx.upstream_hashes.get(start.stage),
         "train_loss_first": train_losses[0][1] if train_losses else None,
         "train_loss_last": train_losses[-1][1] if train_losses else None,
-        "train_loss_mean": out.training_loss,
-        "eval_loss": eval_loss,
+        "train_loss_mean": fit.output.training_loss,
+        "eval_loss": fit.eval_loss,
         "steps": trainer.state.global_step,
         "epochs": trainer.state.epoch,
-        "resumed_from_step": int(Path(last).name.split("-")[-1]) if last else 0,
+        "resumed_from_step": int(Path(fit.resumed_from).name.split("-")[-1]) if fit.resumed_from else 0,
         "rows": {
             "train": train.kept,
             "eval": evals.kept,
             "dropped_too_long": {"train": train.dropped, "eval": evals.dropped},
         },
-        "max_length": max_length,
+        "max_length": ctx.cfg.train.max_length,
         "longest_row_tokens": max(train.longest, evals.longest),
         "tokens_per_epoch": train.tokens,
         "tokens": round(train.tokens * epochs_done),
         "session_tokens": session_tokens,
-        "seconds": round(seconds, 3),
-        "tokens_per_second": round(session_tokens / seconds, 1) if seconds > 0 else None,
-        "precision": precision,
+        "seconds": round(fit.seconds, 3),
+        "tokens_per_second": round(session_tokens / fit.seconds, 1) if fit.seconds > 0 else None,
+        "precision": fit.precision,
         "device": str(trainer.args.device),
         "world_size": trainer.args.world_size,
         "losses": [{"step": s, "loss": v} for s, v in train_losses],
     }
-    if state.is_main_process:
-        report.plot_losses(stage_dir / "loss.png", f"{recipe.stage} ({cfg.train.method}, {source.kind})",
-                           train_losses, eval_losses)  # fmt: skip
-        atomic_write_json(stage_dir / METRICS, metrics)  # last: its presence marks a finished training
-    state.wait_for_everyone()
-    return _summary(metrics)

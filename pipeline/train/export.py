@@ -17,10 +17,9 @@ from pathlib import Path
 log = logging.getLogger("pipeline.train")
 
 
-def save_final(trainer, tokenizer, base_path: str, dtype, is_peft: bool, stage_dir: Path) -> Path:
-    """Write ``<stage>/model`` (and ``<stage>/adapter`` for LoRA); returns the model folder."""
-    model_dir, tmp = stage_dir / "model", stage_dir / ".model.tmp"
-    adapter_dir = stage_dir / "adapter"
+def save_final(trainer, tokenizer, base_path: str, dtype, is_peft: bool, model_dir: Path, adapter_dir: Path) -> Path:
+    """Write ``model_dir`` (and ``adapter_dir`` for LoRA): the stage's declared outputs; returns ``model_dir``."""
+    tmp = model_dir.with_name(f".{model_dir.name}.tmp")
     target = adapter_dir if is_peft else tmp
     trainer.save_model(str(target))  # collective: every process takes part
     if trainer.accelerator.is_main_process:

@@ -12,11 +12,13 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
+from pipeline.models.folder import check_model_path
+from pipeline.train.methods import BASE, Method
+
 METHODS = ("lora", "full", "qlora")
-INITS = ("base", "sft")
 PRECISIONS = ("auto", "bf16", "fp16", "fp32")
 
-# Keys every preset must have (the stage-specific blocks are checked by their stages).
+# Keys every preset must have (each method's own block is checked with it).
 REQUIRED = (
     "method", "init", "max_length", "epochs", "max_steps", "learning_rate", "per_device_batch_size",
     "gradient_accumulation_steps", "optimizer", "weight_decay", "lr_scheduler", "warmup", "max_grad_norm",
@@ -39,8 +41,8 @@ def cuda_available() -> bool:
     return torch.cuda.is_available()
 
 
-def check(cfg: DictConfig, stage: str) -> list[str]:
-    """Every problem with ``train`` (and ``model.path``) for ``stage``; empty when fine."""
+def check(cfg: DictConfig, method: Method) -> list[str]:
+    """Every problem with ``train`` (and ``model.path``) for ``method``'s stage; empty when fine."""
     t = cfg.get("train")
     if t is None:
         return ["train: missing (pick a preset: train=tiny, train=qwen3_4b, train=qwen3_8b)"]
@@ -52,9 +54,9 @@ def check(cfg: DictConfig, stage: str) -> list[str]:
         problems.append(f"train.method={t.method!r}: expected one of {', '.join(METHODS)}")
     elif t.method == "qlora":
         problems += _qlora_problems()
-    if stage != "sft" and t.init not in INITS:
-        problems.append(f"train.init={t.init!r}: expected base (model.path or the tiny model) "
-                        "or sft (the sft stage's model)")  # fmt: skip
+    if len(method.starts) > 1 and t.init not in method.starts:
+        starts = ", ".join(f"{s} (the {'base_model' if s == BASE else s} stage's model)" for s in method.starts)
+        problems.append(f"train.init={t.init!r}: {method.name} starts from one of {starts}")
     minimums = {"max_length": 8, "epochs": 1, "per_device_batch_size": 1, "gradient_accumulation_steps": 1,
                 "logging_steps": 1, "save_steps": 1, "seed": 0}  # fmt: skip
     for key, minimum in minimums.items():
@@ -81,8 +83,24 @@ def check(cfg: DictConfig, stage: str) -> list[str]:
         lora = t.lora
         if not _whole(lora.get("r"), 1) or not _number(lora.get("alpha")):
             problems.append("train.lora: expected r (a whole number >= 1) and alpha (a number)")
-    problems += model_path_problems(cfg, stage)
-    return problems
+    if method.start(cfg) == BASE:
+        problems += base_model_problems(cfg) + tiny_length_problems(cfg)
+    return problems + block_problems(cfg, method)
+
+
+def block_problems(cfg: DictConfig, method: Method) -> list[str]:
+    """The method's own ``train.<name>`` block: its keys, then the method's own checks of their values."""
+    if not method.block:
+        return []
+    block = cfg.train.get(method.name)
+    if block is None:
+        return [f"train.{method.name}: missing from the preset (conf/train/)"]
+    missing = [
+        f"train.{method.name}.{k}: missing from the preset (conf/train/)" for k in method.block if k not in block
+    ]
+    if missing or method.check is None:
+        return missing
+    return [f"train.{method.name}.{p}" for p in method.check(block)]
 
 
 def _qlora_problems() -> list[str]:
@@ -96,25 +114,28 @@ def _qlora_problems() -> list[str]:
     return problems
 
 
-def model_path_problems(cfg: DictConfig, stage: str) -> list[str]:
-    """``model.path`` must be usable when this stage starts from the base model (checked before anything loads)."""
-    from pipeline.train.base_model import check_model_path
-
-    if stage != "sft" and cfg.train.init == "sft":
-        return []  # the model is the sft stage's output, checked when the stage starts
+def base_model_problems(cfg: DictConfig) -> list[str]:
+    """``model.path`` must be usable, or the preset must build the tiny model (checked before anything loads)."""
     path = (cfg.get("model") or {}).get("path")
-    if path is None:
-        if cfg.train.tiny is None:
-            hint = cfg.train.get("suggested_model") or "a base model"
-            return [f"model.path: required with this train preset (a local folder of {hint}); only train=tiny "
-                    "builds its own model"]  # fmt: skip
-        tiny = cfg.train.tiny
-        if _whole(cfg.train.max_length, 1) and cfg.train.max_length > tiny.get("max_positions", 0):
-            return [f"train.max_length={cfg.train.max_length}: longer than the tiny model's "
-                    f"train.tiny.max_positions={tiny.get('max_positions')}; raise that too"]  # fmt: skip
+    if path is not None:
+        problem = check_model_path(str(path))
+        return [problem] if problem else []
+    if cfg.train.get("tiny") is None:
+        hint = cfg.train.get("suggested_model") or "a base model"
+        return [(f"model.path: required with this train preset (a local folder of {hint}); only train=tiny "
+                "builds its own model")]  # fmt: skip
+    return []
+
+
+def tiny_length_problems(cfg: DictConfig) -> list[str]:
+    """Training rows must fit the tiny model it starts from (the model cannot take longer sequences)."""
+    tiny = cfg.train.tiny
+    if cfg.model.path is not None or tiny is None or not _whole(cfg.train.max_length, 1):
         return []
-    problem = check_model_path(str(path))
-    return [problem] if problem else []
+    if cfg.train.max_length > tiny.get("max_positions", 0):
+        return [(f"train.max_length={cfg.train.max_length}: longer than the tiny model's "
+                f"train.tiny.max_positions={tiny.get('max_positions')}; raise that too")]  # fmt: skip
+    return []
 
 
 def precision(cfg: DictConfig) -> str:
@@ -135,34 +156,34 @@ def training_arguments(cfg: DictConfig, output_dir: Path) -> dict:
 
     t = cfg.train
     prec = precision(cfg)
-    kwargs = dict(
-        output_dir=str(output_dir),
-        num_train_epochs=t.epochs,
-        max_steps=t.max_steps,
-        learning_rate=float(t.learning_rate),
-        per_device_train_batch_size=t.per_device_batch_size,
-        per_device_eval_batch_size=t.per_device_batch_size,
-        gradient_accumulation_steps=t.gradient_accumulation_steps,
-        optim=t.optimizer,
-        weight_decay=float(t.weight_decay),
-        lr_scheduler_type=t.lr_scheduler,
-        warmup_steps=t.warmup,  # steps, or a fraction < 1 of all steps
-        max_grad_norm=float(t.max_grad_norm),
-        seed=t.seed,
-        data_seed=t.seed,
-        bf16=prec == "bf16",
-        fp16=prec == "fp16",
-        use_cpu=not cuda_available(),
-        logging_steps=t.logging_steps,
-        logging_first_step=True,  # train_loss_first is the loss before any update has had much effect
-        save_strategy="steps",
-        save_steps=t.save_steps,
-        save_total_limit=t.save_total_limit,
-        eval_strategy="no",  # evaluated once at the end (train.eval), so checkpoints stay cheap
-        report_to=[],
-        disable_tqdm=True,  # our progress bar (pipeline.train.progress) replaces transformers' tqdm
-        dataloader_num_workers=0,
-    )
+    kwargs = {
+        "output_dir": str(output_dir),
+        "num_train_epochs": t.epochs,
+        "max_steps": t.max_steps,
+        "learning_rate": float(t.learning_rate),
+        "per_device_train_batch_size": t.per_device_batch_size,
+        "per_device_eval_batch_size": t.per_device_batch_size,
+        "gradient_accumulation_steps": t.gradient_accumulation_steps,
+        "optim": t.optimizer,
+        "weight_decay": float(t.weight_decay),
+        "lr_scheduler_type": t.lr_scheduler,
+        "warmup_steps": t.warmup,  # steps, or a fraction < 1 of all steps
+        "max_grad_norm": float(t.max_grad_norm),
+        "seed": t.seed,
+        "data_seed": t.seed,
+        "bf16": prec == "bf16",
+        "fp16": prec == "fp16",
+        "use_cpu": not cuda_available(),
+        "logging_steps": t.logging_steps,
+        "logging_first_step": True,  # train_loss_first is the loss before any update has had much effect
+        "save_strategy": "steps",
+        "save_steps": t.save_steps,
+        "save_total_limit": t.save_total_limit,
+        "eval_strategy": "no",  # evaluated once at the end (train.eval), so checkpoints stay cheap
+        "report_to": [],
+        "disable_tqdm": True,  # our progress bar (pipeline.train.progress) replaces transformers' tqdm
+        "dataloader_num_workers": 0,
+    }
     # transformers 5.23 renamed gradient_checkpointing to activation_checkpointing (the old name warns).
     names = {f.name for f in fields(TrainingArguments)}
     key = "activation_checkpointing" if "activation_checkpointing" in names else "gradient_checkpointing"

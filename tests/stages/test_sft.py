@@ -7,7 +7,7 @@ import json
 import pytest
 import torch
 from safetensors.torch import load_file
-from support.cot_data import FAST, write_make_cot
+from support.cot_data import FAST, ready_to_train
 from support.pipeline_run import run_stage
 
 from pipeline.errors import MissingUpstreamError
@@ -18,9 +18,14 @@ from pipeline.train.progress import ProgressBar
 def trained(tmp_path_factory):
     """Full fine-tuning (the tiny preset's method) on 8 rows, 5 epochs: enough to overfit visibly."""
     out = tmp_path_factory.mktemp("sft")
-    write_make_cot(out, "demo")
+    ready_to_train(out, "demo")
     manifest = run_stage(out, "stage=sft", "run=demo", *FAST, "train.epochs=5")
     return out / "demo" / "sft", manifest
+
+
+def _checkpoints(stage) -> list[str]:
+    """checkpoint-N folders, under the one key folder of the training that made them."""
+    return sorted(p.name for key in (stage / "checkpoints").iterdir() for p in key.iterdir())
 
 
 def test_loss_falls_and_weights_change(trained):
@@ -29,15 +34,18 @@ def test_loss_falls_and_weights_change(trained):
     assert metrics["steps"] == 10  # 8 rows / (batch 2 x accumulation 2) x 5 epochs
     assert metrics["train_loss_last"] < 0.8 * metrics["train_loss_first"]
     assert metrics["eval_loss"] is not None and metrics["tokens"] == 5 * metrics["tokens_per_epoch"] > 0
-    assert metrics["tokens_per_second"] > 0
-    base = load_file(stage / "base_model" / "model.safetensors")
+    assert metrics["tokens_per_second"] > 0 and metrics["init"] == "tiny"
+    base = load_file(stage.parent / "base_model" / "model" / "model.safetensors")
     tuned = load_file(stage / "model" / "model.safetensors")
     assert base.keys() == tuned.keys()
     assert all(not torch.equal(base[k], tuned[k]) for k in base if k.endswith("proj.weight"))
-    assert manifest["counts"] == {"rows_trained": 8, "rows_eval": 2, "dropped_too_long": 0}
+    assert manifest["summary"]["counts"] == {"rows_trained": 8, "rows_eval": 2, "dropped_too_long": 0}
+    assert manifest["counts"]["computed"] == 1 and manifest["counts"]["rejected"] == 0
     assert manifest["summary"]["train_loss_last"] == metrics["train_loss_last"]
+    assert set(manifest["outputs"]) == {"model", "metrics", "loss_plot", "checkpoints"}  # no adapter: full
+    assert manifest["upstream"].keys() == {"make_cot", "base_model"}
     assert (stage / "loss.png").stat().st_size > 1000
-    assert any(p.name.startswith("checkpoint-") for p in (stage / "checkpoints").iterdir())
+    assert _checkpoints(stage) and not (stage / "checkpoints" / "stamp.json").exists()
 
 
 def test_saved_model_reloads_with_transformers_and_generates(trained):
@@ -61,17 +69,18 @@ def test_rerun_of_a_finished_stage_does_not_train_again(trained):
     before = (stage / "model" / "model.safetensors").stat().st_mtime_ns
     again = run_stage(stage.parents[1], "stage=sft", "run=demo", *FAST, "train.epochs=5")
     assert again["summary"] == manifest["summary"]
+    assert again["counts"]["reused"] == 1 and again["counts"]["computed"] == 0  # the runner's cache, by key
     assert (stage / "model" / "model.safetensors").stat().st_mtime_ns == before
 
 
 def test_lora_trains_an_adapter_and_merges_it(tmp_path):
-    write_make_cot(tmp_path, "demo")
-    run_stage(tmp_path, "stage=sft", "run=demo", *FAST, "train.method=lora", "train.learning_rate=5e-3")
+    ready_to_train(tmp_path, "demo")
+    m = run_stage(tmp_path, "stage=sft", "run=demo", *FAST, "train.method=lora", "train.learning_rate=5e-3")
     stage = tmp_path / "demo" / "sft"
     metrics = json.loads((stage / "metrics.json").read_text())
     assert metrics["method"] == "lora" and metrics["train_loss_last"] < metrics["train_loss_first"]
-    assert (stage / "adapter" / "adapter_config.json").exists()
-    base = load_file(stage / "base_model" / "model.safetensors")
+    assert (stage / "adapter" / "adapter_config.json").exists() and "adapter" in m["outputs"]
+    base = load_file(tmp_path / "demo" / "base_model" / "model" / "model.safetensors")
     merged = load_file(stage / "model" / "model.safetensors")
     assert base.keys() == merged.keys()  # merged: a plain model, no lora_ weights left
     q = "model.layers.0.self_attn.q_proj.weight"
@@ -79,7 +88,7 @@ def test_lora_trains_an_adapter_and_merges_it(tmp_path):
 
 
 def test_interrupted_training_resumes_from_its_last_checkpoint(tmp_path, monkeypatch):
-    write_make_cot(tmp_path, "demo")
+    ready_to_train(tmp_path, "demo")
     args = ("stage=sft", "run=demo", *FAST, "train.epochs=3", "train.save_steps=1")
 
     def crash_after_step_2(self, args, state, control, **kwargs):
@@ -90,7 +99,7 @@ def test_interrupted_training_resumes_from_its_last_checkpoint(tmp_path, monkeyp
     with pytest.raises(KeyboardInterrupt):
         run_stage(tmp_path, *args)
     stage = tmp_path / "demo" / "sft"
-    assert not (stage / "manifest.json").exists() and (stage / "checkpoints" / "checkpoint-2").is_dir()
+    assert not (stage / "manifest.json").exists() and "checkpoint-2" in _checkpoints(stage)
     monkeypatch.undo()
     run_stage(tmp_path, *args)
     metrics = json.loads((stage / "metrics.json").read_text())
@@ -99,19 +108,26 @@ def test_interrupted_training_resumes_from_its_last_checkpoint(tmp_path, monkeyp
     assert metrics["session_tokens"] == round(metrics["tokens_per_epoch"] * (6 - 2) / 2)
 
 
-def test_changed_config_starts_over_instead_of_resuming(tmp_path, monkeypatch):
-    write_make_cot(tmp_path, "demo")
+def test_changed_config_starts_over_instead_of_resuming(tmp_path):
+    ready_to_train(tmp_path, "demo")
     run_stage(tmp_path, "stage=sft", "run=demo", *FAST, "train.max_steps=1", "train.save_steps=1")
+    first = {p.name for p in (tmp_path / "demo" / "sft" / "checkpoints").iterdir()}
     run_stage(tmp_path, "stage=sft", "run=demo", *FAST, "train.max_steps=2")
     metrics = json.loads((tmp_path / "demo" / "sft" / "metrics.json").read_text())
     assert metrics["resumed_from_step"] == 0 and metrics["steps"] == 2
+    second = {p.name for p in (tmp_path / "demo" / "sft" / "checkpoints").iterdir()}
+    assert len(first) == len(second) == 1 and first != second  # the other config's checkpoints are gone
 
 
-def test_too_long_rows_are_counted_in_the_manifest(tmp_path):
-    write_make_cot(tmp_path, "demo", n_train=8, n_eval=0, long_every=4)
+def test_too_long_rows_are_counted_and_listed(tmp_path):
+    ready_to_train(tmp_path, "demo", n_train=8, n_eval=0, long_every=4)
     manifest = run_stage(tmp_path, "stage=sft", "run=demo", *FAST, "train.max_steps=1")
-    assert manifest["counts"] == {"rows_trained": 6, "rows_eval": 0, "dropped_too_long": 2}
-    metrics = json.loads((tmp_path / "demo" / "sft" / "metrics.json").read_text())
+    assert manifest["summary"]["counts"] == {"rows_trained": 6, "rows_eval": 0, "dropped_too_long": 2}
+    assert manifest["counts"]["rejected_by_reason"] == {"too_long": 2}
+    stage = tmp_path / "demo" / "sft"
+    rejected = [json.loads(line) for line in (stage / "rejected.jsonl").read_text().splitlines()]
+    assert [r["problem_id"] for r in rejected] == ["p003", "p007"] and rejected[0]["info"]["split"] == "train"
+    metrics = json.loads((stage / "metrics.json").read_text())
     assert metrics["rows"]["dropped_too_long"] == {"train": 2, "eval": 0}
     assert metrics["eval_loss"] is None  # empty eval split: nothing to evaluate
 
@@ -125,7 +141,7 @@ def test_several_processes_that_accelerate_cannot_see_are_refused(tmp_path, monk
     """torchrun on CPU: each process would think it is alone and they would overwrite each other's files."""
     from pipeline.errors import ConfigError
 
-    write_make_cot(tmp_path, "demo")
+    ready_to_train(tmp_path, "demo")
     monkeypatch.setenv("WORLD_SIZE", "2")  # what a launcher sets; accelerate here still sees one process
     with pytest.raises(ConfigError, match="2 processes were launched but accelerate sees 1"):
         run_stage(tmp_path, "stage=sft", "run=demo", *FAST, "train.max_steps=1")

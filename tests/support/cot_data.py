@@ -1,10 +1,13 @@
 """A stand-in for the make_cot stage's output, so the training tests do not depend on that stage.
 
-``write_make_cot(tmp_path, "demo")`` writes ``<tmp>/<run>/make_cot/`` exactly as
-the training stages read it: ``sft/`` and ``preference/`` DatasetDicts (splits
-``train`` and ``eval``) and a ``manifest.json`` written last. The records are
-short blocksworld-like problems with a chain of thought ending in
+``write_make_cot(tmp_path, "demo")`` writes ``<tmp>/<run>/make_cot/`` as the
+stage does: its ``sft`` and ``preference`` datasets through make_cot's own
+writer (:func:`pipeline.cot.datasets.save_datasets`, splits ``train`` and
+``eval``) and a ``manifest.json`` written last. The records are short
+blocksworld-like problems with a chain of thought ending in
 ``<FINAL>...</FINAL>``: small enough for a tiny model to overfit in a few steps.
+``ready_to_train`` adds the base_model stage (the tiny model), which every
+training from ``base`` reads.
 """
 
 from __future__ import annotations
@@ -13,8 +16,13 @@ import json
 import random
 from pathlib import Path
 
+from pipeline.records import CotRecord, PreferencePair
+
 SYSTEM = "You are a planner. Think step by step, then give the plan inside <FINAL></FINAL>."
 BLOCKS = ["a", "b", "c", "d", "e"]
+
+# Overrides that keep the tests' training short: sequences of a few hundred tokens, two epochs.
+FAST = ("train.max_length=256", "train.epochs=2", "train.logging_steps=1")
 
 
 def _problem(rng: random.Random, i: int) -> tuple[str, list[str], list[str]]:
@@ -31,8 +39,9 @@ def _answer(plan: list[str]) -> str:
     return f"{steps} The goal holds. <FINAL>{' '.join(plan)}</FINAL>"
 
 
-def records(n: int, seed: int = 0, long_every: int = 0) -> tuple[list[dict], list[dict]]:
-    """``n`` SFT rows and ``n`` preference rows; with ``long_every`` k, every k-th answer is padded very long."""
+def records(n: int, seed: int = 0, long_every: int = 0, n_train: int | None = None):
+    """``n`` SFT rows and ``n`` preference pairs (the first ``n_train`` in the train split, the rest eval);
+    with ``long_every`` k, every k-th answer is padded very long."""
     rng = random.Random(seed)
     sft, pref = [], []
     for i in range(n):
@@ -41,37 +50,42 @@ def records(n: int, seed: int = 0, long_every: int = 0) -> tuple[list[dict], lis
         if long_every and i % long_every == long_every - 1:
             answer = "Let me think. " * 400 + answer
         prompt = [{"role": "system", "content": SYSTEM}, {"role": "user", "content": user}]
-        meta = {"problem_id": f"p{i:03d}", "family": "blocksworld"}
-        sft.append(
-            {"messages": prompt + [{"role": "assistant", "content": answer}], **meta,
-             "style": "template", "plan_kind": "optimal", "length_bin": "0-5"}
-        )  # fmt: skip
-        pref.append(
-            {"prompt": prompt, "chosen": [{"role": "assistant", "content": answer}],
-             "rejected": [{"role": "assistant", "content": _answer(broken)}], **meta, "rejected_kind": "invalid"}
-        )  # fmt: skip
+        meta = {"problem_id": f"p{i:03d}", "family": "blocksworld", "length_bin": "0-5", "style": "template",
+                "split": "train" if n_train is None or i < n_train else "eval"}  # fmt: skip
+        sft.append(CotRecord(**meta, plan_kind="optimal", reference_length=4, plan=plan, length=4, verified=True,
+                             messages=prompt + [{"role": "assistant", "content": answer}]))  # fmt: skip
+        pref.append(PreferencePair(**meta, rejected_kind="corrupt", prompt=prompt,
+                                   chosen=[{"role": "assistant", "content": answer}],
+                                   rejected=[{"role": "assistant", "content": _answer(broken)}]))  # fmt: skip
     return sft, pref
+
+
+def dataset(rows: list, name: str):
+    """One split as make_cot saves it (``name``: sft | preference), with the real column types."""
+    import datasets
+
+    from pipeline.cot.datasets import features
+
+    feats = features(name)
+    return datasets.Dataset.from_dict({k: [r.to_json()[k] for r in rows] for k in feats}, features=feats)
 
 
 def write_make_cot(out: Path, run: str, n_train: int = 8, n_eval: int = 2, long_every: int = 0) -> Path:
     """Write ``<out>/<run>/make_cot/`` (datasets, then the manifest); returns that folder."""
-    import datasets
+    from pipeline.cot.datasets import save_datasets
 
     stage = Path(out) / run / "make_cot"
     stage.mkdir(parents=True, exist_ok=True)
-    sft, pref = records(n_train + n_eval, long_every=long_every)
-    for name, rows in (("sft", sft), ("preference", pref)):
-        # from_list on an empty split would lose the features: build both splits from one typed dataset.
-        full = datasets.Dataset.from_list(rows)
-        dd = datasets.DatasetDict(
-            {"train": full.select(list(range(n_train))), "eval": full.select(list(range(n_train, n_train + n_eval)))}
-        )
-        # One shard per split: datasets 5.2 saves an empty split as 0 shards and then cannot load it back.
-        dd.save_to_disk(str(stage / name), num_shards={split: 1 for split in dd})
+    sft, pref = records(n_train + n_eval, long_every=long_every, n_train=n_train)
+    save_datasets(stage / "sft", stage / "preference", sft, pref)
     manifest = {"stage": "make_cot", "run": run, "status": "complete", "counts": {"sft": n_train + n_eval}}
     (stage / "manifest.json").write_text(json.dumps(manifest))
     return stage
 
 
-# Overrides that keep the tests' training short: sequences of a few hundred tokens, two epochs.
-FAST = ("train.max_length=256", "train.epochs=2", "train.logging_steps=1")
+def ready_to_train(out: Path, run: str, *overrides: str, **make_cot) -> dict:
+    """make_cot's stand-in, then the base_model stage (the tiny model, built from those texts); its manifest."""
+    from support.pipeline_run import run_stage
+
+    write_make_cot(out, run, **make_cot)
+    return run_stage(out, "stage=base_model", f"run={run}", *FAST, *overrides)

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
-import datasets
-import pytest
+import shutil
 
-from pipeline.errors import StageFailed
+import pytest
+from support.cot_data import dataset, records, write_make_cot
+from support.pipeline_run import run_stage
+
+from pipeline.errors import InputFileError, StageFailed
 from pipeline.models.tiny import build_tiny_model
 from pipeline.train import data
-from support.cot_data import records, write_make_cot
 
 
 @pytest.fixture(scope="module")
@@ -16,15 +18,20 @@ def tok(tmp_path_factory):
     from transformers import AutoTokenizer
 
     sft, _ = records(6)
-    texts = [m["content"] for r in sft for m in r["messages"]]
+    texts = [m["content"] for r in sft for m in r.messages]
     return AutoTokenizer.from_pretrained(build_tiny_model(tmp_path_factory.mktemp("tiny"), texts, layers=1))
 
 
 def test_long_rows_are_dropped_and_counted_not_truncated(tok):
     sft, _ = records(8, long_every=4)  # rows 3 and 7 are long
-    ds = data.to_prompt_completion(datasets.Dataset.from_list(sft))
+    ds = data.to_prompt_completion(dataset(sft, "sft"))
     kept = data.fit_length(ds, data.sft_length(tok), 256, "train")
     assert (kept.kept, kept.dropped) == (6, 2)
+    assert [(t.problem_id, t.family, t.split) for t in kept.too_long] == [
+        ("p003", "blocksworld", "train"),
+        ("p007", "blocksworld", "train"),
+    ]
+    assert all(t.tokens > 256 for t in kept.too_long)
     assert kept.longest > 256
     assert sorted(kept.dataset["problem_id"]) == ["p000", "p001", "p002", "p004", "p005", "p006"]
     # the kept rows are untouched: their answers still end with the plan
@@ -34,7 +41,7 @@ def test_long_rows_are_dropped_and_counted_not_truncated(tok):
 
 def test_preference_rows_are_measured_on_their_longer_side(tok):
     _, pref = records(4)
-    ds = datasets.Dataset.from_list(pref)
+    ds = dataset(pref, "preference")
     lengths = [data.preference_length(tok)(r) for r in ds]
     limit = max(max(pair) for pair in lengths) - 1  # just under the longest chosen/rejected sequence
     kept = data.fit_length(ds, data.preference_length(tok), limit, "train")
@@ -45,7 +52,7 @@ def test_preference_rows_are_measured_on_their_longer_side(tok):
 
 def test_every_row_too_long_fails_the_stage(tok):
     sft, _ = records(2)
-    ds = data.to_prompt_completion(datasets.Dataset.from_list(sft))
+    ds = data.to_prompt_completion(dataset(sft, "sft"))
     kept = data.fit_length(ds, data.sft_length(tok), 16, "train")
     with pytest.raises(StageFailed, match="every sft train row is longer than train.max_length=16"):
         data.require_rows(kept, 16, "sft")
@@ -53,8 +60,6 @@ def test_every_row_too_long_fails_the_stage(tok):
 
 def test_missing_dataset_folder_names_make_cot(tmp_path):
     stage = write_make_cot(tmp_path, "demo")
-    import shutil
-
     shutil.rmtree(stage / "preference")
-    with pytest.raises(Exception, match="stage=make_cot run=demo"):
-        data.load(stage, "preference")
+    with pytest.raises(InputFileError, match="preference: missing .* stage=make_cot run=demo force=true"):
+        run_stage(tmp_path, "stage=base_model", "run=demo")

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import pytest
-
-from pipeline.errors import ConfigError
-from pipeline.train.settings import check, training_arguments
 from support.cot_data import write_make_cot
 from support.pipeline_run import config, run_stage
+
+from pipeline.errors import ConfigError
+from pipeline.train.methods import methods
+from pipeline.train.settings import check, training_arguments
 
 
 def _problems(tmp_path, *overrides) -> list[str]:
@@ -25,8 +26,8 @@ def test_qlora_is_refused_without_a_gpu(tmp_path):
 def test_missing_model_folder_is_reported_before_anything_loads(tmp_path):
     write_make_cot(tmp_path, "demo")
     problems = _problems(tmp_path, "stage=sft", f"model.path={tmp_path / 'nope'}")
-    assert problems == [f"model.path={tmp_path / 'nope'}: no such folder (expected a local model folder "
-                        "with config.json and a tokenizer)"]  # fmt: skip
+    assert problems == [(f"model.path={tmp_path / 'nope'}: no such folder (expected a local model folder "
+                        "with config.json and a tokenizer)")]  # fmt: skip
     assert not (tmp_path / "demo" / "sft").exists()  # the stage never started
 
 
@@ -50,15 +51,27 @@ def test_qwen_preset_needs_a_model_path_and_every_problem_is_listed(tmp_path):
 
 def test_tiny_model_must_be_long_enough_for_max_length(tmp_path):
     problems = _problems(tmp_path, "stage=sft", "train.max_length=4096")
-    assert problems == ["train.max_length=4096: longer than the tiny model's train.tiny.max_positions=2048; "
-                        "raise that too"]  # fmt: skip
+    assert problems == [("train.max_length=4096: longer than the tiny model's train.tiny.max_positions=2048; "
+                        "raise that too")]  # fmt: skip
     longer = config(tmp_path, "stage=sft", "train.max_length=4096", "train.tiny.max_positions=4096")
-    assert check(longer, "sft") == []
+    assert check(longer, methods()["sft"]) == []
 
 
-def test_init_must_be_base_or_sft(tmp_path):
+def test_init_must_be_one_of_the_methods_starts(tmp_path):
     problems = _problems(tmp_path, "stage=dpo", "train.init=scratch")
-    assert any(p.startswith("train.init='scratch'") for p in problems)
+    assert any(p.startswith("train.init='scratch'") and "base_model" in p for p in problems)
+    # sft has one start (base): train.init is not its setting, neither checked nor hashed
+    assert check(config(tmp_path, "stage=sft", "train.init=scratch"), methods()["sft"]) == []
+
+
+def test_a_methods_block_must_have_its_keys(tmp_path):
+    cfg = config(tmp_path, "stage=cpo", "~train.cpo.cpo_alpha", "train.cpo.beta=0")
+    assert check(cfg, methods()["cpo"]) == ["train.cpo.cpo_alpha: missing from the preset (conf/train/)"]
+    cfg = config(tmp_path, "stage=cpo", "train.cpo.beta=0")
+    assert check(cfg, methods()["cpo"]) == ["train.cpo.beta=0: expected a number > 0"]
+    assert check(config(tmp_path, "~train.dpo"), methods()["dpo"]) == [
+        "train.dpo: missing from the preset (conf/train/)"
+    ]
 
 
 def test_paper_presets_map_onto_the_paper_settings(tmp_path):

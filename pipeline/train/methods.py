@@ -1,0 +1,182 @@
+"""The training methods: one registry entry each, one stage each.
+
+A :class:`Method` holds everything that differs between two training methods:
+the make_cot dataset it trains on, how a row is shaped for its trainer and
+measured in tokens, how its TRL trainer is built, where it may start from and
+the keys of its ``train.<name>`` config block. The rest (data, length filter,
+resume, export, metrics) is the same for all (:mod:`pipeline.train.driver`).
+
+Registering a method registers its stage (:mod:`pipeline.train.stage`);
+evaluate's model rows and the report read this registry too, so no other list
+of "the stages that train" exists. Adding a method: docs/adding-a-training-method.md.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import partial
+from typing import Any
+
+from omegaconf import DictConfig
+
+from pipeline.train import data
+
+# The starting point that is no method: the base_model stage's model (model.path, or the tiny model).
+BASE = "base"
+
+
+@dataclass(frozen=True)
+class TrainerParts:
+    """What a method's ``make_trainer`` gets: everything already loaded, checked and filtered."""
+
+    cfg: DictConfig
+    block: Any  # the method's own train.<name> block (None when it has none)
+    model: Any
+    tokenizer: Any
+    train: Any  # the train split, rows shaped by ``prepare`` and no longer than train.max_length
+    eval: Any  # the eval split, or None (train.eval=false, or an empty split)
+    args: dict  # TrainingArguments keyword arguments shared by every method (pipeline.train.settings)
+    peft: Any  # the LoRA config, or None for full fine-tuning
+    callbacks: list
+
+
+@dataclass(frozen=True)
+class Method:
+    name: str  # its stage's name and its config block train.<name>
+    dataset: str  # the make_cot output it trains on: one of data.DATASETS
+    prepare: Callable  # datasets.Dataset -> Dataset, rows in the shape the trainer reads
+    length: Callable  # tokenizer -> (row -> tokens of every sequence the trainer makes of the row)
+    make_trainer: Callable[[TrainerParts], Any]  # -> a transformers Trainer
+    starts: tuple[str, ...]  # where it may start: BASE or an earlier method; train.init picks among several
+    block: tuple[str, ...]  # keys its train.<name> block must have (empty: it needs no block)
+    summary: str  # one line: what the stage trains (its description in the docs and errors)
+    check: Callable[[Any], list[str]] | None = None  # semantic checks of its block (problems, empty when fine)
+
+    def start(self, cfg: DictConfig) -> str:
+        """Where this run of the method starts: ``train.init`` when it has a choice, else its only start."""
+        return str(cfg.train.init) if len(self.starts) > 1 else self.starts[0]
+
+
+_METHODS: dict[str, Method] = {}
+
+
+def register_method(method: Method) -> Method:
+    """Add a method and its stage (after the stages already registered)."""
+    from pipeline.stages import register, registry
+
+    stages = registry()  # the built-in stages first, so the chain keeps its order
+    if method.name in stages and method.name not in _METHODS:
+        raise ValueError(f"training method {method.name}: a stage of that name exists and is not a training method")
+    if method.dataset not in data.DATASETS:
+        raise ValueError(f"training method {method.name}: dataset {method.dataset!r} is not one of "
+                         f"{', '.join(data.DATASETS)} (make_cot's datasets)")  # fmt: skip
+    unknown = [s for s in method.starts if s != BASE and s not in _METHODS]
+    if not method.starts or unknown:
+        raise ValueError(f"training method {method.name}: starts {method.starts!r} must name {BASE} or methods "
+                         "registered before it")  # fmt: skip
+    from pipeline.train.stage import training_stage  # that module imports this one
+
+    _METHODS[method.name] = method
+    register(training_stage(method))
+    return method
+
+
+def unregister_method(name: str) -> None:
+    """Remove a method and its stage (for tests that register their own)."""
+    from pipeline.stages import unregister
+
+    if _METHODS.pop(name, None) is not None:
+        unregister(name)
+
+
+def methods() -> dict[str, Method]:
+    """Every registered method, in registration order (the built-in ones load with the stage registry)."""
+    from pipeline.stages import registry
+
+    registry()
+    return dict(_METHODS)
+
+
+# ---- the built-in methods ------------------------------------------------------------------------------------
+
+
+def positive_beta(block) -> list[str]:
+    beta = block.get("beta")
+    if not isinstance(beta, (int, float)) or isinstance(beta, bool) or beta <= 0:
+        return [f"beta={beta!r}: expected a number > 0"]
+    return []
+
+
+def sft_trainer(p: TrainerParts):
+    from trl import SFTConfig, SFTTrainer
+
+    # Loss on the assistant's answer only (prompt-completion rows); no packing: every row was measured alone.
+    config = SFTConfig(**p.args, max_length=p.cfg.train.max_length, completion_only_loss=True, packing=False)
+    return SFTTrainer(model=p.model, args=config, train_dataset=p.train, eval_dataset=p.eval,
+                      processing_class=p.tokenizer, peft_config=p.peft, callbacks=p.callbacks)  # fmt: skip
+
+
+def dpo_trainer(p: TrainerParts):
+    from trl import DPOConfig, DPOTrainer
+
+    config = DPOConfig(**p.args, max_length=p.cfg.train.max_length, beta=float(p.block.beta),
+                       loss_type=[p.block.loss_type])  # fmt: skip
+    # ref_model=None: with LoRA the reference is the starting model with the adapter off (no second copy).
+    return DPOTrainer(model=p.model, ref_model=None, args=config, train_dataset=p.train, eval_dataset=p.eval,
+                      processing_class=p.tokenizer, peft_config=p.peft, callbacks=p.callbacks)  # fmt: skip
+
+
+def cpo_trainer(p: TrainerParts):
+    # TRL warns on every import from trl.experimental; the stage knows, and says so in its docs.
+    os.environ.setdefault("TRL_EXPERIMENTAL_SILENCE", "1")
+    from trl.experimental.cpo import CPOConfig, CPOTrainer
+
+    b = p.block
+    # remove_unused_columns=False: its collator reads the tokenized columns (CPOTrainer warns and sets it otherwise).
+    config = CPOConfig(**p.args, max_length=p.cfg.train.max_length, beta=float(b.beta), loss_type=b.loss_type,
+                       cpo_alpha=float(b.cpo_alpha), simpo_gamma=float(b.simpo_gamma),
+                       remove_unused_columns=False)  # fmt: skip
+    return CPOTrainer(model=p.model, args=config, train_dataset=p.train, eval_dataset=p.eval,
+                      processing_class=p.tokenizer, peft_config=p.peft, callbacks=p.callbacks)  # fmt: skip
+
+
+SFT = Method(
+    name="sft",
+    dataset="sft_dataset",
+    prepare=data.to_prompt_completion,
+    length=data.sft_length,
+    make_trainer=sft_trainer,
+    starts=(BASE,),
+    block=(),
+    summary="supervised fine-tuning on make_cot's chains of thought (TRL SFTTrainer)",
+)
+DPO = Method(
+    name="dpo",
+    dataset="preference_dataset",
+    prepare=data.unchanged,
+    length=data.preference_length,
+    make_trainer=dpo_trainer,
+    starts=(BASE, "sft"),  # the paper's P2E-DPO is train.init=base
+    block=("beta", "loss_type"),
+    summary="Direct Preference Optimization on make_cot's preference pairs (TRL DPOTrainer)",
+    check=positive_beta,
+)
+CPO = Method(
+    name="cpo",
+    dataset="preference_dataset",
+    prepare=data.unchanged,
+    # CPOTrainer appends an eos token to an answer that does not end with one: the length counts it.
+    length=partial(data.preference_length, adds_eos=True),
+    make_trainer=cpo_trainer,
+    starts=(BASE, "sft"),  # P2E-CPO is train.init=base, P2E-SFT-CPO train.init=sft
+    block=("beta", "loss_type", "cpo_alpha", "simpo_gamma"),
+    summary=(
+        "TRL's Contrastive Preference Optimization on make_cot's preference pairs (not the paper's "
+        "Constrained Policy Optimization)"
+    ),
+    check=positive_beta,
+)
+# Registered by pipeline.stages.training, in this order (the chain's order of the training stages).
+BUILTIN = (SFT, DPO, CPO)

@@ -1,0 +1,106 @@
+"""The model a training stage starts from: where it is, and how it is loaded (tokenizer, weights, LoRA).
+
+A method starts from ``base`` (the base_model stage's model: ``model.path`` or
+the tiny model) or from an earlier method's saved model (``train.init=sft``),
+read through ``ctx.path``; the runner has made sure that stage finished.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from omegaconf import DictConfig
+
+from pipeline.errors import PipelineError
+from pipeline.models.base import base_model_path, base_model_source
+from pipeline.models.folder import check_model_path
+from pipeline.train.methods import BASE, Method
+
+
+@dataclass(frozen=True)
+class Start:
+    path: str  # what from_pretrained gets
+    kind: str  # tiny | path (the base model) | the method it continues (sft)
+    stage: str  # the stage the model comes from: base_model or that method
+
+
+def upstream_of(method: Method, cfg: DictConfig) -> str:
+    """The stage holding the model this run of ``method`` starts from."""
+    start = method.start(cfg)
+    return "base_model" if start == BASE else start
+
+
+def starting_model(ctx, method: Method) -> Start:
+    start = method.start(ctx.cfg)
+    if start == BASE:
+        kind = base_model_source(ctx)["kind"]
+        return Start(base_model_path(ctx), kind, "base_model")
+    path = ctx.path(start, "model")
+    problem = check_model_path(str(path))
+    if problem:
+        raise PipelineError(f"stage '{method.name}' starts from the {start} model (train.init={start}), but {problem}; "
+                            f"rerun `python -m pipeline stage={start} run={ctx.cfg.run} force=true`")  # fmt: skip
+    return Start(str(path), start, start)
+
+
+def load_tokenizer(path: str):
+    from transformers import AutoTokenizer
+
+    try:
+        tok = AutoTokenizer.from_pretrained(path)
+    except Exception as exc:  # noqa: BLE001 - tokenizer classes raise many kinds; the user's to fix: one line
+        raise PipelineError(f"model {path}: cannot load its tokenizer: {exc}".splitlines()[0]) from None
+    if not getattr(tok, "chat_template", None):
+        raise PipelineError(f"model {path}: the tokenizer has no chat template, so chats cannot become training text")
+    if tok.pad_token is None:
+        tok.pad_token = tok.eos_token  # batching needs a pad token; the loss masks padding anyway
+    return tok
+
+
+def torch_dtype(precision: str):
+    import torch
+
+    # fp16 training keeps fp32 master weights (AMP); bf16 trains the weights in bf16 directly.
+    return torch.bfloat16 if precision == "bf16" else torch.float32
+
+
+def load_model(path: str, cfg: DictConfig, precision: str):
+    """The model to train: full precision (or bf16), or 4-bit quantized for QLoRA."""
+    from transformers import AutoModelForCausalLM
+
+    kwargs: dict = {"dtype": torch_dtype(precision)}
+    if cfg.train.method == "qlora":
+        import torch
+        from accelerate import PartialState
+        from transformers import BitsAndBytesConfig
+
+        q = cfg.train.qlora
+        kwargs["quantization_config"] = BitsAndBytesConfig(
+            load_in_4bit=True,
+            bnb_4bit_quant_type=q.quant_type,
+            bnb_4bit_use_double_quant=q.double_quant,
+            bnb_4bit_compute_dtype=torch.bfloat16 if precision == "bf16" else torch.float16,
+        )
+        kwargs["device_map"] = {"": PartialState().process_index}  # each process holds its own quantized copy
+    try:
+        return AutoModelForCausalLM.from_pretrained(path, **kwargs)
+    except (OSError, ValueError) as exc:  # unreachable hub id, unknown architecture, broken weights
+        raise PipelineError(f"model {path}: cannot load it: {exc}".splitlines()[0]) from None
+
+
+def peft_config(cfg: DictConfig):
+    """LoRA settings for lora and qlora; None for full fine-tuning."""
+    if cfg.train.method == "full":
+        return None
+    from omegaconf import OmegaConf
+    from peft import LoraConfig
+
+    lora = cfg.train.lora
+    targets = lora.target_modules
+    return LoraConfig(
+        r=lora.r,
+        lora_alpha=lora.alpha,
+        lora_dropout=float(lora.dropout),
+        target_modules=targets if isinstance(targets, str) else list(OmegaConf.to_container(targets)),
+        task_type="CAUSAL_LM",
+    )

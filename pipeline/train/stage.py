@@ -1,0 +1,55 @@
+"""The stage of a training method: what every training stage declares, reads and hashes the same way.
+
+A stage made from a :class:`~pipeline.train.methods.Method` reads make_cot's
+dataset the method names and the model it starts from (the base_model stage's,
+or an earlier method's with ``train.init``), trains with the method's TRL
+trainer and declares the same outputs as every other training stage. See
+:mod:`pipeline.train.driver` for resume and docs/adding-a-training-method.md.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from omegaconf import DictConfig
+
+from pipeline.outputs import Output
+from pipeline.stages import Stage
+from pipeline.train import driver, settings
+from pipeline.train.methods import Method, methods
+from pipeline.train.model import upstream_of
+
+
+class TrainingStage(Stage):
+    method: ClassVar[Method]
+    requires = ("make_cot",)  # and the stage of the starting model (see upstream)
+    config_keys = ("train",)  # model.path reaches it through the base_model stage's manifest
+    outputs = (
+        Output("model", "model", format="folder"),  # merged, with its tokenizer: what evaluate loads
+        Output("metrics", "metrics.json", format="json"),
+        Output("adapter", "adapter", format="folder", optional=True),  # LoRA only
+        Output("loss_plot", "loss.png", format="folder"),  # a picture the stage draws (no record format)
+        Output("checkpoints", "checkpoints", format="folder", optional=True),  # per key: resume from the last
+    )
+
+    def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
+        return (*self.requires, upstream_of(self.method, cfg))
+
+    def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
+        """Other methods' blocks, the tiny model's shape (base_model's), and train.init when there is no choice."""
+        others = tuple(f"train.{name}" for name in methods() if name != self.name)
+        fixed_start = ("train.init",) if len(self.method.starts) == 1 else ()
+        return (*others, *fixed_start, "train.tiny", "train.suggested_model")
+
+    def validate_config(self, cfg: DictConfig) -> list[str]:
+        return settings.check(cfg, self.method)
+
+    def run(self, ctx) -> dict:
+        return driver.run(ctx, self.method)
+
+
+def training_stage(method: Method) -> type[TrainingStage]:
+    """The stage class of one method."""
+    doc = f"{method.name}: {method.summary}."
+    attrs = {"name": method.name, "method": method, "__doc__": doc, "__module__": __name__}
+    return type(f"{method.name.title().replace('_', '')}Stage", (TrainingStage,), attrs)

@@ -1,0 +1,37 @@
+"""The training-method registry is the one list of the stages that train: the chain, evaluate and report read it."""
+
+from __future__ import annotations
+
+from support.pipeline_run import config
+
+from pipeline.evaluation.rows import row_stages
+from pipeline.stages import chain, registry
+from pipeline.train.methods import methods
+from pipeline.train.stage import TrainingStage
+
+
+def test_each_method_is_a_stage_after_base_model_in_registry_order():
+    assert list(methods()) == ["sft", "dpo", "cpo"]
+    names = chain()
+    assert names[names.index("make_cot") :] == ["make_cot", "base_model", "sft", "dpo", "cpo", "evaluate", "report"]
+    for name, method in methods().items():
+        stage = registry()[name]
+        assert issubclass(stage, TrainingStage) and stage.method is method
+        assert [o.name for o in stage.outputs][:2] == ["model", "metrics"]
+
+
+def test_where_a_method_starts_decides_its_upstream_and_what_it_hashes(tmp_path):
+    cfg = config(tmp_path)  # the tiny preset: train.init=sft
+    sft, dpo = registry()["sft"](), registry()["dpo"]()
+    assert sft.upstream(cfg) == ("make_cot", "base_model")  # sft has one start, whatever train.init says
+    assert dpo.upstream(cfg) == ("make_cot", "sft")
+    assert dpo.upstream(config(tmp_path, "train.init=base")) == ("make_cot", "base_model")
+    assert set(sft.config_ignored(cfg)) == {"train.dpo", "train.cpo", "train.init", "train.tiny",
+                                            "train.suggested_model"}  # fmt: skip
+    assert "train.init" not in dpo.config_ignored(cfg) and "train.dpo" not in dpo.config_ignored(cfg)
+
+
+def test_evaluation_rows_and_the_report_read_the_registry(tmp_path):
+    assert row_stages(config(tmp_path, "eval.models=[base,sft,planner,cpo,llm]")) == ("base_model", "sft", "cpo")
+    assert row_stages(config(tmp_path, "eval.models=[planner]")) == ()
+    assert registry()["report"]().optional == ("gen_domains", "make_cot", "base_model", "sft", "dpo", "cpo")
