@@ -1,11 +1,10 @@
-"""Assemble the report: the blocks in order, then report.md, the PNGs, report.html and results.json."""
+"""Assemble the report: the blocks in order, rendered as Markdown and HTML, the PNGs and results.json."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
 
-from pipeline.io import atomic_write_json, atomic_write_text
 from pipeline.report import plots
 from pipeline.report.document import Block, Heading, Image, Text, to_markdown
 from pipeline.report.html import to_html
@@ -21,6 +20,7 @@ from pipeline.report.tables import (
     table1,
     training_blocks,
 )
+from pipeline.train.methods import methods
 
 IMAGE_ALT = {
     "by_bin": "Success rate per plan-length bin, per model",
@@ -60,21 +60,24 @@ def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str]) -> list[Bl
         out += [Image(images[k], IMAGE_ALT[k]) for k in ("by_bin", "vs_tokens", "by_family") if k in images]
     out += [Heading("Domain quality (gen_domains)"), *quality_blocks(inputs, d)]
     out += [Heading("Dataset statistics (make_cot)"), *dataset_blocks(inputs.dataset, d)]
-    out += [Heading("Training (sft, dpo, cpo)"), *training_blocks(inputs.training, d)]
+    names = ", ".join(methods())
+    out += [Heading(f"Training ({names})"), *training_blocks(inputs.training, d, names)]
     return out
 
 
-def write_report(inputs: ReportInputs, out_dir: Path, s: Settings) -> dict[str, str]:
-    """Write every output into out_dir; returns {output: file name}."""
+@dataclass
+class Rendered:
+    """The report's contents; the pictures are already written (the HTML inlines them)."""
+
+    markdown: str
+    html: str | None  # None with report.html=false
+    results: dict  # results.json
+    images: dict[str, str]  # picture kind (plots.FILES) -> file name in the report folder
+
+
+def render(inputs: ReportInputs, out_dir: Path, s: Settings) -> Rendered:
+    """Draw the pictures into out_dir and render the rest."""
     images = plots.write_all(inputs, out_dir, s.dpi, s.value_labels_max) if s.plots and inputs.models else {}
     doc = blocks(inputs, s, images)
-    files = {"report": "report.md", "results": "results.json", **images}
-    atomic_write_text(out_dir / "report.md", to_markdown(doc))
-    if s.html:
-        atomic_write_text(out_dir / "report.html", to_html(doc, out_dir, s.title))
-        files["html"] = "report.html"
-    atomic_write_json(out_dir / "results.json", build_results(inputs, s.published))
-    # A rerun with plots or html switched off must not leave the last run's files looking current.
-    for stale in {*plots.FILES.values(), "report.html"} - set(files.values()):
-        (out_dir / stale).unlink(missing_ok=True)
-    return files
+    html = to_html(doc, out_dir, s.title) if s.html else None
+    return Rendered(to_markdown(doc), html, build_results(inputs, s.published), images)

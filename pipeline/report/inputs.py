@@ -1,25 +1,23 @@
-"""Read what the report shows: evaluate's summary (required) and the optional stats of earlier stages.
+"""What the report shows: evaluate's summary (required) and the optional outputs of earlier stages.
 
 The report never recomputes a metric: every number comes from evaluate's
-``summary.json``, which aggregates the validator's verdicts. Optional inputs
-(gen_domains' domain quality, make_cot's dataset statistics) are read only
-when their stage finished (its manifest.json exists), and any missing piece
-is simply left out.
+``summary``, which aggregates the validator's verdicts. The optional inputs
+(gen_domains' domain results, make_cot's dataset statistics, each training
+method's metrics) are read through ``ctx.read`` only when their stage finished
+in this run; a stage that did not is simply left out.
 """
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from pipeline.errors import InputFileError
+from pipeline.records import DomainResult
 from pipeline.report import published
+from pipeline.train.methods import methods
 
-MANIFEST = "manifest.json"
 SPLIT_ORDER = ("seen", "unseen")
-TRAINING_STAGES = ("sft", "dpo", "cpo")
 
 
 @dataclass
@@ -29,9 +27,9 @@ class ReportInputs:
     bins: list[str]
     models: dict[str, dict]  # evaluate's summary["models"], numbers cleaned (NaN -> None)
     quality: dict[str, dict] = field(default_factory=dict)  # family -> gen_domains result (with "quality")
-    domain_source: str | None = None  # gen_domains.source, when gen_domains ran
+    domain_source: str | None = None  # where gen_domains' domains came from (reference, llm, learn), when it ran
     dataset: dict | None = None  # make_cot's stats.json
-    training: dict[str, dict] = field(default_factory=dict)  # sft/dpo/cpo -> that stage's metrics.json
+    training: dict[str, dict] = field(default_factory=dict)  # training method -> that stage's metrics
 
 
 def clean(value):
@@ -43,18 +41,6 @@ def clean(value):
     if isinstance(value, list):
         return [clean(v) for v in value]
     return value
-
-
-def _read_json(path: Path, what: str) -> dict:
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputFileError(f"{path}: missing; expected {what}") from None
-    except json.JSONDecodeError as exc:
-        raise InputFileError(f"{path}:{exc.lineno}: not valid JSON; expected {what}") from None
-    if not isinstance(data, dict):
-        raise InputFileError(f"{path}: expected a JSON object ({what})")
-    return data
 
 
 def order_families(families: dict[str, str]) -> dict[str, str]:
@@ -76,15 +62,17 @@ def _bins(summary: dict, models: dict[str, dict]) -> list[str]:
     return bins
 
 
-def read_evaluate(evaluate_dir: Path, run: str) -> ReportInputs:
-    path = evaluate_dir / "summary.json"
-    summary = clean(_read_json(path, 'evaluate\'s summary: {"families", "bins", "models"}'))
+def from_summary(summary, where: str, run: str) -> ReportInputs:
+    """The report's inputs from evaluate's summary (``where``: the file, for messages)."""
+    if not isinstance(summary, dict):
+        raise InputFileError(f'{where}: expected a JSON object (evaluate\'s summary: {{"families", "bins", "models"}})')
+    summary = clean(summary)
     models = summary.get("models")
     if not isinstance(models, dict):
-        raise InputFileError(f'{path}: expected a "models" object (model name -> results)')
+        raise InputFileError(f'{where}: expected a "models" object (model name -> results)')
     for name, m in models.items():
         if not isinstance(m, dict) or not isinstance(m.get("overall"), dict):
-            raise InputFileError(f"{path}: model '{name}' has no \"overall\" results object")
+            raise InputFileError(f"{where}: model '{name}' has no \"overall\" results object")
     families = dict(summary.get("families") or {})
     for m in models.values():  # tolerate a family that only a model's breakdown names
         for fam in m.get("by_family") or {}:
@@ -92,20 +80,23 @@ def read_evaluate(evaluate_dir: Path, run: str) -> ReportInputs:
     return ReportInputs(run=run, families=order_families(families), bins=_bins(summary, models), models=models)
 
 
-def add_optional(inputs: ReportInputs, run_dir: Path) -> None:
-    """Domain quality from gen_domains, dataset statistics from make_cot and training metrics, when those stages
-    finished."""
-    gen = run_dir / "gen_domains" / MANIFEST
-    if gen.exists():
-        summary = _read_json(gen, "gen_domains' manifest").get("summary") or {}
-        inputs.domain_source = summary.get("source")
-        for fam, result in (summary.get("families") or {}).items():
-            if isinstance(result, dict) and isinstance(result.get("quality"), dict):
-                inputs.quality[fam] = clean(result)
-    stats = run_dir / "make_cot" / "stats.json"
-    if (run_dir / "make_cot" / MANIFEST).exists() and stats.exists():
-        inputs.dataset = clean(_read_json(stats, "make_cot's dataset statistics"))
-    for stage in TRAINING_STAGES:
-        metrics = run_dir / stage / "metrics.json"
-        if (run_dir / stage / MANIFEST).exists() and metrics.exists():
-            inputs.training[stage] = clean(_read_json(metrics, f"{stage}'s training metrics"))
+def add_domains(inputs: ReportInputs, results: list[DomainResult]) -> None:
+    """gen_domains' results: where the domains came from, and the quality of those it measured."""
+    inputs.domain_source = ", ".join(dict.fromkeys(r.source for r in results))
+    for r in results:
+        if isinstance(r.quality, dict):
+            inputs.quality[r.family] = clean({"family": r.family, "source": r.source, "status": r.status,
+                                              "quality": r.quality})  # fmt: skip
+
+
+def read_inputs(ctx) -> ReportInputs:
+    """Everything the report shows, read through ``ctx`` (optional stages only when they finished)."""
+    inputs = from_summary(ctx.read("evaluate", "summary"), str(ctx.path("evaluate", "summary")), str(ctx.cfg.run))
+    if ctx.finished("gen_domains"):
+        add_domains(inputs, ctx.read("gen_domains", "domains"))
+    if ctx.finished("make_cot"):
+        inputs.dataset = clean(ctx.read("make_cot", "stats"))
+    for name in methods():
+        if ctx.finished(name):
+            inputs.training[name] = clean(ctx.read(name, "metrics"))
+    return inputs

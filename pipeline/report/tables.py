@@ -158,10 +158,12 @@ def dataset_blocks(stats: dict | None, digits: int) -> list[Block]:
     return blocks or [Text("make_cot's stats.json holds no statistics this report knows how to show.")]
 
 
-def training_blocks(training: dict[str, dict], digits: int) -> list[Block]:
-    """One row per training stage that ran: its method, start, rows, steps and losses (from metrics.json)."""
+def training_blocks(training: dict[str, dict], digits: int, names: str) -> list[Block]:
+    """One row per training stage that ran: its method, start, rows, steps and losses (from its metrics).
+
+    ``names``: the training methods, as the text names them when none ran."""
     if not training:
-        return [Text("No training stage (sft, dpo, cpo) has run for this run.")]
+        return [Text(f"No training stage ({names}) has run for this run.")]
     header = ["stage", "method", "starts from", "rows trained", "dropped too long", "steps",
               "train loss first", "train loss last", "eval loss", "tokens/s"]  # fmt: skip
     rows = []

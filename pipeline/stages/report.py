@@ -1,10 +1,11 @@
 """report: evaluate's results as tables, pictures and one page.
 
-Reads ``<run>/evaluate/summary.json`` (required) and, when those stages
-finished, gen_domains' domain quality and make_cot's ``stats.json``. Writes
-``report.md`` (with PNGs beside it), ``report.html`` (self-contained) and
-``results.json``. It measures nothing itself: every measured number is
-evaluate's, and the paper's published Table 1 rows are labelled as such.
+Reads evaluate's ``summary`` (required) and, when those stages finished in
+this run, gen_domains' domain results, make_cot's ``stats`` and every training
+method's ``metrics``. Writes ``report.md`` (with PNGs beside it),
+``report.html`` (self-contained) and ``results.json``. It measures nothing
+itself: every measured number is evaluate's, and the paper's published Table 1
+rows are labelled as such.
 """
 
 from __future__ import annotations
@@ -13,9 +14,12 @@ import logging
 
 from omegaconf import DictConfig
 
-from pipeline.report.build import Settings, write_report
-from pipeline.report.inputs import add_optional, read_evaluate
+from pipeline.outputs import Output
+from pipeline.report import plots
+from pipeline.report.build import Settings, render
+from pipeline.report.inputs import read_inputs
 from pipeline.stages import Stage, register
+from pipeline.train.methods import methods
 
 log = logging.getLogger("pipeline.report")
 
@@ -30,7 +34,18 @@ class Report(Stage):
     name = "report"
     requires = ("evaluate",)
     config_keys = ("report",)
-    rejected_file = None  # nothing is dropped: the report shows every model evaluate wrote
+    outputs = (
+        Output("report", "report.md", format="text"),
+        Output("results", "results.json", format="json"),
+        Output("html", "report.html", format="text", optional=True),  # report.html=true
+        # the pictures (report.plots=true), drawn by the stage (no record format): success_by_bin.png, ...
+        *(Output(f"plot_{kind}", file, format="folder", optional=True) for kind, file in plots.FILES.items()),
+    )
+
+    @property
+    def optional(self) -> tuple[str, ...]:
+        """Shown when they finished in this run (their manifests then count among its inputs)."""
+        return ("gen_domains", "make_cot", "base_model", *methods())
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         r = cfg.get("report")
@@ -52,10 +67,19 @@ class Report(Stage):
         return problems
 
     def run(self, ctx) -> dict:
-        inputs = read_evaluate(ctx.upstream_dir("evaluate"), str(ctx.cfg.run))
-        add_optional(inputs, ctx.run_dir)
-        files = write_report(inputs, ctx.dir, _settings(ctx.cfg.report))
-        report = ctx.dir / files["report"]
+        inputs = read_inputs(ctx)
+        r = render(inputs, ctx.dir, _settings(ctx.cfg.report))
+        ctx.write("report", r.markdown)
+        ctx.write("results", r.results)
+        files = {"report": "report.md", "results": "results.json", **r.images}
+        if r.html is not None:
+            ctx.write("html", r.html)
+            files["html"] = "report.html"
+        # A rerun with plots or html switched off must not leave the last run's files looking current.
+        for out in self.outputs:
+            if out.file not in files.values():
+                ctx.output_path(out.name).unlink(missing_ok=True)
+        report = ctx.output_path("report")
         log.info("report: %s", report)
         return {
             "report": str(report),

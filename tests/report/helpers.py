@@ -1,23 +1,25 @@
-"""Build a report from synthetic evaluate outputs without Hydra (the library path the stage uses)."""
+"""Build a report from synthetic evaluate outputs through the report stage itself (runner, real config)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from pipeline.report.build import Settings, write_report
-from pipeline.report.inputs import add_optional, read_evaluate
+from support.pipeline_run import run_stage
+
 from report.synthetic import MODELS, write_evaluate
 
-DEFAULTS = {"title": "plan2evolve report", "digits": 2, "published": True, "plots": True, "html": True, "dpi": 60,
-            "value_labels_max": 4}  # fmt: skip
+DEFAULTS = {"dpi": 60}  # small pictures: the tests read them, nobody looks at them
+
+
+def _override(key: str, value) -> str:
+    return f"report.{key}={str(value).lower() if isinstance(value, bool) else value}"
 
 
 def make_report(tmp_path: Path, models: dict = MODELS, **settings) -> Path:
-    """Write evaluate outputs under tmp_path/demo and the report into tmp_path/demo/report; returns that folder."""
-    evaluate = write_evaluate(tmp_path, models=models)
-    inputs = read_evaluate(evaluate, "demo")
-    add_optional(inputs, tmp_path / "demo")
-    out = tmp_path / "demo" / "report"
-    out.mkdir(parents=True, exist_ok=True)
-    write_report(inputs, out, Settings(**{**DEFAULTS, **settings}))
-    return out
+    """Write evaluate outputs under tmp_path/demo and run the report stage; returns tmp_path/demo/report.
+
+    Whatever else the test wrote under tmp_path/demo (gen_domains, make_cot, training stages) is read
+    as the stage reads it: only when that stage finished."""
+    write_evaluate(tmp_path, models=models)
+    run_stage(tmp_path, "stage=report", "run=demo", *(_override(k, v) for k, v in {**DEFAULTS, **settings}.items()))
+    return tmp_path / "demo" / "report"

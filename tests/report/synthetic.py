@@ -1,4 +1,5 @@
-"""Synthetic evaluate outputs for the report tests: results.jsonl, summary.json and manifest.json.
+"""Synthetic outputs for the report tests: evaluate's results.jsonl, summary.json and manifest.json,
+gen_domains' domain results and make_cot's stats, each with the manifest that marks its stage finished.
 
 The outcomes follow simple rules (below) so a test can count the expected
 rates by hand; ``summary.json`` is aggregated from the records here the way
@@ -10,6 +11,8 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+
+from pipeline.records import DomainResult
 
 FAMILIES = {"bw_classic": "seen", "bw_hard": "seen", "prepare_experiment": "unseen", "toy_unseen": "unseen"}
 BINS = ["0-10", "10-20", "20-30", "30+"]
@@ -105,15 +108,19 @@ def write_evaluate(outputs: Path, run: str = "demo", models: dict = MODELS, mani
     return folder
 
 
-def write_gen_domains(outputs: Path, run: str = "demo") -> None:
+QUALITY = [
+    DomainResult("bw_classic", "learn", "ok", learned={"demos": 30},
+                 quality={"soundness": 0.9, "completeness": 0.875, "problems": 100}),
+    DomainResult("toy_unseen", "learn", "ok"),  # no quality measured
+]  # fmt: skip
+
+
+def write_gen_domains(outputs: Path, run: str = "demo", results: list[DomainResult] = QUALITY) -> None:
+    """gen_domains' ``domains`` output (DomainResult records) and its manifest."""
     folder = outputs / run / "gen_domains"
     folder.mkdir(parents=True, exist_ok=True)
-    summary = {"source": "learn", "families": {
-        "bw_classic": {"family": "bw_classic", "source": "learn", "status": "ok", "demos": 30,
-                       "quality": {"soundness": 0.9, "completeness": 0.875, "problems": 100}},
-        "toy_unseen": {"family": "toy_unseen", "source": "learn", "status": "ok"},  # no quality measured
-    }, "failed_families": []}  # fmt: skip
-    (folder / "manifest.json").write_text(json.dumps({"stage": "gen_domains", "summary": summary}))
+    (folder / "domains.jsonl").write_text("".join(json.dumps(r.to_json()) + "\n" for r in results))
+    (folder / "manifest.json").write_text(json.dumps({"stage": "gen_domains"}))
 
 
 def write_make_cot(outputs: Path, run: str = "demo", stats: dict | None = None) -> None:

@@ -1,4 +1,4 @@
-"""Reading evaluate's summary strictly, the optional inputs tolerantly; the sections they feed."""
+"""Reading evaluate's summary strictly, the optional inputs only when their stage finished; the sections they feed."""
 
 from __future__ import annotations
 
@@ -6,12 +6,14 @@ import json
 import math
 
 import pytest
+from support.pipeline_run import run_stage
 
 from pipeline.errors import InputFileError
+from pipeline.records import DomainResult
 from pipeline.report.document import GroupLabel, Row, Table, fmt, table_markdown
-from pipeline.report.inputs import add_optional, order_families, read_evaluate
+from pipeline.report.inputs import from_summary, order_families
 from pipeline.report.results import build_results
-from pipeline.report.tables import dataset_blocks, overall_table, quality_blocks
+from pipeline.report.tables import dataset_blocks, overall_table
 from report import md
 from report.helpers import make_report
 from report.synthetic import write_evaluate, write_gen_domains, write_make_cot
@@ -39,13 +41,14 @@ def test_malformed_summary_names_the_file(tmp_path):
     folder = write_evaluate(tmp_path)
     (folder / "summary.json").write_text('{"models": {"sft": ')
     with pytest.raises(InputFileError, match=r"summary\.json:1: not valid JSON"):
-        read_evaluate(folder, "demo")
-    (folder / "summary.json").write_text(json.dumps({"models": {"sft": {"kind": "stage"}}}))
-    with pytest.raises(InputFileError, match="model 'sft' has no \"overall\""):
-        read_evaluate(folder, "demo")
+        run_stage(tmp_path, "stage=report", "run=demo")
     (folder / "summary.json").unlink()
     with pytest.raises(InputFileError, match="summary.json: missing"):
-        read_evaluate(folder, "demo")
+        run_stage(tmp_path, "stage=report", "run=demo")
+    with pytest.raises(InputFileError, match="model 'sft' has no \"overall\""):
+        from_summary({"models": {"sft": {"kind": "stage"}}}, "summary.json", "demo")
+    with pytest.raises(InputFileError, match=r'summary.json: expected a "models" object'):
+        from_summary({"families": {}}, "summary.json", "demo")
 
 
 def test_optional_inputs_absent(tmp_path):
@@ -74,9 +77,7 @@ def test_optional_inputs_present(tmp_path):
 def test_make_cot_stats_without_manifest_are_ignored(tmp_path):
     write_make_cot(tmp_path)
     (tmp_path / "demo" / "make_cot" / "manifest.json").unlink()  # an unfinished stage
-    inputs = read_evaluate(write_evaluate(tmp_path), "demo")
-    add_optional(inputs, tmp_path / "demo")
-    assert inputs.dataset is None
+    assert "make_cot has not run for this run" in (make_report(tmp_path) / "report.md").read_text()
 
 
 def test_partial_or_odd_stats_are_tolerated():
@@ -87,13 +88,9 @@ def test_partial_or_odd_stats_are_tolerated():
 
 
 def test_quality_message_when_gen_domains_measured_none(tmp_path):
-    inputs = read_evaluate(write_evaluate(tmp_path), "demo")
-    gen = tmp_path / "demo" / "gen_domains"
-    gen.mkdir()
-    (gen / "manifest.json").write_text(json.dumps({"summary": {"source": "reference", "families": {
-        "bw_classic": {"status": "ok", "source": "reference"}}}}))  # fmt: skip
-    add_optional(inputs, tmp_path / "demo")
-    assert "source=reference" in quality_blocks(inputs, 2)[0].text
+    write_gen_domains(tmp_path, results=[DomainResult("bw_classic", "reference", "ok")])
+    text = (make_report(tmp_path) / "report.md").read_text()
+    assert "gen_domains ran with source=reference and measured no domain quality" in text
 
 
 def test_integer_rates_read_as_rates(tmp_path):
@@ -101,8 +98,7 @@ def test_integer_rates_read_as_rates(tmp_path):
     folder = write_evaluate(tmp_path)
     summary = json.loads((folder / "summary.json").read_text().replace("NaN", "null"))
     summary["models"]["planner"]["overall"]["success_rate"] = 1
-    (folder / "summary.json").write_text(json.dumps(summary))
-    inputs = read_evaluate(folder, "demo")
+    inputs = from_summary(summary, str(folder / "summary.json"), "demo")
     row = next(r for r in overall_table(inputs, 2).rows if r.cells[0] == "planner")
     assert row.cells[4] == "1.00" and row.cells[3] == "16"
     value = build_results(inputs, False)["models"]["planner"]["success_rate"]

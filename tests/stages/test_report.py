@@ -12,7 +12,7 @@ from support.pipeline_run import run_stage
 from pipeline.errors import ConfigError, MissingUpstreamError
 
 OUTPUTS = {"report.md", "report.html", "results.json", "success_by_bin.png", "success_vs_tokens.png",
-           "success_by_family.png", "manifest.json"}  # fmt: skip
+           "success_by_family.png", "manifest.json", "rejected.jsonl"}  # fmt: skip
 
 
 def test_report_stage_writes_every_output(tmp_path, caplog):
@@ -24,7 +24,10 @@ def test_report_stage_writes_every_output(tmp_path, caplog):
     folder = tmp_path / "demo" / "report"
     assert {p.name for p in folder.iterdir()} == OUTPUTS  # no temporary files left behind
     assert manifest["summary"]["report"] == str(folder / "report.md")
-    assert manifest["counts"] == {"models": 3, "families": 4, "files": 6}
+    assert manifest["summary"]["counts"] == {"models": 3, "families": 4, "files": 6}
+    assert set(manifest["outputs"]) == {"report", "results", "html", "plot_by_bin", "plot_vs_tokens",
+                                        "plot_by_family"}  # fmt: skip
+    assert manifest["upstream"].keys() == {"evaluate", "gen_domains", "make_cot"}  # the optional ones that ran
     assert str(folder / "report.md") in caplog.text  # the report path is logged at the end
     results = json.loads((folder / "results.json").read_text())
     assert results["run"] == "demo" and list(results["models"]) == list(MODELS)
@@ -63,7 +66,7 @@ def test_config_switches(tmp_path):
     run_stage(tmp_path, "stage=report", "run=demo", "report.published=false", "report.plots=false",
               "report.html=false", "report.title=My run")  # fmt: skip
     folder = tmp_path / "demo" / "report"
-    assert {p.name for p in folder.iterdir()} == {"report.md", "results.json", "manifest.json"}
+    assert {p.name for p in folder.iterdir()} == {"report.md", "results.json", "manifest.json", "rejected.jsonl"}
     text = (folder / "report.md").read_text()
     assert text.startswith("# My run\n") and "[paper]" not in text
     assert "published" not in json.loads((folder / "results.json").read_text())
