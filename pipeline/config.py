@@ -44,9 +44,6 @@ def check_schema(cfg: DictConfig) -> list[str]:
     return [*failed.values(), *schema.check_run(values, _stage_keys(), unresolved=failed)]
 
 
-# The runner's check_config still calls the old name; it goes once the runner calls check_schema.
-check_shared = check_schema
-
 
 def stage_config(cfg: DictConfig, keys: tuple[str, ...] | None, ignore: tuple[str, ...] = ()) -> dict:
     """The resolved part of the config that determines a stage's results (hashed into its manifest).

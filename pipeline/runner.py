@@ -29,7 +29,7 @@ from typing import Any
 
 from omegaconf import DictConfig
 
-from pipeline.config import check_shared, stage_config
+from pipeline.config import check_schema, stage_config
 from pipeline.errors import ConfigError, MissingUpstreamError, PipelineError, UnknownStageError
 from pipeline.executor import LocalExecutor, make_executor
 from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash
@@ -276,8 +276,15 @@ def resolve_stage(cfg: DictConfig) -> Stage:
 
 
 def check_config(cfg: DictConfig, stages: list[Stage]) -> None:
-    problems = check_shared(cfg)
+    """Every problem at once: the schema's (types, ranges, unknown keys), then each stage's own semantic checks.
+
+    A stage whose config keys already have a schema problem is not asked: its checks assume well-typed values.
+    """
+    problems = check_schema(cfg)
     for stage in stages:
+        keys = stage.config_keys or ()
+        if any(p.split("=")[0].split(":")[0].split(".")[0] in keys for p in problems):
+            continue
         problems += stage.validate_config(cfg)
     if problems:
         raise ConfigError(list(dict.fromkeys(problems)))

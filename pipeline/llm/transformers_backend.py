@@ -19,7 +19,6 @@ from pipeline.llm.base import Backend
 from pipeline.llm.types import Generation, apply_stop
 from pipeline.llm.usage import Usage
 
-DTYPES = ("auto", "float32", "float16", "bfloat16")
 TOKENIZER_FILES = ("tokenizer.json", "tokenizer_config.json", "tokenizer.model", "vocab.json")
 
 

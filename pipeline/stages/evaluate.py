@@ -35,15 +35,11 @@ from pipeline.evaluation.summary import summarize
 from pipeline.io import content_hash
 from pipeline.kinds import Score, kind
 from pipeline.outputs import Output
-from pipeline.planners import MODES
 from pipeline.records import EvalAnswer, Problem
 from pipeline.stages import Stage, register
 from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.evaluate")
-
-BASELINES = ("plain", "prompt_cot", "majority", "pass_k")
-
 
 def _bin_start(label: str) -> float:
     m = re.match(r"(\d+)", label)
@@ -177,28 +173,6 @@ class Evaluate(Stage):
         # Trained models are inputs too: a retrained sft must make a finished evaluation out of date.
         return (*self.requires, *row_stages(cfg))
 
-    def validate_config(self, cfg: DictConfig) -> list[str]:
-        e = cfg.get("eval")
-        if e is None:
-            return ["eval: missing (conf/eval/default.yaml)"]
-        problems = []
-        if not e.models:
-            problems.append("eval.models: name at least one model row")
-        for b in e.baselines:
-            if b not in BASELINES:
-                problems.append(f"eval.baselines: unknown '{b}'; choose from {', '.join(BASELINES)}")
-        if not isinstance(e.k, int) or e.k < 1:
-            problems.append(f"eval.k={e.k!r}: a whole number >= 1")
-        if not isinstance(e.max_new_tokens, int) or e.max_new_tokens < 1:
-            problems.append(f"eval.max_new_tokens={e.max_new_tokens!r}: a whole number >= 1")
-        if e.backend not in ("transformers", "vllm"):
-            problems.append(f"eval.backend={e.backend!r}: transformers | vllm")
-        if e.planner_mode not in MODES:
-            problems.append(f"eval.planner_mode={e.planner_mode!r}: choose from {', '.join(MODES)}")
-        if e.limit is not None and (not isinstance(e.limit, int) or e.limit < 1):
-            problems.append(f"eval.limit={e.limit!r}: null or a whole number >= 1")
-        return problems
-
     def _problems(self, ctx) -> list[Problem]:
         limit = ctx.cfg.eval.limit
         out, per_family = [], {}
@@ -215,7 +189,7 @@ class Evaluate(Stage):
     def _params(self, ctx, row: Row, baseline: str) -> dict:
         e = ctx.cfg.eval
         if row.kind == "planner":
-            return {"planner_mode": str(e.planner_mode), "planner_timeout": float(e.planner_timeout),
+            return {"planner_mode": str(e.planner_mode), "planner_timeout": float(ctx.cfg.planner.timeout),
                     "memory_mb": int(ctx.cfg.planner.memory_mb)}  # fmt: skip
         sampled = baseline in ("majority", "pass_k")
         return {"max_new_tokens": int(e.max_new_tokens), "k": int(e.k) if sampled else 1, "seed": int(e.seed),

@@ -30,6 +30,7 @@ from dataclasses import dataclass, replace
 
 from omegaconf import DictConfig, OmegaConf
 
+from pipeline.config import stage_config
 from pipeline.domaingen.extract import ExtractionError, extract_domain
 from pipeline.domaingen.prune import prune
 from pipeline.domaingen.suite import Suite
@@ -44,9 +45,6 @@ from pipeline.stages import Stage, register
 from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.gen_domains")
-
-SOURCES = ("reference", "llm", "learn")
-
 
 def _family_files_hash(family: Family) -> str:
     parts = []
@@ -147,16 +145,9 @@ class GenDomains(Stage):
         return () if cfg.gen_domains.source == "llm" else ("llm",)
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
-        g = cfg.get("gen_domains")
-        if g is None:
-            return ["gen_domains: missing (conf/gen_domains/default.yaml)"]
+        # The schema checks the values (pipeline/schema/gen_domains.py); here: the families and the LLM.
+        g = cfg.gen_domains
         problems = []
-        if g.source not in SOURCES:
-            problems.append(f"gen_domains.source={g.source!r}: expected one of {', '.join(SOURCES)}")
-        if g.sam_regime not in ("auto", "positive", "exact"):
-            problems.append(f"gen_domains.sam_regime={g.sam_regime!r}: expected auto, positive or exact")
-        if not isinstance(g.max_repairs, int) or g.max_repairs < 0:
-            problems.append(f"gen_domains.max_repairs={g.max_repairs!r}: expected a whole number >= 0")
         for ref in cfg.families or []:
             try:
                 family = load_family(ref, require_domain=g.source != "llm")
@@ -165,14 +156,17 @@ class GenDomains(Stage):
                 continue
             if g.source == "learn" and not family.domain_file.exists() and not family.demos_file.exists():
                 problems.append(f"family '{ref}': source=learn needs demos.jsonl or a reference domain.pddl")
-        if g.source == "llm" and cfg.get("llm") is None:
-            problems.append("gen_domains.source=llm needs an llm config (llm=replay|transformers|openai|vllm)")
+        if g.source == "llm":
+            from pipeline.llm.config import problems as llm_problems
+
+            problems += llm_problems(cfg)
         return problems
 
     def items(self, ctx) -> list[Item]:
         cfg = ctx.cfg
         settings = OmegaConf.to_container(cfg.gen_domains, resolve=True)
-        llm_settings = OmegaConf.to_container(cfg.llm, resolve=True) if settings["source"] == "llm" else None
+        # without the llm keys that only change speed (concurrency, cache folder, ...)
+        llm_settings = stage_config(cfg, ("llm",))["llm"] if settings["source"] == "llm" else None
         items = []
         for ref in cfg.families:
             family = load_family(ref, require_domain=settings["source"] != "llm")

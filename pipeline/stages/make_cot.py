@@ -31,8 +31,9 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from pipeline.cot import card, preference
+from pipeline.cot import card
 from pipeline.cot.datasets import save_datasets
+from pipeline.config import stage_config
 from pipeline.cot.prompt import REQUEST, template_paraphrase, with_request
 from pipeline.errors import PipelineError, StageFailed
 from pipeline.families import load_family
@@ -40,14 +41,10 @@ from pipeline.io import content_hash, file_hash
 from pipeline.kinds import kind
 from pipeline.outputs import Output
 from pipeline.records import CotRecord, PreferencePair, Problem, Reason, Rejection, Solution
-from pipeline.records.solution import PLAN_KINDS
 from pipeline.stages import Stage, register
 from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.make_cot")
-
-STYLES = ("template", "llm", "symbolic")
-PARAPHRASE = ("none", "template", "llm")
 
 
 @dataclass(frozen=True)
@@ -164,27 +161,12 @@ class MakeCot(Stage):
     )
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
-        c = cfg.get("cot")
-        if c is None:
-            return ["cot: missing (conf/cot/default.yaml)"]
-        problems = []
-        if c.style not in STYLES:
-            problems.append(f"cot.style={c.style!r}: choose from {', '.join(STYLES)}")
-        if c.paraphrase not in PARAPHRASE:
-            problems.append(f"cot.paraphrase={c.paraphrase!r}: choose from {', '.join(PARAPHRASE)}")
-        bad = [k for k in c.plans if k not in PLAN_KINDS]
-        if bad or not c.plans:
-            problems.append(f"cot.plans={list(c.plans)}: a non-empty list of {', '.join(PLAN_KINDS)}")
-        mix = c.preference.mix
-        if any(k not in preference.KINDS for k in mix) or any(float(w) < 0 for w in mix.values()):
-            problems.append(f"cot.preference.mix: weights >= 0 for {', '.join(preference.KINDS)}")
-        if not isinstance(c.preference.pairs_per_problem, int) or c.preference.pairs_per_problem < 0:
-            problems.append("cot.preference.pairs_per_problem: a whole number >= 0")
-        if not isinstance(c.template.alternatives, int) or c.template.alternatives < 0:
-            problems.append("cot.template.alternatives: a whole number >= 0")
-        if not 0 <= float(c.template.backtrack) <= 1:
-            problems.append("cot.template.backtrack: a share between 0 and 1")
-        return problems
+        # The schema checks the values (pipeline/schema/cot.py); an LLM, when one answers, must be usable.
+        if not self._uses_llm(cfg):
+            return []
+        from pipeline.llm.config import problems
+
+        return problems(cfg)
 
     @staticmethod
     def _uses_llm(cfg: DictConfig) -> bool:
@@ -205,7 +187,7 @@ class MakeCot(Stage):
         if self._uses_llm(cfg):
             from pipeline.prompts import PROMPTS_DIR
 
-            out["llm"] = OmegaConf.to_container(cfg.llm, resolve=True)
+            out["llm"] = stage_config(cfg, ("llm",))["llm"]  # without the keys that only change speed
             out["prompts"] = {n: file_hash(PROMPTS_DIR / f"{n}.j2") for n in ("cot_alignment", "paraphrase")}
             out["descriptions"] = {k: content_hash(v) for k, v in descriptions.items()}
         return out
