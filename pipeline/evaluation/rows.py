@@ -61,8 +61,8 @@ def resolve_row(spec: str, ctx) -> Row:
         path = Path(base_model_path(ctx))
         return _folder_row(BASE_ROW, "path", path, str(path))
     if spec == "planner":
-        e = cfg.eval
-        return Row("planner", "planner", str(e.planner_mode), f"{e.planner_mode}:{e.planner_timeout}")
+        mode = cfg.eval.planner_mode
+        return Row("planner", "planner", str(mode), f"{mode}:{cfg.planner.timeout}")
     if spec == "llm":
         llm = OmegaConf.to_container(cfg.llm, resolve=True)
         kind = "endpoint" if llm.get("backend") == "openai" else "llm"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pytest
 from support.pipeline_run import config
 
 from pipeline.evaluation.rows import row_stages
@@ -35,3 +36,30 @@ def test_evaluation_rows_and_the_report_read_the_registry(tmp_path):
     assert row_stages(config(tmp_path, "eval.models=[base,sft,planner,cpo,llm]")) == ("base_model", "sft", "cpo")
     assert row_stages(config(tmp_path, "eval.models=[planner]")) == ()
     assert registry()["report"]().optional == ("gen_domains", "make_cot", "base_model", "sft", "dpo", "cpo")
+
+
+def _evaluate_context(tmp_path, *overrides):
+    """What evaluate's run sees: its config and the manifests of the stages its rows read."""
+    from pipeline.runner import StageContext, _upstream
+
+    cfg = config(tmp_path, "run=demo", *overrides)
+    stage = registry()["evaluate"]()
+    manifests, hashes = _upstream(cfg, stage)
+    return StageContext(cfg, stage, tmp_path / "demo", tmp_path / "demo" / "evaluate", manifests, hashes)
+
+
+def test_rows_read_models_through_the_stages_that_made_them(tmp_path):
+    from support.cot_data import ready_to_train
+
+    from pipeline.errors import PipelineError
+    from pipeline.evaluation.rows import resolve_rows
+
+    ready_to_train(tmp_path, "demo")
+    (tmp_path / "demo" / "sample_problems").mkdir()
+    (tmp_path / "demo" / "sample_problems" / "manifest.json").write_text("{}")  # evaluate's other upstream
+    base, planner = resolve_rows(_evaluate_context(tmp_path, "eval.models=[base,planner]", "planner.timeout=7"))
+    assert (base.name, base.kind, base.source) == ("base", "path", str(tmp_path / "demo" / "base_model" / "model"))
+    assert planner.kind == "planner" and planner.fingerprint.endswith(":7")  # a new timeout: new planner answers
+    # the base_model stage holds the tiny model: a config asking for another base model is refused, naming the fix
+    with pytest.raises(PipelineError, match="stage=base_model run=demo"):
+        resolve_rows(_evaluate_context(tmp_path, "eval.models=[base]", f"model.path={base.source}"))
