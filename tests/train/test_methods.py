@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import shutil
+
 import pytest
 from support.pipeline_run import config
 
@@ -50,6 +52,7 @@ def _evaluate_context(tmp_path, *overrides):
 
 def test_rows_read_models_through_the_stages_that_made_them(tmp_path):
     from support.cot_data import ready_to_train
+    from support.pipeline_run import run_stage
 
     from pipeline.errors import PipelineError
     from pipeline.evaluation.rows import resolve_rows
@@ -61,5 +64,9 @@ def test_rows_read_models_through_the_stages_that_made_them(tmp_path):
     assert (base.name, base.kind, base.source) == ("base", "path", str(tmp_path / "demo" / "base_model" / "model"))
     assert planner.kind == "planner" and planner.fingerprint.endswith(":7")  # a new timeout: new planner answers
     # the base_model stage holds the tiny model: a config asking for another base model is refused, naming the fix
+    given = shutil.copytree(base.source, tmp_path / "given")
     with pytest.raises(PipelineError, match="stage=base_model run=demo"):
-        resolve_rows(_evaluate_context(tmp_path, "eval.models=[base]", f"model.path={base.source}"))
+        resolve_rows(_evaluate_context(tmp_path, "eval.models=[base]", f"model.path={given}"))
+    run_stage(tmp_path, "stage=base_model", "run=demo", f"model.path={given}")  # now it records model.path
+    [row] = resolve_rows(_evaluate_context(tmp_path, "eval.models=[base]", f"model.path={given}"))
+    assert (row.name, row.kind, row.source) == ("base", "path", str(given))
