@@ -44,11 +44,9 @@ class BaseModel(Stage):
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         # Of train, only the tiny block shapes the model built here; with model.path nothing of it does.
         keep = () if cfg.model.path is not None else ("tiny",)
-        return tuple(f"train.{key}" for key in cfg.get("train") or {} if key not in keep)
+        return tuple(f"train.{key}" for key in cfg.train if key not in keep)
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
-        if cfg.get("train") is None:
-            return ["train: missing (pick a preset: train=tiny, train=qwen3_4b, train=qwen3_8b)"]
         return settings.base_model_problems(cfg)
 
     def run(self, ctx) -> dict:

@@ -47,25 +47,6 @@ class Report(Stage):
         """Shown when they finished in this run (their manifests then count among its inputs)."""
         return ("gen_domains", "make_cot", "base_model", *methods())
 
-    def validate_config(self, cfg: DictConfig) -> list[str]:
-        r = cfg.get("report")
-        if r is None:
-            return ["report: missing (conf/report/default.yaml)"]
-        problems = []
-        for key in ("published", "plots", "html"):
-            if not isinstance(r.get(key), bool):
-                problems.append(f"report.{key}={r.get(key)!r}: expected true or false")
-        d = r.get("digits")
-        if not isinstance(d, int) or isinstance(d, bool) or not 0 <= d <= 6:
-            problems.append(f"report.digits={d!r}: expected a whole number from 0 to 6")
-        for key in ("dpi", "value_labels_max"):
-            v = r.get(key)
-            if not isinstance(v, int) or isinstance(v, bool) or v < (1 if key == "dpi" else 0):
-                problems.append(f"report.{key}={v!r}: expected a whole number >= {1 if key == 'dpi' else 0}")
-        if not isinstance(r.get("title"), str) or not r.get("title").strip():
-            problems.append(f"report.title={r.get('title')!r}: expected a non-empty text")
-        return problems
-
     def run(self, ctx) -> dict:
         inputs = read_inputs(ctx)
         r = render(inputs, ctx.dir, _settings(ctx.cfg.report))

@@ -1,7 +1,9 @@
-"""The ``train`` config: its checks, and its mapping onto TRL's TrainingArguments.
+"""The ``train`` config: the checks the schema cannot make, and its mapping onto TRL's TrainingArguments.
 
-Every default lives in ``conf/train/*.yaml``; this module only reads keys, so a
-missing key is a config problem reported with the others, not a silent default.
+Types, ranges and missing keys of ``train`` are the schema's (``pipeline/schema/train.py``), checked
+first; what is left here needs more than the config: where a method may start, a GPU and
+bitsandbytes for qlora and bf16/fp16, a usable ``model.path``, the tiny model's length, and each
+method's own block ``train.<name>``. Every default lives in ``conf/train/*.yaml``.
 """
 
 from __future__ import annotations
@@ -15,25 +17,6 @@ from omegaconf import DictConfig
 from pipeline.models.folder import check_model_path
 from pipeline.train.methods import BASE, Method
 
-METHODS = ("lora", "full", "qlora")
-PRECISIONS = ("auto", "bf16", "fp16", "fp32")
-
-# Keys every preset must have (each method's own block is checked with it).
-REQUIRED = (
-    "method", "init", "max_length", "epochs", "max_steps", "learning_rate", "per_device_batch_size",
-    "gradient_accumulation_steps", "optimizer", "weight_decay", "lr_scheduler", "warmup", "max_grad_norm",
-    "seed", "precision", "activation_checkpointing", "logging_steps", "save_steps", "save_total_limit",
-    "eval", "lora", "qlora", "tiny",
-)  # fmt: skip
-
-
-def _whole(value, minimum: int) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool) and value >= minimum
-
-
-def _number(value) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
 
 def cuda_available() -> bool:
     import torch
@@ -42,47 +25,16 @@ def cuda_available() -> bool:
 
 
 def check(cfg: DictConfig, method: Method) -> list[str]:
-    """Every problem with ``train`` (and ``model.path``) for ``method``'s stage; empty when fine."""
-    t = cfg.get("train")
-    if t is None:
-        return ["train: missing (pick a preset: train=tiny, train=qwen3_4b, train=qwen3_8b)"]
-    missing = [k for k in REQUIRED if k not in t]
-    if missing:
-        return [f"train.{k}: missing from the preset (conf/train/)" for k in missing]
+    """Every problem with ``train`` (and ``model.path``) for ``method``'s stage that the schema does not see."""
+    t = cfg.train
     problems: list[str] = []
-    if t.method not in METHODS:
-        problems.append(f"train.method={t.method!r}: expected one of {', '.join(METHODS)}")
-    elif t.method == "qlora":
+    if t.method == "qlora":
         problems += _qlora_problems()
     if len(method.starts) > 1 and t.init not in method.starts:
         starts = ", ".join(f"{s} (the {'base_model' if s == BASE else s} stage's model)" for s in method.starts)
         problems.append(f"train.init={t.init!r}: {method.name} starts from one of {starts}")
-    minimums = {"max_length": 8, "epochs": 1, "per_device_batch_size": 1, "gradient_accumulation_steps": 1,
-                "logging_steps": 1, "save_steps": 1, "seed": 0}  # fmt: skip
-    for key, minimum in minimums.items():
-        if not _whole(t[key], minimum):
-            problems.append(f"train.{key}={t[key]!r}: expected a whole number >= {minimum}")
-    if not _whole(t.max_steps, -1) or t.max_steps == 0:
-        problems.append(f"train.max_steps={t.max_steps!r}: expected -1 (use epochs) or a whole number >= 1")
-    if t.save_total_limit is not None and not _whole(t.save_total_limit, 1):
-        problems.append(f"train.save_total_limit={t.save_total_limit!r}: expected null (keep all) "
-                        "or a whole number >= 1")  # fmt: skip
-    for key in ("learning_rate", "weight_decay", "warmup", "max_grad_norm"):
-        if not _number(t[key]) or t[key] < 0:
-            problems.append(f"train.{key}={t[key]!r}: expected a number >= 0")
-    if not _number(t.learning_rate) or t.learning_rate <= 0:
-        problems.append(f"train.learning_rate={t.learning_rate!r}: expected a number > 0")
-    if t.precision not in PRECISIONS:
-        problems.append(f"train.precision={t.precision!r}: expected one of {', '.join(PRECISIONS)}")
-    elif t.precision in ("bf16", "fp16") and not cuda_available():
+    if t.precision in ("bf16", "fp16") and not cuda_available():
         problems.append(f"train.precision={t.precision}: needs a CUDA GPU; on CPU use auto or fp32")
-    for key in ("activation_checkpointing", "eval"):
-        if not isinstance(t[key], bool):
-            problems.append(f"train.{key}={t[key]!r}: expected true or false")
-    if t.method in ("lora", "qlora"):
-        lora = t.lora
-        if not _whole(lora.get("r"), 1) or not _number(lora.get("alpha")):
-            problems.append("train.lora: expected r (a whole number >= 1) and alpha (a number)")
     if method.start(cfg) == BASE:
         problems += base_model_problems(cfg) + tiny_length_problems(cfg)
     return problems + block_problems(cfg, method)
@@ -116,12 +68,12 @@ def _qlora_problems() -> list[str]:
 
 def base_model_problems(cfg: DictConfig) -> list[str]:
     """``model.path`` must be usable, or the preset must build the tiny model (checked before anything loads)."""
-    path = (cfg.get("model") or {}).get("path")
+    path = cfg.model.path
     if path is not None:
         problem = check_model_path(str(path))
         return [problem] if problem else []
-    if cfg.train.get("tiny") is None:
-        hint = cfg.train.get("suggested_model") or "a base model"
+    if cfg.train.tiny is None:
+        hint = cfg.train.suggested_model or "a base model"
         return [(f"model.path: required with this train preset (a local folder of {hint}); only train=tiny "
                 "builds its own model")]  # fmt: skip
     return []
@@ -130,11 +82,11 @@ def base_model_problems(cfg: DictConfig) -> list[str]:
 def tiny_length_problems(cfg: DictConfig) -> list[str]:
     """Training rows must fit the tiny model it starts from (the model cannot take longer sequences)."""
     tiny = cfg.train.tiny
-    if cfg.model.path is not None or tiny is None or not _whole(cfg.train.max_length, 1):
+    if cfg.model.path is not None or tiny is None:
         return []
-    if cfg.train.max_length > tiny.get("max_positions", 0):
+    if cfg.train.max_length > tiny.max_positions:
         return [(f"train.max_length={cfg.train.max_length}: longer than the tiny model's "
-                f"train.tiny.max_positions={tiny.get('max_positions')}; raise that too")]  # fmt: skip
+                f"train.tiny.max_positions={tiny.max_positions}; raise that too")]  # fmt: skip
     return []
 
 

@@ -42,11 +42,14 @@ def test_model_folder_without_tokenizer_is_reported(tmp_path):
 
 def test_qwen_preset_needs_a_model_path_and_every_problem_is_listed(tmp_path):
     write_make_cot(tmp_path, "demo")
-    problems = _problems(tmp_path, "stage=cpo", "train=qwen3_4b", "train.init=base", "train.epochs=0",
-                         "train.cpo.beta=-1", "train.method=adapter")  # fmt: skip
+    # the schema's problems first, all of them (the stage's own checks assume well-typed values)
+    problems = _problems(tmp_path, "stage=cpo", "train=qwen3_4b", "train.epochs=0", "train.method=adapter")
+    assert any(p.startswith("train.epochs=0") for p in problems)
+    assert any(p.startswith("train.method='adapter'") for p in problems)
+    # then the stage's own: the base model, and the method's block
+    problems = _problems(tmp_path, "stage=cpo", "train=qwen3_4b", "train.init=base", "train.cpo.beta=-1")
     text = "\n".join(problems)
-    assert "model.path: required" in text and "Qwen/Qwen3-4B" in text
-    assert "train.epochs=0" in text and "train.cpo.beta=-1" in text and "train.method='adapter'" in text
+    assert "model.path: required" in text and "Qwen/Qwen3-4B" in text and "train.cpo.beta=-1" in text
 
 
 def test_tiny_model_must_be_long_enough_for_max_length(tmp_path):
