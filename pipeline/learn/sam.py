@@ -618,6 +618,7 @@ def make_demos(
     timeout: float = 20.0,
     workers: int = 2,
     max_draws: int | None = None,
+    walk: dict | None = None,
 ) -> list[Demo]:
     """``n`` demonstrations of a family: its problems (:func:`family_tasks`) solved with its reference domain.
 
@@ -626,7 +627,7 @@ def make_demos(
     ``timeout`` are skipped, so fewer than ``n`` come back only when
     ``max_draws`` (default ``5 n + 10``) drafts run out.
     """
-    tasks = family_tasks(family, seed, sizes, max_draws if max_draws is not None else 5 * n + 10)
+    tasks = family_tasks(family, seed, sizes, max_draws if max_draws is not None else 5 * n + 10, walk=walk)
     demos: list[Demo] = []
     with ThreadPoolExecutor(max(1, workers)) as pool:
         while len(demos) < n:

@@ -53,20 +53,24 @@ def _family_files_hash(family: Family) -> str:
     return content_hash(parts)
 
 
-def sampled_problems(family_ref: str, family: Family, n: int, seed: int) -> list[tuple[str, str]]:
-    """``n`` problems drawn for the family's reference domain (small sizes), as (name, PDDL text)."""
+def sampled_problems(family_ref: str, family: Family, n: int, seed: int, g: dict) -> list[tuple[str, str]]:
+    """``n`` small problems for the family's reference domain, as (name, PDDL text).
+
+    They cycle through the ``gen_domains.validation.sizes`` smallest sizes of the family (of the generic
+    walk's goal atoms for folders without a generator).
+    """
     if n <= 0 or not family.domain_file.exists():
         return []
-    from pipeline.sampling.draws import DrawSpec, make_draft
+    from pipeline.sampling.draws import DraftSpec, make_draft
 
-    lo = family.size_range((1, 1))[0] if family.generator else 1
-    hi = family.size_range((lo, lo + 4))[1] if family.generator else 4
+    walk = g["walk"]
+    lo, hi = family.size_range((walk["goal_atoms"]["min"], walk["goal_atoms"]["max"]))
+    cycle = max(1, min(hi - lo + 1, int(g["validation"]["sizes"])))
+    task_types = list(family.task_types) or [""]
     out = []
     for i in range(n):
-        size = lo + (i % max(1, min(hi - lo + 1, 4)))
-        task_types = list(family.task_types) or [""]
-        spec = DrawSpec(family_ref, str(family.domain_file), seed, i, size, task_types[i % len(task_types)],
-                        "ff", 1.0, "ff", 1.0, 1024)  # fmt: skip
+        spec = DraftSpec(family_ref, str(family.domain_file), seed, i, lo + i % cycle, task_types[i % len(task_types)],
+                         int(walk["max_walk"]), int(walk["pre_walk"]))  # fmt: skip
         out.append((f"sampled-{i}", make_draft(spec).problem))
     return out
 
@@ -114,12 +118,14 @@ class _LLMDomains:
     """gen_domains.source=llm: one family at a time through the LLM, in this process."""
 
     def __init__(self, cfg: DictConfig):
-        from pipeline.llm import make_llm, sampling_params
-
-        self.llm = make_llm(cfg.llm)
-        self.params = sampling_params(cfg.llm)
+        self.cfg = cfg
+        self.llm = None  # built on the first family the cache does not hold: a resumed run may need none
 
     def __call__(self, jobs: list[DomainJob]) -> list[Outcome]:
+        from pipeline.llm import make_llm, sampling_params
+
+        if self.llm is None:
+            self.llm, self.params = make_llm(self.cfg.llm), sampling_params(self.cfg.llm)
         outcomes = []
         for job in jobs:
             attempts: list[DomainAttempt] = []
@@ -179,7 +185,7 @@ class GenDomains(Stage):
         if ctx.cfg.gen_domains.source == "llm":
             answer = _LLMDomains(ctx.cfg)
             outcomes = ctx.map(answer, items, progress="gen_domains", batch=1)
-            usage = answer.llm.usage.to_dict()
+            usage = answer.llm.usage.to_dict() if answer.llm is not None else None
         else:
             outcomes, usage = ctx.map(domain_one, items, progress="gen_domains"), None
         return self.finish(ctx, items, outcomes, usage)
@@ -209,7 +215,8 @@ class GenDomains(Stage):
 # ---- one family ----------------------------------------------------------------------------
 def _suite(ref: str, family: Family, g: dict, demos: list[dict]) -> Suite:
     problems = [(p.name, p.read_text()) for p in family.example_problems]
-    problems += sampled_problems(ref, family, int(g["validation"]["sampled_problems"]), seed=0)
+    v = g["validation"]
+    problems += sampled_problems(ref, family, int(v["sampled_problems"]), int(v["seed"]), g)
     return Suite(problems, demos, float(g["validation"]["timeout"]), g["validation"]["planner"])
 
 
@@ -223,7 +230,7 @@ def _llm_domain(job: DomainJob, llm, params, attempts: list[DomainAttempt]) -> t
     messages = render_chat(
         "gen_domain",
         description=family.description_file.read_text(),
-        examples=[p.read_text() for p in family.example_problems[:2]],
+        examples=[p.read_text() for p in family.example_problems[: int(g["prompt_examples"])]],
         demos=[_demo_lines(d) for d in demos[: int(g["prompt_demos"])]],
         domain_name=family.name,
     )
@@ -268,7 +275,7 @@ def _learn(ref: str, family: Family, g: dict) -> tuple[str, dict]:
     from pipeline.learn import sam
 
     # The family's demos.jsonl, else problems sampled and solved with the reference domain.
-    demos = sam.family_demos(ref, int(g["demos"]), seed=0)
+    demos = sam.family_demos(ref, int(g["demos"]), seed=int(g["demos_seed"]), walk=g["walk"])
     signature = sam.Signature.from_domain(family.domain_file.read_text(), str(family.domain_file))
     regime = g["sam_regime"]
     if regime == "auto":
@@ -286,7 +293,7 @@ def _quality(ref: str, family: Family, domain: str, g: dict) -> dict:
     from pipeline.learn.quality import domain_quality
 
     q = g["quality"]
-    problems = [text for _, text in sampled_problems(ref, family, int(q["problems"]), int(q["seed"]))]
+    problems = [text for _, text in sampled_problems(ref, family, int(q["problems"]), int(q["seed"]), g)]
     result = domain_quality(domain, family.domain_file.read_text(), problems, timeout=float(q["timeout"]))
     keep = ("soundness", "completeness", "problems", "candidate_solved", "reference_solved")
     return {k: v for k, v in result.items() if k in keep}

@@ -31,9 +31,9 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
+from pipeline.config import stage_config
 from pipeline.cot import card
 from pipeline.cot.datasets import save_datasets
-from pipeline.config import stage_config
 from pipeline.cot.prompt import REQUEST, template_paraphrase, with_request
 from pipeline.errors import PipelineError, StageFailed
 from pipeline.families import load_family
@@ -91,17 +91,19 @@ class _LLMAnswers:
     """cot.style=llm and/or cot.paraphrase=llm: chunks of jobs answered by one LLM in this process."""
 
     def __init__(self, cfg: DictConfig, descriptions: dict[str, str]):
-        from pipeline.llm import make_llm, sampling_params
-
         self.cfg, self.descriptions = cfg, descriptions
-        self.llm = make_llm(cfg.llm)
-        self.params = sampling_params(cfg.llm)
+        self.llm = None  # built on the first chunk the cache does not hold: a resumed run may need none
         self.failures = 0
 
     def generate(self, chats: list[list[dict]], seed_offset: int = 0) -> list:
         from dataclasses import replace
 
-        return self.llm.generate(chats, replace(self.params, seed=self.params.seed + seed_offset))
+        from pipeline.llm import make_llm, sampling_params
+
+        if self.llm is None:
+            self.llm = make_llm(self.cfg.llm)
+        params = sampling_params(self.cfg.llm)
+        return self.llm.generate(chats, replace(params, seed=params.seed + seed_offset))
 
     def paraphrases(self, jobs: list[CotJob]) -> dict[int, str]:
         """LLM rewordings of the request paragraph for the train-split jobs (index -> text)."""

@@ -109,10 +109,10 @@ def test_learn_is_sound_and_complete_on_100_problems(tmp_path):
     m = run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[bw_hard]", "gen_domains.source=learn",
                   "gen_domains.quality.problems=100")  # fmt: skip
     fam = m["summary"]["families"]["bw_hard"]
-    assert fam["status"] == "ok" and fam["demos"] == 30 and fam["demos_source"] == "sampled"
+    assert fam["status"] == "ok" and fam["learned"]["demos"] == 30 and fam["learned"]["demos_source"] == "sampled"
     assert fam["quality"]["problems"] == 100
     assert fam["quality"]["soundness"] == 1.0 and fam["quality"]["completeness"] == 1.0
-    learned = domain_task((tmp_path / "g" / "gen_domains" / "bw_hard" / "domain.pddl").read_text())
+    learned = domain_task((tmp_path / "g" / "gen_domains" / "pddl" / "bw_hard" / "domain.pddl").read_text())
     assert set(learned.schemas) == {"pick-up", "put-down", "stack", "unstack"}
 
 
@@ -138,7 +138,7 @@ def test_learn_on_an_untyped_domain_someone_else_wrote(tmp_path):
     m = run_stage(tmp_path, "stage=gen_domains", "run=g", f"families=[{folder}]", "gen_domains.source=learn",
                   "gen_domains.demos=80", "gen_domains.quality.problems=100")  # fmt: skip
     fam = m["summary"]["families"]["depot"]
-    assert fam["regime"] == "exact"
+    assert fam["learned"]["regime"] == "exact"
     # Sound always; complete up to what the demonstrations show: walks from the small example rarely
     # lift a crate off another crate, so lift may keep a learned (pallet ?z) precondition.
     assert fam["quality"]["soundness"] == 1.0 and fam["quality"]["completeness"] >= 0.95
