@@ -35,7 +35,7 @@ def test_the_quickstart_chain_runs_end_to_end_and_resumes(tmp_path):
     overrides = [*QUICKSTART, "families=[bw_classic,prepare_experiment]", *SHRINK]
     run_stage(tmp_path, *overrides)
     run = tmp_path / "quickstart"
-    for stage in ("gen_domains", "sample_problems", "solve", "make_cot", "sft", "evaluate", "report"):
+    for stage in ("gen_domains", "sample_problems", "solve", "make_cot", "base_model", "sft", "evaluate", "report"):
         assert (run / stage / "manifest.json").exists(), stage
     results = json.loads((run / "report" / "results.json").read_text())
     assert set(results["models"]) == {"base", "sft", "planner"}
@@ -44,7 +44,7 @@ def test_the_quickstart_chain_runs_end_to_end_and_resumes(tmp_path):
     assert results["models"]["planner"]["success_rate"] == 1.0
     # base (the tiny model before training) and sft answer for themselves: one stored answer per row and problem
     answers = (run / "evaluate" / "results.jsonl").read_text().splitlines()
-    stored = {json.loads(x)["key"] for x in (run / "evaluate" / "work.jsonl").read_text().splitlines()}
+    stored = {json.loads(x)["key"] for x in (run / "evaluate" / "cache.jsonl").read_text().splitlines()}
     assert len(stored) == len(answers) == 3 * len({json.loads(a)["problem_id"] for a in answers})
     assert "| planner |" in (run / "report" / "report.md").read_text()
     # stage=all again: every stage is complete and skipped
@@ -59,7 +59,7 @@ def test_the_quickstart_chain_runs_end_to_end_and_resumes(tmp_path):
     # dpo and cpo train on make_cot's real preference pairs from the sft model, and evaluate loads both
     for stage in ("dpo", "cpo"):
         m = run_stage(tmp_path, *overrides, f"stage={stage}")
-        assert m["counts"]["rows_trained"] > 0
+        assert m["summary"]["counts"]["rows_trained"] > 0
     m = run_stage(tmp_path, *overrides, "stage=evaluate", "eval.models=[dpo,cpo]")
     assert set(m["summary"]["models"]) == {"dpo", "cpo"}
 

@@ -9,7 +9,7 @@ defaults:
 
 run: paper
 families: [bw_classic, bw_hard, bw_align, prepare_experiment, reorganize_room, machine_parts_assembly]
-stages: [gen_domains, sample_problems, solve, make_cot, sft, evaluate, report]
+stages: [gen_domains, sample_problems, solve, make_cot, base_model, sft, evaluate, report]
 
 llm:
   model: ${model.path}

@@ -6,7 +6,7 @@
 # model does after a few minutes of CPU training, next to the planner's upper reference row.
 run: quickstart
 families: [bw_classic, prepare_experiment, reorganize_room, machine_parts_assembly]
-stages: [gen_domains, sample_problems, solve, make_cot, sft, evaluate, report]
+stages: [gen_domains, sample_problems, solve, make_cot, base_model, sft, evaluate, report]
 
 sample:
   n: 30                # bw_classic: 27 train + 3 eval problems; each unseen family: 30 problems (eval.limit of them scored)

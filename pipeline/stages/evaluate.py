@@ -98,15 +98,23 @@ class _ModelAnswers:
     """A model row's answers to chunks of jobs: every episode of the chunk advances one turn per generate call."""
 
     def __init__(self, row: Row, cfg: DictConfig, params: dict):
-        from pipeline.llm import SamplingParams, make_llm, sampling_params
+        from pipeline.llm import SamplingParams, sampling_params
 
-        self.row = row
-        self.llm = make_llm(model_llm_config(row, cfg))
+        self.row, self.cfg = row, cfg
+        self._llm = None  # loaded on the first chunk the cache does not hold: a resumed run may need none
         # The run's llm rows keep their own top_p and stop strings; model folders sample plainly.
         base = sampling_params(cfg.llm) if row.kind in ("llm", "endpoint") else SamplingParams()
         self.sp = replace(base, max_new_tokens=params["max_new_tokens"], temperature=params["temperature"],
                           seed=params["seed"])  # fmt: skip
         self.k, self.instruction = params["k"], params["instruction"]
+
+    @property
+    def llm(self):
+        if self._llm is None:
+            from pipeline.llm import make_llm
+
+            self._llm = make_llm(model_llm_config(self.row, self.cfg))
+        return self._llm
 
     def _chat(self, chat: list[dict]) -> list[dict]:
         if not self.instruction:
@@ -158,8 +166,9 @@ class _ModelAnswers:
         return Outcome(records=records)
 
     def close(self) -> None:
-        del self.llm
-        gc.collect()
+        if self._llm is not None:  # free the model (GPU memory) before the next row loads its own
+            self._llm = None
+            gc.collect()
 
 
 @register

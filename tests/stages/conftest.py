@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from support.cot_data import FAST, write_make_cot
+from support.cot_data import FAST, ready_to_train
 from support.pipeline_run import run_stage
 
 
@@ -11,6 +11,6 @@ from support.pipeline_run import run_stage
 def after_sft(tmp_path_factory):
     """A run with make_cot data and a trained tiny sft model: dpo and cpo start from it (each in its own stage folder)."""
     out = tmp_path_factory.mktemp("after_sft")
-    write_make_cot(out, "demo")
+    ready_to_train(out, "demo")
     run_stage(out, "stage=sft", "run=demo", *FAST)
     return out
