@@ -128,9 +128,14 @@ class TaskKind:
     def episode(self, problem: Problem, files: Path, settings: dict) -> Episode:
         raise NotImplementedError
 
-    def oracle_answer(self, problem: Problem, files: Path, settings: dict) -> tuple[str, str, str | None]:
-        """The reference row's answer: (output, finish_reason, reason when it failed)."""
+    def oracle_answer(self, problem: Problem, files: Path, settings: dict,
+                      messages: list[dict[str, str]]) -> tuple[str, str, str | None]:  # fmt: skip
+        """The reference row's answer to the episode's current turn: (output, finish_reason, reason when it failed)."""
         raise NotImplementedError
+
+    def required_files(self, family: Family) -> list[str]:
+        """What a family folder of this kind lacks (empty when it has what sampling, solving and evaluation need)."""
+        return []
 
 
 def register_kind(cls: type[TaskKind]) -> type[TaskKind]:
