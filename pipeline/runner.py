@@ -37,7 +37,7 @@ from pipeline.outputs import Output, read_output, write_output
 from pipeline.progress import Bar
 from pipeline.records import Rejection
 from pipeline.stages import Stage, chain, registry
-from pipeline.store import REJECTED_FILE, RecordStore, WorkCache
+from pipeline.store import REJECTED_FILE, WorkCache
 from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline")
@@ -79,7 +79,6 @@ class StageContext:
     dir: Path
     upstream: dict[str, dict] = field(default_factory=dict)  # name -> manifest
     upstream_hashes: dict[str, str] = field(default_factory=dict)
-    _store: RecordStore | None = None
     _cache: WorkCache | None = None
     _executor: LocalExecutor | None = None
     rejections: list[Rejection] = field(default_factory=list)
@@ -89,12 +88,6 @@ class StageContext:
     @property
     def force(self) -> bool:
         return bool(self.cfg.force)
-
-    @property
-    def store(self) -> RecordStore:
-        if self._store is None:
-            self._store = RecordStore(self.dir, self.stage.records_file, self.stage.rejected_file)
-        return self._store
 
     @property
     def cache(self) -> WorkCache:
@@ -107,11 +100,6 @@ class StageContext:
         if self._executor is None:
             self._executor = make_executor(self.cfg)
         return self._executor
-
-    def upstream_dir(self, name: str) -> Path:
-        if name not in self.upstream:
-            raise PipelineError(f"stage '{self.stage.name}' did not declare '{name}' in requires")
-        return self.run_dir / name
 
     # ---- declared outputs ------------------------------------------------------------------
     def _declared(self, stage_name: str, output: str) -> Output:
@@ -366,15 +354,9 @@ def _finish_contract(ctx: StageContext, summary: dict) -> dict:
     """What the runner does for every stage once it returns: rejected.jsonl, the cache, the counts.
 
     Counts are the same for every stage: items computed and reused (and transient, not cached),
-    records kept in the first declared output, rejections by reason. A stage on the new contract
-    declares outputs; an old-style stage that still keeps its own store gets its counts as before.
+    records kept in the first declared output, rejections by reason.
     """
     stage = ctx.stage
-    legacy = summary.pop("counts", None)
-    if not stage.outputs:  # not yet on the declared-output contract
-        if not legacy and ctx._store is not None:
-            legacy = ctx.store.counts() if ctx.store.finalized else ctx.store.finalize()
-        return legacy or {}
     missing = [o.name for o in stage.outputs if not o.optional and not (ctx.dir / o.file).exists()]
     if missing:
         raise PipelineError(f"stage '{stage.name}' finished without writing its declared output(s) "
@@ -383,19 +365,22 @@ def _finish_contract(ctx: StageContext, summary: dict) -> dict:
         ctx.cache.compact()
     if is_main_process():
         atomic_write_jsonl(ctx.dir / REJECTED_FILE, (r.to_json() for r in ctx.rejections))
-    primary = stage.outputs[0]
+    primary = stage.outputs[0] if stage.outputs else None
+    if primary is None:
+        kept = 0
+    elif primary.format == "jsonl":
+        kept = ctx.written.get(primary.name, 0)
+    else:
+        kept = int((ctx.dir / primary.file).exists())
     by_reason = Counter(str(r.reason) for r in ctx.rejections)
-    counts = {
+    return {
         "computed": ctx.tally["computed"],
         "reused": ctx.tally["reused"],
         "transient": ctx.tally["transient"],
-        "kept": ctx.written.get(primary.name, 0) if primary.format == "jsonl" else int((ctx.dir / primary.file).exists()),
+        "kept": kept,
         "rejected": len(ctx.rejections),
         "rejected_by_reason": dict(sorted(by_reason.items())),
     }
-    if legacy:
-        summary["counts"] = legacy  # a stage's own counts stay in its summary
-    return counts
 
 
 def run(cfg: DictConfig) -> list[dict]:

@@ -1,9 +1,15 @@
+"""The runner's cache (WorkCache) and the file helpers under it."""
+
 from __future__ import annotations
 
 import json
 
 from pipeline.io import atomic_write_json, content_hash, read_jsonl
-from pipeline.store import RecordStore
+from pipeline.records import Reason, Rejection, Solution
+from pipeline.store import WorkCache
+from pipeline.work import Outcome
+
+SOL = Solution("p1", "f", "train", "0-10", 2, "optimal", ["(a)", "(b)"], 2, [["x"], ["y"], ["z"]], "ff", 0.1)
 
 
 def test_content_hash_is_order_independent_for_keys():
@@ -11,45 +17,39 @@ def test_content_hash_is_order_independent_for_keys():
     assert content_hash({"a": 1}) != content_hash({"a": 2})
 
 
-def test_store_round_trip_and_finalize_order(tmp_path):
-    s = RecordStore(tmp_path)
-    s.add("k2", {"v": 2})
-    s.add("k1", {"v": 1})
-    s.reject("k3", "bad", v=3)
-    s.finalize(["k1", "k2", "k3"])
-    again = RecordStore(tmp_path)
-    assert [r["key"] for r in again.records] == ["k1", "k2"]
-    assert again.has("k3") and again.rejection("k3")["reason"] == "bad"
-    assert not again.has("k4")
+def test_cache_round_trip_keeps_record_types_and_rejections(tmp_path):
+    c = WorkCache(tmp_path)
+    c.put("k1", Outcome.keep(SOL))
+    c.put("k2", Outcome.reject(Rejection(Reason.TIMEOUT, "ff: 30 s", key="k2", problem_id="p2")))
+    again = WorkCache(tmp_path)
+    one, two = again.get("k1"), again.get("k2")
+    assert one.records == [SOL] and isinstance(one.records[0], Solution) and one.reused
+    assert two.rejections[0].reason is Reason.TIMEOUT and two.rejections[0].detail == "ff: 30 s"
+    assert again.get("k3") is None
 
 
-def test_finalize_drops_keys_not_in_this_run(tmp_path):
-    s = RecordStore(tmp_path)
-    s.add("old", {})
-    s.add("new", {})
-    s.finalize(["new"])
-    assert [r["key"] for r in RecordStore(tmp_path).records] == ["new"]
+def test_a_last_line_cut_short_is_dropped(tmp_path):
+    c = WorkCache(tmp_path)
+    c.put("k1", Outcome.keep(SOL))
+    c.path.write_text(c.path.read_text() + '{"key": "k2", "reco')
+    again = WorkCache(tmp_path)
+    assert again.get("k1") is not None and again.get("k2") is None
+    again.put("k2", Outcome.keep(SOL))  # appends on a clean line
+    assert [r["key"] for r in read_jsonl(c.path)] == ["k1", "k2"]
 
 
-def test_truncated_last_line_is_repaired(tmp_path):
-    p = tmp_path / "r.jsonl"
-    p.write_text('{"key": "a"}\n{"key": "b"}\n{"key": "c", "x": [1,')
-    assert [r["key"] for r in read_jsonl(p, repair=True)] == ["a", "b"]
-    assert p.read_text() == '{"key": "a"}\n{"key": "b"}\n'
+def test_compact_keeps_only_the_keys_this_run_used_in_their_order(tmp_path):
+    c = WorkCache(tmp_path)
+    for k in ("old", "b", "a"):
+        c.put(k, Outcome.keep(SOL))
+    c.use(["a", "b", "a"])
+    c.compact()
+    assert [r["key"] for r in read_jsonl(c.path)] == ["a", "b"]
 
 
-def test_malformed_middle_line_is_an_error_with_its_line(tmp_path):
-    import pytest
-
-    from pipeline.errors import InputFileError
-
-    p = tmp_path / "r.jsonl"
-    p.write_text('{"key": "a"}\nnot json\n{"key": "c"}\n')
-    with pytest.raises(InputFileError, match=r"r.jsonl:2:"):
-        list(read_jsonl(p, repair=True))
-
-
-def test_atomic_write_leaves_no_temp_files(tmp_path):
-    atomic_write_json(tmp_path / "m.json", {"a": 1})
-    assert [p.name for p in tmp_path.iterdir()] == ["m.json"]
-    assert json.loads((tmp_path / "m.json").read_text()) == {"a": 1}
+def test_atomic_json_write_replaces_whole_files(tmp_path):
+    path = tmp_path / "x.json"
+    atomic_write_json(path, {"a": 1})
+    atomic_write_json(path, {"b": 2})
+    assert json.loads(path.read_text()) == {"b": 2}
+    assert [p.name for p in tmp_path.iterdir()] == ["x.json"]

@@ -61,9 +61,6 @@ class Stage:
     config_keys: ClassVar[tuple[str, ...] | None] = None
     # Dotted keys inside config_keys that do not change this stage's results (not hashed).
     config_ignore: ClassVar[tuple[str, ...]] = ()
-    records_file: ClassVar[str] = "records.jsonl"
-    # None: the store is only a cache of finished work and the stage writes rejected.jsonl itself.
-    rejected_file: ClassVar[str | None] = "rejected.jsonl"
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         """Every problem with the stage's part of the config (empty when fine)."""
