@@ -73,7 +73,7 @@ def main(argv=None) -> int:
     cases = make_cases(args.plans, args.seed)
     t0 = time.perf_counter()
     for task, _ in cases:
-        task.strips.init  # grounded view built once per task, outside the timed loop
+        _ = task.strips.init  # grounded view built once per task, outside the timed loop
     build_seconds = time.perf_counter() - t0
 
     t0 = time.perf_counter()

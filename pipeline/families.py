@@ -18,9 +18,10 @@ Only ``domain.pddl``, ``description.md`` and one example problem are required.
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import yaml
 

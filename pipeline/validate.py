@@ -14,7 +14,6 @@ import json
 import sys
 
 from pipeline.cli import run_tool
-from pipeline.errors import InputFileError
 from pipeline.pddl import load_task, validate_plan_text
 from pipeline.pddl.parse import read_text
 
@@ -45,10 +44,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.plan == "-":
         plan_text = sys.stdin.read()
     else:
-        try:
-            plan_text = read_text(args.plan)
-        except InputFileError:
-            raise
+        plan_text = read_text(args.plan)
     verdict = validate_plan_text(task.strips, plan_text, strict=args.strict)
     print(json.dumps(verdict.to_dict(), indent=2))
     return 0 if verdict.success else 1

@@ -15,7 +15,7 @@ def pipeline(tmp_path: Path, *overrides: str, env: dict | None = None):
     full_env = {**os.environ, "PYTHONPATH": str(TESTS), **(env or {})}
     return subprocess.run(
         [sys.executable, "-m", "pipeline", "plugins=[support.stages]", f"outputs_dir={tmp_path / 'out'}", *overrides],
-        capture_output=True, text=True, cwd=tmp_path, env=full_env, timeout=120,
+        capture_output=True, text=True, check=False, cwd=tmp_path, env=full_env, timeout=120,
     )  # fmt: skip
 
 

@@ -7,7 +7,6 @@ import subprocess
 import sys
 
 import pytest
-
 from support.paths import BLOCKSWORLD, FIXTURES, fixture_pair
 
 DOMAIN = str(BLOCKSWORLD / "domain.pddl")
@@ -17,7 +16,7 @@ P03 = str(BLOCKSWORLD / "problems" / "p03.pddl")
 def tool(name, *args, stdin=None):
     return subprocess.run(
         [sys.executable, "-m", f"pipeline.{name}", *map(str, args)],
-        input=stdin, capture_output=True, text=True, timeout=120,
+        input=stdin, capture_output=True, text=True, check=False, timeout=120,
     )  # fmt: skip
 
 

@@ -10,8 +10,8 @@ stacking onto a block that is not clear) is refused.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator
 from dataclasses import replace
-from typing import Callable, Iterator
 
 from pipeline.pddl import domain_task
 from pipeline.pddl.ground import StripsTask
@@ -27,7 +27,7 @@ def _variants(task: StripsTask) -> Iterator[tuple[str, StripsTask]]:
     for pred in sorted(task.predicates):
         schemas = {}
         for k, s in task.schemas.items():
-            keep = lambda atoms: tuple(a for a in atoms if a.predicate != pred)  # noqa: E731
+            keep = lambda atoms, pred=pred: tuple(a for a in atoms if a.predicate != pred)
             schemas[k] = replace(s, pre_pos=keep(s.pre_pos), pre_neg=keep(s.pre_neg), add=keep(s.add),
                                  delete=keep(s.delete))  # fmt: skip
         preds = {p: n for p, n in task.predicates.items() if p != pred}

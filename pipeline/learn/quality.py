@@ -20,10 +20,10 @@ fail on it.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
 
 from pipeline.errors import PipelineError
 from pipeline.pddl import PlanningTask, domain_task, parse_task, validate_actions
@@ -61,7 +61,7 @@ def candidate_task(cand: StripsTask, cand_text: str, ref: StripsTask) -> Plannin
         elif t not in cand.type_ancestors:
             raise ValueError(f"object {o}: the candidate has no type '{t}'")
         objects[o] = t
-    known = lambda atom: cand.predicates.get(atom[0]) == len(atom[1])  # noqa: E731
+    known = lambda atom: cand.predicates.get(atom[0]) == len(atom[1])
     bad_goal = [a for a in (*ref.goal_pos, *ref.goal_neg) if not known(a)]
     if bad_goal:
         p, args = bad_goal[0]

@@ -312,7 +312,7 @@ class Demo:
     @classmethod
     def from_json(cls, d: dict) -> Demo:
         if not isinstance(d, dict):
-            raise ValueError("expected a JSON object with objects, states and actions")
+            raise TypeError("expected a JSON object with objects, states and actions")
         missing = [k for k in ("states", "actions") if k not in d]
         if missing:
             raise ValueError(f"missing key(s) {', '.join(missing)}")
@@ -323,7 +323,7 @@ class Demo:
             raise ValueError("'actions' must be a list of action strings such as \"(stack a b)\"")
         objects = d.get("objects") or {}
         if not isinstance(objects, dict):
-            raise ValueError("'objects' must map object names to types")
+            raise TypeError("'objects' must map object names to types")
         meta = {k: v for k, v in d.items() if k not in ("problem_file", "objects", "states", "actions")}
         return cls(
             objects={str(o).lower(): str(t).lower() for o, t in objects.items()},
@@ -353,7 +353,7 @@ def read_demos(path: str | Path) -> list[Demo]:
             demos.append(Demo.from_json(json.loads(line)))
         except json.JSONDecodeError:
             raise InputFileError(f"{path}:{lineno}: expected one JSON object a line") from None
-        except ValueError as exc:
+        except (TypeError, ValueError) as exc:
             raise InputFileError(f"{path}:{lineno}: {exc}") from None
     return demos
 

@@ -61,7 +61,7 @@ class TransformersBackend(Backend):
         self.batch_size = batch_size
         try:
             self.tokenizer = AutoTokenizer.from_pretrained(path)
-        except Exception as exc:  # a broken tokenizer folder is the user's to fix: say so in one line
+        except Exception as exc:  # noqa: BLE001 -- a broken tokenizer folder is the user's to fix: one line
             raise LLMError(f"llm.model={model}: cannot load its tokenizer: {exc}") from None
         if not getattr(self.tokenizer, "chat_template", None):
             raise LLMError(f"llm.model={model}: the tokenizer has no chat template to turn chats into prompts")
@@ -92,7 +92,7 @@ class TransformersBackend(Backend):
             chunk, add_generation_prompt=True, tokenize=True, padding=True, return_tensors="pt", return_dict=True
         )
         enc = {k: v.to(self.device) for k, v in enc.items() if k in ("input_ids", "attention_mask")}
-        kwargs = dict(max_new_tokens=params.max_new_tokens, pad_token_id=tok.pad_token_id, repetition_penalty=1.0)
+        kwargs = {"max_new_tokens": params.max_new_tokens, "pad_token_id": tok.pad_token_id, "repetition_penalty": 1.0}
         if params.temperature > 0:
             # Sampling exactly as configured: the model's own generation_config (top_k, ...) must not add to it.
             kwargs.update(do_sample=True, temperature=params.temperature, top_p=params.top_p, top_k=0)

@@ -41,7 +41,7 @@ class Generation:
         return asdict(self)
 
     @classmethod
-    def failed(cls, message: str, prompt_tokens: int = 0) -> "Generation":
+    def failed(cls, message: str, prompt_tokens: int = 0) -> Generation:
         return cls(text="", prompt_tokens=prompt_tokens, completion_tokens=0, finish_reason="error", error=message)
 
 

@@ -25,7 +25,7 @@ def import_vllm():
         import vllm
     except ImportError:
         raise LLMError(f"the vllm backend needs the vllm package, which is not installed: {INSTALL_HINT}") from None
-    except Exception as exc:  # vllm present but broken (CUDA/driver mismatch): still one clear line
+    except Exception as exc:  # noqa: BLE001 -- vllm present but broken (CUDA/driver mismatch): one clear line
         raise LLMError(f"the vllm package failed to import ({type(exc).__name__}: {exc}): {INSTALL_HINT}") from None
     return vllm
 
@@ -44,12 +44,12 @@ class VLLMBackend(Backend):
     ):
         self.vllm = import_vllm()
         super().__init__(str(model), usage)
-        engine_args = dict(
-            model=str(model),
-            dtype=dtype,
-            tensor_parallel_size=tensor_parallel_size,
-            gpu_memory_utilization=gpu_memory_utilization,
-        )
+        engine_args = {
+            "model": str(model),
+            "dtype": dtype,
+            "tensor_parallel_size": tensor_parallel_size,
+            "gpu_memory_utilization": gpu_memory_utilization,
+        }
         if max_model_len is not None:
             engine_args["max_model_len"] = max_model_len
         try:

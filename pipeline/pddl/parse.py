@@ -152,7 +152,7 @@ def _locate(text: str, requirement: str) -> tuple[int, int] | None:
     return _line_col(text, min(hits)) if hits else None
 
 
-def _check_features(problem: "Problem", file: str, text: str) -> None:
+def _check_features(problem: Problem, file: str, text: str) -> None:
     for feature in sorted(problem.kind.features):
         if feature not in ALLOWED_FEATURES:
             req = _requirement_for(feature)
@@ -169,11 +169,11 @@ class PlanningTask:
     problem_text: str
     domain_file: str
     problem_file: str
-    problem: "Problem"
-    _strips: "StripsTask | None" = field(default=None, repr=False)
+    problem: Problem
+    _strips: StripsTask | None = field(default=None, repr=False)
 
     @property
-    def strips(self) -> "StripsTask":
+    def strips(self) -> StripsTask:
         if self._strips is None:
             from pipeline.pddl.ground import StripsTask
 
@@ -205,12 +205,12 @@ def _reader():
     return PDDLReader()
 
 
-def parse_domain(domain_text: str, domain_file: str = "domain.pddl") -> "Problem":
+def parse_domain(domain_text: str, domain_file: str = "domain.pddl") -> Problem:
     """Parse a domain alone (a unified-planning Problem without objects or goals)."""
     check_declared_requirements(domain_text, domain_file)
     try:
         problem = _reader().parse_problem_string(domain_text.lower())
-    except Exception as exc:  # unified-planning raises many unrelated types; all mean bad input
+    except Exception as exc:  # noqa: BLE001 -- unified-planning raises many unrelated types; all mean bad input
         raise _translate_up_error(exc, domain_file, domain_text) from None
     _check_features(problem, domain_file, domain_text)
     return problem
@@ -226,7 +226,7 @@ def parse_task(
     check_declared_requirements(domain_text, domain_file)
     try:
         problem = _reader().parse_problem_string(domain_text.lower(), problem_text.lower())
-    except Exception as exc:
+    except Exception as exc:  # noqa: BLE001 -- as in parse_domain
         # Blame the right file: if the domain alone fails, the error is the domain's.
         parse_domain(domain_text, domain_file)
         raise _translate_up_error(exc, problem_file, problem_text) from None
@@ -255,7 +255,7 @@ def load_task(domain_file: str | Path, problem_file: str | Path) -> PlanningTask
     return parse_task(read_text(domain_file), read_text(problem_file), str(domain_file), str(problem_file))
 
 
-def domain_task(domain_text: str, domain_file: str = "domain.pddl") -> "StripsTask":
+def domain_task(domain_text: str, domain_file: str = "domain.pddl") -> StripsTask:
     """The grounded view of a domain alone: schemas, types, constants; new problems via ``instance``."""
     from pipeline.pddl.ground import StripsTask
 

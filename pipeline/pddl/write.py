@@ -67,7 +67,7 @@ def write_domain(name: str, types: dict[str, str], constants: dict[str, str],
     ``predicates`` each predicate to its typed parameters. Requirements follow from what is used unless given."""
     typed = bool(types)
     uses_neg = any(lit.startswith("(not (") and not lit.startswith("(not (= ") for a in actions for lit in a.pre)
-    uses_eq = any(lit.startswith("(= ") or lit.startswith("(not (= ") for a in actions for lit in a.pre)
+    uses_eq = any(lit.startswith(("(= ", "(not (= ")) for a in actions for lit in a.pre)
     reqs = requirements or [":strips"] + [":typing"] * typed + [":negative-preconditions"] * uses_neg + [
         ":equality"] * uses_eq  # fmt: skip
     lines = [f"; {comment}"] if comment else []
@@ -109,7 +109,7 @@ def domain_text(task, name: str, requirements: list[str] | None = None) -> str:
         predicates[p] = [(f"x{i}", t) for i, t in enumerate(ptypes)]
     actions = []
     for s in task.schemas.values():
-        ref = lambda r: f"?{s.params[r]}" if isinstance(r, int) else r  # noqa: E731
+        ref = lambda r, s=s: f"?{s.params[r]}" if isinstance(r, int) else r
         pre = [_lifted(a, s.params) for a in s.pre_pos] + [f"(not {_lifted(a, s.params)})" for a in s.pre_neg]
         pre += [f"(= {ref(a)} {ref(b)})" for a, b in s.equal]
         pre += [f"(not (= {ref(a)} {ref(b)}))" for a, b in s.not_equal]

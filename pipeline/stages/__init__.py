@@ -44,7 +44,7 @@ STAGE_MODULES: list[str] = [
     "pipeline.stages.report",
 ]
 
-_REGISTRY: dict[str, type["Stage"]] = {}
+_REGISTRY: dict[str, type[Stage]] = {}
 _loaded = False
 
 
@@ -54,9 +54,9 @@ class Stage:
     # Stages read only when they finished in this run (their manifests then join the upstream hashes).
     optional: ClassVar[tuple[str, ...]] = ()
     # What the stage writes; the first is its main output (its records are the manifest's "kept").
-    outputs: ClassVar[tuple["Output", ...]] = ()
+    outputs: ClassVar[tuple[Output, ...]] = ()
     # The pure per-item function of the default run (module-level, so worker processes can pickle it).
-    work: ClassVar[Callable[..., "Outcome"] | None] = None
+    work: ClassVar[Callable[..., Outcome] | None] = None
     # Top-level config keys whose values change this stage's results; None means all but the shared ones.
     config_keys: ClassVar[tuple[str, ...] | None] = None
     # Dotted keys inside config_keys that do not change this stage's results (not hashed).
@@ -78,15 +78,15 @@ class Stage:
         """
         return self.requires
 
-    def items(self, ctx: "StageContext") -> list["Item"]:
+    def items(self, ctx: StageContext) -> list[Item]:
         """The items of this run, each keyed by a content hash of what determines its outcome."""
         raise NotImplementedError(f"stage {self.name} has no items(); override run() or items()")
 
-    def finish(self, ctx: "StageContext", items: list["Item"], outcomes: list["Outcome"]) -> dict | None:
+    def finish(self, ctx: StageContext, items: list[Item], outcomes: list[Outcome]) -> dict | None:
         """Write the declared outputs from the outcomes; return a summary for the manifest."""
         raise NotImplementedError(f"stage {self.name} has no finish()")
 
-    def run(self, ctx: "StageContext") -> dict | None:
+    def run(self, ctx: StageContext) -> dict | None:
         """Do the work; returns a summary dict that goes into the manifest."""
         items = self.items(ctx)
         outcomes = ctx.map(type(self).work, items, progress=self.name)

@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 from support.paths import BLOCKSWORLD
+
 from pipeline.domaingen.prune import prune
 from pipeline.domaingen.suite import Suite
 from pipeline.pddl import domain_task, load_task

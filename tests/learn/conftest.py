@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-
 import pytest
 from learn_support import bw_problems
+from support.paths import BW_ALIGN, BW_HARD, KEYS, LOGISTICS, REPO  # noqa: F401  (re-exported for fixtures)
 
 from pipeline.learn import make_demos
-
-from support.paths import BW_ALIGN, BW_HARD, KEYS, LOGISTICS, REPO  # noqa: F401  (re-exported for fixtures)
 
 
 @pytest.fixture(scope="session")

@@ -4,16 +4,16 @@ from __future__ import annotations
 
 import re
 
-from support.paths import BW_ALIGN
 from learn_support import bw_problems
+from support.paths import BW_ALIGN
 
 from pipeline.learn import domain_quality
-from pipeline.planners import solve
 from pipeline.pddl import parse_task
+from pipeline.planners import solve
 
 
 def _drop_action(domain: str, name: str) -> str:
-    out = re.sub(r"\(:action " + re.escape(name) + r"\b.*?(?=\(:action|\)\s*$)", "", domain, flags=re.S)
+    out = re.sub(r"\(:action " + re.escape(name) + r"\b.*?(?=\(:action|\)\s*$)", "", domain, flags=re.DOTALL)
     assert out != domain
     return out
 

@@ -4,8 +4,8 @@ and bw_align (typed, with constants bound to parameters)."""
 from __future__ import annotations
 
 import pytest
-from support.paths import BW_ALIGN, LOGISTICS
 from learn_support import bw_problems, check_safe, logistics_problems
+from support.paths import BW_ALIGN, LOGISTICS
 
 from pipeline.learn import Signature, demos_from_problems, domain_quality, learn_model, make_demos
 from pipeline.pddl import domain_task, parse_task, simulate

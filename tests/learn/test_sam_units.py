@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 
 import pytest
-from support.paths import KEYS
 from learn_support import check_safe
+from support.paths import KEYS
 
 from pipeline.errors import InputFileError
 from pipeline.learn import Demo, Signature, learn_from_demos, learn_model, read_demos, walk_demos, write_demos

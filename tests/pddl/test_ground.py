@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 import unified_planning
+from support.paths import BLOCKSWORLD, fixture_pair
 from unified_planning.engines.sequential_simulator import UPSequentialSimulator
 
-from support.paths import BLOCKSWORLD, fixture_pair
 from pipeline.pddl import load_task
 
 UP_PDDL = Path(unified_planning.__file__).parent / "test" / "pddl"

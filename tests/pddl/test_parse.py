@@ -4,8 +4,8 @@ from pathlib import Path
 
 import pytest
 import unified_planning
-
 from support.paths import BLOCKSWORLD, FIXTURES, fixture_pair
+
 from pipeline.errors import PDDLError, UnsupportedRequirementError
 from pipeline.pddl import load_task, parse_domain, parse_task
 

@@ -5,12 +5,12 @@ from __future__ import annotations
 import random
 
 import pytest
+from support.paths import BLOCKSWORLD, fixture_pair
+from support.up_oracle import up_validate
 from unified_planning.io import PDDLWriter
 from unified_planning.test.examples import get_example_problems
 
-from support.paths import BLOCKSWORLD, fixture_pair
 from pipeline.pddl import load_task, parse_task, validate_actions, validate_plan_text
-from support.up_oracle import up_validate
 
 P03_PLAN = [
     "(unstack d c)", "(put-down d)", "(unstack c b)", "(put-down c)", "(unstack f e)", "(stack f c)",

@@ -6,11 +6,11 @@ import json
 from pathlib import Path
 
 import pytest
-
 from support.paths import BLOCKSWORLD, depot_folder
+from support.pipeline_run import run_stage
+
 from pipeline.errors import StageFailed
 from pipeline.pddl import domain_task, load_task
-from support.pipeline_run import run_stage
 
 BW = (BLOCKSWORLD / "domain.pddl").read_text()
 # Broken: stack also demands (holding ?y), so no tower can ever be built.
@@ -133,7 +133,7 @@ def test_learn_on_typed_logistics_through_the_generic_sampler(tmp_path):
 
 @pytest.mark.slow
 def test_learn_on_an_untyped_domain_someone_else_wrote(tmp_path):
-    """unified-planning's depot benchmark (untyped, type predicates): auto picks classic SAM."""  # noqa: D401
+    """unified-planning's depot benchmark (untyped, type predicates): auto picks classic SAM."""
     folder = depot_folder(tmp_path)
     m = run_stage(tmp_path, "stage=gen_domains", "run=g", f"families=[{folder}]", "gen_domains.source=learn",
                   "gen_domains.demos=80", "gen_domains.quality.problems=100")  # fmt: skip
