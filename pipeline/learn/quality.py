@@ -89,6 +89,79 @@ def _tally(values) -> dict[str, int]:
     return dict(sorted(out.items()))
 
 
+def _read_items(candidate_domain_text: str, reference_domain_text: str, texts: list[str],
+                reference_plans) -> tuple[list[_Item], str | None]:  # fmt: skip
+    """Every problem read by both domains (each failure kept on its item); the candidate's parse error."""
+    cand_error = None
+    try:
+        cand_dom = domain_task(candidate_domain_text, "<candidate>")
+    except PipelineError as exc:
+        cand_dom, cand_error = None, f"candidate domain does not parse: {exc}"
+    items = []
+    for i, text in enumerate(texts):
+        item = _Item(i)
+        items.append(item)
+        try:
+            item.reference = parse_task(reference_domain_text, text, "<reference>", f"<problem {i}>")
+            _ = item.reference.strips  # ground in this thread, before the pool
+        except PipelineError as exc:
+            item.error = f"reference cannot read the problem: {exc}"
+            continue
+        if cand_dom is None:
+            item.candidate_error = cand_error
+        else:
+            try:
+                item.candidate = candidate_task(cand_dom, candidate_domain_text, item.reference.strips)
+            except (ValueError, PipelineError) as exc:
+                item.candidate_error = f"candidate cannot read the problem: {exc}"
+        if reference_plans is not None:
+            plan = reference_plans[i]
+            item.reference_plan = list(plan) if plan is not None else None
+            item.reference_status = "given" if plan is not None else "none given"
+    return items, cand_error
+
+
+class _Judgement:
+    """The cross-validation of the plans: soundness and completeness counts, and every failure."""
+
+    def __init__(self, items: list[_Item]):
+        self.failures: list[dict] = []
+        self.counts = {"unreadable_by_reference": 0, "unreadable_by_candidate": 0, "unsound": 0, "incomplete": 0}
+        self.cand_solved = self.ref_solved = self.sound = self.complete = 0
+        for item in items:
+            self._judge(item)
+
+    def _fail(self, item: _Item, kind: str, reason: str, plan: list[str] | None = None) -> None:
+        self.counts[kind] += 1
+        self.failures.append({"problem": item.index, "kind": kind, **({"plan": plan} if plan else {}),
+                              "reason": reason})  # fmt: skip
+
+    def _judge(self, item: _Item) -> None:
+        if item.error:
+            self._fail(item, "unreadable_by_reference", item.error)
+            return
+        if item.candidate_error:
+            self._fail(item, "unreadable_by_candidate", item.candidate_error)
+        if item.candidate_plan is not None:
+            self.cand_solved += 1
+            verdict = validate_actions(item.reference.strips, item.candidate_plan)
+            if verdict.success:
+                self.sound += 1
+            else:
+                self._fail(item, "unsound", f"the reference rejects the candidate's plan: {verdict.reason}",
+                           item.candidate_plan)  # fmt: skip
+        if item.reference_plan is not None:
+            self.ref_solved += 1
+            if item.candidate is None:
+                return  # unreadable by the candidate: counted above, not accepted
+            verdict = validate_actions(item.candidate.strips, item.reference_plan)
+            if verdict.success:
+                self.complete += 1
+            else:
+                self._fail(item, "incomplete", f"the candidate rejects the reference plan: {verdict.reason}",
+                           item.reference_plan)  # fmt: skip
+
+
 def domain_quality(
     candidate_domain_text: str,
     reference_domain_text: str,
@@ -118,34 +191,7 @@ def domain_quality(
     texts = [Path(p).read_text(encoding="utf-8") if isinstance(p, Path) else p for p in problems]
     if reference_plans is not None and len(reference_plans) != len(texts):
         raise ValueError(f"reference_plans has {len(reference_plans)} entries for {len(texts)} problems")
-    cand_error = None
-    try:
-        cand_dom = domain_task(candidate_domain_text, "<candidate>")
-    except PipelineError as exc:
-        cand_dom, cand_error = None, f"candidate domain does not parse: {exc}"
-
-    items = []
-    for i, text in enumerate(texts):
-        item = _Item(i)
-        try:
-            item.reference = parse_task(reference_domain_text, text, "<reference>", f"<problem {i}>")
-            item.reference.strips  # noqa: B018 - ground in this thread, before the pool
-        except PipelineError as exc:
-            item.error = f"reference cannot read the problem: {exc}"
-            items.append(item)
-            continue
-        if cand_dom is None:
-            item.candidate_error = cand_error
-        else:
-            try:
-                item.candidate = candidate_task(cand_dom, candidate_domain_text, item.reference.strips)
-            except (ValueError, PipelineError) as exc:
-                item.candidate_error = f"candidate cannot read the problem: {exc}"
-        if reference_plans is not None:
-            plan = reference_plans[i]
-            item.reference_plan = list(plan) if plan is not None else None
-            item.reference_status = "given" if plan is not None else "none given"
-        items.append(item)
+    items, cand_error = _read_items(candidate_domain_text, reference_domain_text, texts, reference_plans)
 
     def work(item: _Item) -> None:
         if item.reference is None:
@@ -157,61 +203,25 @@ def domain_quality(
 
     with ThreadPoolExecutor(max(1, workers)) as pool:
         list(pool.map(work, items))
-
-    failures: list[dict] = []
-    counts = {"unreadable_by_reference": 0, "unreadable_by_candidate": 0, "unsound": 0, "incomplete": 0}
-    cand_solved = ref_solved = sound = complete = 0
-    for item in items:
-        if item.error:
-            counts["unreadable_by_reference"] += 1
-            failures.append({"problem": item.index, "kind": "unreadable_by_reference", "reason": item.error})
-            continue
-        if item.candidate_error:
-            counts["unreadable_by_candidate"] += 1
-            failures.append({"problem": item.index, "kind": "unreadable_by_candidate", "reason": item.candidate_error})
-        ref = item.reference.strips
-        if item.candidate_plan is not None:
-            cand_solved += 1
-            verdict = validate_actions(ref, item.candidate_plan)
-            if verdict.success:
-                sound += 1
-            else:
-                counts["unsound"] += 1
-                failures.append({
-                    "problem": item.index, "kind": "unsound", "plan": item.candidate_plan,
-                    "reason": f"the reference rejects the candidate's plan: {verdict.reason}",
-                })  # fmt: skip
-        if item.reference_plan is not None:
-            ref_solved += 1
-            if item.candidate is None:
-                accepted, reason = False, item.candidate_error
-            else:
-                verdict = validate_actions(item.candidate.strips, item.reference_plan)
-                accepted, reason = verdict.success, f"the candidate rejects the reference plan: {verdict.reason}"
-            if accepted:
-                complete += 1
-            elif item.candidate is not None:
-                counts["incomplete"] += 1
-                failures.append({"problem": item.index, "kind": "incomplete", "plan": item.reference_plan, "reason": reason})
-    n = len(items)
+    j = _Judgement(items)
     readable = [it for it in items if it.reference is not None]
     return {
-        "soundness": sound / cand_solved if cand_solved else None,
-        "completeness": complete / ref_solved if ref_solved else None,
-        "problems": n,
+        "soundness": j.sound / j.cand_solved if j.cand_solved else None,
+        "completeness": j.complete / j.ref_solved if j.ref_solved else None,
+        "problems": len(items),
         "candidate_parsed": cand_error is None,
         "candidate_error": cand_error,
         "candidate_readable": sum(1 for it in readable if it.candidate is not None),
-        "candidate_solved": cand_solved,
-        "reference_solved": ref_solved,
-        "candidate_plans_sound": sound,
-        "reference_plans_accepted": complete,
+        "candidate_solved": j.cand_solved,
+        "reference_solved": j.ref_solved,
+        "candidate_plans_sound": j.sound,
+        "reference_plans_accepted": j.complete,
         "both_solved": sum(1 for it in readable if it.candidate_plan is not None and it.reference_plan is not None),
         # Why planners found no plan, by status (timeout, unsolvable, not_found, ...).
         "candidate_unsolved": _tally(it.candidate_status for it in readable if it.candidate and it.candidate_plan is None),
         "reference_unsolved": _tally(it.reference_status for it in readable if it.reference_plan is None),
-        "failure_counts": counts,
-        "failures": failures[:max_failures],
+        "failure_counts": j.counts,
+        "failures": j.failures[:max_failures],
         "planner_mode": planner_mode,
         "reference_mode": "given" if reference_plans is not None else (reference_mode or planner_mode),
         "timeout": timeout,
