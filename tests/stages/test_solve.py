@@ -150,3 +150,12 @@ def test_a_killed_solve_resumes_without_losing_or_repeating_a_record(solved, tmp
     keys = [json.loads(x)["key"] for x in cache.read_text().splitlines()]
     assert len(keys) == len(set(keys)) == 40
     assert again["counts"]["kept"] == first["counts"]["kept"]
+
+
+def test_one_and_two_workers_write_the_same_solutions(tmp_path):
+    run_stage(tmp_path, "stage=sample_problems", "run=a", "families=[bw_classic]", "sample.n=6")
+    shutil.copytree(tmp_path / "a" / "sample_problems", tmp_path / "b" / "sample_problems")
+    run_stage(tmp_path, "stage=solve", "run=a", "workers=1")
+    run_stage(tmp_path, "stage=solve", "run=b", "workers=2")
+    one, two = (_plans(tmp_path / run / "solve" / "solutions.jsonl") for run in ("a", "b"))
+    assert one == two and len(one) >= 12
