@@ -39,9 +39,10 @@ def _problem(p: dict, root: Path) -> dict:
 
 def _solution(s: dict) -> dict:
     s = dict(s)
-    if "plan_kind" not in s:
+    if "plan_kind" not in s:  # the old names; the old records left best_known out when false
         s["plan_kind"] = s.pop("kind")
         s["reference_length"] = s.pop("optimal_length")
+        s.setdefault("best_known", False)
     return {k: v for k, v in s.items() if k not in IGNORED}
 
 

@@ -30,7 +30,7 @@ from typing import Any
 from omegaconf import DictConfig
 
 from pipeline.config import check_schema, stage_config
-from pipeline.errors import ConfigError, MissingUpstreamError, PipelineError, UnknownStageError
+from pipeline.errors import ConfigError, MissingUpstreamError, PipelineError, StageFailed, UnknownStageError
 from pipeline.executor import LocalExecutor, make_executor
 from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash
 from pipeline.outputs import Output, read_output, write_output
@@ -320,6 +320,11 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
     log.info("stage %s: run '%s' -> %s", stage.name, cfg.run, stage_dir)
     try:
         summary = stage.run(ctx) or {}
+    except StageFailed:
+        # The stage ran and could not do its job: what it dropped, and why, is what the user reads next.
+        if is_main_process():
+            atomic_write_jsonl(stage_dir / REJECTED_FILE, (r.to_json() for r in ctx.rejections))
+        raise
     finally:
         ctx.close()
     counts = _finish_contract(ctx, summary)

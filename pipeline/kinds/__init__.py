@@ -137,6 +137,10 @@ class TaskKind:
         """What a family folder of this kind lacks (empty when it has what sampling, solving and evaluation need)."""
         return []
 
+    def check_family(self, family: Family) -> list[str]:
+        """Deeper checks of a family folder before any work (say, that its examples parse); empty when fine."""
+        return []
+
 
 def register_kind(cls: type[TaskKind]) -> type[TaskKind]:
     if not getattr(cls, "name", None):

@@ -31,14 +31,13 @@ import itertools
 import time
 from collections import deque
 
+from pipeline.errors import NotBlocksworld
 from pipeline.pddl import PlanningTask
 from pipeline.planners.types import SolveResult, SolveStatus
 
 TABLE = -1
 
 
-class NotBlocksworld(ValueError):
-    """The task is not a fully specified blocksworld task this solver handles."""
 
 
 def _read_task(task: PlanningTask):

@@ -39,7 +39,7 @@ _REASONS = {
     SolveStatus.UNSOLVABLE: Reason.UNSOLVABLE,
     SolveStatus.NOT_FOUND: Reason.NOT_FOUND,
     SolveStatus.TIMEOUT: Reason.TIMEOUT,
-    SolveStatus.MEMOUT: Reason.TIMEOUT,
+    SolveStatus.MEMOUT: Reason.MEMOUT,
     SolveStatus.ERROR: Reason.PLANNER_ERROR,
 }
 

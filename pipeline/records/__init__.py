@@ -9,6 +9,7 @@ fields with the file and line, so a renamed field never passes silently.
 from pipeline.records.base import Record, from_json_line, record_type
 from pipeline.records.cot import CotRecord, PreferencePair
 from pipeline.records.domain import DomainAttempt, DomainResult
+from pipeline.records.draw import Draw
 from pipeline.records.evaluation import EvalAnswer
 from pipeline.records.problem import Problem
 from pipeline.records.rejection import Reason, Rejection
@@ -18,6 +19,7 @@ __all__ = [
     "CotRecord",
     "DomainAttempt",
     "DomainResult",
+    "Draw",
     "EvalAnswer",
     "PreferencePair",
     "Problem",

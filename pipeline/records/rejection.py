@@ -17,6 +17,7 @@ class Reason(StrEnum):
     # planners (sample_problems labels, solve plans, the evaluation's planner row)
     UNSOLVABLE = "unsolvable"
     TIMEOUT = "timeout"
+    MEMOUT = "memout"
     PLANNER_ERROR = "planner_error"
     NOT_FOUND = "not_found"
     # sample_problems

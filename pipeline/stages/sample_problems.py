@@ -15,35 +15,28 @@ filled, the bins that could not be filled and the draws dropped by reason.
 
 from __future__ import annotations
 
-import itertools
-
 from omegaconf import DictConfig
 
 from pipeline.errors import ConfigError, PipelineError, StageFailed
 from pipeline.families import load_family
 from pipeline.kinds import kind
 from pipeline.outputs import Output
-from pipeline.pddl import load_task
 from pipeline.planners import MODES
 from pipeline.records import Problem
 from pipeline.stages import Stage, register
 
 
 def _family_problems(ref: str) -> list[str]:
-    """What is wrong with a family folder: its kind, its labeller, and (PDDL) its example problems."""
+    """What is wrong with a family folder: its kind, its labeller, and what its kind checks (PDDL: the examples)."""
     try:
         family = load_family(ref)
-        kind(family.kind)
         if family.labeler is not None and family.labeler not in MODES:
             return [f"family '{ref}': labeler '{family.labeler}' is not a planner mode ({', '.join(MODES)})"]
-        if family.kind == "pddl":  # other kinds have no PDDL examples to parse
-            for example in family.example_problems:
-                load_task(family.domain_file, example)
+        return [f"family '{ref}': {p}" for p in kind(family.kind).check_family(family)]
     except ConfigError as exc:  # an unknown kind
         return [f"family '{ref}': {p}" for p in exc.problems]
     except PipelineError as exc:
         return [f"family '{ref}': {exc}"]
-    return []
 
 
 @register
@@ -54,32 +47,11 @@ class SampleProblems(Stage):
     outputs = (Output("problems", "problems.jsonl", Problem), Output("pddl", "pddl", format="folder"))
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
-        if "sample" not in cfg:
-            return ["sample: missing (conf/sample/default.yaml)"]
+        # The schema checks each value (pipeline/schema/sample.py); here what spans keys, and the families.
         s = cfg.sample
         problems = []
-        if not isinstance(s.n, int) or s.n < 1:
-            problems.append(f"sample.n={s.n!r}: expected a whole number >= 1")
-        if not isinstance(s.seed, int):
-            problems.append(f"sample.seed={s.seed!r}: expected a whole number")
-        if not (0 <= float(s.eval_ratio) < 1):
-            problems.append(f"sample.eval_ratio={s.eval_ratio!r}: expected a number in [0, 1)")
-        try:
-            edges = [float(e) for e in s.bins]
-        except (TypeError, ValueError):
-            edges = []
-        if len(edges) < 2 or any(b <= a for a, b in itertools.pairwise(edges)):
-            problems.append(f"sample.bins={list(s.bins)}: expected increasing bin edges such as [0,10,20,30,inf]")
-        elif len(s.train_ratio) != len(edges) - 1:
-            problems.append(f"sample.train_ratio has {len(s.train_ratio)} entries for {len(edges) - 1} bins")
-        if s.dedupe not in ("exact", "renaming"):
-            problems.append(f"sample.dedupe={s.dedupe!r}: expected exact or renaming")
-        for key in ("labeler", "fallback_mode"):
-            if s[key] not in MODES:
-                problems.append(f"sample.{key}={s[key]!r}: expected one of {', '.join(MODES)}")
-        for key in ("optimal_timeout", "fallback_timeout"):
-            if not isinstance(s[key], (int, float)) or s[key] <= 0:
-                problems.append(f"sample.{key}={s[key]!r}: expected seconds > 0")
+        if len(s.train_ratio) != len(s.bins) - 1:
+            problems.append(f"sample.train_ratio has {len(s.train_ratio)} entries for {len(s.bins) - 1} bins")
         for ref in cfg.families or []:
             problems += _family_problems(ref)
         return problems

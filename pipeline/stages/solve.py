@@ -15,12 +15,11 @@ import logging
 from collections import Counter
 from pathlib import Path
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import OmegaConf
 
 from pipeline.errors import StageFailed
 from pipeline.kinds import kind
 from pipeline.outputs import Output
-from pipeline.planners import MODES
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.stages import Stage, register
 from pipeline.work import Item, Outcome
@@ -41,18 +40,6 @@ class Solve(Stage):
     config_keys = ("solve", "planner")
     outputs = (Output("solutions", "solutions.jsonl", Solution),)
     work = solve_one
-
-    def validate_config(self, cfg: DictConfig) -> list[str]:
-        if "solve" not in cfg:
-            return ["solve: missing (conf/solve/default.yaml)"]
-        s = cfg.solve
-        problems = []
-        if not isinstance(s.variants, int) or s.variants < 0:
-            problems.append(f"solve.variants={s.variants!r}: expected a whole number >= 0")
-        for m in s.variant_modes:
-            if m not in MODES:
-                problems.append(f"solve.variant_modes: unknown mode '{m}'; choose from {', '.join(MODES)}")
-        return problems
 
     def items(self, ctx) -> list[Item]:
         files = str(ctx.path("sample_problems", "pddl"))

@@ -60,6 +60,17 @@ class PddlKind(TaskKind):
 
         return planner_answer(problem, files, settings)
 
+    def check_family(self, family):
+        from pipeline.errors import PipelineError
+        from pipeline.pddl import load_task
+
+        try:
+            for example in family.example_problems:
+                load_task(family.domain_file, example)
+        except PipelineError as exc:
+            return [str(exc)]
+        return []
+
     def required_files(self, family):
         missing = []
         if not family.domain_file.exists():
