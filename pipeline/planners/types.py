@@ -33,8 +33,7 @@ class SolveStatus(str, enum.Enum):
         return _REASONS[self]
 
 
-# Out of memory counts as out of budget (a larger limit may find a plan), like a timeout;
-# the rejection's detail names it.
+# The rejection reason of each failed status (timeouts and memouts: a larger budget may find a plan).
 _REASONS = {
     SolveStatus.UNSOLVABLE: Reason.UNSOLVABLE,
     SolveStatus.NOT_FOUND: Reason.NOT_FOUND,

@@ -134,7 +134,7 @@ def test_every_failed_status_has_a_rejection_reason():
         SolveStatus.UNSOLVABLE: Reason.UNSOLVABLE,
         SolveStatus.NOT_FOUND: Reason.NOT_FOUND,
         SolveStatus.TIMEOUT: Reason.TIMEOUT,
-        SolveStatus.MEMOUT: Reason.TIMEOUT,  # out of budget, as a timeout; the detail says memory
+        SolveStatus.MEMOUT: Reason.MEMOUT,
         SolveStatus.ERROR: Reason.PLANNER_ERROR,
     }
     with pytest.raises(ValueError):
