@@ -43,6 +43,7 @@ def _solution(s: dict) -> dict:
         s["plan_kind"] = s.pop("kind")
         s["reference_length"] = s.pop("optimal_length")
         s.setdefault("best_known", False)
+        s.setdefault("same_as", None)
     return {k: v for k, v in s.items() if k not in IGNORED}
 
 
@@ -69,7 +70,7 @@ def _compare(name: str, old: list[dict], new: list[dict], ident, parts=None) -> 
         fields: dict[str, int] = {}
         for k in differing:
             for f in set(o[k]) | set(n[k]):
-                if o[k].get(f) != n[k].get(f):
+                if f not in o[k] or f not in n[k] or o[k][f] != n[k][f]:
                     fields[f] = fields.get(f, 0) + 1
         print(f"  {len(differing)} differ; by field: {dict(sorted(fields.items()))}")
         for label, view in (parts or {}).items():
