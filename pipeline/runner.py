@@ -37,7 +37,7 @@ from pipeline.outputs import Output, read_output, write_output
 from pipeline.progress import Bar
 from pipeline.records import Rejection
 from pipeline.stages import Stage, chain, registry
-from pipeline.store import REJECTED_FILE, WorkCache
+from pipeline.store import CACHE_FILE, REJECTED_FILE, WorkCache
 from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline")
@@ -153,20 +153,21 @@ class StageContext:
         self.rejections.append(rejection)
 
     def map(self, fn: Callable, items: Sequence[Item], *, progress: str | Bar | None = None, batch: int | None = None,
-            chunksize: int = 1, collect: bool = True) -> list[Outcome]:  # fmt: skip
+            chunksize: int = 1, collect: bool = True, cache: bool = True) -> list[Outcome]:  # fmt: skip
         """The outcome of every item, in item order: cached ones read back, the others computed.
 
         ``fn`` is pure: one payload -> :class:`Outcome`, fanned out over ``workers``
         processes; with ``batch`` it takes a list of payloads and returns their outcomes,
         in this process (LLM generation batches its own way). Outcomes are cached by key
         as they arrive, except transient ones. ``progress``: a bar's title, or a bar to
-        advance. ``collect``: add the outcomes' rejections to rejected.jsonl.
+        advance. ``collect``: add the outcomes' rejections to rejected.jsonl. ``cache=False``: work
+        that costs less to redo than to store (a rerun computes it again; nothing is written).
         """
-        cache = self.cache
+        store = self.cache if cache else None
         outcomes: dict[str, Outcome] = {}
         for it in items:
-            if it.key not in outcomes:
-                hit = None if self.force else cache.get(it.key)
+            if store is not None and it.key not in outcomes:
+                hit = None if self.force else store.get(it.key)
                 if hit is not None:
                     outcomes[it.key] = hit
         todo = list({it.key: it for it in items if it.key not in outcomes}.values())
@@ -183,11 +184,13 @@ class StageContext:
                 if outcome.transient:
                     self.tally["transient"] += 1
                 else:
-                    cache.put(it.key, outcome)
+                    if store is not None:
+                        store.put(it.key, outcome)
                     self.tally["computed"] += 1
                 outcomes[it.key] = outcome
                 bar.advance()
-        cache.use(it.key for it in items)
+        if store is not None:
+            store.use(it.key for it in items)
         ordered = [outcomes[it.key] for it in items]
         if collect:
             seen: set[str] = set()
@@ -368,6 +371,8 @@ def _finish_contract(ctx: StageContext, summary: dict) -> dict:
                             f"{', '.join(missing)} (a bug in the stage)")  # fmt: skip
     if ctx._cache is not None:
         ctx.cache.compact()
+    else:  # nothing of this run is cached: an earlier run's entries are stale
+        (ctx.dir / CACHE_FILE).unlink(missing_ok=True)
     if is_main_process():
         atomic_write_jsonl(ctx.dir / REJECTED_FILE, (r.to_json() for r in ctx.rejections))
     primary = stage.outputs[0] if stage.outputs else None

@@ -250,6 +250,28 @@ def prepare_experiment(rng: random.Random, size: int, task_type: str, family) ->
 
 
 # ---- reorganize_room --------------------------------------------------------------------------
+def _room_goal(rng: random.Random, things: list[str], packed: list[bool], targets: list[str],
+               start_in: dict[str, str], furniture: list[str], where: dict[str, str],
+               n_target: int) -> tuple[list[Atom], list[str]]:  # fmt: skip
+    """A designated place for every item; every container packed into ends closed. Also: the containers filled."""
+    goal: list[Atom] = []
+    filled: list[str] = []
+    for t, pack in zip(things, packed, strict=True):
+        choices = [c for c in targets if c != start_in.get(t)] if pack else []
+        if choices:
+            # Fill every target at least once, then at random.
+            empty = [c for c in choices if c not in filled]
+            c = empty[0] if empty and len(filled) < n_target else rng.choice(choices)
+            goal.append(("in", (t, c)))
+            if c not in filled:
+                filled.append(c)
+        else:
+            places = [f for f in furniture if f != where.get(t)]
+            goal.append(("on-furniture", (t, rng.choice(places))))
+    goal += [("closed", (c,)) for c in targets if c in filled]
+    return goal, filled
+
+
 def reorganize_room(rng: random.Random, size: int, task_type: str, family) -> Draft:
     """``size`` household items to put at their designated furniture or pack.
 
@@ -319,22 +341,7 @@ def reorganize_room(rng: random.Random, size: int, task_type: str, family) -> Dr
     init += [("closed", (c,)) for c in closed_at_start]
     init += [("in", (t, c)) for t, c in start_in.items()]
 
-    # Goal: a designated place for every item; every container packed into ends closed.
-    goal: list[Atom] = []
-    filled: list[str] = []
-    for t, pack in zip(things, packed):
-        choices = [c for c in targets if c != start_in.get(t)] if pack else []
-        if choices:
-            # Fill every target at least once, then at random.
-            empty = [c for c in choices if c not in filled]
-            c = empty[0] if empty and len(filled) < n_target else rng.choice(choices)
-            goal.append(("in", (t, c)))
-            if c not in filled:
-                filled.append(c)
-        else:
-            places = [f for f in furniture if f != where.get(t)]
-            goal.append(("on-furniture", (t, rng.choice(places))))
-    goal += [("closed", (c,)) for c in targets if c in filled]
+    goal, filled = _room_goal(rng, things, packed, targets, start_in, furniture, where, n_target)
     opened = sum(1 for c in closed_boxes if c in start_in.values())
     objects = {"thing": things, "container": containers, "furniture": furniture}
     meta = {"things": k, "packed": sum(g[0] == "in" for g in goal), "containers": len(containers),

@@ -9,8 +9,9 @@ replays valid, reaches the goal and equals the ground truth, and (template)
 every statement agrees with the simulator or (llm) the mechanical checks pass;
 otherwise it is rejected with the reason. Unseen families are evaluation-only.
 
-Answers without an LLM are made in parallel by a pure function (``cot_one``);
-LLM answers are generated in chunks of ``cot.llm.chunk`` in this process, and a
+Answers without an LLM are made in parallel by a pure function (``cot_one``)
+and not cached (a rerun makes them again, in seconds); LLM answers are
+generated in chunks of ``cot.llm.chunk`` in this process and cached, and a
 failed call is transient: not cached, so a rerun asks again. Preference pairs
 per problem come from the kind (PDDL: chosen is the answer for the optimal or
 best known plan; rejected is drawn from ``cot.preference.mix`` and checked worse).
@@ -233,7 +234,9 @@ class MakeCot(Stage):
             del answer  # free the model (GPU memory) before later stages run in this process
             gc.collect()
         else:
-            outcomes, failures = ctx.map(cot_one, items, progress=title, chunksize=4), 0
+            # Template and symbolic answers cost less to redo than to store: not cached (the rows stay on
+            # disk twice, as sft.jsonl and as the datasets folder, not three times).
+            outcomes, failures = ctx.map(cot_one, items, progress=title, chunksize=4, cache=False), 0
         for it, o in zip(items, outcomes):
             if o.transient:
                 job = it.payload
