@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from pipeline.errors import ConfigError
+from pipeline.records.evaluation import Score
 
 if TYPE_CHECKING:
     import random
@@ -51,21 +52,6 @@ class Sampled:
 
     problems: list[Problem]
     summary: dict[str, Any] = field(default_factory=dict)
-
-
-@dataclass
-class Score:
-    """What the scorer says of one answer (the fields of an evaluation record)."""
-
-    plan: list[str]
-    valid: bool
-    goal_reached: bool
-    success: bool
-    goal_fraction: float
-    progress_score: float
-    first_invalid_step: int | None
-    reason: str | None
-    metrics: dict[str, Any] = field(default_factory=dict)  # a kind's own scores
 
 
 class Episode:

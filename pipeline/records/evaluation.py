@@ -9,8 +9,23 @@ from pipeline.records.base import Record
 
 
 @dataclass
-class EvalAnswer(Record):
-    """The answer, its plan, and the validator's verdict (or a task kind's scorer's)."""
+class Score:
+    """What the scorer (the validator, or a task kind's own) says of one answer: the verdict fields of EvalAnswer."""
+
+    plan: list[str]
+    valid: bool
+    goal_reached: bool
+    success: bool
+    goal_fraction: float
+    progress_score: float
+    first_invalid_step: int | None
+    reason: str | None
+    metrics: dict[str, Any] = field(default_factory=dict)  # a kind's own scores
+
+
+@dataclass(kw_only=True)
+class EvalAnswer(Score, Record):
+    """The answer, where it came from, its cost, and its Score (one flat record: results.jsonl loads as a table)."""
 
     problem_id: str
     family: str
@@ -22,16 +37,7 @@ class EvalAnswer(Record):
     baseline: str
     sample: int
     output: str
-    plan: list[str]
-    valid: bool
-    goal_reached: bool
-    success: bool
-    goal_fraction: float
-    progress_score: float
-    first_invalid_step: int | None
-    reason: str | None
     tokens: int
     prompt_tokens: int
     finish_reason: str
     votes: int | None = None
-    metrics: dict[str, Any] = field(default_factory=dict)  # a task kind's own scores

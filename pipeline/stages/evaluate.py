@@ -68,13 +68,10 @@ class EvalJob:
 def _answer(job: EvalJob, sample: int, output: str, score: Score, tokens: int, prompt_tokens: int,
             finish_reason: str, **extra) -> EvalAnswer:  # fmt: skip
     p = job.problem
-    return EvalAnswer(problem_id=p.id, family=p.family, family_split=p.family_split, length_bin=p.length_bin,
-                      reference_length=p.reference_length, model=job.label, model_kind=job.model_kind,
-                      baseline=job.baseline, sample=sample, output=output, plan=score.plan, valid=score.valid,
-                      goal_reached=score.goal_reached, success=score.success, goal_fraction=score.goal_fraction,
-                      progress_score=score.progress_score, first_invalid_step=score.first_invalid_step,
-                      reason=score.reason, tokens=tokens, prompt_tokens=prompt_tokens, finish_reason=finish_reason,
-                      metrics=score.metrics, **extra)  # fmt: skip
+    return EvalAnswer(**vars(score), problem_id=p.id, family=p.family, family_split=p.family_split,
+                      length_bin=p.length_bin, reference_length=p.reference_length, model=job.label,
+                      model_kind=job.model_kind, baseline=job.baseline, sample=sample, output=output, tokens=tokens,
+                      prompt_tokens=prompt_tokens, finish_reason=finish_reason, **extra)  # fmt: skip
 
 
 def planner_one(job: EvalJob) -> Outcome:
