@@ -167,7 +167,9 @@ class OpenAIBackend(Backend):
             if abort.is_set():
                 return Generation.failed("abandoned: the batch failed")
             try:
-                return parse_reply(self._post(data, headers), params.stop)
+                gen = parse_reply(self._post(data, headers), params.stop)
+                # Name the server in every failure: the stage's message is often all a user reads.
+                return gen if gen.finish_reason != "error" else Generation.failed(f"{self.url}: {gen.error}")
             except _Unreachable as exc:
                 refused += 1
                 if refused > 1:  # one quick second try (a server just starting), then fail the batch fast
@@ -177,11 +179,12 @@ class OpenAIBackend(Backend):
                 abort.wait(0.2)
                 continue
             except _Final as exc:
-                return Generation.failed(str(exc))
+                return Generation.failed(f"{self.url}: {exc}")
             except _Retry as exc:
                 failures += 1
                 if failures > self.max_retries:
-                    return Generation.failed(f"{exc} (gave up after {failures} attempts)")
+                    return Generation.failed(f"{self.url}: {exc} (gave up after {failures} attempts; "
+                                             f"llm.timeout={self.timeout}, llm.max_retries={self.max_retries})")  # fmt: skip
                 delay = self.retry_backoff * 2 ** (failures - 1)
                 if exc.delay is not None:  # the server's Retry-After, when it asks for longer
                     delay = max(delay, exc.delay)

@@ -34,7 +34,7 @@ from pipeline.config import stage_config
 from pipeline.domaingen.extract import ExtractionError, extract_domain
 from pipeline.domaingen.prune import prune
 from pipeline.domaingen.suite import Suite
-from pipeline.errors import PipelineError, StageFailed
+from pipeline.errors import LLMError, PipelineError, StageFailed
 from pipeline.families import Family, load_family
 from pipeline.io import atomic_write_text, content_hash
 from pipeline.outputs import Output
@@ -243,8 +243,9 @@ def _llm_domain(job: DomainJob, llm, params, attempts: list[DomainAttempt]) -> t
                                 gen.finish_reason, gen.prompt_tokens, gen.completion_tokens)  # fmt: skip
         attempts.append(attempt)
         if gen.error:
-            attempt.error = f"llm error: {gen.error}"
-            continue
+            # The server gave no answer (after the backend's retries): that is not a wrong domain, and
+            # repair rounds spent on it would take hours against a server that hangs. Stop, name it.
+            raise LLMError(f"gen_domains ({family.name}, round {rnd}): the LLM gave no answer: {gen.error}")
         try:
             domain = extract_domain(gen.text, gen.finish_reason)
         except ExtractionError as exc:

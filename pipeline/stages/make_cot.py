@@ -36,7 +36,7 @@ from pipeline.config import stage_config
 from pipeline.cot import card
 from pipeline.cot.datasets import save_datasets
 from pipeline.cot.prompt import REQUEST, template_paraphrase, with_request
-from pipeline.errors import PipelineError, StageFailed
+from pipeline.errors import LLMError, PipelineError, StageFailed
 from pipeline.families import load_family
 from pipeline.io import content_hash, file_hash
 from pipeline.kinds import kind
@@ -137,8 +137,12 @@ class _LLMAnswers:
             return outcomes
         chats = [kind(j.problem.task_kind).cot_request(j.problem, j.files, j.solution,
                                                        self.descriptions.get(j.problem.family, "")) for j in jobs]  # fmt: skip
+        gens = self.generate(chats)
+        if all(g.finish_reason == "error" for g in gens):
+            # Every request of the chunk failed after the backend's retries: the server is not answering.
+            raise LLMError(f"make_cot: every LLM request of a chunk failed: {gens[0].error}")
         outcomes = []
-        for i, (job, gen) in enumerate(zip(jobs, self.generate(chats))):
+        for i, (job, gen) in enumerate(zip(jobs, gens)):
             if gen.finish_reason == "error":
                 self.failures += 1  # not cached: a failed call (rate limit, timeout) is retried on a rerun
                 outcomes.append(Outcome(transient=f"LLM call failed: {gen.error}"))
@@ -240,7 +244,7 @@ class MakeCot(Stage):
         for it, o in zip(items, outcomes):
             if o.transient:
                 job = it.payload
-                ctx.reject(Rejection(Reason.LLM_FAILED, "LLM call failed (see the log); rerun the stage to retry",
+                ctx.reject(Rejection(Reason.LLM_FAILED, f"{o.transient}; rerun the stage to retry",
                                      family=job.problem.family, problem_id=job.problem.id, key=it.key,
                                      info={"split": job.problem.split, "plan": job.solution.plan}))  # fmt: skip
         return self.finish(ctx, items, outcomes, failures)
