@@ -4,13 +4,19 @@
 come back in payload order, whatever the number of workers, so the outputs are
 the same for 1 and N workers. The pool is started on first use and kept for
 the stage (sample_problems maps many small batches).
+
+Pool workers die with the stage process: a stage killed by ``timeout`` or
+SIGKILL leaves no worker computing for nobody (see ``die_with_parent``).
 """
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
+
+from pipeline.planners.procgroup import die_with_parent
 
 
 class LocalExecutor:
@@ -22,7 +28,10 @@ class LocalExecutor:
         if self.workers == 1 or len(payloads) <= 1:
             return map(fn, payloads)
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(max_workers=self.workers)
+            # Workers are forked from this thread (the caller's), which lives as long as the pool.
+            self._pool = ProcessPoolExecutor(
+                max_workers=self.workers, initializer=die_with_parent, initargs=(os.getpid(),)
+            )
         return self._pool.map(fn, payloads, chunksize=max(1, chunksize))
 
     def close(self) -> None:

@@ -5,14 +5,13 @@ from __future__ import annotations
 import importlib.resources
 import re
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import Self
 
 from pipeline.errors import PlannerError
 from pipeline.pddl import PlanningTask, parse_plan
-from pipeline.planners.procgroup import run_in_group
+from pipeline.planners.procgroup import TempDir, run_in_group
 from pipeline.planners.types import SolveResult, SolveStatus
 
 # Search configurations, as Fast Downward's own aliases keep them: data, not code.
@@ -111,8 +110,8 @@ class FastDownwardSession:
 
     def __init__(self, task: PlanningTask, memory_mb: int):
         self.task, self.memory_mb = task, memory_mb
-        self._tmp = tempfile.TemporaryDirectory(prefix="p2e-fd-")
-        self.dir = Path(self._tmp.name)
+        self._tmp = TempDir("fd")
+        self.dir = self._tmp.path
         self.translated: int | None = None  # exit code of the translator, once run
         self.translate_log = ""
         self.translate_seconds = 0.0

@@ -4,12 +4,10 @@ from __future__ import annotations
 
 import json
 import sys
-import tempfile
 import time
-from pathlib import Path
 
 from pipeline.pddl import PlanningTask
-from pipeline.planners.procgroup import run_in_group
+from pipeline.planners.procgroup import TempDir, run_in_group
 from pipeline.planners.types import SolveResult, SolveStatus
 
 CONFIGS = {
@@ -22,13 +20,13 @@ def run_pyperplan(task: PlanningTask, mode: str, timeout: float, memory_mb: int)
     search, heuristic = CONFIGS[mode]
     result = SolveResult(status=SolveStatus.ERROR, mode=mode, planner=f"pyperplan:{search}+{heuristic}")
     start = time.monotonic()
-    with tempfile.TemporaryDirectory(prefix="p2e-pyperplan-") as tmp:
-        domain, problem = Path(tmp) / "domain.pddl", Path(tmp) / "problem.pddl"
+    with TempDir("pyperplan") as tmp:
+        domain, problem = tmp / "domain.pddl", tmp / "problem.pddl"
         # pyperplan's parser is case-sensitive; PDDL is not.
         domain.write_text(task.domain_text.lower())
         problem.write_text(task.problem_text.lower())
         cmd = [sys.executable, "-m", "pipeline.planners.pyperplan_worker", str(domain), str(problem), search, heuristic]
-        proc = run_in_group(cmd, timeout=timeout, memory_mb=memory_mb, cwd=tmp)
+        proc = run_in_group(cmd, timeout=timeout, memory_mb=memory_mb, cwd=str(tmp))
     result.seconds = time.monotonic() - start
     if proc.timed_out:
         result.status, result.message = SolveStatus.TIMEOUT, f"no plan within {timeout:g}s"

@@ -1,0 +1,165 @@
+"""No planner or worker outlives its caller, and no p2e-* folder is left behind (issue 13).
+
+Each test starts a caller in a subprocess (its own TMPDIR, so other runs' folders are not ours to judge),
+waits until the planner or pool worker is busy, kills the caller as `timeout`, Slurm or the OOM killer would,
+and checks what is left a few seconds later.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import psutil
+import pytest
+from support.paths import REPO
+
+from pipeline.planners import procgroup
+
+pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux only")
+
+# A planner call that runs far past the test: 40 blocks, optimal search, a minute's limit.
+PLANNER_CALLER = textwrap.dedent("""
+    import sys
+    from pipeline.generators.blocksworld import random_problem
+    from pipeline.pddl import parse_task
+    from pipeline.planners import solve
+    domain = open(sys.argv[2]).read()
+    solve(parse_task(domain, random_problem(int(sys.argv[3]), 1)), mode=sys.argv[1], timeout=60)
+""")
+
+# A stage's pool: two workers, each busy for a minute.
+POOL_CALLER = textwrap.dedent("""
+    import time
+    from pipeline.executor import LocalExecutor
+    list(LocalExecutor(2).map(time.sleep, [60, 60, 60]))
+""")
+
+# What the busy planner looks like among the caller's descendants, per mode.
+BUSY = {"pyperplan-optimal": "pyperplan_worker", "optimal": "downward", "lama": "downward"}
+BLOCKS = {"pyperplan-optimal": 14, "optimal": 40, "lama": 200}
+
+
+def _start(tmp_path: Path, code: str, *args: str) -> subprocess.Popen:
+    env = {**os.environ, "TMPDIR": str(tmp_path)}
+    return subprocess.Popen([sys.executable, "-c", code, *args], cwd=REPO, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)  # fmt: skip
+
+
+def _wait_for(predicate, seconds: float, what: str):
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.05)
+    raise AssertionError(f"not within {seconds}s: {what}")
+
+
+def _descendants(proc: subprocess.Popen) -> list[psutil.Process]:
+    try:
+        return psutil.Process(proc.pid).children(recursive=True)
+    except psutil.NoSuchProcess:
+        return []
+
+
+def _busy(proc: subprocess.Popen, name: str) -> list[psutil.Process] | None:
+    """The caller's descendants, once one of them is the busy planner (or worker)."""
+    kids = _descendants(proc)
+    for kid in kids:
+        try:
+            if name in " ".join(kid.cmdline()):
+                return kids
+        except psutil.Error:
+            continue
+    return None
+
+
+def _alive(procs: list[psutil.Process]) -> list[psutil.Process]:
+    left = []
+    for p in procs:
+        try:
+            if p.is_running() and p.status() != psutil.STATUS_ZOMBIE:
+                left.append(p)
+        except psutil.NoSuchProcess:
+            continue
+    return left
+
+
+def _folders(tmp_path: Path) -> list[Path]:
+    return sorted(tmp_path.glob("p2e-*"))
+
+
+def _kill_and_check(proc: subprocess.Popen, kids: list[psutil.Process], sig: int) -> None:
+    proc.send_signal(sig)
+    try:
+        assert proc.wait(timeout=5) == -sig, proc.stderr.read().decode()[-2000:]
+        _wait_for(lambda: not _alive(kids), 5, f"descendants to die: {_alive(kids)}")
+    finally:
+        for p in _alive(kids):  # never leave them to the rest of the suite
+            p.kill()
+        proc.kill()
+        proc.wait()
+        proc.stderr.close()
+
+
+@pytest.mark.parametrize("mode", ["pyperplan-optimal", "optimal", "lama"])
+def test_sigkill_of_the_caller_kills_its_planner_and_the_next_start_sweeps_its_folder(tmp_path, mode):
+    domain = str(REPO / "domains" / "blocksworld" / "domain.pddl")
+    proc = _start(tmp_path, PLANNER_CALLER, mode, domain, str(BLOCKS[mode]))
+    kids = _wait_for(lambda: _busy(proc, BUSY[mode]), 8, f"{mode} to start searching")
+    assert _folders(tmp_path)
+    _kill_and_check(proc, kids, signal.SIGKILL)
+    # A SIGKILLed caller cannot clean up: its folder names its pid, so the next start removes it.
+    assert procgroup.sweep_stale(str(tmp_path))
+    assert not _folders(tmp_path)
+
+
+@pytest.mark.parametrize("mode", ["pyperplan-optimal", "optimal"])
+def test_sigterm_of_the_caller_kills_its_planner_and_removes_its_folder(tmp_path, mode):
+    domain = str(REPO / "domains" / "blocksworld" / "domain.pddl")
+    proc = _start(tmp_path, PLANNER_CALLER, mode, domain, str(BLOCKS[mode]))
+    kids = _wait_for(lambda: _busy(proc, BUSY[mode]), 8, f"{mode} to start searching")
+    _kill_and_check(proc, kids, signal.SIGTERM)  # exits as SIGTERM says, after cleaning up
+    assert not _folders(tmp_path)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
+def test_a_killed_stage_leaves_no_pool_worker(tmp_path, sig):
+    proc = _start(tmp_path, POOL_CALLER)
+    kids = _wait_for(lambda: len(_descendants(proc)) >= 2 and _descendants(proc), 8, "two pool workers")
+    _kill_and_check(proc, kids, sig)
+
+
+def test_a_folder_whose_owner_is_alive_is_kept(tmp_path):
+    mine = tmp_path / f"p2e-fd-{os.getpid()}-x"
+    mine.mkdir()
+    legacy = tmp_path / "p2e-fd-abcdef"  # no pid in its name: whose it is cannot be told, so it stays
+    legacy.mkdir()
+    assert procgroup.sweep_stale(str(tmp_path)) == []
+    assert mine.exists() and legacy.exists()
+
+
+def test_the_first_planner_folder_of_a_process_sweeps_stale_ones(tmp_path, monkeypatch):
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    stale = tmp_path / f"p2e-pyperplan-{dead.pid}-x"
+    stale.mkdir()
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    monkeypatch.setattr(procgroup.tempfile, "tempdir", None)  # re-read TMPDIR
+    monkeypatch.setattr(procgroup, "_swept_pid", None)
+    with procgroup.TempDir("fd") as path:
+        assert path.parent == tmp_path and str(os.getpid()) in path.name
+        assert not stale.exists()
+    assert not path.exists()
+
+
+def test_a_planner_child_has_a_cpu_limit_of_its_own():
+    r = procgroup.run_in_group([sys.executable, "-c", "import resource; print(resource.getrlimit(resource.RLIMIT_CPU)[0])"],
+                               timeout=7.2)  # fmt: skip
+    assert int(r.stdout) == 9  # whole seconds past the wall-clock limit
