@@ -10,7 +10,7 @@ defaults:
   - eval: default
   - report: default
   - _self_
-  - optional experiment: null
+  - experiment: null
 
 stage: null            # which stage to run (see the README for the list)
 run: default           # outputs go to <outputs_dir>/<run>/<stage>/
@@ -25,9 +25,9 @@ stages: null           # stage=all runs these, in order (null: every registered 
 
 hydra:
   run:
-    dir: ${outputs_dir}/${run}
+    dir: ${p2e_run_dir:${outputs_dir},${run}}   # checks run and outputs_dir before Hydra writes there
   sweep:
-    dir: ${outputs_dir}/${run}
+    dir: ${p2e_run_dir:${outputs_dir},${run}}
     subdir: multirun/${hydra.job.num}
   output_subdir: .hydra
   job:

@@ -2,12 +2,22 @@
 
 from __future__ import annotations
 
+import dataclasses
+import os
+import re
+import tempfile
+from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from pipeline import schema
+from pipeline.errors import ConfigError, PipelineError
+
+# conf/config.yaml's hydra.run.dir calls this resolver, so the run name and outputs_dir are checked
+# before Hydra writes .hydra/ and pipeline.log (pipeline.__main__ turns its error into exit 2).
+RUN_DIR_RESOLVER = "p2e_run_dir"
 
 
 def plain(cfg: DictConfig) -> tuple[dict[str, Any], dict[str, str]]:
@@ -64,3 +74,47 @@ def stage_config(cfg: DictConfig, keys: tuple[str, ...] | None, ignore: tuple[st
         if isinstance(node, dict):
             node.pop(last, None)
     return out
+
+
+class OutputLocationError(PipelineError):
+    """An output folder cannot be created or written."""
+
+
+def check_folder(path: Path, what: str) -> Path:
+    """Create ``path`` (Hydra or the runner would next) and prove a file can be written in it."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise OutputLocationError(f"{what} {path} is a file, not a folder") from None
+    except OSError as exc:
+        raise OutputLocationError(f"{what} {path} cannot be created: {exc.strerror or exc}") from None
+    # Permission bits say nothing for root or on a read-only mount: only a real write tells.
+    try:
+        fd, probe = tempfile.mkstemp(dir=path, prefix=".write-test-")
+    except OSError as exc:
+        raise OutputLocationError(f"{what} {path} is not writable: {exc.strerror or exc}") from None
+    os.close(fd)
+    os.unlink(probe)
+    return path
+
+
+def run_name_problem(run: Any) -> str | None:
+    """Why ``run`` is not a plain folder name (the schema's rule for it), or None."""
+    meta = {f.name: f.metadata for f in dataclasses.fields(schema.root_schema())}["run"]
+    if isinstance(run, str) and re.fullmatch(meta["pattern"], run):
+        return None
+    return f"run={run!r}: expected {meta['expect']} (a folder name under outputs_dir, no path)"
+
+
+def run_dir(outputs_dir: Any, run: Any) -> str:
+    """``<outputs_dir>/<run>``, created and writable; ConfigError/OutputLocationError otherwise."""
+    problem = run_name_problem(run)
+    if problem:
+        raise ConfigError([problem])
+    if not isinstance(outputs_dir, str) or not outputs_dir.strip():
+        raise ConfigError([f"outputs_dir={outputs_dir!r}: expected a folder path"])
+    check_folder(Path(outputs_dir), "outputs_dir")
+    return str(check_folder(Path(outputs_dir) / run, "the run folder"))
+
+
+OmegaConf.register_new_resolver(RUN_DIR_RESOLVER, run_dir, replace=True)

@@ -139,11 +139,11 @@ def test_an_interpolation_that_fails_is_a_problem_not_a_crash():
     assert problems == ["llm.model: Interpolation key 'model.nothing' not found"]
 
 
-def test_hydra_writes_under_the_run_folder():
+def test_hydra_writes_under_the_run_folder(tmp_path):
     with initialize_config_dir(str(CONF), version_base="1.3"):
-        cfg = compose("config", return_hydra_config=True, overrides=["run=abc", "outputs_dir=/tmp/o"])
-    assert cfg.hydra.run.dir == "/tmp/o/abc"
-    assert Path(cfg.hydra.sweep.dir) == Path("/tmp/o/abc")
+        cfg = compose("config", return_hydra_config=True, overrides=["run=abc", f"outputs_dir={tmp_path}"])
+    assert cfg.hydra.run.dir == str(tmp_path / "abc")  # resolving it checks the folder (and creates it)
+    assert Path(cfg.hydra.sweep.dir) == tmp_path / "abc"
     assert check_schema(cfg) == []  # Hydra's own node is not the schema's
 
 

@@ -17,6 +17,17 @@ def _family_problem(name: str) -> str | None:
     return None
 
 
+def _distinct_folders(names: list[str]) -> str | None:
+    # Stages key a family by its folder's name (its domain file, its problems): two alike would merge.
+    from pipeline.families import family_name
+
+    by_folder: dict[str, list[str]] = {}
+    for name in names:
+        by_folder.setdefault(family_name(name), []).append(name)
+    clashes = [f"{', '.join(given)} (both '{folder}')" for folder, given in by_folder.items() if len(given) > 1]
+    return f"two families with the same folder name: {'; '.join(clashes)}" if clashes else None
+
+
 @dataclass
 class Root:
     stage: str | None = field(metadata=rule(control=True))
@@ -24,7 +35,7 @@ class Root:
                     expect="a name of letters, digits, '.', '_' or '-'"))  # fmt: skip
     outputs_dir: str = field(metadata=rule(min_len=1, control=True, expect="a folder path"))
     families: list[str] = field(
-        metadata=rule(min_len=1, each=_family_problem, expect="a non-empty list such as [blocksworld]")
+        metadata=rule(min_len=1, each=_family_problem, check=_distinct_folders, expect="a non-empty list such as [blocksworld]")
     )
     force: bool = field(metadata=rule(control=True))
     workers: int = field(metadata=rule(min=1, speed=True))  # the runner gives the same outputs for 1 and N workers

@@ -1,0 +1,174 @@
+"""Hostile configs and command lines: each is exit 2 with a message naming the key, never a silent wrong
+run, never a traceback, and nothing written before the run name and outputs_dir are checked."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from functools import cache
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+from support.paths import REPO
+
+from pipeline import runner
+from pipeline.__main__ import QUICKSTART, with_quickstart
+from pipeline.config import OutputLocationError, check_schema, run_dir
+from pipeline.errors import ConfigError
+from pipeline.stages import registry
+
+CONF = REPO / "conf"
+
+
+def cli(tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "pipeline", *args], capture_output=True, text=True, cwd=tmp_path,
+                          timeout=60, check=False)  # fmt: skip
+
+
+def compose_with(*overrides: str):
+    with initialize_config_dir(str(CONF), version_base="1.3"):
+        return compose("config", overrides=list(overrides))
+
+
+def tree(folder: Path) -> list[str]:
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
+
+
+# ---- silent wrong runs ---------------------------------------------------------------------------
+
+
+def test_an_unknown_experiment_is_exit_2_naming_the_ones_that_exist(tmp_path):
+    r = cli(tmp_path, "stage=solve", "experiment=paprr", f"outputs_dir={tmp_path / 'out'}")
+    assert r.returncode == 2, r.stderr
+    assert "experiment/paprr" in r.stderr and all(e in r.stderr for e in ("paper", "quickstart", "teacher_student"))
+    assert "Traceback" not in r.stderr and not (tmp_path / "out").exists()
+
+
+def test_two_families_with_the_same_folder_name_are_refused_naming_both(tmp_path):
+    shutil.copytree(REPO / "domains" / "bw_classic", tmp_path / "bw_classic")
+    other = str(tmp_path / "bw_classic")
+    problems = check_schema(compose_with(f"families=[bw_classic,{other}]"))
+    assert len(problems) == 1 and "same folder name" in problems[0], problems
+    assert "bw_classic, " + other in problems[0]
+    assert check_schema(compose_with("families=[bw_classic,bw_hard]")) == []
+
+
+def test_no_stage_but_other_keys_is_the_quickstart_with_those_keys():
+    assert with_quickstart([]) == QUICKSTART
+    assert with_quickstart(["outputs_dir=/scratch"]) == [*QUICKSTART, "outputs_dir=/scratch"]
+    # the user's own keys win, and a stage or an experiment of their own is not the quickstart
+    assert with_quickstart(["run=mine", "--cfg", "job"]) == ["stage=all", "experiment=quickstart", "run=mine",
+                                                            "--cfg", "job"]  # fmt: skip
+    assert with_quickstart(["stage=solve", "workers=1"]) == ["stage=solve", "workers=1"]
+    assert with_quickstart(["experiment=paper"]) == ["experiment=paper"]
+    assert with_quickstart(["+stage=solve"]) == ["+stage=solve"]
+
+
+def test_the_quickstart_elsewhere_composes_as_the_quickstart(tmp_path):
+    r = cli(tmp_path, f"outputs_dir={tmp_path / 'scratch'}", "--cfg", "job")
+    assert r.returncode == 0, r.stderr
+    job = OmegaConf.create(r.stdout)
+    assert (job.stage, job.run, job.outputs_dir) == ("all", "quickstart", str(tmp_path / "scratch"))
+    assert "bw_classic" in job.families
+
+
+# ---- the run name and outputs_dir, before Hydra writes -------------------------------------------
+
+
+@pytest.mark.parametrize("run", ["../../x", "../sibling", "a/b", "/abs"])
+def test_a_run_that_is_a_path_writes_nothing_anywhere(tmp_path, run):
+    out = tmp_path / "a" / "b" / "out"
+    out.mkdir(parents=True)
+    (tmp_path / "a" / "b" / "sibling").mkdir()
+    before = tree(tmp_path)
+    r = cli(tmp_path, "stage=solve", f"run={run}", f"outputs_dir={out}")
+    assert r.returncode == 2 and f"run='{run}'" in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert tree(tmp_path) == before
+
+
+def test_outputs_dir_under_proc_is_exit_2_naming_it(tmp_path):
+    r = cli(tmp_path, "stage=solve", "outputs_dir=/proc/x")
+    assert r.returncode == 2 and "outputs_dir /proc/x cannot be created" in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_outputs_dir_that_is_a_file_or_not_writable_names_the_path(tmp_path):
+    afile = tmp_path / "afile"
+    afile.write_text("")
+    with pytest.raises(OutputLocationError, match=f"outputs_dir {afile} is a file"):
+        run_dir(str(afile), "r")
+    with pytest.raises(OutputLocationError, match=f"outputs_dir {afile / 'sub'} cannot be created"):
+        run_dir(str(afile / "sub"), "r")
+    with pytest.raises(ConfigError, match="run='..': expected"):
+        run_dir(str(tmp_path), "..")
+    assert run_dir(str(tmp_path / "o"), "r") == str(tmp_path / "o" / "r")
+    assert tree(tmp_path / "o") == ["r"]  # the write probe leaves nothing
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into a read-only folder")
+def test_a_read_only_outputs_dir_names_the_path(tmp_path):
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
+    try:
+        with pytest.raises(OutputLocationError, match=f"outputs_dir {ro} is not writable"):
+            run_dir(str(ro), "r")
+    finally:
+        ro.chmod(0o755)
+
+
+# ---- config values: never a traceback -----------------------------------------------------------
+
+# The defaults, and each llm backend for the keys of its own (the other groups have one schema each).
+VARIANTS = [pytest.param((), "", id="defaults")] + [
+    pytest.param((f"llm={b}",), "llm.", id=f"llm={b}") for b in ("openai", "vllm", "transformers")]
+
+
+def numeric_keys(node, path: str = ""):
+    """Dotted paths of every number, and of every list of numbers, in a plain config."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from numeric_keys(value, f"{path}.{key}" if path else str(key))
+    elif isinstance(node, list):
+        if node and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in node):
+            yield path
+    elif isinstance(node, (int, float)) and not isinstance(node, bool):
+        yield path
+
+
+@pytest.mark.parametrize("overrides, under", VARIANTS)
+def test_every_numeric_key_set_to_text_zero_or_negative_is_accepted_or_named(overrides, under, monkeypatch):
+    from pipeline.stages import sample_problems
+
+    # The families do not change in this test: parse their examples once, not once per value.
+    monkeypatch.setattr(sample_problems, "_family_problems", cache(sample_problems._family_problems))
+    cfg = compose_with(*overrides)
+    stages = [cls() for cls in registry().values()]
+    runner.check_config(cfg, stages)  # the composition itself is valid
+    # Unresolved: a key that is an interpolation (gen_domains.walk: ${sample.generic}) is set where it points.
+    keys = [k for k in numeric_keys(OmegaConf.to_container(cfg, resolve=False)) if k.startswith(under)]
+    assert len(keys) > (30 if not under else 3), keys  # the walk found the groups' numbers
+    for key in keys:
+        original = OmegaConf.select(cfg, key)
+        for value in ("abc", 0, -1):
+            OmegaConf.update(cfg, key, value, merge=False)
+            try:
+                runner.check_config(cfg, stages)
+            except ConfigError as exc:
+                assert any(p.startswith(key) for p in exc.problems), (key, value, exc.problems)
+            # any other exception fails the test with its traceback
+        OmegaConf.update(cfg, key, original, merge=False)
+
+
+def test_the_issues_bad_values_are_exit_2_each_named(tmp_path):
+    bad = ["sample.eval_ratio=abc", "sample.train_ratio=5", "sample.give_up_after=abc", "cot.template.backtrack=abc",
+           "sample.batch=0", "sample.max_draws_per_problem=0"]  # fmt: skip
+    r = cli(tmp_path, "stage=all", f"outputs_dir={tmp_path / 'out'}", *bad)
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert f"invalid configuration ({len(bad)} problem(s))" in r.stderr
+    for override in bad:
+        assert f"  - {override.split('=')[0]}=" in r.stderr, override
