@@ -8,6 +8,8 @@
 - ``manifest.json`` is written last and atomically: config, config hash,
   upstream manifest hashes, counts, timings, package versions. A stage folder
   without a manifest is an unfinished stage.
+- one process runs a stage folder at a time (:mod:`pipeline.lock`); a folder that cannot be
+  written is a clear error before any work.
 """
 
 from __future__ import annotations
@@ -16,7 +18,6 @@ import importlib
 import logging
 import os
 import platform
-import shutil
 import time
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator, Sequence
@@ -29,10 +30,11 @@ from typing import Any
 
 from omegaconf import DictConfig
 
-from pipeline.config import check_schema, stage_config
+from pipeline.config import check_folder, check_schema, stage_config
 from pipeline.errors import ConfigError, MissingUpstreamError, PipelineError, StageFailed, UnknownStageError
 from pipeline.executor import LocalExecutor, make_executor
 from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash
+from pipeline.lock import clear_folder, stage_lock
 from pipeline.outputs import Output, read_output, write_output
 from pipeline.progress import Bar
 from pipeline.records import Rejection
@@ -310,9 +312,17 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
     """
     upstream, hashes = _upstream(cfg, stage)
     stage_dir = _stage_dir(cfg, stage.name)
+    if not is_main_process():  # the main process holds the folder's lock for every rank
+        return _execute(cfg, stage, stage_dir, upstream, hashes)
+    check_folder(stage_dir, "the stage folder")  # before any work: a folder we cannot write is exit 2
+    with stage_lock(stage_dir, stage.name, cfg.run):
+        return _execute(cfg, stage, stage_dir, upstream, hashes)
+
+
+def _execute(cfg: DictConfig, stage: Stage, stage_dir: Path, upstream: dict, hashes: dict) -> dict:
     main = is_main_process()
-    if main and cfg.force and stage_dir.exists():
-        shutil.rmtree(stage_dir)
+    if main and cfg.force:
+        clear_folder(stage_dir)  # under the lock: never a folder another run is working in
     stage_dir.mkdir(parents=True, exist_ok=True)
     # The manifest marks a finished stage: remove it first so a crash never leaves a stale one.
     if main:

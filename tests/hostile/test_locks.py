@@ -1,0 +1,85 @@
+"""One run of a stage per stage folder: a second is exit 2 naming the pid, and force=true never wipes a
+folder another process is running in; a folder that cannot be written is exit 2 before any work."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+from support.pipeline_run import config
+
+from pipeline import runner
+from pipeline.config import OutputLocationError
+from pipeline.lock import LOCK_FILE, StageRunning, stage_lock
+
+COUNT = ("plugins=[support.stages]", "stage=count", "+count.n=4", "+count.power=2", "run=demo")
+
+HOLD = """
+import sys, time
+from pathlib import Path
+from pipeline.lock import stage_lock
+with stage_lock(Path(sys.argv[1]), "count", "demo"):
+    print("held", flush=True)
+    time.sleep(60)
+"""
+
+
+@pytest.fixture
+def holder(tmp_path):
+    """Another process holding the lock of <tmp>/demo/count."""
+    stage_dir = tmp_path / "demo" / "count"
+    proc = subprocess.Popen([sys.executable, "-c", HOLD, str(stage_dir)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout.readline().strip() == "held"
+        yield proc
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+def test_a_second_run_of_a_running_stage_is_refused_naming_the_pid(tmp_path, holder):
+    with pytest.raises(StageRunning, match=f"stage count of run demo is running \\(pid {holder.pid}\\)"):
+        runner.run(config(tmp_path, *COUNT))
+    assert not (tmp_path / "demo" / "count" / "squares.jsonl").exists()
+
+
+def test_force_does_not_wipe_a_folder_another_run_works_in(tmp_path, holder):
+    work = tmp_path / "demo" / "count" / "cache.jsonl"
+    work.write_text("in progress\n")
+    with pytest.raises(StageRunning):
+        runner.run(config(tmp_path, *COUNT, "force=true"))
+    assert work.read_text() == "in progress\n"
+
+
+def test_the_lock_is_released_when_the_stage_ends_or_its_holder_dies(tmp_path, holder):
+    holder.kill()  # SIGKILL: the kernel drops the lock
+    holder.wait()
+    manifest = runner.run(config(tmp_path, *COUNT))[-1]
+    assert manifest["counts"]["kept"] == 2
+    again = runner.run(config(tmp_path, *COUNT, "force=true"))[-1]  # force keeps the lock file, wipes the rest
+    assert again["counts"]["computed"] == 4
+    with stage_lock(tmp_path / "demo" / "count", "count", "demo"):  # free after the run
+        pass
+    assert (tmp_path / "demo" / "count" / LOCK_FILE).read_text().strip() == str(os.getpid())
+
+
+def test_a_stage_folder_that_is_a_file_is_exit_2_before_any_work(tmp_path):
+    (tmp_path / "demo").mkdir()
+    (tmp_path / "demo" / "count").write_text("")
+    with pytest.raises(OutputLocationError, match=f"the stage folder {tmp_path / 'demo' / 'count'} is a file"):
+        runner.run(config(tmp_path, *COUNT))
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into a read-only folder")
+def test_a_read_only_stage_folder_is_exit_2_naming_it(tmp_path):
+    stage_dir = tmp_path / "demo" / "count"
+    stage_dir.mkdir(parents=True)
+    stage_dir.chmod(0o555)
+    try:
+        with pytest.raises(OutputLocationError, match=f"the stage folder {stage_dir} is not writable"):
+            runner.run(config(tmp_path, *COUNT))
+    finally:
+        stage_dir.chmod(0o755)
+
