@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 from pipeline.cli import run_tool
@@ -25,6 +26,35 @@ modes:
 """ + "".join(f"  {m.name:<18} {m.description}\n" for m in MODES.values())
 
 
+# Below this the planners' own Python processes cannot start (measured: 24 MB fails with a
+# MemoryError inside Fast Downward's driver, 32 MB solves blocksworld), so a smaller limit is a typo.
+MIN_MEMORY_MB = 64
+
+
+def seconds(text: str) -> float:
+    """--timeout: a finite, positive number of seconds (argparse turns the ValueError into exit 2)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a finite, positive number of seconds, got {text!r}")
+    return value
+
+
+def megabytes(text: str) -> int:
+    """--memory: a whole number of MB, at least MIN_MEMORY_MB."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of MB, got {text!r}") from None
+    if value < MIN_MEMORY_MB:
+        raise argparse.ArgumentTypeError(
+            f"expected at least {MIN_MEMORY_MB} MB (the planners cannot start with less), got {text!r}"
+        )
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m pipeline.solve",
@@ -35,16 +65,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("domain")
     p.add_argument("problem")
     p.add_argument("--mode", choices=list(MODES), default="ff")
-    p.add_argument("--timeout", type=float, default=60.0, help="seconds (default 60)")
-    p.add_argument("--memory", type=int, default=4096, help="memory limit in MB (default 4096)")
+    p.add_argument("--timeout", type=seconds, default=60.0, help="seconds (default 60)")
+    p.add_argument(
+        "--memory", type=megabytes, default=4096, help=f"memory limit in MB, at least {MIN_MEMORY_MB} (default 4096)"
+    )
     p.add_argument("--json", action="store_true", help="print status, plan, length, seconds and stats as JSON")
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    if args.timeout <= 0:
-        build_parser().error("--timeout must be positive")
     task = load_task(args.domain, args.problem)
     result = solve(task, mode=args.mode, timeout=args.timeout, memory_mb=args.memory)
     if result.status is SolveStatus.ERROR:
