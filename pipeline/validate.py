@@ -15,7 +15,7 @@ import sys
 
 from pipeline.cli import run_tool
 from pipeline.pddl import load_task, validate_plan_text
-from pipeline.pddl.parse import read_text
+from pipeline.pddl.parse import read_capped, read_text
 
 EXAMPLES = """examples:
   python -m pipeline.validate domains/blocksworld/domain.pddl domains/blocksworld/problems/p01.pddl plan.txt
@@ -42,7 +42,9 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     task = load_task(args.domain, args.problem)
     if args.plan == "-":
-        plan_text = sys.stdin.read()
+        # Bytes, not sys.stdin's text layer: its decoding errors would be a traceback (or, in a C
+        # locale, silently escaped), and it has no size cap.
+        plan_text = read_capped(sys.stdin.buffer, "standard input")
     else:
         plan_text = read_text(args.plan)
     verdict = validate_plan_text(task.strips, plan_text, strict=args.strict)

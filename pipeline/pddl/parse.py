@@ -92,7 +92,15 @@ def check_declared_requirements(text: str, file: str) -> None:
 
 
 def _translate_up_error(exc: Exception, file: str, text: str) -> PDDLError:
-    """Turn whatever unified-planning raised into FILE:LINE:COL: message."""
+    """Turn whatever unified-planning raised into FILE:LINE:COL: what is wrong, in words."""
+    non_ascii = _first_non_ascii(text, file)
+    if non_ascii is not None:  # pyparsing's names are ASCII: its own message would only blame what follows
+        return non_ascii
+    if isinstance(exc, RecursionError):
+        line, col = _deepest(text)
+        return PDDLError(file, line, col, "expressions nested too deeply to read; write them with fewer levels")
+    if isinstance(exc, KeyError) and exc.args:  # a problem's object of a type the domain does not declare
+        return _undeclared_type(str(exc.args[0]), file, text)
     try:
         import pyparsing
     except ImportError:  # pragma: no cover - pyparsing comes with unified-planning
@@ -106,10 +114,7 @@ def _translate_up_error(exc: Exception, file: str, text: str) -> PDDLError:
     message = str(exc).strip() or type(exc).__name__
     m = _UP_POSITION.search(message)
     if m:
-        detail = _UP_POSITION.split(message)[0]
-        detail = re.sub(r"\s*(found )?at\s*$", "", detail).strip().rstrip(",")
-        detail = detail.replace("Not able to handle:", "cannot read (undeclared name or malformed expression):")
-        return PDDLError(file, int(m.group(1)), int(m.group(2)), detail)
+        return PDDLError(file, int(m.group(1)), int(m.group(2)), _in_words(_UP_POSITION.split(message)[0]))
     # No position in the message: point at the first mention of a quoted name, if any.
     names = re.findall(r"'([^'\s]+)'|\b(?:type|object|fluent|action)\s+([\w-]+)", message)
     for quoted, bare in names:
@@ -119,6 +124,90 @@ def _translate_up_error(exc: Exception, file: str, text: str) -> PDDLError:
             line, col = _line_col(text, pos)
             return PDDLError(file, line, col, message)
     return PDDLError(file, 1, 1, message)
+
+
+# unified-planning's messages (before their position), and what they mean in words.
+_UP_MESSAGES = (
+    (re.compile(r"Undefined parameter's type: ([^\s.]+)"), "type {0} is not declared in the domain's :types"),
+    (
+        re.compile(r"Found invalid expression: (\?[^\s.]+)"),
+        "parameter {0} is not declared in the action's :parameters",
+    ),
+    (
+        re.compile(r"Found invalid expression: ([^\s]+?)\.?\s+From"),
+        "object {0} is not declared (not in the problem's :objects nor the domain's :constants)",
+    ),
+    (
+        re.compile(r"fluent: (\S+) has arity (\d+) but (\d+) parameters were passed"),
+        "predicate {0} takes {1} argument(s), got {2}",
+    ),
+    (
+        re.compile(r"Not able to handle: (.*?)\s+found(?:\s+at)?\s*$", re.DOTALL),
+        "cannot read {0}: an undeclared predicate or a malformed expression",
+    ),
+)
+
+
+def _in_words(detail: str) -> str:
+    """unified-planning's message text, said in words (or tidied: no stray "Error from" tail)."""
+    for pattern, words in _UP_MESSAGES:
+        m = pattern.search(detail)
+        if m:
+            return words.format(*m.groups())
+    return re.sub(r"\s*(Error from|From|found at|at)\s*$", "", detail.strip(), flags=re.IGNORECASE).rstrip(",. ")
+
+
+def _undeclared_type(name: str, file: str, text: str) -> PDDLError:
+    m = re.search(r"-\s+(" + re.escape(name) + r")(?![\w-])", strip_comments(text).lower())
+    line, col = _line_col(text, m.start(1)) if m else (1, 1)
+    return PDDLError(file, line, col, f"type {name} is not declared in the domain's :types")
+
+
+def _first_non_ascii(text: str, file: str) -> PDDLError | None:
+    m = re.search(r"[^\x00-\x7f]", strip_comments(text))
+    if m is None:
+        return None
+    before = re.search(r"[^\s()]*$", text[: m.start()]).group(0)
+    word = before + re.match(r"[^\s()]*", text[m.start() :]).group(0)
+    line, col = _line_col(text, m.start() - len(before))
+    why = "PDDL names are ASCII letters, digits, '-' and '_'"
+    return PDDLError(file, line, col, f"name {word!r} holds the non-ASCII character {m.group(0)!r}: {why}")
+
+
+def _deepest(text: str) -> tuple[int, int]:
+    """Line and column of the first parenthesis at the deepest nesting (no recursion: that is the problem)."""
+    depth = best = best_pos = 0
+    for m in re.finditer(r"[()]", strip_comments(text)):
+        depth += 1 if m.group(0) == "(" else -1
+        if depth > best:
+            best, best_pos = depth, m.start()
+    return _line_col(text, best_pos)
+
+
+def flatten_nested_and(text: str) -> str:
+    """Blank out each ``(and`` that sits directly inside another ``(and``, with its ``)``.
+
+    Conjunction is associative, so the meaning is the same; pyparsing recurses
+    a few frames per level and overflows Python's stack near 60 levels. Blanks
+    keep every other character where it was, so error positions stay right.
+    """
+    clean = strip_comments(text).lower()
+    chars = list(text)
+    stack: list[tuple[bool, bool]] = []  # per open parenthesis: (is an and, blanked)
+    for m in re.finditer(r"[()]", clean):
+        pos = m.start()
+        if m.group(0) == "(":
+            head = _AND.match(clean, pos)
+            blank = head is not None and bool(stack) and stack[-1][0]
+            if blank:
+                chars[pos : head.end()] = " " * (head.end() - pos)
+            stack.append((head is not None, blank))
+        elif stack and stack.pop()[1]:
+            chars[pos] = " "
+    return "".join(chars)
+
+
+_AND = re.compile(r"\(\s*and(?=[\s()])")
 
 
 # Where an undeclared feature shows in the text, to point at its line.
@@ -207,9 +296,10 @@ def _reader():
 
 def parse_domain(domain_text: str, domain_file: str = "domain.pddl") -> Problem:
     """Parse a domain alone (a unified-planning Problem without objects or goals)."""
+    domain_text = domain_text.removeprefix(BOM)  # text read by other code may still carry one
     check_declared_requirements(domain_text, domain_file)
     try:
-        problem = _reader().parse_problem_string(domain_text.lower())
+        problem = _reader().parse_problem_string(flatten_nested_and(domain_text).lower())
     except Exception as exc:  # noqa: BLE001 -- unified-planning raises many unrelated types; all mean bad input
         raise _translate_up_error(exc, domain_file, domain_text) from None
     _check_features(problem, domain_file, domain_text)
@@ -223,9 +313,12 @@ def parse_task(
     problem_file: str = "problem.pddl",
 ) -> PlanningTask:
     """Parse a domain and a problem from text. Names are case-insensitive, as in PDDL."""
+    domain_text, problem_text = domain_text.removeprefix(BOM), problem_text.removeprefix(BOM)
     check_declared_requirements(domain_text, domain_file)
     try:
-        problem = _reader().parse_problem_string(domain_text.lower(), problem_text.lower())
+        problem = _reader().parse_problem_string(
+            flatten_nested_and(domain_text).lower(), flatten_nested_and(problem_text).lower()
+        )
     except Exception as exc:  # noqa: BLE001 -- as in parse_domain
         # Blame the right file: if the domain alone fails, the error is the domain's.
         parse_domain(domain_text, domain_file)
@@ -238,16 +331,41 @@ def parse_task(
     return PlanningTask(domain_text, problem_text, domain_file, problem_file, problem)
 
 
+# A cap on what the tools read: PDDL and plan files are kilobytes, so anything this large is a
+# wrong path (say /dev/zero, or a model checkpoint) and reading it whole would only exhaust memory.
+MAX_INPUT_BYTES = 64 * 2**20
+BOM = "\ufeff"  # Notepad and some editors start UTF-8 files with it; it is not part of the text
+
+
+def decode_text(data: bytes, name: str) -> str:
+    """Bytes read from ``name`` as text: UTF-8, with or without a byte-order mark."""
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise InputFileError(f"{name}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+
+
+def read_capped(stream, name: str) -> str:
+    """The whole of a binary stream as text, refusing more than MAX_INPUT_BYTES."""
+    data = stream.read(MAX_INPUT_BYTES + 1)
+    if len(data) > MAX_INPUT_BYTES:
+        raise InputFileError(
+            f"{name}: more than {MAX_INPUT_BYTES // 2**20} MiB, expected a PDDL or plan file (stopped reading there)"
+        )
+    return decode_text(data, name)
+
+
 def read_text(path: str | Path) -> str:
     p = Path(path)
     try:
-        return p.read_text(encoding="utf-8")
+        with open(p, "rb") as f:
+            return read_capped(f, str(p))
     except FileNotFoundError:
         raise InputFileError(f"{p}: no such file") from None
     except IsADirectoryError:
         raise InputFileError(f"{p}: is a directory, expected a PDDL file") from None
-    except UnicodeDecodeError as exc:
-        raise InputFileError(f"{p}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    except PermissionError:
+        raise InputFileError(f"{p}: permission denied") from None
 
 
 def load_task(domain_file: str | Path, problem_file: str | Path) -> PlanningTask:
