@@ -25,6 +25,9 @@ _NUMBERING = re.compile(r"^(?:step\s*)?\d+\s*[.):\-]\s*|^[-*\u2022]\s+", re.IGNO
 _PAREN = re.compile(r"^\(\s*([^()\s]+)((?:\s+[^()\s]+)*)\s*\)$")
 _CALL = re.compile(r"^([^()\s,]+)\s*\((.*)\)$")
 _TOKEN = re.compile(r"^[A-Za-z_][\w\-]*$")
+# Several PDDL actions on one line, "(a x)(b y)" or "(a x) (b y)": VAL reads them as separate steps.
+_SEVERAL = re.compile(r"^\s*(?:\([^()]*\)\s*){2,}$")
+_ONE = re.compile(r"\([^()]*\)")
 
 
 @dataclass(frozen=True)
@@ -86,6 +89,9 @@ def _read_lenient(line: str) -> tuple[str | None, tuple[str, ...], str | None]:
     tokens = s.replace(",", " ").split()
     if tokens and all(_TOKEN.match(t) for t in tokens):
         return tokens[0].lower(), tuple(t.lower() for t in tokens[1:]), None
+    several = len(_ONE.findall(line))
+    if several > 1:  # say why, rather than only that: "(a x)(b y)" reads; mixed with other text it does not
+        return None, (), f"cannot read an action from {line.strip()!r}: {several} actions mixed with other text"
     return None, (), f"cannot read an action from {line.strip()!r}"
 
 
@@ -105,15 +111,24 @@ def parse_plan(text: str, strict: bool = False) -> list[PlanStep]:
         if final is not None:
             first_line = text[: text.rfind(final)].count("\n") + 1 if final else 1
             body = final
+    body = body.removeprefix("\ufeff")  # a byte-order mark (Notepad's default) is not part of the plan
     steps: list[PlanStep] = []
+    reader = _read_strict if strict else _read_lenient
     for offset, raw in enumerate(body.splitlines()):
         line = raw.split(";", 1)[0]
         if not line.strip():
             continue
-        reader = _read_strict if strict else _read_lenient
-        name, args, error = reader(line)
-        steps.append(PlanStep(len(steps), first_line + offset, raw.strip(), name, args, error))
+        for part in _split_actions(line):
+            name, args, error = reader(part)
+            steps.append(PlanStep(len(steps), first_line + offset, part.strip(), name, args, error))
     return steps
+
+
+def _split_actions(line: str) -> list[str]:
+    """A line's actions: one, or each of "(a x)(b y)" (both readers: it is plain PDDL)."""
+    if _SEVERAL.match(line):
+        return _ONE.findall(line)
+    return [line]
 
 
 def format_plan(actions) -> str:
