@@ -15,16 +15,25 @@ only a bad plan mentions (say, a static atom that is false) still get a bit.
 from __future__ import annotations
 
 import random
+import re
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from pipeline.errors import SchemaError
+from pipeline.errors import InputFileError, SchemaError
 
 if TYPE_CHECKING:
     from unified_planning.model import FNode, Problem
 
 Atom = tuple[str, tuple[str, ...]]
+
+
+class AtomError(InputFileError, ValueError):
+    """A problem's atom that its domain cannot hold (unknown predicate or object, wrong arity, bad text).
+
+    An InputFileError (exit 2: the atoms come from problems.jsonl or a generator's draft) and a
+    ValueError, which callers that check generated problems already catch.
+    """
 
 
 def format_atom(atom: Atom) -> str:
@@ -90,7 +99,6 @@ class GroundAction:
 
 def _resolve(ref: ArgRef, binding: Sequence[str]) -> str:
     return binding[ref] if isinstance(ref, int) else ref
-
 
 
 def _literals(node: FNode, params: dict[str, int], out: dict[str, list]) -> None:
@@ -227,14 +235,10 @@ class StripsTask:
         all_objects = {**constants, **objects}
         for o, t in objects.items():
             if t not in self.type_ancestors:
-                raise ValueError(f"object {o}: unknown type '{t}'")
-        for atom in [*init, *goal_pos, *goal_neg]:
-            pred, args = atom
-            if self.predicates.get(pred) != len(args):
-                raise ValueError(f"{format_atom(atom)}: unknown predicate or wrong arity")
-            missing = [a for a in args if a not in all_objects]
-            if missing:
-                raise ValueError(f"{format_atom(atom)}: unknown object(s) {missing}")
+                raise AtomError(f"object {o}: type {t} is not declared in the domain's :types")
+        for what, atoms in (("init", init), ("goal", goal_pos), ("goal", goal_neg)):
+            for atom in atoms:
+                self._check_atom(what, atom, all_objects)
         task = StripsTask(
             schemas=self.schemas,
             predicates=self.predicates,
@@ -249,6 +253,19 @@ class StripsTask:
         for atom in sorted(task.init_atoms):
             task.atom_id(atom)
         return task
+
+    def _check_atom(self, what: str, atom: Atom, objects: dict[str, str]) -> None:
+        pred, args = atom
+        arity = self.predicates.get(pred)
+        if arity is None:
+            raise AtomError(f"{what} atom {format_atom(atom)}: predicate {pred} is not declared in the domain")
+        if arity != len(args):
+            raise AtomError(
+                f"{what} atom {format_atom(atom)}: predicate {pred} takes {arity} argument(s), got {len(args)}"
+            )
+        missing = [a for a in args if a not in objects]
+        if missing:
+            raise AtomError(f"{what} atom {format_atom(atom)}: object(s) {', '.join(missing)} not declared")
 
     # ---- atoms and states -----------------------------------------------------------------
     def atom_id(self, atom: Atom) -> int:
@@ -429,15 +446,24 @@ class StripsTask:
         return actions, states
 
 
+_ATOM = re.compile(r"^\(\s*([^()\s]+)((?:\s+[^()\s]+)*)\s*\)$")
+_NEGATED = re.compile(r"^\(\s*not\s+(\(.*\))\s*\)$", re.IGNORECASE | re.DOTALL)
+
+
 def parse_atom(text: str) -> Atom:
-    """'(on a b)' -> ('on', ('a', 'b')): the inverse of format_atom."""
+    """'(on a b)' -> ('on', ('a', 'b')): the inverse of format_atom (lenient: for text this code wrote)."""
     parts = text.strip().strip("()").split()
     return parts[0].lower(), tuple(p.lower() for p in parts[1:])
 
 
 def parse_literal(text: str) -> tuple[bool, Atom]:
-    """'(on a b)' -> (True, atom); '(not (on a b))' -> (False, atom)."""
-    t = text.strip()
-    if t.lower().startswith("(not"):
-        return False, parse_atom(t[4:-1])
-    return True, parse_atom(t)
+    """'(on a b)' -> (True, atom); '(not (on a b))' -> (False, atom).
+
+    Strict, unlike parse_atom: literals come from problems.jsonl, which people edit.
+    """
+    t = text.strip() if isinstance(text, str) else ""
+    m = _NEGATED.match(t)
+    positive, atom = (False, m.group(1)) if m else (True, t)
+    if not _ATOM.match(atom):
+        raise AtomError(f"expected a literal '(predicate arg ...)' or '(not (predicate arg ...))', got {text!r}")
+    return positive, parse_atom(atom)
