@@ -47,12 +47,18 @@ def atomic_write_jsonl(path: str | Path, records: Iterable[dict]) -> None:
     atomic_write_text(path, "".join(json.dumps(r, default=str) + "\n" for r in records))
 
 
-def read_jsonl(path: str | Path, repair: bool = False) -> Iterator[dict]:
+def read_jsonl(path: str | Path, repair: bool = False) -> Iterator[Any]:
     """Records of a JSONL file.
 
     With ``repair``, a last line cut short by an interrupted append is dropped
     (and the file truncated to its last complete line) instead of raising.
     """
+    for _, record in read_jsonl_numbered(path, repair):
+        yield record
+
+
+def read_jsonl_numbered(path: str | Path, repair: bool = False) -> Iterator[tuple[int, Any]]:
+    """``(line number, value)`` for each non-blank line, so a caller can name FILE:LINE of a bad value."""
     path = Path(path)
     if not path.exists():
         return
@@ -63,6 +69,7 @@ def read_jsonl(path: str | Path, repair: bool = False) -> Iterator[dict]:
         end = pos + len(line)
         text = line.strip()
         if text:
+            lineno = data.count(b"\n", 0, pos) + 1
             try:
                 record = json.loads(text)
             except json.JSONDecodeError:
@@ -70,13 +77,12 @@ def read_jsonl(path: str | Path, repair: bool = False) -> Iterator[dict]:
                     with open(path, "r+b") as f:
                         f.truncate(good_end)
                     return
-                lineno = data.count(b"\n", 0, pos) + 1
                 raise InputFileError(f"{path}:{lineno}: expected one JSON object a line") from None
             if not line.endswith(b"\n") and repair:
                 # A complete object without its newline: keep it, finish the line.
                 with open(path, "ab") as f:
                     f.write(b"\n")
-            yield record
+            yield lineno, record
         good_end = end
         pos = end
 

@@ -6,12 +6,20 @@ import json
 from collections.abc import Iterable
 from pathlib import Path
 
-from pipeline.io import atomic_write_jsonl, read_jsonl
+from pipeline.errors import InputFileError
+from pipeline.io import atomic_write_jsonl, read_jsonl_numbered
 
 REJECTED_FILE = "rejected.jsonl"
 
 
 CACHE_FILE = "cache.jsonl"
+
+# A cache line of the wrong shape is an error, not a silent recompute: only the runner writes
+# this file, so such a line means a hand edit or another program's file, which a user should see.
+BAD_ENTRY = (
+    'expected a cache entry, a JSON object {"key": ..., "records": [...], "rejections": [...]}; '
+    "delete the line, or rerun the stage with force=true"
+)
 
 
 class WorkCache:
@@ -29,14 +37,21 @@ class WorkCache:
         self.path = Path(stage_dir) / CACHE_FILE
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._entries: dict[str, dict] = {}
-        for i, entry in enumerate(read_jsonl(self.path, repair=True), 1):
+        self._where: dict[str, str] = {}  # key -> FILE:LINE it was read from, for errors in its outcome
+        for lineno, entry in read_jsonl_numbered(self.path, repair=True):
+            where = f"{self.path}:{lineno}"
+            if not isinstance(entry, dict) or not isinstance(entry.get("key"), str):
+                raise InputFileError(f"{where}: {BAD_ENTRY}")
             self._entries[entry["key"]] = entry
+            self._where[entry["key"]] = where
         self._outcome = Outcome
         self.used: list[str] = []
 
     def get(self, key: str):
         entry = self._entries.get(key)
-        return None if entry is None else self._outcome.from_json(entry, f"{self.path} (key {key})")
+        if entry is None:
+            return None
+        return self._outcome.from_json(entry, self._where.get(key, f"{self.path} (key {key})"))
 
     def put(self, key: str, outcome) -> None:
         entry = {"key": key, **outcome.to_json()}

@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from pipeline.errors import InputFileError
 from pipeline.records import Record, Rejection, record_type
 
 
@@ -48,8 +49,19 @@ class Outcome:
 
     @classmethod
     def from_json(cls, data: dict, where: str = "") -> Outcome:
+        """An outcome from its cache entry; an entry of the wrong shape is an error naming ``where``."""
+        from pipeline.store import BAD_ENTRY
+
+        if not isinstance(data, dict) or not all(isinstance(data.get(k), list) for k in ("records", "rejections")):
+            raise InputFileError(f"{where}: {BAD_ENTRY}")
         records = []
         for r in data["records"]:
+            if not isinstance(r, dict) or not isinstance(r.get("type"), str):
+                raise InputFileError(f'{where}: expected each of "records" to be an object with its "type"')
             r = dict(r)
-            records.append(record_type(r.pop("type")).from_json(r, where))
+            try:
+                kind = record_type(r.pop("type"))
+            except InputFileError as exc:
+                raise InputFileError(f"{where}: {exc}") from None
+            records.append(kind.from_json(r, where))
         return cls(records=records, rejections=[Rejection.from_json(r, where) for r in data["rejections"]], reused=True)

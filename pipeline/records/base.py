@@ -12,6 +12,10 @@ R = TypeVar("R", bound="Record")
 _TYPES: dict[str, type[Record]] = {}
 
 
+class RecordValueError(InputFileError, ValueError):
+    """A field value a record refuses (say, an unknown reason): exit 2 naming the line, and still a ValueError."""
+
+
 @dataclasses.dataclass
 class Record:
     """Base of every record. Subclasses are dataclasses; ``type_name`` names them in caches."""
@@ -44,7 +48,10 @@ class Record:
         if missing:
             raise InputFileError(f"{where or cls.__name__}: missing field(s) {', '.join(missing)} "
                                  f"for a {cls.__name__} record")  # fmt: skip
-        return cls(**data)
+        try:
+            return cls(**data)
+        except (TypeError, ValueError) as exc:  # a field's value a record refuses (say, an unknown reason)
+            raise RecordValueError(f"{where or cls.__name__}: a {cls.__name__} record: {exc}") from None
 
     def replace(self, **changes) -> Self:
         """A copy with some fields changed (records are treated as values: never mutate a stored one)."""
