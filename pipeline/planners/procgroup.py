@@ -7,6 +7,9 @@ timeout, the whole group is killed.
 
 No planner outlives its caller, however the caller ends:
 
+- a watchdog process (``watchdog.py``) kills the planner groups and removes the
+  folders of a caller that died, SIGKILL included (grandchildren such as Fast
+  Downward's translator are out of reach of the next point);
 - each child gets a CPU-time limit of its own (``RLIMIT_CPU``, inherited by
   its children), so even an orphan stops when its time is up;
 - on Linux each child is killed when its caller dies (``PR_SET_PDEATHSIG``),
@@ -101,12 +104,41 @@ _live_groups: set[int] = set()
 _temp_dirs: set[str] = set()
 _handler_pid: int | None = None  # the process whose SIGTERM handler is ours
 _swept_pid: int | None = None  # the process that has swept stale folders
+_watchdog: subprocess.Popen | None = None  # this process's watchdog (see watchdog.py), started on first use
+_watchdog_pid: int | None = None  # the process that started it
 
 
 def _forget_after_fork() -> None:
-    # A forked child (a pool worker) owns none of its parent's planners or folders.
+    # A forked child (a pool worker) owns none of its parent's planners or folders; and it must not hold the
+    # parent's watchdog pipe open, or that watchdog would not see its caller die.
+    global _watchdog
     _live_groups.clear()
     _temp_dirs.clear()
+    if _watchdog is not None:
+        # Only the thread that forks writes to the watchdog, so no other thread holds this file's lock now.
+        with contextlib.suppress(OSError):
+            _watchdog.stdin.close()  # this process's copy of the pipe; the parent's stays open
+        _watchdog = None
+
+
+def _tell_watchdog(line: str) -> None:
+    """Tell this process's watchdog what to clean up if we die; without one we still have pdeathsig and the sweep."""
+    global _watchdog, _watchdog_pid
+    if _watchdog_pid != os.getpid():
+        _watchdog_pid = os.getpid()  # one try per process: a watchdog that cannot start is not retried per call
+        # Its own session: Ctrl-C and `timeout` signal our group, and the watchdog must outlast us.
+        # -I keeps this folder (it has a types.py) off its sys.path; -S skips site-packages: a fast start.
+        _watchdog = subprocess.Popen(
+            [sys.executable, "-I", "-S", str(Path(__file__).with_name("watchdog.py"))],
+            stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            start_new_session=True, text=True, bufsize=1,
+        )  # fmt: skip
+    if _watchdog is None:
+        return
+    try:
+        _watchdog.stdin.write(line + "\n")
+    except OSError:  # it died: pdeathsig, the CPU limit and the sweep remain
+        _watchdog = None
 
 
 os.register_at_fork(after_in_child=_forget_after_fork)
@@ -190,10 +222,13 @@ class TempDir:
         _install_sigterm_handler()
         self.path = Path(tempfile.mkdtemp(prefix=f"p2e-{kind}-{os.getpid()}-"))
         _temp_dirs.add(str(self.path))
+        _tell_watchdog(f"+D {self.path}")
 
     def cleanup(self) -> None:
         shutil.rmtree(self.path, ignore_errors=True)
-        _temp_dirs.discard(str(self.path))
+        if str(self.path) in _temp_dirs:
+            _temp_dirs.discard(str(self.path))
+            _tell_watchdog(f"-D {self.path}")
 
     def __enter__(self) -> Path:
         return self.path
@@ -231,6 +266,7 @@ def run_in_group(
         )
     pgid = proc.pid  # setsid() made the child the leader of a new group with its own pid
     _live_groups.add(pgid)
+    _tell_watchdog(f"+G {pgid}")
     timed_out = False
     try:
         out, err = proc.communicate(timeout=None if math.isinf(timeout) else timeout)
@@ -246,6 +282,7 @@ def run_in_group(
         # Children that outlived a normally exiting leader are killed too.
         kill_group(pgid)
         _live_groups.discard(pgid)
+        _tell_watchdog(f"-G {pgid}")
     return ProcResult(
         returncode=None if timed_out else proc.returncode,
         stdout=out or "",

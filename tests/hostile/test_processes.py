@@ -41,8 +41,9 @@ POOL_CALLER = textwrap.dedent("""
 """)
 
 # What the busy planner looks like among the caller's descendants, per mode.
-BUSY = {"pyperplan-optimal": "pyperplan_worker", "optimal": "downward", "lama": "downward"}
-BLOCKS = {"pyperplan-optimal": 14, "optimal": 40, "lama": 200}
+# lama is caught translating: the translator is the driver's child, out of reach of PR_SET_PDEATHSIG.
+BUSY = {"pyperplan-optimal": "pyperplan_worker", "optimal": "bin/downward", "lama": "fast_downward.translate"}
+BLOCKS = {"pyperplan-optimal": 14, "optimal": 40, "lama": 150}
 
 
 def _start(tmp_path: Path, code: str, *args: str) -> subprocess.Popen:
@@ -99,7 +100,8 @@ def _kill_and_check(proc: subprocess.Popen, kids: list[psutil.Process], sig: int
     proc.send_signal(sig)
     try:
         assert proc.wait(timeout=5) == -sig, proc.stderr.read().decode()[-2000:]
-        _wait_for(lambda: not _alive(kids), 5, f"descendants to die: {_alive(kids)}")
+        # Death with the caller is immediate (pdeathsig, the watchdog): not at the next write, nor the CPU limit.
+        _wait_for(lambda: not _alive(kids), 2, f"descendants to die: {_alive(kids)}")
     finally:
         for p in _alive(kids):  # never leave them to the rest of the suite
             p.kill()
@@ -109,15 +111,14 @@ def _kill_and_check(proc: subprocess.Popen, kids: list[psutil.Process], sig: int
 
 
 @pytest.mark.parametrize("mode", ["pyperplan-optimal", "optimal", "lama"])
-def test_sigkill_of_the_caller_kills_its_planner_and_the_next_start_sweeps_its_folder(tmp_path, mode):
+def test_sigkill_of_the_caller_kills_its_planner_and_its_watchdog_removes_its_folder(tmp_path, mode):
     domain = str(REPO / "domains" / "blocksworld" / "domain.pddl")
     proc = _start(tmp_path, PLANNER_CALLER, mode, domain, str(BLOCKS[mode]))
     kids = _wait_for(lambda: _busy(proc, BUSY[mode]), 8, f"{mode} to start searching")
     assert _folders(tmp_path)
     _kill_and_check(proc, kids, signal.SIGKILL)
-    # A SIGKILLed caller cannot clean up: its folder names its pid, so the next start removes it.
-    assert procgroup.sweep_stale(str(tmp_path))
-    assert not _folders(tmp_path)
+    # A SIGKILLed caller cannot clean up: its watchdog does (and the next start's sweep would).
+    _wait_for(lambda: not _folders(tmp_path), 5, "the caller's watchdog to remove its folder")
 
 
 @pytest.mark.parametrize("mode", ["pyperplan-optimal", "optimal"])
@@ -134,6 +135,19 @@ def test_a_killed_stage_leaves_no_pool_worker(tmp_path, sig):
     proc = _start(tmp_path, POOL_CALLER)
     kids = _wait_for(lambda: len(_descendants(proc)) >= 2 and _descendants(proc), 8, "two pool workers")
     _kill_and_check(proc, kids, sig)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
+def test_a_killed_sample_problems_run_leaves_no_worker_planner_or_folder(tmp_path, sig):
+    """The issue's case: its two pool workers were still drawing 8 minutes after the stage was killed."""
+    env = {**os.environ, "TMPDIR": str(tmp_path)}
+    cmd = [sys.executable, "-m", "pipeline", "stage=sample_problems", "run=t", f"outputs_dir={tmp_path / 'out'}",
+           "families=[blocksworld]", "sample.n=400", "workers=2"]  # fmt: skip
+    proc = subprocess.Popen(cmd, cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    # Mid-way: both workers forked and solving (a worker starts its watchdog with its first planner call).
+    kids = _wait_for(lambda: len(_descendants(proc)) >= 3 and _busy(proc, "watchdog.py"), 12, "workers solving")
+    _kill_and_check(proc, kids, sig)
+    _wait_for(lambda: not _folders(tmp_path), 2, "the workers' watchdogs to remove their folders")
 
 
 def test_a_folder_whose_owner_is_alive_is_kept(tmp_path):
@@ -163,3 +177,14 @@ def test_a_planner_child_has_a_cpu_limit_of_its_own():
     r = procgroup.run_in_group([sys.executable, "-c", "import resource; print(resource.getrlimit(resource.RLIMIT_CPU)[0])"],
                                timeout=7.2)  # fmt: skip
     assert int(r.stdout) == 9  # whole seconds past the wall-clock limit
+
+
+def test_an_orphaned_planner_stops_at_its_own_cpu_limit():
+    """Whatever else fails, a planner child ends by itself: SIGXCPU at its CPU limit."""
+    busy = subprocess.Popen([sys.executable, "-c", "while True: pass"],
+                            preexec_fn=procgroup._child_setup(None, 1, os.getpid()))  # noqa: PLW1509  # fmt: skip
+    try:
+        assert busy.wait(timeout=6) == -signal.SIGXCPU
+    finally:
+        busy.kill()
+        busy.wait()

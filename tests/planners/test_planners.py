@@ -69,14 +69,24 @@ def test_pyperplan_refuses_what_it_cannot_read_without_crashing():
         assert validate_actions(task.strips, r.plan).success
 
 
-def _group_gone(pgid: int) -> bool:
-    """No live process is left in the group (killed ones may linger as zombies until init reaps them)."""
+def _group_alive(pgid: int) -> bool:
+    """A live process is left in the group (killed ones may linger as zombies until init reaps them)."""
     for proc in psutil.process_iter(["status"]):
         try:
             if os.getpgid(proc.pid) == pgid and proc.info["status"] != psutil.STATUS_ZOMBIE:
-                return False
+                return True
         except (ProcessLookupError, psutil.Error):
             continue
+    return False
+
+
+def _group_gone(pgid: int, seconds: float = 2.0) -> bool:
+    """The group is gone within a moment: SIGKILL is sent at once, but a loaded machine may take a while to act on it."""
+    deadline = time.monotonic() + seconds
+    while _group_alive(pgid):
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
     return True
 
 
