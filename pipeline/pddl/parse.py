@@ -100,7 +100,9 @@ def _translate_up_error(exc: Exception, file: str, text: str) -> PDDLError:
         line, col = _deepest(text)
         return PDDLError(file, line, col, "expressions nested too deeply to read; write them with fewer levels")
     if isinstance(exc, KeyError) and exc.args:  # a problem's object of a type the domain does not declare
-        return _undeclared_type(str(exc.args[0]), file, text)
+        undeclared = _undeclared_type(str(exc.args[0]), file, text)
+        if undeclared is not None:
+            return undeclared
     try:
         import pyparsing
     except ImportError:  # pragma: no cover - pyparsing comes with unified-planning
@@ -157,9 +159,12 @@ def _in_words(detail: str) -> str:
     return re.sub(r"\s*(Error from|From|found at|at)\s*$", "", detail.strip(), flags=re.IGNORECASE).rstrip(",. ")
 
 
-def _undeclared_type(name: str, file: str, text: str) -> PDDLError:
+def _undeclared_type(name: str, file: str, text: str) -> PDDLError | None:
+    """The error for a KeyError of unified-planning's type table, if ``name`` is used as a type ("- name")."""
     m = re.search(r"-\s+(" + re.escape(name) + r")(?![\w-])", strip_comments(text).lower())
-    line, col = _line_col(text, m.start(1)) if m else (1, 1)
+    if m is None:
+        return None
+    line, col = _line_col(text, m.start(1))
     return PDDLError(file, line, col, f"type {name} is not declared in the domain's :types")
 
 

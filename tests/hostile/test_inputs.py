@@ -258,3 +258,10 @@ def test_a_problem_goal_atom_the_domain_cannot_hold_is_a_clear_error(literal, ex
         positive, atom = parse_literal(literal)
         dom.instance({"a": "object", "b": "object"}, [], [atom] if positive else [], [] if positive else [atom])
     assert str(err.value) == expected or str(err.value).startswith(expected)
+
+
+def test_a_key_error_that_is_not_about_a_type_is_not_called_one():
+    from pipeline.pddl.parse import _translate_up_error
+
+    message = str(_translate_up_error(KeyError("b"), "prob.pddl", BW_P))
+    assert message.startswith("prob.pddl:") and "type" not in message
