@@ -60,9 +60,10 @@ def test_the_lock_is_released_when_the_stage_ends_or_its_holder_dies(tmp_path, h
     assert manifest["counts"]["kept"] == 2
     again = runner.run(config(tmp_path, *COUNT, "force=true"))[-1]  # force keeps the lock file, wipes the rest
     assert again["counts"]["computed"] == 4
-    with stage_lock(tmp_path / "demo" / "count", "count", "demo"):  # free after the run
-        pass
-    assert (tmp_path / "demo" / "count" / LOCK_FILE).read_text().strip() == str(os.getpid())
+    stage_dir = tmp_path / "demo" / "count"
+    assert not (stage_dir / LOCK_FILE).exists()  # a finished folder holds only the stage's files
+    with stage_lock(stage_dir, "count", "demo"):  # free after the run
+        assert (stage_dir / LOCK_FILE).read_text().strip() == str(os.getpid())
 
 
 def test_a_stage_folder_that_is_a_file_is_exit_2_before_any_work(tmp_path):
