@@ -91,6 +91,18 @@ class InconsistentDemosError(PipelineError):
     """The demonstrations cannot come from one STRIPS model with the given signature (action-model learning)."""
 
 
+class AtomError(InputFileError, ValueError):
+    """A problem's atom that its domain cannot hold (unknown predicate or object, wrong arity, bad text).
+
+    An InputFileError (exit 2: the atoms come from problems.jsonl or a generator's draft) and a
+    ValueError, which callers that check generated problems already catch.
+    """
+
+
+class RecordValueError(InputFileError, ValueError):
+    """A field value a record refuses (say, an unknown reason): exit 2 naming the line, and still a ValueError."""
+
+
 # ---- signals that library code catches itself (ValueError too, for callers that catch that) --------------
 
 

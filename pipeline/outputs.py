@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from pipeline.errors import InputFileError, PipelineError
-from pipeline.io import atomic_write_json, atomic_write_jsonl, atomic_write_text, read_jsonl
+from pipeline.io import atomic_write_json, atomic_write_jsonl, atomic_write_text, read_jsonl_numbered
 from pipeline.records import Record
 
 FORMATS = ("jsonl", "json", "text", "folder")
@@ -68,7 +68,7 @@ def read_output(path: Path, out: Output) -> Any:
         if key not in _CACHE:
             while len(_CACHE) >= 4:  # problems, solutions, ...: a few files is all a chain needs
                 _CACHE.pop(next(iter(_CACHE)))
-            _CACHE[key] = [out.record.from_json(r, f"{path}:{i}") for i, r in enumerate(read_jsonl(path), 1)]
+            _CACHE[key] = [out.record.from_json(r, f"{path}:{i}") for i, r in read_jsonl_numbered(path)]
         return list(_CACHE[key])
     if out.format == "json":
         try:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from functools import cache
 from pathlib import Path
 
+from pipeline.errors import AtomError, InputFileError
 from pipeline.pddl import PlanningTask, domain_task
 from pipeline.pddl.ground import StripsTask, parse_literal
 from pipeline.records import Problem
@@ -13,7 +14,7 @@ from pipeline.records import Problem
 @cache
 def cached_domain(domain_file: str) -> tuple[str, StripsTask]:
     """A domain file's text and grounded domain, read once per process."""
-    with open(domain_file, encoding="utf-8") as f:
+    with open(domain_file, encoding="utf-8-sig") as f:  # a byte-order mark (Notepad) is not part of the PDDL
         text = f.read()
     return text, domain_task(text, domain_file)
 
@@ -32,15 +33,18 @@ def problem_task(problem: Problem, files: str | Path) -> PlanningTask:
     if task is not None:
         return task
     domain_text, dom = cached_domain(f"{files}/{problem.domain_file}")
-    with open(f"{files}/{problem.problem_file}", encoding="utf-8") as f:
+    with open(f"{files}/{problem.problem_file}", encoding="utf-8-sig") as f:
         problem_text = f.read()
-    goal = [parse_literal(g) for g in problem.goal]
-    strips = dom.instance(
-        problem.objects,
-        [parse_literal(a)[1] for a in problem.init],
-        [a for pos, a in goal if pos],
-        [a for pos, a in goal if not pos],
-    )
+    try:
+        goal = [parse_literal(g) for g in problem.goal]
+        strips = dom.instance(
+            problem.objects,
+            [parse_literal(a)[1] for a in problem.init],
+            [a for pos, a in goal if pos],
+            [a for pos, a in goal if not pos],
+        )
+    except AtomError as exc:  # problems.jsonl edited by hand, or written for another domain
+        raise InputFileError(f"sample_problems' problems.jsonl: problem {problem.id}: {exc}") from None
     task = PlanningTask(domain_text, problem_text, problem.domain_file, problem.problem_file, None, strips)
     if len(_TASKS) > 4096:  # one evaluation set at a time is plenty
         _TASKS.clear()

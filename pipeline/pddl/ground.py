@@ -20,20 +20,12 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from pipeline.errors import InputFileError, SchemaError
+from pipeline.errors import AtomError, SchemaError
 
 if TYPE_CHECKING:
     from unified_planning.model import FNode, Problem
 
 Atom = tuple[str, tuple[str, ...]]
-
-
-class AtomError(InputFileError, ValueError):
-    """A problem's atom that its domain cannot hold (unknown predicate or object, wrong arity, bad text).
-
-    An InputFileError (exit 2: the atoms come from problems.jsonl or a generator's draft) and a
-    ValueError, which callers that check generated problems already catch.
-    """
 
 
 def format_atom(atom: Atom) -> str:

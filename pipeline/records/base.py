@@ -5,15 +5,11 @@ from __future__ import annotations
 import dataclasses
 from typing import Any, ClassVar, Self, TypeVar
 
-from pipeline.errors import InputFileError
+from pipeline.errors import InputFileError, RecordValueError
 
 R = TypeVar("R", bound="Record")
 
 _TYPES: dict[str, type[Record]] = {}
-
-
-class RecordValueError(InputFileError, ValueError):
-    """A field value a record refuses (say, an unknown reason): exit 2 naming the line, and still a ValueError."""
 
 
 @dataclasses.dataclass
