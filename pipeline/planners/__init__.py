@@ -17,7 +17,9 @@ Downward's aliases:
   moves that reaches 30+ blocks (see ``blocksworld_optimal``).
 
 Every call runs in its own process group with a time and memory limit; on
-timeout the whole group is killed. Found plans are re-validated by the
+timeout the whole group is killed. No planner outlives its caller, whether the
+caller exits, is sent SIGTERM or is SIGKILLed, and no ``p2e-*`` folder is left
+(see ``procgroup``). Found plans are re-validated by the
 pipeline's validator, which also produces the state trace.
 """
 

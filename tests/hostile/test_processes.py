@@ -23,6 +23,11 @@ from pipeline.planners import procgroup
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux only")
 
+# Seconds for a caller to get busy (imports, parsing, translating: 4-7 s on a loaded 2-core machine; a
+# wait, not a cost, when it is quicker), and for what it started to be gone once it is killed (it is
+# immediate: no next write to a closed pipe, no CPU limit).
+STARTUP, DEATH = 20, 3
+
 # A planner call that runs far past the test: 40 blocks, optimal search, a minute's limit.
 PLANNER_CALLER = textwrap.dedent("""
     import sys
@@ -101,7 +106,7 @@ def _kill_and_check(proc: subprocess.Popen, kids: list[psutil.Process], sig: int
     try:
         assert proc.wait(timeout=5) == -sig, proc.stderr.read().decode()[-2000:]
         # Death with the caller is immediate (pdeathsig, the watchdog): not at the next write, nor the CPU limit.
-        _wait_for(lambda: not _alive(kids), 2, f"descendants to die: {_alive(kids)}")
+        _wait_for(lambda: not _alive(kids), DEATH, f"descendants to die: {_alive(kids)}")
     finally:
         for p in _alive(kids):  # never leave them to the rest of the suite
             p.kill()
@@ -114,30 +119,30 @@ def _kill_and_check(proc: subprocess.Popen, kids: list[psutil.Process], sig: int
 def test_sigkill_of_the_caller_kills_its_planner_and_its_watchdog_removes_its_folder(tmp_path, mode):
     domain = str(REPO / "domains" / "blocksworld" / "domain.pddl")
     proc = _start(tmp_path, PLANNER_CALLER, mode, domain, str(BLOCKS[mode]))
-    kids = _wait_for(lambda: _busy(proc, BUSY[mode]), 8, f"{mode} to start searching")
+    kids = _wait_for(lambda: _busy(proc, BUSY[mode]), STARTUP, f"{mode} to start searching")
     assert _folders(tmp_path)
     _kill_and_check(proc, kids, signal.SIGKILL)
     # A SIGKILLed caller cannot clean up: its watchdog does (and the next start's sweep would).
-    _wait_for(lambda: not _folders(tmp_path), 5, "the caller's watchdog to remove its folder")
+    _wait_for(lambda: not _folders(tmp_path), DEATH, "the caller's watchdog to remove its folder")
 
 
 @pytest.mark.parametrize("mode", ["pyperplan-optimal", "optimal"])
 def test_sigterm_of_the_caller_kills_its_planner_and_removes_its_folder(tmp_path, mode):
     domain = str(REPO / "domains" / "blocksworld" / "domain.pddl")
     proc = _start(tmp_path, PLANNER_CALLER, mode, domain, str(BLOCKS[mode]))
-    kids = _wait_for(lambda: _busy(proc, BUSY[mode]), 8, f"{mode} to start searching")
+    kids = _wait_for(lambda: _busy(proc, BUSY[mode]), STARTUP, f"{mode} to start searching")
     _kill_and_check(proc, kids, signal.SIGTERM)  # exits as SIGTERM says, after cleaning up
     assert not _folders(tmp_path)
 
 
-@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
 def test_a_killed_stage_leaves_no_pool_worker(tmp_path, sig):
     proc = _start(tmp_path, POOL_CALLER)
-    kids = _wait_for(lambda: len(_descendants(proc)) >= 2 and _descendants(proc), 8, "two pool workers")
+    kids = _wait_for(lambda: len(_descendants(proc)) >= 2 and _descendants(proc), STARTUP, "two pool workers")
     _kill_and_check(proc, kids, sig)
 
 
-@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
 def test_a_killed_sample_problems_run_leaves_no_worker_planner_or_folder(tmp_path, sig):
     """The issue's case: its two pool workers were still drawing 8 minutes after the stage was killed."""
     env = {**os.environ, "TMPDIR": str(tmp_path)}
@@ -145,9 +150,9 @@ def test_a_killed_sample_problems_run_leaves_no_worker_planner_or_folder(tmp_pat
            "families=[blocksworld]", "sample.n=400", "workers=2"]  # fmt: skip
     proc = subprocess.Popen(cmd, cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     # Mid-way: both workers forked and solving (a worker starts its watchdog with its first planner call).
-    kids = _wait_for(lambda: len(_descendants(proc)) >= 3 and _busy(proc, "watchdog.py"), 12, "workers solving")
+    kids = _wait_for(lambda: len(_descendants(proc)) >= 3 and _busy(proc, "watchdog.py"), STARTUP, "workers solving")
     _kill_and_check(proc, kids, sig)
-    _wait_for(lambda: not _folders(tmp_path), 2, "the workers' watchdogs to remove their folders")
+    _wait_for(lambda: not _folders(tmp_path), DEATH, "the workers' watchdogs to remove their folders")
 
 
 def test_a_folder_whose_owner_is_alive_is_kept(tmp_path):
