@@ -13,7 +13,7 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from pipeline import schema
-from pipeline.errors import ConfigError, PipelineError
+from pipeline.errors import ConfigError, OutputLocationError
 
 # conf/config.yaml's hydra.run.dir calls this resolver, so the run name and outputs_dir are checked
 # before Hydra writes .hydra/ and pipeline.log (pipeline.__main__ turns its error into exit 2).
@@ -74,10 +74,6 @@ def stage_config(cfg: DictConfig, keys: tuple[str, ...] | None, ignore: tuple[st
         if isinstance(node, dict):
             node.pop(last, None)
     return out
-
-
-class OutputLocationError(PipelineError):
-    """An output folder cannot be created or written."""
 
 
 def check_folder(path: Path, what: str) -> Path:

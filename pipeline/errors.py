@@ -91,6 +91,17 @@ class InconsistentDemosError(PipelineError):
     """The demonstrations cannot come from one STRIPS model with the given signature (action-model learning)."""
 
 
+class StageRunning(PipelineError):
+    """Another process is running the same stage of the same run (its folder is locked)."""
+
+    def __init__(self, stage: str, run: str, pid: str):
+        super().__init__(f"stage {stage} of run {run} is running (pid {pid}); wait for it to end, or use another run=")
+
+
+class OutputLocationError(PipelineError):
+    """An output folder cannot be created or written."""
+
+
 class AtomError(InputFileError, ValueError):
     """A problem's atom that its domain cannot hold (unknown predicate or object, wrong arity, bad text).
 

@@ -14,16 +14,9 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from pipeline.errors import PipelineError
+from pipeline.errors import StageRunning
 
 LOCK_FILE = ".lock"
-
-
-class StageRunning(PipelineError):
-    """Another process is running the same stage of the same run."""
-
-    def __init__(self, stage: str, run: str, pid: str):
-        super().__init__(f"stage {stage} of run {run} is running (pid {pid}); wait for it to end, or use another run=")
 
 
 @contextmanager

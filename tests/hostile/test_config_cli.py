@@ -17,8 +17,8 @@ from support.paths import REPO
 
 from pipeline import runner
 from pipeline.__main__ import QUICKSTART, with_quickstart
-from pipeline.config import OutputLocationError, check_schema, run_dir
-from pipeline.errors import ConfigError
+from pipeline.config import check_schema, run_dir
+from pipeline.errors import ConfigError, OutputLocationError
 from pipeline.stages import registry
 
 CONF = REPO / "conf"
@@ -147,7 +147,8 @@ def test_every_numeric_key_set_to_text_zero_or_negative_is_accepted_or_named(ove
     # The families do not change in this test: parse their examples once, not once per value.
     monkeypatch.setattr(sample_problems, "_family_problems", cache(sample_problems._family_problems))
     cfg = compose_with(*overrides)
-    stages = [cls() for cls in registry().values()]
+    # The built-in stages: other tests may have registered stages of their own in this process.
+    stages = [cls() for cls in registry().values() if cls.__module__.startswith("pipeline.")]
     runner.check_config(cfg, stages)  # the composition itself is valid
     # Unresolved: a key that is an interpolation (gen_domains.walk: ${sample.generic}) is set where it points.
     keys = [k for k in numeric_keys(OmegaConf.to_container(cfg, resolve=False)) if k.startswith(under)]

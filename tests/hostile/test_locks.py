@@ -11,8 +11,8 @@ import pytest
 from support.pipeline_run import config
 
 from pipeline import runner
-from pipeline.config import OutputLocationError
-from pipeline.lock import LOCK_FILE, StageRunning, stage_lock
+from pipeline.errors import OutputLocationError, StageRunning
+from pipeline.lock import LOCK_FILE, stage_lock
 
 COUNT = ("plugins=[support.stages]", "stage=count", "+count.n=4", "+count.power=2", "run=demo")
 
