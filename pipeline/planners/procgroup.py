@@ -106,6 +106,7 @@ _handler_pid: int | None = None  # the process whose SIGTERM handler is ours
 _swept_pid: int | None = None  # the process that has swept stale folders
 _watchdog: subprocess.Popen | None = None  # this process's watchdog (see watchdog.py), started on first use
 _watchdog_pid: int | None = None  # the process that started it
+_inherited: list[subprocess.Popen] = []  # a parent's watchdog, as a forked child holds it (its pipe closed)
 
 
 def _forget_after_fork() -> None:
@@ -115,9 +116,11 @@ def _forget_after_fork() -> None:
     _live_groups.clear()
     _temp_dirs.clear()
     if _watchdog is not None:
-        # Only the thread that forks writes to the watchdog, so no other thread holds this file's lock now.
+        # Close this process's copy of the pipe by its number: the file object's lock may be held by another
+        # thread of the parent. The object is kept, never closed, so it cannot close a reused number later.
         with contextlib.suppress(OSError):
-            _watchdog.stdin.close()  # this process's copy of the pipe; the parent's stays open
+            os.close(_watchdog.stdin.fileno())
+        _inherited.append(_watchdog)
         _watchdog = None
 
 

@@ -7,6 +7,7 @@ and checks what is left a few seconds later.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -153,6 +154,33 @@ def test_a_killed_sample_problems_run_leaves_no_worker_planner_or_folder(tmp_pat
     kids = _wait_for(lambda: len(_descendants(proc)) >= 3 and _busy(proc, "watchdog.py"), STARTUP, "workers solving")
     _kill_and_check(proc, kids, sig)
     _wait_for(lambda: not _folders(tmp_path), DEATH, "the workers' watchdogs to remove their folders")
+
+
+# A caller with a planner folder (so a watchdog) that forks a child which outlives it, as a pool worker may.
+FORKING_CALLER = textwrap.dedent("""
+    import os, time
+    from pipeline.planners.procgroup import TempDir
+    TempDir("fd")
+    if os.fork() == 0:
+        time.sleep(60)
+        os._exit(0)
+    time.sleep(60)
+""")
+
+
+def test_a_forked_child_does_not_keep_its_parents_watchdog_waiting(tmp_path):
+    proc = _start(tmp_path, FORKING_CALLER)
+    kids = _wait_for(lambda: len(_descendants(proc)) >= 2 and _descendants(proc), STARTUP, "the watchdog and the fork")
+    survivor = [k for k in kids if "watchdog.py" not in " ".join(k.cmdline())]
+    try:
+        proc.kill()
+        proc.wait()
+        _wait_for(lambda: not _folders(tmp_path), DEATH, "the watchdog to remove the folder while the fork lives")
+    finally:
+        for k in survivor:
+            with contextlib.suppress(psutil.NoSuchProcess):
+                k.kill()
+        proc.stderr.close()
 
 
 def test_a_folder_whose_owner_is_alive_is_kept(tmp_path):
