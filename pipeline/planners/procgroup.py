@@ -31,6 +31,7 @@ import math
 import os
 import re
 import resource
+import secrets
 import shutil
 import signal
 import subprocess
@@ -214,6 +215,20 @@ def sweep_stale(root: str | None = None) -> list[Path]:
     return removed
 
 
+def _make_folder(root: Path, prefix: str) -> Path:
+    """A new private folder, the watchdog told of it *before* it exists: a kill in between leaves nothing."""
+    while True:
+        path = root / f"{prefix}{secrets.token_hex(4)}"
+        _temp_dirs.add(str(path))
+        _tell_watchdog(f"+D {path}")
+        try:
+            path.mkdir(mode=0o700)
+            return path
+        except FileExistsError:  # someone else's: never ours to remove
+            _temp_dirs.discard(str(path))
+            _tell_watchdog(f"-D {path}")
+
+
 class TempDir:
     """A planner's folder ``p2e-<kind>-<pid>-*``: removed by ``cleanup``, at exit, or on SIGTERM."""
 
@@ -223,9 +238,7 @@ class TempDir:
             _swept_pid = os.getpid()
             sweep_stale()
         _install_sigterm_handler()
-        self.path = Path(tempfile.mkdtemp(prefix=f"p2e-{kind}-{os.getpid()}-"))
-        _temp_dirs.add(str(self.path))
-        _tell_watchdog(f"+D {self.path}")
+        self.path = _make_folder(Path(tempfile.gettempdir()), f"p2e-{kind}-{os.getpid()}-")
 
     def cleanup(self) -> None:
         shutil.rmtree(self.path, ignore_errors=True)
