@@ -132,11 +132,14 @@ def _tell_watchdog(line: str) -> None:
         _watchdog_pid = os.getpid()  # one try per process: a watchdog that cannot start is not retried per call
         # Its own session: Ctrl-C and `timeout` signal our group, and the watchdog must outlast us.
         # -I keeps this folder (it has a types.py) off its sys.path; -S skips site-packages: a fast start.
-        _watchdog = subprocess.Popen(
-            [sys.executable, "-I", "-S", str(Path(__file__).with_name("watchdog.py"))],
-            stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-            start_new_session=True, text=True, bufsize=1,
-        )  # fmt: skip
+        try:
+            _watchdog = subprocess.Popen(
+                [sys.executable, "-I", "-S", str(Path(__file__).with_name("watchdog.py"))],
+                stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                start_new_session=True, text=True, bufsize=1,
+            )  # fmt: skip
+        except OSError:  # no process to spare: the planner still runs, with pdeathsig, its CPU limit and the sweep
+            _watchdog = None
     if _watchdog is None:
         return
     try:

@@ -221,3 +221,34 @@ def test_an_orphaned_planner_stops_at_its_own_cpu_limit():
     finally:
         busy.kill()
         busy.wait()
+
+
+def _ignores(pid: int, sig: int) -> bool:
+    status = Path(f"/proc/{pid}/status").read_text()
+    mask = int(next(line.split()[1] for line in status.splitlines() if line.startswith("SigIgn:")), 16)
+    return bool(mask & (1 << (sig - 1)))
+
+
+def test_the_watchdog_cleans_what_is_still_listed_at_end_of_file_and_ignores_sigterm(tmp_path):
+    sleeper = subprocess.Popen(["sleep", "30"], start_new_session=True)
+    listed, released = tmp_path / "listed", tmp_path / "released"
+    listed.mkdir()
+    released.mkdir()
+    watchdog = subprocess.Popen([sys.executable, "-I", "-S", str(Path(procgroup.__file__).with_name("watchdog.py"))],
+                                stdin=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        watchdog.stdin.write(f"+G {sleeper.pid}\n+D {listed}\n+D {released}\n-D {released}\n")
+        watchdog.stdin.flush()
+        _wait_for(lambda: _ignores(watchdog.pid, signal.SIGTERM), STARTUP, "the watchdog to ignore SIGTERM")
+        watchdog.send_signal(signal.SIGTERM)
+        time.sleep(0.1)
+        assert watchdog.poll() is None
+        watchdog.stdin.close()  # the caller is gone
+        assert watchdog.wait(timeout=DEATH) == 0
+        assert sleeper.wait(timeout=DEATH) == -signal.SIGKILL
+        assert not listed.exists() and released.exists()
+    finally:
+        sleeper.kill()
+        sleeper.wait()
+        watchdog.kill()
+        watchdog.wait()
