@@ -16,3 +16,20 @@ from support.paths import BLOCKSWORLD
 @pytest.fixture
 def bw_files() -> tuple[Path, Path]:
     return BLOCKSWORLD / "domain.pddl", BLOCKSWORLD / "problems" / "p03.pddl"
+
+
+@pytest.fixture(autouse=True)
+def _stage_registry_as_it_was():
+    """A test that runs plugins=[support.stages] in this process registers its stages for good: unregister
+    them afterwards (and forget the module, so a later import registers them again), so no other test
+    sees stages it did not ask for."""
+    from pipeline.stages import registry, unregister
+
+    before = set(registry())
+    modules = set(sys.modules)
+    yield
+    for name in set(registry()) - before:
+        unregister(name)
+    for module in set(sys.modules) - modules:
+        if module.startswith("support.") and module not in ("support.paths", "support.pipeline_run"):
+            sys.modules.pop(module, None)
