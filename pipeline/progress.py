@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import sys
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 
 from rich.console import Console
@@ -48,15 +48,6 @@ class Bar:
 def progress_bar(total: int | None, description: str) -> Iterator[Bar]:
     with make_progress() as progress:
         yield Bar(progress, progress.add_task(description, total=total, rate=""))
-
-
-def track(items: Iterable, total: int | None = None, description: str = "") -> Iterator:
-    if total is None and hasattr(items, "__len__"):
-        total = len(items)  # type: ignore[arg-type]
-    with progress_bar(total, description) as bar:
-        for item in items:
-            yield item
-            bar.advance()
 
 
 class NullBar:

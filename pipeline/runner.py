@@ -20,7 +20,7 @@ import os
 import platform
 import time
 from collections import Counter
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
@@ -202,12 +202,6 @@ class StageContext:
                     self.rejections += outcome.rejections
         return ordered
 
-    def progress(self, items: Iterable, total: int | None = None, description: str = "") -> Iterator:
-        """Iterate with a progress bar (rate and ETA) on the console."""
-        from pipeline.progress import track
-
-        yield from track(items, total=total, description=description or self.stage.name)
-
     def close(self) -> None:
         if self._executor is not None:
             self._executor.close()
@@ -335,8 +329,7 @@ def _execute(cfg: DictConfig, stage: Stage, stage_dir: Path, upstream: dict, has
         summary = stage.run(ctx) or {}
     except StageFailed:
         # The stage ran and could not do its job: what it dropped, and why, is what the user reads next.
-        if is_main_process():
-            atomic_write_jsonl(stage_dir / REJECTED_FILE, (r.to_json() for r in ctx.rejections))
+        _write_rejected(ctx)
         raise
     finally:
         ctx.close()
@@ -368,6 +361,11 @@ def _execute(cfg: DictConfig, stage: Stage, stage_dir: Path, upstream: dict, has
     return manifest
 
 
+def _write_rejected(ctx: StageContext) -> None:
+    if is_main_process():
+        atomic_write_jsonl(ctx.dir / REJECTED_FILE, (r.to_json() for r in ctx.rejections))
+
+
 def _finish_contract(ctx: StageContext, summary: dict) -> dict:
     """What the runner does for every stage once it returns: rejected.jsonl, the cache, the counts.
 
@@ -383,8 +381,7 @@ def _finish_contract(ctx: StageContext, summary: dict) -> dict:
         ctx.cache.compact()
     else:  # nothing of this run is cached: an earlier run's entries are stale
         (ctx.dir / CACHE_FILE).unlink(missing_ok=True)
-    if is_main_process():
-        atomic_write_jsonl(ctx.dir / REJECTED_FILE, (r.to_json() for r in ctx.rejections))
+    _write_rejected(ctx)
     primary = stage.outputs[0] if stage.outputs else None
     if primary is None:
         kept = 0
