@@ -1,5 +1,7 @@
 # make_cot: chain-of-thought records and the training datasets (SFT and preference pairs).
-style: template        # template (from the symbolic trace, no LLM) | llm (the paper's B.3.2 prompt, checked) | symbolic (states and actions only: the SymbOnly baseline) | direct (the llm answers the evaluation prompt itself: the Self-Distill / Distill-xB baselines)
+format: paper          # paper (the B.2.3 prompt, thousands of tokens) | compact (init and goal atoms and a one-line system
+                       # prompt, tens of tokens: for small models trained from scratch; pipeline/cot/compact.py)
+style: template        # template (from the symbolic trace, no LLM) | llm (the paper's B.3.2 prompt, checked) | symbolic (states and actions only: the SymbOnly baseline) | direct (the llm answers the evaluation prompt itself: the Self-Distill / Distill-xB baselines) | plan (the plan alone, no reasoning)
 plans: [optimal, ff, suboptimal]   # solution kinds that become SFT records (the paper trains on optimal and suboptimal plans)
 per_problem: all       # all: a record per distinct plan of those kinds | one: one of them per problem, drawn from cot.seed
                        # (the paper's B.3.1: an example is a problem and its solution, optimal or suboptimal)

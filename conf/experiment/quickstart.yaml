@@ -1,33 +1,67 @@
 # @package _global_
-# The quickstart: every stage of the spine, offline, small, on 2 CPU cores in about 10 minutes.
-# `python -m pipeline` with no arguments runs it (stage=all experiment=quickstart run=quickstart).
-# Curated domains (gen_domains.source=reference), template CoT, the tiny model (train=tiny):
-# a 2-layer random-init Llama trained for real on the run's own data. Its numbers are what such a
-# model does after a few minutes of CPU training, next to the planner's upper reference row.
+# The quickstart: every stage of the spine, offline, on 2 CPU cores in under 10 minutes, showing a model learn
+# to plan. `python -m pipeline` with no arguments runs it (stage=all experiment=quickstart run=quickstart).
+# A small Llama built from scratch (train=tiny, base_model) is trained with TRL on the run's own data: bw_classic
+# problems of 3-5 blocks in the compact format (cot.format=compact: init and goal atoms, the plan as the answer;
+# tens of tokens a row instead of the paper's thousands), then evaluated by the validator on held-out problems
+# (no held-out problem is a renaming of a training one: sample.holdout=renaming), beside the planner's row and
+# three unseen household families (the generalization gap, shown as it is).
 run: quickstart
 families: [bw_classic, prepare_experiment, reorganize_room, machine_parts_assembly]
 stages: [gen_domains, sample_problems, solve, make_cot, base_model, sft, evaluate, report]
 
 sample:
-  n: 30                # bw_classic: 27 train + 3 eval problems; each unseen family: 30 problems (eval.limit of them scored)
+  counts:
+    bw_classic: {train: 4000, eval: 200}
+    prepare_experiment: {train: 0, eval: 10}
+    reorganize_room: {train: 0, eval: 10}
+    machine_parts_assembly: {train: 0, eval: 10}
+  families:
+    bw_classic:          # 3-5 blocks: optimal plans of 2-16 steps (every move is two actions)
+      sizes: {min: 3, max: 5}
+      length:
+        max: 16
+        bins: [0, 4, 8, 12, 16]
+        closed: true
+        train_ratio: [0.5, 10, 8, 1.5] # about the lengths random 3-5 block problems have (few are 2 or 14-16 long)
+        eval_ratio: [0.5, 10, 8, 1.5] # a random holdout of the same shape
+  dedupe: exact        # several namings of one problem may be trained on (more data for the same planner work) ...
+  holdout: renaming    # ... but no held-out problem is a renaming of a training one
+  batch: 64
   optimal_timeout: 5
   fallback_timeout: 5
 solve:
-  variants: 1
+  ff: false            # the labelled optimal plan is the training answer: no planner call per problem
+  variants: 0
 planner:
-  timeout: 10          # per call of solve and of evaluate's planner row
+  timeout: 10          # per call of evaluate's planner row
 cot:
-  template:
-    alternatives: 0    # shorter answers for a 2-layer model: plan explanation, state checks, some backtracking
-    backtrack: 0.3
+  format: compact
+  style: plan
+  plans: [optimal]
+  paraphrase: none
+  preference:
+    pairs_per_problem: 0
 train:
-  epochs: 12           # the 2-layer model needs many passes over ~50 rows (loss 6.8 -> about 1.4)
-  max_length: 4096     # longer rows are dropped and counted (the card and sft/metrics.json say how many)
+  epochs: 8
+  max_length: 256
+  learning_rate: 3.0e-3
+  per_device_batch_size: 32
+  gradient_accumulation_steps: 1
+  warmup: 0.05
+  lr_scheduler: cosine
+  logging_steps: 10
+  save_steps: 500
   tiny:
-    vocab_size: 2048   # a larger vocabulary makes the PDDL-heavy prompts shorter in tokens
-    max_positions: 4096
+    vocab_size: 512
+    pieces: atoms      # "(on-table" " b1)": an atom in two or three tokens
+    hidden_size: 128
+    layers: 4
+    heads: 4
+    max_positions: 512
 eval:
-  models: [base, sft, planner]   # the tiny model before and after training, and the planner's reference row
-  max_new_tokens: 1536
-  limit: 6             # problems per family
-  batch_size: 16
+  models: [base, sft, planner]   # the model before and after training, and the planner's reference row
+  max_new_tokens: 96
+  limit: null
+  batch_size: 64
+  chunk: 256

@@ -22,6 +22,8 @@ grpo:                   # stage grpo on the tiny model: small groups and short a
 
 tiny:                   # the model base_model builds when model.path is null (pipeline.models.tiny)
   vocab_size: 512       # BPE target; the tokenizer learns from the run's make_cot texts
+  pieces: gpt2          # what BPE merges within: gpt2 (its byte-level regex) | atoms (whole parts of PDDL atoms,
+                        # "(on-table" " b1)": states in a third of the tokens; the learning quickstart's)
   hidden_size: 64
   layers: 2
   heads: 4

@@ -116,7 +116,9 @@ def model_llm_config(row: Row, cfg: DictConfig) -> dict | DictConfig:
     if row.kind in ("llm", "endpoint"):
         return cfg.llm
     e = cfg.eval
-    out = {"backend": e.backend, "model": row.source, "dtype": e.dtype}
+    # The context check of make_llm must see the evaluation's budget, not the llm group's default.
+    out = {"backend": e.backend, "model": row.source, "dtype": e.dtype,
+           "sampling": {"max_new_tokens": int(e.max_new_tokens)}}  # fmt: skip
     if e.backend == "transformers":
         out.update(device=e.device, batch_size=int(e.batch_size))
     if row.kind == "stage" or row.name == BASE_ROW:

@@ -85,8 +85,11 @@ class TaskKind:
         raise NotImplementedError
 
     # ---- make_cot and evaluate ---------------------------------------------------------------
-    def prompt(self, problem: Problem, files: Path) -> list[dict[str, str]]:
-        """The question: the system and user messages a model answers (evaluation and training alike)."""
+    def prompt(self, problem: Problem, files: Path, fmt: str = "paper") -> list[dict[str, str]]:
+        """The question: the system and user messages a model answers (evaluation and training alike).
+
+        ``fmt`` is ``cot.format``: ``paper`` (the paper's prompt) or ``compact`` (a few tokens, for small
+        models); a kind without a compact form raises ConfigError for it."""
         raise NotImplementedError
 
     def cot_answer(self, problem: Problem, files: Path, solution: Solution, style: str, settings: dict,

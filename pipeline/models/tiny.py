@@ -47,6 +47,7 @@ def build_tiny_model(
     seed: int = 0,
     max_positions: int = 2048,
     init_std: float = 0.02,
+    pieces: str = "gpt2",
 ) -> Path:
     """Train a tokenizer on ``texts``, make a random Llama of the given size, save both in ``out_dir``.
 
@@ -55,10 +56,14 @@ def build_tiny_model(
     texts are too few to learn that many merges. ``init_std`` is the weight
     init scale: the usual 0.02 suits training; a random model that large
     mostly repeats one token, so tests that want varied (still meaningless)
-    answers pass about 0.2. Returns ``out_dir``.
+    answers pass about 0.2. ``pieces`` is what BPE may merge within: ``gpt2``, the
+    GPT-2 byte-level regex (letters, digits and punctuation apart: ``(on-table b1)``
+    is seven pieces), or ``atoms``, whole parts of PDDL text (``(on-table``, `` b1)``:
+    an atom is one token per part once the vocabulary holds them, so a small model
+    reads a state in a third of the tokens). Returns ``out_dir``.
     """
     import torch
-    from tokenizers import Tokenizer, decoders, models, pre_tokenizers, trainers
+    from tokenizers import Regex, Tokenizer, decoders, models, pre_tokenizers, trainers
     from transformers import GenerationConfig, LlamaConfig, LlamaForCausalLM, PreTrainedTokenizerFast
 
     out = Path(out_dir)
@@ -66,7 +71,17 @@ def build_tiny_model(
 
     # Byte-level BPE: every string is encodable, no unknown token needed.
     core = Tokenizer(models.BPE())
-    core.pre_tokenizer = pre_tokenizers.ByteLevel(add_prefix_space=False)
+    if pieces == "atoms":
+        # A piece: an optional space or newline, then "(" and a name with its closing parentheses, or a lone
+        # parenthesis, or whitespace. Bytes are mapped after the split, so any text still encodes.
+        core.pre_tokenizer = pre_tokenizers.Sequence([
+            pre_tokenizers.Split(Regex(r"\s?\(?[^\s()]+\)*|\s?[()]+|\s"), behavior="isolated"),
+            pre_tokenizers.ByteLevel(add_prefix_space=False, use_regex=False),
+        ])  # fmt: skip
+    elif pieces == "gpt2":
+        core.pre_tokenizer = pre_tokenizers.ByteLevel(add_prefix_space=False)
+    else:
+        raise ValueError(f"pieces: expected gpt2 or atoms, got {pieces!r}")
     core.decoder = decoders.ByteLevel()
     trainer = trainers.BpeTrainer(
         vocab_size=max(vocab_size, 256 + len(SPECIAL_TOKENS)),

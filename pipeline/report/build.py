@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from pipeline.report import compare, drops, overall, plots, provenance
+from pipeline.report import compare, drops, holdout, overall, plots, provenance
 from pipeline.report.document import Block, Heading, Image, Text, to_markdown
 from pipeline.report.html import to_html
 from pipeline.report.inputs import ReportInputs
@@ -63,6 +63,9 @@ def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str]) -> list[Bl
     out += [Text(provenance.scores_sentence(inputs.models)),
             Text(provenance.extractor_sentence(inputs.eval_config, inputs.models))]  # fmt: skip
     out += [Heading("Overall"), Text(overall.sentence(inputs.overall)), overall_table(inputs, d)]
+    split = holdout.blocks(inputs.sampling)
+    if split:
+        out += [Heading("Train and held-out problems"), *split]
     out += [Heading("Success per task family (shaped like the paper's Table 1)"), table1(inputs, d, s.published)]
     if s.published:
         out += [Heading("The paper's Tables 2-4 beside this run's rows"), published_tables(inputs, d)]

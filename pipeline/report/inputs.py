@@ -33,6 +33,7 @@ class ReportInputs:
     eval_config: dict = field(default_factory=dict)  # evaluate's `eval` config, from its manifest ({} if absent)
     cot_config: dict = field(default_factory=dict)  # make_cot's config (cot, llm, model), from its manifest
     overall: dict = field(default_factory=dict)  # how the overall columns aggregate (report.overall*, see overall.py)
+    sampling: dict[str, dict] = field(default_factory=dict)  # sample_problems' per-family summary, when it ran
     compared: list = field(default_factory=list)  # report.compare_runs: runs.Run of the other runs, in order
 
 
@@ -107,6 +108,9 @@ def read_inputs(ctx) -> ReportInputs:
     inputs.eval_config = manifest_config(ctx.upstream.get("evaluate"), "eval").get("eval", {})
     if ctx.finished("gen_domains"):
         add_domains(inputs, ctx.read("gen_domains", "domains"))
+    if ctx.finished("sample_problems"):
+        manifest = ctx.upstream.get("sample_problems") or {}
+        inputs.sampling = clean(((manifest.get("summary") or {}).get("families")) or {})
     if ctx.finished("make_cot"):
         inputs.dataset = clean(ctx.read("make_cot", "stats"))
         inputs.cot_config = manifest_config(ctx.upstream.get("make_cot"), "cot", "llm", "model")

@@ -12,18 +12,42 @@ lengths finely: narrow quota ``bins`` with per-bin ``train_ratio`` and
 last bin keeps its upper edge, and coarse ``labels`` edges that name the
 problems' ``length_bin`` (the paper's intervals), whatever the quota bins.
 How many problems a family gets: ``sample.counts[family]`` (train and eval)
-where given, else ``sample.n`` split by ``sample.eval_ratio``.
+where given, else ``sample.n`` split by ``sample.eval_ratio``. A run may draw a
+family at other sizes and lengths than its folder says: ``sample.families[name]``
+gives ``sizes`` and ``length`` in family.yaml's form, replacing the folder's
+(:func:`as_sampled`; the learning quickstart draws bw_classic at 3-5 blocks).
 """
 
 from __future__ import annotations
 
 import random
 from collections import Counter
+from dataclasses import replace
 from itertools import pairwise
 
 from pipeline.sampling.bins import bin_labels, bin_of, family_quotas, split_counts
 
 LENGTH_KEYS = ("max", "bins", "closed", "train_ratio", "eval_ratio", "labels")
+OVERRIDE_KEYS = ("sizes", "length")  # what sample.families[name] may replace of a family folder's family.yaml
+
+
+def as_sampled(family, sample):
+    """The family as this run samples it: ``sample.families[name]``'s ``sizes`` and ``length`` replace the folder's.
+
+    Only sampling reads them (the size knob's range, the bins and quotas), so the family stays the same family
+    everywhere else: its name, domain, generator and split.
+    """
+    given = (sample.get("families") or {}).get(getattr(family, "name", None))
+    if not given:
+        return family
+    changes = {key: _plain(given[key]) for key in OVERRIDE_KEYS if given.get(key) is not None}
+    return replace(family, **changes) if changes else family
+
+
+def _plain(value):
+    from omegaconf import OmegaConf
+
+    return OmegaConf.to_container(value, resolve=True) if OmegaConf.is_config(value) else value
 
 
 class FamilyPlan:
@@ -49,6 +73,7 @@ class FamilyPlan:
 
         ``counts``: (train, eval) problems; default :func:`family_counts`.
         """
+        family = as_sampled(family, sample)
         length = family.length or {}
         edges = [float(v) for v in length.get("bins", sample.bins)]
         ratio = list(length.get("train_ratio", sample.train_ratio))
@@ -139,8 +164,20 @@ def _numbers(value) -> bool:
 
 
 def length_problems(family, sample) -> list[str]:
-    """What is wrong with a family's ``length`` (family.yaml) and its ``sample.counts`` entry, as messages."""
-    where = f"{family.path / 'family.yaml'}: length"
+    """What is wrong with a family's ``length`` (family.yaml, or ``sample.families``) and its ``sample.counts``
+    entry, as messages."""
+    given = (sample.get("families") or {}).get(family.name) or {}
+    out = [f"sample.families.{family.name}.{k}: unknown key; known: {', '.join(OVERRIDE_KEYS)}"
+           for k in given if k not in OVERRIDE_KEYS]  # fmt: skip
+    sizes = given.get("sizes")
+    if sizes is not None and not _size_range(sizes):
+        out.append(f"sample.families.{family.name}.sizes={_plain(sizes)!r}: expected {{min: N, max: M}} with "
+                   "1 <= N <= M")  # fmt: skip
+    if out:
+        return out
+    where = f"sample.families.{family.name}.length" if given.get("length") is not None \
+        else f"{family.path / 'family.yaml'}: length"  # fmt: skip
+    family = as_sampled(family, sample)
     length = family.length or {}
     if not isinstance(length, dict):
         return [f"{where}: expected a mapping of {', '.join(LENGTH_KEYS)}"]
@@ -175,6 +212,15 @@ def length_problems(family, sample) -> list[str]:
     if given is not None and family.unseen and int(given.train):
         out.append(f"sample.counts.{family.name}.train={given.train}: an unseen family has no training problems")
     return out
+
+
+def _size_range(sizes) -> bool:
+    try:
+        lo, hi = sizes["min"], sizes["max"]
+    except (KeyError, TypeError):
+        return False
+    ints = all(isinstance(v, int) and not isinstance(v, bool) for v in (lo, hi))
+    return ints and 1 <= lo <= hi and set(sizes) <= {"min", "max"}
 
 
 def _inside(lo: float, hi: float, labels: list[float], holds_top: bool) -> bool:

@@ -8,7 +8,8 @@ from pipeline.cot.preference import KINDS
 from pipeline.records.solution import PLAN_KINDS
 from pipeline.schema.fields import choices, rule
 
-Style = choices("Style", ("template", "llm", "symbolic", "direct"))
+Style = choices("Style", ("template", "llm", "symbolic", "direct", "plan"))
+Format = choices("Format", ("paper", "compact"))
 Paraphrase = choices("Paraphrase", ("none", "template", "llm"))
 Checks = choices("Checks", ("filter", "record"))
 ExampleSource = choices("ExampleSource", ("none", "template"))
@@ -45,6 +46,7 @@ class Preference:
 
 @dataclass
 class Cot:
+    format: Format  # the prompt and answer format: the paper's B.2.3 prompt, or compact (pipeline.cot.compact)
     style: Style
     plans: list[PlanKind] = field(metadata=rule(min_len=1))
     per_problem: PerProblem

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from itertools import pairwise
+from typing import Any
 
 from pipeline.schema.fields import choices, rule
 from pipeline.schema.planner import PlannerMode
 
 Dedupe = choices("Dedupe", ("exact", "renaming"))
+Holdout = choices("Holdout", ("exact", "renaming"))
 EvalLengths = choices("EvalLengths", ("uniform", "train"))
 
 
@@ -42,6 +44,9 @@ class Sample:
     n: int = field(metadata=rule(min=1))
     # Per family name: its own train and eval problem counts instead of n and eval_ratio (the paper's numbers).
     counts: dict[str, Counts]
+    # Per family name: sizes and length in family.yaml's form, replacing the folder's for sampling
+    # (pipeline.sampling.quotas.as_sampled checks them; sample_problems reports what is wrong).
+    families: dict[str, dict[str, Any]]
     seed: int
     eval_ratio: float = field(metadata=rule(min=0, lt=1))
     bins: list[float] = field(metadata=rule(check=_increasing))
@@ -55,6 +60,9 @@ class Sample:
     # batch size changes which problems are drawn.
     batch: int = field(metadata=rule(min=1))
     dedupe: Dedupe
+    # What keeps the eval split apart from the train split: exact (no problem in both) or renaming (no problem
+    # in one split is a renaming of one in the other: a class of renamings stays in the split it first went to).
+    holdout: Holdout
     labeler: PlannerMode  # labels optimal lengths, for a family whose family.yaml names no labeler
     optimal_timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
     fallback_mode: PlannerMode

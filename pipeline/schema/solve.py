@@ -13,5 +13,6 @@ from pipeline.schema.planner import PlannerMode
 
 @dataclass
 class Solve:
+    ff: bool  # the FF-style plan of planner.mode (false: the labelled plan and the variants only)
     variants: int = field(metadata=rule(min=0))
     variant_modes: list[PlannerMode]

@@ -27,6 +27,8 @@ def _steps(value: int) -> str | None:
     return None if value == -1 or value >= 1 else "expected -1 (use epochs) or a whole number >= 1"
 
 
+TinyPieces = choices("TinyPieces", ("gpt2", "atoms"))
+
 @dataclass
 class Lora:
     r: int = field(metadata=rule(min=1))
@@ -44,6 +46,7 @@ class Qlora:
 @dataclass
 class Tiny:
     vocab_size: int = field(metadata=rule(min=1))
+    pieces: TinyPieces  # what BPE merges within: gpt2 (its byte-level regex) | atoms (whole PDDL atom parts)
     hidden_size: int = field(metadata=rule(min=1))
     layers: int = field(metadata=rule(min=1))
     heads: int = field(metadata=rule(min=1))

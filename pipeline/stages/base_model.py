@@ -93,6 +93,7 @@ def build_tiny(ctx, model_dir: Path) -> None:
     tmp = model_dir.with_name(f".{model_dir.name}.tmp")
     shutil.rmtree(tmp, ignore_errors=True)
     build_tiny_model(tmp, training_texts(ctx), vocab_size=t.vocab_size, hidden_size=t.hidden_size, layers=t.layers,
-                     heads=t.heads, seed=t.seed, max_positions=t.max_positions, init_std=t.init_std)  # fmt: skip
+                     heads=t.heads, seed=t.seed, max_positions=t.max_positions, init_std=t.init_std,
+                     pieces=str(t.get("pieces", "gpt2")))  # fmt: skip
     shutil.rmtree(model_dir, ignore_errors=True)
     tmp.rename(model_dir)

@@ -40,7 +40,7 @@ log = logging.getLogger("pipeline.benchmark")
 register_schema("benchmark", BenchmarkSchema)
 
 # sample keys that shape sample_problems' training data only: they do not change a benchmark.
-SAMPLE_IGNORED = ("sample.n", "sample.counts", "sample.seed", "sample.eval_ratio", "sample.bins", "sample.train_ratio")
+SAMPLE_IGNORED = ("sample.n", "sample.counts", "sample.families", "sample.holdout", "sample.seed", "sample.eval_ratio", "sample.bins", "sample.train_ratio")
 
 
 def set_plan(family, spec, bench, sample, count: int) -> FamilyPlan:

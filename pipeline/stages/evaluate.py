@@ -31,7 +31,7 @@ import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from pipeline.errors import ConfigError, InputFileError, LLMError, StageFailed
 from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows, row_sampling, row_stages
@@ -209,7 +209,7 @@ def problem_text_hash(p: Problem, files: Path, texts: dict[str, str]) -> str:
 class Evaluate(Stage):
     name = "evaluate"
     requires = ("sample_problems",)
-    config_keys = ("eval", "model", "llm", "planner")
+    config_keys = ("eval", "model", "llm", "planner", "cot")
     outputs = (Output("results", "results.jsonl", EvalAnswer), Output("summary", "summary.json", format="json"))
 
     def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
@@ -220,6 +220,10 @@ class Evaluate(Stage):
             return (*self.requires, *row_stages(cfg))
         own = ("benchmark",) if own_benchmark(cfg) else ()
         return (*own, *row_stages(cfg))
+
+    def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
+        # Of cot, only the format: the prompt the models are asked in is the one they were trained on.
+        return (*self.config_ignore, *(f"cot.{key}" for key in cfg.cot if key != "format"))
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         folder = cfg.eval.get("benchmark")
@@ -258,6 +262,9 @@ class Evaluate(Stage):
         e = ctx.cfg.eval
         # The episode reads the plan with eval.extract and scores it before the answer is stored: in the key.
         extract = str(e.get("extract", "lenient"))
+        # The prompt's format (cot.format) only when set: answers stored before the key existed keep their keys.
+        fmt = str(OmegaConf.select(ctx.cfg, "cot.format", default="paper"))
+        shape = {"format": fmt} if fmt != "paper" else {}
         if row.kind == "planner":
             return {"planner_mode": str(e.planner_mode), "planner_timeout": float(ctx.cfg.planner.timeout),
                     "memory_mb": int(ctx.cfg.planner.memory_mb), "extract": extract}  # fmt: skip
@@ -272,7 +279,7 @@ class Evaluate(Stage):
         params = {"max_new_tokens": int(e.max_new_tokens), "k": int(e.k) if sampled else 1, "seed": int(e.seed),
                   "backend": str(e.backend), "dtype": str(e.dtype), "temperature": temperature,
                   "instruction": e.prompt_cot_instruction if baseline == "prompt_cot" else None,
-                  "extract": extract}  # fmt: skip
+                  "extract": extract, **shape}  # fmt: skip
         if cuts:  # only when set: answers stored before the key existed keep their keys
             params["cuts"] = cuts
         return params

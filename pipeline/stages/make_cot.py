@@ -88,7 +88,7 @@ def _record(job: CotJob, chat: list[dict], answer: str, paraphrase: dict, checks
 
 def _chat(job: CotJob, reworded: str | None = None, fallback: str | None = None) -> tuple[list[dict], dict]:
     """The record's question, and where its request paragraph came from (CotRecord.paraphrase)."""
-    chat = kind(job.problem.task_kind).prompt(job.problem, job.files)
+    chat = kind(job.problem.task_kind).prompt(job.problem, job.files, job.settings.get("format", "paper"))
     if job.problem.split != "train" or REQUEST not in chat[1]["content"] or job.paraphrase == "none":
         return chat, {"source": "original"}  # evaluation prompts stay exactly the paper's
     if job.paraphrase == "template":
@@ -217,7 +217,8 @@ class _LLMAnswers:
                 outcomes.append(Outcome(transient=f"LLM call failed: {gen.error}"))
                 continue
             # Scored as evaluate scores it: the same scorer and <FINAL> reader (eval.extract).
-            episode = kind(job.problem.task_kind).episode(job.problem, job.files, {"extract": job.settings["extract"]})
+            episode = kind(job.problem.task_kind).episode(
+                job.problem, job.files, {"extract": job.settings["extract"], "format": job.settings.get("format", "paper")})
             episode.messages()
             episode.feed(gen.text)
             sc = episode.score()
@@ -259,6 +260,12 @@ class MakeCot(Stage):
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         # The schema checks the values (pipeline/schema/cot.py); an LLM, when one answers, must be usable.
+        c = cfg.cot
+        if c.format == "compact" and (c.style == "llm" or c.paraphrase != "none"):
+            what = "cot.style=llm (the B.3.2 alignment prompt explains the paper's prompt)" if c.style == "llm" \
+                else f"cot.paraphrase={c.paraphrase} (the compact prompt has no request paragraph to reword)"
+            return [f"cot.format=compact does not go with {what}; compact styles: plan, symbolic, template, direct"
+                    + ("" if c.style == "llm" else "; set cot.paraphrase=none")]
         if not self._uses_llm(cfg):
             return []
         from pipeline.llm.config import problems
@@ -282,6 +289,8 @@ class MakeCot(Stage):
         (an LLM answer is cached with its verdict and cot.checks applied afterwards)."""
         c = OmegaConf.to_container(cfg.cot, resolve=True)
         out = {"style": c["style"], "paraphrase": c["paraphrase"], "seed": c["seed"]}
+        if c["format"] != "paper":  # only when set: records made before the key existed keep their keys
+            out["format"] = c["format"]
         if c["style"] == "template":
             out["template"] = c["template"]
         if c["style"] == "direct":  # the verdict is the evaluation's, with its <FINAL> reader

@@ -58,7 +58,7 @@ class Report(Stage):
     @property
     def optional(self) -> tuple[str, ...]:
         """Shown when they finished in this run (their manifests then count among its inputs)."""
-        return ("gen_domains", "make_cot", "base_model", *methods())
+        return ("gen_domains", "sample_problems", "make_cot", "base_model", *methods())
 
     def run(self, ctx) -> dict:
         inputs = read_inputs(ctx)

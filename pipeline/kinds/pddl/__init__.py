@@ -25,10 +25,10 @@ class PddlKind(TaskKind):
 
         return solve_problem(problem, files, settings)
 
-    def prompt(self, problem, files):
+    def prompt(self, problem, files, fmt="paper"):
         from pipeline.kinds.pddl.cot import prompt
 
-        return prompt(problem, files)
+        return prompt(problem, files, fmt)
 
     def cot_answer(self, problem, files, solution, style, settings, rng):
         from pipeline.kinds.pddl.cot import cot_answer
@@ -54,7 +54,7 @@ class PddlKind(TaskKind):
         from pipeline.kinds.pddl.episode import PddlEpisode
 
         # evaluate passes eval.extract as params["extract"]; rows made before the key existed read leniently.
-        return PddlEpisode(problem, files, str(settings.get("extract", "lenient")))
+        return PddlEpisode(problem, files, str(settings.get("extract", "lenient")), str(settings.get("format", "paper")))
 
     def oracle_answer(self, problem, files, settings, messages):
         from pipeline.kinds.pddl.episode import planner_answer

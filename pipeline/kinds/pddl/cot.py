@@ -13,10 +13,12 @@ from pathlib import Path
 
 from pipeline.cot import preference
 from pipeline.cot.checks import check_reasoning
+from pipeline.cot.compact import FORMATS, compact_answer, compact_chat, plan_answer
 from pipeline.cot.llm_cot import align, alignment_chat
 from pipeline.cot.prompt import evaluation_chat, problem_prompt
 from pipeline.cot.symbolic import symbolic_cot
 from pipeline.cot.template import check_claims, template_cot
+from pipeline.errors import ConfigError
 from pipeline.io import content_hash
 from pipeline.pddl.ground import StripsTask
 from pipeline.pddl.plan_text import extract_final, parse_plan
@@ -25,8 +27,13 @@ from pipeline.problems import problem_task
 from pipeline.records import CotRecord, PreferencePair, Problem, Reason, Rejection, Solution
 
 
-def prompt(problem: Problem, files: Path) -> list[dict[str, str]]:
+def prompt(problem: Problem, files: Path, fmt: str = "paper") -> list[dict[str, str]]:
+    """The paper's B.2.3 prompt (``fmt="paper"``) or the compact one (``fmt="compact"``, pipeline.cot.compact)."""
     task = problem_task(problem, files)
+    if fmt == "compact":
+        return compact_chat(task.strips)
+    if fmt != "paper":
+        raise ConfigError([f"cot.format: expected one of {', '.join(FORMATS)}, got {fmt!r}"])
     return evaluation_chat(problem_prompt(task.domain_text, task.strips))
 
 
@@ -58,6 +65,14 @@ def cot_answer(problem: Problem, files: Path, solution: Solution, style: str, se
                rng: random.Random) -> tuple[str | None, Rejection | None]:  # fmt: skip
     task = problem_task(problem, files).strips
     plan = solution.plan
+    if style == "plan":
+        return _checked(problem, task, solution, plan_answer(plan))
+    if settings.get("format", "paper") == "compact":
+        try:
+            answer = compact_answer(task, plan, style)
+        except ValueError as exc:  # a solutions file edited by hand: the trace replays the plan and says so
+            return None, _reject(problem, Reason.PLAN_INVALID, f"solve's plan does not succeed: {exc}", solution)
+        return _checked(problem, task, solution, answer)
     if style == "template":
         t = settings["template"]
         try:

@@ -14,12 +14,13 @@ from pipeline.records import Problem
 
 
 class PddlEpisode(Episode):
-    """``extract``: the <FINAL> reader, "lenient" or "strict" (eval.extract; see plan_text.extract_final)."""
+    """``extract``: the <FINAL> reader, "lenient" or "strict" (eval.extract; see plan_text.extract_final);
+    ``fmt``: the prompt's format, "paper" or "compact" (cot.format: the format the model was trained on)."""
 
-    def __init__(self, problem: Problem, files: Path, extract: str = "lenient"):
+    def __init__(self, problem: Problem, files: Path, extract: str = "lenient", fmt: str = "paper"):
         if extract not in EXTRACTORS:
             raise ConfigError([f"eval.extract: expected one of {', '.join(EXTRACTORS)}, got {extract!r}"])
-        self.problem, self.files, self.extract = problem, files, extract
+        self.problem, self.files, self.extract, self.fmt = problem, files, extract, fmt
         self.answer: str | None = None
         self._chat: list[dict[str, str]] | None = None
 
@@ -27,7 +28,7 @@ class PddlEpisode(Episode):
         if self.answer is not None:
             return None
         if self._chat is None:
-            self._chat = prompt(self.problem, self.files)
+            self._chat = prompt(self.problem, self.files, self.fmt)
         return self._chat
 
     def feed(self, text: str) -> None:

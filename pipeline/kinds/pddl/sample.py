@@ -84,6 +84,10 @@ class FamilySampler:
         self.budget = self.plan.total * int(s.max_draws_per_problem)
         self.index = 0
         self.seen: set[str] = seen if seen is not None else set()
+        # sample.holdout=renaming: the split each renaming class went to, so a class is never in both splits
+        self.class_split: dict[str, str] = {}
+        # per split, the exact and renaming keys of the problems kept: the summary says how the splits overlap
+        self.split_keys: dict[str, tuple[set[str], set[str]]] = {"train": (set(), set()), "eval": (set(), set())}
         self.kept: list[Problem] = []
         self.reasons: Counter = Counter()
         self.stale = 0  # draws in a row that filled nothing
@@ -139,11 +143,23 @@ class FamilySampler:
             self.ctx.reject(Rejection(reason, detail, key=key, family=self.family.name, info=info))
             return
         b = plan.bin(draw.reference_length)
-        split = plan.place(b)
+        split = self._split(draw, b)
         plan.fill(split, b)
         self.seen.add(self._fingerprint(draw))
+        self.class_split.setdefault(draw.renaming_key, split)
+        exact, renaming = self.split_keys.setdefault(split, (set(), set()))
+        exact.add(draw.exact_key)
+        renaming.add(draw.renaming_key)
         self.kept.append(self._problem(draw, key, split, plan.label(draw.reference_length)))
         bar.advance()
+
+    def _split(self, draw: Draw, b: int) -> str | None:
+        """The split a draw of bin ``b`` goes to: where its renaming class already is (sample.holdout=renaming),
+        else the one shortest of its quota; None when that split's bin is full."""
+        fixed = self.class_split.get(draw.renaming_key) if self.s.get("holdout", "exact") == "renaming" else None
+        if fixed is None:
+            return self.plan.place(b)
+        return fixed if self.plan.filled[fixed][b] < self.plan.quotas[fixed][b] else None
 
     def _fingerprint(self, draw: Draw) -> str:
         return draw.renaming_key if self.s.dedupe == "renaming" else draw.exact_key
@@ -162,13 +178,17 @@ class FamilySampler:
         if self._fingerprint(draw) in self.seen:
             upto = " (up to renaming)" if self.s.dedupe == "renaming" else ""
             return Reason.DUPLICATE, f"same problem as one already kept{upto}"
-        if plan.place(b) is None:
-            return Reason.BIN_FULL, f"bin {plan.labels[b]} already has its quota"
+        if self._split(draw, b) is None:
+            fixed = self.class_split.get(draw.renaming_key) if self.s.get("holdout", "exact") == "renaming" else None
+            where = f" in the {fixed} split, where problems equal to it up to renaming are" if fixed else ""
+            return Reason.BIN_FULL, f"bin {plan.labels[b]} already has its quota{where}"
         return None
 
     def _problem(self, draw: Draw, key: str, split: str, label: str) -> Problem:
         family = self.family
-        pid = f"{family.name}-{draw.renaming_key[:12]}"
+        # Named by the renaming class, as dedupe=renaming keeps one problem a class; with dedupe=exact a class
+        # may hold several problems, so they are named by their exact key.
+        pid = f"{family.name}-{(draw.exact_key if self.s.dedupe == 'exact' else draw.renaming_key)[:12]}"
         problem_file = f"problems/{family.name}/{pid}.pddl"
         atomic_write_text(self.files / problem_file, draw.problem)
         return Problem(
@@ -193,4 +213,18 @@ class FamilySampler:
             "draws": self.index,
             "dropped": {str(r): n for r, n in self.reasons.items()},
             "optimal_share": round(sum(p.optimal for p in kept) / len(kept), 4) if kept else None,
+            "holdout": self.holdout(),
+        }
+
+    def holdout(self) -> dict:
+        """How the eval split stands apart from the train split, counted on the kept problems' fingerprints:
+        eval problems equal to a train problem (by dedupe none are), and eval problems that are a renaming of one
+        (by ``sample.holdout=renaming`` none are; with ``exact`` some may be)."""
+        (train_exact, train_renaming), (eval_exact, eval_renaming) = self.split_keys["train"], self.split_keys["eval"]
+        eval_problems = [p for p in self.kept if p.split == "eval"]
+        return {
+            "rule": str(self.s.get("holdout", "exact")), "dedupe": str(self.s.dedupe),
+            "train": sum(p.split == "train" for p in self.kept), "eval": len(eval_problems),
+            "eval_in_train": len(eval_exact & train_exact),
+            "eval_classes": len(eval_renaming), "eval_classes_in_train": len(eval_renaming & train_renaming),
         }

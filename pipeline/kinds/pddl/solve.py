@@ -3,7 +3,8 @@
 - ``optimal``: the plan sample_problems labelled the problem with, replayed here
   for its trace (plan kind ``optimal`` when the labeller proved it optimal;
   else ``suboptimal`` with ``best_known: true``);
-- ``ff``: Fast Downward's FF-style search (``planner.mode``), within ``planner.timeout``;
+- ``ff``: Fast Downward's FF-style search (``planner.mode``), within ``planner.timeout``
+  (``solve.ff=false`` skips it; with ``solve.variants=0`` too no planner runs at all);
 - up to ``solve.variants`` further distinct plans from the satisficing searches
   in ``solve.variant_modes`` (plan kind ``suboptimal``).
 
@@ -93,11 +94,15 @@ def solve_problem(problem: Problem, files: Path, settings: dict) -> Outcome:
     if problem.reference_plan:
         _reference(plans, task, problem)
     timeout = float(planner_cfg["timeout"])
+    want_ff = bool(solve_cfg.get("ff", True))
+    if not want_ff and int(solve_cfg["variants"]) == 0:
+        return Outcome(records=plans.solutions, rejections=plans.failures)  # the labelled plan only: no planner
     with Session(task, int(planner_cfg["memory_mb"])) as session:
-        mode = planner_cfg["mode"]
-        ff = session.solve(mode, timeout)
-        # The FF plan is often the optimal one: say so.
-        plans.planner("ff", mode, ff, **({"same_as": "optimal"} if tuple(ff.plan) in plans.seen else {}))
+        if want_ff:
+            mode = planner_cfg["mode"]
+            ff = session.solve(mode, timeout)
+            # The FF plan is often the optimal one: say so.
+            plans.planner("ff", mode, ff, **({"same_as": "optimal"} if tuple(ff.plan) in plans.seen else {}))
         for mode in solve_cfg["variant_modes"]:
             if plans.variants() >= int(solve_cfg["variants"]):
                 break
