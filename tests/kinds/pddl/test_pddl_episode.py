@@ -104,3 +104,38 @@ def test_an_unknown_extractor_is_a_config_error(folder):
     (problem, *_) = _problems(folder, "bw_classic")
     with pytest.raises(ConfigError, match="eval.extract"):
         kind("pddl").episode(problem, folder, {"extract": "sloppy"})
+
+
+def test_a_compact_episode_asks_in_the_compact_format_and_scores_a_correct_answer_one(folder):
+    from pipeline.cot.compact import compact_answer, compact_chat
+    from pipeline.problems import problem_task
+
+    k = kind("pddl")
+    for problem in _problems(folder, "bw_classic"):
+        task = problem_task(problem, folder).strips
+        episode = k.episode(problem, folder, {"extract": "strict", "format": "compact"})
+        assert episode.messages() == compact_chat(task)
+        episode.feed(compact_answer(task, problem.reference_plan, "symbolic"))
+        s = episode.score()
+        assert s.success and s.valid and s.progress_score == 1.0, (problem.id, s.reason)
+    # the default is the paper's prompt: a row stored before cot.format existed is asked as it was
+    assert "### General request###" in k.episode(problem, folder, {}).messages()[1]["content"]
+
+
+def test_a_wrong_compact_answer_does_not_score_success(folder):
+    from pipeline.cot.compact import plan_answer
+
+    k = kind("pddl")
+    problem = next(p for p in _problems(folder, "bw_classic") if len(p.reference_plan) >= 2)
+    wrong = {"short": problem.reference_plan[:-1], "invalid": problem.reference_plan[1:]}
+    for name, plan in wrong.items():
+        episode = k.episode(problem, folder, {"extract": "lenient", "format": "compact"})
+        episode.messages()
+        episode.feed(plan_answer(plan))
+        s = episode.score()
+        assert not s.success and s.progress_score < 1.0, name
+        assert (s.first_invalid_step is None) == (name == "short"), (name, s.reason)
+    episode = k.episode(problem, folder, {"format": "compact"})
+    episode.messages()
+    episode.feed("(pick-up b1) and so on")  # no <FINAL> block
+    assert not episode.score().success
