@@ -15,6 +15,11 @@ init: sft               # dpo/cpo start from: sft (the sft stage's model) | base
 # keeps them all, within Qwen3-4B-Instruct-2507's native context of 262,144 (config.json max_position_embeddings;
 # train.max_length over the model's context is refused). Rows that long need ZeRO-3 over several GPUs.
 max_length: 73728
+# null: train on every row of the train split. N: on N rows of it, the first N of one permutation seeded by
+# train.seed: the same rows every run, and a larger N holds a smaller one's (benchmarks/learning_curve.py). More
+# rows than the split has is an error. Every training stage (sft, dpo, cpo, grpo) cuts its own dataset's train
+# split so; the eval split stays whole.
+rows: null
 epochs: 5
 max_steps: -1           # > 0: stop after this many optimizer steps (overrides epochs)
 learning_rate: 1.0e-5

@@ -99,6 +99,8 @@ class Train:
     method: Tuning
     init: str = field(metadata=rule(min_len=1))  # base or an earlier method: the method's own starts decide
     max_length: int = field(metadata=rule(min=8))
+    # Train on a seeded subset of this many train rows (null: all of them): learning curves over data size.
+    rows: int | None = field(metadata=rule(min=1))
     epochs: int = field(metadata=rule(min=1))
     max_steps: int = field(metadata=rule(check=_steps))
     learning_rate: float = field(metadata=rule(gt=0))

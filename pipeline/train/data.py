@@ -14,6 +14,14 @@ starting model's own tokenizer before training, and the rows and drops are
 counted per plan-length bin (the row's ``length_bin``), since long plans are
 the ones that go and a silent drop would tilt the bin mix towards short plans.
 The counts go to a warning in the log and to metrics.json; if no row is left the stage fails.
+
+``train.rows`` (null: every row) trains on a seeded subset of the train split
+instead, for learning curves (benchmarks/learning_curve.py): the first N of one
+permutation of the split seeded by ``train.seed``, so a given N is the same rows
+every time and a larger N holds every row of a smaller one. It applies in
+:func:`load`, before any method shapes or measures a row, so sft, dpo, cpo and
+grpo choose their rows the same way (from their own dataset's train split). The
+eval split is never cut: it is what the eval loss of every N is measured on.
 """
 
 from __future__ import annotations
@@ -24,7 +32,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from pipeline.cot.datasets import load_datasets
-from pipeline.errors import InputFileError, StageFailed
+from pipeline.errors import ConfigError, InputFileError, StageFailed
 
 log = logging.getLogger("pipeline.train")
 
@@ -33,9 +41,40 @@ DATASETS = {"sft_dataset": "sft", "preference_dataset": "preference"}
 
 
 def load(ctx, output: str):
-    """make_cot's DatasetDict ``output`` (splits train and eval), read through ``ctx.path``."""
+    """make_cot's DatasetDict ``output`` (splits train and eval), read through ``ctx.path``; the train split
+    cut to ``train.rows`` rows when that is set (:func:`select_rows`)."""
     hint = f"rerun `python -m pipeline stage=make_cot run={ctx.cfg.run} force=true`"
-    return load_datasets(ctx.path("make_cot", output), DATASETS[output], hint)
+    dd = load_datasets(ctx.path("make_cot", output), DATASETS[output], hint)
+    rows = ctx.cfg.train.get("rows")
+    if rows is not None:
+        dd["train"] = select_rows(dd["train"], rows, ctx.cfg.train.seed, DATASETS[output])
+        log.info("train.rows=%d: training on %d seeded rows of the %s train split", rows, len(dd["train"]),
+                 DATASETS[output])  # fmt: skip
+    return dd
+
+
+def row_order(n: int, seed: int) -> list[int]:
+    """One seeded permutation of ``range(n)``: ``train.rows=N`` takes its first N (so subsets nest)."""
+    import numpy as np
+
+    return np.random.default_rng(seed).permutation(n).tolist()
+
+
+def select_rows(ds, rows: int | None, seed: int, name: str = "sft"):
+    """``rows`` rows of the split ``ds`` (None: all of it), the first ``rows`` of :func:`row_order`.
+
+    The chosen rows keep the split's own order (the trainer shuffles anyway), so ``rows`` equal to the split's
+    size is the whole split, as it is. More rows than the split has is an error rather than every row: a
+    learning curve whose largest N silently trained on fewer rows would plot a point that is not there.
+    """
+    if rows is None:
+        return ds
+    if isinstance(rows, bool) or not isinstance(rows, int) or rows < 1:
+        raise ConfigError([f"train.rows={rows!r}: expected null (every row) or a whole number >= 1"])
+    if rows > len(ds):
+        raise ConfigError([(f"train.rows={rows}: the {name} train split has only {len(ds)} rows; set "
+                            f"train.rows to at most {len(ds)}, or null for every row")])  # fmt: skip
+    return ds.select(sorted(row_order(len(ds), seed)[:rows]))
 
 
 def unchanged(ds):

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import itertools
+import json
 import shutil
 
 import pytest
-from support.cot_data import dataset, records, write_make_cot
+from support.cot_data import FAST, dataset, ready_to_train, records, write_make_cot
 from support.pipeline_run import run_stage
 
-from pipeline.errors import InputFileError, StageFailed
+from pipeline.errors import ConfigError, InputFileError, StageFailed
 from pipeline.models.tiny import build_tiny_model
 from pipeline.train import data
 
@@ -87,3 +89,65 @@ def test_nothing_dropped_logs_no_warning_and_counts_zeros(tok, caplog):
         kept = data.fit_length(ds, data.sft_length(tok), 4096, "eval")
     assert kept.rows_per_bin == {"0-5": 4} and kept.dropped_per_bin == {"0-5": 0}
     assert not [r for r in caplog.records if r.levelname == "WARNING"]
+
+
+# ---- train.rows: a seeded, nested subset of the train split ------------------------------------------------
+
+
+def _split(n: int):
+    sft, _ = records(n)
+    return dataset(sft, "sft")
+
+
+def test_rows_takes_a_seeded_subset_the_same_every_time():
+    ds = _split(40)
+    a = data.select_rows(ds, 10, seed=0)
+    assert len(a) == 10 and len(set(a["problem_id"])) == 10
+    assert a["problem_id"] == data.select_rows(ds, 10, seed=0)["problem_id"]  # same seed, same rows
+    assert set(a["problem_id"]) != set(data.select_rows(ds, 10, seed=1)["problem_id"])  # the seed chooses them
+    assert a["problem_id"] != ds["problem_id"][:10]  # not simply the first rows of the split
+    assert a["problem_id"] == sorted(a["problem_id"])  # the split's own order is kept (ids are in split order)
+
+
+def test_rows_subsets_nest():
+    ds = _split(40)
+    chosen = [set(data.select_rows(ds, n, seed=3)["problem_id"]) for n in (5, 10, 20, 40)]
+    assert all(small < large for small, large in itertools.pairwise(chosen))
+
+
+def test_rows_null_or_the_whole_split_is_every_row_as_it_is():
+    ds = _split(12)
+    assert data.select_rows(ds, None, seed=0) is ds
+    assert data.select_rows(ds, 12, seed=5)["problem_id"] == ds["problem_id"]
+
+
+def test_more_rows_than_the_split_has_is_a_config_error():
+    with pytest.raises(ConfigError, match=r"train.rows=13: the sft train split has only 12 rows"):
+        data.select_rows(_split(12), 13, seed=0)
+    with pytest.raises(ConfigError, match=r"train.rows=0: expected null \(every row\) or a whole number >= 1"):
+        data.select_rows(_split(3), 0, seed=0)
+
+
+def test_load_cuts_every_methods_train_split_the_same_way_and_leaves_eval_whole(tmp_path):
+    from types import SimpleNamespace
+
+    from omegaconf import OmegaConf
+
+    write_make_cot(tmp_path, "demo", n_train=20, n_eval=3)  # the sft rows and the pairs are of the same problems
+    cfg = OmegaConf.create({"run": "demo", "train": {"rows": 6, "seed": 0}})
+    ctx = SimpleNamespace(cfg=cfg, path=lambda stage, output: tmp_path / "demo" / stage / output.split("_")[0])
+    sft, pref = data.load(ctx, "sft_dataset"), data.load(ctx, "preference_dataset")
+    assert len(sft["train"]) == len(pref["train"]) == 6
+    assert sft["train"]["problem_id"] == pref["train"]["problem_id"]  # dpo/cpo (and grpo, on sft) pick alike
+    assert len(sft["eval"]) == len(pref["eval"]) == 3
+
+
+def test_the_sft_stage_trains_on_train_rows_and_says_so(tmp_path):
+    ready_to_train(tmp_path, "demo", n_train=8, n_eval=2)
+    manifest = run_stage(tmp_path, "stage=sft", "run=demo", *FAST, "train.max_steps=1", "train.rows=3")
+    metrics = json.loads((tmp_path / "demo" / "sft" / "metrics.json").read_text())
+    assert metrics["rows"]["train"] == 3 and metrics["rows"]["eval"] == 2
+    assert metrics["rows_per_bin"]["train"] == {"0-5": 3}
+    assert manifest["config"]["train"]["rows"] == 3  # hashed: another N is another training
+    with pytest.raises(ConfigError, match="train.rows=9: the sft train split has only 8 rows"):
+        run_stage(tmp_path, "stage=sft", "run=demo", *FAST, "train.max_steps=1", "train.rows=9")
