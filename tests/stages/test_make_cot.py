@@ -456,3 +456,61 @@ def test_the_checks_and_example_keys_name_what_they_expect():
     assert problems == ["cot.checks='maybe': expected one of filter, record",
                         "cot.example.source='x': expected one of none, template",
                         "cot.example.steps=0: expected a whole number >= 1"]  # fmt: skip
+
+
+def test_the_compact_format_is_refused_with_an_llm_style_or_a_paraphrase(tmp_path):
+    from pipeline.errors import ConfigError
+
+    for over, said in {"cot.paraphrase=template": r"cot.paraphrase=template \(the compact prompt has no request "
+                                                  r"paragraph to reword\).*; set cot.paraphrase=none",
+                       "cot.paraphrase=llm": r"cot.paraphrase=llm .*; set cot.paraphrase=none",
+                       "cot.style=llm": r"cot.style=llm \(the B.3.2 alignment prompt explains the paper's prompt\)"
+                       }.items():  # fmt: skip
+        with pytest.raises(ConfigError, match=r"cot.format=compact does not go with " + said) as err:
+            run_stage(tmp_path, "stage=make_cot", "run=t", "cot.format=compact", over,
+                      *(() if "paraphrase" in over else ("cot.paraphrase=none",)))  # fmt: skip
+        assert len(err.value.problems) == 1
+    assert not (tmp_path / "t" / "make_cot").exists()  # refused before any work
+
+
+@pytest.fixture(scope="module")
+def compact_solved(tmp_path_factory):
+    """A dozen 3-block bw_classic problems, solved without a planner (the labelled plans)."""
+    from support.small_bw import NO_PLANNER, SAMPLE
+
+    out = tmp_path_factory.mktemp("compact_cot")
+    run_stage(out, "stage=sample_problems", "run=t", *SAMPLE)
+    run_stage(out, "stage=solve", "run=t", *SAMPLE, *NO_PLANNER)
+    return out
+
+
+@pytest.mark.parametrize("style", ["plan", "symbolic", "template"])
+def test_compact_records_are_made_end_to_end(compact_solved, tmp_path, style):
+    from support.small_bw import COMPACT, NO_PLANNER, SAMPLE
+
+    from pipeline.cot.compact import SYSTEM, compact_answer, compact_chat
+    from pipeline.problems import problem_task
+    from pipeline.records import Problem
+
+    out = _copy_run(compact_solved, tmp_path)
+    manifest = run_stage(out, "stage=make_cot", "run=t", *SAMPLE, *NO_PLANNER, *COMPACT, f"cot.style={style}")
+    run = out / "t"
+    pddl = run / "sample_problems" / "pddl"
+    problems = {p["id"]: Problem.from_json(p) for p in _jsonl(run / "sample_problems" / "problems.jsonl")}
+    sft = _jsonl(run / "make_cot" / "sft.jsonl")
+    assert len(sft) == len(problems) == 12 == manifest["counts"]["kept"]  # one optimal plan each, none dropped
+    assert {r["split"] for r in sft} == {"train", "eval"}
+    for r in sft:
+        p = problems[r["problem_id"]]
+        task = problem_task(p, pddl).strips
+        assert r["verified"] is True and r["style"] == style and r["plan"] == p.reference_plan
+        system, user, answer = r["messages"]
+        # train and eval prompts alike: the compact chat, no paraphrase
+        assert [system, user] == compact_chat(task) and system["content"] == SYSTEM
+        assert r["paraphrase"] == {"source": "original"}
+        assert answer == {"role": "assistant", "content": compact_answer(task, p.reference_plan, style)}
+        final = extract_final(answer["content"])
+        assert [s.text for s in parse_plan(final)] == r["plan"]
+        assert validate_plan_text(load_task(pddl / p.domain_file, pddl / p.problem_file).strips, final).success
+    for pair in _jsonl(run / "make_cot" / "preference.jsonl"):  # preference prompts are compact too
+        assert pair["prompt"][0]["content"] == SYSTEM and pair["prompt"][1]["content"].startswith("init: ")
