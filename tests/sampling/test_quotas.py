@@ -134,3 +134,58 @@ def test_the_eval_split_is_uniform_or_shaped_like_the_training_data():
     assert FamilyPlan.for_family(load_family("bw_hard"), PAPER).quotas["eval"] == [85, 85, 85, 85]
     like_train = OmegaConf.merge(PAPER, {"eval_lengths": "train"})
     assert FamilyPlan.for_family(load_family("bw_hard"), like_train).quotas["eval"] == [204, 68, 34, 34]
+
+
+SMALL = {"sizes": {"min": 3, "max": 5},
+         "length": {"max": 16, "bins": [0, 4, 8, 12, 16], "closed": True, "train_ratio": [1, 10, 8, 1],
+                    "eval_ratio": [1, 1, 1, 1]}}  # fmt: skip
+
+
+def test_sample_families_replace_the_folders_sizes_and_length_for_sampling():
+    from pipeline.sampling.quotas import as_sampled
+
+    family = load_family("bw_classic")
+    sample = OmegaConf.merge(PAPER, {"counts": {"bw_classic": {"train": 200, "eval": 40}},
+                                     "families": {"bw_classic": SMALL}})  # fmt: skip
+    sampled = as_sampled(family, sample)
+    assert sampled.sizes == {"min": 3, "max": 5} and sampled.length == SMALL["length"]
+    assert isinstance(sampled.length, dict) and not OmegaConf.is_config(sampled.length)  # plain, as family.yaml's
+    # the same family everywhere else; the folder's own record is untouched
+    assert (sampled.name, sampled.domain_file, sampled.generator, sampled.task_types) == \
+        (family.name, family.domain_file, family.generator, family.task_types)  # fmt: skip
+    assert family.sizes == {"min": 3, "max": 8} and family.length["max"] == 20
+    plan = FamilyPlan.for_family(family, sample)
+    assert plan.sizes == [3, 4, 5] and plan.max_length == 16 and plan.labels == ["0-4", "4-8", "8-12", "12-16"]
+    assert plan.quotas == {"train": [10, 100, 80, 10], "eval": [10, 10, 10, 10]}
+    assert plan.bin(16) == 3  # closed: 16 is kept
+    # another family, or none given, is sampled as its folder says
+    assert as_sampled(load_family("bw_hard"), sample) == load_family("bw_hard")
+    assert as_sampled(family, PAPER) is family
+    # sizes alone keep the folder's length
+    only_sizes = as_sampled(family, OmegaConf.merge(PAPER, {"families": {"bw_classic": {"sizes": {"min": 3, "max": 3}}}}))
+    assert only_sizes.sizes == {"min": 3, "max": 3} and only_sizes.length == family.length
+
+
+def test_bad_sample_families_entries_are_reported_with_the_key_path():
+    family = load_family("bw_classic")
+
+    def problems(given):
+        return length_problems(family, OmegaConf.merge(PAPER, {"families": {"bw_classic": given}}))
+
+    assert problems(SMALL) == []
+    assert problems({"sizes": {"min": 3, "max": 5}, "labeler": "optimal"}) == [
+        "sample.families.bw_classic.labeler: unknown key; known: sizes, length"]
+    for sizes in ({"min": 5, "max": 3}, {"min": 0, "max": 3}, {"min": 3}, {"min": 3, "max": 4.5},
+                  {"min": True, "max": 3}, {"min": 3, "max": 5, "step": 1}):  # fmt: skip
+        [said] = problems({"sizes": sizes})
+        assert said.startswith(f"sample.families.bw_classic.sizes={sizes!r}: expected {{min: N, max: M}}"), said
+    [said] = length_problems(family, OmegaConf.merge(PAPER, {"families": {"bw_classic": {"sizes": "3-5"}}}))
+    assert said.startswith("sample.families.bw_classic.sizes='3-5': expected")
+    # the length given is checked as family.yaml's is, under its own key path
+    bad = problems({"length": {"bins": [0, 4, 8], "train_ratio": [1, 1, 1], "colour": 1}})
+    assert "sample.families.bw_classic.length.colour: unknown key; known: max, bins, closed, train_ratio, " \
+           "eval_ratio, labels" in bad  # fmt: skip
+    assert "sample.families.bw_classic.length.train_ratio has 3 weights for 2 bins" in bad
+    assert not any("family.yaml" in p for p in bad)
+    # sizes alone: the folder's length is checked, and named as the folder's
+    assert problems({"sizes": {"min": 3, "max": 3}}) == []

@@ -229,3 +229,28 @@ def test_sample_counts_give_a_family_its_own_train_and_eval_counts(tmp_path):
     with pytest.raises(ConfigError, match="sample.counts.prepare_experiment.train=3: an unseen family"):
         run_stage(tmp_path, "stage=sample_problems", "run=u", "families=[prepare_experiment]",
                   "+sample.counts.prepare_experiment={train: 3, eval: 2}")  # fmt: skip
+
+
+def test_sample_families_sizes_and_length_replace_the_folders_for_the_run(tmp_path):
+    from support.small_bw import SAMPLE
+
+    m = run_stage(tmp_path, "stage=sample_problems", "run=t", *SAMPLE)
+    recs = problems(tmp_path)
+    assert len(recs) == 12 and {p.size for p in recs} == {3}  # family.yaml says 3-8 blocks
+    assert all(len(p.objects) == 3 and p.reference_length <= 8 for p in recs)
+    assert {p.length_bin for p in recs} == {"0-10"}  # the labels given, not family.yaml's
+    summary = m["summary"]["families"]["bw_classic"]
+    assert summary["quotas"] == {"train": {"0-8": 8}, "eval": {"0-8": 4}} and summary["unfilled"] == {}
+    p = recs[0]
+    text = (stage_dir(tmp_path) / "pddl" / p.problem_file).read_text()
+    assert len(task_of(tmp_path, p).strips.objects) == 3 and "b4" not in text
+
+
+def test_a_bad_sample_families_entry_is_refused_naming_the_key(tmp_path):
+    with pytest.raises(ConfigError) as err:
+        run_stage(tmp_path, "stage=sample_problems", "run=t", "families=[bw_classic]",
+                  "+sample.families.bw_classic={sizes: {min: 4, max: 2}, sizez: 1}")  # fmt: skip
+    assert err.value.problems == [
+        "sample.families.bw_classic.sizez: unknown key; known: sizes, length",
+        "sample.families.bw_classic.sizes={'min': 4, 'max': 2}: expected {min: N, max: M} with 1 <= N <= M"]
+    assert not stage_dir(tmp_path).exists()
