@@ -159,3 +159,25 @@ def test_one_and_two_workers_write_the_same_solutions(tmp_path):
     run_stage(tmp_path, "stage=solve", "run=b", "workers=2")
     one, two = (_plans(tmp_path / run / "solve" / "solutions.jsonl") for run in ("a", "b"))
     assert one == two and len(one) >= 12
+
+
+def test_solve_ff_false_and_no_variants_writes_the_labelled_plans_without_a_planner(tmp_path, monkeypatch):
+    from support.small_bw import NO_PLANNER, SAMPLE
+
+    import pipeline.kinds.pddl.solve as solve_module
+
+    run_stage(tmp_path, "stage=sample_problems", "run=t", *SAMPLE)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a planner session was opened")
+
+    monkeypatch.setattr(solve_module, "Session", refuse)  # workers=1: solve runs in this process
+    manifest = run_stage(tmp_path, "stage=solve", "run=t", *SAMPLE, *NO_PLANNER)
+    run = tmp_path / "t"
+    problems = {p["id"]: p for p in map(json.loads, (run / "sample_problems" / "problems.jsonl").read_text().splitlines())}
+    solutions = [json.loads(x) for x in (run / "solve" / "solutions.jsonl").read_text().splitlines()]
+    assert manifest["counts"]["kept"] == len(solutions) == len(problems) == 12
+    assert {s["problem_id"] for s in solutions} == set(problems)
+    for s in solutions:
+        p = problems[s["problem_id"]]
+        assert s["plan_kind"] == "optimal" and s["plan"] == p["reference_plan"] and s["planner"] == p["labeler"]

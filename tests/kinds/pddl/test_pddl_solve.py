@@ -70,3 +70,36 @@ def test_failures_are_rejections_with_reasons(problem, files):
     assert reasons == [(Reason.INVALID_REFERENCE, "optimal"), (Reason.TIMEOUT, "ff"), (Reason.TIMEOUT, "suboptimal")]
     assert all(r.problem_id == "p" and r.family == "bw" and r.detail for r in out.rejections)
     assert out.rejections[1].detail.startswith("pyperplan: no plan within")
+
+
+@pytest.fixture
+def no_planner(monkeypatch):
+    """A planner session (the only way solve starts a planner process) fails the test if one is opened."""
+    import pipeline.kinds.pddl.solve as solve_module
+    from pipeline import planners
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a planner session was opened")
+
+    monkeypatch.setattr(solve_module, "Session", refuse)
+    monkeypatch.setattr(planners, "Session", refuse)
+
+
+def test_without_ff_and_variants_only_the_labelled_plan_and_no_planner(problem, files, no_planner):
+    settings = {**SETTINGS, "solve": {"ff": False, "variants": 0, "variant_modes": ["wastar"]}}
+    out = kind("pddl").solve(problem, files, settings)
+    assert not out.rejections
+    (opt,) = out.records
+    assert opt.plan_kind == "optimal" and opt.plan == problem.reference_plan and opt.planner == problem.labeler
+    assert len(opt.states) == len(opt.plan) + 1
+    # a labelled plan that fails is still a rejection, not a silent nothing
+    out = kind("pddl").solve(problem.replace(reference_plan=problem.reference_plan[1:]), files, settings)
+    assert out.records == [] and [r.reason for r in out.rejections] == [Reason.INVALID_REFERENCE]
+
+
+def test_without_ff_the_variants_still_come_from_the_planner(problem, files):
+    settings = {**SETTINGS, "solve": {"ff": False, "variants": 1, "variant_modes": ["wastar", "gbfs-add", "gbfs-cg"]}}
+    out = kind("pddl").solve(problem, files, settings)
+    kinds = [s.plan_kind for s in out.records]
+    assert "ff" not in kinds and kinds[0] == "optimal" and kinds.count("suboptimal") <= 1
+    assert not [r for r in out.rejections if r.info.get("plan_kind") == "ff"]
