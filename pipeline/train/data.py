@@ -20,8 +20,11 @@ instead, for learning curves (benchmarks/learning_curve.py): the first N of one
 permutation of the split seeded by ``train.seed``, so a given N is the same rows
 every time and a larger N holds every row of a smaller one. It applies in
 :func:`load`, before any method shapes or measures a row, so sft, dpo, cpo and
-grpo choose their rows the same way (from their own dataset's train split). The
-eval split is never cut: it is what the eval loss of every N is measured on.
+grpo choose their rows the same way (from their own dataset's train split), and
+only for a stage that hashes ``train.rows``: base_model reads these datasets too
+(the tiny tokenizer learns from every row) but does not hash it, so it must see
+the whole split. The eval split is never cut: the eval loss of every N is
+measured on the same rows.
 """
 
 from __future__ import annotations
@@ -46,11 +49,20 @@ def load(ctx, output: str):
     hint = f"rerun `python -m pipeline stage=make_cot run={ctx.cfg.run} force=true`"
     dd = load_datasets(ctx.path("make_cot", output), DATASETS[output], hint)
     rows = ctx.cfg.train.get("rows")
-    if rows is not None:
+    if rows is not None and hashes_rows(ctx.stage, ctx.cfg):
         dd["train"] = select_rows(dd["train"], rows, ctx.cfg.train.seed, DATASETS[output])
         log.info("train.rows=%d: training on %d seeded rows of the %s train split", rows, len(dd["train"]),
                  DATASETS[output])  # fmt: skip
     return dd
+
+
+def hashes_rows(stage, cfg) -> bool:
+    """Whether ``stage``'s config hash holds ``train.rows`` (the training stages'): only such a stage may train on
+    a subset, or two runs with other rows would share its manifest and cached results."""
+    keys = stage.config_keys
+    if keys is not None and "train" not in keys:
+        return False
+    return not any(key in ("train", "train.rows") for key in stage.config_ignored(cfg))
 
 
 def row_order(n: int, seed: int) -> list[int]:

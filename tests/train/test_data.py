@@ -128,18 +128,36 @@ def test_more_rows_than_the_split_has_is_a_config_error():
         data.select_rows(_split(3), 0, seed=0)
 
 
-def test_load_cuts_every_methods_train_split_the_same_way_and_leaves_eval_whole(tmp_path):
+def _ctx(tmp_path, stage: str, *overrides: str):
     from types import SimpleNamespace
 
-    from omegaconf import OmegaConf
+    from support.pipeline_run import config
 
+    from pipeline.stages import registry
+
+    folder = tmp_path / "demo" / "make_cot"
+    cfg = config(tmp_path, "run=demo", "train=tiny", *overrides)
+    return SimpleNamespace(cfg=cfg, stage=registry()[stage](), path=lambda _, output: folder / output.split("_")[0])
+
+
+def test_load_cuts_every_methods_train_split_the_same_way_and_leaves_eval_whole(tmp_path):
     write_make_cot(tmp_path, "demo", n_train=20, n_eval=3)  # the sft rows and the pairs are of the same problems
-    cfg = OmegaConf.create({"run": "demo", "train": {"rows": 6, "seed": 0}})
-    ctx = SimpleNamespace(cfg=cfg, path=lambda stage, output: tmp_path / "demo" / stage / output.split("_")[0])
-    sft, pref = data.load(ctx, "sft_dataset"), data.load(ctx, "preference_dataset")
-    assert len(sft["train"]) == len(pref["train"]) == 6
-    assert sft["train"]["problem_id"] == pref["train"]["problem_id"]  # dpo/cpo (and grpo, on sft) pick alike
-    assert len(sft["eval"]) == len(pref["eval"]) == 3
+    splits = {}
+    for stage in ("sft", "dpo", "cpo", "grpo"):
+        ctx = _ctx(tmp_path, stage, "train.rows=6")
+        method = ctx.stage.method
+        splits[stage] = data.load(ctx, method.dataset)
+        assert len(splits[stage]["train"]) == 6 and len(splits[stage]["eval"]) == 3
+    ids = {stage: dd["train"]["problem_id"] for stage, dd in splits.items()}
+    assert ids["sft"] == ids["dpo"] == ids["cpo"] == ids["grpo"]  # the same problems, whichever dataset
+
+
+def test_base_model_reads_every_row_whatever_train_rows_says(tmp_path):
+    # base_model's tokenizer learns from make_cot's rows and its hash leaves train.rows out: it must see them all
+    write_make_cot(tmp_path, "demo", n_train=20, n_eval=3)
+    ctx = _ctx(tmp_path, "base_model", "train.rows=6")
+    assert len(data.load(ctx, "sft_dataset")["train"]) == 20
+    assert len(data.load(ctx, "preference_dataset")["train"]) == 20
 
 
 def test_the_sft_stage_trains_on_train_rows_and_says_so(tmp_path):
