@@ -69,3 +69,19 @@ def test_template_kwargs_change_a_rows_fingerprint(tmp_path):
     off = _folder_row("base", "path", folder, "x", {"enable_thinking": False})
     assert plain.fingerprint != off.fingerprint
     assert plain.fingerprint == _folder_row("base", "path", folder, "x", {}).fingerprint  # stored answers keep keys
+
+
+def test_a_model_rows_llm_config_carries_the_evaluation_budget_to_the_context_check(tmp_path):
+    from pipeline.llm.config import problems, resolve
+
+    folder = _folder(tmp_path, 512)  # the learning quickstart's tiny model: 512 positions, answers of 96 tokens
+    sft = Row("sft", "stage", str(folder), "h")
+    out = model_llm_config(sft, _cfg(["sft"], 96))
+    assert out["sampling"] == {"max_new_tokens": 96} and out["model"] == str(folder)
+    assert problems(out) == [] and resolve(out)["sampling"]["max_new_tokens"] == 96  # as make_llm resolves it
+    # without it the llm group's default budget (512 new tokens) leaves no room for a prompt: the old failure
+    without = {k: v for k, v in out.items() if k != "sampling"}
+    assert problems(without) and problems(without)[0].startswith("llm.sampling.max_new_tokens=512")
+    # a budget the model cannot hold is still refused, under the number given
+    [said] = problems(model_llm_config(sft, _cfg(["sft"], 600)))
+    assert said.startswith("llm.sampling.max_new_tokens=600")
