@@ -142,3 +142,37 @@ def test_a_failed_request_is_scored_but_asked_again_on_the_next_run(sampled):
         m = run_stage(out, *args, f"llm.base_url={srv.url}")
         assert len(srv.requests) == n + 1 and m["counts"]["transient"] == 0  # only the failed one again
         assert m["counts"]["reused"] == n - 1 and m["counts"]["computed"] == 1
+
+
+def test_with_cot_format_compact_models_are_asked_the_compact_prompt_and_scored(tmp_path):
+    from support.pipeline_run import config
+    from support.small_bw import SAMPLE
+
+    from pipeline.cot.compact import plan_answer
+    from pipeline.kinds import kind
+    from pipeline.records import Problem
+    from pipeline.runner import is_complete
+    from pipeline.stages import registry
+
+    run_stage(tmp_path, "stage=sample_problems", "run=t", *SAMPLE)
+    pddl = tmp_path / "t" / "sample_problems" / "pddl"
+    rows = (tmp_path / "t" / "sample_problems" / "problems.jsonl").read_text().splitlines()
+    held_out = [p for p in (Problem.from_json(json.loads(x)) for x in rows) if p.split == "eval"]
+    right = held_out[:3]  # the replay answers these from their compact prompts, the last one wrongly
+    replay = tmp_path / "answers.jsonl"
+    replay.write_text("".join(json.dumps(x) + "\n" for x in [
+        *({"match": kind("pddl").prompt(p, pddl, "compact")[1]["content"], "answer": plan_answer(p.reference_plan)}
+          for p in right),
+        {"match": "", "answer": "<FINAL>\n(pick-up b9)\n</FINAL>"},
+    ]))  # fmt: skip
+    args = ("stage=evaluate", "run=t", *SAMPLE, "eval.models=[llm]", f"llm.replay_file={replay}",
+            "eval.baselines=[plain]")  # fmt: skip
+    run_stage(tmp_path, *args, "cot.format=compact")
+    success = {r["problem_id"]: r["success"] for r in _results(tmp_path)}
+    assert success == {p.id: p in right for p in held_out}
+    evaluate = registry()["evaluate"]()
+    # the answers hold for the prompt they were asked in: cot.format is hashed, the rest of cot is not
+    assert is_complete(config(tmp_path, *args, "cot.format=compact", "cot.style=symbolic", "cot.seed=5"), evaluate)
+    assert not is_complete(config(tmp_path, *args), evaluate)
+    run_stage(tmp_path, *args)  # the paper's prompt: the compact answers are not reused
+    assert not any(r["success"] for r in _results(tmp_path))
