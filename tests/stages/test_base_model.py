@@ -64,3 +64,16 @@ def test_training_refuses_a_base_model_made_for_another_model_path(tmp_path):
     other = tmp_path / "demo" / "base_model" / "model"  # a valid folder, but not what base_model recorded
     with pytest.raises(PipelineError, match=r"holds the tiny model .* rerun `python -m pipeline stage=base_model"):
         run_stage(tmp_path, "stage=sft", "run=demo", *FAST, f"model.path={other}")
+
+
+def test_train_tiny_pieces_reaches_the_tokenizer_base_model_builds(tmp_path):
+    from transformers import AutoTokenizer
+
+    def pieces_of(run: str, *overrides: str) -> list[str]:
+        ready_to_train(tmp_path, run, *overrides)
+        tok = AutoTokenizer.from_pretrained(tmp_path / run / "base_model" / "model")
+        return [tok.decode([i]) for i in tok(" (unstack a b)", add_special_tokens=False)["input_ids"]]
+
+    atoms = pieces_of("atoms", "train.tiny.pieces=atoms")
+    # one piece, learnt from the stand-in's plans; gpt2's pieces cannot hold it (" (" and the name stand apart)
+    assert atoms[0] == " (unstack" and "".join(atoms) == " (unstack a b)"
