@@ -25,7 +25,9 @@ Success is the validator's, on the held-out problems of ``--family`` (bw_classic
 plan-length bin (of the optimal plan), aggregated as evaluate's summary does (pipeline.evaluation.summary).
 Writes ``<results>/<name>.json`` (every number), ``.md`` (the tables) and ``.png`` (success against
 training rows, one line per bin and overall); ``--quick`` is a smoke test on small settings (its files are
-named ``learning_curve_quick.*``). Run with ``OMP_NUM_THREADS`` set to the cores it may use.
+named ``learning_curve_quick.*``). Run with ``OMP_NUM_THREADS`` set to the cores it may use. The default
+sizes train 7,750 rows x 8 epochs in all, about twice the quickstart's sft (about 210 s on 2 cores): expect
+10-15 minutes there. A rerun with the same arguments reuses every finished run (the runner skips them).
 """
 
 from __future__ import annotations
@@ -193,12 +195,15 @@ def table(summary: dict) -> str:
         out.append(f"| {t['rows']} | {t['steps']} | {t['seconds']:.0f} | {loss} | "
                    + " | ".join([_rate(p["overall"])] + [_rate(p["by_bin"].get(x)) for x in bins]) + " |")  # fmt: skip
     if summary.get("styles"):
-        out += ["", f"cot.style at {summary['styles'][0]['train']['rows']} training rows:", "",
-                "| " + " | ".join(["style", "steps", "train s", "success", "progress", "mean tokens", *bins]) + " |",
-                "| --- |" + " ---: |" * (5 + len(bins))]  # fmt: skip
+        asked = summary["styles"][0]["train"]["rows_requested"]
+        out += ["", f"cot.style at {asked or 'all'} training rows (rows over train.max_length are dropped):", "",
+                "| " + " | ".join(["style", "rows (dropped)", "steps", "train s", "success", "progress",
+                                   "mean tokens", *bins]) + " |",
+                "| --- |" + " ---: |" * (6 + len(bins))]  # fmt: skip
         for p in summary["styles"]:
             t, o = p["train"], p["overall"]
-            out.append(f"| {p['style']} | {t['steps']} | {t['seconds']:.0f} | {_rate(o)} | {o['progress_score']:.2f} | "
+            out.append(f"| {p['style']} | {t['rows']} ({t['dropped_too_long']}) | {t['steps']} | {t['seconds']:.0f} | "
+                       f"{_rate(o)} | {o['progress_score']:.2f} | "
                        f"{o['mean_tokens']:.0f} | " + " | ".join(_rate(p["by_bin"].get(x)) for x in bins) + " |")  # fmt: skip
     return "\n".join(out)
 
@@ -283,8 +288,10 @@ def measure(a) -> dict:
             # a traced style has its own make_cot (and tokenizer, base model): only the problems are shared
             shared = upstream[: upstream.index("make_cot")] if style != "plan" and "make_cot" in upstream else upstream
             seed_run(out, data, run, shared)
+            # the tiny model's context holds the longest row and a prompt (tens of tokens) plus the longest answer
+            positions = max(a.style_max_length, a.style_max_new_tokens + 256)
             room = [] if style == "plan" else [f"train.max_length={a.style_max_length}",
-                                               f"train.tiny.max_positions={a.style_max_length}",
+                                               f"train.tiny.max_positions={positions}",
                                                f"eval.max_new_tokens={a.style_max_new_tokens}"]  # fmt: skip
             pipeline(out, run, [*upstream, TRAIN_STAGE, "evaluate"],
                      [*overrides, f"cot.style={style}", *room, size_override(a.style_rows), "eval.models=[sft]"])
@@ -329,8 +336,9 @@ def parse(argv=None):
     ap.add_argument("--styles", nargs="*", choices=["plan", "symbolic", "template"],
                     help="also compare these cot.style values at --style-rows rows")  # fmt: skip
     ap.add_argument("--style-rows", default="1000", help="training rows of the style comparison")
-    ap.add_argument("--style-max-length", type=int, default=1024, help="train.max_length for a traced style")
-    ap.add_argument("--style-max-new-tokens", type=int, default=768, help="eval.max_new_tokens for a traced style")
+    # 3-5 blocks in the compact format: symbolic rows run to ~460 tokens (plan rows ~120), answers to ~410
+    ap.add_argument("--style-max-length", type=int, default=640, help="train.max_length for a traced style")
+    ap.add_argument("--style-max-new-tokens", type=int, default=512, help="eval.max_new_tokens for a traced style")
     ap.add_argument("--override", action="append", default=[], metavar="KEY=VALUE",
                     help="one more pipeline override for every run (repeatable)")  # fmt: skip
     ap.add_argument("--quick", action="store_true", help="smoke test: 200 training problems, 1 epoch")

@@ -101,9 +101,9 @@ def test_table_compares_styles_when_there_are_some(lc):
     s["styles"] = [{"style": "plan", **s["sizes"][1]},
                    {"style": "symbolic", **_point(100, 0.75, {"0-4": (2, 1.0), "4-8": (6, 0.6667)})}]  # fmt: skip
     lines = lc.table(s).splitlines()
-    assert "cot.style at 100 training rows:" in lines
-    assert "| plan | 20 | 3 | 0.62 | 0.50 | 12 | 1.00 | 0.50 |" in lines
-    assert "| symbolic | 10 | 3 | 0.75 | 0.50 | 12 | 1.00 | 0.67 |" in lines
+    assert "cot.style at 100 training rows (rows over train.max_length are dropped):" in lines
+    assert "| plan | 100 (0) | 20 | 3 | 0.62 | 0.50 | 12 | 1.00 | 0.50 |" in lines
+    assert "| symbolic | 100 (0) | 10 | 3 | 0.75 | 0.50 | 12 | 1.00 | 0.67 |" in lines
 
 
 def test_plot_and_files_are_written_and_render_redoes_them(lc, tmp_path, capsys):
