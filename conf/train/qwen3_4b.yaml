@@ -59,6 +59,8 @@ grpo:                   # stage grpo: TRL GRPOTrainer, the validator as reward (
   max_completion_length: 4096  # tokens an answer may take; one that reaches it was cut (cost.over_budget)
   temperature: 0.7      # sampling temperature of the answers (Qwen3-4B-Instruct-2507's card)
   beta: 0.04            # KL weight towards the starting model (0: no reference model is kept)
+  learning_rate: null   # grpo's own step size (null: train.learning_rate)
+  max_steps: null       # grpo's own length in optimizer steps (null: train.epochs); a train.max_steps >= 1 wins
   extract: lenient      # how <FINAL> is read: lenient (an unterminated block counts) | strict (the paper's)
   reward:               # reward = success * success + progress * progress_score (eq. 9, eq. 10) - cost term
     success: 1.0

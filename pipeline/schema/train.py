@@ -84,6 +84,10 @@ class Grpo:
     max_completion_length: int = field(metadata=rule(min=1))
     temperature: float = field(metadata=rule(gt=0))
     beta: float = field(metadata=rule(min=0))  # KL weight towards the starting model (0: no reference model)
+    # RL on top of sft wants a far smaller step than sft's (and fewer steps than sft's epochs): grpo's own,
+    # null for train.learning_rate / train.epochs. A train.max_steps >= 1 still wins over max_steps.
+    learning_rate: float | None = field(metadata=rule(gt=0))
+    max_steps: int | None = field(metadata=rule(min=1))
     extract: Extract
     reward: GrpoReward
     cost: GrpoCost

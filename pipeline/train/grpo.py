@@ -273,6 +273,20 @@ def _within_budget(ds, tok, room: int, max_length: int):
     return ds.select(keep) if len(keep) < len(ds) else ds
 
 
+def own_schedule(args: dict, block, train) -> dict:
+    """The shared TrainingArguments with grpo's own learning rate and length, where its block sets them.
+
+    RL from the sft model wants a much smaller step than sft itself (the quickstart's tiny model: sft at 3e-3,
+    GRPO collapses at 5e-4) and a few hundred steps rather than sft's epochs over every prompt. A
+    train.max_steps >= 1 (a command line's quick run) still wins over train.grpo.max_steps.
+    """
+    if block.get("learning_rate") is not None:
+        args["learning_rate"] = float(block.learning_rate)
+    if block.get("max_steps") is not None and int(train.max_steps) < 1:
+        args["max_steps"] = int(block.max_steps)
+    return args
+
+
 def make_trainer(p):
     """GRPOTrainer on the train split's prompts, the validator as its one reward function."""
     from accelerate import PartialState
@@ -293,7 +307,7 @@ def make_trainer(p):
     ids = list(train["problem_id"]) + (list(evals["problem_id"]) if evals is not None else [])
     dual = DualAscent(b.cost.weight, b.lagrangian.d, b.lagrangian.lr, b.lagrangian.enabled)
     reward = ValidatorReward(problem_tasks(p.ctx, ids), Weights.from_block(b), budget, dual, str(b.extract))
-    args = dict(p.args)
+    args = own_schedule(dict(p.args), b, t)
     gens = int(b.num_generations)
     args["per_device_eval_batch_size"] = gens  # one whole group per evaluation batch (TRL requires groups)
     config = GRPOConfig(

@@ -72,3 +72,51 @@ def test_grpo_steps_on_the_tiny_model_change_the_weights_and_report_the_reward(t
     before = _weights(trained / "demo" / "base_model" / "model")
     after = _weights(stage / "model")
     assert any(not before[k].equal(after[k]) for k in before)
+
+
+def write_compact_run(out: Path, run: str) -> None:
+    """make_cot's compact rows (cot.format=compact, cot.style=plan) and sample_problems' records and files for
+    bw_classic problems of 3-5 blocks: what the learning quickstart's grpo reads."""
+    from support.bw_problems import bw_classic_problems
+
+    from pipeline.cot.compact import compact_chat, plan_answer
+    from pipeline.cot.datasets import save_datasets
+    from pipeline.problems import problem_task
+    from pipeline.records import CotRecord
+
+    stage = out / run / "sample_problems"
+    problems = bw_classic_problems(stage / "pddl")
+    rows = []
+    for i, p in enumerate(problems):
+        split = "eval" if i == len(problems) - 1 else "train"
+        problems[i] = p = type(p)(**{**p.to_json(), "split": split})
+        chat = compact_chat(problem_task(p, stage / "pddl").strips)
+        rows.append(CotRecord(problem_id=p.id, family=p.family, split=split, length_bin=p.length_bin, style="plan",
+                              plan_kind="optimal", reference_length=p.reference_length, plan=list(p.reference_plan),
+                              length=len(p.reference_plan), verified=True,
+                              messages=chat + [{"role": "assistant", "content": plan_answer(list(p.reference_plan))}]))  # fmt: skip
+    (stage / "problems.jsonl").write_text("".join(json.dumps(p.to_json()) + "\n" for p in problems))
+    (stage / "manifest.json").write_text(json.dumps({"stage": "sample_problems", "run": run, "status": "complete"}))
+    cot = out / run / "make_cot"
+    cot.mkdir(parents=True)
+    save_datasets(cot / "sft", cot / "preference", rows, [])
+    (cot / "manifest.json").write_text(json.dumps({"stage": "make_cot", "run": run, "status": "complete"}))
+
+
+def test_grpo_on_compact_prompts_takes_its_own_steps_and_learning_rate_and_changes_the_weights(tmp_path):
+    write_compact_run(tmp_path, "demo")
+    run_stage(tmp_path, "stage=base_model", "run=demo", *FAST)
+    # train.grpo.max_steps and train.grpo.learning_rate, not train.max_steps: grpo's own schedule
+    manifest = run_stage(tmp_path, "stage=grpo", "run=demo", *FAST, "train.init=base", "train.eval=false",
+                         "train.per_device_batch_size=2", "train.grpo.num_generations=2",
+                         "train.grpo.max_completion_length=12", "train.grpo.max_steps=2",
+                         "train.grpo.learning_rate=0.05", "train.grpo.lagrangian.enabled=true",
+                         "train.grpo.cost.weight=5")  # fmt: skip
+    assert manifest["status"] == "complete"
+    stage = tmp_path / "demo" / "grpo"
+    metrics = json.loads((stage / "metrics.json").read_text())
+    assert metrics["steps"] == 2 and metrics["rows"]["train"] == 8  # every compact train prompt fits
+    assert metrics["validator"]["answers_scored"] >= 4 and metrics["cost_first"] >= 1.0
+    before = _weights(tmp_path / "demo" / "base_model" / "model")
+    after = _weights(stage / "model")
+    assert any(not before[k].equal(after[k]) for k in before)
