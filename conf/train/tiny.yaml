@@ -15,10 +15,12 @@ logging_steps: 1
 save_steps: 50
 suggested_model: null
 grpo:                   # stage grpo on the tiny model: small groups and short answers, so CPU steps take seconds
-  num_generations: 4
-  max_completion_length: 64
-  temperature: 1.0
+  num_generations: 8    # 4 left a third of the groups without a reward spread on the quickstart's model
+  max_completion_length: 64  # a 3-5 block plan is at most ~45 tokens of the atoms tokenizer
+  temperature: 0.7      # at 1.0 a sampled answer of the quickstart's sft model succeeds a third as often as greedy
   beta: 0.0             # no reference copy of the model
+  learning_rate: 3.0e-5 # RL on the sft model: at 5e-4 (sft's 3e-3 scale) GRPO collapsed success to 0 in 150 steps
+  max_steps: 150        # ~2 min on 2 cores at batch 32 (4 prompts x 8 answers a step)
 
 tiny:                   # the model base_model builds when model.path is null (pipeline.models.tiny)
   vocab_size: 512       # BPE target; the tokenizer learns from the run's make_cot texts

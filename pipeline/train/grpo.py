@@ -309,7 +309,10 @@ def make_trainer(p):
     reward = ValidatorReward(problem_tasks(p.ctx, ids), Weights.from_block(b), budget, dual, str(b.extract))
     args = own_schedule(dict(p.args), b, t)
     gens = int(b.num_generations)
-    args["per_device_eval_batch_size"] = gens  # one whole group per evaluation batch (TRL requires groups)
+    # Whole groups per evaluation batch (TRL requires them), as many as the train batch holds: one group a
+    # batch made the quickstart's end-of-training evaluation (200 prompts x 8 answers) take most of the stage.
+    per_device = int(t.per_device_batch_size)
+    args["per_device_eval_batch_size"] = per_device * gens // math.gcd(per_device, gens)
     config = GRPOConfig(
         **args,
         num_generations=gens,

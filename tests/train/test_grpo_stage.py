@@ -45,7 +45,7 @@ def trained(tmp_path):
 
 GRPO = ("stage=grpo", "run=demo", *FAST, "train.init=base", "train.max_steps=2", "train.eval=false",
         "train.per_device_batch_size=2", "train.gradient_accumulation_steps=1", "train.grpo.num_generations=2",
-        "train.grpo.max_completion_length=12", "train.learning_rate=0.05")  # fmt: skip
+        "train.grpo.max_completion_length=12", "train.grpo.learning_rate=0.05")  # fmt: skip
 
 
 def _weights(folder: Path) -> dict:
