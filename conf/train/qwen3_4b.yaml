@@ -28,6 +28,8 @@ gradient_accumulation_steps: 2
 optimizer: adamw_torch  # torch AdamW; with weight_decay 0 it is plain Adam (the paper's optimizer)
 weight_decay: 0.0
 lr_scheduler: linear
+sampler: random         # random | group_by_length (rows of like length share a batch: less padding; the learning
+                        # quickstart's tiny model trains ~20% faster with it)
 warmup: 0             # linear warmup: a number of optimizer steps, or a fraction < 1 of all steps
 max_grad_norm: 1.0
 seed: 0
@@ -60,6 +62,7 @@ grpo:                   # stage grpo: TRL GRPOTrainer, the validator as reward (
   temperature: 0.7      # sampling temperature of the answers (Qwen3-4B-Instruct-2507's card)
   beta: 0.04            # KL weight towards the starting model (0: no reference model is kept)
   learning_rate: null   # grpo's own step size (null: train.learning_rate)
+  per_device_batch_size: null  # grpo's own answers per device per step (null: train.per_device_batch_size)
   max_steps: null       # grpo's own length in optimizer steps (null: train.epochs); a train.max_steps >= 1 wins
   extract: lenient      # how <FINAL> is read: lenient (an unterminated block counts) | strict (the paper's)
   reward:               # reward = success * success + progress * progress_score (eq. 9, eq. 10) - cost term

@@ -20,7 +20,9 @@ grpo:                   # stage grpo on the tiny model: small groups and short a
   temperature: 0.7      # at 1.0 a sampled answer of the quickstart's sft model succeeds a third as often as greedy
   beta: 0.0             # no reference copy of the model
   learning_rate: 3.0e-5 # RL on the sft model: at 5e-4 (sft's 3e-3 scale) GRPO collapsed success to 0 in 150 steps
-  max_steps: 150        # ~2 min on 2 cores at batch 32 (4 prompts x 8 answers a step)
+  per_device_batch_size: 128  # 16 prompts x 8 answers an update: at 32 (4 prompts) the updates were noise that
+                        # lowered held-out success; batched generation is also ~1.6x faster per answer on CPU
+  max_steps: 90         # ~3 min on 2 shared cores (11,520 answers)
 
 tiny:                   # the model base_model builds when model.path is null (pipeline.models.tiny)
   vocab_size: 512       # BPE target; the tokenizer learns from the run's make_cot texts

@@ -27,6 +27,7 @@ def _steps(value: int) -> str | None:
     return None if value == -1 or value >= 1 else "expected -1 (use epochs) or a whole number >= 1"
 
 
+Sampler = choices("Sampler", ("random", "group_by_length"))
 TinyPieces = choices("TinyPieces", ("gpt2", "atoms"))
 
 @dataclass
@@ -84,9 +85,11 @@ class Grpo:
     max_completion_length: int = field(metadata=rule(min=1))
     temperature: float = field(metadata=rule(gt=0))
     beta: float = field(metadata=rule(min=0))  # KL weight towards the starting model (0: no reference model)
-    # RL on top of sft wants a far smaller step than sft's (and fewer steps than sft's epochs): grpo's own,
-    # null for train.learning_rate / train.epochs. A train.max_steps >= 1 still wins over max_steps.
+    # RL on top of sft wants a far smaller step than sft's, more answers a step and fewer steps than sft's
+    # epochs: grpo's own, null for train.learning_rate / per_device_batch_size / epochs. A train.max_steps >= 1
+    # still wins over max_steps. per_device_batch_size: answers per device per step (whole groups or not).
     learning_rate: float | None = field(metadata=rule(gt=0))
+    per_device_batch_size: int | None = field(metadata=rule(min=1))
     max_steps: int | None = field(metadata=rule(min=1))
     extract: Extract
     reward: GrpoReward
@@ -113,6 +116,9 @@ class Train:
     optimizer: str = field(metadata=rule(min_len=1))  # a TrainingArguments optim name
     weight_decay: float = field(metadata=rule(min=0))
     lr_scheduler: str = field(metadata=rule(min_len=1))
+    # How rows are drawn into batches: random, or group_by_length (rows of like length together: less padding,
+    # the same rows; it changes which rows share a step, so it is hashed)
+    sampler: Sampler
     warmup: float = field(metadata=rule(min=0))  # optimizer steps, or a fraction < 1 of all steps
     max_grad_norm: float = field(metadata=rule(min=0))
     seed: int = field(metadata=rule(min=0))

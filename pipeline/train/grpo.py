@@ -274,12 +274,15 @@ def _within_budget(ds, tok, room: int, max_length: int):
 
 
 def own_schedule(args: dict, block, train) -> dict:
-    """The shared TrainingArguments with grpo's own learning rate and length, where its block sets them.
+    """The shared TrainingArguments with grpo's own learning rate, batch and length, where its block sets them.
 
     RL from the sft model wants a much smaller step than sft itself (the quickstart's tiny model: sft at 3e-3,
-    GRPO collapses at 5e-4) and a few hundred steps rather than sft's epochs over every prompt. A
-    train.max_steps >= 1 (a command line's quick run) still wins over train.grpo.max_steps.
+    GRPO collapses at 5e-4), more answers per update than sft's rows (a GRPO gradient from 4 prompts is mostly
+    noise) and a hundred-odd steps rather than sft's epochs over every prompt. A train.max_steps >= 1 (a
+    command line's quick run) still wins over train.grpo.max_steps.
     """
+    if block.get("per_device_batch_size") is not None:
+        args["per_device_train_batch_size"] = int(block.per_device_batch_size)
     if block.get("learning_rate") is not None:
         args["learning_rate"] = float(block.learning_rate)
     if block.get("max_steps") is not None and int(train.max_steps) < 1:
@@ -311,7 +314,7 @@ def make_trainer(p):
     gens = int(b.num_generations)
     # Whole groups per evaluation batch (TRL requires them), as many as the train batch holds: one group a
     # batch made the quickstart's end-of-training evaluation (200 prompts x 8 answers) take most of the stage.
-    per_device = int(t.per_device_batch_size)
+    per_device = int(args["per_device_train_batch_size"])
     args["per_device_eval_batch_size"] = per_device * gens // math.gcd(per_device, gens)
     config = GRPOConfig(
         **args,
@@ -319,7 +322,7 @@ def make_trainer(p):
         max_completion_length=budget,
         temperature=float(b.temperature),
         beta=float(b.beta),
-        generation_batch_size=generation_batch(t.per_device_batch_size, PartialState().num_processes,
+        generation_batch_size=generation_batch(per_device, PartialState().num_processes,
                                                t.gradient_accumulation_steps, gens),
         remove_unused_columns=False,  # problem_id goes to the reward function
     )

@@ -81,13 +81,14 @@ def test_the_reward_function_scores_a_group_of_compact_answers_as_trl_passes_the
 
 
 def _block(**kw):
-    return OmegaConf.create({"learning_rate": None, "max_steps": None, **kw})
+    return OmegaConf.create({"learning_rate": None, "per_device_batch_size": None, "max_steps": None, **kw})
 
 
-def test_grpo_takes_its_own_learning_rate_and_steps_and_a_set_train_max_steps_still_wins():
-    shared = {"learning_rate": 3e-3, "max_steps": -1, "num_train_epochs": 8}
+def test_grpo_takes_its_own_learning_rate_batch_and_steps_and_a_set_train_max_steps_still_wins():
+    shared = {"learning_rate": 3e-3, "per_device_train_batch_size": 32, "max_steps": -1, "num_train_epochs": 8}
     assert own_schedule(dict(shared), _block(), OmegaConf.create({"max_steps": -1})) == shared
-    own = own_schedule(dict(shared), _block(learning_rate=2e-5, max_steps=150), OmegaConf.create({"max_steps": -1}))
-    assert own["learning_rate"] == 2e-5 and own["max_steps"] == 150
+    block = _block(learning_rate=2e-5, per_device_batch_size=128, max_steps=150)
+    own = own_schedule(dict(shared), block, OmegaConf.create({"max_steps": -1}))
+    assert own["learning_rate"] == 2e-5 and own["max_steps"] == 150 and own["per_device_train_batch_size"] == 128
     quick = own_schedule({**shared, "max_steps": 5}, _block(max_steps=150), OmegaConf.create({"max_steps": 5}))
     assert quick["max_steps"] == 5

@@ -44,7 +44,7 @@ def trained(tmp_path):
 
 
 GRPO = ("stage=grpo", "run=demo", *FAST, "train.init=base", "train.max_steps=2", "train.eval=false",
-        "train.per_device_batch_size=2", "train.gradient_accumulation_steps=1", "train.grpo.num_generations=2",
+        "train.grpo.per_device_batch_size=2", "train.gradient_accumulation_steps=1", "train.grpo.num_generations=2",
         "train.grpo.max_completion_length=12", "train.grpo.learning_rate=0.05")  # fmt: skip
 
 
@@ -108,7 +108,7 @@ def test_grpo_on_compact_prompts_takes_its_own_steps_and_learning_rate_and_chang
     run_stage(tmp_path, "stage=base_model", "run=demo", *FAST)
     # train.grpo.max_steps and train.grpo.learning_rate, not train.max_steps: grpo's own schedule
     manifest = run_stage(tmp_path, "stage=grpo", "run=demo", *FAST, "train.init=base", "train.eval=false",
-                         "train.per_device_batch_size=2", "train.grpo.num_generations=2",
+                         "train.grpo.per_device_batch_size=2", "train.grpo.num_generations=2",
                          "train.grpo.max_completion_length=12", "train.grpo.max_steps=2",
                          "train.grpo.learning_rate=0.05", "train.grpo.lagrangian.enabled=true",
                          "train.grpo.cost.weight=5")  # fmt: skip
