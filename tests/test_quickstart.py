@@ -13,8 +13,10 @@ from support.pipeline_run import CONF, config, run_stage
 from pipeline import runner
 from pipeline.__main__ import QUICKSTART
 
-SHRINK = ["sample.n=6", "eval.limit=1", "eval.max_new_tokens=16", "train.max_steps=2", "train.max_length=8192",
-          "train.tiny.max_positions=8192", "cot.template.alternatives=0", "solve.variants=0"]  # fmt: skip
+# The quickstart's own families and formats, at a few problems: bw_classic's counts and one unseen family's,
+# a preference pair per problem so that dpo and cpo have rows, two optimizer steps.
+SHRINK = ["sample.counts.bw_classic.train=6", "sample.counts.bw_classic.eval=2", "sample.counts.prepare_experiment.eval=2",
+          "eval.limit=1", "eval.max_new_tokens=16", "train.max_steps=2", "cot.preference.pairs_per_problem=1"]  # fmt: skip
 
 
 def test_every_experiment_composes_and_passes_the_stage_checks():
@@ -72,5 +74,15 @@ def test_bare_command_is_the_quickstart(tmp_path):
                           timeout=1200)  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert "report: outputs/quickstart/report/report.md" in proc.stderr
-    results = json.loads((tmp_path / "outputs" / "quickstart" / "report" / "results.json").read_text())
+    run = tmp_path / "outputs" / "quickstart"
+    results = json.loads((run / "report" / "results.json").read_text())
     assert results["models"]["planner"]["success_rate"] == 1.0
+    # learning you can see: on at least 100 held-out bw_classic problems, none a renaming of a training one,
+    # the model trained on the run's own data plans far more of them than the same model before training
+    summary = json.loads((run / "evaluate" / "summary.json").read_text())["models"]
+    sft, base = summary["sft"]["by_family"]["bw_classic"], summary["base"]["by_family"]["bw_classic"]
+    assert sft["n"] >= 100
+    assert base["success_rate"] <= 0.05 and sft["success_rate"] >= 0.5
+    holdout = json.loads((run / "sample_problems" / "manifest.json").read_text())["summary"]["families"]
+    assert holdout["bw_classic"]["holdout"]["eval_in_train"] == 0
+    assert holdout["bw_classic"]["holdout"]["eval_classes_in_train"] == 0

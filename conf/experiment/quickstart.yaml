@@ -43,7 +43,7 @@ cot:
   preference:
     pairs_per_problem: 0
 train:
-  epochs: 8
+  epochs: 16           # the loss is still falling at 12 (eval loss 0.073, 72.5% held-out success at 12 epochs)
   max_length: 256
   learning_rate: 3.0e-3
   per_device_batch_size: 32
@@ -58,7 +58,7 @@ train:
     hidden_size: 128
     layers: 4
     heads: 4
-    max_positions: 512
+    max_positions: 2048  # RoPE: no weights per position; the unseen families' compact prompts run to ~1,900 tokens
 eval:
   models: [base, sft, planner]   # the model before and after training, and the planner's reference row
   max_new_tokens: 96

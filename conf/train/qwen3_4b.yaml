@@ -28,8 +28,6 @@ gradient_accumulation_steps: 2
 optimizer: adamw_torch  # torch AdamW; with weight_decay 0 it is plain Adam (the paper's optimizer)
 weight_decay: 0.0
 lr_scheduler: linear
-sampler: random         # random | group_by_length (rows of like length share a batch: less padding; the learning
-                        # quickstart's tiny model trains ~20% faster with it)
 warmup: 0             # linear warmup: a number of optimizer steps, or a fraction < 1 of all steps
 max_grad_norm: 1.0
 seed: 0

@@ -6,7 +6,7 @@ afford that, and needs none of it to learn one domain. The compact format
 keeps what defines the problem, the initial state and the goal as PDDL atoms,
 under a one-line system prompt::
 
-    system: Plan: the actions from init to goal.
+    system: Plan.
     user:   init: (arm-empty) (clear a) (on a b) (on-table b)
             goal: (on b a) (on-table a)
 
@@ -32,9 +32,12 @@ from pipeline.pddl.ground import StripsTask, format_atom
 from pipeline.pddl.plan_text import parse_plan
 from pipeline.pddl.validate import simulate
 
-SYSTEM = "Plan: the actions from init to goal."
+SYSTEM = "Plan."  # a token or two: every row carries it, and a model trained from scratch needs no instruction
 STYLES = ("plan", "symbolic", "template")  # the cot.style values with a compact answer
 FORMATS = ("paper", "compact")  # the values of cot.format
+# In make_cot's and evaluate's keys with the format: bump it when the prompt or answer text changes, so that
+# records and answers cached for the old text are made again (no code is hashed).
+VERSION = 2
 
 
 def _by_object(atom) -> tuple:
@@ -59,7 +62,8 @@ def plan_answer(plan: list[str]) -> str:
 
 
 def compact_answer(task: StripsTask, plan: list[str], style: str) -> str:
-    """The assistant answer for ``plan`` in a compact style; a plan that does not apply is a ValueError."""
+    """The assistant answer for ``plan`` in a compact style. The traces replay the plan, so for them a plan that
+    does not apply is a ValueError; the plan style writes the plan as it is (make_cot validates every answer)."""
     if style not in STYLES:
         raise ValueError(f"cot.style={style!r} has no compact answer; compact styles: {', '.join(STYLES)}")
     if style == "plan":

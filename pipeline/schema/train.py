@@ -27,7 +27,6 @@ def _steps(value: int) -> str | None:
     return None if value == -1 or value >= 1 else "expected -1 (use epochs) or a whole number >= 1"
 
 
-Sampler = choices("Sampler", ("random", "group_by_length"))
 TinyPieces = choices("TinyPieces", ("gpt2", "atoms"))
 
 @dataclass
@@ -116,9 +115,6 @@ class Train:
     optimizer: str = field(metadata=rule(min_len=1))  # a TrainingArguments optim name
     weight_decay: float = field(metadata=rule(min=0))
     lr_scheduler: str = field(metadata=rule(min_len=1))
-    # How rows are drawn into batches: random, or group_by_length (rows of like length together: less padding,
-    # the same rows; it changes which rows share a step, so it is hashed)
-    sampler: Sampler
     warmup: float = field(metadata=rule(min=0))  # optimizer steps, or a fraction < 1 of all steps
     max_grad_norm: float = field(metadata=rule(min=0))
     seed: int = field(metadata=rule(min=0))

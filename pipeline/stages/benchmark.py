@@ -43,6 +43,16 @@ register_schema("benchmark", BenchmarkSchema)
 SAMPLE_IGNORED = ("sample.n", "sample.counts", "sample.families", "sample.holdout", "sample.seed", "sample.eval_ratio", "sample.bins", "sample.train_ratio")
 
 
+def _without_overrides(sample):
+    """``sample`` without ``sample.families``: a benchmark draws by the family folders' sizes and lengths."""
+    from omegaconf import open_dict
+
+    plain = sample.copy()
+    with open_dict(plain):
+        plain.families = {}
+    return plain
+
+
 def set_plan(family, spec, bench, sample, count: int) -> FamilyPlan:
     """The quotas of ``count`` problems of one set (all of split eval), as ``spec.lengths`` says."""
     lo, hi = family.size_range((sample.generic.goal_atoms.min, sample.generic.goal_atoms.max))
@@ -99,7 +109,8 @@ class Benchmark(Stage):
                     problems.append(f"{where}.per_task_type: unknown task type(s) {', '.join(unknown)}; "
                                     f"{family.name} has {', '.join(family.task_types) or 'none'}")  # fmt: skip
             if spec.lengths == "family":
-                problems += length_problems(family, cfg.sample)
+                # a benchmark draws by the family folder's length: sample.families shapes training data only
+                problems += length_problems(family, _without_overrides(cfg.sample))
         return problems
 
     def run(self, ctx) -> dict:

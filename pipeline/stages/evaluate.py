@@ -264,7 +264,12 @@ class Evaluate(Stage):
         extract = str(e.get("extract", "lenient"))
         # The prompt's format (cot.format) only when set: answers stored before the key existed keep their keys.
         fmt = str(OmegaConf.select(ctx.cfg, "cot.format", default="paper"))
-        shape = {"format": fmt} if fmt != "paper" else {}
+        if fmt != "paper":
+            from pipeline.cot.compact import VERSION
+
+            shape = {"format": fmt, "format_version": VERSION}
+        else:
+            shape = {}
         if row.kind == "planner":
             return {"planner_mode": str(e.planner_mode), "planner_timeout": float(ctx.cfg.planner.timeout),
                     "memory_mb": int(ctx.cfg.planner.memory_mb), "extract": extract}  # fmt: skip

@@ -88,7 +88,9 @@ def _record(job: CotJob, chat: list[dict], answer: str, paraphrase: dict, checks
 
 def _chat(job: CotJob, reworded: str | None = None, fallback: str | None = None) -> tuple[list[dict], dict]:
     """The record's question, and where its request paragraph came from (CotRecord.paraphrase)."""
-    chat = kind(job.problem.task_kind).prompt(job.problem, job.files, job.settings.get("format", "paper"))
+    fmt, k = job.settings.get("format", "paper"), kind(job.problem.task_kind)
+    # A kind written to the two-argument prompt(problem, files) keeps working in the paper's format.
+    chat = k.prompt(job.problem, job.files, fmt) if fmt != "paper" else k.prompt(job.problem, job.files)
     if job.problem.split != "train" or REQUEST not in chat[1]["content"] or job.paraphrase == "none":
         return chat, {"source": "original"}  # evaluation prompts stay exactly the paper's
     if job.paraphrase == "template":
@@ -290,7 +292,9 @@ class MakeCot(Stage):
         c = OmegaConf.to_container(cfg.cot, resolve=True)
         out = {"style": c["style"], "paraphrase": c["paraphrase"], "seed": c["seed"]}
         if c["format"] != "paper":  # only when set: records made before the key existed keep their keys
-            out["format"] = c["format"]
+            from pipeline.cot.compact import VERSION
+
+            out["format"], out["format_version"] = c["format"], VERSION
         if c["style"] == "template":
             out["template"] = c["template"]
         if c["style"] == "direct":  # the verdict is the evaluation's, with its <FINAL> reader

@@ -38,8 +38,8 @@ def test_where_a_method_starts_decides_its_upstream_and_what_it_hashes(tmp_path)
 def test_evaluation_rows_and_the_report_read_the_registry(tmp_path):
     assert row_stages(config(tmp_path, "eval.models=[base,sft,planner,cpo,llm]")) == ("base_model", "sft", "cpo")
     assert row_stages(config(tmp_path, "eval.models=[planner]")) == ()
-    assert registry()["report"]().optional == ("gen_domains", "make_cot", "base_model", "sft", "dpo", "cpo",
-                                                     "grpo")
+    assert registry()["report"]().optional == ("gen_domains", "sample_problems", "make_cot", "base_model", "sft",
+                                                     "dpo", "cpo", "grpo")
 
 
 def _evaluate_context(tmp_path, *overrides):
