@@ -12,7 +12,7 @@ stages: [gen_domains, sample_problems, solve, make_cot, base_model, sft, evaluat
 
 sample:
   counts:
-    bw_classic: {train: 4000, eval: 200}
+    bw_classic: {train: 4000, eval: 200}   # 6,000 exhaust the exact-distinct 4-6 step problems of 3-5 blocks
     prepare_experiment: {train: 0, eval: 10}
     reorganize_room: {train: 0, eval: 10}
     machine_parts_assembly: {train: 0, eval: 10}
@@ -43,7 +43,7 @@ cot:
   preference:
     pairs_per_problem: 0
 train:
-  epochs: 16           # the loss is still falling at 12 (eval loss 0.073, 72.5% held-out success at 12 epochs)
+  epochs: 16           # 12 epochs: eval loss 0.073; 16: 0.067 (train loss 0.042: it starts to fit the train classes)
   max_length: 256
   learning_rate: 3.0e-3
   per_device_batch_size: 32

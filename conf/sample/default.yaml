@@ -14,7 +14,8 @@ give_up_after: 300     # stop a family after this many draws in a row that fill 
 batch: 8               # draws handed to the workers at a time (it changes the draws: sizes are steered batch by batch)
 dedupe: renaming       # exact | renaming (also drops problems equal up to renaming objects)
 holdout: exact         # what keeps eval apart from train: exact (no problem in both; dedupe sees to it) | renaming (no
-                       # eval problem is a renaming of a train one, even when dedupe=exact keeps several renamings)
+                       # eval problem is a renaming of a train one, even when dedupe=exact keeps several renamings
+                       # in train; eval keeps one problem per renaming class)
 labeler: optimal       # planner mode that labels optimal lengths, for families whose family.yaml names none
 optimal_timeout: 10    # seconds for the optimal planner per draw
 fallback_mode: lama    # when the optimal budget runs out: best plan of this planner, optimal=false

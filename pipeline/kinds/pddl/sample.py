@@ -178,6 +178,9 @@ class FamilySampler:
         if self._fingerprint(draw) in self.seen:
             upto = " (up to renaming)" if self.s.dedupe == "renaming" else ""
             return Reason.DUPLICATE, f"same problem as one already kept{upto}"
+        if self.s.get("holdout", "exact") == "renaming" and self.class_split.get(draw.renaming_key) == "eval":
+            # held out: one problem a renaming class, so that n held-out problems are n different problems
+            return Reason.DUPLICATE, "a renaming of a held-out problem (the eval split keeps one a class)"
         if self._split(draw, b) is None:
             fixed = self.class_split.get(draw.renaming_key) if self.s.get("holdout", "exact") == "renaming" else None
             where = f" in the {fixed} split, where problems equal to it up to renaming are" if fixed else ""
