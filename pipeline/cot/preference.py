@@ -21,10 +21,15 @@ KINDS = ("corrupt", "longer", "short")
 
 
 def _split_answer(plan: list[str], answer: str) -> tuple[str, list[int]] | None:
-    """The reasoning of an answer and where each step's paragraph starts (None when that cannot be told)."""
+    """The reasoning of an answer and where each step's paragraph starts (None when that cannot be told).
+
+    A plan-only answer (cot.style=plan) has no reasoning: every step "starts" at 0, so a rejected answer is
+    the changed plan alone."""
     if not plan:
         return None
     reasoning = strip_final(answer).rstrip()
+    if not reasoning.strip():
+        return "", [0] * len(plan)
     bounds = step_starts(reasoning, plan)
     return None if bounds is None else (reasoning, bounds)
 
@@ -45,7 +50,7 @@ def corrupt(task: StripsTask, plan: list[str], answer: str, rng: random.Random) 
     end = bounds[k + 1] if k + 1 < len(bounds) else len(reasoning)
     text = reasoning[: bounds[k]] + reasoning[bounds[k] : end].replace(plan[k], wrong) + reasoning[end:]
     new_plan = plan[:k] + [wrong] + plan[k + 1 :]
-    return assemble(text, new_plan), {"step": k, "action": wrong}
+    return _answer(text, new_plan), {"step": k, "action": wrong}
 
 
 def short(task: StripsTask, plan: list[str], answer: str, rng: random.Random) -> tuple[str, dict] | None:
@@ -54,7 +59,12 @@ def short(task: StripsTask, plan: list[str], answer: str, rng: random.Random) ->
         return None
     reasoning, bounds = split
     m = rng.randrange(1, len(plan)) if len(plan) > 1 else 0
-    return assemble(reasoning[: bounds[m]], plan[:m]), {"steps_kept": m}
+    return _answer(reasoning[: bounds[m]], plan[:m]), {"steps_kept": m}
+
+
+def _answer(reasoning: str, plan: list[str]) -> str:
+    """An answer as the chosen one is written: reasoning and plan, or the plan alone when it had none."""
+    return assemble(reasoning, plan) if reasoning.strip() else assemble("", plan).lstrip()
 
 
 def is_worse(task: StripsTask, kind: str, answer: str, chosen_length: int) -> bool:

@@ -82,6 +82,25 @@ def test_rejected_answers_are_worse_by_the_validator(case, kind):
     assert not preference.is_worse(task.strips, kind, answer, len(plan))
 
 
+@pytest.mark.parametrize("kind", ["corrupt", "short"])
+def test_a_plan_only_answer_gets_a_plan_only_rejected_answer_worse_by_the_validator(case, kind):
+    from pipeline.cot.compact import plan_answer
+
+    task, plans = case
+    plan = plans["optimal"]
+    answer = plan_answer(plan)  # cot.style=plan: no reasoning to split by step
+    for seed in range(10):
+        bad, detail = getattr(preference, kind)(task.strips, plan, answer, random.Random(seed))
+        assert bad.startswith("<FINAL>")  # written as the chosen answer is: the plan alone
+        verdict = validate_plan_text(task.strips, extract_final(bad))
+        assert not verdict.success
+        if kind == "corrupt":
+            assert verdict.first_invalid_step == detail["step"]
+        else:
+            assert verdict.valid and verdict.plan_length == detail["steps_kept"]
+        assert preference.is_worse(task.strips, kind, bad, len(plan))
+
+
 def test_a_longer_plan_is_worse_only_when_longer(case):
     task, plans = case
     short_plan, long_plan = plans["optimal"], plans["gbfs-add"]
