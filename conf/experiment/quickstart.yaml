@@ -43,7 +43,7 @@ cot:
   preference:
     pairs_per_problem: 0
 train:
-  epochs: 16           # 12 epochs: eval loss 0.073; 16: 0.067 (train loss 0.042: it starts to fit the train classes)
+  epochs: 16           # train loss 0.042, held-out eval loss 0.153: it fits the training classes (fewer epochs: higher both)
   max_length: 256
   learning_rate: 3.0e-3
   per_device_batch_size: 32
