@@ -40,6 +40,12 @@ FORMATS = ("paper", "compact")  # the values of cot.format
 VERSION = 2
 
 
+def format_key(fmt: str) -> dict:
+    """What a cache key says of the format: nothing for the paper's (keys made before cot.format existed stay
+    the same), else the format and its VERSION."""
+    return {} if fmt == "paper" else {"format": fmt, "format_version": VERSION}
+
+
 def _by_object(atom) -> tuple:
     """Atoms grouped by the objects they are about, in name order: a block's facts sit together, at about the
     same place in every problem (a small model finds them by position more easily than by content)."""

@@ -33,6 +33,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
+from pipeline.cot.compact import format_key
 from pipeline.errors import ConfigError, InputFileError, LLMError, StageFailed
 from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows, row_sampling, row_stages
 from pipeline.evaluation.scoring import SCORE_FORMAT, majority
@@ -262,14 +263,8 @@ class Evaluate(Stage):
         e = ctx.cfg.eval
         # The episode reads the plan with eval.extract and scores it before the answer is stored: in the key.
         extract = str(e.get("extract", "lenient"))
-        # The prompt's format (cot.format) only when set: answers stored before the key existed keep their keys.
-        fmt = str(OmegaConf.select(ctx.cfg, "cot.format", default="paper"))
-        if fmt != "paper":
-            from pipeline.cot.compact import VERSION
-
-            shape = {"format": fmt, "format_version": VERSION}
-        else:
-            shape = {}
+        # The prompt's format (cot.format): the models are asked in the one they were trained on.
+        shape = format_key(str(OmegaConf.select(ctx.cfg, "cot.format", default="paper")))
         if row.kind == "planner":
             return {"planner_mode": str(e.planner_mode), "planner_timeout": float(ctx.cfg.planner.timeout),
                     "memory_mb": int(ctx.cfg.planner.memory_mb), "extract": extract}  # fmt: skip

@@ -44,6 +44,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from pipeline.config import stage_config
 from pipeline.cot import card, verdicts
+from pipeline.cot.compact import format_key
 from pipeline.cot.datasets import save_datasets
 from pipeline.cot.example import Examples
 from pipeline.cot.llm_cot import with_example
@@ -291,10 +292,7 @@ class MakeCot(Stage):
         (an LLM answer is cached with its verdict and cot.checks applied afterwards)."""
         c = OmegaConf.to_container(cfg.cot, resolve=True)
         out = {"style": c["style"], "paraphrase": c["paraphrase"], "seed": c["seed"]}
-        if c["format"] != "paper":  # only when set: records made before the key existed keep their keys
-            from pipeline.cot.compact import VERSION
-
-            out["format"], out["format_version"] = c["format"], VERSION
+        out.update(format_key(c["format"]))
         if c["style"] == "template":
             out["template"] = c["template"]
         if c["style"] == "direct":  # the verdict is the evaluation's, with its <FINAL> reader

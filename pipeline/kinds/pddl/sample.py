@@ -86,6 +86,7 @@ class FamilySampler:
         self.seen: set[str] = seen if seen is not None else set()
         # sample.holdout=renaming: the split each renaming class went to, so a class is never in both splits
         self.class_split: dict[str, str] = {}
+        self.by_class = str(s.get("holdout", "exact")) == "renaming"
         # per split, the exact and renaming keys of the problems kept: the summary says how the splits overlap
         self.split_keys: dict[str, tuple[set[str], set[str]]] = {"train": (set(), set()), "eval": (set(), set())}
         self.kept: list[Problem] = []
@@ -156,10 +157,14 @@ class FamilySampler:
     def _split(self, draw: Draw, b: int) -> str | None:
         """The split a draw of bin ``b`` goes to: where its renaming class already is (sample.holdout=renaming),
         else the one shortest of its quota; None when that split's bin is full."""
-        fixed = self.class_split.get(draw.renaming_key) if self.s.get("holdout", "exact") == "renaming" else None
+        fixed = self._class_split(draw)
         if fixed is None:
             return self.plan.place(b)
         return fixed if self.plan.filled[fixed][b] < self.plan.quotas[fixed][b] else None
+
+    def _class_split(self, draw: Draw) -> str | None:
+        """With sample.holdout=renaming, the split the draw's renaming class went to (None: none yet, or exact)."""
+        return self.class_split.get(draw.renaming_key) if self.by_class else None
 
     def _fingerprint(self, draw: Draw) -> str:
         return draw.renaming_key if self.s.dedupe == "renaming" else draw.exact_key
@@ -178,11 +183,11 @@ class FamilySampler:
         if self._fingerprint(draw) in self.seen:
             upto = " (up to renaming)" if self.s.dedupe == "renaming" else ""
             return Reason.DUPLICATE, f"same problem as one already kept{upto}"
-        if self.s.get("holdout", "exact") == "renaming" and self.class_split.get(draw.renaming_key) == "eval":
+        fixed = self._class_split(draw)
+        if fixed == "eval":
             # held out: one problem a renaming class, so that n held-out problems are n different problems
             return Reason.DUPLICATE, "a renaming of a held-out problem (the eval split keeps one a class)"
         if self._split(draw, b) is None:
-            fixed = self.class_split.get(draw.renaming_key) if self.s.get("holdout", "exact") == "renaming" else None
             where = f" in the {fixed} split, where problems equal to it up to renaming are" if fixed else ""
             return Reason.BIN_FULL, f"bin {plan.labels[b]} already has its quota{where}"
         return None
