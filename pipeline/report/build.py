@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from pipeline.report import compare, drops, holdout, overall, plots, provenance
+from pipeline.report import compare, drops, grid, grid_plot, holdout, overall, plots, provenance
 from pipeline.report.document import Block, Heading, Image, Text, to_markdown
 from pipeline.report.html import to_html
 from pipeline.report.inputs import ReportInputs
@@ -46,9 +46,10 @@ class Settings:
     value_labels_max: int
     overall: str = "pooled"  # report.overall
     overall_exclude: tuple[str, ...] = ()  # report.overall_exclude
+    grid_episodes: int = 3  # report.grid_episodes: grid episodes drawn with their trajectories
 
 
-def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str]) -> list[Block]:
+def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str], grid_section: list[Block] = ()) -> list[Block]:
     d = s.digits
     out: list[Block] = [
         Heading(s.title, 1),
@@ -83,6 +84,7 @@ def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str]) -> list[Bl
     if images:
         out.append(Heading("Pictures"))
         out += [Image(images[k], IMAGE_ALT[k]) for k in ("by_bin", "vs_tokens", "by_family") if k in images]
+    out += list(grid_section)  # grid episodes' own tables and pictures (grid.section: [] without any)
     if inputs.compared:
         out += [Heading(COMPARE_H), *compare.blocks([this_run(inputs), *inputs.compared], d)]
         if "cot_quality" in images:
@@ -107,12 +109,18 @@ class Rendered:
     images: dict[str, str]  # picture kind (plots.FILES) -> file name in the report folder
 
 
-def render(inputs: ReportInputs, out_dir: Path, s: Settings) -> Rendered:
-    """Draw the pictures into out_dir and render the rest (the overall columns as ``s`` asks)."""
+def render(inputs: ReportInputs, out_dir: Path, s: Settings, answers: list | None = None) -> Rendered:
+    """Draw the pictures into out_dir and render the rest (the overall columns as ``s`` asks). ``answers``:
+    evaluate's results (grid.read_answers), for the grid navigation section; None or no grid episodes: none."""
     overall.apply(inputs.models, s.overall, list(s.overall_exclude))
     inputs.overall = overall.describe(s.overall, list(s.overall_exclude), inputs.families)
     compared = [this_run(inputs), *inputs.compared] if inputs.compared else None
     images = plots.write_all(inputs, out_dir, s.dpi, s.value_labels_max, compared) if s.plots and inputs.models else {}
-    doc = blocks(inputs, s, images)
+    episodes = grid.grid_answers(answers or [])
+    # Always called: with plots off or no grid episodes it draws nothing and removes an earlier report's pictures.
+    drawn = grid_plot.write_all(episodes if s.plots else [], out_dir, s.grid_episodes, s.dpi, list(inputs.models))
+    section = grid.section(episodes, s.digits, inputs.models, inputs.bins, drawn)
+    doc = blocks(inputs, s, images, section)
+    images = {**images, **{Path(file).stem: file for file, _ in drawn.images}}  # the stage lists them all
     html = to_html(doc, out_dir, s.title) if s.html else None
     return Rendered(to_markdown(doc), html, build_results(inputs, s.published), images)

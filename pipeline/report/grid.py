@@ -1,0 +1,253 @@
+"""The grid navigation section: closed-loop episode metrics per model row, aggregated from evaluate's answers.
+
+evaluate's summary has no per-episode grid metrics it could be trusted for (a mean of means hides episode
+counts), so this module reads the answers themselves (results.jsonl): one answer is one episode of one row, and
+its ``metrics`` carry what the session measured (``goal_condition``, ``spl``, ``steps``, ``failed_moves``,
+``failure_reasons``, ``calls``, ...; see the grid task kind). Every number in the section is a mean over those
+episodes, computed here and nowhere else. PDDL answers (``metrics`` holds only the answer reader) are ignored,
+so a PDDL-only run has no such section.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections import Counter
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+
+from pipeline.records import EvalAnswer
+from pipeline.report.document import MISSING, Block, Heading, Image, Row, Table, Text, fmt
+
+# What marks a grid episode's metrics: PDDL answers have only metrics["extract"].
+GRID_KEYS = ("goal_condition", "spl")
+TOP_REASONS = 3  # failure reasons shown per row, the most frequent first
+RANDOM_LABELS = ("random",)  # the random-legal-move row: its label, kind or baseline says so
+HEADER = ["model", "episodes", "success rate", "goal-condition success", "SPL", "mean steps", "mean failed moves",
+          "top failure reasons", "LLM calls / episode", "tokens / episode"]  # fmt: skip
+SECTION = "Grid navigation"
+
+
+def is_grid(answer: EvalAnswer) -> bool:
+    metrics = answer.metrics if isinstance(answer.metrics, dict) else {}
+    return all(k in metrics for k in GRID_KEYS)
+
+
+def grid_answers(answers: Iterable[EvalAnswer]) -> list[EvalAnswer]:
+    """The answers that are grid episodes, in their order."""
+    return [a for a in answers if is_grid(a)]
+
+
+def read_answers(ctx) -> list[EvalAnswer]:
+    """evaluate's grid episodes of this run, read through ``ctx`` ([] when it evaluated no grid problems)."""
+    return grid_answers(ctx.read("evaluate", "results"))
+
+
+def _number(value) -> float | None:
+    """A finite number (bools are not numbers here), else None."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value) if math.isfinite(value) else None
+
+
+def _mean(values: Iterable[float | None]) -> float | None:
+    kept = [v for v in values if v is not None]
+    return sum(kept) / len(kept) if kept else None
+
+
+@dataclass
+class Stats:
+    """One row's episodes in one part of the evaluation set."""
+
+    episodes: int
+    success_rate: float | None
+    goal_condition: float | None
+    spl: float | None
+    steps: float | None
+    failed_moves: float | None
+    reasons: Counter = field(default_factory=Counter)  # failure reason -> count, summed over the episodes
+    calls: float | None = None
+    tokens: float | None = None  # prompt + completion tokens per episode
+    unsolvable: int = 0
+
+
+def _metric(answers: list[EvalAnswer], key: str) -> float | None:
+    return _mean(_number(a.metrics.get(key)) for a in answers)
+
+
+def aggregate(answers: list[EvalAnswer]) -> Stats:
+    """Means over the episodes (a metric an episode lacks is left out of its mean, not counted as zero)."""
+    reasons: Counter = Counter()
+    for a in answers:
+        got = a.metrics.get("failure_reasons")
+        if isinstance(got, dict):
+            reasons.update({str(k): int(v) for k, v in got.items() if _number(v)})
+    return Stats(
+        episodes=len(answers),
+        success_rate=_mean(float(bool(a.success)) for a in answers),
+        goal_condition=_metric(answers, "goal_condition"),
+        spl=_metric(answers, "spl"),
+        steps=_metric(answers, "steps"),
+        failed_moves=_metric(answers, "failed_moves"),
+        reasons=reasons,
+        calls=_metric(answers, "calls"),
+        tokens=_mean(float((a.tokens or 0) + (a.prompt_tokens or 0)) for a in answers),
+        unsolvable=sum(1 for a in answers if a.metrics.get("unsolvable") is True),
+    )
+
+
+def model_order(answers: list[EvalAnswer], first: Iterable[str] = ()) -> list[str]:
+    """The rows in ``first``'s order (evaluate's summary), then any other in the order the answers name them."""
+    seen = {a.model for a in answers}
+    return list(dict.fromkeys([m for m in first if m in seen] + [a.model for a in answers]))
+
+
+def _bin_key(label: str) -> tuple[float, str]:
+    m = re.match(r"\s*(\d+)", label)
+    return (float(m.group(1)) if m else math.inf, label)
+
+
+def bin_order(answers: list[EvalAnswer], first: Iterable[str] = ()) -> list[str]:
+    """The length bins in ``first``'s order (evaluate's), then the others by their lower bound."""
+    present = {a.length_bin for a in answers}
+    known = [b for b in first if b in present]
+    return known + sorted(present - set(known), key=_bin_key)
+
+
+def is_random_row(answers: list[EvalAnswer]) -> bool:
+    a = answers[0]
+    return any(str(v).lower() in RANDOM_LABELS for v in (a.model, a.model_kind, a.baseline))
+
+
+def _reasons(counter: Counter) -> str:
+    if not counter:
+        return MISSING
+    top = sorted(counter.items(), key=lambda kv: (-kv[1], kv[0]))[:TOP_REASONS]
+    return ", ".join(f"{reason} ({n})" for reason, n in top)
+
+
+def stats_row(model: str, s: Stats, digits: int) -> Row:
+    return Row([model, fmt(s.episodes, 0), fmt(s.success_rate, digits), fmt(s.goal_condition, digits),
+                fmt(s.spl, digits), fmt(s.steps, 1), fmt(s.failed_moves, 1), _reasons(s.reasons), fmt(s.calls, 1),
+                fmt(s.tokens, 0)])  # fmt: skip
+
+
+def _by_model(answers: list[EvalAnswer], order: list[str]) -> dict[str, list[EvalAnswer]]:
+    out: dict[str, list[EvalAnswer]] = {m: [] for m in order}
+    for a in answers:
+        out.setdefault(a.model, []).append(a)
+    return {m: got for m, got in out.items() if got}
+
+
+def floor_sentence(groups: dict[str, list[EvalAnswer]], digits: int) -> str:
+    """One sentence: which row is the random-legal-move floor, and which rows do not beat its success rate."""
+    floors = [m for m, got in groups.items() if is_random_row(got)]
+    if not floors:
+        return "No random-legal-move row was evaluated here, so there is no floor to read these rows against."
+    floor = floors[0]
+    rate = aggregate(groups[floor]).success_rate or 0.0
+    below = [m for m, got in groups.items() if m not in floors and (aggregate(got).success_rate or 0.0) <= rate]
+    said = (f"The {floor} row moves to a uniformly random legal neighbour at every step: it is the floor any model "
+            f"must beat (success rate {fmt(rate, digits)})")  # fmt: skip
+    return said + (f"; not above it here: {', '.join(below)}." if below else "; every other row is above it.")
+
+
+def part_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Table:
+    groups = _by_model(answers, order)
+    rows = [stats_row(m, aggregate(got), digits) for m, got in groups.items()]
+    return Table(list(HEADER), rows, note=floor_sentence(groups, digits))
+
+
+def bin_table(answers: list[EvalAnswer], order: list[str], bins: list[str], digits: int) -> Table:
+    """Success, goal-condition success and SPL per oracle-episode-length bin, n beside the success rate."""
+    groups = _by_model(answers, order)
+    rows = []
+    for m, got in groups.items():
+        per_bin = {b: [a for a in got if a.length_bin == b] for b in bins}
+        stats = {b: aggregate(eps) for b, eps in per_bin.items() if eps}
+        success = [f"{fmt(stats[b].success_rate, digits)} (n={stats[b].episodes})" if b in stats else MISSING
+                   for b in bins]  # fmt: skip
+        goal = [fmt(stats[b].goal_condition, digits) if b in stats else MISSING for b in bins]
+        spl = [fmt(stats[b].spl, digits) if b in stats else MISSING for b in bins]
+        rows.append(Row([m, *success, *goal, *spl]))
+    header = ["model", *bins, *bins, *bins]
+    span = len(bins)
+    groups_hdr = [("", 1), ("success rate", span), ("goal-condition success", span), ("SPL", span)]
+    note = "Bins are the oracle's episode lengths (moves on the full map); – marks a bin without episodes of a row."
+    return Table(header, rows, groups=groups_hdr, note=note)
+
+
+@dataclass
+class Part:
+    """A part of the evaluation set: its heading and which episodes belong to it."""
+
+    title: str
+    keep: Callable[[EvalAnswer], bool]
+
+
+def _values(answers: list[EvalAnswer], get: Callable[[EvalAnswer], str]) -> list[str]:
+    return list(dict.fromkeys(get(a) for a in answers))
+
+
+def _layout(a: EvalAnswer) -> str:
+    return str(a.metrics.get("split") or MISSING)
+
+
+def parts(answers: list[EvalAnswer]) -> list[Part]:
+    """Every episode; then, where the set has more than one of each: per family split (seen / unseen families),
+    per family, per layout split (train / eval layouts). A part equal to every episode is not repeated."""
+    out = [Part("All grid episodes", lambda a: True)]
+    splits = [s for s in ("seen", "unseen") if s in _values(answers, lambda a: a.family_split)]
+    splits += [s for s in _values(answers, lambda a: a.family_split) if s not in splits]
+    if len(splits) > 1:
+        out += [Part(f"{s.capitalize()} families", lambda a, s=s: a.family_split == s) for s in splits]
+    families = _values(answers, lambda a: a.family)
+    if len(families) > 1:
+        split_of = {a.family: a.family_split for a in answers}
+        ordered = sorted(families, key=lambda f: splits.index(split_of[f]))  # seen families first, stable
+        out += [Part(f"Family {f} ({split_of[f]})", lambda a, f=f: a.family == f) for f in ordered]
+    layouts = _values(answers, _layout)
+    if len(layouts) > 1:
+        out += [Part(f"Layouts: {s}", lambda a, s=s: _layout(a) == s) for s in layouts]
+    return out
+
+
+INTRO = ("One episode is one row's closed-loop run on one problem: the model is asked for the next cell, the move "
+         "is executed in MiniGrid, until every subgoal is done, T steps or F failed moves. Success: every subgoal "
+         "done; goal-condition success: the share of subgoals done; SPL: success weighted by the oracle's shortest "
+         "length over the length taken; steps: moves asked; failed moves: moves refused (off the board, not a "
+         "neighbour, into an occupied or unexplored cell, an unparsable answer), with the most frequent reasons "
+         "and their counts over the row's episodes; LLM calls and tokens (prompt + completion) per episode.")  # fmt: skip
+
+
+@dataclass
+class Pictures:
+    """What grid_plot drew: the images (file, alt text) in order and why some episodes or panels were skipped."""
+
+    images: list[tuple[str, str]] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+
+def section(answers: list[EvalAnswer], digits: int, models: Iterable[str] = (), bins: Iterable[str] = (),
+            pictures: Pictures | None = None) -> list[Block]:  # fmt: skip
+    """The section's blocks; [] without grid episodes. ``models`` / ``bins``: evaluate's order, followed first."""
+    answers = grid_answers(answers)
+    if not answers:
+        return []
+    order = model_order(answers, models)
+    problems = len({a.problem_id for a in answers})
+    out: list[Block] = [Heading(SECTION),
+                        Text(f"{len(answers)} episodes: {problems} problems, {len(order)} rows. " + INTRO)]  # fmt: skip
+    unsolvable = len({a.problem_id for a in answers if a.metrics.get("unsolvable") is True})
+    if unsolvable:
+        out.append(Text(f"{unsolvable} of the {problems} problems are unsolvable (the oracle cannot reach the target "
+                        "on the full map): no row can succeed on them."))  # fmt: skip
+    for part in parts(answers):
+        out += [Heading(part.title, 3), part_table([a for a in answers if part.keep(a)], order, digits)]
+    out += [Heading("Grid episodes per oracle episode-length bin", 3),
+            bin_table(answers, order, bin_order(answers, bins), digits)]  # fmt: skip
+    if pictures is not None and (pictures.images or pictures.notes):
+        out.append(Heading("Grid episodes drawn", 3))
+        out += [Image(file, alt) for file, alt in pictures.images]
+        out += [Text(note) for note in pictures.notes]
+    return out

@@ -1,0 +1,254 @@
+"""Pictures of a few grid episodes: the full board with every row's trajectory on it (matplotlib, Agg backend).
+
+One PNG per episode (problem), one panel per evaluation row: the full-state board (walls and obstacles dark,
+each class its color, named in the legend), the target's cells outlined, the cells still unexplored on the
+row's final map greyed, and the cells visited drawn as a line from the start (circle) to the end (cross).
+The episodes are the first ``count`` problems in evaluate's order that have a board to draw; an answer with no
+board or no trajectory is skipped with a note, never a crash.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # before pyplot: the pipeline runs on headless machines
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib import patheffects
+from matplotlib.collections import PatchCollection
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Rectangle
+from matplotlib.ticker import MaxNLocator
+
+from pipeline.errors import ConfigError
+from pipeline.kinds.grid.board import CLASS0, OBSTACLE, UNEXPLORED, Board, decode
+from pipeline.records import EvalAnswer
+from pipeline.report.grid import Pictures, grid_answers, model_order
+from pipeline.report.plots import _save
+
+FILE = "grid_episode_{}.png"
+PATTERN = "grid_episode_*.png"  # every file this module may have written (stale ones are removed)
+FREE_RGB, OBSTACLE_RGB, UNKNOWN_RGB = (0.97, 0.97, 0.97), (0.17, 0.17, 0.17), (0.75, 0.75, 0.75)
+GREY_OUT = (0.5, 0.5, 0.5, 0.6)  # over cells the row's final map never explored
+PATH_COLOR, TARGET_COLOR = "#e6007e", "#ffb000"
+PANELS_PER_LINE = 3
+BOARD_INCHES = 4.0  # the longer side of one panel's board
+
+
+Cell = tuple[int, int]
+
+
+@dataclass
+class Panel:
+    """One row's answer to the episode, ready to draw (``why`` says why it cannot be)."""
+
+    model: str
+    answer: EvalAnswer
+    board: Board | None = None
+    explored: Board | None = None  # the row's final map, when it has the full board's shape
+    path: list[Cell] | None = None
+    why: str | None = None
+
+
+def _cell(value) -> Cell | None:
+    if isinstance(value, (list, tuple)) and len(value) == 2 and all(isinstance(v, int) for v in value):
+        return int(value[0]), int(value[1])
+    return None
+
+
+def panel(answer: EvalAnswer) -> Panel:
+    m = answer.metrics
+    p = Panel(answer.model, answer)
+    if not m.get("full_board"):
+        p.why = "no full_board recorded"
+        return p
+    try:
+        p.board = decode(list(m["full_board"]))
+    except (ValueError, TypeError) as exc:
+        p.why = f"its full_board does not decode ({exc})"
+        return p
+    trajectory = m.get("trajectory") or []
+    cells = [_cell(c) for c in trajectory] if isinstance(trajectory, list) else [None]
+    if not cells or None in cells:
+        p.why = "no trajectory recorded" if not cells else "its trajectory is not a list of [x, y] cells"
+        return p
+    start = _cell(m.get("start"))
+    path = [start, *cells] if start is not None and start != cells[0] else cells
+    outside = [c for c in path if not p.board.inside(c)]
+    if outside:
+        p.why = f"its trajectory leaves the {p.board.size[0]}x{p.board.size[1]} board at {list(outside[0])}"
+        return p
+    p.path = path
+    try:
+        explored = decode(list(m["board"])) if m.get("board") else None
+    except (ValueError, TypeError):
+        explored = None  # the grey-out is a courtesy: an unreadable final map only loses it
+    p.explored = explored if explored is not None and explored.size == p.board.size else None
+    return p
+
+
+def _words(text: str) -> str:
+    return " " + " ".join(re.findall(r"[a-z0-9]+", text.lower())) + " "
+
+
+def _variants(name: str) -> list[str]:
+    """A class and how an instruction may call it: "red closed door" is also "red door"."""
+    out = [name]
+    door = re.fullmatch(r"(.*) (?:open|closed|locked) door", name)
+    if door:
+        out.append(f"{door.group(1)} door")
+    return out
+
+
+def targets(board: Board, metrics: dict) -> list[str]:
+    """The classes the episode is about: metrics["target"/"targets"] when recorded, else the classes its
+    instruction names (the most specific: "red ball" rather than "ball")."""
+    given = metrics.get("targets") or metrics.get("target")
+    if given:
+        names = [given] if isinstance(given, str) else [str(g) for g in given]
+        return [n for n in names if n in board.classes]
+    text = _words(str(metrics.get("instruction") or ""))
+    found = [n for n in board.classes if any(_words(v) in text for v in _variants(n))]
+    return [n for n in found if not any(n != o and _words(n) in _words(o) for o in found)]
+
+
+def _palette(names: list[str]) -> dict[str, tuple]:
+    """One color per class name, the same in every panel; tab20 without its greys (those mean obstacle/unknown)."""
+    cmap = plt.get_cmap("tab20")
+    colors = [cmap(i)[:3] for i in range(cmap.N) if i not in (14, 15)]
+    return {name: colors[i % len(colors)] for i, name in enumerate(names)}
+
+
+def _rgb(board: Board, palette: dict[str, tuple]) -> np.ndarray:
+    rgb = np.empty((*board.size, 3))
+    rgb[:] = FREE_RGB
+    rgb[board.cells == OBSTACLE] = OBSTACLE_RGB
+    rgb[board.cells == UNEXPLORED] = UNKNOWN_RGB
+    for i, name in enumerate(board.classes):
+        rgb[board.cells == CLASS0 + i] = palette[name]
+    return rgb
+
+
+def _title(p: Panel) -> str:
+    m = p.answer.metrics
+    verdict = "success" if p.answer.success else f"failed ({m.get('subgoals_done', '?')}/{m.get('subgoals', '?')} subgoals)"
+    return f"{p.model}: {verdict}\n{m.get('steps', '?')} steps, {m.get('failed_moves', '?')} failed moves"
+
+
+def _draw_panel(ax, p: Panel, palette: dict[str, tuple]) -> bool:
+    """Draws one panel; True when it greyed out unexplored cells (the legend then says what grey means)."""
+    rows, cols = p.board.size
+    extent = (0.5, cols + 0.5, rows + 0.5, 0.5)  # cell [x, y] centred at (y, x): x down, y right, 1-indexed
+    ax.imshow(_rgb(p.board, palette), extent=extent, interpolation="nearest")
+    greyed = False
+    if p.explored is not None:
+        mask = p.explored.cells == UNEXPLORED
+        if mask.any():
+            overlay = np.zeros((rows, cols, 4))
+            overlay[mask] = GREY_OUT
+            ax.imshow(overlay, extent=extent, interpolation="nearest")
+            greyed = True
+    cells = [c for name in targets(p.board, p.answer.metrics) for c in p.board.cells_of(name)]
+    if cells:
+        boxes = [Rectangle((y - 0.5, x - 0.5), 1, 1) for x, y in cells]
+        ax.add_collection(PatchCollection(boxes, facecolor="none", edgecolor=TARGET_COLOR, linewidth=2.0, zorder=3))
+    xs, ys = [y for _, y in p.path], [x for x, _ in p.path]
+    halo = [patheffects.Stroke(linewidth=3.5, foreground="white"), patheffects.Normal()]
+    ax.plot(xs, ys, color=PATH_COLOR, linewidth=1.8, zorder=4, path_effects=halo)
+    ax.plot(xs[:1], ys[:1], marker="o", markersize=8, color="#2ca02c", markeredgecolor="black", zorder=5)
+    ax.plot(xs[-1:], ys[-1:], marker="X", markersize=9, color="#d62728", markeredgecolor="black", zorder=5)
+    ax.set_xlim(0.5, cols + 0.5)
+    ax.set_ylim(rows + 0.5, 0.5)
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(MaxNLocator(integer=True, nbins=6))
+    ax.tick_params(labelsize=7)
+    ax.set_xlabel("y (right)", fontsize=7)
+    ax.set_ylabel("x (down)", fontsize=7)
+    ax.set_title(_title(p), fontsize=8)
+    return greyed
+
+
+def _legend(fig, names: list[str], palette: dict[str, tuple], greyed: bool) -> None:
+    handles = [Patch(facecolor=OBSTACLE_RGB, label="wall / obstacle"),
+               Patch(facecolor=FREE_RGB, edgecolor="#999", label="free")]  # fmt: skip
+    handles += [Patch(facecolor=palette[n], label=n) for n in names]
+    if greyed:
+        handles.append(Patch(facecolor=GREY_OUT, label="unexplored at the end"))
+    handles += [Patch(facecolor="none", edgecolor=TARGET_COLOR, linewidth=2.0, label="target"),
+                Line2D([], [], color=PATH_COLOR, linewidth=1.8, label="trajectory"),
+                Line2D([], [], marker="o", linestyle="", color="#2ca02c", markeredgecolor="black", label="start"),
+                Line2D([], [], marker="X", linestyle="", color="#d62728", markeredgecolor="black", label="end")]  # fmt: skip
+    fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=min(len(handles), 5),
+               fontsize=7, frameon=False)  # fmt: skip
+
+
+def draw(problem_id: str, panels: list[Panel], path: Path, dpi: int) -> None:
+    """One episode's PNG: a panel per row (the undrawable ones say why)."""
+    drawable = [p for p in panels if p.why is None]
+    rows, cols = drawable[0].board.size
+    inch = BOARD_INCHES / max(rows, cols)
+    ncols = min(len(panels), PANELS_PER_LINE)
+    nrows = math.ceil(len(panels) / ncols)
+    fig, axes = plt.subplots(nrows, ncols, squeeze=False,
+                             figsize=(ncols * (cols * inch + 0.8), nrows * (rows * inch + 1.0) + 0.6))  # fmt: skip
+    names = sorted({n for p in drawable for n in p.board.classes})
+    palette = _palette(names)
+    greyed = False
+    for ax, p in zip(axes.flat, panels):
+        if p.why is None:
+            greyed = _draw_panel(ax, p, palette) or greyed
+        else:
+            ax.axis("off")
+            ax.text(0.5, 0.5, f"{p.model}: not drawn\n({p.why})", ha="center", va="center", fontsize=8, wrap=True)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.axis("off")
+    on_board = sorted({n for p in drawable for n in p.board.occupancy() if n in palette})
+    _legend(fig, on_board, palette, greyed)
+    instruction = drawable[0].answer.metrics.get("instruction") or ""
+    fig.suptitle(f"{problem_id}: {instruction}" if instruction else problem_id, fontsize=9)
+    _save(fig, path, dpi)
+
+
+def episodes(answers: list[EvalAnswer], models: list[str]) -> dict[str, list[Panel]]:
+    """Per problem (evaluate's order), a panel per row: each row's first sample of it."""
+    chosen: dict[str, dict[str, EvalAnswer]] = {}
+    for a in answers:
+        rows = chosen.setdefault(a.problem_id, {})
+        if a.model not in rows or a.sample < rows[a.model].sample:
+            rows[a.model] = a
+    return {pid: [panel(rows[m]) for m in models if m in rows] for pid, rows in chosen.items()}
+
+
+def write_all(answers: list[EvalAnswer], out_dir: Path, count: int, dpi: int, models: list[str] = ()) -> Pictures:
+    """Draw the first ``count`` drawable episodes into out_dir as grid_episode_<i>.png (report.grid_episodes);
+    removes the episode pictures an earlier report wrote and this one did not."""
+    if isinstance(count, bool) or not isinstance(count, int) or count < 0:
+        raise ConfigError([f"report.grid_episodes: expected a whole number >= 0 (episodes drawn), got {count!r}"])
+    answers = grid_answers(answers)
+    order = model_order(answers, models)
+    out = Pictures()
+    for pid, panels in episodes(answers, order).items():
+        if len(out.images) >= count:
+            break
+        skipped = [p for p in panels if p.why is not None]
+        if len(skipped) == len(panels):
+            out.notes.append(f"Episode {pid} is not drawn: no row has a board and trajectory to draw "
+                             f"({'; '.join(f'{p.model}: {p.why}' for p in skipped)}).")  # fmt: skip
+            continue
+        file = FILE.format(len(out.images) + 1)
+        draw(pid, panels, out_dir / file, dpi)
+        instruction = panels[0].answer.metrics.get("instruction") or ""
+        said = f" ({instruction})" if instruction else ""
+        alt = f"Episode {pid}{said}: the full board with each row's trajectory from start (circle) to end (cross)"
+        out.images.append((file, alt))
+        out.notes += [f"Episode {pid}, row {p.model}: not drawn ({p.why})." for p in skipped]
+    written = {file for file, _ in out.images}
+    for old in out_dir.glob(PATTERN):
+        if old.name not in written:
+            old.unlink(missing_ok=True)
+    return out
