@@ -57,25 +57,19 @@ def object_name(obj) -> str | None:
     return _name_of(tuple(int(v) for v in obj.encode()))
 
 
-# (type idx, color idx, state) -> class name. Only successful look-ups are kept: world.py may register new
-# types into OBJECT_TO_IDX after this module is imported, so the tables are read at call time.
-_NAMES: dict[tuple[int, int, int], str | None] = {}
-
-
 def _name_of(code: tuple[int, int, int]) -> str | None:
-    if code in _NAMES:
-        return _NAMES[code]
+    """The class of an encoded cell ``(type idx, color idx, state)``.
+
+    minigrid's tables are read at call time, not cached by index: world.py may register new
+    types into ``OBJECT_TO_IDX`` after this module is imported.
+    """
     from minigrid.core.constants import IDX_TO_COLOR, IDX_TO_OBJECT
 
-    t, c, s = code
+    t, c, s = (int(v) for v in code)
     if t not in IDX_TO_OBJECT:
         raise ValueError(f"object type index {t} is not registered in minigrid's IDX_TO_OBJECT")
-    type_name = IDX_TO_OBJECT[t]
     # Custom objects may carry any colour index; only doors, keys, balls and boxes are named by it.
-    color = IDX_TO_COLOR.get(c, str(c))
-    name = class_name(type_name, color, s)
-    _NAMES[code] = name
-    return name
+    return class_name(IDX_TO_OBJECT[t], IDX_TO_COLOR.get(c, str(c)), s)
 
 
 class SemanticMap:
@@ -163,7 +157,8 @@ class SemanticMap:
         A view cell ``(vx, vy)`` lies in the world at ``agent + forward·(view-1-vy) +
         right·(vx - view//2)``. Unseen cells (type 'unseen', occluded or behind walls) are left as
         they were; view cells off the grid (MiniGrid pads them with walls) are dropped. The
-        agent's own cell is free (MiniGrid draws what it carries there).
+        agent's own cell is not read (MiniGrid draws what it carries there, and hides an open
+        door the agent stands in): it keeps what an earlier view saw, or is free floor if never seen.
         """
         image = np.asarray(image)
         view = int(view_size or image.shape[0])
@@ -181,7 +176,8 @@ class SemanticMap:
         seen &= (cols >= 0) & (cols < self.width) & (rows >= 0) & (rows < self.height)
         seen[view // 2, view - 1] = False  # the agent's cell, written below as free floor
         self.write(cols[seen], rows[seen], image[seen])
-        self.write(np.array([ax]), np.array([ay]), np.array([[1, 0, 0]]))  # OBJECT_TO_IDX["empty"] == 1
+        if not self.explored[ay * self.scale, ax * self.scale]:
+            self.write(np.array([ax]), np.array([ay]), np.array([[1, 0, 0]]))  # OBJECT_TO_IDX["empty"] == 1
 
     def __repr__(self) -> str:
         return (f"SemanticMap({self.width}×{self.height} cells, scale {self.scale}, {len(self.classes)} classes, "
