@@ -106,7 +106,7 @@ class SemanticMap:
 
     def areas(self) -> np.ndarray:
         """Pixels occupied by each class, in ``classes`` order (the aggregation puts small ones on top)."""
-        return self.channels.reshape(len(self.classes), -1).sum(axis=1)
+        return self.channels.sum(axis=(1, 2))
 
     def copy(self) -> SemanticMap:
         other = SemanticMap(self.width, self.height, self.scale)
