@@ -139,23 +139,27 @@ def _by_model(answers: list[EvalAnswer], order: list[str]) -> dict[str, list[Eva
     return {m: got for m, got in out.items() if got}
 
 
-def floor_sentence(groups: dict[str, list[EvalAnswer]], digits: int) -> str:
-    """One sentence: which row is the random-legal-move floor, and which rows do not beat its success rate."""
+def floor_sentence(groups: dict[str, list[EvalAnswer]], digits: int, first: bool = True) -> str:
+    """One sentence: which row is the random-legal-move floor, and which rows do not beat its success rate here
+    (``first``: the section's first table says what the row is; later ones only its rate)."""
     floors = [m for m, got in groups.items() if is_random_row(got)]
     if not floors:
         return "No random-legal-move row was evaluated here, so there is no floor to read these rows against."
     floor = floors[0]
     rate = aggregate(groups[floor]).success_rate or 0.0
     below = [m for m, got in groups.items() if m not in floors and (aggregate(got).success_rate or 0.0) <= rate]
-    said = (f"The {floor} row moves to a uniformly random legal neighbour at every step: it is the floor any model "
-            f"must beat (success rate {fmt(rate, digits)})")  # fmt: skip
+    if first:
+        said = (f"The {floor} row moves to a random legal neighbour at every step: it is the floor any model must "
+                f"beat (success rate {fmt(rate, digits)})")  # fmt: skip
+    else:
+        said = f"Floor: the {floor} row's success rate here is {fmt(rate, digits)}"
     return said + (f"; not above it here: {', '.join(below)}." if below else "; every other row is above it.")
 
 
-def part_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Table:
+def part_table(answers: list[EvalAnswer], order: list[str], digits: int, first: bool = True) -> Table:
     groups = _by_model(answers, order)
     rows = [stats_row(m, aggregate(got), digits) for m, got in groups.items()]
-    return Table(list(HEADER), rows, note=floor_sentence(groups, digits))
+    return Table(list(HEADER), rows, note=floor_sentence(groups, digits, first))
 
 
 def bin_table(answers: list[EvalAnswer], order: list[str], bins: list[str], digits: int) -> Table:
@@ -194,22 +198,26 @@ def _layout(a: EvalAnswer) -> str:
 
 
 def parts(answers: list[EvalAnswer]) -> list[Part]:
-    """Every episode; then, where the set has more than one of each: per family split (seen / unseen families),
-    per family, per layout split (train / eval layouts). A part equal to every episode is not repeated."""
+    """Every episode; then per family split (seen / unseen families), per family, per layout split (train / eval
+    layouts). A part holding the same episodes as one before it is left out (one family, one split: one table)."""
     out = [Part("All grid episodes", lambda a: True)]
     splits = [s for s in ("seen", "unseen") if s in _values(answers, lambda a: a.family_split)]
     splits += [s for s in _values(answers, lambda a: a.family_split) if s not in splits]
-    if len(splits) > 1:
-        out += [Part(f"{s.capitalize()} families", lambda a, s=s: a.family_split == s) for s in splits]
     families = _values(answers, lambda a: a.family)
-    if len(families) > 1:
-        split_of = {a.family: a.family_split for a in answers}
-        ordered = sorted(families, key=lambda f: splits.index(split_of[f]))  # seen families first, stable
-        out += [Part(f"Family {f} ({split_of[f]})", lambda a, f=f: a.family == f) for f in ordered]
-    layouts = _values(answers, _layout)
-    if len(layouts) > 1:
-        out += [Part(f"Layouts: {s}", lambda a, s=s: _layout(a) == s) for s in layouts]
-    return out
+    split_of = {a.family: a.family_split for a in answers}
+    for s in splits:
+        names = ", ".join(f for f in families if split_of[f] == s)
+        out.append(Part(f"{s.capitalize()} families ({names})", lambda a, s=s: a.family_split == s))
+    ordered = sorted(families, key=lambda f: splits.index(split_of[f]))  # seen families first, stable
+    out += [Part(f"Family {f} ({split_of[f]})", lambda a, f=f: a.family == f) for f in ordered]
+    out += [Part(f"Layouts: {s}", lambda a, s=s: _layout(a) == s) for s in _values(answers, _layout)]
+    kept, members = [], []
+    for part in out:
+        ids = {id(a) for a in answers if part.keep(a)}
+        if ids and ids not in members:
+            kept.append(part)
+            members.append(ids)
+    return kept
 
 
 INTRO = ("One episode is one row's closed-loop run on one problem: the model is asked for the next cell, the move "
@@ -242,8 +250,8 @@ def section(answers: list[EvalAnswer], digits: int, models: Iterable[str] = (), 
     if unsolvable:
         out.append(Text(f"{unsolvable} of the {problems} problems are unsolvable (the oracle cannot reach the target "
                         "on the full map): no row can succeed on them."))  # fmt: skip
-    for part in parts(answers):
-        out += [Heading(part.title, 3), part_table([a for a in answers if part.keep(a)], order, digits)]
+    for i, part in enumerate(parts(answers)):
+        out += [Heading(part.title, 3), part_table([a for a in answers if part.keep(a)], order, digits, i == 0)]
     out += [Heading("Grid episodes per oracle episode-length bin", 3),
             bin_table(answers, order, bin_order(answers, bins), digits)]  # fmt: skip
     if pictures is not None and (pictures.images or pictures.notes):

@@ -34,7 +34,7 @@ from pipeline.report.plots import _save
 FILE = "grid_episode_{}.png"
 PATTERN = "grid_episode_*.png"  # every file this module may have written (stale ones are removed)
 FREE_RGB, OBSTACLE_RGB, UNKNOWN_RGB = (0.97, 0.97, 0.97), (0.17, 0.17, 0.17), (0.75, 0.75, 0.75)
-GREY_OUT = (0.5, 0.5, 0.5, 0.6)  # over cells the row's final map never explored
+GREY_OUT, HATCH_COLOR = (0.5, 0.5, 0.5, 0.55), (0.3, 0.3, 0.3, 0.9)  # over cells the row's final map never explored
 PATH_COLOR, TARGET_COLOR = "#e6007e", "#ffb000"
 PANELS_PER_LINE = 3
 BOARD_INCHES = 4.0  # the longer side of one panel's board
@@ -134,6 +134,17 @@ def _rgb(board: Board, palette: dict[str, tuple]) -> np.ndarray:
     return rgb
 
 
+def _runs(mask: np.ndarray) -> list[Rectangle]:
+    """The masked cells as one rectangle per horizontal run (a 64x64 board greys out in ~100 patches, not ~4,000)."""
+    boxes = []
+    for r, row in enumerate(mask):
+        padded = np.concatenate(([False], row, [False])).astype(np.int8)
+        edges = np.flatnonzero(np.diff(padded))
+        for start, stop in zip(edges[::2], edges[1::2]):
+            boxes.append(Rectangle((start + 0.5, r + 0.5), stop - start, 1))  # columns start+1..stop, row r+1
+    return boxes
+
+
 def _title(p: Panel) -> str:
     m = p.answer.metrics
     verdict = "success" if p.answer.success else f"failed ({m.get('subgoals_done', '?')}/{m.get('subgoals', '?')} subgoals)"
@@ -145,14 +156,10 @@ def _draw_panel(ax, p: Panel, palette: dict[str, tuple]) -> bool:
     rows, cols = p.board.size
     extent = (0.5, cols + 0.5, rows + 0.5, 0.5)  # cell [x, y] centred at (y, x): x down, y right, 1-indexed
     ax.imshow(_rgb(p.board, palette), extent=extent, interpolation="nearest")
-    greyed = False
-    if p.explored is not None:
-        mask = p.explored.cells == UNEXPLORED
-        if mask.any():
-            overlay = np.zeros((rows, cols, 4))
-            overlay[mask] = GREY_OUT
-            ax.imshow(overlay, extent=extent, interpolation="nearest")
-            greyed = True
+    greyed = p.explored is not None and bool((p.explored.cells == UNEXPLORED).any())
+    if greyed:
+        ax.add_collection(PatchCollection(_runs(p.explored.cells == UNEXPLORED), facecolor=GREY_OUT,
+                                          edgecolor=HATCH_COLOR, linewidth=0, hatch="////", zorder=2))  # fmt: skip
     cells = [c for name in targets(p.board, p.answer.metrics) for c in p.board.cells_of(name)]
     if cells:
         boxes = [Rectangle((y - 0.5, x - 0.5), 1, 1) for x, y in cells]
@@ -178,7 +185,8 @@ def _legend(fig, names: list[str], palette: dict[str, tuple], greyed: bool) -> N
                Patch(facecolor=FREE_RGB, edgecolor="#999", label="free")]  # fmt: skip
     handles += [Patch(facecolor=palette[n], label=n) for n in names]
     if greyed:
-        handles.append(Patch(facecolor=GREY_OUT, label="unexplored at the end"))
+        handles.append(Patch(facecolor=GREY_OUT, edgecolor=HATCH_COLOR, linewidth=0, hatch="////",
+                             label="unexplored at the end"))  # fmt: skip
     handles += [Patch(facecolor="none", edgecolor=TARGET_COLOR, linewidth=2.0, label="target"),
                 Line2D([], [], color=PATH_COLOR, linewidth=1.8, label="trajectory"),
                 Line2D([], [], marker="o", linestyle="", color="#2ca02c", markeredgecolor="black", label="start"),

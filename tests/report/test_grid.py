@@ -1,0 +1,121 @@
+"""The grid navigation section: its numbers are the means of the episodes' own metrics, per part and bin."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+from pipeline.report import grid
+from pipeline.report.document import Heading, Table, to_markdown
+from report import md
+from report.grid_fixture import answer, answers, pddl_answer
+
+ALL = "All grid episodes"
+BINS_H = "Grid episodes per oracle episode-length bin"
+
+
+def _md(recs=None, **kw) -> str:
+    return to_markdown(grid.section(answers() if recs is None else recs, 2, **kw))
+
+
+def test_aggregate_is_the_mean_over_episodes():
+    s = grid.aggregate([a for a in answers() if a.model == "sft"])
+    assert s.episodes == 3
+    assert s.success_rate == 2 / 3
+    assert s.spl == (0.8 + 1.0 + 0.0) / 3
+    assert s.goal_condition == (1.0 + 1.0 + 0.5) / 3
+    assert s.steps == (5 + 3 + 20) / 3 and s.failed_moves == (1 + 0 + 10) / 3
+    assert s.calls == (6 + 3 + 30) / 3
+    assert s.tokens == (660 + 330 + 3300) / 3  # prompt + completion
+    assert s.reasons == Counter({"occupied by table": 7, "unparsable": 4})
+
+
+def test_a_missing_metric_is_left_out_of_its_mean_not_counted_as_zero():
+    recs = [answer("sft", "p1"), answer("sft", "p2", spl=None)]
+    assert grid.aggregate(recs).spl == 0.8
+
+
+def test_the_all_episodes_table_holds_those_means():
+    text = _md()
+    sft, rnd = md.row(text, ALL, "sft"), md.row(text, ALL, "random")
+    assert sft["episodes"] == "3" and rnd["episodes"] == "3"
+    assert sft["success rate"] == "0.67" and rnd["success rate"] == "0.33"
+    assert sft["SPL"] == "0.60" and rnd["SPL"] == "0.08"
+    assert sft["goal-condition success"] == "0.83" and rnd["goal-condition success"] == "0.50"
+    assert sft["mean steps"] == "9.3" and sft["mean failed moves"] == "3.7"
+    assert sft["top failure reasons"] == "occupied by table (7), unparsable (4)"
+    assert rnd["top failure reasons"] == "occupied by table (13), not a neighbour (2), off the board (1)"
+    assert sft["LLM calls / episode"] == "13.0" and sft["tokens / episode"] == "1430"
+    assert rnd["LLM calls / episode"] == "0.0"
+
+
+def test_rows_follow_evaluates_order_when_given():
+    tables = md.tables(_md(models=["random", "sft"]))
+    assert [r["model"] for r in tables[ALL]] == ["random", "sft"]
+    assert [r["model"] for r in md.tables(_md())[ALL]] == ["sft", "random"]  # else as the answers name them
+
+
+def test_a_table_per_family_split_family_and_layout_split():
+    tables = md.tables(_md())
+    seen, unseen = tables["Seen families (house)"], tables["Unseen families (babyai_goto)"]
+    assert {r["model"]: r["success rate"] for r in seen} == {"sft": "1.00", "random": "0.50"}
+    assert {r["model"]: r["SPL"] for r in seen} == {"sft": "0.90", "random": "0.12"}
+    assert {r["model"]: r["episodes"] for r in unseen} == {"sft": "1", "random": "1"}
+    assert {r["model"]: r["episodes"] for r in tables["Layouts: eval-layouts"]} == {"sft": "2", "random": "2"}
+    assert {r["model"]: r["success rate"] for r in tables["Layouts: train-layouts"]} == {"sft": "1.00",
+                                                                                          "random": "0.00"}
+    # One family per split: its family table would repeat the split's, so it is left out.
+    assert not any(h.startswith("Family ") for h in tables)
+
+
+def test_a_family_table_where_a_split_has_several_families():
+    recs = answers() + [a.replace(problem_id="p4", family="office") for a in answers() if a.problem_id == "p1"]
+    tables = md.tables(_md(recs))
+    assert {r["model"]: r["episodes"] for r in tables["Seen families (house, office)"]} == {"sft": "3", "random": "3"}
+    assert {r["model"]: r["success rate"] for r in tables["Family office (seen)"]} == {"sft": "1.00",
+                                                                                        "random": "0.00"}
+    assert "Family house (seen)" in tables and "Family babyai_goto (unseen)" not in tables  # = the unseen table
+
+
+def test_one_family_one_split_gives_one_table_not_copies_of_it():
+    recs = [a for a in answers() if a.problem_id == "p1"]
+    headings = [b.text for b in grid.section(recs, 2) if isinstance(b, Heading)]
+    assert headings == [grid.SECTION, ALL, BINS_H]
+
+
+def test_the_bin_table():
+    sft = md.row(_md(), BINS_H, "sft")
+    assert sft["1-8 (success rate)"] == "1.00 (n=2)" and sft["9-16 (success rate)"] == "0.00 (n=1)"
+    assert sft["1-8 (SPL)"] == "0.90" and sft["9-16 (goal-condition success)"] == "0.50"
+    no_p3 = md.row(_md([a for a in answers() if a.model == "random" or a.problem_id != "p3"]), BINS_H, "sft")
+    assert no_p3["9-16 (success rate)"] == "–"  # sft has no episode of that bin
+
+
+def test_bins_in_evaluates_order_then_by_lower_bound():
+    recs = [answer("sft", "p1").replace(length_bin=b) for b in ("17+", "9-16", "1-8")]
+    assert grid.bin_order(recs) == ["1-8", "9-16", "17+"]
+    assert grid.bin_order(recs, ["17+", "1-8"]) == ["17+", "1-8", "9-16"]
+
+
+def test_the_random_row_is_named_the_floor_under_the_table():
+    table = next(b for b in grid.section(answers(), 2) if isinstance(b, Table))
+    assert "random row" in table.note and "floor" in table.note and "0.33" in table.note
+    assert "every other row is above it" in table.note
+    later = [b.note for b in grid.section(answers(), 2) if isinstance(b, Table)][1:-1]  # the bin table has its own
+    assert later and all(n.startswith("Floor: the random row's success rate here is") for n in later)
+    # A row that does not beat the floor is named.
+    recs = answers() + [answer("sft", pid).replace(model="base", success=False) for pid in ("p1", "p2", "p3")]
+    note = next(b for b in grid.section(recs, 2) if isinstance(b, Table)).note
+    assert "not above it here: base" in note
+    assert "No random-legal-move row" in grid.part_table([a for a in answers() if a.model == "sft"], ["sft"], 2).note
+
+
+def test_unsolvable_problems_are_said():
+    recs = [a if a.problem_id != "p3" else answer(a.model, "p3", unsolvable=True) for a in answers()]
+    assert "1 of the 3 problems are unsolvable" in _md(recs)
+    assert "unsolvable" not in _md()
+
+
+def test_absent_without_grid_episodes():
+    assert grid.section([], 2) == []
+    assert grid.section([pddl_answer(), pddl_answer("base")], 2) == []
+    assert grid.grid_answers([pddl_answer(), *answers()]) == answers()  # PDDL answers beside them are ignored
