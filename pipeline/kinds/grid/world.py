@@ -31,6 +31,7 @@ ROOM_AREA = 60  # interior cells per room, roughly: size 8 is one room, 16 three
 DOOR_STATES = (("open", 0.45), ("closed", 0.4), ("locked", 0.15))
 MAX_LOCKED = 2
 TRIES = 40  # positions tried per piece before it is left out
+DUPLICATE = 0.02  # prior factor of a small object class already in the house: unique classes make targets
 
 
 # ---- class names (grid_arch.md CLASS NAMES) ------------------------------------------------------------
@@ -380,9 +381,9 @@ def _populate(rng: random.Random, b: _Builder, voc: dict, locked_colors: list[st
                 w = sum(near.get(b.furniture[k]["type"], 0) for k in pieces)
                 if name not in vocab.SMALL_OBJECTS:
                     w = 1.0 if pieces else 0.0  # an extension: next to any furniture
-                weights[name] = (w + 0.1) * (0.2 if used[name] else 1.0)
-            for name in native:
-                weights[name] = 1.0 * (0.5 if used[name] else 1.0)
+                weights[name] = (w + 0.1) * DUPLICATE if used[name] else w + 0.5
+            for name in native:  # a ball or box of another color is another class: no penalty for the type
+                weights[name] = 1.0
             name = _weighted(rng, weights)
             if name is None:
                 break
