@@ -140,10 +140,17 @@ def direction_cell(turn: Turn, f: Facts) -> Cell:
 
 
 # ---- the prompt -------------------------------------------------------------------------------------------
-def _board_text(board: Board, fmt: str) -> str:
-    from pipeline.kinds.grid.chessboard import board_text  # lazy: chessboard.py is written alongside this module
+def _board_text(board: Board, fmt: str, unexplored: bool) -> str:
+    """The board's occupancy coordinate sets (chessboard.board_text) and, with ``unexplored``, the cells not
+    seen yet as one more set: free and unexplored cells are both unlisted there, and a move into an unexplored
+    cell is a failed move, so a model must be told which is which."""
+    from pipeline.kinds.grid.chessboard import board_text, cells_text  # lazy: it pulls in the semantic map
 
-    return board_text(board, fmt=fmt)
+    text = board_text(board, fmt=fmt)
+    rows, cols = np.nonzero(board.cells == UNEXPLORED)
+    if unexplored and len(rows):
+        text += "\n" + cells_text("unexplored", [(int(r) + 1, int(c) + 1) for r, c in zip(rows, cols)], fmt)
+    return text.strip("\n")
 
 
 def _c(cell: Cell) -> str:
@@ -178,7 +185,17 @@ _ANSWER_FORMS = {
 }  # fmt: skip
 
 
-def _rules_text(rows: int, cols: int, rules: Rules) -> str:
+# What reaching a subgoal means, in the prompt: only moves are asked for; interactions happen once adjacent.
+_SUBGOAL_AIMS = {
+    "GOTO": "reach a position adjacent to the {obj}",
+    "PICKUP": "reach a position adjacent to the {obj}; it is then picked up for you",
+    "OPEN": "reach a position adjacent to the {obj}; it is then opened for you",
+    "TOGGLE": "reach a position adjacent to the {obj}; it is then toggled for you",
+    "PUT": "reach a position next to a free position beside the {obj}, where what the robot carries is put down",
+}
+
+
+def _rules_text(rows: int, cols: int, rules: Rules, unexplored: bool) -> str:
     lines = (
         "You are playing a chess game: you move a robot across a chessboard that maps a house.",
         f"The chessboard has {rows} rows and {cols} columns (board size W = {rows}x{cols}).",
@@ -192,17 +209,21 @@ def _rules_text(rows: int, cols: int, rules: Rules) -> str:
          "locked door cannot."),
         f"The game allows at most T = {rules.max_steps} steps and F = {rules.max_failures} failed moves.",
         "The chessboard lists each object with the set of positions it occupies.",
+        ("Positions listed as unexplored have not been seen yet and cannot be entered; any other position "
+         "listed under no object is free floor." if unexplored else "A position listed under no object is free floor."),
     )  # fmt: skip
     return "\n".join(lines)
 
 
-def prompt(turn: Turn, rules: Rules, fmt: str = "paper", parts: tuple[str, ...] = ALL_PARTS) -> list[dict]:
-    """System and user messages asking for the turn's next position (R2C §3.1.3), in ``fmt``."""
+def prompt(turn: Turn, rules: Rules, fmt: str = "paper", parts: tuple[str, ...] = ALL_PARTS,
+           unexplored: bool = True) -> list[dict]:  # fmt: skip
+    """System and user messages asking for the turn's next position (R2C §3.1.3), in ``fmt``; ``unexplored``
+    lists the unexplored cells with the board (see :func:`_board_text`)."""
     parts = _check_fmt(fmt, parts)
     rows, cols = turn.board.size
     history = turn.history[-rules.history :] if rules.history > 0 else ()
     action, obj = turn.subgoal
-    board = _board_text(turn.board, fmt)
+    board = _board_text(turn.board, fmt, unexplored)
     if fmt == "compact":
         lines = [f"size {rows}x{cols} steps {turn.step}/{rules.max_steps} fails {turn.failures}/{rules.max_failures}",
                  board, f"goal {action} {obj}", f"at {_cc(turn.agent)}",
@@ -213,7 +234,7 @@ def prompt(turn: Turn, rules: Rules, fmt: str = "paper", parts: tuple[str, ...] 
     user = ["Chessboard state:", board, ""]
     if turn.subgoals:
         user.append("Task subgoals: " + "; ".join(f"{a} {o}" for a, o in turn.subgoals) + ".")
-    user.append(f"Current subgoal: {action} {obj} (reach a position adjacent to the {obj}).")
+    user.append(f"Current subgoal: {action} {obj} ({_SUBGOAL_AIMS.get(action, _SUBGOAL_AIMS['GOTO']).format(obj=obj)}).")
     if turn.carrying:
         user.append(f"The robot is carrying the {turn.carrying}.")
     user.append(f"Your position is at {_c(turn.agent)}.")
@@ -226,7 +247,7 @@ def prompt(turn: Turn, rules: Rules, fmt: str = "paper", parts: tuple[str, ...] 
         user.append("Then end with the line \"So the next position is [x, y].\"")
     else:
         user.append("Answer with the line \"So the next position is [x, y].\" only.")
-    return [{"role": "system", "content": _rules_text(rows, cols, rules)}, {"role": "user", "content": "\n".join(user)}]
+    return [{"role": "system", "content": _rules_text(rows, cols, rules, unexplored)}, {"role": "user", "content": "\n".join(user)}]
 
 
 # ---- answers ------------------------------------------------------------------------------------------------
@@ -308,10 +329,10 @@ def cotd_answer(turn: Turn, move: Cell, fmt: str = "paper", parts: tuple[str, ..
     """The CoT-D answer that chooses ``move``; ValueError when ``move`` is not on a shortest path (a rejected
     answer is :func:`rejected_answers`' job) or no move leads anywhere."""
     parts = _check_fmt(fmt, parts)
-    move = (int(move[0]), int(move[1]))
     f = facts(turn)
-    if f.best is None:
+    if move is None or f.best is None:
         raise ValueError(f"no legal move from {list(turn.agent)} leads to the {turn.target} or to the frontier")
+    move = (int(move[0]), int(move[1]))
     if move not in f.shortest:
         raise ValueError(f"move {list(move)} is not on a shortest path (shortest: {[list(c) for c in f.shortest]})")
     return _write(turn, f, move, fmt, parts)
