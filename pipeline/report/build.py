@@ -123,4 +123,7 @@ def render(inputs: ReportInputs, out_dir: Path, s: Settings, answers: list | Non
     doc = blocks(inputs, s, images, section)
     images = {**images, **{Path(file).stem: file for file, _ in drawn.images}}  # the stage lists them all
     html = to_html(doc, out_dir, s.title) if s.html else None
-    return Rendered(to_markdown(doc), html, build_results(inputs, s.published), images)
+    results = build_results(inputs, s.published)
+    if section:  # grid episodes' numbers beside the summary's (PDDL-only results.json unchanged)
+        results["grid"] = {**grid.results(episodes, inputs.models, inputs.bins), "pictures": [f for f, _ in drawn.images]}
+    return Rendered(to_markdown(doc), html, results, images)

@@ -259,3 +259,29 @@ def section(answers: list[EvalAnswer], digits: int, models: Iterable[str] = (), 
         out += [Image(file, alt) for file, alt in pictures.images]
         out += [Text(note) for note in pictures.notes]
     return out
+
+
+def stats_json(s: Stats) -> dict:
+    """A Stats as results.json keeps it (full precision; reasons all of them, the most frequent first)."""
+    out = {k: getattr(s, k) for k in ("episodes", "success_rate", "goal_condition", "spl", "steps", "failed_moves",
+                                      "calls", "tokens", "unsolvable")}  # fmt: skip
+    out["failure_reasons"] = dict(sorted(s.reasons.items(), key=lambda kv: (-kv[1], kv[0])))
+    return out
+
+
+def results(answers: list[EvalAnswer], models: Iterable[str] = (), bins: Iterable[str] = ()) -> dict:
+    """results.json's "grid": per row, its episodes' means overall, per family, family split, layout split and
+    length bin (the numbers of the section's tables); {} without grid episodes."""
+    answers = grid_answers(answers)
+    if not answers:
+        return {}
+    breakdowns = {"by_family": lambda a: a.family, "by_split": lambda a: a.family_split, "by_layouts": _layout,
+                  "by_bin": lambda a: a.length_bin}  # fmt: skip
+    out = {}
+    for m, got in _by_model(answers, model_order(answers, models)).items():
+        entry = {"overall": stats_json(aggregate(got))}
+        for part, key in breakdowns.items():
+            values = bin_order(got, bins) if part == "by_bin" else _values(got, key)
+            entry[part] = {v: stats_json(aggregate([a for a in got if key(a) == v])) for v in values}
+        out[m] = entry
+    return {"models": out, "floor": next((m for m, got in _by_model(answers, []).items() if is_random_row(got)), None)}

@@ -119,3 +119,17 @@ def test_absent_without_grid_episodes():
     assert grid.section([], 2) == []
     assert grid.section([pddl_answer(), pddl_answer("base")], 2) == []
     assert grid.grid_answers([pddl_answer(), *answers()]) == answers()  # PDDL answers beside them are ignored
+
+
+def test_results_json_holds_the_tables_numbers_at_full_precision():
+    out = grid.results([pddl_answer(), *answers()])
+    sft = out["models"]["sft"]
+    assert sft["overall"]["spl"] == (0.8 + 1.0 + 0.0) / 3 and sft["overall"]["episodes"] == 3
+    assert sft["overall"]["tokens"] == (660 + 330 + 3300) / 3
+    assert sft["overall"]["failure_reasons"] == {"occupied by table": 7, "unparsable": 4}
+    assert sft["by_split"]["seen"]["success_rate"] == 1.0 and sft["by_split"]["unseen"]["episodes"] == 1
+    assert sft["by_family"]["babyai_goto"]["goal_condition"] == 0.5
+    assert sft["by_layouts"]["train-layouts"]["spl"] == 0.8
+    assert list(sft["by_bin"]) == ["1-8", "9-16"] and out["models"]["random"]["by_bin"]["1-8"]["spl"] == 0.125
+    assert out["floor"] == "random"
+    assert grid.results([pddl_answer()]) == {}

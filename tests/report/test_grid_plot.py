@@ -117,6 +117,8 @@ def test_render_adds_the_section_and_links_its_pictures(tmp_path):
     assert r.html.count("data:image/png;base64,") == 3 + 2  # the three run-wide plots and the two episodes
     _check_png(tmp_path / "grid_episode_1.png")
     assert r.markdown.index("## Pictures") < r.markdown.index("## Grid navigation")
+    assert r.results["grid"]["pictures"] == ["grid_episode_1.png", "grid_episode_2.png"]
+    assert r.results["grid"]["models"]["random"]["overall"]["success_rate"] == 1 / 3
 
 
 def test_pddl_only_reports_are_unchanged(tmp_path):
@@ -125,6 +127,7 @@ def test_pddl_only_reports_are_unchanged(tmp_path):
     before = render(_inputs(), a, _settings())
     after = render(_inputs(), b, _settings(), answers=[pddl_answer(), pddl_answer("base")])
     assert after.markdown == before.markdown and "Grid navigation" not in after.markdown
+    assert after.results == before.results and "grid" not in after.results
     assert not list(b.glob("grid_episode_*.png")) and not any(k.startswith("grid") for k in after.images)
 
 
