@@ -1,0 +1,274 @@
+"""The running grid episode on hand-made layouts and on world.py's houses: moves, failures, ends, subgoals."""
+
+from __future__ import annotations
+
+import pytest
+
+pytest.importorskip("minigrid")
+
+from pipeline.kinds.grid.board import UNEXPLORED, to_board, to_grid
+from pipeline.kinds.grid.oracle import oracle_move
+from pipeline.kinds.grid.semantic_map import object_name
+from pipeline.kinds.grid.session import GridSession, run_oracle
+from pipeline.kinds.grid.state import Rules
+
+# Legend of the hand-made layouts: '#' wall, '.' floor, '@' the agent, letters the objects below.
+THINGS = {"b": ("ball", "red", None), "x": ("box", "blue", None), "k": ("key", "yellow", None),
+          "c": ("door", "green", "closed"), "l": ("door", "yellow", "locked"), "o": ("door", "purple", "open"),
+          "T": ("table", "yellow", None)}  # fmt: skip
+
+
+def layout(rows: list[str], subgoals, agent_dir: int = 0) -> dict:
+    """An episode spec (world.make_env's house data) drawn as text; positions are MiniGrid's (column, row)."""
+    house = {"walls": [], "doors": [], "furniture": [], "objects": []}
+    table: list[list[int]] = []
+    agent = None
+    for r, row in enumerate(rows):
+        for c, ch in enumerate(row):
+            if ch == "#":
+                house["walls"].append([c, r])
+            elif ch == "@":
+                agent = [c, r]
+            elif ch in THINGS:
+                type_, color, state = THINGS[ch]
+                if type_ == "door":
+                    house["doors"].append({"pos": [c, r], "color": color, "state": state})
+                elif type_ == "table":
+                    table.append([c, r])
+                else:
+                    house["objects"].append({"type": type_, "color": color, "pos": [c, r]})
+    if table:
+        house["furniture"].append({"type": "table", "color": "yellow", "cells": table})
+    return {"source": "house", "seed": 0, "size": [len(rows[0]), len(rows)], "house": house,
+            "instruction": "test", "subgoals": [list(s) for s in subgoals], "agent": {"pos": agent, "dir": agent_dir}}
+
+
+def play_oracle(s: GridSession) -> None:
+    while (turn := s.turn()) is not None:
+        move = oracle_move(turn)
+        assert move is not None, "the oracle found no path"
+        assert s.move(move) is None
+
+
+CORRIDOR = ["#########",
+            "#@..c..b#",
+            "#########"]  # fmt: skip
+
+
+def test_closed_door_is_toggled_and_passed():
+    s = GridSession(layout(CORRIDOR, [["GOTO", "red ball"]]), Rules(), {})
+    door = to_board((4, 1))
+    for cell in [(2, 3), (2, 4), door]:
+        assert s.move(cell) is None
+    assert s.agent == door and s.grid_env.grid.get(4, 1).is_open
+    play_oracle(s)
+    assert s.success and s.failures == 0 and s.trajectory[-1] == to_board((6, 1))
+
+
+def test_locked_door_is_a_failure():
+    rows = ["#########",
+            "#@..l..b#",
+            "#.......#",
+            "#########"]  # fmt: skip
+    s = GridSession(layout(rows, [["GOTO", "red ball"]]), Rules(), {"keep": "all"})
+    s.move((2, 3))
+    s.move((2, 4))
+    assert s.move((2, 5)) == "occupied by yellow locked door"
+    assert s.agent == (2, 4) and s.failures == 1 and s.failure_reasons["occupied by yellow locked door"] == 1
+    assert not s.grid_env.grid.get(4, 1).is_open
+    s = GridSession(layout(rows, [["GOTO", "red ball"]]), Rules(), {})  # keep="relevant": the door is no target
+    s.move((2, 3))
+    s.move((2, 4))
+    assert s.move((2, 5)) == "occupied by obstacle" and s.agent == (2, 4)
+
+
+ROOM = ["#######",
+        "#.....#",
+        "#..@.T#",
+        "#b...T#",
+        "#######"]  # fmt: skip
+
+
+def test_illegal_moves_give_their_reason_and_count():
+    s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(), {"look_around": False})
+    start = s.agent  # [3, 4], facing right: the cell behind (left) is unseen
+    assert s.board().code((3, 3)) == UNEXPLORED
+    actions = s.actions
+    assert s.move((3, 3)) == "unexplored"
+    assert s.move((3, 9)) == "off the board"
+    assert s.move((5, 5)) == "not a neighbour"
+    assert s.move(start) == "not a neighbour"
+    assert s.move("[3, 5]") == "unparsable"
+    assert s.fail("unparsable") == "unparsable"
+    s.move((3, 5))
+    assert s.move((3, 6)) == "occupied by obstacle"  # keep="relevant": the table is not the target
+    assert dict(s.failure_reasons) == {"unexplored": 1, "off the board": 1, "not a neighbour": 2, "unparsable": 2,
+                                       "occupied by obstacle": 1}  # fmt: skip
+    assert s.failures == 7 and s.steps == 8 and s.agent == (3, 5) and s.actions == actions + 1
+    s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(), {"keep": "all", "look_around": False})
+    s.move((3, 5))
+    assert s.move((3, 6)) == "occupied by table"
+
+
+def test_turns_and_look_around_build_the_map():
+    s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(), {"look_around": False})
+    assert s.board().code((3, 3)) == UNEXPLORED and s.actions == 0
+    s.move((4, 4))  # a turn right then forward: the view now looks down
+    assert s.actions == 2 and s.board().code((4, 3)) != UNEXPLORED
+    s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(), {})
+    assert s.actions == 4 and s.grid_env.agent_dir == 0  # a full circle in place
+    assert (s.board().cells != UNEXPLORED).all()  # the small room is seen whole
+
+
+def test_failures_end_the_episode():
+    s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(max_failures=3), {})
+    for _ in range(3):
+        assert s.turn() is not None
+        s.move((9, 9))
+    assert s.done and s.turn() is None and not s.success and s.failures == 3
+    with pytest.raises(RuntimeError, match="over"):
+        s.move((3, 5))
+
+
+def test_steps_end_the_episode_and_history_keeps_the_last_moves():
+    s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(max_steps=7, history=3), {})
+    cells = [(3, 5), (3, 4), (2, 4), (2, 5), (2, 6)]
+    for cell in cells:
+        assert s.move(cell) is None
+    assert s.turn().history == tuple(cells[-3:]) and s.turn().step == 5
+    s.move((9, 9))
+    s.move((2, 5))
+    assert s.done and s.turn() is None and s.steps == 7 and s.moves == 6 and s.failures == 1
+    assert s.trajectory == [(3, 4), *cells, (2, 5)]
+
+
+def test_pickup_then_put_next_to_the_target_with_the_envs_own_actions():
+    rows = ["########",
+            "#@.....#",
+            "#......#",
+            "#..b...#",
+            "#.....x#",
+            "########"]  # fmt: skip
+    goals = [["GOTO", "red ball"], ["PICKUP", "red ball"], ["GOTO", "blue box"], ["PUT", "blue box"]]
+    s = GridSession(layout(rows, goals), Rules(), {})
+    seen = []
+    while (turn := s.turn()) is not None:
+        seen.append(turn.subgoal)
+        s.move(oracle_move(turn))
+        if s.subgoals_done == 2:
+            assert object_name(s.grid_env.carrying) == "red ball"
+    assert s.success and s.subgoals_done == 4 and s.grid_env.carrying is None
+    assert ("PUT", "blue box") in seen
+    ball = next((c, r) for c in range(8) for r in range(6) if object_name(s.grid_env.grid.get(c, r)) == "red ball")
+    assert abs(ball[0] - 6) + abs(ball[1] - 4) == 1  # BabyAI's "next to": 4-adjacent to the box
+
+
+def test_open_a_locked_door_with_its_key():
+    rows = ["#########",
+            "#@.....k#",
+            "####l####",
+            "#.......#",
+            "#########"]  # fmt: skip
+    goals = [["GOTO", "yellow key"], ["PICKUP", "yellow key"], ["GOTO", "yellow locked door"],
+             ["OPEN", "yellow locked door"]]  # fmt: skip
+    s = GridSession(layout(rows, goals), Rules(), {})
+    subgoals = []
+    while (turn := s.turn()) is not None:
+        subgoals.append(turn.subgoal)
+        s.move(oracle_move(turn))
+    door = s.grid_env.grid.get(4, 2)
+    assert s.success and door.is_open and not door.is_locked
+    assert ("GOTO", "yellow locked door") in subgoals  # the board names the door as it is seen
+
+
+def test_open_a_closed_door_is_one_toggle():
+    rows = ["#######",
+            "#@....#",
+            "###c###",
+            "#.....#",
+            "#######"]  # fmt: skip
+    s = GridSession(layout(rows, [["GOTO", "green closed door"], ["OPEN", "green closed door"]]), Rules(), {})
+    play_oracle(s)
+    assert s.success and s.grid_env.grid.get(3, 2).is_open
+
+
+def test_a_board_out_of_date_is_a_failure_not_a_crash():
+    s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(), {})
+    from minigrid.core.world_object import Ball
+
+    s.grid_env.grid.set(*to_grid((3, 5)), Ball("green"))  # put there after the agent last looked
+    assert s.move((3, 5)) == "blocked by green ball" and s.agent == (3, 4) and s.failures == 1
+
+
+def test_full_map_setting_and_shortest():
+    spec = layout(CORRIDOR, [["GOTO", "red ball"]])
+    s = GridSession(spec, Rules(), {"map": "full", "look_around": False})
+    assert (s.board().cells != UNEXPLORED).all()
+    assert s.shortest == 5  # [2, 2] -> [2, 7], the ball at [2, 8]
+    play_oracle(s)
+    assert s.moves == 5
+    with pytest.raises(ValueError, match="map"):
+        GridSession(spec, Rules(), {"map": "everything"})
+
+
+def test_unsolvable_layout_is_reported_and_ends_at_once():
+    rows = ["#########",
+            "#@..#.b.#",
+            "#########"]  # fmt: skip
+    spec = layout(rows, [["GOTO", "red ball"]])
+    s = GridSession(spec, Rules(), {})
+    assert s.unsolvable and s.done and s.turn() is None and s.shortest is None
+    out = run_oracle(spec, Rules(), {})
+    assert out["unsolvable"] and not out["success"] and out["steps"] == [] and out["moves"] == []
+
+
+def test_run_oracle_records_every_turn():
+    spec = layout(CORRIDOR, [["GOTO", "red ball"]])
+    out = run_oracle(spec, Rules(), {})
+    assert out["success"] and not out["unsolvable"] and out["moves"] == [[2, 3], [2, 4], [2, 5], [2, 6], [2, 7]]
+    assert [st["move"] for st in out["steps"]] == out["moves"]
+    assert out["steps"][0]["turn"]["agent"] == [2, 2] and out["steps"][0]["turn"]["subgoal"] == ["GOTO", "red ball"]
+    assert out["shortest"] == 5 and out["trajectory"][0] == [2, 2]
+
+
+def _houses(size: int, seeds: range):
+    from pipeline.kinds.grid.world import TASK_TYPES, generate_house
+
+    for task_type in TASK_TYPES:
+        for seed in seeds:
+            try:
+                yield generate_house(seed, size, task_type)
+            except ValueError:  # a draw without a target for the task (a single room has no door to open)
+                continue
+
+
+@pytest.mark.parametrize("size", [8, 16])
+def test_oracle_succeeds_on_every_solvable_house(size):
+    specs = list(_houses(size, range(12 if size == 8 else 6)))
+    assert len(specs) >= (30 if size == 8 else 20)
+    for spec in specs:
+        out = run_oracle(spec, Rules(), {})
+        assert out["success"], (spec["seed"], spec["subgoals"], out["subgoals_done"])
+        assert not out["unsolvable"] and out["shortest"] <= len(out["moves"])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("size", [8, 16])
+def test_oracle_succeeds_on_thirty_seeds_of_every_task(size):
+    for spec in _houses(size, range(30)):
+        assert run_oracle(spec, Rules(), {})["success"], (spec["seed"], spec["subgoals"])
+
+
+def test_walled_off_house_is_unsolvable():
+    from pipeline.kinds.grid.world import generate_house
+
+    spec = generate_house(3, 16, "goto", walled_off=True)
+    s = GridSession(spec, Rules(), {})
+    assert s.unsolvable and s.turn() is None
+
+
+def test_board_positions_match_the_env():
+    spec = layout(ROOM, [["GOTO", "red ball"]])
+    s = GridSession(spec, Rules(), {})
+    assert s.agent == to_board(spec["agent"]["pos"]) == (3, 4)
+    assert s.board().name((3, 6)) == "obstacle" and s.board_full().name((3, 6)) == "table"
