@@ -16,6 +16,8 @@ from collections import Counter
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
+from pipeline.errors import InputFileError
+from pipeline.io import read_jsonl_numbered
 from pipeline.records import EvalAnswer
 from pipeline.report.document import MISSING, Block, Heading, Image, Row, Table, Text, fmt
 
@@ -38,9 +40,21 @@ def grid_answers(answers: Iterable[EvalAnswer]) -> list[EvalAnswer]:
     return [a for a in answers if is_grid(a)]
 
 
+def _grid_data(data) -> bool:
+    metrics = data.get("metrics") if isinstance(data, dict) else None
+    return isinstance(metrics, dict) and all(k in metrics for k in GRID_KEYS)
+
+
 def read_answers(ctx) -> list[EvalAnswer]:
-    """evaluate's grid episodes of this run, read through ``ctx`` ([] when it evaluated no grid problems)."""
-    return grid_answers(ctx.read("evaluate", "results"))
+    """evaluate's grid episodes of this run ([] when it evaluated no grid problems), from its results file.
+
+    Only the grid lines become records: a PDDL-only run costs one JSON parse per line, and results written
+    before a field was renamed (which EvalAnswer would refuse) still report as before."""
+    path = ctx.path("evaluate", "results")
+    if not path.exists():
+        raise InputFileError(f"{path}: missing (evaluate's results); rerun evaluate (force=true)")
+    return [EvalAnswer.from_json(data, f"{path}:{lineno}") for lineno, data in read_jsonl_numbered(path)
+            if _grid_data(data)]  # fmt: skip
 
 
 def _number(value) -> float | None:

@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+import json
 from collections import Counter
+from pathlib import Path
 
+import pytest
+
+from pipeline.errors import InputFileError
 from pipeline.report import grid
 from pipeline.report.document import Heading, Table, to_markdown
 from report import md
@@ -133,3 +138,30 @@ def test_results_json_holds_the_tables_numbers_at_full_precision():
     assert list(sft["by_bin"]) == ["1-8", "9-16"] and out["models"]["random"]["by_bin"]["1-8"]["spl"] == 0.125
     assert out["floor"] == "random"
     assert grid.results([pddl_answer()]) == {}
+
+
+class _Ctx:
+    """What read_answers asks of the stage context: where evaluate's results lie."""
+
+    def __init__(self, folder: Path):
+        self.folder = folder
+
+    def path(self, stage: str, output: str) -> Path:
+        assert (stage, output) == ("evaluate", "results")
+        return self.folder / "results.jsonl"
+
+
+def test_read_answers_keeps_the_grid_lines_and_leaves_pddl_lines_unparsed(tmp_path):
+    old_pddl = {**pddl_answer().to_json(), "optimal_length": 3}  # a field EvalAnswer no longer has: never parsed
+    lines = [old_pddl, *(a.to_json() for a in answers())]
+    (tmp_path / "results.jsonl").write_text("".join(json.dumps(x) + "\n" for x in lines))
+    assert grid.read_answers(_Ctx(tmp_path)) == answers()
+
+
+def test_read_answers_names_the_line_of_a_bad_grid_record(tmp_path):
+    bad = {**answers()[0].to_json(), "unknown_field": 1}
+    (tmp_path / "results.jsonl").write_text(json.dumps(pddl_answer().to_json()) + "\n" + json.dumps(bad) + "\n")
+    with pytest.raises(InputFileError, match=r"results.jsonl:2: unknown field\(s\) unknown_field"):
+        grid.read_answers(_Ctx(tmp_path))
+    with pytest.raises(InputFileError, match="missing"):
+        grid.read_answers(_Ctx(tmp_path / "nowhere"))
