@@ -26,7 +26,7 @@ GRID_KEYS = ("goal_condition", "spl")
 TOP_REASONS = 3  # failure reasons shown per row, the most frequent first
 RANDOM_LABELS = ("random",)  # the random-legal-move row: its label, kind or baseline says so
 HEADER = ["model", "episodes", "success rate", "goal-condition success", "SPL", "mean steps", "mean failed moves",
-          "top failure reasons", "LLM calls / episode", "tokens / episode"]  # fmt: skip
+          "top failure reasons", "LLM calls / episode", "tokens / episode (prompt + completion)"]  # fmt: skip
 SECTION = "Grid navigation"
 
 

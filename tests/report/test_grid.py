@@ -49,7 +49,7 @@ def test_the_all_episodes_table_holds_those_means():
     assert sft["mean steps"] == "9.3" and sft["mean failed moves"] == "3.7"
     assert sft["top failure reasons"] == "occupied by table (7), unparsable (4)"
     assert rnd["top failure reasons"] == "occupied by table (13), not a neighbour (2), off the board (1)"
-    assert sft["LLM calls / episode"] == "13.0" and sft["tokens / episode"] == "1430"
+    assert sft["LLM calls / episode"] == "13.0" and sft["tokens / episode (prompt + completion)"] == "1430"
     assert rnd["LLM calls / episode"] == "0.0"
 
 
