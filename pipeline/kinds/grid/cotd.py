@@ -13,8 +13,7 @@ it to answer in four linked parts before the move (CoT-D):
 then ``So the next position is [x, y].``. ``parts`` picks the parts (the paper's Table 4
 ablations: ``()`` is coordinates only, without ``"selection"`` no selection analysis).
 
-Every answer is written from :func:`facts`, computed with :mod:`pipeline.kinds.grid.paths`
-on the turn's own board, and :func:`check_cotd` parses every claim of an answer back and
+Every answer is written from :func:`facts`, computed on the turn's own board, and :func:`check_cotd` parses every claim of an answer back and
 compares it with those facts, so make_cot keeps only answers whose every statement is true
 (and a flipped claim, a wrong direction word or distance, is caught). The goal cells and
 distances are the oracle's (:func:`pipeline.kinds.grid.oracle.plan`): the cells the subgoal can
@@ -22,7 +21,19 @@ be done from once its object is seen and reachable ("target"), else the frontier
 free cells next to unexplored ones ("frontier").
 
 Two formats: ``paper`` (the sentences above, for pretrained LLMs) and ``compact`` (the same
-claims in a few tokens a line, for a tiny model trained from scratch).
+claims in a few tokens a line, for a tiny model trained from scratch)::
+
+    at 4,6 target plate 5,3      the agent's cell, the target and its cells ("unseen": none yet)
+    dir 5,3 leftdown             the nearest target cell (unseen: frontier cell) and its direction
+    near 5,4                     the goal cell headed for ("explore 2,5" while exploring)
+    up 3,6 free 4                each neighbour: cell, what is there, its distance ("-": no known
+    left 4,5 table x             path) or "x" for an illegal move
+    next 5,6                     the move, always last
+
+The prompt lists the unexplored cells with the board (``unexplored=True``): the board text
+leaves free and unexplored cells alike unlisted, and a move into an unexplored cell is a
+failed move, so without them a model could not tell a legal move from an illegal one. It
+costs tokens on large, little-explored paper-format boards (about 2x at 25x25 early on).
 """
 
 from __future__ import annotations

@@ -348,3 +348,23 @@ def test_compact_prompt():
 def test_prompt_refuses_unknown_format():
     with pytest.raises(ValueError, match="fmt"):
         cotd.prompt(TURNS["seen"], Rules(), "yaml")
+
+
+# ---- real episodes --------------------------------------------------------------------------------------------
+@pytest.mark.parametrize(("seed", "size", "task"), [(1, 8, "pickup"), (2, 12, "put")])
+def test_every_oracle_step_of_a_house_episode_gives_a_checked_answer(seed, size, task):
+    from pipeline.kinds.grid.session import run_oracle
+    from pipeline.kinds.grid.world import generate_house
+
+    out = run_oracle(generate_house(seed, size, task), settings={"reference": False})
+    assert out["success"] and out["steps"]
+    modes = set()
+    for step in out["steps"]:
+        turn, move = Turn.from_data(step["turn"]), tuple(step["move"])
+        modes.add(cotd.facts(turn).mode)
+        for fmt in cotd.FORMATS:
+            text = cotd.cotd_answer(turn, move, fmt)
+            assert cotd.check_cotd(text, turn, fmt) == {}
+            assert cotd.read_move(text, fmt) == move
+            assert all(cotd.check_cotd(r, turn, fmt) for _, r in cotd.rejected_answers(turn, move, fmt))
+    assert "target" in modes
