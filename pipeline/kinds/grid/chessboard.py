@@ -84,28 +84,33 @@ def m2c(smap: SemanticMap, target: str | None, dilation: int = 0, keep: str = "r
     name (the board lists the classes present, in order of first sight). Unexplored cells are
     UNEXPLORED; explored cells with nothing in them FREE.
     """
-    from scipy.ndimage import binary_dilation
+    from scipy.ndimage import grey_dilation
     from skimage.measure import block_reduce
 
     _check(smap, dilation, keep)
     s = smap.scale
-    layers = np.concatenate([smap.obstacle[None], smap.channels])  # (L, M_rows, M_cols)
-    if dilation > 0:
-        blocking = np.array([True] + [not passable_name(c) for c in smap.classes])
-        k = 2 * int(dilation) + 1
-        grown = binary_dilation(layers[blocking], structure=np.ones((1, k, k), dtype=bool))
-        layers[blocking] = grown & smap.explored
-    if s > 1:
-        pooled = block_reduce(layers, (1, s, s), np.max)
+    layers = np.concatenate([smap.obstacle[None], smap.channels])  # (L, M_rows, M_cols): obstacle, classes
+    order = _order(smap, target)
+    rank = np.empty(len(layers), dtype=np.int16)  # a layer's place in the stack, 1 = bottom
+    rank[order] = np.arange(1, len(layers) + 1)
+    blocking = np.array([True] + [not passable_name(c) for c in smap.classes])
+    # Per pixel, the rank of its top occupied layer (0: none). Taking the top layer commutes with both kernels
+    # (each is a max over pixels), so the map is reduced to one rank image before them, not pooled layer by
+    # layer: the same board (m2c_loops works layer by layer) at a fraction of the memory traffic.
+    top = (layers[blocking] * rank[blocking, None, None]).max(axis=0)
+    if dilation > 0:  # K_dila on the blocking layers: the grey dilation of their rank image is the top layer of
+        k = 2 * int(dilation) + 1  # each one dilated by a (2δ+1)² square; only into explored pixels
+        top = grey_dilation(top, size=(k, k), mode="constant", cval=0) * smap.explored
+    if not blocking.all():
+        top = np.maximum(top, (layers[~blocking] * rank[~blocking, None, None]).max(axis=0))
+    if s > 1:  # K_pool: max pooling of scale × scale pixels down to one cell
+        top = block_reduce(top, (s, s), np.max)
         explored = block_reduce(smap.explored, (s, s), np.max)
     else:
-        pooled, explored = layers, smap.explored
-    # Aggregation: rank each layer by its place in the stack; a cell takes its highest occupied layer.
-    rank = np.empty(len(layers), dtype=np.int32)
-    rank[_order(smap, target)] = np.arange(1, len(layers) + 1)
-    score = pooled * rank[:, None, None]
-    winner = np.where(score.max(axis=0) > 0, score.argmax(axis=0), -1)
-    return _board(smap, winner, explored, target, keep)
+        explored = smap.explored
+    # A: the cell's top layer names it (rank back to layer index; -1 none).
+    layer_of = np.array([-1, *order], dtype=np.intp)
+    return _board(smap, layer_of[top], explored, target, keep)
 
 
 def m2c_loops(smap: SemanticMap, target: str | None, dilation: int = 0, keep: str = "relevant") -> Board:
