@@ -166,8 +166,8 @@ def floor_sentence(groups: dict[str, list[EvalAnswer]], digits: int, first: bool
         said = (f"The {floor} row moves to a random legal neighbour at every step: it is the floor any model must "
                 f"beat (success rate {fmt(rate, digits)})")  # fmt: skip
     else:
-        said = f"Floor: the {floor} row's success rate here is {fmt(rate, digits)}"
-    return said + (f"; not above it here: {', '.join(below)}." if below else "; every other row is above it.")
+        said = f"Floor: the {floor} row's success rate in this part is {fmt(rate, digits)}"
+    return said + (f"; not above it: {', '.join(below)}." if below else "; every other row is above it.")
 
 
 def part_table(answers: list[EvalAnswer], order: list[str], digits: int, first: bool = True) -> Table:

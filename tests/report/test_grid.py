@@ -106,11 +106,11 @@ def test_the_random_row_is_named_the_floor_under_the_table():
     assert "random row" in table.note and "floor" in table.note and "0.33" in table.note
     assert "every other row is above it" in table.note
     later = [b.note for b in grid.section(answers(), 2) if isinstance(b, Table)][1:-1]  # the bin table has its own
-    assert later and all(n.startswith("Floor: the random row's success rate here is") for n in later)
+    assert later and all(n.startswith("Floor: the random row's success rate in this part is") for n in later)
     # A row that does not beat the floor is named.
     recs = answers() + [answer("sft", pid).replace(model="base", success=False) for pid in ("p1", "p2", "p3")]
     note = next(b for b in grid.section(recs, 2) if isinstance(b, Table)).note
-    assert "not above it here: base" in note
+    assert "not above it: base" in note
     assert "No random-legal-move row" in grid.part_table([a for a in answers() if a.model == "sft"], ["sft"], 2).note
 
 
