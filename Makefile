@@ -36,5 +36,5 @@ $(PY):
 
 # Order-only on the interpreter: a venv that exists is not a reason to reinstall.
 $(STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install $(TORCH) -e ".[train,dev]"
+	$(PY) -m pip install $(TORCH) -e ".[train,dev,grid]"
 	touch $@

@@ -11,6 +11,7 @@ defaults:
   - train: tiny
   - eval: default
   - report: default
+  - grid: default     # the grid navigation kind (R2C on MiniGrid): used by runs with a grid family
   - _self_
   - experiment: null
 

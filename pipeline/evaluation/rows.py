@@ -3,7 +3,8 @@
 ``eval.models`` entries:
 - a training method (``sft``, ``dpo``, ``cpo``, any registered one): the model that stage saved;
 - ``base``: the base_model stage's model (``model.path``, or the tiny model it built);
-- ``planner``: the symbolic planner (``eval.planner_mode``), the upper reference;
+- ``planner``: the symbolic planner (``eval.planner_mode``), the upper reference (a closed-loop kind's oracle);
+- ``random``: a uniformly drawn legal action each turn (the floor; kinds that define it, such as grid);
 - ``llm``: the run's ``llm`` config as it is (an OpenAI-compatible endpoint, recorded answers, ...);
 - anything else: a local model folder.
 
@@ -30,7 +31,7 @@ BASE_ROW = "base"
 @dataclass(frozen=True)
 class Row:
     name: str  # the label in results and reports
-    kind: str  # stage | path | endpoint | llm | planner
+    kind: str  # stage | path | endpoint | llm | planner | random
     source: str  # model folder, endpoint URL, backend, or planner mode
     fingerprint: str  # changes when the model does (a trained stage's manifest hash, the llm config, ...)
 
@@ -73,6 +74,8 @@ def resolve_row(spec: str, ctx) -> Row:
     if spec == "planner":
         mode = cfg.eval.planner_mode
         return Row("planner", "planner", str(mode), f"{mode}:{cfg.planner.timeout}")
+    if spec == "random":
+        return Row("random", "random", "uniform legal", f"random:{cfg.eval.seed}")
     if spec == "llm":
         llm = OmegaConf.to_container(cfg.llm, resolve=True)
         kind = "endpoint" if llm.get("backend") == "openai" else "llm"

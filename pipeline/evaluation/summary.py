@@ -122,6 +122,17 @@ def _tally(values) -> dict[str, int]:
     return dict(Counter(str(v) for v in values if v is not None))
 
 
+def kind_metrics(records: list[dict]) -> dict[str, float]:
+    """Means of the numeric scores a task kind adds to its answers' ``metrics`` (grid: spl, steps, calls, ...),
+    over the answers that have each; {} for kinds that add none (pddl's ``extract`` is a name, not a number)."""
+    values: dict[str, list[float]] = {}
+    for r in records:
+        for key, v in (r.get("metrics") or {}).items():
+            if isinstance(v, (int, float)):  # a bool counts as 0/1: a rate
+                values.setdefault(key, []).append(float(v))
+    return {key: round(fmean(vs), 4) for key, vs in values.items()}
+
+
 def summarize(records: list[dict], rows: list[dict], families: dict[str, str], bins: list[str]) -> dict:
     """``rows``: [{"name", "kind", "baseline", "source"}] in report order."""
     models = {}
@@ -142,4 +153,13 @@ def summarize(records: list[dict], rows: list[dict], families: dict[str, str], b
             "extract": _tally((r.get("metrics") or {}).get("extract") for r in mine),
             "scored_against": _tally(r.get("scored_against") for r in mine),
         }
+        extra = kind_metrics(mine)
+        if extra:  # only kinds that score more than the paper's metrics: PDDL summaries keep their shape
+            models[row["name"]]["kind_metrics"] = {
+                "overall": extra,
+                "by_family": {f: kind_metrics([r for r in mine if r["family"] == f]) for f in families
+                              if any(r["family"] == f for r in mine)},
+                "by_bin": {b: kind_metrics([r for r in mine if r["length_bin"] == b]) for b in bins
+                           if any(r["length_bin"] == b for r in mine)},
+            }  # fmt: skip
     return {"families": families, "bins": bins, "models": models}

@@ -17,6 +17,13 @@ for what depends on the task:
 ``required_files`` says what a family folder of the kind must hold (PDDL:
 ``domain.pddl``, ``description.md`` and an example problem or a generator).
 
+Closed-loop kinds make many records of one solution (one a turn) with
+:meth:`TaskKind.cot_turns`, and may answer the ``random`` evaluation row
+(:meth:`TaskKind.random_answer`, the floor a model must beat). A kind with a
+config group of its own (``config_group``, ``conf/<group>/``) has it hashed by
+the stages that ask it, in runs that have a family of that kind
+(:func:`unused_groups`).
+
 A kind of your own is a subclass registered with :func:`register_kind`, in a
 module named in ``plugins=[...]`` (see docs/adding-a-task-kind.md).
 """
@@ -40,7 +47,9 @@ if TYPE_CHECKING:
     from pipeline.work import Outcome
 
 # Built-in kinds, imported when the registry is first read.
-KIND_MODULES = ["pipeline.kinds.pddl"]
+KIND_MODULES = ["pipeline.kinds.pddl", "pipeline.kinds.grid"]
+# The built-in kinds' own config groups: the stages that ask a kind list them in config_keys.
+KIND_GROUPS = ("grid",)
 
 _KINDS: dict[str, TaskKind] = {}
 _loaded = False
@@ -70,9 +79,17 @@ class Episode:
     def score(self) -> Score:
         raise NotImplementedError
 
+    def reference_answer(self, row: str, rng: random.Random) -> tuple[str, str, str | None] | None:
+        """The ``planner`` or ``random`` row's answer to the current turn when the episode knows it itself (a
+        closed loop's oracle reads the agent's own map); None: evaluate asks the kind
+        (:meth:`TaskKind.oracle_answer`, :meth:`TaskKind.random_answer`)."""
+        return None
+
 
 class TaskKind:
     name: ClassVar[str]
+    # The kind's own top-level config group (conf/<group>/), or None.
+    config_group: ClassVar[str | None] = None
 
     # ---- sample_problems ---------------------------------------------------------------------
     def sample(self, ctx: StageContext, family: Family) -> Sampled:
@@ -96,6 +113,19 @@ class TaskKind:
                    rng: random.Random) -> tuple[str | None, Rejection | None]:  # fmt: skip
         """A verified assistant answer for one solution in ``style`` (not ``llm``), or why there is none."""
         raise NotImplementedError
+
+    def cot_turns(self, problem: Problem, files: Path, solution: Solution, style: str, settings: dict,
+                  rng: random.Random) -> tuple[list[tuple[int | None, list[dict] | None, str]], list[Rejection]]:  # fmt: skip
+        """Every (turn, question, verified answer) one solution gives, and the turns rejected.
+
+        One-turn kinds give one, ``(None, None, answer)``: make_cot asks :meth:`prompt` for the question and
+        may reword it (the default, from :meth:`cot_answer`). A closed-loop kind gives one a turn, each with
+        its step number and its own question.
+        """
+        answer, rejection = self.cot_answer(problem, files, solution, style, settings, rng)
+        if rejection is not None:
+            return [], [rejection]
+        return [(None, None, answer)], []
 
     def cot_request(self, problem: Problem, files: Path, solution: Solution, description: str) -> list[dict]:
         """The chat that asks an LLM to explain the solution (``cot.style=llm``)."""
@@ -121,6 +151,11 @@ class TaskKind:
                       messages: list[dict[str, str]]) -> tuple[str, str, str | None]:  # fmt: skip
         """The reference row's answer to the episode's current turn: (output, finish_reason, reason when it failed)."""
         raise NotImplementedError
+
+    def random_answer(self, problem: Problem, files: Path, settings: dict, messages: list[dict[str, str]],
+                      rng: random.Random) -> tuple[str, str, str | None]:  # fmt: skip
+        """The ``random`` row's answer to the current turn (a uniformly drawn legal action), like oracle_answer."""
+        raise ConfigError([f"eval.models: the random row is not defined for task kind '{self.name}'"])
 
     def required_files(self, family: Family) -> list[str]:
         """What a family folder of this kind lacks (empty when it has what sampling, solving and evaluation need)."""
@@ -153,3 +188,21 @@ def kind(name: str) -> TaskKind:
         raise ConfigError([(f"task kind '{name}' is not registered; known: {', '.join(sorted(known))} "
                             "(a kind of your own is registered by a module named in plugins=[...])")])
     return known[name]
+
+
+def unused_groups(cfg) -> tuple[str, ...]:
+    """The config groups of kinds no family of the run has: not hashed (a grid setting does not make a PDDL run stale).
+
+    A family that cannot be read counts as PDDL here; the stages' checks report it.
+    """
+    from pipeline.errors import PipelineError
+    from pipeline.families import load_family
+
+    used = set()
+    for ref in cfg.get("families") or ():
+        try:
+            used.add(load_family(str(ref), require_domain=False).kind)
+        except (PipelineError, ConfigError, FileNotFoundError):
+            continue
+    own = {k.config_group for name, k in kinds().items() if name in used and k.config_group}
+    return tuple(g for g in KIND_GROUPS if g not in own)

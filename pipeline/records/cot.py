@@ -38,6 +38,7 @@ class CotRecord(Record):
     messages: Messages
     checks: dict[str, Any] = field(default_factory=dict)
     paraphrase: dict[str, Any] = field(default_factory=dict)
+    turn: int | None = None  # the step of a closed-loop episode this row answers (None: a one-turn problem)
 
 
 @dataclass

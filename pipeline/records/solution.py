@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 from pipeline.records.base import Record
 
-PLAN_KINDS = ("optimal", "ff", "suboptimal")
+# oracle: a closed-loop kind's reference episode (grid: shortest paths on the agent's own map, exploring first)
+PLAN_KINDS = ("optimal", "ff", "suboptimal", "oracle")
 
 
 @dataclass
 class Solution(Record):
-    """One valid plan. ``plan_kind``: optimal | ff | suboptimal; ``states``: the trace, one atom list a step.
+    """One valid plan. ``plan_kind``: optimal | ff | suboptimal | oracle; ``states``: the trace, one atom list a step.
 
     ``best_known``: a suboptimal plan that is the problem's reference (its labeller could not prove
     optimality); ``same_as``: this plan equals the one of that kind (the FF plan is often optimal).
@@ -30,3 +32,5 @@ class Solution(Record):
     seconds: float
     best_known: bool = False
     same_as: str | None = None
+    # What a kind keeps beyond the plan and its states (grid: every step's Turn, the move chosen there).
+    data: dict[str, Any] = field(default_factory=dict)

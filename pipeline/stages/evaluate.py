@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import gc
 import logging
+import random
 import re
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -39,7 +40,7 @@ from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows, row_sa
 from pipeline.evaluation.scoring import SCORE_FORMAT, majority
 from pipeline.evaluation.summary import summarize
 from pipeline.io import content_hash
-from pipeline.kinds import Score, kind
+from pipeline.kinds import KIND_GROUPS, Score, kind, unused_groups
 from pipeline.outputs import Output, read_output
 from pipeline.records import EvalAnswer, Problem
 from pipeline.stages import Stage, register
@@ -81,12 +82,20 @@ def _answer(job: EvalJob, sample: int, output: str, score: Score, tokens: int, p
 
 
 def planner_one(job: EvalJob) -> Outcome:
-    """The reference row: the kind's oracle answers, and is scored like any answer (pure: runs in workers)."""
+    """The reference rows: the kind's oracle answers (``planner``) or a random legal action (``random``), scored
+    like any answer (pure: runs in workers; the random row's draws are seeded by eval.seed and the problem)."""
     k = kind(job.problem.task_kind)
     episode = k.episode(job.problem, job.files, job.params)
     outputs, finish, why = [], "", None
+    rng = random.Random(content_hash(["random row", job.params.get("seed", 0), job.problem.id]))
     while (messages := episode.messages()) is not None:
-        output, finish, why = k.oracle_answer(job.problem, job.files, job.params, messages)
+        answer = episode.reference_answer(job.model_kind, rng)
+        if answer is not None:
+            output, finish, why = answer
+        elif job.model_kind == "random":
+            output, finish, why = k.random_answer(job.problem, job.files, job.params, messages, rng)
+        else:
+            output, finish, why = k.oracle_answer(job.problem, job.files, job.params, messages)
         outputs.append(output)
         episode.feed(output)
         if why:
@@ -210,7 +219,7 @@ def problem_text_hash(p: Problem, files: Path, texts: dict[str, str]) -> str:
 class Evaluate(Stage):
     name = "evaluate"
     requires = ("sample_problems",)
-    config_keys = ("eval", "model", "llm", "planner", "cot")
+    config_keys = ("eval", "model", "llm", "planner", "cot", *KIND_GROUPS)
     outputs = (Output("results", "results.jsonl", EvalAnswer), Output("summary", "summary.json", format="json"))
 
     def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
@@ -224,7 +233,7 @@ class Evaluate(Stage):
 
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         # Of cot, only the format: the prompt the models are asked in is the one they were trained on.
-        return (*self.config_ignore, *(f"cot.{key}" for key in cfg.cot if key != "format"))
+        return (*self.config_ignore, *(f"cot.{key}" for key in cfg.cot if key != "format"), *unused_groups(cfg))
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         folder = cfg.eval.get("benchmark")
@@ -265,9 +274,13 @@ class Evaluate(Stage):
         extract = str(e.get("extract", "lenient"))
         # The prompt's format (cot.format): the models are asked in the one they were trained on.
         shape = format_key(str(OmegaConf.select(ctx.cfg, "cot.format", default="paper")))
+        # A kind's own settings (grid: the game rules and the filter), in the runs that have a family of that kind.
+        own = {g: OmegaConf.to_container(ctx.cfg[g], resolve=True) for g in KIND_GROUPS if g not in unused_groups(ctx.cfg)}
         if row.kind == "planner":
             return {"planner_mode": str(e.planner_mode), "planner_timeout": float(ctx.cfg.planner.timeout),
-                    "memory_mb": int(ctx.cfg.planner.memory_mb), "extract": extract}  # fmt: skip
+                    "memory_mb": int(ctx.cfg.planner.memory_mb), "extract": extract, **own}  # fmt: skip
+        if row.kind == "random":
+            return {"seed": int(e.seed), "extract": extract, **shape, **own}
         sampled = baseline in ("majority", "pass_k")
         temperature, cuts = float(e.sample_temperature) if sampled else 0.0, {}
         # eval.decoding=model: the model card's sampling (model.sampling) for every answer of its rows,
@@ -279,7 +292,7 @@ class Evaluate(Stage):
         params = {"max_new_tokens": int(e.max_new_tokens), "k": int(e.k) if sampled else 1, "seed": int(e.seed),
                   "backend": str(e.backend), "dtype": str(e.dtype), "temperature": temperature,
                   "instruction": e.prompt_cot_instruction if baseline == "prompt_cot" else None,
-                  "extract": extract, **shape}  # fmt: skip
+                  "extract": extract, **shape, **own}  # fmt: skip
         if cuts:  # only when set: answers stored before the key existed keep their keys
             params["cuts"] = cuts
         return params
@@ -308,7 +321,9 @@ class Evaluate(Stage):
         if e.get("benchmark") is not None:
             log.info("evaluate: benchmark %s: %d problems of %s", e.benchmark, len(problems),
                      ", ".join(sorted({p.family for p in problems})))  # fmt: skip
-        plan_rows = [(row, b) for row in rows for b in (["planner"] if row.kind == "planner" else e.baselines)]
+        # The reference rows answer once, as they are; the model rows with every baseline.
+        fixed = {"planner": "planner", "random": "plain"}
+        plan_rows = [(row, b) for row in rows for b in ([fixed[row.kind]] if row.kind in fixed else e.baselines)]
         labels = [row_label(row, b, int(e.k)) for row, b in plan_rows]
         if len(set(labels)) != len(labels):
             raise ConfigError(["eval.models x eval.baselines: two rows get the same label"])
@@ -317,7 +332,7 @@ class Evaluate(Stage):
         for (row, baseline), label in zip(plan_rows, labels):
             items = self._items(ctx, row, baseline, label, problems, files)
             log.info("evaluate %s: %d problems (%s)", label, len(items), row.source)
-            if row.kind == "planner":
+            if row.kind in fixed:
                 outcomes = ctx.map(planner_one, items, progress=f"evaluate {label}")
             else:
                 answers = _ModelAnswers(row, ctx.cfg, items[0].payload.params)

@@ -52,7 +52,7 @@ from pipeline.cot.prompt import REQUEST, read_paraphrase, template_paraphrase, w
 from pipeline.errors import LLMError, PipelineError, StageFailed
 from pipeline.families import load_family
 from pipeline.io import content_hash, file_hash
-from pipeline.kinds import kind
+from pipeline.kinds import KIND_GROUPS, kind, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import CotRecord, PreferencePair, Problem, Reason, Rejection, Solution
 from pipeline.stages import Stage, register
@@ -102,13 +102,18 @@ def _chat(job: CotJob, reworded: str | None = None, fallback: str | None = None)
 
 
 def cot_one(job: CotJob) -> Outcome:
-    """The verified SFT record of one plan (template and symbolic styles: no LLM, so it runs in any process)."""
-    answer, rejection = kind(job.problem.task_kind).cot_answer(job.problem, job.files, job.solution, job.style,
-                                                               job.settings, random.Random(job.seed))  # fmt: skip
-    if rejection is not None:
-        return Outcome.reject(rejection)
-    chat, source = _chat(job)
-    return Outcome.keep(_record(job, chat, answer, source))
+    """The verified SFT records of one plan (template and symbolic styles: no LLM, so it runs in any process):
+    one for a one-turn kind, one a turn for a closed-loop kind (each turn asks its own question)."""
+    turns, rejections = kind(job.problem.task_kind).cot_turns(job.problem, job.files, job.solution, job.style,
+                                                              job.settings, random.Random(job.seed))  # fmt: skip
+    records = []
+    for turn, question, answer in turns:
+        if question is None:
+            chat, source = _chat(job)
+            records.append(_record(job, chat, answer, source))
+        else:
+            records.append(_record(job, question, answer, {"source": "original"}).replace(turn=turn))
+    return Outcome(records=records, rejections=rejections)
 
 
 def _row_seed(job: CotJob, what: str) -> int:
@@ -251,7 +256,7 @@ def one_plan_per_problem(solutions: list, plans: list[str], seed: int) -> list:
 class MakeCot(Stage):
     name = "make_cot"
     requires = ("sample_problems", "solve")
-    config_keys = ("cot", "llm", "model", "train")
+    config_keys = ("cot", "llm", "model", "train", *KIND_GROUPS)
     outputs = (
         Output("sft", "sft.jsonl", CotRecord),
         Output("preference", "preference.jsonl", PreferencePair),
@@ -283,7 +288,7 @@ class MakeCot(Stage):
         # With template or symbolic answers (and no LLM paraphrase) the llm config changes nothing here.
         # Of train, only max_length: the card counts the rows a training would drop over it.
         unused_train = tuple(f"train.{key}" for key in cfg.train if key != "max_length")
-        return unused_train + (() if self._uses_llm(cfg) else ("llm",))
+        return unused_train + (() if self._uses_llm(cfg) else ("llm",)) + unused_groups(cfg)
 
     # ---- items ------------------------------------------------------------------------------
     def _answer_settings(self, cfg: DictConfig, descriptions: dict[str, str]) -> dict:
@@ -293,6 +298,9 @@ class MakeCot(Stage):
         c = OmegaConf.to_container(cfg.cot, resolve=True)
         out = {"style": c["style"], "paraphrase": c["paraphrase"], "seed": c["seed"]}
         out.update(format_key(c["format"]))
+        for group in KIND_GROUPS:  # a kind's own settings (grid: the game rules, CoT-D parts), for its runs
+            if group not in unused_groups(cfg):
+                out[group] = OmegaConf.to_container(cfg[group], resolve=True)
         if c["style"] == "template":
             out["template"] = c["template"]
         if c["style"] == "direct":  # the verdict is the evaluation's, with its <FINAL> reader
@@ -446,7 +454,10 @@ class MakeCot(Stage):
         pairs = []
         for pid, records in by_problem.items():
             job = problems[pid]
-            made, rejected = kind(job.problem.task_kind).preference_pairs(job.problem, job.files, records, settings)
+            # A kind's own settings travel with the pairs' (grid: the rules and CoT-D parts its answers are made in).
+            own = {k: job.settings[k] for k in (*KIND_GROUPS, "format", "style") if k in job.settings}
+            made, rejected = kind(job.problem.task_kind).preference_pairs(job.problem, job.files, records,
+                                                                          {**settings, **own})  # fmt: skip
             pairs += made
             for r in rejected:
                 ctx.reject(r)

@@ -20,7 +20,7 @@ from omegaconf import DictConfig
 
 from pipeline.errors import ConfigError, PipelineError, StageFailed
 from pipeline.families import load_family
-from pipeline.kinds import kind
+from pipeline.kinds import KIND_GROUPS, kind, unused_groups
 from pipeline.outputs import Output
 from pipeline.planners import MODES
 from pipeline.records import Problem
@@ -49,8 +49,11 @@ def _family_problems(ref: str, sample) -> list[str]:
 class SampleProblems(Stage):
     name = "sample_problems"
     optional = ("gen_domains",)  # its domains, when it ran; else each family's reference domain
-    config_keys = ("families", "sample")
+    config_keys = ("families", "sample", *KIND_GROUPS)
     outputs = (Output("problems", "problems.jsonl", Problem), Output("pddl", "pddl", format="folder"))
+
+    def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
+        return (*self.config_ignore, *unused_groups(cfg))
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         # The schema checks each value (pipeline/schema/sample.py); here what spans keys, and the families.

@@ -18,7 +18,7 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from pipeline.errors import StageFailed
-from pipeline.kinds import kind
+from pipeline.kinds import KIND_GROUPS, kind, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.stages import Stage, register
@@ -37,9 +37,12 @@ def solve_one(payload: tuple[Problem, str, dict]) -> Outcome:
 class Solve(Stage):
     name = "solve"
     requires = ("sample_problems",)
-    config_keys = ("solve", "planner")
+    config_keys = ("solve", "planner", *KIND_GROUPS)
     outputs = (Output("solutions", "solutions.jsonl", Solution),)
     work = solve_one
+
+    def config_ignored(self, cfg) -> tuple[str, ...]:
+        return (*self.config_ignore, *unused_groups(cfg))
 
     def items(self, ctx) -> list[Item]:
         files = str(ctx.path("sample_problems", "pddl"))
@@ -47,6 +50,9 @@ class Solve(Stage):
             "solve": OmegaConf.to_container(ctx.cfg.solve, resolve=True),
             "planner": OmegaConf.to_container(ctx.cfg.planner, resolve=True),
         }
+        for group in KIND_GROUPS:  # a kind's own settings, in the runs that have a family of that kind
+            if group not in unused_groups(ctx.cfg):
+                settings[group] = OmegaConf.to_container(ctx.cfg[group], resolve=True)
         # The key covers the whole record (its files' paths and its draw's key, which covers the domain's text).
         return [Item(ctx.key("solve", p.to_json(), settings), (p, files, settings))
                 for p in ctx.read("sample_problems", "problems")]  # fmt: skip

@@ -100,3 +100,18 @@ def test_the_reader_and_the_reference_are_tallied_when_recorded():
     assert m["extract"] == {"strict": 2} and m["scored_against"] == {"target": 1, "goal": 1}
     old = summarize([_rec("a", "f", "t", True, 1.0)], ROW, {"f": "seen"}, ["0-10"])["models"]["m"]
     assert old["extract"] == {} and old["scored_against"] == {}
+
+
+def test_a_kinds_numeric_metrics_are_averaged_per_row_family_and_bin():
+    recs = [{**_rec("a", "f", "t", True, 1.0), "metrics": {"spl": 1.0, "steps": 4, "unsolvable": False, "extract": "x"}},
+            {**_rec("b", "f", "t", False, 0.0), "metrics": {"spl": 0.0, "steps": 10, "unsolvable": True}},
+            {**_rec("c", "g", "t", True, 1.0), "metrics": {"spl": 0.5, "steps": 6}}]  # fmt: skip
+    m = summarize(recs, ROW, {"f": "seen", "g": "seen"}, ["0-10"])["models"]["m"]["kind_metrics"]
+    assert m["overall"] == {"spl": 0.5, "steps": round(20 / 3, 4), "unsolvable": 0.5}  # names are not averaged
+    assert m["by_family"]["f"]["spl"] == 0.5 and m["by_family"]["g"] == {"spl": 0.5, "steps": 6.0}
+    assert m["by_bin"]["0-10"]["steps"] == round(20 / 3, 4)
+
+
+def test_a_pddl_summary_has_no_kind_metrics():
+    recs = [{**_rec("a", "f", "t", True, 1.0), "metrics": {"extract": "strict"}}]
+    assert "kind_metrics" not in summarize(recs, ROW, {"f": "seen"}, ["0-10"])["models"]["m"]

@@ -16,7 +16,7 @@ from pipeline.kinds import kind
 from pipeline.records import Problem
 from pipeline.sampling.draws import DraftSpec, DrawSpec, draw
 
-GENERATED = [f for f in bundled_families() if load_family(f).generator]
+GENERATED = [f for f in bundled_families() if load_family(f).generator and load_family(f).kind == "pddl"]
 BLOCKSWORLD = ("bw_classic", "bw_hard", "bw_align")
 PLANNER = {"planner_mode": "ff", "planner_timeout": 30.0, "memory_mb": 2048}
 

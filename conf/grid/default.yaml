@@ -1,0 +1,20 @@
+# The grid navigation kind (R2C on MiniGrid, pipeline/kinds/grid/): what the agent sees, the environment filter,
+# the game rules and the CoT-D records. Read by sample_problems, solve, make_cot and evaluate in runs with a
+# family of kind grid (hashed only there). Defaults are the paper's where it gives one.
+view_size: 7           # the agent's egocentric view, MiniGrid's agent_view_size (odd, >= 3): all the map is built from
+board:
+  scale: 1             # semantic-map pixels per board cell before max-pooling (the paper's M/W = 320/64 = 5; a MiniGrid
+                       # cell is one agent step, so W is the house's width in cells)
+  dilation: 0          # δ: obstacles grown by this many map pixels before pooling (0 on MiniGrid: the agent fills exactly
+                       # one cell, and δ >= 1 at scale 1 would close every door)
+  map: explored        # explored (the agent's own map, the paper) | full (Table 4's ablation: the whole house as if seen)
+  keep: relevant       # relevant (only the subgoal's object is named, the others are obstacles; the paper) | all
+rules:                 # the game rules the prompt states (R2C §3.1.3)
+  max_steps: 120       # T: moves asked at most per episode
+  max_failures: 10     # F: failed moves (illegal, unparsable) that end an episode
+  history: 5           # τ: the last successful moves shown
+parts: [extraction, direction, prediction, selection]   # CoT-D parts of template answers (cot.style=template); without
+                       # selection is Table 4's "- SA"; cot.style=plan answers the coordinates only ("- CoT")
+decomposition: true    # make_cot also writes one task-decomposition record per problem (instruction -> subgoals)
+subgoals: truth        # evaluate's subgoals: truth (the episode's own, the paper's "GT Goal") | model (the row decomposes
+                       # the instruction first; its subgoals are checked before they are used)

@@ -1,0 +1,91 @@
+"""The grid navigation task kind (R2C on MiniGrid): an LLM moves an agent square by square on a textual chessboard.
+
+An episode (``Problem.data``: the house or BabyAI level, its instruction and subgoals;
+:mod:`pipeline.kinds.grid.world`, :mod:`pipeline.kinds.grid.babyai`) is played closed loop:
+every turn the agent's own map, built from MiniGrid's egocentric views only
+(:mod:`pipeline.kinds.grid.semantic_map`), goes through the environment filter
+(:mod:`pipeline.kinds.grid.chessboard`: M2C) into the R2C prompt
+(:mod:`pipeline.kinds.grid.cotd`), and the answer's next position is played
+(:mod:`pipeline.kinds.grid.session`). The stages:
+
+- sample_problems: :mod:`pipeline.kinds.grid.sample` (layout-seed splits, oracle lengths);
+- solve: the oracle episode (:func:`pipeline.kinds.grid.session.run_oracle`), every step's Turn kept;
+- make_cot: one record a step (CoT-D answers, ``cot.style=template``; the coordinates alone, ``plan``), every
+  claim checked against the board; a task-decomposition record per problem; preference pairs with an illegal
+  and a legal-but-longer move as the rejected answers;
+- evaluate: :class:`pipeline.kinds.grid.episode.GridEpisode`, with the oracle (``planner``) and the
+  random-legal-move (``random``) rows.
+
+Settings: the ``grid`` config group (conf/grid/default.yaml). minigrid is imported only when a grid
+family is used.
+"""
+
+from __future__ import annotations
+
+from pipeline.errors import ConfigError
+from pipeline.kinds import TaskKind, register_kind
+
+STYLES = ("template", "plan")  # CoT-D answers, or the coordinates alone (Table 4's "- CoT")
+
+
+def _grid(settings: dict) -> dict:
+    return settings.get("grid") or {}
+
+
+@register_kind
+class GridKind(TaskKind):
+    name = "grid"
+    config_group = "grid"
+
+    def sample(self, ctx, family):
+        from pipeline.kinds.grid.sample import sample_family
+
+        return sample_family(ctx, family)
+
+    def solve(self, problem, files, settings):
+        from pipeline.kinds.grid.solve import solve_episode
+
+        return solve_episode(problem, _grid(settings))
+
+    def prompt(self, problem, files, fmt="paper"):
+        """The first turn's question (make_cot and evaluate ask every turn's through the episode)."""
+        from pipeline.kinds.grid.cotd import prompt
+        from pipeline.kinds.grid.episode import rules_of, session_settings
+        from pipeline.kinds.grid.session import GridSession
+
+        session = GridSession(problem.data, rules_of({}), session_settings({}))
+        return prompt(session.turn(), rules_of({}), fmt)
+
+    def cot_answer(self, problem, files, solution, style, settings, rng):
+        raise ConfigError(["the grid kind answers one record a turn (cot_turns), not one a problem"])
+
+    def cot_turns(self, problem, files, solution, style, settings, rng):
+        from pipeline.kinds.grid.records import turn_records
+
+        if style not in STYLES:
+            raise ConfigError([f"cot.style={style}: the grid kind makes {' or '.join(STYLES)} records "
+                               "(template: CoT-D answers; plan: the coordinates alone)"])  # fmt: skip
+        return turn_records(problem, solution, style, settings)
+
+    def preference_pairs(self, problem, files, records, settings):
+        from pipeline.kinds.grid.records import preference_pairs
+
+        return preference_pairs(problem, records, settings)
+
+    def episode(self, problem, files, settings):
+        from pipeline.kinds.grid.episode import GridEpisode
+
+        return GridEpisode(problem.data, settings)
+
+    def oracle_answer(self, problem, files, settings, messages):
+        raise ConfigError(["the grid kind's oracle answers through its episode (GridEpisode.reference_answer)"])
+
+    def check_family(self, family):
+        from pipeline.kinds.grid.sample import DEFAULT_GENERATOR, generator
+
+        try:
+            generator(family.generator or DEFAULT_GENERATOR)
+        except (ImportError, AttributeError) as exc:
+            return [f"generator '{family.generator}' cannot be loaded: {exc} (is minigrid installed? "
+                    "pip install -e '.[grid]')"]  # fmt: skip
+        return []

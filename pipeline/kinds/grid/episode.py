@@ -1,0 +1,125 @@
+"""Closed-loop evaluation of one grid episode: every turn the model sees the chessboard and answers its next position.
+
+Each turn's prompt is the R2C prompt of the current :class:`~pipeline.kinds.grid.state.Turn`
+(:func:`pipeline.kinds.grid.cotd.prompt`); the answer's final "next position [x, y]" is
+read (:func:`pipeline.kinds.grid.cotd.read_move`) and played on the session. An
+unparsable answer, a move off the board, into an obstacle or not to a neighbour is a
+counted failure with its reason, never a crash; F failures or T steps end the episode.
+
+The score: ``success`` when every subgoal is done; the goal-condition success (subgoals
+done / total) is the progress score; ``metrics`` holds SPL (success × shortest / max(shortest,
+moves taken), the shortest being the oracle's on the full map), steps, failed moves by reason,
+LLM calls, the trajectory and the boards the report draws.
+"""
+
+from __future__ import annotations
+
+from pipeline.kinds import Episode, Score
+from pipeline.kinds.grid.board import encode
+from pipeline.kinds.grid.state import Rules
+
+UNPARSABLE = "unparsable"
+
+
+def rules_of(grid: dict) -> Rules:
+    r = grid.get("rules") or {}
+    return Rules(max_steps=int(r.get("max_steps", 120)), max_failures=int(r.get("max_failures", 10)),
+                 history=int(r.get("history", 5)))  # fmt: skip
+
+
+def session_settings(grid: dict) -> dict:
+    """What the session needs of conf/grid: the filter and the agent's view."""
+    board = grid.get("board") or {}
+    return {"scale": int(board.get("scale", 1)), "dilation": int(board.get("dilation", 0)),
+            "map": str(board.get("map", "explored")), "keep": str(board.get("keep", "relevant")),
+            "view_size": int(grid.get("view_size", 7))}  # fmt: skip
+
+
+def cell_text(cell) -> str:
+    return f"[{cell[0]}, {cell[1]}]"
+
+
+class GridEpisode(Episode):
+    def __init__(self, spec: dict, settings: dict):
+        from pipeline.kinds.grid.session import GridSession
+
+        grid = settings.get("grid") or {}
+        self.rules, self.fmt = rules_of(grid), str(settings.get("format", "paper"))
+        self.session = GridSession(spec, self.rules, session_settings(grid))
+        self.spec = spec
+        self.calls = 0
+        self.moves: list[str] = []
+        self.first_failure: int | None = None
+        self._turn = None
+
+    def turn(self):
+        """The current turn (None once the episode is over)."""
+        if self._turn is None:
+            self._turn = self.session.turn()
+        return self._turn
+
+    def messages(self):
+        from pipeline.kinds.grid.cotd import prompt
+
+        turn = self.turn()
+        return None if turn is None else prompt(turn, self.rules, self.fmt)
+
+    def feed(self, text: str) -> None:
+        from pipeline.kinds.grid.cotd import read_move
+
+        self.calls += 1
+        move = read_move(text or "", self.fmt)
+        if move is None:
+            self.moves.append("?")
+            self.session.fail(UNPARSABLE)
+            failed = True
+        else:
+            self.moves.append(cell_text(move))
+            failed = self.session.move(move) is not None
+        if failed and self.first_failure is None:
+            self.first_failure = len(self.moves) - 1
+        self._turn = None
+
+    def reference_answer(self, row: str, rng):
+        """The planner row's answer (the oracle on the agent's own map) or the random row's (a legal neighbour)."""
+        from pipeline.kinds.grid.cotd import cotd_answer
+        from pipeline.kinds.grid.oracle import oracle_move, random_legal_move
+
+        turn = self.turn()
+        move = random_legal_move(turn, rng) if row == "random" else oracle_move(turn)
+        if move is None:
+            return "", "stop", "no legal move" if row == "random" else "the oracle finds no path on the agent's map"
+        return cotd_answer(turn, move, self.fmt, parts=()), "stop", None
+
+    def score(self) -> Score:
+        s = self.session
+        total = max(1, len(self.spec.get("subgoals") or ()))
+        done = int(s.subgoals_done)
+        gc = done / total
+        success = bool(s.success)
+        moves = int(s.steps)
+        shortest = s.shortest
+        spl = float(success) * shortest / max(shortest, moves, 1) if shortest is not None else 0.0
+        reasons = dict(s.failure_reasons)
+        if success:
+            reason = None
+        elif s.unsolvable:
+            reason = "unsolvable: no path to the target on the full map"
+        elif s.failures >= self.rules.max_failures:
+            reason = f"{s.failures} failed moves (F={self.rules.max_failures})"
+        elif moves >= self.rules.max_steps:
+            reason = f"out of steps (T={self.rules.max_steps})"
+        else:
+            reason = "the episode ended before every subgoal was done"
+        metrics = {
+            "goal_condition": round(gc, 4), "spl": round(spl, 4), "steps": moves, "actions": int(s.actions),
+            "failed_moves": int(s.failures), "failure_reasons": reasons, "calls": self.calls,
+            "subgoals_done": done, "subgoals": total, "unsolvable": bool(s.unsolvable),
+            "shortest": shortest, "trajectory": [list(c) for c in s.trajectory],
+            "start": list(s.trajectory[0]) if s.trajectory else None,
+            "board": encode(s.board()) if s.trajectory else None, "full_board": encode(s.board_full()),
+            "split": self.spec.get("layout_split"), "instruction": self.spec.get("instruction"),
+        }  # fmt: skip
+        return Score(plan=self.moves, valid=s.failures == 0, goal_reached=success, success=success, goal_fraction=gc,
+                     progress_score=gc, goal_progress_score=gc, scored_against="goal",
+                     first_invalid_step=self.first_failure, reason=reason, metrics=metrics)  # fmt: skip

@@ -1,0 +1,90 @@
+"""make_cot for grid episodes: one checked record a step, a task-decomposition record, and preference pairs.
+
+Each step of the oracle's episode (``Solution.data["steps"]``: its Turn and the move
+chosen) becomes one SFT row: the R2C prompt of that turn and, for ``cot.style=template``,
+the CoT-D answer with the parts in ``grid.parts``, or for ``plan`` the coordinates
+alone. Every claim of an answer (position, target cells, direction, occupancy,
+legality, distances, the move being on a shortest path) is checked against that
+turn's board (:func:`pipeline.kinds.grid.cotd.check_cotd`) before the row is kept,
+as the PDDL CoT is checked against the simulator; a row that fails is rejected with
+the failed checks. Preference pairs: the same prompt, the kept answer chosen, and an
+answer that moves into an illegal cell or onto a legal but longer path rejected.
+"""
+
+from __future__ import annotations
+
+import random
+
+from pipeline.io import content_hash
+from pipeline.records import PreferencePair, Reason, Rejection
+
+ALL_PARTS = ("extraction", "direction", "prediction", "selection")
+
+
+def _parts(style: str, grid: dict) -> tuple[str, ...]:
+    return () if style == "plan" else tuple(grid.get("parts") or ALL_PARTS)
+
+
+def _steps(solution) -> list[tuple]:
+    from pipeline.kinds.grid.state import Turn
+
+    return [(Turn.from_data(s["turn"]), tuple(s["move"])) for s in (solution.data or {}).get("steps", [])]
+
+
+def turn_records(problem, solution, style: str, settings: dict):
+    """(turn, question, answer) for every step that passes its checks, and a rejection for each that does not."""
+    from pipeline.kinds.grid.cotd import check_cotd, cotd_answer, prompt
+    from pipeline.kinds.grid.episode import rules_of
+
+    grid = settings.get("grid") or {}
+    fmt, rules, parts = str(settings.get("format", "paper")), rules_of(grid), _parts(style, grid)
+    out, rejected = [], []
+    if grid.get("decomposition", True) and problem.data.get("subgoals"):
+        from pipeline.kinds.grid.decompose import td_answer, td_prompt
+
+        out.append((None, td_prompt(problem.data.get("instruction", ""), fmt),
+                    td_answer([tuple(s) for s in problem.data["subgoals"]], fmt)))  # fmt: skip
+    for i, (turn, move) in enumerate(_steps(solution)):
+        answer = cotd_answer(turn, move, fmt, parts=parts)
+        failed = check_cotd(answer, turn, fmt)
+        if failed:
+            rejected.append(Rejection(Reason.CLAIMS_CONTRADICT, "; ".join(f"{k}: {v}" for k, v in failed.items()),
+                                      family=problem.family, problem_id=problem.id,
+                                      info={"split": problem.split, "turn": i, "checks": failed}))  # fmt: skip
+            continue
+        out.append((i, prompt(turn, rules, fmt), answer))
+    return out, rejected
+
+
+def preference_pairs(problem, records, settings: dict):
+    """For each kept step record: its answer chosen, an illegal-move or longer-path answer rejected
+    (``cot.preference.pairs_per_problem`` per step at most, the kind drawn from a seeded generator)."""
+    from pipeline.kinds.grid.cotd import rejected_answers
+    from pipeline.kinds.grid.solve import solve_episode
+
+    grid = settings.get("grid") or {}
+    fmt, style = str(settings.get("format", "paper")), str(settings.get("style", "template"))
+    steps_records = [r for r in records if r.turn is not None]
+    if not steps_records:
+        return [], []
+    # The turns are the solution's: replayed (the oracle is deterministic) rather than stored twice.
+    outcome = solve_episode(problem, grid)
+    if not outcome.records:
+        return [], []
+    steps = _steps(outcome.records[0])
+    per_turn = int(settings.get("pairs_per_problem", 1))
+    pairs = []
+    for r in steps_records:
+        if r.turn >= len(steps):
+            continue
+        turn, move = steps[r.turn]
+        options = rejected_answers(turn, move, fmt, parts=_parts(style, grid))
+        rng = random.Random(content_hash(["grid pair", problem.id, r.turn, int(settings.get("seed", 0))]))
+        rng.shuffle(options)
+        for rejected_kind, text in options[:per_turn]:
+            pairs.append(PreferencePair(problem_id=problem.id, family=problem.family, split=problem.split,
+                                        length_bin=problem.length_bin, style=r.style, rejected_kind=rejected_kind,
+                                        prompt=r.messages[:-1], chosen=[r.messages[-1]],
+                                        rejected=[{"role": "assistant", "content": text}],
+                                        detail={"turn": r.turn}))  # fmt: skip
+    return pairs, []

@@ -1,0 +1,153 @@
+"""sample_problems for grid families: seeded episodes (layout, instruction, subgoals) with oracle lengths, split by layout seeds.
+
+An episode is drawn by the family's generator (family.yaml ``generator``; default
+:func:`pipeline.kinds.grid.world.generate_house`, or the BabyAI levels of
+:func:`pipeline.kinds.grid.babyai.generate_level`) from a layout seed, a size
+(family.yaml ``sizes``, the house's side in cells) and a task type (``task_types``
+in turn). Its length is the oracle's number of moves on the agent's own map
+(:func:`pipeline.kinds.grid.session.run_oracle`), and it is binned like a PDDL
+plan (``sample.bins``, family.yaml's ``length``; quotas and size steering are
+:class:`pipeline.sampling.quotas.FamilyPlan`'s).
+
+Train and eval episodes come from two disjoint streams of layout seeds, so no
+evaluation layout is ever trained on; an unseen family (held-out object classes
+or room types, in its ``vocabulary``) is evaluation only. A draw the generator
+refuses (an ambiguous BabyAI level), an unsolvable layout, a length outside the
+bins and a layout drawn twice are rejected with their reason.
+"""
+
+from __future__ import annotations
+
+import importlib
+import random
+from dataclasses import dataclass
+
+from pipeline.io import content_hash
+from pipeline.kinds import Sampled
+from pipeline.records import Problem, Reason, Rejection
+from pipeline.sampling.quotas import FamilyPlan, as_sampled, family_counts
+from pipeline.work import Item, Outcome
+
+DEFAULT_GENERATOR = "pipeline.kinds.grid.world:generate_house"
+SPLITS = ("train", "eval")
+
+
+@dataclass(frozen=True)
+class Draw:
+    family: str
+    family_split: str
+    generator: str
+    seed: int
+    size: int
+    task_type: str
+    vocabulary: dict
+    split: str
+    grid: dict  # conf/grid (the oracle's rules and filter)
+
+
+def generator(spec: str):
+    module, _, attr = spec.partition(":")
+    return getattr(importlib.import_module(module), attr or "generate")
+
+
+def draw_one(d: Draw) -> Outcome:
+    """One episode and its oracle length (pure: the runner fans it out and caches it by the draw)."""
+    from pipeline.kinds.grid.episode import rules_of, session_settings
+    from pipeline.kinds.grid.session import run_oracle
+
+    where = {"family": d.family, "info": {"seed": d.seed, "size": d.size, "task_type": d.task_type, "split": d.split}}
+    try:
+        spec = generator(d.generator)(d.seed, d.size, d.task_type, d.vocabulary)
+    except ValueError as exc:  # a draw the generator refuses: an ambiguous level, a house too small for its rooms
+        return Outcome.reject(Rejection(Reason.DRAW_FAILED, str(exc), **where))
+    oracle = run_oracle(spec, rules_of(d.grid), session_settings(d.grid))
+    if oracle.get("unsolvable") or not oracle.get("success"):
+        why = "no path to the target" if oracle.get("unsolvable") else "the oracle did not finish the episode"
+        return Outcome.reject(Rejection(Reason.UNSOLVABLE, why, **where))
+    moves = [f"[{x}, {y}]" for x, y in oracle["moves"]]
+    spec = {**spec, "layout_split": f"{d.split}-layouts"}
+    return Outcome.keep(Problem(
+        id=f"{d.family}-{d.split}-{d.seed}", family=d.family, family_split=d.family_split, split=d.split,
+        task_kind="grid", task_type=d.task_type, size=d.size, reference_length=len(moves), optimal_length=None,
+        optimal=False, length_bin="", labeler="oracle", reference_plan=moves, key="", data=spec,
+    ))  # fmt: skip
+
+
+def _seed(base: int, family: str, split: str, i: int) -> int:
+    """The i-th layout seed of a split's stream: the streams of train and eval never meet."""
+    return int(content_hash(["grid layout", base, family, split, i])[:8], 16)
+
+
+def _layout_key(spec: dict) -> str:
+    """What makes two episodes the same: everything but their seed and split."""
+    return content_hash({k: v for k, v in spec.items() if k not in ("seed", "layout_split")})
+
+
+def sample_family(ctx, family) -> Sampled:
+    from omegaconf import OmegaConf
+
+    s = ctx.cfg.sample
+    family = as_sampled(family, s)
+    grid = OmegaConf.to_container(ctx.cfg.grid, resolve=True)
+    n_train, n_eval = family_counts(family, s)
+    plan = FamilyPlan.for_family(family, s, (n_train, n_eval))
+    # The size knob of a grid family is the house's side in cells (family.yaml sizes; one 8x8 room by default).
+    lo, hi = family.size_range((8, 8))
+    plan.sizes = list(range(lo, hi + 1))
+    plan.hits = {size: [0] * len(plan.labels) for size in plan.sizes}
+    task_types = list(family.task_types or ["goto"])
+    vocabulary = dict(family.vocabulary or {})
+    gen = family.generator or DEFAULT_GENERATOR
+    rng = random.Random(f"{s.seed}/{family.seed_name}/grid")
+    budget = max(1, plan.total) * int(s.max_draws_per_problem)
+    next_index = {split: 0 for split in SPLITS}
+    kept: list[Problem] = []
+    layouts: set[str] = set()
+    drawn, dry = 0, 0
+    while not plan.done() and drawn < budget and dry < int(s.give_up_after):
+        draws = []
+        for _ in range(int(s.batch)):
+            short = {sp: sum(plan.quotas[sp][b] - plan.filled[sp][b] for b in range(len(plan.labels)))
+                     for sp in plan.quotas}  # fmt: skip
+            split = max(short, key=lambda sp: short[sp])
+            i = next_index[split]
+            next_index[split] += 1
+            task_type = task_types[(i + SPLITS.index(split)) % len(task_types)]
+            draws.append(Draw(family.name, family.family_split, gen, _seed(int(s.seed), family.seed_name, split, i),
+                              plan.choose_size(rng), task_type, vocabulary, split, grid))  # fmt: skip
+        items = [Item(ctx.key("grid sample", d.__dict__), d) for d in draws]
+        drawn += len(items)
+        for item, outcome in zip(items, ctx.map(draw_one, items, progress=f"sample {family.name}")):
+            d = item.payload
+            if not outcome.records:  # its rejection is collected by the runner
+                plan.record(d.size, None)
+                dry += 1
+                continue
+            p = outcome.records[0]
+            plan.record(d.size, p.reference_length)
+            b = plan.bin(p.reference_length)
+            if b is None or (plan.max_length is not None and p.reference_length > plan.max_length):
+                ctx.reject(Rejection(Reason.OUTSIDE_BINS, f"oracle length {p.reference_length}", key=item.key,
+                                     family=family.name, problem_id=p.id))  # fmt: skip
+                dry += 1
+                continue
+            if plan.filled[d.split][b] >= plan.quotas[d.split][b]:
+                ctx.reject(Rejection(Reason.BIN_FULL, f"bin {plan.labels[b]} of {d.split} is full", key=item.key,
+                                     family=family.name, problem_id=p.id))  # fmt: skip
+                dry += 1
+                continue
+            layout = _layout_key(p.data)
+            if layout in layouts:
+                ctx.reject(Rejection(Reason.DUPLICATE, "the same layout and task", key=item.key,
+                                     family=family.name, problem_id=p.id))  # fmt: skip
+                dry += 1
+                continue
+            layouts.add(layout)
+            plan.fill(d.split, b)
+            kept.append(p.replace(key=item.key, length_bin=plan.label(p.reference_length)))
+            dry = 0
+    unfilled = {sp: [plan.labels[b] for b in range(len(plan.labels)) if plan.filled[sp][b] < plan.quotas[sp][b]]
+                for sp in plan.quotas}  # fmt: skip
+    summary = {"quotas": plan.quotas, "filled": plan.filled, "unfilled_bins": {k: v for k, v in unfilled.items() if v},
+               "draws": drawn, "sizes": [lo, hi], "task_types": task_types, "generator": gen}  # fmt: skip
+    return Sampled(kept, summary)

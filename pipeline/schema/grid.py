@@ -1,0 +1,41 @@
+"""grid: the grid navigation kind's settings (conf/grid/default.yaml; pipeline/kinds/grid/)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from pipeline.schema.fields import choices, rule
+
+BoardMap = choices("BoardMap", ("explored", "full"))
+Keep = choices("Keep", ("relevant", "all"))
+Part = choices("Part", ("extraction", "direction", "prediction", "selection"))
+Subgoals = choices("Subgoals", ("truth", "model"))
+
+
+def _odd(value: int) -> str | None:
+    return None if isinstance(value, int) and value % 2 == 1 else "expected an odd whole number (the agent sits in the middle)"
+
+
+@dataclass
+class Board:
+    scale: int = field(metadata=rule(min=1))
+    dilation: int = field(metadata=rule(min=0))
+    map: BoardMap
+    keep: Keep
+
+
+@dataclass
+class Rules:
+    max_steps: int = field(metadata=rule(min=1))
+    max_failures: int = field(metadata=rule(min=1))
+    history: int = field(metadata=rule(min=0))
+
+
+@dataclass
+class Grid:
+    view_size: int = field(metadata=rule(min=3, check=_odd))
+    board: Board
+    rules: Rules
+    parts: list[Part]
+    decomposition: bool
+    subgoals: Subgoals

@@ -1,0 +1,42 @@
+"""A kind's own config group (grid) is hashed by the stages that ask the kind, only in runs with a family of it."""
+
+from __future__ import annotations
+
+from functools import cache
+
+import pytest
+from hydra import compose, initialize_config_dir
+from support.paths import REPO
+
+from pipeline.config import stage_config
+from pipeline.kinds import unused_groups
+from pipeline.stages import registry
+
+ASKING = ("sample_problems", "solve", "make_cot", "evaluate")
+
+
+@cache
+def _cfg(*overrides: str):
+    with initialize_config_dir(str(REPO / "conf"), version_base="1.3"):
+        return compose("config", overrides=list(overrides))
+
+
+def _hashed(cfg, stage: str) -> dict:
+    s = registry()[stage]()
+    return stage_config(cfg, s.config_keys, s.config_ignored(cfg))
+
+
+@pytest.mark.parametrize("stage", ASKING)
+def test_a_pddl_run_does_not_hash_the_grid_group(stage):
+    cfg = _cfg("families=[bw_classic]")
+    assert unused_groups(cfg) == ("grid",)
+    assert "grid" not in _hashed(cfg, stage)
+    assert _hashed(cfg, stage) == _hashed(_cfg("families=[bw_classic]", "grid.rules.max_steps=7"), stage)
+
+
+@pytest.mark.parametrize("stage", ASKING)
+def test_a_grid_run_hashes_it(stage):
+    cfg = _cfg("families=[grid_room,bw_classic]")
+    assert unused_groups(cfg) == ()
+    assert _hashed(cfg, stage)["grid"]["rules"]["max_steps"] == 120
+    assert _hashed(cfg, stage) != _hashed(_cfg("families=[grid_room,bw_classic]", "grid.rules.max_steps=7"), stage)
