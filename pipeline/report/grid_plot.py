@@ -106,12 +106,14 @@ def _variants(name: str) -> list[str]:
 
 
 def targets(board: Board, metrics: dict) -> list[str]:
-    """The classes the episode is about: metrics["target"/"targets"] when recorded, else the classes its
-    instruction names (the most specific: "red ball" rather than "ball")."""
+    """The classes the episode is about: metrics["targets"/"target"] when recorded (a door by its color, since its
+    state may have changed by the end: "red locked door" is the final board's "red open door"), else the classes
+    its instruction names (the most specific: "red ball" rather than "ball")."""
     given = metrics.get("targets") or metrics.get("target")
     if given:
         names = [given] if isinstance(given, str) else [str(g) for g in given]
-        return [n for n in names if n in board.classes]
+        wanted = {v for n in names for v in _variants(n)[-1:]}  # a door's "<color> door", any other its name
+        return [n for n in board.classes if _variants(n)[-1] in wanted]
     text = _words(str(metrics.get("instruction") or ""))
     found = [n for n in board.classes if any(_words(v) in text for v in _variants(n))]
     return [n for n in found if not any(n != o and _words(n) in _words(o) for o in found)]

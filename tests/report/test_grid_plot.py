@@ -88,6 +88,9 @@ def test_targets_named_by_the_instruction_or_recorded():
     assert grid_plot.targets(board, {"instruction": "pick up the mug"}) == ["mug"]
     assert grid_plot.targets(board, {"instruction": "go to the mugs"}) == []  # whole words only
     assert grid_plot.targets(board, {"instruction": "x", "target": "table"}) == ["table"]
+    # Recorded targets (the spec's target_classes): a door found by its color whatever its state at the end.
+    assert grid_plot.targets(board, {"targets": ["red locked door", "mug"]}) == ["mug", "red closed door"]
+    assert grid_plot.targets(board, {"targets": ["blue locked door"]}) == []
     balls = decode(["ball|red ball", "AB"])
     assert grid_plot.targets(balls, {"instruction": "pick up the red ball"}) == ["red ball"]  # the most specific
     assert set(CLASSES) == set(board.classes)
