@@ -77,7 +77,8 @@ class GridSession:
         self.env = build_env(spec, self.view_size)
         grid = self.env.unwrapped
         if grid.agent_pos is None or grid.agent_dir is None or grid.agent_dir < 0:
-            obs, _ = self.env.reset(seed=spec.get("seed"))
+            seed = spec.get("seed")  # a level re-made from its seed needs it; a house's layout is the spec's anyway
+            obs, _ = self.env.reset(seed=seed if isinstance(seed, int) and seed >= 0 else None)
         else:
             obs = grid.gen_obs()
         self.grid_env = grid
