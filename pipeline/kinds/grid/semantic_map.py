@@ -28,22 +28,25 @@ COLORED_TYPES = frozenset({"key", "ball", "box"})  # named "<color> <type>" as B
 _DIR_VEC = ((1, 0), (0, 1), (-1, 0), (0, -1))
 
 
-def class_name(type_name: str, color: str, state: int) -> str | None:
+def class_name(type_name: str, color: str, state: int | str) -> str | None:
     """The class a cell's content is called on a board and in a prompt.
 
     ``"obstacle"`` (:data:`board.OBSTACLE_NAME`) for walls and lava; None for floor, empty
-    cells, goal squares and unseen cells; ``"<color> open|closed|locked door"`` for doors;
-    ``"<color> <type>"`` for MiniGrid's keys, balls and boxes ("yellow key"); any other type
-    (the house's furniture and small objects, registered into minigrid's ``OBJECT_TO_IDX`` by
-    :mod:`pipeline.kinds.grid.world`) is its type name ("table", "mug").
+    cells, goal squares and unseen cells; ``"<color> open|closed|locked door"`` for doors (``state``
+    as MiniGrid encodes it, 0 open, 1 closed, 2 locked, or by that name); ``"<color> <type>"`` for
+    MiniGrid's keys, balls and boxes ("yellow key"); any other type (the house's furniture and
+    small objects, registered into minigrid's ``OBJECT_TO_IDX`` by :mod:`pipeline.kinds.grid.objects`)
+    is its type name ("table", "mug").
     """
     if type_name in OBSTACLE_TYPES:
         return OBSTACLE_NAME
     if type_name in FREE_TYPES:
         return None
     if type_name == "door":
-        if not 0 <= int(state) < len(DOOR_STATES):
-            raise ValueError(f"door state {state!r}: expected 0 (open), 1 (closed) or 2 (locked)")
+        if state in DOOR_STATES:
+            return f"{color} {state} door"
+        if isinstance(state, str) or not 0 <= int(state) < len(DOOR_STATES):
+            raise ValueError(f"door state {state!r}: expected 0 (open), 1 (closed), 2 (locked) or one of those names")
         return f"{color} {DOOR_STATES[int(state)]} door"
     if type_name in COLORED_TYPES:
         return f"{color} {type_name}"

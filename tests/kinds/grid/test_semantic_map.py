@@ -54,12 +54,15 @@ def test_class_names():
     assert class_name("door", "red", 0) == "red open door"
     assert class_name("door", "red", 1) == "red closed door"
     assert class_name("door", "blue", 2) == "blue locked door"
+    assert class_name("door", "blue", "locked") == "blue locked door"  # the spec's state names work too
     assert class_name("key", "yellow", 0) == "yellow key"
     assert class_name("ball", "red", 0) == "red ball"
     assert class_name("box", "purple", 0) == "purple box"
     assert class_name("table", "grey", 0) == "table"  # the house's own types: their type name
     with pytest.raises(ValueError, match="door state"):
         class_name("door", "red", 3)
+    with pytest.raises(ValueError, match="door state"):
+        class_name("door", "red", "ajar")
     assert object_name(Key("yellow")) == "yellow key"
     assert object_name(Door("red", is_locked=True)) == "red locked door"
     assert object_name(None) is None
@@ -194,3 +197,22 @@ def test_bad_input_is_refused_with_a_clear_message():
         smap.write(np.array([1]), np.array([1]), np.array([[250, 0, 0]]))
     with pytest.raises(ValueError, match="scale"):
         SemanticMap(5, 5, scale=0)
+
+
+def test_house_views_carry_the_house_classes():
+    """A procedural house (custom furniture and object types registered into minigrid): a random walk's map
+    agrees with the grid everywhere it has seen, and names the house's own classes."""
+    world = pytest.importorskip("pipeline.kinds.grid.world")
+    spec = world.generate_house(1, 16, "pickup")
+    env = world.make_env(spec)
+    env.reset()
+    grid_env = env.unwrapped
+    smap = SemanticMap(grid_env.width, grid_env.height)
+    rng = np.random.default_rng(1)
+    actions = [Actions.left, Actions.right, Actions.forward, Actions.forward, Actions.forward, Actions.toggle]
+    for _ in range(80):
+        env.step(actions[rng.integers(len(actions))])
+        observe(grid_env, smap)
+    assert_agrees_with_grid(grid_env, smap)
+    house = {o["class"] for o in world.full_objects(spec)}
+    assert set(smap.classes) & (house - {o for o in house if o.endswith("door")}), smap.classes
