@@ -472,8 +472,10 @@ def _wall_off(spec: dict, target: str) -> None:
     house["walls"] = [list(p) for p in sorted(walls)]
     house["doors"] = [d for d in house["doors"] if tuple(d["pos"]) not in ring]
     house["objects"] = [o for o in house["objects"] if tuple(o["pos"]) not in ring]
-    if tuple(spec["agent"]["pos"]) in ring | cells:
-        outside = sorted(reachable(spec, locked="open") - ring - cells - walls)
+    if tuple(spec["agent"]["pos"]) in ring | cells:  # the agent stood by the target: move it to free floor outside
+        taken = walls | furniture | {tuple(o["pos"]) for o in house["objects"]} | {tuple(d["pos"]) for d in
+                                                                                  house["doors"]}  # fmt: skip
+        outside = [(c, r) for r in range(height) for c in range(width) if (c, r) not in taken | cells]
         if not outside:
             raise ValueError(f"house seed {spec['seed']}: nowhere outside the walled-off {target} for the agent")
         spec["agent"]["pos"] = list(outside[0])

@@ -238,3 +238,26 @@ def test_pickup_and_put_act_on_small_objects():
     env.step(Actions.pickup)
     env.step(Actions.forward)
     assert env.carrying is None and tuple(env.agent_pos) == pos  # furniture is neither picked up nor walked on
+
+
+def test_same_spec_in_another_process_with_another_hash_seed():
+    import os
+    import subprocess
+    import sys
+
+    code = "import json; from pipeline.kinds.grid.world import generate_house as g; print(json.dumps(g(11, 25, 'put')))"
+    env = {**os.environ, "PYTHONHASHSEED": "12345"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
+    assert json.loads(out) == generate_house(11, 25, "put")
+
+
+def test_class_names_agree_with_the_semantic_map():
+    """The spec's classes (oracles, scoring) are the names the agent's map gives the same cells."""
+    from pipeline.kinds.grid.semantic_map import object_name
+
+    for spec in (generate_house(3, 25, "open"), generate_house(3, 8, "pickup")):
+        env = make_env(spec)
+        env.reset()
+        for o in full_objects(spec):
+            for cell in o["cells"]:
+                assert object_name(env.grid.get(*cell)) == o["class"]
