@@ -5,7 +5,11 @@ obstacle or object outward by ``δ`` (a square, Chebyshev-distance structuring e
 max-pooling kernel brings the ``M × M`` map down to one board cell per MiniGrid cell (the
 agent's step), and the goal-aware aggregation ``A`` merges the object layers into one:
 layers are stacked bottom to top as obstacle, then classes from the largest to the smallest
-pixel area, then the current subgoal's object, and the top occupied layer of a cell names it.
+pixel area (a class's total in the semantic map, all its instances; ties: the class seen later
+on top), then the current subgoal's object, and the top occupied layer of a cell names it.
+The kernels run in the order the paper's text gives (the first kernel dilates, the second
+pools: δ is in map pixels); its formula, read right to left, would pool first. At ``scale=1``
+the two orders are the same.
 
 Dilation grows blocking layers only (walls, furniture, objects, locked doors; not open or
 closed doors, which the agent walks through) and only into explored pixels: a margin is
