@@ -21,6 +21,7 @@ inside worker processes, never sent to them.
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections import Counter, deque
 
@@ -54,7 +55,14 @@ def _cell(cell) -> Cell | None:
 
 
 class GridSession:
-    """One episode: ``turn()`` for the model's question, ``move(cell)`` / ``fail(reason)`` for its answer."""
+    """One episode: ``turn()`` for the model's question, ``move(cell)`` / ``fail(reason)`` for its answer.
+
+    ``settings``: ``scale`` (map pixels per cell, 1), ``dilation`` (δ, 0), ``keep`` ("relevant": only the
+    subgoal's object is named on the board; "all"), ``map`` ("explored", the agent's own map; "full", the
+    whole grid as if seen: Table 4's ablation), ``view_size`` (MiniGrid's agent_view_size, 7),
+    ``look_around`` (turn a full circle before the first turn, True) and ``reference`` (run the full-map
+    oracle for ``shortest`` and ``unsolvable``, True; the reference run itself does not).
+    """
 
     def __init__(self, spec: dict, rules: Rules | None = None, settings: dict | None = None):
         from pipeline.kinds.grid.semantic_map import SemanticMap
@@ -344,8 +352,8 @@ class GridSession:
 
 
 def _reference(spec: dict, rules: Rules, scale: int, dilation: int, keep: str, view_size: int) -> tuple[int | None, bool]:
-    key = json.dumps([spec, [rules.max_steps, rules.max_failures, rules.history], scale, dilation, keep, view_size],
-                     sort_keys=True, default=str)  # fmt: skip
+    key = hashlib.sha256(json.dumps([spec, [rules.max_steps, rules.max_failures, rules.history], scale, dilation,
+                                     keep, view_size], sort_keys=True, default=str).encode()).hexdigest()  # fmt: skip
     if key not in _REFERENCES:
         s = GridSession(spec, rules, {"scale": scale, "dilation": dilation, "keep": keep, "view_size": view_size,
                                       "map": "full", "reference": False})  # fmt: skip

@@ -272,3 +272,18 @@ def test_board_positions_match_the_env():
     s = GridSession(spec, Rules(), {})
     assert s.agent == to_board(spec["agent"]["pos"]) == (3, 4)
     assert s.board().name((3, 6)) == "obstacle" and s.board_full().name((3, 6)) == "table"
+
+
+def test_toggle_a_box_gives_its_content_and_a_failed_pickup_is_counted():
+    rows = ["#######",
+            "#@.x..#",
+            "#..b..#",
+            "#######"]  # fmt: skip
+    s = GridSession(layout(rows, [["GOTO", "blue box"], ["TOGGLE", "blue box"]]), Rules(), {})
+    play_oracle(s)
+    assert s.success and s.grid_env.grid.get(3, 1) is None  # an empty box toggled is gone (MiniGrid's Box.toggle)
+    goals = [["GOTO", "blue box"], ["PICKUP", "blue box"], ["GOTO", "red ball"], ["PICKUP", "red ball"]]
+    s = GridSession(layout(rows, goals), Rules(max_steps=6), {})
+    play_oracle(s)  # the hands are full: the ball cannot be picked up, the episode runs out of steps
+    assert not s.success and s.subgoals_done == 3 and s.steps == 6
+    assert s.interaction_failures["PICKUP red ball"] >= 1 and object_name(s.grid_env.carrying) == "blue box"
