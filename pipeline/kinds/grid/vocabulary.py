@@ -2,8 +2,8 @@
 
 Pure data (no minigrid import): :mod:`pipeline.kinds.grid.world` registers every name here as a
 MiniGrid object type and draws houses from these priors. A furniture piece is a rectangle of
-cells (``size``: rows x columns before a random 90° turn); ``rooms`` weights which room types
-hold it (a bed in a bedroom). A small object's ``near`` weights which furniture it is put
+cells (``sizes``: rows x columns before a random 90° turn, tried in order); ``rooms`` weights
+which room types hold it (a bed in a bedroom). A small object's ``near`` weights which furniture it is put
 next to (a mug likelier by a kitchen counter), so a class tells where to look for it.
 Names outside these tables (a vocabulary that extends them) get the ``DEFAULT_*`` priors.
 """
@@ -12,20 +12,30 @@ from __future__ import annotations
 
 ROOM_TYPES = ("kitchen", "bedroom", "office", "living room", "bathroom", "corridor")
 
-# name -> against a wall or not, (rows, cols) footprint, room type -> weight, minigrid color (the encoding's color channel), RGB to draw
+# name -> "wall": stands against a wall; "sizes": (rows, cols) footprints, tried in order until one fits and keeps
+# the room walkable; "rooms": room type -> weight; "color": minigrid's color (the encoding's color channel);
+# "rgb": how env.render() draws it.
 FURNITURE: dict[str, dict] = {
-    "table": {"size": (2, 2), "rooms": {"kitchen": 3, "living room": 2, "office": 1}, "color": "yellow",
-              "rgb": (160, 110, 60)},
-    "sofa": {"wall": True, "size": (1, 3), "rooms": {"living room": 4, "office": 1}, "color": "red", "rgb": (170, 60, 60)},
-    "bed": {"wall": True, "size": (2, 3), "rooms": {"bedroom": 5}, "color": "blue", "rgb": (90, 120, 200)},
-    "counter": {"wall": True, "size": (1, 3), "rooms": {"kitchen": 5, "bathroom": 1}, "color": "grey", "rgb": (150, 150, 150)},
-    "shelf": {"wall": True, "size": (1, 2), "rooms": {"living room": 2, "office": 2, "bedroom": 1, "kitchen": 1, "corridor": 1},
+    "table": {"sizes": [(2, 2), (2, 3), (1, 2)], "rooms": {"kitchen": 3, "living room": 2, "office": 1},
+              "color": "yellow", "rgb": (160, 110, 60)},
+    "sofa": {"wall": True, "sizes": [(1, 3), (1, 2)], "rooms": {"living room": 4, "office": 1},
+             "color": "red", "rgb": (170, 60, 60)},
+    "bed": {"wall": True, "sizes": [(2, 3), (2, 2)], "rooms": {"bedroom": 5},
+            "color": "blue", "rgb": (90, 120, 200)},
+    "counter": {"wall": True, "sizes": [(1, 3), (1, 4), (1, 2)], "rooms": {"kitchen": 5, "bathroom": 1},
+                "color": "grey", "rgb": (150, 150, 150)},
+    "shelf": {"wall": True, "sizes": [(1, 2), (1, 3)],
+              "rooms": {"living room": 2, "office": 2, "bedroom": 1, "kitchen": 1, "corridor": 1},
               "color": "purple", "rgb": (120, 70, 40)},
-    "desk": {"wall": True, "size": (1, 2), "rooms": {"office": 5, "bedroom": 1}, "color": "green", "rgb": (100, 140, 70)},
-    "wardrobe": {"wall": True, "size": (1, 2), "rooms": {"bedroom": 4, "corridor": 1}, "color": "purple", "rgb": (90, 50, 120)},
-    "bathtub": {"wall": True, "size": (2, 3), "rooms": {"bathroom": 5}, "color": "blue", "rgb": (200, 230, 240)},
-    "toilet": {"wall": True, "size": (1, 1), "rooms": {"bathroom": 5}, "color": "grey", "rgb": (235, 235, 235)},
-    "tv stand": {"wall": True, "size": (1, 2), "rooms": {"living room": 4, "bedroom": 1}, "color": "grey", "rgb": (40, 40, 40)},
+    "desk": {"wall": True, "sizes": [(1, 2), (1, 3)], "rooms": {"office": 5, "bedroom": 1},
+             "color": "green", "rgb": (100, 140, 70)},
+    "wardrobe": {"wall": True, "sizes": [(1, 2)], "rooms": {"bedroom": 4, "corridor": 1},
+                 "color": "purple", "rgb": (90, 50, 120)},
+    "bathtub": {"wall": True, "sizes": [(2, 3), (1, 3)], "rooms": {"bathroom": 5},
+                "color": "blue", "rgb": (200, 230, 240)},
+    "toilet": {"wall": True, "sizes": [(1, 1)], "rooms": {"bathroom": 5}, "color": "grey", "rgb": (235, 235, 235)},
+    "tv stand": {"wall": True, "sizes": [(1, 2), (1, 3)], "rooms": {"living room": 4, "bedroom": 1},
+                 "color": "grey", "rgb": (40, 40, 40)},
 }  # fmt: skip
 
 # name -> furniture -> weight of being put next to it, minigrid color, RGB
@@ -43,7 +53,7 @@ SMALL_OBJECTS: dict[str, dict] = {
 # MiniGrid's own pickable objects (class "<color> <type>"): spread over any room, next to nothing in particular
 MINIGRID_OBJECTS = ("ball", "box")  # keys only come with locked doors, so a key's color names the door it opens
 
-DEFAULT_FURNITURE = {"size": (1, 2), "rooms": {}, "color": "grey", "rgb": (130, 110, 90)}  # any room, weight 1
+DEFAULT_FURNITURE = {"sizes": [(1, 2)], "rooms": {}, "color": "grey", "rgb": (130, 110, 90)}  # any room, weight 1
 DEFAULT_OBJECT = {"near": {}, "color": "grey", "rgb": (200, 200, 60)}  # next to any furniture, weight 1
 
 

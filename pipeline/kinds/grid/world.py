@@ -244,29 +244,30 @@ class _Builder:
                        for dc, dr in ((1, 0), (-1, 0), (0, 1), (0, -1))) for piece in pieces)  # fmt: skip
 
     def place_furniture(self, room: int, name: str) -> bool:
+        """Place a piece in a room: its footprints in turn (each in both orientations, at random positions)."""
         info = vocab.furniture_info(name)
-        rows, cols = info["size"]
-        shapes = [(cols, rows), (rows, cols)] if rows != cols else [(cols, rows)]
-        self.rng.shuffle(shapes)
         x0, y0, x1, y1 = self.rects[room]
-        options = []
-        for w, h in shapes:
-            for c in range(x0 + 1, x1 - w + 1):
-                for r in range(y0 + 1, y1 - h + 1):
-                    touches = c == x0 + 1 or r == y0 + 1 or c + w == x1 or r + h == y1
-                    if info.get("wall") and not touches:
-                        continue
-                    cells = {(c + i, r + j) for i in range(w) for j in range(h)}
-                    if cells & (self.taken | self.reserved):
-                        continue
-                    options.append(sorted(cells))
-        self.rng.shuffle(options)
-        for cells in options[:TRIES]:
-            if self.connected_after(room, set(cells)):
-                self.furniture.append({"type": name, "color": info["color"], "cells": [list(p) for p in cells],
-                                       "room": room})  # fmt: skip
-                self.taken.update(cells)
-                return True
+        for rows, cols in info["sizes"]:
+            shapes = [(cols, rows), (rows, cols)] if rows != cols else [(cols, rows)]
+            self.rng.shuffle(shapes)
+            options = []
+            for w, h in shapes:
+                for c in range(x0 + 1, x1 - w + 1):
+                    for r in range(y0 + 1, y1 - h + 1):
+                        touches = c == x0 + 1 or r == y0 + 1 or c + w == x1 or r + h == y1
+                        if info.get("wall") and not touches:
+                            continue
+                        cells = {(c + i, r + j) for i in range(w) for j in range(h)}
+                        if cells & (self.taken | self.reserved):
+                            continue
+                        options.append(sorted(cells))
+            self.rng.shuffle(options)
+            for cells in options[:TRIES]:
+                if self.connected_after(room, set(cells)):
+                    self.furniture.append({"type": name, "color": info["color"], "cells": [list(p) for p in cells],
+                                           "room": room})  # fmt: skip
+                    self.taken.update(cells)
+                    return True
         return False
 
     def place_object(self, room: int, type_: str, color: str, near: int | None = None) -> bool:
