@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections import Counter
+
 import pytest
 
 pytest.importorskip("minigrid")
@@ -287,3 +289,22 @@ def test_toggle_a_box_gives_its_content_and_a_failed_pickup_is_counted():
     play_oracle(s)  # the hands are full: the ball cannot be picked up, the episode runs out of steps
     assert not s.success and s.subgoals_done == 3 and s.steps == 6
     assert s.interaction_failures["PICKUP red ball"] >= 1 and object_name(s.grid_env.carrying) == "blue box"
+
+
+def test_oracle_succeeds_on_babyai_levels():
+    from pipeline.kinds.grid.babyai import LEVELS, generate_level
+
+    done = Counter()
+    for level in LEVELS:
+        size = 19 if level in ("GoTo", "Open") else 8
+        for seed in range(15):
+            if done[level] == (2 if size == 19 else 4):
+                break
+            try:
+                spec = generate_level(seed, size, level)
+            except ValueError:  # an ambiguous level ("go to a red ball" with two of them): refused by its generator
+                continue
+            out = run_oracle(spec, Rules(), {})
+            assert out["success"], (level, seed, spec["subgoals"], out["subgoals_done"])
+            done[level] += 1
+    assert set(done) == set(LEVELS)
