@@ -18,7 +18,8 @@ from __future__ import annotations
 import contextlib
 import io
 
-from pipeline.kinds.grid.world import class_name, finish_spec
+from pipeline.kinds.grid.semantic_map import class_name
+from pipeline.kinds.grid.world import finish_spec
 
 LEVELS = ("GoTo", "GoToLocal", "PickupLoc", "PutNextLocal", "Open")
 MULTI_ROOM = ("GoTo", "Open")  # 3 x 3 rooms; the others are one room

@@ -22,6 +22,7 @@ import random
 from collections import Counter, deque
 
 from pipeline.kinds.grid import vocabulary as vocab
+from pipeline.kinds.grid.semantic_map import class_name  # the one place that names things (grid_arch.md)
 
 TASK_TYPES = ("goto", "pickup", "put", "open")
 COLORS = ("red", "green", "blue", "purple", "yellow", "grey")  # minigrid's COLOR_NAMES, sorted
@@ -34,19 +35,6 @@ TRIES = 40  # positions tried per piece before it is left out
 DUPLICATE = 0.02  # prior factor of a small object class already in the house: unique classes make targets
 
 
-# ---- class names (grid_arch.md CLASS NAMES) ------------------------------------------------------------
-def class_name(type_: str, color: str | None = None, state: str | None = None) -> str | None:
-    """What a board and a prompt call an object: wall/lava None (an obstacle), doors "<color> <state> door",
-    key/ball/box "<color> <type>", the house's own types their name; floor/empty/goal None (free)."""
-    if type_ in ("wall", "lava", "floor", "empty", "goal", "unseen", "agent"):
-        return None
-    if type_ == "door":
-        return f"{color} {state} door"
-    if type_ in MINIGRID_TYPES:
-        return f"{color} {type_}"
-    return type_
-
-
 # ---- the full state, for oracles and scoring only --------------------------------------------------------
 def full_objects(spec: dict) -> list[dict]:
     """Every object of a spec's house with its class and cells: furniture, small objects, keys/balls/boxes, doors.
@@ -56,10 +44,11 @@ def full_objects(spec: dict) -> list[dict]:
     house = spec["house"]
     out = []
     for f in house["furniture"]:
-        out.append({"class": class_name(f["type"]), "type": f["type"], "color": f["color"], "kind": "furniture",
-                    "cells": [list(c) for c in f["cells"]], "room": f.get("room"), "state": None})  # fmt: skip
+        out.append({"class": class_name(f["type"], f["color"], None), "type": f["type"], "color": f["color"],
+                    "kind": "furniture", "cells": [list(c) for c in f["cells"]], "room": f.get("room"),
+                    "state": None})  # fmt: skip
     for o in house["objects"]:
-        out.append({"class": class_name(o["type"], o["color"]), "type": o["type"], "color": o["color"],
+        out.append({"class": class_name(o["type"], o["color"], None), "type": o["type"], "color": o["color"],
                     "kind": "object", "cells": [list(o["pos"])], "room": o.get("room"), "state": None})  # fmt: skip
     for d in house["doors"]:
         out.append({"class": class_name("door", d["color"], d["state"]), "type": "door", "color": d["color"],
