@@ -65,6 +65,7 @@ class GridSession:
     """
 
     def __init__(self, spec: dict, rules: Rules | None = None, settings: dict | None = None):
+        from pipeline.kinds.grid.chessboard import KEEPS
         from pipeline.kinds.grid.semantic_map import SemanticMap
 
         settings = dict(settings or {})
@@ -75,6 +76,8 @@ class GridSession:
         self.map = str(settings.get("map", "explored"))
         if self.map not in MAPS:
             raise ValueError(f"grid session settings['map']={self.map!r}: expected one of {', '.join(MAPS)}")
+        if self.keep not in KEEPS:
+            raise ValueError(f"grid session settings['keep']={self.keep!r}: expected one of {', '.join(KEEPS)}")
         self.view_size = int(settings.get("view_size", 7))
         self._with_reference = bool(settings.get("reference", True))
         self.subgoals: tuple[tuple[str, str], ...] = tuple((str(a), str(o)) for a, o in spec.get("subgoals") or ())
@@ -137,12 +140,12 @@ class GridSession:
         self._board = None
 
     def _target_class(self, smap, obj: str) -> str:
-        """The subgoal's object as the map names it (a door by its current state: "red door" -> "red open door")."""
-        if obj in smap.classes:
+        """The subgoal's object as the map names it now: a door by its current state ("red closed door" -> "red open
+        door" once it was opened on the way; a class seen once stays in the map's list with no cells left)."""
+        areas = dict(zip(smap.classes, smap.areas().tolist()))
+        if areas.get(obj):
             return obj
-        areas = smap.areas().tolist()
-        named = [c for c, a in zip(smap.classes, areas) if a and same_object(c, obj)]
-        return named[0] if named else obj
+        return next((c for c, a in areas.items() if a and same_object(c, obj)), obj)
 
     def _m2c(self, smap, keep: str) -> Board:
         from pipeline.kinds.grid.chessboard import m2c

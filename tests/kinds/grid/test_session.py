@@ -211,6 +211,10 @@ def test_full_map_setting_and_shortest():
     assert s.moves == 5
     with pytest.raises(ValueError, match="map"):
         GridSession(spec, Rules(), {"map": "everything"})
+    with pytest.raises(ValueError, match="keep"):
+        GridSession(spec, Rules(), {"keep": "some"})
+    with pytest.raises(ValueError, match="subgoals"):
+        GridSession({**spec, "subgoals": [["FLY", "red ball"]]}, Rules(), {})
 
 
 def test_unsolvable_layout_is_reported_and_ends_at_once():
@@ -308,3 +312,22 @@ def test_oracle_succeeds_on_babyai_levels():
             assert out["success"], (level, seed, spec["subgoals"], out["subgoals_done"])
             done[level] += 1
     assert set(done) == set(LEVELS)
+
+
+def test_a_door_opened_on_the_way_is_still_the_target():
+    rows = ["#########",
+            "#@..c...#",
+            "#########"]  # fmt: skip
+    s = GridSession(layout(rows, [["GOTO", "green closed door"], ["OPEN", "green closed door"]]), Rules(), {})
+    s.subgoals_done = 0
+    s._complete = lambda: None  # walk through the door first, as exploring would, doing no subgoal
+    for cell in [(2, 3), (2, 4), (2, 5), (2, 6), (2, 7)]:
+        assert s.move(cell) is None
+    assert s.grid_env.grid.get(4, 1).is_open
+    del s._complete
+    turn = s.turn()
+    assert turn.subgoal == ("GOTO", "green open door") and turn.board.cells_of("green open door") == [(2, 5)]
+    assert oracle_move(turn) == (2, 6)
+    s.move((2, 6))
+    assert s.success  # next to the door: GOTO done, and OPEN is done already (toggling would close it)
+    assert s.grid_env.grid.get(4, 1).is_open
