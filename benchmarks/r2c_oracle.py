@@ -11,7 +11,9 @@ runs per problem, :func:`pipeline.kinds.grid.session.run_oracle` with the defaul
 and then the oracle on the agent's own map, every turn's board built from its views. Timings
 exclude drawing the specs and starting the pool (its workers run one episode first).
 Prints a Markdown table: success rate, mean moves (the agent's map) and mean full-map
-shortest, episodes per minute in one process and in the pool, and the pool's speed-up.
+shortest, episodes per minute in one process and in the pool, the pool's speed-up, and beside it
+the pool's speed-up on a pure-Python busy loop measured right after (what the 2 cores gave at that
+moment: on a machine shared with other jobs it is below 2, and the episodes' speed-up with it).
 """
 
 from __future__ import annotations
@@ -47,7 +49,22 @@ def episode(spec: dict) -> dict:
             "shortest": out["shortest"], "task_type": spec["task_type"]}  # fmt: skip
 
 
-def timed(fn, specs: list[dict]) -> tuple[float, list[dict]]:
+def busy(n: int) -> int:
+    total = 0
+    for i in range(n):
+        total += i
+    return total
+
+
+def control(pool, n: int = 5_000_000) -> float:
+    """The pool's speed-up on a pure-Python busy loop: what the machine's cores give now (1.0 when another job holds
+    the second core), to read the episodes' speed-up against."""
+    one_s, _ = timed(lambda ns: [busy(x) for x in ns], [n, n])
+    two_s, _ = timed(lambda ns: pool.map(busy, ns, chunksize=1), [n, n])
+    return one_s / two_s
+
+
+def timed(fn, specs: list) -> tuple[float, list]:
     t0 = time.perf_counter()
     results = fn(specs)
     return time.perf_counter() - t0, results
@@ -69,13 +86,14 @@ def row(size: int, specs: list[dict], pool) -> dict:
 
 def table(rows: list[dict]) -> str:
     out = [("| house size | episodes | oracle success | mean moves | mean full-map shortest | "
-            "episodes/min, 1 process | episodes/min, 2 processes | speed-up |"),
-           "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]  # fmt: skip
+            "episodes/min, 1 process | episodes/min, 2 processes | speed-up | busy-loop speed-up |"),
+           "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]  # fmt: skip
     for r in rows:
         moves = f"{r['mean_moves']:.1f}" if r["mean_moves"] is not None else "-"
         shortest = f"{r['mean_shortest']:.1f}" if r["mean_shortest"] is not None else "-"
         out.append(f"| {r['size']} | {r['episodes']} | {r['success']}/{r['episodes']} | {moves} | {shortest} | "
-                   f"{r['per_minute_1']:.0f} | {r['per_minute_2']:.0f} | {r['per_minute_2'] / r['per_minute_1']:.2f} |")
+                   f"{r['per_minute_1']:.0f} | {r['per_minute_2']:.0f} | {r['per_minute_2'] / r['per_minute_1']:.2f} | "
+                   f"{r['busy_loop_speedup']:.2f} |")
     return "\n".join(out)
 
 
@@ -92,7 +110,7 @@ def main(argv=None) -> int:
         episode(warm)  # and this process's
         rows = []
         for size in args.sizes:
-            rows.append(row(size, specs[size], pool))
+            rows.append(row(size, specs[size], pool) | {"busy_loop_speedup": control(pool)})
             print(f"size {size}: {rows[-1]['seconds_1']:.1f} s in 1 process, {rows[-1]['seconds_2']:.1f} s in 2; "
                   f"failed {rows[-1]['failed']}", file=sys.stderr)  # fmt: skip
     print(table(rows))
