@@ -250,8 +250,8 @@ def _houses(size: int, seeds: range):
 
 @pytest.mark.parametrize("size", [8, 16])
 def test_oracle_succeeds_on_every_solvable_house(size):
-    specs = list(_houses(size, range(12 if size == 8 else 6)))
-    assert len(specs) >= (30 if size == 8 else 20)
+    specs = list(_houses(size, range(30 if size == 8 else 8)))  # size 8 holds no door: no open task
+    assert len(specs) >= (80 if size == 8 else 30)
     for spec in specs:
         out = run_oracle(spec, Rules(), {})
         assert out["success"], (spec["seed"], spec["subgoals"], out["subgoals_done"])
@@ -259,9 +259,8 @@ def test_oracle_succeeds_on_every_solvable_house(size):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("size", [8, 16])
-def test_oracle_succeeds_on_thirty_seeds_of_every_task(size):
-    for spec in _houses(size, range(30)):
+def test_oracle_succeeds_on_thirty_houses_of_every_task_at_size_16():
+    for spec in _houses(16, range(30)):
         assert run_oracle(spec, Rules(), {})["success"], (spec["seed"], spec["subgoals"])
 
 
