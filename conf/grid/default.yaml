@@ -15,6 +15,8 @@ rules:                 # the game rules the prompt states (R2C §3.1.3)
   history: 5           # τ: the last successful moves shown
 parts: [extraction, direction, prediction, selection]   # CoT-D parts of template answers (cot.style=template); without
                        # selection is Table 4's "- SA"; cot.style=plan answers the coordinates only ("- CoT")
+unexplored: true       # the prompt lists the unexplored cells (moving into one is a failed move, and the board text leaves
+                       # free and unexplored cells alike unlisted)
 decomposition: true    # make_cot also writes one task-decomposition record per problem (instruction -> subgoals)
 subgoals: truth        # evaluate's subgoals: truth (the episode's own, the paper's "GT Goal") | model (the row decomposes
                        # the instruction first; its subgoals are checked before they are used)

@@ -16,3 +16,5 @@ overall_exclude: []
 # evaluate summary, make_cot's CoT checks and aligner model give the CoT-quality table and figure (the paper's
 # Figure 3) and the CoTs-kept-vs-filtered comparison (paper vs paper_verified). []: this run only.
 compare_runs: []
+grid_episodes: 3           # grid navigation episodes drawn as PNGs (the full board, each row's trajectory): the first
+                           # evaluated problems; 0: none

@@ -37,5 +37,6 @@ class Grid:
     board: Board
     rules: Rules
     parts: list[Part]
+    unexplored: bool  # the prompt lists the unexplored cells
     decomposition: bool
     subgoals: Subgoals

@@ -233,7 +233,9 @@ class Evaluate(Stage):
 
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         # Of cot, only the format: the prompt the models are asked in is the one they were trained on.
-        return (*self.config_ignore, *(f"cot.{key}" for key in cfg.cot if key != "format"), *unused_groups(cfg))
+        # A grid prompt also says which CoT-D parts to answer (cot.style=plan: none): the style is then kept too.
+        kept = ("format",) if unused_groups(cfg) else ("format", "style")
+        return (*self.config_ignore, *(f"cot.{key}" for key in cfg.cot if key not in kept), *unused_groups(cfg))
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         folder = cfg.eval.get("benchmark")
@@ -276,6 +278,8 @@ class Evaluate(Stage):
         shape = format_key(str(OmegaConf.select(ctx.cfg, "cot.format", default="paper")))
         # A kind's own settings (grid: the game rules and the filter), in the runs that have a family of that kind.
         own = {g: OmegaConf.to_container(ctx.cfg[g], resolve=True) for g in KIND_GROUPS if g not in unused_groups(ctx.cfg)}
+        if own:  # the style the models were trained in decides the parts a grid prompt asks for
+            own["style"] = str(ctx.cfg.cot.style)
         if row.kind == "planner":
             return {"planner_mode": str(e.planner_mode), "planner_timeout": float(ctx.cfg.planner.timeout),
                     "memory_mb": int(ctx.cfg.planner.memory_mb), "extract": extract, **own}  # fmt: skip

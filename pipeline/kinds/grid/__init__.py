@@ -63,8 +63,8 @@ class GridKind(TaskKind):
         from pipeline.kinds.grid.records import turn_records
 
         if style not in STYLES:
-            raise ConfigError([f"cot.style={style}: the grid kind makes {' or '.join(STYLES)} records "
-                               "(template: CoT-D answers; plan: the coordinates alone)"])  # fmt: skip
+            raise ConfigError([(f"cot.style={style}: the grid kind makes {' or '.join(STYLES)} records "
+                                "(template: CoT-D answers; plan: the coordinates alone)")])  # fmt: skip
         return turn_records(problem, solution, style, settings)
 
     def preference_pairs(self, problem, files, records, settings):
@@ -86,6 +86,6 @@ class GridKind(TaskKind):
         try:
             generator(family.generator or DEFAULT_GENERATOR)
         except (ImportError, AttributeError) as exc:
-            return [f"generator '{family.generator}' cannot be loaded: {exc} (is minigrid installed? "
-                    "pip install -e '.[grid]')"]  # fmt: skip
+            return [(f"generator '{family.generator}' cannot be loaded: {exc} (is minigrid installed? "
+                     "pip install -e '.[grid]')")]  # fmt: skip
         return []

@@ -321,8 +321,13 @@ def _write(turn: Turn, f: Facts, move: Cell, fmt: str, parts: tuple[str, ...],
                 lines.append(f"{head}, legal, no known path to the {f.mode}, not taken.")
             else:
                 lines.append(f"{head}, legal, {_steps(c.distance)} from the {f.mode}, {_reason(c, chosen)}.")
-    lines.append(f"next {_cc(move)}" if compact else f"So the next position is {_c(move)}.")
+    lines.append(move_line(move, fmt))
     return "\n".join(lines)
+
+
+def move_line(move: Cell, fmt: str = "paper") -> str:
+    """The answer's last line, the move alone (what :func:`read_move` reads): any move, legal or not."""
+    return f"next {_cc(move)}" if fmt == "compact" else f"So the next position is {_c(move)}."
 
 
 def _reason(c: Candidate, chosen: Candidate | None) -> str:

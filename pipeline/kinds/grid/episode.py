@@ -41,15 +41,22 @@ def cell_text(cell) -> str:
 
 class GridEpisode(Episode):
     def __init__(self, spec: dict, settings: dict):
+        from pipeline.kinds.grid.records import parts_of
         from pipeline.kinds.grid.session import GridSession
 
         grid = settings.get("grid") or {}
         self.rules, self.fmt = rules_of(grid), str(settings.get("format", "paper"))
+        # The prompt the models were trained on: the CoT-D parts of cot.style, the unexplored cells listed or not.
+        self.parts = parts_of(str(settings.get("style", "template")), grid)
+        self.unexplored = bool(grid.get("unexplored", True))
         self.session = GridSession(spec, self.rules, session_settings(grid))
+        # The whole house as it stands before the agent moves (a picked-up object is gone from the last one).
+        self.full_board = encode(self.session.board_full())
         self.spec = spec
         self.calls = 0
         self.moves: list[str] = []
         self.first_failure: int | None = None
+        self.reference_row = False
         self._turn = None
 
     def turn(self):
@@ -62,7 +69,7 @@ class GridEpisode(Episode):
         from pipeline.kinds.grid.cotd import prompt
 
         turn = self.turn()
-        return None if turn is None else prompt(turn, self.rules, self.fmt)
+        return None if turn is None else prompt(turn, self.rules, self.fmt, parts=self.parts, unexplored=self.unexplored)
 
     def feed(self, text: str) -> None:
         from pipeline.kinds.grid.cotd import read_move
@@ -82,14 +89,15 @@ class GridEpisode(Episode):
 
     def reference_answer(self, row: str, rng):
         """The planner row's answer (the oracle on the agent's own map) or the random row's (a legal neighbour)."""
-        from pipeline.kinds.grid.cotd import cotd_answer
+        from pipeline.kinds.grid.cotd import move_line
         from pipeline.kinds.grid.oracle import oracle_move, random_legal_move
 
+        self.reference_row = True  # its answers are no LLM calls
         turn = self.turn()
         move = random_legal_move(turn, rng) if row == "random" else oracle_move(turn)
         if move is None:
             return "", "stop", "no legal move" if row == "random" else "the oracle finds no path on the agent's map"
-        return cotd_answer(turn, move, self.fmt, parts=()), "stop", None
+        return move_line(move, self.fmt), "stop", None
 
     def score(self) -> Score:
         s = self.session
@@ -113,12 +121,14 @@ class GridEpisode(Episode):
             reason = "the episode ended before every subgoal was done"
         metrics = {
             "goal_condition": round(gc, 4), "spl": round(spl, 4), "steps": moves, "actions": int(s.actions),
-            "failed_moves": int(s.failures), "failure_reasons": reasons, "calls": self.calls,
+            "failed_moves": int(s.failures), "failure_reasons": reasons,
+            "calls": 0 if self.reference_row else self.calls,
             "subgoals_done": done, "subgoals": total, "unsolvable": bool(s.unsolvable),
             "shortest": shortest, "trajectory": [list(c) for c in s.trajectory],
             "start": list(s.trajectory[0]) if s.trajectory else None,
-            "board": encode(s.board()) if s.trajectory else None, "full_board": encode(s.board_full()),
+            "board": encode(s.board()) if s.trajectory else None, "full_board": self.full_board,
             "split": self.spec.get("layout_split"), "instruction": self.spec.get("instruction"),
+            "targets": list(self.spec.get("target_classes") or []),
         }  # fmt: skip
         return Score(plan=self.moves, valid=s.failures == 0, goal_reached=success, success=success, goal_fraction=gc,
                      progress_score=gc, goal_progress_score=gc, scored_against="goal",

@@ -30,7 +30,6 @@ def approach_cells(board: Board, targets: list[Cell]) -> set[Cell]:
 def frontier_cells(board: Board) -> set[Cell]:
     """Passable cells with an unexplored 4-neighbour: where exploring goes next."""
     out = set()
-    rows, cols = board.size
     unexplored = board.cells == UNEXPLORED
     for r, c in zip(*np.nonzero(unexplored)):
         for _, n in board.neighbours((int(r) + 1, int(c) + 1)):

@@ -21,7 +21,8 @@ from pipeline.records import PreferencePair, Reason, Rejection
 ALL_PARTS = ("extraction", "direction", "prediction", "selection")
 
 
-def _parts(style: str, grid: dict) -> tuple[str, ...]:
+def parts_of(style: str, grid: dict) -> tuple[str, ...]:
+    """The CoT-D parts answers are written with and prompts ask for: none for ``cot.style=plan``."""
     return () if style == "plan" else tuple(grid.get("parts") or ALL_PARTS)
 
 
@@ -37,7 +38,7 @@ def turn_records(problem, solution, style: str, settings: dict):
     from pipeline.kinds.grid.episode import rules_of
 
     grid = settings.get("grid") or {}
-    fmt, rules, parts = str(settings.get("format", "paper")), rules_of(grid), _parts(style, grid)
+    fmt, rules, parts = str(settings.get("format", "paper")), rules_of(grid), parts_of(style, grid)
     out, rejected = [], []
     if grid.get("decomposition", True) and problem.data.get("subgoals"):
         from pipeline.kinds.grid.decompose import td_answer, td_prompt
@@ -45,14 +46,18 @@ def turn_records(problem, solution, style: str, settings: dict):
         out.append((None, td_prompt(problem.data.get("instruction", ""), fmt),
                     td_answer([tuple(s) for s in problem.data["subgoals"]], fmt)))  # fmt: skip
     for i, (turn, move) in enumerate(_steps(solution)):
-        answer = cotd_answer(turn, move, fmt, parts=parts)
-        failed = check_cotd(answer, turn, fmt)
+        try:
+            answer = cotd_answer(turn, move, fmt, parts=parts)
+        except ValueError as exc:  # the step's move is not on a shortest path of its own board
+            answer, failed = None, {"move_shortest": str(exc)}
+        else:
+            failed = check_cotd(answer, turn, fmt)
         if failed:
             rejected.append(Rejection(Reason.CLAIMS_CONTRADICT, "; ".join(f"{k}: {v}" for k, v in failed.items()),
                                       family=problem.family, problem_id=problem.id,
                                       info={"split": problem.split, "turn": i, "checks": failed}))  # fmt: skip
             continue
-        out.append((i, prompt(turn, rules, fmt), answer))
+        out.append((i, prompt(turn, rules, fmt, parts=parts, unexplored=bool(grid.get("unexplored", True))), answer))
     return out, rejected
 
 
@@ -78,7 +83,7 @@ def preference_pairs(problem, records, settings: dict):
         if r.turn >= len(steps):
             continue
         turn, move = steps[r.turn]
-        options = rejected_answers(turn, move, fmt, parts=_parts(style, grid))
+        options = rejected_answers(turn, move, fmt, parts=parts_of(style, grid))
         rng = random.Random(content_hash(["grid pair", problem.id, r.turn, int(settings.get("seed", 0))]))
         rng.shuffle(options)
         for rejected_kind, text in options[:per_turn]:

@@ -1,0 +1,61 @@
+# @package _global_
+# Grid navigation after R2C on MiniGrid, offline on 2 CPU cores in under 10 minutes: single furnished rooms
+# (grid_room, 7x7 and 8x8 cells with walls), the oracle's episodes on the agent's own map made into compact CoT-D
+# records (one a step, every claim checked against the board), a small Llama built from scratch trained on them
+# with TRL, then every row played closed loop in MiniGrid: the oracle (planner), a random legal move each turn
+# (the floor), and the model before (base) and after (sft) training; grid_unseen holds out object classes
+# (plant, towel) and a room type (bathroom). `python -m pipeline experiment=r2c_quickstart`.
+run: r2c_quickstart
+families: [grid_room, grid_unseen]
+stages: [sample_problems, solve, make_cot, base_model, sft, evaluate, report]
+
+sample:
+  counts:
+    grid_room: {train: 600, eval: 100}
+    grid_unseen: {train: 0, eval: 40}
+  families:
+    grid_room:
+      length:            # oracle moves: an agent that starts next to its target (0 moves) is no episode
+        bins: [1, 3, 5, 7, 13]
+        train_ratio: [1, 1, 1, 1]
+    grid_unseen:
+      length:
+        bins: [1, 3, 5, 7, 13]
+        train_ratio: [1, 1, 1, 1]
+  batch: 64
+grid:
+  rules:
+    # The paper's T=120 and F=10 are for 64x64 boards: in a room of 5x5 free cells a random walk finds its
+    # target within 120 moves 70% of the time, which would make the floor look like planning. T=24 is about
+    # three times the longest oracle episode here.
+    max_steps: 24
+    max_failures: 5
+cot:
+  format: compact
+  style: template        # CoT-D: extraction, direction, prediction, selection analysis, then the move
+  plans: [oracle]
+  paraphrase: none
+  preference:
+    pairs_per_problem: 0
+train:
+  epochs: 8
+  max_length: 256
+  learning_rate: 3.0e-3
+  per_device_batch_size: 32
+  gradient_accumulation_steps: 1
+  warmup: 0.05
+  lr_scheduler: cosine
+  logging_steps: 10
+  save_steps: 500
+  tiny:
+    vocab_size: 512
+    hidden_size: 128
+    layers: 4
+    heads: 4
+    max_positions: 512
+eval:
+  models: [planner, random, base, sft]
+  max_new_tokens: 96
+  limit: null
+  batch_size: 64
+  chunk: 256

@@ -1,0 +1,75 @@
+"""The closed-loop grid episode: answers read and played, failures counted with their reasons, the score and its metrics."""
+
+from __future__ import annotations
+
+import random
+
+from pipeline.kinds.grid.board import decode
+from pipeline.kinds.grid.cotd import move_line, read_move
+from pipeline.kinds.grid.episode import GridEpisode
+from pipeline.kinds.grid.oracle import oracle_move
+from pipeline.kinds.grid.world import generate_house
+
+SETTINGS = {"format": "compact", "style": "template", "grid": {"rules": {"max_steps": 30, "max_failures": 3}}}
+
+
+def _spec(seed: int = 3, task: str = "pickup") -> dict:
+    return generate_house(seed, 8, task, None)
+
+
+def _play(ep: GridEpisode, answer) -> None:
+    while ep.messages() is not None:
+        ep.feed(answer(ep))
+
+
+def test_the_oracle_through_the_prompts_succeeds_with_spl_one():
+    ep = GridEpisode(_spec(), SETTINGS)
+    first = ep.messages()
+    assert first[0]["content"] == "Move." and "at " in first[1]["content"]  # the compact R2C prompt
+    _play(ep, lambda e: move_line(oracle_move(e.turn()), "compact"))
+    s = ep.score()
+    assert s.success and s.progress_score == 1.0 and s.valid and s.first_invalid_step is None
+    m = s.metrics
+    assert m["spl"] == 1.0 and m["steps"] == m["shortest"] == len(s.plan) and m["failed_moves"] == 0
+    assert m["calls"] == len(s.plan) and m["subgoals_done"] == m["subgoals"] == 2
+    assert m["trajectory"][0] == m["start"] and len(m["trajectory"]) == len(s.plan) + 1
+    assert decode(m["full_board"]).size == (8, 8) and m["targets"] == _spec()["target_classes"]
+
+
+def test_unparsable_and_illegal_answers_are_counted_failures_that_end_the_episode():
+    answers = iter(["I would go left", "next 1,1", "next 99,99"])  # unparsable, a wall, off the board
+    ep = GridEpisode(_spec(), SETTINGS)
+    _play(ep, lambda e: next(answers))
+    s = ep.score()
+    assert not s.success and not s.valid and s.first_invalid_step == 0
+    m = s.metrics
+    assert m["failed_moves"] == 3 and m["calls"] == 3 and m["spl"] == 0.0 and m["steps"] == 3
+    assert m["failure_reasons"]["unparsable"] == 1 and sum(m["failure_reasons"].values()) == 3
+    assert s.plan == ["?", "[1, 1]", "[99, 99]"] and "failed moves (F=3)" in s.reason
+
+
+def test_an_episode_out_of_steps_says_so():
+    ep = GridEpisode(_spec(), {**SETTINGS, "grid": {"rules": {"max_steps": 2, "max_failures": 3}}})
+    here = ep.turn().agent
+    moves = iter([])
+
+    def back_and_forth(e):  # legal moves that get nowhere
+        nonlocal moves
+        cells = [c for _, c in e.turn().board.neighbours(here) if e.turn().board.passable(c)]
+        return move_line(cells[0] if e.turn().agent == here else here, "compact")
+
+    _play(ep, back_and_forth)
+    s = ep.score()
+    assert not s.success and s.metrics["steps"] == 2 and "out of steps (T=2)" in s.reason and s.valid
+
+
+def test_the_reference_rows_answer_themselves_and_make_no_llm_calls():
+    ep = GridEpisode(_spec(), SETTINGS)
+    rng = random.Random(0)
+    while ep.messages() is not None:
+        out, _, why = ep.reference_answer("random", rng)
+        assert why is None and read_move(out, "compact") is not None
+        ep.feed(out)
+    s = ep.score()
+    assert s.metrics["calls"] == 0 and s.metrics["failed_moves"] == 0  # a random legal move never fails
+    assert 0.0 <= s.metrics["spl"] <= 1.0

@@ -1,0 +1,90 @@
+"""make_cot's grid records: one checked CoT-D row a step, the decomposition row, the ablations, the pairs."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+
+from pipeline.kinds import kind
+from pipeline.kinds.grid.cotd import check_cotd, read_move
+from pipeline.kinds.grid.state import Turn
+from pipeline.kinds.grid.world import generate_house
+from pipeline.records import CotRecord, Problem
+
+GRID = {"rules": {"max_steps": 40, "max_failures": 5}, "parts": ["extraction", "direction", "prediction", "selection"],
+        "decomposition": True}  # fmt: skip
+
+
+def _problem(seed=5, task="pickup") -> Problem:
+    spec = generate_house(seed, 8, task, None)
+    return Problem(id=f"p{seed}", family="grid_room", family_split="seen", split="train", task_kind="grid",
+                   task_type=task, size=8, reference_length=0, optimal_length=None, optimal=False, length_bin="1-3",
+                   labeler="oracle", reference_plan=[], key="", data=spec)  # fmt: skip
+
+
+def _solution(problem):
+    out = kind("grid").solve(problem, None, {"grid": GRID})
+    assert out.records, out.rejections
+    return out.records[0]
+
+
+@pytest.mark.parametrize("fmt", ["compact", "paper"])
+def test_every_step_is_a_checked_record_and_the_decomposition_comes_first(fmt):
+    p = _problem()
+    sol = _solution(p)
+    turns, rejected = kind("grid").cot_turns(p, None, sol, "template", {"format": fmt, "grid": GRID}, random.Random(0))
+    assert rejected == []
+    (td_turn, td_chat, td_answer), steps = turns[0], turns[1:]
+    assert td_turn is None and p.data["instruction"] in td_chat[-1]["content"] and "PICKUP" in td_answer
+    assert [t for t, _, _ in steps] == list(range(len(sol.plan)))
+    for (t, chat, answer), step in zip(steps, sol.data["steps"]):
+        assert check_cotd(answer, Turn.from_data(step["turn"]), fmt) == {}
+        assert read_move(answer, fmt) == tuple(step["move"])
+        assert chat[-1]["role"] == "user"
+
+
+def test_plan_style_answers_the_coordinates_alone():
+    p = _problem()
+    sol = _solution(p)
+    turns, _ = kind("grid").cot_turns(p, None, sol, "plan", {"format": "compact", "grid": {**GRID, "decomposition": False}},
+                                      random.Random(0))  # fmt: skip
+    assert all(answer.count("\n") == 0 and answer.startswith("next ") for _, _, answer in turns)
+
+
+def test_a_step_whose_move_is_not_shortest_is_rejected_not_kept():
+    p = _problem()
+    sol = _solution(p)
+    steps = [dict(s) for s in sol.data["steps"]]
+    turn = Turn.from_data(steps[0]["turn"])
+    worse = next(c for _, c in turn.board.neighbours(turn.agent) if c != tuple(steps[0]["move"]))
+    steps[0] = {**steps[0], "move": list(worse)}
+    bad = sol.replace(data={"steps": steps})
+    turns, rejected = kind("grid").cot_turns(p, None, bad, "template", {"format": "compact", "grid": GRID},
+                                             random.Random(0))  # fmt: skip
+    assert [r.info["turn"] for r in rejected] == [0] and str(rejected[0].reason) == "claims_contradict"
+    assert 0 not in [t for t, _, _ in turns]
+
+
+def test_other_styles_are_refused_with_the_ones_that_work():
+    p = _problem()
+    with pytest.raises(Exception, match="template or plan"):
+        kind("grid").cot_turns(p, None, _solution(p), "llm", {"grid": GRID}, random.Random(0))
+
+
+def test_preference_pairs_reject_an_illegal_or_longer_move():
+    p = _problem()
+    sol = _solution(p)
+    settings = {"format": "compact", "grid": GRID}
+    turns, _ = kind("grid").cot_turns(p, None, sol, "template", settings, random.Random(0))
+    records = [CotRecord(problem_id=p.id, family=p.family, split=p.split, length_bin=p.length_bin, style="template",
+                         plan_kind="oracle", reference_length=0, plan=sol.plan, length=len(sol.plan), verified=True,
+                         messages=[*chat, {"role": "assistant", "content": a}], turn=t) for t, chat, a in turns]  # fmt: skip
+    pairs, rejected = kind("grid").preference_pairs(p, None, records, {**settings, "pairs_per_problem": 1, "seed": 0,
+                                                                         "style": "template"})  # fmt: skip
+    assert rejected == [] and len(pairs) == len(sol.plan)
+    for pair in pairs:
+        turn = Turn.from_data(sol.data["steps"][pair.detail["turn"]]["turn"])
+        assert pair.rejected_kind in ("illegal", "longer") and pair.chosen[0]["content"] != pair.rejected[0]["content"]
+        assert check_cotd(pair.rejected[0]["content"], turn, "compact") != {}  # checked worse
+        assert check_cotd(pair.chosen[0]["content"], turn, "compact") == {}
