@@ -1,6 +1,8 @@
 # The grid navigation kind (R2C on MiniGrid, pipeline/kinds/grid/): what the agent sees, the environment filter,
 # the game rules and the CoT-D records. Read by sample_problems, solve, make_cot and evaluate in runs with a
 # family of kind grid (hashed only there). Defaults are the paper's where it gives one.
+look_around: true      # the agent turns a full circle in place before the first turn (a FILM-style start; false: the
+                       # first board is the first view alone)
 view_size: 7           # the agent's egocentric view, MiniGrid's agent_view_size (odd, >= 3): all the map is built from
 board:
   scale: 1             # semantic-map pixels per board cell before max-pooling (the paper's M/W = 320/64 = 5; a MiniGrid

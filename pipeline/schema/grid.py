@@ -33,6 +33,7 @@ class Rules:
 
 @dataclass
 class Grid:
+    look_around: bool  # a full turn in place before the first turn
     view_size: int = field(metadata=rule(min=3, check=_odd))
     board: Board
     rules: Rules

@@ -32,7 +32,7 @@ def session_settings(grid: dict) -> dict:
     board = grid.get("board") or {}
     return {"scale": int(board.get("scale", 1)), "dilation": int(board.get("dilation", 0)),
             "map": str(board.get("map", "explored")), "keep": str(board.get("keep", "relevant")),
-            "view_size": int(grid.get("view_size", 7))}  # fmt: skip
+            "view_size": int(grid.get("view_size", 7)), "look_around": bool(grid.get("look_around", True))}  # fmt: skip
 
 
 def cell_text(cell) -> str:
@@ -107,7 +107,9 @@ class GridEpisode(Episode):
         success = bool(s.success)
         moves = int(s.steps)
         shortest = s.shortest
-        spl = float(success) * shortest / max(shortest, moves, 1) if shortest is not None else 0.0
+        # SPL: success weighted by shortest / max(shortest, taken); done without a move is a perfect score.
+        longest = max(shortest, moves) if shortest is not None else None
+        spl = 0.0 if not success or longest is None else 1.0 if longest == 0 else shortest / longest
         reasons = dict(s.failure_reasons)
         if success:
             reason = None

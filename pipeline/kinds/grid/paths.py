@@ -12,7 +12,7 @@ from collections import deque
 
 import numpy as np
 
-from pipeline.kinds.grid.board import UNEXPLORED, Board, Cell
+from pipeline.kinds.grid.board import CLASS0, FREE, UNEXPLORED, Board, Cell, passable_name
 
 UNREACHABLE = -1
 
@@ -27,34 +27,42 @@ def approach_cells(board: Board, targets: list[Cell]) -> set[Cell]:
     return out
 
 
+def passable_mask(board: Board) -> np.ndarray:
+    """(rows, cols) bool: :meth:`Board.passable` for every cell at once."""
+    codes = [FREE] + [CLASS0 + i for i, name in enumerate(board.classes) if passable_name(name)]
+    return np.isin(board.cells, np.array(codes, dtype=np.int16))
+
+
 def frontier_cells(board: Board) -> set[Cell]:
     """Passable cells with an unexplored 4-neighbour: where exploring goes next."""
-    out = set()
     unexplored = board.cells == UNEXPLORED
-    for r, c in zip(*np.nonzero(unexplored)):
-        for _, n in board.neighbours((int(r) + 1, int(c) + 1)):
-            if board.passable(n):
-                out.add(n)
-    return out
+    near = np.zeros_like(unexplored)
+    near[1:] |= unexplored[:-1]
+    near[:-1] |= unexplored[1:]
+    near[:, 1:] |= unexplored[:, :-1]
+    near[:, :-1] |= unexplored[:, 1:]
+    rows, cols = np.nonzero(near & passable_mask(board))
+    return {(int(r) + 1, int(c) + 1) for r, c in zip(rows, cols)}
 
 
 def distance_map(board: Board, goals: set[Cell]) -> np.ndarray:
     """(rows, cols) int32: steps from each cell to the nearest goal over passable cells; UNREACHABLE where none."""
     rows, cols = board.size
-    dist = np.full((rows, cols), UNREACHABLE, dtype=np.int32)
-    queue: deque[Cell] = deque()
-    for g in goals:
-        if board.passable(g):
-            dist[g[0] - 1, g[1] - 1] = 0
-            queue.append(g)
+    free = passable_mask(board).tolist()  # plain lists: the breadth-first loop indexes them cell by cell
+    dist = [[UNREACHABLE] * cols for _ in range(rows)]
+    queue: deque[tuple[int, int]] = deque()
+    for x, y in goals:
+        if 1 <= x <= rows and 1 <= y <= cols and free[x - 1][y - 1]:
+            dist[x - 1][y - 1] = 0
+            queue.append((x - 1, y - 1))
     while queue:
-        cell = queue.popleft()
-        d = dist[cell[0] - 1, cell[1] - 1] + 1
-        for _, n in board.neighbours(cell):
-            if board.passable(n) and dist[n[0] - 1, n[1] - 1] == UNREACHABLE:
-                dist[n[0] - 1, n[1] - 1] = d
-                queue.append(n)
-    return dist
+        r, c = queue.popleft()
+        d = dist[r][c] + 1
+        for rr, cc in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
+            if 0 <= rr < rows and 0 <= cc < cols and free[rr][cc] and dist[rr][cc] == UNREACHABLE:
+                dist[rr][cc] = d
+                queue.append((rr, cc))
+    return np.array(dist, dtype=np.int32).reshape(rows, cols)
 
 
 def distance(dist: np.ndarray, cell: Cell) -> int | None:
