@@ -24,6 +24,8 @@ sample:
         train_ratio: [1, 1, 1, 1]
   batch: 64
 grid:
+  subgoals: truth      # the episode's own subgoals (Table 4's "GT Goal"): the quickstart measures the low-level
+                       # planner; experiment=r2c_model_subgoals has the model decompose first
   rules:
     # The paper's T=120 and F=10 are for 64x64 boards: in a room of 5x5 free cells a random walk finds its
     # target within 120 moves 70% of the time, which would make the floor look like planning. T=24 is about

@@ -20,5 +20,5 @@ parts: [extraction, direction, prediction, selection]   # CoT-D parts of templat
 unexplored: true       # the prompt lists the unexplored cells (moving into one is a failed move, and the board text leaves
                        # free and unexplored cells alike unlisted)
 decomposition: true    # make_cot also writes one task-decomposition record per problem (instruction -> subgoals)
-subgoals: truth        # evaluate's subgoals: truth (the episode's own, the paper's "GT Goal") | model (the row decomposes
-                       # the instruction first; its subgoals are checked before they are used)
+subgoals: model        # evaluate's subgoals: model (the row decomposes the instruction first, as R2C's LLM does; its
+                       # subgoals are checked before they are used) | truth (the episode's own: Table 4's "GT Goal")

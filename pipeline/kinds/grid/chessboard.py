@@ -191,28 +191,14 @@ def m2c_loops(smap: SemanticMap, target: str | None, dilation: int = 0, keep: st
 
 
 # ---- the board as text ------------------------------------------------------------------------------------
-def _ranges(ys: list[int]) -> str:
-    """Sorted column numbers as comma-separated runs: [1, 2, 3, 5] -> '1-3,5'."""
-    out, start, prev = [], ys[0], ys[0]
-    for y in ys[1:] + [None]:
-        if y is not None and y == prev + 1:
-            prev = y
-            continue
-        out.append(str(start) if start == prev else f"{start}-{prev}")
-        if y is not None:
-            start = prev = y
-    return ",".join(out)
-
-
 def cells_text(name: str, cells: list[Cell], fmt: str = "paper") -> str:
-    """One class's line: ``name: {[x, y], ...}`` (paper) or ``name: x:y-y,y x:y`` (compact: rows of column runs)."""
+    """One class's line: ``name: {[x, y], ...}`` (paper) or ``name: x,y x,y ...`` (compact)."""
     if fmt == "paper":
         return f"{name}: {{" + ", ".join(f"[{x}, {y}]" for x, y in cells) + "}"
     if fmt == "compact":
-        by_row: dict[int, list[int]] = {}
-        for x, y in sorted(cells):
-            by_row.setdefault(x, []).append(y)
-        return f"{name}: " + " ".join(f"{x}:{_ranges(ys)}" for x, ys in by_row.items())
+        # Every cell spelled out, as the paper's sets are: whether a cell is taken is then a lookup of "x,y"
+        # in the text, which a small model learns, where row runs ("4:1-2,7") ask it to compare numbers.
+        return f"{name}: " + " ".join(f"{x},{y}" for x, y in cells)
     raise ValueError(f"board text fmt={fmt!r}: expected one of {', '.join(FORMATS)}")
 
 
@@ -225,7 +211,7 @@ def board_text(board: Board, fmt: str = "paper") -> str:
 
 _PAPER_CELL = re.compile(r"\[\s*(\d+)\s*,\s*(\d+)\s*\]")
 _PAPER_LINE = re.compile(r"^([^:{}]+):\s*\{(.*)\}\s*$")
-_COMPACT_GROUP = re.compile(r"^(\d+):(\d+(?:-\d+)?(?:,\d+(?:-\d+)?)*)$")
+_COMPACT_CELL = re.compile(r"^(\d+),(\d+)$")
 
 
 def parse_board_text(text: str, fmt: str = "paper") -> dict[str, list[Cell]]:
@@ -247,16 +233,13 @@ def parse_board_text(text: str, fmt: str = "paper") -> dict[str, list[Cell]]:
         else:
             name, sep, body = line.partition(": ")
             if not sep or not name.strip():
-                raise ValueError(f"board text line {n}: expected 'name: x:y-y,y ...', got {line!r}")
+                raise ValueError(f"board text line {n}: expected 'name: x,y x,y ...', got {line!r}")
             cells = []
             for group in body.split():
-                m = _COMPACT_GROUP.match(group)
+                m = _COMPACT_CELL.match(group)
                 if not m:
-                    raise ValueError(f"board text line {n}: expected 'x:y' or 'x:y-y,...', got {group!r}")
-                x = int(m.group(1))
-                for part in m.group(2).split(","):
-                    a, _, b = part.partition("-")
-                    cells.extend((x, y) for y in range(int(a), int(b or a) + 1))
+                    raise ValueError(f"board text line {n}: expected a cell 'x,y', got {group!r}")
+                cells.append((int(m.group(1)), int(m.group(2))))
             name = name.strip()
         if name in out:
             raise ValueError(f"board text line {n}: class {name!r} listed twice")

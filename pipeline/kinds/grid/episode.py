@@ -6,6 +6,12 @@ read (:func:`pipeline.kinds.grid.cotd.read_move`) and played on the session. An
 unparsable answer, a move off the board, into an obstacle or not to a neighbour is a
 counted failure with its reason, never a crash; F failures or T steps end the episode.
 
+With ``grid.subgoals=model`` the first turn asks the row to decompose the instruction
+(:func:`pipeline.kinds.grid.decompose.td_prompt`); its subgoals are read and checked against
+the episode's before they are used, and a wrong decomposition ends the episode as a failure
+with the reason (``metrics["decomposition"]``). The reference rows answer it with the true
+subgoals.
+
 The score: ``success`` when every subgoal is done; the goal-condition success (subgoals
 done / total) is the progress score; ``metrics`` holds SPL (success × shortest / max(shortest,
 moves taken), the shortest being the oracle's on the full map), steps, failed moves by reason,
@@ -58,6 +64,10 @@ class GridEpisode(Episode):
         self.first_failure: int | None = None
         self.reference_row = False
         self._turn = None
+        # grid.subgoals=model: the row decomposes the instruction first; decomposition: None (not asked),
+        # "asked", "ok" or what is wrong with the answer.
+        self.decomposing = str(grid.get("subgoals", "truth")) == "model"
+        self.decomposition: str | None = "asked" if self.decomposing else None
 
     def turn(self):
         """The current turn (None once the episode is over)."""
@@ -67,7 +77,12 @@ class GridEpisode(Episode):
 
     def messages(self):
         from pipeline.kinds.grid.cotd import prompt
+        from pipeline.kinds.grid.decompose import td_prompt
 
+        if self.decomposing:
+            return td_prompt(self.spec.get("instruction", ""), self.fmt)
+        if self.decomposition not in (None, "ok"):
+            return None  # a wrong decomposition ends the episode
         turn = self.turn()
         return None if turn is None else prompt(turn, self.rules, self.fmt, parts=self.parts, unexplored=self.unexplored)
 
@@ -75,6 +90,9 @@ class GridEpisode(Episode):
         from pipeline.kinds.grid.cotd import read_move
 
         self.calls += 1
+        if self.decomposing:
+            self._decomposed(text or "")
+            return
         move = read_move(text or "", self.fmt)
         if move is None:
             self.moves.append("?")
@@ -87,12 +105,23 @@ class GridEpisode(Episode):
             self.first_failure = len(self.moves) - 1
         self._turn = None
 
+    def _decomposed(self, text: str) -> None:
+        from pipeline.kinds.grid.decompose import check_subgoals, read_subgoals
+
+        self.decomposing = False
+        problem = check_subgoals(read_subgoals(text), [tuple(s) for s in self.spec.get("subgoals") or ()])
+        self.decomposition = "ok" if problem is None else problem
+
     def reference_answer(self, row: str, rng):
         """The planner row's answer (the oracle on the agent's own map) or the random row's (a legal neighbour)."""
         from pipeline.kinds.grid.cotd import move_line
         from pipeline.kinds.grid.oracle import oracle_move, random_legal_move
 
         self.reference_row = True  # its answers are no LLM calls
+        if self.decomposing:  # the reference rows are given the true subgoals
+            from pipeline.kinds.grid.decompose import td_answer
+
+            return td_answer([tuple(x) for x in self.spec.get("subgoals") or ()], self.fmt), "stop", None
         turn = self.turn()
         move = random_legal_move(turn, rng) if row == "random" else oracle_move(turn)
         if move is None:
@@ -113,6 +142,8 @@ class GridEpisode(Episode):
         reasons = dict(s.failure_reasons)
         if success:
             reason = None
+        elif self.decomposition not in (None, "ok"):
+            reason = f"decomposition: {self.decomposition}"
         elif s.unsolvable:
             reason = "unsolvable: no path to the target on the full map"
         elif s.failures >= self.rules.max_failures:
@@ -131,6 +162,7 @@ class GridEpisode(Episode):
             "board": encode(s.board()) if s.trajectory else None, "full_board": self.full_board,
             "split": self.spec.get("layout_split"), "instruction": self.spec.get("instruction"),
             "targets": list(self.spec.get("target_classes") or []),
+            **({"decomposition": self.decomposition} if self.decomposition is not None else {}),
         }  # fmt: skip
         return Score(plan=self.moves, valid=s.failures == 0, goal_reached=success, success=success, goal_fraction=gc,
                      progress_score=gc, goal_progress_score=gc, scored_against="goal",

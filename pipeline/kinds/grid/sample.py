@@ -106,10 +106,11 @@ def sample_family(ctx, family) -> Sampled:
     drawn, dry = 0, 0
     while not plan.done() and drawn < budget and dry < int(s.give_up_after):
         draws = []
-        for _ in range(int(s.batch)):
-            short = {sp: sum(plan.quotas[sp][b] - plan.filled[sp][b] for b in range(len(plan.labels)))
-                     for sp in plan.quotas}  # fmt: skip
-            split = max(short, key=lambda sp: short[sp])
+        short = [sp for sp in SPLITS if sp in plan.quotas and any(
+            plan.quotas[sp][b] > plan.filled[sp][b] for b in range(len(plan.labels)))]  # fmt: skip
+        for k in range(int(s.batch)):
+            # In turn among the splits still short: one whose bin cannot fill must not starve the other.
+            split = short[k % len(short)]
             i = next_index[split]
             next_index[split] += 1
             task_type = task_types[(i + SPLITS.index(split)) % len(task_types)]

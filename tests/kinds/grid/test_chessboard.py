@@ -116,9 +116,9 @@ def test_text_lists_neither_free_nor_unexplored_cells():
     cells = np.array([[OBSTACLE, FREE, UNEXPLORED], [CLASS0, FREE, OBSTACLE]], dtype=np.int16)
     board = Board(cells, ("red ball",))
     assert board_text(board) == "obstacle: {[1, 1], [2, 3]}\nred ball: {[2, 1]}"
-    assert board_text(board, "compact") == "obstacle: 1:1 2:3\nred ball: 2:1"
-    wall = Board(np.array([[OBSTACLE] * 5 + [FREE, OBSTACLE]], dtype=np.int16), ())
-    assert board_text(wall, "compact") == "obstacle: 1:1-5,7"
+    assert board_text(board, "compact") == "obstacle: 1,1 2,3\nred ball: 2,1"
+    wall = Board(np.array([[OBSTACLE] * 2 + [FREE, OBSTACLE]], dtype=np.int16), ())
+    assert board_text(wall, "compact") == "obstacle: 1,1 1,2 1,4"  # every cell spelled out
 
 
 def random_board(rng: np.random.Generator, rows: int, cols: int) -> Board:
@@ -142,8 +142,10 @@ def test_parser_rejects_malformed_text():
         parse_board_text("mug: {[1, 2], 7}", "paper")
     with pytest.raises(ValueError, match="'1-'"):
         parse_board_text("mug: 1-", "compact")
+    with pytest.raises(ValueError, match="'1:2'"):
+        parse_board_text("mug: 1:2", "compact")
     with pytest.raises(ValueError, match="twice"):
-        parse_board_text("mug: 1:1\nmug: 2:2", "compact")
+        parse_board_text("mug: 1,1\nmug: 2,2", "compact")
     with pytest.raises(ValueError, match="fmt"):
         board_text(Board(np.zeros((1, 1), dtype=np.int16), ()), "json")
 

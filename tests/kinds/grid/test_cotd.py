@@ -340,7 +340,7 @@ def test_compact_prompt():
     assert msgs[0] == {"role": "system", "content": cotd.COMPACT_SYSTEM}
     lines = msgs[1]["content"].splitlines()
     assert lines[0] == "size 8x8 steps 0/40 fails 0/10"
-    assert "obstacle: 1:1-8 2:1,8" in lines[1] and "mug: 4:7" in msgs[1]["content"]
+    assert lines[1].startswith("obstacle: 1,1 1,2 1,3") and "mug: 4,7" in msgs[1]["content"]
     assert lines[-4:] == ["goal PUT table", "at 6,3", "hist -", "carry mug"]
     assert len(msgs[1]["content"]) < len(cotd.prompt(turn, Rules())[1]["content"]) / 2
 

@@ -73,3 +73,23 @@ def test_the_reference_rows_answer_themselves_and_make_no_llm_calls():
     s = ep.score()
     assert s.metrics["calls"] == 0 and s.metrics["failed_moves"] == 0  # a random legal move never fails
     assert 0.0 <= s.metrics["spl"] <= 1.0
+
+
+def test_with_model_subgoals_a_right_decomposition_is_played_and_a_wrong_one_ends_the_episode():
+    from pipeline.kinds.grid.decompose import td_answer
+
+    spec = _spec()
+    settings = {**SETTINGS, "grid": {**SETTINGS["grid"], "subgoals": "model"}}
+    ep = GridEpisode(spec, settings)
+    assert ep.messages()[0]["content"] == "Decompose." and spec["instruction"] in ep.messages()[1]["content"]
+    ep.feed(td_answer([tuple(s) for s in spec["subgoals"]], "compact"))
+    _play(ep, lambda e: move_line(oracle_move(e.turn()), "compact"))
+    s = ep.score()
+    assert s.success and s.metrics["decomposition"] == "ok" and s.metrics["calls"] == s.metrics["steps"] + 1
+
+    ep = GridEpisode(spec, settings)
+    ep.feed("GOTO nothing")
+    assert ep.messages() is None
+    s = ep.score()
+    assert not s.success and s.reason.startswith("decomposition: ") and s.metrics["decomposition"] != "ok"
+    assert s.metrics["steps"] == 0 and s.metrics["calls"] == 1

@@ -22,7 +22,7 @@ def test_a_grid_run_through_every_stage_but_training(tmp_path):
          "stages=[sample_problems,solve,make_cot,evaluate,report]", "eval.models=[planner,random,llm]", "llm=replay",
          f"llm.replay_file={answers}", "sample.n=12", "sample.bins=[1,4,7,13]", "sample.train_ratio=[1,1,1]",
          "cot.format=compact", "cot.plans=[oracle]", "cot.paraphrase=none", "grid.rules.max_steps=24",
-         "grid.rules.max_failures=3", "run=grid", f"outputs_dir={out}", "workers=2"],
+         "grid.rules.max_failures=3", "grid.subgoals=truth", "run=grid", f"outputs_dir={out}", "workers=2"],
         capture_output=True, text=True, check=False, cwd=tmp_path, env=dict(os.environ), timeout=300,
     )  # fmt: skip
     assert r.returncode == 0, r.stderr[-3000:]
