@@ -1,9 +1,12 @@
 """The chessboard: what the agent knows of the house, one board cell per step, in the paper's coordinates.
 
 R2C §3.1.3: the origin is the top-left cell, ``x`` points down and ``y`` right, both
-1-indexed. A board cell ``[x, y]`` is MiniGrid's cell at row ``x - 1``, column ``y - 1``
-(MiniGrid itself writes positions as ``(column, row)``): :func:`to_board` and
-:func:`to_grid` are the only places that convert.
+1-indexed. The board is the house inside its outer wall (``EDGE`` cells of it on every
+side, which every MiniGrid layout has): the wall is the board's edge, a move onto it a move
+off the board, and a prompt need not list its cells (28 of an 8x8 room's 64, and most of its
+board text). So a board cell ``[x, y]`` is MiniGrid's cell at row ``x``, column ``y``
+(MiniGrid itself writes positions as ``(column, row)``, 0-indexed with the wall at 0):
+:func:`to_board`, :func:`to_grid` and :func:`inside_walls` are the only places that convert.
 
 ``Board.cells`` holds one code per cell: ``UNEXPLORED``, ``FREE``, ``OBSTACLE`` (walls and
 whatever blocks but has no name worth giving), or ``CLASS0 + i`` for ``classes[i]``
@@ -35,16 +38,29 @@ Cell = tuple[int, int]  # a board cell [x, y], 1-indexed: x the row (down), y th
 MOVES: dict[str, Cell] = {"up": (-1, 0), "down": (1, 0), "left": (0, -1), "right": (0, 1)}
 
 
+EDGE = 1  # the outer wall's thickness in cells: MiniGrid layouts are walled all round
+
+
 def to_board(pos: tuple[int, int]) -> Cell:
     """MiniGrid's (column, row) position as a board cell [x, y]."""
     col, row = int(pos[0]), int(pos[1])
-    return row + 1, col + 1
+    return row + 1 - EDGE, col + 1 - EDGE
 
 
 def to_grid(cell: Cell) -> tuple[int, int]:
     """A board cell [x, y] as MiniGrid's (column, row) position."""
     x, y = cell
-    return y - 1, x - 1
+    return y - 1 + EDGE, x - 1 + EDGE
+
+
+def inside_walls(cells: np.ndarray) -> np.ndarray:
+    """A (rows, cols) array of the whole grid less its outer wall: the board's cells."""
+    return cells[EDGE : cells.shape[0] - EDGE, EDGE : cells.shape[1] - EDGE]
+
+
+def board_of_grid(board):
+    """The chessboard of a board the size of the whole grid (what M2C gives): the house inside its outer wall."""
+    return Board(np.ascontiguousarray(inside_walls(board.cells)), board.classes)
 
 
 def direction(frm: Cell, to: Cell) -> str:

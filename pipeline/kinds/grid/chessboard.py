@@ -197,7 +197,7 @@ def cells_text(name: str, cells: list[Cell], fmt: str = "paper") -> str:
         return f"{name}: {{" + ", ".join(f"[{x}, {y}]" for x, y in cells) + "}"
     if fmt == "compact":
         # Every cell spelled out, as the paper's sets are: whether a cell is taken is then a lookup of "x,y"
-        # in the text, which a small model learns, where row runs ("4:1-2,7") ask it to compare numbers.
+        # in the text, where row runs ("4:1-2,7") would ask a small model to compare numbers.
         return f"{name}: " + " ".join(f"{x},{y}" for x, y in cells)
     raise ValueError(f"board text fmt={fmt!r}: expected one of {', '.join(FORMATS)}")
 

@@ -25,7 +25,7 @@ import hashlib
 import json
 from collections import Counter, deque
 
-from pipeline.kinds.grid.board import MOVES, Board, Cell, to_board, to_grid
+from pipeline.kinds.grid.board import MOVES, Board, Cell, board_of_grid, to_board, to_grid
 from pipeline.kinds.grid.moves import actions_to, face, illegal_reason
 from pipeline.kinds.grid.oracle import oracle_move, same_object
 from pipeline.kinds.grid.state import ACTIONS, Rules, Turn
@@ -151,7 +151,8 @@ class GridSession:
         from pipeline.kinds.grid.chessboard import m2c
 
         target = self._target_class(smap, self.subgoal[1]) if self.subgoal else None
-        return m2c(smap, target, dilation=self.dilation, keep=keep)
+        # M2C filters the whole grid; the board is the house inside its outer wall (board.py).
+        return board_of_grid(m2c(smap, target, dilation=self.dilation, keep=keep))
 
     def _full_map(self):
         from pipeline.kinds.grid.semantic_map import full_map

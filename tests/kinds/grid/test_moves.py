@@ -37,7 +37,7 @@ def test_every_heading_and_direction_reaches_the_neighbour(agent_dir, move):
 def test_board_directions_are_minigrid_headings():
     # board "right" is +column (MiniGrid dir 0), "down" +row (dir 1), "left" dir 2, "up" dir 3
     assert [heading((4, 4), (4 + dx, 4 + dy)) for dx, dy in MOVES.values()] == [3, 1, 2, 0]
-    assert to_grid((2, 5)) == (4, 1)
+    assert to_grid((2, 5)) == (5, 2)  # the board starts inside the outer wall: [x, y] is row x, column y
 
 
 def test_face_turns_only():

@@ -60,7 +60,7 @@ CORRIDOR = ["#########",
 def test_closed_door_is_toggled_and_passed():
     s = GridSession(layout(CORRIDOR, [["GOTO", "red ball"]]), Rules(), {})
     door = to_board((4, 1))
-    for cell in [(2, 3), (2, 4), door]:
+    for cell in [(1, 2), (1, 3), door]:  # board cells: the house inside its outer wall
         assert s.move(cell) is None
     assert s.agent == door and s.grid_env.grid.get(4, 1).is_open
     play_oracle(s)
@@ -73,15 +73,15 @@ def test_locked_door_is_a_failure():
             "#.......#",
             "#########"]  # fmt: skip
     s = GridSession(layout(rows, [["GOTO", "red ball"]]), Rules(), {"keep": "all"})
-    s.move((2, 3))
-    s.move((2, 4))
-    assert s.move((2, 5)) == "occupied by yellow locked door"
-    assert s.agent == (2, 4) and s.failures == 1 and s.failure_reasons["occupied by yellow locked door"] == 1
+    s.move((1, 2))
+    s.move((1, 3))
+    assert s.move((1, 4)) == "occupied by yellow locked door"
+    assert s.agent == (1, 3) and s.failures == 1 and s.failure_reasons["occupied by yellow locked door"] == 1
     assert not s.grid_env.grid.get(4, 1).is_open
     s = GridSession(layout(rows, [["GOTO", "red ball"]]), Rules(), {})  # keep="relevant": the door is no target
-    s.move((2, 3))
-    s.move((2, 4))
-    assert s.move((2, 5)) == "occupied by obstacle" and s.agent == (2, 4)
+    s.move((1, 2))
+    s.move((1, 3))
+    assert s.move((1, 4)) == "occupied by obstacle" and s.agent == (1, 3)
 
 
 ROOM = ["#######",
@@ -93,30 +93,31 @@ ROOM = ["#######",
 
 def test_illegal_moves_give_their_reason_and_count():
     s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(), {"look_around": False})
-    start = s.agent  # [3, 4], facing right: the cell behind (left) is unseen
-    assert s.board().code((3, 3)) == UNEXPLORED
+    start = s.agent  # [2, 3], facing right: the cell behind (left) is unseen
+    assert start == (2, 3) and s.board().code((2, 2)) == UNEXPLORED
     actions = s.actions
-    assert s.move((3, 3)) == "unexplored"
-    assert s.move((3, 9)) == "off the board"
-    assert s.move((5, 5)) == "not a neighbour"
+    assert s.move((2, 2)) == "unexplored"
+    assert s.move((2, 8)) == "off the board"
+    assert s.move((3, 1)) == "not a neighbour"
     assert s.move(start) == "not a neighbour"
-    assert s.move("[3, 5]") == "unparsable"
+    assert s.move("[2, 4]") == "unparsable"
     assert s.fail("unparsable") == "unparsable"
-    s.move((3, 5))
-    assert s.move((3, 6)) == "occupied by obstacle"  # keep="relevant": the table is not the target
+    s.move((2, 4))
+    assert s.move((2, 5)) == "occupied by obstacle"  # keep="relevant": the table is not the target
     assert dict(s.failure_reasons) == {"unexplored": 1, "off the board": 1, "not a neighbour": 2, "unparsable": 2,
                                        "occupied by obstacle": 1}  # fmt: skip
-    assert s.failures == 7 and s.steps == 8 and s.agent == (3, 5) and s.actions == actions + 1
+    assert s.failures == 7 and s.steps == 8 and s.agent == (2, 4) and s.actions == actions + 1
     s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(), {"keep": "all", "look_around": False})
-    s.move((3, 5))
-    assert s.move((3, 6)) == "occupied by table"
+    s.move((2, 4))
+    assert s.move((2, 5)) == "occupied by table"
+    assert s.move((2, 6)) == "off the board"  # the outer wall is the board's edge
 
 
 def test_turns_and_look_around_build_the_map():
     s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(), {"look_around": False})
-    assert s.board().code((3, 3)) == UNEXPLORED and s.actions == 0
-    s.move((4, 4))  # a turn right then forward: the view now looks down
-    assert s.actions == 2 and s.board().code((4, 3)) != UNEXPLORED
+    assert s.board().code((2, 2)) == UNEXPLORED and s.actions == 0
+    s.move((3, 3))  # a turn right then forward: the view now looks down
+    assert s.actions == 2 and s.board().code((3, 2)) != UNEXPLORED
     s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(), {})
     assert s.actions == 4 and s.grid_env.agent_dir == 0  # a full circle in place
     assert (s.board().cells != UNEXPLORED).all()  # the small room is seen whole
@@ -129,19 +130,19 @@ def test_failures_end_the_episode():
         s.move((9, 9))
     assert s.done and s.turn() is None and not s.success and s.failures == 3
     with pytest.raises(RuntimeError, match="over"):
-        s.move((3, 5))
+        s.move((2, 4))
 
 
 def test_steps_end_the_episode_and_history_keeps_the_last_moves():
     s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(max_steps=7, history=3), {})
-    cells = [(3, 5), (3, 4), (2, 4), (2, 5), (2, 6)]
+    cells = [(2, 4), (2, 3), (1, 3), (1, 4), (1, 5)]
     for cell in cells:
         assert s.move(cell) is None
     assert s.turn().history == tuple(cells[-3:]) and s.turn().step == 5
     s.move((9, 9))
-    s.move((2, 5))
+    s.move((1, 4))
     assert s.done and s.turn() is None and s.steps == 7 and s.moves == 6 and s.failures == 1
-    assert s.trajectory == [(3, 4), *cells, (2, 5)]
+    assert s.trajectory == [(2, 3), *cells, (1, 4)]
 
 
 def test_pickup_then_put_next_to_the_target_with_the_envs_own_actions():
@@ -198,15 +199,15 @@ def test_a_board_out_of_date_is_a_failure_not_a_crash():
     s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(), {})
     from minigrid.core.world_object import Ball
 
-    s.grid_env.grid.set(*to_grid((3, 5)), Ball("green"))  # put there after the agent last looked
-    assert s.move((3, 5)) == "blocked by green ball" and s.agent == (3, 4) and s.failures == 1
+    s.grid_env.grid.set(*to_grid((2, 4)), Ball("green"))  # put there after the agent last looked
+    assert s.move((2, 4)) == "blocked by green ball" and s.agent == (2, 3) and s.failures == 1
 
 
 def test_full_map_setting_and_shortest():
     spec = layout(CORRIDOR, [["GOTO", "red ball"]])
     s = GridSession(spec, Rules(), {"map": "full", "look_around": False})
     assert (s.board().cells != UNEXPLORED).all()
-    assert s.shortest == 5  # [2, 2] -> [2, 7], the ball at [2, 8]
+    assert s.shortest == 5  # [1, 1] -> [1, 6], the ball at [1, 7]
     play_oracle(s)
     assert s.moves == 5
     with pytest.raises(ValueError, match="map"):
@@ -231,10 +232,10 @@ def test_unsolvable_layout_is_reported_and_ends_at_once():
 def test_run_oracle_records_every_turn():
     spec = layout(CORRIDOR, [["GOTO", "red ball"]])
     out = run_oracle(spec, Rules(), {})
-    assert out["success"] and not out["unsolvable"] and out["moves"] == [[2, 3], [2, 4], [2, 5], [2, 6], [2, 7]]
+    assert out["success"] and not out["unsolvable"] and out["moves"] == [[1, 2], [1, 3], [1, 4], [1, 5], [1, 6]]
     assert [st["move"] for st in out["steps"]] == out["moves"]
-    assert out["steps"][0]["turn"]["agent"] == [2, 2] and out["steps"][0]["turn"]["subgoal"] == ["GOTO", "red ball"]
-    assert out["shortest"] == 5 and out["trajectory"][0] == [2, 2]
+    assert out["steps"][0]["turn"]["agent"] == [1, 1] and out["steps"][0]["turn"]["subgoal"] == ["GOTO", "red ball"]
+    assert out["shortest"] == 5 and out["trajectory"][0] == [1, 1]
 
 
 def _houses(size: int, seeds: range):
@@ -275,8 +276,9 @@ def test_walled_off_house_is_unsolvable():
 def test_board_positions_match_the_env():
     spec = layout(ROOM, [["GOTO", "red ball"]])
     s = GridSession(spec, Rules(), {})
-    assert s.agent == to_board(spec["agent"]["pos"]) == (3, 4)
-    assert s.board().name((3, 6)) == "obstacle" and s.board_full().name((3, 6)) == "table"
+    assert s.agent == to_board(spec["agent"]["pos"]) == (2, 3)  # MiniGrid (column 3, row 2), inside the walls
+    assert s.board().name((2, 5)) == "obstacle" and s.board_full().name((2, 5)) == "table"
+    assert s.board().size == (3, 5)  # the 7x5 grid less its outer wall
 
 
 def test_toggle_a_box_gives_its_content_and_a_failed_pickup_is_counted():
@@ -320,13 +322,13 @@ def test_a_door_opened_on_the_way_is_still_the_target():
     s = GridSession(layout(rows, [["GOTO", "green closed door"], ["OPEN", "green closed door"]]), Rules(), {})
     s.subgoals_done = 0
     s._complete = lambda: None  # walk through the door first, as exploring would, doing no subgoal
-    for cell in [(2, 3), (2, 4), (2, 5), (2, 6), (2, 7)]:
+    for cell in [(1, 2), (1, 3), (1, 4), (1, 5), (1, 6)]:
         assert s.move(cell) is None
     assert s.grid_env.grid.get(4, 1).is_open
     del s._complete
     turn = s.turn()
-    assert turn.subgoal == ("GOTO", "green open door") and turn.board.cells_of("green open door") == [(2, 5)]
-    assert oracle_move(turn) == (2, 6)
-    s.move((2, 6))
+    assert turn.subgoal == ("GOTO", "green open door") and turn.board.cells_of("green open door") == [(1, 4)]
+    assert oracle_move(turn) == (1, 5)
+    s.move((1, 5))
     assert s.success  # next to the door: GOTO done, and OPEN is done already (toggling would close it)
     assert s.grid_env.grid.get(4, 1).is_open
