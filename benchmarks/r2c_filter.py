@@ -35,6 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pipeline.kinds.grid.board import board_of_grid
 from pipeline.kinds.grid.chessboard import board_text, count_tokens, m2c, m2c_loops
 from pipeline.kinds.grid.semantic_map import SemanticMap
 
@@ -179,7 +180,7 @@ def filter_row(name: str, maps: list[SemanticMap], dilation: int, loop_maps: int
     for m in picked:  # the two give the same board, or the timing compares different work
         assert m2c(m, target, dilation) == m2c_loops(m, target, dilation)
     med = statistics.median
-    board = m2c(last, target, dilation)
+    board = board_of_grid(m2c(last, target, dilation))  # the prompt's board: inside the outer wall
     return {"map": name, "W": last.width, "scale": last.scale, "dilation": dilation,
             "pixels": f"{last.shape[0]}×{last.shape[1]}", "classes": len(last.classes),
             "explored": float(last.explored.mean()), "steps": len(maps), "loop_maps": len(picked),
@@ -203,7 +204,7 @@ def token_rows(sizes: list[int], seeds: int) -> list[dict]:
             smap = house_map(np.random.default_rng(seed), cells)
             target = next((c for c in smap.classes if c in SMALL), None)
             for keep in ("relevant", "all"):
-                board = m2c(smap, target, keep=keep)
+                board = board_of_grid(m2c(smap, target, keep=keep))  # as the prompt shows it
                 listed.setdefault(keep, []).append(sum(len(v) for v in board.occupancy().values()))
                 for fmt in ("paper", "compact"):
                     counts.setdefault((keep, fmt), []).append(count_tokens(board_text(board, fmt)))
@@ -230,7 +231,7 @@ def tables(result: dict) -> str:
                    f"{r['explored']:.0%} | {upd} | {r['m2c_ms']:.2f} | {r['text_ms']:.2f} | "
                    f"{r['loops_m2c_ms']:.0f} | {r['build_ratio']:.0f}× | {r['step_ratio']:.0f}× | "
                    f"{r['tokens_paper']} / {r['tokens_compact']} |")  # fmt: skip
-    out += ["", "Board text against W (fully explored house, mean over seeds), tokens (count_tokens):", "",
+    out += ["", "Board text against W (a fully explored house of W x W cells, its board the (W-2) x (W-2) inside the outer wall; mean over seeds), tokens (count_tokens):", "",
             ("| W | cells listed (relevant) | paper, relevant | compact, relevant | cells listed (all) | "
              "paper, all | compact, all |"),
             "| ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]  # fmt: skip

@@ -40,7 +40,7 @@ cot:
   preference:
     pairs_per_problem: 0
 train:
-  epochs: 8
+  epochs: 10           # the held-out rows' loss still falls at 10; 12 without the decomposition rows did no better
   max_length: 256
   learning_rate: 3.0e-3
   per_device_batch_size: 32
