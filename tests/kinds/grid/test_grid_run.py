@@ -15,7 +15,9 @@ def _lines(path):
 
 def test_a_grid_run_through_every_stage_but_training(tmp_path):
     answers = tmp_path / "answers.jsonl"
-    answers.write_text(json.dumps({"match": "", "answer": "next 1,1"}) + "\n")  # always into the corner wall
+    # The first answer is no move at all; then, again and again, a move off the board (the outer wall's corner).
+    answers.write_text(json.dumps({"match": "", "answer": "I am lost"}) + "\n"
+                       + json.dumps({"match": "", "answer": "next 0,0"}) + "\n")  # fmt: skip
     out = tmp_path / "out"
     r = subprocess.run(
         [sys.executable, "-m", "pipeline", "stage=all", "families=[grid_room,grid_unseen]",
@@ -50,6 +52,8 @@ def test_a_grid_run_through_every_stage_but_training(tmp_path):
     assert all(x["metrics"]["failed_moves"] == 0 for x in by_row["random"])
     for x in by_row["replay"]:  # every answer a failed move, and F of them end the episode
         assert not x["success"] and x["metrics"]["failed_moves"] == 3 == x["metrics"]["calls"]
+    reasons = [r for x in by_row["replay"] for r, n in x["metrics"]["failure_reasons"].items() for _ in range(n)]
+    assert reasons.count("unparsable") == 1 and reasons.count("off the board") == 3 * len(evaluated) - 1
     summary = json.loads((run / "evaluate" / "summary.json").read_text())
     assert summary["models"]["planner"]["kind_metrics"]["overall"]["spl"] == 1.0
     report = (run / "report" / "report.md").read_text()

@@ -42,3 +42,19 @@ def test_the_real_r2c_quickstart(tmp_path):
     assert seen["base"]["success_rate"] == 0.0 and seen["sft"]["success_rate"] >= 0.2  # the README's run: 0.34
     spl = {row: summary[row]["kind_metrics"]["by_family"]["grid_room"]["spl"] for row in ("random", "sft")}
     assert spl["sft"] > spl["random"]  # the README's run: 0.31 against 0.22
+
+
+def test_grid_rows_mix_with_pddl_rows_and_dpo_trains_on_the_grid_pairs(tmp_path):
+    """The grid rows have the PDDL rows' shapes: one run of both kinds, one dataset, and DPO on the pairs."""
+    mixed = ["experiment=quickstart", "run=mixed", "families=[bw_classic,grid_room]", "sample.counts.bw_classic.train=6",
+             "sample.counts.bw_classic.eval=2", "++sample.counts.grid_room={train: 6, eval: 2}", "cot.plans=[optimal,oracle]",
+             "cot.style=template", "cot.preference.pairs_per_problem=1", "train.max_steps=2", "grid.rules.max_steps=8"]  # fmt: skip
+    for stage in ("sample_problems", "solve", "make_cot", "base_model", "sft", "dpo"):  # dpo starts from sft
+        manifest = run_stage(tmp_path, f"stage={stage}", *mixed)
+    assert manifest["summary"]["counts"]["rows_trained"] > 0
+    run = tmp_path / "mixed" / "make_cot"
+    sft = [json.loads(x) for x in (run / "sft.jsonl").read_text().splitlines()]
+    pairs = [json.loads(x) for x in (run / "preference.jsonl").read_text().splitlines()]
+    assert {x["family"] for x in sft} == {"bw_classic", "grid_room"}
+    assert {"illegal", "longer"} & {p["rejected_kind"] for p in pairs if p["family"] == "grid_room"}
+    assert any(p["family"] == "bw_classic" for p in pairs)
