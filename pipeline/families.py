@@ -120,11 +120,17 @@ class Family:
         """The family's problem generator ("module:function"), or None for the generic sampler."""
         if not self.generator:
             return None
-        module, _, attr = self.generator.partition(":")
-        try:
-            return getattr(importlib.import_module(module), attr or "generate")
-        except (ImportError, AttributeError) as exc:
-            raise InputFileError(f"{self.path / 'family.yaml'}: generator '{self.generator}' cannot be loaded: {exc}") from None
+        return load_generator(self.generator, self.path / "family.yaml")
+
+
+def load_generator(spec: str, where: Path | str) -> Callable:
+    """The function a ``module:function`` spec names (``generate`` when only the module is given); InputFileError
+    naming ``where`` (the family.yaml that names it) when it cannot be loaded."""
+    module, _, attr = spec.partition(":")
+    try:
+        return getattr(importlib.import_module(module), attr or "generate")
+    except (ImportError, AttributeError) as exc:
+        raise InputFileError(f"{where}: generator '{spec}' cannot be loaded: {exc}") from None
 
 
 def load_family(name: str, require_domain: bool = True) -> Family:

@@ -206,3 +206,11 @@ def unused_groups(cfg) -> tuple[str, ...]:
             continue
     own = {k.config_group for name, k in kinds().items() if name in used and k.config_group}
     return tuple(g for g in KIND_GROUPS if g not in own)
+
+
+def kind_settings(cfg) -> dict[str, dict]:
+    """The own config groups of the run's kinds, as plain dicts (``settings[group]`` of the kinds' methods)."""
+    from omegaconf import OmegaConf
+
+    unused = unused_groups(cfg)
+    return {g: OmegaConf.to_container(cfg[g], resolve=True) for g in KIND_GROUPS if g not in unused}

@@ -40,7 +40,7 @@ from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows, row_sa
 from pipeline.evaluation.scoring import SCORE_FORMAT, majority
 from pipeline.evaluation.summary import summarize
 from pipeline.io import content_hash
-from pipeline.kinds import KIND_GROUPS, Score, kind, unused_groups
+from pipeline.kinds import KIND_GROUPS, Score, kind, kind_settings, unused_groups
 from pipeline.outputs import Output, read_output
 from pipeline.records import EvalAnswer, Problem
 from pipeline.stages import Stage, register
@@ -234,8 +234,9 @@ class Evaluate(Stage):
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         # Of cot, only the format: the prompt the models are asked in is the one they were trained on.
         # A grid prompt also says which CoT-D parts to answer (cot.style=plan: none): the style is then kept too.
-        kept = ("format",) if unused_groups(cfg) else ("format", "style")
-        return (*self.config_ignore, *(f"cot.{key}" for key in cfg.cot if key not in kept), *unused_groups(cfg))
+        unused = unused_groups(cfg)
+        kept = ("format",) if unused else ("format", "style")
+        return (*self.config_ignore, *(f"cot.{key}" for key in cfg.cot if key not in kept), *unused)
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         folder = cfg.eval.get("benchmark")
@@ -277,7 +278,7 @@ class Evaluate(Stage):
         # The prompt's format (cot.format): the models are asked in the one they were trained on.
         shape = format_key(str(OmegaConf.select(ctx.cfg, "cot.format", default="paper")))
         # A kind's own settings (grid: the game rules and the filter), in the runs that have a family of that kind.
-        own = {g: OmegaConf.to_container(ctx.cfg[g], resolve=True) for g in KIND_GROUPS if g not in unused_groups(ctx.cfg)}
+        own = kind_settings(ctx.cfg)
         if own:  # the style the models were trained in decides the parts a grid prompt asks for
             own["style"] = str(ctx.cfg.cot.style)
         if row.kind == "planner":

@@ -52,7 +52,7 @@ from pipeline.cot.prompt import REQUEST, read_paraphrase, template_paraphrase, w
 from pipeline.errors import LLMError, PipelineError, StageFailed
 from pipeline.families import load_family
 from pipeline.io import content_hash, file_hash
-from pipeline.kinds import KIND_GROUPS, kind, unused_groups
+from pipeline.kinds import KIND_GROUPS, kind, kind_settings, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import CotRecord, PreferencePair, Problem, Reason, Rejection, Solution
 from pipeline.stages import Stage, register
@@ -298,9 +298,7 @@ class MakeCot(Stage):
         c = OmegaConf.to_container(cfg.cot, resolve=True)
         out = {"style": c["style"], "paraphrase": c["paraphrase"], "seed": c["seed"]}
         out.update(format_key(c["format"]))
-        for group in KIND_GROUPS:  # a kind's own settings (grid: the game rules, CoT-D parts), for its runs
-            if group not in unused_groups(cfg):
-                out[group] = OmegaConf.to_container(cfg[group], resolve=True)
+        out.update(kind_settings(cfg))  # a kind's own settings (grid: the game rules, CoT-D parts), for its runs
         if c["style"] == "template":
             out["template"] = c["template"]
         if c["style"] == "direct":  # the verdict is the evaluation's, with its <FINAL> reader

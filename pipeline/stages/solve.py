@@ -18,7 +18,7 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from pipeline.errors import StageFailed
-from pipeline.kinds import KIND_GROUPS, kind, unused_groups
+from pipeline.kinds import KIND_GROUPS, kind, kind_settings, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.stages import Stage, register
@@ -49,10 +49,8 @@ class Solve(Stage):
         settings = {
             "solve": OmegaConf.to_container(ctx.cfg.solve, resolve=True),
             "planner": OmegaConf.to_container(ctx.cfg.planner, resolve=True),
+            **kind_settings(ctx.cfg),  # a kind's own settings, in the runs that have a family of that kind
         }
-        for group in KIND_GROUPS:  # a kind's own settings, in the runs that have a family of that kind
-            if group not in unused_groups(ctx.cfg):
-                settings[group] = OmegaConf.to_container(ctx.cfg[group], resolve=True)
         # The key covers the whole record (its files' paths and its draw's key, which covers the domain's text).
         return [Item(ctx.key("solve", p.to_json(), settings), (p, files, settings))
                 for p in ctx.read("sample_problems", "problems")]  # fmt: skip

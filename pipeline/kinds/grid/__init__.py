@@ -81,11 +81,12 @@ class GridKind(TaskKind):
         raise ConfigError(["the grid kind's oracle answers through its episode (GridEpisode.reference_answer)"])
 
     def check_family(self, family):
-        from pipeline.kinds.grid.sample import DEFAULT_GENERATOR, generator
+        from pipeline.errors import InputFileError
+        from pipeline.families import load_generator
+        from pipeline.kinds.grid.sample import DEFAULT_GENERATOR
 
         try:
-            generator(family.generator or DEFAULT_GENERATOR)
-        except (ImportError, AttributeError) as exc:
-            return [(f"generator '{family.generator}' cannot be loaded: {exc} (is minigrid installed? "
-                     "pip install -e '.[grid]')")]  # fmt: skip
+            load_generator(family.generator or DEFAULT_GENERATOR, family.path / "family.yaml")
+        except InputFileError as exc:
+            return [f"{exc} (is minigrid installed? pip install -e '.[grid]')"]
         return []

@@ -18,17 +18,18 @@ bins and a layout drawn twice are rejected with their reason.
 
 from __future__ import annotations
 
-import importlib
 import random
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
+from pipeline.families import load_generator
 from pipeline.io import content_hash
-from pipeline.kinds import Sampled
+from pipeline.kinds import Sampled, kind_settings
 from pipeline.records import Problem, Reason, Rejection
 from pipeline.sampling.quotas import FamilyPlan, as_sampled, family_counts
 from pipeline.work import Item, Outcome
 
 DEFAULT_GENERATOR = "pipeline.kinds.grid.world:generate_house"
+DEFAULT_SIZE = 8  # a family.yaml without sizes: one 8x8 room
 SPLITS = ("train", "eval")
 
 
@@ -45,11 +46,6 @@ class Draw:
     grid: dict  # conf/grid (the oracle's rules and filter)
 
 
-def generator(spec: str):
-    module, _, attr = spec.partition(":")
-    return getattr(importlib.import_module(module), attr or "generate")
-
-
 def draw_one(d: Draw) -> Outcome:
     """One episode and its oracle length (pure: the runner fans it out and caches it by the draw)."""
     from pipeline.kinds.grid.episode import rules_of, session_settings
@@ -57,7 +53,7 @@ def draw_one(d: Draw) -> Outcome:
 
     where = {"family": d.family, "info": {"seed": d.seed, "size": d.size, "task_type": d.task_type, "split": d.split}}
     try:
-        spec = generator(d.generator)(d.seed, d.size, d.task_type, d.vocabulary)
+        spec = load_generator(d.generator, f"family {d.family}")(d.seed, d.size, d.task_type, d.vocabulary)
     except ValueError as exc:  # a draw the generator refuses: an ambiguous level, a house too small for its rooms
         return Outcome.reject(Rejection(Reason.DRAW_FAILED, str(exc), **where))
     oracle = run_oracle(spec, rules_of(d.grid), session_settings(d.grid))
@@ -84,17 +80,14 @@ def _layout_key(spec: dict) -> str:
 
 
 def sample_family(ctx, family) -> Sampled:
-    from omegaconf import OmegaConf
 
     s = ctx.cfg.sample
     family = as_sampled(family, s)
-    grid = OmegaConf.to_container(ctx.cfg.grid, resolve=True)
-    n_train, n_eval = family_counts(family, s)
-    plan = FamilyPlan.for_family(family, s, (n_train, n_eval))
-    # The size knob of a grid family is the house's side in cells (family.yaml sizes; one 8x8 room by default).
-    lo, hi = family.size_range((8, 8))
-    plan.sizes = list(range(lo, hi + 1))
-    plan.hits = {size: [0] * len(plan.labels) for size in plan.sizes}
+    if not family.sizes:  # the size knob of a grid family is the house's side in cells: one 8x8 room by default
+        family = replace(family, sizes={"min": DEFAULT_SIZE, "max": DEFAULT_SIZE})
+    grid = kind_settings(ctx.cfg)["grid"]
+    plan = FamilyPlan.for_family(family, s, family_counts(family, s))
+    lo, hi = family.size_range((DEFAULT_SIZE, DEFAULT_SIZE))
     task_types = list(family.task_types or ["goto"])
     vocabulary = dict(family.vocabulary or {})
     gen = family.generator or DEFAULT_GENERATOR
