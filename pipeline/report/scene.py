@@ -1,0 +1,397 @@
+"""The scene-graph object search section (OrionNav, issue 16): per-scenario tables with 95% confidence intervals.
+
+One answer is one episode (one query) of one row: its ``metrics`` carry what the closed loop measured
+(``scenario``, ``success``, ``calls``, ``errors``, ``steps``, ``path_length``, the mapping scores, ...; see the
+scene task kind's episode). Every number here is computed from those episodes and nowhere else: success rates
+with Wilson intervals (scipy's binomtest), means with Student-t intervals. The paper's own figures (Table II and
+the dynamic comparison of its section V-C) are shown in a table of their own, marked as the paper's: they were
+measured on a real quadruped in office buildings, so they are context, not a like-for-like comparison.
+Answers that are not scene episodes (PDDL, grid) are ignored: a run without scene episodes has no such section.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+from scipy import stats as sps
+
+from pipeline.errors import InputFileError
+from pipeline.io import read_jsonl_numbered
+from pipeline.records import EvalAnswer
+from pipeline.report.document import MISSING, Block, GroupLabel, Heading, Image, Row, Table, Text, fmt
+from pipeline.report.grid import Pictures, model_order
+
+# What marks a scene episode's metrics: grid episodes have "calls" too, but no "scenario".
+SCENE_KEYS = ("scenario", "calls")
+CONFIDENCE = 0.95
+TOP_REASONS = 3  # error reasons shown per row, the most frequent first
+SECTION = "Scene-graph object search (OrionNav)"
+SCENARIOS = {  # the paper's section V, and the dynamic setting of its section V-C
+    "A": "short-range object retrieval (target in the start room)",
+    "B": "long-range object retrieval (target in another room)",
+    "C": "room navigation (find a room of a type)",
+    "D": "dynamic (a pre-built map of the whole house, the target placed after mapping, a door on the way may lock)",
+}
+ROW_NOTES = {  # what the rows of eval.models are, for the ones the scene kind knows by label
+    "planner": "the oracle with the true map",
+    "expert": "the teacher policy of the training records",
+    "frontier_search": "the paper's Frontier-Search baseline (explore until the target is mapped, then go)",
+    "object_map_search": "the paper's Object-Map-Search baseline (a flat object map without rooms, search_object)",
+}
+HEADER = ["model", "episodes", "successes", "success rate [95% Wilson CI]", "planner calls / query",
+          "path length (cells)", "steps", "LLM tokens / query (prompt + completion)", "errors / query",
+          "top error reasons (per query)"]  # fmt: skip
+MAP_HEADER = ["model", "episodes", "objects ARI", "connectivity ARI", "label accuracy", "rooms found", "true rooms",
+              "label calls / query"]  # fmt: skip
+
+
+# ---------------------------------------------------------------------------------------------- which answers
+
+
+def _is_scene_metrics(metrics) -> bool:
+    return isinstance(metrics, dict) and all(k in metrics for k in SCENE_KEYS)
+
+
+def is_scene(answer: EvalAnswer) -> bool:
+    return _is_scene_metrics(answer.metrics)
+
+
+def scene_answers(answers: Iterable[EvalAnswer]) -> list[EvalAnswer]:
+    """The answers that are scene episodes, in their order."""
+    return [a for a in answers if is_scene(a)]
+
+
+def read_answers(ctx) -> list[EvalAnswer]:
+    """evaluate's scene episodes of this run ([] when it evaluated none), from its results file (only those lines
+    become records, as grid.read_answers does for the grid's)."""
+    path = ctx.path("evaluate", "results")
+    if not path.exists():
+        raise InputFileError(f"{path}: missing (evaluate's results); rerun evaluate (force=true)")
+    return [EvalAnswer.from_json(data, f"{path}:{lineno}") for lineno, data in read_jsonl_numbered(path)
+            if isinstance(data, dict) and _is_scene_metrics(data.get("metrics"))]  # fmt: skip
+
+
+def scenario_of(answer: EvalAnswer) -> str:
+    return str(answer.metrics.get("scenario"))
+
+
+def scenario_order(answers: Iterable[EvalAnswer]) -> list[str]:
+    """A, B, C, D (those present), then any other scenario name in sorted order."""
+    present = {scenario_of(a) for a in answers}
+    return [s for s in SCENARIOS if s in present] + sorted(present - set(SCENARIOS))
+
+
+# -------------------------------------------------------------------------------------------------- statistics
+
+
+def _number(value) -> float | None:
+    """A finite number (bools are not numbers here), else None."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value) if math.isfinite(value) else None
+
+
+@dataclass
+class Interval:
+    """A mean over the episodes that have the value, with the half-width of its 95% t interval (None with fewer
+    than two values: no spread to estimate)."""
+
+    n: int
+    mean: float | None
+    half: float | None
+
+    def cell(self, digits: int) -> str:
+        if self.mean is None:
+            return MISSING
+        if self.half is None:
+            return fmt(self.mean, digits)
+        return f"{fmt(self.mean, digits)} ± {fmt(self.half, digits)}"
+
+    def to_json(self) -> dict:
+        lo = None if self.half is None else self.mean - self.half
+        hi = None if self.half is None else self.mean + self.half
+        return {"n": self.n, "mean": self.mean, "ci": [lo, hi] if self.half is not None else None}
+
+
+def t_interval(values: Iterable[float | None]) -> Interval:
+    """Mean and 95% Student-t half-width of the values given (None left out, not counted as zero)."""
+    kept = [v for v in values if v is not None]
+    n = len(kept)
+    if not n:
+        return Interval(0, None, None)
+    mean = sum(kept) / n
+    if n < 2:
+        return Interval(n, mean, None)
+    sd = math.sqrt(sum((v - mean) ** 2 for v in kept) / (n - 1))
+    return Interval(n, mean, float(sps.t.ppf(0.5 + CONFIDENCE / 2, n - 1)) * sd / math.sqrt(n))
+
+
+def wilson(successes: int, trials: int) -> tuple[float, float] | None:
+    """The 95% Wilson score interval of a success rate (scipy's binomtest); None without trials."""
+    if trials <= 0:
+        return None
+    ci = sps.binomtest(successes, trials).proportion_ci(confidence_level=CONFIDENCE, method="wilson")
+    return float(ci.low), float(ci.high)
+
+
+def rate_cell(successes: int, trials: int, digits: int) -> str:
+    ci = wilson(successes, trials)
+    if ci is None:
+        return MISSING
+    return f"{fmt(successes / trials, digits)} [{fmt(ci[0], digits)}, {fmt(ci[1], digits)}]"
+
+
+@dataclass
+class Stats:
+    """One row's episodes of one scenario (or of all of them)."""
+
+    episodes: int
+    successes: int
+    calls: Interval
+    path_length: Interval
+    steps: Interval
+    tokens: Interval  # prompt + completion tokens per query
+    errors: Counter = field(default_factory=Counter)  # reason -> count, summed over the episodes
+    objects_ari: Interval = field(default_factory=lambda: Interval(0, None, None))
+    connectivity_ari: Interval = field(default_factory=lambda: Interval(0, None, None))
+    label_accuracy: Interval = field(default_factory=lambda: Interval(0, None, None))
+    rooms_found: Interval = field(default_factory=lambda: Interval(0, None, None))
+    true_rooms: Interval = field(default_factory=lambda: Interval(0, None, None))
+    label_calls: Interval = field(default_factory=lambda: Interval(0, None, None))
+
+    @property
+    def success_rate(self) -> float | None:
+        return self.successes / self.episodes if self.episodes else None
+
+    def per_query(self, reason_count: int) -> float | None:
+        return reason_count / self.episodes if self.episodes else None
+
+
+def _success(a: EvalAnswer) -> bool:
+    """The episode's own verdict (metrics["success"]) where recorded, else the answer's."""
+    got = a.metrics.get("success")
+    return bool(got) if isinstance(got, bool) else bool(a.success)
+
+
+def _errors(a: EvalAnswer) -> Counter:
+    got = a.metrics.get("errors")
+    if not isinstance(got, dict):
+        return Counter()
+    return Counter({str(k): int(v) for k, v in got.items() if _number(v) and v > 0})
+
+
+def _count(value) -> float | None:
+    return float(len(value)) if isinstance(value, list) else None
+
+
+def aggregate(answers: list[EvalAnswer]) -> Stats:
+    """The episodes' counts and means (a metric an episode lacks is left out of its mean, not counted as zero)."""
+    errors: Counter = Counter()
+    for a in answers:
+        errors.update(_errors(a))
+
+    def metric(key: str) -> Interval:
+        return t_interval(_number(a.metrics.get(key)) for a in answers)
+
+    return Stats(
+        episodes=len(answers),
+        successes=sum(1 for a in answers if _success(a)),
+        calls=metric("calls"),
+        path_length=metric("path_length"),
+        steps=metric("steps"),
+        tokens=t_interval(float((a.tokens or 0) + (a.prompt_tokens or 0)) for a in answers),
+        errors=errors,
+        objects_ari=metric("objects_ari"),
+        connectivity_ari=metric("connectivity_ari"),
+        label_accuracy=metric("label_accuracy"),
+        rooms_found=metric("rooms_found"),
+        true_rooms=t_interval(_count(a.metrics.get("true_rooms")) for a in answers),
+        label_calls=metric("label_calls"),
+    )
+
+
+def _by_model(answers: list[EvalAnswer], order: list[str]) -> dict[str, list[EvalAnswer]]:
+    out: dict[str, list[EvalAnswer]] = {m: [] for m in order}
+    for a in answers:
+        out.setdefault(a.model, []).append(a)
+    return {m: got for m, got in out.items() if got}
+
+
+def top_errors(s: Stats, digits: int) -> str:
+    if not s.errors:
+        return MISSING
+    top = sorted(s.errors.items(), key=lambda kv: (-kv[1], kv[0]))[:TOP_REASONS]
+    return ", ".join(f"{reason} ({fmt(s.per_query(n), digits)})" for reason, n in top)
+
+
+# ------------------------------------------------------------------------------------------------------ tables
+
+
+def search_row(model: str, s: Stats, digits: int) -> Row:
+    return Row([model, fmt(s.episodes, 0), f"{s.successes}/{s.episodes}", rate_cell(s.successes, s.episodes, digits),
+                s.calls.cell(2), s.path_length.cell(1), s.steps.cell(1), s.tokens.cell(0),
+                fmt(s.per_query(sum(s.errors.values())), 2), top_errors(s, 2)])  # fmt: skip
+
+
+def mapping_row(model: str, s: Stats, digits: int) -> Row:
+    return Row([model, fmt(s.episodes, 0), s.objects_ari.cell(digits), s.connectivity_ari.cell(digits),
+                s.label_accuracy.cell(digits), s.rooms_found.cell(1), s.true_rooms.cell(1),
+                s.label_calls.cell(2)])  # fmt: skip
+
+
+SEARCH_NOTE = ("Success rate: successes / episodes with its 95% Wilson score interval; a ± is the half-width of the "
+               "95% Student-t interval of the mean over the episodes (none with a single episode). Errors: the bad "
+               "planner answers (unparsable, an unknown room or object, a primitive not allowed, an unreachable "
+               "target) per query, each fed back to the planner and counted.")  # fmt: skip
+MAP_NOTE = ("Objects ARI: the adjusted Rand index of the rooms found by DBSCAN on the mapped objects' coordinates (the "
+            "paper's method) against the house's true rooms, over the mapped objects; connectivity ARI: the same for "
+            "the rooms found as free-space components between doors; label accuracy: the share of found rooms whose "
+            "label is their true room type; rooms found and the house's true rooms, per episode at its end. – : not "
+            "measured for that row (a row without rooms or labels).")  # fmt: skip
+
+
+def search_table(answers: list[EvalAnswer], order: list[str], digits: int, first: bool = True) -> Table:
+    """``first``: the section's first such table says what its columns mean; the later ones do not repeat it."""
+    rows = [search_row(m, aggregate(got), digits) for m, got in _by_model(answers, order).items()]
+    return Table(list(HEADER), rows, note=SEARCH_NOTE if first else "")
+
+
+def mapping_table(answers: list[EvalAnswer], order: list[str], digits: int, first: bool = True) -> Table:
+    rows = [mapping_row(m, aggregate(got), digits) for m, got in _by_model(answers, order).items()]
+    return Table(list(MAP_HEADER), rows, note=MAP_NOTE if first else "")
+
+
+# ---------------------------------------------------------------------------------- the paper's published figures
+
+TABLE_II = "OrionNav paper, Table II"
+DYNAMIC = "OrionNav paper, section V-C and Fig. 12"
+
+
+@dataclass(frozen=True)
+class Published:
+    """One published result: how many trials, how many succeeded, the mean planner calls where printed."""
+
+    source: str
+    scenario: str  # the scenario of ours it corresponds to
+    method: str  # as the paper names it
+    trials: int
+    successes: int
+    calls: float | None
+    note: str = ""
+
+
+PUBLISHED: tuple[Published, ...] = (
+    Published(TABLE_II, "A", "OrionNav", 36, 32, 1.25),
+    Published(TABLE_II, "B", "OrionNav", 45, 41, 2.97),
+    Published(TABLE_II, "C", "OrionNav", 15, 12, 3.71),
+    Published(DYNAMIC, "D", "OrionNav", 9, 9, None, "100%"),
+    Published(DYNAMIC, "D", "Frontier-Search", 9, 1, None, "one of nine trials"),
+    Published(DYNAMIC, "D", "Object-Map-Search", 9, 5, None, "printed as 'about 56%': 5/9 assumed"),
+)
+PUBLISHED_H = "The OrionNav paper's published figures (not measured here)"
+PUBLISHED_NOTE = ("[paper]: measured by the OrionNav authors on a real quadruped in office buildings (Table II: "
+                  "three trials per target location; section V-C: nine trials where the object is placed after "
+                  "mapping, a trial over 10 minutes counted a failure). They are context for this run's MiniGrid "
+                  "houses, not a like-for-like comparison: other environments, perception, models and time limits. "
+                  "The Wilson intervals are computed here from the printed counts. This run's scenario D is the "
+                  "pre-built-map setting of section V-C.")  # fmt: skip
+PUBLISHED_HEADER = ["scenario", "method [paper]", "source", "trials", "successes", "success rate [95% Wilson CI]",
+                    "planner calls / query", "as printed"]  # fmt: skip
+
+
+def published_table(digits: int) -> Table:
+    rows: list[Row | GroupLabel] = [GroupLabel("published figures of the OrionNav paper, not measured here")]
+    for p in PUBLISHED:
+        rows.append(Row([p.scenario, f"{p.method} [paper]", p.source, fmt(p.trials, 0), f"{p.successes}/{p.trials}",
+                         rate_cell(p.successes, p.trials, digits), fmt(p.calls, 2), p.note or MISSING]))  # fmt: skip
+    total_trials = sum(p.trials for p in PUBLISHED if p.source == TABLE_II)
+    total_success = sum(p.successes for p in PUBLISHED if p.source == TABLE_II)
+    rows.append(Row(["A-C", "OrionNav [paper]", f"{TABLE_II} (total)", fmt(total_trials, 0),
+                     f"{total_success}/{total_trials}", rate_cell(total_success, total_trials, digits), MISSING,
+                     MISSING]))  # fmt: skip
+    return Table(list(PUBLISHED_HEADER), rows, note=PUBLISHED_NOTE)
+
+
+def published_json() -> list[dict]:
+    out = []
+    for p in PUBLISHED:
+        ci = wilson(p.successes, p.trials)
+        out.append({"source": p.source, "scenario": p.scenario, "method": p.method, "trials": p.trials,
+                    "successes": p.successes, "success_rate": p.successes / p.trials, "success_ci": list(ci),
+                    "calls": p.calls, "note": p.note, "published": True})  # fmt: skip
+    return out
+
+
+# ----------------------------------------------------------------------------------------------------- section
+
+INTRO = ("One episode is one query (\"find a mug\", \"find a kitchen\") of one row in one MiniGrid house: the agent "
+         "maps what it sees (occupancy, objects associated by DBSCAN, rooms, room labels), the planner gets the "
+         "scene graph, the command history and the feedback and answers one command (goto, search_room, "
+         "explore_globally), which is executed, until the target is reached (checked by the environment's ground "
+         "truth after a goto), the planner-call budget or the step budget runs out.")  # fmt: skip
+
+
+def _rows_sentence(order: list[str]) -> str:
+    known = [f"{m}: {ROW_NOTES[m]}" for m in order if m in ROW_NOTES]
+    return ("Rows: " + "; ".join(known) + "; the others are LLM planners.") if known else ""
+
+
+def section(answers: list[EvalAnswer], digits: int, models: Iterable[str] = (), pictures: Pictures | None = None,
+            published: bool = True) -> list[Block]:  # fmt: skip
+    """The section's blocks; [] without scene episodes. ``models``: evaluate's row order, followed first;
+    ``published``: the paper's figures shown (report.published)."""
+    answers = scene_answers(answers)
+    if not answers:
+        return []
+    order = model_order(answers, models)
+    scenarios = scenario_order(answers)
+    problems = len({a.problem_id for a in answers})
+    said = " ".join(x for x in (INTRO, _rows_sentence(order)) if x)
+    out: list[Block] = [Heading(SECTION),
+                        Text(f"{len(answers)} episodes: {problems} queries, {len(order)} rows, scenarios "
+                             f"{', '.join(scenarios)}. {said}")]  # fmt: skip
+    for i, s in enumerate(scenarios):
+        got = [a for a in answers if scenario_of(a) == s]
+        title = f"Scenario {s}: {SCENARIOS[s]}" if s in SCENARIOS else f"Scenario {s}"
+        out += [Heading(title, 3), search_table(got, order, digits, i == 0),
+                Heading(f"Scenario {s}: mapping and room labels", 4), mapping_table(got, order, digits, i == 0)]  # fmt: skip
+    if len(scenarios) > 1:
+        out += [Heading("All scene scenarios", 3), search_table(answers, order, digits, False)]
+    if published:
+        out += [Heading(PUBLISHED_H, 3), published_table(digits)]
+    if pictures is not None and (pictures.images or pictures.notes):
+        out.append(Heading("Scene episodes drawn", 3))
+        out += [Image(file, alt) for file, alt in pictures.images]
+        out += [Text(note) for note in pictures.notes]
+    return out
+
+
+def stats_json(s: Stats) -> dict:
+    """A Stats as results.json keeps it (full precision; error reasons all of them, the most frequent first)."""
+    ci = wilson(s.successes, s.episodes)
+    out = {"episodes": s.episodes, "successes": s.successes, "success_rate": s.success_rate,
+           "success_ci": list(ci) if ci else None}  # fmt: skip
+    for key in ("calls", "path_length", "steps", "tokens", "objects_ari", "connectivity_ari", "label_accuracy",
+                "rooms_found", "true_rooms", "label_calls"):  # fmt: skip
+        out[key] = getattr(s, key).to_json()
+    out["errors"] = dict(sorted(s.errors.items(), key=lambda kv: (-kv[1], kv[0])))
+    out["errors_per_query"] = s.per_query(sum(s.errors.values()))
+    return out
+
+
+def results(answers: list[EvalAnswer], models: Iterable[str] = ()) -> dict:
+    """results.json's "scene": per row, its episodes overall and per scenario (the section's numbers), and the
+    paper's published figures (each marked "published": true); {} without scene episodes."""
+    answers = scene_answers(answers)
+    if not answers:
+        return {}
+    scenarios = scenario_order(answers)
+    out = {}
+    for m, got in _by_model(answers, model_order(answers, models)).items():
+        out[m] = {"overall": stats_json(aggregate(got)),
+                  "by_scenario": {s: stats_json(aggregate([a for a in got if scenario_of(a) == s]))
+                                  for s in scenarios if any(scenario_of(a) == s for a in got)}}  # fmt: skip
+    return {"models": out, "scenarios": scenarios, "confidence": CONFIDENCE, "published": published_json()}
