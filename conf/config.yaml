@@ -12,6 +12,7 @@ defaults:
   - eval: default
   - report: default
   - grid: default     # the grid navigation kind (R2C on MiniGrid): used by runs with a grid family
+  - scene: default    # the scene-graph object search kind (OrionNav on MiniGrid): used by runs with a scene family
   - _self_
   - experiment: null
 

@@ -5,6 +5,8 @@
 - ``base``: the base_model stage's model (``model.path``, or the tiny model it built);
 - ``planner``: the symbolic planner (``eval.planner_mode``), the upper reference (a closed-loop kind's oracle);
 - ``random``: a uniformly drawn legal action each turn (the floor; kinds that define it, such as grid);
+- a kind's scripted policy (``TaskKind.policies``: the scene kind's ``frontier_search``, ``object_map_search``,
+  ``expert``): its episodes answer it themselves;
 - ``llm``: the run's ``llm`` config as it is (an OpenAI-compatible endpoint, recorded answers, ...);
 - anything else: a local model folder.
 
@@ -20,6 +22,7 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from pipeline.errors import ConfigError
+from pipeline.kinds import policy_rows
 from pipeline.models.base import base_model_path
 from pipeline.models.context import budget_problems
 from pipeline.models.folder import folder_fingerprint
@@ -31,7 +34,7 @@ BASE_ROW = "base"
 @dataclass(frozen=True)
 class Row:
     name: str  # the label in results and reports
-    kind: str  # stage | path | endpoint | llm | planner | random
+    kind: str  # stage | path | endpoint | llm | planner | random | policy
     source: str  # model folder, endpoint URL, backend, or planner mode
     fingerprint: str  # changes when the model does (a trained stage's manifest hash, the llm config, ...)
 
@@ -76,6 +79,8 @@ def resolve_row(spec: str, ctx) -> Row:
         return Row("planner", "planner", str(mode), f"{mode}:{cfg.planner.timeout}")
     if spec == "random":
         return Row("random", "random", "uniform legal", f"random:{cfg.eval.seed}")
+    if spec in policy_rows():
+        return Row(spec, "policy", policy_rows()[spec], f"policy:{spec}:{cfg.eval.seed}")
     if spec == "llm":
         llm = OmegaConf.to_container(cfg.llm, resolve=True)
         kind = "endpoint" if llm.get("backend") == "openai" else "llm"

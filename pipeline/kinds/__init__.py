@@ -20,7 +20,9 @@ for what depends on the task:
 Closed-loop kinds make many records of one solution (one a turn) with
 :meth:`TaskKind.cot_turns`, and may answer the ``random`` evaluation row
 (:meth:`TaskKind.random_answer`, the floor a model must beat). A kind with a
-config group of its own (``config_group``, ``conf/<group>/``) has it hashed by
+kind may also name scripted rows of its own (``policies``: the scene kind's ``frontier_search``, ...), which
+``eval.models`` lists like ``random`` and the kind's episode answers (:meth:`Episode.reference_answer`). A kind
+with a config group of its own (``config_group``, ``conf/<group>/``) has it hashed by
 the stages that ask it, in runs that have a family of that kind
 (:func:`unused_groups`).
 
@@ -47,9 +49,9 @@ if TYPE_CHECKING:
     from pipeline.work import Outcome
 
 # Built-in kinds, imported when the registry is first read.
-KIND_MODULES = ["pipeline.kinds.pddl", "pipeline.kinds.grid"]
+KIND_MODULES = ["pipeline.kinds.pddl", "pipeline.kinds.grid", "pipeline.kinds.scene"]
 # The built-in kinds' own config groups: the stages that ask a kind list them in config_keys.
-KIND_GROUPS = ("grid",)
+KIND_GROUPS = ("grid", "scene")
 
 _KINDS: dict[str, TaskKind] = {}
 _loaded = False
@@ -90,6 +92,8 @@ class TaskKind:
     name: ClassVar[str]
     # The kind's own top-level config group (conf/<group>/), or None.
     config_group: ClassVar[str | None] = None
+    # Scripted evaluation rows the kind's episodes answer themselves (eval.models names them like ``random``).
+    policies: ClassVar[tuple[str, ...]] = ()
 
     # ---- sample_problems ---------------------------------------------------------------------
     def sample(self, ctx: StageContext, family: Family) -> Sampled:
@@ -188,6 +192,11 @@ def kind(name: str) -> TaskKind:
         raise ConfigError([(f"task kind '{name}' is not registered; known: {', '.join(sorted(known))} "
                             "(a kind of your own is registered by a module named in plugins=[...])")])
     return known[name]
+
+
+def policy_rows() -> dict[str, str]:
+    """Every registered kind's scripted rows: row name -> the kind that defines it."""
+    return {row: name for name, k in kinds().items() for row in k.policies}
 
 
 def unused_groups(cfg) -> tuple[str, ...]:

@@ -82,16 +82,20 @@ def _answer(job: EvalJob, sample: int, output: str, score: Score, tokens: int, p
 
 
 def planner_one(job: EvalJob) -> Outcome:
-    """The reference rows: the kind's oracle answers (``planner``) or a random legal action (``random``), scored
-    like any answer (pure: runs in workers; the random row's draws are seeded by eval.seed and the problem)."""
+    """The reference rows: the kind's oracle answers (``planner``), a random legal action (``random``) or a kind's
+    scripted policy (``policy`` rows, answered by the episode under the row's name), scored like any answer (pure:
+    runs in workers; the random row's draws are seeded by eval.seed and the problem)."""
     k = kind(job.problem.task_kind)
     episode = k.episode(job.problem, job.files, job.params)
     outputs, finish, why = [], "", None
     rng = random.Random(content_hash(["random row", job.params.get("seed", 0), job.problem.id]))
     while (messages := episode.messages()) is not None:
-        answer = episode.reference_answer(job.model_kind, rng)
+        answer = episode.reference_answer(job.label if job.model_kind == "policy" else job.model_kind, rng)
         if answer is not None:
             output, finish, why = answer
+        elif job.model_kind == "policy":
+            raise ConfigError([(f"eval.models: row {job.label!r} is a scripted policy of another task kind than "
+                                f"'{job.problem.task_kind}' (family {job.problem.family})")])  # fmt: skip
         elif job.model_kind == "random":
             output, finish, why = k.random_answer(job.problem, job.files, job.params, messages, rng)
         else:
@@ -284,7 +288,7 @@ class Evaluate(Stage):
         if row.kind == "planner":
             return {"planner_mode": str(e.planner_mode), "planner_timeout": float(ctx.cfg.planner.timeout),
                     "memory_mb": int(ctx.cfg.planner.memory_mb), "extract": extract, **own}  # fmt: skip
-        if row.kind == "random":
+        if row.kind in ("random", "policy"):
             return {"seed": int(e.seed), "extract": extract, **shape, **own}
         sampled = baseline in ("majority", "pass_k")
         temperature, cuts = float(e.sample_temperature) if sampled else 0.0, {}
@@ -326,8 +330,13 @@ class Evaluate(Stage):
         if e.get("benchmark") is not None:
             log.info("evaluate: benchmark %s: %d problems of %s", e.benchmark, len(problems),
                      ", ".join(sorted({p.family for p in problems})))  # fmt: skip
+        for row in rows:  # a scripted row plays only its own kind's episodes
+            other = sorted({p.family for p in problems if row.kind == "policy" and p.task_kind != row.source})
+            if other:
+                raise ConfigError([(f"eval.models: {row.name!r} is the {row.source} task kind's scripted policy; "
+                                    f"families {', '.join(other)} are of another kind")])  # fmt: skip
         # The reference rows answer once, as they are; the model rows with every baseline.
-        fixed = {"planner": "planner", "random": "plain"}
+        fixed = {"planner": "planner", "random": "plain", "policy": "plain"}
         plan_rows = [(row, b) for row in rows for b in ([fixed[row.kind]] if row.kind in fixed else e.baselines)]
         labels = [row_label(row, b, int(e.k)) for row, b in plan_rows]
         if len(set(labels)) != len(labels):

@@ -1,4 +1,4 @@
-"""A kind's own config group (grid) is hashed by the stages that ask the kind, only in runs with a family of it."""
+"""A kind's own config group (grid, scene) is hashed by the stages that ask the kind, only in runs with a family of it."""
 
 from __future__ import annotations
 
@@ -29,14 +29,22 @@ def _hashed(cfg, stage: str) -> dict:
 @pytest.mark.parametrize("stage", ASKING)
 def test_a_pddl_run_does_not_hash_the_grid_group(stage):
     cfg = _cfg("families=[bw_classic]")
-    assert unused_groups(cfg) == ("grid",)
-    assert "grid" not in _hashed(cfg, stage)
+    assert unused_groups(cfg) == ("grid", "scene")
+    assert "grid" not in _hashed(cfg, stage) and "scene" not in _hashed(cfg, stage)
     assert _hashed(cfg, stage) == _hashed(_cfg("families=[bw_classic]", "grid.rules.max_steps=7"), stage)
 
 
 @pytest.mark.parametrize("stage", ASKING)
 def test_a_grid_run_hashes_it(stage):
     cfg = _cfg("families=[grid_room,bw_classic]")
-    assert unused_groups(cfg) == ()
+    assert unused_groups(cfg) == ("scene",)
     assert _hashed(cfg, stage)["grid"]["rules"]["max_steps"] == 120
     assert _hashed(cfg, stage) != _hashed(_cfg("families=[grid_room,bw_classic]", "grid.rules.max_steps=7"), stage)
+
+
+@pytest.mark.parametrize("stage", ASKING)
+def test_a_scene_run_hashes_its_group_and_not_the_grid_one(stage):
+    cfg = _cfg("families=[scene_house]")
+    assert unused_groups(cfg) == ("grid",)
+    assert "grid" not in _hashed(cfg, stage)
+    assert _hashed(cfg, stage) != _hashed(_cfg("families=[scene_house]", "scene.explore_steps=7"), stage)

@@ -1,1 +1,85 @@
-"""The scene-graph object search task kind (OrionNav on MiniGrid): the task kind is registered here."""
+"""The scene-graph object search task kind (OrionNav on MiniGrid): an LLM plans with a hierarchical scene graph.
+
+A query (``Problem.data``: a procedural house of the grid kind, the agent's start, "find a mug" or "find a
+kitchen", and its scenario A-D; :mod:`pipeline.kinds.scene.scenarios`) is played closed loop as OrionNav's
+Algorithm 1 (:mod:`pipeline.kinds.scene.episode`): from MiniGrid's egocentric views the agent builds an occupancy
+grid and an object map whose detections DBSCAN associates into instances (:mod:`pipeline.kinds.scene.mapping`),
+clusters the objects into rooms (:mod:`pipeline.kinds.scene.rooms`), labels them (the LLM, or a room-type prior:
+:mod:`pipeline.kinds.scene.labels`) and serialises the tree floor -> rooms -> objects (:mod:`pipeline.kinds.scene.graph`)
+into the planner prompt (:mod:`pipeline.kinds.scene.prompts`). The answer's command (goto / search_room /
+explore_globally, :mod:`pipeline.kinds.scene.commands`) runs on an A* and frontier-exploration executor
+(:mod:`pipeline.kinds.scene.executor`, :mod:`pipeline.kinds.scene.robot`, :mod:`pipeline.kinds.scene.frontiers`).
+
+The stages: sample_problems (:mod:`pipeline.kinds.scene.sample`), solve (the expert's calls,
+:mod:`pipeline.kinds.scene.solve`), make_cot (one checked record a call, preference pairs with worse commands:
+:mod:`pipeline.kinds.scene.records`), evaluate (the episode, with the rows ``planner`` (the oracle with the true
+map), ``expert``, ``frontier_search`` and ``object_map_search``). Settings: the ``scene`` config group
+(conf/scene/default.yaml). minigrid is imported only when a scene family is used.
+"""
+
+from __future__ import annotations
+
+from pipeline.errors import ConfigError
+from pipeline.kinds import TaskKind, register_kind
+
+
+def _scene(settings: dict) -> dict:
+    return settings.get("scene") or {}
+
+
+@register_kind
+class SceneKind(TaskKind):
+    name = "scene"
+    config_group = "scene"
+    policies = ("expert", "frontier_search", "object_map_search")
+
+    def sample(self, ctx, family):
+        from pipeline.kinds.scene.sample import sample_family
+
+        return sample_family(ctx, family)
+
+    def solve(self, problem, files, settings):
+        from pipeline.kinds.scene.solve import solve_query
+
+        return solve_query(problem, _scene(settings))
+
+    def prompt(self, problem, files, fmt="paper"):
+        """The first call's question (make_cot and evaluate ask every call's through the episode)."""
+        from pipeline.kinds.scene.episode import SceneEpisode
+
+        return SceneEpisode(problem.data, {"scene": {"labeler": "prior"}, "format": fmt}).messages()
+
+    def cot_answer(self, problem, files, solution, style, settings, rng):
+        raise ConfigError(["the scene kind answers one record a planner call (cot_turns), not one a problem"])
+
+    def cot_turns(self, problem, files, solution, style, settings, rng):
+        from pipeline.kinds.scene.records import STYLES, turn_records
+
+        if style not in STYLES:
+            raise ConfigError([(f"cot.style={style}: the scene kind makes {' or '.join(STYLES)} records "
+                                "(template: reasoning and command; plan: the command alone)")])  # fmt: skip
+        return turn_records(problem, solution, style, settings)
+
+    def preference_pairs(self, problem, files, records, settings):
+        from pipeline.kinds.scene.records import preference_pairs
+
+        return preference_pairs(problem, records, settings)
+
+    def episode(self, problem, files, settings):
+        from pipeline.kinds.scene.episode import SceneEpisode
+
+        return SceneEpisode(problem.data, settings)
+
+    def oracle_answer(self, problem, files, settings, messages):
+        raise ConfigError(["the scene kind's oracle answers through its episode (SceneEpisode.reference_answer)"])
+
+    def check_family(self, family):
+        from pipeline.errors import InputFileError
+        from pipeline.families import load_generator
+        from pipeline.kinds.scene.sample import DEFAULT_GENERATOR
+
+        try:
+            load_generator(family.generator or DEFAULT_GENERATOR, family.path / "family.yaml")
+        except InputFileError as exc:
+            return [f"{exc} (is minigrid installed? pip install -e '.[grid]')"]
+        return []

@@ -1,0 +1,28 @@
+# The scene-graph object search kind (OrionNav on MiniGrid, pipeline/kinds/scene/): mapping, the scene graph, the
+# planner loop of Algorithm 1 and its executor. Read by sample_problems, solve, make_cot and evaluate in runs with a
+# family of kind scene (hashed only there). Defaults are the paper's where it gives one (metres read as cells).
+view_size: 7             # the agent's egocentric view, MiniGrid's agent_view_size (odd, >= 3): the map is built from it
+mapping:
+  eps:                   # DBSCAN radius (cells) that associates a frame's detections with the map's instances (§IV-A2)
+    large: 2.0           # furniture (the paper: 2 m for tables, doors, noticeboards)
+    small: 0.5           # small objects (0.5 m for books)
+    other: 1.0           # keys, balls, boxes (1 m for all other objects)
+rooms:
+  method: objects        # objects (DBSCAN on the map objects' coordinates, the paper) | connectivity (known free space
+                         # split at doors); the planner's graph is built from this one, both are scored (ARI)
+  eps: 3.0               # DBSCAN radius (cells) of the objects method
+  min_samples: 1         # DBSCAN min_samples of the objects method (1: every object is in some room)
+labeler: llm             # room labels: llm (the row is asked each new cluster's objects and the candidate labels, the
+                         # paper) | prior (room-type object frequencies: the rule-based baseline, no LLM call)
+graph: rooms             # what the model's prompt holds: rooms (the hierarchical scene graph) | objects (the flat object
+                         # map of the Object-Map-Search ablation, with search_object instead of search_room)
+graph_style: nested      # the scene graph's JSON in the paper's prompt: nested (the paper's dict) | node_link (networkx)
+explore_steps: 40        # explore_globally()'s time box in env steps (the paper: about one minute)
+frontier_score: intent   # the frontier weight (§IV-C3): intent (n - alpha*d, highest: close frontiers first, what the
+                         # text says alpha is for) | printed (alpha*d + n, highest, as printed: far ones first) |
+                         # mexplore (m-explore's cost 3*d - n, lowest)
+alpha: 50.0              # α of the frontier weight (the paper's 50)
+visibility: 2            # task check after a goto: the target within this many cells (Chebyshev) and in sight
+max_calls: 8             # planner calls per query before the episode ends as a failure
+max_steps: 400           # env steps per query before the episode ends as a failure (the paper's 10 minutes)
+history: 5               # the last commands shown in the prompt

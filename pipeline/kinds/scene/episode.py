@@ -1,0 +1,345 @@
+"""One query played closed loop, OrionNav's Algorithm 1: the planner is called until the task is done.
+
+Every call the episode perceives (:func:`pipeline.kinds.scene.state.perceive`: object map -> rooms -> labels ->
+scene graph) and asks the row its next command with the planner prompt (the query, the graph, the command history
+and the feedback, :mod:`pipeline.kinds.scene.prompts`). The answer is parsed strictly and checked against the
+graph (:mod:`pipeline.kinds.scene.commands`); a syntax error, an unknown room or object, or an unreachable target
+is the next call's feedback and a counted error, never a crash. A command that runs
+(:func:`pipeline.kinds.scene.executor.execute`) and is a ``goto`` is followed by the environment's ground-truth
+check of the task (:meth:`Robot.target_visible`); otherwise the feedback is "Task has not been accomplished.". The
+episode ends on success, ``scene.max_calls`` planner calls or ``scene.max_steps`` env steps. A 360° scan comes
+first when the graph is empty.
+
+With ``scene.labeler=llm`` a room whose objects have no label yet is a question of its own first (the paper's LLM
+labeller: the cluster's object labels and the candidate room types); an answer that names no candidate is a
+counted error and the prior's label is used. ``prior`` labels by room-type object frequencies without a call.
+
+The reference rows answer through :meth:`SceneEpisode.reference_answer`: ``planner`` is the oracle with the true
+map (the whole house mapped and every room truly labelled before its first call), ``expert`` the teacher whose
+calls make the training records (the agent's own map; it reads the truth only to choose which known room to
+search), and the baselines ``frontier_search`` (explore until the target is mapped) and ``object_map_search``
+(the flat object map and search_object).
+"""
+
+from __future__ import annotations
+
+import random
+from collections import Counter
+
+from pipeline.io import content_hash
+from pipeline.kinds import Episode, Score
+
+NOT_DONE = "Task has not been accomplished."
+POLICIES = ("expert", "frontier_search", "object_map_search")
+ROW_GRAPH = {"object_map_search": "objects", "frontier_search": "rooms", "expert": "rooms", "planner": "rooms"}
+
+
+def robot_settings(scene: dict, seed: int) -> dict:
+    """What the robot needs of conf/scene."""
+    return {"view_size": int(scene.get("view_size", 7)), "explore_steps": int(scene.get("explore_steps", 40)),
+            "frontier_score": str(scene.get("frontier_score", "intent")), "alpha": float(scene.get("alpha", 50.0)),
+            "visibility": int(scene.get("visibility", 2)), "seed": int(seed),
+            "eps": dict((scene.get("mapping") or {}).get("eps") or {})}  # fmt: skip
+
+
+def error_kind(message: str) -> str:
+    """The error class a feedback line is counted under (the report's error table)."""
+    text = message.lower()
+    for key in ("syntax", "unknown room", "unknown object", "not in", "arguments", "not allowed", "no path",
+                "unreachable"):  # fmt: skip
+        if key in text:
+            return {"not in": "object not in that room", "no path": "unreachable"}.get(key, key)
+    return "failed action"
+
+
+def candidate_rooms() -> list[str]:
+    from pipeline.kinds.grid.vocabulary import ROOM_TYPES
+
+    return list(ROOM_TYPES)
+
+
+class SceneEpisode(Episode):
+    def __init__(self, spec: dict, settings: dict):
+        from pipeline.kinds.scene.robot import Robot
+
+        self.spec, self.scene = spec, dict(settings.get("scene") or {})
+        self.fmt = str(settings.get("format", "paper"))
+        self.query = spec["query"]
+        seed = int(settings.get("seed", 0))
+        self.rng = random.Random(content_hash(["scene episode", seed, spec.get("seed"), self.query]))
+        self.robot = Robot(spec, robot_settings(self.scene, seed))
+        if self.query["scenario"] == "D":  # mapped beforehand without the target; then the house changes
+            self.robot.prebuilt_map()
+            self.robot.apply(spec.get("dynamic") or {})
+        self.labeler = str(self.scene.get("labeler", "llm"))
+        self.graph_kind = str(self.scene.get("graph", "rooms"))
+        self.labels: dict[tuple[str, ...], str] = {}
+        self.history: list[str] = []
+        self.feedbacks: list[str | None] = []
+        self.feedback: str | None = None
+        self.calls = self.label_calls = 0
+        self.errors: Counter = Counter()
+        self.searched: set[str] = set()
+        self.success = self.over = False
+        self.row: str | None = None  # a reference row's name once it answers
+        self.pending: tuple[str, ...] | None = None  # the label question asked
+        self._state = None
+        self.scanned = False
+        self.last_label: str | None = None  # what a reference row answered last (solve keeps it)
+        self.last_decision = None
+        self.last_truth: dict | None = None
+
+    # ---- what the agent knows ------------------------------------------------------------------------------
+    def state(self):
+        from pipeline.kinds.scene.state import perceive
+
+        if self._state is None:
+            self._state = perceive(self.robot, self.scene, self.labels)
+        return self._state
+
+    def _changed(self) -> None:
+        self._state = None
+
+    def _graph_kind(self) -> str:
+        return ROW_GRAPH.get(self.row or "", self.graph_kind)
+
+    def _unlabelled(self):
+        """The first region whose objects have no label yet (llm labeller), as (key, classes)."""
+        from pipeline.kinds.scene.state import region_key
+
+        if self.labeler != "llm" or self._graph_kind() == "objects":
+            return None
+        for region in self.state().regions:
+            key = region_key(region, self.robot.objects)
+            if key and key not in self.labels:
+                return key
+        return None
+
+    def _label_prior(self) -> None:
+        """scene.labeler=prior (and the reference rows that are not the oracle): every region labelled by the prior."""
+        from pipeline.kinds.scene.labels import prior_label
+        from pipeline.kinds.scene.state import region_key
+
+        for region in self.state().regions:
+            key = region_key(region, self.robot.objects)
+            if key and key not in self.labels:
+                self.labels[key] = prior_label(list(key), candidate_rooms())
+                self._changed()
+
+    def view(self):
+        from pipeline.kinds.scene.policies import PlannerView
+
+        return PlannerView(query=self.query, graph=self.state().graph, history=list(self.history),
+                           feedback=self.feedback, searched=set(self.searched),
+                           explored_all=not self._frontiers())  # fmt: skip
+
+    def _frontiers(self) -> list:
+        from pipeline.kinds.scene.frontiers import find_frontiers
+
+        return find_frontiers(self.robot.occupancy(), self.robot.agent)
+
+    def target_cells(self) -> list[tuple[int, int]]:
+        """The true target object's cells (every instance of its class, the hidden one included); none for rooms."""
+        from pipeline.kinds.scene.scenarios import target_cells
+
+        return target_cells(self.spec)
+
+    # ---- the loop -------------------------------------------------------------------------------------------
+    def messages(self):
+        from pipeline.kinds.scene.labels import label_prompt
+        from pipeline.kinds.scene.prompts import planner_prompt
+
+        if self.over:
+            return None
+        if not self.scanned:
+            self.scanned = True
+            if not self.robot.objects.instances():
+                self.robot.scan()  # Algorithm 1 starts with a 360° scan when the scene graph is empty
+                self._changed()
+        if self.labeler == "prior":
+            self._label_prior()
+        key = self._unlabelled()
+        if key is not None:
+            self.pending = key
+            return label_prompt(list(key), candidate_rooms(), self.fmt)
+        self.pending = None
+        keep = int(self.scene.get("history", 5))
+        return planner_prompt(self.query["instruction"], self.state().graph, self.history[-keep:] if keep else [],
+                              self.feedback, self.fmt, graph_kind=self._graph_kind())  # fmt: skip
+
+    def feed(self, text: str) -> None:
+        text = text or ""
+        if self.pending is not None:
+            self._labelled(text)
+            return
+        self.calls += 1
+        self.feedback = self._command(text)
+        if self.feedback is not None and self.feedback != NOT_DONE:
+            self.errors[error_kind(self.feedback)] += 1
+        self.feedbacks.append(self.feedback)
+        self._changed()
+        if self.success or self.calls >= int(self.scene.get("max_calls", 8)) \
+                or self.robot.steps >= int(self.scene.get("max_steps", 400)):  # fmt: skip
+            self.over = True
+
+    def _labelled(self, text: str) -> None:
+        from pipeline.kinds.scene.labels import prior_label, read_label
+
+        key, self.pending = self.pending, None
+        self.label_calls += 1
+        label, _ = read_label(text, candidate_rooms())
+        if label is None:
+            self.errors["room label"] += 1
+            label = prior_label(list(key), candidate_rooms())
+        self.labels[key] = label
+        self._changed()
+
+    def allowed(self) -> tuple[str, ...]:
+        if self._graph_kind() == "objects":
+            return ("goto", "search_object", "explore_globally")
+        return ("goto", "search_room", "explore_globally")
+
+    def _command(self, text: str) -> str | None:
+        """Parse, check and run one answer: None when the task is done, else the feedback for the next call."""
+        from pipeline.kinds.scene.commands import CommandError, check, parse_answer
+        from pipeline.kinds.scene.executor import execute
+
+        try:
+            _, command = parse_answer(text)
+        except CommandError as exc:
+            self.history.append("(unparsable)")
+            return f"syntax error: {exc}"
+        self.history.append(command.text())
+        state = self.state()
+        problem = check(command, state.graph, self.allowed())
+        if problem is not None:
+            return problem
+        log = execute(command, state, self.robot, robot_settings(self.scene, 0), self.rng)
+        self._changed()
+        if log is not None:
+            return log
+        if command.name in ("search_room", "search_object"):
+            self.searched.add(command.args[0])
+        if command.name == "goto" and self.robot.target_visible(self.query, int(self.scene.get("visibility", 2))):
+            self.success = True
+            return None
+        return NOT_DONE
+
+    # ---- the reference rows -------------------------------------------------------------------------------
+    def truth(self) -> dict:
+        """What the teacher and the oracle may read of the true house (policies.py documents each key)."""
+        from pipeline.kinds.scene.scenarios import room_of
+
+        q = self.query
+        if q["kind"] == "room":
+            target_rooms = [int(r["id"]) for r in self.spec["rooms"] if r["type"] == q["target"]]
+        else:
+            target_rooms = sorted({room_of(self.spec, c) for c in self.target_cells()} - {None})
+        state = self.state()
+        room_of_region = {}
+        for node in state.graph.rooms():
+            region = state.regions[node["region"]]
+            votes = Counter(room_of(self.spec, c) for c in region.cells)
+            votes.pop(None, None)
+            room_of_region[node["id"]] = votes.most_common(1)[0][0] if votes else None
+        return {"target_rooms": target_rooms, "room_of_region": room_of_region, "full_graph": state.graph}
+
+    def _true_labels(self) -> None:
+        """The oracle's labels: every region its true room's type (by the majority of its members)."""
+        from pipeline.kinds.scene.labels import true_label
+        from pipeline.kinds.scene.state import region_key
+
+        for region in self.state().regions:
+            key = region_key(region, self.robot.objects)
+            label = true_label(region, self.robot.objects.instances(), self.spec)
+            if key and label and self.labels.get(key) != label:
+                self.labels[key] = label
+                self._changed()
+
+    def reference_answer(self, row: str, rng):
+        from pipeline.kinds.scene import policies
+        from pipeline.kinds.scene.answers import answer_text
+        from pipeline.kinds.scene.labels import label_answer, prior_label, true_label
+        from pipeline.kinds.scene.state import region_key
+
+        if self.row is None:
+            self.row = row
+            if row == "planner":  # the oracle knows the true map: the whole house mapped, rooms truly labelled
+                self.robot.prebuilt_map()
+                self._changed()
+        if row == "planner":
+            self._true_labels()
+        if self.pending is not None:  # a label question: the oracle and the teacher answer the truth
+            label = None
+            if row in ("planner", "expert"):
+                region = next(r for r in self.state().regions if region_key(r, self.robot.objects) == self.pending)
+                label = true_label(region, self.robot.objects.instances(), self.spec)
+            self.last_label = label or prior_label(list(self.pending), candidate_rooms())
+            return label_answer(self.last_label, self.fmt), "stop", None
+        if row != "planner" and row not in POLICIES:
+            return None
+        view, truth = self.view(), self.truth()
+        decision = policies.oracle(view, truth) if row == "planner" else getattr(policies, row)(view, truth)
+        self.last_decision = decision
+        self.last_truth = {k: v for k, v in truth.items() if k != "full_graph"}
+        return answer_text(decision, self.fmt), "stop", None
+
+    # ---- the score -------------------------------------------------------------------------------------------
+    def mapping_scores(self) -> dict:
+        from pipeline.kinds.scene.labels import label_accuracy, prior_label, true_label
+        from pipeline.kinds.scene.rooms import ari, connectivity_regions, object_regions
+        from pipeline.kinds.scene.state import region_key
+
+        instances = self.robot.objects.instances()
+        rooms = self.scene.get("rooms") or {}
+        out = {"objects_ari": None, "connectivity_ari": None, "label_accuracy": None}
+        if len(instances) >= 2:
+            by_objects = object_regions(instances, eps=float(rooms.get("eps", 3.0)),
+                                        min_samples=int(rooms.get("min_samples", 1)))  # fmt: skip
+            by_doors = connectivity_regions(self.robot.occupancy(), self.robot.doors(), instances)
+            out["objects_ari"] = round(float(ari(by_objects, instances, self.spec)), 4)
+            out["connectivity_ari"] = round(float(ari(by_doors, instances, self.spec)), 4)
+        state = self.state()
+        pairs = [(label, true_label(region, instances, self.spec)) for label, region in zip(state.labels, state.regions)]
+        pairs = [(p, t) for p, t in pairs if t is not None and p != "room"]
+        if pairs and self._graph_kind() == "rooms":
+            out["label_accuracy"] = round(float(label_accuracy(pairs)), 4)
+        # The rule-based prior on the same rooms: the baseline the labels are compared with.
+        prior = [(prior_label(list(region_key(region, self.robot.objects)), candidate_rooms()), t)
+                 for region in state.regions if region_key(region, self.robot.objects)
+                 and (t := true_label(region, instances, self.spec)) is not None]  # fmt: skip
+        out["prior_label_accuracy"] = round(float(label_accuracy(prior)), 4) if prior else None
+        return out
+
+    def score(self) -> Score:
+        r = self.robot
+        state = self.state()
+        if self.success:
+            reason = None
+        elif self.calls >= int(self.scene.get("max_calls", 8)):
+            reason = f"not found in {self.calls} planner calls"
+        elif r.steps >= int(self.scene.get("max_steps", 400)):
+            reason = f"out of env steps ({r.steps})"
+        else:
+            reason = "the episode ended before the task was done"
+        occ = r.occupancy()
+        chars = {-1: "?", 0: ".", 1: "#"}
+        metrics = {
+            "scenario": self.query["scenario"], "query": self.query["instruction"], "query_kind": self.query["kind"],
+            "target": self.query["target"], "success": bool(self.success), "calls": self.calls,
+            "label_calls": self.label_calls, "errors": dict(self.errors), "commands": list(self.history),
+            "feedback": list(self.feedbacks), "steps": int(r.steps), "path_length": int(r.path_length),
+            "shortest": self.spec.get("shortest"), "rooms_found": len(state.regions), **self.mapping_scores(),
+            "size": list(self.spec["size"]), "occupancy": ["".join(chars[int(v)] for v in row) for row in occ],
+            "regions": [sorted([list(c) for c in reg.cells]) for reg in state.regions],
+            "region_labels": list(state.labels),
+            "true_rooms": [{"type": x["type"], "box": list(x["box"])} for x in self.spec["rooms"]],
+            "frontiers": [[round(f.centroid[0], 1), round(f.centroid[1], 1)] for f in r.frontiers],
+            "trajectory": [list(c) for c in r.trajectory], "targets": [list(c) for c in self.target_cells()],
+            "split": self.spec.get("layout_split"),
+        }  # fmt: skip
+        done = 1.0 if self.success else 0.0
+        return Score(plan=list(self.history), valid=not self.errors, goal_reached=self.success, success=self.success,
+                     goal_fraction=done, progress_score=done, goal_progress_score=done, scored_against="goal",
+                     first_invalid_step=next((i for i, f in enumerate(self.feedbacks) if f not in (None, NOT_DONE)),
+                                             None), reason=reason, metrics=metrics)  # fmt: skip

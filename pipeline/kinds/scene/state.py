@@ -1,0 +1,48 @@
+"""What the agent knows at one planner call: its object map, the rooms found in it, their labels, the scene graph.
+
+:func:`perceive` rebuilds it from the robot's maps (the paper regenerates the graph as the map grows): instances
+from the DBSCAN-associated object map (:mod:`pipeline.kinds.scene.mapping`), regions by ``scene.rooms.method``
+(:mod:`pipeline.kinds.scene.rooms`), one label a region (the labels the episode holds, keyed by the region's
+object classes, so a room is asked about once until what it holds changes), then the tree
+(:mod:`pipeline.kinds.scene.graph`). Every room node carries ``region``, its index in ``regions``, for the
+executor.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+UNLABELLED = "room"
+
+
+@dataclass
+class SceneState:
+    objects: Any  # mapping.ObjectMap
+    regions: list  # rooms.Region, in order
+    labels: list[str]  # one a region
+    graph: Any  # graph.SceneGraph
+
+
+def region_key(region, objects) -> tuple[str, ...]:
+    """What a room is labelled by: the sorted classes of its objects (its label is asked again when they change)."""
+    return tuple(sorted(objects.get(i).cls for i in region.members if objects.get(i) is not None))
+
+
+def find_regions(robot, rooms: dict) -> list:
+    from pipeline.kinds.scene.rooms import connectivity_regions, object_regions
+
+    instances = robot.objects.instances()
+    if str(rooms.get("method", "objects")) == "connectivity":
+        return connectivity_regions(robot.occupancy(), robot.doors(), instances)
+    return object_regions(instances, eps=float(rooms.get("eps", 3.0)), min_samples=int(rooms.get("min_samples", 1)))
+
+
+def perceive(robot, scene: dict, labels: dict[tuple[str, ...], str]) -> SceneState:
+    """The scene as the robot's maps hold it; regions whose key has no label yet are ``room`` until labelled."""
+    from pipeline.kinds.scene.graph import build_graph
+
+    regions = find_regions(robot, scene.get("rooms") or {})
+    names = [labels.get(region_key(r, robot.objects), UNLABELLED) for r in regions]
+    graph = build_graph(list(zip(names, regions)), robot.objects.instances())
+    return SceneState(robot.objects, regions, names, graph)

@@ -1,0 +1,53 @@
+"""scene: the scene-graph object search kind's settings (conf/scene/default.yaml; pipeline/kinds/scene/)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from pipeline.schema.fields import choices, rule
+
+RoomMethod = choices("RoomMethod", ("objects", "connectivity"))
+Labeler = choices("Labeler", ("llm", "prior"))
+GraphKind = choices("GraphKind", ("rooms", "objects"))
+GraphStyle = choices("GraphStyle", ("nested", "node_link"))
+FrontierScore = choices("FrontierScore", ("intent", "printed", "mexplore"))
+
+
+def _odd(value: int) -> str | None:
+    return None if isinstance(value, int) and value % 2 == 1 else "expected an odd whole number (the agent sits in the middle)"
+
+
+@dataclass
+class Eps:
+    large: float = field(metadata=rule(min=0.01))
+    small: float = field(metadata=rule(min=0.01))
+    other: float = field(metadata=rule(min=0.01))
+
+
+@dataclass
+class Mapping:
+    eps: Eps
+
+
+@dataclass
+class Rooms:
+    method: RoomMethod
+    eps: float = field(metadata=rule(min=0.01))
+    min_samples: int = field(metadata=rule(min=1))
+
+
+@dataclass
+class Scene:
+    view_size: int = field(metadata=rule(min=3, check=_odd))
+    mapping: Mapping
+    rooms: Rooms
+    labeler: Labeler
+    graph: GraphKind
+    graph_style: GraphStyle
+    explore_steps: int = field(metadata=rule(min=1))
+    frontier_score: FrontierScore
+    alpha: float = field(metadata=rule(min=0.0))
+    visibility: int = field(metadata=rule(min=0))
+    max_calls: int = field(metadata=rule(min=1))
+    max_steps: int = field(metadata=rule(min=1))
+    history: int = field(metadata=rule(min=0))
