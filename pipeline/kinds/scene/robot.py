@@ -165,12 +165,13 @@ class Robot:
         return None
 
     # ---- moving ------------------------------------------------------------------------------------------
-    def scan(self, limit: int | None = None) -> None:
-        """A 360° scan: four quarter turns, each observed (fewer when the env step ``limit`` comes first)."""
+    def scan(self, limit: int | None = None, stop: Callable[[], bool] | None = None) -> None:
+        """A 360° scan: four quarter turns, each observed (fewer when the env step ``limit`` comes first or
+        ``stop()`` turns true)."""
         from minigrid.core.actions import Actions
 
         for _ in range(4):
-            if limit is not None and self.steps >= limit:
+            if (limit is not None and self.steps >= limit) or (stop is not None and stop()):
                 return
             self._act(Actions.left)
 
@@ -280,7 +281,8 @@ class Robot:
         next to it, walk, and scan 360° on arrival; the walk ends early once the frontier's cells are all seen
         (its information is in: the next choice is made from there). A frontier with no path is blacklisted;
         with no frontier left, a random goal in the explored free space reachable from the agent (the paper's
-        change to m-explore). ``until()`` true ends it early (the Frontier-Search baseline: the target seen).
+        change to m-explore). ``until()`` true ends it early (the Frontier-Search baseline: the target seen); it is
+        asked before every move and every scan turn.
         None when the time box ran; a log line when there was nothing at all to do."""
         rng = rng or self.rng
         budget = self.settings["explore_steps"] if budget_steps is None else int(budget_steps)
@@ -297,7 +299,7 @@ class Robot:
             if frontier is None:
                 goal = random_free_goal(occ, self._reachable(occ), rng, exclude={self.agent})
                 if goal is None:
-                    return "explore_globally: nothing to explore (no frontier left and no free cell to go to)"
+                    return "nothing to explore (no frontier left and no free cell to go to)"
                 self._travel({goal}, f"cell {list(goal)}", stop=until, limit=end)
             else:
                 cells = list(frontier.cells)
@@ -310,7 +312,7 @@ class Robot:
                 if status == "no path":
                     self.blacklist.add(frontier)
                 elif status == _ARRIVED:
-                    self.scan(limit=end)
+                    self.scan(limit=end, stop=until)
             idle = idle + 1 if self.steps == before else 0
         return None
 

@@ -3,6 +3,7 @@
 import random
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 from pipeline.kinds.scene.commands import Command
@@ -85,6 +86,16 @@ def test_explore_globally_runs_the_time_box(spec):
     assert run(robot, scene, "explore_globally") is None
     assert robot.steps == SETTINGS["explore_steps"]
     assert int((robot.occupancy() >= 0).sum()) > before
+
+
+def test_explore_globally_with_nothing_to_explore_logs_it(spec):
+    robot, scene = mapped(spec)
+    c, r = robot.agent
+    for n in ((c + 1, r), (c - 1, r), (c, r + 1), (c, r - 1)):  # walled in on the map: no frontier, no free goal
+        robot.smap.write(np.array([n[0]]), np.array([n[1]]), np.array([[2, 5, 0]]))
+    robot.map_changed()
+    assert run(robot, scene, "explore_globally") == "explore_globally() failed: nothing to explore (no frontier " \
+                                                    "left and no free cell to go to)"  # fmt: skip
 
 
 def test_the_room_node_region_attribute_is_honoured(spec):

@@ -162,3 +162,32 @@ def test_target_visible_is_the_ground_truth_within_radius_and_sight():
 def test_bad_settings_name_the_key(spec_b, key, value):
     with pytest.raises(ConfigError, match=f"scene.{key}"):
         Robot(spec_b, {key: value})
+
+
+def test_explore_stops_when_until_turns_true_and_is_seeded(spec_b):
+    r = Robot(spec_b)
+    assert r.explore(200, random.Random(0), until=lambda: r.steps >= 7) is None
+    assert 7 <= r.steps <= 10  # asked before every move (a move is at most 2 turns, a toggle and a step)
+    a, b = Robot(spec_b), Robot(spec_b)
+    a.explore(40, random.Random(3))
+    b.explore(40, random.Random(3))
+    assert a.trajectory == b.trajectory
+
+
+def test_the_frontier_rule_reaches_the_robot(spec_b):
+    near, far = Robot(spec_b), Robot(spec_b, {"frontier_score": "printed"})
+    near.explore(15, random.Random(0))
+    far.explore(15, random.Random(0))
+    assert near.trajectory != far.trajectory
+    assert near.settings["frontier_score"] == "intent" and far.settings["alpha"] == 50.0
+
+
+def test_explore_with_nothing_to_do_says_so(spec_b):
+    r = Robot(spec_b)
+    r.prebuilt_map()
+    c, rr = r.agent
+    for n in ((c + 1, rr), (c - 1, rr), (c, rr + 1), (c, rr - 1)):  # the map walls the agent in: nowhere to go
+        r.smap.write(np.array([n[0]]), np.array([n[1]]), np.array([[2, 5, 0]]))
+    r.map_changed()
+    assert r.explore(10, random.Random(0)) == "nothing to explore (no frontier left and no free cell to go to)"
+    assert r.steps == 0
