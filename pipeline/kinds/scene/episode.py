@@ -30,6 +30,7 @@ from pipeline.io import content_hash
 from pipeline.kinds import Episode, Score
 
 NOT_DONE = "Task has not been accomplished."
+EXECUTION_FAILED = "execution failed"  # an error counted when the robot could not carry a checked command out
 POLICIES = ("expert", "frontier_search", "object_map_search")
 ROW_GRAPH = {"object_map_search": "objects", "frontier_search": "rooms", "expert": "rooms", "planner": "rooms"}
 
@@ -40,16 +41,6 @@ def robot_settings(scene: dict, seed: int) -> dict:
             "frontier_score": str(scene.get("frontier_score", "intent")), "alpha": float(scene.get("alpha", 50.0)),
             "visibility": int(scene.get("visibility", 2)), "seed": int(seed),
             "eps": dict((scene.get("mapping") or {}).get("eps") or {})}  # fmt: skip
-
-
-def error_kind(message: str) -> str:
-    """The error class a feedback line is counted under (the report's error table)."""
-    text = message.lower()
-    for key in ("syntax", "unknown room", "unknown object", "not in", "arguments", "not allowed", "no path",
-                "unreachable"):  # fmt: skip
-        if key in text:
-            return {"not in": "object not in that room", "no path": "unreachable"}.get(key, key)
-    return "failed action"
 
 
 def candidate_rooms() -> list[str]:
@@ -127,11 +118,15 @@ class SceneEpisode(Episode):
                 self._changed()
 
     def view(self):
+        from pipeline.kinds.scene.commands import OBJECT_MAP, ORION
         from pipeline.kinds.scene.policies import PlannerView
 
-        return PlannerView(query=self.query, graph=self.state().graph, history=list(self.history),
-                           feedback=self.feedback, searched=set(self.searched),
-                           explored_all=not self._frontiers())  # fmt: skip
+        keep = int(self.scene.get("history", 5))  # what the prompt shows is all a decision may rest on
+        objects = self._graph_kind() == "objects"
+        return PlannerView(query=self.query, graph=self.state().graph, history=self.history[-keep:] if keep else [],
+                           feedback=self.feedback, searched=set(self.searched), explored_all=not self._frontiers(),
+                           allowed=OBJECT_MAP if objects else ORION, graph_kind=self._graph_kind(),
+                           agent=tuple(self.robot.agent))  # fmt: skip
 
     def _frontiers(self) -> list:
         from pipeline.kinds.scene.frontiers import find_frontiers
@@ -165,7 +160,8 @@ class SceneEpisode(Episode):
         self.pending = None
         keep = int(self.scene.get("history", 5))
         return planner_prompt(self.query["instruction"], self.state().graph, self.history[-keep:] if keep else [],
-                              self.feedback, self.fmt, graph_kind=self._graph_kind())  # fmt: skip
+                              self.feedback, self.fmt, graph_kind=self._graph_kind(),
+                              style=str(self.scene.get("graph_style", "nested")))  # fmt: skip
 
     def feed(self, text: str) -> None:
         text = text or ""
@@ -173,9 +169,9 @@ class SceneEpisode(Episode):
             self._labelled(text)
             return
         self.calls += 1
-        self.feedback = self._command(text)
-        if self.feedback is not None and self.feedback != NOT_DONE:
-            self.errors[error_kind(self.feedback)] += 1
+        self.feedback, error = self._command(text)
+        if error is not None:
+            self.errors[error] += 1
         self.feedbacks.append(self.feedback)
         self._changed()
         if self.success or self.calls >= int(self.scene.get("max_calls", 8)) \
@@ -186,7 +182,8 @@ class SceneEpisode(Episode):
         from pipeline.kinds.scene.labels import prior_label, read_label
 
         key, self.pending = self.pending, None
-        self.label_calls += 1
+        # asked before a row without rooms (object_map_search) said what it is: no call of that row's
+        self.label_calls += self._graph_kind() == "rooms"
         label, _ = read_label(text, candidate_rooms())
         if label is None:
             self.errors["room label"] += 1
@@ -199,31 +196,32 @@ class SceneEpisode(Episode):
             return ("goto", "search_object", "explore_globally")
         return ("goto", "search_room", "explore_globally")
 
-    def _command(self, text: str) -> str | None:
-        """Parse, check and run one answer: None when the task is done, else the feedback for the next call."""
-        from pipeline.kinds.scene.commands import CommandError, check, parse_answer
+    def _command(self, text: str) -> tuple[str | None, str | None]:
+        """Parse, check and run one answer: (the feedback for the next call, None when the task is done; the error
+        counted, None when the command ran)."""
+        from pipeline.kinds.scene.commands import CommandError, diagnose, parse_answer
         from pipeline.kinds.scene.executor import execute
 
         try:
             _, command = parse_answer(text)
         except CommandError as exc:
             self.history.append("(unparsable)")
-            return f"syntax error: {exc}"
+            return str(exc), exc.reason
         self.history.append(command.text())
         state = self.state()
-        problem = check(command, state.graph, self.allowed())
+        problem = diagnose(command, state.graph, self.allowed())
         if problem is not None:
-            return problem
+            return problem[1], problem[0]
         log = execute(command, state, self.robot, robot_settings(self.scene, 0), self.rng)
         self._changed()
-        if log is not None:
-            return log
+        if log is not None:  # the robot's log: no path, a blocked door, ...
+            return log, EXECUTION_FAILED
         if command.name in ("search_room", "search_object"):
             self.searched.add(command.args[0])
         if command.name == "goto" and self.robot.target_visible(self.query, int(self.scene.get("visibility", 2))):
             self.success = True
-            return None
-        return NOT_DONE
+            return None, None
+        return NOT_DONE, None
 
     # ---- the reference rows -------------------------------------------------------------------------------
     def truth(self) -> dict:
@@ -237,11 +235,11 @@ class SceneEpisode(Episode):
             target_rooms = sorted({room_of(self.spec, c) for c in self.target_cells()} - {None})
         state = self.state()
         room_of_region = {}
-        for node in state.graph.rooms():
-            region = state.regions[node["region"]]
+        for rid in state.graph.rooms():
+            region = state.regions[state.graph.region_index(rid)]
             votes = Counter(room_of(self.spec, c) for c in region.cells)
             votes.pop(None, None)
-            room_of_region[node["id"]] = votes.most_common(1)[0][0] if votes else None
+            room_of_region[rid] = votes.most_common(1)[0][0] if votes else None
         return {"target_rooms": target_rooms, "room_of_region": room_of_region, "full_graph": state.graph}
 
     def _true_labels(self) -> None:
@@ -271,8 +269,9 @@ class SceneEpisode(Episode):
             self._true_labels()
         if self.pending is not None:  # a label question: the oracle and the teacher answer the truth
             label = None
-            if row in ("planner", "expert"):
-                region = next(r for r in self.state().regions if region_key(r, self.robot.objects) == self.pending)
+            # (the oracle's map was completed after the question was asked: its region may be gone, then the prior)
+            region = next((r for r in self.state().regions if region_key(r, self.robot.objects) == self.pending), None)
+            if row in ("planner", "expert") and region is not None:
                 label = true_label(region, self.robot.objects.instances(), self.spec)
             self.last_label = label or prior_label(list(self.pending), candidate_rooms())
             return label_answer(self.last_label, self.fmt), "stop", None

@@ -40,7 +40,8 @@ def _planner_row(call: dict, fmt: str, style: str, scene: dict):
     if style == "plan":
         answer = _command_only(answer)
     messages = planner_prompt(view.query["instruction"], view.graph, view.history, view.feedback, fmt,
-                              graph_kind=str(scene.get("graph", "rooms")))  # fmt: skip
+                              graph_kind=str(scene.get("graph", "rooms")),
+                              style=str(scene.get("graph_style", "nested")))  # fmt: skip
     return view, messages, answer, failed
 
 
@@ -92,10 +93,10 @@ def preference_pairs(problem, records, settings: dict):
             continue
         call = calls[r.turn]
         rng = random.Random(content_hash(["scene pair", problem.id, r.turn, int(settings.get("seed", 0))]))
-        options = rejected_answers(view_of(call["view"]), call["truth"], rng)
+        options = rejected_answers(view_of(call["view"]), call["truth"], rng, fmt=str(settings.get("format", "paper")))
         for text, why in options[:per_call]:
             pairs.append(PreferencePair(problem_id=problem.id, family=problem.family, split=problem.split,
-                                        length_bin=problem.length_bin, style=r.style, rejected_kind="worse command",
+                                        length_bin=problem.length_bin, style=r.style, rejected_kind=why.split(":")[0],
                                         prompt=r.messages[:-1], chosen=[r.messages[-1]],
                                         rejected=[{"role": "assistant", "content": text}],
                                         detail={"call": r.turn, "why": why}))  # fmt: skip
