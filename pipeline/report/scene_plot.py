@@ -35,7 +35,7 @@ FILE = "scene_episode_{}.png"
 PATTERN = "scene_episode_*.png"  # every file this module may have written (stale ones are removed)
 CODES = {"?": -1, ".": 0, "#": 1}  # the occupancy rows' characters -> UNKNOWN / FREE / OCCUPIED
 RGB = {-1: (0.78, 0.78, 0.78), 0: (0.98, 0.98, 0.98), 1: (0.17, 0.17, 0.17)}
-REGION_ALPHA = 0.45
+REGION_ALPHA = 0.85  # near opaque: the regions of the object clustering are object (occupied, dark) cells
 UNLABELLED_HATCH = (0.35, 0.35, 0.35, 0.9)  # a found room without a label: hatched, not a colour (grey is unknown)
 ROOM_EDGE, PATH_COLOR, TARGET_COLOR, FRONTIER_COLOR = "#1f3fbf", "#e6007e", "#ffb000", "#00a0a0"
 PANELS_PER_LINE = 3
@@ -64,6 +64,7 @@ class Panel:
     frontiers: list[tuple[float, float]] = field(default_factory=list)
     path: list[Cell] = field(default_factory=list)
     targets: list[Cell] = field(default_factory=list)
+    target_rooms: list[tuple[int, int, int, int]] = field(default_factory=list)  # a room query's true rooms
     why: str | None = None
 
 
@@ -136,6 +137,8 @@ def panel(answer: EvalAnswer) -> Panel:
         box = room.get("box") if isinstance(room, dict) else None
         if isinstance(box, list) and len(box) == 4 and all(isinstance(v, int) for v in box):
             p.rooms.append((str(room.get("type") or "room"), tuple(box)))
+    if m.get("query_kind") == "room":
+        p.target_rooms = [box for kind, box in p.rooms if kind == m.get("target")]
     p.frontiers = [pt for pt in (_point(f) for f in (m.get("frontiers") or [])) if pt is not None]
     return p
 
@@ -174,6 +177,9 @@ def _draw_panel(ax, p: Panel, palette: dict[str, tuple]) -> None:
                                linewidth=1.4, linestyle="--", zorder=3))  # fmt: skip
         ax.text((c0 + c1) / 2, r0 + 0.9, kind, ha="center", va="top", fontsize=6, color=ROOM_EDGE, zorder=6,
                 path_effects=[patheffects.withStroke(linewidth=2, foreground="white")])  # fmt: skip
+    for c0, r0, c1, r1 in p.target_rooms:
+        ax.add_patch(Rectangle((c0 + 0.5, r0 + 0.5), c1 - c0 - 1, r1 - r0 - 1, facecolor="none", edgecolor=TARGET_COLOR,
+                               linewidth=2.2, zorder=3))  # fmt: skip
     if p.targets:
         boxes = [Rectangle((c - 0.5, r - 0.5), 1, 1) for c, r in p.targets]
         ax.add_collection(PatchCollection(boxes, facecolor="none", edgecolor=TARGET_COLOR, linewidth=2.2, zorder=4))

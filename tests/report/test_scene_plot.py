@@ -54,6 +54,9 @@ def test_the_panel_reads_the_documented_metrics():
     assert p.why is None and p.occ.shape == (5, 9)
     assert p.regions[0][1] == "kitchen" and p.regions[1][1] is None and (1, 1) in p.regions[0][0]
     assert p.rooms == [("kitchen", (0, 0, 4, 4)), ("bedroom", (4, 0, 8, 4))]
+    assert p.target_rooms == []  # an object query: its target is cells
+    room_query = scene_plot.panel(answer("sft", "c1", targets=[]))
+    assert room_query.target_rooms == [(4, 0, 8, 4)]  # "find a bedroom": the true bedroom outlined as the target
     relabelled = scene_plot.panel(answer("sft", "a1", region_labels=["room", "bedroom"]))
     assert [label for _, label in relabelled.regions] == [None, "bedroom"]  # the kind's "room": unlabelled
     assert p.frontiers == [(6.5, 3.0)] and p.targets == [(3, 1)] and p.path[0] == (1, 2)
