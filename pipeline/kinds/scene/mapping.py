@@ -163,8 +163,12 @@ def resolve_eps(eps: dict | None) -> dict[str, float]:
 class ObjectMap:
     """The semantic object map: instances of each class, associated frame by frame with DBSCAN."""
 
-    def __init__(self, eps: dict | None = None):
+    def __init__(self, eps: dict | None = None, *, shortcut: bool = True):
         self.eps = resolve_eps(eps)
+        # A frame that only re-sees cells the class's instances hold cannot change the clustering (no two
+        # instances of a class are within eps: every DBSCAN pass merges them), so DBSCAN is skipped for it.
+        # Exact, and most frames of a walk are such frames; shortcut=False always clusters (the tests compare).
+        self.shortcut = bool(shortcut)
         self._instances: dict[str, Instance] = {}
         self._next: dict[str, int] = defaultdict(lambda: 1)  # per class; ids are never reused
 
@@ -207,6 +211,12 @@ class ObjectMap:
         for cls in sorted(by_class):
             det_cells = sorted(by_class[cls])
             members = [i for i in self._instances.values() if i.cls == cls]
+            if self.shortcut:
+                owners = {cell: inst for inst in members for cell in inst.cells}
+                if all(cell in owners for cell in det_cells):
+                    for cell in det_cells:
+                        owners[cell].last_seen = max(owners[cell].last_seen, int(step))
+                    continue
             points, owner = [], []  # owner: the instance a point belongs to, None for a detection
             for inst in members:
                 for cell in sorted(inst.cells):

@@ -122,6 +122,24 @@ def test_instances_are_listed_in_id_order():
     assert listed[0] == "apple-1" and listed[1:4] == ["book-1", "book-2", "book-3"] and listed[-1] == "book-11"
 
 
+def test_skipping_dbscan_on_frames_that_only_re_see_known_cells_changes_nothing():
+    import random
+
+    rng = random.Random(0)
+    objects = {"table": [(2, 2), (3, 2), (2, 3), (3, 3)], "sofa": [(7, 1), (8, 1), (9, 1)], "mug": [(4, 4)],
+               "red ball": [(6, 6)]}  # fmt: skip
+    fast, slow = ObjectMap(), ObjectMap(shortcut=False)
+    for step in range(60):
+        if step % 10 == 0:  # things move now and then
+            objects["mug"] = [(rng.randrange(10), rng.randrange(8))]
+            objects["red ball"] = [(rng.randrange(10), rng.randrange(8))]
+        seen = {(rng.randrange(10), rng.randrange(8)) for _ in range(20)}
+        frame = [Detection(cls, c) for cls, cells in objects.items() for c in cells if c in seen]
+        assert fast.observe(frame, seen, step) == slow.observe(frame, seen, step)
+        assert fast.to_data() == slow.to_data()
+    assert len(fast) >= 3
+
+
 def test_round_trip_and_bad_data():
     omap = ObjectMap({"small": 0.75})
     omap.observe(dets("table", (1, 1), (2, 1)) + dets("mug", (5, 5), (8, 8)), step=2)
