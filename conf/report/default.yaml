@@ -18,3 +18,5 @@ overall_exclude: []
 compare_runs: []
 grid_episodes: 3           # grid navigation episodes drawn as PNGs (the full board, each row's trajectory): the first
                            # evaluated problems; 0: none
+scene_episodes: 4          # scene-graph search episodes drawn as PNGs (each row's final map, the rooms it found by
+                           # label, the true rooms, frontiers, path, target): the scenarios in turn; 0: none

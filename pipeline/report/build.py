@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from pipeline.report import compare, drops, grid, grid_plot, holdout, overall, plots, provenance
+from pipeline.report import compare, drops, grid, grid_plot, holdout, overall, plots, provenance, scene, scene_plot
 from pipeline.report.document import Block, Heading, Image, Text, to_markdown
 from pipeline.report.html import to_html
 from pipeline.report.inputs import ReportInputs
@@ -47,6 +47,7 @@ class Settings:
     overall: str = "pooled"  # report.overall
     overall_exclude: tuple[str, ...] = ()  # report.overall_exclude
     grid_episodes: int = 3  # report.grid_episodes: grid episodes drawn with their trajectories
+    scene_episodes: int = 4  # report.scene_episodes: scene-graph search episodes drawn (maps, rooms, paths)
 
 
 def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str], grid_section: list[Block] = ()) -> list[Block]:
@@ -120,10 +121,16 @@ def render(inputs: ReportInputs, out_dir: Path, s: Settings, answers: list | Non
     # Always called: with plots off or no grid episodes it draws nothing and removes an earlier report's pictures.
     drawn = grid_plot.write_all(episodes if s.plots else [], out_dir, s.grid_episodes, s.dpi, list(inputs.models))
     section = grid.section(episodes, s.digits, inputs.models, inputs.bins, drawn)
-    doc = blocks(inputs, s, images, section)
-    images = {**images, **{Path(file).stem: file for file, _ in drawn.images}}  # the stage lists them all
+    scenes = scene.scene_answers(answers or [])
+    scene_drawn = scene_plot.write_all(scenes if s.plots else [], out_dir, s.scene_episodes, s.dpi, list(inputs.models))
+    scene_section = scene.section(scenes, s.digits, inputs.models, scene_drawn, s.published)
+    doc = blocks(inputs, s, images, [*section, *scene_section])
+    # the stage lists them all
+    images = {**images, **{Path(file).stem: file for file, _ in [*drawn.images, *scene_drawn.images]}}
     html = to_html(doc, out_dir, s.title) if s.html else None
     results = build_results(inputs, s.published)
     if section:  # grid episodes' numbers beside the summary's (PDDL-only results.json unchanged)
         results["grid"] = {**grid.results(episodes, inputs.models, inputs.bins), "pictures": [f for f, _ in drawn.images]}
+    if scene_section:  # scene episodes' numbers, with the OrionNav paper's figures marked "published"
+        results["scene"] = {**scene.results(scenes, inputs.models), "pictures": [f for f, _ in scene_drawn.images]}
     return Rendered(to_markdown(doc), html, results, images)

@@ -27,3 +27,4 @@ class Report:
     overall_exclude: list[str]
     compare_runs: list[str] = field(metadata=rule(each=_run_name))
     grid_episodes: int = field(metadata=rule(min=0))  # grid episodes drawn (pipeline.report.grid_plot)
+    scene_episodes: int = field(metadata=rule(min=0))  # scene episodes drawn (pipeline.report.scene_plot)

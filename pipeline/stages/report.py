@@ -16,7 +16,7 @@ import logging
 from omegaconf import DictConfig
 
 from pipeline.outputs import Output
-from pipeline.report import grid, plots
+from pipeline.report import grid, plots, scene
 from pipeline.report.build import Settings, render
 from pipeline.report.inputs import read_inputs
 from pipeline.report.runs import folder_of, read_run
@@ -30,7 +30,7 @@ def _settings(r: DictConfig) -> Settings:
     return Settings(title=str(r.title), digits=int(r.digits), published=bool(r.published), plots=bool(r.plots),
                     html=bool(r.html), dpi=int(r.dpi), value_labels_max=int(r.value_labels_max),
                     overall=str(r.overall), overall_exclude=tuple(str(f) for f in r.overall_exclude),
-                    grid_episodes=int(r.grid_episodes))  # fmt: skip
+                    grid_episodes=int(r.grid_episodes), scene_episodes=int(r.scene_episodes))  # fmt: skip
 
 
 def _compared(ctx, s: Settings) -> list:
@@ -65,7 +65,7 @@ class Report(Stage):
         inputs = read_inputs(ctx)
         settings = _settings(ctx.cfg.report)
         inputs.compared = _compared(ctx, settings)
-        r = render(inputs, ctx.dir, settings, grid.read_answers(ctx))
+        r = render(inputs, ctx.dir, settings, grid.read_answers(ctx) + scene.read_answers(ctx))
         ctx.write("report", r.markdown)
         ctx.write("results", r.results)
         files = {"report": "report.md", "results": "results.json", **r.images}

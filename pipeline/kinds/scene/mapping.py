@@ -225,7 +225,8 @@ class ObjectMap:
             points += det_cells
             owner += [None] * len(det_cells)
             eps = self.eps[size_class(cls)]
-            labels = DBSCAN(eps=eps, min_samples=1).fit(np.asarray(points, dtype=float)).labels_
+            # kd_tree, not "auto": auto may pick brute force, whose OpenMP pool hangs a worker forked after it ran
+            labels = DBSCAN(eps=eps, min_samples=1, algorithm="kd_tree").fit(np.asarray(points, dtype=float)).labels_
             clusters: dict[int, list[int]] = defaultdict(list)
             for k, label in enumerate(labels.tolist()):
                 clusters[label].append(k)

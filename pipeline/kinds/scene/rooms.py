@@ -52,7 +52,8 @@ def object_regions(instances: list[Instance], eps: float = 3.0, min_samples: int
     if not instances:
         return []
     locations = [i.location for i in instances]
-    labels = DBSCAN(eps=float(eps), min_samples=min_samples).fit(np.asarray(locations)).labels_
+    # kd_tree, not "auto": auto may pick brute force, whose OpenMP pool hangs a worker forked after it ran
+    labels = DBSCAN(eps=float(eps), min_samples=min_samples, algorithm="kd_tree").fit(np.asarray(locations)).labels_
     groups: dict[int, list[int]] = {}
     for k, label in enumerate(labels.tolist()):
         if label >= 0:

@@ -139,7 +139,7 @@ def make_scene_episode(seed: int, size: int, scenario: str, vocabulary: dict | N
         target = hidden["type"]
         dynamic["hidden"] = {k: hidden[k] for k in ("type", "color", "pos", "room")}
     spec["query"] = {"scenario": scenario, "kind": QUERIES[scenario], "target": target,
-                     "instruction": f"find a {target}"}  # fmt: skip
+                     "instruction": f"find {'an' if target[0] in 'aeiou' else 'a'} {target}"}  # fmt: skip
     spec["dynamic"] = dynamic
     spec["instruction"] = spec["query"]["instruction"]
     spec["target_classes"] = [target] if QUERIES[scenario] == "object" else []
