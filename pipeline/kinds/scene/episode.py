@@ -85,7 +85,8 @@ class SceneEpisode(Episode):
         from pipeline.kinds.scene.state import perceive
 
         if self._state is None:
-            self._state = perceive(self.robot, self.scene, self.labels)
+            truth = self.spec if self.row == "planner" else None  # the oracle's map has the true rooms
+            self._state = perceive(self.robot, self.scene, self.labels, truth)
         return self._state
 
     def _changed(self) -> None:
@@ -242,18 +243,6 @@ class SceneEpisode(Episode):
             room_of_region[rid] = votes.most_common(1)[0][0] if votes else None
         return {"target_rooms": target_rooms, "room_of_region": room_of_region, "full_graph": state.graph}
 
-    def _true_labels(self) -> None:
-        """The oracle's labels: every region its true room's type (by the majority of its members)."""
-        from pipeline.kinds.scene.labels import true_label
-        from pipeline.kinds.scene.state import region_key
-
-        for region in self.state().regions:
-            key = region_key(region, self.robot.objects)
-            label = true_label(region, self.robot.objects.instances(), self.spec)
-            if key and label and self.labels.get(key) != label:
-                self.labels[key] = label
-                self._changed()
-
     def reference_answer(self, row: str, rng):
         from pipeline.kinds.scene import policies
         from pipeline.kinds.scene.answers import answer_text
@@ -265,8 +254,6 @@ class SceneEpisode(Episode):
             if row == "planner":  # the oracle knows the true map: the whole house mapped, rooms truly labelled
                 self.robot.prebuilt_map()
                 self._changed()
-        if row == "planner":
-            self._true_labels()
         if self.pending is not None:  # a label question: the oracle and the teacher answer the truth
             label = None
             # (the oracle's map was completed after the question was asked: its region may be gone, then the prior)

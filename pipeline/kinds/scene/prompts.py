@@ -90,12 +90,13 @@ def planner_prompt(query_text: str, graph: SceneGraph, history: list[str], feedb
     ``style`` is the paper format's JSON style (nested: the paper's dict; node_link)."""
     _check(fmt, graph_kind, style)
     shown = graph.object_map() if graph_kind == "objects" else graph
-    if fmt == "compact":
-        lines = [f"task {query_text}", "map", shown.compact()]
+    if fmt == "compact":  # the task last, as in the paper's order: next to the answer a small model writes
+        lines = ["map", shown.compact()]
         if history:
             lines.append("hist " + ";".join(history))
         if feedback:
             lines.append(f"fb {feedback}")
+        lines.append(f"task {query_text}")
     else:
         lines = ["Map:", shown.to_json(style)]
         if history:

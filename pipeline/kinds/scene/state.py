@@ -38,10 +38,30 @@ def find_regions(robot, rooms: dict) -> list:
     return object_regions(instances, eps=float(rooms.get("eps", 3.0)), min_samples=int(rooms.get("min_samples", 1)))
 
 
-def perceive(robot, scene: dict, labels: dict[tuple[str, ...], str]) -> SceneState:
-    """The scene as the robot's maps hold it; regions whose key has no label yet are ``room`` until labelled."""
+def true_regions(spec: dict, instances) -> tuple[list, list[str]]:
+    """The house's own rooms as regions (their interior cells, the instances standing in them) and their types:
+    the oracle's true map."""
+    from pipeline.kinds.scene.rooms import Region, instance_room
+
+    regions, names = [], []
+    for k, room in enumerate(spec["rooms"]):
+        c0, r0, c1, r1 = room["box"]
+        cells = frozenset((c, r) for c in range(c0 + 1, c1) for r in range(r0 + 1, r1))
+        members = tuple(i.id for i in instances if instance_room(spec, i) == k)
+        regions.append(Region(cells, members, ((c0 + c1) / 2, (r0 + r1) / 2)))
+        names.append(room["type"])
+    return regions, names
+
+
+def perceive(robot, scene: dict, labels: dict[tuple[str, ...], str], truth: dict | None = None) -> SceneState:
+    """The scene as the robot's maps hold it; regions whose key has no label yet are ``room`` until labelled.
+    ``truth`` (a spec): the house's true rooms and types instead of the rooms found (the oracle's map)."""
     from pipeline.kinds.scene.graph import build_graph
 
+    if truth is not None:
+        regions, names = true_regions(truth, robot.objects.instances())
+        graph = build_graph(list(zip(names, regions)), robot.objects.instances())
+        return SceneState(robot.objects, regions, names, graph)
     regions = find_regions(robot, scene.get("rooms") or {})
     names = [labels.get(region_key(r, robot.objects), UNLABELLED) for r in regions]
     graph = build_graph(list(zip(names, regions)), robot.objects.instances())

@@ -49,8 +49,8 @@ def test_compact_prompt_is_short():
     system, user = planner_prompt("find a mug", house(), ["explore_globally()"], "Task has not been accomplished.",
                                   fmt="compact")
     assert system["content"] == "Plan: goto search_room explore_globally"
-    assert user["content"] == ("task find a mug\nmap\n" + house().compact()
-                               + "\nhist explore_globally()\nfb Task has not been accomplished.")
+    assert user["content"] == ("map\n" + house().compact()
+                               + "\nhist explore_globally()\nfb Task has not been accomplished.\ntask find a mug")
     paper = planner_prompt("find a mug", house(), ["explore_globally()"], "Task has not been accomplished.")
     assert 5 * len(user["content"]) < len(paper[1]["content"])
     assert len(user["content"].split()) < 40
