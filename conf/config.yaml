@@ -13,6 +13,7 @@ defaults:
   - report: default
   - grid: default     # the grid navigation kind (R2C on MiniGrid): used by runs with a grid family
   - scene: default    # the scene-graph object search kind (OrionNav on MiniGrid): used by runs with a scene family
+  - executor: local   # how stages fan out their items: local (a process pool of `workers`) | ray (docs/scaling.md)
   - _self_
   - experiment: null
 

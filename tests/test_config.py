@@ -121,7 +121,9 @@ def test_speed_and_control_keys_are_not_hashed():
     assert sorted(schema.unhashed_keys(stage_config(cfg, None) | {"workers": 1})) == sorted([
         "stage", "run", "outputs_dir", "force", "workers", "plugins", "stages", "llm.record", "llm.cache_dir",
         "cot.llm.chunk", "train.activation_checkpointing", "train.save_steps", "train.save_total_limit",
-        "eval.device", "eval.batch_size", "eval.chunk"])  # fmt: skip
+        "eval.device", "eval.batch_size", "eval.chunk", "executor.kind", "executor.address",
+        "executor.num_cpus_per_task", "executor.max_in_flight", "executor.max_retries", "executor.runtime_env",
+        "executor.include_dashboard"])  # fmt: skip
     keys = ("eval", "llm", "planner", "model")
     same = compose_with("eval.batch_size=1", "eval.chunk=3", "eval.device=cpu", "workers=7", "llm.cache_dir=/c")
     assert stage_config(same, keys) == stage_config(cfg, keys)

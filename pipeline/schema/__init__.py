@@ -26,7 +26,7 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
-from pipeline.schema import cot, gen_domains, grid, llm, planner, report, root, sample, scene, solve, train
+from pipeline.schema import cot, executor, gen_domains, grid, llm, planner, report, root, sample, scene, solve, train
 from pipeline.schema import eval as eval_
 from pipeline.schema.check import Variants, Walker, unhashed
 
@@ -103,6 +103,6 @@ ConfigStore.instance().store(name=GROUP, node=root.Root)
 for _name, _schema in {"model": root.Model, "planner": planner.Planner, "gen_domains": gen_domains.GenDomains,
                        "sample": sample.Sample, "solve": solve.Solve, "cot": cot.Cot, "train": train.Train,
                        "eval": eval_.Eval, "report": report.Report, "grid": grid.Grid,
-                       "scene": scene.Scene}.items():  # fmt: skip
+                       "scene": scene.Scene, "executor": executor.Executor}.items():  # fmt: skip
     register(_name, _schema)
 register_variants("llm", llm.BACKENDS)
