@@ -11,7 +11,7 @@ stages: [sample_problems, solve, make_cot, base_model, sft, evaluate, report]
 
 sample:
   counts:
-    scene_house: {train: 320, eval: 40}
+    scene_house: {train: 240, eval: 60}   # shared evenly among the scenarios A-D
   batch: 64
 cot:
   format: compact
@@ -21,7 +21,7 @@ cot:
   preference:
     pairs_per_problem: 0
 train:
-  epochs: 6
+  epochs: 10           # 200 queries for 14 epochs did no better (0.075 success on 40 held-out queries)
   max_length: 384
   learning_rate: 3.0e-3
   per_device_batch_size: 32

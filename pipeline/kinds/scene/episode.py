@@ -99,8 +99,8 @@ class SceneEpisode(Episode):
         """The first region whose objects have no label yet (llm labeller), as (key, classes)."""
         from pipeline.kinds.scene.state import region_key
 
-        if self.labeler != "llm" or self._graph_kind() == "objects":
-            return None
+        if self.labeler != "llm" or self._graph_kind() == "objects" or self.row == "planner":
+            return None  # no labels to ask: a flat object map, or the oracle's true rooms with their types
         for region in self.state().regions:
             key = region_key(region, self.robot.objects)
             if key and key not in self.labels:

@@ -55,6 +55,7 @@ def test_the_oracle_with_the_true_map_finds_the_target_in_one_call(scenario):
     for seed in range(3):
         score = _play(SceneEpisode(make_scene_episode(seed, 14, scenario), _settings()), "planner")
         assert score.success and score.metrics["calls"] == 1 and score.metrics["errors"] == {}
+        assert score.metrics["label_calls"] <= 1  # at most the question asked before the row answered
         assert score.metrics["label_accuracy"] in (None, 1.0)
 
 
