@@ -44,8 +44,8 @@ ROW_NOTES = {  # what the rows of eval.models are, for the ones the scene kind k
 HEADER = ["model", "episodes", "successes", "success rate [95% Wilson CI]", "planner calls / query",
           "path length (cells)", "steps", "LLM tokens / query (prompt + completion)", "errors / query",
           "top error reasons (per query)"]  # fmt: skip
-MAP_HEADER = ["model", "episodes", "objects ARI", "connectivity ARI", "label accuracy", "rooms found", "true rooms",
-              "label calls / query"]  # fmt: skip
+MAP_HEADER = ["model", "episodes", "objects ARI", "connectivity ARI", "label accuracy", "prior's label accuracy",
+              "rooms found", "true rooms", "label calls / query"]  # fmt: skip
 
 
 # ---------------------------------------------------------------------------------------------- which answers
@@ -158,6 +158,7 @@ class Stats:
     objects_ari: Interval = field(default_factory=lambda: Interval(0, None, None))
     connectivity_ari: Interval = field(default_factory=lambda: Interval(0, None, None))
     label_accuracy: Interval = field(default_factory=lambda: Interval(0, None, None))
+    prior_label_accuracy: Interval = field(default_factory=lambda: Interval(0, None, None))
     rooms_found: Interval = field(default_factory=lambda: Interval(0, None, None))
     true_rooms: Interval = field(default_factory=lambda: Interval(0, None, None))
     label_calls: Interval = field(default_factory=lambda: Interval(0, None, None))
@@ -207,6 +208,7 @@ def aggregate(answers: list[EvalAnswer]) -> Stats:
         objects_ari=metric("objects_ari"),
         connectivity_ari=metric("connectivity_ari"),
         label_accuracy=metric("label_accuracy"),
+        prior_label_accuracy=metric("prior_label_accuracy"),
         rooms_found=metric("rooms_found"),
         true_rooms=t_interval(_count(a.metrics.get("true_rooms")) for a in answers),
         label_calls=metric("label_calls"),
@@ -238,7 +240,7 @@ def search_row(model: str, s: Stats, digits: int) -> Row:
 
 def mapping_row(model: str, s: Stats, digits: int) -> Row:
     return Row([model, fmt(s.episodes, 0), s.objects_ari.cell(digits), s.connectivity_ari.cell(digits),
-                s.label_accuracy.cell(digits), s.rooms_found.cell(1), s.true_rooms.cell(1),
+                s.label_accuracy.cell(digits), s.prior_label_accuracy.cell(digits), s.rooms_found.cell(1), s.true_rooms.cell(1),
                 s.label_calls.cell(2)])  # fmt: skip
 
 
@@ -249,7 +251,8 @@ SEARCH_NOTE = ("Success rate: successes / episodes with its 95% Wilson score int
 MAP_NOTE = ("Objects ARI: the adjusted Rand index of the rooms found by DBSCAN on the mapped objects' coordinates (the "
             "paper's method) against the house's true rooms, over the mapped objects; connectivity ARI: the same for "
             "the rooms found as free-space components between doors; label accuracy: the share of found rooms whose "
-            "label is their true room type; rooms found and the house's true rooms, per episode at its end. – : not "
+            "label is their true room type; the prior's: the same for the rule-based room-type prior's labels of the same "
+            "rooms (the baseline of the LLM labeller); rooms found and the house's true rooms, per episode at its end. – : not "
             "measured for that row (a row without rooms or labels).")  # fmt: skip
 
 
@@ -375,7 +378,7 @@ def stats_json(s: Stats) -> dict:
     out = {"episodes": s.episodes, "successes": s.successes, "success_rate": s.success_rate,
            "success_ci": list(ci) if ci else None}  # fmt: skip
     for key in ("calls", "path_length", "steps", "tokens", "objects_ari", "connectivity_ari", "label_accuracy",
-                "rooms_found", "true_rooms", "label_calls"):  # fmt: skip
+                "prior_label_accuracy", "rooms_found", "true_rooms", "label_calls"):  # fmt: skip
         out[key] = getattr(s, key).to_json()
     out["errors"] = dict(sorted(s.errors.items(), key=lambda kv: (-kv[1], kv[0])))
     out["errors_per_query"] = s.per_query(sum(s.errors.values()))

@@ -207,3 +207,10 @@ def test_read_answers_keeps_the_scene_lines(tmp_path):
     path.unlink()
     with pytest.raises(InputFileError, match="evaluate's results"):
         scene.read_answers(Ctx())
+
+
+def test_the_priors_label_accuracy_is_shown_beside_the_rows():
+    recs = [answer("sft", pid, prior_label_accuracy=v) for pid, v in (("a1", 1.0), ("a2", 0.5), ("a3", 0.0))]
+    row = md.row(_md(recs), "Scenario A: mapping and room labels", "sft")
+    assert row["prior's label accuracy"] == f"0.50 ± {_t_half([1.0, 0.5, 0.0]):.2f}"
+    assert row["label accuracy"] != row["prior's label accuracy"]
