@@ -1,0 +1,54 @@
+"""experiment=orionnav_quickstart: the whole scene chain with training, shrunk to seconds; DPO on the scene pairs;
+and the real run (slow)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+from support.pipeline_run import run_stage
+
+SHRINK = ["sample.counts.scene_house.train=8", "sample.counts.scene_house.eval=4", "train.max_steps=2",
+          "eval.max_new_tokens=16", "scene.max_calls=2"]  # fmt: skip
+ROWS = {"planner", "expert", "frontier_search", "object_map_search", "base", "sft"}
+
+
+def test_the_orionnav_quickstart_chain_trains_and_evaluates_every_row(tmp_path):
+    run_stage(tmp_path, "stage=all", "experiment=orionnav_quickstart", *SHRINK)
+    run = tmp_path / "orionnav_quickstart"
+    for stage in ("sample_problems", "solve", "make_cot", "base_model", "sft", "evaluate", "report"):
+        assert (run / stage / "manifest.json").exists(), stage
+    results = [json.loads(x) for x in (run / "evaluate" / "results.jsonl").read_text().splitlines()]
+    assert {x["model"] for x in results} == ROWS
+    assert all(x["success"] and x["metrics"]["calls"] == 1 for x in results if x["model"] == "planner")
+    for x in results:
+        if x["model"] in ("base", "sft"):  # the models answered every call themselves, up to scene.max_calls
+            assert 1 <= x["metrics"]["calls"] <= 2 and x["tokens"] > 0
+    assert "## Scene-graph object search (OrionNav)" in (run / "report" / "report.md").read_text()
+
+
+def test_dpo_trains_on_the_scene_pairs(tmp_path):
+    args = ["experiment=orionnav_quickstart", *SHRINK, "cot.preference.pairs_per_problem=1"]
+    for stage in ("sample_problems", "solve", "make_cot", "base_model", "sft", "dpo"):  # dpo starts from sft
+        manifest = run_stage(tmp_path, f"stage={stage}", *args)
+    assert manifest["summary"]["counts"]["rows_trained"] > 0
+    pairs = [json.loads(x) for x in (tmp_path / "orionnav_quickstart" / "make_cot" / "preference.jsonl")
+             .read_text().splitlines()]  # fmt: skip
+    assert pairs and all(p["chosen"][0]["content"] != p["rejected"][0]["content"] for p in pairs)
+
+
+@pytest.mark.slow
+def test_the_real_orionnav_quickstart(tmp_path):
+    """`python -m pipeline experiment=orionnav_quickstart` as the README runs it (about 8 minutes on 2 cores)."""
+    proc = subprocess.run([sys.executable, "-m", "pipeline", "stage=all", "experiment=orionnav_quickstart"],
+                          cwd=tmp_path, capture_output=True, text=True, check=False, timeout=1500)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    run = tmp_path / "outputs" / "orionnav_quickstart"
+    scene = json.loads((run / "report" / "results.json").read_text())["scene"]["models"]
+    rate = {row: scene[row]["overall"]["success_rate"] for row in ROWS}
+    assert rate["planner"] == 1.0 and rate["base"] == 0.0
+    assert rate["sft"] >= 0.1  # the README's run: 0.18
+    room = {row: scene[row]["by_scenario"]["C"]["success_rate"] for row in ("sft", "object_map_search")}
+    assert room["sft"] > room["object_map_search"]  # 7/15 against 0/15
