@@ -52,3 +52,11 @@ def test_the_real_orionnav_quickstart(tmp_path):
     assert rate["sft"] >= 0.1  # the README's run: 0.18
     room = {row: scene[row]["by_scenario"]["C"]["success_rate"] for row in ("sft", "object_map_search")}
     assert room["sft"] > room["object_map_search"]  # 7/15 against 0/15
+
+
+def test_the_connectivity_ablation_is_the_quickstart_with_rooms_between_doors(tmp_path):
+    from support.pipeline_run import config
+
+    quick, ablation = config(tmp_path, "experiment=orionnav_quickstart"), config(tmp_path, "experiment=orionnav_connectivity")
+    assert ablation.scene.rooms.method == "connectivity" and quick.scene.rooms.method == "objects"
+    assert ablation.run == "orionnav_connectivity" and ablation.sample == quick.sample and ablation.train == quick.train
