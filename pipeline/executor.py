@@ -103,15 +103,18 @@ class RayExecutor:
     def _ray(self):
         ray = import_ray()
         if not ray.is_initialized():
-            kwargs: dict[str, Any] = {"address": self.address, "ignore_reinit_error": True,
+            # null is a Ray of our own ("local"), not Ray's own default: that joins whatever /tmp/ray last saw
+            # started by `ray start`, which hangs when that head is gone. RAY_ADDRESS (`ray job submit` sets it)
+            # still names the cluster to join.
+            address = self.address or os.environ.get("RAY_ADDRESS") or "local"
+            kwargs: dict[str, Any] = {"address": address, "ignore_reinit_error": True,
                                       "runtime_env": self.runtime_env}  # fmt: skip
-            if self.address is None:  # Ray refuses dashboard options when it joins a running cluster
+            if address == "local":  # Ray refuses dashboard options when it joins a running cluster
                 kwargs["include_dashboard"] = self.include_dashboard
             try:
                 ray.init(**kwargs)
             except ConnectionError as exc:
-                where = self.address or "a local Ray"
-                raise ConfigError([f"executor.address={where}: cannot reach the Ray cluster: {exc}"]) from None
+                raise ConfigError([f"executor.address={address}: cannot reach the Ray cluster: {exc}"]) from None
         if self._task is None:
             opts = {"num_cpus": self.num_cpus_per_task, "max_retries": self.max_retries, "retry_exceptions": False}
             self._task = ray.remote(_run_chunk).options(**opts)
