@@ -32,7 +32,7 @@ from omegaconf import DictConfig
 
 from pipeline.config import check_folder, check_schema, stage_config
 from pipeline.errors import ConfigError, MissingUpstreamError, PipelineError, StageFailed, UnknownStageError
-from pipeline.executor import LocalExecutor, make_executor
+from pipeline.executor import Executor, make_executor
 from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash
 from pipeline.lock import clear_folder, stage_lock
 from pipeline.outputs import Output, read_output, write_output
@@ -82,7 +82,7 @@ class StageContext:
     upstream: dict[str, dict] = field(default_factory=dict)  # name -> manifest
     upstream_hashes: dict[str, str] = field(default_factory=dict)
     _cache: WorkCache | None = None
-    _executor: LocalExecutor | None = None
+    _executor: Executor | None = None
     rejections: list[Rejection] = field(default_factory=list)
     written: dict[str, int] = field(default_factory=dict)  # output name -> records written
     tally: Counter = field(default_factory=Counter)  # computed, reused, transient
@@ -98,7 +98,7 @@ class StageContext:
         return self._cache
 
     @property
-    def executor(self) -> LocalExecutor:
+    def executor(self) -> Executor:
         if self._executor is None:
             self._executor = make_executor(self.cfg)
         return self._executor
