@@ -33,9 +33,10 @@ EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 1, 2, 3
 def _main(cfg: DictConfig) -> None:
     global _composed
     _composed = True
-    from pipeline import runner
+    from pipeline import runner, sweep
 
     try:
+        sweep.name_job(cfg)  # a job of a sweep (-m) gets a run of its own: jobs never share a stage folder
         runner.run(cfg)
     except PipelineError as exc:
         log.error("error: %s", exc)
@@ -80,6 +81,8 @@ def unknown_option(args: list[str], conf_dir: Path = CONF_DIR) -> str | None:
         if arg.startswith("-") or "=" not in arg:
             continue
         group, value = _key(arg), arg.split("=", 1)[1]
+        if group.startswith("hydra/"):  # Hydra's own groups: plugins add options (submitit_local) beyond conf/hydra/
+            continue
         options_dir = conf_dir / group
         if not options_dir.is_dir() or not value or value.startswith(("[", "{", "$")) or value == "null":
             continue
