@@ -1,9 +1,12 @@
 # Any OpenAI-compatible server: vLLM or SGLang servers, llama.cpp, Ollama, hosted APIs.
 backend: openai
 model: null                        # the model name the server knows; required
-base_url: http://127.0.0.1:8000/v1 # as an OpenAI client takes it; /chat/completions is added
+base_url: http://127.0.0.1:8000/v1 # as an OpenAI client takes it; /chat/completions is added. A list of URLs
+                                   # is one pool of servers of the model: requests spread over them, a failed
+                                   # one is retried on another (docs/llm-backends.md#many-servers)
 api_key_env: OPENAI_API_KEY        # environment variable holding the key (may be unset for local servers)
-concurrency: 8                     # requests in flight at once
+concurrency: 8                     # requests in flight at once, over all servers of base_url
+concurrency_per_server: null       # the most in flight on one server (null: no bound but concurrency); speed only
 timeout: 120                       # seconds per request
 max_retries: 4                     # extra tries on 429, 5xx, timeouts and dropped connections
 retry_backoff: 1.0                 # seconds before the first retry, doubled for each next one

@@ -5,30 +5,45 @@ Standard library only (urllib + a thread pool), so no client package is
 needed. ``base_url`` is what an OpenAI client takes (``http://host:8000/v1``);
 a bare ``http://host:8000`` gets ``/v1`` added.
 
+``base_url`` may also be a list: several servers of one model (vLLM replicas)
+are then one pool (:class:`ServerPool`). Each request goes to the server with
+the fewest requests in flight (ties in turn), never more than
+``concurrency_per_server`` at once on one server, ``concurrency`` in all. Which
+server answered is not part of any request key, so caches and recordings are
+the same whichever one did.
+
 What can go wrong, and what happens:
 
-- the server cannot be reached (connection refused, unknown host): one quick
-  second try, then ``LLMError`` naming the URL, for the whole batch: every
+- the server cannot be reached (connection refused, unknown host): in a pool,
+  the request moves to another server at once and that server rests (new
+  requests avoid it for a while); when no server answers, one quick second
+  try of each, then ``LLMError`` naming the URLs, for the whole batch: every
   request would fail the same way, so failing fast beats a batch of errors;
 - 401/403 (key) or 404 (wrong URL or model): ``LLMError``, a configuration to fix;
 - 408, 429, 5xx, timeouts, dropped connections: retried up to ``max_retries`` times
-  with exponential backoff (``retry_backoff * 2**n``, longer when the
-  server's Retry-After asks for it, never over ``retry_backoff_max``), then
-  that one request is a ``Generation`` with finish_reason "error";
+  in all. In a pool the retry goes at once to a server that has not failed
+  this request yet (the one that failed rests); once every server has, or
+  with one server, after exponential backoff (``retry_backoff * 2**n``,
+  longer when the server's Retry-After asks for it, never over
+  ``retry_backoff_max``). Past ``max_retries`` that one request is a
+  ``Generation`` with finish_reason "error";
 - other 4xx (say, a prompt longer than the context) and malformed replies (not
   JSON, no choices): an error ``Generation`` at once, no retry.
 """
 
 from __future__ import annotations
 
+import errno
 import http.client
 import json
 import os
 import socket
 import threading
+import time
 import urllib.error
 import urllib.parse
 import urllib.request
+from collections.abc import Sequence
 from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 
 from pipeline.errors import LLMError
@@ -102,13 +117,96 @@ def parse_reply(raw: bytes, stop: tuple[str, ...]) -> Generation:
     return Generation(text, _int(usage.get("prompt_tokens")), _int(usage.get("completion_tokens")), reason)
 
 
+def base_urls(base_url) -> list[str]:
+    """``llm.base_url`` as a list: one text is one server, a list is a pool of them."""
+    urls = [base_url] if isinstance(base_url, str) else list(base_url) if isinstance(base_url, Sequence) else None
+    if not urls or not all(isinstance(u, str) for u in urls):
+        raise LLMError(f"llm.base_url={base_url!r}: expected a URL or a non-empty list of URLs")
+    return urls
+
+
+# How long new requests avoid a server that just failed one (refused, 5xx, timed out), while another is up: a dead
+# replica then costs a few quick failures, not one per request, and a restarted one is asked again soon.
+REST_SECONDS = 5.0
+
+
+class Server:
+    """One server of a pool: its chat URL, its requests in flight, until when it rests, how many answers it gave."""
+
+    def __init__(self, base_url: str):
+        self.url = chat_url(base_url)
+        self.in_flight = 0
+        self.rest_until = 0.0
+        self.answered = 0
+
+
+class ServerPool:
+    """Which server each attempt goes to, with at most ``per_server`` (None: no bound) in flight on each.
+
+    An attempt goes to the server with the fewest requests in flight among those
+    that have not failed this request (``avoid``) and are not resting; ties go
+    round the pool in turn, so even one request at a time alternates. It waits
+    for a free slot rather than use a resting server, unless every candidate rests.
+    """
+
+    def __init__(self, base_url, per_server: int | None = None, rest: float = REST_SECONDS):
+        self.servers = [Server(u) for u in base_urls(base_url)]
+        dupes = sorted({s.url for s in self.servers if [t.url for t in self.servers].count(s.url) > 1})
+        if dupes:
+            raise LLMError(f"llm.base_url lists {', '.join(dupes)} more than once")
+        self.per_server, self.rest = per_server, rest
+        self._cond = threading.Condition()
+        self._next = 0  # where the round of ties starts
+
+    def __len__(self) -> int:
+        return len(self.servers)
+
+    def capacity(self) -> int | None:
+        """The most requests the pool takes at once (None: no bound of its own)."""
+        return None if self.per_server is None else self.per_server * len(self.servers)
+
+    def acquire(self, avoid: set[int], abort: threading.Event) -> int | None:
+        """A server's index for one attempt, once it has a free slot; None when the batch was aborted meanwhile."""
+        with self._cond:
+            while not abort.is_set():
+                i = self._pick(avoid)
+                if i is not None:
+                    self.servers[i].in_flight += 1
+                    return i
+                self._cond.wait(0.1)  # woken by release(); the timeout notices an abort
+            return None
+
+    def _pick(self, avoid: set[int]) -> int | None:
+        n, now = len(self.servers), time.monotonic()
+        candidates = [i for i in range(n) if i not in avoid] or list(range(n))
+        candidates = [i for i in candidates if self.servers[i].rest_until <= now] or candidates
+        free = [i for i in candidates if self.per_server is None or self.servers[i].in_flight < self.per_server]
+        if not free:
+            return None
+        best = min(free, key=lambda i: (self.servers[i].in_flight, (i - self._next) % n))
+        self._next = (best + 1) % n
+        return best
+
+    def release(self, i: int, ok: bool) -> None:
+        """The attempt on server ``i`` is over; ``ok``: it answered (a resting server is up again), else it rests."""
+        with self._cond:
+            server = self.servers[i]
+            server.in_flight -= 1
+            if ok:
+                server.answered += 1
+                server.rest_until = 0.0
+            else:
+                server.rest_until = time.monotonic() + self.rest
+            self._cond.notify_all()
+
+
 class OpenAIBackend(Backend):
     backend = "openai"
 
     def __init__(
         self,
         model: str,
-        base_url: str,
+        base_url: str | list[str],
         api_key_env: str | None,
         concurrency: int,
         timeout: float,
@@ -117,16 +215,20 @@ class OpenAIBackend(Backend):
         retry_backoff_max: float,
         usage: Usage | None = None,
         chat_template_kwargs: dict | None = None,
+        concurrency_per_server: int | None = None,
     ):
         super().__init__(str(model), usage, chat_template_kwargs)
-        self.url = chat_url(base_url)
+        self.pool = ServerPool(base_url, concurrency_per_server)
+        self.url = self.pool.servers[0].url  # the one server's, when there is one
         self.api_key_env = api_key_env
         self.api_key = os.environ.get(api_key_env) if api_key_env else None  # unset is fine for local servers
         self.concurrency, self.timeout, self.max_retries = concurrency, timeout, max_retries
         self.retry_backoff, self.retry_backoff_max = retry_backoff, retry_backoff_max
 
     def _generate(self, chats, params, seeds):
-        pool = ThreadPoolExecutor(max_workers=min(self.concurrency, len(chats)), thread_name_prefix="llm-openai")
+        # More threads than the pool has slots would only wait for one.
+        workers = min(self.concurrency, len(chats), self.pool.capacity() or self.concurrency)
+        pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="llm-openai")
         abort = threading.Event()  # set when the batch has failed: requests still in flight stop retrying
         futures = [pool.submit(self._one, chat, params, seed, abort) for chat, seed in zip(chats, seeds)]
         try:
@@ -170,40 +272,60 @@ class OpenAIBackend(Backend):
         headers = {"Content-Type": "application/json", "Accept": "application/json"}
         if self.api_key:
             headers["Authorization"] = f"Bearer {self.api_key}"
-        failures = 0
-        refused = 0
+        servers = self.pool.servers
+        failures = 0  # retryable failures, on any server: at most max_retries of them are retried
+        pauses = 0  # backoff waits so far: the n-th waits retry_backoff * 2**n
+        tried: set[int] = set()  # servers that failed this request since the last pause
+        refused: dict[int, str] = {}  # server -> why it could not be reached, for servers that refused twice
+        refusals: dict[int, int] = {}
         while True:
-            if abort.is_set():
+            i = self.pool.acquire(tried, abort)
+            if i is None:
                 return Generation.failed("abandoned: the batch failed")
+            url, ok = servers[i].url, False
             try:
-                gen = parse_reply(self._post(data, headers), params.stop)
+                gen = parse_reply(self._post(url, data, headers), params.stop)
+                ok = True
                 # Name the server in every failure: the stage's message is often all a user reads.
-                return gen if gen.finish_reason != "error" else Generation.failed(f"{self.url}: {gen.error}")
+                return gen if gen.finish_reason != "error" else Generation.failed(f"{url}: {gen.error}")
             except _Unreachable as exc:
-                refused += 1
-                if refused > 1:  # one quick second try (a server just starting), then fail the batch fast
-                    raise LLMError(
-                        f"cannot reach the LLM server at {self.url} ({exc}): start it or fix llm.base_url"
-                    ) from None
-                abort.wait(0.2)
-                continue
+                refusals[i] = refusals.get(i, 0) + 1
+                if refusals[i] > 1:  # one quick second try (a server just starting), then it counts as down
+                    refused[i] = str(exc)
+                if len(refused) == len(servers):  # none can be reached: fail the batch fast
+                    raise LLMError(self._unreachable(refused)) from None
+                pause, backoff = 0.2, False
             except _Final as exc:
-                return Generation.failed(f"{self.url}: {exc}")
+                ok = True  # the server answered: the request is at fault, not the server
+                return Generation.failed(f"{url}: {exc}")
             except _Retry as exc:
                 failures += 1
                 if failures > self.max_retries:
-                    return Generation.failed(f"{self.url}: {exc} (gave up after {failures} attempts; "
+                    return Generation.failed(f"{url}: {exc} (gave up after {failures} attempts; "
                                              f"llm.timeout={self.timeout}, llm.max_retries={self.max_retries})")  # fmt: skip
-                delay = self.retry_backoff * 2 ** (failures - 1)
-                if exc.delay is not None:  # the server's Retry-After, when it asks for longer
-                    delay = max(delay, exc.delay)
-                delay = min(delay, self.retry_backoff_max)
                 self.usage.add(retries=1)
-                abort.wait(delay)
+                pause = self.retry_backoff * 2**pauses
+                if exc.delay is not None:  # the server's Retry-After, when it asks for longer
+                    pause = max(pause, exc.delay)
+                pause, backoff = min(pause, self.retry_backoff_max), True
+            finally:
+                self.pool.release(i, ok)
+            tried.add(i)
+            if len(tried) == len(servers):  # every server failed it: wait before asking again (one server: always)
+                tried.clear()
+                pauses += backoff  # only backoff waits double the next one
+                abort.wait(pause)
+            # else: another server that has not failed this request takes it at once
 
-    def _post(self, data: bytes, headers: dict) -> bytes:
+    def _unreachable(self, refused: dict[int, str]) -> str:
+        if len(self.pool) == 1:
+            return f"cannot reach the LLM server at {self.url} ({refused[0]}): start it or fix llm.base_url"
+        why = "; ".join(f"{self.pool.servers[i].url}: {refused[i]}" for i in sorted(refused))
+        return f"cannot reach any of the {len(self.pool)} LLM servers ({why}): start them or fix llm.base_url"
+
+    def _post(self, url: str, data: bytes, headers: dict) -> bytes:
         """One HTTP attempt: the reply body, or one of _Retry / _Final / _Unreachable / LLMError."""
-        req = urllib.request.Request(self.url, data=data, headers=headers, method="POST")
+        req = urllib.request.Request(url, data=data, headers=headers, method="POST")
         try:
             with urllib.request.urlopen(req, timeout=self.timeout) as resp:
                 return resp.read()
@@ -215,10 +337,10 @@ class OpenAIBackend(Backend):
             status = exc.code
             if status in (401, 403):
                 key = f"${self.api_key_env}" if self.api_key_env else "the API key"
-                raise LLMError(f"{self.url} refused the request (HTTP {status}): check {key}") from None
+                raise LLMError(f"{url} refused the request (HTTP {status}): check {key}") from None
             if status == 404:
                 raise LLMError(
-                    f"{self.url} answered HTTP 404 ({text[:100]}): check llm.base_url and llm.model={self.model}"
+                    f"{url} answered HTTP 404 ({text[:100]}): check llm.base_url and llm.model={self.model}"
                 ) from None
             if status in (408, 429) or status >= 500:
                 raise _Retry(f"HTTP {status}: {text[:100]}", _retry_after(exc.headers)) from None
@@ -233,9 +355,10 @@ class OpenAIBackend(Backend):
                 raise _Retry(f"connection dropped ({type(reason).__name__})") from None
             if isinstance(reason, socket.gaierror):
                 raise _Unreachable(f"unknown host: {reason}") from None
-            raise LLMError(f"cannot reach the LLM server at {self.url}: {reason}") from None
+            if isinstance(reason, OSError) and reason.errno in (errno.EHOSTUNREACH, errno.ENETUNREACH):
+                raise _Unreachable(f"no route to the host: {reason}") from None  # a node of a pool lost
+            raise LLMError(f"cannot reach the LLM server at {url}: {reason}") from None
         except TimeoutError:  # the reply did not come in time (socket.timeout is TimeoutError)
             raise _Retry(f"timed out after {self.timeout}s") from None
         except _DROPPED as exc:
             raise _Retry(f"connection dropped ({type(exc).__name__})") from None
-

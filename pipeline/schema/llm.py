@@ -56,10 +56,21 @@ class Transformers(LLM):
     batch_size: int = field(metadata=rule(min=1, speed=True))
 
 
+def _base_url(value: Any) -> str | None:
+    """A URL, or a non-empty list of distinct URLs (a pool of servers)."""
+    urls = value if isinstance(value, list) else [value]
+    if not urls or not all(isinstance(u, str) and u.strip() for u in urls):
+        return "expected the server's URL, such as http://127.0.0.1:8000/v1, or a non-empty list of such URLs"
+    if len(set(urls)) < len(urls):
+        return "expected distinct URLs (a server listed twice)"
+    return None
+
+
 @dataclass
 class OpenAI(LLM):
     model: str | None = field(metadata=rule(min_len=1, needed="the served model's name", expect="a name"))
-    base_url: str = field(metadata=rule(min_len=1, expect="the server's URL, such as http://127.0.0.1:8000/v1"))
+    # One server's URL, or a list of them: one pool of servers of one model (pipeline/llm/openai_backend.py).
+    base_url: Any = field(metadata=rule(check=_base_url))
     api_key_env: str | None = field(metadata=rule(min_len=1, speed=True, expect="the name of an environment variable"))
     concurrency: int = field(metadata=rule(min=1, speed=True))
     # A request that times out is transient: asked again on a rerun, never cached.
@@ -67,6 +78,8 @@ class OpenAI(LLM):
     max_retries: int = field(metadata=rule(min=0, speed=True))
     retry_backoff: float = field(metadata=rule(gt=0, speed=True))
     retry_backoff_max: float = field(metadata=rule(gt=0, speed=True))
+    # The most requests in flight on one server of base_url (null: no bound but concurrency, the whole pool's).
+    concurrency_per_server: int | None = field(metadata=rule(min=1, speed=True))
 
 
 @dataclass
