@@ -136,8 +136,6 @@ def measure(urls: list[str], concurrency: int, n: int) -> float:
     per_server = max(1, concurrency // len(urls))
     llm = make_llm({"backend": "openai", "model": "fake", "base_url": urls if len(urls) > 1 else urls[0],
                     "concurrency": concurrency, "concurrency_per_server": per_server, "timeout": 30})  # fmt: skip
-    if hasattr(llm, "pool"):  # until the factory passes concurrency_per_server, set it on the backend here
-        llm.pool.per_server = per_server
     chats = [[{"role": "user", "content": f"q{i}"}] for i in range(n)]
     start = time.monotonic()
     gens = llm.generate(chats, SamplingParams(max_new_tokens=8))

@@ -85,6 +85,8 @@ def resolve_row(spec: str, ctx) -> Row:
         llm = OmegaConf.to_container(cfg.llm, resolve=True)
         kind = "endpoint" if llm.get("backend") == "openai" else "llm"
         source = llm.get("base_url") if kind == "endpoint" else llm.get("backend")
+        if isinstance(source, list):  # a pool of servers
+            source = ", ".join(source)
         name = str(llm.get("model") or llm.get("backend"))
         return Row(name, kind, str(source), repr(sorted(llm.items())))
     path = Path(spec).expanduser()

@@ -31,6 +31,7 @@ def make_backend(cfg: dict):
         return OpenAIBackend(
             cfg["model"], cfg["base_url"], cfg.get("api_key_env"), cfg["concurrency"], cfg["timeout"],
             cfg["max_retries"], cfg["retry_backoff"], cfg["retry_backoff_max"], chat_template_kwargs=template,
+            concurrency_per_server=cfg.get("concurrency_per_server"),
         )
     if b == "vllm":
         from pipeline.llm.vllm_backend import VLLMBackend

@@ -38,7 +38,7 @@ def client(urls, **over):
 
 
 def backend(urls, concurrency, per_server, **over):
-    """The backend itself, with concurrency_per_server (pipeline/llm/factory.py does not pass it yet)."""
+    """The backend itself (make_llm builds the same from a config: test_the_factory_passes_the_per_server_bound)."""
     args = {**FAST, **over}
     return OpenAIBackend("tiny", urls, None, concurrency, args["timeout"], args["max_retries"], args["retry_backoff"],
                          args["retry_backoff_max"], concurrency_per_server=per_server)  # fmt: skip
@@ -188,3 +188,11 @@ def test_the_pool_waits_for_a_slot_rather_than_use_a_resting_server():
     pool.release(other, ok=True)
     pool.servers[other].rest_until = time.monotonic() + 60  # both rest now: a resting one is better than none
     assert pool.acquire(set(), never) is not None
+
+
+def test_the_factory_passes_the_per_server_bound():
+    from pipeline.llm import make_llm
+
+    llm = make_llm({"backend": "openai", "model": "tiny", "base_url": ["http://127.0.0.1:1/v1", "http://127.0.0.1:2/v1"],
+                    "concurrency": 8, "concurrency_per_server": 3, "timeout": 5})  # fmt: skip
+    assert llm.pool.per_server == 3
