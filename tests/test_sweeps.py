@@ -16,7 +16,16 @@ from pipeline.__main__ import unknown_option
 from pipeline.config import plain, run_name_problem
 from pipeline.sweep import MAX_LEN, job_run
 
-SUBMITIT = importlib.util.find_spec("hydra_plugins.hydra_submitit_launcher") is not None
+
+def _installed(module: str) -> bool:
+    """Whether a module can be imported (find_spec raises, not returns None, when its parent package is missing)."""
+    try:
+        return importlib.util.find_spec(module) is not None
+    except ModuleNotFoundError:
+        return False
+
+
+SUBMITIT = _installed("hydra_plugins.hydra_submitit_launcher")
 SAMPLE = ["stage=sample_problems", "families=[bw_classic]", "workers=1"]
 
 
