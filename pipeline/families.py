@@ -133,6 +133,16 @@ def load_generator(spec: str, where: Path | str) -> Callable:
         raise InputFileError(f"{where}: generator '{spec}' cannot be loaded: {exc}") from None
 
 
+def generator_problems(family: Family, default: str, hint: str = "") -> list[str]:
+    """What is wrong with loading a family's generator (family.yaml's, else ``default``), as messages; ``hint`` is
+    added to the message (how to install what the generator needs)."""
+    try:
+        load_generator(family.generator or default, family.path / "family.yaml")
+    except InputFileError as exc:
+        return [f"{exc}{hint}"]
+    return []
+
+
 def load_family(name: str, require_domain: bool = True) -> Family:
     """Read a family folder and check it has what sampling, solving and evaluation need."""
     try:

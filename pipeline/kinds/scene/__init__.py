@@ -74,12 +74,7 @@ class SceneKind(TaskKind):
         raise ConfigError(["the scene kind's oracle answers through its episode (SceneEpisode.reference_answer)"])
 
     def check_family(self, family):
-        from pipeline.errors import InputFileError
-        from pipeline.families import load_generator
+        from pipeline.families import generator_problems
         from pipeline.kinds.scene.sample import DEFAULT_GENERATOR
 
-        try:
-            load_generator(family.generator or DEFAULT_GENERATOR, family.path / "family.yaml")
-        except InputFileError as exc:
-            return [f"{exc} (is minigrid installed? pip install -e '.[grid]')"]
-        return []
+        return generator_problems(family, DEFAULT_GENERATOR, " (is minigrid installed? pip install -e '.[grid]')")
