@@ -234,31 +234,44 @@ def episodes(answers: list[EvalAnswer], models: list[str]) -> dict[str, list[Pan
     return {pid: [panel(rows[m]) for m in models if m in rows] for pid, rows in chosen.items()}
 
 
-def write_all(answers: list[EvalAnswer], out_dir: Path, count: int, dpi: int, models: list[str] = ()) -> Pictures:
-    """Draw the first ``count`` drawable episodes into out_dir as grid_episode_<i>.png (report.grid_episodes);
-    removes the episode pictures an earlier report wrote and this one did not."""
+def write_episode_pictures(episodes: dict[str, list], out_dir: Path, count: int, dpi: int, *, setting: str, file: str,
+                           pattern: str, draw_one, alt, lacks: str) -> Pictures:  # fmt: skip
+    """Draw the first ``count`` drawable episodes (problem id -> panels, each with ``.model``, ``.why``) as ``file``
+    (numbered from 1) with ``draw_one(pid, panels, path, dpi)``; removes the ``pattern`` files an earlier report
+    wrote and this one did not. The grid and scene sections' pictures both: ``setting`` is the report key of
+    ``count``, ``alt(pid, panels)`` a picture's text, ``lacks`` what an undrawable episode has none of."""
     if isinstance(count, bool) or not isinstance(count, int) or count < 0:
-        raise ConfigError([f"report.grid_episodes: expected a whole number >= 0 (episodes drawn), got {count!r}"])
-    answers = grid_answers(answers)
-    order = model_order(answers, models)
+        raise ConfigError([f"{setting}: expected a whole number >= 0 (episodes drawn), got {count!r}"])
     out = Pictures()
-    for pid, panels in episodes(answers, order).items():
+    for pid, panels in episodes.items():
         if len(out.images) >= count:
             break
         skipped = [p for p in panels if p.why is not None]
         if len(skipped) == len(panels):
-            out.notes.append(f"Episode {pid} is not drawn: no row has a board and trajectory to draw "
+            out.notes.append(f"Episode {pid} is not drawn: no row has {lacks} to draw "
                              f"({'; '.join(f'{p.model}: {p.why}' for p in skipped)}).")  # fmt: skip
             continue
-        file = FILE.format(len(out.images) + 1)
-        draw(pid, panels, out_dir / file, dpi)
-        instruction = panels[0].answer.metrics.get("instruction") or ""
-        said = f" ({instruction})" if instruction else ""
-        alt = f"Episode {pid}{said}: the full board with each row's trajectory from start (circle) to end (cross)"
-        out.images.append((file, alt))
+        name = file.format(len(out.images) + 1)
+        draw_one(pid, panels, out_dir / name, dpi)
+        out.images.append((name, alt(pid, panels)))
         out.notes += [f"Episode {pid}, row {p.model}: not drawn ({p.why})." for p in skipped]
-    written = {file for file, _ in out.images}
-    for old in out_dir.glob(PATTERN):
+    written = {name for name, _ in out.images}
+    for old in out_dir.glob(pattern):
         if old.name not in written:
             old.unlink(missing_ok=True)
     return out
+
+
+def _alt(pid: str, panels: list[Panel]) -> str:
+    instruction = panels[0].answer.metrics.get("instruction") or ""
+    said = f" ({instruction})" if instruction else ""
+    return f"Episode {pid}{said}: the full board with each row's trajectory from start (circle) to end (cross)"
+
+
+def write_all(answers: list[EvalAnswer], out_dir: Path, count: int, dpi: int, models: list[str] = ()) -> Pictures:
+    """Draw the first ``count`` drawable episodes into out_dir as grid_episode_<i>.png (report.grid_episodes);
+    removes the episode pictures an earlier report wrote and this one did not."""
+    grid = grid_answers(answers)
+    return write_episode_pictures(episodes(grid, model_order(grid, models)), out_dir, count, dpi,
+                                  setting="report.grid_episodes", file=FILE, pattern=PATTERN, draw_one=draw, alt=_alt,
+                                  lacks="a board and trajectory")  # fmt: skip

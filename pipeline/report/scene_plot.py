@@ -25,9 +25,9 @@ from matplotlib.collections import PatchCollection
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
 
-from pipeline.errors import ConfigError
 from pipeline.records import EvalAnswer
 from pipeline.report.grid import Pictures, model_order
+from pipeline.report.grid_plot import write_episode_pictures
 from pipeline.report.plots import _save
 from pipeline.report.scene import scenario_of, scenario_order, scene_answers
 
@@ -265,33 +265,18 @@ def episodes(answers: list[EvalAnswer], models: list[str]) -> dict[str, list[Pan
     return {pid: [panel(chosen[pid][m]) for m in models if m in chosen[pid]] for pid in ordered}
 
 
+def _alt(pid: str, panels: list[Panel]) -> str:
+    a = panels[0].answer
+    query = a.metrics.get("query") or ""
+    said = f" ({query})" if query else ""
+    return (f"Episode {pid}, scenario {scenario_of(a)}{said}: each row's final map with the rooms it found "
+            "coloured by label, the true rooms outlined, the frontiers, its path and the target")  # fmt: skip
+
+
 def write_all(answers: list[EvalAnswer], out_dir: Path, count: int, dpi: int, models=()) -> Pictures:
     """Draw the first ``count`` drawable episodes into out_dir as scene_episode_<i>.png (report.scene_episodes);
     removes the episode pictures an earlier report wrote and this one did not."""
-    if isinstance(count, bool) or not isinstance(count, int) or count < 0:
-        raise ConfigError([f"report.scene_episodes: expected a whole number >= 0 (episodes drawn), got {count!r}"])
-    answers = scene_answers(answers)
-    order = model_order(answers, models)
-    out = Pictures()
-    for pid, panels in episodes(answers, order).items():
-        if len(out.images) >= count:
-            break
-        skipped = [p for p in panels if p.why is not None]
-        if len(skipped) == len(panels):
-            out.notes.append(f"Episode {pid} is not drawn: no row has a map to draw "
-                             f"({'; '.join(f'{p.model}: {p.why}' for p in skipped)}).")  # fmt: skip
-            continue
-        file = FILE.format(len(out.images) + 1)
-        draw(pid, panels, out_dir / file, dpi)
-        a = panels[0].answer
-        query = a.metrics.get("query") or ""
-        said = f" ({query})" if query else ""
-        alt = (f"Episode {pid}, scenario {scenario_of(a)}{said}: each row's final map with the rooms it found "
-               "coloured by label, the true rooms outlined, the frontiers, its path and the target")  # fmt: skip
-        out.images.append((file, alt))
-        out.notes += [f"Episode {pid}, row {p.model}: not drawn ({p.why})." for p in skipped]
-    written = {file for file, _ in out.images}
-    for old in out_dir.glob(PATTERN):
-        if old.name not in written:
-            old.unlink(missing_ok=True)
-    return out
+    scenes = scene_answers(answers)
+    return write_episode_pictures(episodes(scenes, model_order(scenes, models)), out_dir, count, dpi,
+                                  setting="report.scene_episodes", file=FILE, pattern=PATTERN, draw_one=draw,
+                                  alt=_alt, lacks="a map")  # fmt: skip
