@@ -20,6 +20,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from pipeline import config
 from pipeline.errors import PipelineError
+from pipeline.sweep import override_key
 
 log = logging.getLogger("pipeline")
 
@@ -52,20 +53,15 @@ def _main(cfg: DictConfig) -> None:
 QUICKSTART = ["stage=all", "experiment=quickstart", "run=quickstart"]
 
 
-def _key(arg: str) -> str:
-    """The config key an override sets: ``+a.b=1``, ``~a``, ``a@pkg=x`` -> ``a.b``, ``a``, ``a``."""
-    return arg.lstrip("+~").split("=", 1)[0].split("@", 1)[0]
-
-
 def with_quickstart(args: list[str]) -> list[str]:
     """The command line with the quickstart's keys added when it names no stage and no experiment.
 
     The user's own keys win (``run=mine`` keeps its run name); flags such as ``--cfg job`` pass through.
     """
-    given = {_key(a) for a in args if not a.startswith("-")}
+    given = {override_key(a) for a in args if not a.startswith("-")}
     if given & {"stage", "experiment"}:
         return args
-    return [q for q in QUICKSTART if _key(q) not in given] + args
+    return [q for q in QUICKSTART if override_key(q) not in given] + args
 
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
@@ -80,7 +76,7 @@ def unknown_option(args: list[str], conf_dir: Path = CONF_DIR) -> str | None:
     for arg in args:
         if arg.startswith("-") or "=" not in arg:
             continue
-        group, value = _key(arg), arg.split("=", 1)[1]
+        group, value = override_key(arg), arg.split("=", 1)[1]
         if group.startswith("hydra/"):  # Hydra's own groups: plugins add options (submitit_local) beyond conf/hydra/
             continue
         options_dir = conf_dir / group
