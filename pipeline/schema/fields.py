@@ -47,6 +47,11 @@ def rule(
     return {k: v for k, v in given.items() if v is not None and v is not False}
 
 
+def odd_view(value: int) -> str | None:
+    """A MiniGrid view size's check: odd, so the agent sits in the middle of its view."""
+    return None if isinstance(value, int) and value % 2 == 1 else "expected an odd whole number (the agent sits in the middle)"
+
+
 def choices(name: str, values: Iterable[str]) -> type[Enum]:
     """An Enum whose member names and values are the given strings (``gbfs-add`` is a valid member)."""
     return Enum(name, {v: v for v in values})

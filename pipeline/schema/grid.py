@@ -4,16 +4,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from pipeline.schema.fields import choices, rule
+from pipeline.schema.fields import choices, odd_view, rule
 
 BoardMap = choices("BoardMap", ("explored", "full"))
 Keep = choices("Keep", ("relevant", "all"))
 Part = choices("Part", ("extraction", "direction", "prediction", "selection"))
 Subgoals = choices("Subgoals", ("truth", "model"))
-
-
-def _odd(value: int) -> str | None:
-    return None if isinstance(value, int) and value % 2 == 1 else "expected an odd whole number (the agent sits in the middle)"
 
 
 @dataclass
@@ -34,7 +30,7 @@ class Rules:
 @dataclass
 class Grid:
     look_around: bool  # a full turn in place before the first turn
-    view_size: int = field(metadata=rule(min=3, check=_odd))
+    view_size: int = field(metadata=rule(min=3, check=odd_view))
     board: Board
     rules: Rules
     parts: list[Part]

@@ -4,17 +4,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from pipeline.schema.fields import choices, rule
+from pipeline.schema.fields import choices, odd_view, rule
 
 RoomMethod = choices("RoomMethod", ("objects", "connectivity"))
 Labeler = choices("Labeler", ("llm", "prior"))
 GraphKind = choices("GraphKind", ("rooms", "objects"))
 GraphStyle = choices("GraphStyle", ("nested", "node_link"))
 FrontierScore = choices("FrontierScore", ("intent", "printed", "mexplore"))
-
-
-def _odd(value: int) -> str | None:
-    return None if isinstance(value, int) and value % 2 == 1 else "expected an odd whole number (the agent sits in the middle)"
 
 
 @dataclass
@@ -38,7 +34,7 @@ class Rooms:
 
 @dataclass
 class Scene:
-    view_size: int = field(metadata=rule(min=3, check=_odd))
+    view_size: int = field(metadata=rule(min=3, check=odd_view))
     mapping: Mapping
     rooms: Rooms
     labeler: Labeler
