@@ -18,22 +18,26 @@ PAD, BOS, EOS = "<pad>", "<s>", "<|end|>"
 ROLE_TOKENS = ("<|system|>", "<|user|>", "<|assistant|>")
 SPECIAL_TOKENS = [PAD, BOS, EOS, *ROLE_TOKENS]
 
-# One turn is "<|role|>\n{content}<|end|>\n". The {% generation %} markers let
-# TRL compute an assistant-only loss mask (return_assistant_tokens_mask).
+# A system or user turn is "<|role|>\n{content}<|end|>\n"; an assistant turn is "<|assistant|>{content}<|end|>\n",
+# with nothing between the role token and the answer. Why: the generation prompt ends where the answer starts,
+# and a special token is the one boundary every pre-tokenizer keeps. With a newline there, the answer's first
+# piece is "\nat" in training (pieces=atoms merges a newline into the word after it) but the prompt ends in a
+# lone "\n" at inference, so the model's first token was always one it had never been trained to follow.
+# The {% generation %} markers let TRL compute an assistant-only loss mask (return_assistant_tokens_mask).
 CHAT_TEMPLATE = (
     "{{ bos_token }}"
     "{% for message in messages %}"
     "{% if message['role'] not in ['system', 'user', 'assistant'] %}"
     "{{ raise_exception('unknown role: ' + message['role']) }}"
     "{% endif %}"
-    "{{ '<|' + message['role'] + '|>\n' }}"
     "{% if message['role'] == 'assistant' %}"
+    "{{ '<|assistant|>' }}"
     "{% generation %}{{ message['content'] + '<|end|>' }}{% endgeneration %}{{ '\n' }}"
     "{% else %}"
-    "{{ message['content'] + '<|end|>\n' }}"
+    "{{ '<|' + message['role'] + '|>\n' + message['content'] + '<|end|>\n' }}"
     "{% endif %}"
     "{% endfor %}"
-    "{% if add_generation_prompt %}{{ '<|assistant|>\n' }}{% endif %}"
+    "{% if add_generation_prompt %}{{ '<|assistant|>' }}{% endif %}"
 )
 
 

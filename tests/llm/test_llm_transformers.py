@@ -39,9 +39,9 @@ def test_tiny_model_folder_loads_with_auto_classes(tiny):
     text = tok.apply_chat_template(BATCH[0] + [{"role": "assistant", "content": "(stack a b)"}], tokenize=False)
     assert text == (
         "<s><|system|>\nYou are a planner.<|end|>\n<|user|>\nStack a on b.<|end|>\n"
-        "<|assistant|>\n(stack a b)<|end|>\n"
+        "<|assistant|>(stack a b)<|end|>\n"
     )
-    assert tok.apply_chat_template(BATCH[1], tokenize=False, add_generation_prompt=True).endswith("<|assistant|>\n")
+    assert tok.apply_chat_template(BATCH[1], tokenize=False, add_generation_prompt=True).endswith("<|assistant|>")
     assert tok.decode(tok("(stack a b)")["input_ids"]) == "(stack a b)"
 
 

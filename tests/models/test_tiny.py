@@ -79,3 +79,18 @@ def test_the_schema_refuses_an_unknown_pieces_value(tmp_path: Path):
     assert check_schema(config(tmp_path, "train=tiny", "train.tiny.pieces=atoms")) == []
     problems = check_schema(config(tmp_path, "train=tiny", "train.tiny.pieces=bogus"))
     assert problems == ["train.tiny.pieces='bogus': expected one of gpt2, atoms"]
+
+
+@pytest.mark.parametrize("pieces", ["atoms", "gpt2"])
+def test_the_generation_prompt_ends_where_the_trained_answer_starts(tokenizers, pieces):
+    # The tokens of a conversation are those of its generation prompt followed by the answer's: what the model
+    # is asked to continue at inference is exactly what it was trained to continue. With "<|assistant|>\n" the
+    # atoms pieces trained on "\n<FINAL>" but were prompted with a lone "\n".
+    tok = tokenizers[pieces]
+    chat = [{"role": "system", "content": "Plan."}, {"role": "user", "content": TEXTS[0].split("\n<FINAL>")[0]}]
+    answer = "<FINAL>\n(unstack b2 b3)\n</FINAL>"
+    prompt = tok.apply_chat_template(chat, tokenize=True, add_generation_prompt=True)
+    whole = tok.apply_chat_template([*chat, {"role": "assistant", "content": answer}], tokenize=True)
+    prompt, whole = (list(x["input_ids"]) if hasattr(x, "keys") else list(x) for x in (prompt, whole))
+    assert whole[: len(prompt)] == prompt
+    assert tok.decode(whole[len(prompt):], skip_special_tokens=True).strip() == answer
