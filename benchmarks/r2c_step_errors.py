@@ -1,0 +1,100 @@
+"""Where a trained grid model goes wrong, one step at a time: the first wrong line of its answer to each held-out step.
+
+    OMP_NUM_THREADS=1 python benchmarks/r2c_step_errors.py outputs/r2c_quickstart [--model sft/model] [--json PATH]
+
+Closed-loop success mixes every step's errors with where they lead. This takes the oracle's own
+episodes on the run's held-out ``grid_room`` problems (solve's solutions of the eval split), asks
+the model each step's prompt (teacher-forced states: the oracle's, not the model's), decodes
+greedily and compares the answer with the oracle's CoT-D line by line. It prints how often the move
+is the oracle's (a lower bound on a good move: another shortest move is as good), and which line is
+the first wrong one (``at``: the extraction; ``near``/``explore``: the prediction; ``up``/``down``/
+``left``/``right``: the selection analysis; ``next``: the move alone), split by whether the move was
+still the oracle's. The run's own grid settings are read from its make_cot manifest.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections import Counter
+from pathlib import Path
+
+
+def steps_of(run: Path, family: str) -> list[tuple]:
+    """(step index, Turn, oracle move) of every step of the oracle's held-out episodes of ``family``."""
+    from pipeline.kinds.grid.state import Turn
+
+    out = []
+    for line in (run / "solve" / "solutions.jsonl").read_text().splitlines():
+        s = json.loads(line)
+        if s["split"] == "eval" and s["family"] == family:
+            out += [(i, Turn.from_data(st["turn"]), tuple(st["move"])) for i, st in enumerate(s["data"]["steps"])]
+    return out
+
+
+def first_wrong(answer: str, reference: str) -> str | None:
+    """The first word of the first reference line the answer does not match (None: the answer is the reference)."""
+    got, ref = answer.strip().split("\n"), reference.split("\n")
+    bad = next((k for k in range(len(ref)) if k >= len(got) or got[k].strip() != ref[k]), None)
+    return None if bad is None else ref[bad].split()[0]
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("run", type=Path, help="a grid run folder (outputs/<run>) with solve and a trained model")
+    ap.add_argument("--model", default="sft/model", help="the model folder, relative to the run (sft/model)")
+    ap.add_argument("--family", default="grid_room")
+    ap.add_argument("--batch", type=int, default=64)
+    ap.add_argument("--json", type=Path, help="also write the counts to this file")
+    args = ap.parse_args(argv)
+
+    import torch
+    from transformers import AutoModelForCausalLM, AutoTokenizer
+
+    from pipeline.kinds.grid.cotd import cotd_answer, prompt
+    from pipeline.kinds.grid.episode import rules_of
+    from pipeline.kinds.grid.records import parts_of
+
+    params = json.loads((args.run / "make_cot" / "manifest.json").read_text()).get("config", {})
+    grid, style = params.get("grid") or {}, (params.get("cot") or {}).get("style", "template")
+    rules, parts = rules_of(grid), parts_of(style, grid)
+    unexplored = bool(grid.get("unexplored", True))
+    items = [(i, prompt(t, rules, "compact", parts=parts, unexplored=unexplored), cotd_answer(t, m, "compact", parts=parts))
+             for i, t, m in steps_of(args.run, args.family)]  # fmt: skip
+    if not items:
+        print(f"no held-out {args.family} steps in {args.run}/solve", file=sys.stderr)
+        return 2
+    folder = args.run / args.model
+    tok = AutoTokenizer.from_pretrained(folder)
+    model = AutoModelForCausalLM.from_pretrained(folder).eval()
+    moves_right, first = 0, Counter()
+    for b in range(0, len(items), args.batch):
+        chunk = items[b : b + args.batch]
+        texts = [tok.apply_chat_template(m, tokenize=False, add_generation_prompt=True) for _, m, _ in chunk]
+        enc = tok(texts, return_tensors="pt", padding=True, add_special_tokens=False)
+        with torch.no_grad():
+            out = model.generate(**enc, max_new_tokens=128, do_sample=False, pad_token_id=tok.pad_token_id)
+        for (_, _, ref), ids in zip(chunk, out):
+            answer = tok.decode(ids[enc.input_ids.shape[1] :], skip_special_tokens=True)
+            right = answer.strip().split("\n")[-1].strip() == ref.split("\n")[-1]
+            moves_right += right
+            wrong = first_wrong(answer, ref)
+            if wrong is not None:
+                first[(wrong, right)] += 1
+    n = len(items)
+    print(f"{args.run} ({args.model}, parts {', '.join(parts) or 'none'}): {n} held-out steps, the oracle's move "
+          f"{moves_right / n:.3f}")  # fmt: skip
+    print("| first wrong line | move still the oracle's | move wrong |\n| --- | ---: | ---: |")
+    for line in sorted({w for w, _ in first}, key=lambda w: -(first[(w, True)] + first[(w, False)])):
+        print(f"| {line} | {first[(line, True)]} | {first[(line, False)]} |")
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps({"run": str(args.run), "steps": n, "oracle_move": moves_right / n,
+                                         "first_wrong": [{"line": w, "move_right": r, "count": c}
+                                                         for (w, r), c in first.most_common()]}, indent=2))  # fmt: skip
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
