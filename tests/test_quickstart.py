@@ -82,7 +82,7 @@ def test_bare_command_is_the_quickstart(tmp_path):
     summary = json.loads((run / "evaluate" / "summary.json").read_text())["models"]
     sft, base = summary["sft"]["by_family"]["bw_classic"], summary["base"]["by_family"]["bw_classic"]
     assert sft["n"] >= 100
-    assert base["success_rate"] <= 0.05 and sft["success_rate"] >= 0.4  # 0.56 with 1 and with 2 threads
+    assert base["success_rate"] <= 0.05 and sft["success_rate"] >= 0.55  # the README run: 0.70 (2 threads), 0.72 (1 thread)
     holdout = json.loads((run / "sample_problems" / "manifest.json").read_text())["summary"]["families"]
     assert holdout["bw_classic"]["holdout"]["eval_in_train"] == 0
     assert holdout["bw_classic"]["holdout"]["eval_classes_in_train"] == 0

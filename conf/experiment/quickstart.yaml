@@ -43,9 +43,12 @@ cot:
   preference:
     pairs_per_problem: 0
 train:
-  epochs: 16           # train loss 0.042, held-out eval loss 0.153: it fits the training classes (fewer epochs: higher both)
+  epochs: 16           # train loss 0.038, held-out eval loss 0.092 (without weight decay 0.042 and 0.153: it fit the
+                       # training classes; fewer epochs: higher both)
   max_length: 256
   learning_rate: 3.0e-3
+  weight_decay: 1.0    # AdamW's decoupled decay against fitting the training classes: held-out success 0.535 / 0.66
+                       # / 0.705 / 0.72 / 0.605 at 0 / 0.1 / 0.5 / 1.0 / 2.0 (same rows and model, one thread)
   per_device_batch_size: 32
   gradient_accumulation_steps: 1
   warmup: 0.05

@@ -11,7 +11,7 @@ stages: [sample_problems, solve, make_cot, base_model, sft, evaluate, report]
 
 sample:
   counts:
-    grid_room: {train: 600, eval: 100}
+    grid_room: {train: 1200, eval: 100}   # 600 episodes scored the same (0.52) with the four-part CoT-D
     grid_unseen: {train: 0, eval: 40}
   families:
     grid_room:
@@ -24,6 +24,11 @@ sample:
         train_ratio: [1, 1, 1, 1]
   batch: 64
 grid:
+  # The selection analysis alone (each neighbour: cell, what is there, its distance to the goal, then the move).
+  # The paper's four parts (experiment=r2c_four_parts) scored 0.52 on the same episodes and compute, against
+  # 0.64: the model trained from scratch often miscopied the extraction's target cells, and every later line
+  # built on the wrong cells (benchmarks/r2c_step_errors.py counts the first wrong line of each held-out step).
+  parts: [selection]
   subgoals: truth      # the episode's own subgoals (Table 4's "GT Goal"): the quickstart measures the low-level
                        # planner; experiment=r2c_model_subgoals has the model decompose first
   rules:
@@ -34,13 +39,13 @@ grid:
     max_failures: 5
 cot:
   format: compact
-  style: template        # CoT-D: extraction, direction, prediction, selection analysis, then the move
+  style: template        # CoT-D answers: the parts in grid.parts, then the move
   plans: [oracle]
   paraphrase: none
   preference:
     pairs_per_problem: 0
 train:
-  epochs: 10           # the held-out rows' loss still falls at 10; 12 without the decomposition rows did no better
+  epochs: 8            # 6 scored 0.64; 8 gave 0.74-0.79 in three of four runs (seeds, thread counts), 0.37 in one
   max_length: 256
   learning_rate: 3.0e-3
   per_device_batch_size: 32
@@ -50,7 +55,9 @@ train:
   logging_steps: 10
   save_steps: 500
   tiny:
-    vocab_size: 512
+    vocab_size: 768    # room for every cell as one token: 1,200 rows' texts need about 180 pieces and their merges
+    pieces: atoms      # "3,5" is one token, so "is 3,5 an obstacle" matches one token, not three (with the tiny chat
+                       # template's fix, the four-part quickstart went from 0.34 to 0.52 with it)
     hidden_size: 128
     layers: 4
     heads: 4
