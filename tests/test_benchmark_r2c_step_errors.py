@@ -2,24 +2,19 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
+from support.paths import load_benchmark
 from support.pipeline_run import run_stage
 
-REPO = Path(__file__).resolve().parents[1]
 SHRINK = ["sample.counts.grid_room.train=4", "sample.counts.grid_room.eval=3", "sample.counts.grid_unseen.eval=0",
           "grid.rules.max_steps=6", "grid.rules.max_failures=2"]  # fmt: skip
 
 
 @pytest.fixture(scope="module")
 def bench():
-    spec = importlib.util.spec_from_file_location("r2c_step_errors", REPO / "benchmarks" / "r2c_step_errors.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("r2c_step_errors")
 
 
 def test_the_first_wrong_line_is_named_by_its_first_word(bench):

@@ -2,16 +2,15 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import socket
 import threading
 import time
-from pathlib import Path
 
 import pytest
 from llm_fakes import chat
 from llm_server import ScriptedServer
+from support.paths import load_benchmark
 
 from pipeline import schema
 from pipeline.llm import LLMError, SamplingParams, make_llm
@@ -19,18 +18,10 @@ from pipeline.llm.config import problems, resolve
 from pipeline.llm.openai_backend import OpenAIBackend, ServerPool
 from pipeline.schema.check import unhashed
 
-REPO = Path(__file__).resolve().parents[2]
 FAST = {"retry_backoff": 0.01, "retry_backoff_max": 0.05, "timeout": 5, "max_retries": 3}
 
 
-def _load_delay_server():
-    spec = importlib.util.spec_from_file_location("served_pool", REPO / "benchmarks" / "served_pool.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.DelayServer
-
-
-DelayServer = _load_delay_server()  # the benchmark's fake server: answers after a delay, counts in-flight requests
+DelayServer = load_benchmark("served_pool").DelayServer  # the benchmark's fake server: answers after a delay, counts in-flight requests
 
 
 def client(urls, **over):

@@ -33,3 +33,13 @@ def depot_folder(tmp_path: Path) -> Path:
     shutil.copy(src / "problem.pddl", folder / "problems" / "p1.pddl")
     (folder / "description.md").write_text("Depot: trucks and hoists move crates between depots.\n")
     return folder
+
+
+def load_benchmark(name: str):
+    """benchmarks/<name>.py as a module: the scripts are not a package, so tests load them by path."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, REPO / "benchmarks" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
