@@ -48,6 +48,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--batch", type=int, default=64)
     ap.add_argument("--json", type=Path, help="also write the counts to this file")
     args = ap.parse_args(argv)
+    needed = [args.run / "make_cot" / "manifest.json", args.run / "solve" / "solutions.jsonl", args.run / args.model]
+    missing = [str(p) for p in needed if not p.exists()]
+    if missing:
+        print(f"r2c_step_errors: {args.run} is not a grid run with make_cot, solve and {args.model}: missing "
+              f"{', '.join(missing)}", file=sys.stderr)  # fmt: skip
+        return 2
 
     import torch
     from transformers import AutoModelForCausalLM, AutoTokenizer

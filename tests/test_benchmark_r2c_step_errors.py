@@ -39,3 +39,9 @@ def test_a_pass_over_the_held_out_steps_counts_every_step(bench, tmp_path, capsy
     wrong = sum(row["count"] for row in result["first_wrong"])
     assert wrong <= len(steps) and wrong >= len(steps) - round(result["oracle_move"] * len(steps))
     assert "first wrong line" in capsys.readouterr().out
+
+
+def test_a_folder_that_is_no_grid_run_is_one_line_and_exit_2(bench, tmp_path, capsys):
+    assert bench.main([str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "is not a grid run" in err and "solutions.jsonl" in err
