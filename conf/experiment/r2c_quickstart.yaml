@@ -45,9 +45,11 @@ cot:
   preference:
     pairs_per_problem: 0
 train:
-  epochs: 8            # 6 scored 0.64; 8 gave 0.74-0.79 in three of four runs (seeds, thread counts), 0.37 in one
+  epochs: 8            # 6 scored 0.64 (without weight decay)
   max_length: 256
   learning_rate: 3.0e-3
+  weight_decay: 1.0    # as the learning quickstart's: sft 0.74-0.85 in five training runs (init seeds 0-3, one and two
+                       # threads), against 0.37-0.79 in four without it (the 0.37 run's loss stalled near 0.19)
   per_device_batch_size: 32
   gradient_accumulation_steps: 1
   warmup: 0.05

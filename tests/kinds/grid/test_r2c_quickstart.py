@@ -32,18 +32,18 @@ def test_the_r2c_quickstart_chain_trains_and_evaluates_every_row(tmp_path):
 
 @pytest.mark.slow
 def test_the_real_r2c_quickstart(tmp_path):
-    """`python -m pipeline experiment=r2c_quickstart` as the README runs it (about 6 minutes on 2 cores)."""
+    """`python -m pipeline experiment=r2c_quickstart` as the README runs it (about 5 minutes on 2 cores)."""
     proc = subprocess.run([sys.executable, "-m", "pipeline", "stage=all", "experiment=r2c_quickstart"], cwd=tmp_path,
                           capture_output=True, text=True, check=False, timeout=1500)  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-3000:]
     summary = json.loads((tmp_path / "outputs" / "r2c_quickstart" / "evaluate" / "summary.json").read_text())["models"]
     seen = {row: summary[row]["by_family"]["grid_room"] for row in ("planner", "random", "base", "sft")}
     assert seen["sft"]["n"] >= 100 and seen["planner"]["success_rate"] == 1.0
-    # Success against the random floor varies with the training run (the README: 0.37 with 2 threads, 0.79 with
-    # 1, against 0.46), so only what every run so far has shown is asserted.
-    assert seen["base"]["success_rate"] == 0.0 and seen["sft"]["success_rate"] >= 0.2
+    # The model must clear the random floor: five training runs (seeds, thread counts) gave 0.74-0.85 against 0.46.
+    assert seen["base"]["success_rate"] == 0.0
+    assert seen["sft"]["success_rate"] >= seen["random"]["success_rate"] + 0.15
     spl = {row: summary[row]["kind_metrics"]["by_family"]["grid_room"]["spl"] for row in ("random", "sft")}
-    assert spl["sft"] > spl["random"]  # the README's run: 0.33 against 0.22
+    assert spl["sft"] > spl["random"]  # the README's run: 0.63 against 0.22
 
 
 def test_grid_rows_mix_with_pddl_rows_and_dpo_trains_on_the_grid_pairs(tmp_path):
