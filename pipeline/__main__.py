@@ -1,7 +1,8 @@
 """``python -m pipeline stage=NAME [key=value ...]``: run one stage of a run (or ``stage=all``).
 
 With no ``stage`` (and no ``experiment``) it runs the quickstart, ``stage=all experiment=quickstart
-run=quickstart``, with the other keys given: ``python -m pipeline outputs_dir=/scratch``.
+run=quickstart``, with the other keys given: ``python -m pipeline outputs_dir=/scratch``. The quickstart
+experiments (``experiment=r2c_quickstart`` ...) set ``stage: all`` themselves, so they too need no stage.
 
 Exit status: 0 done; 1 the stage ran but failed its job; 2 bad input or
 configuration (clear message, no traceback); 3 an internal error (a bug: the

@@ -6,6 +6,7 @@
 # MiniGrid: the oracle with the true map (planner), the expert teacher, the Frontier-Search and Object-Map-Search
 # baselines, and the model before (base) and after (sft) training. `python -m pipeline experiment=orionnav_quickstart`.
 run: orionnav_quickstart
+stage: all           # the whole chain when no stage is given (a stage=NAME on the command line wins)
 families: [scene_house]
 stages: [sample_problems, solve, make_cot, base_model, sft, evaluate, report]
 

@@ -7,6 +7,7 @@
 # (no held-out problem is a renaming of a training one: sample.holdout=renaming), beside the planner's row and
 # three unseen household families (the generalization gap, shown as it is).
 run: quickstart
+stage: all           # the whole chain when no stage is given (a stage=NAME on the command line wins)
 families: [bw_classic, prepare_experiment, reorganize_room, machine_parts_assembly]
 stages: [gen_domains, sample_problems, solve, make_cot, base_model, sft, evaluate, report]
 

@@ -6,6 +6,7 @@
 # (the floor), and the model before (base) and after (sft) training; grid_unseen holds out object classes
 # (plant, towel) and a room type (bathroom). `python -m pipeline experiment=r2c_quickstart`.
 run: r2c_quickstart
+stage: all           # the whole chain when no stage is given (a stage=NAME on the command line wins)
 families: [grid_room, grid_unseen]
 stages: [sample_problems, solve, make_cot, base_model, sft, evaluate, report]
 

@@ -79,6 +79,15 @@ def test_no_stage_but_other_keys_is_the_quickstart_with_those_keys():
     assert with_quickstart(["+stage=solve"]) == ["+stage=solve"]
 
 
+@pytest.mark.parametrize("experiment", ["quickstart", "r2c_quickstart", "r2c_four_parts", "orionnav_quickstart"])
+def test_a_quickstart_experiment_without_a_stage_runs_its_whole_chain(experiment):
+    """The README's `python -m pipeline experiment=r2c_quickstart`: the quickstarts name stage=all themselves."""
+    assert compose_with(f"experiment={experiment}").stage == "all"
+    assert compose_with(f"experiment={experiment}", "stage=solve").stage == "solve"  # the command line wins
+    # the paper's protocol costs GPU-hours: without a stage it is still refused, naming the stages
+    assert compose_with("experiment=paper").stage is None
+
+
 def test_the_quickstart_elsewhere_composes_as_the_quickstart(tmp_path):
     r = cli(tmp_path, f"outputs_dir={tmp_path / 'scratch'}", "--cfg", "job")
     assert r.returncode == 0, r.stderr
