@@ -55,9 +55,6 @@ def main(argv: list[str] | None = None) -> int:
               f"{', '.join(missing)}", file=sys.stderr)  # fmt: skip
         return 2
 
-    import torch
-    from transformers import AutoModelForCausalLM, AutoTokenizer
-
     from pipeline.kinds.grid.cotd import cotd_answer, prompt
     from pipeline.kinds.grid.episode import rules_of
     from pipeline.kinds.grid.records import parts_of
@@ -71,23 +68,19 @@ def main(argv: list[str] | None = None) -> int:
     if not items:
         print(f"no held-out {args.family} steps in {args.run}/solve", file=sys.stderr)
         return 2
-    folder = args.run / args.model
-    tok = AutoTokenizer.from_pretrained(folder)
-    model = AutoModelForCausalLM.from_pretrained(folder).eval()
+    from pipeline.llm import SamplingParams
+    from pipeline.llm.transformers_backend import TransformersBackend
+
+    # evaluate's own backend for a local model folder: left-padded batches, greedy at temperature 0
+    llm = TransformersBackend(str(args.run / args.model), device="cpu", dtype="auto", batch_size=args.batch)
+    gens = llm.generate([m for _, m, _ in items], SamplingParams(temperature=0.0, max_new_tokens=128))
     moves_right, first = 0, Counter()
-    for b in range(0, len(items), args.batch):
-        chunk = items[b : b + args.batch]
-        texts = [tok.apply_chat_template(m, tokenize=False, add_generation_prompt=True) for _, m, _ in chunk]
-        enc = tok(texts, return_tensors="pt", padding=True, add_special_tokens=False)
-        with torch.no_grad():
-            out = model.generate(**enc, max_new_tokens=128, do_sample=False, pad_token_id=tok.pad_token_id)
-        for (_, _, ref), ids in zip(chunk, out):
-            answer = tok.decode(ids[enc.input_ids.shape[1] :], skip_special_tokens=True)
-            right = answer.strip().split("\n")[-1].strip() == ref.split("\n")[-1]
-            moves_right += right
-            wrong = first_wrong(answer, ref)
-            if wrong is not None:
-                first[(wrong, right)] += 1
+    for (_, _, ref), gen in zip(items, gens):
+        right = gen.text.strip().split("\n")[-1].strip() == ref.split("\n")[-1]
+        moves_right += right
+        wrong = first_wrong(gen.text, ref)
+        if wrong is not None:
+            first[(wrong, right)] += 1
     n = len(items)
     print(f"{args.run} ({args.model}, parts {', '.join(parts) or 'none'}): {n} held-out steps, the oracle's move "
           f"{moves_right / n:.3f}")  # fmt: skip
