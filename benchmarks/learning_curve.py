@@ -27,7 +27,8 @@ Writes ``<results>/<name>.json`` (every number), ``.md`` (the tables) and ``.png
 training rows, one line per bin and overall); ``--quick`` is a smoke test on small settings (its files are
 named ``learning_curve_quick.*``). Run with ``OMP_NUM_THREADS`` set to the cores it may use. The default
 sizes train 7,750 rows x 16 epochs in all, about twice the quickstart's sft (about 270 s on 2 cores): expect
-about 13 minutes there (``--sizes 250 1000 2000 all`` took 11 min 47 s). A rerun with the same arguments reuses every finished run (the runner skips them).
+about 13 minutes there (``--sizes 250 1000 2000 all`` took 11 min 47 s). A rerun with the same arguments
+reuses every finished run (the runner skips them).
 """
 
 from __future__ import annotations
