@@ -37,27 +37,28 @@ def test_the_quickstart_chain_runs_end_to_end_and_resumes(tmp_path):
     overrides = [*QUICKSTART, "families=[bw_classic,prepare_experiment]", *SHRINK]
     run_stage(tmp_path, *overrides)
     run = tmp_path / "quickstart"
-    for stage in ("gen_domains", "sample_problems", "solve", "make_cot", "base_model", "sft", "evaluate", "report"):
+    for stage in ("gen_domains", "sample_problems", "solve", "make_cot", "base_model", "sft", "grpo", "evaluate", "report"):
         assert (run / stage / "manifest.json").exists(), stage
     results = json.loads((run / "report" / "results.json").read_text())
-    assert set(results["models"]) == {"base", "sft", "planner"}
+    assert set(results["models"]) == {"base", "sft", "grpo", "planner"}
     for m in results["models"].values():
         assert 0.0 <= m["success_rate"] <= 1.0 and 0.0 <= m["progress_score"] <= 1.0
     assert results["models"]["planner"]["success_rate"] == 1.0
-    # base (the tiny model before training) and sft answer for themselves: one stored answer per row and problem
+    # base (the tiny model before training), sft and grpo answer for themselves: one stored answer per row and problem
     answers = (run / "evaluate" / "results.jsonl").read_text().splitlines()
     stored = {json.loads(x)["key"] for x in (run / "evaluate" / "cache.jsonl").read_text().splitlines()}
-    assert len(stored) == len(answers) == 3 * len({json.loads(a)["problem_id"] for a in answers})
+    assert len(stored) == len(answers) == 4 * len({json.loads(a)["problem_id"] for a in answers})
     assert "| planner |" in (run / "report" / "report.md").read_text()
     # stage=all again: every stage is complete and skipped
     before = {s: (run / s / "manifest.json").stat().st_mtime_ns for s in ("sft", "evaluate", "report")}
     assert runner.run(config(tmp_path, *overrides)) == []  # nothing ran again
     assert before == {s: (run / s / "manifest.json").stat().st_mtime_ns for s in before}
-    # a DPO setting does not concern sft; a change to sft's training makes evaluate and report stale too
+    # a DPO setting does not concern sft; a change to sft's training makes grpo (trained from it), evaluate and
+    # report stale too
     assert runner.run(config(tmp_path, *overrides, "train.dpo.beta=0.2")) == []
     rerun = runner.run(config(tmp_path, *[o for o in overrides if not o.startswith("train.max_steps")],
                               "train.max_steps=3"))  # fmt: skip
-    assert [m["stage"] for m in rerun] == ["sft", "evaluate", "report"]
+    assert [m["stage"] for m in rerun] == ["sft", "grpo", "evaluate", "report"]
     # dpo and cpo train on make_cot's real preference pairs from the sft model, and evaluate loads both
     for stage in ("dpo", "cpo"):
         m = run_stage(tmp_path, *overrides, f"stage={stage}")
@@ -83,6 +84,11 @@ def test_bare_command_is_the_quickstart(tmp_path):
     sft, base = summary["sft"]["by_family"]["bw_classic"], summary["base"]["by_family"]["bw_classic"]
     assert sft["n"] >= 100
     assert base["success_rate"] <= 0.05 and sft["success_rate"] >= 0.55  # the README run: 0.70 (2 threads), 0.72 (1 thread)
+    # grpo from that model, the validator as its reward: the sampled reward rose and so did held-out success
+    grpo = summary["grpo"]["by_family"]["bw_classic"]
+    assert grpo["success_rate"] > sft["success_rate"]  # the README run: 0.70 -> 0.93
+    metrics = json.loads((run / "grpo" / "metrics.json").read_text())
+    assert metrics["reward_last"] > metrics["reward_first"]
     holdout = json.loads((run / "sample_problems" / "manifest.json").read_text())["summary"]["families"]
     assert holdout["bw_classic"]["holdout"]["eval_in_train"] == 0
     assert holdout["bw_classic"]["holdout"]["eval_classes_in_train"] == 0

@@ -5,11 +5,12 @@
 # problems of 3-5 blocks in the compact format (cot.format=compact: init and goal atoms, the plan as the answer;
 # tens of tokens a row instead of the paper's thousands), then evaluated by the validator on held-out problems
 # (no held-out problem is a renaming of a training one: sample.holdout=renaming), beside the planner's row and
-# three unseen household families (the generalization gap, shown as it is).
+# three unseen household families (the generalization gap, shown as it is). grpo then goes on from the sft model
+# with the validator as the reward (P2E-SFT-GRPO), and evaluate scores both.
 run: quickstart
 stage: all           # the whole chain when no stage is given (a stage=NAME on the command line wins)
 families: [bw_classic, prepare_experiment, reorganize_room, machine_parts_assembly]
-stages: [gen_domains, sample_problems, solve, make_cot, base_model, sft, evaluate, report]
+stages: [gen_domains, sample_problems, solve, make_cot, base_model, sft, grpo, evaluate, report]
 
 sample:
   counts:
@@ -56,6 +57,8 @@ train:
   lr_scheduler: cosine
   logging_steps: 10
   save_steps: 500
+  grpo:
+    max_steps: 60      # the 10-minute budget: 90 steps gave 0.97 held out, 60 gave 0.93 (from the same sft model's 0.70)
   tiny:
     vocab_size: 512
     pieces: atoms      # "(on-table" " b1)": an atom in two or three tokens
@@ -64,7 +67,7 @@ train:
     heads: 4
     max_positions: 2048  # RoPE: no weights per position; the unseen families' compact prompts run to ~1,900 tokens
 eval:
-  models: [base, sft, planner]   # the model before and after training, and the planner's reference row
+  models: [base, sft, grpo, planner]   # the model before training, after sft and after grpo, and the planner's row
   max_new_tokens: 96
   limit: null
   batch_size: 64
