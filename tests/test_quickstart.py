@@ -50,7 +50,7 @@ def test_the_quickstart_chain_runs_end_to_end_and_resumes(tmp_path):
     assert len(stored) == len(answers) == 4 * len({json.loads(a)["problem_id"] for a in answers})
     assert "| planner |" in (run / "report" / "report.md").read_text()
     # stage=all again: every stage is complete and skipped
-    before = {s: (run / s / "manifest.json").stat().st_mtime_ns for s in ("sft", "evaluate", "report")}
+    before = {s: (run / s / "manifest.json").stat().st_mtime_ns for s in ("sft", "grpo", "evaluate", "report")}
     assert runner.run(config(tmp_path, *overrides)) == []  # nothing ran again
     assert before == {s: (run / s / "manifest.json").stat().st_mtime_ns for s in before}
     # a DPO setting does not concern sft; a change to sft's training makes grpo (trained from it), evaluate and
