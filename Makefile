@@ -3,7 +3,7 @@
 # and reinstall only when pyproject.toml changed (the stamp file below is older than it).
 #
 #   make quickstart                          # every stage, offline, small (python -m pipeline)
-#   make test                                # ruff, then the fast test suite
+#   make test                                # ruff check and ruff format --check, then the fast test suite
 #   make test PYTEST_ARGS="-m slow"          # pytest arguments: the slow tests, one file, -k ...
 #   make test VENV=/tmp/venv                 # another environment folder
 #
@@ -26,6 +26,7 @@ quickstart: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m ruff check .
+	$(PY) -m ruff format --check .
 	$(PY) -m pytest $(PYTEST_ARGS)
 
 # The environment alone (what quickstart and test do first).

@@ -104,14 +104,37 @@ def main(argv: list[str] | None = None) -> int:
 
         val = str(val_binary())
         rows = [
-            ("validate, one plan", [py, "-m", "pipeline.validate", str(DOMAIN), str(problem), str(plan_file)],
-             [val, str(DOMAIN), str(problem), str(plan_file)], "VAL Validate", 1),
-            (f"validate, {args.plans} plans", [py, "-m", "pipeline.validate", str(DOMAIN), str(problem), "--jsonl",
-             str(jsonl)], [val, str(DOMAIN), str(problem), *files], "VAL Validate", args.plans),
-            ("solve --mode ff", [py, "-m", "pipeline.solve", str(DOMAIN), str(problem), "--mode", "ff"],
-             [py, str(fd_driver()), str(DOMAIN), str(problem), "--evaluator", "h=ff()", "--search",
-              "ehc(h, preferred=[h])"], "Fast Downward driver", 1),
-        ]  # fmt: skip
+            (
+                "validate, one plan",
+                [py, "-m", "pipeline.validate", str(DOMAIN), str(problem), str(plan_file)],
+                [val, str(DOMAIN), str(problem), str(plan_file)],
+                "VAL Validate",
+                1,
+            ),
+            (
+                f"validate, {args.plans} plans",
+                [py, "-m", "pipeline.validate", str(DOMAIN), str(problem), "--jsonl", str(jsonl)],
+                [val, str(DOMAIN), str(problem), *files],
+                "VAL Validate",
+                args.plans,
+            ),
+            (
+                "solve --mode ff",
+                [py, "-m", "pipeline.solve", str(DOMAIN), str(problem), "--mode", "ff"],
+                [
+                    py,
+                    str(fd_driver()),
+                    str(DOMAIN),
+                    str(problem),
+                    "--evaluator",
+                    "h=ff()",
+                    "--search",
+                    "ehc(h, preferred=[h])",
+                ],
+                "Fast Downward driver",
+                1,
+            ),
+        ]
         print(f"{args.runs} cold runs each, median wall seconds (python {sys.version.split()[0]})\n")
         print("| command | ours (s) | baseline | baseline (s) | ours / baseline |")
         print("| --- | ---: | --- | ---: | ---: |")
@@ -124,8 +147,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"| {label} | {ours:.3f} | {base_name} | {base:.3f} | {ours / base:.2f} |")
         # Plans per second once started: the batch's time less the one-plan run's (start-up and parsing).
         (one, val_one), (many, val_many) = walls[1], walls[args.plans]
-        print(f"\nafter start-up: ours {(args.plans - 1) / max(many - one, 1e-9):,.0f} plans/s, "
-              f"VAL {(args.plans - 1) / max(val_many - val_one, 1e-9):,.0f} plans/s")
+        print(
+            f"\nafter start-up: ours {(args.plans - 1) / max(many - one, 1e-9):,.0f} plans/s, "
+            f"VAL {(args.plans - 1) / max(val_many - val_one, 1e-9):,.0f} plans/s"
+        )
     return 0
 
 

@@ -63,8 +63,9 @@ def _compare(name: str, old: list[dict], new: list[dict], ident, parts=None) -> 
     o, n = {ident(r): r for r in old}, {ident(r): r for r in new}
     only_old, only_new = sorted(set(o) - set(n), key=str), sorted(set(n) - set(o), key=str)
     same = [k for k in o if k in n and o[k] == n[k]]
-    print(f"{name}: {len(old)} old, {len(new)} new, {len(same)} equal, {len(only_old)} only old, "
-          f"{len(only_new)} only new")  # fmt: skip
+    print(
+        f"{name}: {len(old)} old, {len(new)} new, {len(same)} equal, {len(only_old)} only old, {len(only_new)} only new"
+    )
     differing = [k for k in o if k in n and o[k] != n[k]]
     if differing:
         fields: dict[str, int] = {}
@@ -94,31 +95,51 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     ok = True
     so, sn = a.old / "sample_problems", a.new / "sample_problems"
-    ok &= _compare("problems", [_problem(p, _files_root(so)) for p in _jsonl(so / "problems.jsonl")],
-                   [_problem(p, _files_root(sn)) for p in _jsonl(sn / "problems.jsonl")], lambda r: r["id"])  # fmt: skip
-    ok &= _compare("solutions", [_solution(s) for s in _jsonl(a.old / "solve" / "solutions.jsonl")],
-                   [_solution(s) for s in _jsonl(a.new / "solve" / "solutions.jsonl")],
-                   lambda r: (r["problem_id"], tuple(r["plan"]), r["plan_kind"]))  # fmt: skip
+    ok &= _compare(
+        "problems",
+        [_problem(p, _files_root(so)) for p in _jsonl(so / "problems.jsonl")],
+        [_problem(p, _files_root(sn)) for p in _jsonl(sn / "problems.jsonl")],
+        lambda r: r["id"],
+    )
+    ok &= _compare(
+        "solutions",
+        [_solution(s) for s in _jsonl(a.old / "solve" / "solutions.jsonl")],
+        [_solution(s) for s in _jsonl(a.new / "solve" / "solutions.jsonl")],
+        lambda r: (r["problem_id"], tuple(r["plan"]), r["plan_kind"]),
+    )
     sft_views = {
         "everything but the assistant's wording": lambda r: {**r, "messages": r["messages"][:2]},
-        "the system prompt, plan and final block": lambda r: (r["messages"][0], r["plan"],
-                                                              r["messages"][2]["content"].rsplit("<FINAL>", 1)[-1]),
-    }  # fmt: skip
-    _compare("sft rows", [_sft(r) for r in _jsonl(a.old / "make_cot" / "sft.jsonl")],
-             [_sft(r) for r in _jsonl(a.new / "make_cot" / "sft.jsonl")],
-             lambda r: (r["problem_id"], tuple(r["plan"]), r["plan_kind"]), sft_views)  # fmt: skip
+        "the system prompt, plan and final block": lambda r: (
+            r["messages"][0],
+            r["plan"],
+            r["messages"][2]["content"].rsplit("<FINAL>", 1)[-1],
+        ),
+    }
+    _compare(
+        "sft rows",
+        [_sft(r) for r in _jsonl(a.old / "make_cot" / "sft.jsonl")],
+        [_sft(r) for r in _jsonl(a.new / "make_cot" / "sft.jsonl")],
+        lambda r: (r["problem_id"], tuple(r["plan"]), r["plan_kind"]),
+        sft_views,
+    )
     pair_views = {"kind and detail": lambda r: (r["rejected_kind"], r["detail"], r["prompt"][0])}
-    _compare("preference pairs", [_pair(r) for r in _jsonl(a.old / "make_cot" / "preference.jsonl")],
-             [_pair(r) for r in _jsonl(a.new / "make_cot" / "preference.jsonl")],
-             lambda r: (r["problem_id"], r["rejected_kind"]), pair_views)  # fmt: skip
+    _compare(
+        "preference pairs",
+        [_pair(r) for r in _jsonl(a.old / "make_cot" / "preference.jsonl")],
+        [_pair(r) for r in _jsonl(a.new / "make_cot" / "preference.jsonl")],
+        lambda r: (r["problem_id"], r["rejected_kind"]),
+        pair_views,
+    )
     ro, rn = _report_numbers(a.old), _report_numbers(a.new)
     same = ro == rn
     print(f"report numbers: {'equal' if same else 'differ'} ({', '.join(sorted(ro))} vs {', '.join(sorted(rn))})")
     if not same:
         for m in sorted(set(ro) | set(rn)):
             if ro.get(m) != rn.get(m):
-                print(f"  {m}: old {json.dumps(ro.get(m), sort_keys=True)[:300]}\n  {m}: new "
-                      f"{json.dumps(rn.get(m), sort_keys=True)[:300]}")  # fmt: skip
+                print(
+                    f"  {m}: old {json.dumps(ro.get(m), sort_keys=True)[:300]}\n  {m}: new "
+                    f"{json.dumps(rn.get(m), sort_keys=True)[:300]}"
+                )
     ok &= same
     print("same problems, solutions and report numbers" if ok else "DIFFERENT (see above)")
     return 0 if ok else 1

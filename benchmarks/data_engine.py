@@ -43,8 +43,12 @@ def run_ours(n: int, out: Path, workers: int) -> dict:
     common = [f"outputs_dir={out}", "run=bench", f"workers={workers}"]
     t0 = time.monotonic()
     for stage in (["stage=sample_problems", "families=[bw_hard]", f"sample.n={n}"], ["stage=solve"]):
-        subprocess.run([sys.executable, "-m", "pipeline", *stage, *common], check=True,
-                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+        subprocess.run(
+            [sys.executable, "-m", "pipeline", *stage, *common],
+            check=True,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
     seconds = time.monotonic() - t0
     manifest = json.loads((out / "bench" / "sample_problems" / "manifest.json").read_text())
     fam = manifest["summary"]["families"]["bw_hard"]
@@ -113,19 +117,36 @@ def main(argv=None) -> int:
         out = Path(tmp)
         ours, base = ({}, {})
         for side in ("ours", "baseline"):
-            cmd = [sys.executable, __file__, "--side", side, "--out", str(out), "--n", str(args.n),
-                   "--workers", str(args.workers), "--baseline-per-bin", str(args.baseline_per_bin),
-                   "--baseline-timeout", str(args.baseline_timeout)]  # fmt: skip
+            cmd = [
+                sys.executable,
+                __file__,
+                "--side",
+                side,
+                "--out",
+                str(out),
+                "--n",
+                str(args.n),
+                "--workers",
+                str(args.workers),
+                "--baseline-per-bin",
+                str(args.baseline_per_bin),
+                "--baseline-timeout",
+                str(args.baseline_timeout),
+            ]
             done = subprocess.run(cmd, check=True, capture_output=True, text=True)
             (ours if side == "ours" else base).update(json.loads(done.stdout.strip().splitlines()[-1]))
     ratio = ours["problems_per_minute"] / base["problems_per_minute"]
     print(f"bw_hard, sample.n={args.n}, {args.workers} workers; all bins filled: {ours['all_bins_filled']}\n")
     print("| pipeline | problems | seconds | problems/min | peak RSS (MB) |")
     print("| --- | ---: | ---: | ---: | ---: |")
-    print(f"| plan2evolve (bw-optimal labels, Fast Downward plans) | {ours['problems']} | {ours['seconds']:.1f} | "
-          f"{ours['problems_per_minute']:.0f} | {ours['peak_rss_mb']:.0f} |")  # fmt: skip
-    print(f"| pyperplan (A*+LM-cut labels, EHC plans; {args.baseline_timeout:g}s limit) | {base['problems']} | "
-          f"{base['seconds']:.1f} | {base['problems_per_minute']:.1f} | {base['peak_rss_mb']:.0f} |")  # fmt: skip
+    print(
+        f"| plan2evolve (bw-optimal labels, Fast Downward plans) | {ours['problems']} | {ours['seconds']:.1f} | "
+        f"{ours['problems_per_minute']:.0f} | {ours['peak_rss_mb']:.0f} |"
+    )
+    print(
+        f"| pyperplan (A*+LM-cut labels, EHC plans; {args.baseline_timeout:g}s limit) | {base['problems']} | "
+        f"{base['seconds']:.1f} | {base['problems_per_minute']:.1f} | {base['peak_rss_mb']:.0f} |"
+    )
     print(f"\nspeed-up: {ratio:.0f}x")
     print("\npyperplan labels per bin (found within the limit / agreeing with ours):")
     for b, s in sorted(base["per_bin"].items()):

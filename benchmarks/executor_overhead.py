@@ -45,20 +45,36 @@ def _free_port() -> int:
 
 
 def run_side(out: Path, family: str, n: int, workers: int, executor: list[str], env: dict) -> dict:
-    common = [f"outputs_dir={out}", "run=bench", f"workers={workers}", f"families=[{family}]", f"sample.n={n}",
-              *executor]  # fmt: skip
+    common = [
+        f"outputs_dir={out}",
+        "run=bench",
+        f"workers={workers}",
+        f"families=[{family}]",
+        f"sample.n={n}",
+        *executor,
+    ]
     result: dict = {"stages": {}}
     t0 = time.monotonic()
     for stage in STAGES:
         s0 = time.monotonic()
-        subprocess.run([sys.executable, "-m", "pipeline", f"stage={stage}", *common], check=True, env=env,
-                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=1800)  # fmt: skip
+        subprocess.run(
+            [sys.executable, "-m", "pipeline", f"stage={stage}", *common],
+            check=True,
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            timeout=1800,
+        )
         wall = time.monotonic() - s0
         manifest = json.loads((out / "bench" / stage / "manifest.json").read_text())
         items = manifest["counts"]["computed"]
         seconds = manifest["timings"]["seconds"]
-        result["stages"][stage] = {"items": items, "seconds": seconds, "command_seconds": wall,
-                                   "items_per_second": items / seconds}  # fmt: skip
+        result["stages"][stage] = {
+            "items": items,
+            "seconds": seconds,
+            "command_seconds": wall,
+            "items_per_second": items / seconds,
+        }
     result["command_seconds"] = time.monotonic() - t0
     result["items"] = sum(s["items"] for s in result["stages"].values())
     result["seconds"] = sum(s["seconds"] for s in result["stages"].values())
@@ -71,9 +87,22 @@ def start_head(tmp: Path, cpus: int, env: dict) -> tuple[subprocess.Popen, str]:
     """A Ray head of our own (stopped by its pid, not `ray stop`, which would end every Ray here)."""
     port = _free_port()
     ray_cli = Path(sys.executable).with_name("ray")
-    head = subprocess.Popen([str(ray_cli), "start", "--head", "--block", f"--port={port}", f"--num-cpus={cpus}",
-                             "--include-dashboard=false", "--disable-usage-stats"], env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
+    head = subprocess.Popen(
+        [
+            str(ray_cli),
+            "start",
+            "--head",
+            "--block",
+            f"--port={port}",
+            f"--num-cpus={cpus}",
+            "--include-dashboard=false",
+            "--disable-usage-stats",
+        ],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     address = f"127.0.0.1:{port}"
     probe = "import ray, sys; ray.init(address=sys.argv[1]); ray.shutdown()"
     deadline = time.monotonic() + 120
@@ -112,8 +141,14 @@ def main(argv=None) -> int:
         sides["ray (own)"] = run_side(root / "ray-own", args.family, args.n, args.workers, ["executor=ray"], env)
         head, address = start_head(root, args.workers, env)
         try:
-            sides["ray (joined)"] = run_side(root / "ray-joined", args.family, args.n, args.workers,
-                                             ["executor=ray", f"executor.address={address}"], env)  # fmt: skip
+            sides["ray (joined)"] = run_side(
+                root / "ray-joined",
+                args.family,
+                args.n,
+                args.workers,
+                ["executor=ray", f"executor.address={address}"],
+                env,
+            )
         finally:
             stop_head(head, address)
     same = all(s.pop("problems") == sides["local"]["problems"] for s in list(sides.values())[1:])
@@ -121,23 +156,37 @@ def main(argv=None) -> int:
     local = sides["local"]
     for side in sides.values():
         side["ratio_to_local"] = side["items_per_second"] / local["items_per_second"]
-    per_item = {stage: local["stages"][stage]["seconds"] * args.workers / max(1, local["stages"][stage]["items"])
-                for stage in STAGES}  # fmt: skip
+    per_item = {
+        stage: local["stages"][stage]["seconds"] * args.workers / max(1, local["stages"][stage]["items"])
+        for stage in STAGES
+    }
 
     print(f"{args.family}, sample.n={args.n}, {args.workers} cores; problems.jsonl the same on every side: {same}\n")
     print("| executor | sample_problems items/s | solve items/s | both: items | seconds | items/s | vs local |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
     for name, s in sides.items():
         st = s["stages"]
-        print(f"| {name} | {st['sample_problems']['items_per_second']:.1f} | {st['solve']['items_per_second']:.1f} | "
-              f"{s['items']} | {s['seconds']:.1f} | {s['items_per_second']:.1f} | {s['ratio_to_local']:.2f}x |")  # fmt: skip
+        print(
+            f"| {name} | {st['sample_problems']['items_per_second']:.1f} | {st['solve']['items_per_second']:.1f} | "
+            f"{s['items']} | {s['seconds']:.1f} | {s['items_per_second']:.1f} | {s['ratio_to_local']:.2f}x |"
+        )
     print("\nseconds are the stages' own (manifest timings: a stage starting its own Ray counts the start-up);")
     print("per-item cost (local): " + ", ".join(f"{k} {v:.3f} core-s/item" for k, v in per_item.items()))
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps({"family": args.family, "n": args.n, "workers": args.workers,
-                                         "same_problems": same, "sides": sides,
-                                         "core_seconds_per_item": per_item}, indent=2))  # fmt: skip
+        args.json.write_text(
+            json.dumps(
+                {
+                    "family": args.family,
+                    "n": args.n,
+                    "workers": args.workers,
+                    "same_problems": same,
+                    "sides": sides,
+                    "core_seconds_per_item": per_item,
+                },
+                indent=2,
+            )
+        )
     return 0 if same else 1
 
 

@@ -51,14 +51,20 @@ def measure(family: str, size: int, n: int, timeout: float, seed: int) -> list[d
         goal = [parse_atom(g) for g in d.goal if not g.startswith("(not ")]
         proved = d.reference_length if d.optimal and d.labelled else None
         certified = d.meta.get("optimal_length")  # the generator's plan as long as its lower bound
-        rows.append({
-            "family": family, "size": size, "task_type": d.task_type, "seconds": round(seconds, 2),
-            "bound": trivial_bound([parse_atom(a) for a in d.init], goal) if d.init else None,
-            "length": proved if proved is not None else certified, "optimal": (proved or certified) is not None,
-            "by": "planner" if proved is not None else "construction" if certified is not None else "",
-            "disagree": proved is not None and certified is not None and proved != certified,
-            "failure": d.failure.value if d.failure else None,
-        })  # fmt: skip
+        rows.append(
+            {
+                "family": family,
+                "size": size,
+                "task_type": d.task_type,
+                "seconds": round(seconds, 2),
+                "bound": trivial_bound([parse_atom(a) for a in d.init], goal) if d.init else None,
+                "length": proved if proved is not None else certified,
+                "optimal": (proved or certified) is not None,
+                "by": "planner" if proved is not None else "construction" if certified is not None else "",
+                "disagree": proved is not None and certified is not None and proved != certified,
+                "failure": d.failure.value if d.failure else None,
+            }
+        )
     return rows
 
 
@@ -70,8 +76,10 @@ def _summary(rows: list[dict]) -> str:
     excess = statistics.mean(r["length"] - r["bound"] for r in opt)
     share = sum(r["length"] == r["bound"] for r in opt) / len(opt)
     secs = statistics.median(r["seconds"] for r in rows)
-    return (f"| {len(rows)} | {len(opt)} | {lengths[0]} / {statistics.median(lengths):g} / {lengths[-1]} | "
-            f"{excess:.1f} | {share:.0%} | {secs:.2g} |")  # fmt: skip
+    return (
+        f"| {len(rows)} | {len(opt)} | {lengths[0]} / {statistics.median(lengths):g} / {lengths[-1]} | "
+        f"{excess:.1f} | {share:.0%} | {secs:.2g} |"
+    )
 
 
 def table(rows: list[dict]) -> str:
@@ -92,8 +100,10 @@ def table(rows: list[dict]) -> str:
         share = sum(r["length"] == r["bound"] for r in opt) / len(opt) if opt else float("nan")
         planner = sum(r.get("by") == "planner" for r in opt)
         disagree = sum(bool(r.get("disagree")) for r in fam_rows)
-        summary = (f"all sizes: {len(opt)}/{len(fam_rows)} with a known optimal length ({planner} proved by the "
-                   f"labeler, the others by construction; {disagree} disagree), {share:.0%} at the trivial bound")
+        summary = (
+            f"all sizes: {len(opt)}/{len(fam_rows)} with a known optimal length ({planner} proved by the "
+            f"labeler, the others by construction; {disagree} disagree), {share:.0%} at the trivial bound"
+        )
         out += ["", summary, ""]
     return "\n".join(out)
 

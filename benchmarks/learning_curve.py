@@ -73,8 +73,17 @@ def quickstart_stages(overrides: list[str]) -> list[str]:
 
 def pipeline(out: Path, run: str, stages: list[str], overrides: list[str]) -> float:
     """``python -m pipeline stage=all`` for one run; its output goes to ``<run>/benchmark.log``. Seconds."""
-    cmd = [sys.executable, "-m", "pipeline", "stage=all", "experiment=quickstart", f"run={run}",
-           f"outputs_dir={out}", f"stages=[{','.join(stages)}]", *overrides]  # fmt: skip
+    cmd = [
+        sys.executable,
+        "-m",
+        "pipeline",
+        "stage=all",
+        "experiment=quickstart",
+        f"run={run}",
+        f"outputs_dir={out}",
+        f"stages=[{','.join(stages)}]",
+        *overrides,
+    ]
     (out / run).mkdir(parents=True, exist_ok=True)
     log = out / run / "benchmark.log"
     print(f"[learning_curve] {run}: {' '.join(cmd[3:])}", file=sys.stderr, flush=True)
@@ -91,8 +100,12 @@ def pipeline(out: Path, run: str, stages: list[str], overrides: list[str]) -> fl
 def _same_manifests(out: Path, source: str, run: str, stages: list[str]) -> list[str]:
     """The stages whose manifest in ``run`` differs from (or lacks) the one in ``source``."""
     a, b = out / source, out / run
-    return [s for s in stages if not (b / s / "manifest.json").is_file()
-            or not filecmp.cmp(a / s / "manifest.json", b / s / "manifest.json", shallow=False)]  # fmt: skip
+    return [
+        s
+        for s in stages
+        if not (b / s / "manifest.json").is_file()
+        or not filecmp.cmp(a / s / "manifest.json", b / s / "manifest.json", shallow=False)
+    ]
 
 
 def seed_run(out: Path, source: str, run: str, stages: list[str]) -> None:
@@ -113,8 +126,10 @@ def check_reused(out: Path, source: str, run: str, stages: list[str]) -> None:
     """The copied stages were skipped, not redone: their manifests are still the source's, byte for byte."""
     redone = _same_manifests(out, source, run, stages)
     if redone:
-        raise SystemExit(f"run {run}: stage(s) {', '.join(redone)} ran again instead of reusing {source}'s copy, so "
-                         "its problems or rows may differ from the other runs'; see its benchmark.log")  # fmt: skip
+        raise SystemExit(
+            f"run {run}: stage(s) {', '.join(redone)} ran again instead of reusing {source}'s copy, so "
+            "its problems or rows may differ from the other runs'; see its benchmark.log"
+        )
 
 
 def size_override(size: str) -> str:
@@ -148,10 +163,16 @@ def read_run(out: Path, run: str, model: str, family: str) -> dict:
     if model == TRAIN_STAGE:
         m = json.loads((folder / TRAIN_STAGE / "metrics.json").read_text())
         config = json.loads((folder / TRAIN_STAGE / "manifest.json").read_text())["config"]["train"]
-        p["train"] = {"rows_requested": config.get("rows"), "rows": m["rows"]["train"],
-                      "dropped_too_long": m["rows"]["dropped_too_long"]["train"], "steps": m["steps"],
-                      "epochs": m["epochs"], "seconds": m["seconds"], "train_loss_last": m["train_loss_last"],
-                      "eval_loss": m["eval_loss"]}  # fmt: skip
+        p["train"] = {
+            "rows_requested": config.get("rows"),
+            "rows": m["rows"]["train"],
+            "dropped_too_long": m["rows"]["dropped_too_long"]["train"],
+            "steps": m["steps"],
+            "epochs": m["epochs"],
+            "seconds": m["seconds"],
+            "train_loss_last": m["train_loss_last"],
+            "eval_loss": m["eval_loss"],
+        }
     p["run"] = run
     return p
 
@@ -182,30 +203,45 @@ def table(summary: dict) -> str:
     bins = bins_of(summary)
     h = summary["heldout"]
     budget = f"{summary['max_steps']} optimizer steps each" if summary.get("max_steps") else "the quickstart's epochs"
-    title = (f"Held-out success on {h['problems']} {summary['family']} problems (the same for every size), "
-             f"{budget}{' (--quick)' if summary.get('quick') else ''}.")  # fmt: skip
+    title = (
+        f"Held-out success on {h['problems']} {summary['family']} problems (the same for every size), "
+        f"{budget}{' (--quick)' if summary.get('quick') else ''}."
+    )
     heads = ["train rows", "steps", "train s", "eval loss", "success", *(f"{b} (n={h['by_bin'][b]})" for b in bins)]
     out = [title, "", "| " + " | ".join(heads) + " |", "|" + " ---: |" * len(heads)]
     if summary.get("base"):
         b = summary["base"]
-        out.append("| 0 (base) | 0 | - | - | " + " | ".join([_rate(b["overall"])] + [_rate(b["by_bin"].get(x))
-                                                                         for x in bins]) + " |")  # fmt: skip
+        out.append(
+            "| 0 (base) | 0 | - | - | "
+            + " | ".join([_rate(b["overall"])] + [_rate(b["by_bin"].get(x)) for x in bins])
+            + " |"
+        )
     for p in summary["sizes"]:
         t = p["train"]
         loss = f"{t['eval_loss']:.3f}" if t["eval_loss"] is not None else "-"  # on the whole eval split, every N
-        out.append(f"| {t['rows']} | {t['steps']} | {t['seconds']:.0f} | {loss} | "
-                   + " | ".join([_rate(p["overall"])] + [_rate(p["by_bin"].get(x)) for x in bins]) + " |")  # fmt: skip
+        out.append(
+            f"| {t['rows']} | {t['steps']} | {t['seconds']:.0f} | {loss} | "
+            + " | ".join([_rate(p["overall"])] + [_rate(p["by_bin"].get(x)) for x in bins])
+            + " |"
+        )
     if summary.get("styles"):
         asked = summary["styles"][0]["train"]["rows_requested"]
-        out += ["", f"cot.style at {asked or 'all'} training rows (rows over train.max_length are dropped):", "",
-                "| " + " | ".join(["style", "rows (dropped)", "steps", "train s", "success", "progress",
-                                   "mean tokens", *bins]) + " |",
-                "| --- |" + " ---: |" * (6 + len(bins))]  # fmt: skip
+        out += [
+            "",
+            f"cot.style at {asked or 'all'} training rows (rows over train.max_length are dropped):",
+            "",
+            "| "
+            + " | ".join(["style", "rows (dropped)", "steps", "train s", "success", "progress", "mean tokens", *bins])
+            + " |",
+            "| --- |" + " ---: |" * (6 + len(bins)),
+        ]
         for p in summary["styles"]:
             t, o = p["train"], p["overall"]
-            out.append(f"| {p['style']} | {t['rows']} ({t['dropped_too_long']}) | {t['steps']} | {t['seconds']:.0f} | "
-                       f"{_rate(o)} | {o['progress_score']:.2f} | "
-                       f"{o['mean_tokens']:.0f} | " + " | ".join(_rate(p["by_bin"].get(x)) for x in bins) + " |")  # fmt: skip
+            out.append(
+                f"| {p['style']} | {t['rows']} ({t['dropped_too_long']}) | {t['steps']} | {t['seconds']:.0f} | "
+                f"{_rate(o)} | {o['progress_score']:.2f} | "
+                f"{o['mean_tokens']:.0f} | " + " | ".join(_rate(p["by_bin"].get(x)) for x in bins) + " |"
+            )
     return "\n".join(out)
 
 
@@ -222,14 +258,35 @@ def plot(summary: dict, path: Path, dpi: int = 120) -> None:
     cmap = plt.get_cmap("tab10")
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     for i, b in enumerate(bins):
-        pts = [(x, p["by_bin"][b]["success_rate"]) for x, p in zip(xs, sizes) if p["by_bin"].get(b, {}).get("n")]
-        ax.plot([x for x, _ in pts], [y for _, y in pts], marker="o", color=cmap(i % 10), linewidth=1.2,
-                label=f"plan length {b} (n={summary['heldout']['by_bin'][b]})")  # fmt: skip
-    ax.plot(xs, [p["overall"]["success_rate"] for p in sizes], marker="s", color="black", linewidth=2.2,
-            label=f"overall (n={summary['heldout']['problems']})")  # fmt: skip
+        pts = [
+            (x, p["by_bin"][b]["success_rate"])
+            for x, p in zip(xs, sizes, strict=False)
+            if p["by_bin"].get(b, {}).get("n")
+        ]
+        ax.plot(
+            [x for x, _ in pts],
+            [y for _, y in pts],
+            marker="o",
+            color=cmap(i % 10),
+            linewidth=1.2,
+            label=f"plan length {b} (n={summary['heldout']['by_bin'][b]})",
+        )
+    ax.plot(
+        xs,
+        [p["overall"]["success_rate"] for p in sizes],
+        marker="s",
+        color="black",
+        linewidth=2.2,
+        label=f"overall (n={summary['heldout']['problems']})",
+    )
     if summary.get("base"):
-        ax.axhline(summary["base"]["overall"]["success_rate"], color="#777", linestyle="--", linewidth=1,
-                   label="base (untrained), overall")  # fmt: skip
+        ax.axhline(
+            summary["base"]["overall"]["success_rate"],
+            color="#777",
+            linestyle="--",
+            linewidth=1,
+            label="base (untrained), overall",
+        )
     if len(set(xs)) > 1:
         ax.set_xscale("log")
     ax.set_xticks(xs)
@@ -270,8 +327,7 @@ def measure(a) -> dict:
     upstream = chain[: chain.index(TRAIN_STAGE)]
     t0 = time.monotonic()
     data = "lc_data"
-    pipeline(out, data, [*upstream, *(["evaluate"] if a.base else [])],
-             [*overrides, "eval.models=[base]"])  # fmt: skip
+    pipeline(out, data, [*upstream, *(["evaluate"] if a.base else [])], [*overrides, "eval.models=[base]"])
     base = read_run(out, data, "base", a.family) if a.base else None
     sizes = []
     for size in a.sizes:
@@ -291,11 +347,21 @@ def measure(a) -> dict:
             seed_run(out, data, run, shared)
             # the tiny model's context holds the longest row and a prompt (tens of tokens) plus the longest answer
             positions = max(a.style_max_length, a.style_max_new_tokens + 256)
-            room = [] if style == "plan" else [f"train.max_length={a.style_max_length}",
-                                               f"train.tiny.max_positions={positions}",
-                                               f"eval.max_new_tokens={a.style_max_new_tokens}"]  # fmt: skip
-            pipeline(out, run, [*upstream, TRAIN_STAGE, "evaluate"],
-                     [*overrides, f"cot.style={style}", *room, size_override(a.style_rows), "eval.models=[sft]"])
+            room = (
+                []
+                if style == "plan"
+                else [
+                    f"train.max_length={a.style_max_length}",
+                    f"train.tiny.max_positions={positions}",
+                    f"eval.max_new_tokens={a.style_max_new_tokens}",
+                ]
+            )
+            pipeline(
+                out,
+                run,
+                [*upstream, TRAIN_STAGE, "evaluate"],
+                [*overrides, f"cot.style={style}", *room, size_override(a.style_rows), "eval.models=[sft]"],
+            )
             check_reused(out, data, run, shared)
             p = read_run(out, run, TRAIN_STAGE, a.family)
         styles.append({"style": style, **p})
@@ -325,23 +391,39 @@ def measure(a) -> dict:
 
 def parse(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--sizes", nargs="+", help=f"training rows per point, or {ALL} (default 250 500 1000 2000 all; "
-                    f"--quick: {' '.join(QUICK_SIZES)})")  # fmt: skip
-    ap.add_argument("--outputs", type=Path, default=REPO / "outputs" / "learning_curve",
-                    help="outputs_dir of the runs (default outputs/learning_curve)")  # fmt: skip
+    ap.add_argument(
+        "--sizes",
+        nargs="+",
+        help=f"training rows per point, or {ALL} (default 250 500 1000 2000 all; --quick: {' '.join(QUICK_SIZES)})",
+    )
+    ap.add_argument(
+        "--outputs",
+        type=Path,
+        default=REPO / "outputs" / "learning_curve",
+        help="outputs_dir of the runs (default outputs/learning_curve)",
+    )
     ap.add_argument("--results", type=Path, default=REPO / "benchmarks" / "results", help="where the files go")
     ap.add_argument("--name", help="file names (default learning_curve, --quick: learning_curve_quick)")
     ap.add_argument("--family", default="bw_classic", help="the held-out family scored (default bw_classic)")
     ap.add_argument("--max-steps", type=int, default=0, help="optimizer steps for every size (default: epochs)")
     ap.add_argument("--no-base", dest="base", action="store_false", help="do not evaluate the untrained model")
-    ap.add_argument("--styles", nargs="*", choices=["plan", "symbolic", "template"],
-                    help="also compare these cot.style values at --style-rows rows")  # fmt: skip
+    ap.add_argument(
+        "--styles",
+        nargs="*",
+        choices=["plan", "symbolic", "template"],
+        help="also compare these cot.style values at --style-rows rows",
+    )
     ap.add_argument("--style-rows", default="1000", help="training rows of the style comparison")
     # 3-5 blocks in the compact format: symbolic rows run to ~460 tokens (plan rows ~120), answers to ~410
     ap.add_argument("--style-max-length", type=int, default=640, help="train.max_length for a traced style")
     ap.add_argument("--style-max-new-tokens", type=int, default=512, help="eval.max_new_tokens for a traced style")
-    ap.add_argument("--override", action="append", default=[], metavar="KEY=VALUE",
-                    help="one more pipeline override for every run (repeatable)")  # fmt: skip
+    ap.add_argument(
+        "--override",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="one more pipeline override for every run (repeatable)",
+    )
     ap.add_argument("--quick", action="store_true", help="smoke test: 200 training problems, 1 epoch")
     ap.add_argument("--render", type=Path, help="rewrite the table and plot of a saved JSON, run nothing")
     a = ap.parse_args(argv)

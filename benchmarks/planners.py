@@ -26,15 +26,20 @@ DOMAIN = (REPO / "domains" / "blocksworld" / "domain.pddl").read_text()
 
 
 def table(rows: list[dict], timeout: float, seeds: int) -> str:
-    out = [f"timeout {timeout:g}s per problem, {seeds} problems per size", "",
-           "| blocks | mode | solved | median s | mean length | time vs pyperplan |",
-           "| ---: | --- | ---: | ---: | ---: | ---: |"]  # fmt: skip
+    out = [
+        f"timeout {timeout:g}s per problem, {seeds} problems per size",
+        "",
+        "| blocks | mode | solved | median s | mean length | time vs pyperplan |",
+        "| ---: | --- | ---: | ---: | ---: | ---: |",
+    ]
     for row in rows:
         base = next((r for r in rows if r["blocks"] == row["blocks"] and r["mode"] == "pyperplan"), None)
         ratio = f"{row['median_seconds'] / base['median_seconds']:.3g}" if base else "-"
         length = f"{row['mean_length']:.1f}" if row["mean_length"] is not None else "-"
-        out.append(f"| {row['blocks']} | {row['mode']} | {row['solved']}/{row['problems']} | "
-                   f"{row['median_seconds']:.3g} | {length} | {ratio} |")  # fmt: skip
+        out.append(
+            f"| {row['blocks']} | {row['mode']} | {row['solved']}/{row['problems']} | "
+            f"{row['median_seconds']:.3g} | {length} | {ratio} |"
+        )
     return "\n".join(out)
 
 
@@ -58,15 +63,17 @@ def main(argv=None) -> int:
         for mode in args.modes:
             results = [solve(t, mode=mode, timeout=args.timeout) for t in tasks]
             solved = [r for r in results if r.status.found]
-            rows.append({
-                "blocks": n,
-                "mode": mode,
-                "solved": len(solved),
-                "problems": len(results),
-                "median_seconds": statistics.median(r.seconds for r in results),
-                "mean_length": statistics.mean(r.length for r in solved) if solved else None,
-                "statuses": [r.status.value for r in results],
-            })  # fmt: skip
+            rows.append(
+                {
+                    "blocks": n,
+                    "mode": mode,
+                    "solved": len(solved),
+                    "problems": len(results),
+                    "median_seconds": statistics.median(r.seconds for r in results),
+                    "mean_length": statistics.mean(r.length for r in solved) if solved else None,
+                    "statuses": [r.status.value for r in results],
+                }
+            )
             print(f"{n:>3} blocks {mode:<18} {rows[-1]['statuses']}", file=sys.stderr)
 
     print(table(rows, args.timeout, args.seeds))

@@ -112,8 +112,13 @@ def house_env(seed: int, cells: int = W):
 
     class House(MiniGridEnv):
         def __init__(self):
-            super().__init__(mission_space=MissionSpace(mission_func=lambda: "walk"), width=cells, height=cells,
-                             max_steps=10_000, see_through_walls=False)  # fmt: skip
+            super().__init__(
+                mission_space=MissionSpace(mission_func=lambda: "walk"),
+                width=cells,
+                height=cells,
+                max_steps=10_000,
+                see_through_walls=False,
+            )
 
         def _gen_grid(self, width, height):
             self.grid = Grid(width, height)
@@ -181,17 +186,27 @@ def filter_row(name: str, maps: list[SemanticMap], dilation: int, loop_maps: int
         assert m2c(m, target, dilation) == m2c_loops(m, target, dilation)
     med = statistics.median
     board = board_of_grid(m2c(last, target, dilation))  # the prompt's board: inside the outer wall
-    return {"map": name, "W": last.width, "scale": last.scale, "dilation": dilation,
-            "pixels": f"{last.shape[0]}×{last.shape[1]}", "classes": len(last.classes),
-            "explored": float(last.explored.mean()), "steps": len(maps), "loop_maps": len(picked),
-            "m2c_ms": med([b for b, _ in vec]), "text_ms": med([t for _, t in vec]),
-            "m2c_ms_same": med([b for b, _ in vec_same]), "text_ms_same": med([t for _, t in vec_same]),
-            "loops_m2c_ms": med([b for b, _ in loops]),
-            "build_ratio": med([b for b, _ in loops]) / med([b for b, _ in vec_same]),
-            "step_ratio": med([b + t for b, t in loops]) / med([b + t for b, t in vec_same]),
-            "update_ms": med(update_ms) if update_ms else None,
-            "tokens_paper": count_tokens(board_text(board, "paper")),
-            "tokens_compact": count_tokens(board_text(board, "compact"))}  # fmt: skip
+    return {
+        "map": name,
+        "W": last.width,
+        "scale": last.scale,
+        "dilation": dilation,
+        "pixels": f"{last.shape[0]}×{last.shape[1]}",
+        "classes": len(last.classes),
+        "explored": float(last.explored.mean()),
+        "steps": len(maps),
+        "loop_maps": len(picked),
+        "m2c_ms": med([b for b, _ in vec]),
+        "text_ms": med([t for _, t in vec]),
+        "m2c_ms_same": med([b for b, _ in vec_same]),
+        "text_ms_same": med([t for _, t in vec_same]),
+        "loops_m2c_ms": med([b for b, _ in loops]),
+        "build_ratio": med([b for b, _ in loops]) / med([b for b, _ in vec_same]),
+        "step_ratio": med([b + t for b, t in loops]) / med([b + t for b, t in vec_same]),
+        "update_ms": med(update_ms) if update_ms else None,
+        "tokens_paper": count_tokens(board_text(board, "paper")),
+        "tokens_compact": count_tokens(board_text(board, "compact")),
+    }
 
 
 # ---- part 2: tokens against W --------------------------------------------------------------------------------
@@ -219,26 +234,44 @@ def token_rows(sizes: list[int], seeds: int) -> list[dict]:
 
 def tables(result: dict) -> str:
     k = result["filter"][0]["loop_maps"]
-    out = [("Per step at W=64 (keep=relevant; text in the paper's format), milliseconds, median over the walk's "
+    out = [
+        (
+            "Per step at W=64 (keep=relevant; text in the paper's format), milliseconds, median over the walk's "
             f"steps (update, m2c, text; best of 3 each) or over {k} of its maps (loops; the ratios compare both on "
-            f"those {k}); explored and tokens: the last map:"), "",
-           ("| map | scale | δ px | map pixels | classes | explored | update | m2c | text | m2c, loops | "
-            "m2c loops / vectorized | step (m2c + text) loops / vectorized | tokens paper / compact |"),
-           "| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]  # fmt: skip
+            f"those {k}); explored and tokens: the last map:"
+        ),
+        "",
+        (
+            "| map | scale | δ px | map pixels | classes | explored | update | m2c | text | m2c, loops | "
+            "m2c loops / vectorized | step (m2c + text) loops / vectorized | tokens paper / compact |"
+        ),
+        "| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
     for r in result["filter"]:
         upd = f"{r['update_ms']:.2f}" if r["update_ms"] is not None else "-"
-        out.append(f"| {r['map']} | {r['scale']} | {r['dilation']} | {r['pixels']} | {r['classes']} | "
-                   f"{r['explored']:.0%} | {upd} | {r['m2c_ms']:.2f} | {r['text_ms']:.2f} | "
-                   f"{r['loops_m2c_ms']:.0f} | {r['build_ratio']:.0f}× | {r['step_ratio']:.0f}× | "
-                   f"{r['tokens_paper']} / {r['tokens_compact']} |")  # fmt: skip
-    out += ["", "Board text against W (a fully explored house of W x W cells, its board the (W-2) x (W-2) inside the outer wall; mean over seeds), tokens (count_tokens):", "",
-            ("| W | cells listed (relevant) | paper, relevant | compact, relevant | cells listed (all) | "
-             "paper, all | compact, all |"),
-            "| ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]  # fmt: skip
+        out.append(
+            f"| {r['map']} | {r['scale']} | {r['dilation']} | {r['pixels']} | {r['classes']} | "
+            f"{r['explored']:.0%} | {upd} | {r['m2c_ms']:.2f} | {r['text_ms']:.2f} | "
+            f"{r['loops_m2c_ms']:.0f} | {r['build_ratio']:.0f}× | {r['step_ratio']:.0f}× | "
+            f"{r['tokens_paper']} / {r['tokens_compact']} |"
+        )
+    out += [
+        "",
+        "Board text against W (a fully explored house of W x W cells, its board the (W-2) x (W-2) inside the outer"
+        " wall; mean over seeds), tokens (count_tokens):",
+        "",
+        (
+            "| W | cells listed (relevant) | paper, relevant | compact, relevant | cells listed (all) | "
+            "paper, all | compact, all |"
+        ),
+        "| ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
     for r in result["tokens"]:
-        out.append(f"| {r['W']} | {r['relevant_cells']:.0f} | {r['relevant_paper']:.0f} | "
-                   f"{r['relevant_compact']:.0f} | {r['all_cells']:.0f} | {r['all_paper']:.0f} | "
-                   f"{r['all_compact']:.0f} |")  # fmt: skip
+        out.append(
+            f"| {r['W']} | {r['relevant_cells']:.0f} | {r['relevant_paper']:.0f} | "
+            f"{r['relevant_compact']:.0f} | {r['all_cells']:.0f} | {r['all_paper']:.0f} | "
+            f"{r['all_compact']:.0f} |"
+        )
     return "\n".join(out)
 
 
@@ -265,8 +298,7 @@ def main(argv=None) -> int:
         maps, upd = walk_maps(0, scale, args.steps)
         rows.append(filter_row("walk", maps, 0, args.loop_maps, upd))
         rows.append(filter_row("walk", maps, 1, args.loop_maps, upd))
-    result = {"filter": rows, "tokens": token_rows(args.sizes, args.seeds),
-              "seconds": time.perf_counter() - t0}  # fmt: skip
+    result = {"filter": rows, "tokens": token_rows(args.sizes, args.seeds), "seconds": time.perf_counter() - t0}
     print(tables(result))
     print(f"\n({result['seconds']:.0f} s)")
     if args.json:

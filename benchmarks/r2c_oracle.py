@@ -1,4 +1,5 @@
-"""Oracle grid episodes per minute (issue 15's speed figure), one process and a 2-process pool, and how often it succeeds.
+"""Oracle grid episodes per minute (issue 15's speed figure), one process and a 2-process pool, and how often it
+succeeds.
 
     OMP_NUM_THREADS=1 python benchmarks/r2c_oracle.py [--sizes 8 16 25] [--episodes 24] [--json PATH]
 
@@ -19,6 +20,7 @@ moment: on a machine shared with other jobs it is below 2, and the episodes' spe
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import multiprocessing
 import statistics
@@ -35,18 +37,21 @@ def specs_for(size: int, episodes: int) -> list[dict]:
     """``episodes`` specs of a size, task types in turn by seed, skipping the draws the generator refuses."""
     out, seed = [], 0
     while len(out) < episodes and seed < 50 * episodes:
-        try:
+        with contextlib.suppress(ValueError):
             out.append(generate_house(seed, size, TASK_TYPES[seed % len(TASK_TYPES)]))
-        except ValueError:
-            pass
         seed += 1
     return out
 
 
 def episode(spec: dict) -> dict:
     out = run_oracle(spec, Rules(), {})
-    return {"success": out["success"], "unsolvable": out["unsolvable"], "moves": len(out["moves"]),
-            "shortest": out["shortest"], "task_type": spec["task_type"]}  # fmt: skip
+    return {
+        "success": out["success"],
+        "unsolvable": out["unsolvable"],
+        "moves": len(out["moves"]),
+        "shortest": out["shortest"],
+        "task_type": spec["task_type"],
+    }
 
 
 def busy(n: int) -> int:
@@ -76,24 +81,37 @@ def row(size: int, specs: list[dict], pool) -> dict:
     assert pooled == results, "the pool's episodes differ from the single process's"
     done = [r for r in results if r["success"]]
     shortest = [r["shortest"] for r in results if r["shortest"] is not None]
-    return {"size": size, "episodes": len(results), "success": len(done), "unsolvable": sum(r["unsolvable"] for r in results),
-            "mean_moves": statistics.mean(r["moves"] for r in done) if done else None,
-            "mean_shortest": statistics.mean(shortest) if shortest else None,
-            "per_minute_1": 60 * len(results) / one_s, "per_minute_2": 60 * len(results) / two_s,
-            "seconds_1": one_s, "seconds_2": two_s,
-            "failed": [(s["seed"], s["task_type"]) for s, r in zip(specs, results) if not r["success"]]}  # fmt: skip
+    return {
+        "size": size,
+        "episodes": len(results),
+        "success": len(done),
+        "unsolvable": sum(r["unsolvable"] for r in results),
+        "mean_moves": statistics.mean(r["moves"] for r in done) if done else None,
+        "mean_shortest": statistics.mean(shortest) if shortest else None,
+        "per_minute_1": 60 * len(results) / one_s,
+        "per_minute_2": 60 * len(results) / two_s,
+        "seconds_1": one_s,
+        "seconds_2": two_s,
+        "failed": [(s["seed"], s["task_type"]) for s, r in zip(specs, results, strict=False) if not r["success"]],
+    }
 
 
 def table(rows: list[dict]) -> str:
-    out = [("| house size | episodes | oracle success | mean moves | mean full-map shortest | "
-            "episodes/min, 1 process | episodes/min, 2 processes | speed-up | busy-loop speed-up |"),
-           "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]  # fmt: skip
+    out = [
+        (
+            "| house size | episodes | oracle success | mean moves | mean full-map shortest | "
+            "episodes/min, 1 process | episodes/min, 2 processes | speed-up | busy-loop speed-up |"
+        ),
+        "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
     for r in rows:
         moves = f"{r['mean_moves']:.1f}" if r["mean_moves"] is not None else "-"
         shortest = f"{r['mean_shortest']:.1f}" if r["mean_shortest"] is not None else "-"
-        out.append(f"| {r['size']} | {r['episodes']} | {r['success']}/{r['episodes']} | {moves} | {shortest} | "
-                   f"{r['per_minute_1']:.0f} | {r['per_minute_2']:.0f} | {r['per_minute_2'] / r['per_minute_1']:.2f} | "
-                   f"{r['busy_loop_speedup']:.2f} |")
+        out.append(
+            f"| {r['size']} | {r['episodes']} | {r['success']}/{r['episodes']} | {moves} | {shortest} | "
+            f"{r['per_minute_1']:.0f} | {r['per_minute_2']:.0f} | {r['per_minute_2'] / r['per_minute_1']:.2f} | "
+            f"{r['busy_loop_speedup']:.2f} |"
+        )
     return "\n".join(out)
 
 
@@ -111,8 +129,11 @@ def main(argv=None) -> int:
         rows = []
         for size in args.sizes:
             rows.append(row(size, specs[size], pool) | {"busy_loop_speedup": control(pool)})
-            print(f"size {size}: {rows[-1]['seconds_1']:.1f} s in 1 process, {rows[-1]['seconds_2']:.1f} s in 2; "
-                  f"failed {rows[-1]['failed']}", file=sys.stderr)  # fmt: skip
+            print(
+                f"size {size}: {rows[-1]['seconds_1']:.1f} s in 1 process, {rows[-1]['seconds_2']:.1f} s in 2; "
+                f"failed {rows[-1]['failed']}",
+                file=sys.stderr,
+            )
     print(table(rows))
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)

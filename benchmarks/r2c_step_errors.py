@@ -51,8 +51,11 @@ def main(argv: list[str] | None = None) -> int:
     needed = [args.run / "make_cot" / "manifest.json", args.run / "solve" / "solutions.jsonl", args.run / args.model]
     missing = [str(p) for p in needed if not p.exists()]
     if missing:
-        print(f"r2c_step_errors: {args.run} is not a grid run with make_cot, solve and {args.model}: missing "
-              f"{', '.join(missing)}", file=sys.stderr)  # fmt: skip
+        print(
+            f"r2c_step_errors: {args.run} is not a grid run with make_cot, solve and {args.model}: missing "
+            f"{', '.join(missing)}",
+            file=sys.stderr,
+        )
         return 2
 
     from pipeline.kinds.grid.cotd import cotd_answer, prompt
@@ -63,8 +66,10 @@ def main(argv: list[str] | None = None) -> int:
     grid, style = params.get("grid") or {}, (params.get("cot") or {}).get("style", "template")
     rules, parts = rules_of(grid), parts_of(style, grid)
     unexplored = bool(grid.get("unexplored", True))
-    items = [(i, prompt(t, rules, "compact", parts=parts, unexplored=unexplored), cotd_answer(t, m, "compact", parts=parts))
-             for i, t, m in steps_of(args.run, args.family)]  # fmt: skip
+    items = [
+        (i, prompt(t, rules, "compact", parts=parts, unexplored=unexplored), cotd_answer(t, m, "compact", parts=parts))
+        for i, t, m in steps_of(args.run, args.family)
+    ]
     if not items:
         print(f"no held-out {args.family} steps in {args.run}/solve", file=sys.stderr)
         return 2
@@ -75,23 +80,33 @@ def main(argv: list[str] | None = None) -> int:
     llm = TransformersBackend(str(args.run / args.model), device="cpu", dtype="auto", batch_size=args.batch)
     gens = llm.generate([m for _, m, _ in items], SamplingParams(temperature=0.0, max_new_tokens=128))
     moves_right, first = 0, Counter()
-    for (_, _, ref), gen in zip(items, gens):
+    for (_, _, ref), gen in zip(items, gens, strict=False):
         right = gen.text.strip().split("\n")[-1].strip() == ref.split("\n")[-1]
         moves_right += right
         wrong = first_wrong(gen.text, ref)
         if wrong is not None:
             first[(wrong, right)] += 1
     n = len(items)
-    print(f"{args.run} ({args.model}, parts {', '.join(parts) or 'none'}): {n} held-out steps, the oracle's move "
-          f"{moves_right / n:.3f}")  # fmt: skip
+    print(
+        f"{args.run} ({args.model}, parts {', '.join(parts) or 'none'}): {n} held-out steps, the oracle's move "
+        f"{moves_right / n:.3f}"
+    )
     print("| first wrong line | move still the oracle's | move wrong |\n| --- | ---: | ---: |")
     for line in sorted({w for w, _ in first}, key=lambda w: -(first[(w, True)] + first[(w, False)])):
         print(f"| {line} | {first[(line, True)]} | {first[(line, False)]} |")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps({"run": str(args.run), "steps": n, "oracle_move": moves_right / n,
-                                         "first_wrong": [{"line": w, "move_right": r, "count": c}
-                                                         for (w, r), c in first.most_common()]}, indent=2))  # fmt: skip
+        args.json.write_text(
+            json.dumps(
+                {
+                    "run": str(args.run),
+                    "steps": n,
+                    "oracle_move": moves_right / n,
+                    "first_wrong": [{"line": w, "move_right": r, "count": c} for (w, r), c in first.most_common()],
+                },
+                indent=2,
+            )
+        )
     return 0
 
 

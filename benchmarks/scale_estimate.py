@@ -51,8 +51,14 @@ NO_GPU = "not measured (no GPU here)"
 
 def run_stage(out: Path, stage: str, args: list[str], workers: int, env: dict) -> dict:
     common = [f"outputs_dir={out}", "run=scale", f"workers={workers}", "executor=local"]
-    subprocess.run([sys.executable, "-m", "pipeline", f"stage={stage}", *common, *args], check=True, env=env,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=1800)  # fmt: skip
+    subprocess.run(
+        [sys.executable, "-m", "pipeline", f"stage={stage}", *common, *args],
+        check=True,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        timeout=1800,
+    )
     return json.loads((out / "scale" / stage / "manifest.json").read_text())
 
 
@@ -61,8 +67,9 @@ def _jsonl(path: Path) -> list[dict]:
 
 
 def measure_family(out: Path, family: str, n: int, workers: int, env: dict) -> dict:
-    sample = run_stage(out, "sample_problems", [f"families=[{family}]", f"sample.n={n}",
-                                                "sample.eval_lengths=train"], workers, env)  # fmt: skip
+    sample = run_stage(
+        out, "sample_problems", [f"families=[{family}]", f"sample.n={n}", "sample.eval_lengths=train"], workers, env
+    )
     solve = run_stage(out, "solve", [], workers, env)
     cot = run_stage(out, "make_cot", ["cot.style=template", "cot.per_problem=one"], workers, env)
     problems = _jsonl(out / "scale" / "sample_problems" / "problems.jsonl")
@@ -104,10 +111,16 @@ def measure_family(out: Path, family: str, n: int, workers: int, env: dict) -> d
         "sft_rows": rows,
         # planner calls that found nothing (timeouts mostly): no Solution record, but their seconds are in the stage's
         "solve_failures": solve["counts"].get("rejected_by_reason", {}),
-        "seconds": {"sample_problems": sample["timings"]["seconds"], "solve": solve["timings"]["seconds"],
-                    "make_cot": cot["timings"]["seconds"]},
-        "core_s_per_item": {"sample_problems": per_item(sample, len(problems)),
-                            "solve": per_item(solve, len(problems)), "make_cot": per_item(cot, rows)},
+        "seconds": {
+            "sample_problems": sample["timings"]["seconds"],
+            "solve": solve["timings"]["seconds"],
+            "make_cot": cot["timings"]["seconds"],
+        },
+        "core_s_per_item": {
+            "sample_problems": per_item(sample, len(problems)),
+            "solve": per_item(solve, len(problems)),
+            "make_cot": per_item(cot, rows),
+        },
         "bins": dict(sorted(bins.items(), key=lambda kv: _edges(kv[0]))),
     }
 
@@ -126,8 +139,11 @@ def paper_counts() -> dict:
     sets = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "benchmark" / "default.yaml").sets)
     counts = OmegaConf.to_container(paper.sample.counts)
     test = {f: (s["n"] or 0) + sum((s.get("per_task_type") or {}).values()) for f, s in sets.items()}
-    return {"problems": {f: c["train"] + c["eval"] for f, c in counts.items()},
-            "sft_rows": {f: c["train"] for f, c in counts.items()}, "test": test}  # fmt: skip
+    return {
+        "problems": {f: c["train"] + c["eval"] for f, c in counts.items()},
+        "sft_rows": {f: c["train"] for f, c in counts.items()},
+        "test": test,
+    }
 
 
 def estimate(measured: dict, counts: dict, unseen: str) -> dict:
@@ -173,18 +189,24 @@ def main(argv=None) -> int:
 
     print(f"sample.n={args.n} per family, {args.workers} workers, executor=local; run time {total:.0f}s\n")
     print("Per-item CPU cost (core-seconds = stage seconds x workers / items; per core-hour = 3600 / that):\n")
-    print("| family | problems | sample_problems core-s/problem | solve core-s/problem | solve failed calls | "
-          "make_cot core-s/record | problems/core-hour (sample+solve) |")  # fmt: skip
+    print(
+        "| family | problems | sample_problems core-s/problem | solve core-s/problem | solve failed calls | "
+        "make_cot core-s/record | problems/core-hour (sample+solve) |"
+    )
     print("| --- | ---: | ---: | ---: | --- | ---: | ---: |")
     for f, m in measured.items():
         c = m["core_s_per_item"]
         both = c["sample_problems"] + c["solve"]
         cot = "-" if c["make_cot"] is None else f"{c['make_cot']:.4f}"
         fails = ", ".join(f"{n} {r}" for r, n in m["solve_failures"].items()) or "0"
-        print(f"| {f} | {m['problems']} | {c['sample_problems']:.4f} | {c['solve']:.4f} | {fails} | {cot} | "
-              f"{3600 / both:,.0f} |")  # fmt: skip
-    print("\nPer plan-length bin (solve: the Solutions' planner seconds summed per problem; sample_problems: draws "
-          "that landed in the bin per kept problem):\n")  # fmt: skip
+        print(
+            f"| {f} | {m['problems']} | {c['sample_problems']:.4f} | {c['solve']:.4f} | {fails} | {cot} | "
+            f"{3600 / both:,.0f} |"
+        )
+    print(
+        "\nPer plan-length bin (solve: the Solutions' planner seconds summed per problem; sample_problems: draws "
+        "that landed in the bin per kept problem):\n"
+    )
     print("| family | bin | problems | solve core-s/problem | solve problems/core-hour | draws/kept problem |")
     print("| --- | --- | ---: | ---: | ---: | ---: |")
     for f, m in measured.items():
@@ -193,24 +215,42 @@ def main(argv=None) -> int:
             rate = f"{3600 / s:,.0f}" if s > 0 else "-"
             print(f"| {f} | {b} | {d['problems']} | {s:.4f} | {rate} | {d['draws_per_kept']:.1f} |")
     probs, test, rows = (sum(counts[k].values()) for k in ("problems", "test", "sft_rows"))
-    print(f"\nEstimated cost at the paper's scale ({probs:,} problems, {rows:,} SFT rows, {test:,} test problems: "
-          "conf/experiment/paper.yaml, conf/benchmark) and 10x, 100x it; executor: local when it fits one "
-          f"{LOCAL_CORES}-core machine in {LOCAL_HOURS} h, else ray:\n")  # fmt: skip
-    print("| stage | " + " | ".join(f"{k}x core-hours (h on 2 / 32 cores)" for k in SCALES) + " | executor at "
-          + " / ".join(f"{k}x" for k in SCALES) + " |")  # fmt: skip
+    print(
+        f"\nEstimated cost at the paper's scale ({probs:,} problems, {rows:,} SFT rows, {test:,} test problems: "
+        "conf/experiment/paper.yaml, conf/benchmark) and 10x, 100x it; executor: local when it fits one "
+        f"{LOCAL_CORES}-core machine in {LOCAL_HOURS} h, else ray:\n"
+    )
+    print(
+        "| stage | "
+        + " | ".join(f"{k}x core-hours (h on 2 / 32 cores)" for k in SCALES)
+        + " | executor at "
+        + " / ".join(f"{k}x" for k in SCALES)
+        + " |"
+    )
     print("| --- | " + " | ".join("---:" for _ in SCALES) + " | --- |")
     for stage in est[1]:
         cells = [f"{est[k][stage]:.3g} ({est[k][stage] / 2:.2g} / {est[k][stage] / 32:.2g})" for k in SCALES]
-        print(f"| {stage} | " + " | ".join(cells) + " | " + " / ".join(executor_for(est[k][stage]) for k in SCALES)
-              + " |")  # fmt: skip
+        print(
+            f"| {stage} | " + " | ".join(cells) + " | " + " / ".join(executor_for(est[k][stage]) for k in SCALES) + " |"
+        )
     for stage in ("sft (GPU-hours)", "evaluate with a model (GPU-hours)", "make_cot cot.style=llm (GPU-hours)"):
         print(f"| {stage} | " + " | ".join(NO_GPU for _ in SCALES) + " | - |")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps({"n": args.n, "workers": args.workers, "run_seconds": total,
-                                         "measured": measured, "paper_counts": counts,
-                                         "core_hours": {str(k): v for k, v in est.items()},
-                                         "gpu_hours": NO_GPU}, indent=2))  # fmt: skip
+        args.json.write_text(
+            json.dumps(
+                {
+                    "n": args.n,
+                    "workers": args.workers,
+                    "run_seconds": total,
+                    "measured": measured,
+                    "paper_counts": counts,
+                    "core_hours": {str(k): v for k, v in est.items()},
+                    "gpu_hours": NO_GPU,
+                },
+                indent=2,
+            )
+        )
     return 0
 
 

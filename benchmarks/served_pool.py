@@ -64,10 +64,15 @@ class DelayServer:
                     self._send(server.status, b'{"error": {"message": "fake failure"}}')
                     return
                 text = f"answer from {server.url}"
-                reply = {"id": "x", "object": "chat.completion", "model": body.get("model"),
-                         "choices": [{"index": 0, "message": {"role": "assistant", "content": text},
-                                      "finish_reason": "stop"}],
-                         "usage": {"prompt_tokens": 3, "completion_tokens": 3}}  # fmt: skip
+                reply = {
+                    "id": "x",
+                    "object": "chat.completion",
+                    "model": body.get("model"),
+                    "choices": [
+                        {"index": 0, "message": {"role": "assistant", "content": text}, "finish_reason": "stop"}
+                    ],
+                    "usage": {"prompt_tokens": 3, "completion_tokens": 3},
+                }
                 self._send(200, json.dumps(reply).encode())
 
             def _send(self, status: int, data: bytes):
@@ -103,7 +108,7 @@ def serve(delay: float) -> None:
     """The child process: one DelayServer; prints its URL, then prints its peak in flight when stdin closes."""
     with DelayServer(delay) as srv:
         print(srv.url, flush=True)
-        for line in sys.stdin:  # "peak" asks for the most in flight since the last ask
+        for _line in sys.stdin:  # "peak" asks for the most in flight since the last ask
             with srv.lock:
                 print(srv.peak, srv.requests, flush=True)
                 srv.peak = 0
@@ -113,8 +118,9 @@ class Child:
     """A DelayServer in a process of its own, so that the client's threads do not share its interpreter."""
 
     def __init__(self, delay: float):
-        self.proc = subprocess.Popen([sys.executable, __file__, "--serve", str(delay)], stdin=subprocess.PIPE,
-                                     stdout=subprocess.PIPE, text=True)  # fmt: skip
+        self.proc = subprocess.Popen(
+            [sys.executable, __file__, "--serve", str(delay)], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True
+        )
         self.url = self.proc.stdout.readline().strip()
 
     def peak(self) -> tuple[int, int]:
@@ -134,8 +140,16 @@ def measure(urls: list[str], concurrency: int, n: int) -> float:
     from pipeline.llm import SamplingParams, make_llm
 
     per_server = max(1, concurrency // len(urls))
-    llm = make_llm({"backend": "openai", "model": "fake", "base_url": urls if len(urls) > 1 else urls[0],
-                    "concurrency": concurrency, "concurrency_per_server": per_server, "timeout": 30})  # fmt: skip
+    llm = make_llm(
+        {
+            "backend": "openai",
+            "model": "fake",
+            "base_url": urls if len(urls) > 1 else urls[0],
+            "concurrency": concurrency,
+            "concurrency_per_server": per_server,
+            "timeout": 30,
+        }
+    )
     chats = [[{"role": "user", "content": f"q{i}"}] for i in range(n)]
     start = time.monotonic()
     gens = llm.generate(chats, SamplingParams(max_new_tokens=8))
@@ -169,8 +183,10 @@ def main(argv=None) -> int:
     finally:
         for ch in children:
             ch.close()
-    print(f"fake servers answering after {args.delay * 1000:.0f} ms; {args.requests} requests (at least 4 x "
-          f"concurrency) per cell; requests/s (the most in flight on each server)")  # fmt: skip
+    print(
+        f"fake servers answering after {args.delay * 1000:.0f} ms; {args.requests} requests (at least 4 x "
+        f"concurrency) per cell; requests/s (the most in flight on each server)"
+    )
     print(f"{'concurrency':>11} | {'ideal':>7} | {'one server':>18} | {'two servers (C/2 each)':>26}")
     for r in rows:
         one = f"{r['one']:7.1f} ({r['one_peaks'][0]})"

@@ -29,8 +29,17 @@ sys.path.insert(0, str(REPO / "tests"))  # the synthetic make_cot writer lives w
 def ours(out: Path, method: str, epochs: int) -> dict:
     from support.pipeline_run import run_stage
 
-    run_stage(out, "stage=sft", f"run={method}", f"train.method={method}", f"train.epochs={epochs}",
-              "train.max_length=512", "train.save_steps=100000", "train.eval=false", "force=true")  # fmt: skip
+    run_stage(
+        out,
+        "stage=sft",
+        f"run={method}",
+        f"train.method={method}",
+        f"train.epochs={epochs}",
+        "train.max_length=512",
+        "train.save_steps=100000",
+        "train.eval=false",
+        "force=true",
+    )
     return json.loads((out / method / "sft" / "metrics.json").read_text())
 
 
@@ -44,20 +53,37 @@ def bare_trl(out: Path, method: str, epochs: int) -> float:
     from pipeline.train import data
     from pipeline.train.model import peft_config
 
-    cfg = config(out, "stage=sft", f"run={method}", f"train.method={method}", f"train.epochs={epochs}",
-                 "train.max_length=512")  # fmt: skip
+    cfg = config(
+        out, "stage=sft", f"run={method}", f"train.method={method}", f"train.epochs={epochs}", "train.max_length=512"
+    )
     base = out / method / "base_model" / "model"
     tok = AutoTokenizer.from_pretrained(base)
     train = data.to_prompt_completion(datasets.load_from_disk(str(out / method / "make_cot" / "sft"))["train"])
     tokens = sum(data.sft_length(tok)(row)[0] for row in train) * epochs
     t = cfg.train
-    args = SFTConfig(output_dir=str(out / "bare"), num_train_epochs=epochs, learning_rate=t.learning_rate,
-                     per_device_train_batch_size=t.per_device_batch_size,
-                     gradient_accumulation_steps=t.gradient_accumulation_steps, max_length=512, use_cpu=True,
-                     bf16=False, activation_checkpointing=False, save_strategy="no", report_to=[],
-                     logging_steps=1, disable_tqdm=True, seed=0)  # fmt: skip
-    trainer = SFTTrainer(model=AutoModelForCausalLM.from_pretrained(base), args=args, train_dataset=train,
-                         processing_class=tok, peft_config=peft_config(cfg))  # fmt: skip
+    args = SFTConfig(
+        output_dir=str(out / "bare"),
+        num_train_epochs=epochs,
+        learning_rate=t.learning_rate,
+        per_device_train_batch_size=t.per_device_batch_size,
+        gradient_accumulation_steps=t.gradient_accumulation_steps,
+        max_length=512,
+        use_cpu=True,
+        bf16=False,
+        activation_checkpointing=False,
+        save_strategy="no",
+        report_to=[],
+        logging_steps=1,
+        disable_tqdm=True,
+        seed=0,
+    )
+    trainer = SFTTrainer(
+        model=AutoModelForCausalLM.from_pretrained(base),
+        args=args,
+        train_dataset=train,
+        processing_class=tok,
+        peft_config=peft_config(cfg),
+    )
     trainer.remove_callback(PrinterCallback)
     t0 = time.monotonic()
     trainer.train()
@@ -82,17 +108,26 @@ def main() -> None:
             ours(out, method, 1)  # warm-up: pays first-call costs
             baseline = bare_trl(out, method, a.epochs)
             m = ours(out, method, a.epochs)
-            results.append({"method": method, "rows": m["rows"]["train"], "steps": m["steps"],
-                            "tokens": m["session_tokens"], "seconds": m["seconds"],
-                            "tokens_per_second": m["tokens_per_second"],
-                            "bare_trl_tokens_per_second": round(baseline, 1),
-                            "ratio": round(m["tokens_per_second"] / baseline, 2)})  # fmt: skip
+            results.append(
+                {
+                    "method": method,
+                    "rows": m["rows"]["train"],
+                    "steps": m["steps"],
+                    "tokens": m["session_tokens"],
+                    "seconds": m["seconds"],
+                    "tokens_per_second": m["tokens_per_second"],
+                    "bare_trl_tokens_per_second": round(baseline, 1),
+                    "ratio": round(m["tokens_per_second"] / baseline, 2),
+                }
+            )
     print(f"tiny preset, {a.epochs} epochs of {a.rows} rows, torch threads {torch.get_num_threads()}\n")
     print("| method | rows | steps | tokens | seconds | stage tokens/s | bare TRL tokens/s | ratio |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     for r in results:
-        print(f"| {r['method']} | {r['rows']} | {r['steps']} | {r['tokens']} | {r['seconds']:.1f} | "
-              f"{r['tokens_per_second']:.0f} | {r['bare_trl_tokens_per_second']:.0f} | {r['ratio']:.2f} |")  # fmt: skip
+        print(
+            f"| {r['method']} | {r['rows']} | {r['steps']} | {r['tokens']} | {r['seconds']:.1f} | "
+            f"{r['tokens_per_second']:.0f} | {r['bare_trl_tokens_per_second']:.0f} | {r['ratio']:.2f} |"
+        )
     print(json.dumps({"benchmark": "train_tiny", "threads": torch.get_num_threads(), "results": results}))
 
 

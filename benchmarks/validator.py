@@ -103,11 +103,18 @@ def _val_seconds(groups) -> tuple[float, list[bool]]:
                 files.append(str(Path(tmp) / f"p{g}-{i}.plan"))
                 Path(files[-1]).write_text(plan)
             t0 = time.perf_counter()
-            out = subprocess.run([str(validate), str(Path(tmp) / "domain.pddl"), str(Path(tmp) / f"p{g}.pddl"),
-                                  *files], capture_output=True, text=True, check=False).stdout  # fmt: skip
+            out = subprocess.run(
+                [str(validate), str(Path(tmp) / "domain.pddl"), str(Path(tmp) / f"p{g}.pddl"), *files],
+                capture_output=True,
+                text=True,
+                check=False,
+            ).stdout
             seconds += time.perf_counter() - t0
-            ok = set(out.split("Successful plans:", 1)[1].split("Failed plans:", 1)[0].split()) if (
-                "Successful plans:" in out) else set()  # fmt: skip
+            ok = (
+                set(out.split("Successful plans:", 1)[1].split("Failed plans:", 1)[0].split())
+                if ("Successful plans:" in out)
+                else set()
+            )
             verdicts += [f in ok for f in files]
     return seconds, verdicts
 
@@ -148,7 +155,9 @@ def main(argv=None) -> int:
 
     val_seconds, val = _val_seconds(groups)
 
-    disagreements = sum(a != b for a, b in zip(ours, theirs)) + sum(a != b for a, b in zip(ours, val))
+    disagreements = sum(a != b for a, b in zip(ours, theirs, strict=False)) + sum(
+        a != b for a, b in zip(ours, val, strict=False)
+    )
     result = {
         "plans": len(cases),
         "valid_plans": sum(ours),
@@ -166,8 +175,10 @@ def main(argv=None) -> int:
     print("| --- | ---: |")
     print(f"| pipeline (grounded bit sets) | {result['ours_plans_per_second']:,.0f} |")
     print(f"| unified-planning SequentialPlanValidator | {result['unified_planning_plans_per_second']:,.0f} |")
-    print(f"| VAL Validate ({len(groups)} processes, {args.plans // max(1, len(groups))} plans each) | "
-          f"{result['val_plans_per_second']:,.0f} |")
+    print(
+        f"| VAL Validate ({len(groups)} processes, {args.plans // max(1, len(groups))} plans each) | "
+        f"{result['val_plans_per_second']:,.0f} |"
+    )
     print(f"speedup: {result['speedup']:.0f}x over unified-planning, {result['speedup_vs_val']:.1f}x over VAL")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)

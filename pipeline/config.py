@@ -54,7 +54,6 @@ def check_schema(cfg: DictConfig) -> list[str]:
     return [*failed.values(), *schema.check_run(values, _stage_keys(), unresolved=failed)]
 
 
-
 def stage_config(cfg: DictConfig, keys: tuple[str, ...] | None, ignore: tuple[str, ...] = ()) -> dict:
     """The resolved part of the config that determines a stage's results (hashed into its manifest).
 

@@ -141,8 +141,17 @@ def format_estimate(rows: list[CostRow]) -> str:
     widths = [max(len(line[i]) for line in (header, *body, total)) for i in range(4)]
 
     def fmt(line) -> str:
-        return "  ".join(c.ljust(w) if i < 2 else c.rjust(w) for i, (c, w) in enumerate(zip(line, widths)))
+        return "  ".join(
+            c.ljust(w) if i < 2 else c.rjust(w) for i, (c, w) in enumerate(zip(line, widths, strict=False))
+        )
 
     rule = "  ".join("-" * w for w in widths)
-    lines = ["cost estimate (upper bounds, from the config alone):", fmt(header), rule, *map(fmt, body), rule, fmt(total)]
+    lines = [
+        "cost estimate (upper bounds, from the config alone):",
+        fmt(header),
+        rule,
+        *map(fmt, body),
+        rule,
+        fmt(total),
+    ]
     return "\n".join(lines)

@@ -87,9 +87,15 @@ def import_ray():
 class RayExecutor:
     """Ray tasks, results streamed back in payload order; Ray is started (or joined) on the first map."""
 
-    def __init__(self, address: str | None = None, num_cpus_per_task: float = 1, max_in_flight: int | None = None,
-                 max_retries: int = 3, runtime_env: Mapping[str, Any] | None = None,
-                 include_dashboard: bool = False):  # fmt: skip
+    def __init__(
+        self,
+        address: str | None = None,
+        num_cpus_per_task: float = 1,
+        max_in_flight: int | None = None,
+        max_retries: int = 3,
+        runtime_env: Mapping[str, Any] | None = None,
+        include_dashboard: bool = False,
+    ):
         self.address = address
         self.num_cpus_per_task = float(num_cpus_per_task)
         self.max_in_flight = max_in_flight
@@ -107,8 +113,7 @@ class RayExecutor:
             # started by `ray start`, which hangs when that head is gone. RAY_ADDRESS (`ray job submit` sets it)
             # still names the cluster to join.
             address = self.address or os.environ.get("RAY_ADDRESS") or "local"
-            kwargs: dict[str, Any] = {"address": address, "ignore_reinit_error": True,
-                                      "runtime_env": self.runtime_env}  # fmt: skip
+            kwargs: dict[str, Any] = {"address": address, "ignore_reinit_error": True, "runtime_env": self.runtime_env}
             if address == "local":  # Ray refuses dashboard options when it joins a running cluster
                 kwargs["include_dashboard"] = self.include_dashboard
             try:
@@ -194,8 +199,12 @@ def make_executor(cfg) -> Executor:
         env = group.get("runtime_env")
         if OmegaConf.is_config(env):  # Ray pickles runtime_env and wants plain dicts
             env = OmegaConf.to_container(env, resolve=True)
-        return RayExecutor(address=group.get("address"), num_cpus_per_task=group.get("num_cpus_per_task", 1),
-                           max_in_flight=group.get("max_in_flight"), max_retries=group.get("max_retries", 3),
-                           runtime_env=env, include_dashboard=group.get("include_dashboard", False))  # fmt: skip
+        return RayExecutor(
+            address=group.get("address"),
+            num_cpus_per_task=group.get("num_cpus_per_task", 1),
+            max_in_flight=group.get("max_in_flight"),
+            max_retries=group.get("max_retries", 3),
+            runtime_env=env,
+            include_dashboard=group.get("include_dashboard", False),
+        )
     raise ConfigError([f"executor.kind={kind!r}: expected local or ray"])
-

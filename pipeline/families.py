@@ -43,8 +43,17 @@ from pipeline.errors import InputFileError, PipelineError
 REPO_ROOT = Path(__file__).resolve().parents[1]
 DOMAINS_DIR = REPO_ROOT / "domains"
 
-FAMILY_KEYS = {"kind", "family_split", "generator", "labeler", "sizes", "task_types", "vocabulary", "length",
-               "description"}  # fmt: skip
+FAMILY_KEYS = {
+    "kind",
+    "family_split",
+    "generator",
+    "labeler",
+    "sizes",
+    "task_types",
+    "vocabulary",
+    "length",
+    "description",
+}
 
 
 def resolve_family(name: str) -> Path:
@@ -164,7 +173,9 @@ def load_family(name: str, require_domain: bool = True) -> Family:
             raise InputFileError(f"{yaml_file}: expected a mapping of keys such as split, sizes, vocabulary")
         unknown = sorted(set(spec) - FAMILY_KEYS)
         if unknown:
-            raise InputFileError(f"{yaml_file}: unknown key(s) {', '.join(unknown)}; known: {', '.join(sorted(FAMILY_KEYS))}")
+            raise InputFileError(
+                f"{yaml_file}: unknown key(s) {', '.join(unknown)}; known: {', '.join(sorted(FAMILY_KEYS))}"
+            )
     spec.pop("description", None)
     family = Family(name=path.name, path=path, **spec)
     if family.family_split not in ("seen", "unseen"):
@@ -207,8 +218,10 @@ def twin_spec(name: str) -> tuple[str, str, int, str] | None:
 def twin_root() -> Path:
     """Where twins are written: the user's cache, else (not writable) the temporary folder."""
     cache = Path(os.environ.get("XDG_CACHE_HOME") or Path("~/.cache").expanduser())
-    for root in (cache / "plan2evolve" / "families",
-                 Path(tempfile.gettempdir()) / f"plan2evolve-{os.getuid()}" / "families"):  # fmt: skip
+    for root in (
+        cache / "plan2evolve" / "families",
+        Path(tempfile.gettempdir()) / f"plan2evolve-{os.getuid()}" / "families",
+    ):
         try:
             root.mkdir(parents=True, exist_ok=True)
         except OSError:
@@ -236,8 +249,10 @@ def materialize_twin(base_ref: str, style: str, seed: int, name: str) -> Path:
     if not base.generator:
         # The generic sampler (pipeline.sampling.draws.generic_draft) names its problems after the family,
         # and '@' is no PDDL name: its twin's every draw would fail to parse. Refused here, said plainly.
-        raise FileNotFoundError(f"family '{name}': obfuscated twins are made of families with a generator "
-                                f"(family.yaml generator:); {base.path} has none")
+        raise FileNotFoundError(
+            f"family '{name}': obfuscated twins are made of families with a generator "
+            f"(family.yaml generator:); {base.path} has none"
+        )
     domain = base.domain_file.read_text(encoding="utf-8")
     examples = [p.read_text(encoding="utf-8") for p in base.example_problems]
     # The base's path too: obfuscation.yaml names it, so two checkouts sharing a cache keep their own twins.
@@ -306,7 +321,16 @@ def _load_twin(path: Path) -> ObfuscatedFamily:
         raise InputFileError(f"{file}: expected base, style and seed of an obfuscated family ({exc})") from None
     base = load_family(base_ref)
     return ObfuscatedFamily(
-        name=path.name, path=path, kind=base.kind, family_split="unseen", generator=base.generator,
-        labeler=_twin_labeler(base.labeler), sizes=base.sizes, task_types=list(base.task_types),
-        length=dict(base.length), base=base, style=style, seed=seed,
-    )  # fmt: skip
+        name=path.name,
+        path=path,
+        kind=base.kind,
+        family_split="unseen",
+        generator=base.generator,
+        labeler=_twin_labeler(base.labeler),
+        sizes=base.sizes,
+        task_types=list(base.task_types),
+        length=dict(base.length),
+        base=base,
+        style=style,
+        seed=seed,
+    )

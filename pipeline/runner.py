@@ -154,8 +154,17 @@ class StageContext:
         """Drop something in the stage's own selection step (map outcomes' rejections are collected already)."""
         self.rejections.append(rejection)
 
-    def map(self, fn: Callable, items: Sequence[Item], *, progress: str | Bar | None = None, batch: int | None = None,
-            chunksize: int = 1, collect: bool = True, cache: bool = True) -> list[Outcome]:  # fmt: skip
+    def map(
+        self,
+        fn: Callable,
+        items: Sequence[Item],
+        *,
+        progress: str | Bar | None = None,
+        batch: int | None = None,
+        chunksize: int = 1,
+        collect: bool = True,
+        cache: bool = True,
+    ) -> list[Outcome]:
         """The outcome of every item, in item order: cached ones read back, the others computed.
 
         ``fn`` is pure: one payload -> :class:`Outcome`, fanned out over ``workers``
@@ -180,7 +189,7 @@ class StageContext:
                 results = (o for i in range(0, len(todo), batch) for o in fn([t.payload for t in todo[i : i + batch]]))
             else:
                 results = self.executor.map(fn, [t.payload for t in todo], chunksize)
-            for it, outcome in zip(todo, results):
+            for it, outcome in zip(todo, results, strict=False):
                 for r in outcome.rejections:
                     r.key = r.key or it.key
                 if outcome.transient:
@@ -196,7 +205,7 @@ class StageContext:
         ordered = [outcomes[it.key] for it in items]
         if collect:
             seen: set[str] = set()
-            for it, outcome in zip(items, ordered):
+            for it, outcome in zip(items, ordered, strict=False):
                 if it.key not in seen:
                     seen.add(it.key)
                     self.rejections += outcome.rejections
@@ -375,8 +384,10 @@ def _finish_contract(ctx: StageContext, summary: dict) -> dict:
     stage = ctx.stage
     missing = [o.name for o in stage.outputs if not o.optional and not (ctx.dir / o.file).exists()]
     if missing:
-        raise PipelineError(f"stage '{stage.name}' finished without writing its declared output(s) "
-                            f"{', '.join(missing)} (a bug in the stage)")  # fmt: skip
+        raise PipelineError(
+            f"stage '{stage.name}' finished without writing its declared output(s) "
+            f"{', '.join(missing)} (a bug in the stage)"
+        )
     if ctx._cache is not None:
         ctx.cache.compact()
     else:  # nothing of this run is cached: an earlier run's entries are stale

@@ -110,5 +110,7 @@ def name_job(cfg: DictConfig) -> str | None:
     values, _ = plain(cfg)
     name = job_run(str(cfg.run), list(hydra_cfg.overrides.task), values)
     cfg.run = name
-    log.info("sweep job %s: run '%s' (%s)", hydra_cfg.job.num, name, " ".join(hydra_cfg.overrides.task) or "no overrides")
+    log.info(
+        "sweep job %s: run '%s' (%s)", hydra_cfg.job.num, name, " ".join(hydra_cfg.overrides.task) or "no overrides"
+    )
     return name

@@ -52,7 +52,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("domain")
     p.add_argument("problem")
     p.add_argument("plans", nargs="*", metavar="plan", help="plan files, or - for standard input")
-    p.add_argument("--jsonl", metavar="FILE", help="plans as JSON lines ({'plan': [...] or text, 'id': ...}); - for stdin")
+    p.add_argument(
+        "--jsonl", metavar="FILE", help="plans as JSON lines ({'plan': [...] or text, 'id': ...}); - for stdin"
+    )
     p.add_argument("--strict", action="store_true", help="accept only PDDL action lines '(name arg ...)'")
     return p
 
@@ -98,10 +100,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("standard input (-) can be read once")
     # Read every input before the first verdict: bad input is exit 2 with nothing half printed.
     task = load_task(args.domain, args.problem)
-    if args.jsonl:
-        plans = jsonl_plans(args.jsonl)
-    else:
-        plans = [PlanInput({"plan_file": p}, read_source(p)) for p in args.plans]
+    plans = jsonl_plans(args.jsonl) if args.jsonl else [PlanInput({"plan_file": p}, read_source(p)) for p in args.plans]
     if len(plans) == 1 and not args.jsonl:
         verdict = validate_plan_text(task.strips, plans[0].text, strict=args.strict)
         print(json.dumps(verdict.to_dict(), indent=2))

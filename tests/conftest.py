@@ -10,7 +10,7 @@ TESTS = Path(__file__).resolve().parent
 if str(TESTS) not in sys.path:
     sys.path.insert(0, str(TESTS))
 
-from support.paths import BLOCKSWORLD
+from support.paths import BLOCKSWORLD  # noqa: E402 (needs tests/ on sys.path, set just above)
 
 
 @pytest.fixture

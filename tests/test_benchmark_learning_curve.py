@@ -15,35 +15,76 @@ def lc():
 
 
 def _record(pid: str, length_bin: str, success: bool, model: str = "sft", family: str = "bw_classic") -> dict:
-    return {"problem_id": pid, "family": family, "family_split": "seen", "length_bin": length_bin,
-            "task_type": "reorder", "model": model, "model_kind": "stage", "baseline": "plain",
-            "success": success, "valid": success, "progress_score": 1.0 if success else 0.5,
-            "goal_progress_score": 1.0 if success else 0.5, "goal_fraction": 1.0 if success else 0.5,
-            "tokens": 10}  # fmt: skip
+    return {
+        "problem_id": pid,
+        "family": family,
+        "family_split": "seen",
+        "length_bin": length_bin,
+        "task_type": "reorder",
+        "model": model,
+        "model_kind": "stage",
+        "baseline": "plain",
+        "success": success,
+        "valid": success,
+        "progress_score": 1.0 if success else 0.5,
+        "goal_progress_score": 1.0 if success else 0.5,
+        "goal_fraction": 1.0 if success else 0.5,
+        "tokens": 10,
+    }
 
 
 def _point(rows: int, overall: float, by_bin: dict[str, tuple[int, float]], steps: int = 10) -> dict:
-    return {"run": f"lc_{rows}", "overall": {"n": sum(n for n, _ in by_bin.values()), "success_rate": overall,
-                                             "progress_score": 0.5, "mean_tokens": 12.0},
-            "by_bin": {b: {"n": n, "success_rate": r} for b, (n, r) in by_bin.items()},
-            "train": {"rows_requested": rows, "rows": rows, "dropped_too_long": 0, "steps": steps, "epochs": 1.0,
-                      "seconds": 3.2, "train_loss_last": 0.25, "eval_loss": 0.3}}  # fmt: skip
+    return {
+        "run": f"lc_{rows}",
+        "overall": {
+            "n": sum(n for n, _ in by_bin.values()),
+            "success_rate": overall,
+            "progress_score": 0.5,
+            "mean_tokens": 12.0,
+        },
+        "by_bin": {b: {"n": n, "success_rate": r} for b, (n, r) in by_bin.items()},
+        "train": {
+            "rows_requested": rows,
+            "rows": rows,
+            "dropped_too_long": 0,
+            "steps": steps,
+            "epochs": 1.0,
+            "seconds": 3.2,
+            "train_loss_last": 0.25,
+            "eval_loss": 0.3,
+        },
+    }
 
 
 def _summary(**more) -> dict:
     bins = {"0-4": (2, 0.0), "4-8": (6, 0.5)}
-    return {"family": "bw_classic", "quick": False, "max_steps": 0, "bins": ["0-4", "0-10", "4-8", "8-12"],
-            "heldout": {"problems": 8, "by_bin": {"0-4": 2, "4-8": 6}, "same_for_every_run": True},
-            "base": {"overall": {"n": 8, "success_rate": 0.0}, "by_bin": {b: {"n": n, "success_rate": 0.0}
-                                                                          for b, (n, _) in bins.items()}},
-            "sizes": [_point(50, 0.125, {"0-4": (2, 0.5), "4-8": (6, 0.0)}),
-                      _point(100, 0.625, {"0-4": (2, 1.0), "4-8": (6, 0.5)}, steps=20)],
-            "styles": [], **more}  # fmt: skip
+    return {
+        "family": "bw_classic",
+        "quick": False,
+        "max_steps": 0,
+        "bins": ["0-4", "0-10", "4-8", "8-12"],
+        "heldout": {"problems": 8, "by_bin": {"0-4": 2, "4-8": 6}, "same_for_every_run": True},
+        "base": {
+            "overall": {"n": 8, "success_rate": 0.0},
+            "by_bin": {b: {"n": n, "success_rate": 0.0} for b, (n, _) in bins.items()},
+        },
+        "sizes": [
+            _point(50, 0.125, {"0-4": (2, 0.5), "4-8": (6, 0.0)}),
+            _point(100, 0.625, {"0-4": (2, 1.0), "4-8": (6, 0.5)}, steps=20),
+        ],
+        "styles": [],
+        **more,
+    }
 
 
 def test_a_point_is_one_models_success_on_one_family_overall_and_per_bin(lc):
-    records = [_record("a", "0-4", True), _record("b", "4-8", False), _record("c", "4-8", True),
-               _record("a", "0-4", False, model="base"), _record("x", "0-10", True, family="other")]  # fmt: skip
+    records = [
+        _record("a", "0-4", True),
+        _record("b", "4-8", False),
+        _record("c", "4-8", True),
+        _record("a", "0-4", False, model="base"),
+        _record("x", "0-10", True, family="other"),
+    ]
     p = lc.point(records, "sft", "bw_classic", ["0-4", "0-10", "4-8"])
     assert p["overall"]["n"] == 3 and p["overall"]["success_rate"] == pytest.approx(2 / 3, abs=1e-4)
     assert {b: (g["n"], g["success_rate"]) for b, g in p["by_bin"].items()} == {"0-4": (1, 1.0), "4-8": (2, 0.5)}
@@ -92,8 +133,10 @@ def test_table_has_a_row_per_size_and_a_column_per_bin_with_problems(lc):
 
 def test_table_compares_styles_when_there_are_some(lc):
     s = _summary()
-    s["styles"] = [{"style": "plan", **s["sizes"][1]},
-                   {"style": "symbolic", **_point(100, 0.75, {"0-4": (2, 1.0), "4-8": (6, 0.6667)})}]  # fmt: skip
+    s["styles"] = [
+        {"style": "plan", **s["sizes"][1]},
+        {"style": "symbolic", **_point(100, 0.75, {"0-4": (2, 1.0), "4-8": (6, 0.6667)})},
+    ]
     lines = lc.table(s).splitlines()
     assert "cot.style at 100 training rows (rows over train.max_length are dropped):" in lines
     assert "| plan | 100 (0) | 20 | 3 | 0.62 | 0.50 | 12 | 1.00 | 0.50 |" in lines

@@ -8,8 +8,13 @@ import pytest
 from support.paths import load_benchmark
 from support.pipeline_run import run_stage
 
-SHRINK = ["sample.counts.grid_room.train=4", "sample.counts.grid_room.eval=3", "sample.counts.grid_unseen.eval=0",
-          "grid.rules.max_steps=6", "grid.rules.max_failures=2"]  # fmt: skip
+SHRINK = [
+    "sample.counts.grid_room.train=4",
+    "sample.counts.grid_room.eval=3",
+    "sample.counts.grid_unseen.eval=0",
+    "grid.rules.max_steps=6",
+    "grid.rules.max_failures=2",
+]
 
 
 @pytest.fixture(scope="module")

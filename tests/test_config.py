@@ -52,15 +52,29 @@ def test_planner_presets_differ_only_in_mode():
 
 
 def test_every_problem_is_listed_with_its_path():
-    cfg = compose_with("workers=0", "sample.dedupe=fuzzy", "cot.style=poem", "+eval.batchsize=4",
-                       "train.method=adapter", "planner.timeout=-1", "llm.sampling.top_p=2", "+nonsense=1",
-                       "families=[nope]")  # fmt: skip
+    cfg = compose_with(
+        "workers=0",
+        "sample.dedupe=fuzzy",
+        "cot.style=poem",
+        "+eval.batchsize=4",
+        "train.method=adapter",
+        "planner.timeout=-1",
+        "llm.sampling.top_p=2",
+        "+nonsense=1",
+        "families=[nope]",
+    )
     problems = check_schema(cfg)
-    for part in ("workers=0: expected a whole number >= 1", "sample.dedupe='fuzzy': expected one of exact, renaming",
-                 "cot.style='poem': expected one of template, llm, symbolic", "eval.batchsize: unknown key",
-                 "train.method='adapter': expected one of lora, full, qlora",
-                 "planner.timeout=-1: expected seconds > 0", "llm.sampling.top_p=2", "nonsense: unknown key",
-                 "families[0]='nope': family 'nope'"):  # fmt: skip
+    for part in (
+        "workers=0: expected a whole number >= 1",
+        "sample.dedupe='fuzzy': expected one of exact, renaming",
+        "cot.style='poem': expected one of template, llm, symbolic",
+        "eval.batchsize: unknown key",
+        "train.method='adapter': expected one of lora, full, qlora",
+        "planner.timeout=-1: expected seconds > 0",
+        "llm.sampling.top_p=2",
+        "nonsense: unknown key",
+        "families[0]='nope': family 'nope'",
+    ):
         assert sum(part in p for p in problems) == 1, (part, problems)
     assert len(problems) == 9
 
@@ -118,12 +132,33 @@ def _root_keys():
 
 def test_speed_and_control_keys_are_not_hashed():
     cfg = compose_with()
-    assert sorted(schema.unhashed_keys(stage_config(cfg, None) | {"workers": 1})) == sorted([
-        "stage", "run", "outputs_dir", "force", "workers", "plugins", "stages", "llm.record", "llm.cache_dir",
-        "cot.llm.chunk", "train.activation_checkpointing", "train.save_steps", "train.save_total_limit",
-        "eval.device", "eval.batch_size", "eval.chunk", "executor.kind", "executor.address",
-        "executor.num_cpus_per_task", "executor.max_in_flight", "executor.max_retries", "executor.runtime_env",
-        "executor.include_dashboard"])  # fmt: skip
+    assert sorted(schema.unhashed_keys(stage_config(cfg, None) | {"workers": 1})) == sorted(
+        [
+            "stage",
+            "run",
+            "outputs_dir",
+            "force",
+            "workers",
+            "plugins",
+            "stages",
+            "llm.record",
+            "llm.cache_dir",
+            "cot.llm.chunk",
+            "train.activation_checkpointing",
+            "train.save_steps",
+            "train.save_total_limit",
+            "eval.device",
+            "eval.batch_size",
+            "eval.chunk",
+            "executor.kind",
+            "executor.address",
+            "executor.num_cpus_per_task",
+            "executor.max_in_flight",
+            "executor.max_retries",
+            "executor.runtime_env",
+            "executor.include_dashboard",
+        ]
+    )
     keys = ("eval", "llm", "planner", "model")
     same = compose_with("eval.batch_size=1", "eval.chunk=3", "eval.device=cpu", "workers=7", "llm.cache_dir=/c")
     assert stage_config(same, keys) == stage_config(cfg, keys)
@@ -131,8 +166,9 @@ def test_speed_and_control_keys_are_not_hashed():
     # sample.batch steers which draws are made: it is hashed
     assert stage_config(compose_with("sample.batch=1"), ("sample",)) != stage_config(cfg, ("sample",))
     openai = compose_with("llm=openai")
-    assert stage_config(compose_with("llm=openai", "llm.concurrency=1", "llm.timeout=5"), ("llm",)) == \
-        stage_config(openai, ("llm",))  # fmt: skip
+    assert stage_config(compose_with("llm=openai", "llm.concurrency=1", "llm.timeout=5"), ("llm",)) == stage_config(
+        openai, ("llm",)
+    )
     assert "dpo" not in stage_config(cfg, ("train",), ignore=("train.dpo",))["train"]
 
 

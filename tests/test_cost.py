@@ -17,12 +17,25 @@ def _compose(*overrides):
 
 
 def test_every_llm_stage_and_row_is_counted():
-    cfg = _compose(f"families=[{','.join(SEEN[:2] + UNSEEN[:1])}]", "gen_domains.source=llm", "gen_domains.max_repairs=2",
-                   "sample.n=100", "sample.eval_ratio=0.1", "++sample.counts={bw_hard: {train: 30, eval: 5}}",
-                   "cot.style=llm", "cot.plans=[optimal,suboptimal]", "cot.paraphrase=llm", "llm.model=m",
-                   "llm.sampling.max_new_tokens=1000", "eval.models=[base,sft,planner]",
-                   "eval.baselines=[plain,majority]", "eval.k=5", "eval.max_new_tokens=10", "eval.limit=50",
-                   "stages=null")  # fmt: skip
+    cfg = _compose(
+        f"families=[{','.join(SEEN[:2] + UNSEEN[:1])}]",
+        "gen_domains.source=llm",
+        "gen_domains.max_repairs=2",
+        "sample.n=100",
+        "sample.eval_ratio=0.1",
+        "++sample.counts={bw_hard: {train: 30, eval: 5}}",
+        "cot.style=llm",
+        "cot.plans=[optimal,suboptimal]",
+        "cot.paraphrase=llm",
+        "llm.model=m",
+        "llm.sampling.max_new_tokens=1000",
+        "eval.models=[base,sft,planner]",
+        "eval.baselines=[plain,majority]",
+        "eval.k=5",
+        "eval.max_new_tokens=10",
+        "eval.limit=50",
+        "stages=null",
+    )
     rows = {(r.stage, r.row): r for r in estimate(cfg)}
     assert rows[("gen_domains", "llm m")] == CostRow("gen_domains", "llm m", 3 * 3, 9 * 1000)
     # bw_classic: 90 train + 10 eval; bw_hard: its own counts 30 + 5; the unseen family is not trained on
@@ -59,8 +72,12 @@ def test_the_paper_experiment_prints_its_cost():
     rows = estimate(cfg)
     stages = {r.stage for r in rows}
     assert {"make_cot", "evaluate"} <= stages
-    assert all(r.max_tokens == r.generations * (int(cfg.eval.max_new_tokens) if r.stage == "evaluate"
-                                                else int(cfg.llm.sampling.max_new_tokens)) for r in rows)  # fmt: skip
+    assert all(
+        r.max_tokens
+        == r.generations
+        * (int(cfg.eval.max_new_tokens) if r.stage == "evaluate" else int(cfg.llm.sampling.max_new_tokens))
+        for r in rows
+    )
     evaluated = {r.row.split("+")[0] for r in rows if r.stage == "evaluate"}
     assert evaluated == {str(m) for m in cfg.eval.models} - {"planner"}
     text = format_estimate(rows)

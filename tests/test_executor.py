@@ -37,11 +37,21 @@ def test_an_unknown_kind_is_a_config_error():
 
 
 def test_the_schema_names_each_bad_key(tmp_path):
-    cfg = config(tmp_path, "executor=ray", "executor.address=head", "executor.max_in_flight=0",
-                 "executor.num_cpus_per_task=0", "executor.kind=dask")  # fmt: skip
+    cfg = config(
+        tmp_path,
+        "executor=ray",
+        "executor.address=head",
+        "executor.max_in_flight=0",
+        "executor.num_cpus_per_task=0",
+        "executor.kind=dask",
+    )
     problems = "\n".join(check_schema(cfg))
-    for key in ("executor.address='head'", "executor.max_in_flight=0", "executor.num_cpus_per_task=0",
-                "executor.kind='dask'"):  # fmt: skip
+    for key in (
+        "executor.address='head'",
+        "executor.max_in_flight=0",
+        "executor.num_cpus_per_task=0",
+        "executor.kind='dask'",
+    ):
         assert key in problems
     assert check_schema(config(tmp_path, "executor=ray", "executor.address=auto")) == []
     assert check_schema(config(tmp_path, "executor=ray", "executor.address=ray://head:10001")) == []

@@ -16,8 +16,16 @@ TEACHER = ("teacher_student", "distill")  # their llm is the served teacher, nam
 def composed(experiment: str, *overrides: str):
     with initialize_config_dir(str(REPO / "conf"), version_base="1.3"):
         teacher = ["llm.model=teacher"] if experiment in TEACHER else []
-        cfg = compose("config", overrides=[f"experiment={experiment}", "outputs_dir=/out", "model.path=/models/student",
-                                           *teacher, *overrides])  # fmt: skip
+        cfg = compose(
+            "config",
+            overrides=[
+                f"experiment={experiment}",
+                "outputs_dir=/out",
+                "model.path=/models/student",
+                *teacher,
+                *overrides,
+            ],
+        )
     assert check_schema(cfg) == [], check_schema(cfg)
     return OmegaConf.to_container(cfg, resolve=True)
 
@@ -25,28 +33,60 @@ def composed(experiment: str, *overrides: str):
 def test_paper_is_the_papers_protocol():
     c = composed("paper")
     assert (c["run"], c["families"]) == ("paper", SEEN)
-    assert c["stages"] == ["gen_domains", "sample_problems", "benchmark", "solve", "make_cot", "base_model", "sft",
-                           "evaluate", "report"]  # fmt: skip
+    assert c["stages"] == [
+        "gen_domains",
+        "sample_problems",
+        "benchmark",
+        "solve",
+        "make_cot",
+        "base_model",
+        "sft",
+        "evaluate",
+        "report",
+    ]
     assert c["model"]["name"] == "Qwen/Qwen3-4B-Instruct-2507" and c["llm"]["model"] == "/models/student"
     assert (c["train"]["method"], c["train"]["learning_rate"], c["train"]["epochs"]) == ("full", 1e-5, 5)
-    assert c["llm"]["sampling"] == {"temperature": 0.7, "top_p": 0.8, "top_k": 20, "min_p": 0.0,
-                                    "max_new_tokens": 65536, "seed": 0, "stop": []}  # fmt: skip
+    assert c["llm"]["sampling"] == {
+        "temperature": 0.7,
+        "top_p": 0.8,
+        "top_k": 20,
+        "min_p": 0.0,
+        "max_new_tokens": 65536,
+        "seed": 0,
+        "stop": [],
+    }
     assert c["gen_domains"]["source"] == "llm"
-    assert c["sample"]["counts"] == {"bw_classic": {"train": 2038, "eval": 227},
-                                     "bw_hard": {"train": 3048, "eval": 340}, "bw_align": {"train": 719, "eval": 80}}
+    assert c["sample"]["counts"] == {
+        "bw_classic": {"train": 2038, "eval": 227},
+        "bw_hard": {"train": 3048, "eval": 340},
+        "bw_align": {"train": 719, "eval": 80},
+    }
     cot = c["cot"]
     assert (cot["style"], cot["checks"], cot["paraphrase"], cot["per_problem"], cot["example"]["source"]) == (
-        "llm", "record", "llm", "one", "template")  # fmt: skip
+        "llm",
+        "record",
+        "llm",
+        "one",
+        "template",
+    )
     e = c["eval"]
     assert (e["max_new_tokens"], e["extract"], e["decoding"], e["benchmark"]) == (
-        16384, "strict", "model", "/out/paper/benchmark")  # fmt: skip
+        16384,
+        "strict",
+        "model",
+        "/out/paper/benchmark",
+    )
     assert c["report"]["overall_exclude"] == ["bw_classic"]
     # The benchmark is the paper's B.2.1 sets, on all six families.
     sets = c["benchmark"]["sets"]
     assert sets["bw_hard"]["per_task_type"] == {"stack": 200, "unstack": 200, "reorder": 200}
     assert {f: s["n"] for f, s in sets.items() if f != "bw_hard"} == {
-        "bw_classic": 100, "bw_align": 200, "prepare_experiment": 200, "reorganize_room": 200,
-        "machine_parts_assembly": 200}  # fmt: skip
+        "bw_classic": 100,
+        "bw_align": 200,
+        "prepare_experiment": 200,
+        "reorganize_room": 200,
+        "machine_parts_assembly": 200,
+    }
 
 
 def test_paper_verified_differs_from_paper_only_in_the_filter():

@@ -13,11 +13,27 @@ from pipeline.records import Problem
 
 
 def _problem(goal: list[str]) -> Problem:
-    return Problem(id="bw-x", family="blocksworld", family_split="seen", split="eval", task_kind="pddl",
-                   task_type="", size=2, reference_length=1, optimal_length=1, optimal=True, length_bin="0-10",
-                   labeler="optimal", reference_plan=[], key="k", domain_file="domains/bw/domain.pddl",
-                   problem_file="problems/bw/p01.pddl", objects={"a": "object", "b": "object"},
-                   init=["(clear a)", "(clear b)", "(on-table a)", "(on-table b)", "(arm-empty)"], goal=goal)  # fmt: skip
+    return Problem(
+        id="bw-x",
+        family="blocksworld",
+        family_split="seen",
+        split="eval",
+        task_kind="pddl",
+        task_type="",
+        size=2,
+        reference_length=1,
+        optimal_length=1,
+        optimal=True,
+        length_bin="0-10",
+        labeler="optimal",
+        reference_plan=[],
+        key="k",
+        domain_file="domains/bw/domain.pddl",
+        problem_file="problems/bw/p01.pddl",
+        objects={"a": "object", "b": "object"},
+        init=["(clear a)", "(clear b)", "(on-table a)", "(on-table b)", "(arm-empty)"],
+        goal=goal,
+    )
 
 
 @pytest.fixture

@@ -15,8 +15,15 @@ from pipeline.__main__ import QUICKSTART
 
 # The quickstart's own families and formats, at a few problems: bw_classic's counts and one unseen family's,
 # a preference pair per problem so that dpo and cpo have rows, two optimizer steps.
-SHRINK = ["sample.counts.bw_classic.train=6", "sample.counts.bw_classic.eval=2", "sample.counts.prepare_experiment.eval=2",
-          "eval.limit=1", "eval.max_new_tokens=16", "train.max_steps=2", "cot.preference.pairs_per_problem=1"]  # fmt: skip
+SHRINK = [
+    "sample.counts.bw_classic.train=6",
+    "sample.counts.bw_classic.eval=2",
+    "sample.counts.prepare_experiment.eval=2",
+    "eval.limit=1",
+    "eval.max_new_tokens=16",
+    "train.max_steps=2",
+    "cot.preference.pairs_per_problem=1",
+]
 
 
 def test_every_experiment_composes_and_passes_the_stage_checks():
@@ -37,7 +44,17 @@ def test_the_quickstart_chain_runs_end_to_end_and_resumes(tmp_path):
     overrides = [*QUICKSTART, "families=[bw_classic,prepare_experiment]", *SHRINK]
     run_stage(tmp_path, *overrides)
     run = tmp_path / "quickstart"
-    for stage in ("gen_domains", "sample_problems", "solve", "make_cot", "base_model", "sft", "grpo", "evaluate", "report"):
+    for stage in (
+        "gen_domains",
+        "sample_problems",
+        "solve",
+        "make_cot",
+        "base_model",
+        "sft",
+        "grpo",
+        "evaluate",
+        "report",
+    ):
         assert (run / stage / "manifest.json").exists(), stage
     results = json.loads((run / "report" / "results.json").read_text())
     assert set(results["models"]) == {"base", "sft", "grpo", "planner"}
@@ -56,8 +73,9 @@ def test_the_quickstart_chain_runs_end_to_end_and_resumes(tmp_path):
     # a DPO setting does not concern sft; a change to sft's training makes grpo (trained from it), evaluate and
     # report stale too
     assert runner.run(config(tmp_path, *overrides, "train.dpo.beta=0.2")) == []
-    rerun = runner.run(config(tmp_path, *[o for o in overrides if not o.startswith("train.max_steps")],
-                              "train.max_steps=3"))  # fmt: skip
+    rerun = runner.run(
+        config(tmp_path, *[o for o in overrides if not o.startswith("train.max_steps")], "train.max_steps=3")
+    )
     assert [m["stage"] for m in rerun] == ["sft", "grpo", "evaluate", "report"]
     # dpo and cpo train on make_cot's real preference pairs from the sft model, and evaluate loads both
     for stage in ("dpo", "cpo"):
@@ -71,8 +89,9 @@ def test_the_quickstart_chain_runs_end_to_end_and_resumes(tmp_path):
 def test_bare_command_is_the_quickstart(tmp_path):
     """`python -m pipeline` with no arguments: the real quickstart, as the README runs it (minutes)."""
     # outputs/ is relative to the working directory: run from tmp_path so the repo stays clean
-    proc = subprocess.run([sys.executable, "-m", "pipeline"], cwd=tmp_path, capture_output=True, text=True, check=False,
-                          timeout=1200)  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-m", "pipeline"], cwd=tmp_path, capture_output=True, text=True, check=False, timeout=1200
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert "report: outputs/quickstart/report/report.md" in proc.stderr
     run = tmp_path / "outputs" / "quickstart"
@@ -83,7 +102,9 @@ def test_bare_command_is_the_quickstart(tmp_path):
     summary = json.loads((run / "evaluate" / "summary.json").read_text())["models"]
     sft, base = summary["sft"]["by_family"]["bw_classic"], summary["base"]["by_family"]["bw_classic"]
     assert sft["n"] >= 100
-    assert base["success_rate"] <= 0.05 and sft["success_rate"] >= 0.55  # the README run: 0.70 (2 threads), 0.72 (1 thread)
+    assert (
+        base["success_rate"] <= 0.05 and sft["success_rate"] >= 0.55
+    )  # the README run: 0.70 (2 threads), 0.72 (1 thread)
     # grpo from that model, the validator as its reward: the sampled reward rose and so did held-out success
     grpo = summary["grpo"]["by_family"]["bw_classic"]
     assert grpo["success_rate"] > sft["success_rate"]  # the README run: 0.70 -> 0.93

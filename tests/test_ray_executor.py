@@ -14,10 +14,10 @@ import pytest
 
 ray = pytest.importorskip("ray")
 
-from support.paths import TESTS
-from support.pipeline_run import run_stage
+from support.paths import TESTS  # noqa: E402 (after importorskip: without ray the file is skipped)
+from support.pipeline_run import run_stage  # noqa: E402
 
-from pipeline.executor import RayExecutor, make_executor
+from pipeline.executor import RayExecutor, make_executor  # noqa: E402
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -28,8 +28,9 @@ def local_ray():
     started = not ray.is_initialized()
     if started:
         path = os.pathsep.join(p for p in (str(TESTS), os.environ.get("PYTHONPATH")) if p)
-        ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False,
-                 runtime_env={"env_vars": {"PYTHONPATH": path}})  # fmt: skip
+        ray.init(
+            num_cpus=2, include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": {"PYTHONPATH": path}}
+        )
     yield
     if started:
         ray.shutdown()
@@ -144,8 +145,15 @@ def test_close_cancels_an_abandoned_map():
 def test_make_executor_builds_ray_from_the_config(tmp_path):
     from support.pipeline_run import config
 
-    ex = make_executor(config(tmp_path, "executor=ray", "executor.max_in_flight=7", "executor.max_retries=1",
-                              "executor.runtime_env={env_vars: {A: '1'}}"))  # fmt: skip
+    ex = make_executor(
+        config(
+            tmp_path,
+            "executor=ray",
+            "executor.max_in_flight=7",
+            "executor.max_retries=1",
+            "executor.runtime_env={env_vars: {A: '1'}}",
+        )
+    )
     assert isinstance(ex, RayExecutor)
     assert (ex.max_in_flight, ex.max_retries, ex.runtime_env) == (7, 1, {"env_vars": {"A": "1"}})
 
@@ -179,8 +187,15 @@ def test_sample_problems_and_solve_give_the_same_records_with_ray_and_local(tmp_
 def test_a_worker_killed_mid_stage_loses_no_record_and_duplicates_none(tmp_path):
     marker = tmp_path / "markers"
     marker.mkdir()
-    manifest = run_stage(tmp_path, "plugins=[support.ray_stage]", "stage=killcount", "executor=ray",
-                         "+killcount.n=6", "+killcount.kill_at=3", f"+killcount.marker_dir={marker}")  # fmt: skip
+    manifest = run_stage(
+        tmp_path,
+        "plugins=[support.ray_stage]",
+        "stage=killcount",
+        "executor=ray",
+        "+killcount.n=6",
+        "+killcount.kill_at=3",
+        f"+killcount.marker_dir={marker}",
+    )
     assert (marker / "killed-3").exists()
     stage = tmp_path / "default" / "killcount"
     assert [r["value"] for r in _lines(stage / "squares.jsonl")] == list(range(6))

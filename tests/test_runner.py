@@ -15,8 +15,13 @@ def pipeline(tmp_path: Path, *overrides: str, env: dict | None = None):
     full_env = {**os.environ, "PYTHONPATH": str(TESTS), **(env or {})}
     return subprocess.run(
         [sys.executable, "-m", "pipeline", "plugins=[support.stages]", f"outputs_dir={tmp_path / 'out'}", *overrides],
-        capture_output=True, text=True, check=False, cwd=tmp_path, env=full_env, timeout=120,
-    )  # fmt: skip
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=tmp_path,
+        env=full_env,
+        timeout=120,
+    )
 
 
 COUNT = ("stage=count", "+count.n=6", "+count.power=2", "workers=1")
@@ -36,8 +41,14 @@ def test_stage_writes_records_rejects_and_manifest_last(tmp_path):
     assert [x["info"]["value"] for x in rejected] == [1, 3, 5]
     assert all(x["reason"] == "other" and x["detail"] == "odd number" and x["key"] for x in rejected)
     manifest = json.loads((stage / "manifest.json").read_text())
-    assert manifest["counts"] == {"computed": 6, "reused": 0, "transient": 0, "kept": 3, "rejected": 3,
-                                  "rejected_by_reason": {"other": 3}}  # fmt: skip
+    assert manifest["counts"] == {
+        "computed": 6,
+        "reused": 0,
+        "transient": 0,
+        "kept": 3,
+        "rejected": 3,
+        "rejected_by_reason": {"other": 3},
+    }
     assert manifest["outputs"] == {"squares": "squares.jsonl"}
     assert manifest["config"] == {"count": {"n": 6, "power": 2}} and len(manifest["config_hash"]) == 64
     assert manifest["versions"]["unified-planning"] and manifest["timings"]["seconds"] >= 0

@@ -1,4 +1,5 @@
-"""Hydra sweeps (``python -m pipeline -m ...``): each job's own run folder (pipeline/sweep.py) and the Slurm launcher."""
+"""Hydra sweeps (``python -m pipeline -m ...``): each job's own run folder (pipeline/sweep.py) and the Slurm
+launcher."""
 
 from __future__ import annotations
 
@@ -34,8 +35,14 @@ def plain_config(tmp_path, *overrides):
 
 
 def sweep(tmp_path: Path, *overrides: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "pipeline", "-m", f"outputs_dir={tmp_path}", *overrides],
-                          capture_output=True, text=True, check=False, cwd=tmp_path, timeout=300)  # fmt: skip
+    return subprocess.run(
+        [sys.executable, "-m", "pipeline", "-m", f"outputs_dir={tmp_path}", *overrides],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=tmp_path,
+        timeout=300,
+    )
 
 
 def problems(run_folder: Path) -> list[dict]:
@@ -54,8 +61,15 @@ def test_a_job_run_is_the_run_and_its_overrides_sorted_by_key(tmp_path):
 def test_keys_that_change_no_result_stay_out_of_the_name(tmp_path):
     # a rerun with another stage, more workers, force or another executor must reach the same run folder
     values = plain_config(tmp_path, "cot.style=llm", "executor=ray", "eval.batch_size=4")
-    unhashed = ["stage=report", "run=mine", "workers=8", "force=true", "executor=ray", "eval.batch_size=4",
-                f"outputs_dir={tmp_path}"]  # fmt: skip
+    unhashed = [
+        "stage=report",
+        "run=mine",
+        "workers=8",
+        "force=true",
+        "executor=ray",
+        "eval.batch_size=4",
+        f"outputs_dir={tmp_path}",
+    ]
     assert job_run("default", ["cot.style=llm", *unhashed], values) == "default__cot.style-llm"
     assert job_run("default", unhashed, values) == "default"  # nothing that changes results: the run itself
 
@@ -85,8 +99,11 @@ def test_a_local_sweep_gives_every_job_its_own_run_and_resumes(tmp_path):
     assert r.returncode == 0, r.stderr
     runs = sorted(p.name for p in tmp_path.iterdir() if (p / "sample_problems" / "manifest.json").exists())
     assert len(runs) == 4 and all(run_name_problem(name) is None for name in runs)  # one run per job
-    by_job = {(n, style): next(tmp_path / x for x in runs if f"sample.n-{n}" in x and f"cot.style-{style}" in x)
-              for n in (4, 5) for style in ("template", "llm")}  # fmt: skip
+    by_job = {
+        (n, style): next(tmp_path / x for x in runs if f"sample.n-{n}" in x and f"cot.style-{style}" in x)
+        for n in (4, 5)
+        for style in ("template", "llm")
+    }
     assert len(set(by_job.values())) == 4
     # sample.n changes the problems; cot.style does not concern sample_problems, so its two jobs agree
     assert len(problems(by_job[4, "template"])) == 4 and len(problems(by_job[5, "template"])) == 5
@@ -112,8 +129,11 @@ def test_the_slurm_launcher_composes_and_names_the_plugins_class(tmp_path):
     from hydra.utils import get_class
 
     with initialize_config_dir(str(CONF), version_base="1.3"):
-        cfg = compose("config", return_hydra_config=True,
-                      overrides=["hydra/launcher=slurm", f"outputs_dir={tmp_path}", "hydra.launcher.partition=gpu"])  # fmt: skip
+        cfg = compose(
+            "config",
+            return_hydra_config=True,
+            overrides=["hydra/launcher=slurm", f"outputs_dir={tmp_path}", "hydra.launcher.partition=gpu"],
+        )
     launcher = cfg.hydra.launcher
     assert get_class(launcher._target_).__name__ == "SlurmLauncher"
     assert launcher.partition == "gpu" and launcher.gpus_per_node == 1 and launcher.array_parallelism == 16

@@ -16,8 +16,12 @@ P03 = str(BLOCKSWORLD / "problems" / "p03.pddl")
 def tool(name, *args, stdin=None):
     return subprocess.run(
         [sys.executable, "-m", f"pipeline.{name}", *map(str, args)],
-        input=stdin, capture_output=True, text=True, check=False, timeout=120,
-    )  # fmt: skip
+        input=stdin,
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=120,
+    )
 
 
 def test_solve_then_validate_round_trip(tmp_path):
@@ -58,8 +62,10 @@ def test_validate_strict(tmp_path):
 
 def test_solve_unsolvable_exits_1(tmp_path):
     p = tmp_path / "u.pddl"
-    p.write_text("(define (problem u) (:domain blocksworld) (:objects a b) (:init (on-table a) (on-table b) "
-                 "(clear a) (clear b) (arm-empty)) (:goal (and (on a b) (on b a))))")
+    p.write_text(
+        "(define (problem u) (:domain blocksworld) (:objects a b) (:init (on-table a) (on-table b) "
+        "(clear a) (clear b) (arm-empty)) (:goal (and (on a b) (on b a))))"
+    )
     r = tool("solve", DOMAIN, p)
     assert r.returncode == 1 and "unsolvable" in r.stderr
 
@@ -67,7 +73,9 @@ def test_solve_unsolvable_exits_1(tmp_path):
 @pytest.mark.parametrize("name", ["solve", "validate"])
 def test_malformed_pddl_is_file_line_col_and_exit_2(tmp_path, name):
     bad = tmp_path / "domain.pddl"
-    bad.write_text((BLOCKSWORLD / "domain.pddl").read_text().replace("(holding ?x)\n    :effect", "(holding ?x\n    :effect"))
+    bad.write_text(
+        (BLOCKSWORLD / "domain.pddl").read_text().replace("(holding ?x)\n    :effect", "(holding ?x\n    :effect")
+    )
     args = [bad, P03] + (["/dev/null"] if name == "validate" else [])
     r = tool(name, *args)
     assert r.returncode == 2
@@ -124,7 +132,10 @@ def test_validate_jsonl_keeps_order_and_ids(tmp_path):
     r = tool("validate", DOMAIN, P03, "--jsonl", "-", stdin="\n".join(map(json.dumps, rows)) + "\n\n")
     out = [json.loads(line) for line in r.stdout.splitlines()]
     assert [(v.get("id"), v["line"], v["success"], v["valid"]) for v in out] == [
-        ("a", 1, True, True), (None, 2, False, True), (3, 3, False, False)]  # fmt: skip
+        ("a", 1, True, True),
+        (None, 2, False, True),
+        (3, 3, False, False),
+    ]
     assert r.returncode == 1
 
 

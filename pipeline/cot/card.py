@@ -55,7 +55,10 @@ def over_max_length(sft: list[dict], lengths: list[int], max_length: int) -> dic
 
     bins = sorted({str(r["length_bin"]) for r in sft}, key=bin_order)
     rows = {b: sum(1 for r in sft if str(r["length_bin"]) == b) for b in bins}
-    over = {b: sum(1 for r, n in zip(sft, lengths) if str(r["length_bin"]) == b and n > max_length) for b in bins}
+    over = {
+        b: sum(1 for r, n in zip(sft, lengths, strict=False) if str(r["length_bin"]) == b and n > max_length)
+        for b in bins
+    }
     return {"max_length": int(max_length), "rows": rows, "over": over, "total_over": sum(over.values())}
 
 
@@ -82,9 +85,12 @@ def stats(sft: list[dict], preference: list[dict], tokenizer: str | None, max_le
 def _over_section(over: dict, tokenizer: str) -> list[str]:
     rows = "".join(f"| {b} | {n} | {over['over'][b]} |\n" for b, n in over["rows"].items())
     note = " (an estimate: no tokenizer was given)" if tokenizer == FALLBACK else ""
-    verdict = (f"**{over['total_over']} rows would be dropped** by a training with train.max_length="
-               f"{over['max_length']}: raise it (within the model's context) to keep them."
-               if over["total_over"] else "No row is longer than that.")  # fmt: skip
+    verdict = (
+        f"**{over['total_over']} rows would be dropped** by a training with train.max_length="
+        f"{over['max_length']}: raise it (within the model's context) to keep them."
+        if over["total_over"]
+        else "No row is longer than that."
+    )
     return [
         f"## Rows over train.max_length={over['max_length']} tokens, per bin{note}\n",
         f"{verdict}\n",

@@ -30,8 +30,10 @@ from pipeline.pddl.validate import simulate
 
 _ATOM = re.compile(r"\(\s*([a-z][\w\-]*)((?:\s+[\w\-]+)*)\s*\)")
 _TRUE = re.compile(r"\b(holds?|is true|are true|is satisfied|are satisfied|satisfied|is met|are met)\b|✓|✔")
-_NEGATION = re.compile(r"\b(not|no|never|false|unmet|fails?|failed|lacks?|missing|isn't|aren't|doesn't|"
-                       r"don't|cannot|can't|without|unless|if|would|could|instead)\b|n't")  # fmt: skip
+_NEGATION = re.compile(
+    r"\b(not|no|never|false|unmet|fails?|failed|lacks?|missing|isn't|aren't|doesn't|"
+    r"don't|cannot|can't|without|unless|if|would|could|instead)\b|n't"
+)
 _SENTENCE = re.compile(r"[^.!?\n;]+")
 # Which state a sentence speaks of: before the step (its preconditions) or after it (its effects).
 _BEFORE = re.compile(r"\b(preconditions?|requires?|needs?|checks?|current(?:ly)?|before)\b|✓|✔")
@@ -123,16 +125,19 @@ def run_checks(task: StripsTask, plan: list[str], text: str) -> dict[str, list[s
     for block in final_blocks(text):
         stated = [s.text for s in parse_plan(block)]
         if stated != [a.lower() for a in plan]:
-            mismatch.append(f"final plan mismatch: a <FINAL> plan of the text has {len(stated)} steps and differs "
-                            f"from the ground truth ({len(plan)} steps)")  # fmt: skip
+            mismatch.append(
+                f"final plan mismatch: a <FINAL> plan of the text has {len(stated)} steps and differs "
+                f"from the ground truth ({len(plan)} steps)"
+            )
             break
     out["final_plan_matches"] = mismatch
     text = strip_final(text)
     positions = action_positions(text, plan)
     out["actions_in_order"] = (
-        [] if positions is not None
+        []
+        if positions is not None
         else ["actions out of order: the reasoning does not mention the plan's actions in plan order"]
-    )  # fmt: skip
+    )
     # Step headers locate each step's part even when the actions are not all mentioned in order.
     starts = step_sections(text, plan) or positions
     out["no_false_claims"] = None if starts is None else false_precondition_claims(task, plan, text, starts)
@@ -141,8 +146,11 @@ def run_checks(task: StripsTask, plan: list[str], text: str) -> dict[str, list[s
 
 def failed_checks(results: dict[str, list[str] | None]) -> dict[str, str]:
     """Check name -> its first problem (and how many more), for the checks that found one."""
-    return {name: found[0] + (f" (and {len(found) - 1} more)" if len(found) > 1 else "")
-            for name, found in results.items() if found}  # fmt: skip
+    return {
+        name: found[0] + (f" (and {len(found) - 1} more)" if len(found) > 1 else "")
+        for name, found in results.items()
+        if found
+    }
 
 
 def check_reasoning(task: StripsTask, plan: list[str], text: str) -> list[str]:

@@ -58,8 +58,7 @@ def compact_chat(task: StripsTask) -> list[dict[str, str]]:
     init = " ".join(format_atom(a) for a in sorted(task.init_atoms, key=_by_object))
     goal = [format_atom(a) for a in sorted(task.goal_pos, key=_by_object)]
     goal += [f"(not {format_atom(a)})" for a in sorted(task.goal_neg, key=_by_object)]
-    return [{"role": "system", "content": SYSTEM},
-            {"role": "user", "content": f"init: {init}\ngoal: {' '.join(goal)}"}]  # fmt: skip
+    return [{"role": "system", "content": SYSTEM}, {"role": "user", "content": f"init: {init}\ngoal: {' '.join(goal)}"}]
 
 
 def plan_answer(plan: list[str]) -> str:
@@ -76,7 +75,7 @@ def compact_answer(task: StripsTask, plan: list[str], style: str) -> str:
         return plan_answer(plan)
     states = simulate(task, plan)  # ValueError names the first step that does not apply
     lines = []
-    for k, (text, step) in enumerate(zip(plan, parse_plan("\n".join(plan), strict=True))):
+    for k, (text, step) in enumerate(zip(plan, parse_plan("\n".join(plan), strict=True), strict=False)):
         before, after = states[k], states[k + 1]
         changes = [f"+{a}" for a in task.state_strings(after & ~before)]
         changes += [f"-{a}" for a in task.state_strings(before & ~after)]

@@ -32,8 +32,9 @@ def _import_datasets():
     try:
         import datasets
     except ImportError:
-        raise PipelineError("make_cot writes `datasets` folders: install the train extra "
-                            "(pip install torch==2.13.0 -e \".[train]\")") from None  # fmt: skip
+        raise PipelineError(
+            'make_cot writes `datasets` folders: install the train extra (pip install torch==2.13.0 -e ".[train]")'
+        ) from None
     datasets.disable_progress_bars()  # the stages have their own progress lines
     return datasets
 

@@ -31,8 +31,16 @@ class Example:
 class Examples:
     """Per family, the example for a target problem (made once per family and excluded problem)."""
 
-    def __init__(self, problems: dict[str, Problem], solutions: list[Solution], files: Path, steps: int,
-                 template: dict, descriptions: dict[str, str], seed: int):  # fmt: skip
+    def __init__(
+        self,
+        problems: dict[str, Problem],
+        solutions: list[Solution],
+        files: Path,
+        steps: int,
+        template: dict,
+        descriptions: dict[str, str],
+        seed: int,
+    ):
         self.files, self.template, self.descriptions, self.seed = files, template, descriptions, seed
         self.candidates: dict[str, list[tuple[Problem, Solution]]] = {}
         for s in solutions:

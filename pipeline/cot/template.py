@@ -75,8 +75,16 @@ def _join(items: list[str]) -> str:
 
 
 class _Writer:
-    def __init__(self, task: StripsTask, plan: list[str], states: list[int], rng: random.Random, optimal: bool,
-                 alternatives: int, backtrack: float):  # fmt: skip
+    def __init__(
+        self,
+        task: StripsTask,
+        plan: list[str],
+        states: list[int],
+        rng: random.Random,
+        optimal: bool,
+        alternatives: int,
+        backtrack: float,
+    ):
         self.t, self.plan, self.states, self.rng = task, plan, states, rng
         self.optimal, self.n_alt, self.p_back = optimal, alternatives, backtrack
         self.actions = [self._ground(a) for a in plan]
@@ -123,35 +131,44 @@ class _Writer:
     def intro(self) -> str:
         sat, unsat = self.goal_status(self.states[0])
         goal = sat + unsat
-        lines = [self.pick(
-            f"The goal asks for {len(goal)} fact{_be(goal, '', 's')}: {_join(goal)}.",
-            f"Goal: {_join(goal)}.",
-            f"To finish, these must all be true: {_join(goal)}.",
-        )]  # fmt: skip
+        lines = [
+            self.pick(
+                f"The goal asks for {len(goal)} fact{_be(goal, '', 's')}: {_join(goal)}.",
+                f"Goal: {_join(goal)}.",
+                f"To finish, these must all be true: {_join(goal)}.",
+            )
+        ]
         if sat:
             self.goal_literal_claims(-1, 0, sat)
-            lines.append(self.pick(
-                f"In the initial state {_join(sat)} already {_be(sat, 'holds', 'hold')}.",
-                f"Already satisfied at the start: {_join(sat)}.",
-            ))  # fmt: skip
+            lines.append(
+                self.pick(
+                    f"In the initial state {_join(sat)} already {_be(sat, 'holds', 'hold')}.",
+                    f"Already satisfied at the start: {_join(sat)}.",
+                )
+            )
         if unsat:
             self.goal_literal_claims(-1, 0, unsat)
-            lines.append(self.pick(
-                f"Still missing: {_join(unsat)}.",
-                f"Not yet true: {_join(unsat)}.",
-                f"What remains to achieve: {_join(unsat)}.",
-            ))  # fmt: skip
+            lines.append(
+                self.pick(
+                    f"Still missing: {_join(unsat)}.",
+                    f"Not yet true: {_join(unsat)}.",
+                    f"What remains to achieve: {_join(unsat)}.",
+                )
+            )
         n = len(self.plan)
         if n == 0:
             lines.append("Nothing has to be done: the empty plan already reaches the goal.")
         else:
-            lines.append(self.pick(
-                f"I will build the plan step by step ({n} steps), checking each action's preconditions "
-                "against the current state and applying its effects.",
-                f"Let me work through it one action at a time ({n} actions), confirming preconditions and "
-                "tracking how the state changes.",
-                f"The plan takes {n} step{'' if n == 1 else 's'}. For each one I check that the action is possible and update the state.",
-            ))  # fmt: skip
+            lines.append(
+                self.pick(
+                    f"I will build the plan step by step ({n} steps), checking each action's preconditions "
+                    "against the current state and applying its effects.",
+                    f"Let me work through it one action at a time ({n} actions), confirming preconditions and "
+                    "tracking how the state changes.",
+                    f"The plan takes {n} step{'' if n == 1 else 's'}. "
+                    "For each one I check that the action is possible and update the state.",
+                )
+            )
         return " ".join(lines)
 
     def why(self, k: int) -> str:
@@ -161,11 +178,13 @@ class _Writer:
         parts = []
         if achieved:
             self.goal_literal_claims(k, k + 1, achieved)
-            parts.append(self.pick(
-                f"It achieves the goal fact{_be(achieved, '', 's')} {_join(achieved)}.",
-                f"This makes {_join(achieved)} true, which the goal requires.",
-                f"Doing it satisfies {_join(achieved)} from the goal.",
-            ))  # fmt: skip
+            parts.append(
+                self.pick(
+                    f"It achieves the goal fact{_be(achieved, '', 's')} {_join(achieved)}.",
+                    f"This makes {_join(achieved)} true, which the goal requires.",
+                    f"Doing it satisfies {_join(achieved)} from the goal.",
+                )
+            )
         gained = s1 & ~s0
         for j in range(k + 1, len(self.actions)):
             # What step j needs that this step provided and that nothing in between provided again.
@@ -176,24 +195,32 @@ class _Writer:
             needed &= ~between
             if needed:
                 atoms = _atoms(t, needed)
-                parts.append(self.pick(
-                    f"It provides {_join(atoms)}, which step {j + 1} {self.plan[j]} needs.",
-                    f"Later, {self.plan[j]} (step {j + 1}) depends on {_join(atoms)}, and this action makes it true.",
-                    f"This sets up {_join(atoms)} for step {j + 1} ({self.plan[j]}).",
-                ))  # fmt: skip
+                parts.append(
+                    self.pick(
+                        f"It provides {_join(atoms)}, which step {j + 1} {self.plan[j]} needs.",
+                        f"Later, {self.plan[j]} (step {j + 1}) depends on {_join(atoms)}, "
+                        "and this action makes it true.",
+                        f"This sets up {_join(atoms)} for step {j + 1} ({self.plan[j]}).",
+                    )
+                )
                 break
         if not parts:
             lost = s0 & ~s1
             later_neg = [j for j in range(k + 1, len(self.actions)) if lost & self.actions[j].neg]
             if later_neg:
                 j = later_neg[0]
-                parts.append(f"It makes {_join(_atoms(t, lost & self.actions[j].neg))} false, "
-                             f"which step {j + 1} {self.plan[j]} requires.")  # fmt: skip
+                parts.append(
+                    f"It makes {_join(_atoms(t, lost & self.actions[j].neg))} false, "
+                    f"which step {j + 1} {self.plan[j]} requires."
+                )
             else:
-                parts.append(self.pick(
-                    "It achieves no goal fact and no later step needs what it provides: this plan takes a detour here.",
-                    "Nothing later depends on it and it satisfies no goal fact; it is a detour of this plan.",
-                ))  # fmt: skip
+                parts.append(
+                    self.pick(
+                        "It achieves no goal fact and no later step needs what it provides: "
+                        "this plan takes a detour here.",
+                        "Nothing later depends on it and it satisfies no goal fact; it is a detour of this plan.",
+                    )
+                )
         return " ".join(parts)
 
     def check(self, k: int) -> str:
@@ -206,11 +233,14 @@ class _Writer:
             self.claim(k, k, atom, False, "precondition")
         pre = []
         if pos:
-            pre.append(self.pick(
-                f"Preconditions: {', '.join(p + ' holds' for p in pos)}.",
-                f"Its precondition{_be(pos, '', 's')} {_join(pos)} {_be(pos, 'is', 'are all')} true in the current state.",
-                f"Check: {' '.join(p + ' ✓' for p in pos)}.",
-            ))  # fmt: skip
+            pre.append(
+                self.pick(
+                    f"Preconditions: {', '.join(p + ' holds' for p in pos)}.",
+                    f"Its precondition{_be(pos, '', 's')} {_join(pos)} {_be(pos, 'is', 'are all')} "
+                    "true in the current state.",
+                    f"Check: {' '.join(p + ' ✓' for p in pos)}.",
+                )
+            )
         if neg:
             pre.append(f"It also needs {_join(neg)} to be false, and {'they are' if len(neg) > 1 else 'it is'}.")
         if not pre:
@@ -219,11 +249,21 @@ class _Writer:
         removed = [self.claim(k, k + 1, x, False, "effect") for x in _atoms(t, s0 & ~s1)]
         eff = []
         if added:
-            eff.append(self.pick(f"Now true: {_join(added)}.", f"After it, {_join(added)} {_be(added, 'becomes', 'become')} true.",
-                                 f"It adds {_join(added)}."))  # fmt: skip
+            eff.append(
+                self.pick(
+                    f"Now true: {_join(added)}.",
+                    f"After it, {_join(added)} {_be(added, 'becomes', 'become')} true.",
+                    f"It adds {_join(added)}.",
+                )
+            )
         if removed:
-            eff.append(self.pick(f"No longer true: {_join(removed)}.", f"It removes {_join(removed)}.",
-                                 f"{_join(removed)} {_be(removed, 'becomes', 'become')} false."))  # fmt: skip
+            eff.append(
+                self.pick(
+                    f"No longer true: {_join(removed)}.",
+                    f"It removes {_join(removed)}.",
+                    f"{_join(removed)} {_be(removed, 'becomes', 'become')} false.",
+                )
+            )
         if not eff:
             eff.append("The state does not change.")
         return " ".join(pre + eff)
@@ -258,8 +298,9 @@ class _Writer:
             for x in broken:
                 self.claim(k, k, x, False, "alternative", alt.text)
             if broken:
-                reasons.append(f"after it {self.plan[k]} would no longer be possible, since {_join(broken)} "
-                               f"would be false")  # fmt: skip
+                reasons.append(
+                    f"after it {self.plan[k]} would no longer be possible, since {_join(broken)} would be false"
+                )
         return s_alt, reasons
 
     def _hyp_literal(self, k: int, alt: GroundAction, literal: str, satisfied: bool) -> None:
@@ -286,7 +327,7 @@ class _Writer:
             return self.pick(
                 f"No other action is possible here, so {self.plan[k]} is the only choice.",
                 "It is the only applicable action in this state.",
-            ), set()  # fmt: skip
+            ), set()
         parts: list[str] = []
         mentioned: set[str] = set()
         # Failure backtracking: prefer an action that looks good now (achieves a goal fact) but breaks the plan.
@@ -309,18 +350,22 @@ class _Writer:
                 if broken:
                     for x in broken:
                         self.claim(k, k, x, False, "backtrack", alt.text)
-                    trouble = (f"then {self.plan[k]} needs {_join(broken)}, which would be false, so the plan "
-                               f"could not go on without extra steps to restore it")  # fmt: skip
+                    trouble = (
+                        f"then {self.plan[k]} needs {_join(broken)}, which would be false, so the plan "
+                        f"could not go on without extra steps to restore it"
+                    )
                 else:
                     for g in undone:
                         self._hyp_literal(k, alt, g, False)
                     trouble = f"then {_join(undone)} would be undone and would have to be achieved again"
-                parts.append(self.pick(
-                    f"Suppose I tried {alt.text} instead.{lure} Its preconditions hold, but {trouble}. "
-                    f"So this line does not work as planned: I undo {alt.text} and go back to the state before it.",
-                    f"What about {alt.text}?{lure} Trying it: {trouble}. So I backtrack, undoing {alt.text}, "
-                    "and return to the previous state.",
-                ))  # fmt: skip
+                parts.append(
+                    self.pick(
+                        f"Suppose I tried {alt.text} instead.{lure} Its preconditions hold, but {trouble}. "
+                        f"So this line does not work as planned: I undo {alt.text} and go back to the state before it.",
+                        f"What about {alt.text}?{lure} Trying it: {trouble}. So I backtrack, undoing {alt.text}, "
+                        "and return to the previous state.",
+                    )
+                )
                 break
         pool = [a for a in others if a.text not in mentioned]
         for alt in self.rng.sample(pool, min(self.n_alt, len(pool))):
@@ -335,11 +380,13 @@ class _Writer:
                 change.append(f"make {_join(losses)} false")
             what = " and ".join(change) or "change nothing"
             why_not = f", but {reasons[0]}" if reasons else ""
-            parts.append(self.pick(
-                f"Another option is {alt.text}: it would {what}{why_not}.",
-                f"{alt.text} is also applicable; it would {what}{why_not}.",
-                f"I could instead do {alt.text}, which would {what}{why_not}.",
-            ))  # fmt: skip
+            parts.append(
+                self.pick(
+                    f"Another option is {alt.text}: it would {what}{why_not}.",
+                    f"{alt.text} is also applicable; it would {what}{why_not}.",
+                    f"I could instead do {alt.text}, which would {what}{why_not}.",
+                )
+            )
         return " ".join(parts), mentioned
 
     def progress(self, k: int) -> str:
@@ -357,8 +404,11 @@ class _Writer:
         )
 
     def step(self, k: int) -> str:
-        head = self.pick(f"Step {k + 1}: {self.plan[k]}.", f"Step {k + 1} is {self.plan[k]}.",
-                         f"Step {k + 1}. Action: {self.plan[k]}.")  # fmt: skip
+        head = self.pick(
+            f"Step {k + 1}: {self.plan[k]}.",
+            f"Step {k + 1} is {self.plan[k]}.",
+            f"Step {k + 1}. Action: {self.plan[k]}.",
+        )
         explored, _ = self.explore(k)
         return "\n".join(x for x in (head, self.why(k), self.check(k), explored, self.progress(k)) if x)
 
@@ -376,8 +426,14 @@ class _Writer:
         return text
 
 
-def template_cot(task: StripsTask, plan: list[str], rng: random.Random, optimal: bool = False,
-                 alternatives: int = 2, backtrack: float = 0.5) -> TemplateCot:  # fmt: skip
+def template_cot(
+    task: StripsTask,
+    plan: list[str],
+    rng: random.Random,
+    optimal: bool = False,
+    alternatives: int = 2,
+    backtrack: float = 0.5,
+) -> TemplateCot:
     """The template CoT of a valid plan that reaches the goal (ValueError otherwise).
 
     ``optimal`` adds the statement that no shorter plan exists; pass it only
@@ -405,6 +461,7 @@ def check_claims(task: StripsTask, plan: list[str], claims: list[Claim]) -> list
             state = alt.apply(state)
         if task.holds(state, parse_atom(c.atom)) != c.value:
             where = f"after {c.hypothetical}" if c.hypothetical else f"in state {c.state}"
-            problems.append(f"step {c.step + 1}: {c.atom} is said to be {c.value} {where} ({c.kind}), "
-                            "but the simulator disagrees")  # fmt: skip
+            problems.append(
+                f"step {c.step + 1}: {c.atom} is said to be {c.value} {where} ({c.kind}), but the simulator disagrees"
+            )
     return problems

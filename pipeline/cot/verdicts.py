@@ -44,9 +44,11 @@ def checks_stats(judged: list[CotRecord], mode: str, style: str) -> dict:
     out["by_family"] = {f: _count([r for r in rows if r.family == f]) for f in sorted({r.family for r in rows})}
     scores = [r.checks["score"] for r in rows if "score" in r.checks]
     if scores:
-        out["score"] = {"valid": sum(bool(s["valid"]) for s in scores),
-                        "success": sum(bool(s["success"]) for s in scores),
-                        "mean_progress_score": sum(float(s["progress_score"]) for s in scores) / len(scores)}  # fmt: skip
+        out["score"] = {
+            "valid": sum(bool(s["valid"]) for s in scores),
+            "success": sum(bool(s["success"]) for s in scores),
+            "mean_progress_score": sum(float(s["progress_score"]) for s in scores) / len(scores),
+        }
     return out
 
 

@@ -1,4 +1,5 @@
-"""Find the PDDL domain in an LLM answer: a ```pddl fence, any fence with a domain, or a bare (define (domain ...) block."""
+"""Find the PDDL domain in an LLM answer: a ```pddl fence, any fence with a domain, or a bare (define (domain ...)
+block."""
 
 from __future__ import annotations
 
@@ -8,7 +9,6 @@ from pipeline.errors import ExtractionError
 
 _FENCE = re.compile(r"```[ \t]*([A-Za-z]*)[ \t]*\n(.*?)(?:```|\Z)", re.DOTALL)
 _DEFINE = re.compile(r"\(\s*define\s*\(\s*domain\b", re.IGNORECASE)
-
 
 
 def _balanced_from(text: str, start: int) -> str | None:

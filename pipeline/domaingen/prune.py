@@ -27,20 +27,28 @@ def _variants(task: StripsTask) -> Iterator[tuple[str, StripsTask]]:
     for pred in sorted(task.predicates):
         schemas = {}
         for k, s in task.schemas.items():
-            keep = lambda atoms, pred=pred: tuple(a for a in atoms if a.predicate != pred)
-            schemas[k] = replace(s, pre_pos=keep(s.pre_pos), pre_neg=keep(s.pre_neg), add=keep(s.add),
-                                 delete=keep(s.delete))  # fmt: skip
+
+            def keep(atoms, pred=pred):
+                return tuple(a for a in atoms if a.predicate != pred)
+
+            schemas[k] = replace(
+                s, pre_pos=keep(s.pre_pos), pre_neg=keep(s.pre_neg), add=keep(s.add), delete=keep(s.delete)
+            )
         preds = {p: n for p, n in task.predicates.items() if p != pred}
         types = {p: t for p, t in task.predicate_types.items() if p != pred}
-        yield f"predicate {pred}", replace(task, schemas=schemas, predicates=preds, predicate_types=types,
-                                           _grounded=None, _instances={})  # fmt: skip
+        yield (
+            f"predicate {pred}",
+            replace(task, schemas=schemas, predicates=preds, predicate_types=types, _grounded=None, _instances={}),
+        )
     for k, s in task.schemas.items():
         for field in ("pre_pos", "pre_neg", "add", "delete"):
             atoms = getattr(s, field)
             for i, atom in enumerate(atoms):
                 smaller = replace(s, **{field: atoms[:i] + atoms[i + 1 :]})
-                yield f"{k} {field} {atom.predicate}", replace(
-                    task, schemas={**task.schemas, k: smaller}, _grounded=None, _instances={})  # fmt: skip
+                yield (
+                    f"{k} {field} {atom.predicate}",
+                    replace(task, schemas={**task.schemas, k: smaller}, _grounded=None, _instances={}),
+                )
 
 
 def prune(domain: str, name: str, passes: Callable[[str], bool], max_checks: int = 400) -> tuple[str, list[str]]:

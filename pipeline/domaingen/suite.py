@@ -74,7 +74,9 @@ class Suite:
             trusted = parse_task(self.trusted_domain, text).strips
             verdict = validate_actions(trusted, result.plan)
             if not verdict.success:
-                return SuiteFailure("soundness", f"plan for {name} is invalid in the trusted domain: {verdict.reason}", text)
+                return SuiteFailure(
+                    "soundness", f"plan for {name} is invalid in the trusted domain: {verdict.reason}", text
+                )
         return None
 
     def _no_more_permissive(self, domain: str) -> SuiteFailure | None:
@@ -100,12 +102,18 @@ class Suite:
                     cstate = cand.mask(a for a in ref.state_atoms(state) if a[0] in keep)
                     for act in cand.applicable(cstate):
                         if act.text not in allowed:
-                            return SuiteFailure("soundness", f"{act.text} is applicable in a state of {name} where "
-                                                f"the validated domain forbids it", text)  # fmt: skip
+                            return SuiteFailure(
+                                "soundness",
+                                f"{act.text} is applicable in a state of {name} where the validated domain forbids it",
+                                text,
+                            )
                         want = sorted(a for a in ref.state_atoms(allowed[act.text].apply(state)) if a[0] in keep)
                         if cand.state_atoms(act.apply(cstate)) != want:
-                            return SuiteFailure("soundness", f"{act.text} has other effects than in the validated "
-                                                f"domain (in {name})", text)  # fmt: skip
+                            return SuiteFailure(
+                                "soundness",
+                                f"{act.text} has other effects than in the validated domain (in {name})",
+                                text,
+                            )
                     if not allowed:
                         break
                     state = allowed[rng.choice(sorted(allowed))].apply(state)
@@ -123,7 +131,7 @@ class Suite:
         except PipelineError as exc:
             return SuiteFailure("demo", f"demonstration {index} does not fit the domain: {exc}", _show(demo))
         state = strips.mask(init)
-        for step_index, (action, after) in enumerate(zip(demo["actions"], demo["states"][1:])):
+        for step_index, (action, after) in enumerate(zip(demo["actions"], demo["states"][1:], strict=False)):
             step = parse_plan(action, strict=True)[0]
             problem = check_step(strips, step)
             if problem is None:
@@ -131,7 +139,9 @@ class Suite:
                 if not ground.applicable(state):
                     problem = "unmet precondition(s) " + " ".join(strips.unmet_preconditions(ground, state))
             if problem is not None:
-                return SuiteFailure("demo", f"demonstration {index}, step {step_index} {action}: {problem}", _show(demo))
+                return SuiteFailure(
+                    "demo", f"demonstration {index}, step {step_index} {action}: {problem}", _show(demo)
+                )
             state = ground.apply(state)
             got, want = set(strips.state_strings(state)), set(after)
             if got != want:
@@ -151,6 +161,6 @@ def _typed(demo: dict) -> bool:
 
 def _show(demo: dict) -> str:
     lines = [f"initial state: {' '.join(demo['states'][0])}"]
-    for action, after in zip(demo["actions"], demo["states"][1:]):
+    for action, after in zip(demo["actions"], demo["states"][1:], strict=False):
         lines.append(f"{action} -> {' '.join(after)}")
     return "\n".join(lines)

@@ -116,8 +116,14 @@ def context_problems(row: Row, cfg: DictConfig) -> list[str]:
     if row.kind == "llm":
         llm = OmegaConf.to_container(cfg.llm, resolve=True)
         if llm.get("backend") in ("transformers", "vllm"):
-            return budget_problems(llm.get("model"), "llm.model", budget, "eval.max_new_tokens",
-                                   llm.get("max_model_len"), "llm.max_model_len")  # fmt: skip
+            return budget_problems(
+                llm.get("model"),
+                "llm.model",
+                budget,
+                "eval.max_new_tokens",
+                llm.get("max_model_len"),
+                "llm.max_model_len",
+            )
     return []  # the planner, or a server: no folder of ours to read a context from
 
 
@@ -127,8 +133,12 @@ def model_llm_config(row: Row, cfg: DictConfig) -> dict | DictConfig:
         return cfg.llm
     e = cfg.eval
     # The context check of make_llm must see the evaluation's budget, not the llm group's default.
-    out = {"backend": e.backend, "model": row.source, "dtype": e.dtype,
-           "sampling": {"max_new_tokens": int(e.max_new_tokens)}}  # fmt: skip
+    out = {
+        "backend": e.backend,
+        "model": row.source,
+        "dtype": e.dtype,
+        "sampling": {"max_new_tokens": int(e.max_new_tokens)},
+    }
     if e.backend == "transformers":
         out.update(device=e.device, batch_size=int(e.batch_size))
     if row.kind == "stage" or row.name == BASE_ROW:

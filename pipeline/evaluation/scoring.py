@@ -44,8 +44,16 @@ def score(task: StripsTask, output: str, target: Sequence[str] | None = None, ex
     reason = verdict.reason
     if not steps and not verdict.goal_reached:
         reason = "empty plan in <FINAL> (the goal does not hold initially)"
-    return _fields(verdict, [s.text for s in steps], verdict.valid, verdict.goal_reached, verdict.success,
-                   verdict.first_invalid_step, reason, extract)  # fmt: skip
+    return _fields(
+        verdict,
+        [s.text for s in steps],
+        verdict.valid,
+        verdict.goal_reached,
+        verdict.success,
+        verdict.first_invalid_step,
+        reason,
+        extract,
+    )
 
 
 def _failed(reason: str, task: StripsTask, target: Sequence[str] | None, extract: str) -> dict:

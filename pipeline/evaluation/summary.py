@@ -51,14 +51,20 @@ def _per_problem(records: list[dict]) -> list[dict]:
     out = []
     for recs in by.values():
         first = recs[0]
-        out.append({
-            "family": first["family"], "family_split": first["family_split"], "length_bin": first["length_bin"],
-            "task_type": first.get("task_type") or None,  # results written before task types: no breakdown
-            "success": any(r["success"] for r in recs), "progress_score": max(r["progress_score"] for r in recs),
-            "goal_progress_score": _best(recs, "goal_progress_score"),
-            "goal_fraction": max(r["goal_fraction"] for r in recs), "valid": any(r["valid"] for r in recs),
-            "tokens": fmean(r["tokens"] for r in recs),
-        })  # fmt: skip
+        out.append(
+            {
+                "family": first["family"],
+                "family_split": first["family_split"],
+                "length_bin": first["length_bin"],
+                "task_type": first.get("task_type") or None,  # results written before task types: no breakdown
+                "success": any(r["success"] for r in recs),
+                "progress_score": max(r["progress_score"] for r in recs),
+                "goal_progress_score": _best(recs, "goal_progress_score"),
+                "goal_fraction": max(r["goal_fraction"] for r in recs),
+                "valid": any(r["valid"] for r in recs),
+                "tokens": fmean(r["tokens"] for r in recs),
+            }
+        )
     return out
 
 
@@ -113,7 +119,7 @@ def combine(by_family: dict[str, dict], how: str = POOLED, exclude=()) -> dict:
         if any(not isinstance(v, (int, float)) or isinstance(v, bool) for v in values):
             continue
         weights = [int(g["n"]) for g in groups] if how == POOLED else [1] * len(groups)
-        out[k] = sum(w * v for w, v in zip(weights, values)) / sum(weights)
+        out[k] = sum(w * v for w, v in zip(weights, values, strict=False)) / sum(weights)
     return out
 
 
@@ -157,9 +163,15 @@ def summarize(records: list[dict], rows: list[dict], families: dict[str, str], b
         if extra:  # only kinds that score more than the paper's metrics: PDDL summaries keep their shape
             models[row["name"]]["kind_metrics"] = {
                 "overall": extra,
-                "by_family": {f: kind_metrics([r for r in mine if r["family"] == f]) for f in families
-                              if any(r["family"] == f for r in mine)},
-                "by_bin": {b: kind_metrics([r for r in mine if r["length_bin"] == b]) for b in bins
-                           if any(r["length_bin"] == b for r in mine)},
-            }  # fmt: skip
+                "by_family": {
+                    f: kind_metrics([r for r in mine if r["family"] == f])
+                    for f in families
+                    if any(r["family"] == f for r in mine)
+                },
+                "by_bin": {
+                    b: kind_metrics([r for r in mine if r["length_bin"] == b])
+                    for b in bins
+                    if any(r["length_bin"] == b for r in mine)
+                },
+            }
     return {"families": families, "bins": bins, "models": models}

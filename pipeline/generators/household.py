@@ -195,16 +195,29 @@ def problem_text(name: str, domain: str, objects: dict[str, list[str]], init: li
     )
 
 
-def _draft(domain: str, size: int, task_type: str, objects: dict[str, list[str]],
-           init: list[Atom], goal: list[Atom], meta: dict, target: list[Atom]) -> Draft:  # fmt: skip
+def _draft(
+    domain: str,
+    size: int,
+    task_type: str,
+    objects: dict[str, list[str]],
+    init: list[Atom],
+    goal: list[Atom],
+    meta: dict,
+    target: list[Atom],
+) -> Draft:
     digest = hashlib.sha1(repr((init, goal)).encode()).hexdigest()[:8]
     name = f"{domain}-{size}-{digest}"
     bound = lower_bound(init, goal)
     plan = constructive_plan(init, goal)
     certified = plan is not None and len(plan) == bound
     # optimal_length: proved by construction (a plan as long as a lower bound), None when not proved.
-    meta = dict(meta, trivial_bound=trivial_bound(init, goal), lower_bound=bound,
-                optimal_length=bound if certified else None, certified_plan=plan if certified else None)  # fmt: skip
+    meta = dict(
+        meta,
+        trivial_bound=trivial_bound(init, goal),
+        lower_bound=bound,
+        optimal_length=bound if certified else None,
+        certified_plan=plan if certified else None,
+    )
     return Draft(
         problem=problem_text(name, domain, objects, init, goal),
         task_type=task_type,
@@ -308,8 +321,15 @@ def prepare_experiment(rng: random.Random, size: int, task_type: str, family) ->
     init = [("hand-empty", ())] + pile_atoms(piles) + [("clear", (x,)) for x in tops(piles)]
     goal = [target[x] for x in equipment]
     objects = {"equipment": equipment, "furniture": furniture}
-    meta = {"platform": platform, "required": k, "extra": n_extra, "furniture": len(furniture),
-            "towers": len(layout), "tangled": len(tangled), "back_on_pile": len(back_on_pile)}  # fmt: skip
+    meta = {
+        "platform": platform,
+        "required": k,
+        "extra": n_extra,
+        "furniture": len(furniture),
+        "towers": len(layout),
+        "tangled": len(tangled),
+        "back_on_pile": len(back_on_pile),
+    }
     return _draft("prepare-experiment", k, kind, objects, init, goal, meta, goal)
 
 
@@ -368,8 +388,10 @@ def reorganize_room(rng: random.Random, size: int, task_type: str, family) -> Dr
     opened = [c for c in containers if rng.random() < 0.4]  # the others start closed
     closed = [c for c in containers if c not in opened]
     moved = {c for c in containers if rng.random() < 0.25}
-    where = {c: (rng.choice([f for f in furniture if f != home[c]] or furniture) if c in moved else home[c])
-             for c in containers}  # fmt: skip
+    where = {
+        c: (rng.choice([f for f in furniture if f != home[c]] or furniture) if c in moved else home[c])
+        for c in containers
+    }
     for c in closed:
         # A closed container under a pile; now and then under an item that goes into it or onto its lid.
         own = [t for t in loose if target[t] in (("in", (t, c)), ("on", (t, c)))]
@@ -389,9 +411,15 @@ def reorganize_room(rng: random.Random, size: int, task_type: str, family) -> Dr
     init += [("closed", (c,)) for c in closed] + [("in", (t, c)) for t, c in start_in.items()]
     goal = [target[x] for x in things + containers] + [("closed", (c,)) for c in containers]
     objects = {"thing": things, "container": containers, "furniture": furniture}
-    meta = {"things": k, "packed": sum(target[t][0] == "in" for t in things), "containers": len(containers),
-            "furniture": len(furniture), "start_packed": len(start_in), "open_at_start": len(opened),
-            "containers_to_move": sum(1 for c in containers if ("on-furniture", (c, home[c])) not in init)}  # fmt: skip
+    meta = {
+        "things": k,
+        "packed": sum(target[t][0] == "in" for t in things),
+        "containers": len(containers),
+        "furniture": len(furniture),
+        "start_packed": len(start_in),
+        "open_at_start": len(opened),
+        "containers_to_move": sum(1 for c in containers if ("on-furniture", (c, home[c])) not in init),
+    }
     return _draft("reorganize-room", k, kind, objects, init, goal, meta, goal)
 
 
@@ -433,7 +461,7 @@ def machine_parts_assembly(rng: random.Random, size: int, task_type: str, family
     # Cut the parts (already in random order) into n_prod chains; interleave them
     # at random into the order the robot could fetch them in without a put-aside.
     cuts = sorted(rng.sample(range(1, k), n_prod - 1)) if n_prod > 1 else []
-    chains = [parts[a:b] for a, b in zip([0] + cuts, cuts + [k])]
+    chains = [parts[a:b] for a, b in zip([0] + cuts, cuts + [k], strict=False)]
     queues = [list(c) for c in chains]
     order = []
     while any(queues):
@@ -452,14 +480,20 @@ def machine_parts_assembly(rng: random.Random, size: int, task_type: str, family
             piles.append((rng.choice(furniture), [x]))
     init = [("hand-empty", ())] + pile_atoms(piles) + [("clear", (x,)) for x in tops(piles)]
     target: list[Atom] = []
-    for chain, station in zip(chains, stations):
+    for chain, station in zip(chains, stations, strict=False):
         init.append(("base-part", (chain[0], station)))
         init += [("next-part", (a, b)) for a, b in itertools.pairwise(chain)]
         target += [("mounted", (p, station)) for p in chain] + [("assembled", (p,)) for p in chain]
     goal: list[Atom] = [("assembled", (p,)) for p in parts]
     objects = {"part": parts, "item": stock, "furniture": furniture}
-    meta = {"parts": k, "products": n_prod, "stock": n_stock, "in_the_way": n_block, "tangled": len(tangled),
-            "furniture": len(furniture)}  # fmt: skip
+    meta = {
+        "parts": k,
+        "products": n_prod,
+        "stock": n_stock,
+        "in_the_way": n_block,
+        "tangled": len(tangled),
+        "furniture": len(furniture),
+    }
     return _draft("machine-parts-assembly", k, task_type, objects, init, goal, meta, target)
 
 
@@ -633,8 +667,9 @@ def constructive_plan(init: Iterable[Atom], goal: Iterable[Atom], max_steps: int
 
     def take(x: str) -> None:
         k, s = pos.pop(x)
-        plan.append({"on-furniture": "(pick-up {} {})", "on": "(unstack {} {})", "in": "(unpack {} {})"}[k]
-                    .format(x, s))  # fmt: skip
+        plan.append(
+            {"on-furniture": "(pick-up {} {})", "on": "(unstack {} {})", "in": "(unpack {} {})"}[k].format(x, s)
+        )
 
     def place(x: str, step: str) -> None:
         plan.append(step)
@@ -645,8 +680,18 @@ def constructive_plan(init: Iterable[Atom], goal: Iterable[Atom], max_steps: int
     while len(plan) < max_steps:
         objects = sorted(pos, key=lambda o: (o not in twice, o))
         # 1. Straight to the final place.
-        move = next((x for x in objects if not placed(x) and (x in final or x in assemble) and takeable(x)
-                     and (lid.get(x) != "open") and _ready_after_take(x, pos, ready, take, place)), None)  # fmt: skip
+        move = next(
+            (
+                x
+                for x in objects
+                if not placed(x)
+                and (x in final or x in assemble)
+                and takeable(x)
+                and (lid.get(x) != "open")
+                and _ready_after_take(x, pos, ready, take, place)
+            ),
+            None,
+        )
         if move is not None:
             continue
         # 2. Lids: open what must change and is clear, close what is finished.
@@ -655,20 +700,31 @@ def constructive_plan(init: Iterable[Atom], goal: Iterable[Atom], max_steps: int
             lid[c] = "open"
             plan.append(f"(open-container {c})")
             continue
-        c = next((c for c in sorted(lid) if lid[c] == "open" and not pending(c)
-                  and (c in close_at_end or pos.get(c) != final.get(c))), None)  # fmt: skip
+        c = next(
+            (
+                c
+                for c in sorted(lid)
+                if lid[c] == "open" and not pending(c) and (c in close_at_end or pos.get(c) != final.get(c))
+            ),
+            None,
+        )
         if c is not None:
             lid[c] = "closed"
             plan.append(f"(close-container {c})")
             continue
-        if all(done(x) for x in pos) and not any(lid[c] == "open" for c in close_at_end) and not any(
-            x not in pos for x in assemble
+        if (
+            all(done(x) for x in pos)
+            and not any(lid[c] == "open" for c in close_at_end)
+            and not any(x not in pos for x in assemble)
         ):
             return plan
         # 3. Out of the way: the top of a pile that covers unfinished work, or what must leave an open
         # container but has nowhere to go yet, goes aside.
-        cands = [x for x in objects if takeable(x) and (pos[x][0] == "on" and blocks(x)
-                 or pos[x][0] == "in" and final.get(x) != pos[x])]  # fmt: skip
+        cands = [
+            x
+            for x in objects
+            if takeable(x) and (pos[x][0] == "on" and blocks(x) or pos[x][0] == "in" and final.get(x) != pos[x])
+        ]
         x = min(cands, key=lambda o: (depth_to_wanted(o), cands.index(o)), default=None)
         if x is None or aside is None:
             return None

@@ -113,13 +113,15 @@ class TaskKind:
         models); a kind without a compact form raises ConfigError for it."""
         raise NotImplementedError
 
-    def cot_answer(self, problem: Problem, files: Path, solution: Solution, style: str, settings: dict,
-                   rng: random.Random) -> tuple[str | None, Rejection | None]:  # fmt: skip
+    def cot_answer(
+        self, problem: Problem, files: Path, solution: Solution, style: str, settings: dict, rng: random.Random
+    ) -> tuple[str | None, Rejection | None]:
         """A verified assistant answer for one solution in ``style`` (not ``llm``), or why there is none."""
         raise NotImplementedError
 
-    def cot_turns(self, problem: Problem, files: Path, solution: Solution, style: str, settings: dict,
-                  rng: random.Random) -> tuple[list[tuple[int | None, list[dict] | None, str]], list[Rejection]]:  # fmt: skip
+    def cot_turns(
+        self, problem: Problem, files: Path, solution: Solution, style: str, settings: dict, rng: random.Random
+    ) -> tuple[list[tuple[int | None, list[dict] | None, str]], list[Rejection]]:
         """Every (turn, question, verified answer) one solution gives, and the turns rejected.
 
         One-turn kinds give one, ``(None, None, answer)``: make_cot asks :meth:`prompt` for the question and
@@ -135,13 +137,15 @@ class TaskKind:
         """The chat that asks an LLM to explain the solution (``cot.style=llm``)."""
         raise NotImplementedError
 
-    def cot_judge(self, problem: Problem, files: Path, solution: Solution,
-                  text: str) -> tuple[str | None, Rejection | None]:  # fmt: skip
+    def cot_judge(
+        self, problem: Problem, files: Path, solution: Solution, text: str
+    ) -> tuple[str | None, Rejection | None]:
         """An LLM's explanation, checked: the answer to keep, or why not."""
         raise NotImplementedError
 
-    def preference_pairs(self, problem: Problem, files: Path, records: list[CotRecord],
-                         settings: dict) -> tuple[list[PreferencePair], list[Rejection]]:  # fmt: skip
+    def preference_pairs(
+        self, problem: Problem, files: Path, records: list[CotRecord], settings: dict
+    ) -> tuple[list[PreferencePair], list[Rejection]]:
         """Pairs of a chosen (verified) and a rejected (checked worse) answer; none by default.
 
         ``settings`` is ``cot.preference`` plus ``seed``; choices are drawn from a generator seeded by them.
@@ -151,13 +155,15 @@ class TaskKind:
     def episode(self, problem: Problem, files: Path, settings: dict) -> Episode:
         raise NotImplementedError
 
-    def oracle_answer(self, problem: Problem, files: Path, settings: dict,
-                      messages: list[dict[str, str]]) -> tuple[str, str, str | None]:  # fmt: skip
+    def oracle_answer(
+        self, problem: Problem, files: Path, settings: dict, messages: list[dict[str, str]]
+    ) -> tuple[str, str, str | None]:
         """The reference row's answer to the episode's current turn: (output, finish_reason, reason when it failed)."""
         raise NotImplementedError
 
-    def random_answer(self, problem: Problem, files: Path, settings: dict, messages: list[dict[str, str]],
-                      rng: random.Random) -> tuple[str, str, str | None]:  # fmt: skip
+    def random_answer(
+        self, problem: Problem, files: Path, settings: dict, messages: list[dict[str, str]], rng: random.Random
+    ) -> tuple[str, str, str | None]:
         """The ``random`` row's answer to the current turn (a uniformly drawn legal action), like oracle_answer."""
         raise ConfigError([f"eval.models: the random row is not defined for task kind '{self.name}'"])
 
@@ -189,8 +195,14 @@ def kinds() -> dict[str, TaskKind]:
 def kind(name: str) -> TaskKind:
     known = kinds()
     if name not in known:
-        raise ConfigError([(f"task kind '{name}' is not registered; known: {', '.join(sorted(known))} "
-                            "(a kind of your own is registered by a module named in plugins=[...])")])
+        raise ConfigError(
+            [
+                (
+                    f"task kind '{name}' is not registered; known: {', '.join(sorted(known))} "
+                    "(a kind of your own is registered by a module named in plugins=[...])"
+                )
+            ]
+        )
     return known[name]
 
 

@@ -56,7 +56,9 @@ def _problems(args) -> list[str]:
 
     texts = [Path(p).read_text(encoding="utf-8") for p in getattr(args, "problem", []) or []]
     if args.family and args.problems:
-        texts += family_problems(args.family, args.problems, args.problem_seed, tuple(args.sizes) if args.sizes else None)
+        texts += family_problems(
+            args.family, args.problems, args.problem_seed, tuple(args.sizes) if args.sizes else None
+        )
     return texts
 
 

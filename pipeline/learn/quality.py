@@ -61,14 +61,21 @@ def candidate_task(cand: StripsTask, cand_text: str, ref: StripsTask) -> Plannin
         elif t not in cand.type_ancestors:
             raise ValueError(f"object {o}: the candidate has no type '{t}'")
         objects[o] = t
-    known = lambda atom: cand.predicates.get(atom[0]) == len(atom[1])
+
+    def known(atom):
+        return cand.predicates.get(atom[0]) == len(atom[1])
+
     bad_goal = [a for a in (*ref.goal_pos, *ref.goal_neg) if not known(a)]
     if bad_goal:
         p, args = bad_goal[0]
-        raise ValueError(f"goal atom ({p}{''.join(' ' + a for a in args)}): the candidate has no predicate {p}/{len(args)}")
+        raise ValueError(
+            f"goal atom ({p}{''.join(' ' + a for a in args)}): the candidate has no predicate {p}/{len(args)}"
+        )
     init = sorted(a for a in ref.init_atoms if known(a))
     strips = cand.instance(objects, init, list(ref.goal_pos), list(ref.goal_neg))
-    text = problem_text("candidate-problem", domain_name_of(cand_text), objects, init, list(ref.goal_pos), list(ref.goal_neg), typed)
+    text = problem_text(
+        "candidate-problem", domain_name_of(cand_text), objects, init, list(ref.goal_pos), list(ref.goal_neg), typed
+    )
     return PlanningTask(cand_text, text, "<candidate>", "<candidate problem>", None, strips)
 
 
@@ -89,8 +96,9 @@ def _tally(values) -> dict[str, int]:
     return dict(sorted(out.items()))
 
 
-def _read_items(candidate_domain_text: str, reference_domain_text: str, texts: list[str],
-                reference_plans) -> tuple[list[_Item], str | None]:  # fmt: skip
+def _read_items(
+    candidate_domain_text: str, reference_domain_text: str, texts: list[str], reference_plans
+) -> tuple[list[_Item], str | None]:
     """Every problem read by both domains (each failure kept on its item); the candidate's parse error."""
     cand_error = None
     try:
@@ -133,8 +141,9 @@ class _Judgement:
 
     def _fail(self, item: _Item, kind: str, reason: str, plan: list[str] | None = None) -> None:
         self.counts[kind] += 1
-        self.failures.append({"problem": item.index, "kind": kind, **({"plan": plan} if plan else {}),
-                              "reason": reason})  # fmt: skip
+        self.failures.append(
+            {"problem": item.index, "kind": kind, **({"plan": plan} if plan else {}), "reason": reason}
+        )
 
     def _judge(self, item: _Item) -> None:
         if item.error:
@@ -148,8 +157,12 @@ class _Judgement:
             if verdict.success:
                 self.sound += 1
             else:
-                self._fail(item, "unsound", f"the reference rejects the candidate's plan: {verdict.reason}",
-                           item.candidate_plan)  # fmt: skip
+                self._fail(
+                    item,
+                    "unsound",
+                    f"the reference rejects the candidate's plan: {verdict.reason}",
+                    item.candidate_plan,
+                )
         if item.reference_plan is not None:
             self.ref_solved += 1
             if item.candidate is None:
@@ -158,8 +171,12 @@ class _Judgement:
             if verdict.success:
                 self.complete += 1
             else:
-                self._fail(item, "incomplete", f"the candidate rejects the reference plan: {verdict.reason}",
-                           item.reference_plan)  # fmt: skip
+                self._fail(
+                    item,
+                    "incomplete",
+                    f"the candidate rejects the reference plan: {verdict.reason}",
+                    item.reference_plan,
+                )
 
 
 def domain_quality(
@@ -218,7 +235,9 @@ def domain_quality(
         "reference_plans_accepted": j.complete,
         "both_solved": sum(1 for it in readable if it.candidate_plan is not None and it.reference_plan is not None),
         # Why planners found no plan, by status (timeout, unsolvable, not_found, ...).
-        "candidate_unsolved": _tally(it.candidate_status for it in readable if it.candidate and it.candidate_plan is None),
+        "candidate_unsolved": _tally(
+            it.candidate_status for it in readable if it.candidate and it.candidate_plan is None
+        ),
         "reference_unsolved": _tally(it.reference_status for it in readable if it.reference_plan is None),
         "failure_counts": j.counts,
         "failures": j.failures[:max_failures],

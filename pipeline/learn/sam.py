@@ -115,7 +115,6 @@ Param = tuple[str, str]  # (name without '?', type)
 GroundStep = tuple[str, tuple[str, ...]]  # (action name, args)
 
 
-
 # ---- signature -----------------------------------------------------------------------------
 
 
@@ -183,9 +182,7 @@ class Signature:
         for t, chain in strips.type_ancestors.items():
             types[t] = chain[1] if len(chain) > 1 else (None if t == "object" else "object")
         constants = {c: strips.objects[c] for c in sorted(strips.constants) if c in strips.objects}
-        actions = {
-            s.name: tuple(zip(s.params, s.param_types)) for s in strips.schemas.values()
-        }
+        actions = {s.name: tuple(zip(s.params, s.param_types, strict=False)) for s in strips.schemas.values()}
         preds: dict[str, tuple[Param, ...]] = {}
         uses = _predicate_uses(strips)
         for p, arity in strips.predicates.items():
@@ -219,9 +216,7 @@ class Signature:
         sig.negative_preconditions |= ":negative-preconditions" in reqs
         sig.equality |= ":equality" in reqs
         # Parameter names as written (unified-planning keeps them, without '?').
-        sig.predicates = {
-            f.name: tuple((p.name, _type_name(p.type)) for p in f.signature) for f in problem.fluents
-        }
+        sig.predicates = {f.name: tuple((p.name, _type_name(p.type)) for p in f.signature) for f in problem.fluents}
         return sig
 
     # -- JSON
@@ -294,7 +289,9 @@ class Demo:
 
     def __post_init__(self):
         if len(self.states) != len(self.actions) + 1:
-            raise ValueError(f"a demo needs len(states) == len(actions) + 1, got {len(self.states)} and {len(self.actions)}")
+            raise ValueError(
+                f"a demo needs len(states) == len(actions) + 1, got {len(self.states)} and {len(self.actions)}"
+            )
 
     def transitions(self) -> Iterable[tuple[frozenset[Atom], GroundStep, frozenset[Atom]]]:
         for i, a in enumerate(self.actions):
@@ -434,12 +431,12 @@ def _learn_positive(sig: Signature, name: str, params, obs, static: frozenset[st
     grounded = [[la.bind(args) for la in cands] for _, args, _ in obs]
     pre = set(range(len(cands)))
     possible_add = set(range(len(cands)))
-    for (s, _, t), g in zip(obs, grounded):
+    for (s, _, t), g in zip(obs, grounded, strict=False):
         pre -= {k for k in pre if g[k] not in s}
         possible_add -= {k for k in possible_add if g[k] not in t}
     certain_add: set[int] = set()
     not_deleted: set[int] = set()
-    for (s, args, t), g in zip(obs, grounded):
+    for (s, args, t), g in zip(obs, grounded, strict=False):
         liftings: dict[Atom, list[int]] = {}
         for k, atom in enumerate(g):
             liftings.setdefault(atom, []).append(k)
@@ -471,8 +468,13 @@ def _learn_positive(sig: Signature, name: str, params, obs, static: frozenset[st
                 equal.append((a, b))
             elif not any(same):
                 not_equal.append((a, b))
-    pick = lambda ks: _sorted_atoms(cands[k] for k in ks)
-    return LearnedAction(name, tuple(params), pick(pre), [], equal, not_equal, pick(certain_add), pick(delete), len(obs))
+
+    def pick(ks):
+        return _sorted_atoms(cands[k] for k in ks)
+
+    return LearnedAction(
+        name, tuple(params), pick(pre), [], equal, not_equal, pick(certain_add), pick(delete), len(obs)
+    )
 
 
 def _learn_exact(sig: Signature, name: str, params, obs, static: frozenset[str] = frozenset()) -> LearnedAction:
@@ -492,9 +494,20 @@ def _learn_exact(sig: Signature, name: str, params, obs, static: frozenset[str] 
             f"action {name}: {format_atom(cands[k].bind(tuple('?' + p for p, _ in params)))} "
             "is an effect in one observation and not in another"
         )
-    pick = lambda ks: _sorted_atoms(cands[k] for k in ks)
+
+    def pick(ks):
+        return _sorted_atoms(cands[k] for k in ks)
+
     return LearnedAction(
-        name, tuple(params), pick(pre_pos), pick(pre_neg), [], _ref_pairs(sig, params), pick(add), pick(delete), len(obs)
+        name,
+        tuple(params),
+        pick(pre_pos),
+        pick(pre_neg),
+        [],
+        _ref_pairs(sig, params),
+        pick(add),
+        pick(delete),
+        len(obs),
     )
 
 
@@ -559,8 +572,9 @@ def write_domain(sig: Signature, actions: Sequence[LearnedAction], exact: bool =
         texts.append(ActionText(a.name, list(a.params), pre, eff))
     types = {t: parent or "object" for t, parent in sig.types.items() if t != "object"} if sig.typed else {}
     comment = f"Learned by SAM (pipeline.learn.sam) from demonstrations; {'exact' if exact else 'positive'} regime."
-    return write_pddl(sig.name, types, dict(sig.constants), {p: list(ps) for p, ps in sig.predicates.items()},
-                      texts, comment=comment)  # fmt: skip
+    return write_pddl(
+        sig.name, types, dict(sig.constants), {p: list(ps) for p, ps in sig.predicates.items()}, texts, comment=comment
+    )
 
 
 # ---- demonstrations from a family ------------------------------------------------------------
@@ -593,9 +607,16 @@ def family_tasks(
         sizes = fam.size_range((1, 3))
     rng = random.Random(f"demos/{seed}/{fam.name}")
     for index in range(max_draws):
-        spec = DraftSpec(family, domain_file, seed, index, rng.randint(*sizes),
-                         rng.choice(fam.task_types) if fam.task_types else "",
-                         int(walk["max_walk"]), int(walk["pre_walk"]))  # fmt: skip
+        spec = DraftSpec(
+            family,
+            domain_file,
+            seed,
+            index,
+            rng.randint(*sizes),
+            rng.choice(fam.task_types) if fam.task_types else "",
+            int(walk["max_walk"]),
+            int(walk["pre_walk"]),
+        )
         try:
             task = _draft_task(domain_text, domain_file, make_draft(spec))
         except (PipelineError, ValueError):
@@ -632,7 +653,7 @@ def make_demos(
     with ThreadPoolExecutor(max(1, workers)) as pool:
         while len(demos) < n:
             batch = []
-            for _, task in zip(range(n - len(demos)), tasks):
+            for _, task in zip(range(n - len(demos)), tasks, strict=False):
                 s = task.strips
                 objects = {o: t for o, t in sorted(s.objects.items()) if o not in s.constants}
                 batch.append((task, objects, {"family": family, "problem": task.problem_text}))

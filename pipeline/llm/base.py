@@ -67,7 +67,7 @@ def generate_rows(
     out: list[Generation | None] = [None] * len(chats)
     for seed in dict.fromkeys(seeds):
         idx = [i for i, s in enumerate(seeds) if s == seed]
-        for i, g in zip(idx, inner.generate([chats[i] for i in idx], replace(params, seed=seed))):
+        for i, g in zip(idx, inner.generate([chats[i] for i in idx], replace(params, seed=seed)), strict=False):
             out[i] = g
     if usage is not None:
         usage.count_generated(out, time.monotonic() - start)

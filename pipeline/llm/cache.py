@@ -41,7 +41,10 @@ class CachedLLM(Layer):
             return None  # absent or unreadable: a miss, rewritten below
 
     def generate_seeded(self, chats, params: SamplingParams, seeds):
-        reqs = [request(self.model, chat, params, seed, self.chat_template_kwargs) for chat, seed in zip(chats, seeds)]
+        reqs = [
+            request(self.model, chat, params, seed, self.chat_template_kwargs)
+            for chat, seed in zip(chats, seeds, strict=False)
+        ]
         keys = [cache_key(self.backend, r) for r in reqs]
         out = [self._load(k) for k in keys]
         misses = [i for i, g in enumerate(out) if g is None]
@@ -50,7 +53,7 @@ class CachedLLM(Layer):
         if misses:
             rows, row_seeds = [chats[i] for i in misses], [seeds[i] for i in misses]
             fresh = generate_rows(self.inner, rows, params, row_seeds, self.usage)
-            for i, gen in zip(misses, fresh):
+            for i, gen in zip(misses, fresh, strict=False):
                 out[i] = gen
                 if gen.finish_reason != "error":
                     atomic_write_json(

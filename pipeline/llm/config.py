@@ -67,8 +67,14 @@ def context_problems(cfg: dict) -> list[str]:
     """A local model (transformers, vllm) must hold the generation budget (and vLLM's max_model_len) in its context."""
     if cfg.get("backend") not in ("transformers", "vllm"):
         return []  # a server or recorded answers: no folder of ours to read the context from
-    return budget_problems(cfg.get("model"), "llm.model", int(cfg["sampling"]["max_new_tokens"]),
-                           "llm.sampling.max_new_tokens", cfg.get("max_model_len"), "llm.max_model_len")  # fmt: skip
+    return budget_problems(
+        cfg.get("model"),
+        "llm.model",
+        int(cfg["sampling"]["max_new_tokens"]),
+        "llm.sampling.max_new_tokens",
+        cfg.get("max_model_len"),
+        "llm.max_model_len",
+    )
 
 
 def problems(cfg) -> list[str]:

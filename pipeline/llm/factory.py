@@ -23,22 +23,34 @@ def make_backend(cfg: dict):
     if b == "transformers":
         from pipeline.llm.transformers_backend import TransformersBackend
 
-        return TransformersBackend(cfg["model"], cfg["device"], cfg["dtype"], cfg["batch_size"],
-                                   chat_template_kwargs=template)  # fmt: skip
+        return TransformersBackend(
+            cfg["model"], cfg["device"], cfg["dtype"], cfg["batch_size"], chat_template_kwargs=template
+        )
     if b == "openai":
         from pipeline.llm.openai_backend import OpenAIBackend
 
         return OpenAIBackend(
-            cfg["model"], cfg["base_url"], cfg.get("api_key_env"), cfg["concurrency"], cfg["timeout"],
-            cfg["max_retries"], cfg["retry_backoff"], cfg["retry_backoff_max"], chat_template_kwargs=template,
+            cfg["model"],
+            cfg["base_url"],
+            cfg.get("api_key_env"),
+            cfg["concurrency"],
+            cfg["timeout"],
+            cfg["max_retries"],
+            cfg["retry_backoff"],
+            cfg["retry_backoff_max"],
+            chat_template_kwargs=template,
             concurrency_per_server=cfg.get("concurrency_per_server"),
         )
     if b == "vllm":
         from pipeline.llm.vllm_backend import VLLMBackend
 
         return VLLMBackend(
-            cfg["model"], cfg["dtype"], cfg["tensor_parallel_size"], cfg["gpu_memory_utilization"],
-            cfg.get("max_model_len"), chat_template_kwargs=template,
+            cfg["model"],
+            cfg["dtype"],
+            cfg["tensor_parallel_size"],
+            cfg["gpu_memory_utilization"],
+            cfg.get("max_model_len"),
+            chat_template_kwargs=template,
         )
     raise AssertionError(b)  # resolve() admits only the backends above
 

@@ -51,8 +51,13 @@ from pipeline.llm.base import Backend
 from pipeline.llm.types import Generation, apply_stop
 from pipeline.llm.usage import Usage
 
-_DROPPED = (ConnectionResetError, ConnectionAbortedError, BrokenPipeError, http.client.RemoteDisconnected,
-            http.client.IncompleteRead)
+_DROPPED = (
+    ConnectionResetError,
+    ConnectionAbortedError,
+    BrokenPipeError,
+    http.client.RemoteDisconnected,
+    http.client.IncompleteRead,
+)
 
 
 def chat_url(base_url: str) -> str:
@@ -230,7 +235,7 @@ class OpenAIBackend(Backend):
         workers = min(self.concurrency, len(chats), self.pool.capacity() or self.concurrency)
         pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="llm-openai")
         abort = threading.Event()  # set when the batch has failed: requests still in flight stop retrying
-        futures = [pool.submit(self._one, chat, params, seed, abort) for chat, seed in zip(chats, seeds)]
+        futures = [pool.submit(self._one, chat, params, seed, abort) for chat, seed in zip(chats, seeds, strict=False)]
         try:
             # Return at the first exception (unreachable server, bad key), not after the slowest request.
             done, _ = wait(futures, return_when=FIRST_EXCEPTION)
@@ -301,8 +306,10 @@ class OpenAIBackend(Backend):
             except _Retry as exc:
                 failures += 1
                 if failures > self.max_retries:
-                    return Generation.failed(f"{url}: {exc} (gave up after {failures} attempts; "
-                                             f"llm.timeout={self.timeout}, llm.max_retries={self.max_retries})")  # fmt: skip
+                    return Generation.failed(
+                        f"{url}: {exc} (gave up after {failures} attempts; "
+                        f"llm.timeout={self.timeout}, llm.max_retries={self.max_retries})"
+                    )
                 self.usage.add(retries=1)
                 pause = self.retry_backoff * 2**pauses
                 if exc.delay is not None:  # the server's Retry-After, when it asks for longer

@@ -34,15 +34,21 @@ class RecordingLLM(Layer):
     def generate_seeded(self, chats, params, seeds):
         gens = generate_rows(self.inner, chats, params, seeds, self.usage)
         lines = []
-        for chat, seed, gen in zip(chats, seeds, gens):
+        for chat, seed, gen in zip(chats, seeds, gens, strict=False):
             req = request(self.model, chat, params, seed, self.chat_template_kwargs)
             key = request_key(req)
             if key in self._known and self._known[key] == gen.text:
                 continue
             self._known[key] = gen.text
-            line = {"key": key, "request": req, "answer": gen.text, "finish_reason": gen.finish_reason,
-                    "prompt_tokens": gen.prompt_tokens, "completion_tokens": gen.completion_tokens,
-                    "backend": self.backend}
+            line = {
+                "key": key,
+                "request": req,
+                "answer": gen.text,
+                "finish_reason": gen.finish_reason,
+                "prompt_tokens": gen.prompt_tokens,
+                "completion_tokens": gen.completion_tokens,
+                "backend": self.backend,
+            }
             if gen.error is not None:
                 line["error"] = gen.error
             lines.append(json.dumps(line, ensure_ascii=False) + "\n")

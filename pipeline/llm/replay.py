@@ -64,8 +64,13 @@ def _last_user(chat: list[dict]) -> str:
 class ReplayBackend(Backend):
     backend = "replay"
 
-    def __init__(self, replay_file: str | Path, model: str | None = None, usage: Usage | None = None,
-                 chat_template_kwargs: dict | None = None):  # fmt: skip
+    def __init__(
+        self,
+        replay_file: str | Path,
+        model: str | None = None,
+        usage: Usage | None = None,
+        chat_template_kwargs: dict | None = None,
+    ):
         self.file = Path(replay_file)
         if not self.file.is_file():
             raise LLMError(
@@ -79,11 +84,11 @@ class ReplayBackend(Backend):
         for lineno, line in enumerate(read_jsonl(self.file), 1):
             where = f"{self.file}: record {lineno}"
             if not isinstance(line, dict) or not isinstance(line.get("answer"), str):
-                raise LLMError(f"{where}: expected an object with an \"answer\" string")
+                raise LLMError(f'{where}: expected an object with an "answer" string')
             if line.get("finish_reason", "stop") not in FINISH_REASONS:
                 raise LLMError(f"{where}: finish_reason must be one of {', '.join(FINISH_REASONS)}")
             if "key" in line and "match" in line:
-                raise LLMError(f"{where}: a line has a \"key\" or a \"match\", not both")
+                raise LLMError(f'{where}: a line has a "key" or a "match", not both')
             if "key" in line:
                 self.keyed[str(line["key"])] = line
                 req_model = (line.get("request") or {}).get("model")
@@ -91,7 +96,7 @@ class ReplayBackend(Backend):
                     models.add(str(req_model))
             elif "match" in line:
                 if not isinstance(line["match"], str):
-                    raise LLMError(f"{where}: \"match\" must be a string")
+                    raise LLMError(f'{where}: "match" must be a string')
                 self.matched.setdefault(line["match"], []).append(line)
             else:
                 self.ordered.append(line)
@@ -149,11 +154,11 @@ class ReplayBackend(Backend):
             if self.ordered:
                 raise LLMError(
                     f"the {len(self.ordered)} ordered answers in {self.file} ran out at request "
-                    f"{self._ordered_used + 1}: add more {{\"answer\": ...}} lines"
+                    f'{self._ordered_used + 1}: add more {{"answer": ...}} lines'
                 )
             return None
         self._ordered_used += 1
         return self.ordered[self._ordered_used - 1]
 
     def _generate(self, chats, params, seeds):
-        return [self._answer(chat, params, seed) for chat, seed in zip(chats, seeds)]
+        return [self._answer(chat, params, seed) for chat, seed in zip(chats, seeds, strict=False)]

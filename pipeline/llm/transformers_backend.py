@@ -56,8 +56,15 @@ def _device(device: str) -> str:
 class TransformersBackend(Backend):
     backend = "transformers"
 
-    def __init__(self, model: str, device: str, dtype: str, batch_size: int, usage: Usage | None = None,
-                 chat_template_kwargs: dict | None = None):  # fmt: skip
+    def __init__(
+        self,
+        model: str,
+        device: str,
+        dtype: str,
+        batch_size: int,
+        usage: Usage | None = None,
+        chat_template_kwargs: dict | None = None,
+    ):
         path = check_model_dir(model)
         super().__init__(str(model), usage, chat_template_kwargs)
         self.limit = context_limit(path)  # prompt + answer tokens the model takes (None: its config names none)
@@ -98,7 +105,12 @@ class TransformersBackend(Backend):
     def _chunk(self, chunk, params, seed) -> list[Generation]:
         torch, tok = self.torch, self.tokenizer
         enc = tok.apply_chat_template(
-            chunk, add_generation_prompt=True, tokenize=True, padding=True, return_tensors="pt", return_dict=True,
+            chunk,
+            add_generation_prompt=True,
+            tokenize=True,
+            padding=True,
+            return_tensors="pt",
+            return_dict=True,
             **self.chat_template_kwargs,
         )
         longest = int(enc["attention_mask"].sum(dim=1).max())
@@ -113,8 +125,13 @@ class TransformersBackend(Backend):
         kwargs = {"max_new_tokens": params.max_new_tokens, "pad_token_id": tok.pad_token_id, "repetition_penalty": 1.0}
         if params.temperature > 0:
             # Sampling exactly as configured: the model's own generation_config (top_k, ...) must not add to it.
-            kwargs.update(do_sample=True, temperature=params.temperature, top_p=params.top_p, top_k=params.top_k,
-                          min_p=params.min_p)  # fmt: skip
+            kwargs.update(
+                do_sample=True,
+                temperature=params.temperature,
+                top_p=params.top_p,
+                top_k=params.top_k,
+                min_p=params.min_p,
+            )
             torch.manual_seed(seed)
         else:
             kwargs.update(do_sample=False, temperature=None, top_p=None, top_k=None)

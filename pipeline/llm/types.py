@@ -93,8 +93,9 @@ def row_seeds(chats: list[list[dict]], params: SamplingParams) -> list[int]:
     return seeds
 
 
-def request(model: str, chat: list[dict], params: SamplingParams, seed: int,
-            chat_template_kwargs: dict | None = None) -> dict:  # fmt: skip
+def request(
+    model: str, chat: list[dict], params: SamplingParams, seed: int, chat_template_kwargs: dict | None = None
+) -> dict:
     """The backend-independent description of one row (what replay files store and key on).
 
     ``chat_template_kwargs`` (e.g. Qwen3's ``enable_thinking``) change the prompt the model sees, so they are part

@@ -17,8 +17,7 @@ from pipeline.models.context import limit as context_limit
 from pipeline.models.context import prompt_problem
 
 INSTALL_HINT = (
-    "install the vllm extra on a GPU machine (pip install -e \".[vllm]\"), "
-    "or use llm=transformers or llm=openai"
+    'install the vllm extra on a GPU machine (pip install -e ".[vllm]"), or use llm=transformers or llm=openai'
 )
 
 
@@ -68,8 +67,9 @@ class VLLMBackend(Backend):
         tok = self.engine.get_tokenizer()
         longest = 0
         for chat in chats:
-            enc = tok.apply_chat_template(chat, add_generation_prompt=True, tokenize=True, return_dict=True,
-                                          **self.chat_template_kwargs)  # fmt: skip
+            enc = tok.apply_chat_template(
+                chat, add_generation_prompt=True, tokenize=True, return_dict=True, **self.chat_template_kwargs
+            )
             longest = max(longest, len(enc["input_ids"] if hasattr(enc, "keys") else enc))
         problem = prompt_problem(longest, params.max_new_tokens, self.limit, f"llm.model={self.model}")
         if problem:
@@ -90,8 +90,7 @@ class VLLMBackend(Backend):
             for seed in seeds
         ]
         extra = {"chat_template_kwargs": self.chat_template_kwargs} if self.chat_template_kwargs else {}
-        outputs = self.engine.chat(chats, sampling_params=sampling, use_tqdm=False, add_generation_prompt=True,
-                                   **extra)  # fmt: skip
+        outputs = self.engine.chat(chats, sampling_params=sampling, use_tqdm=False, add_generation_prompt=True, **extra)
         gens = []
         for out in outputs:
             best = out.outputs[0]

@@ -42,9 +42,11 @@ def base_model_source(ctx) -> dict:
     if (None if wanted is None else str(wanted)) != held:
         what = f"model.path={held}" if held is not None else "the tiny model (model.path=null)"
         asked = f"model.path={wanted}" if wanted is not None else "model.path=null (the tiny model)"
-        raise PipelineError(f"stage '{ctx.stage.name}': the base_model stage of run '{ctx.cfg.run}' holds {what}, "
-                            f"but this config asks for {asked}: rerun `python -m pipeline stage=base_model "
-                            f"run={ctx.cfg.run}`")  # fmt: skip
+        raise PipelineError(
+            f"stage '{ctx.stage.name}': the base_model stage of run '{ctx.cfg.run}' holds {what}, "
+            f"but this config asks for {asked}: rerun `python -m pipeline stage=base_model "
+            f"run={ctx.cfg.run}`"
+        )
     return source
 
 

@@ -78,10 +78,12 @@ def build_tiny_model(
     if pieces == "atoms":
         # A piece: an optional space or newline, then "(" and a name with its closing parentheses, or a lone
         # parenthesis, or whitespace. Bytes are mapped after the split, so any text still encodes.
-        core.pre_tokenizer = pre_tokenizers.Sequence([
-            pre_tokenizers.Split(Regex(r"\s?\(?[^\s()]+\)*|\s?[()]+|\s"), behavior="isolated"),
-            pre_tokenizers.ByteLevel(add_prefix_space=False, use_regex=False),
-        ])  # fmt: skip
+        core.pre_tokenizer = pre_tokenizers.Sequence(
+            [
+                pre_tokenizers.Split(Regex(r"\s?\(?[^\s()]+\)*|\s?[()]+|\s"), behavior="isolated"),
+                pre_tokenizers.ByteLevel(add_prefix_space=False, use_regex=False),
+            ]
+        )
     elif pieces == "gpt2":
         core.pre_tokenizer = pre_tokenizers.ByteLevel(add_prefix_space=False)
     else:

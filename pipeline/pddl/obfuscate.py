@@ -36,11 +36,13 @@ from pipeline.pddl.parse import domain_name_of, parse_domain, strip_comments
 STYLES = ("mystery", "random")
 
 # Words that are PDDL syntax, or names the parser gives a meaning: never renamed, and never an image.
+# Word tables, kept compact by hand: the formatter would put each word on a line of its own.
+# fmt: off
 RESERVED = frozenset({
     "define", "domain", "problem", "and", "or", "not", "imply", "exists", "forall", "when", "either", "object",
     "number", "at", "over", "start", "end", "all", "always", "sometime", "within", "preference", "minimize",
     "maximize", "increase", "decrease", "assign", "scale-up", "scale-down", "total-time", "total-cost", "-", "=",
-})  # fmt: skip
+})
 
 # Meaningless English words for ``mystery`` (PlanBench's own among them: province, planet, harmony, pain,
 # craves, attack, succumb, overcome, feast). None is a PDDL word, none holds '-', none names a thing the
@@ -63,7 +65,8 @@ MYSTERY_WORDS = (
     "waft", "yawn", "zigzag", "auburn", "brine", "clover", "drizzle", "fennel", "ginger", "heron", "iris",
     "juniper", "lichen", "mantle", "nutmeg", "olive", "plume", "quince", "russet", "saffron", "tansy", "umber",
     "vellum", "wicker", "yew", "zinnia",
-)  # fmt: skip
+)
+# fmt: on
 
 OBJECT_PREFIX = "o-"  # what every cipher image starts with; no domain image holds '-'
 UNMAPPED = "!"  # the inverse's mark on a name that no original name maps to
@@ -86,8 +89,9 @@ def _is_name(token: str) -> bool:
 def domain_names(domain_text: str) -> list[str]:
     """The domain's own names, sorted: its name, types, predicates, actions and constants (every name token
     outside comments that is not a keyword, a reserved word, a number or a ``?variable``)."""
-    return sorted({t for t in (m.group(0).lower() for m in _TOKEN.finditer(strip_comments(domain_text)))
-                   if _is_name(t)})  # fmt: skip
+    return sorted(
+        {t for t in (m.group(0).lower() for m in _TOKEN.finditer(strip_comments(domain_text))) if _is_name(t)}
+    )
 
 
 def _images(style: str, count: int, rng: random.Random) -> list[str]:
@@ -215,13 +219,20 @@ class ObfuscationMap:
     def draft(self, draft):
         """A generator's :class:`~pipeline.generators.Draft` for the twin: its text, objects, atoms, target
         and meta mapped (task type and size kept)."""
-        opt = lambda atoms: None if atoms is None else self.atoms(atoms)
+
+        def opt(atoms):
+            return None if atoms is None else self.atoms(atoms)
+
         return replace(
-            draft, problem=self.text(draft.problem), meta=self.value(draft.meta),
+            draft,
+            problem=self.text(draft.problem),
+            meta=self.value(draft.meta),
             objects=None if draft.objects is None else self.objects(draft.objects),
-            init=opt(draft.init), goal_pos=opt(draft.goal_pos), goal_neg=self.atoms(draft.goal_neg),
+            init=opt(draft.init),
+            goal_pos=opt(draft.goal_pos),
+            goal_neg=self.atoms(draft.goal_neg),
             target=opt(draft.target),
-        )  # fmt: skip
+        )
 
 
 def describe(domain_text: str, domain_file: str = "domain.pddl") -> str:

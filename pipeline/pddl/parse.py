@@ -88,8 +88,11 @@ def warn_domain_mismatch(domain_text: str, problem_text: str, domain_file: str, 
     _warned_mismatch.add(key)
     log.warning(
         "warning: %s names domain '%s', but %s defines '%s' (read as a problem of it anyway)",
-        problem_file, named, domain_file, wanted,
-    )  # fmt: skip
+        problem_file,
+        named,
+        domain_file,
+        wanted,
+    )
 
 
 def strip_comments(text: str) -> str:

@@ -80,7 +80,7 @@ def check_step(task: StripsTask, step: PlanStep) -> str | None:
     if len(step.args) != len(schema.params):
         sig = " ".join("?" + p for p in schema.params)
         return f"action '{step.name}' takes {len(schema.params)} argument(s) ({sig}), got {len(step.args)}"
-    for arg, pname, ptype in zip(step.args, schema.params, schema.param_types):
+    for arg, pname, ptype in zip(step.args, schema.params, schema.param_types, strict=False):
         if arg not in task.objects:
             return f"unknown object '{arg}'"
         if not task.is_of_type(arg, ptype):
@@ -125,10 +125,12 @@ def target_atoms(task: StripsTask, target: Iterable[str | Atom]) -> frozenset[At
         unknown = [a for a in atom[1] if a not in task.objects]
         if unknown:
             raise AtomError(f"target atom {format_atom(atom)}: unknown object(s) {', '.join(unknown)}")
-        for arg, want in zip(atom[1], task.predicate_types.get(atom[0], ())):
+        for arg, want in zip(atom[1], task.predicate_types.get(atom[0], ()), strict=False):
             if not task.is_of_type(arg, want):
-                raise AtomError(f"target atom {format_atom(atom)}: '{arg}' is of type '{task.objects[arg]}', "
-                                f"'{atom[0]}' needs '{want}' there")  # fmt: skip
+                raise AtomError(
+                    f"target atom {format_atom(atom)}: '{arg}' is of type '{task.objects[arg]}', "
+                    f"'{atom[0]}' needs '{want}' there"
+                )
         out.add(atom)
     return frozenset(out)
 

@@ -60,16 +60,24 @@ def _grouped(names_types: dict[str, str]) -> str:
     return " ".join(f"{' '.join(sorted(ns))} - {t}" for t, ns in sorted(by.items()))
 
 
-def write_domain(name: str, types: dict[str, str], constants: dict[str, str],
-                 predicates: dict[str, list[tuple[str, str]]], actions: Sequence[ActionText],
-                 requirements: list[str] | None = None, comment: str | None = None) -> str:  # fmt: skip
+def write_domain(
+    name: str,
+    types: dict[str, str],
+    constants: dict[str, str],
+    predicates: dict[str, list[tuple[str, str]]],
+    actions: Sequence[ActionText],
+    requirements: list[str] | None = None,
+    comment: str | None = None,
+) -> str:
     """PDDL for a STRIPS domain: ``types`` maps each type to its parent, ``constants`` each constant to its type,
     ``predicates`` each predicate to its typed parameters. Requirements follow from what is used unless given."""
     typed = bool(types)
     uses_neg = any(lit.startswith("(not (") and not lit.startswith("(not (= ") for a in actions for lit in a.pre)
     uses_eq = any(lit.startswith(("(= ", "(not (= ")) for a in actions for lit in a.pre)
-    reqs = requirements or [":strips"] + [":typing"] * typed + [":negative-preconditions"] * uses_neg + [
-        ":equality"] * uses_eq  # fmt: skip
+    reqs = (
+        requirements
+        or [":strips"] + [":typing"] * typed + [":negative-preconditions"] * uses_neg + [":equality"] * uses_eq
+    )
     lines = [f"; {comment}"] if comment else []
     lines += [f"(define (domain {name})", f"  (:requirements {' '.join(reqs)})"]
     if typed:
@@ -100,8 +108,11 @@ def domain_text(task, name: str, requirements: list[str] | None = None) -> str:
     Used to write domains the pipeline edits (pruning); the result parses back to the same schemas (tested).
     """
     typed = any(t != "object" for t in task.type_ancestors)
-    types = {t: (chain[1] if len(chain) > 1 else "object") for t, chain in task.type_ancestors.items()
-             if t != "object"} if typed else {}  # fmt: skip
+    types = (
+        {t: (chain[1] if len(chain) > 1 else "object") for t, chain in task.type_ancestors.items() if t != "object"}
+        if typed
+        else {}
+    )
     constants = {c: task.objects[c] for c in task.constants}
     predicates = {}
     for p in task.predicates:
@@ -109,10 +120,13 @@ def domain_text(task, name: str, requirements: list[str] | None = None) -> str:
         predicates[p] = [(f"x{i}", t) for i, t in enumerate(ptypes)]
     actions = []
     for s in task.schemas.values():
-        ref = lambda r, s=s: f"?{s.params[r]}" if isinstance(r, int) else r
+
+        def ref(r, s=s):
+            return f"?{s.params[r]}" if isinstance(r, int) else r
+
         pre = [_lifted(a, s.params) for a in s.pre_pos] + [f"(not {_lifted(a, s.params)})" for a in s.pre_neg]
         pre += [f"(= {ref(a)} {ref(b)})" for a, b in s.equal]
         pre += [f"(not (= {ref(a)} {ref(b)}))" for a, b in s.not_equal]
         eff = [_lifted(a, s.params) for a in s.add] + [f"(not {_lifted(a, s.params)})" for a in s.delete]
-        actions.append(ActionText(s.name, list(zip(s.params, s.param_types)), pre, eff))
+        actions.append(ActionText(s.name, list(zip(s.params, s.param_types, strict=False)), pre, eff))
     return write_domain(name, types, constants, predicates, actions, requirements)

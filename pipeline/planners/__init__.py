@@ -44,12 +44,16 @@ class Mode:
 MODES: dict[str, Mode] = {
     m.name: m
     for m in (
-        Mode("ff", "fast_downward", False, "Fast Downward: enforced hill-climbing, hFF, helpful actions; GBFS fallback"),
+        Mode(
+            "ff", "fast_downward", False, "Fast Downward: enforced hill-climbing, hFF, helpful actions; GBFS fallback"
+        ),
         Mode("lama", "fast_downward", False, "Fast Downward: LAMA 2011 anytime, best plan within the time limit"),
         Mode("optimal", "fast_downward", True, "Fast Downward: A* with LM-cut"),
         Mode("wastar", "fast_downward", False, "Fast Downward: lazy weighted A* (w=3), hFF, helpful actions"),
         Mode("gbfs-add", "fast_downward", False, "Fast Downward: eager greedy best-first with h_add"),
-        Mode("gbfs-cg", "fast_downward", False, "Fast Downward: lazy greedy best-first with the causal-graph heuristic"),
+        Mode(
+            "gbfs-cg", "fast_downward", False, "Fast Downward: lazy greedy best-first with the causal-graph heuristic"
+        ),
         Mode("pyperplan", "pyperplan", False, "pyperplan: enforced hill-climbing with hFF; GBFS fallback"),
         Mode("pyperplan-optimal", "pyperplan", True, "pyperplan: A* with LM-cut"),
         Mode("bw-optimal", "blocksworld", True, "blocksworld only: A* over block moves (Gupta & Nau pruning)"),

@@ -38,8 +38,6 @@ from pipeline.planners.types import SolveResult, SolveStatus
 TABLE = -1
 
 
-
-
 def _read_task(task: PlanningTask):
     s = task.strips
     need = {"pick-up", "put-down", "stack", "unstack"}

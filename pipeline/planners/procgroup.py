@@ -135,9 +135,13 @@ def _tell_watchdog(line: str) -> None:
         try:
             _watchdog = subprocess.Popen(
                 [sys.executable, "-I", "-S", str(Path(__file__).with_name("watchdog.py"))],
-                stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                start_new_session=True, text=True, bufsize=1,
-            )  # fmt: skip
+                stdin=subprocess.PIPE,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+                start_new_session=True,
+                text=True,
+                bufsize=1,
+            )
         except OSError:  # no process to spare: the planner still runs, with pdeathsig, its CPU limit and the sweep
             _watchdog = None
     if _watchdog is None:
@@ -153,10 +157,8 @@ os.register_at_fork(after_in_child=_forget_after_fork)
 
 def kill_group(pgid: int) -> None:
     """SIGKILL every process of the group; a group that is already gone is fine."""
-    try:
+    with contextlib.suppress(ProcessLookupError):
         os.killpg(pgid, signal.SIGKILL)
-    except ProcessLookupError:
-        pass
 
 
 def _clean_up() -> None:

@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass, field
 from pipeline.records.rejection import Reason
 
 
-class SolveStatus(str, enum.Enum):
+class SolveStatus(enum.StrEnum):
     SOLVED = "solved"
     UNSOLVABLE = "unsolvable"  # proved: no plan exists
     NOT_FOUND = "not_found"  # an incomplete search gave up; a plan may exist

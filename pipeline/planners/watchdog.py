@@ -13,6 +13,7 @@ Run by path (``python -S watchdog.py``), not as a module, so it starts in
 milliseconds without importing the pipeline.
 """
 
+import contextlib
 import os
 import shutil
 import signal
@@ -30,10 +31,8 @@ def main() -> int:
         if op in ops:
             ops[op](arg)
     for pgid in groups:
-        try:
+        with contextlib.suppress(ProcessLookupError, PermissionError, ValueError):
             os.killpg(int(pgid), signal.SIGKILL)
-        except (ProcessLookupError, PermissionError, ValueError):
-            pass
     for path in folders:
         shutil.rmtree(path, ignore_errors=True)
     return 0

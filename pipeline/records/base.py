@@ -36,14 +36,20 @@ class Record:
         names = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(data) - names)
         if unknown:
-            raise InputFileError(f"{where or cls.__name__}: unknown field(s) {', '.join(unknown)} "
-                                 f"for a {cls.__name__} record (expected: {', '.join(sorted(names))})")  # fmt: skip
-        required = [f.name for f in dataclasses.fields(cls)
-                    if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING]  # fmt: skip
+            raise InputFileError(
+                f"{where or cls.__name__}: unknown field(s) {', '.join(unknown)} "
+                f"for a {cls.__name__} record (expected: {', '.join(sorted(names))})"
+            )
+        required = [
+            f.name
+            for f in dataclasses.fields(cls)
+            if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+        ]
         missing = [n for n in required if n not in data]
         if missing:
-            raise InputFileError(f"{where or cls.__name__}: missing field(s) {', '.join(missing)} "
-                                 f"for a {cls.__name__} record")  # fmt: skip
+            raise InputFileError(
+                f"{where or cls.__name__}: missing field(s) {', '.join(missing)} for a {cls.__name__} record"
+            )
         try:
             return cls(**data)
         except (TypeError, ValueError) as exc:  # a field's value a record refuses (say, an unknown reason)

@@ -54,16 +54,20 @@ def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str], grid_secti
     d = s.digits
     out: list[Block] = [
         Heading(s.title, 1),
-        Text(f"Run: {inputs.run}. Every measured number comes from evaluate's summary.json (validator verdicts). "
-             f"Models: {len(inputs.models)}; families: {len(inputs.families)}; plan-length bins: {len(inputs.bins)}."),
-    ]  # fmt: skip
+        Text(
+            f"Run: {inputs.run}. Every measured number comes from evaluate's summary.json (validator verdicts). "
+            f"Models: {len(inputs.models)}; families: {len(inputs.families)}; plan-length bins: {len(inputs.bins)}."
+        ),
+    ]
     warning = drops.warning(inputs.training)
     if warning is not None:  # loud and first: the models were trained on less than the dataset
         out.append(warning)
     if not inputs.models:
         return out + [Text("evaluate reported no models: nothing to show.")]
-    out += [Text(provenance.scores_sentence(inputs.models)),
-            Text(provenance.extractor_sentence(inputs.eval_config, inputs.models))]  # fmt: skip
+    out += [
+        Text(provenance.scores_sentence(inputs.models)),
+        Text(provenance.extractor_sentence(inputs.eval_config, inputs.models)),
+    ]
     out += [Heading("Overall"), Text(overall.sentence(inputs.overall)), overall_table(inputs, d)]
     split = holdout.blocks(inputs.sampling)
     if split:
@@ -73,8 +77,10 @@ def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str], grid_secti
         out += [Heading("The paper's Tables 2-4 beside this run's rows"), published_tables(inputs, d)]
     out += [Heading("Progress score per task family"), per_family_table(inputs, "progress_score", d)]
     if provenance.has_target_scores(inputs.models):
-        out += [Heading("Goal progress score per task family (PDDL goal atoms only, not a paper metric)"),
-                per_family_table(inputs, "goal_progress_score", d)]  # fmt: skip
+        out += [
+            Heading("Goal progress score per task family (PDDL goal atoms only, not a paper metric)"),
+            per_family_table(inputs, "goal_progress_score", d),
+        ]
     out += [Heading("Mean completion tokens per task family"), per_family_table(inputs, "mean_tokens", 1)]
     out += [Heading("Per task type"), *task_type_tables(inputs, d)]
     twins = twin_gap_table(inputs, d)
@@ -130,7 +136,10 @@ def render(inputs: ReportInputs, out_dir: Path, s: Settings, answers: list | Non
     html = to_html(doc, out_dir, s.title) if s.html else None
     results = build_results(inputs, s.published)
     if section:  # grid episodes' numbers beside the summary's (PDDL-only results.json unchanged)
-        results["grid"] = {**grid.results(episodes, inputs.models, inputs.bins), "pictures": [f for f, _ in drawn.images]}
+        results["grid"] = {
+            **grid.results(episodes, inputs.models, inputs.bins),
+            "pictures": [f for f, _ in drawn.images],
+        }
     if scene_section:  # scene episodes' numbers, with the OrionNav paper's figures marked "published"
         results["scene"] = {**scene.results(scenes, inputs.models), "pictures": [f for f, _ in scene_drawn.images]}
     return Rendered(to_markdown(doc), html, results, images)

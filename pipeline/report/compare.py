@@ -26,8 +26,18 @@ def _sft_records(run: Run):
 
 
 def table(all_runs: list[Run], digits: int) -> Table:
-    header = ["run", "model", "CoT style", "aligner", "cot.checks", "SFT records (train)", "CoTs passing checks",
-              "failed checks", "success rate", "progress score"]  # fmt: skip
+    header = [
+        "run",
+        "model",
+        "CoT style",
+        "aligner",
+        "cot.checks",
+        "SFT records (train)",
+        "CoTs passing checks",
+        "failed checks",
+        "success rate",
+        "progress score",
+    ]
     rows = []
     for run in all_runs:
         c = runs.checks(run)
@@ -35,18 +45,33 @@ def table(all_runs: list[Run], digits: int) -> Table:
             c = None
         passed = c.get("passed") if c else None
         share = runs.pass_share(run)
-        passing = MISSING if passed is None else (f"{passed} ({fmt(share, digits)})" if share is not None
-                                                  else str(passed))  # fmt: skip
+        passing = (
+            MISSING if passed is None else (f"{passed} ({fmt(share, digits)})" if share is not None else str(passed))
+        )
         setting = runs.checks_setting(run)
         for name, m in runs.trained_rows(run).items():
             o = m["overall"]
-            rows.append(Row([run.name + (" (this run)" if run.current else ""), name, runs.style(run) or MISSING,
-                             runs.aligner(run), MISSING if setting is None else str(setting).lower(),
-                             fmt(_sft_records(run), 0), passing, _failed(c), fmt(o.get("success_rate"), digits),
-                             fmt(o.get("progress_score"), digits)]))  # fmt: skip
-    note = ("Per run, its trained models (every row where it has none). CoTs passing checks: make_cot's mechanical "
-            "checks of LLM CoTs (actions in order, no false claims, the stated plan equals the ground truth), "
-            "counted whether or not cot.checks filtered them; one CoT may fail several checks.")  # fmt: skip
+            rows.append(
+                Row(
+                    [
+                        run.name + (" (this run)" if run.current else ""),
+                        name,
+                        runs.style(run) or MISSING,
+                        runs.aligner(run),
+                        MISSING if setting is None else str(setting).lower(),
+                        fmt(_sft_records(run), 0),
+                        passing,
+                        _failed(c),
+                        fmt(o.get("success_rate"), digits),
+                        fmt(o.get("progress_score"), digits),
+                    ]
+                )
+            )
+    note = (
+        "Per run, its trained models (every row where it has none). CoTs passing checks: make_cot's mechanical "
+        "checks of LLM CoTs (actions in order, no false claims, the stated plan equals the ground truth), "
+        "counted whether or not cot.checks filtered them; one CoT may fail several checks."
+    )
     return Table(header, rows, note=note)
 
 
@@ -60,13 +85,18 @@ def kept_vs_filtered(all_runs: list[Run], digits: int) -> Text | None:
         setting = runs.checks_setting(run)
         if setting is None:
             continue
-        scores = "; ".join(f"{name} success {fmt(m['overall'].get('success_rate'), digits)}, progress "
-                           f"{fmt(m['overall'].get('progress_score'), digits)}"
-                           for name, m in runs.trained_rows(run).items())  # fmt: skip
-        parts.append(f"{run.name} (cot.checks={str(setting).lower()}, {fmt(_sft_records(run), 0)} SFT records): "
-                     f"{scores}")  # fmt: skip
-    return Text("CoTs kept vs filtered: the runs differ in cot.checks, i.e. whether CoTs failing the mechanical "
-                "checks were dropped before training. " + " | ".join(parts) + ".")  # fmt: skip
+        scores = "; ".join(
+            f"{name} success {fmt(m['overall'].get('success_rate'), digits)}, progress "
+            f"{fmt(m['overall'].get('progress_score'), digits)}"
+            for name, m in runs.trained_rows(run).items()
+        )
+        parts.append(
+            f"{run.name} (cot.checks={str(setting).lower()}, {fmt(_sft_records(run), 0)} SFT records): {scores}"
+        )
+    return Text(
+        "CoTs kept vs filtered: the runs differ in cot.checks, i.e. whether CoTs failing the mechanical "
+        "checks were dropped before training. " + " | ".join(parts) + "."
+    )
 
 
 def blocks(all_runs: list[Run], digits: int) -> list[Block]:

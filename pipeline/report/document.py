@@ -79,7 +79,7 @@ def _md_header(table: Table) -> list[str]:
     labels: list[str] = []
     for label, span in table.groups:
         labels += [label] * span
-    return [f"{h} ({g})" if g else h for h, g in zip(table.header, labels)]
+    return [f"{h} ({g})" if g else h for h, g in zip(table.header, labels, strict=False)]
 
 
 def table_markdown(table: Table) -> str:

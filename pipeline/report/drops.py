@@ -51,9 +51,11 @@ def warning(training: dict[str, dict]) -> Text | None:
         return None
     limit = next((m.get("max_length") for m in training.values() if m.get("max_length") is not None), None)
     over = f"train.max_length={limit}" if limit is not None else "train.max_length"
-    return Text(f"WARNING: training rows over {over} were dropped: {'; '.join(parts)}. The models never saw them "
-                "and the trained length mix is not the dataset's: raise train.max_length (within the model's "
-                "context) or see 'Rows dropped over train.max_length' below.")  # fmt: skip
+    return Text(
+        f"WARNING: training rows over {over} were dropped: {'; '.join(parts)}. The models never saw them "
+        "and the trained length mix is not the dataset's: raise train.max_length (within the model's "
+        "context) or see 'Rows dropped over train.max_length' below."
+    )
 
 
 def table(training: dict[str, dict]) -> list[Block]:
@@ -69,6 +71,8 @@ def table(training: dict[str, dict]) -> list[Block]:
                 rows.append(Row([stage, split, b, fmt(n, 0), fmt(d, 0), fmt(share, 2)]))
     if not rows:
         return []
-    note = ("rows: before the length filter (the starting model's tokenizer); dropped: over train.max_length, "
-            "never trained on.")  # fmt: skip
+    note = (
+        "rows: before the length filter (the starting model's tokenizer); dropped: over train.max_length, "
+        "never trained on."
+    )
     return [Table(["stage", "split", "plan-length bin", "rows", "dropped", "share dropped"], rows, note=note)]

@@ -25,8 +25,18 @@ from pipeline.report.document import MISSING, Block, Heading, Image, Row, Table,
 GRID_KEYS = ("goal_condition", "spl")
 TOP_REASONS = 3  # failure reasons shown per row, the most frequent first
 RANDOM_LABELS = ("random",)  # the random-legal-move row: its label, kind or baseline says so
-HEADER = ["model", "episodes", "success rate", "goal-condition success", "SPL", "mean steps", "mean failed moves",
-          "top failure reasons", "LLM calls / episode", "tokens / episode (prompt + completion)"]  # fmt: skip
+HEADER = [
+    "model",
+    "episodes",
+    "success rate",
+    "goal-condition success",
+    "SPL",
+    "mean steps",
+    "mean failed moves",
+    "top failure reasons",
+    "LLM calls / episode",
+    "tokens / episode (prompt + completion)",
+]
 SECTION = "Grid navigation"
 
 
@@ -53,8 +63,9 @@ def read_answers(ctx) -> list[EvalAnswer]:
     path = ctx.path("evaluate", "results")
     if not path.exists():
         raise InputFileError(f"{path}: missing (evaluate's results); rerun evaluate (force=true)")
-    return [EvalAnswer.from_json(data, f"{path}:{lineno}") for lineno, data in read_jsonl_numbered(path)
-            if _grid_data(data)]  # fmt: skip
+    return [
+        EvalAnswer.from_json(data, f"{path}:{lineno}") for lineno, data in read_jsonl_numbered(path) if _grid_data(data)
+    ]
 
 
 def _number(value) -> float | None:
@@ -141,9 +152,20 @@ def _reasons(counter: Counter) -> str:
 
 
 def stats_row(model: str, s: Stats, digits: int) -> Row:
-    return Row([model, fmt(s.episodes, 0), fmt(s.success_rate, digits), fmt(s.goal_condition, digits),
-                fmt(s.spl, digits), fmt(s.steps, 1), fmt(s.failed_moves, 1), _reasons(s.reasons), fmt(s.calls, 1),
-                fmt(s.tokens, 0)])  # fmt: skip
+    return Row(
+        [
+            model,
+            fmt(s.episodes, 0),
+            fmt(s.success_rate, digits),
+            fmt(s.goal_condition, digits),
+            fmt(s.spl, digits),
+            fmt(s.steps, 1),
+            fmt(s.failed_moves, 1),
+            _reasons(s.reasons),
+            fmt(s.calls, 1),
+            fmt(s.tokens, 0),
+        ]
+    )
 
 
 def _by_model(answers: list[EvalAnswer], order: list[str]) -> dict[str, list[EvalAnswer]]:
@@ -163,8 +185,10 @@ def floor_sentence(groups: dict[str, list[EvalAnswer]], digits: int, first: bool
     rate = aggregate(groups[floor]).success_rate or 0.0
     below = [m for m, got in groups.items() if m not in floors and (aggregate(got).success_rate or 0.0) <= rate]
     if first:
-        said = (f"The {floor} row moves to a random legal neighbour at every step: it is the floor any model must "
-                f"beat (success rate {fmt(rate, digits)})")  # fmt: skip
+        said = (
+            f"The {floor} row moves to a random legal neighbour at every step: it is the floor any model must "
+            f"beat (success rate {fmt(rate, digits)})"
+        )
     else:
         said = f"Floor: the {floor} row's success rate in this part is {fmt(rate, digits)}"
     return said + (f"; not above it: {', '.join(below)}." if below else "; every other row is above it.")
@@ -183,8 +207,9 @@ def bin_table(answers: list[EvalAnswer], order: list[str], bins: list[str], digi
     for m, got in groups.items():
         per_bin = {b: [a for a in got if a.length_bin == b] for b in bins}
         stats = {b: aggregate(eps) for b, eps in per_bin.items() if eps}
-        success = [f"{fmt(stats[b].success_rate, digits)} (n={stats[b].episodes})" if b in stats else MISSING
-                   for b in bins]  # fmt: skip
+        success = [
+            f"{fmt(stats[b].success_rate, digits)} (n={stats[b].episodes})" if b in stats else MISSING for b in bins
+        ]
         goal = [fmt(stats[b].goal_condition, digits) if b in stats else MISSING for b in bins]
         spl = [fmt(stats[b].spl, digits) if b in stats else MISSING for b in bins]
         rows.append(Row([m, *success, *goal, *spl]))
@@ -234,12 +259,14 @@ def parts(answers: list[EvalAnswer]) -> list[Part]:
     return kept
 
 
-INTRO = ("One episode is one row's closed-loop run on one problem: the model is asked for the next cell, the move "
-         "is executed in MiniGrid, until every subgoal is done, T steps or F failed moves. Success: every subgoal "
-         "done; goal-condition success: the share of subgoals done; SPL: success weighted by the oracle's shortest "
-         "length over the length taken; steps: moves asked; failed moves: moves refused (off the board, not a "
-         "neighbour, into an occupied or unexplored cell, an unparsable answer), with the most frequent reasons "
-         "and their counts over the row's episodes; LLM calls and tokens (prompt + completion) per episode.")  # fmt: skip
+INTRO = (
+    "One episode is one row's closed-loop run on one problem: the model is asked for the next cell, the move "
+    "is executed in MiniGrid, until every subgoal is done, T steps or F failed moves. Success: every subgoal "
+    "done; goal-condition success: the share of subgoals done; SPL: success weighted by the oracle's shortest "
+    "length over the length taken; steps: moves asked; failed moves: moves refused (off the board, not a "
+    "neighbour, into an occupied or unexplored cell, an unparsable answer), with the most frequent reasons "
+    "and their counts over the row's episodes; LLM calls and tokens (prompt + completion) per episode."
+)
 
 
 @dataclass
@@ -250,24 +277,37 @@ class Pictures:
     notes: list[str] = field(default_factory=list)
 
 
-def section(answers: list[EvalAnswer], digits: int, models: Iterable[str] = (), bins: Iterable[str] = (),
-            pictures: Pictures | None = None) -> list[Block]:  # fmt: skip
+def section(
+    answers: list[EvalAnswer],
+    digits: int,
+    models: Iterable[str] = (),
+    bins: Iterable[str] = (),
+    pictures: Pictures | None = None,
+) -> list[Block]:
     """The section's blocks; [] without grid episodes. ``models`` / ``bins``: evaluate's order, followed first."""
     answers = grid_answers(answers)
     if not answers:
         return []
     order = model_order(answers, models)
     problems = len({a.problem_id for a in answers})
-    out: list[Block] = [Heading(SECTION),
-                        Text(f"{len(answers)} episodes: {problems} problems, {len(order)} rows. " + INTRO)]  # fmt: skip
+    out: list[Block] = [
+        Heading(SECTION),
+        Text(f"{len(answers)} episodes: {problems} problems, {len(order)} rows. " + INTRO),
+    ]
     unsolvable = len({a.problem_id for a in answers if a.metrics.get("unsolvable") is True})
     if unsolvable:
-        out.append(Text(f"{unsolvable} of the {problems} problems are unsolvable (the oracle cannot reach the target "
-                        "on the full map): no row can succeed on them."))  # fmt: skip
+        out.append(
+            Text(
+                f"{unsolvable} of the {problems} problems are unsolvable (the oracle cannot reach the target "
+                "on the full map): no row can succeed on them."
+            )
+        )
     for i, part in enumerate(parts(answers)):
         out += [Heading(part.title, 3), part_table([a for a in answers if part.keep(a)], order, digits, i == 0)]
-    out += [Heading("Grid episodes per oracle episode-length bin", 3),
-            bin_table(answers, order, bin_order(answers, bins), digits)]  # fmt: skip
+    out += [
+        Heading("Grid episodes per oracle episode-length bin", 3),
+        bin_table(answers, order, bin_order(answers, bins), digits),
+    ]
     if pictures is not None and (pictures.images or pictures.notes):
         out.append(Heading("Grid episodes drawn", 3))
         out += [Image(file, alt) for file, alt in pictures.images]
@@ -277,8 +317,20 @@ def section(answers: list[EvalAnswer], digits: int, models: Iterable[str] = (), 
 
 def stats_json(s: Stats) -> dict:
     """A Stats as results.json keeps it (full precision; reasons all of them, the most frequent first)."""
-    out = {k: getattr(s, k) for k in ("episodes", "success_rate", "goal_condition", "spl", "steps", "failed_moves",
-                                      "calls", "tokens", "unsolvable")}  # fmt: skip
+    out = {
+        k: getattr(s, k)
+        for k in (
+            "episodes",
+            "success_rate",
+            "goal_condition",
+            "spl",
+            "steps",
+            "failed_moves",
+            "calls",
+            "tokens",
+            "unsolvable",
+        )
+    }
     out["failure_reasons"] = dict(sorted(s.reasons.items(), key=lambda kv: (-kv[1], kv[0])))
     return out
 
@@ -289,8 +341,12 @@ def results(answers: list[EvalAnswer], models: Iterable[str] = (), bins: Iterabl
     answers = grid_answers(answers)
     if not answers:
         return {}
-    breakdowns = {"by_family": lambda a: a.family, "by_split": lambda a: a.family_split, "by_layouts": _layout,
-                  "by_bin": lambda a: a.length_bin}  # fmt: skip
+    breakdowns = {
+        "by_family": lambda a: a.family,
+        "by_split": lambda a: a.family_split,
+        "by_layouts": _layout,
+        "by_bin": lambda a: a.length_bin,
+    }
     out = {}
     for m, got in _by_model(answers, model_order(answers, models)).items():
         entry = {"overall": stats_json(aggregate(got))}

@@ -142,14 +142,16 @@ def _runs(mask: np.ndarray) -> list[Rectangle]:
     for r, row in enumerate(mask):
         padded = np.concatenate(([False], row, [False])).astype(np.int8)
         edges = np.flatnonzero(np.diff(padded))
-        for start, stop in zip(edges[::2], edges[1::2]):
+        for start, stop in zip(edges[::2], edges[1::2], strict=False):
             boxes.append(Rectangle((start + 0.5, r + 0.5), stop - start, 1))  # columns start+1..stop, row r+1
     return boxes
 
 
 def _title(p: Panel) -> str:
     m = p.answer.metrics
-    verdict = "success" if p.answer.success else f"failed ({m.get('subgoals_done', '?')}/{m.get('subgoals', '?')} subgoals)"
+    verdict = (
+        "success" if p.answer.success else f"failed ({m.get('subgoals_done', '?')}/{m.get('subgoals', '?')} subgoals)"
+    )
     return f"{p.model}: {verdict}\n{m.get('steps', '?')} steps, {m.get('failed_moves', '?')} failed moves"
 
 
@@ -160,8 +162,16 @@ def _draw_panel(ax, p: Panel, palette: dict[str, tuple]) -> bool:
     ax.imshow(_rgb(p.board, palette), extent=extent, interpolation="nearest")
     greyed = p.explored is not None and bool((p.explored.cells == UNEXPLORED).any())
     if greyed:
-        ax.add_collection(PatchCollection(_runs(p.explored.cells == UNEXPLORED), facecolor=GREY_OUT,
-                                          edgecolor=HATCH_COLOR, linewidth=0, hatch="////", zorder=2))  # fmt: skip
+        ax.add_collection(
+            PatchCollection(
+                _runs(p.explored.cells == UNEXPLORED),
+                facecolor=GREY_OUT,
+                edgecolor=HATCH_COLOR,
+                linewidth=0,
+                hatch="////",
+                zorder=2,
+            )
+        )
     cells = [c for name in targets(p.board, p.answer.metrics) for c in p.board.cells_of(name)]
     if cells:
         boxes = [Rectangle((y - 0.5, x - 0.5), 1, 1) for x, y in cells]
@@ -183,18 +193,29 @@ def _draw_panel(ax, p: Panel, palette: dict[str, tuple]) -> bool:
 
 
 def _legend(fig, names: list[str], palette: dict[str, tuple], greyed: bool) -> None:
-    handles = [Patch(facecolor=OBSTACLE_RGB, label="wall / obstacle"),
-               Patch(facecolor=FREE_RGB, edgecolor="#999", label="free")]  # fmt: skip
+    handles = [
+        Patch(facecolor=OBSTACLE_RGB, label="wall / obstacle"),
+        Patch(facecolor=FREE_RGB, edgecolor="#999", label="free"),
+    ]
     handles += [Patch(facecolor=palette[n], label=n) for n in names]
     if greyed:
-        handles.append(Patch(facecolor=GREY_OUT, edgecolor=HATCH_COLOR, linewidth=0, hatch="////",
-                             label="unexplored at the end"))  # fmt: skip
-    handles += [Patch(facecolor="none", edgecolor=TARGET_COLOR, linewidth=2.0, label="target"),
-                Line2D([], [], color=PATH_COLOR, linewidth=1.8, label="trajectory"),
-                Line2D([], [], marker="o", linestyle="", color="#2ca02c", markeredgecolor="black", label="start"),
-                Line2D([], [], marker="X", linestyle="", color="#d62728", markeredgecolor="black", label="end")]  # fmt: skip
-    fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=min(len(handles), 5),
-               fontsize=7, frameon=False)  # fmt: skip
+        handles.append(
+            Patch(facecolor=GREY_OUT, edgecolor=HATCH_COLOR, linewidth=0, hatch="////", label="unexplored at the end")
+        )
+    handles += [
+        Patch(facecolor="none", edgecolor=TARGET_COLOR, linewidth=2.0, label="target"),
+        Line2D([], [], color=PATH_COLOR, linewidth=1.8, label="trajectory"),
+        Line2D([], [], marker="o", linestyle="", color="#2ca02c", markeredgecolor="black", label="start"),
+        Line2D([], [], marker="X", linestyle="", color="#d62728", markeredgecolor="black", label="end"),
+    ]
+    fig.legend(
+        handles=handles,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.0),
+        ncol=min(len(handles), 5),
+        fontsize=7,
+        frameon=False,
+    )
 
 
 def draw(problem_id: str, panels: list[Panel], path: Path, dpi: int) -> None:
@@ -204,18 +225,19 @@ def draw(problem_id: str, panels: list[Panel], path: Path, dpi: int) -> None:
     inch = BOARD_INCHES / max(rows, cols)
     ncols = min(len(panels), PANELS_PER_LINE)
     nrows = math.ceil(len(panels) / ncols)
-    fig, axes = plt.subplots(nrows, ncols, squeeze=False,
-                             figsize=(ncols * (cols * inch + 0.8), nrows * (rows * inch + 1.0) + 0.6))  # fmt: skip
+    fig, axes = plt.subplots(
+        nrows, ncols, squeeze=False, figsize=(ncols * (cols * inch + 0.8), nrows * (rows * inch + 1.0) + 0.6)
+    )
     names = sorted({n for p in drawable for n in p.board.classes})
     palette = _palette(names)
     greyed = False
-    for ax, p in zip(axes.flat, panels):
+    for ax, p in zip(axes.flat, panels, strict=False):
         if p.why is None:
             greyed = _draw_panel(ax, p, palette) or greyed
         else:
             ax.axis("off")
             ax.text(0.5, 0.5, f"{p.model}: not drawn\n({p.why})", ha="center", va="center", fontsize=8, wrap=True)
-    for ax in list(axes.flat)[len(panels):]:
+    for ax in list(axes.flat)[len(panels) :]:
         ax.axis("off")
     on_board = sorted({n for p in drawable for n in p.board.occupancy() if n in palette})
     _legend(fig, on_board, palette, greyed)
@@ -234,8 +256,19 @@ def episodes(answers: list[EvalAnswer], models: list[str]) -> dict[str, list[Pan
     return {pid: [panel(rows[m]) for m in models if m in rows] for pid, rows in chosen.items()}
 
 
-def write_episode_pictures(episodes: dict[str, list], out_dir: Path, count: int, dpi: int, *, setting: str, file: str,
-                           pattern: str, draw_one, alt, lacks: str) -> Pictures:  # fmt: skip
+def write_episode_pictures(
+    episodes: dict[str, list],
+    out_dir: Path,
+    count: int,
+    dpi: int,
+    *,
+    setting: str,
+    file: str,
+    pattern: str,
+    draw_one,
+    alt,
+    lacks: str,
+) -> Pictures:
     """Draw the first ``count`` drawable episodes (problem id -> panels, each with ``.model``, ``.why``) as ``file``
     (numbered from 1) with ``draw_one(pid, panels, path, dpi)``; removes the ``pattern`` files an earlier report
     wrote and this one did not. The grid and scene sections' pictures both: ``setting`` is the report key of
@@ -248,8 +281,10 @@ def write_episode_pictures(episodes: dict[str, list], out_dir: Path, count: int,
             break
         skipped = [p for p in panels if p.why is not None]
         if len(skipped) == len(panels):
-            out.notes.append(f"Episode {pid} is not drawn: no row has {lacks} to draw "
-                             f"({'; '.join(f'{p.model}: {p.why}' for p in skipped)}).")  # fmt: skip
+            out.notes.append(
+                f"Episode {pid} is not drawn: no row has {lacks} to draw "
+                f"({'; '.join(f'{p.model}: {p.why}' for p in skipped)})."
+            )
             continue
         name = file.format(len(out.images) + 1)
         draw_one(pid, panels, out_dir / name, dpi)
@@ -272,6 +307,15 @@ def write_all(answers: list[EvalAnswer], out_dir: Path, count: int, dpi: int, mo
     """Draw the first ``count`` drawable episodes into out_dir as grid_episode_<i>.png (report.grid_episodes);
     removes the episode pictures an earlier report wrote and this one did not."""
     grid = grid_answers(answers)
-    return write_episode_pictures(episodes(grid, model_order(grid, models)), out_dir, count, dpi,
-                                  setting="report.grid_episodes", file=FILE, pattern=PATTERN, draw_one=draw, alt=_alt,
-                                  lacks="a board and trajectory")  # fmt: skip
+    return write_episode_pictures(
+        episodes(grid, model_order(grid, models)),
+        out_dir,
+        count,
+        dpi,
+        setting="report.grid_episodes",
+        file=FILE,
+        pattern=PATTERN,
+        draw_one=draw,
+        alt=_alt,
+        lacks="a board and trajectory",
+    )

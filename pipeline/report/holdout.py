@@ -11,8 +11,15 @@ from __future__ import annotations
 
 from pipeline.report.document import Block, Row, Table, Text, fmt
 
-HEADER = ["family", "train problems", "held-out problems", "held-out (init, goal) pairs in train",
-          "held-out renaming classes", "of them with a renaming in train", "rule"]  # fmt: skip
+HEADER = [
+    "family",
+    "train problems",
+    "held-out problems",
+    "held-out (init, goal) pairs in train",
+    "held-out renaming classes",
+    "of them with a renaming in train",
+    "rule",
+]
 
 
 def blocks(sampling: dict[str, dict]) -> list[Block]:
@@ -23,13 +30,29 @@ def blocks(sampling: dict[str, dict]) -> list[Block]:
         if not h or summary.get("family_split") == "unseen":
             continue
         rule = "no renaming of a train problem" if h["rule"] == "renaming" else "no train problem"
-        rows.append(Row([family, fmt(h["train"], 0), fmt(h["eval"], 0), fmt(h["eval_in_train"], 0),
-                         fmt(h["eval_classes"], 0), fmt(h["eval_classes_in_train"], 0), rule]))  # fmt: skip
+        rows.append(
+            Row(
+                [
+                    family,
+                    fmt(h["train"], 0),
+                    fmt(h["eval"], 0),
+                    fmt(h["eval_in_train"], 0),
+                    fmt(h["eval_classes"], 0),
+                    fmt(h["eval_classes_in_train"], 0),
+                    rule,
+                ]
+            )
+        )
         clean = clean and h["eval_in_train"] == 0
     if not rows:
         return []
-    said = ("No held-out (init, goal) pair was trained on." if clean
-            else "WARNING: some held-out problems are also in the train split (see the table).")
-    note = ("Counted on the kept problems' fingerprints (pipeline.sampling.canonical: exact, and up to renaming "
-            "objects); unseen families have no train split.")  # fmt: skip
+    said = (
+        "No held-out (init, goal) pair was trained on."
+        if clean
+        else "WARNING: some held-out problems are also in the train split (see the table)."
+    )
+    note = (
+        "Counted on the kept problems' fingerprints (pipeline.sampling.canonical: exact, and up to renaming "
+        "objects); unseen families have no train split."
+    )
     return [Text(said), Table(HEADER, rows, note=note)]

@@ -90,8 +90,9 @@ def add_domains(inputs: ReportInputs, results: list[DomainResult]) -> None:
     inputs.domain_source = ", ".join(dict.fromkeys(r.source for r in results))
     for r in results:
         if isinstance(r.quality, dict):
-            inputs.quality[r.family] = clean({"family": r.family, "source": r.source, "status": r.status,
-                                              "quality": r.quality})  # fmt: skip
+            inputs.quality[r.family] = clean(
+                {"family": r.family, "source": r.source, "status": r.status, "quality": r.quality}
+            )
 
 
 def manifest_config(manifest, *keys: str) -> dict:

@@ -17,8 +17,13 @@ from pipeline.evaluation.summary import POOLED, combine
 def describe(how: str, exclude: list[str], families: dict[str, str]) -> dict:
     """The reading, as results.json records it and the report's text states it."""
     left_out = [f for f in exclude if f in families]
-    return {"how": how, "exclude": list(exclude), "families": [f for f in families if f not in set(exclude)],
-            "left_out": left_out, "absent": [f for f in exclude if f not in families]}  # fmt: skip
+    return {
+        "how": how,
+        "exclude": list(exclude),
+        "families": [f for f in families if f not in set(exclude)],
+        "left_out": left_out,
+        "absent": [f for f in exclude if f not in families],
+    }
 
 
 def is_default(how: str, exclude: list[str]) -> bool:
@@ -35,12 +40,17 @@ def apply(models: dict[str, dict], how: str, exclude: list[str]) -> None:
 
 
 def sentence(reading: dict) -> str:
-    how = ("pooled over problems (every problem counts once, as in the paper's Overall)" if reading["how"] == POOLED
-           else "the mean of the family figures (every family counts once; the paper pools problems instead)")
+    how = (
+        "pooled over problems (every problem counts once, as in the paper's Overall)"
+        if reading["how"] == POOLED
+        else "the mean of the family figures (every family counts once; the paper pools problems instead)"
+    )
     text = f"Overall columns: {how}"
     if reading["left_out"]:
-        text += (f"; left out: {', '.join(reading['left_out'])} (report.overall_exclude; the paper's Overall leaves "
-                 "out BW Classic: it equals the mean over the 1,400 problems of its seven 200-problem test sets)")
+        text += (
+            f"; left out: {', '.join(reading['left_out'])} (report.overall_exclude; the paper's Overall leaves "
+            "out BW Classic: it equals the mean over the 1,400 problems of its seven 200-problem test sets)"
+        )
     else:
         text += "; every family counts (report.overall_exclude=[])"
     if reading["absent"]:

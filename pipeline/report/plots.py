@@ -53,14 +53,23 @@ def _rate(group: dict | None) -> float | None:
     return float(value) if isinstance(value, (int, float)) and math.isfinite(value) else None
 
 
-def _grouped_bars(path: Path, groups: list[str], labels: list[str], models: dict[str, dict], part: str,
-                  title: str, xlabel: str, dpi: int, value_labels_max: int) -> None:  # fmt: skip
+def _grouped_bars(
+    path: Path,
+    groups: list[str],
+    labels: list[str],
+    models: dict[str, dict],
+    part: str,
+    title: str,
+    xlabel: str,
+    dpi: int,
+    value_labels_max: int,
+) -> None:
     names = list(models)
     n = max(len(names), 1)
     width = 0.8 / n
     fig_w = min(max(6.0, 1.0 + len(groups) * (0.35 + 0.22 * n)), 18.0)
     fig, ax = plt.subplots(figsize=(fig_w, 4.5))
-    for i, (name, color) in enumerate(zip(names, _colors(n))):
+    for i, (name, color) in enumerate(zip(names, _colors(n), strict=False)):
         breakdown = models[name].get(part) or {}
         xs, ys = [], []
         for j, g in enumerate(groups):
@@ -71,10 +80,18 @@ def _grouped_bars(path: Path, groups: list[str], labels: list[str], models: dict
         bars = ax.bar(xs, ys, width=width * 0.95, color=color, label=name, edgecolor="black", linewidth=0.4)
         if n <= value_labels_max:  # with few models, print each rate so zeros are readable too
             ax.bar_label(bars, labels=[f"{y:.2f}" for y in ys], fontsize=7, padding=2)
-        zeros = [x for x, y in zip(xs, ys) if y == 0]
+        zeros = [x for x, y in zip(xs, ys, strict=False) if y == 0]
         if zeros:  # a zero-height bar is invisible: mark it on the axis so "0" differs from "no problems"
-            ax.scatter(zeros, [0.0] * len(zeros), marker="_", s=(width * 60) ** 2 / 4, color=color,
-                       linewidths=2.5, clip_on=False, zorder=3)  # fmt: skip
+            ax.scatter(
+                zeros,
+                [0.0] * len(zeros),
+                marker="_",
+                s=(width * 60) ** 2 / 4,
+                color=color,
+                linewidths=2.5,
+                clip_on=False,
+                zorder=3,
+            )
     for j, g in enumerate(groups):  # say so where no model has problems, rather than leave a silent gap
         if all(_rate((models[name].get(part) or {}).get(g)) is None for name in names):
             ax.text(j, 0.03, "no problems", ha="center", va="bottom", fontsize=8, color="#666", rotation=90)
@@ -100,15 +117,33 @@ def _legend(ax, n: int) -> None:
 
 
 def success_by_bin(inputs: ReportInputs, path: Path, dpi: int, value_labels_max: int) -> None:
-    _grouped_bars(path, inputs.bins, inputs.bins, inputs.models, "by_bin",
-                  "Success rate per plan-length bin", "optimal plan length", dpi, value_labels_max)  # fmt: skip
+    _grouped_bars(
+        path,
+        inputs.bins,
+        inputs.bins,
+        inputs.models,
+        "by_bin",
+        "Success rate per plan-length bin",
+        "optimal plan length",
+        dpi,
+        value_labels_max,
+    )
 
 
 def success_by_family(inputs: ReportInputs, path: Path, dpi: int, value_labels_max: int) -> None:
     fams = list(inputs.families)
     labels = [f"{family_label(f)}\n({s})" for f, s in inputs.families.items()]
-    _grouped_bars(path, fams, labels, inputs.models, "by_family",
-                  "Success rate per task family", "task family", dpi, value_labels_max)  # fmt: skip
+    _grouped_bars(
+        path,
+        fams,
+        labels,
+        inputs.models,
+        "by_family",
+        "Success rate per task family",
+        "task family",
+        dpi,
+        value_labels_max,
+    )
 
 
 def success_vs_tokens(inputs: ReportInputs, path: Path, dpi: int) -> None:
@@ -116,7 +151,7 @@ def success_vs_tokens(inputs: ReportInputs, path: Path, dpi: int) -> None:
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     names = list(inputs.models)
     points = []
-    for name, color in zip(names, _colors(max(len(names), 1))):
+    for name, color in zip(names, _colors(max(len(names), 1)), strict=False):
         o = inputs.models[name]["overall"]
         x, y = o.get("mean_tokens"), o.get("success_rate")
         if all(isinstance(v, (int, float)) and math.isfinite(v) for v in (x, y)):
@@ -164,8 +199,15 @@ def cot_quality(all_runs: list[runs.Run], path: Path, dpi: int) -> None:
             value = _finite(o.get(key))
             if value is None:
                 continue
-            bars = ax.bar([i - width / 2 + j * width], [value], width=width * 0.95, color=colors[j],
-                          edgecolor="black", linewidth=0.4, label=label if i == 0 else None)  # fmt: skip
+            bars = ax.bar(
+                [i - width / 2 + j * width],
+                [value],
+                width=width * 0.95,
+                color=colors[j],
+                edgecolor="black",
+                linewidth=0.4,
+                label=label if i == 0 else None,
+            )
             ax.bar_label(bars, labels=[f"{value:.2f}"], fontsize=7, padding=2)
         share = runs.pass_share(run)
         checked = f"\nchecks passed {share:.0%}" if share is not None else ""
@@ -183,8 +225,9 @@ def cot_quality(all_runs: list[runs.Run], path: Path, dpi: int) -> None:
     _save(fig, path, dpi)
 
 
-def write_all(inputs: ReportInputs, out_dir: Path, dpi: int, value_labels_max: int,
-              compared: list[runs.Run] | None = None) -> dict[str, str]:  # fmt: skip
+def write_all(
+    inputs: ReportInputs, out_dir: Path, dpi: int, value_labels_max: int, compared: list[runs.Run] | None = None
+) -> dict[str, str]:
     """Write every picture; returns {kind: file name} relative to out_dir. ``compared``: this run and the others
     of report.compare_runs (the CoT-quality figure is drawn only with some)."""
     success_by_bin(inputs, out_dir / FILES["by_bin"], dpi, value_labels_max)

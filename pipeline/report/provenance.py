@@ -33,8 +33,10 @@ def extractor(eval_config: dict, models: dict[str, dict]) -> str | None:
 def extractor_sentence(eval_config: dict, models: dict[str, dict]) -> str:
     reader = extractor(eval_config, models)
     if reader is None:
-        return ("Answer extraction (eval.extract): not recorded; these results predate the setting, when every "
-                "answer was read leniently (an unterminated <FINAL> counted up to the end).")
+        return (
+            "Answer extraction (eval.extract): not recorded; these results predate the setting, when every "
+            "answer was read leniently (an unterminated <FINAL> counted up to the end)."
+        )
     return f"Answer extraction (eval.extract): {READERS.get(reader, reader)}."
 
 
@@ -45,14 +47,20 @@ def has_target_scores(models: dict[str, dict]) -> bool:
 
 def scores_sentence(models: dict[str, dict]) -> str:
     if not has_target_scores(models):
-        return ("Scores: these results predate the target-state scores: success is the PDDL goal test and the "
-                "progress score the Jaccard with the goal atoms only (the paper's eqs. 9-10 compare with the full "
-                "target state).")
-    text = ("Scores: success is the paper's eq. 9 (the final state equals the full target state) and the progress "
-            "score its eq. 10 (Jaccard of the state after the last valid step with the target state); the goal "
-            "progress score is the same Jaccard against the PDDL goal atoms only (not a paper metric).")
+        return (
+            "Scores: these results predate the target-state scores: success is the PDDL goal test and the "
+            "progress score the Jaccard with the goal atoms only (the paper's eqs. 9-10 compare with the full "
+            "target state)."
+        )
+    text = (
+        "Scores: success is the paper's eq. 9 (the final state equals the full target state) and the progress "
+        "score its eq. 10 (Jaccard of the state after the last valid step with the target state); the goal "
+        "progress score is the same Jaccard against the PDDL goal atoms only (not a paper metric)."
+    )
     against = _tally(models, "scored_against")
     if against.get("goal"):
-        text += (f" {against['goal']} of {sum(against.values())} answers had no target state recorded and were "
-                 "scored against the goal instead.")
+        text += (
+            f" {against['goal']} of {sum(against.values())} answers had no target state recorded and were "
+            "scored against the goal instead."
+        )
     return text

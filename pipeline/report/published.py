@@ -89,7 +89,7 @@ def display_label(model: str) -> str:
 def _as_dict(rows: list[Row]) -> dict[str, dict]:
     return {
         model: {
-            "by_family": dict(zip(FAMILIES.values(), per_family)),
+            "by_family": dict(zip(FAMILIES.values(), per_family, strict=False)),
             "success_rate": success,
             "progress_score": progress,
         }

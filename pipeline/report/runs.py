@@ -7,7 +7,8 @@ issue 12 adds the comparison of ``paper`` (every LLM CoT kept) with
 read from its own folder: evaluate's summary and manifest (required), make_cot's
 manifest (its ``cot`` and ``llm`` config: the style, the checks switch, the
 aligner model) and stats.json (its ``checks``, pipeline/cot/verdicts.py:
-``{"mode", "judged", "passed", "kept", "failed": {check: n}}`` for LLM answers), each optional. The other runs are not this run's upstream: the
+``{"mode", "judged", "passed", "kept", "failed": {check: n}}`` for LLM answers), each optional. The other runs are not
+this run's upstream: the
 report does not go stale when they change (rerun it), and its manifest lists the
 config hash of each compared evaluate.
 """
@@ -68,8 +69,10 @@ def read_run(spec: str, outputs: Path, how: str, exclude: list[str]) -> Run:
     key = f"report.compare_runs: '{spec}'"
     evaluate = _finished(folder, "evaluate")
     if evaluate is None:
-        raise InputFileError(f"{key}: no finished evaluate stage in {folder} (expected {folder / 'evaluate' / MANIFEST}"
-                             f"; give a run name under {outputs} or a run folder)")  # fmt: skip
+        raise InputFileError(
+            f"{key}: no finished evaluate stage in {folder} (expected {folder / 'evaluate' / MANIFEST}"
+            f"; give a run name under {outputs} or a run folder)"
+        )
     summary_path = folder / "evaluate" / "summary.json"
     got = from_summary(_json(summary_path, "evaluate's summary", key), str(summary_path), folder.name)
     overall.apply(got.models, how, exclude)
@@ -83,8 +86,9 @@ def read_run(spec: str, outputs: Path, how: str, exclude: list[str]) -> Run:
 
 
 def this_run(inputs: ReportInputs) -> Run:
-    return Run(inputs.run, "", inputs.models, inputs.families, cot_config=inputs.cot_config, stats=inputs.dataset,
-               current=True)  # fmt: skip
+    return Run(
+        inputs.run, "", inputs.models, inputs.families, cot_config=inputs.cot_config, stats=inputs.dataset, current=True
+    )
 
 
 def style(run: Run) -> str | None:

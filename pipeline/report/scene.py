@@ -41,11 +41,29 @@ ROW_NOTES = {  # what the rows of eval.models are, for the ones the scene kind k
     "frontier_search": "the paper's Frontier-Search baseline (explore until the target is mapped, then go)",
     "object_map_search": "the paper's Object-Map-Search baseline (a flat object map without rooms, search_object)",
 }
-HEADER = ["model", "episodes", "successes", "success rate [95% Wilson CI]", "planner calls / query",
-          "path length (cells)", "steps", "LLM tokens / query (prompt + completion)", "errors / query",
-          "top error reasons (per query)"]  # fmt: skip
-MAP_HEADER = ["model", "episodes", "objects ARI", "connectivity ARI", "label accuracy", "prior's label accuracy",
-              "rooms found", "true rooms", "label calls / query"]  # fmt: skip
+HEADER = [
+    "model",
+    "episodes",
+    "successes",
+    "success rate [95% Wilson CI]",
+    "planner calls / query",
+    "path length (cells)",
+    "steps",
+    "LLM tokens / query (prompt + completion)",
+    "errors / query",
+    "top error reasons (per query)",
+]
+MAP_HEADER = [
+    "model",
+    "episodes",
+    "objects ARI",
+    "connectivity ARI",
+    "label accuracy",
+    "prior's label accuracy",
+    "rooms found",
+    "true rooms",
+    "label calls / query",
+]
 
 
 # ---------------------------------------------------------------------------------------------- which answers
@@ -70,8 +88,11 @@ def read_answers(ctx) -> list[EvalAnswer]:
     path = ctx.path("evaluate", "results")
     if not path.exists():
         raise InputFileError(f"{path}: missing (evaluate's results); rerun evaluate (force=true)")
-    return [EvalAnswer.from_json(data, f"{path}:{lineno}") for lineno, data in read_jsonl_numbered(path)
-            if isinstance(data, dict) and _is_scene_metrics(data.get("metrics"))]  # fmt: skip
+    return [
+        EvalAnswer.from_json(data, f"{path}:{lineno}")
+        for lineno, data in read_jsonl_numbered(path)
+        if isinstance(data, dict) and _is_scene_metrics(data.get("metrics"))
+    ]
 
 
 def scenario_of(answer: EvalAnswer) -> str:
@@ -233,27 +254,52 @@ def top_errors(s: Stats, digits: int) -> str:
 
 
 def search_row(model: str, s: Stats, digits: int) -> Row:
-    return Row([model, fmt(s.episodes, 0), f"{s.successes}/{s.episodes}", rate_cell(s.successes, s.episodes, digits),
-                s.calls.cell(2), s.path_length.cell(1), s.steps.cell(1), s.tokens.cell(0),
-                fmt(s.per_query(sum(s.errors.values())), 2), top_errors(s, 2)])  # fmt: skip
+    return Row(
+        [
+            model,
+            fmt(s.episodes, 0),
+            f"{s.successes}/{s.episodes}",
+            rate_cell(s.successes, s.episodes, digits),
+            s.calls.cell(2),
+            s.path_length.cell(1),
+            s.steps.cell(1),
+            s.tokens.cell(0),
+            fmt(s.per_query(sum(s.errors.values())), 2),
+            top_errors(s, 2),
+        ]
+    )
 
 
 def mapping_row(model: str, s: Stats, digits: int) -> Row:
-    return Row([model, fmt(s.episodes, 0), s.objects_ari.cell(digits), s.connectivity_ari.cell(digits),
-                s.label_accuracy.cell(digits), s.prior_label_accuracy.cell(digits), s.rooms_found.cell(1), s.true_rooms.cell(1),
-                s.label_calls.cell(2)])  # fmt: skip
+    return Row(
+        [
+            model,
+            fmt(s.episodes, 0),
+            s.objects_ari.cell(digits),
+            s.connectivity_ari.cell(digits),
+            s.label_accuracy.cell(digits),
+            s.prior_label_accuracy.cell(digits),
+            s.rooms_found.cell(1),
+            s.true_rooms.cell(1),
+            s.label_calls.cell(2),
+        ]
+    )
 
 
-SEARCH_NOTE = ("Success rate: successes / episodes with its 95% Wilson score interval; a ± is the half-width of the "
-               "95% Student-t interval of the mean over the episodes (none with a single episode). Errors: the bad "
-               "planner answers (unparsable, an unknown room or object, a primitive not allowed, an unreachable "
-               "target) per query, each fed back to the planner and counted.")  # fmt: skip
-MAP_NOTE = ("Objects ARI: the adjusted Rand index of the rooms found by DBSCAN on the mapped objects' coordinates (the "
-            "paper's method) against the house's true rooms, over the mapped objects; connectivity ARI: the same for "
-            "the rooms found as free-space components between doors; label accuracy: the share of found rooms whose "
-            "label is their true room type; the prior's: the same for the rule-based room-type prior's labels of the same "
-            "rooms (the baseline of the LLM labeller); rooms found and the house's true rooms, per episode at its end. – : not "
-            "measured for that row (a row without rooms or labels).")  # fmt: skip
+SEARCH_NOTE = (
+    "Success rate: successes / episodes with its 95% Wilson score interval; a ± is the half-width of the "
+    "95% Student-t interval of the mean over the episodes (none with a single episode). Errors: the bad "
+    "planner answers (unparsable, an unknown room or object, a primitive not allowed, an unreachable "
+    "target) per query, each fed back to the planner and counted."
+)
+MAP_NOTE = (
+    "Objects ARI: the adjusted Rand index of the rooms found by DBSCAN on the mapped objects' coordinates (the "
+    "paper's method) against the house's true rooms, over the mapped objects; connectivity ARI: the same for "
+    "the rooms found as free-space components between doors; label accuracy: the share of found rooms whose "
+    "label is their true room type; the prior's: the same for the rule-based room-type prior's labels of the same "
+    "rooms (the baseline of the LLM labeller); rooms found and the house's true rooms, per episode at its end. – : not "
+    "measured for that row (a row without rooms or labels)."
+)
 
 
 def search_table(answers: list[EvalAnswer], order: list[str], digits: int, first: bool = True) -> Table:
@@ -295,26 +341,59 @@ PUBLISHED: tuple[Published, ...] = (
     Published(DYNAMIC, "D", "Object-Map-Search", 9, 5, None, "printed as 'about 56%': 5/9 assumed"),
 )
 PUBLISHED_H = "The OrionNav paper's published figures (not measured here)"
-PUBLISHED_NOTE = ("[paper]: measured by the OrionNav authors on a real quadruped in office buildings (Table II: "
-                  "three trials per target location; section V-C: nine trials where the object is placed after "
-                  "mapping, a trial over 10 minutes counted a failure). They are context for this run's MiniGrid "
-                  "houses, not a like-for-like comparison: other environments, perception, models and time limits. "
-                  "The Wilson intervals are computed here from the printed counts. This run's scenario D is the "
-                  "pre-built-map setting of section V-C.")  # fmt: skip
-PUBLISHED_HEADER = ["scenario", "method [paper]", "source", "trials", "successes", "success rate [95% Wilson CI]",
-                    "planner calls / query", "as printed"]  # fmt: skip
+PUBLISHED_NOTE = (
+    "[paper]: measured by the OrionNav authors on a real quadruped in office buildings (Table II: "
+    "three trials per target location; section V-C: nine trials where the object is placed after "
+    "mapping, a trial over 10 minutes counted a failure). They are context for this run's MiniGrid "
+    "houses, not a like-for-like comparison: other environments, perception, models and time limits. "
+    "The Wilson intervals are computed here from the printed counts. This run's scenario D is the "
+    "pre-built-map setting of section V-C."
+)
+PUBLISHED_HEADER = [
+    "scenario",
+    "method [paper]",
+    "source",
+    "trials",
+    "successes",
+    "success rate [95% Wilson CI]",
+    "planner calls / query",
+    "as printed",
+]
 
 
 def published_table(digits: int) -> Table:
     rows: list[Row | GroupLabel] = [GroupLabel("published figures of the OrionNav paper, not measured here")]
     for p in PUBLISHED:
-        rows.append(Row([p.scenario, f"{p.method} [paper]", p.source, fmt(p.trials, 0), f"{p.successes}/{p.trials}",
-                         rate_cell(p.successes, p.trials, digits), fmt(p.calls, 2), p.note or MISSING]))  # fmt: skip
+        rows.append(
+            Row(
+                [
+                    p.scenario,
+                    f"{p.method} [paper]",
+                    p.source,
+                    fmt(p.trials, 0),
+                    f"{p.successes}/{p.trials}",
+                    rate_cell(p.successes, p.trials, digits),
+                    fmt(p.calls, 2),
+                    p.note or MISSING,
+                ]
+            )
+        )
     total_trials = sum(p.trials for p in PUBLISHED if p.source == TABLE_II)
     total_success = sum(p.successes for p in PUBLISHED if p.source == TABLE_II)
-    rows.append(Row(["A-C", "OrionNav [paper]", f"{TABLE_II} (total)", fmt(total_trials, 0),
-                     f"{total_success}/{total_trials}", rate_cell(total_success, total_trials, digits), MISSING,
-                     MISSING]))  # fmt: skip
+    rows.append(
+        Row(
+            [
+                "A-C",
+                "OrionNav [paper]",
+                f"{TABLE_II} (total)",
+                fmt(total_trials, 0),
+                f"{total_success}/{total_trials}",
+                rate_cell(total_success, total_trials, digits),
+                MISSING,
+                MISSING,
+            ]
+        )
+    )
     return Table(list(PUBLISHED_HEADER), rows, note=PUBLISHED_NOTE)
 
 
@@ -322,19 +401,32 @@ def published_json() -> list[dict]:
     out = []
     for p in PUBLISHED:
         ci = wilson(p.successes, p.trials)
-        out.append({"source": p.source, "scenario": p.scenario, "method": p.method, "trials": p.trials,
-                    "successes": p.successes, "success_rate": p.successes / p.trials, "success_ci": list(ci),
-                    "calls": p.calls, "note": p.note, "published": True})  # fmt: skip
+        out.append(
+            {
+                "source": p.source,
+                "scenario": p.scenario,
+                "method": p.method,
+                "trials": p.trials,
+                "successes": p.successes,
+                "success_rate": p.successes / p.trials,
+                "success_ci": list(ci),
+                "calls": p.calls,
+                "note": p.note,
+                "published": True,
+            }
+        )
     return out
 
 
 # ----------------------------------------------------------------------------------------------------- section
 
-INTRO = ("One episode is one query (\"find a mug\", \"find a kitchen\") of one row in one MiniGrid house: the agent "
-         "maps what it sees (occupancy, objects associated by DBSCAN, rooms, room labels), the planner gets the "
-         "scene graph, the command history and the feedback and answers one command (goto, search_room, "
-         "explore_globally), which is executed, until the target is reached (checked by the environment's ground "
-         "truth after a goto), the planner-call budget or the step budget runs out.")  # fmt: skip
+INTRO = (
+    'One episode is one query ("find a mug", "find a kitchen") of one row in one MiniGrid house: the agent '
+    "maps what it sees (occupancy, objects associated by DBSCAN, rooms, room labels), the planner gets the "
+    "scene graph, the command history and the feedback and answers one command (goto, search_room, "
+    "explore_globally), which is executed, until the target is reached (checked by the environment's ground "
+    "truth after a goto), the planner-call budget or the step budget runs out."
+)
 
 
 def _rows_sentence(order: list[str]) -> str:
@@ -342,8 +434,13 @@ def _rows_sentence(order: list[str]) -> str:
     return ("Rows: " + "; ".join(known) + "; the others are LLM planners.") if known else ""
 
 
-def section(answers: list[EvalAnswer], digits: int, models: Iterable[str] = (), pictures: Pictures | None = None,
-            published: bool = True) -> list[Block]:  # fmt: skip
+def section(
+    answers: list[EvalAnswer],
+    digits: int,
+    models: Iterable[str] = (),
+    pictures: Pictures | None = None,
+    published: bool = True,
+) -> list[Block]:
     """The section's blocks; [] without scene episodes. ``models``: evaluate's row order, followed first;
     ``published``: the paper's figures shown (report.published)."""
     answers = scene_answers(answers)
@@ -353,14 +450,21 @@ def section(answers: list[EvalAnswer], digits: int, models: Iterable[str] = (), 
     scenarios = scenario_order(answers)
     problems = len({a.problem_id for a in answers})
     said = " ".join(x for x in (INTRO, _rows_sentence(order)) if x)
-    out: list[Block] = [Heading(SECTION),
-                        Text(f"{len(answers)} episodes: {problems} queries, {len(order)} rows, scenarios "
-                             f"{', '.join(scenarios)}. {said}")]  # fmt: skip
+    out: list[Block] = [
+        Heading(SECTION),
+        Text(
+            f"{len(answers)} episodes: {problems} queries, {len(order)} rows, scenarios {', '.join(scenarios)}. {said}"
+        ),
+    ]
     for i, s in enumerate(scenarios):
         got = [a for a in answers if scenario_of(a) == s]
         title = f"Scenario {s}: {SCENARIOS[s]}" if s in SCENARIOS else f"Scenario {s}"
-        out += [Heading(title, 3), search_table(got, order, digits, i == 0),
-                Heading(f"Scenario {s}: mapping and room labels", 4), mapping_table(got, order, digits, i == 0)]  # fmt: skip
+        out += [
+            Heading(title, 3),
+            search_table(got, order, digits, i == 0),
+            Heading(f"Scenario {s}: mapping and room labels", 4),
+            mapping_table(got, order, digits, i == 0),
+        ]
     if len(scenarios) > 1:
         out += [Heading("All scene scenarios", 3), search_table(answers, order, digits, False)]
     if published:
@@ -375,10 +479,25 @@ def section(answers: list[EvalAnswer], digits: int, models: Iterable[str] = (), 
 def stats_json(s: Stats) -> dict:
     """A Stats as results.json keeps it (full precision; error reasons all of them, the most frequent first)."""
     ci = wilson(s.successes, s.episodes)
-    out = {"episodes": s.episodes, "successes": s.successes, "success_rate": s.success_rate,
-           "success_ci": list(ci) if ci else None}  # fmt: skip
-    for key in ("calls", "path_length", "steps", "tokens", "objects_ari", "connectivity_ari", "label_accuracy",
-                "prior_label_accuracy", "rooms_found", "true_rooms", "label_calls"):  # fmt: skip
+    out = {
+        "episodes": s.episodes,
+        "successes": s.successes,
+        "success_rate": s.success_rate,
+        "success_ci": list(ci) if ci else None,
+    }
+    for key in (
+        "calls",
+        "path_length",
+        "steps",
+        "tokens",
+        "objects_ari",
+        "connectivity_ari",
+        "label_accuracy",
+        "prior_label_accuracy",
+        "rooms_found",
+        "true_rooms",
+        "label_calls",
+    ):
         out[key] = getattr(s, key).to_json()
     out["errors"] = dict(sorted(s.errors.items(), key=lambda kv: (-kv[1], kv[0])))
     out["errors_per_query"] = s.per_query(sum(s.errors.values()))
@@ -394,7 +513,12 @@ def results(answers: list[EvalAnswer], models: Iterable[str] = ()) -> dict:
     scenarios = scenario_order(answers)
     out = {}
     for m, got in _by_model(answers, model_order(answers, models)).items():
-        out[m] = {"overall": stats_json(aggregate(got)),
-                  "by_scenario": {s: stats_json(aggregate([a for a in got if scenario_of(a) == s]))
-                                  for s in scenarios if any(scenario_of(a) == s for a in got)}}  # fmt: skip
+        out[m] = {
+            "overall": stats_json(aggregate(got)),
+            "by_scenario": {
+                s: stats_json(aggregate([a for a in got if scenario_of(a) == s]))
+                for s in scenarios
+                if any(scenario_of(a) == s for a in got)
+            },
+        }
     return {"models": out, "scenarios": scenarios, "confidence": CONFIDENCE, "published": published_json()}

@@ -69,15 +69,21 @@ class Panel:
 
 
 def _cell(value) -> Cell | None:
-    if isinstance(value, (list, tuple)) and len(value) == 2 and all(
-            isinstance(v, int) and not isinstance(v, bool) for v in value):  # fmt: skip
+    if (
+        isinstance(value, (list, tuple))
+        and len(value) == 2
+        and all(isinstance(v, int) and not isinstance(v, bool) for v in value)
+    ):
         return int(value[0]), int(value[1])
     return None
 
 
 def _point(value) -> tuple[float, float] | None:
-    if isinstance(value, (list, tuple)) and len(value) == 2 and all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value):  # fmt: skip
+    if (
+        isinstance(value, (list, tuple))
+        and len(value) == 2
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)
+    ):
         return float(value[0]), float(value[1])
     return None
 
@@ -116,8 +122,9 @@ def panel(answer: EvalAnswer) -> Panel:
         regions = m.get("regions") or []
         regions = regions if isinstance(regions, list) else [regions]  # a non-list fails as its one bad region
         labels = m.get("region_labels") if isinstance(m.get("region_labels"), list) else []
-        p.regions = [(_cells(r, f"region {i}"), _label(labels[i]) if i < len(labels) else None)
-                     for i, r in enumerate(regions)]  # fmt: skip
+        p.regions = [
+            (_cells(r, f"region {i}"), _label(labels[i]) if i < len(labels) else None) for i, r in enumerate(regions)
+        ]
     except ValueError as exc:
         p.why = str(exc)
         p.occ = None
@@ -127,8 +134,11 @@ def panel(answer: EvalAnswer) -> Panel:
     if isinstance(size, list) and len(size) == 2 and list(size) != [w, h]:
         p.why = f"its occupancy map is {w}x{h} but its size is {size[0]}x{size[1]}"
         return p
-    outside = [c for c in p.path + p.targets + [c for cells, _ in p.regions for c in cells]
-               if not (0 <= c[0] < w and 0 <= c[1] < h)]  # fmt: skip
+    outside = [
+        c
+        for c in p.path + p.targets + [c for cells, _ in p.regions for c in cells]
+        if not (0 <= c[0] < w and 0 <= c[1] < h)
+    ]
     if outside:
         p.why = f"a cell {list(outside[0])} lies outside the {w}x{h} map"
         return p
@@ -153,8 +163,10 @@ def _palette(labels: list[str]) -> dict[str, tuple]:
 def _title(p: Panel) -> str:
     m = p.answer.metrics
     verdict = "success" if bool(m.get("success", p.answer.success)) else "failed"
-    return (f"{p.model}: {verdict}\n{m.get('calls', '?')} planner calls, {m.get('steps', '?')} steps, "
-            f"path {m.get('path_length', '?')}")  # fmt: skip
+    return (
+        f"{p.model}: {verdict}\n{m.get('calls', '?')} planner calls, {m.get('steps', '?')} steps, "
+        f"path {m.get('path_length', '?')}"
+    )
 
 
 def _draw_panel(ax, p: Panel, palette: dict[str, tuple]) -> None:
@@ -167,25 +179,65 @@ def _draw_panel(ax, p: Panel, palette: dict[str, tuple]) -> None:
     for cells, label in p.regions:
         boxes = [Rectangle((c - 0.5, r - 0.5), 1, 1) for c, r in cells]
         if label:
-            ax.add_collection(PatchCollection(boxes, facecolor=palette[label], alpha=REGION_ALPHA, edgecolor="none",
-                                              zorder=2))  # fmt: skip
+            ax.add_collection(
+                PatchCollection(boxes, facecolor=palette[label], alpha=REGION_ALPHA, edgecolor="none", zorder=2)
+            )
         else:
-            ax.add_collection(PatchCollection(boxes, facecolor="none", edgecolor=UNLABELLED_HATCH, hatch="////",
-                                              linewidth=0, zorder=2))  # fmt: skip
+            ax.add_collection(
+                PatchCollection(
+                    boxes, facecolor="none", edgecolor=UNLABELLED_HATCH, hatch="////", linewidth=0, zorder=2
+                )
+            )
     for kind, (c0, r0, c1, r1) in p.rooms:  # the wall box's interior outlined: neighbours share their wall line
-        ax.add_patch(Rectangle((c0 + 0.5, r0 + 0.5), c1 - c0 - 1, r1 - r0 - 1, facecolor="none", edgecolor=ROOM_EDGE,
-                               linewidth=1.4, linestyle="--", zorder=3))  # fmt: skip
-        ax.text((c0 + c1) / 2, r0 + 0.9, kind, ha="center", va="top", fontsize=6, color=ROOM_EDGE, zorder=6,
-                path_effects=[patheffects.withStroke(linewidth=2, foreground="white")])  # fmt: skip
+        ax.add_patch(
+            Rectangle(
+                (c0 + 0.5, r0 + 0.5),
+                c1 - c0 - 1,
+                r1 - r0 - 1,
+                facecolor="none",
+                edgecolor=ROOM_EDGE,
+                linewidth=1.4,
+                linestyle="--",
+                zorder=3,
+            )
+        )
+        ax.text(
+            (c0 + c1) / 2,
+            r0 + 0.9,
+            kind,
+            ha="center",
+            va="top",
+            fontsize=6,
+            color=ROOM_EDGE,
+            zorder=6,
+            path_effects=[patheffects.withStroke(linewidth=2, foreground="white")],
+        )
     for c0, r0, c1, r1 in p.target_rooms:
-        ax.add_patch(Rectangle((c0 + 0.5, r0 + 0.5), c1 - c0 - 1, r1 - r0 - 1, facecolor="none", edgecolor=TARGET_COLOR,
-                               linewidth=2.2, zorder=3))  # fmt: skip
+        ax.add_patch(
+            Rectangle(
+                (c0 + 0.5, r0 + 0.5),
+                c1 - c0 - 1,
+                r1 - r0 - 1,
+                facecolor="none",
+                edgecolor=TARGET_COLOR,
+                linewidth=2.2,
+                zorder=3,
+            )
+        )
     if p.targets:
         boxes = [Rectangle((c - 0.5, r - 0.5), 1, 1) for c, r in p.targets]
         ax.add_collection(PatchCollection(boxes, facecolor="none", edgecolor=TARGET_COLOR, linewidth=2.2, zorder=4))
     if p.frontiers:
-        ax.scatter([c for c, _ in p.frontiers], [r for _, r in p.frontiers], marker="*", s=60, color=FRONTIER_COLOR,
-                   edgecolors="black", linewidths=0.5, zorder=5)  # fmt: skip
+        ax.scatter(
+            [c for c, _ in p.frontiers],
+            [r for _, r in p.frontiers],
+            marker="*",
+            s=60,
+            color=FRONTIER_COLOR,
+            edgecolors="black",
+            linewidths=0.5,
+            zorder=5,
+        )
     if p.path:
         xs, ys = [c for c, _ in p.path], [r for _, r in p.path]
         halo = [patheffects.Stroke(linewidth=3.5, foreground="white"), patheffects.Normal()]
@@ -201,21 +253,32 @@ def _draw_panel(ax, p: Panel, palette: dict[str, tuple]) -> None:
 
 
 def _legend(fig, labels: list[str], palette: dict[str, tuple], unlabelled: bool) -> None:
-    handles = [Patch(facecolor=RGB[1], label="occupied"), Patch(facecolor=RGB[0], edgecolor="#999", label="free"),
-               Patch(facecolor=RGB[-1], label="unknown")]  # fmt: skip
+    handles = [
+        Patch(facecolor=RGB[1], label="occupied"),
+        Patch(facecolor=RGB[0], edgecolor="#999", label="free"),
+        Patch(facecolor=RGB[-1], label="unknown"),
+    ]
     handles += [Patch(facecolor=palette[n], alpha=REGION_ALPHA, label=f"found: {n}") for n in labels]
     if unlabelled:
-        handles.append(Patch(facecolor="none", edgecolor=UNLABELLED_HATCH, hatch="////", linewidth=0,
-                             label="found: unlabelled"))  # fmt: skip
-    handles += [Patch(facecolor="none", edgecolor=ROOM_EDGE, linestyle="--", label="true room"),
-                Patch(facecolor="none", edgecolor=TARGET_COLOR, linewidth=2.0, label="target"),
-                Line2D([], [], marker="*", linestyle="", color=FRONTIER_COLOR, markeredgecolor="black",
-                       label="frontier"),
-                Line2D([], [], color=PATH_COLOR, linewidth=1.6, label="trajectory"),
-                Line2D([], [], marker="o", linestyle="", color="#2ca02c", markeredgecolor="black", label="start"),
-                Line2D([], [], marker="X", linestyle="", color="#d62728", markeredgecolor="black", label="end")]  # fmt: skip
-    fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=min(len(handles), 5),
-               fontsize=7, frameon=False)  # fmt: skip
+        handles.append(
+            Patch(facecolor="none", edgecolor=UNLABELLED_HATCH, hatch="////", linewidth=0, label="found: unlabelled")
+        )
+    handles += [
+        Patch(facecolor="none", edgecolor=ROOM_EDGE, linestyle="--", label="true room"),
+        Patch(facecolor="none", edgecolor=TARGET_COLOR, linewidth=2.0, label="target"),
+        Line2D([], [], marker="*", linestyle="", color=FRONTIER_COLOR, markeredgecolor="black", label="frontier"),
+        Line2D([], [], color=PATH_COLOR, linewidth=1.6, label="trajectory"),
+        Line2D([], [], marker="o", linestyle="", color="#2ca02c", markeredgecolor="black", label="start"),
+        Line2D([], [], marker="X", linestyle="", color="#d62728", markeredgecolor="black", label="end"),
+    ]
+    fig.legend(
+        handles=handles,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.0),
+        ncol=min(len(handles), 5),
+        fontsize=7,
+        frameon=False,
+    )
 
 
 def draw(problem_id: str, panels: list[Panel], path: Path, dpi: int) -> None:
@@ -225,17 +288,18 @@ def draw(problem_id: str, panels: list[Panel], path: Path, dpi: int) -> None:
     inch = MAP_INCHES / max(rows, cols)
     ncols = min(len(panels), PANELS_PER_LINE)
     nrows = math.ceil(len(panels) / ncols)
-    fig, axes = plt.subplots(nrows, ncols, squeeze=False,
-                             figsize=(ncols * (cols * inch + 0.8), nrows * (rows * inch + 1.0) + 0.6))  # fmt: skip
+    fig, axes = plt.subplots(
+        nrows, ncols, squeeze=False, figsize=(ncols * (cols * inch + 0.8), nrows * (rows * inch + 1.0) + 0.6)
+    )
     labels = sorted({label for p in drawable for _, label in p.regions if label})
     palette = _palette(labels)
-    for ax, p in zip(axes.flat, panels):
+    for ax, p in zip(axes.flat, panels, strict=False):
         if p.why is None:
             _draw_panel(ax, p, palette)
         else:
             ax.axis("off")
             ax.text(0.5, 0.5, f"{p.model}: not drawn\n({p.why})", ha="center", va="center", fontsize=8, wrap=True)
-    for ax in list(axes.flat)[len(panels):]:
+    for ax in list(axes.flat)[len(panels) :]:
         ax.axis("off")
     unlabelled = any(label is None for p in drawable for _, label in p.regions)
     _legend(fig, labels, palette, unlabelled)
@@ -260,8 +324,13 @@ def episodes(answers: list[EvalAnswer], models: list[str]) -> dict[str, list[Pan
     per_scenario: dict[str, list[str]] = {s: [] for s in scenario_order(answers)}
     for pid, rows in chosen.items():
         per_scenario[scenario_of(next(iter(rows.values())))].append(pid)
-    ordered = [pid for i in range(max(map(len, per_scenario.values()), default=0))
-               for pids in per_scenario.values() if i < len(pids) for pid in [pids[i]]]  # fmt: skip
+    ordered = [
+        pid
+        for i in range(max(map(len, per_scenario.values()), default=0))
+        for pids in per_scenario.values()
+        if i < len(pids)
+        for pid in [pids[i]]
+    ]
     return {pid: [panel(chosen[pid][m]) for m in models if m in chosen[pid]] for pid in ordered}
 
 
@@ -269,14 +338,25 @@ def _alt(pid: str, panels: list[Panel]) -> str:
     a = panels[0].answer
     query = a.metrics.get("query") or ""
     said = f" ({query})" if query else ""
-    return (f"Episode {pid}, scenario {scenario_of(a)}{said}: each row's final map with the rooms it found "
-            "coloured by label, the true rooms outlined, the frontiers, its path and the target")  # fmt: skip
+    return (
+        f"Episode {pid}, scenario {scenario_of(a)}{said}: each row's final map with the rooms it found "
+        "coloured by label, the true rooms outlined, the frontiers, its path and the target"
+    )
 
 
 def write_all(answers: list[EvalAnswer], out_dir: Path, count: int, dpi: int, models=()) -> Pictures:
     """Draw the first ``count`` drawable episodes into out_dir as scene_episode_<i>.png (report.scene_episodes);
     removes the episode pictures an earlier report wrote and this one did not."""
     scenes = scene_answers(answers)
-    return write_episode_pictures(episodes(scenes, model_order(scenes, models)), out_dir, count, dpi,
-                                  setting="report.scene_episodes", file=FILE, pattern=PATTERN, draw_one=draw,
-                                  alt=_alt, lacks="a map")  # fmt: skip
+    return write_episode_pictures(
+        episodes(scenes, model_order(scenes, models)),
+        out_dir,
+        count,
+        dpi,
+        setting="report.scene_episodes",
+        file=FILE,
+        pattern=PATTERN,
+        draw_one=draw,
+        alt=_alt,
+        lacks="a map",
+    )

@@ -23,17 +23,39 @@ def _group(m: dict, part: str, key: str) -> dict:
 
 
 def overall_table(inputs: ReportInputs, digits: int) -> Table:
-    header = ["model", "kind", "baseline", "n", "success rate", "progress score", "valid rate", "mean tokens",
-              "goal progress score"]  # fmt: skip
+    header = [
+        "model",
+        "kind",
+        "baseline",
+        "n",
+        "success rate",
+        "progress score",
+        "valid rate",
+        "mean tokens",
+        "goal progress score",
+    ]
     rows = []
     for name, m in inputs.models.items():
         o = m["overall"]
-        rows.append(Row([name, str(m.get("kind", MISSING)), str(m.get("baseline", MISSING)), fmt(o.get("n"), 0),
-                         fmt(o.get("success_rate"), digits), fmt(o.get("progress_score"), digits),
-                         fmt(o.get("valid_rate"), digits), fmt(o.get("mean_tokens"), 1),
-                         fmt(o.get("goal_progress_score"), digits)]))  # fmt: skip
-    note = ("Success and progress score are the paper's two metrics (eqs. 9-10); the goal progress score is the "
-            "progress score against the PDDL goal atoms only (– where the results predate it).")  # fmt: skip
+        rows.append(
+            Row(
+                [
+                    name,
+                    str(m.get("kind", MISSING)),
+                    str(m.get("baseline", MISSING)),
+                    fmt(o.get("n"), 0),
+                    fmt(o.get("success_rate"), digits),
+                    fmt(o.get("progress_score"), digits),
+                    fmt(o.get("valid_rate"), digits),
+                    fmt(o.get("mean_tokens"), 1),
+                    fmt(o.get("goal_progress_score"), digits),
+                ]
+            )
+        )
+    note = (
+        "Success and progress score are the paper's two metrics (eqs. 9-10); the goal progress score is the "
+        "progress score against the PDDL goal atoms only (– where the results predate it)."
+    )
     return Table(header, rows, note=note)
 
 
@@ -70,8 +92,17 @@ def _paper_shaped(inputs: ReportInputs, digits: int, families: dict[str, str]) -
 
 
 def _published_rows(table: dict[str, dict], families: dict[str, str]) -> list[Row]:
-    return [Row([published.display_label(model), *[fmt(p["by_family"].get(f), 2) for f in families],
-                 fmt(p["success_rate"], 2), fmt(p["progress_score"], 2)]) for model, p in table.items()]  # fmt: skip
+    return [
+        Row(
+            [
+                published.display_label(model),
+                *[fmt(p["by_family"].get(f), 2) for f in families],
+                fmt(p["success_rate"], 2),
+                fmt(p["progress_score"], 2),
+            ]
+        )
+        for model, p in table.items()
+    ]
 
 
 def table1(inputs: ReportInputs, digits: int, with_published: bool) -> Table:
@@ -82,8 +113,10 @@ def table1(inputs: ReportInputs, digits: int, with_published: bool) -> Table:
     if with_published:
         rows.append(GroupLabel(PUBLISHED_LABEL))
         rows += _published_rows(published.table1(), families)
-        note = (f"Rows marked [paper] are {PUBLISHED_LABEL}: {published.SOURCE}, measured by the paper's "
-                "authors with their models and problem sets.")  # fmt: skip
+        note = (
+            f"Rows marked [paper] are {PUBLISHED_LABEL}: {published.SOURCE}, measured by the paper's "
+            "authors with their models and problem sets."
+        )
     return Table(header, rows, groups=groups, note=note)
 
 
@@ -96,9 +129,11 @@ def published_tables(inputs: ReportInputs, digits: int) -> Table:
             continue
         rows.append(GroupLabel(f"paper {name}: {compares} (published figures, not measured here)"))
         rows += _published_rows(published.table(name), families)
-    note = ("Rows marked [paper] were measured by the paper's authors (Tables 2-4 as printed; Table 2 heads BW Align "
-            "'Align'). The paper prints P2E-4B's overall progress score as 0.67 in Table 1 and 0.75 in Tables 2 "
-            "and 4.")  # fmt: skip
+    note = (
+        "Rows marked [paper] were measured by the paper's authors (Tables 2-4 as printed; Table 2 heads BW Align "
+        "'Align'). The paper prints P2E-4B's overall progress score as 0.67 in Table 1 and 0.75 in Tables 2 "
+        "and 4."
+    )
     return Table(header, rows, groups=groups, note=note)
 
 
@@ -108,8 +143,10 @@ def task_type_tables(inputs: ReportInputs, digits: int) -> list[Block]:
     blocks: list[Block] = []
     for fam in inputs.families:
         met = list(dict.fromkeys(t for m in inputs.models.values() for t in _group(m, "by_task_type", fam)))
-        types = sorted(met, key=lambda t: (TASK_TYPE_ORDER.index(t) if t in TASK_TYPE_ORDER else len(TASK_TYPE_ORDER),
-                                           met.index(t)))  # fmt: skip
+        types = sorted(
+            met,
+            key=lambda t: (TASK_TYPE_ORDER.index(t) if t in TASK_TYPE_ORDER else len(TASK_TYPE_ORDER), met.index(t)),
+        )
         if len(types) < 2:
             continue
         header = ["model"] + [f"{t} {what}" for t in types for what in ("success rate", "progress score", "n")]
@@ -122,8 +159,12 @@ def task_type_tables(inputs: ReportInputs, digits: int) -> list[Block]:
             rows.append(Row(cells))
         blocks += [Heading(family_label(fam), 3), Table(header, rows)]
     if not blocks:
-        return [Text("No family has answers of several task types (results written before task types were "
-                     "recorded lack them).")]  # fmt: skip
+        return [
+            Text(
+                "No family has answers of several task types (results written before task types were "
+                "recorded lack them)."
+            )
+        ]
     return blocks
 
 
@@ -140,20 +181,48 @@ def twin_gap_table(inputs: ReportInputs, digits: int) -> Table | None:
     pairs = [(twin_base(f), f) for f in inputs.families if twin_base(f) in inputs.families]
     if not pairs:
         return None
-    header = ["model", "family", "twin", "success (family)", "success (twin)", "gap", "progress (family)",
-              "progress (twin)", "n (family)", "n (twin)"]  # fmt: skip
+    header = [
+        "model",
+        "family",
+        "twin",
+        "success (family)",
+        "success (twin)",
+        "gap",
+        "progress (family)",
+        "progress (twin)",
+        "n (family)",
+        "n (twin)",
+    ]
     rows = []
     for name, m in inputs.models.items():
         for base, twin in pairs:
             b, t = _group(m, "by_family", base), _group(m, "by_family", twin)
-            gap = (b["success_rate"] - t["success_rate"]
-                   if b.get("success_rate") is not None and t.get("success_rate") is not None else None)  # fmt: skip
-            rows.append(Row([name, family_label(base), twin, fmt(b.get("success_rate"), digits),
-                             fmt(t.get("success_rate"), digits), fmt(gap, digits), fmt(b.get("progress_score"), digits),
-                             fmt(t.get("progress_score"), digits), fmt(b.get("n"), 0), fmt(t.get("n"), 0)]))  # fmt: skip
-    note = ("A twin is its family with every name renamed (families=[<family>@mystery]); it draws its base's "
-            "problems, renamed, so the gap is the cost of meaningless names. The n differ where the family's "
-            "evaluation split is a share of its problems and the twin's (unseen) is all of them.")  # fmt: skip
+            gap = (
+                b["success_rate"] - t["success_rate"]
+                if b.get("success_rate") is not None and t.get("success_rate") is not None
+                else None
+            )
+            rows.append(
+                Row(
+                    [
+                        name,
+                        family_label(base),
+                        twin,
+                        fmt(b.get("success_rate"), digits),
+                        fmt(t.get("success_rate"), digits),
+                        fmt(gap, digits),
+                        fmt(b.get("progress_score"), digits),
+                        fmt(t.get("progress_score"), digits),
+                        fmt(b.get("n"), 0),
+                        fmt(t.get("n"), 0),
+                    ]
+                )
+            )
+    note = (
+        "A twin is its family with every name renamed (families=[<family>@mystery]); it draws its base's "
+        "problems, renamed, so the gap is the cost of meaningless names. The n differ where the family's "
+        "evaluation split is a share of its problems and the twin's (unseen) is all of them."
+    )
     return Table(header, rows, note=note)
 
 
@@ -204,17 +273,32 @@ def quality_blocks(inputs: ReportInputs, digits: int) -> list[Block]:
     if not inputs.quality:
         if inputs.domain_source is None:
             return [Text("gen_domains has not run for this run: no domain quality to show.")]
-        return [Text(f"gen_domains ran with source={inputs.domain_source} and measured no domain quality "
-                     "(quality is measured for generated or learned domains that have a reference domain).")]  # fmt: skip
+        return [
+            Text(
+                f"gen_domains ran with source={inputs.domain_source} and measured no domain quality "
+                "(quality is measured for generated or learned domains that have a reference domain)."
+            )
+        ]
     header = ["family", "source", "status", "soundness", "completeness", "problems"]
     rows = []
     for fam, result in inputs.quality.items():
         q = result["quality"]
-        rows.append(Row([fam, str(result.get("source", MISSING)), str(result.get("status", MISSING)),
-                         fmt(q.get("soundness"), digits), fmt(q.get("completeness"), digits),
-                         fmt(q.get("problems"), 0)]))  # fmt: skip
-    note = ("Soundness: share of problems where the reference domain accepts the generated domain's plans; "
-            "completeness: share where the generated domain accepts the reference plans.")  # fmt: skip
+        rows.append(
+            Row(
+                [
+                    fam,
+                    str(result.get("source", MISSING)),
+                    str(result.get("status", MISSING)),
+                    fmt(q.get("soundness"), digits),
+                    fmt(q.get("completeness"), digits),
+                    fmt(q.get("problems"), 0),
+                ]
+            )
+        )
+    note = (
+        "Soundness: share of problems where the reference domain accepts the generated domain's plans; "
+        "completeness: share where the generated domain accepts the reference plans."
+    )
     return [Table(header, rows, note=note)]
 
 
@@ -231,12 +315,16 @@ def dataset_blocks(stats: dict | None, digits: int) -> list[Block]:
     counts = stats.get("counts")
     if isinstance(counts, dict) and counts:
         splits = list(dict.fromkeys(s for c in counts.values() if isinstance(c, dict) for s in c))
-        rows = [Row([name, *[fmt((c or {}).get(s) if isinstance(c, dict) else None, 0) for s in splits]])
-                for name, c in counts.items()]  # fmt: skip
+        rows = [
+            Row([name, *[fmt((c or {}).get(s) if isinstance(c, dict) else None, 0) for s in splits]])
+            for name, c in counts.items()
+        ]
         blocks += [Heading("Datasets", 3), Table(["dataset", *splits], rows)]
-    for part, title, key in (("by_family", "Records per family", "family"),
-                             ("by_bin", "Records per plan-length bin", "bin"),
-                             ("by_style", "Records per chain-of-thought style", "style")):  # fmt: skip
+    for part, title, key in (
+        ("by_family", "Records per family", "family"),
+        ("by_bin", "Records per plan-length bin", "bin"),
+        ("by_style", "Records per chain-of-thought style", "style"),
+    ):
         if isinstance(stats.get(part), dict) and stats[part]:
             blocks += _counter_table(title, stats[part], key)
     checks = stats.get("checks")
@@ -244,8 +332,10 @@ def dataset_blocks(stats: dict | None, digits: int) -> list[Block]:
         rows = [Row([k, fmt(checks.get(k), 0)]) for k in ("judged", "passed", "kept") if k in checks]
         rows += [Row([f"failed: {k}", fmt(v, 0)]) for k, v in (checks.get("failed") or {}).items()]
         title = f"Mechanical checks of the LLM's answers (cot.checks={checks.get('mode', MISSING)})"
-        note = ("judged: answers with something to keep; passed: every check; kept: trained on (every judged answer "
-                "under record, the passed ones under filter); one answer can fail several checks.")  # fmt: skip
+        note = (
+            "judged: answers with something to keep; passed: every check; kept: trained on (every judged answer "
+            "under record, the passed ones under filter); one answer can fail several checks."
+        )
         blocks += [Heading(title, 3), Table(["statistic", "answers"], rows, note=note)]
     tokens = stats.get("tokens")
     if isinstance(tokens, dict) and tokens:
@@ -260,16 +350,38 @@ def training_blocks(training: dict[str, dict], digits: int, names: str) -> list[
     ``names``: the training methods, as the text names them when none ran."""
     if not training:
         return [Text(f"No training stage ({names}) has run for this run.")]
-    header = ["stage", "method", "starts from", "rows trained", "dropped too long", "steps",
-              "train loss first", "train loss last", "eval loss", "tokens/s"]  # fmt: skip
+    header = [
+        "stage",
+        "method",
+        "starts from",
+        "rows trained",
+        "dropped too long",
+        "steps",
+        "train loss first",
+        "train loss last",
+        "eval loss",
+        "tokens/s",
+    ]
     rows = []
     for stage, m in training.items():
         r = m.get("rows") if isinstance(m.get("rows"), dict) else {}
         dropped = r.get("dropped_too_long") if isinstance(r.get("dropped_too_long"), dict) else {}
-        rows.append(Row([stage, str(m.get("method", MISSING)), str(m.get("init", MISSING)), fmt(r.get("train"), 0),
-                         fmt(dropped.get("train"), 0), fmt(m.get("steps"), 0), fmt(m.get("train_loss_first"), digits),
-                         fmt(m.get("train_loss_last"), digits), fmt(m.get("eval_loss"), digits),
-                         fmt(m.get("tokens_per_second"), 0)]))  # fmt: skip
+        rows.append(
+            Row(
+                [
+                    stage,
+                    str(m.get("method", MISSING)),
+                    str(m.get("init", MISSING)),
+                    fmt(r.get("train"), 0),
+                    fmt(dropped.get("train"), 0),
+                    fmt(m.get("steps"), 0),
+                    fmt(m.get("train_loss_first"), digits),
+                    fmt(m.get("train_loss_last"), digits),
+                    fmt(m.get("eval_loss"), digits),
+                    fmt(m.get("tokens_per_second"), 0),
+                ]
+            )
+        )
     return [
         Table(header, rows, note="Losses are per token of the answers (cross-entropy), from each stage's metrics.json.")
     ]

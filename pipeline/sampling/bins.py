@@ -55,8 +55,9 @@ def split_counts(n: int, eval_ratio: float, unseen: bool) -> tuple[int, int]:
     return n - n_eval, n_eval
 
 
-def family_quotas(n_train: int, n_eval: int, train_ratio: list[float],
-                  eval_weights: list[float] | None = None) -> dict[str, list[int]]:  # fmt: skip
+def family_quotas(
+    n_train: int, n_eval: int, train_ratio: list[float], eval_weights: list[float] | None = None
+) -> dict[str, list[int]]:
     """Problems wanted per split and bin for one family (evaluation uniform unless ``eval_weights``)."""
     weights = list(eval_weights) if eval_weights is not None else [1] * len(train_ratio)
     return {"train": split_by_ratio(n_train, train_ratio), "eval": split_by_ratio(n_eval, weights)}

@@ -150,13 +150,18 @@ def draw(spec: DrawSpec) -> Draw:
     if draft.target is not None:
         _check_target(draft, s, d)
     out = Draw(
-        d.index, d.size, draft.task_type, problem=draft.problem, meta=draft.meta,
+        d.index,
+        d.size,
+        draft.task_type,
+        problem=draft.problem,
+        meta=draft.meta,
         objects={o: t for o, t in sorted(s.objects.items()) if o not in s.constants},
         init=[format_atom(a) for a in sorted(s.init_atoms)],
         goal=[format_atom(a) for a in s.goal_pos] + [f"(not {format_atom(a)})" for a in s.goal_neg],
         target=[format_atom(a) for a in sorted(draft.target)] if draft.target is not None else [],
-        exact_key=exact_key(s), renaming_key=renaming_key(s),
-    )  # fmt: skip
+        exact_key=exact_key(s),
+        renaming_key=renaming_key(s),
+    )
     if s.is_goal(s.init):
         return out.replace(failure=Reason.DRAW_FAILED, detail="trivial: goal already holds in the initial state")
     if not s.goal_pos and not s.goal_neg:
@@ -182,8 +187,13 @@ def _certified(out: Draw, s: StripsTask, meta: dict) -> Draw | None:
     if not reached:
         return None
     kept_meta = {k: v for k, v in out.meta.items() if k != "certified_plan"}  # the plan is the Draw's own now
-    return out.replace(reference_length=len(cert), optimal=True, plan=list(cert), meta=kept_meta,
-                       labeler="generator (plan length = proved lower bound)")  # fmt: skip
+    return out.replace(
+        reference_length=len(cert),
+        optimal=True,
+        plan=list(cert),
+        meta=kept_meta,
+        labeler="generator (plan length = proved lower bound)",
+    )
 
 
 def _check_target(draft: Draft, task: StripsTask, d: DraftSpec) -> None:
@@ -196,8 +206,10 @@ def _check_target(draft: Draft, task: StripsTask, d: DraftSpec) -> None:
     except ValueError as exc:
         raise PipelineError(f"family {d.family}: the generator's target state of draw {d.index}: {exc}") from None
     if conflicts:
-        raise PipelineError(f"family {d.family}: the generator's target state of draw {d.index} contradicts its "
-                            f"goal on {' '.join(conflicts)}")  # fmt: skip
+        raise PipelineError(
+            f"family {d.family}: the generator's target state of draw {d.index} contradicts its "
+            f"goal on {' '.join(conflicts)}"
+        )
 
 
 def _label(out: Draw, task: PlanningTask, spec: DrawSpec) -> Draw:

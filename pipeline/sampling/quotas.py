@@ -53,8 +53,15 @@ def _plain(value):
 class FamilyPlan:
     """Bins, quotas and size steering for one family."""
 
-    def __init__(self, edges: list[float], quotas: dict[str, list[int]], sizes: range, max_length: int | None,
-                 closed: bool = False, label_edges: list[float] | None = None):  # fmt: skip
+    def __init__(
+        self,
+        edges: list[float],
+        quotas: dict[str, list[int]],
+        sizes: range,
+        max_length: int | None,
+        closed: bool = False,
+        label_edges: list[float] | None = None,
+    ):
         self.edges = edges
         self.closed = closed
         self.labels = bin_labels(edges)
@@ -84,8 +91,14 @@ class FamilyPlan:
         quotas = family_quotas(n_train, n_eval, ratio, eval_weights)
         lo, hi = family.size_range((sample.generic.goal_atoms.min, sample.generic.goal_atoms.max))
         labels = length.get("labels")
-        return cls(edges, quotas, range(lo, hi + 1), length.get("max"), bool(length.get("closed", False)),
-                   [float(v) for v in labels] if labels is not None else None)  # fmt: skip
+        return cls(
+            edges,
+            quotas,
+            range(lo, hi + 1),
+            length.get("max"),
+            bool(length.get("closed", False)),
+            [float(v) for v in labels] if labels is not None else None,
+        )
 
     @property
     def total(self) -> int:
@@ -110,7 +123,7 @@ class FamilyPlan:
             t = self.tries[size]
             # Laplace-smoothed chance that this size lands in each bin, weighted by what is missing.
             p = [(self.hits[size][b] + 1 / len(need)) / (t + 1) for b in range(len(need))]
-            weights.append(sum(n * q for n, q in zip(need, p)) ** 2 + 1e-9)
+            weights.append(sum(n * q for n, q in zip(need, p, strict=False)) ** 2 + 1e-9)
         return rng.choices(self.sizes, weights)[0]
 
     def record(self, size: int, length: int | None) -> None:
@@ -142,13 +155,15 @@ class FamilyPlan:
         """Per split, the bins still short of their quota and by how many."""
         out = {}
         for split, quota in self.quotas.items():
-            short = {self.labels[b]: q - self.filled[split][b] for b, q in enumerate(quota) if self.filled[split][b] < q}
+            short = {
+                self.labels[b]: q - self.filled[split][b] for b, q in enumerate(quota) if self.filled[split][b] < q
+            }
             if short:
                 out[split] = short
         return out
 
     def by_label(self, counts: dict[str, list[int]]) -> dict[str, dict[str, int]]:
-        return {split: dict(zip(self.labels, c)) for split, c in counts.items()}
+        return {split: dict(zip(self.labels, c, strict=False)) for split, c in counts.items()}
 
 
 def family_counts(family, sample) -> tuple[int, int]:
@@ -167,16 +182,23 @@ def length_problems(family, sample) -> list[str]:
     """What is wrong with a family's ``length`` (family.yaml, or ``sample.families``) and its ``sample.counts``
     entry, as messages."""
     given = (sample.get("families") or {}).get(family.name) or {}
-    out = [f"sample.families.{family.name}.{k}: unknown key; known: {', '.join(OVERRIDE_KEYS)}"
-           for k in given if k not in OVERRIDE_KEYS]  # fmt: skip
+    out = [
+        f"sample.families.{family.name}.{k}: unknown key; known: {', '.join(OVERRIDE_KEYS)}"
+        for k in given
+        if k not in OVERRIDE_KEYS
+    ]
     sizes = given.get("sizes")
     if sizes is not None and not _size_range(sizes):
-        out.append(f"sample.families.{family.name}.sizes={_plain(sizes)!r}: expected {{min: N, max: M}} with "
-                   "1 <= N <= M")  # fmt: skip
+        out.append(
+            f"sample.families.{family.name}.sizes={_plain(sizes)!r}: expected {{min: N, max: M}} with 1 <= N <= M"
+        )
     if out:
         return out
-    where = f"sample.families.{family.name}.length" if given.get("length") is not None \
-        else f"{family.path / 'family.yaml'}: length"  # fmt: skip
+    where = (
+        f"sample.families.{family.name}.length"
+        if given.get("length") is not None
+        else f"{family.path / 'family.yaml'}: length"
+    )
     family = as_sampled(family, sample)
     length = family.length or {}
     if not isinstance(length, dict):
@@ -197,8 +219,10 @@ def length_problems(family, sample) -> list[str]:
         elif len(v) != n_bins:
             out.append(f"{where}.{key} has {len(v)} weights for {n_bins} bins")
     if "train_ratio" not in length and "bins" in length and len(sample.train_ratio) != n_bins:
-        out.append(f"{where}.bins has {n_bins} bins: give train_ratio for them (sample.train_ratio has "
-                   f"{len(sample.train_ratio)})")  # fmt: skip
+        out.append(
+            f"{where}.bins has {n_bins} bins: give train_ratio for them (sample.train_ratio has "
+            f"{len(sample.train_ratio)})"
+        )
     if "closed" in length and not isinstance(length["closed"], bool):
         out.append(f"{where}.closed={length['closed']!r}: expected true or false")
     labels = length.get("labels")

@@ -61,8 +61,9 @@ def root_schema() -> type:
     return OmegaConf.get_type(ConfigStore.instance().repo[f"{GROUP}.yaml"].node)
 
 
-def check_run(config: Mapping[str, Any], stage_keys: Mapping[str, Iterable[str]] | None = None,
-              unresolved: Iterable[str] = ()) -> list[str]:  # fmt: skip
+def check_run(
+    config: Mapping[str, Any], stage_keys: Mapping[str, Iterable[str]] | None = None, unresolved: Iterable[str] = ()
+) -> list[str]:
     """Every problem of a whole run config (plain, resolved); ``unresolved``: top-level keys left out
     because they did not resolve (reported already).
 
@@ -100,9 +101,19 @@ def unhashed_keys(config: Mapping[str, Any]) -> list[str]:
 
 
 ConfigStore.instance().store(name=GROUP, node=root.Root)
-for _name, _schema in {"model": root.Model, "planner": planner.Planner, "gen_domains": gen_domains.GenDomains,
-                       "sample": sample.Sample, "solve": solve.Solve, "cot": cot.Cot, "train": train.Train,
-                       "eval": eval_.Eval, "report": report.Report, "grid": grid.Grid,
-                       "scene": scene.Scene, "executor": executor.Executor}.items():  # fmt: skip
+for _name, _schema in {
+    "model": root.Model,
+    "planner": planner.Planner,
+    "gen_domains": gen_domains.GenDomains,
+    "sample": sample.Sample,
+    "solve": solve.Solve,
+    "cot": cot.Cot,
+    "train": train.Train,
+    "eval": eval_.Eval,
+    "report": report.Report,
+    "grid": grid.Grid,
+    "scene": scene.Scene,
+    "executor": executor.Executor,
+}.items():
     register(_name, _schema)
 register_variants("llm", llm.BACKENDS)

@@ -114,8 +114,9 @@ class Walker:
         else:
             self.scalar(value, hint, meta, path, optional)
 
-    def fields(self, value: Any, schema: type, path: str, *, also: Iterable[str] = (),
-               quiet: Iterable[str] = ()) -> None:  # fmt: skip
+    def fields(
+        self, value: Any, schema: type, path: str, *, also: Iterable[str] = (), quiet: Iterable[str] = ()
+    ) -> None:
         """A mapping with exactly the schema's keys. ``also``: allowed and listed as known (someone else
         checks them); ``quiet``: allowed, not listed, not required (another variant's, or reported already)."""
         names = field_names(schema)

@@ -26,7 +26,9 @@ class Executor:
     kind: Kind = field(metadata=rule(speed=True))
     address: str | None = field(metadata=rule(min_len=1, check=_address, speed=True))
     num_cpus_per_task: float = field(metadata=rule(gt=0, speed=True))
-    max_in_flight: int | None = field(metadata=rule(min=1, speed=True, expect="a whole number >= 1 (null: 2x the cluster's CPUs)"))
+    max_in_flight: int | None = field(
+        metadata=rule(min=1, speed=True, expect="a whole number >= 1 (null: 2x the cluster's CPUs)")
+    )
     max_retries: int = field(metadata=rule(min=0, speed=True))
     runtime_env: dict[str, Any] | None = field(metadata=rule(speed=True))
     include_dashboard: bool = field(metadata=rule(speed=True))

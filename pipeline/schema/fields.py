@@ -42,14 +42,30 @@ def rule(
     control: bool = False,
 ) -> dict[str, Any]:
     """Field metadata holding the rules above (only those given): ``x: int = field(metadata=rule(min=1))``."""
-    given = {"min": min, "max": max, "gt": gt, "lt": lt, "min_len": min_len, "pattern": pattern, "check": check,
-             "each": each, "expect": expect, "needed": needed, "speed": speed, "control": control}  # fmt: skip
+    given = {
+        "min": min,
+        "max": max,
+        "gt": gt,
+        "lt": lt,
+        "min_len": min_len,
+        "pattern": pattern,
+        "check": check,
+        "each": each,
+        "expect": expect,
+        "needed": needed,
+        "speed": speed,
+        "control": control,
+    }
     return {k: v for k, v in given.items() if v is not None and v is not False}
 
 
 def odd_view(value: int) -> str | None:
     """A MiniGrid view size's check: odd, so the agent sits in the middle of its view."""
-    return None if isinstance(value, int) and value % 2 == 1 else "expected an odd whole number (the agent sits in the middle)"
+    return (
+        None
+        if isinstance(value, int) and value % 2 == 1
+        else "expected an odd whole number (the agent sits in the middle)"
+    )
 
 
 def choices(name: str, values: Iterable[str]) -> type[Enum]:

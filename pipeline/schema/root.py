@@ -32,11 +32,16 @@ def _distinct_folders(names: list[str]) -> str | None:
 @dataclass
 class Root:
     stage: str | None = field(metadata=rule(control=True))
-    run: str = field(metadata=rule(pattern=r"[A-Za-z0-9][A-Za-z0-9._-]*", control=True,
-                    expect="a name of letters, digits, '.', '_' or '-'"))  # fmt: skip
+    run: str = field(
+        metadata=rule(
+            pattern=r"[A-Za-z0-9][A-Za-z0-9._-]*", control=True, expect="a name of letters, digits, '.', '_' or '-'"
+        )
+    )
     outputs_dir: str = field(metadata=rule(min_len=1, control=True, expect="a folder path"))
     families: list[str] = field(
-        metadata=rule(min_len=1, each=_family_problem, check=_distinct_folders, expect="a non-empty list such as [blocksworld]")
+        metadata=rule(
+            min_len=1, each=_family_problem, check=_distinct_folders, expect="a non-empty list such as [blocksworld]"
+        )
     )
     force: bool = field(metadata=rule(control=True))
     workers: int = field(metadata=rule(min=1, speed=True))  # the runner gives the same outputs for 1 and N workers

@@ -29,6 +29,7 @@ def _steps(value: int) -> str | None:
 
 TinyPieces = choices("TinyPieces", ("gpt2", "atoms"))
 
+
 @dataclass
 class Lora:
     r: int = field(metadata=rule(min=1))

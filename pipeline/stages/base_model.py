@@ -88,12 +88,24 @@ def build_tiny(ctx, model_dir: Path) -> None:
     from pipeline.models.tiny import build_tiny_model
 
     t = ctx.cfg.train.tiny
-    log.info("building the tiny model (%d layers, hidden %d) with a tokenizer trained on the run's texts",
-             t.layers, t.hidden_size)  # fmt: skip
+    log.info(
+        "building the tiny model (%d layers, hidden %d) with a tokenizer trained on the run's texts",
+        t.layers,
+        t.hidden_size,
+    )
     tmp = model_dir.with_name(f".{model_dir.name}.tmp")
     shutil.rmtree(tmp, ignore_errors=True)
-    build_tiny_model(tmp, training_texts(ctx), vocab_size=t.vocab_size, hidden_size=t.hidden_size, layers=t.layers,
-                     heads=t.heads, seed=t.seed, max_positions=t.max_positions, init_std=t.init_std,
-                     pieces=str(t.get("pieces", "gpt2")))  # fmt: skip
+    build_tiny_model(
+        tmp,
+        training_texts(ctx),
+        vocab_size=t.vocab_size,
+        hidden_size=t.hidden_size,
+        layers=t.layers,
+        heads=t.heads,
+        seed=t.seed,
+        max_positions=t.max_positions,
+        init_std=t.init_std,
+        pieces=str(t.get("pieces", "gpt2")),
+    )
     shutil.rmtree(model_dir, ignore_errors=True)
     tmp.rename(model_dir)

@@ -40,7 +40,16 @@ log = logging.getLogger("pipeline.benchmark")
 register_schema("benchmark", BenchmarkSchema)
 
 # sample keys that shape sample_problems' training data only: they do not change a benchmark.
-SAMPLE_IGNORED = ("sample.n", "sample.counts", "sample.families", "sample.holdout", "sample.seed", "sample.eval_ratio", "sample.bins", "sample.train_ratio")
+SAMPLE_IGNORED = (
+    "sample.n",
+    "sample.counts",
+    "sample.families",
+    "sample.holdout",
+    "sample.seed",
+    "sample.eval_ratio",
+    "sample.bins",
+    "sample.train_ratio",
+)
 
 
 def _without_overrides(sample):
@@ -64,8 +73,14 @@ def set_plan(family, spec, bench, sample, count: int) -> FamilyPlan:
     edges = [float(v) for v in length.get("bins", sample.bins)]
     weights = list(length.get("eval_ratio") or [1] * (len(edges) - 1))
     labels = length.get("labels")
-    return FamilyPlan(edges, {"eval": split_by_ratio(count, weights)}, range(lo, hi + 1), length.get("max"),
-                      bool(length.get("closed", False)), [float(v) for v in labels] if labels is not None else None)  # fmt: skip
+    return FamilyPlan(
+        edges,
+        {"eval": split_by_ratio(count, weights)},
+        range(lo, hi + 1),
+        length.get("max"),
+        bool(length.get("closed", False)),
+        [float(v) for v in labels] if labels is not None else None,
+    )
 
 
 def set_seed(seed: int, family: str, task_type: str | None) -> int:
@@ -106,8 +121,10 @@ class Benchmark(Stage):
             if spec.per_task_type is not None:
                 unknown = sorted(set(spec.per_task_type) - set(family.task_types))
                 if unknown:
-                    problems.append(f"{where}.per_task_type: unknown task type(s) {', '.join(unknown)}; "
-                                    f"{family.name} has {', '.join(family.task_types) or 'none'}")  # fmt: skip
+                    problems.append(
+                        f"{where}.per_task_type: unknown task type(s) {', '.join(unknown)}; "
+                        f"{family.name} has {', '.join(family.task_types) or 'none'}"
+                    )
             if spec.lengths == "family":
                 # a benchmark draws by the family folder's length: sample.families shapes training data only
                 problems += length_problems(family, _without_overrides(cfg.sample))
@@ -127,25 +144,43 @@ class Benchmark(Stage):
             for task_type, count in groups(spec):
                 plan = set_plan(family, spec, b, sample, count)
                 sampler = FamilySampler(
-                    ctx, family, plan=plan, domain=family.domain_file,
-                    task_types=[task_type] if task_type else None, seed=set_seed(b.seed, family.name, task_type),
-                    tag=f" benchmark {task_type}" if task_type else " benchmark", seen=seen,
-                )  # fmt: skip
+                    ctx,
+                    family,
+                    plan=plan,
+                    domain=family.domain_file,
+                    task_types=[task_type] if task_type else None,
+                    seed=set_seed(b.seed, family.name, task_type),
+                    tag=f" benchmark {task_type}" if task_type else " benchmark",
+                    seen=seen,
+                )
                 sampler.run()
                 problems += sampler.kept
                 parts[task_type or "any"] = sampler.summary()
             kept = sum(p["problems"] for p in parts.values())
             unfilled = {t: p["unfilled"] for t, p in parts.items() if p["unfilled"]}
-            sets[family.name] = {"family_split": family.family_split, "problems": kept,
-                                 "wanted": sum(n for _, n in groups(spec)), "unfilled": unfilled,
-                                 "task_types": parts}  # fmt: skip
+            sets[family.name] = {
+                "family_split": family.family_split,
+                "problems": kept,
+                "wanted": sum(n for _, n in groups(spec)),
+                "unfilled": unfilled,
+                "task_types": parts,
+            }
             if unfilled:
-                log.warning("benchmark %s: %d of %d problems; short: %s", family.name, kept, sets[family.name]["wanted"],
-                            unfilled)  # fmt: skip
+                log.warning(
+                    "benchmark %s: %d of %d problems; short: %s",
+                    family.name,
+                    kept,
+                    sets[family.name]["wanted"],
+                    unfilled,
+                )
         if not problems:
             raise StageFailed("the benchmark drew no problem (see the warnings and rejected.jsonl)")
         ids = [p.id for p in problems]
         if len(set(ids)) != len(ids):  # ids name files: two alike would overwrite each other
             raise StageFailed("two benchmark problems got the same id; use sample.dedupe=renaming")
         ctx.write("problems", problems)
-        return {"sets": sets, "problems": len(problems), "short_sets": sorted(f for f, s in sets.items() if s["unfilled"])}
+        return {
+            "sets": sets,
+            "problems": len(problems),
+            "short_sets": sorted(f for f, s in sets.items() if s["unfilled"]),
+        }

@@ -7,7 +7,8 @@ reference domains, of this run or any other), at most ``eval.limit`` per
 family. Each problem is an episode of its task kind: for PDDL one turn,
 the paper's B.2.3 system and user prompts (``prompt_cot`` adds one
 instruction), the answer's last ``<FINAL>...</FINAL>`` block read by the
-plan parser (``eval.extract``: lenient or strict, handed to the episode) and scored by the validator (success, goal fraction,
+plan parser (``eval.extract``: lenient or strict, handed to the episode) and scored by the validator (success, goal
+fraction,
 progress score, first invalid step).
 
 Rows are ``eval.models`` x ``eval.baselines`` (see :mod:`pipeline.evaluation.rows`);
@@ -48,6 +49,7 @@ from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.evaluate")
 
+
 def _bin_start(label: str) -> float:
     m = re.match(r"(\d+)", label)
     return float(m.group(1)) if m else float("inf")
@@ -72,13 +74,28 @@ class EvalJob:
     params: dict  # generation settings (tokens, k, temperature, instruction) or the planner's
 
 
-def _answer(job: EvalJob, sample: int, output: str, score: Score, tokens: int, prompt_tokens: int,
-            finish_reason: str, **extra) -> EvalAnswer:  # fmt: skip
+def _answer(
+    job: EvalJob, sample: int, output: str, score: Score, tokens: int, prompt_tokens: int, finish_reason: str, **extra
+) -> EvalAnswer:
     p = job.problem
-    return EvalAnswer(**vars(score), problem_id=p.id, family=p.family, family_split=p.family_split,
-                      task_type=p.task_type, length_bin=p.length_bin, reference_length=p.reference_length, model=job.label,
-                      model_kind=job.model_kind, baseline=job.baseline, sample=sample, output=output, tokens=tokens,
-                      prompt_tokens=prompt_tokens, finish_reason=finish_reason, **extra)  # fmt: skip
+    return EvalAnswer(
+        **vars(score),
+        problem_id=p.id,
+        family=p.family,
+        family_split=p.family_split,
+        task_type=p.task_type,
+        length_bin=p.length_bin,
+        reference_length=p.reference_length,
+        model=job.label,
+        model_kind=job.model_kind,
+        baseline=job.baseline,
+        sample=sample,
+        output=output,
+        tokens=tokens,
+        prompt_tokens=prompt_tokens,
+        finish_reason=finish_reason,
+        **extra,
+    )
 
 
 def planner_one(job: EvalJob) -> Outcome:
@@ -94,8 +111,14 @@ def planner_one(job: EvalJob) -> Outcome:
         if answer is not None:
             output, finish, why = answer
         elif job.model_kind == "policy":
-            raise ConfigError([(f"eval.models: row {job.label!r} is a scripted policy of another task kind than "
-                                f"'{job.problem.task_kind}' (family {job.problem.family})")])  # fmt: skip
+            raise ConfigError(
+                [
+                    (
+                        f"eval.models: row {job.label!r} is a scripted policy of another task kind than "
+                        f"'{job.problem.task_kind}' (family {job.problem.family})"
+                    )
+                ]
+            )
         elif job.model_kind == "random":
             output, finish, why = k.random_answer(job.problem, job.files, job.params, messages, rng)
         else:
@@ -120,8 +143,13 @@ class _ModelAnswers:
         self._llm = None  # loaded on the first chunk the cache does not hold: a resumed run may need none
         # The run's llm rows keep their own top_p and stop strings; model folders sample plainly.
         base = sampling_params(cfg.llm) if row.kind in ("llm", "endpoint") else SamplingParams()
-        self.sp = replace(base, max_new_tokens=params["max_new_tokens"], temperature=params["temperature"],
-                          seed=params["seed"], **params.get("cuts", {}))  # fmt: skip
+        self.sp = replace(
+            base,
+            max_new_tokens=params["max_new_tokens"],
+            temperature=params["temperature"],
+            seed=params["seed"],
+            **params.get("cuts", {}),
+        )
         self.k, self.instruction = params["k"], params["instruction"]
 
     @property
@@ -138,18 +166,23 @@ class _ModelAnswers:
         return [chat[0], {"role": "user", "content": f"{chat[1]['content']}\n\n{self.instruction}"}, *chat[2:]]
 
     def __call__(self, jobs: list[EvalJob]) -> list[Outcome]:
-        episodes = [[kind(j.problem.task_kind).episode(j.problem, j.files, j.params) for _ in range(self.k)]
-                    for j in jobs]  # fmt: skip
-        usage = [[{"tokens": 0, "prompt_tokens": 0, "finish": "", "error": None, "text": ""} for _ in range(self.k)]
-                 for _ in jobs]  # fmt: skip
+        episodes = [
+            [kind(j.problem.task_kind).episode(j.problem, j.files, j.params) for _ in range(self.k)] for j in jobs
+        ]
+        usage = [
+            [{"tokens": 0, "prompt_tokens": 0, "finish": "", "error": None, "text": ""} for _ in range(self.k)]
+            for _ in jobs
+        ]
         while True:
             live = [(i, s) for i, eps in enumerate(episodes) for s, ep in enumerate(eps) if ep.messages() is not None]
             if not live:
                 break
             gens = self.llm.generate([self._chat(episodes[i][s].messages()) for i, s in live], self.sp)
             if all(g.finish_reason == "error" for g in gens):
-                raise LLMError(f"model row '{self.row.name}' ({self.row.source}): every request failed: {gens[0].error}")
-            for (i, s), g in zip(live, gens):
+                raise LLMError(
+                    f"model row '{self.row.name}' ({self.row.source}): every request failed: {gens[0].error}"
+                )
+            for (i, s), g in zip(live, gens, strict=False):
                 u = usage[i][s]
                 u["tokens"] += g.completion_tokens
                 u["prompt_tokens"] += g.prompt_tokens
@@ -160,7 +193,7 @@ class _ModelAnswers:
                     episodes[i][s].feed("")  # a failed turn ends the episode as a failure
                 else:
                     episodes[i][s].feed(g.text)
-        return [self._outcome(job, eps, uses) for job, eps, uses in zip(jobs, episodes, usage)]
+        return [self._outcome(job, eps, uses) for job, eps, uses in zip(jobs, episodes, usage, strict=False)]
 
     def _outcome(self, job: EvalJob, episodes, usage) -> Outcome:
         def record(s: int, **extra) -> EvalAnswer:
@@ -199,13 +232,18 @@ def own_benchmark(cfg: DictConfig) -> bool:
 def benchmark_problems(folder: Path) -> list[str]:
     """What is wrong with a benchmark folder, as messages naming eval.benchmark."""
     if not (folder / "problems.jsonl").is_file() or not (folder / "pddl").is_dir():
-        return [(f"eval.benchmark={folder}: expected a benchmark folder with problems.jsonl and pddl/ "
-                 "(as `python -m pipeline stage=benchmark` writes them under outputs/<run>/benchmark)")]  # fmt: skip
+        return [
+            (
+                f"eval.benchmark={folder}: expected a benchmark folder with problems.jsonl and pddl/ "
+                "(as `python -m pipeline stage=benchmark` writes them under outputs/<run>/benchmark)"
+            )
+        ]
     return []
 
 
 def problem_text_hash(p: Problem, files: Path, texts: dict[str, str]) -> str:
     """Content hash of a problem's domain and problem files (each file read once per call site's ``texts``)."""
+
     def text(rel: str) -> str:
         if rel not in texts:
             path = files / rel
@@ -286,8 +324,13 @@ class Evaluate(Stage):
         if own:  # the style the models were trained in decides the parts a grid prompt asks for
             own["style"] = str(ctx.cfg.cot.style)
         if row.kind == "planner":
-            return {"planner_mode": str(e.planner_mode), "planner_timeout": float(ctx.cfg.planner.timeout),
-                    "memory_mb": int(ctx.cfg.planner.memory_mb), "extract": extract, **own}  # fmt: skip
+            return {
+                "planner_mode": str(e.planner_mode),
+                "planner_timeout": float(ctx.cfg.planner.timeout),
+                "memory_mb": int(ctx.cfg.planner.memory_mb),
+                "extract": extract,
+                **own,
+            }
         if row.kind in ("random", "policy"):
             return {"seed": int(e.seed), "extract": extract, **shape, **own}
         sampled = baseline in ("majority", "pass_k")
@@ -298,10 +341,18 @@ class Evaluate(Stage):
         if card is not None:
             temperature = float(card["temperature"])
             cuts = {"top_p": float(card["top_p"]), "top_k": int(card["top_k"]), "min_p": float(card["min_p"])}
-        params = {"max_new_tokens": int(e.max_new_tokens), "k": int(e.k) if sampled else 1, "seed": int(e.seed),
-                  "backend": str(e.backend), "dtype": str(e.dtype), "temperature": temperature,
-                  "instruction": e.prompt_cot_instruction if baseline == "prompt_cot" else None,
-                  "extract": extract, **shape, **own}  # fmt: skip
+        params = {
+            "max_new_tokens": int(e.max_new_tokens),
+            "k": int(e.k) if sampled else 1,
+            "seed": int(e.seed),
+            "backend": str(e.backend),
+            "dtype": str(e.dtype),
+            "temperature": temperature,
+            "instruction": e.prompt_cot_instruction if baseline == "prompt_cot" else None,
+            "extract": extract,
+            **shape,
+            **own,
+        }
         if cuts:  # only when set: answers stored before the key existed keep their keys
             params["cuts"] = cuts
         return params
@@ -315,26 +366,43 @@ class Evaluate(Stage):
         # SCORE_FORMAT: answers scored by an older scorer are scored again, not loaded without its fields.
         fixed = ("evaluate", row.name, row.kind, row.source, row.fingerprint, baseline, params, SCORE_FORMAT)
         texts: dict[str, str] = {}
-        return [Item(ctx.key(*fixed, content_hash(p.to_json()), problem_text_hash(p, files, texts)),
-                     EvalJob(p, files, label, row.kind, baseline, params))
-                for p in problems]  # fmt: skip
+        return [
+            Item(
+                ctx.key(*fixed, content_hash(p.to_json()), problem_text_hash(p, files, texts)),
+                EvalJob(p, files, label, row.kind, baseline, params),
+            )
+            for p in problems
+        ]
 
     def run(self, ctx) -> dict:
         e = ctx.cfg.eval
         rows = resolve_rows(ctx)
         problems, files = self._problems(ctx)
         if not problems:
-            where = f"eval.benchmark={e.benchmark} holds no problem" if e.get("benchmark") is not None \
-                else "sample_problems kept no eval-split or unseen problem"  # fmt: skip
+            where = (
+                f"eval.benchmark={e.benchmark} holds no problem"
+                if e.get("benchmark") is not None
+                else "sample_problems kept no eval-split or unseen problem"
+            )
             raise StageFailed(f"the evaluation set is empty: {where}")
         if e.get("benchmark") is not None:
-            log.info("evaluate: benchmark %s: %d problems of %s", e.benchmark, len(problems),
-                     ", ".join(sorted({p.family for p in problems})))  # fmt: skip
+            log.info(
+                "evaluate: benchmark %s: %d problems of %s",
+                e.benchmark,
+                len(problems),
+                ", ".join(sorted({p.family for p in problems})),
+            )
         for row in rows:  # a scripted row plays only its own kind's episodes
             other = sorted({p.family for p in problems if row.kind == "policy" and p.task_kind != row.source})
             if other:
-                raise ConfigError([(f"eval.models: {row.name!r} is the {row.source} task kind's scripted policy; "
-                                    f"families {', '.join(other)} are of another kind")])  # fmt: skip
+                raise ConfigError(
+                    [
+                        (
+                            f"eval.models: {row.name!r} is the {row.source} task kind's scripted policy; "
+                            f"families {', '.join(other)} are of another kind"
+                        )
+                    ]
+                )
         # The reference rows answer once, as they are; the model rows with every baseline.
         fixed = {"planner": "planner", "random": "plain", "policy": "plain"}
         plan_rows = [(row, b) for row in rows for b in ([fixed[row.kind]] if row.kind in fixed else e.baselines)]
@@ -343,7 +411,7 @@ class Evaluate(Stage):
             raise ConfigError(["eval.models x eval.baselines: two rows get the same label"])
         records: list[EvalAnswer] = []
         transient = 0
-        for (row, baseline), label in zip(plan_rows, labels):
+        for (row, baseline), label in zip(plan_rows, labels, strict=False):
             items = self._items(ctx, row, baseline, label, problems, files)
             log.info("evaluate %s: %d problems (%s)", label, len(items), row.source)
             if row.kind in fixed:
@@ -363,17 +431,31 @@ class Evaluate(Stage):
         for p in problems:
             families.setdefault(p.family, p.family_split)
         bins = sorted({p.length_bin for p in problems}, key=_bin_start)
-        meta = [{"name": label, "kind": row.kind, "baseline": b, "source": row.source}
-                for (row, b), label in zip(plan_rows, labels)]  # fmt: skip
+        meta = [
+            {"name": label, "kind": row.kind, "baseline": b, "source": row.source}
+            for (row, b), label in zip(plan_rows, labels, strict=False)
+        ]
         summary = summarize([r.to_json() for r in records], meta, families, bins)
         ctx.write("results", records)
         ctx.write("summary", summary)
         for name, m in summary["models"].items():
             o = m["overall"]
-            log.info("evaluate %s: success %.3f, progress %.3f, valid %.3f on %d problems, %.0f tokens/answer",
-                     name, o["success_rate"], o["progress_score"], o["valid_rate"], o["n"], o["mean_tokens"])  # fmt: skip
+            log.info(
+                "evaluate %s: success %.3f, progress %.3f, valid %.3f on %d problems, %.0f tokens/answer",
+                name,
+                o["success_rate"],
+                o["progress_score"],
+                o["valid_rate"],
+                o["n"],
+                o["mean_tokens"],
+            )
         if transient:
-            log.warning("evaluate: %d answers failed to generate (scored as failures, not stored: rerun to retry)",
-                        transient)  # fmt: skip
-        return {"models": {name: m["overall"] for name, m in summary["models"].items()}, "problems": len(problems),
-                "rows": len(labels), "generation_errors": transient}  # fmt: skip
+            log.warning(
+                "evaluate: %d answers failed to generate (scored as failures, not stored: rerun to retry)", transient
+            )
+        return {
+            "models": {name: m["overall"] for name, m in summary["models"].items()},
+            "problems": len(problems),
+            "rows": len(labels),
+            "generation_errors": transient,
+        }

@@ -46,6 +46,7 @@ from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.gen_domains")
 
+
 def _family_files_hash(family: Family) -> str:
     parts = []
     for path in [family.domain_file, family.description_file, family.demos_file, *family.example_problems]:
@@ -69,15 +70,23 @@ def sampled_problems(family_ref: str, family: Family, n: int, seed: int, g: dict
     task_types = list(family.task_types) or [""]
     out = []
     for i in range(n):
-        spec = DraftSpec(family_ref, str(family.domain_file), seed, i, lo + i % cycle, task_types[i % len(task_types)],
-                         int(walk["max_walk"]), int(walk["pre_walk"]))  # fmt: skip
+        spec = DraftSpec(
+            family_ref,
+            str(family.domain_file),
+            seed,
+            i,
+            lo + i % cycle,
+            task_types[i % len(task_types)],
+            int(walk["max_walk"]),
+            int(walk["pre_walk"]),
+        )
         out.append((f"sampled-{i}", make_draft(spec).problem))
     return out
 
 
 def _demo_lines(demo: dict) -> list[str]:
     lines = [f"state: {' '.join(demo['states'][0])}"]
-    for action, after in zip(demo["actions"], demo["states"][1:]):
+    for action, after in zip(demo["actions"], demo["states"][1:], strict=False):
         lines += [f"action: {action}", f"state: {' '.join(after)}"]
     return lines
 
@@ -94,8 +103,9 @@ class DomainJob:
 def _outcome(result: DomainResult, attempts: list[DomainAttempt]) -> Outcome:
     out = Outcome(records=[result, *attempts])
     if result.status != "ok":
-        out.rejections.append(Rejection(Reason.NO_VALID_DOMAIN, result.reason or "no valid domain",
-                                        family=result.family))  # fmt: skip
+        out.rejections.append(
+            Rejection(Reason.NO_VALID_DOMAIN, result.reason or "no valid domain", family=result.family)
+        )
     return out
 
 
@@ -201,9 +211,10 @@ class GenDomains(Stage):
             log.info("gen_domains %s: %s", r.family, r.status)
         ctx.write("domains", results)
         ctx.write("attempts", attempts)
-        summary: dict = {"source": ctx.cfg.gen_domains.source,
-                         "families": {r.family: {k: v for k, v in r.to_json().items() if k != "domain"}
-                                      for r in results}}  # fmt: skip
+        summary: dict = {
+            "source": ctx.cfg.gen_domains.source,
+            "families": {r.family: {k: v for k, v in r.to_json().items() if k != "domain"} for r in results},
+        }
         if usage is not None:
             summary["llm_usage"] = usage
         failed = [r.family for r in results if r.status != "ok"]
@@ -211,6 +222,7 @@ class GenDomains(Stage):
         if failed and len(failed) == len(results):
             raise StageFailed(f"no family got a valid domain ({', '.join(failed)}); see {ctx.dir / 'attempts.jsonl'}")
         return summary
+
 
 # ---- one family ----------------------------------------------------------------------------
 def _suite(ref: str, family: Family, g: dict, demos: list[dict]) -> Suite:
@@ -239,8 +251,16 @@ def _llm_domain(job: DomainJob, llm, params, attempts: list[DomainAttempt]) -> t
     for rnd in range(rounds):
         # A new seed each round: a cached or replayed answer to the same request would repeat itself.
         gen = llm.generate([messages], replace(params, seed=params.seed + rnd))[0]
-        attempt = DomainAttempt(family.name, rnd, "generate" if rnd == 0 else "repair", messages, gen.text,
-                                gen.finish_reason, gen.prompt_tokens, gen.completion_tokens)  # fmt: skip
+        attempt = DomainAttempt(
+            family.name,
+            rnd,
+            "generate" if rnd == 0 else "repair",
+            messages,
+            gen.text,
+            gen.finish_reason,
+            gen.prompt_tokens,
+            gen.completion_tokens,
+        )
         attempts.append(attempt)
         if gen.error:
             # The server gave no answer (after the backend's retries): that is not a wrong domain, and
@@ -260,15 +280,15 @@ def _llm_domain(job: DomainJob, llm, params, attempts: list[DomainAttempt]) -> t
             validated = domain
             break
         attempt.error = f"{failure.check}: {failure.error}"
-        messages = render_chat("repair_domain", domain=domain, problem=failure.problem or "(none)",
-                               error=failure.error)  # fmt: skip
+        messages = render_chat("repair_domain", domain=domain, problem=failure.problem or "(none)", error=failure.error)
     if validated is None:
         return None, {"reason": f"no valid domain after {rounds} round(s): {attempts[-1].error}"}
     if not g["prune"]:
         return validated, {}
     trusted = replace(suite, trusted_domain=validated)
-    pruned, removed = prune(validated, domain_name_of(validated), lambda text: trusted.run(text) is None,
-                            int(g["max_prune_checks"]))  # fmt: skip
+    pruned, removed = prune(
+        validated, domain_name_of(validated), lambda text: trusted.run(text) is None, int(g["max_prune_checks"])
+    )
     return pruned, {"pruned": removed}
 
 
@@ -286,8 +306,11 @@ def _learn(ref: str, family: Family, g: dict) -> tuple[str, dict]:
         typed = any(t != "object" for t in signature.types)
         regime = "exact" if signature.negative_preconditions or not typed else "positive"
     domain = sam.learn_from_demos(signature, demos, exact=regime == "exact")
-    return domain, {"demos": len(demos), "regime": regime,
-                    "demos_source": "demos.jsonl" if family.demos_file.exists() else "sampled"}  # fmt: skip
+    return domain, {
+        "demos": len(demos),
+        "regime": regime,
+        "demos_source": "demos.jsonl" if family.demos_file.exists() else "sampled",
+    }
 
 
 def _quality(ref: str, family: Family, domain: str, g: dict) -> dict:

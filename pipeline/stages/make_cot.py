@@ -75,16 +75,31 @@ class CotJob:
     example: str = ""  # the EXAMPLE reasoning for the alignment prompt (cot.example), empty for none
 
 
-def _record(job: CotJob, chat: list[dict], answer: str, paraphrase: dict, checks: dict | None = None,
-            plan: list[str] | None = None) -> CotRecord:  # fmt: skip
+def _record(
+    job: CotJob,
+    chat: list[dict],
+    answer: str,
+    paraphrase: dict,
+    checks: dict | None = None,
+    plan: list[str] | None = None,
+) -> CotRecord:
     p, s = job.problem, job.solution
     plan = s.plan if plan is None else plan
-    return CotRecord(problem_id=p.id, family=p.family, split=p.split, length_bin=p.length_bin, style=job.style,
-                     plan_kind="direct" if job.style == "direct" else s.plan_kind,
-                     reference_length=p.reference_length, plan=plan, length=len(plan),
-                     verified=bool((checks or {"passed": True})["passed"]),
-                     messages=[*chat, {"role": "assistant", "content": answer}], checks=checks or {},
-                     paraphrase=paraphrase)  # fmt: skip
+    return CotRecord(
+        problem_id=p.id,
+        family=p.family,
+        split=p.split,
+        length_bin=p.length_bin,
+        style=job.style,
+        plan_kind="direct" if job.style == "direct" else s.plan_kind,
+        reference_length=p.reference_length,
+        plan=plan,
+        length=len(plan),
+        verified=bool((checks or {"passed": True})["passed"]),
+        messages=[*chat, {"role": "assistant", "content": answer}],
+        checks=checks or {},
+        paraphrase=paraphrase,
+    )
 
 
 def _chat(job: CotJob, reworded: str | None = None, fallback: str | None = None) -> tuple[list[dict], dict]:
@@ -104,8 +119,9 @@ def _chat(job: CotJob, reworded: str | None = None, fallback: str | None = None)
 def cot_one(job: CotJob) -> Outcome:
     """The verified SFT records of one plan (template and symbolic styles: no LLM, so it runs in any process):
     one for a one-turn kind, one a turn for a closed-loop kind (each turn asks its own question)."""
-    turns, rejections = kind(job.problem.task_kind).cot_turns(job.problem, job.files, job.solution, job.style,
-                                                              job.settings, random.Random(job.seed))  # fmt: skip
+    turns, rejections = kind(job.problem.task_kind).cot_turns(
+        job.problem, job.files, job.solution, job.style, job.settings, random.Random(job.seed)
+    )
     records = []
     for turn, question, answer in turns:
         if question is None:
@@ -156,7 +172,7 @@ class _LLMAnswers:
         chat = render_chat("paraphrase", request=REQUEST)
         gens = self.generate([chat for _ in wanted], [_row_seed(jobs[i], "paraphrase") for i in wanted])
         out = {}
-        for i, g in zip(wanted, gens):
+        for i, g in zip(wanted, gens, strict=False):
             if g.finish_reason == "error":
                 self.failures += 1
                 out[i] = (None, None)
@@ -175,7 +191,7 @@ class _LLMAnswers:
         style = self.cfg.cot.style
         if style in ("template", "symbolic"):  # answers without an LLM, LLM rewordings of the request
             answered = []
-            for job, (chat, source) in zip(todo, chats):
+            for job, (chat, source) in zip(todo, chats, strict=False):
                 o = cot_one(job)
                 if o.records:
                     rec = o.records[0]
@@ -186,7 +202,7 @@ class _LLMAnswers:
         else:
             answered = self._aligned(todo, chats) if todo else []
         outcomes = [Outcome(transient="LLM call for the paraphrase failed") for _ in jobs]
-        for i, o in zip(ready, answered):
+        for i, o in zip(ready, answered, strict=False):
             outcomes[i] = o
         return outcomes
 
@@ -194,12 +210,13 @@ class _LLMAnswers:
         """cot.style=llm: the B.3.2 alignment prompt; the answer judged and kept with its verdict."""
         requests = []
         for j in jobs:
-            chat = kind(j.problem.task_kind).cot_request(j.problem, j.files, j.solution,
-                                                         self.descriptions.get(j.problem.family, ""))  # fmt: skip
+            chat = kind(j.problem.task_kind).cot_request(
+                j.problem, j.files, j.solution, self.descriptions.get(j.problem.family, "")
+            )
             requests.append(with_example(chat, j.example) if j.example else chat)
         gens = self.generate(requests, [_row_seed(j, "cot") for j in jobs])
         outcomes = []
-        for job, gen, (chat, source) in zip(jobs, gens, chats):
+        for job, gen, (chat, source) in zip(jobs, gens, chats, strict=False):
             if gen.finish_reason == "error":
                 self.failures += 1  # not cached: a failed call (rate limit, timeout) is retried on a rerun
                 outcomes.append(Outcome(transient=f"LLM call failed: {gen.error}"))
@@ -219,22 +236,32 @@ class _LLMAnswers:
         verdict (the answer is kept as it is, whatever it says)."""
         gens = self.generate([chat for chat, _ in chats], [_row_seed(j, "direct") for j in jobs])
         outcomes = []
-        for job, gen, (chat, source) in zip(jobs, gens, chats):
+        for job, gen, (chat, source) in zip(jobs, gens, chats, strict=False):
             if gen.finish_reason == "error":
                 self.failures += 1
                 outcomes.append(Outcome(transient=f"LLM call failed: {gen.error}"))
                 continue
             # Scored as evaluate scores it: the same scorer and <FINAL> reader (eval.extract).
             episode = kind(job.problem.task_kind).episode(
-                job.problem, job.files, {"extract": job.settings["extract"], "format": job.settings.get("format", "paper")})
+                job.problem,
+                job.files,
+                {"extract": job.settings["extract"], "format": job.settings.get("format", "paper")},
+            )
             episode.messages()
             episode.feed(gen.text)
             sc = episode.score()
-            verdict = {"passed": bool(sc.success), "failed": {} if sc.success else
-                       {"plan_succeeds": sc.reason or "the plan does not reach the goal"},
-                       "score": {"valid": sc.valid, "goal_reached": sc.goal_reached, "success": sc.success,
-                                 "progress_score": sc.progress_score, "length": len(sc.plan),
-                                 "finish_reason": gen.finish_reason}}  # fmt: skip
+            verdict = {
+                "passed": bool(sc.success),
+                "failed": {} if sc.success else {"plan_succeeds": sc.reason or "the plan does not reach the goal"},
+                "score": {
+                    "valid": sc.valid,
+                    "goal_reached": sc.goal_reached,
+                    "success": sc.success,
+                    "progress_score": sc.progress_score,
+                    "length": len(sc.plan),
+                    "finish_reason": gen.finish_reason,
+                },
+            }
             outcomes.append(Outcome.keep(_record(job, chat, gen.text, source, verdict, plan=list(sc.plan))))
         return outcomes
 
@@ -248,8 +275,10 @@ def one_plan_per_problem(solutions: list, plans: list[str], seed: int) -> list:
     for sol in solutions:
         if sol.plan_kind in plans:
             by_problem.setdefault(sol.problem_id, {}).setdefault(tuple(sol.plan), sol)  # first kind of a plan
-    return [min(distinct.values(), key=lambda s, pid=pid: content_hash(["one_plan", pid, s.plan, seed]))
-            for pid, distinct in by_problem.items()]
+    return [
+        min(distinct.values(), key=lambda s, pid=pid: content_hash(["one_plan", pid, s.plan, seed]))
+        for pid, distinct in by_problem.items()
+    ]
 
 
 @register
@@ -270,10 +299,15 @@ class MakeCot(Stage):
         # The schema checks the values (pipeline/schema/cot.py); an LLM, when one answers, must be usable.
         c = cfg.cot
         if c.format == "compact" and (c.style == "llm" or c.paraphrase != "none"):
-            what = "cot.style=llm (the B.3.2 alignment prompt explains the paper's prompt)" if c.style == "llm" \
+            what = (
+                "cot.style=llm (the B.3.2 alignment prompt explains the paper's prompt)"
+                if c.style == "llm"
                 else f"cot.paraphrase={c.paraphrase} (the compact prompt has no request paragraph to reword)"
-            return [f"cot.format=compact does not go with {what}; compact styles: plan, symbolic, template, direct"
-                    + ("" if c.style == "llm" else "; set cot.paraphrase=none")]
+            )
+            return [
+                f"cot.format=compact does not go with {what}; compact styles: plan, symbolic, template, direct"
+                + ("" if c.style == "llm" else "; set cot.paraphrase=none")
+            ]
         if not self._uses_llm(cfg):
             return []
         from pipeline.llm.config import problems
@@ -311,7 +345,9 @@ class MakeCot(Stage):
             from pipeline.prompts import PROMPTS_DIR
 
             out["llm"] = stage_config(cfg, ("llm",))["llm"]  # without the keys that only change speed
-            out["prompts"] = {n: file_hash(PROMPTS_DIR / f"{n}.j2") for n in ("cot_alignment", "paraphrase", "evaluate")}
+            out["prompts"] = {
+                n: file_hash(PROMPTS_DIR / f"{n}.j2") for n in ("cot_alignment", "paraphrase", "evaluate")
+            }
             out["descriptions"] = {k: content_hash(v) for k, v in descriptions.items()}
         return out
 
@@ -325,9 +361,15 @@ class MakeCot(Stage):
         solutions = list(ctx.read("solve", "solutions"))
         examples = None
         if style == "llm" and cfg.cot.example.source == "template":
-            examples = Examples(problems, solutions, files, int(cfg.cot.example.steps),
-                                OmegaConf.to_container(cfg.cot.template, resolve=True), descriptions or {},
-                                int(cfg.cot.seed))  # fmt: skip
+            examples = Examples(
+                problems,
+                solutions,
+                files,
+                int(cfg.cot.example.steps),
+                OmegaConf.to_container(cfg.cot.template, resolve=True),
+                descriptions or {},
+                int(cfg.cot.seed),
+            )
         self.examples: dict[str, str | None] = {}  # family -> the example problem most jobs got (stats)
         self.skipped: Counter = Counter()
         items, seen = [], set()
@@ -336,8 +378,9 @@ class MakeCot(Stage):
         for sol in solutions:
             p = problems.get(sol.problem_id)
             if p is None:
-                raise PipelineError(f"solve's solution for {sol.problem_id} has no problem in sample_problems; "
-                                    "rerun solve (force=true)")  # fmt: skip
+                raise PipelineError(
+                    f"solve's solution for {sol.problem_id} has no problem in sample_problems; rerun solve (force=true)"
+                )
             if p.family_split == "unseen":
                 self.skipped["unseen_family"] += 1
                 continue
@@ -381,12 +424,19 @@ class MakeCot(Stage):
             # Template and symbolic answers cost less to redo than to store: not cached (the rows stay on
             # disk twice, as sft.jsonl and as the datasets folder, not three times).
             outcomes, failures = ctx.map(cot_one, items, progress=title, chunksize=4, cache=False), 0
-        for it, o in zip(items, outcomes):
+        for it, o in zip(items, outcomes, strict=False):
             if o.transient:
                 job = it.payload
-                ctx.reject(Rejection(Reason.LLM_FAILED, f"{o.transient}; rerun the stage to retry",
-                                     family=job.problem.family, problem_id=job.problem.id, key=it.key,
-                                     info={"split": job.problem.split, "plan": job.solution.plan}))  # fmt: skip
+                ctx.reject(
+                    Rejection(
+                        Reason.LLM_FAILED,
+                        f"{o.transient}; rerun the stage to retry",
+                        family=job.problem.family,
+                        problem_id=job.problem.id,
+                        key=it.key,
+                        info={"split": job.problem.split, "plan": job.solution.plan},
+                    )
+                )
         return self.finish(ctx, items, outcomes, failures)
 
     @staticmethod
@@ -408,8 +458,12 @@ class MakeCot(Stage):
         ctx.write("preference", pairs)
         save_datasets(ctx.output_path("sft_dataset"), ctx.output_path("preference_dataset"), sft, pairs)
         tokenizer = c.tokenizer or ctx.cfg.model.path
-        st = card.stats([r.to_json() for r in sft], [p.to_json() for p in pairs], tokenizer,
-                        max_length=int(ctx.cfg.train.max_length))  # fmt: skip
+        st = card.stats(
+            [r.to_json() for r in sft],
+            [p.to_json() for p in pairs],
+            tokenizer,
+            max_length=int(ctx.cfg.train.max_length),
+        )
         st["rejected"] = dict(Counter(str(r.reason) for r in ctx.rejections))
         st["skipped"] = dict(self.skipped)
         st["checks"] = verdicts.checks_stats(judged, str(c.checks), str(c.style))
@@ -417,12 +471,21 @@ class MakeCot(Stage):
         if getattr(self, "examples", None):
             st["example"] = {"source": str(c.example.source), "steps": int(c.example.steps), "by_family": self.examples}
         ctx.write("stats", st)
-        ctx.write("card", card.card_text(ctx.cfg.run, st, [r.to_json() for r in sft], [p.to_json() for p in pairs],
-                                         int(c.card_samples)))  # fmt: skip
+        ctx.write(
+            "card",
+            card.card_text(
+                ctx.cfg.run, st, [r.to_json() for r in sft], [p.to_json() for p in pairs], int(c.card_samples)
+            ),
+        )
         if items and not sft:
             raise StageFailed(f"make_cot kept no record; see {ctx.dir / 'rejected.jsonl'}")
-        log.info("make_cot: %d SFT records, %d preference pairs, %d rejected; card %s",
-                 len(sft), len(pairs), len(ctx.rejections), ctx.output_path("card"))  # fmt: skip
+        log.info(
+            "make_cot: %d SFT records, %d preference pairs, %d rejected; card %s",
+            len(sft),
+            len(pairs),
+            len(ctx.rejections),
+            ctx.output_path("card"),
+        )
         return {"stats": st, "llm_failures": failures, "preference_pairs": len(pairs)}
 
     @staticmethod
@@ -437,10 +500,20 @@ class MakeCot(Stage):
                 kept.append(r)
                 continue
             reason = Reason.FINAL_FAILS if r.style == "direct" else Reason.LLM_CHECK_FAILED
-            ctx.reject(Rejection(reason, "; ".join(r.checks.get("failed", {}).values()) or "a check failed",
-                                 family=r.family, problem_id=r.problem_id,
-                                 info={"split": r.split, "plan": r.plan, "plan_kind": r.plan_kind,
-                                       "checks": r.checks.get("failed", {})}))  # fmt: skip
+            ctx.reject(
+                Rejection(
+                    reason,
+                    "; ".join(r.checks.get("failed", {}).values()) or "a check failed",
+                    family=r.family,
+                    problem_id=r.problem_id,
+                    info={
+                        "split": r.split,
+                        "plan": r.plan,
+                        "plan_kind": r.plan_kind,
+                        "checks": r.checks.get("failed", {}),
+                    },
+                )
+            )
         return kept
 
     def _pairs(self, ctx, items: list[Item], sft: list[CotRecord]) -> list[PreferencePair]:
@@ -454,8 +527,9 @@ class MakeCot(Stage):
             job = problems[pid]
             # A kind's own settings travel with the pairs' (grid: the rules and CoT-D parts its answers are made in).
             own = {k: job.settings[k] for k in (*KIND_GROUPS, "format", "style") if k in job.settings}
-            made, rejected = kind(job.problem.task_kind).preference_pairs(job.problem, job.files, records,
-                                                                          {**settings, **own})  # fmt: skip
+            made, rejected = kind(job.problem.task_kind).preference_pairs(
+                job.problem, job.files, records, {**settings, **own}
+            )
             pairs += made
             for r in rejected:
                 ctx.reject(r)

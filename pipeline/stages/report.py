@@ -27,10 +27,19 @@ log = logging.getLogger("pipeline.report")
 
 
 def _settings(r: DictConfig) -> Settings:
-    return Settings(title=str(r.title), digits=int(r.digits), published=bool(r.published), plots=bool(r.plots),
-                    html=bool(r.html), dpi=int(r.dpi), value_labels_max=int(r.value_labels_max),
-                    overall=str(r.overall), overall_exclude=tuple(str(f) for f in r.overall_exclude),
-                    grid_episodes=int(r.grid_episodes), scene_episodes=int(r.scene_episodes))  # fmt: skip
+    return Settings(
+        title=str(r.title),
+        digits=int(r.digits),
+        published=bool(r.published),
+        plots=bool(r.plots),
+        html=bool(r.html),
+        dpi=int(r.dpi),
+        value_labels_max=int(r.value_labels_max),
+        overall=str(r.overall),
+        overall_exclude=tuple(str(f) for f in r.overall_exclude),
+        grid_episodes=int(r.grid_episodes),
+        scene_episodes=int(r.scene_episodes),
+    )
 
 
 def _compared(ctx, s: Settings) -> list:

@@ -3,7 +3,8 @@
 The stage asks each family's task kind for its problems (``kind.sample``, in
 ``families`` order); the PDDL kind's sampler is :mod:`pipeline.kinds.pddl.sample`.
 How many problems a family gets, and its lengths: ``sample.counts`` or ``sample.n``,
-and family.yaml's ``length`` (:mod:`pipeline.sampling.quotas`). Draws are cached by the runner in ``cache.jsonl``, keyed by everything that
+and family.yaml's ``length`` (:mod:`pipeline.sampling.quotas`). Draws are cached by the runner in ``cache.jsonl``,
+keyed by everything that
 determines them, so a rerun or a resumed run replays them without solving
 again; the selection is recomputed, in draw order, and is the same every time.
 

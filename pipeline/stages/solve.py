@@ -52,21 +52,26 @@ class Solve(Stage):
             **kind_settings(ctx.cfg),  # a kind's own settings, in the runs that have a family of that kind
         }
         # The key covers the whole record (its files' paths and its draw's key, which covers the domain's text).
-        return [Item(ctx.key("solve", p.to_json(), settings), (p, files, settings))
-                for p in ctx.read("sample_problems", "problems")]  # fmt: skip
+        return [
+            Item(ctx.key("solve", p.to_json(), settings), (p, files, settings))
+            for p in ctx.read("sample_problems", "problems")
+        ]
 
     def finish(self, ctx, items: list[Item], outcomes: list[Outcome]) -> dict:
         solutions: list[Solution] = []
         per_family: dict[str, Counter] = {}
-        for item, outcome in zip(items, outcomes):
+        for item, outcome in zip(items, outcomes, strict=False):
             p = item.payload[0]
             c = per_family.setdefault(p.family, Counter())
             c["problems"] += 1
             solutions += outcome.records
             if not outcome.records:
                 c["unsolved"] += 1
-                ctx.reject(Rejection(Reason.UNSOLVED, "no planner found a valid plan", key=item.key,
-                                     family=p.family, problem_id=p.id))  # fmt: skip
+                ctx.reject(
+                    Rejection(
+                        Reason.UNSOLVED, "no planner found a valid plan", key=item.key, family=p.family, problem_id=p.id
+                    )
+                )
             for sol in outcome.records:
                 c[sol.plan_kind] += 1
         ctx.write("solutions", solutions)

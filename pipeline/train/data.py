@@ -51,8 +51,9 @@ def load(ctx, output: str):
     rows = ctx.cfg.train.get("rows")
     if rows is not None and hashes_rows(ctx.stage, ctx.cfg):
         dd["train"] = select_rows(dd["train"], rows, ctx.cfg.train.seed, DATASETS[output])
-        log.info("train.rows=%d: training on %d seeded rows of the %s train split", rows, len(dd["train"]),
-                 DATASETS[output])  # fmt: skip
+        log.info(
+            "train.rows=%d: training on %d seeded rows of the %s train split", rows, len(dd["train"]), DATASETS[output]
+        )
     return dd
 
 
@@ -84,8 +85,14 @@ def select_rows(ds, rows: int | None, seed: int, name: str = "sft"):
     if isinstance(rows, bool) or not isinstance(rows, int) or rows < 1:
         raise ConfigError([f"train.rows={rows!r}: expected null (every row) or a whole number >= 1"])
     if rows > len(ds):
-        raise ConfigError([(f"train.rows={rows}: the {name} train split has only {len(ds)} rows; set "
-                            f"train.rows to at most {len(ds)}, or null for every row")])  # fmt: skip
+        raise ConfigError(
+            [
+                (
+                    f"train.rows={rows}: the {name} train split has only {len(ds)} rows; set "
+                    f"train.rows to at most {len(ds)}, or null for every row"
+                )
+            ]
+        )
     return ds.select(sorted(row_order(len(ds), seed)[:rows]))
 
 
@@ -178,8 +185,11 @@ def fit_length(ds, length: Callable[[dict], list[int]], max_length: int, split: 
     sequences = [length(row) for row in rows]
     lengths = [max(seq) for seq in sequences]
     keep = [i for i, n in enumerate(lengths) if n <= max_length]
-    too_long = [TooLong(rows[i].get("problem_id"), rows[i].get("family"), split, n)
-                for i, n in enumerate(lengths) if n > max_length]  # fmt: skip
+    too_long = [
+        TooLong(rows[i].get("problem_id"), rows[i].get("family"), split, n)
+        for i, n in enumerate(lengths)
+        if n > max_length
+    ]
     bins = [_bin(r) for r in rows]
     per_bin = {b: bins.count(b) for b in sorted(set(bins), key=bin_order)}
     dropped_bins = {b: sum(1 for i, n in enumerate(lengths) if n > max_length and bins[i] == b) for b in per_bin}
@@ -187,10 +197,18 @@ def fit_length(ds, length: Callable[[dict], list[int]], max_length: int, split: 
         ids = [str(t.problem_id) for t in too_long]
         shown = ", ".join(ids[:5]) + (" ..." if len(ids) > 5 else "")
         by_bin = ", ".join(f"{b}: {dropped_bins[b]} of {per_bin[b]}" for b in per_bin if dropped_bins[b])
-        log.warning("%s split: %d of %d rows are longer than train.max_length=%d tokens (longest %d) and are "
-                    "dropped, not truncated; dropped per plan-length bin: %s; rows: %s. Raise train.max_length "
-                    "(within the model's context) to keep them",
-                    split, len(too_long), len(lengths), max_length, max(lengths), by_bin, shown)  # fmt: skip
+        log.warning(
+            "%s split: %d of %d rows are longer than train.max_length=%d tokens (longest %d) and are "
+            "dropped, not truncated; dropped per plan-length bin: %s; rows: %s. Raise train.max_length "
+            "(within the model's context) to keep them",
+            split,
+            len(too_long),
+            len(lengths),
+            max_length,
+            max(lengths),
+            by_bin,
+            shown,
+        )
     tokens = sum(sum(sequences[i]) for i in keep)
     dataset = ds.select(keep) if too_long else ds
     return Filtered(dataset, len(keep), max(lengths, default=0), tokens, too_long, per_bin, dropped_bins)
@@ -199,6 +217,8 @@ def fit_length(ds, length: Callable[[dict], list[int]], max_length: int, split: 
 def require_rows(train: Filtered, max_length: int, name: str) -> None:
     if train.kept == 0:
         if train.dropped:
-            raise StageFailed(f"every {name} train row is longer than train.max_length={max_length} tokens "
-                              f"(longest {train.longest}): raise train.max_length")  # fmt: skip
+            raise StageFailed(
+                f"every {name} train row is longer than train.max_length={max_length} tokens "
+                f"(longest {train.longest}): raise train.max_length"
+            )
         raise StageFailed(f"the {name} train split is empty: make_cot produced no training rows")

@@ -75,8 +75,10 @@ def run(ctx, method: Method) -> dict:
     if outcome.reused:
         model_dir = ctx.output_path("model")
         if not model_dir.is_dir() or folder_fingerprint(model_dir) != done.model_fingerprint:
-            raise PipelineError(f"{model_dir}: changed or removed since stage {method.name} trained it with this "
-                                f"config; rerun with force=true to train it again")  # fmt: skip
+            raise PipelineError(
+                f"{model_dir}: changed or removed since stage {method.name} trained it with this "
+                f"config; rerun with force=true to train it again"
+            )
         log.info("stage %s: already trained with this config (%s); force=true retrains", method.name, model_dir)
     return _summary(done.metrics)
 
@@ -88,13 +90,20 @@ def _refuse_unseen_processes() -> None:
     seen = PartialState().num_processes
     if launched > 1 and seen != launched:
         # e.g. torchrun on CPU: every process would think it is the only one and they would overwrite each other.
-        raise ConfigError([(f"{launched} processes were launched but accelerate sees {seen}: "
-                            "on CPU train in one process; on GPUs start the stage with `accelerate launch` "
-                            "(see docs/training.md, 'Many GPUs')")])  # fmt: skip
+        raise ConfigError(
+            [
+                (
+                    f"{launched} processes were launched but accelerate sees {seen}: "
+                    "on CPU train in one process; on GPUs start the stage with `accelerate launch` "
+                    "(see docs/training.md, 'Many GPUs')"
+                )
+            ]
+        )
 
 
 def _check_launch(cfg) -> None:
-    """A preset that expects ``accelerate launch --config_file X`` (train.accelerate_config) says so when it lacks it."""
+    """A preset that expects ``accelerate launch --config_file X`` (train.accelerate_config) says so when it lacks
+    it."""
     expected = cfg.train.get("accelerate_config")
     if not expected:
         return
@@ -106,25 +115,46 @@ def _check_launch(cfg) -> None:
         kind = None  # relative to another folder, or not a config: say what was expected all the same
     launched = under_deepspeed() if kind in (None, "DEEPSPEED") else int(os.environ.get("WORLD_SIZE") or "1") > 1
     if not launched:
-        log.warning("train.accelerate_config=%s: this preset (%s) expects to run under it, but the stage was not "
-                    "started so; full fine-tuning this model on one device will most likely run out of "
-                    "memory. Start it with `accelerate launch --config_file %s -m pipeline stage=... <same "
-                    "overrides>` (docs/training.md, 'Many GPUs')",
-                    expected, cfg.train.suggested_model or "this model", expected)  # fmt: skip
+        log.warning(
+            "train.accelerate_config=%s: this preset (%s) expects to run under it, but the stage was not "
+            "started so; full fine-tuning this model on one device will most likely run out of "
+            "memory. Start it with `accelerate launch --config_file %s -m pipeline stage=... <same "
+            "overrides>` (docs/training.md, 'Many GPUs')",
+            expected,
+            cfg.train.suggested_model or "this model",
+            expected,
+        )
 
 
 def _summary(metrics: dict) -> dict:
     rows = metrics["rows"]
     return {
-        "counts": {"rows_trained": rows["train"], "rows_eval": rows["eval"],
-                   "dropped_too_long": rows["dropped_too_long"]["train"] + rows["dropped_too_long"]["eval"]},
-        **{k: metrics[k] for k in ("model", "init", "base_model", "init_manifest", "train_loss_first",
-                                   "train_loss_last", "eval_loss", "steps", "tokens_per_second")},
+        "counts": {
+            "rows_trained": rows["train"],
+            "rows_eval": rows["eval"],
+            "dropped_too_long": rows["dropped_too_long"]["train"] + rows["dropped_too_long"]["eval"],
+        },
+        **{
+            k: metrics[k]
+            for k in (
+                "model",
+                "init",
+                "base_model",
+                "init_manifest",
+                "train_loss_first",
+                "train_loss_last",
+                "eval_loss",
+                "steps",
+                "tokens_per_second",
+            )
+        },
         # only the bins that lost rows (an empty mapping: nothing was dropped)
-        "dropped_over_max_length": {split: {b: n for b, n in bins.items() if n}
-                                    for split, bins in metrics.get("dropped_over_max_length", {}).items()
-                                    if any(bins.values())},
-    }  # fmt: skip
+        "dropped_over_max_length": {
+            split: {b: n for b, n in bins.items() if n}
+            for split, bins in metrics.get("dropped_over_max_length", {}).items()
+            if any(bins.values())
+        },
+    }
 
 
 def _start_clean(ctx, key: str) -> None:
@@ -133,8 +163,11 @@ def _start_clean(ctx, key: str) -> None:
     stale = [p for p in checkpoints.iterdir() if p.name != key] if checkpoints.is_dir() else []
     stale += [p for p in (ctx.output_path(name) for name in FINAL_OUTPUTS) if p.exists()]
     if stale:
-        log.warning("stage %s: starting a training for this config and inputs; removing what an earlier one "
-                    "left: %s", ctx.stage.name, ", ".join(str(p.relative_to(ctx.dir)) for p in stale))  # fmt: skip
+        log.warning(
+            "stage %s: starting a training for this config and inputs; removing what an earlier one left: %s",
+            ctx.stage.name,
+            ", ".join(str(p.relative_to(ctx.dir)) for p in stale),
+        )
     for p in stale:
         shutil.rmtree(p) if p.is_dir() else p.unlink()
 
@@ -158,13 +191,24 @@ def _train(ctx, method: Method, key: str) -> Outcome:
     metrics = _metrics(ctx, method, start, fit, train, evals)
     if state.is_main_process:
         train_losses, eval_losses = report.losses(fit.trainer.state.log_history)
-        report.plot_losses(ctx.output_path("loss_plot"), f"{method.name} ({ctx.cfg.train.method}, {start.kind})",
-                           train_losses, eval_losses)  # fmt: skip
+        report.plot_losses(
+            ctx.output_path("loss_plot"),
+            f"{method.name} ({ctx.cfg.train.method}, {start.kind})",
+            train_losses,
+            eval_losses,
+        )
         ctx.write("metrics", metrics)
     state.wait_for_everyone()
-    rejections = [Rejection(Reason.TOO_LONG, f"{t.tokens} tokens > train.max_length={max_length} ({t.split} split)",
-                            family=t.family, problem_id=t.problem_id, info={"split": t.split, "tokens": t.tokens})
-                  for t in train.too_long + evals.too_long]  # fmt: skip
+    rejections = [
+        Rejection(
+            Reason.TOO_LONG,
+            f"{t.tokens} tokens > train.max_length={max_length} ({t.split} split)",
+            family=t.family,
+            problem_id=t.problem_id,
+            info={"split": t.split, "tokens": t.tokens},
+        )
+        for t in train.too_long + evals.too_long
+    ]
     fingerprint = folder_fingerprint(ctx.output_path("model"))
     return Outcome(records=[TrainingRun(metrics, fingerprint)], rejections=rejections)
 
@@ -185,8 +229,18 @@ def _fit(ctx, method: Method, start: Start, tok, train: data.Filtered, evals: da
     peft = peft_config(cfg)
     eval_ds = evals.dataset if cfg.train.eval and evals.kept else None
     bar = ProgressBar(method.name)
-    parts = TrainerParts(cfg, cfg.train.get(method.name), model, tok, train.dataset, eval_ds,
-                         settings.training_arguments(cfg, ckpt_dir), peft, [bar], ctx)  # fmt: skip
+    parts = TrainerParts(
+        cfg,
+        cfg.train.get(method.name),
+        model,
+        tok,
+        train.dataset,
+        eval_ds,
+        settings.training_arguments(cfg, ckpt_dir),
+        peft,
+        [bar],
+        ctx,
+    )
     trainer = method.make_trainer(parts)
     trainer.remove_callback(PrinterCallback)  # the progress bar logs the losses instead of printing dicts
     last = get_last_checkpoint(str(ckpt_dir)) if ckpt_dir.is_dir() else None
@@ -200,8 +254,15 @@ def _fit(ctx, method: Method, start: Start, tok, train: data.Filtered, evals: da
         bar.close()
     seconds = time.monotonic() - t0
     eval_loss = trainer.evaluate()["eval_loss"] if eval_ds is not None else None
-    save_final(trainer, tok, start.path, torch_dtype(precision), peft is not None, ctx.output_path("model"),
-               ctx.output_path("adapter"))  # fmt: skip
+    save_final(
+        trainer,
+        tok,
+        start.path,
+        torch_dtype(precision),
+        peft is not None,
+        ctx.output_path("model"),
+        ctx.output_path("adapter"),
+    )
     return Fit(trainer, output, last, epoch_before, seconds, eval_loss, precision)
 
 

@@ -133,8 +133,9 @@ class ValidatorReward:
         self.seconds = 0.0
         self.calls = 0  # batches scored (the step when no trainer state is passed)
 
-    def __call__(self, prompts, completions, completion_ids=None, problem_id=None, trainer_state=None,
-                 log_metric=None, **_) -> list[float]:  # fmt: skip
+    def __call__(
+        self, prompts, completions, completion_ids=None, problem_id=None, trainer_state=None, log_metric=None, **_
+    ) -> list[float]:
         if problem_id is None:
             raise InputFileError("grpo: the dataset rows carry no problem_id (make_cot writes one per row)")
         t0 = time.perf_counter()
@@ -191,13 +192,17 @@ def problem_tasks(ctx, problem_ids) -> dict:
         if p.id not in wanted:
             continue
         if not p.domain_file or not p.problem_file:
-            raise InputFileError(f"sample_problems' problems.jsonl: problem {p.id} ({p.family}) is not a PDDL "
-                                 "problem; grpo scores PDDL plans with the validator")  # fmt: skip
+            raise InputFileError(
+                f"sample_problems' problems.jsonl: problem {p.id} ({p.family}) is not a PDDL "
+                "problem; grpo scores PDDL plans with the validator"
+            )
         tasks[p.id] = (problem_task(p, files).strips, list(p.target))
     missing = sorted(wanted - set(tasks))
     if missing:
-        raise InputFileError(f"sample_problems' problems.jsonl lacks problem(s) {', '.join(missing[:5])} of make_cot's "
-                             "sft dataset; rerun make_cot on this run's sample_problems (force=true)")  # fmt: skip
+        raise InputFileError(
+            f"sample_problems' problems.jsonl lacks problem(s) {', '.join(missing[:5])} of make_cot's "
+            "sft dataset; rerun make_cot on this run's sample_problems (force=true)"
+        )
     return tasks
 
 
@@ -267,9 +272,13 @@ def _within_budget(ds, tok, room: int, max_length: int):
     measure = prompt_length(tok)
     keep = [i for i, row in enumerate(ds) if measure(row)[0] <= room]
     if len(keep) < len(ds):
-        log.warning("grpo: %d of %d prompts leave fewer than train.grpo.max_completion_length tokens under "
-                    "train.max_length=%d and are dropped; raise train.max_length or lower max_completion_length",
-                    len(ds) - len(keep), len(ds), max_length)  # fmt: skip
+        log.warning(
+            "grpo: %d of %d prompts leave fewer than train.grpo.max_completion_length tokens under "
+            "train.max_length=%d and are dropped; raise train.max_length or lower max_completion_length",
+            len(ds) - len(keep),
+            len(ds),
+            max_length,
+        )
     return ds.select(keep) if len(keep) < len(ds) else ds
 
 
@@ -305,8 +314,9 @@ def make_trainer(p):
     if len(train) == 0:
         from pipeline.errors import StageFailed
 
-        raise StageFailed(f"grpo: no train prompt fits train.max_length={t.max_length} with "
-                          f"train.grpo.max_completion_length={budget}")  # fmt: skip
+        raise StageFailed(
+            f"grpo: no train prompt fits train.max_length={t.max_length} with train.grpo.max_completion_length={budget}"
+        )
     ids = list(train["problem_id"]) + (list(evals["problem_id"]) if evals is not None else [])
     dual = DualAscent(b.cost.weight, b.lagrangian.d, b.lagrangian.lr, b.lagrangian.enabled)
     reward = ValidatorReward(problem_tasks(p.ctx, ids), Weights.from_block(b), budget, dual, str(b.extract))
@@ -322,13 +332,21 @@ def make_trainer(p):
         max_completion_length=budget,
         temperature=float(b.temperature),
         beta=float(b.beta),
-        generation_batch_size=generation_batch(per_device, PartialState().num_processes,
-                                               t.gradient_accumulation_steps, gens),
+        generation_batch_size=generation_batch(
+            per_device, PartialState().num_processes, t.gradient_accumulation_steps, gens
+        ),
         remove_unused_columns=False,  # problem_id goes to the reward function
     )
-    trainer = GRPOTrainer(model=p.model, reward_funcs=[reward], args=config, train_dataset=train,
-                          eval_dataset=evals, processing_class=p.tokenizer, peft_config=p.peft,
-                          callbacks=p.callbacks)  # fmt: skip
+    trainer = GRPOTrainer(
+        model=p.model,
+        reward_funcs=[reward],
+        args=config,
+        train_dataset=train,
+        eval_dataset=evals,
+        processing_class=p.tokenizer,
+        peft_config=p.peft,
+        callbacks=p.callbacks,
+    )
     reward.accelerator, reward.model = trainer.accelerator, trainer.model
     return trainer
 
@@ -337,9 +355,17 @@ def metrics(trainer) -> dict:
     """What metrics.json adds for grpo: the reward trend, the validator's throughput, the Lagrangian's trace."""
     reward = next(f for f in trainer.reward_funcs if isinstance(f, ValidatorReward))
     out = reward_trend(trainer.state.log_history)
-    out["validator"] = {"answers_scored": reward.scored, "seconds": round(reward.seconds, 4),
-                        "answers_per_second": reward.throughput()}  # fmt: skip
+    out["validator"] = {
+        "answers_scored": reward.scored,
+        "seconds": round(reward.seconds, 4),
+        "answers_per_second": reward.throughput(),
+    }
     dual = reward.dual
-    out["lagrangian"] = {"enabled": dual.enabled, "d": dual.d, "lr": dual.lr, "weight": dual.weight,
-                         "trace": dual.trace}  # fmt: skip
+    out["lagrangian"] = {
+        "enabled": dual.enabled,
+        "d": dual.d,
+        "lr": dual.lr,
+        "weight": dual.weight,
+        "trace": dual.trace,
+    }
     return out

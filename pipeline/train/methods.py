@@ -73,12 +73,15 @@ def register_method(method: Method) -> Method:
     if method.name in stages and method.name not in _METHODS:
         raise ValueError(f"training method {method.name}: a stage of that name exists and is not a training method")
     if method.dataset not in data.DATASETS:
-        raise ValueError(f"training method {method.name}: dataset {method.dataset!r} is not one of "
-                         f"{', '.join(data.DATASETS)} (make_cot's datasets)")  # fmt: skip
+        raise ValueError(
+            f"training method {method.name}: dataset {method.dataset!r} is not one of "
+            f"{', '.join(data.DATASETS)} (make_cot's datasets)"
+        )
     unknown = [s for s in method.starts if s != BASE and s not in _METHODS]
     if not method.starts or unknown:
-        raise ValueError(f"training method {method.name}: starts {method.starts!r} must name {BASE} or methods "
-                         "registered before it")  # fmt: skip
+        raise ValueError(
+            f"training method {method.name}: starts {method.starts!r} must name {BASE} or methods registered before it"
+        )
     from pipeline.train.stage import training_stage  # that module imports this one
 
     _METHODS[method.name] = method
@@ -117,18 +120,34 @@ def sft_trainer(p: TrainerParts):
 
     # Loss on the assistant's answer only (prompt-completion rows); no packing: every row was measured alone.
     config = SFTConfig(**p.args, max_length=p.cfg.train.max_length, completion_only_loss=True, packing=False)
-    return SFTTrainer(model=p.model, args=config, train_dataset=p.train, eval_dataset=p.eval,
-                      processing_class=p.tokenizer, peft_config=p.peft, callbacks=p.callbacks)  # fmt: skip
+    return SFTTrainer(
+        model=p.model,
+        args=config,
+        train_dataset=p.train,
+        eval_dataset=p.eval,
+        processing_class=p.tokenizer,
+        peft_config=p.peft,
+        callbacks=p.callbacks,
+    )
 
 
 def dpo_trainer(p: TrainerParts):
     from trl import DPOConfig, DPOTrainer
 
-    config = DPOConfig(**p.args, max_length=p.cfg.train.max_length, beta=float(p.block.beta),
-                       loss_type=[p.block.loss_type])  # fmt: skip
+    config = DPOConfig(
+        **p.args, max_length=p.cfg.train.max_length, beta=float(p.block.beta), loss_type=[p.block.loss_type]
+    )
     # ref_model=None: with LoRA the reference is the starting model with the adapter off (no second copy).
-    return DPOTrainer(model=p.model, ref_model=None, args=config, train_dataset=p.train, eval_dataset=p.eval,
-                      processing_class=p.tokenizer, peft_config=p.peft, callbacks=p.callbacks)  # fmt: skip
+    return DPOTrainer(
+        model=p.model,
+        ref_model=None,
+        args=config,
+        train_dataset=p.train,
+        eval_dataset=p.eval,
+        processing_class=p.tokenizer,
+        peft_config=p.peft,
+        callbacks=p.callbacks,
+    )
 
 
 def cpo_trainer(p: TrainerParts):
@@ -138,11 +157,24 @@ def cpo_trainer(p: TrainerParts):
 
     b = p.block
     # remove_unused_columns=False: its collator reads the tokenized columns (CPOTrainer warns and sets it otherwise).
-    config = CPOConfig(**p.args, max_length=p.cfg.train.max_length, beta=float(b.beta), loss_type=b.loss_type,
-                       cpo_alpha=float(b.cpo_alpha), simpo_gamma=float(b.simpo_gamma),
-                       remove_unused_columns=False)  # fmt: skip
-    return CPOTrainer(model=p.model, args=config, train_dataset=p.train, eval_dataset=p.eval,
-                      processing_class=p.tokenizer, peft_config=p.peft, callbacks=p.callbacks)  # fmt: skip
+    config = CPOConfig(
+        **p.args,
+        max_length=p.cfg.train.max_length,
+        beta=float(b.beta),
+        loss_type=b.loss_type,
+        cpo_alpha=float(b.cpo_alpha),
+        simpo_gamma=float(b.simpo_gamma),
+        remove_unused_columns=False,
+    )
+    return CPOTrainer(
+        model=p.model,
+        args=config,
+        train_dataset=p.train,
+        eval_dataset=p.eval,
+        processing_class=p.tokenizer,
+        peft_config=p.peft,
+        callbacks=p.callbacks,
+    )
 
 
 SFT = Method(
@@ -188,8 +220,16 @@ GRPO = Method(
     length=grpo.prompt_length,
     make_trainer=grpo.make_trainer,
     starts=(BASE, "sft"),  # P2E-GRPO is train.init=base, P2E-SFT-GRPO train.init=sft
-    block=("num_generations", "max_completion_length", "temperature", "beta", "extract", "reward", "cost",
-           "lagrangian"),
+    block=(
+        "num_generations",
+        "max_completion_length",
+        "temperature",
+        "beta",
+        "extract",
+        "reward",
+        "cost",
+        "lagrangian",
+    ),
     summary=(
         "GRPO (TRL GRPOTrainer) with the validator as reward: success and progress minus a cost for invalid, "
         "unparsable or cut-off answers, optionally a Lagrangian on the cost (the paper's Constrained Policy "

@@ -39,8 +39,10 @@ def starting_model(ctx, method: Method) -> Start:
     path = ctx.path(start, "model")
     problem = check_model_path(str(path))
     if problem:
-        raise PipelineError(f"stage '{method.name}' starts from the {start} model (train.init={start}), but {problem}; "
-                            f"rerun `python -m pipeline stage={start} run={ctx.cfg.run} force=true`")  # fmt: skip
+        raise PipelineError(
+            f"stage '{method.name}' starts from the {start} model (train.init={start}), but {problem}; "
+            f"rerun `python -m pipeline stage={start} run={ctx.cfg.run} force=true`"
+        )
     return Start(str(path), start, start)
 
 

@@ -29,8 +29,9 @@ class ProgressBar(TrainerCallback):
             return
         self._progress = make_progress()
         self._progress.start()
-        self._task = self._progress.add_task(self.description, total=state.max_steps, completed=state.global_step,
-                                             rate="")  # fmt: skip
+        self._task = self._progress.add_task(
+            self.description, total=state.max_steps, completed=state.global_step, rate=""
+        )
 
     def on_step_end(self, args, state, control, **kwargs):
         if self._progress is not None:
@@ -43,8 +44,9 @@ class ProgressBar(TrainerCallback):
         if not state.is_world_process_zero or not logs:
             return
         if "loss" in logs:
-            log.info("%s step %d/%d: loss %.4f", self.description, state.global_step, state.max_steps,
-                     float(logs["loss"]))  # fmt: skip
+            log.info(
+                "%s step %d/%d: loss %.4f", self.description, state.global_step, state.max_steps, float(logs["loss"])
+            )
             if self._progress is not None:
                 self._progress.update(self._task, description=f"{self.description} loss {float(logs['loss']):.3f}")
         elif "eval_loss" in logs:

@@ -46,9 +46,13 @@ def context_length_problems(cfg: DictConfig) -> list[str]:
     ctx = model_context(cfg.model.path)
     if ctx is None or cfg.train.max_length <= ctx.tokens:
         return []
-    return [(f"train.max_length={cfg.train.max_length}: longer than the context of model.path={cfg.model.path} "
-             f"({ctx.tokens} tokens: {ctx.how}); lower train.max_length, or extend the model's context "
-             "(rope_scaling yarn in its config.json, as the model card describes)")]  # fmt: skip
+    return [
+        (
+            f"train.max_length={cfg.train.max_length}: longer than the context of model.path={cfg.model.path} "
+            f"({ctx.tokens} tokens: {ctx.how}); lower train.max_length, or extend the model's context "
+            "(rope_scaling yarn in its config.json, as the model card describes)"
+        )
+    ]
 
 
 def block_problems(cfg: DictConfig, method: Method) -> list[str]:
@@ -72,8 +76,9 @@ def _qlora_problems() -> list[str]:
     if importlib.util.find_spec("bitsandbytes") is None:
         problems.append("train.method=qlora: needs bitsandbytes (pip install bitsandbytes); use train.method=lora")
     if not cuda_available():
-        problems.append("train.method=qlora: needs a CUDA GPU (bitsandbytes 4-bit layers); "
-                        "on CPU use train.method=lora or full")  # fmt: skip
+        problems.append(
+            "train.method=qlora: needs a CUDA GPU (bitsandbytes 4-bit layers); on CPU use train.method=lora or full"
+        )
     return problems
 
 
@@ -85,8 +90,12 @@ def base_model_problems(cfg: DictConfig) -> list[str]:
         return [problem] if problem else []
     if cfg.train.tiny is None:
         hint = cfg.train.suggested_model or "a base model"
-        return [(f"model.path: required with this train preset (a local folder of {hint}); only train=tiny "
-                "builds its own model")]  # fmt: skip
+        return [
+            (
+                f"model.path: required with this train preset (a local folder of {hint}); only train=tiny "
+                "builds its own model"
+            )
+        ]
     return []
 
 
@@ -96,8 +105,12 @@ def tiny_length_problems(cfg: DictConfig) -> list[str]:
     if cfg.model.path is not None or tiny is None:
         return []
     if cfg.train.max_length > tiny.max_positions:
-        return [(f"train.max_length={cfg.train.max_length}: longer than the tiny model's "
-                f"train.tiny.max_positions={tiny.max_positions}; raise that too")]  # fmt: skip
+        return [
+            (
+                f"train.max_length={cfg.train.max_length}: longer than the tiny model's "
+                f"train.tiny.max_positions={tiny.max_positions}; raise that too"
+            )
+        ]
     return []
 
 

@@ -8,9 +8,15 @@ from pipeline.models.tiny import build_tiny_model
 
 def _row(pid: str, bin_: str, words: int) -> dict:
     answer = " ".join(["step"] * words) + " <FINAL>(a)</FINAL>"
-    return {"problem_id": pid, "family": "bw_hard", "length_bin": bin_, "style": "template", "plan_kind": "optimal",
-            "split": "train", "messages": [{"role": "user", "content": "plan"},
-                                           {"role": "assistant", "content": answer}]}  # fmt: skip
+    return {
+        "problem_id": pid,
+        "family": "bw_hard",
+        "length_bin": bin_,
+        "style": "template",
+        "plan_kind": "optimal",
+        "split": "train",
+        "messages": [{"role": "user", "content": "plan"}, {"role": "assistant", "content": answer}],
+    }
 
 
 ROWS = [_row("p0", "0-5", 5), _row("p1", "30+", 400), _row("p2", "20-30", 300), _row("p3", "30+", 6)]

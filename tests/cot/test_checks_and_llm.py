@@ -44,8 +44,9 @@ def test_a_claim_that_a_false_precondition_holds_is_caught(case):
     assert check_reasoning(task.strips, plan, good) == []
     states = trace(task.strips, plan)
     blocks = sorted(task.strips.objects)
-    false_atom = next(f"(on {a} {b})" for a in blocks for b in blocks
-                      if a != b and f"(on {a} {b})" not in states[1] + states[2])  # fmt: skip
+    false_atom = next(
+        f"(on {a} {b})" for a in blocks for b in blocks if a != b and f"(on {a} {b})" not in states[1] + states[2]
+    )
     lie = good.replace("Step 2", f"Step 2\nHere {false_atom} is true.", 1)
     problems = check_reasoning(task.strips, plan, lie)
     assert len(problems) == 1 and false_atom in problems[0] and problems[0].startswith("step 2 ")

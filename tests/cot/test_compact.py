@@ -135,6 +135,9 @@ def test_an_unknown_style_is_a_value_error_naming_the_compact_styles(drawn):
     folder, problems = drawn
     task = _task(problems[0], folder)
     for style in ("llm", "direct", "bogus"):
-        with pytest.raises(ValueError, match=rf"cot.style='{style}' has no compact answer; compact styles: "
-                                             r"plan, symbolic, template"):  # fmt: skip
+        with pytest.raises(
+            ValueError,
+            match=rf"cot.style='{style}' has no compact answer; compact styles: "
+            r"plan, symbolic, template",
+        ):
             compact_answer(task, problems[0].reference_plan, style)

@@ -32,8 +32,10 @@ def case():
 def test_the_evaluation_prompt_is_the_papers(case):
     task, _ = case
     system, user = evaluation_chat(problem_prompt(task.domain_text, task.strips))
-    assert system["content"] == ("You are a robot assistant. Your task is to generate a plan given the initial and "
-                                 "goal state. A plan is a sequence of actions.")  # fmt: skip
+    assert system["content"] == (
+        "You are a robot assistant. Your task is to generate a plan given the initial and "
+        "goal state. A plan is a sequence of actions."
+    )
     text = user["content"]
     assert text.startswith("### General request###\n\n" + REQUEST)
     assert "Possible Predicates ### : (:predicates (clear ?x)" in text

@@ -42,8 +42,9 @@ def test_every_claim_agrees_with_the_simulator(solved):
     task, plans = solved
     for mode, plan in plans.items():
         for seed in range(3):
-            cot = template_cot(task.strips, plan, random.Random(seed), optimal=mode == "optimal",
-                               alternatives=2, backtrack=1.0)  # fmt: skip
+            cot = template_cot(
+                task.strips, plan, random.Random(seed), optimal=mode == "optimal", alternatives=2, backtrack=1.0
+            )
             kinds = {c.kind for c in cot.claims}
             assert {"precondition", "effect"} <= kinds
             assert check_claims(task.strips, plan, cot.claims) == []
@@ -72,7 +73,10 @@ def test_phrasing_varies_with_the_seed_but_the_facts_do_not(solved):
     a = template_cot(task.strips, plan, random.Random(1), alternatives=0, backtrack=0)
     b = template_cot(task.strips, plan, random.Random(2), alternatives=0, backtrack=0)
     assert a.text != b.text
-    key = lambda c: (c.step, c.state, c.atom, c.value, c.kind)
+
+    def key(c):
+        return (c.step, c.state, c.atom, c.value, c.kind)
+
     assert sorted(map(key, a.claims)) == sorted(map(key, b.claims))
 
 

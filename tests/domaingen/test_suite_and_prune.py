@@ -32,22 +32,29 @@ def test_undeclared_predicate_in_problem():
 
 
 def test_unsolvable_problem_names_it():
-    broken = BW.replace("(:action stack\n    :parameters (?x ?y)\n    :precondition (and (clear ?y) (holding ?x))",
-                        "(:action stack\n    :parameters (?x ?y)\n    :precondition (and (clear ?y) (holding ?x) (holding ?y))")
+    broken = BW.replace(
+        "(:action stack\n    :parameters (?x ?y)\n    :precondition (and (clear ?y) (holding ?x))",
+        "(:action stack\n    :parameters (?x ?y)\n    :precondition (and (clear ?y) (holding ?x) (holding ?y))",
+    )
     f = Suite(PROBLEMS).run(broken)
     assert f.check == "problem" and "no plan found" in f.error and "(define (problem" in f.problem
 
 
 def test_demo_step_with_unmet_precondition():
     # pick-up now also needs (holding ?x): every pick-up in the demonstration fails.
-    broken = BW.replace("(and (clear ?x) (on-table ?x) (arm-empty))", "(and (clear ?x) (on-table ?x) (arm-empty) (holding ?x))")
+    broken = BW.replace(
+        "(and (clear ?x) (on-table ?x) (arm-empty))", "(and (clear ?x) (on-table ?x) (arm-empty) (holding ?x))"
+    )
     f = Suite([], [_demo()]).run(broken)
     assert f.check == "demo" and "unmet precondition" in f.error and "(holding" in f.error
 
 
 def test_demo_state_mismatch():
     # put-down forgets to make the arm empty again.
-    broken = BW.replace("(and (clear ?x) (arm-empty) (on-table ?x) (not (holding ?x)))", "(and (clear ?x) (on-table ?x) (not (holding ?x)))")
+    broken = BW.replace(
+        "(and (clear ?x) (arm-empty) (on-table ?x) (not (holding ?x)))",
+        "(and (clear ?x) (on-table ?x) (not (holding ?x)))",
+    )
     demo = _demo()
     if "(put-down" not in " ".join(demo["actions"]):
         return
@@ -56,9 +63,14 @@ def test_demo_state_mismatch():
 
 
 def test_prune_drops_what_is_unused_and_keeps_what_matters():
-    padded = BW.replace("(:predicates", "(:predicates (shiny ?x)").replace(
-        ":precondition (and (clear ?y) (holding ?x))", ":precondition (and (clear ?y) (holding ?x) (not (shiny ?x)))"
-    ).replace("(:requirements :strips)", "(:requirements :strips :negative-preconditions)")
+    padded = (
+        BW.replace("(:predicates", "(:predicates (shiny ?x)")
+        .replace(
+            ":precondition (and (clear ?y) (holding ?x))",
+            ":precondition (and (clear ?y) (holding ?x) (not (shiny ?x)))",
+        )
+        .replace("(:requirements :strips)", "(:requirements :strips :negative-preconditions)")
+    )
     suite = Suite(PROBLEMS[:2], [_demo()], trusted_domain=BW)
     assert suite.run(padded) is None
     pruned, removed = prune(padded, "bw", lambda t: suite.run(t) is None, max_checks=120)

@@ -21,10 +21,22 @@ def _folder(tmp_path, context: int):
 
 
 def _cfg(models, budget, **model):
-    return OmegaConf.create({"eval": {"models": models, "max_new_tokens": budget, "backend": "transformers",
-                                      "dtype": "auto", "device": "cpu", "batch_size": 1, "planner_mode": "lama"},
-                             "planner": {"timeout": 10}, "llm": {"backend": "replay"},
-                             "model": {"path": None, "chat_template_kwargs": {}, **model}})  # fmt: skip
+    return OmegaConf.create(
+        {
+            "eval": {
+                "models": models,
+                "max_new_tokens": budget,
+                "backend": "transformers",
+                "dtype": "auto",
+                "device": "cpu",
+                "batch_size": 1,
+                "planner_mode": "lama",
+            },
+            "planner": {"timeout": 10},
+            "llm": {"backend": "replay"},
+            "model": {"path": None, "chat_template_kwargs": {}, **model},
+        }
+    )
 
 
 def test_an_evaluation_budget_over_a_rows_context_is_refused_naming_the_keys(tmp_path):
@@ -32,8 +44,10 @@ def test_an_evaluation_budget_over_a_rows_context_is_refused_naming_the_keys(tmp
     with pytest.raises(ConfigError) as err:
         resolve_rows(SimpleNamespace(cfg=_cfg([str(folder)], 16384)))
     [problem] = err.value.problems
-    assert problem.startswith(f"eval.max_new_tokens=16384: leaves no room for a prompt in the context of "
-                              f"eval.models row 'small': model={folder} (8192 tokens")  # fmt: skip
+    assert problem.startswith(
+        f"eval.max_new_tokens=16384: leaves no room for a prompt in the context of "
+        f"eval.models row 'small': model={folder} (8192 tokens"
+    )
     assert [r.name for r in resolve_rows(SimpleNamespace(cfg=_cfg([str(folder)], 4096)))] == ["small"]
 
 
@@ -51,8 +65,12 @@ def test_planner_and_server_rows_are_not_checked():
 
 
 def test_trained_rows_get_the_base_models_chat_template_kwargs_and_sampling():
-    cfg = _cfg(["sft"], 16384, chat_template_kwargs={"enable_thinking": False},
-               sampling={"temperature": 0.7, "top_p": 0.8, "top_k": 20, "min_p": 0.0})  # fmt: skip
+    cfg = _cfg(
+        ["sft"],
+        16384,
+        chat_template_kwargs={"enable_thinking": False},
+        sampling={"temperature": 0.7, "top_p": 0.8, "top_k": 20, "min_p": 0.0},
+    )
     sft = Row("sft", "stage", "/runs/sft/model", "h")
     out = model_llm_config(sft, cfg)
     assert out["chat_template_kwargs"] == {"enable_thinking": False}

@@ -59,10 +59,20 @@ def test_majority_vote_picks_the_most_common_plan():
 
 def test_pass_at_k_counts_a_problem_once_with_its_best_sample():
     recs = [
-        {"problem_id": "p", "family": "f", "family_split": "seen", "length_bin": "0-10", "model": "m",
-         "success": s, "progress_score": ps, "goal_fraction": ps, "valid": True, "tokens": t}
+        {
+            "problem_id": "p",
+            "family": "f",
+            "family_split": "seen",
+            "length_bin": "0-10",
+            "model": "m",
+            "success": s,
+            "progress_score": ps,
+            "goal_fraction": ps,
+            "valid": True,
+            "tokens": t,
+        }
         for s, ps, t in ((False, 0.2, 10), (True, 1.0, 30))
-    ]  # fmt: skip
+    ]
     out = summarize(
         recs,
         [{"name": "m", "kind": "llm", "baseline": "pass_k", "source": "x"}],

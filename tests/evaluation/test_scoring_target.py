@@ -12,8 +12,15 @@ from pipeline.pddl.ground import format_atom
 from pipeline.records.evaluation import Score
 
 ALIGN = (REPO / "domains" / "bw_align" / "domain.pddl").read_text()
-DRAFT = make_draft("t", "stack", [["b1"], ["b2"], ["b3"]], [["b1", "b2", "b3"]], "bw-align",
-                   {"b1": "north", "b2": "north", "b3": "west"}, {"b3": "north"})  # fmt: skip
+DRAFT = make_draft(
+    "t",
+    "stack",
+    [["b1"], ["b2"], ["b3"]],
+    [["b1", "b2", "b3"]],
+    "bw-align",
+    {"b1": "north", "b2": "north", "b3": "west"},
+    {"b3": "north"},
+)
 PLAN = "(pick-up b2)\n(stack b2 b1)\n(pick-up b3)\n(rotate b3 west north)\n(stack b3 b2)\n"
 
 

@@ -9,10 +9,28 @@ from pipeline.evaluation.summary import FAMILY_MEAN, POOLED, combine, summarize
 ROW = [{"name": "m", "kind": "llm", "baseline": "plain", "source": "x"}]
 
 
-def _rec(pid: str, family: str, task_type: str | None, success: bool, progress: float, goal: float | None = None,
-         split: str = "seen", tokens: int = 10) -> dict:  # fmt: skip
-    r = {"model": "m", "problem_id": pid, "family": family, "family_split": split, "length_bin": "0-10",
-         "success": success, "progress_score": progress, "goal_fraction": progress, "valid": True, "tokens": tokens}  # fmt: skip
+def _rec(
+    pid: str,
+    family: str,
+    task_type: str | None,
+    success: bool,
+    progress: float,
+    goal: float | None = None,
+    split: str = "seen",
+    tokens: int = 10,
+) -> dict:
+    r = {
+        "model": "m",
+        "problem_id": pid,
+        "family": family,
+        "family_split": split,
+        "length_bin": "0-10",
+        "success": success,
+        "progress_score": progress,
+        "goal_fraction": progress,
+        "valid": True,
+        "tokens": tokens,
+    }
     if task_type is not None:
         r["task_type"] = task_type
     if goal is not None:
@@ -21,16 +39,23 @@ def _rec(pid: str, family: str, task_type: str | None, success: bool, progress: 
 
 
 def test_per_task_type_within_each_family():
-    recs = [_rec("s1", "bw_hard", "stack", True, 1.0), _rec("s2", "bw_hard", "stack", False, 0.5),
-            _rec("u1", "bw_hard", "unstack", False, 0.0), _rec("r1", "bw_hard", "reorder", True, 1.0),
-            _rec("c1", "bw_classic", "stack", False, 0.25)]  # fmt: skip
+    recs = [
+        _rec("s1", "bw_hard", "stack", True, 1.0),
+        _rec("s2", "bw_hard", "stack", False, 0.5),
+        _rec("u1", "bw_hard", "unstack", False, 0.0),
+        _rec("r1", "bw_hard", "reorder", True, 1.0),
+        _rec("c1", "bw_classic", "stack", False, 0.25),
+    ]
     m = summarize(recs, ROW, {"bw_classic": "seen", "bw_hard": "seen"}, ["0-10"])["models"]["m"]
     hard = m["by_task_type"]["bw_hard"]
     assert list(hard) == ["stack", "unstack", "reorder"]  # first-seen order
     assert hard["stack"] == {**hard["stack"], "n": 2, "success_rate": 0.5, "progress_score": 0.75}
     assert hard["unstack"]["success_rate"] == 0.0 and hard["reorder"]["n"] == 1
     # the same task type name in another family is its own group
-    assert m["by_task_type"]["bw_classic"]["stack"]["n"] == 1 and m["by_task_type"]["bw_classic"]["stack"]["success_rate"] == 0
+    assert (
+        m["by_task_type"]["bw_classic"]["stack"]["n"] == 1
+        and m["by_task_type"]["bw_classic"]["stack"]["success_rate"] == 0
+    )
 
 
 def test_results_written_before_task_types_and_goal_scores_still_summarize():
@@ -75,8 +100,11 @@ def test_the_papers_overall_is_pooled_without_bw_classic():
 
 
 def test_pooled_over_every_family_equals_overall():
-    recs = [_rec("a", "f", "t", True, 1.0), _rec("b", "f", "t", False, 0.5), _rec("c", "g", "t", False, 0.2,
-            split="unseen")]  # fmt: skip
+    recs = [
+        _rec("a", "f", "t", True, 1.0),
+        _rec("b", "f", "t", False, 0.5),
+        _rec("c", "g", "t", False, 0.2, split="unseen"),
+    ]
     m = summarize(recs, ROW, {"f": "seen", "g": "unseen"}, ["0-10"])["models"]["m"]
     pooled = combine(m["by_family"])
     assert pooled["n"] == m["overall"]["n"] == 3
@@ -89,13 +117,19 @@ def test_pooled_over_every_family_equals_overall():
 def test_combine_refuses_an_unknown_reading_and_handles_nothing_left():
     with pytest.raises(ValueError, match="family_mean"):
         combine(BY_FAMILY, "median")
-    assert combine(BY_FAMILY, exclude=list(BY_FAMILY)) == {"n": 0, **dict.fromkeys(
-        ("success_rate", "progress_score", "goal_progress_score", "goal_fraction", "valid_rate", "mean_tokens"))}  # fmt: skip
+    assert combine(BY_FAMILY, exclude=list(BY_FAMILY)) == {
+        "n": 0,
+        **dict.fromkeys(
+            ("success_rate", "progress_score", "goal_progress_score", "goal_fraction", "valid_rate", "mean_tokens")
+        ),
+    }
 
 
 def test_the_reader_and_the_reference_are_tallied_when_recorded():
-    recs = [{**_rec("a", "f", "t", True, 1.0), "metrics": {"extract": "strict"}, "scored_against": "target"},
-            {**_rec("b", "f", "t", True, 1.0), "metrics": {"extract": "strict"}, "scored_against": "goal"}]  # fmt: skip
+    recs = [
+        {**_rec("a", "f", "t", True, 1.0), "metrics": {"extract": "strict"}, "scored_against": "target"},
+        {**_rec("b", "f", "t", True, 1.0), "metrics": {"extract": "strict"}, "scored_against": "goal"},
+    ]
     m = summarize(recs, ROW, {"f": "seen"}, ["0-10"])["models"]["m"]
     assert m["extract"] == {"strict": 2} and m["scored_against"] == {"target": 1, "goal": 1}
     old = summarize([_rec("a", "f", "t", True, 1.0)], ROW, {"f": "seen"}, ["0-10"])["models"]["m"]
@@ -103,9 +137,11 @@ def test_the_reader_and_the_reference_are_tallied_when_recorded():
 
 
 def test_a_kinds_numeric_metrics_are_averaged_per_row_family_and_bin():
-    recs = [{**_rec("a", "f", "t", True, 1.0), "metrics": {"spl": 1.0, "steps": 4, "unsolvable": False, "extract": "x"}},
-            {**_rec("b", "f", "t", False, 0.0), "metrics": {"spl": 0.0, "steps": 10, "unsolvable": True}},
-            {**_rec("c", "g", "t", True, 1.0), "metrics": {"spl": 0.5, "steps": 6}}]  # fmt: skip
+    recs = [
+        {**_rec("a", "f", "t", True, 1.0), "metrics": {"spl": 1.0, "steps": 4, "unsolvable": False, "extract": "x"}},
+        {**_rec("b", "f", "t", False, 0.0), "metrics": {"spl": 0.0, "steps": 10, "unsolvable": True}},
+        {**_rec("c", "g", "t", True, 1.0), "metrics": {"spl": 0.5, "steps": 6}},
+    ]
     m = summarize(recs, ROW, {"f": "seen", "g": "seen"}, ["0-10"])["models"]["m"]["kind_metrics"]
     assert m["overall"] == {"spl": 0.5, "steps": round(20 / 3, 4), "unsolvable": 0.5}  # names are not averaged
     assert m["by_family"]["f"]["spl"] == 0.5 and m["by_family"]["g"] == {"spl": 0.5, "steps": 6.0}

@@ -48,8 +48,13 @@ def test_a_piece_on_the_one_it_must_end_on_is_handled_twice():
 
 
 def test_an_item_on_the_lid_of_the_container_it_goes_into_is_handled_twice():
-    init = [("hand-empty", ()), ("on-furniture", ("box", "desk")), ("on", ("cup", "box")), ("clear", ("cup",)),
-            ("closed", ("box",))]  # fmt: skip
+    init = [
+        ("hand-empty", ()),
+        ("on-furniture", ("box", "desk")),
+        ("on", ("cup", "box")),
+        ("clear", ("cup",)),
+        ("closed", ("box",)),
+    ]
     goal = [("in", ("cup", "box")), ("on-furniture", ("box", "desk")), ("closed", ("box",))]
     assert hh.trivial_bound(init, goal) == 4  # take + pack, open, close
     assert hh.lower_bound(init, goal) == 6  # and the cup goes aside while the lid opens

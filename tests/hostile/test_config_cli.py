@@ -25,8 +25,9 @@ CONF = REPO / "conf"
 
 
 def cli(tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "pipeline", *args], capture_output=True, text=True, cwd=tmp_path,
-                          timeout=60, check=False)  # fmt: skip
+    return subprocess.run(
+        [sys.executable, "-m", "pipeline", *args], capture_output=True, text=True, cwd=tmp_path, timeout=60, check=False
+    )
 
 
 def compose_with(*overrides: str):
@@ -72,8 +73,13 @@ def test_no_stage_but_other_keys_is_the_quickstart_with_those_keys():
     assert with_quickstart([]) == QUICKSTART
     assert with_quickstart(["outputs_dir=/scratch"]) == [*QUICKSTART, "outputs_dir=/scratch"]
     # the user's own keys win, and a stage or an experiment of their own is not the quickstart
-    assert with_quickstart(["run=mine", "--cfg", "job"]) == ["stage=all", "experiment=quickstart", "run=mine",
-                                                            "--cfg", "job"]  # fmt: skip
+    assert with_quickstart(["run=mine", "--cfg", "job"]) == [
+        "stage=all",
+        "experiment=quickstart",
+        "run=mine",
+        "--cfg",
+        "job",
+    ]
     assert with_quickstart(["stage=solve", "workers=1"]) == ["stage=solve", "workers=1"]
     assert with_quickstart(["experiment=paper"]) == ["experiment=paper"]
     assert with_quickstart(["+stage=solve"]) == ["+stage=solve"]
@@ -145,7 +151,8 @@ def test_a_read_only_outputs_dir_names_the_path():
 
 # The defaults, and each llm backend for the keys of its own (the other groups have one schema each).
 VARIANTS = [pytest.param((), "", id="defaults")] + [
-    pytest.param((f"llm={b}",), "llm.", id=f"llm={b}") for b in ("openai", "vllm", "transformers")]
+    pytest.param((f"llm={b}",), "llm.", id=f"llm={b}") for b in ("openai", "vllm", "transformers")
+]
 
 
 def numeric_keys(node, path: str = ""):
@@ -186,8 +193,14 @@ def test_every_numeric_key_set_to_text_zero_or_negative_is_accepted_or_named(ove
 
 
 def test_the_issues_bad_values_are_exit_2_each_named(tmp_path):
-    bad = ["sample.eval_ratio=abc", "sample.train_ratio=5", "sample.give_up_after=abc", "cot.template.backtrack=abc",
-           "sample.batch=0", "sample.max_draws_per_problem=0"]  # fmt: skip
+    bad = [
+        "sample.eval_ratio=abc",
+        "sample.train_ratio=5",
+        "sample.give_up_after=abc",
+        "cot.template.backtrack=abc",
+        "sample.batch=0",
+        "sample.max_draws_per_problem=0",
+    ]
     r = cli(tmp_path, "stage=all", f"outputs_dir={tmp_path / 'out'}", *bad)
     assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
     assert f"invalid configuration ({len(bad)} problem(s))" in r.stderr

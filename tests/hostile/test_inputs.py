@@ -102,33 +102,41 @@ LOG, LOG_P = (LOGISTICS / "domain.pddl").read_text(), (LOGISTICS / "problems" / 
 
 PARSE_CASES = {
     "undeclared type in a problem": (
-        LOG, LOG_P.replace("tru1 tru2 - truck", "tru1 tru2 - mug"),
+        LOG,
+        LOG_P.replace("tru1 tru2 - truck", "tru1 tru2 - mug"),
         "prob.pddl:7:25: type mug is not declared in the domain's :types",
     ),
     "undeclared type in a domain": (
-        LOG.replace("?truck - truck ?loc", "?truck - mug ?loc", 1), LOG_P,
+        LOG.replace("?truck - truck ?loc", "?truck - mug ?loc", 1),
+        LOG_P,
         "dom.pddl:12:33: type mug is not declared in the domain's :types",
     ),
     "undeclared object": (
-        BW, BW_P.replace("(on b a))", "(on b nowhere))"),
+        BW,
+        BW_P.replace("(on b a))", "(on b nowhere))"),
         "prob.pddl:6:30: object nowhere is not declared (not in the problem's :objects nor the domain's :constants)",
     ),
     "wrong arity in a problem": (
-        BW, BW_P.replace("(on b a))", "(on b a c))"), "prob.pddl:6:24: predicate on takes 2 argument(s), got 3",
+        BW,
+        BW_P.replace("(on b a))", "(on b a c))"),
+        "prob.pddl:6:24: predicate on takes 2 argument(s), got 3",
     ),
     "wrong arity in a domain": (
-        BW.replace("(and (clear ?y) (holding ?x))", "(and (clear ?y ?x) (holding ?x))"), BW_P,
+        BW.replace("(and (clear ?y) (holding ?x))", "(and (clear ?y ?x) (holding ?x))"),
+        BW_P,
         "dom.pddl:18:24: predicate clear takes 1 argument(s), got 2",
     ),
     "undeclared predicate": (
-        BW, BW_P.replace("(on b a))", "(onn b a))"),
+        BW,
+        BW_P.replace("(on b a))", "(onn b a))"),
         "prob.pddl:6:24: cannot read (onn b a): an undeclared predicate or a malformed expression",
     ),
     "unicode object name": (
-        BW, BW_P.replace("a b c)", "a b c café)").replace("(on b a))", "(on b café))"),
+        BW,
+        BW_P.replace("a b c)", "a b c café)").replace("(on b a))", "(on b café))"),
         "prob.pddl:4:19: name 'café' holds the non-ASCII character 'é': PDDL names are ASCII letters",
     ),
-}  # fmt: skip
+}
 
 
 @pytest.mark.parametrize("case", list(PARSE_CASES))

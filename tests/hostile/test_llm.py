@@ -22,9 +22,17 @@ def test_a_silent_server_costs_gen_domains_one_request_not_every_repair_round(tm
     with ScriptedServer(default=("sleep", 30)) as srv:
         t0 = time.monotonic()
         with pytest.raises(LLMError, match=r"127\.0\.0\.1.*timed out after 1"):
-            run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[blocksworld]", "gen_domains.source=llm",
-                      f"llm.base_url={srv.url}", *FAST_FAIL, "gen_domains.max_repairs=3",
-                      "gen_domains.validation.sampled_problems=0")  # fmt: skip
+            run_stage(
+                tmp_path,
+                "stage=gen_domains",
+                "run=g",
+                "families=[blocksworld]",
+                "gen_domains.source=llm",
+                f"llm.base_url={srv.url}",
+                *FAST_FAIL,
+                "gen_domains.max_repairs=3",
+                "gen_domains.validation.sampled_problems=0",
+            )
         assert len(srv.requests) == 1 and time.monotonic() - t0 < 15
 
 
@@ -37,20 +45,41 @@ def solved(tmp_path_factory):
 
 
 def test_make_cot_stops_with_the_server_named_when_it_answers_no_json(solved):
-    with (ScriptedServer(default=("raw", b"<html>gateway error</html>")) as srv,
-          pytest.raises(LLMError, match=r"127\.0\.0\.1.*not JSON")):  # fmt: skip
-        run_stage(solved, "stage=make_cot", "run=t", "families=[bw_classic]", "cot.style=llm",
-                  "cot.paraphrase=none", f"llm.base_url={srv.url}", *FAST_FAIL)  # fmt: skip
+    with (
+        ScriptedServer(default=("raw", b"<html>gateway error</html>")) as srv,
+        pytest.raises(LLMError, match=r"127\.0\.0\.1.*not JSON"),
+    ):
+        run_stage(
+            solved,
+            "stage=make_cot",
+            "run=t",
+            "families=[bw_classic]",
+            "cot.style=llm",
+            "cot.paraphrase=none",
+            f"llm.base_url={srv.url}",
+            *FAST_FAIL,
+        )
 
 
 def test_a_failed_request_among_answered_ones_is_rejected_with_its_cause(solved):
     # Answers that fail the checks, and one request the server refuses: the stage keeps nothing and says so,
     # and its rejected.jsonl (written on failure too) names the refused request's cause, not "see the log".
-    with (ScriptedServer(script=[("status", 400)], default=("ok", "<REASON>no idea</REASON>")) as srv,
-          pytest.raises(StageFailed, match="kept no record")):  # fmt: skip
-        run_stage(solved, "stage=make_cot", "run=t", "families=[bw_classic]", "cot.style=llm",
-                  "cot.paraphrase=none", "cot.llm.chunk=64", f"llm.base_url={srv.url}", *FAST_FAIL,
-                  "force=true")  # fmt: skip
+    with (
+        ScriptedServer(script=[("status", 400)], default=("ok", "<REASON>no idea</REASON>")) as srv,
+        pytest.raises(StageFailed, match="kept no record"),
+    ):
+        run_stage(
+            solved,
+            "stage=make_cot",
+            "run=t",
+            "families=[bw_classic]",
+            "cot.style=llm",
+            "cot.paraphrase=none",
+            "cot.llm.chunk=64",
+            f"llm.base_url={srv.url}",
+            *FAST_FAIL,
+            "force=true",
+        )
     rejected = [json.loads(x) for x in (solved / "t" / "make_cot" / "rejected.jsonl").read_text().splitlines()]
     failed = [r for r in rejected if r["reason"] == "llm_failed"]
     assert len(failed) == 1 and "HTTP 400" in failed[0]["detail"] and "127.0.0.1" in failed[0]["detail"]

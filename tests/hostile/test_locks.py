@@ -89,4 +89,3 @@ def test_a_read_only_stage_folder_is_exit_2_naming_it():
         assert list(stage_dir.iterdir()) == []  # refused before any work
     finally:
         shutil.rmtree(out)
-

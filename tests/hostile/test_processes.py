@@ -54,8 +54,9 @@ BLOCKS = {"pyperplan-optimal": 14, "optimal": 40, "lama": 150}
 
 def _start(tmp_path: Path, code: str, *args: str) -> subprocess.Popen:
     env = {**os.environ, "TMPDIR": str(tmp_path)}
-    return subprocess.Popen([sys.executable, "-c", code, *args], cwd=REPO, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)  # fmt: skip
+    return subprocess.Popen(
+        [sys.executable, "-c", code, *args], cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+    )
 
 
 def _wait_for(predicate, seconds: float, what: str):
@@ -147,8 +148,17 @@ def test_a_killed_stage_leaves_no_pool_worker(tmp_path, sig):
 def test_a_killed_sample_problems_run_leaves_no_worker_planner_or_folder(tmp_path, sig):
     """The issue's case: its two pool workers were still drawing 8 minutes after the stage was killed."""
     env = {**os.environ, "TMPDIR": str(tmp_path)}
-    cmd = [sys.executable, "-m", "pipeline", "stage=sample_problems", "run=t", f"outputs_dir={tmp_path / 'out'}",
-           "families=[blocksworld]", "sample.n=400", "workers=2"]  # fmt: skip
+    cmd = [
+        sys.executable,
+        "-m",
+        "pipeline",
+        "stage=sample_problems",
+        "run=t",
+        f"outputs_dir={tmp_path / 'out'}",
+        "families=[blocksworld]",
+        "sample.n=400",
+        "workers=2",
+    ]
     proc = subprocess.Popen(cmd, cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     # Mid-way: both workers forked and solving (a worker starts its watchdog with its first planner call).
     kids = _wait_for(lambda: len(_descendants(proc)) >= 3 and _busy(proc, "watchdog.py"), STARTUP, "workers solving")
@@ -207,15 +217,17 @@ def test_the_first_planner_folder_of_a_process_sweeps_stale_ones(tmp_path, monke
 
 
 def test_a_planner_child_has_a_cpu_limit_of_its_own():
-    r = procgroup.run_in_group([sys.executable, "-c", "import resource; print(resource.getrlimit(resource.RLIMIT_CPU)[0])"],
-                               timeout=7.2)  # fmt: skip
+    r = procgroup.run_in_group(
+        [sys.executable, "-c", "import resource; print(resource.getrlimit(resource.RLIMIT_CPU)[0])"], timeout=7.2
+    )
     assert int(r.stdout) == 9  # whole seconds past the wall-clock limit
 
 
 def test_an_orphaned_planner_stops_at_its_own_cpu_limit():
     """Whatever else fails, a planner child ends by itself: SIGXCPU at its CPU limit."""
-    busy = subprocess.Popen([sys.executable, "-c", "while True: pass"],
-                            preexec_fn=procgroup._child_setup(None, 1, os.getpid()))  # noqa: PLW1509  # fmt: skip
+    busy = subprocess.Popen(
+        [sys.executable, "-c", "while True: pass"], preexec_fn=procgroup._child_setup(None, 1, os.getpid())
+    )  # noqa: PLW1509
     try:
         assert busy.wait(timeout=6) == -signal.SIGXCPU
     finally:
@@ -234,8 +246,11 @@ def test_the_watchdog_cleans_what_is_still_listed_at_end_of_file_and_ignores_sig
     listed, released = tmp_path / "listed", tmp_path / "released"
     listed.mkdir()
     released.mkdir()
-    watchdog = subprocess.Popen([sys.executable, "-I", "-S", str(Path(procgroup.__file__).with_name("watchdog.py"))],
-                                stdin=subprocess.PIPE, text=True)  # fmt: skip
+    watchdog = subprocess.Popen(
+        [sys.executable, "-I", "-S", str(Path(procgroup.__file__).with_name("watchdog.py"))],
+        stdin=subprocess.PIPE,
+        text=True,
+    )
     try:
         watchdog.stdin.write(f"+G {sleeper.pid}\n+D {listed}\n+D {released}\n-D {released}\n")
         watchdog.stdin.flush()

@@ -1,4 +1,5 @@
-"""A kind's own config group (grid, scene) is hashed by the stages that ask the kind, only in runs with a family of it."""
+"""A kind's own config group (grid, scene) is hashed by the stages that ask the kind, only in runs with a family of
+it."""
 
 from __future__ import annotations
 

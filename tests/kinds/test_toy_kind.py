@@ -22,11 +22,29 @@ def test_a_plugin_kind_runs_through_every_stage(tmp_path):
     answers.write_text(json.dumps({"match": "", "answer": "(inc)"}) + "\n")  # a model that always steps up
     out = tmp_path / "out"
     r = subprocess.run(
-        [sys.executable, "-m", "pipeline", "stage=all", "plugins=[support.toy_kind]", f"families=[{family}]",
-         "stages=[sample_problems,solve,make_cot,evaluate,report]", "eval.models=[planner,llm]", "llm=replay",
-         f"llm.replay_file={answers}", "sample.n=12", "run=toy", f"outputs_dir={out}", "workers=2"],
-        capture_output=True, text=True, check=False, cwd=tmp_path, env={**os.environ, "PYTHONPATH": str(TESTS)}, timeout=300,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "pipeline",
+            "stage=all",
+            "plugins=[support.toy_kind]",
+            f"families=[{family}]",
+            "stages=[sample_problems,solve,make_cot,evaluate,report]",
+            "eval.models=[planner,llm]",
+            "llm=replay",
+            f"llm.replay_file={answers}",
+            "sample.n=12",
+            "run=toy",
+            f"outputs_dir={out}",
+            "workers=2",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=tmp_path,
+        env={**os.environ, "PYTHONPATH": str(TESTS)},
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr[-3000:]
     run = out / "toy"
     problems = _lines(run / "sample_problems" / "problems.jsonl")

@@ -60,7 +60,9 @@ def logistics_problems(n: int, seed: int) -> list[str]:
     return [logistics_problem(rng, f"log-{seed}-{i}") for i in range(n)]
 
 
-def check_safe(learned_text: str, true_text: str, problem: str, exact: bool = False, max_states: int = 5000) -> list[str]:
+def check_safe(
+    learned_text: str, true_text: str, problem: str, exact: bool = False, max_states: int = 5000
+) -> list[str]:
     """Explore the learned model's reachable states and compare every step with the true model.
 
     Returns the violations found (empty when safe on this problem): a learned

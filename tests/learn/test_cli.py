@@ -16,8 +16,21 @@ from pipeline.pddl import domain_task
 def test_learn_then_quality(tmp_path, capsys):
     out = tmp_path / "learned.pddl"
     demos = tmp_path / "demos.jsonl"
-    argv = ["learn", "bw_hard", "--demos", "6", "--sizes", "3", "4", "--demo-mode", "bw-optimal",
-            "--out", str(out), "--save-demos", str(demos)]  # fmt: skip
+    argv = [
+        "learn",
+        "bw_hard",
+        "--demos",
+        "6",
+        "--sizes",
+        "3",
+        "4",
+        "--demo-mode",
+        "bw-optimal",
+        "--out",
+        str(out),
+        "--save-demos",
+        str(demos),
+    ]
     assert main(argv) == 0
     assert set(domain_task(out.read_text()).schemas) <= {"pick-up", "put-down", "stack", "unstack"}
     assert len(demos.read_text().splitlines()) == 6

@@ -19,8 +19,13 @@ def _drop_action(domain: str, name: str) -> str:
 
 
 def test_unparseable_candidate_fails_every_problem(bw_reference, bw_test_problems):
-    q = domain_quality("(define (domain broken) (:predicates (p)", bw_reference, bw_test_problems[:3], timeout=10,
-                       reference_mode="bw-optimal")  # fmt: skip
+    q = domain_quality(
+        "(define (domain broken) (:predicates (p)",
+        bw_reference,
+        bw_test_problems[:3],
+        timeout=10,
+        reference_mode="bw-optimal",
+    )
     assert q["candidate_parsed"] is False and "does not parse" in q["candidate_error"]
     assert q["soundness"] is None and q["completeness"] == 0.0
     assert q["failure_counts"]["unreadable_by_candidate"] == 3

@@ -28,14 +28,22 @@ LINKS = ["(link a b)", "(link b c)", "(link c c)", "(link c a)"]
 
 
 def demo(states: list[list[str]], actions: list[str]) -> dict:
-    return {"problem_file": None, "objects": {"a": "object", "b": "object", "c": "object"},
-            "states": [s + LINKS for s in states], "actions": actions}  # fmt: skip
+    return {
+        "problem_file": None,
+        "objects": {"a": "object", "b": "object", "c": "object"},
+        "states": [s + LINKS for s in states],
+        "actions": actions,
+    }
 
 
 def test_repeated_arguments_are_used_soundly():
     sig = Signature.from_domain(MOVER)
-    demos = [demo([["(at a)"], ["(at b)"], ["(at c)"], ["(at c)"], ["(at a)"]],
-                  ["(move a b)", "(move b c)", "(move c c)", "(move c a)"])]  # fmt: skip
+    demos = [
+        demo(
+            [["(at a)"], ["(at b)"], ["(at c)"], ["(at c)"], ["(at a)"]],
+            ["(move a b)", "(move b c)", "(move c c)", "(move c a)"],
+        )
+    ]
     move = domain_task(learn_from_demos(sig, demos)).schemas["move"]
     # (move c c) grounds (at ?from) and (at ?to) to one atom: that observation still teaches nothing false.
     assert set(move.pre_pos) == {LiftedAtom("at", (0,)), LiftedAtom("link", (0, 1))}
@@ -86,7 +94,11 @@ def test_negative_preconditions_domain_learns_exactly_and_safely():
 
 
 def test_unobserved_actions_are_left_out(bw_reference):
-    states = [["(arm-empty)", "(clear a)", "(on-table a)"], ["(holding a)"], ["(arm-empty)", "(clear a)", "(on-table a)"]]
+    states = [
+        ["(arm-empty)", "(clear a)", "(on-table a)"],
+        ["(holding a)"],
+        ["(arm-empty)", "(clear a)", "(on-table a)"],
+    ]
     d = {"objects": {"a": "object"}, "states": states, "actions": ["(pick-up a)", "(put-down a)"]}
     model = learn_model(Signature.from_domain(bw_reference), [d])
     assert set(model.actions) == {"pick-up", "put-down"}

@@ -18,7 +18,7 @@ class CountingBackend(Backend):
 
     def _generate(self, chats, params, seeds):
         out = []
-        for chat, seed in zip(chats, seeds):
+        for chat, seed in zip(chats, seeds, strict=False):
             last = chat[-1]["content"]
             self.calls.append((last, seed))
             if self.fail_on and self.fail_on in last:

@@ -47,9 +47,12 @@ class ScriptedServer:
                         last_user = [m["content"] for m in body["messages"] if m["role"] == "user"][-1]
                         text = arg if arg is not None else f"echo: {last_user}"
                         reply = {
-                            "id": "x", "object": "chat.completion", "model": body["model"],
-                            "choices": [{"index": 0, "message": {"role": "assistant", "content": text},
-                                         "finish_reason": "stop"}],
+                            "id": "x",
+                            "object": "chat.completion",
+                            "model": body["model"],
+                            "choices": [
+                                {"index": 0, "message": {"role": "assistant", "content": text}, "finish_reason": "stop"}
+                            ],
                             "usage": {"prompt_tokens": 7, "completion_tokens": len(text.split())},
                         }
                         self._send(200, json.dumps(reply).encode())

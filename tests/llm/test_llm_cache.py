@@ -70,8 +70,12 @@ def test_foreign_llm_is_counted_by_the_cache(tmp_path):
 def test_make_llm_wraps_in_cache_and_recorder(tmp_path):
     script = tmp_path / "s.jsonl"
     script.write_text(json.dumps({"match": "", "answer": "ok"}) + "\n")
-    cfg = {"backend": "replay", "replay_file": str(script), "cache_dir": str(tmp_path / "c"),
-           "record": str(tmp_path / "rec.jsonl")}
+    cfg = {
+        "backend": "replay",
+        "replay_file": str(script),
+        "cache_dir": str(tmp_path / "c"),
+        "record": str(tmp_path / "rec.jsonl"),
+    }
     llm = make_llm(cfg)
     llm.generate([chat("q")], SamplingParams())
     llm2 = make_llm(cfg)

@@ -13,8 +13,12 @@ from pipeline.errors import ConfigError, PipelineError
 from pipeline.llm import LLM, LLMError, SamplingParams, make_llm, sampling_params
 from pipeline.llm.config import CONF_DIR, resolve
 
-REQUIRED = {"replay": {"replay_file": "r.jsonl"}, "transformers": {"model": "/m"}, "openai": {"model": "m"},
-            "vllm": {"model": "/m"}}
+REQUIRED = {
+    "replay": {"replay_file": "r.jsonl"},
+    "transformers": {"model": "/m"},
+    "openai": {"model": "m"},
+    "vllm": {"model": "/m"},
+}
 
 
 @pytest.mark.parametrize("backend", sorted(REQUIRED))
@@ -24,18 +28,38 @@ def test_every_yaml_resolves_once_its_required_keys_are_set(backend):
     with pytest.raises(ConfigError, match="needs"):
         resolve(cfg)
     full = resolve(OmegaConf.merge(cfg, REQUIRED[backend]))
-    assert full["sampling"] == {"temperature": 0.0, "top_p": 1.0, "max_new_tokens": 512, "seed": 0, "stop": [],
-                                "top_k": 0, "min_p": 0.0}
+    assert full["sampling"] == {
+        "temperature": 0.0,
+        "top_p": 1.0,
+        "max_new_tokens": 512,
+        "seed": 0,
+        "stop": [],
+        "top_k": 0,
+        "min_p": 0.0,
+    }
     assert full["chat_template_kwargs"] == {}
 
 
 def test_every_problem_is_listed_at_once():
     with pytest.raises(ConfigError) as err:
-        make_llm({"backend": "openai", "modle": "x", "timeout": 0, "concurrency": 0,
-                  "sampling": {"top_p": 2, "temprature": 1}})
+        make_llm(
+            {
+                "backend": "openai",
+                "modle": "x",
+                "timeout": 0,
+                "concurrency": 0,
+                "sampling": {"top_p": 2, "temprature": 1},
+            }
+        )
     text = str(err.value)
-    for part in ("llm.modle: unknown key", "llm.timeout=0", "llm.concurrency=0", "llm.sampling.top_p=2",
-                 "llm.sampling.temprature: unknown", "llm.model=None"):
+    for part in (
+        "llm.modle: unknown key",
+        "llm.timeout=0",
+        "llm.concurrency=0",
+        "llm.sampling.top_p=2",
+        "llm.sampling.temprature: unknown",
+        "llm.model=None",
+    ):
         assert part in text
     assert isinstance(err.value, PipelineError)
     with pytest.raises(ConfigError, match="expected one of replay, transformers, openai, vllm"):
@@ -45,8 +69,7 @@ def test_every_problem_is_listed_at_once():
 def test_keys_of_another_backend_are_ignored(tmp_path):
     script = tmp_path / "s.jsonl"
     script.write_text(json.dumps({"answer": "a"}) + "\n")
-    cfg = OmegaConf.merge(OmegaConf.load(CONF_DIR / "openai.yaml"),
-                          {"backend": "replay", "replay_file": str(script)})
+    cfg = OmegaConf.merge(OmegaConf.load(CONF_DIR / "openai.yaml"), {"backend": "replay", "replay_file": str(script)})
     llm = make_llm(cfg)
     assert isinstance(llm, LLM) and llm.backend == "replay" and llm.model == "replay"
     assert "base_url" in cfg and "base_url" not in resolve(cfg)  # the resolved config has the backend's keys only
@@ -60,8 +83,9 @@ def test_problems_are_listed_before_any_llm_is_built():
 
 
 def test_sampling_params_from_each_shape():
-    llm_cfg = OmegaConf.create({"backend": "openai", "model": "m",
-                                "sampling": {"temperature": 0.7, "stop": ["</FINAL>"], "seed": 3}})
+    llm_cfg = OmegaConf.create(
+        {"backend": "openai", "model": "m", "sampling": {"temperature": 0.7, "stop": ["</FINAL>"], "seed": 3}}
+    )
     want = SamplingParams(temperature=0.7, top_p=1.0, max_new_tokens=512, seed=3, stop=("</FINAL>",))
     assert sampling_params(llm_cfg) == want
     assert sampling_params(OmegaConf.create({"llm": llm_cfg, "run": "x"})) == want  # the whole run config
@@ -99,8 +123,15 @@ def test_without_the_conf_folder_the_callers_config_is_taken_whole(tmp_path, mon
     script = tmp_path / "s.jsonl"
     script.write_text(json.dumps({"answer": "a"}) + "\n")
     sampling = {"temperature": 0.0, "top_p": 1.0, "max_new_tokens": 5, "seed": 0, "stop": [], "top_k": 0, "min_p": 0.0}
-    cfg = {"backend": "replay", "model": None, "replay_file": str(script), "record": None, "cache_dir": None,
-           "chat_template_kwargs": {}, "sampling": sampling}
+    cfg = {
+        "backend": "replay",
+        "model": None,
+        "replay_file": str(script),
+        "record": None,
+        "cache_dir": None,
+        "chat_template_kwargs": {},
+        "sampling": sampling,
+    }
     assert make_llm(cfg).model == "replay"
     with pytest.raises(ConfigError, match="llm.sampling.seed: missing"):
         resolve({**cfg, "sampling": {k: v for k, v in sampling.items() if k != "seed"}})

@@ -83,8 +83,15 @@ def test_timeout_then_success():
     assert gen.text == "echo: x" and llm.usage.retries == 1
 
 
-@pytest.mark.parametrize("raw", [b"<html>bad gateway</html>", b'{"object": "chat.completion"}', b'{"choices": []}',
-                                 b'{"choices": [{"message": {"content": 3}}]}'])
+@pytest.mark.parametrize(
+    "raw",
+    [
+        b"<html>bad gateway</html>",
+        b'{"object": "chat.completion"}',
+        b'{"choices": []}',
+        b'{"choices": [{"message": {"content": 3}}]}',
+    ],
+)
 def test_malformed_reply_is_an_error_generation(raw):
     with ScriptedServer(script=[("raw", raw)]) as srv:
         llm = client(srv.url, concurrency=1)

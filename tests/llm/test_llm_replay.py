@@ -70,17 +70,22 @@ def test_missing_answer_names_the_file_and_how_to_record(tmp_path):
 
 
 def test_matched_answers_go_in_order_and_the_last_repeats(tmp_path):
-    path = write_jsonl(tmp_path / "s.jsonl", [
-        {"match": "repair", "answer": "still broken"},
-        {"match": "write the domain", "answer": "(define (domain broken"},
-        {"match": "repair", "answer": "(define (domain fixed))"},
-        {"match": "", "answer": "anything else"},
-    ])
+    path = write_jsonl(
+        tmp_path / "s.jsonl",
+        [
+            {"match": "repair", "answer": "still broken"},
+            {"match": "write the domain", "answer": "(define (domain broken"},
+            {"match": "repair", "answer": "(define (domain fixed))"},
+            {"match": "", "answer": "anything else"},
+        ],
+    )
     llm = replay(path)
     p = SamplingParams()
     assert llm.generate([chat("please write the domain")], p)[0].text == "(define (domain broken"
     assert [g.text for g in llm.generate([chat("repair it"), chat("repair it")], p)] == [
-        "still broken", "(define (domain fixed))"]
+        "still broken",
+        "(define (domain fixed))",
+    ]
     assert llm.generate([chat("repair again")], p)[0].text == "(define (domain fixed))"
     assert llm.generate([chat("hello")], p)[0].text == "anything else"
     assert llm.usage.requests == 5 and llm.usage.generated == 5
@@ -99,11 +104,14 @@ def test_ordered_answers_are_consumed_in_order_then_run_out(tmp_path):
 def test_recorded_key_wins_over_scripts_and_later_line_wins(tmp_path):
     req = request("m", chat("q"), SamplingParams(), 0)
     key = request_key(req)
-    path = write_jsonl(tmp_path / "k.jsonl", [
-        {"match": "q", "answer": "scripted"},
-        {"key": key, "request": req, "answer": "old"},
-        {"key": key, "request": req, "answer": "new", "finish_reason": "length", "completion_tokens": 4},
-    ])
+    path = write_jsonl(
+        tmp_path / "k.jsonl",
+        [
+            {"match": "q", "answer": "scripted"},
+            {"key": key, "request": req, "answer": "old"},
+            {"key": key, "request": req, "answer": "new", "finish_reason": "length", "completion_tokens": 4},
+        ],
+    )
     [g] = replay(path).generate([chat("q")], SamplingParams())
     assert (g.text, g.finish_reason, g.completion_tokens) == ("new", "length", 4)
 
@@ -116,8 +124,13 @@ def test_malformed_replay_files(tmp_path):
     write_jsonl(bad, [{"match": "x"}])
     with pytest.raises(LLMError, match="answer"):
         replay(bad)
-    write_jsonl(bad, [{"key": "a", "request": {"model": "m1"}, "answer": ""},
-                      {"key": "b", "request": {"model": "m2"}, "answer": ""}])
+    write_jsonl(
+        bad,
+        [
+            {"key": "a", "request": {"model": "m1"}, "answer": ""},
+            {"key": "b", "request": {"model": "m2"}, "answer": ""},
+        ],
+    )
     with pytest.raises(LLMError, match="several models"):
         replay(bad)
     assert replay(bad, model="m2").model == "m2"

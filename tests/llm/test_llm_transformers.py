@@ -38,8 +38,7 @@ def test_tiny_model_folder_loads_with_auto_classes(tiny):
     assert model.config.vocab_size == len(tok) and model.config.num_hidden_layers == 2
     text = tok.apply_chat_template(BATCH[0] + [{"role": "assistant", "content": "(stack a b)"}], tokenize=False)
     assert text == (
-        "<s><|system|>\nYou are a planner.<|end|>\n<|user|>\nStack a on b.<|end|>\n"
-        "<|assistant|>(stack a b)<|end|>\n"
+        "<s><|system|>\nYou are a planner.<|end|>\n<|user|>\nStack a on b.<|end|>\n<|assistant|>(stack a b)<|end|>\n"
     )
     assert tok.apply_chat_template(BATCH[1], tokenize=False, add_generation_prompt=True).endswith("<|assistant|>")
     assert tok.decode(tok("(stack a b)")["input_ids"]) == "(stack a b)"
@@ -49,8 +48,9 @@ def test_batch_of_two_greedy_is_deterministic(llm):
     params = SamplingParams(max_new_tokens=8)
     gens = llm.generate(BATCH, params)
     assert len(gens) == 2
-    assert all(g.prompt_tokens > 0 and 0 < g.completion_tokens <= 8 and g.finish_reason in ("stop", "length")
-               for g in gens)
+    assert all(
+        g.prompt_tokens > 0 and 0 < g.completion_tokens <= 8 and g.finish_reason in ("stop", "length") for g in gens
+    )
     assert gens[0].prompt_tokens != gens[1].prompt_tokens  # counted without the left padding
     assert llm.generate(BATCH, params) == gens
     assert llm.generate(BATCH[1:], params)[0].text == gens[1].text  # padding does not change a greedy answer
@@ -61,8 +61,10 @@ def test_sampling_is_seeded(llm):
     hot = SamplingParams(temperature=1.0, max_new_tokens=8, seed=7)
     first = [g.text for g in llm.generate(BATCH, hot)]
     assert [g.text for g in llm.generate(BATCH, hot)] == first
-    others = {tuple(g.text for g in llm.generate(BATCH, SamplingParams(temperature=1.0, max_new_tokens=8, seed=s)))
-              for s in range(4)}
+    others = {
+        tuple(g.text for g in llm.generate(BATCH, SamplingParams(temperature=1.0, max_new_tokens=8, seed=s)))
+        for s in range(4)
+    }
     assert len(others) > 1
 
 

@@ -21,7 +21,9 @@ from pipeline.schema.check import unhashed
 FAST = {"retry_backoff": 0.01, "retry_backoff_max": 0.05, "timeout": 5, "max_retries": 3}
 
 
-DelayServer = load_benchmark("served_pool").DelayServer  # the benchmark's fake server: answers after a delay, counts in-flight requests
+DelayServer = load_benchmark(
+    "served_pool"
+).DelayServer  # the benchmark's fake server: answers after a delay, counts in-flight requests
 
 
 def client(urls, **over):
@@ -31,8 +33,17 @@ def client(urls, **over):
 def backend(urls, concurrency, per_server, **over):
     """The backend itself (make_llm builds the same from a config: test_the_factory_passes_the_per_server_bound)."""
     args = {**FAST, **over}
-    return OpenAIBackend("tiny", urls, None, concurrency, args["timeout"], args["max_retries"], args["retry_backoff"],
-                         args["retry_backoff_max"], concurrency_per_server=per_server)  # fmt: skip
+    return OpenAIBackend(
+        "tiny",
+        urls,
+        None,
+        concurrency,
+        args["timeout"],
+        args["max_retries"],
+        args["retry_backoff"],
+        args["retry_backoff_max"],
+        concurrency_per_server=per_server,
+    )
 
 
 def closed_port_url() -> str:
@@ -154,7 +165,8 @@ def test_the_schema_takes_a_list_of_urls_and_a_speed_only_bound():
     assert "distinct" in problems({**base, "base_url": ["http://a:1", "http://a:1"]})[0]
     assert problems({**base, "base_url": []})[0].startswith("llm.base_url=[]: expected the server's URL")
     assert problems({**base, "concurrency_per_server": 0}) == [
-        "llm.concurrency_per_server=0: expected a whole number >= 1 or null"]  # fmt: skip
+        "llm.concurrency_per_server=0: expected a whole number >= 1 or null"
+    ]
     speed = unhashed(resolve(base), schema.groups()["llm"])
     assert "concurrency_per_server" in speed and "base_url" not in speed
     with pytest.raises(LLMError, match="base_url"):
@@ -184,6 +196,14 @@ def test_the_pool_waits_for_a_slot_rather_than_use_a_resting_server():
 def test_the_factory_passes_the_per_server_bound():
     from pipeline.llm import make_llm
 
-    llm = make_llm({"backend": "openai", "model": "tiny", "base_url": ["http://127.0.0.1:1/v1", "http://127.0.0.1:2/v1"],
-                    "concurrency": 8, "concurrency_per_server": 3, "timeout": 5})  # fmt: skip
+    llm = make_llm(
+        {
+            "backend": "openai",
+            "model": "tiny",
+            "base_url": ["http://127.0.0.1:1/v1", "http://127.0.0.1:2/v1"],
+            "concurrency": 8,
+            "concurrency_per_server": 3,
+            "timeout": 5,
+        }
+    )
     assert llm.pool.per_server == 3

@@ -25,10 +25,18 @@ def test_yarn_extends_the_original_length(tmp_path):
 
 
 def test_linear_scaling_multiplies_and_llama3_does_not(tmp_path):
-    assert model_context(_folder(tmp_path, max_position_embeddings=4096,
-                                 rope_scaling={"type": "linear", "factor": 2.0})).tokens == 8192  # fmt: skip
-    assert model_context(_folder(tmp_path, max_position_embeddings=131072,
-                                 rope_scaling={"rope_type": "llama3", "factor": 8.0})).tokens == 131072  # fmt: skip
+    assert (
+        model_context(
+            _folder(tmp_path, max_position_embeddings=4096, rope_scaling={"type": "linear", "factor": 2.0})
+        ).tokens
+        == 8192
+    )
+    assert (
+        model_context(
+            _folder(tmp_path, max_position_embeddings=131072, rope_scaling={"rope_type": "llama3", "factor": 8.0})
+        ).tokens
+        == 131072
+    )
 
 
 def test_no_folder_or_no_length_checks_nothing(tmp_path):
@@ -40,8 +48,10 @@ def test_no_folder_or_no_length_checks_nothing(tmp_path):
 def test_the_papers_cot_budget_does_not_fit_qwen3_8b_without_yarn(tmp_path):
     folder = _folder(tmp_path, max_position_embeddings=40960)  # Qwen3-8B's config.json
     [problem] = budget_problems(folder, "llm.model", 65536, "llm.sampling.max_new_tokens")
-    assert problem.startswith(f"llm.sampling.max_new_tokens=65536: leaves no room for a prompt in the context of "
-                              f"llm.model={folder} (40960 tokens")  # fmt: skip
+    assert problem.startswith(
+        f"llm.sampling.max_new_tokens=65536: leaves no room for a prompt in the context of "
+        f"llm.model={folder} (40960 tokens"
+    )
     assert budget_problems(folder, "eval row base", 16384, "eval.max_new_tokens") == []
 
 
@@ -50,4 +60,5 @@ def test_limit_is_the_engines_when_set_and_the_prompt_must_fit(tmp_path):
     assert limit(folder) == 1000 and limit(folder, 600) == 600
     assert prompt_problem(400, 600, 1000, "m") is None
     assert "a prompt of 401 tokens and max_new_tokens=600 do not fit the 1000-token context of m" in prompt_problem(
-        401, 600, 1000, "m")
+        401, 600, 1000, "m"
+    )

@@ -36,8 +36,13 @@ def test_qwen3_8b_thinks_by_default_and_the_other_reading_switches_it_off():
 
 
 def test_the_llm_can_take_the_models_settings_by_interpolation():
-    cfg = _compose("model=qwen3_8b", "llm=vllm", "llm.model=${model.path}", "model.path=/m",
-                   "llm.chat_template_kwargs=${model.chat_template_kwargs}",
-                   "llm.sampling.top_k=${model.sampling.top_k}")  # fmt: skip
+    cfg = _compose(
+        "model=qwen3_8b",
+        "llm=vllm",
+        "llm.model=${model.path}",
+        "model.path=/m",
+        "llm.chat_template_kwargs=${model.chat_template_kwargs}",
+        "llm.sampling.top_k=${model.sampling.top_k}",
+    )
     assert cfg.llm.model == "/m" and cfg.llm.chat_template_kwargs == {"enable_thinking": True}
     assert cfg.llm.sampling.top_k == 20

@@ -11,12 +11,16 @@ from pipeline.models.tiny import build_tiny_model
 
 # Compact rows, as make_cot writes them with cot.format=compact: what the tokenizer is trained on.
 TEXTS = [
-    ("init: (arm-empty) (clear b1) (on-table b1) (clear b2) (on b2 b3) (on-table b3)\n"
-     "goal: (on b1 b2) (on b3 b1) (on-table b2)\n"
-     "<FINAL>\n(unstack b2 b3)\n(put-down b2)\n(pick-up b1)\n(stack b1 b2)\n</FINAL>"),
-    ("init: (arm-empty) (clear b3) (on b3 b2) (on b2 b1) (on-table b1)\n"
-     "goal: (on-table b3) (on b1 b3) (on-table b2)\n"
-     "<FINAL>\n(unstack b3 b2)\n(put-down b3)\n(unstack b2 b1)\n(put-down b2)\n(pick-up b1)\n(stack b1 b3)\n</FINAL>"),
+    (
+        "init: (arm-empty) (clear b1) (on-table b1) (clear b2) (on b2 b3) (on-table b3)\n"
+        "goal: (on b1 b2) (on b3 b1) (on-table b2)\n"
+        "<FINAL>\n(unstack b2 b3)\n(put-down b2)\n(pick-up b1)\n(stack b1 b2)\n</FINAL>"
+    ),
+    (
+        "init: (arm-empty) (clear b3) (on b3 b2) (on b2 b1) (on-table b1)\n"
+        "goal: (on-table b3) (on b1 b3) (on-table b2)\n"
+        "<FINAL>\n(unstack b3 b2)\n(put-down b3)\n(unstack b2 b1)\n(put-down b2)\n(pick-up b1)\n(stack b1 b3)\n</FINAL>"
+    ),
 ] * 10
 # Any text, not only PDDL: unicode, tabs, carriage returns, runs of spaces and parentheses, punctuation.
 ODD = ["ünïcödé 日本語 🙂 — «x»\t\r\n", "  two  spaces ,  . ( ) ((a)) )( ())", "a , b . c ' d n't ?!", "", " ", "\n\n"]
@@ -30,8 +34,16 @@ def tokenizers(tmp_path_factory):
 
     out = {}
     for pieces in ("atoms", "gpt2"):
-        folder = build_tiny_model(tmp_path_factory.mktemp(pieces), TEXTS, vocab_size=400, hidden_size=16, layers=1,
-                                  heads=2, max_positions=64, pieces=pieces)  # fmt: skip
+        folder = build_tiny_model(
+            tmp_path_factory.mktemp(pieces),
+            TEXTS,
+            vocab_size=400,
+            hidden_size=16,
+            layers=1,
+            heads=2,
+            max_positions=64,
+            pieces=pieces,
+        )
         out[pieces] = AutoTokenizer.from_pretrained(folder)
     return out
 
@@ -93,4 +105,4 @@ def test_the_generation_prompt_ends_where_the_trained_answer_starts(tokenizers, 
     whole = tok.apply_chat_template([*chat, {"role": "assistant", "content": answer}], tokenize=True)
     prompt, whole = (list(x["input_ids"]) if hasattr(x, "keys") else list(x) for x in (prompt, whole))
     assert whole[: len(prompt)] == prompt
-    assert tok.decode(whole[len(prompt):], skip_special_tokens=True).strip() == answer
+    assert tok.decode(whole[len(prompt) :], skip_special_tokens=True).strip() == answer

@@ -50,15 +50,14 @@ def test_applicable_actions_and_successors_match_unified_planning(domain, proble
             break
         action = rng.choice(sorted(strips.applicable(state), key=lambda a: a.text))
         state = action.apply(state)
-        up_state = sim.apply(up_state, task.problem.action(action.name),
-                             [task.problem.object(o) for o in action.args])
+        up_state = sim.apply(up_state, task.problem.action(action.name), [task.problem.object(o) for o in action.args])
 
 
 def test_random_walk_stays_applicable():
     strips = load_task(BLOCKSWORLD / "domain.pddl", BLOCKSWORLD / "problems" / "p03.pddl").strips
     actions, states = strips.random_walk(strips.init, 30, random.Random(3))
     assert len(states) == len(actions) + 1 == 31
-    for a, before, after in zip(actions, states, states[1:]):
+    for a, before, after in zip(actions, states, states[1:], strict=False):
         assert a.applicable(before) and a.apply(before) == after
 
 

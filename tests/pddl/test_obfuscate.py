@@ -81,7 +81,9 @@ def test_object_names_map_injectively_apart_from_the_domain_and_back():
     assert m.inverse().name(fake) == UNMAPPED + fake
     # Keywords, reserved words, variables' '?' and numbers are kept.
     assert m.text("(:action x :parameters (?a - object) :precondition (and (not (= ?a ?a))))").split()[0:2] == [
-        "(:action", m.name("x")]
+        "(:action",
+        m.name("x"),
+    ]
     assert m.name(":strips") == ":strips" and m.name("either") == "either" and m.name("12") == "12"
     assert m.name("?x").startswith("?") and m.inverse().name(m.name("?x")) == "?x"
 

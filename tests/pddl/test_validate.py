@@ -13,9 +13,19 @@ from unified_planning.test.examples import get_example_problems
 from pipeline.pddl import load_task, parse_task, validate_actions, validate_plan_text
 
 P03_PLAN = [
-    "(unstack d c)", "(put-down d)", "(unstack c b)", "(put-down c)", "(unstack f e)", "(stack f c)",
-    "(unstack b a)", "(stack b e)", "(pick-up a)", "(stack a f)", "(pick-up d)", "(stack d b)",
-]  # fmt: skip
+    "(unstack d c)",
+    "(put-down d)",
+    "(unstack c b)",
+    "(put-down c)",
+    "(unstack f e)",
+    "(stack f c)",
+    "(unstack b a)",
+    "(stack b e)",
+    "(pick-up a)",
+    "(stack a f)",
+    "(pick-up d)",
+    "(stack d b)",
+]
 
 
 @pytest.fixture(scope="module")
@@ -136,10 +146,16 @@ def _random_plans(task, n, rng):
 
 
 UP_EXAMPLES = [
-    "basic", "basic_with_object_constant", "robot_no_negative_preconditions", "robot_loader",
-    "robot_loader_mod", "robot_loader_adv", "hierarchical_blocks_world", "hierarchical_blocks_world_object_as_root",
+    "basic",
+    "basic_with_object_constant",
+    "robot_no_negative_preconditions",
+    "robot_loader",
+    "robot_loader_mod",
+    "robot_loader_adv",
+    "hierarchical_blocks_world",
+    "hierarchical_blocks_world_object_as_root",
     "hierarchical_blocks_world_with_object",
-]  # fmt: skip
+]
 
 
 @pytest.mark.parametrize("name", UP_EXAMPLES)
@@ -150,8 +166,7 @@ def test_agrees_with_unified_planning_on_its_own_examples(name):
     task = parse_task(writer.get_domain(), writer.get_problem(), f"{name}-domain", f"{name}-problem")
     for plan in example.valid_plans:
         actions = [
-            "(" + " ".join([a.action.name] + [str(p) for p in a.actual_parameters]).lower() + ")"
-            for a in plan.actions
+            "(" + " ".join([a.action.name] + [str(p) for p in a.actual_parameters]).lower() + ")" for a in plan.actions
         ]
         assert validate_actions(task.strips, actions).success, (name, actions)
     rng = random.Random(0)

@@ -16,8 +16,9 @@ from pipeline.pddl.validate import target_atoms, target_conflicts
 ALIGN = (REPO / "domains" / "bw_align" / "domain.pddl").read_text()
 
 # Two blocks on the table, both facing north; the goal: b2 on b1, b2 facing east (b1's facing is left open).
-DRAFT = make_draft("t", "stack", [["b1"], ["b2"]], [["b1", "b2"]], "bw-align", {"b1": "north", "b2": "north"},
-                   {"b2": "east"})  # fmt: skip
+DRAFT = make_draft(
+    "t", "stack", [["b1"], ["b2"]], [["b1", "b2"]], "bw-align", {"b1": "north", "b2": "north"}, {"b2": "east"}
+)
 PLAN = ["(pick-up b2)", "(rotate b2 north east)", "(stack b2 b1)"]
 # Reaches the goal too, but turns b1, which the goal does not ask for: the target (b1 keeps facing north) is missed.
 DETOUR = ["(pick-up b1)", "(rotate b1 north east)", "(put-down b1)", *PLAN]
@@ -67,9 +68,13 @@ def test_without_a_target_the_goal_is_the_reference(task):
 
 
 def test_a_target_atom_the_domain_cannot_hold_is_an_error(task):
-    for bad, why in [("(under b1 b2)", "no predicate 'under'"), ("(on b1)", "takes 2"),
-                     ("(on b1 b9)", "unknown object(s) b9"), ("(not (on b1 b2))", "not negations"),
-                     ("(facing b1 b2)", "'b2' is of type 'block'")]:  # fmt: skip
+    for bad, why in [
+        ("(under b1 b2)", "no predicate 'under'"),
+        ("(on b1)", "takes 2"),
+        ("(on b1 b9)", "unknown object(s) b9"),
+        ("(not (on b1 b2))", "not negations"),
+        ("(facing b1 b2)", "'b2' is of type 'block'"),
+    ]:
         with pytest.raises(AtomError, match=re.escape(why)):
             target_atoms(task, [bad])
 

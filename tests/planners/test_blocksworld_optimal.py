@@ -68,6 +68,9 @@ def test_stack_and_unstack_lengths_have_closed_forms():
 
 
 def test_refuses_tasks_it_cannot_handle():
-    partial = "(define (problem p) (:domain blocksworld) (:objects a b) (:init (on-table a) (on-table b) (clear a) (clear b) (arm-empty)) (:goal (on a b)))"
+    partial = (
+        "(define (problem p) (:domain blocksworld) (:objects a b) "
+        "(:init (on-table a) (on-table b) (clear a) (clear b) (arm-empty)) (:goal (on a b)))"
+    )
     r = solve(parse_task(BW, partial), "bw-optimal", timeout=5)
     assert r.status is SolveStatus.ERROR and "every block its support" in r.message

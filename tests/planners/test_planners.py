@@ -53,7 +53,10 @@ def test_optimal_lengths_agree_between_planners():
 
 
 def test_unsolvable_is_reported():
-    problem = "(define (problem u) (:domain blocksworld) (:objects a b) (:init (on-table a) (on-table b) (clear a) (clear b) (arm-empty)) (:goal (and (on a b) (on b a))))"
+    problem = (
+        "(define (problem u) (:domain blocksworld) (:objects a b) "
+        "(:init (on-table a) (on-table b) (clear a) (clear b) (arm-empty)) (:goal (and (on a b) (on b a))))"
+    )
     task = parse_task(BW_DOMAIN, problem)
     for mode in ("ff", "optimal", "pyperplan"):
         r = solve(task, mode=mode, timeout=30)
@@ -81,7 +84,8 @@ def _group_alive(pgid: int) -> bool:
 
 
 def _group_gone(pgid: int, seconds: float = 2.0) -> bool:
-    """The group is gone within a moment: SIGKILL is sent at once, but a loaded machine may take a while to act on it."""
+    """The group is gone within a moment: SIGKILL is sent at once, but a loaded machine may take a while to act on
+    it."""
     deadline = time.monotonic() + seconds
     while _group_alive(pgid):
         if time.monotonic() > deadline:
@@ -112,16 +116,25 @@ def test_backstop_kills_planner_children_when_its_own_limit_is_too_late(tmp_path
     """Fast Downward told to run 100 s, killed by us after 1.5 s: no search process survives."""
     (tmp_path / "domain.pddl").write_text(BW_DOMAIN)
     (tmp_path / "problem.pddl").write_text(random_problem(40, 2))
-    cmd = [sys.executable, str(fast_downward.driver_path()), "--overall-time-limit", "100s",
-           "domain.pddl", "problem.pddl", "--search", "astar(lmcut())"]
+    cmd = [
+        sys.executable,
+        str(fast_downward.driver_path()),
+        "--overall-time-limit",
+        "100s",
+        "domain.pddl",
+        "problem.pddl",
+        "--search",
+        "astar(lmcut())",
+    ]
     r = run_in_group(cmd, timeout=1.5, cwd=str(tmp_path))
     assert r.timed_out and r.returncode is None
     time.sleep(0.2)
     assert _group_gone(r.pgid)
     leftovers = [
-        p for p in psutil.process_iter(["cmdline", "status"])
+        p
+        for p in psutil.process_iter(["cmdline", "status"])
         if p.info["status"] != psutil.STATUS_ZOMBIE and str(tmp_path) in " ".join(p.info["cmdline"] or [])
-    ]  # fmt: skip
+    ]
     assert not leftovers
 
 

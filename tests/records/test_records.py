@@ -11,23 +11,50 @@ from pipeline.outputs import Output, read_output, write_output
 from pipeline.records import CotRecord, DomainAttempt, DomainResult, Problem, Reason, Rejection, Solution
 from pipeline.work import Outcome
 
-PROBLEM = Problem(id="bw-1", family="bw", family_split="seen", split="train", task_kind="pddl", task_type="stack",
-                  size=3, reference_length=2, optimal_length=2, optimal=True, length_bin="0-10", labeler="bw-optimal",
-                  reference_plan=["(pick-up a)", "(stack a b)"], key="k", domain_file="domains/bw/domain.pddl",
-                  problem_file="problems/bw/bw-1.pddl", objects={"a": "block"}, init=["(clear a)"],
-                  goal=["(on a b)"])  # fmt: skip
+PROBLEM = Problem(
+    id="bw-1",
+    family="bw",
+    family_split="seen",
+    split="train",
+    task_kind="pddl",
+    task_type="stack",
+    size=3,
+    reference_length=2,
+    optimal_length=2,
+    optimal=True,
+    length_bin="0-10",
+    labeler="bw-optimal",
+    reference_plan=["(pick-up a)", "(stack a b)"],
+    key="k",
+    domain_file="domains/bw/domain.pddl",
+    problem_file="problems/bw/bw-1.pddl",
+    objects={"a": "block"},
+    init=["(clear a)"],
+    goal=["(on a b)"],
+)
 
 
 def test_every_record_round_trips_through_json():
     records = [
         PROBLEM,
         Solution("bw-1", "bw", "train", "0-10", 2, "optimal", ["(a)"], 1, [["x"], ["y"]], "ff", 0.5),
-        CotRecord("bw-1", "bw", "train", "0-10", "template", "ff", 2, ["(a)"], 1, True,
-                  [{"role": "user", "content": "q"}, {"role": "assistant", "content": "a"}]),
+        CotRecord(
+            "bw-1",
+            "bw",
+            "train",
+            "0-10",
+            "template",
+            "ff",
+            2,
+            ["(a)"],
+            1,
+            True,
+            [{"role": "user", "content": "q"}, {"role": "assistant", "content": "a"}],
+        ),
         DomainResult("bw", "llm", "failed", reason="no valid domain"),
         DomainAttempt("bw", 0, "generate", [], "text", "stop", 3, 4, error="extract: no PDDL"),
         Rejection(Reason.BIN_FULL, "bin 0-10 is full", family="bw", info={"draw": 3}),
-    ]  # fmt: skip
+    ]
     for r in records:
         again = type(r).from_json(json.loads(json.dumps(r.to_json())))
         assert again == r

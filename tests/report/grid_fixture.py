@@ -13,13 +13,19 @@ from pipeline.records import EvalAnswer
 
 CLASSES = ("mug", "table", "red closed door")
 W, F, M, T, D = OBSTACLE, FREE, CLASS0, CLASS0 + 1, CLASS0 + 2
-FULL = Board(np.array([
-    [W, W, W, W, W, W, W],
-    [W, F, F, T, T, F, W],
-    [W, F, M, F, F, F, D],
-    [W, F, F, F, F, F, W],
-    [W, W, W, W, W, W, W],
-], dtype=np.int16), CLASSES)  # fmt: skip
+FULL = Board(
+    np.array(
+        [
+            [W, W, W, W, W, W, W],
+            [W, F, F, T, T, F, W],
+            [W, F, M, F, F, F, D],
+            [W, F, F, F, F, F, W],
+            [W, W, W, W, W, W, W],
+        ],
+        dtype=np.int16,
+    ),
+    CLASSES,
+)
 EXPLORED = Board(np.where(np.arange(7)[None, :] >= 5, UNEXPLORED, FULL.cells).astype(np.int16), CLASSES)
 
 PROBLEMS = {  # problem -> (family, family split, length bin, layout split, instruction)
@@ -48,18 +54,53 @@ def answer(model: str, pid: str, **metrics_override) -> EvalAnswer:
     family, split, length_bin, layouts, instruction = PROBLEMS[pid]
     success, gc, spl, steps, failed, reasons, calls, tokens, prompt = EPISODES[model][pid]
     kind, baseline = KINDS[model]
-    metrics = {"goal_condition": gc, "spl": spl, "steps": steps, "actions": steps * 2, "failed_moves": failed,
-               "failure_reasons": dict(reasons), "calls": calls, "subgoals_done": int(gc * 2), "subgoals": 2,
-               "unsolvable": False, "shortest": 4, "trajectory": [list(c) for c in TRAJECTORY], "start": [4, 2],
-               "board": encode(EXPLORED), "full_board": encode(FULL), "split": layouts, "instruction": instruction}  # fmt: skip
+    metrics = {
+        "goal_condition": gc,
+        "spl": spl,
+        "steps": steps,
+        "actions": steps * 2,
+        "failed_moves": failed,
+        "failure_reasons": dict(reasons),
+        "calls": calls,
+        "subgoals_done": int(gc * 2),
+        "subgoals": 2,
+        "unsolvable": False,
+        "shortest": 4,
+        "trajectory": [list(c) for c in TRAJECTORY],
+        "start": [4, 2],
+        "board": encode(EXPLORED),
+        "full_board": encode(FULL),
+        "split": layouts,
+        "instruction": instruction,
+    }
     metrics.update(metrics_override)
     return EvalAnswer(
-        plan=[], valid=True, goal_reached=success, success=success, goal_fraction=gc, progress_score=gc,
-        goal_progress_score=gc, scored_against="goal", first_invalid_step=None, reason=None, metrics=metrics,
-        problem_id=pid, family=family, family_split=split, task_type="navigation", length_bin=length_bin,
-        reference_length=4, model=model, model_kind=kind, baseline=baseline, sample=0, output="next position [3, 4]",
-        tokens=tokens, prompt_tokens=prompt, finish_reason="stop",
-    )  # fmt: skip
+        plan=[],
+        valid=True,
+        goal_reached=success,
+        success=success,
+        goal_fraction=gc,
+        progress_score=gc,
+        goal_progress_score=gc,
+        scored_against="goal",
+        first_invalid_step=None,
+        reason=None,
+        metrics=metrics,
+        problem_id=pid,
+        family=family,
+        family_split=split,
+        task_type="navigation",
+        length_bin=length_bin,
+        reference_length=4,
+        model=model,
+        model_kind=kind,
+        baseline=baseline,
+        sample=0,
+        output="next position [3, 4]",
+        tokens=tokens,
+        prompt_tokens=prompt,
+        finish_reason="stop",
+    )
 
 
 def answers() -> list[EvalAnswer]:
@@ -69,9 +110,29 @@ def answers() -> list[EvalAnswer]:
 def pddl_answer(model: str = "sft", pid: str = "bw-1") -> EvalAnswer:
     """A PDDL answer: its metrics hold only the answer reader."""
     return EvalAnswer(
-        plan=["(pick-up a)"], valid=True, goal_reached=True, success=True, goal_fraction=1.0, progress_score=1.0,
-        goal_progress_score=1.0, scored_against="target", first_invalid_step=None, reason=None,
-        metrics={"extract": "strict"}, problem_id=pid, family="bw_classic", family_split="seen", task_type="stack",
-        length_bin="0-10", reference_length=1, model=model, model_kind="stage", baseline="plain", sample=0,
-        output="<FINAL>(pick-up a)</FINAL>", tokens=20, prompt_tokens=50, finish_reason="stop",
-    )  # fmt: skip
+        plan=["(pick-up a)"],
+        valid=True,
+        goal_reached=True,
+        success=True,
+        goal_fraction=1.0,
+        progress_score=1.0,
+        goal_progress_score=1.0,
+        scored_against="target",
+        first_invalid_step=None,
+        reason=None,
+        metrics={"extract": "strict"},
+        problem_id=pid,
+        family="bw_classic",
+        family_split="seen",
+        task_type="stack",
+        length_bin="0-10",
+        reference_length=1,
+        model=model,
+        model_kind="stage",
+        baseline="plain",
+        sample=0,
+        output="<FINAL>(pick-up a)</FINAL>",
+        tokens=20,
+        prompt_tokens=50,
+        finish_reason="stop",
+    )

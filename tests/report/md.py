@@ -16,7 +16,7 @@ def tables(text: str) -> dict[str, list[dict[str, str]]]:
             elif set(line) <= set("|- "):
                 continue
             else:
-                out.setdefault(heading, []).append(dict(zip(header, cells)))
+                out.setdefault(heading, []).append(dict(zip(header, cells, strict=False)))
         else:
             header = None if not line.startswith("|") else header
     return out

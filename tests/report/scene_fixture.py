@@ -70,14 +70,32 @@ def _occupancy() -> list[str]:
 def metrics(model: str, pid: str) -> dict:
     scenario, query, kind, target = PROBLEMS[pid]
     success, calls, steps, path, _, _, errors, obj_ari, con_ari, label_acc, found = EPISODES[model][pid]
-    return {"scenario": scenario, "query": query, "query_kind": kind, "target": target, "success": success,
-            "calls": calls, "label_calls": found, "errors": dict(errors),
-            "commands": ["explore_globally()"] * (calls - 1) + ["goto(kitchen-1, mug-1)"], "feedback": [],
-            "steps": steps, "path_length": path, "objects_ari": obj_ari, "connectivity_ari": con_ari,
-            "label_accuracy": label_acc, "rooms_found": found, "size": [9, 5], "occupancy": _occupancy(),
-            "regions": [list(r) for r in REGIONS], "region_labels": ["kitchen", None],
-            "true_rooms": [dict(r) for r in TRUE_ROOMS], "frontiers": [list(f) for f in FRONTIERS],
-            "trajectory": [list(c) for c in TRAJECTORY], "targets": [[3, 1]]}  # fmt: skip
+    return {
+        "scenario": scenario,
+        "query": query,
+        "query_kind": kind,
+        "target": target,
+        "success": success,
+        "calls": calls,
+        "label_calls": found,
+        "errors": dict(errors),
+        "commands": ["explore_globally()"] * (calls - 1) + ["goto(kitchen-1, mug-1)"],
+        "feedback": [],
+        "steps": steps,
+        "path_length": path,
+        "objects_ari": obj_ari,
+        "connectivity_ari": con_ari,
+        "label_accuracy": label_acc,
+        "rooms_found": found,
+        "size": [9, 5],
+        "occupancy": _occupancy(),
+        "regions": [list(r) for r in REGIONS],
+        "region_labels": ["kitchen", None],
+        "true_rooms": [dict(r) for r in TRUE_ROOMS],
+        "frontiers": [list(f) for f in FRONTIERS],
+        "trajectory": [list(c) for c in TRAJECTORY],
+        "targets": [[3, 1]],
+    }
 
 
 def answer(model: str, pid: str, **override) -> EvalAnswer:
@@ -87,13 +105,32 @@ def answer(model: str, pid: str, **override) -> EvalAnswer:
     _, _, _, _, tokens, prompt, *_ = EPISODES[model][pid]
     kind, baseline = KINDS[model]
     return EvalAnswer(
-        plan=[], valid=True, goal_reached=success, success=success, goal_fraction=float(success),
-        progress_score=float(success), goal_progress_score=float(success), scored_against="goal",
-        first_invalid_step=None, reason=None, metrics=m, problem_id=pid, family="scene_house", family_split="seen",
-        task_type=f"scenario {m['scenario']}", length_bin="1-8", reference_length=4, model=model, model_kind=kind,
-        baseline=baseline, sample=0, output="Reasoning: ...\nCommand: explore_globally()", tokens=tokens,
-        prompt_tokens=prompt, finish_reason="stop",
-    )  # fmt: skip
+        plan=[],
+        valid=True,
+        goal_reached=success,
+        success=success,
+        goal_fraction=float(success),
+        progress_score=float(success),
+        goal_progress_score=float(success),
+        scored_against="goal",
+        first_invalid_step=None,
+        reason=None,
+        metrics=m,
+        problem_id=pid,
+        family="scene_house",
+        family_split="seen",
+        task_type=f"scenario {m['scenario']}",
+        length_bin="1-8",
+        reference_length=4,
+        model=model,
+        model_kind=kind,
+        baseline=baseline,
+        sample=0,
+        output="Reasoning: ...\nCommand: explore_globally()",
+        tokens=tokens,
+        prompt_tokens=prompt,
+        finish_reason="stop",
+    )
 
 
 def answers() -> list[EvalAnswer]:

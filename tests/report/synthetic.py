@@ -37,8 +37,15 @@ def problems() -> list[dict]:
     for fam, bins in LAYOUT.items():
         for b, n in bins.items():
             for i in range(n):
-                out.append({"problem_id": f"{fam}-{b}-{i}", "family": fam, "family_split": FAMILIES[fam],
-                            "length_bin": b, "index": len(out)})  # fmt: skip
+                out.append(
+                    {
+                        "problem_id": f"{fam}-{b}-{i}",
+                        "family": fam,
+                        "family_split": FAMILIES[fam],
+                        "length_bin": b,
+                        "index": len(out),
+                    }
+                )
     return out
 
 
@@ -52,8 +59,14 @@ def outcome(model: str, p: dict) -> dict:
     else:
         success, progress, tokens = False, 0.25 if i % 2 else 0.0, 400 + i
     valid = success or i % 3 == 0
-    return {"valid": valid, "goal_reached": success, "success": success, "goal_fraction": progress,
-            "progress_score": progress, "tokens": tokens}  # fmt: skip
+    return {
+        "valid": valid,
+        "goal_reached": success,
+        "success": success,
+        "goal_fraction": progress,
+        "progress_score": progress,
+        "tokens": tokens,
+    }
 
 
 def task_type(p: dict) -> str:
@@ -68,13 +81,32 @@ def records(models: dict = MODELS, new_fields: bool = False) -> list[dict]:
     for name, (kind, baseline) in models.items():
         for p in problems():
             o = outcome(name if name in MODELS else "base", p)
-            r = {"model": name, "model_kind": kind, "baseline": baseline, "problem_id": p["problem_id"],
-                 "family": p["family"], "family_split": p["family_split"], "length_bin": p["length_bin"],
-                 "optimal_length": None, "sample": 0, "output": "<FINAL></FINAL>", "plan": [],
-                 "first_invalid_step": None, "reason": None, "prompt_tokens": 50, **o}  # fmt: skip
+            r = {
+                "model": name,
+                "model_kind": kind,
+                "baseline": baseline,
+                "problem_id": p["problem_id"],
+                "family": p["family"],
+                "family_split": p["family_split"],
+                "length_bin": p["length_bin"],
+                "optimal_length": None,
+                "sample": 0,
+                "output": "<FINAL></FINAL>",
+                "plan": [],
+                "first_invalid_step": None,
+                "reason": None,
+                "prompt_tokens": 50,
+                **o,
+            }
             if new_fields:
-                r.update({"task_type": task_type(p), "goal_progress_score": o["progress_score"] / 2,
-                          "scored_against": "target", "metrics": {"extract": "strict"}})  # fmt: skip
+                r.update(
+                    {
+                        "task_type": task_type(p),
+                        "goal_progress_score": o["progress_score"] / 2,
+                        "scored_against": "target",
+                        "metrics": {"extract": "strict"},
+                    }
+                )
             out.append(r)
     return out
 
@@ -83,9 +115,13 @@ def aggregate(recs: list[dict]) -> dict:
     n = len(recs)
     if n == 0:
         return {"n": 0, **{k: math.nan for k in METRICS}}  # evaluate may leave NaN for an empty group
-    extra = {"goal_progress_score": sum(r["goal_progress_score"] for r in recs) / n} if all(
-        "goal_progress_score" in r for r in recs) else {}  # fmt: skip
-    return {**extra,
+    extra = (
+        {"goal_progress_score": sum(r["goal_progress_score"] for r in recs) / n}
+        if all("goal_progress_score" in r for r in recs)
+        else {}
+    )
+    return {
+        **extra,
         "n": n,
         "success_rate": sum(r["success"] for r in recs) / n,
         "progress_score": sum(r["progress_score"] for r in recs) / n,
@@ -99,25 +135,42 @@ def summary(recs: list[dict], models: dict = MODELS, nan_group: bool = True) -> 
     out = {"families": dict(FAMILIES), "bins": list(BINS), "models": {}}
     for name, (kind, baseline) in models.items():
         mine = [r for r in recs if r["model"] == name]
-        m = {"kind": kind, "baseline": baseline, "source": f"outputs/demo/{name}",
-             "overall": aggregate(mine),
-             "by_family": {f: aggregate([r for r in mine if r["family"] == f]) for f in FAMILIES},
-             "by_bin": {b: aggregate([r for r in mine if r["length_bin"] == b]) for b in BINS if nan_group or
-                        any(r["length_bin"] == b for r in mine)},
-             "by_split": {s: aggregate([r for r in mine if r["family_split"] == s]) for s in ("seen", "unseen")}}  # fmt: skip
+        m = {
+            "kind": kind,
+            "baseline": baseline,
+            "source": f"outputs/demo/{name}",
+            "overall": aggregate(mine),
+            "by_family": {f: aggregate([r for r in mine if r["family"] == f]) for f in FAMILIES},
+            "by_bin": {
+                b: aggregate([r for r in mine if r["length_bin"] == b])
+                for b in BINS
+                if nan_group or any(r["length_bin"] == b for r in mine)
+            },
+            "by_split": {s: aggregate([r for r in mine if r["family_split"] == s]) for s in ("seen", "unseen")},
+        }
         typed = [r for r in mine if r.get("task_type")]
         if typed:
-            m["by_task_type"] = {f: {t: aggregate([r for r in typed if r["family"] == f and r["task_type"] == t])
-                                     for t in dict.fromkeys(r["task_type"] for r in typed if r["family"] == f)}
-                                 for f in FAMILIES}  # fmt: skip
+            m["by_task_type"] = {
+                f: {
+                    t: aggregate([r for r in typed if r["family"] == f and r["task_type"] == t])
+                    for t in dict.fromkeys(r["task_type"] for r in typed if r["family"] == f)
+                }
+                for f in FAMILIES
+            }
             m["extract"] = {"strict": len(mine)}
             m["scored_against"] = {"target": len(mine)}
         out["models"][name] = m
     return out
 
 
-def write_evaluate(outputs: Path, run: str = "demo", models: dict = MODELS, manifest: bool = True,
-                   new_fields: bool = False, config: dict | None = None) -> Path:  # fmt: skip
+def write_evaluate(
+    outputs: Path,
+    run: str = "demo",
+    models: dict = MODELS,
+    manifest: bool = True,
+    new_fields: bool = False,
+    config: dict | None = None,
+) -> Path:
     """Write <outputs>/<run>/evaluate/{results.jsonl,summary.json,manifest.json}; returns the evaluate folder.
 
     ``config``: the manifest's ``config`` (evaluate's, e.g. ``{"eval": {"extract": "strict"}}``)."""
@@ -136,10 +189,15 @@ def write_evaluate(outputs: Path, run: str = "demo", models: dict = MODELS, mani
 
 
 QUALITY = [
-    DomainResult("bw_classic", "learn", "ok", learned={"demos": 30},
-                 quality={"soundness": 0.9, "completeness": 0.875, "problems": 100}),
+    DomainResult(
+        "bw_classic",
+        "learn",
+        "ok",
+        learned={"demos": 30},
+        quality={"soundness": 0.9, "completeness": 0.875, "problems": 100},
+    ),
     DomainResult("toy_unseen", "learn", "ok"),  # no quality measured
-]  # fmt: skip
+]
 
 
 def write_gen_domains(outputs: Path, run: str = "demo", results: list[DomainResult] = QUALITY) -> None:
@@ -154,11 +212,15 @@ def write_make_cot(outputs: Path, run: str = "demo", stats: dict | None = None, 
     """make_cot's stats.json and manifest (``config``: the manifest's, e.g. ``{"cot": {"style": "llm"}}``)."""
     folder = outputs / run / "make_cot"
     folder.mkdir(parents=True, exist_ok=True)
-    stats = stats if stats is not None else {
-        "counts": {"sft": {"train": 120, "eval": 12}, "preference": {"train": 40, "eval": 4}},
-        "by_family": {"bw_classic": 70, "bw_hard": 62},
-        "by_style": {"template": 132},
-        "tokens": {"tokenizer": "tiny", "mean": 210.5, "median": 200.0, "max": 512, "p95": 480.25},
-    }  # fmt: skip
+    stats = (
+        stats
+        if stats is not None
+        else {
+            "counts": {"sft": {"train": 120, "eval": 12}, "preference": {"train": 40, "eval": 4}},
+            "by_family": {"bw_classic": 70, "bw_hard": 62},
+            "by_style": {"template": 132},
+            "tokens": {"tokenizer": "tiny", "mean": 210.5, "median": 200.0, "max": 512, "p95": 480.25},
+        }
+    )
     (folder / "stats.json").write_text(json.dumps(stats))
     (folder / "manifest.json").write_text(json.dumps({"stage": "make_cot", **({"config": config} if config else {})}))

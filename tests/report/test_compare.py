@@ -21,8 +21,9 @@ def _llm_run(tmp_path, run: str, checks: str, model: str, stats_checks: dict | N
     stats = {"counts": {"sft": {"train": 80 if checks == "filter" else 120, "eval": 8}}}
     if stats_checks is not None:
         stats["checks"] = stats_checks
-    write_make_cot(tmp_path, run=run, stats=stats,
-                   config={"cot": {"style": "llm", "checks": checks}, "llm": {"model": model}})  # fmt: skip
+    write_make_cot(
+        tmp_path, run=run, stats=stats, config={"cot": {"style": "llm", "checks": checks}, "llm": {"model": model}}
+    )
 
 
 @pytest.fixture(scope="module")
@@ -30,16 +31,40 @@ def compared(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("compare")
     write_evaluate(tmp)  # this run (demo): template CoTs
     write_make_cot(tmp, config={"cot": {"style": "template"}, "llm": {"model": None}})
-    _llm_run(tmp, "paper", "record", "Qwen3-4B-Instruct-2507", {"mode": "record", "style": "llm", "judged": 120,
-             "passed": 30, "kept": 120, "failed": {"order": 70, "false_claim": 50}},
-             {"sft": ("stage", "plain"), "planner": ("planner", "planner")})  # fmt: skip
+    _llm_run(
+        tmp,
+        "paper",
+        "record",
+        "Qwen3-4B-Instruct-2507",
+        {
+            "mode": "record",
+            "style": "llm",
+            "judged": 120,
+            "passed": 30,
+            "kept": 120,
+            "failed": {"order": 70, "false_claim": 50},
+        },
+        {"sft": ("stage", "plain"), "planner": ("planner", "planner")},
+    )
     _llm_run(tmp, "paper_verified", "filter", "Qwen3-4B-Instruct-2507", None, {"weak": ("stage", "plain")})
-    _llm_run(tmp, "symbonly", "record", "x", {"mode": "record", "style": "symbolic", "judged": 0, "passed": 0,
-             "kept": 0, "failed": {}}, {"sym": ("stage", "plain")})  # fmt: skip
+    _llm_run(
+        tmp,
+        "symbonly",
+        "record",
+        "x",
+        {"mode": "record", "style": "symbolic", "judged": 0, "passed": 0, "kept": 0, "failed": {}},
+        {"sym": ("stage", "plain")},
+    )
     cot = tmp / "symbonly" / "make_cot" / "manifest.json"  # a run from before cot.checks: only stats.json says
     cot.write_text(json.dumps({"stage": "make_cot", "config": {"cot": {"style": "symbolic"}}}))
-    manifest = run_stage(tmp, "stage=report", "run=demo", "report.dpi=50", "report.html=false",
-                         "report.compare_runs=[paper,paper_verified,symbonly,demo]")  # fmt: skip
+    manifest = run_stage(
+        tmp,
+        "stage=report",
+        "run=demo",
+        "report.dpi=50",
+        "report.html=false",
+        "report.compare_runs=[paper,paper_verified,symbonly,demo]",
+    )
     folder = tmp / "demo" / "report"
     return manifest, (folder / "report.md").read_text(), json.loads((folder / "results.json").read_text()), folder
 
@@ -47,8 +72,12 @@ def compared(tmp_path_factory):
 def test_one_row_per_trained_model_of_each_run(compared):
     _, text, _, _ = compared
     rows = md.tables(text)[COMPARE]
-    assert [(r["run"], r["model"]) for r in rows] == [("demo (this run)", "sft"), ("paper", "sft"),
-                                                      ("paper_verified", "weak"), ("symbonly", "sym")]  # fmt: skip
+    assert [(r["run"], r["model"]) for r in rows] == [
+        ("demo (this run)", "sft"),
+        ("paper", "sft"),
+        ("paper_verified", "weak"),
+        ("symbonly", "sym"),
+    ]
     demo, paper, verified, sym = rows
     assert sym["aligner"] == "no aligner: states and actions only (SymbOnly)" and sym["cot.checks"] == "record"
     assert sym["CoTs passing checks"] == "–"  # nothing judged: no share of nothing
@@ -70,8 +99,11 @@ def test_kept_vs_filtered_is_said_when_cot_checks_differ(compared):
 def test_figure_3_is_drawn_and_the_inputs_recorded(compared):
     manifest, text, results, folder = compared
     assert (folder / "cot_quality.png").stat().st_size > 1000 and "](cot_quality.png)" in text
-    assert manifest["summary"]["compared"] == {"paper": "hash-paper", "paper_verified": "hash-paper_verified",
-                                               "symbonly": "hash-symbonly"}  # fmt: skip
+    assert manifest["summary"]["compared"] == {
+        "paper": "hash-paper",
+        "paper_verified": "hash-paper_verified",
+        "symbonly": "hash-symbonly",
+    }
     assert results["compared"]["paper"]["pass_share"] == 0.25
     assert results["compared"]["paper_verified"]["cot_checks"] == "filter"
 
@@ -85,7 +117,9 @@ def test_no_compare_runs_no_section_and_no_figure(tmp_path):
 
 def test_a_run_without_evaluate_names_the_key_and_folder(tmp_path):
     write_evaluate(tmp_path)
-    with pytest.raises(InputFileError, match=r"report.compare_runs: 'nowhere': no finished evaluate stage in .*nowhere"):
+    with pytest.raises(
+        InputFileError, match=r"report.compare_runs: 'nowhere': no finished evaluate stage in .*nowhere"
+    ):
         run_stage(tmp_path, "stage=report", "run=demo", "report.compare_runs=[nowhere]", "report.plots=false")
 
 

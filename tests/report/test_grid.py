@@ -66,8 +66,10 @@ def test_a_table_per_family_split_family_and_layout_split():
     assert {r["model"]: r["SPL"] for r in seen} == {"sft": "0.90", "random": "0.12"}
     assert {r["model"]: r["episodes"] for r in unseen} == {"sft": "1", "random": "1"}
     assert {r["model"]: r["episodes"] for r in tables["Layouts: eval-layouts"]} == {"sft": "2", "random": "2"}
-    assert {r["model"]: r["success rate"] for r in tables["Layouts: train-layouts"]} == {"sft": "1.00",
-                                                                                          "random": "0.00"}
+    assert {r["model"]: r["success rate"] for r in tables["Layouts: train-layouts"]} == {
+        "sft": "1.00",
+        "random": "0.00",
+    }
     # One family per split: its family table would repeat the split's, so it is left out.
     assert not any(h.startswith("Family ") for h in tables)
 
@@ -76,8 +78,7 @@ def test_a_family_table_where_a_split_has_several_families():
     recs = answers() + [a.replace(problem_id="p4", family="office") for a in answers() if a.problem_id == "p1"]
     tables = md.tables(_md(recs))
     assert {r["model"]: r["episodes"] for r in tables["Seen families (house, office)"]} == {"sft": "3", "random": "3"}
-    assert {r["model"]: r["success rate"] for r in tables["Family office (seen)"]} == {"sft": "1.00",
-                                                                                        "random": "0.00"}
+    assert {r["model"]: r["success rate"] for r in tables["Family office (seen)"]} == {"sft": "1.00", "random": "0.00"}
     assert "Family house (seen)" in tables and "Family babyai_goto (unseen)" not in tables  # = the unseen table
 
 

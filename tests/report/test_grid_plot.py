@@ -57,9 +57,14 @@ def test_an_earlier_reports_extra_pictures_are_removed(tmp_path):
 
 
 def test_an_empty_trajectory_or_no_full_board_is_skipped_with_a_note(tmp_path):
-    recs = [answer("sft", "p1", trajectory=[]), answer("random", "p1", full_board=None),  # p1: nothing to draw
-            answer("sft", "p2", trajectory=[]), answer("random", "p2"),  # p2: one of two rows drawable
-            answer("sft", "p3", full_board=["mug", "#Z"]), answer("random", "p3", trajectory=[[9, 9]])]  # fmt: skip
+    recs = [
+        answer("sft", "p1", trajectory=[]),
+        answer("random", "p1", full_board=None),  # p1: nothing to draw
+        answer("sft", "p2", trajectory=[]),
+        answer("random", "p2"),  # p2: one of two rows drawable
+        answer("sft", "p3", full_board=["mug", "#Z"]),
+        answer("random", "p3", trajectory=[[9, 9]]),
+    ]
     drawn = grid_plot.write_all(recs, tmp_path, 3, 60)
     assert [f for f, _ in drawn.images] == ["grid_episode_1.png"] and "p2" in drawn.images[0][1]
     _check_png(tmp_path / "grid_episode_1.png")
@@ -103,8 +108,18 @@ def test_a_bad_count_is_a_config_error(tmp_path, count):
 
 
 def _settings(**kw) -> Settings:
-    return Settings(**{"title": "t", "digits": 2, "published": False, "plots": True, "html": True, "dpi": 60,
-                       "value_labels_max": 4, **kw})  # fmt: skip
+    return Settings(
+        **{
+            "title": "t",
+            "digits": 2,
+            "published": False,
+            "plots": True,
+            "html": True,
+            "dpi": 60,
+            "value_labels_max": 4,
+            **kw,
+        }
+    )
 
 
 def _inputs():

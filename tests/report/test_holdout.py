@@ -9,17 +9,35 @@ from pipeline.report.holdout import HEADER, blocks
 from report import md
 from report.helpers import make_report
 
-CLEAN = {"rule": "renaming", "dedupe": "exact", "train": 4000, "eval": 200, "eval_in_train": 0,
-         "eval_classes": 173, "eval_classes_in_train": 0}  # fmt: skip
-SHARED = {"rule": "exact", "dedupe": "renaming", "train": 90, "eval": 10, "eval_in_train": 0, "eval_classes": 10,
-          "eval_classes_in_train": 3}  # fmt: skip
+CLEAN = {
+    "rule": "renaming",
+    "dedupe": "exact",
+    "train": 4000,
+    "eval": 200,
+    "eval_in_train": 0,
+    "eval_classes": 173,
+    "eval_classes_in_train": 0,
+}
+SHARED = {
+    "rule": "exact",
+    "dedupe": "renaming",
+    "train": 90,
+    "eval": 10,
+    "eval_in_train": 0,
+    "eval_classes": 10,
+    "eval_classes_in_train": 3,
+}
 
 
 def _sampling(**holdouts) -> dict:
-    out = {name: {"family_split": "seen", "problems": h["train"] + h["eval"], "holdout": h}
-           for name, h in holdouts.items()}  # fmt: skip
-    out["prepare_experiment"] = {"family_split": "unseen", "problems": 10,  # no train split: not in the table
-                                 "holdout": {**CLEAN, "train": 0, "eval": 10}}  # fmt: skip
+    out = {
+        name: {"family_split": "seen", "problems": h["train"] + h["eval"], "holdout": h} for name, h in holdouts.items()
+    }
+    out["prepare_experiment"] = {
+        "family_split": "unseen",
+        "problems": 10,  # no train split: not in the table
+        "holdout": {**CLEAN, "train": 0, "eval": 10},
+    }
     return out
 
 
@@ -62,12 +80,19 @@ def test_no_table_without_the_counts():
 def test_the_report_shows_the_split_when_sample_problems_finished(tmp_path):
     stage = tmp_path / "demo" / "sample_problems"
     stage.mkdir(parents=True)
-    (stage / "manifest.json").write_text(json.dumps({"stage": "sample_problems", "status": "complete",
-                                                     "summary": {"families": _sampling(bw_classic=CLEAN)}}))  # fmt: skip
+    (stage / "manifest.json").write_text(
+        json.dumps(
+            {"stage": "sample_problems", "status": "complete", "summary": {"families": _sampling(bw_classic=CLEAN)}}
+        )
+    )
     text = (make_report(tmp_path) / "report.md").read_text()
     assert "No held-out (init, goal) pair was trained on." in text
     rows = md.tables(text)["Train and held-out problems"]
-    assert rows == [dict(zip(HEADER, ["bw_classic", "4000", "200", "0", "173", "0", "no renaming of a train problem"]))]
+    assert rows == [
+        dict(
+            zip(HEADER, ["bw_classic", "4000", "200", "0", "173", "0", "no renaming of a train problem"], strict=False)
+        )
+    ]
     stage.joinpath("manifest.json").unlink()  # not run: no section, no claim
     text = (make_report(tmp_path) / "report.md").read_text()
     assert "Train and held-out problems" not in text and "No held-out" not in text

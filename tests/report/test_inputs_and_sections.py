@@ -32,8 +32,14 @@ def test_markdown_table_escapes_and_labels_groups():
 
 
 def test_family_order_seen_then_unseen_paper_order_first():
-    fams = {"zoo": "unseen", "reorganize_room": "unseen", "bw_hard": "seen", "mine": "seen", "bw_classic": "seen",
-            "odd": "?"}  # fmt: skip
+    fams = {
+        "zoo": "unseen",
+        "reorganize_room": "unseen",
+        "bw_hard": "seen",
+        "mine": "seen",
+        "bw_classic": "seen",
+        "odd": "?",
+    }
     assert list(order_families(fams)) == ["bw_classic", "bw_hard", "mine", "reorganize_room", "zoo", "odd"]
 
 
@@ -64,11 +70,21 @@ def test_optional_inputs_present(tmp_path):
     folder = make_report(tmp_path)
     text = (folder / "report.md").read_text()
     quality = md.tables(text)["Domain quality (gen_domains)"]
-    assert quality == [{"family": "bw_classic", "source": "learn", "status": "ok", "soundness": "0.90",
-                        "completeness": "0.88", "problems": "100"}]  # fmt: skip
+    assert quality == [
+        {
+            "family": "bw_classic",
+            "source": "learn",
+            "status": "ok",
+            "soundness": "0.90",
+            "completeness": "0.88",
+            "problems": "100",
+        }
+    ]
     t = md.tables(text)
-    assert t["Datasets"] == [{"dataset": "sft", "train": "120", "eval": "12"},
-                             {"dataset": "preference", "train": "40", "eval": "4"}]  # fmt: skip
+    assert t["Datasets"] == [
+        {"dataset": "sft", "train": "120", "eval": "12"},
+        {"dataset": "preference", "train": "40", "eval": "4"},
+    ]
     assert {"family": "bw_hard", "records": "62"} in t["Records per family"]
     assert "Records per plan-length bin" not in t  # by_bin absent from these stats: left out, no crash
     assert {"statistic": "tokenizer", "value": "tiny"} in t["Tokens per training record (whole chat)"]
@@ -108,23 +124,50 @@ def test_integer_rates_read_as_rates(tmp_path):
 def test_training_metrics_are_shown_when_a_training_stage_finished(tmp_path):
     stage = tmp_path / "demo" / "sft"
     stage.mkdir(parents=True)
-    (stage / "metrics.json").write_text(json.dumps({
-        "method": "full", "init": "tiny", "steps": 156, "train_loss_first": 6.8385, "train_loss_last": 1.4214,
-        "eval_loss": 1.4624, "tokens_per_second": 8950.1,
-        "rows": {"train": 52, "eval": 5, "dropped_too_long": {"train": 2, "eval": 0}}}))  # fmt: skip
+    (stage / "metrics.json").write_text(
+        json.dumps(
+            {
+                "method": "full",
+                "init": "tiny",
+                "steps": 156,
+                "train_loss_first": 6.8385,
+                "train_loss_last": 1.4214,
+                "eval_loss": 1.4624,
+                "tokens_per_second": 8950.1,
+                "rows": {"train": 52, "eval": 5, "dropped_too_long": {"train": 2, "eval": 0}},
+            }
+        )
+    )
     (tmp_path / "demo" / "dpo").mkdir()
     (tmp_path / "demo" / "dpo" / "metrics.json").write_text("{}")  # no manifest: an unfinished stage, left out
     assert "No training stage" in (make_report(tmp_path) / "report.md").read_text()
     (stage / "manifest.json").write_text("{}")
     rows = md.tables((make_report(tmp_path) / "report.md").read_text())["Training (sft, dpo, cpo, grpo)"]
-    assert rows == [{"stage": "sft", "method": "full", "starts from": "tiny", "rows trained": "52",
-                     "dropped too long": "2", "steps": "156", "train loss first": "6.84", "train loss last": "1.42",
-                     "eval loss": "1.46", "tokens/s": "8950"}]  # fmt: skip
+    assert rows == [
+        {
+            "stage": "sft",
+            "method": "full",
+            "starts from": "tiny",
+            "rows trained": "52",
+            "dropped too long": "2",
+            "steps": "156",
+            "train loss first": "6.84",
+            "train loss last": "1.42",
+            "eval loss": "1.46",
+            "tokens/s": "8950",
+        }
+    ]
 
 
 def test_the_checks_of_llm_answers_are_shown_and_template_zeros_are_not():
-    checks = {"mode": "record", "style": "llm", "judged": 120, "passed": 31, "kept": 120,
-              "failed": {"actions_in_order": 70, "no_false_claims": 52}}  # fmt: skip
+    checks = {
+        "mode": "record",
+        "style": "llm",
+        "judged": 120,
+        "passed": 31,
+        "kept": 120,
+        "failed": {"actions_in_order": 70, "no_false_claims": 52},
+    }
     text = "\n".join(table_markdown(b) for b in dataset_blocks({"checks": checks}, 2) if isinstance(b, Table))
     assert "| judged | 120 |" in text and "| passed | 31 |" in text and "| failed: actions_in_order | 70 |" in text
     zeros = {"mode": "filter", "style": "template", "judged": 0, "passed": 0, "kept": 0, "failed": {}}

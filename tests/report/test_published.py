@@ -78,8 +78,10 @@ def test_tables_2_to_4_match_the_paper_text(name):
     assert list(ours) == list(paper) and len(ours) >= 4  # same models, as printed, same order
     for model, values in paper.items():
         row = ours[model]
-        assert [row["by_family"][f] for f in published.FAMILIES.values()] + [row["success_rate"],
-                                                                             row["progress_score"]] == values, model  # fmt: skip
+        assert [row["by_family"][f] for f in published.FAMILIES.values()] + [
+            row["success_rate"],
+            row["progress_score"],
+        ] == values, model
 
 
 def test_a_few_cells_of_tables_2_to_4_by_hand():

@@ -116,8 +116,12 @@ def test_tables_2_to_4_follow_our_rows_each_under_its_label(report):
     assert [lab.split(":")[0] for lab in labels] == ["*paper Table 2", "*paper Table 3", "*paper Table 4"]
     assert all("published figures, not measured here" in lab for lab in labels)
     t3 = models.index(labels[1])
-    assert models[t3 + 1 : t3 + 5] == ["P2ETS-8B(30B) [paper]", "P2ETS-4B(30B) [paper]", "Distill-8B(30B) [paper]",
-                                       "Distill-4B(30B) [paper]"]  # fmt: skip
+    assert models[t3 + 1 : t3 + 5] == [
+        "P2ETS-8B(30B) [paper]",
+        "P2ETS-4B(30B) [paper]",
+        "Distill-8B(30B) [paper]",
+        "Distill-4B(30B) [paper]",
+    ]
     assert md.row(text, TABLES_2_4, "Qwen3-4B (Self-Distill) [paper]")["progress score (overall)"] == "0.62"
     assert md.row(text, TABLES_2_4, "Distill-8B(30B) [paper]")["Reorganize Room (unseen)"] == "0.19"
     assert results["published"]["tables"]["Table 4"]["models"]["P2E-4B-DPO (ours)"]["success_rate"] == 0.29

@@ -72,12 +72,18 @@ def test_one_picture_per_query_taking_the_scenarios_in_turn(tmp_path):
 
 
 def test_undrawable_answers_are_skipped_with_a_note(tmp_path):
-    recs = [answer("sft", "a1", occupancy=None), answer("planner", "a1", trajectory=[[99, 0]]),
-            answer("sft", "b1", occupancy=["#?", "#"]), answer("planner", "b1")]  # fmt: skip
+    recs = [
+        answer("sft", "a1", occupancy=None),
+        answer("planner", "a1", trajectory=[[99, 0]]),
+        answer("sft", "b1", occupancy=["#?", "#"]),
+        answer("planner", "b1"),
+    ]
     drawn = scene_plot.write_all(recs, tmp_path, 5, 50)
     assert [f for f, _ in drawn.images] == ["scene_episode_1.png"] and "b1" in drawn.images[0][1]
-    assert any("Episode a1 is not drawn" in n and "no occupancy map recorded" in n and "outside the 9x5 map" in n
-               for n in drawn.notes)  # fmt: skip
+    assert any(
+        "Episode a1 is not drawn" in n and "no occupancy map recorded" in n and "outside the 9x5 map" in n
+        for n in drawn.notes
+    )
     assert any(n.startswith("Episode b1, row sft: not drawn") and "one non-zero length" in n for n in drawn.notes)
     assert scene_plot.panel(answer("sft", "a1", size=[7, 5])).why == "its occupancy map is 9x5 but its size is 7x5"
     assert "trajectory" in scene_plot.panel(answer("sft", "a1", trajectory=[[1, 2.5]])).why

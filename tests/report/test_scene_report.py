@@ -96,12 +96,18 @@ def test_episodes_are_grouped_by_scenario():
     assert {r["model"]: r["episodes"] for r in tables[C]} == {"planner": "1", "sft": "1", "frontier_search": "1"}
     assert not any(h.startswith("Scenario D") for h in tables)  # no D episode: no D table
     assert {r["model"]: r["successes"] for r in tables["All scene scenarios"]} == {
-        "planner": "7/7", "sft": "5/7", "frontier_search": "2/7"}  # fmt: skip
+        "planner": "7/7",
+        "sft": "5/7",
+        "frontier_search": "2/7",
+    }
     headings = [b.text for b in scene.section(answers(), 2) if isinstance(b, Heading)]
     assert headings.index(A) < headings.index(B) < headings.index(C)  # A, B, C whatever order the answers are in
     shuffled = sorted(answers(), key=lambda a: a.problem_id, reverse=True)
     assert [b.text for b in scene.section(shuffled, 2) if isinstance(b, Heading)][1:4] == [
-        A, "Scenario A: mapping and room labels", B]  # fmt: skip
+        A,
+        "Scenario A: mapping and room labels",
+        B,
+    ]
 
 
 def test_the_mapping_table():
@@ -143,8 +149,9 @@ def test_the_papers_figures_are_a_table_of_their_own_and_marked():
     # Every paper row says it is the paper's; no measured table has a [paper] row.
     assert len(rows) == 7 and all(r["method [paper]"].endswith(" [paper]") for r in rows)
     assert not any("[paper]" in r.get("model", "") for h, t in md.tables(_md()).items() for r in t)
-    assert not any(isinstance(b, Heading) and b.text == scene.PUBLISHED_H
-                   for b in scene.section(answers(), 2, published=False))  # fmt: skip
+    assert not any(
+        isinstance(b, Heading) and b.text == scene.PUBLISHED_H for b in scene.section(answers(), 2, published=False)
+    )
 
 
 def test_known_rows_are_explained():
@@ -176,13 +183,20 @@ def test_results_json_per_row_and_scenario():
     assert set(got["models"]["sft"]["by_scenario"]) == {"A", "B", "C"} and got["scenarios"] == ["A", "B", "C"]
     assert all(p["published"] for p in got["published"])
     assert {(p["scenario"], p["method"]): (p["successes"], p["trials"]) for p in got["published"]} == {
-        ("A", "OrionNav"): (32, 36), ("B", "OrionNav"): (41, 45), ("C", "OrionNav"): (12, 15),
-        ("D", "OrionNav"): (9, 9), ("D", "Frontier-Search"): (1, 9), ("D", "Object-Map-Search"): (5, 9)}  # fmt: skip
+        ("A", "OrionNav"): (32, 36),
+        ("B", "OrionNav"): (41, 45),
+        ("C", "OrionNav"): (12, 15),
+        ("D", "OrionNav"): (9, 9),
+        ("D", "Frontier-Search"): (1, 9),
+        ("D", "Object-Map-Search"): (5, 9),
+    }
 
 
 def test_a_dynamic_scenario_and_an_unknown_one_are_tabled_in_order():
-    recs = answers() + [answer("sft", "a1", scenario="D").replace(problem_id="d1"),
-                        answer("sft", "a1", scenario="E").replace(problem_id="e1")]  # fmt: skip
+    recs = answers() + [
+        answer("sft", "a1", scenario="D").replace(problem_id="d1"),
+        answer("sft", "a1", scenario="E").replace(problem_id="e1"),
+    ]
     headings = [b.text for b in scene.section(recs, 2) if isinstance(b, Heading) and b.level == 3]
     assert headings[:5] == [A, B, C, f"Scenario D: {scene.SCENARIOS['D']}", "Scenario E"]
 

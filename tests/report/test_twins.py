@@ -11,11 +11,13 @@ def group(rate: float, n: int = 10) -> dict:
 
 
 def test_a_twin_and_its_base_give_a_gap_row_per_model():
-    models = {"sft": {"overall": group(0.5), "by_family": {"bw_classic": group(0.8), "bw_classic@mystery": group(0.3)}},
-              "planner": {"overall": group(1.0), "by_family": {"bw_classic": group(1.0),
-                                                              "bw_classic@mystery": group(1.0)}}}  # fmt: skip
-    inputs = ReportInputs(run="r", families={"bw_classic": "seen", "bw_classic@mystery": "unseen"}, bins=[],
-                          models=models)  # fmt: skip
+    models = {
+        "sft": {"overall": group(0.5), "by_family": {"bw_classic": group(0.8), "bw_classic@mystery": group(0.3)}},
+        "planner": {"overall": group(1.0), "by_family": {"bw_classic": group(1.0), "bw_classic@mystery": group(1.0)}},
+    }
+    inputs = ReportInputs(
+        run="r", families={"bw_classic": "seen", "bw_classic@mystery": "unseen"}, bins=[], models=models
+    )
     table = twin_gap_table(inputs, 2)
     cells = {r.cells[0]: r.cells for r in table.rows}
     assert cells["sft"][2:6] == ["bw_classic@mystery", "0.80", "0.30", "0.50"]

@@ -14,8 +14,15 @@ from pipeline.work import Outcome
 BW = str(REPO / "domains" / "bw_classic" / "domain.pddl")
 
 
-def spec(index: int = 0, size: int = 5, labeler: str = "bw-optimal", optimal_timeout: float = 10,
-         family: str = "bw_classic", domain: str = BW, task_type: str = "reorder") -> DrawSpec:  # fmt: skip
+def spec(
+    index: int = 0,
+    size: int = 5,
+    labeler: str = "bw-optimal",
+    optimal_timeout: float = 10,
+    family: str = "bw_classic",
+    domain: str = BW,
+    task_type: str = "reorder",
+) -> DrawSpec:
     draft = DraftSpec(family, domain, 0, index, size, task_type, max_walk=400, pre_walk=30)
     return DrawSpec(draft, labeler, optimal_timeout, "ff", 10.0, 2048)
 
@@ -46,10 +53,13 @@ def test_out_of_budget_labels_fall_back_to_a_best_known_plan():
 def test_a_failed_draw_says_why(tmp_path):
     folder = tmp_path / "stuck"
     (folder / "problems").mkdir(parents=True)
-    (folder / "domain.pddl").write_text("(define (domain stuck) (:predicates (p ?x) (q ?x))"
-                                        " (:action a :parameters (?x) :precondition (p ?x) :effect (not (p ?x))))")  # fmt: skip
+    (folder / "domain.pddl").write_text(
+        "(define (domain stuck) (:predicates (p ?x) (q ?x))"
+        " (:action a :parameters (?x) :precondition (p ?x) :effect (not (p ?x))))"
+    )
     (folder / "problems" / "p.pddl").write_text(
-        "(define (problem s) (:domain stuck) (:objects o) (:init (p o)) (:goal (q o)))")
+        "(define (problem s) (:domain stuck) (:objects o) (:init (p o)) (:goal (q o)))"
+    )
     (folder / "description.md").write_text("Nothing reaches q.\n")
     (folder / "family.yaml").write_text("generator: support.stuck_family:generate\nsizes: {min: 1, max: 1}\n")
     d = draw(spec(family=str(folder), domain=str(folder / "domain.pddl"), labeler="optimal", size=1))

@@ -13,8 +13,15 @@ from pipeline.families import load_family
 from pipeline.sampling.bins import bin_labels, bin_of
 from pipeline.sampling.quotas import FamilyPlan, family_counts, length_problems
 
-SAMPLE = OmegaConf.create({"n": 20, "eval_ratio": 0.1, "bins": [0, 10, 20, float("inf")], "train_ratio": [2, 1, 1],
-                           "generic": {"goal_atoms": {"min": 1, "max": 12}}})  # fmt: skip
+SAMPLE = OmegaConf.create(
+    {
+        "n": 20,
+        "eval_ratio": 0.1,
+        "bins": [0, 10, 20, float("inf")],
+        "train_ratio": [2, 1, 1],
+        "generic": {"goal_atoms": {"min": 1, "max": 12}},
+    }
+)
 
 
 def test_quotas_sizes_and_overrides_come_from_the_family_and_the_config():
@@ -54,13 +61,21 @@ def test_steering_draws_the_sizes_that_land_in_the_missing_bins():
     assert picks.count(4) > 190
 
 
-PAPER = OmegaConf.create({
-    "n": 30, "eval_ratio": 0.1, "bins": [0, 10, 20, 30, float("inf")], "train_ratio": [6, 2, 1, 1],
-    "generic": {"goal_atoms": {"min": 1, "max": 12}},
-    # B.3.1: SFT examples per family and the held-out examples (80, 340, 227: an eval ratio of 0.1)
-    "counts": {"bw_classic": {"train": 2038, "eval": 227}, "bw_hard": {"train": 3048, "eval": 340},
-               "bw_align": {"train": 719, "eval": 80}},
-})  # fmt: skip
+PAPER = OmegaConf.create(
+    {
+        "n": 30,
+        "eval_ratio": 0.1,
+        "bins": [0, 10, 20, 30, float("inf")],
+        "train_ratio": [6, 2, 1, 1],
+        "generic": {"goal_atoms": {"min": 1, "max": 12}},
+        # B.3.1: SFT examples per family and the held-out examples (80, 340, 227: an eval ratio of 0.1)
+        "counts": {
+            "bw_classic": {"train": 2038, "eval": 227},
+            "bw_hard": {"train": 3048, "eval": 340},
+            "bw_align": {"train": 719, "eval": 80},
+        },
+    }
+)
 
 
 def test_per_family_counts_give_the_papers_numbers():
@@ -86,7 +101,15 @@ def test_bw_align_is_uniform_over_0_to_60_and_labelled_by_the_papers_intervals()
     assert max(held_out) - min(held_out) <= 1 and sum(held_out) == 80
     assert plan.edges == [0, 10, 20, 30, 40, 50, 60]
     assert plan.bin(60) == 5 and plan.bin(61) is None  # 60 kept, in the last (closed) bin
-    assert [plan.label(x) for x in (0, 9, 10, 29, 30, 45, 60)] == ["0-10", "0-10", "10-20", "20-30", "30+", "30+", "30+"]
+    assert [plan.label(x) for x in (0, 9, 10, 29, 30, 45, 60)] == [
+        "0-10",
+        "0-10",
+        "10-20",
+        "20-30",
+        "30+",
+        "30+",
+        "30+",
+    ]
 
 
 def test_bw_classic_is_roughly_normal_over_0_to_20_and_keeps_20():
@@ -119,7 +142,9 @@ def test_length_settings_are_checked_with_the_file_and_key_named():
     assert any("fam/family.yaml: length.bad: unknown key" in p for p in problems)
     assert any("length.train_ratio has 3 weights for 2 bins" in p for p in problems)
     assert any("length.eval_ratio=[1, -1]: expected weights >= 0" in p for p in problems)
-    assert length_problems(_family(bins=[0, 5, 10]), SAMPLE)[0].endswith("give train_ratio for them (sample.train_ratio has 3)")
+    assert length_problems(_family(bins=[0, 5, 10]), SAMPLE)[0].endswith(
+        "give train_ratio for them (sample.train_ratio has 3)"
+    )
     straddles = length_problems(_family(bins=[0, 5, 15], train_ratio=[1, 1], labels=[0, 10, 20]), SAMPLE)
     assert straddles and "quota bin 5-15 is not inside one label bin" in straddles[0]
     # a closed last quota bin [5, 10] holds 10, which a label bin [0, 10) does not
@@ -136,23 +161,35 @@ def test_the_eval_split_is_uniform_or_shaped_like_the_training_data():
     assert FamilyPlan.for_family(load_family("bw_hard"), like_train).quotas["eval"] == [204, 68, 34, 34]
 
 
-SMALL = {"sizes": {"min": 3, "max": 5},
-         "length": {"max": 16, "bins": [0, 4, 8, 12, 16], "closed": True, "train_ratio": [1, 10, 8, 1],
-                    "eval_ratio": [1, 1, 1, 1]}}  # fmt: skip
+SMALL = {
+    "sizes": {"min": 3, "max": 5},
+    "length": {
+        "max": 16,
+        "bins": [0, 4, 8, 12, 16],
+        "closed": True,
+        "train_ratio": [1, 10, 8, 1],
+        "eval_ratio": [1, 1, 1, 1],
+    },
+}
 
 
 def test_sample_families_replace_the_folders_sizes_and_length_for_sampling():
     from pipeline.sampling.quotas import as_sampled
 
     family = load_family("bw_classic")
-    sample = OmegaConf.merge(PAPER, {"counts": {"bw_classic": {"train": 200, "eval": 40}},
-                                     "families": {"bw_classic": SMALL}})  # fmt: skip
+    sample = OmegaConf.merge(
+        PAPER, {"counts": {"bw_classic": {"train": 200, "eval": 40}}, "families": {"bw_classic": SMALL}}
+    )
     sampled = as_sampled(family, sample)
     assert sampled.sizes == {"min": 3, "max": 5} and sampled.length == SMALL["length"]
     assert isinstance(sampled.length, dict) and not OmegaConf.is_config(sampled.length)  # plain, as family.yaml's
     # the same family everywhere else; the folder's own record is untouched
-    assert (sampled.name, sampled.domain_file, sampled.generator, sampled.task_types) == \
-        (family.name, family.domain_file, family.generator, family.task_types)  # fmt: skip
+    assert (sampled.name, sampled.domain_file, sampled.generator, sampled.task_types) == (
+        family.name,
+        family.domain_file,
+        family.generator,
+        family.task_types,
+    )
     assert family.sizes == {"min": 3, "max": 8} and family.length["max"] == 20
     plan = FamilyPlan.for_family(family, sample)
     assert plan.sizes == [3, 4, 5] and plan.max_length == 16 and plan.labels == ["0-4", "4-8", "8-12", "12-16"]
@@ -162,7 +199,9 @@ def test_sample_families_replace_the_folders_sizes_and_length_for_sampling():
     assert as_sampled(load_family("bw_hard"), sample) == load_family("bw_hard")
     assert as_sampled(family, PAPER) is family
     # sizes alone keep the folder's length
-    only_sizes = as_sampled(family, OmegaConf.merge(PAPER, {"families": {"bw_classic": {"sizes": {"min": 3, "max": 3}}}}))
+    only_sizes = as_sampled(
+        family, OmegaConf.merge(PAPER, {"families": {"bw_classic": {"sizes": {"min": 3, "max": 3}}}})
+    )
     assert only_sizes.sizes == {"min": 3, "max": 3} and only_sizes.length == family.length
 
 
@@ -174,17 +213,26 @@ def test_bad_sample_families_entries_are_reported_with_the_key_path():
 
     assert problems(SMALL) == []
     assert problems({"sizes": {"min": 3, "max": 5}, "labeler": "optimal"}) == [
-        "sample.families.bw_classic.labeler: unknown key; known: sizes, length"]
-    for sizes in ({"min": 5, "max": 3}, {"min": 0, "max": 3}, {"min": 3}, {"min": 3, "max": 4.5},
-                  {"min": True, "max": 3}, {"min": 3, "max": 5, "step": 1}):  # fmt: skip
+        "sample.families.bw_classic.labeler: unknown key; known: sizes, length"
+    ]
+    for sizes in (
+        {"min": 5, "max": 3},
+        {"min": 0, "max": 3},
+        {"min": 3},
+        {"min": 3, "max": 4.5},
+        {"min": True, "max": 3},
+        {"min": 3, "max": 5, "step": 1},
+    ):
         [said] = problems({"sizes": sizes})
         assert said.startswith(f"sample.families.bw_classic.sizes={sizes!r}: expected {{min: N, max: M}}"), said
     [said] = length_problems(family, OmegaConf.merge(PAPER, {"families": {"bw_classic": {"sizes": "3-5"}}}))
     assert said.startswith("sample.families.bw_classic.sizes='3-5': expected")
     # the length given is checked as family.yaml's is, under its own key path
     bad = problems({"length": {"bins": [0, 4, 8], "train_ratio": [1, 1, 1], "colour": 1}})
-    assert "sample.families.bw_classic.length.colour: unknown key; known: max, bins, closed, train_ratio, " \
-           "eval_ratio, labels" in bad  # fmt: skip
+    assert (
+        "sample.families.bw_classic.length.colour: unknown key; known: max, bins, closed, train_ratio, "
+        "eval_ratio, labels" in bad
+    )
     assert "sample.families.bw_classic.length.train_ratio has 3 weights for 2 bins" in bad
     assert not any("family.yaml" in p for p in bad)
     # sizes alone: the folder's length is checked, and named as the folder's

@@ -32,8 +32,16 @@ class Outer:
     where: str = field(metadata=rule(control=True))
 
 
-GOOD = {"n": 1, "flag": True, "color": "gbfs-add", "name": None, "edges": [0, 1.5, float("inf")],
-        "weights": {"red": 2}, "inner": {"ratio": 1, "fast": 3}, "where": "x"}  # fmt: skip
+GOOD = {
+    "n": 1,
+    "flag": True,
+    "color": "gbfs-add",
+    "name": None,
+    "edges": [0, 1.5, float("inf")],
+    "weights": {"red": 2},
+    "inner": {"ratio": 1, "fast": 3},
+    "where": "x",
+}
 
 
 def test_a_good_value_has_no_problem_and_ints_pass_as_floats():
@@ -41,8 +49,16 @@ def test_a_good_value_has_no_problem_and_ints_pass_as_floats():
 
 
 def test_every_problem_is_reported_with_its_path():
-    bad = {**GOOD, "n": True, "flag": 1, "color": "blue", "typo": 1, "edges": [0, -1],
-           "weights": {"green": 1, "red": -1}, "inner": {"ratio": 0}}  # fmt: skip
+    bad = {
+        **GOOD,
+        "n": True,
+        "flag": 1,
+        "color": "blue",
+        "typo": 1,
+        "edges": [0, -1],
+        "weights": {"green": 1, "red": -1},
+        "inner": {"ratio": 0},
+    }
     del bad["where"]
     assert check(bad, Outer, "g") == [
         "g.typo: unknown key; known: color, edges, flag, inner, n, name, weights, where",
@@ -98,9 +114,15 @@ def test_unhashed_paths_follow_nesting_and_variants():
     assert unhashed({"backend": "dog", "bark": "x"}, PETS) == []
 
 
-@pytest.mark.parametrize("meta, text", [({"min": 0, "max": 6}, "a whole number from 0 to 6"),
-                                        ({"min": 0, "lt": 1}, "a whole number in [0, 1)"),
-                                        ({"gt": 0.5}, "a whole number > 0.5"), ({}, "a whole number")])  # fmt: skip
+@pytest.mark.parametrize(
+    "meta, text",
+    [
+        ({"min": 0, "max": 6}, "a whole number from 0 to 6"),
+        ({"min": 0, "lt": 1}, "a whole number in [0, 1)"),
+        ({"gt": 0.5}, "a whole number > 0.5"),
+        ({}, "a whole number"),
+    ],
+)
 def test_describe_states_the_bounds(meta, text):
     assert describe(int, meta) == text
 

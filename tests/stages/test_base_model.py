@@ -43,8 +43,12 @@ def test_model_path_is_recorded_without_a_copy_and_needs_no_make_cot(tmp_path):
 def test_a_bad_model_path_is_refused_before_anything_runs(tmp_path):
     with pytest.raises(ConfigError) as err:
         run_stage(tmp_path, "stage=base_model", "run=demo", f"model.path={tmp_path / 'nope'}")
-    assert err.value.problems == [(f"model.path={tmp_path / 'nope'}: no such folder (expected a local model folder "
-                                  "with config.json and a tokenizer)")]  # fmt: skip
+    assert err.value.problems == [
+        (
+            f"model.path={tmp_path / 'nope'}: no such folder (expected a local model folder "
+            "with config.json and a tokenizer)"
+        )
+    ]
     assert not (tmp_path / "demo" / "base_model").exists()
 
 

@@ -20,10 +20,14 @@ REPO = Path(__file__).resolve().parents[2]
 def sets(unseen: Path) -> tuple[str, ...]:
     """Small sets: bw_classic by its family.yaml, bw_hard per task type, an unseen family (a bw_classic copy:
     the household planners label too slowly for a unit test)."""
-    return ("~benchmark.sets",
-            ("+benchmark.sets={bw_classic: {n: 4, per_task_type: null, lengths: family},"
-             " bw_hard: {n: null, per_task_type: {stack: 2, unstack: 1}, lengths: uniform},"
-             f" {unseen}: {{n: 2, per_task_type: null, lengths: uniform}}}}"))  # fmt: skip
+    return (
+        "~benchmark.sets",
+        (
+            "+benchmark.sets={bw_classic: {n: 4, per_task_type: null, lengths: family},"
+            " bw_hard: {n: null, per_task_type: {stack: 2, unstack: 1}, lengths: uniform},"
+            f" {unseen}: {{n: 2, per_task_type: null, lengths: uniform}}}}"
+        ),
+    )
 
 
 def unseen_family(root: Path) -> Path:
@@ -56,7 +60,9 @@ def test_counts_per_family_and_task_type_all_for_evaluation(bench):
     out, manifest, _ = bench
     recs = problems(out / "ref" / "benchmark")
     assert Counter((p.family, p.task_type) for p in recs if p.family == "bw_hard") == {
-        ("bw_hard", "stack"): 2, ("bw_hard", "unstack"): 1}  # fmt: skip
+        ("bw_hard", "stack"): 2,
+        ("bw_hard", "unstack"): 1,
+    }
     assert Counter(p.family for p in recs) == {"bw_classic": 4, "bw_hard": 3, "unseen_bw": 2}
     assert {p.split for p in recs} == {"eval"} and len({p.id for p in recs}) == len(recs)
     assert {p.family_split for p in recs if p.family == "unseen_bw"} == {"unseen"}
@@ -94,9 +100,14 @@ def test_the_seed_changes_the_draws(bench, tmp_path):
 
 def test_a_set_is_checked(tmp_path):
     with pytest.raises(ConfigError) as err:
-        run_stage(tmp_path, "stage=benchmark", "run=x", "~benchmark.sets",
-                  "+benchmark.sets={bw_hard: {n: 3, per_task_type: {fly: 2}, lengths: uniform},"
-                  " bw_align: {n: null, per_task_type: {fly: 1}, lengths: uniform}}")  # fmt: skip
+        run_stage(
+            tmp_path,
+            "stage=benchmark",
+            "run=x",
+            "~benchmark.sets",
+            "+benchmark.sets={bw_hard: {n: 3, per_task_type: {fly: 2}, lengths: uniform},"
+            " bw_align: {n: null, per_task_type: {fly: 1}, lengths: uniform}}",
+        )
     text = str(err.value)
     assert "benchmark.sets.bw_hard: give exactly one of n and per_task_type" in text
     assert "benchmark.sets.bw_align.per_task_type: unknown task type(s) fly" in text
@@ -121,8 +132,9 @@ def test_evaluate_reads_the_benchmark_of_another_run(bench, tmp_path):
     p = problems(copy)[0]
     path = copy / "pddl" / p.problem_file
     path.write_text(path.read_text() + "\n; edited\n")
-    third = run_stage(tmp_path, "stage=evaluate", "run=e", "eval.models=[planner]", f"eval.benchmark={copy}",
-                      "force=false")  # fmt: skip
+    third = run_stage(
+        tmp_path, "stage=evaluate", "run=e", "eval.models=[planner]", f"eval.benchmark={copy}", "force=false"
+    )
     assert third["counts"]["computed"] == 1
 
 
@@ -142,8 +154,11 @@ def test_eval_extract_is_handed_to_the_episode_and_keys_the_answers(bench, tmp_p
     folder = out / "ref" / "benchmark"
     seen: list = []
     episode = PddlKind.episode
-    monkeypatch.setattr(PddlKind, "episode", lambda self, p, f, params: seen.append(params.get("extract"))
-                        or episode(self, p, f, params))  # fmt: skip
+    monkeypatch.setattr(
+        PddlKind,
+        "episode",
+        lambda self, p, f, params: seen.append(params.get("extract")) or episode(self, p, f, params),
+    )
     args = ("stage=evaluate", "run=x", "eval.models=[planner]", f"eval.benchmark={folder}", "eval.limit=1")
     first = run_stage(tmp_path, *args)
     assert first["counts"]["computed"] == 3 and set(seen) == {"lenient"}

@@ -50,12 +50,24 @@ def test_model_answers_are_scored_by_the_validator(sampled, tmp_path):
     right = "<FINAL>\n" + "\n".join(target["reference_plan"]) + "\n</FINAL>"
     goal = " ".join(target["goal"])
     replay = tmp_path / "answers.jsonl"
-    replay.write_text("".join(json.dumps(x) + "\n" for x in [
-        {"match": f"Goal State: {goal}\n", "answer": "Thinking...\n" + right},
-        {"match": "", "answer": "I am not sure. <FINAL>\n(teleport everything)\n</FINAL>"},
-    ]))  # fmt: skip
-    args = ["stage=evaluate", "run=t", FAMILIES, "eval.models=[llm]", f"llm.replay_file={replay}",
-            "eval.baselines=[plain,prompt_cot,pass_k]", "eval.k=2"]  # fmt: skip
+    replay.write_text(
+        "".join(
+            json.dumps(x) + "\n"
+            for x in [
+                {"match": f"Goal State: {goal}\n", "answer": "Thinking...\n" + right},
+                {"match": "", "answer": "I am not sure. <FINAL>\n(teleport everything)\n</FINAL>"},
+            ]
+        )
+    )
+    args = [
+        "stage=evaluate",
+        "run=t",
+        FAMILIES,
+        "eval.models=[llm]",
+        f"llm.replay_file={replay}",
+        "eval.baselines=[plain,prompt_cot,pass_k]",
+        "eval.k=2",
+    ]
     run_stage(out, *args, "force=true")
     results = _results(out)
     plain = {r["problem_id"]: r for r in results if r["model"] == "replay"}
@@ -90,8 +102,16 @@ def test_a_tiny_model_folder_answers_and_is_scored(sampled, tmp_path):
         vocab_size=300,
         init_std=0.2,
     )
-    run_stage(out, "stage=evaluate", "run=t", FAMILIES, f"eval.models=[{model}]", "eval.max_new_tokens=8",
-              "eval.limit=2", "force=true")  # fmt: skip
+    run_stage(
+        out,
+        "stage=evaluate",
+        "run=t",
+        FAMILIES,
+        f"eval.models=[{model}]",
+        "eval.max_new_tokens=8",
+        "eval.limit=2",
+        "force=true",
+    )
     results = _results(out)
     assert len(results) == 3 and all(r["model"] == "tiny" and r["model_kind"] == "path" for r in results)
     assert all(0 < r["tokens"] <= 8 and r["reason"] for r in results)  # gibberish fails, with a reason
@@ -101,8 +121,18 @@ def test_an_unreachable_endpoint_fails_fast(sampled):
     out, _ = sampled
     t0 = time.monotonic()
     with pytest.raises(LLMError, match="cannot reach|refused|connect"):
-        run_stage(out, "stage=evaluate", "run=t", FAMILIES, "eval.models=[llm]", "llm=openai", "llm.model=m",
-                  "llm.base_url=http://127.0.0.1:9/v1", "eval.limit=1", "force=true")  # fmt: skip
+        run_stage(
+            out,
+            "stage=evaluate",
+            "run=t",
+            FAMILIES,
+            "eval.models=[llm]",
+            "llm=openai",
+            "llm.model=m",
+            "llm.base_url=http://127.0.0.1:9/v1",
+            "eval.limit=1",
+            "force=true",
+        )
     assert time.monotonic() - t0 < 20
 
 
@@ -115,10 +145,22 @@ def test_a_trained_row_without_its_stage_names_it(sampled):
 def test_the_prompt_is_the_papers_evaluation_prompt(sampled, tmp_path):
     out, problems = sampled
     replay = tmp_path / "answers.jsonl"
-    replay.write_text(json.dumps({"match": "### General request###\n\nYour task is to predict a set of actions",
-                                  "answer": "<FINAL></FINAL>"}) + "\n")  # fmt: skip
-    run_stage(out, "stage=evaluate", "run=t", FAMILIES, "eval.models=[llm]", f"llm.replay_file={replay}",
-              "eval.limit=1", "force=true")  # fmt: skip
+    replay.write_text(
+        json.dumps(
+            {"match": "### General request###\n\nYour task is to predict a set of actions", "answer": "<FINAL></FINAL>"}
+        )
+        + "\n"
+    )
+    run_stage(
+        out,
+        "stage=evaluate",
+        "run=t",
+        FAMILIES,
+        "eval.models=[llm]",
+        f"llm.replay_file={replay}",
+        "eval.limit=1",
+        "force=true",
+    )
     results = _results(out)
     assert results and all(r["reason"].startswith("empty plan") for r in results)
     p = next(p for p in problems if p["id"] == results[0]["problem_id"])
@@ -132,8 +174,16 @@ def test_a_failed_request_is_scored_but_asked_again_on_the_next_run(sampled):
 
     out, problems = sampled
     n = len(_eval_set(problems))
-    args = ["stage=evaluate", "run=t", FAMILIES, "eval.models=[llm]", "llm=openai", "llm.model=m",
-            "llm.max_retries=0", "llm.concurrency=1"]  # fmt: skip
+    args = [
+        "stage=evaluate",
+        "run=t",
+        FAMILIES,
+        "eval.models=[llm]",
+        "llm=openai",
+        "llm.model=m",
+        "llm.max_retries=0",
+        "llm.concurrency=1",
+    ]
     with ScriptedServer(script=[("status", 500)], default=("ok", "no plan here")) as srv:
         m = run_stage(out, *args, f"llm.base_url={srv.url}", "force=true")
         assert len(srv.requests) == n and m["counts"]["transient"] == 1
@@ -160,13 +210,29 @@ def test_with_cot_format_compact_models_are_asked_the_compact_prompt_and_scored(
     held_out = [p for p in (Problem.from_json(json.loads(x)) for x in rows) if p.split == "eval"]
     right = held_out[:3]  # the replay answers these from their compact prompts, the last one wrongly
     replay = tmp_path / "answers.jsonl"
-    replay.write_text("".join(json.dumps(x) + "\n" for x in [
-        *({"match": kind("pddl").prompt(p, pddl, "compact")[1]["content"], "answer": plan_answer(p.reference_plan)}
-          for p in right),
-        {"match": "", "answer": "<FINAL>\n(pick-up b9)\n</FINAL>"},
-    ]))  # fmt: skip
-    args = ("stage=evaluate", "run=t", *SAMPLE, "eval.models=[llm]", f"llm.replay_file={replay}",
-            "eval.baselines=[plain]")  # fmt: skip
+    replay.write_text(
+        "".join(
+            json.dumps(x) + "\n"
+            for x in [
+                *(
+                    {
+                        "match": kind("pddl").prompt(p, pddl, "compact")[1]["content"],
+                        "answer": plan_answer(p.reference_plan),
+                    }
+                    for p in right
+                ),
+                {"match": "", "answer": "<FINAL>\n(pick-up b9)\n</FINAL>"},
+            ]
+        )
+    )
+    args = (
+        "stage=evaluate",
+        "run=t",
+        *SAMPLE,
+        "eval.models=[llm]",
+        f"llm.replay_file={replay}",
+        "eval.baselines=[plain]",
+    )
     run_stage(tmp_path, *args, "cot.format=compact")
     success = {r["problem_id"]: r["success"] for r in _results(tmp_path)}
     assert success == {p.id: p in right for p in held_out}

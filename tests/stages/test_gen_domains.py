@@ -18,7 +18,8 @@ BROKEN = BW.replace("(and (clear ?y) (holding ?x))", "(and (clear ?y) (holding ?
 # Fixed, with clutter for the pruning to remove: an unused predicate and an unused action.
 FIXED = BW.replace("(:predicates", "(:predicates (sparkly ?x)").replace(
     "(:action stack",
-    "(:action polish\n    :parameters (?x)\n    :precondition (and (holding ?x))\n    :effect (and (sparkly ?x)))\n\n  (:action stack",
+    "(:action polish\n    :parameters (?x)\n    :precondition (and (holding ?x))\n"
+    "    :effect (and (sparkly ?x)))\n\n  (:action stack",
 )
 
 
@@ -33,14 +34,27 @@ def _attempts(out: Path) -> list[dict]:
 
 
 def test_llm_loop_repairs_then_prunes(tmp_path):
-    replay = _replay(tmp_path, [
-        {"match": "### Task description", "answer": "Let me think about blocks. I would use predicates on and clear."},
-        {"match": "no PDDL domain in the answer", "answer": f"Here it is:\n```pddl\n{BROKEN}```"},
-        {"match": "An error occurred during solving", "answer": f"Fixed:\n```pddl\n{FIXED}```"},
-    ])  # fmt: skip
-    m = run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[blocksworld]", "gen_domains.source=llm",
-                  f"llm.replay_file={replay}", "gen_domains.validation.sampled_problems=0",
-                  "gen_domains.quality.problems=10")  # fmt: skip
+    replay = _replay(
+        tmp_path,
+        [
+            {
+                "match": "### Task description",
+                "answer": "Let me think about blocks. I would use predicates on and clear.",
+            },
+            {"match": "no PDDL domain in the answer", "answer": f"Here it is:\n```pddl\n{BROKEN}```"},
+            {"match": "An error occurred during solving", "answer": f"Fixed:\n```pddl\n{FIXED}```"},
+        ],
+    )
+    m = run_stage(
+        tmp_path,
+        "stage=gen_domains",
+        "run=g",
+        "families=[blocksworld]",
+        "gen_domains.source=llm",
+        f"llm.replay_file={replay}",
+        "gen_domains.validation.sampled_problems=0",
+        "gen_domains.quality.problems=10",
+    )
     fam = m["summary"]["families"]["blocksworld"]
     assert fam["status"] == "ok" and fam["rounds"] == 3
     attempts = _attempts(tmp_path)
@@ -59,9 +73,16 @@ def test_llm_loop_repairs_then_prunes(tmp_path):
     # A rerun reuses the family's result and writes the same attempts (once lost: the stage popped
     # them out of the stored record, so the second run wrote an empty attempts.jsonl).
     replay.unlink()
-    again = run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[blocksworld]", "gen_domains.source=llm",
-                      f"llm.replay_file={replay}", "gen_domains.validation.sampled_problems=0",
-                      "gen_domains.quality.problems=10")  # fmt: skip
+    again = run_stage(
+        tmp_path,
+        "stage=gen_domains",
+        "run=g",
+        "families=[blocksworld]",
+        "gen_domains.source=llm",
+        f"llm.replay_file={replay}",
+        "gen_domains.validation.sampled_problems=0",
+        "gen_domains.quality.problems=10",
+    )
     assert _attempts(tmp_path) == attempts
     assert again["counts"]["reused"] == 1 and again["counts"]["computed"] == 0
 
@@ -69,9 +90,16 @@ def test_llm_loop_repairs_then_prunes(tmp_path):
 def test_a_family_that_never_validates_fails_plainly(tmp_path):
     replay = _replay(tmp_path, [{"match": "", "answer": f"```pddl\n{BROKEN}```"}])
     with pytest.raises(StageFailed, match="no family got a valid domain"):
-        run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[blocksworld]", "gen_domains.source=llm",
-                  f"llm.replay_file={replay}", "gen_domains.max_repairs=1",
-                  "gen_domains.validation.sampled_problems=0")  # fmt: skip
+        run_stage(
+            tmp_path,
+            "stage=gen_domains",
+            "run=g",
+            "families=[blocksworld]",
+            "gen_domains.source=llm",
+            f"llm.replay_file={replay}",
+            "gen_domains.max_repairs=1",
+            "gen_domains.validation.sampled_problems=0",
+        )
     attempts = _attempts(tmp_path)
     assert len(attempts) == 2 and all(a["error"].startswith("problem:") for a in attempts)
 
@@ -81,9 +109,18 @@ def test_tiny_random_model_runs_to_the_end(tmp_path):
 
     model = build_tiny_model(tmp_path / "tiny", [BW, "(define (domain x))", "stack unstack pick-up put-down"])
     with pytest.raises(StageFailed):
-        run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[blocksworld]", "gen_domains.source=llm",
-                  "llm=transformers", f"llm.model={model}", "llm.sampling.max_new_tokens=24",
-                  "gen_domains.max_repairs=1", "gen_domains.validation.sampled_problems=0")  # fmt: skip
+        run_stage(
+            tmp_path,
+            "stage=gen_domains",
+            "run=g",
+            "families=[blocksworld]",
+            "gen_domains.source=llm",
+            "llm=transformers",
+            f"llm.model={model}",
+            "llm.sampling.max_new_tokens=24",
+            "gen_domains.max_repairs=1",
+            "gen_domains.validation.sampled_problems=0",
+        )
     attempts = _attempts(tmp_path)
     assert len(attempts) == 2
     assert all(a["error"] and a["completion_tokens"] > 0 for a in attempts)
@@ -106,8 +143,14 @@ def test_later_stages_use_the_generated_domain(tmp_path):
 
 
 def test_learn_is_sound_and_complete_on_100_problems(tmp_path):
-    m = run_stage(tmp_path, "stage=gen_domains", "run=g", "families=[bw_hard]", "gen_domains.source=learn",
-                  "gen_domains.quality.problems=100")  # fmt: skip
+    m = run_stage(
+        tmp_path,
+        "stage=gen_domains",
+        "run=g",
+        "families=[bw_hard]",
+        "gen_domains.source=learn",
+        "gen_domains.quality.problems=100",
+    )
     fam = m["summary"]["families"]["bw_hard"]
     assert fam["status"] == "ok" and fam["learned"]["demos"] == 30 and fam["learned"]["demos_source"] == "sampled"
     assert fam["quality"]["problems"] == 100
@@ -125,8 +168,15 @@ def test_learn_on_typed_logistics_through_the_generic_sampler(tmp_path):
     with a logistics generator).
     """
     folder = BLOCKSWORLD.parent.parent / "tests" / "fixtures" / "logistics_typed"
-    m = run_stage(tmp_path, "stage=gen_domains", "run=g", f"families=[{folder}]", "gen_domains.source=learn",
-                  "gen_domains.demos=60", "gen_domains.quality.problems=100")  # fmt: skip
+    m = run_stage(
+        tmp_path,
+        "stage=gen_domains",
+        "run=g",
+        f"families=[{folder}]",
+        "gen_domains.source=learn",
+        "gen_domains.demos=60",
+        "gen_domains.quality.problems=100",
+    )
     q = m["summary"]["families"]["logistics_typed"]["quality"]
     assert q["soundness"] == 1.0 and q["completeness"] >= 0.9
 
@@ -135,8 +185,15 @@ def test_learn_on_typed_logistics_through_the_generic_sampler(tmp_path):
 def test_learn_on_an_untyped_domain_someone_else_wrote(tmp_path):
     """unified-planning's depot benchmark (untyped, type predicates): auto picks classic SAM."""
     folder = depot_folder(tmp_path)
-    m = run_stage(tmp_path, "stage=gen_domains", "run=g", f"families=[{folder}]", "gen_domains.source=learn",
-                  "gen_domains.demos=80", "gen_domains.quality.problems=100")  # fmt: skip
+    m = run_stage(
+        tmp_path,
+        "stage=gen_domains",
+        "run=g",
+        f"families=[{folder}]",
+        "gen_domains.source=learn",
+        "gen_domains.demos=80",
+        "gen_domains.quality.problems=100",
+    )
     fam = m["summary"]["families"]["depot"]
     assert fam["learned"]["regime"] == "exact"
     # Sound always; complete up to what the demonstrations show: walks from the small example rarely

@@ -58,12 +58,17 @@ def test_every_sft_record_is_verified_and_its_plan_checks_out(template_run):
         assert final == r["plan"] and (r["problem_id"], tuple(final)) in plans
     for r in random.Random(0).sample(sft, 5):  # an independent check with unified-planning's validator
         p = problems[r["problem_id"]]
-        task = load_task(run / "sample_problems" / "pddl" / p["domain_file"], run / "sample_problems" / "pddl" / p["problem_file"])
+        task = load_task(
+            run / "sample_problems" / "pddl" / p["domain_file"], run / "sample_problems" / "pddl" / p["problem_file"]
+        )
         steps = [(a.strip("()").split()[0], tuple(a.strip("()").split()[1:])) for a in r["plan"]]
         assert up_validate(task.problem, steps).success
     # eval prompts are the paper's exactly; train prompts may be paraphrased
-    assert all("### General request###\n\nYour task is to predict" in r["messages"][1]["content"]
-               for r in sft if r["split"] == "eval")  # fmt: skip
+    assert all(
+        "### General request###\n\nYour task is to predict" in r["messages"][1]["content"]
+        for r in sft
+        if r["split"] == "eval"
+    )
 
 
 def test_unseen_families_are_left_for_evaluation(template_run):
@@ -85,7 +90,9 @@ def test_preference_pairs_have_a_verified_chosen_and_a_worse_rejected(template_r
     assert len({p["rejected_kind"] for p in pairs}) >= 2
     for pair in pairs:
         p = problems[pair["problem_id"]]
-        task = load_task(run / "sample_problems" / "pddl" / p["domain_file"], run / "sample_problems" / "pddl" / p["problem_file"])
+        task = load_task(
+            run / "sample_problems" / "pddl" / p["domain_file"], run / "sample_problems" / "pddl" / p["problem_file"]
+        )
         chosen = validate_plan_text(task.strips, extract_final(pair["chosen"][0]["content"]))
         rejected = validate_plan_text(task.strips, extract_final(pair["rejected"][0]["content"]))
         assert chosen.success and chosen.plan_length == p["reference_length"]
@@ -163,13 +170,18 @@ def _llm_answers(run: Path) -> tuple[list[dict], dict]:
     problems = {p["id"]: p for p in _jsonl(run / "sample_problems" / "problems.jsonl")}
     lines, expect = [], {}
     seen = set()
-    for i, s in enumerate(x for x in _jsonl(run / "solve" / "solutions.jsonl")
-                          if x["family"] == "bw_classic" and x["plan_kind"] == "optimal"):  # fmt: skip
+    for i, s in enumerate(
+        x
+        for x in _jsonl(run / "solve" / "solutions.jsonl")
+        if x["family"] == "bw_classic" and x["plan_kind"] == "optimal"
+    ):
         if (s["problem_id"], tuple(s["plan"])) in seen:
             continue
         seen.add((s["problem_id"], tuple(s["plan"])))
         p = problems[s["problem_id"]]
-        task = load_task(run / "sample_problems" / "pddl" / p["domain_file"], run / "sample_problems" / "pddl" / p["problem_file"])
+        task = load_task(
+            run / "sample_problems" / "pddl" / p["domain_file"], run / "sample_problems" / "pddl" / p["problem_file"]
+        )
         match = "Correct plan of actions: " + "\n".join(s["plan"]) + "\n\nSolution"
         if i % 3 == 0:
             text = f"<REASON>{template_cot(task.strips, s['plan'], random.Random(i)).reasoning}</REASON>"
@@ -190,12 +202,20 @@ def test_llm_style_keeps_faithful_cots_and_rejects_wrong_ones(solved, tmp_path):
     assert None in expect.values() and len(set(expect.values())) == 3
     replay = tmp_path / "answers.jsonl"
     replay.write_text("".join(json.dumps(x) + "\n" for x in lines))
-    overrides = ["stage=make_cot", "run=t", FAMILIES, "cot.style=llm", "cot.plans=[optimal]",
-                 f"llm.replay_file={replay}", "cot.paraphrase=none"]  # fmt: skip
+    overrides = [
+        "stage=make_cot",
+        "run=t",
+        FAMILIES,
+        "cot.style=llm",
+        "cot.plans=[optimal]",
+        f"llm.replay_file={replay}",
+        "cot.paraphrase=none",
+    ]
     manifest = run_stage(out, *overrides)
     sft = _jsonl(out / "t" / "make_cot" / "sft.jsonl")
-    rejected = {r["problem_id"]: r["detail"] for r in _jsonl(out / "t" / "make_cot" / "rejected.jsonl")
-                if "plan" in r["info"]}  # fmt: skip
+    rejected = {
+        r["problem_id"]: r["detail"] for r in _jsonl(out / "t" / "make_cot" / "rejected.jsonl") if "plan" in r["info"]
+    }
     assert {r["problem_id"] for r in sft} == {pid for pid, why in expect.items() if why is None}
     for pid, why in expect.items():
         if why is not None:
@@ -220,8 +240,15 @@ def test_llm_paraphrase_rewords_train_prompts_only(solved, tmp_path):
     )
     replay = tmp_path / "answers.jsonl"
     replay.write_text(json.dumps({"match": "Rewrite this instruction", "answer": reworded}) + "\n")
-    run_stage(out, "stage=make_cot", "run=t", FAMILIES, "cot.paraphrase=llm", f"llm.replay_file={replay}",
-              "cot.plans=[optimal]")  # fmt: skip
+    run_stage(
+        out,
+        "stage=make_cot",
+        "run=t",
+        FAMILIES,
+        "cot.paraphrase=llm",
+        f"llm.replay_file={replay}",
+        "cot.plans=[optimal]",
+    )
     sft = _jsonl(out / "t" / "make_cot" / "sft.jsonl")
     train = [r for r in sft if r["split"] == "train"]
     assert train and all(reworded in r["messages"][1]["content"] for r in train)
@@ -236,9 +263,21 @@ def test_an_empty_eval_split_saves_and_loads_back(tmp_path):
     from pipeline.records import CotRecord
 
     msg = [{"role": "system", "content": "s"}, {"role": "user", "content": "u"}]
-    sft = [CotRecord(problem_id="p", family="f", split="train", length_bin="0-10", style="template",
-                     plan_kind="optimal", reference_length=1, plan=["(a)"], length=1, verified=True,
-                     messages=[*msg, {"role": "assistant", "content": "a"}])]  # fmt: skip
+    sft = [
+        CotRecord(
+            problem_id="p",
+            family="f",
+            split="train",
+            length_bin="0-10",
+            style="template",
+            plan_kind="optimal",
+            reference_length=1,
+            plan=["(a)"],
+            length=1,
+            verified=True,
+            messages=[*msg, {"role": "assistant", "content": "a"}],
+        )
+    ]
     save_datasets(tmp_path / "sft", tmp_path / "preference", sft, [])
     loaded = load_from_disk(str(tmp_path / "sft"))
     assert len(loaded["train"]) == 1 and len(loaded["eval"]) == 0
@@ -271,8 +310,15 @@ def test_checks_record_keeps_every_alignment_with_its_verdict_and_filter_drops_t
     out = _copy_run(solved, tmp_path)
     lines, expect = _llm_answers(out / "t")
     replay = _replay(tmp_path, lines)
-    common = ["stage=make_cot", "run=t", FAMILIES, "cot.style=llm", "cot.plans=[optimal]", f"llm.replay_file={replay}",
-              "cot.paraphrase=none"]  # fmt: skip
+    common = [
+        "stage=make_cot",
+        "run=t",
+        FAMILIES,
+        "cot.style=llm",
+        "cot.plans=[optimal]",
+        f"llm.replay_file={replay}",
+        "cot.paraphrase=none",
+    ]
     run_stage(out, *common, "cot.checks=record")
     sft = {r["problem_id"]: r for r in _jsonl(out / "t" / "make_cot" / "sft.jsonl")}
     stats = json.loads((out / "t" / "make_cot" / "stats.json").read_text())
@@ -303,7 +349,9 @@ def test_checks_record_keeps_every_alignment_with_its_verdict_and_filter_drops_t
     kept = _jsonl(out / "t" / "make_cot" / "sft.jsonl")
     assert {r["problem_id"] for r in kept} == {pid for pid, why in expect.items() if why is None}
     filtered = json.loads((out / "t" / "make_cot" / "stats.json").read_text())["checks"]
-    assert {k: filtered[k] for k in ("judged", "passed", "failed")} == {k: checks[k] for k in ("judged", "passed", "failed")}
+    assert {k: filtered[k] for k in ("judged", "passed", "failed")} == {
+        k: checks[k] for k in ("judged", "passed", "failed")
+    }
     assert filtered["mode"] == "filter" and filtered["kept"] == n_good
     rejected = [r for r in _jsonl(out / "t" / "make_cot" / "rejected.jsonl") if r["reason"] == "llm_check_failed"]
     assert sum("actions_in_order" in r["info"].get("checks", {}) for r in rejected) == n_bad
@@ -319,9 +367,20 @@ def test_the_alignment_prompt_carries_a_verified_example_of_the_same_family_not_
     run = out / "t"
     record = tmp_path / "requests.jsonl"
     replay = _replay(tmp_path, [{"match": "", "answer": "<REASON>I follow the plan.</REASON>"}])
-    run_stage(out, "stage=make_cot", "run=t", FAMILIES, "cot.style=llm", "cot.plans=[optimal,ff]", "cot.checks=record",
-              f"llm.replay_file={replay}", f"llm.record={record}", "cot.paraphrase=none",
-              "cot.example.source=template", "cot.example.steps=3")  # fmt: skip
+    run_stage(
+        out,
+        "stage=make_cot",
+        "run=t",
+        FAMILIES,
+        "cot.style=llm",
+        "cot.plans=[optimal,ff]",
+        "cot.checks=record",
+        f"llm.replay_file={replay}",
+        f"llm.record={record}",
+        "cot.paraphrase=none",
+        "cot.example.source=template",
+        "cot.example.steps=3",
+    )
     stats = json.loads((run / "make_cot" / "stats.json").read_text())
     assert stats["example"]["by_family"]["bw_classic"] is not None
     files = run / "sample_problems" / "pddl"
@@ -336,7 +395,10 @@ def test_the_alignment_prompt_carries_a_verified_example_of_the_same_family_not_
     assert requests and all(len(m) == 2 for m in requests)
     examples = set()
     for system, user in requests:
-        assert "You can follow the EXAMPLE reasoning provided, return the full result.\n\nEXAMPLE reasoning\n\n" in system["content"]
+        assert (
+            "You can follow the EXAMPLE reasoning provided, return the full result.\n\nEXAMPLE reasoning\n\n"
+            in system["content"]
+        )
         block = system["content"].split("EXAMPLE reasoning\n\n", 1)[1]
         task_part = block.split("<REASON>")[0].strip()
         assert task_part not in user["content"]  # the example is another problem than the one to explain
@@ -355,16 +417,31 @@ def test_llm_paraphrase_is_asked_per_record_and_an_unusable_answer_is_recorded(s
     record = tmp_path / "requests.jsonl"
     first = "Work out the actions that take the initial state to the goal; predicates are static or dynamic."
     second = "Plan a sequence of actions from the initial state to the goal state, states being sets of predicates."
-    replay = _replay(tmp_path, [{"match": "Rewrite this instruction", "answer": a}
-                                for a in (first, f"<think>hm</think>{second}", "<b>bold</b>")])  # the last repeats
-    run_stage(out, "stage=make_cot", "run=t", FAMILIES, "cot.paraphrase=llm", f"llm.replay_file={replay}",
-              f"llm.record={record}", "cot.plans=[optimal]")  # fmt: skip
+    replay = _replay(
+        tmp_path,
+        [
+            {"match": "Rewrite this instruction", "answer": a}
+            for a in (first, f"<think>hm</think>{second}", "<b>bold</b>")
+        ],
+    )  # the last repeats
+    run_stage(
+        out,
+        "stage=make_cot",
+        "run=t",
+        FAMILIES,
+        "cot.paraphrase=llm",
+        f"llm.replay_file={replay}",
+        f"llm.record={record}",
+        "cot.plans=[optimal]",
+    )
     sft = _jsonl(out / "t" / "make_cot" / "sft.jsonl")
     train = [r for r in sft if r["split"] == "train"]
     assert len(train) >= 3
     assert sum(first in r["messages"][1]["content"] for r in train) == 1
     assert sum(second in r["messages"][1]["content"] for r in train) == 1
-    assert sum(r["paraphrase"] == {"source": "original", "fallback": "answer has tags"} for r in train) == len(train) - 2
+    assert (
+        sum(r["paraphrase"] == {"source": "original", "fallback": "answer has tags"} for r in train) == len(train) - 2
+    )
     assert all(r["paraphrase"] == {"source": "original"} for r in sft if r["split"] == "eval")
     requests = [json.loads(x)["request"] for x in record.read_text().splitlines()]
     seeds = [q["sampling"]["seed"] for q in requests if "Rewrite this instruction" in q["messages"][-1]["content"]]
@@ -381,7 +458,9 @@ def test_direct_answers_are_the_distillation_data_with_the_scorers_verdict(solve
     out = _copy_run(solved, tmp_path)
     run = out / "t"
     files = run / "sample_problems" / "pddl"
-    optimal = {s["problem_id"]: s["plan"] for s in _jsonl(run / "solve" / "solutions.jsonl") if s["plan_kind"] == "optimal"}
+    optimal = {
+        s["problem_id"]: s["plan"] for s in _jsonl(run / "solve" / "solutions.jsonl") if s["plan_kind"] == "optimal"
+    }
     lines, good = [], set()
     seen = [p for p in _jsonl(run / "sample_problems" / "problems.jsonl") if p["family"] == "bw_classic"]
     for i, p in enumerate(seen):
@@ -398,8 +477,11 @@ def test_direct_answers_are_the_distillation_data_with_the_scorers_verdict(solve
     run_stage(out, *common, "cot.checks=record")
     sft = _jsonl(run / "make_cot" / "sft.jsonl")
     by_problem = {r["problem_id"]: r for r in sft}
-    assert len(by_problem) == len(sft) == len({s["problem_id"] for s in _jsonl(run / "solve" / "solutions.jsonl")
-                                               if s["family"] == "bw_classic"})  # one answer per problem # fmt: skip
+    assert (
+        len(by_problem)
+        == len(sft)
+        == len({s["problem_id"] for s in _jsonl(run / "solve" / "solutions.jsonl") if s["family"] == "bw_classic"})
+    )  # one answer per problem
     answers = {line["match"]: line["answer"] for line in lines}
     for r in sft:
         assert r["style"] == "direct" and r["plan_kind"] == "direct"
@@ -430,12 +512,23 @@ def test_the_baseline_experiments_compose_to_direct_answers():
 def test_a_failed_paraphrase_call_is_retried_on_a_rerun_not_cached_as_the_original(solved, tmp_path):
     out = _copy_run(solved, tmp_path)
     good = "Work out the actions that take the initial state to the goal; predicates are static or dynamic."
-    replay = _replay(tmp_path, [{"match": "Rewrite this instruction", "answer": "", "finish_reason": "error",
-                                 "error": "rate limited"},
-                                {"match": "Rewrite this instruction", "answer": good}])  # fmt: skip
+    replay = _replay(
+        tmp_path,
+        [
+            {"match": "Rewrite this instruction", "answer": "", "finish_reason": "error", "error": "rate limited"},
+            {"match": "Rewrite this instruction", "answer": good},
+        ],
+    )
     # one chunk: a chunk whose every request fails means the server is down (an error, not a transient)
-    common = ["stage=make_cot", "run=t", FAMILIES, "cot.paraphrase=llm", f"llm.replay_file={replay}",
-              "cot.plans=[optimal]", "cot.llm.chunk=1000"]  # fmt: skip
+    common = [
+        "stage=make_cot",
+        "run=t",
+        FAMILIES,
+        "cot.paraphrase=llm",
+        f"llm.replay_file={replay}",
+        "cot.plans=[optimal]",
+        "cot.llm.chunk=1000",
+    ]
     run_stage(out, *common)
     first = _jsonl(out / "t" / "make_cot" / "sft.jsonl")
     failed = [r for r in _jsonl(out / "t" / "make_cot" / "rejected.jsonl") if r["reason"] == "llm_failed"]
@@ -453,22 +546,31 @@ def test_the_checks_and_example_keys_name_what_they_expect():
     from pipeline.config import check_schema
 
     problems = check_schema(config(Path("/tmp"), "cot.checks=maybe", "cot.example.source=x", "cot.example.steps=0"))
-    assert problems == ["cot.checks='maybe': expected one of filter, record",
-                        "cot.example.source='x': expected one of none, template",
-                        "cot.example.steps=0: expected a whole number >= 1"]  # fmt: skip
+    assert problems == [
+        "cot.checks='maybe': expected one of filter, record",
+        "cot.example.source='x': expected one of none, template",
+        "cot.example.steps=0: expected a whole number >= 1",
+    ]
 
 
 def test_the_compact_format_is_refused_with_an_llm_style_or_a_paraphrase(tmp_path):
     from pipeline.errors import ConfigError
 
-    for over, said in {"cot.paraphrase=template": r"cot.paraphrase=template \(the compact prompt has no request "
-                                                  r"paragraph to reword\).*; set cot.paraphrase=none",
-                       "cot.paraphrase=llm": r"cot.paraphrase=llm .*; set cot.paraphrase=none",
-                       "cot.style=llm": r"cot.style=llm \(the B.3.2 alignment prompt explains the paper's prompt\)"
-                       }.items():  # fmt: skip
+    for over, said in {
+        "cot.paraphrase=template": r"cot.paraphrase=template \(the compact prompt has no request "
+        r"paragraph to reword\).*; set cot.paraphrase=none",
+        "cot.paraphrase=llm": r"cot.paraphrase=llm .*; set cot.paraphrase=none",
+        "cot.style=llm": r"cot.style=llm \(the B.3.2 alignment prompt explains the paper's prompt\)",
+    }.items():
         with pytest.raises(ConfigError, match=r"cot.format=compact does not go with " + said) as err:
-            run_stage(tmp_path, "stage=make_cot", "run=t", "cot.format=compact", over,
-                      *(() if "paraphrase" in over else ("cot.paraphrase=none",)))  # fmt: skip
+            run_stage(
+                tmp_path,
+                "stage=make_cot",
+                "run=t",
+                "cot.format=compact",
+                over,
+                *(() if "paraphrase" in over else ("cot.paraphrase=none",)),
+            )
         assert len(err.value.problems) == 1
     assert not (tmp_path / "t" / "make_cot").exists()  # refused before any work
 

@@ -18,8 +18,12 @@ OPT, LONG, OTHER = ["(a)", "(b)"], ["(a)", "(c)", "(b)"], ["(d)", "(a)", "(b)", 
 def solutions(n: int) -> list[Solution]:
     out = []
     for i in range(n):
-        out += [sol(f"p{i}", "optimal", OPT), sol(f"p{i}", "ff", OPT), sol(f"p{i}", "suboptimal", LONG),
-                sol(f"p{i}", "suboptimal", OTHER)]  # fmt: skip
+        out += [
+            sol(f"p{i}", "optimal", OPT),
+            sol(f"p{i}", "ff", OPT),
+            sol(f"p{i}", "suboptimal", LONG),
+            sol(f"p{i}", "suboptimal", OTHER),
+        ]
     return out
 
 

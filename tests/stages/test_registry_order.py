@@ -9,8 +9,10 @@ from pipeline.stages import chain
 
 
 def test_chain_order_does_not_depend_on_import_order():
-    code = ("import pipeline.stages.evaluate, pipeline.stages.make_cot, pipeline.stages.report\n"
-            "from pipeline.stages import chain\nprint(' '.join(chain()))")  # fmt: skip
+    code = (
+        "import pipeline.stages.evaluate, pipeline.stages.make_cot, pipeline.stages.report\n"
+        "from pipeline.stages import chain\nprint(' '.join(chain()))"
+    )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
     assert r.stdout.split() == chain()
     assert chain().index("make_cot") < chain().index("sft") < chain().index("evaluate") < chain().index("report")

@@ -11,8 +11,16 @@ from support.pipeline_run import run_stage
 
 from pipeline.errors import ConfigError, MissingUpstreamError
 
-OUTPUTS = {"report.md", "report.html", "results.json", "success_by_bin.png", "success_vs_tokens.png",
-           "success_by_family.png", "manifest.json", "rejected.jsonl"}  # fmt: skip
+OUTPUTS = {
+    "report.md",
+    "report.html",
+    "results.json",
+    "success_by_bin.png",
+    "success_vs_tokens.png",
+    "success_by_family.png",
+    "manifest.json",
+    "rejected.jsonl",
+}
 
 
 def test_report_stage_writes_every_output(tmp_path, caplog):
@@ -25,8 +33,7 @@ def test_report_stage_writes_every_output(tmp_path, caplog):
     assert {p.name for p in folder.iterdir()} == OUTPUTS  # no temporary files left behind
     assert manifest["summary"]["report"] == str(folder / "report.md")
     assert manifest["summary"]["counts"] == {"models": 3, "families": 4, "files": 6}
-    assert set(manifest["outputs"]) == {"report", "results", "html", "plot_by_bin", "plot_vs_tokens",
-                                        "plot_by_family"}  # fmt: skip
+    assert set(manifest["outputs"]) == {"report", "results", "html", "plot_by_bin", "plot_vs_tokens", "plot_by_family"}
     assert manifest["upstream"].keys() == {"evaluate", "gen_domains", "make_cot"}  # the optional ones that ran
     assert str(folder / "report.md") in caplog.text  # the report path is logged at the end
     results = json.loads((folder / "results.json").read_text())
@@ -63,8 +70,15 @@ def test_config_problems_are_all_listed(tmp_path):
 def test_config_switches(tmp_path):
     write_evaluate(tmp_path)
     run_stage(tmp_path, "stage=report", "run=demo")  # a first run with pictures; the rerun must drop them
-    run_stage(tmp_path, "stage=report", "run=demo", "report.published=false", "report.plots=false",
-              "report.html=false", "report.title=My run")  # fmt: skip
+    run_stage(
+        tmp_path,
+        "stage=report",
+        "run=demo",
+        "report.published=false",
+        "report.plots=false",
+        "report.html=false",
+        "report.title=My run",
+    )
     folder = tmp_path / "demo" / "report"
     assert {p.name for p in folder.iterdir()} == {"report.md", "results.json", "manifest.json", "rejected.jsonl"}
     text = (folder / "report.md").read_text()

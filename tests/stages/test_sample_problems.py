@@ -45,8 +45,10 @@ def test_every_bin_is_filled_to_its_quota(bw_hard):
     out, manifest = bw_hard
     fam = manifest["summary"]["families"]["bw_hard"]
     assert fam["unfilled"] == {}
-    assert fam["quotas"] == {"train": {"0-10": 33, "10-20": 11, "20-30": 5, "30+": 5},
-                             "eval": {"0-10": 2, "10-20": 2, "20-30": 1, "30+": 1}}  # fmt: skip
+    assert fam["quotas"] == {
+        "train": {"0-10": 33, "10-20": 11, "20-30": 5, "30+": 5},
+        "eval": {"0-10": 2, "10-20": 2, "20-30": 1, "30+": 1},
+    }
     assert fam["filled"] == fam["quotas"]
     recs = problems(out)
     assert len(recs) == 60 == manifest["counts"]["kept"]
@@ -64,7 +66,9 @@ def test_files_are_in_the_pddl_folder(bw_hard):
     for r in problems(out):
         assert r.domain_file == "domains/bw_hard/domain.pddl"
         assert (files / r.problem_file).exists() and r.problem_file.startswith("problems/bw_hard/")
-    assert (files / "domains" / "bw_hard" / "domain.pddl").read_text() == (REPO / "domains/bw_hard/domain.pddl").read_text()
+    assert (files / "domains" / "bw_hard" / "domain.pddl").read_text() == (
+        REPO / "domains/bw_hard/domain.pddl"
+    ).read_text()
 
 
 def test_reference_plans_check_out_with_unified_planning(bw_hard):
@@ -81,7 +85,7 @@ def test_no_duplicates_and_no_problem_in_both_splits(bw_hard):
     texts = {}
     for r in recs:
         text = (stage_dir(out) / "pddl" / r.problem_file).read_text()
-        body = text[text.index("(:objects"):]
+        body = text[text.index("(:objects") :]
         assert body not in texts, "exact duplicate"
         texts[body] = r.split
     assert {r.split for r in recs} == {"train", "eval"}
@@ -135,9 +139,17 @@ def test_unseen_family_is_eval_only_with_uniform_bins(tmp_path):
 
 def test_a_folder_someone_else_wrote_by_path(tmp_path):
     folder = depot_folder(tmp_path)
-    m = run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder}]", "sample.n=8",
-                  "sample.bins=[0,4,8,inf]", "sample.train_ratio=[1,1,1]", "sample.generic.goal_atoms.max=4",
-                  "sample.max_draws_per_problem=4")  # fmt: skip
+    m = run_stage(
+        tmp_path,
+        "stage=sample_problems",
+        "run=t",
+        f"families=[{folder}]",
+        "sample.n=8",
+        "sample.bins=[0,4,8,inf]",
+        "sample.train_ratio=[1,1,1]",
+        "sample.generic.goal_atoms.max=4",
+        "sample.max_draws_per_problem=4",
+    )
     fam = m["summary"]["families"]["depot"]
     recs = problems(tmp_path)
     assert recs and fam["problems"] == len(recs)
@@ -175,9 +187,11 @@ def _stuck_family(tmp_path: Path) -> Path:
     (folder / "problems").mkdir(parents=True)
     (folder / "domain.pddl").write_text(
         "(define (domain stuck) (:predicates (p ?x) (q ?x))"
-        " (:action a :parameters (?x) :precondition (p ?x) :effect (not (p ?x))))")
+        " (:action a :parameters (?x) :precondition (p ?x) :effect (not (p ?x))))"
+    )
     (folder / "problems" / "p.pddl").write_text(
-        "(define (problem s) (:domain stuck) (:objects o) (:init (p o)) (:goal (q o)))")
+        "(define (problem s) (:domain stuck) (:objects o) (:init (p o)) (:goal (q o)))"
+    )
     (folder / "description.md").write_text("Nothing reaches q.\n")
     (folder / "family.yaml").write_text("generator: support.stuck_family:generate\nsizes: {min: 1, max: 1}\n")
     return folder
@@ -186,8 +200,14 @@ def _stuck_family(tmp_path: Path) -> Path:
 def test_unsolvable_family_is_reported_and_others_go_on(tmp_path):
     folder = _stuck_family(tmp_path)
     # bw_hard: bw_classic's narrow bins (roughly normal over 0-20) need more than 2 draws a problem
-    m = run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder},bw_hard]", "sample.n=6",
-                  "sample.max_draws_per_problem=2")  # fmt: skip
+    m = run_stage(
+        tmp_path,
+        "stage=sample_problems",
+        "run=t",
+        f"families=[{folder},bw_hard]",
+        "sample.n=6",
+        "sample.max_draws_per_problem=2",
+    )
     fams = m["summary"]["families"]
     assert fams["stuck"]["problems"] == 0 and fams["stuck"]["unfilled"]
     assert fams["stuck"]["dropped"] == {"unsolvable": 12} and fams["stuck"]["draws"] == 12
@@ -202,14 +222,26 @@ def test_every_family_failing_fails_the_stage(tmp_path):
 
     folder = _stuck_family(tmp_path)
     with pytest.raises(StageFailed, match="no family produced a problem.*unsolvable"):
-        run_stage(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder}]", "sample.n=2",
-                  "sample.max_draws_per_problem=2")  # fmt: skip
+        run_stage(
+            tmp_path,
+            "stage=sample_problems",
+            "run=t",
+            f"families=[{folder}]",
+            "sample.n=2",
+            "sample.max_draws_per_problem=2",
+        )
 
 
 def test_bw_classic_keeps_a_plan_of_20_steps_and_labels_by_the_papers_intervals(tmp_path):
     """Roughly normal over 0-20 with 20 allowed: the closed last bin [18, 20] takes a problem of length 20."""
-    m = run_stage(tmp_path, "stage=sample_problems", "run=t", "families=[bw_classic]", "sample.n=40",
-                  "+sample.counts.bw_classic={train: 40, eval: 0}")  # fmt: skip
+    m = run_stage(
+        tmp_path,
+        "stage=sample_problems",
+        "run=t",
+        "families=[bw_classic]",
+        "sample.n=40",
+        "+sample.counts.bw_classic={train: 40, eval: 0}",
+    )
     fam = m["summary"]["families"]["bw_classic"]
     assert fam["unfilled"] == {} and fam["quotas"]["train"]["18-20"] == 1 and fam["quotas"]["train"]["10-12"] == 8
     recs = problems(tmp_path)
@@ -221,14 +253,25 @@ def test_bw_classic_keeps_a_plan_of_20_steps_and_labels_by_the_papers_intervals(
 
 
 def test_sample_counts_give_a_family_its_own_train_and_eval_counts(tmp_path):
-    m = run_stage(tmp_path, "stage=sample_problems", "run=t", "families=[bw_hard]", "sample.n=50",
-                  "+sample.counts.bw_hard={train: 6, eval: 2}")  # fmt: skip
+    m = run_stage(
+        tmp_path,
+        "stage=sample_problems",
+        "run=t",
+        "families=[bw_hard]",
+        "sample.n=50",
+        "+sample.counts.bw_hard={train: 6, eval: 2}",
+    )
     fam = m["summary"]["families"]["bw_hard"]
     assert sum(fam["quotas"]["train"].values()) == 6 and sum(fam["quotas"]["eval"].values()) == 2
     assert fam["problems"] == 8
     with pytest.raises(ConfigError, match="sample.counts.prepare_experiment.train=3: an unseen family"):
-        run_stage(tmp_path, "stage=sample_problems", "run=u", "families=[prepare_experiment]",
-                  "+sample.counts.prepare_experiment={train: 3, eval: 2}")  # fmt: skip
+        run_stage(
+            tmp_path,
+            "stage=sample_problems",
+            "run=u",
+            "families=[prepare_experiment]",
+            "+sample.counts.prepare_experiment={train: 3, eval: 2}",
+        )
 
 
 def test_sample_families_sizes_and_length_replace_the_folders_for_the_run(tmp_path):
@@ -248,9 +291,15 @@ def test_sample_families_sizes_and_length_replace_the_folders_for_the_run(tmp_pa
 
 def test_a_bad_sample_families_entry_is_refused_naming_the_key(tmp_path):
     with pytest.raises(ConfigError) as err:
-        run_stage(tmp_path, "stage=sample_problems", "run=t", "families=[bw_classic]",
-                  "+sample.families.bw_classic={sizes: {min: 4, max: 2}, sizez: 1}")  # fmt: skip
+        run_stage(
+            tmp_path,
+            "stage=sample_problems",
+            "run=t",
+            "families=[bw_classic]",
+            "+sample.families.bw_classic={sizes: {min: 4, max: 2}, sizez: 1}",
+        )
     assert err.value.problems == [
         "sample.families.bw_classic.sizez: unknown key; known: sizes, length",
-        "sample.families.bw_classic.sizes={'min': 4, 'max': 2}: expected {min: N, max: M} with 1 <= N <= M"]
+        "sample.families.bw_classic.sizes={'min': 4, 'max': 2}: expected {min: N, max: M} with 1 <= N <= M",
+    ]
     assert not stage_dir(tmp_path).exists()

@@ -30,7 +30,9 @@ def solved(tmp_path_factory):
 
 
 def solutions(out: Path) -> list[Solution]:
-    return [Solution.from_json(json.loads(x)) for x in (out / "t" / "solve" / "solutions.jsonl").read_text().splitlines()]
+    return [
+        Solution.from_json(json.loads(x)) for x in (out / "t" / "solve" / "solutions.jsonl").read_text().splitlines()
+    ]
 
 
 def test_every_problem_has_optimal_and_ff_plans_and_variants(solved):
@@ -58,7 +60,9 @@ def test_every_problem_has_optimal_and_ff_plans_and_variants(solved):
 def test_traces_and_plans_check_out_with_unified_planning(solved):
     out, _ = solved
     stage = out / "t" / "sample_problems"
-    problems = {p["id"]: Problem.from_json(p) for p in map(json.loads, (stage / "problems.jsonl").read_text().splitlines())}
+    problems = {
+        p["id"]: Problem.from_json(p) for p in map(json.loads, (stage / "problems.jsonl").read_text().splitlines())
+    }
     files = stage / "pddl"
     for s in random.Random(0).sample(solutions(out), 15):
         p = problems[s.problem_id]
@@ -103,9 +107,18 @@ def test_planner_failures_and_unsolved_problems_are_rejected(tmp_path):
     rows[0]["reference_plan"] = rows[0]["reference_plan"][1:]  # no longer applies
     problems_file.write_text("".join(json.dumps(r) + "\n" for r in rows))
     # pyperplan cannot even start within a millisecond: every planner call times out.
-    m = run_stage(tmp_path, "stage=solve", "run=t", "planner.mode=pyperplan", "planner.timeout=0.001",
-                  "solve.variant_modes=[pyperplan]")  # fmt: skip
-    rejected = [Rejection.from_json(json.loads(x)) for x in (tmp_path / "t" / "solve" / "rejected.jsonl").read_text().splitlines()]
+    m = run_stage(
+        tmp_path,
+        "stage=solve",
+        "run=t",
+        "planner.mode=pyperplan",
+        "planner.timeout=0.001",
+        "solve.variant_modes=[pyperplan]",
+    )
+    rejected = [
+        Rejection.from_json(json.loads(x))
+        for x in (tmp_path / "t" / "solve" / "rejected.jsonl").read_text().splitlines()
+    ]
     first = [r for r in rejected if r.problem_id == rows[0]["id"]]
     assert {r.reason for r in first} >= {Reason.INVALID_REFERENCE, Reason.UNSOLVED}
     assert {r.info["plan_kind"] for r in first if r.reason is Reason.TIMEOUT} == {"ff", "suboptimal"}
@@ -131,8 +144,7 @@ def test_a_killed_solve_resumes_without_losing_or_repeating_a_record(solved, tmp
     shutil.copytree(out / "t" / "sample_problems", tmp_path / "k" / "sample_problems")
     cache = tmp_path / "k" / "solve" / "cache.jsonl"
     cmd = [sys.executable, "-m", "pipeline", "stage=solve", "run=k", f"outputs_dir={tmp_path}", "workers=2"]
-    proc = subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)  # fmt: skip
+    proc = subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
         deadline = time.monotonic() + 120
         while _complete_lines(cache) < 3 and proc.poll() is None and time.monotonic() < deadline:
@@ -174,7 +186,9 @@ def test_solve_ff_false_and_no_variants_writes_the_labelled_plans_without_a_plan
     monkeypatch.setattr(solve_module, "Session", refuse)  # workers=1: solve runs in this process
     manifest = run_stage(tmp_path, "stage=solve", "run=t", *SAMPLE, *NO_PLANNER)
     run = tmp_path / "t"
-    problems = {p["id"]: p for p in map(json.loads, (run / "sample_problems" / "problems.jsonl").read_text().splitlines())}
+    problems = {
+        p["id"]: p for p in map(json.loads, (run / "sample_problems" / "problems.jsonl").read_text().splitlines())
+    }
     solutions = [json.loads(x) for x in (run / "solve" / "solutions.jsonl").read_text().splitlines()]
     assert manifest["counts"]["kept"] == len(solutions) == len(problems) == 12
     assert {s["problem_id"] for s in solutions} == set(problems)

@@ -50,13 +50,33 @@ def records(n: int, seed: int = 0, long_every: int = 0, n_train: int | None = No
         if long_every and i % long_every == long_every - 1:
             answer = "Let me think. " * 400 + answer
         prompt = [{"role": "system", "content": SYSTEM}, {"role": "user", "content": user}]
-        meta = {"problem_id": f"p{i:03d}", "family": "blocksworld", "length_bin": "0-5", "style": "template",
-                "split": "train" if n_train is None or i < n_train else "eval"}  # fmt: skip
-        sft.append(CotRecord(**meta, plan_kind="optimal", reference_length=4, plan=plan, length=4, verified=True,
-                             messages=prompt + [{"role": "assistant", "content": answer}]))  # fmt: skip
-        pref.append(PreferencePair(**meta, rejected_kind="corrupt", prompt=prompt,
-                                   chosen=[{"role": "assistant", "content": answer}],
-                                   rejected=[{"role": "assistant", "content": _answer(broken)}]))  # fmt: skip
+        meta = {
+            "problem_id": f"p{i:03d}",
+            "family": "blocksworld",
+            "length_bin": "0-5",
+            "style": "template",
+            "split": "train" if n_train is None or i < n_train else "eval",
+        }
+        sft.append(
+            CotRecord(
+                **meta,
+                plan_kind="optimal",
+                reference_length=4,
+                plan=plan,
+                length=4,
+                verified=True,
+                messages=prompt + [{"role": "assistant", "content": answer}],
+            )
+        )
+        pref.append(
+            PreferencePair(
+                **meta,
+                rejected_kind="corrupt",
+                prompt=prompt,
+                chosen=[{"role": "assistant", "content": answer}],
+                rejected=[{"role": "assistant", "content": _answer(broken)}],
+            )
+        )
     return sft, pref
 
 

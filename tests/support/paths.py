@@ -14,6 +14,8 @@ def fixture_pair(name: str, problem: str = "problem.pddl") -> tuple[Path, Path]:
     folder = FIXTURES / name
     path = folder / problem if (folder / problem).exists() else folder / "problems" / problem
     return folder / "domain.pddl", path
+
+
 BW_HARD = REPO / "domains" / "bw_hard"
 BW_ALIGN = REPO / "domains" / "bw_align"
 LOGISTICS = FIXTURES / "logistics_typed"

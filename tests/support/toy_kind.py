@@ -28,18 +28,35 @@ def draw(payload: tuple[str, int, int, list[float]]) -> Outcome:
     b = bin_of(len(plan), edges)
     if b is None:
         return Outcome.reject(Rejection(Reason.OUTSIDE_BINS, f"length {len(plan)}", family=family))
-    return Outcome.keep(Problem(
-        id=f"{family}-{start}-{goal}", family=family, family_split="seen", split="eval" if index % 4 == 0 else "train",
-        task_kind="counter", task_type="count", size=abs(goal - start), reference_length=len(plan),
-        optimal_length=len(plan), optimal=True, length_bin=bin_labels(edges)[b], labeler="counter",
-        reference_plan=plan, key="", data={"start": start, "goal": goal},
-    ))  # fmt: skip
+    return Outcome.keep(
+        Problem(
+            id=f"{family}-{start}-{goal}",
+            family=family,
+            family_split="seen",
+            split="eval" if index % 4 == 0 else "train",
+            task_kind="counter",
+            task_type="count",
+            size=abs(goal - start),
+            reference_length=len(plan),
+            optimal_length=len(plan),
+            optimal=True,
+            length_bin=bin_labels(edges)[b],
+            labeler="counter",
+            reference_plan=plan,
+            key="",
+            data={"start": start, "goal": goal},
+        )
+    )
 
 
 def _question(at: int, goal: int) -> list[dict[str, str]]:
-    return [{"role": "system", "content": "You move a counter on a number line, one step a turn."},
-            {"role": "user", "content": f"The counter is at {at}. The goal is {goal}. "
-                                        "Answer with one action: (inc), (dec) or (stop)."}]  # fmt: skip
+    return [
+        {"role": "system", "content": "You move a counter on a number line, one step a turn."},
+        {
+            "role": "user",
+            "content": f"The counter is at {at}. The goal is {goal}. Answer with one action: (inc), (dec) or (stop).",
+        },
+    ]
 
 
 class CounterEpisode(Episode):
@@ -71,11 +88,18 @@ class CounterEpisode(Episode):
         span = max(1, abs(self.goal - self.start))
         progress = max(0.0, 1 - abs(self.goal - self.at) / span)
         # The counter's goal is its whole state: target and goal scores are one.
-        return Score(plan=self.actions, valid=self.invalid is None, goal_reached=there,
-                     success=there and self.stopped and self.invalid is None, goal_fraction=float(there),
-                     progress_score=progress, goal_progress_score=progress, scored_against="goal",
-                     first_invalid_step=self.invalid,
-                     reason=None if there and self.stopped else "did not stop at the goal")  # fmt: skip
+        return Score(
+            plan=self.actions,
+            valid=self.invalid is None,
+            goal_reached=there,
+            success=there and self.stopped and self.invalid is None,
+            goal_fraction=float(there),
+            progress_score=progress,
+            goal_progress_score=progress,
+            scored_against="goal",
+            first_invalid_step=self.invalid,
+            reason=None if there and self.stopped else "did not stop at the goal",
+        )
 
 
 @register_kind
@@ -85,10 +109,12 @@ class CounterKind(TaskKind):
     def sample(self, ctx, family):
         s = ctx.cfg.sample
         edges = [float(e) for e in s.bins]
-        items = [Item(ctx.key("counter", family.name, int(s.seed), i), (family.name, int(s.seed), i, edges))
-                 for i in range(int(s.n))]  # fmt: skip
+        items = [
+            Item(ctx.key("counter", family.name, int(s.seed), i), (family.name, int(s.seed), i, edges))
+            for i in range(int(s.n))
+        ]
         problems, seen = [], set()
-        for item, outcome in zip(items, ctx.map(draw, items, progress=f"sample {family.name}")):
+        for item, outcome in zip(items, ctx.map(draw, items, progress=f"sample {family.name}"), strict=False):
             for p in (r.replace(key=item.key) for r in outcome.records):
                 if p.id in seen:
                     ctx.reject(Rejection(Reason.DUPLICATE, "same start and goal", family=p.family, problem_id=p.id))
@@ -102,9 +128,21 @@ class CounterKind(TaskKind):
         for a in problem.reference_plan:
             at += ACTIONS[a]
             states.append([f"(at {at})"])
-        return Outcome.keep(Solution(problem.id, problem.family, problem.split, problem.length_bin,
-                                     problem.reference_length, "optimal", problem.reference_plan,
-                                     len(problem.reference_plan), states, "counter", 0.0))  # fmt: skip
+        return Outcome.keep(
+            Solution(
+                problem.id,
+                problem.family,
+                problem.split,
+                problem.length_bin,
+                problem.reference_length,
+                "optimal",
+                problem.reference_plan,
+                len(problem.reference_plan),
+                states,
+                "counter",
+                0.0,
+            )
+        )
 
     def prompt(self, problem, files):
         return _question(problem.data["start"], problem.data["goal"])
@@ -119,4 +157,3 @@ class CounterKind(TaskKind):
     def oracle_answer(self, problem, files, settings, messages):
         at, goal = (int(x) for x in re.findall(r"-?\d+", messages[-1]["content"])[:2])
         return ("(inc)" if goal > at else "(dec)" if goal < at else "(stop)"), "stop", None
-

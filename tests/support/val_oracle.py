@@ -27,8 +27,9 @@ def val_verdicts(domain: Path, problem: Path, plans: list[list[str]]) -> list[st
             path = Path(tmp) / f"plan{i}.txt"
             path.write_text("".join(f"{step}\n" for step in plan))
             files.append(str(path))
-        out = subprocess.run([str(VALIDATE), str(domain), str(problem), *files], capture_output=True, text=True,
-                             timeout=120, check=False).stdout  # fmt: skip
+        out = subprocess.run(
+            [str(VALIDATE), str(domain), str(problem), *files], capture_output=True, text=True, timeout=120, check=False
+        ).stdout
     verdicts = {}
     for path, text in _BLOCK.findall(out):
         if "Plan valid" in text:

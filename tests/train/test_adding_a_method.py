@@ -24,10 +24,21 @@ from pipeline.train.methods import BASE, Method, TrainerParts, methods, register
 def chat_trainer(p: TrainerParts):
     from trl import SFTConfig, SFTTrainer
 
-    config = SFTConfig(**p.args, max_length=p.cfg.train.max_length, packing=False,
-                       completion_only_loss=bool(p.block.completion_only_loss))  # fmt: skip
-    return SFTTrainer(model=p.model, args=config, train_dataset=p.train, eval_dataset=p.eval,
-                      processing_class=p.tokenizer, peft_config=p.peft, callbacks=p.callbacks)  # fmt: skip
+    config = SFTConfig(
+        **p.args,
+        max_length=p.cfg.train.max_length,
+        packing=False,
+        completion_only_loss=bool(p.block.completion_only_loss),
+    )
+    return SFTTrainer(
+        model=p.model,
+        args=config,
+        train_dataset=p.train,
+        eval_dataset=p.eval,
+        processing_class=p.tokenizer,
+        peft_config=p.peft,
+        callbacks=p.callbacks,
+    )
 
 
 CHAT = Method(
@@ -61,8 +72,7 @@ def test_a_registered_method_is_a_stage_the_rows_and_the_report_know(chat_method
 
 def test_the_method_trains_on_the_tiny_model(chat_method, tmp_path):
     ready_to_train(tmp_path, "demo")
-    manifest = run_stage(tmp_path, "stage=sft_chat", "run=demo", *FAST, BLOCK, "train.init=base",
-                         "train.max_steps=2")  # fmt: skip
+    manifest = run_stage(tmp_path, "stage=sft_chat", "run=demo", *FAST, BLOCK, "train.init=base", "train.max_steps=2")
     metrics = json.loads((tmp_path / "demo" / "sft_chat" / "metrics.json").read_text())
     assert metrics["stage"] == "sft_chat" and metrics["init"] == "tiny" and metrics["steps"] == 2
     assert manifest["summary"]["counts"]["rows_trained"] == 8

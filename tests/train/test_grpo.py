@@ -37,11 +37,28 @@ def task(tmp_path_factory):
     (files / "problems").mkdir()
     shutil.copy(DOMAINS_DIR / "blocksworld" / "domain.pddl", files / "domains" / "domain.pddl")
     shutil.copy(DOMAINS_DIR / "blocksworld" / "problems" / "p01.pddl", files / "problems" / "p01.pddl")
-    p = Problem(id="bw-1", family="blocksworld", family_split="seen", split="train", task_kind="pddl",
-                task_type="", size=2, reference_length=2, optimal_length=2, optimal=True, length_bin="0-5",
-                labeler="optimal", reference_plan=[], key="k", domain_file="domains/domain.pddl",
-                problem_file="problems/p01.pddl", objects={"a": "object", "b": "object"}, init=INIT,
-                goal=["(on a b)"], target=TARGET)  # fmt: skip
+    p = Problem(
+        id="bw-1",
+        family="blocksworld",
+        family_split="seen",
+        split="train",
+        task_kind="pddl",
+        task_type="",
+        size=2,
+        reference_length=2,
+        optimal_length=2,
+        optimal=True,
+        length_bin="0-5",
+        labeler="optimal",
+        reference_plan=[],
+        key="k",
+        domain_file="domains/domain.pddl",
+        problem_file="problems/p01.pddl",
+        objects={"a": "object", "b": "object"},
+        init=INIT,
+        goal=["(on a b)"],
+        target=TARGET,
+    )
     return problem_task(p, files).strips
 
 
@@ -94,8 +111,13 @@ def test_the_reward_function_scores_a_batch_and_updates_the_weight_after_it(task
     logged = {}
     reward = ValidatorReward({"bw-1": (task, TARGET)}, W, budget=64, dual=dual)
     conversational = [[{"role": "assistant", "content": GOOD}], [{"role": "assistant", "content": UNPARSABLE}]]
-    out = reward(prompts=[None, None], completions=conversational, completion_ids=[[1] * 5, [1] * 64],
-                 problem_id=["bw-1", "bw-1"], log_metric=lambda k, v: logged.setdefault(k, v))  # fmt: skip
+    out = reward(
+        prompts=[None, None],
+        completions=conversational,
+        completion_ids=[[1] * 5, [1] * 64],
+        problem_id=["bw-1", "bw-1"],
+        log_metric=lambda k, v: logged.setdefault(k, v),
+    )
     # weighed with the weight before the update: 2 - 0; 0 - 1.0 * (2 + 0.5)
     assert out == [2.0, -2.5]
     assert dual.weight == pytest.approx(1.0 + 1.0 * 1.25)  # mean cost (0 + 2.5) / 2 over d=0
@@ -117,8 +139,12 @@ def test_the_generation_batch_holds_whole_groups_and_whole_optimizer_batches():
 
 
 def test_the_reward_trend_is_the_first_and_last_logged_mean_reward():
-    history = [{"step": 1, "reward": -1.0, "success": 0.0, "cost": 1.5, "loss": 0.1}, {"step": 2, "loss": 0.2},
-               {"step": 3, "reward": 0.5, "success": 0.25, "cost": 0.5}, {"step": 3, "eval_reward": 2.0}]
+    history = [
+        {"step": 1, "reward": -1.0, "success": 0.0, "cost": 1.5, "loss": 0.1},
+        {"step": 2, "loss": 0.2},
+        {"step": 3, "reward": 0.5, "success": 0.25, "cost": 0.5},
+        {"step": 3, "eval_reward": 2.0},
+    ]
     trend = reward_trend(history)
     assert (trend["reward_first"], trend["reward_last"]) == (-1.0, 0.5)
     assert (trend["success_first"], trend["success_last"]) == (0.0, 0.25)

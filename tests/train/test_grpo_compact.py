@@ -30,8 +30,13 @@ def test_a_labelled_plan_in_every_compact_style_succeeds_at_no_cost(drawn):
         for style in ("plan", "symbolic", "template"):
             text = compact_answer(task, list(p.reference_plan), style)
             s = score_answer(task, list(p.target), text, tokens=40, budget=96)
-            assert (s.success, s.progress, s.unparsable, s.invalid, s.over_budget) == (True, 1.0, False, False,
-                                                                                       False), (p.id, style)  # fmt: skip
+            assert (s.success, s.progress, s.unparsable, s.invalid, s.over_budget) == (
+                True,
+                1.0,
+                False,
+                False,
+                False,
+            ), (p.id, style)
             assert s.reward(W, cost_weight=0.5) == 2.0
 
 
@@ -74,8 +79,12 @@ def test_the_reward_function_scores_a_group_of_compact_answers_as_trl_passes_the
     good = plan_answer(list(p.reference_plan))
     answers = [good, plan_answer(list(p.reference_plan[:2])), "(pick-up", good.replace("<FINAL>", "")]
     reward = ValidatorReward({p.id: (task, list(p.target))}, W, budget=96, dual=DualAscent(0.5, 0.1, 0.1, False))
-    out = reward(prompts=[None] * 4, completions=[[{"role": "assistant", "content": a}] for a in answers],
-                 completion_ids=[[1] * 10] * 4, problem_id=[p.id] * 4)  # fmt: skip
+    out = reward(
+        prompts=[None] * 4,
+        completions=[[{"role": "assistant", "content": a}] for a in answers],
+        completion_ids=[[1] * 10] * 4,
+        problem_id=[p.id] * 4,
+    )
     assert out[0] == 2.0 and 0.0 < out[1] < 1.0 and out[2] == -0.5 and out[3] == -0.5
     assert reward.scored == 4
 

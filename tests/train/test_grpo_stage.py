@@ -24,14 +24,30 @@ def write_sample_problems(out: Path, run: str, n: int) -> None:
     lines = []
     for row in records(n)[0]:
         x, y = re.search(r"block (\w) is on block (\w)", row.messages[1]["content"]).groups()
-        lines.append({"id": row.problem_id, "family": "blocksworld", "family_split": "seen", "split": row.split,
-                      "task_kind": "pddl", "task_type": "", "size": 2, "reference_length": 4, "optimal_length": 4,
-                      "optimal": True, "length_bin": "0-5", "labeler": "optimal", "reference_plan": row.plan,
-                      "key": row.problem_id, "domain_file": "domains/blocksworld.pddl",
-                      "problem_file": "problems/p01.pddl", "objects": {x: "object", y: "object"},
-                      "init": [f"(on {x} {y})", f"(on-table {y})", f"(clear {x})", "(arm-empty)"],
-                      "goal": [f"(on {y} {x})"], "target": [f"(on {y} {x})", f"(on-table {x})", f"(clear {y})",
-                                                             "(arm-empty)"]})  # fmt: skip
+        lines.append(
+            {
+                "id": row.problem_id,
+                "family": "blocksworld",
+                "family_split": "seen",
+                "split": row.split,
+                "task_kind": "pddl",
+                "task_type": "",
+                "size": 2,
+                "reference_length": 4,
+                "optimal_length": 4,
+                "optimal": True,
+                "length_bin": "0-5",
+                "labeler": "optimal",
+                "reference_plan": row.plan,
+                "key": row.problem_id,
+                "domain_file": "domains/blocksworld.pddl",
+                "problem_file": "problems/p01.pddl",
+                "objects": {x: "object", y: "object"},
+                "init": [f"(on {x} {y})", f"(on-table {y})", f"(clear {x})", "(arm-empty)"],
+                "goal": [f"(on {y} {x})"],
+                "target": [f"(on {y} {x})", f"(on-table {x})", f"(clear {y})", "(arm-empty)"],
+            }
+        )
     (stage / "problems.jsonl").write_text("".join(json.dumps(r) + "\n" for r in lines))
     (stage / "manifest.json").write_text(json.dumps({"stage": "sample_problems", "run": run, "status": "complete"}))
 
@@ -43,9 +59,19 @@ def trained(tmp_path):
     return tmp_path
 
 
-GRPO = ("stage=grpo", "run=demo", *FAST, "train.init=base", "train.max_steps=2", "train.eval=false",
-        "train.grpo.per_device_batch_size=2", "train.gradient_accumulation_steps=1", "train.grpo.num_generations=2",
-        "train.grpo.max_completion_length=12", "train.grpo.learning_rate=0.05")  # fmt: skip
+GRPO = (
+    "stage=grpo",
+    "run=demo",
+    *FAST,
+    "train.init=base",
+    "train.max_steps=2",
+    "train.eval=false",
+    "train.grpo.per_device_batch_size=2",
+    "train.gradient_accumulation_steps=1",
+    "train.grpo.num_generations=2",
+    "train.grpo.max_completion_length=12",
+    "train.grpo.learning_rate=0.05",
+)
 
 
 def _weights(folder: Path) -> dict:
@@ -91,10 +117,21 @@ def write_compact_run(out: Path, run: str) -> None:
         split = "eval" if i == len(problems) - 1 else "train"
         problems[i] = p = type(p)(**{**p.to_json(), "split": split})
         chat = compact_chat(problem_task(p, stage / "pddl").strips)
-        rows.append(CotRecord(problem_id=p.id, family=p.family, split=split, length_bin=p.length_bin, style="plan",
-                              plan_kind="optimal", reference_length=p.reference_length, plan=list(p.reference_plan),
-                              length=len(p.reference_plan), verified=True,
-                              messages=chat + [{"role": "assistant", "content": plan_answer(list(p.reference_plan))}]))  # fmt: skip
+        rows.append(
+            CotRecord(
+                problem_id=p.id,
+                family=p.family,
+                split=split,
+                length_bin=p.length_bin,
+                style="plan",
+                plan_kind="optimal",
+                reference_length=p.reference_length,
+                plan=list(p.reference_plan),
+                length=len(p.reference_plan),
+                verified=True,
+                messages=chat + [{"role": "assistant", "content": plan_answer(list(p.reference_plan))}],
+            )
+        )
     (stage / "problems.jsonl").write_text("".join(json.dumps(p.to_json()) + "\n" for p in problems))
     (stage / "manifest.json").write_text(json.dumps({"stage": "sample_problems", "run": run, "status": "complete"}))
     cot = out / run / "make_cot"
@@ -107,11 +144,21 @@ def test_grpo_on_compact_prompts_takes_its_own_steps_and_learning_rate_and_chang
     write_compact_run(tmp_path, "demo")
     run_stage(tmp_path, "stage=base_model", "run=demo", *FAST)
     # train.grpo.max_steps and train.grpo.learning_rate, not train.max_steps: grpo's own schedule
-    manifest = run_stage(tmp_path, "stage=grpo", "run=demo", *FAST, "train.init=base", "train.eval=false",
-                         "train.grpo.per_device_batch_size=2", "train.grpo.num_generations=2",
-                         "train.grpo.max_completion_length=12", "train.grpo.max_steps=2",
-                         "train.grpo.learning_rate=0.05", "train.grpo.lagrangian.enabled=true",
-                         "train.grpo.cost.weight=5")  # fmt: skip
+    manifest = run_stage(
+        tmp_path,
+        "stage=grpo",
+        "run=demo",
+        *FAST,
+        "train.init=base",
+        "train.eval=false",
+        "train.grpo.per_device_batch_size=2",
+        "train.grpo.num_generations=2",
+        "train.grpo.max_completion_length=12",
+        "train.grpo.max_steps=2",
+        "train.grpo.learning_rate=0.05",
+        "train.grpo.lagrangian.enabled=true",
+        "train.grpo.cost.weight=5",
+    )
     assert manifest["status"] == "complete"
     stage = tmp_path / "demo" / "grpo"
     metrics = json.loads((stage / "metrics.json").read_text())

@@ -16,8 +16,16 @@ from pipeline.train.stage import TrainingStage
 def test_each_method_is_a_stage_after_base_model_in_registry_order():
     assert list(methods()) == ["sft", "dpo", "cpo", "grpo"]
     names = chain()
-    assert names[names.index("make_cot") :] == ["make_cot", "base_model", "sft", "dpo", "cpo", "grpo", "evaluate",
-                                                "report"]
+    assert names[names.index("make_cot") :] == [
+        "make_cot",
+        "base_model",
+        "sft",
+        "dpo",
+        "cpo",
+        "grpo",
+        "evaluate",
+        "report",
+    ]
     for name, method in methods().items():
         stage = registry()[name]
         assert issubclass(stage, TrainingStage) and stage.method is method
@@ -30,16 +38,30 @@ def test_where_a_method_starts_decides_its_upstream_and_what_it_hashes(tmp_path)
     assert sft.upstream(cfg) == ("make_cot", "base_model")  # sft has one start, whatever train.init says
     assert dpo.upstream(cfg) == ("make_cot", "sft")
     assert dpo.upstream(config(tmp_path, "train.init=base")) == ("make_cot", "base_model")
-    assert set(sft.config_ignored(cfg)) == {"train.dpo", "train.cpo", "train.grpo", "train.init", "train.tiny",
-                                            "train.suggested_model"}  # fmt: skip
+    assert set(sft.config_ignored(cfg)) == {
+        "train.dpo",
+        "train.cpo",
+        "train.grpo",
+        "train.init",
+        "train.tiny",
+        "train.suggested_model",
+    }
     assert "train.init" not in dpo.config_ignored(cfg) and "train.dpo" not in dpo.config_ignored(cfg)
 
 
 def test_evaluation_rows_and_the_report_read_the_registry(tmp_path):
     assert row_stages(config(tmp_path, "eval.models=[base,sft,planner,cpo,llm]")) == ("base_model", "sft", "cpo")
     assert row_stages(config(tmp_path, "eval.models=[planner]")) == ()
-    assert registry()["report"]().optional == ("gen_domains", "sample_problems", "make_cot", "base_model", "sft",
-                                                     "dpo", "cpo", "grpo")
+    assert registry()["report"]().optional == (
+        "gen_domains",
+        "sample_problems",
+        "make_cot",
+        "base_model",
+        "sft",
+        "dpo",
+        "cpo",
+        "grpo",
+    )
 
 
 def _evaluate_context(tmp_path, *overrides):
@@ -72,6 +94,7 @@ def test_rows_read_models_through_the_stages_that_made_them(tmp_path):
     run_stage(tmp_path, "stage=base_model", "run=demo", f"model.path={given}")  # now it records model.path
     with pytest.raises(ConfigError, match="eval.max_new_tokens=16384: leaves no room for a prompt"):
         resolve_rows(_evaluate_context(tmp_path, "eval.models=[base]", f"model.path={given}"))  # a 2048 context
-    [row] = resolve_rows(_evaluate_context(tmp_path, "eval.models=[base]", f"model.path={given}",
-                                           "eval.max_new_tokens=1024"))  # fmt: skip
+    [row] = resolve_rows(
+        _evaluate_context(tmp_path, "eval.models=[base]", f"model.path={given}", "eval.max_new_tokens=1024")
+    )
     assert (row.name, row.kind, row.source) == ("base", "path", str(given))

@@ -27,8 +27,12 @@ def test_qlora_is_refused_without_a_gpu(tmp_path):
 def test_missing_model_folder_is_reported_before_anything_loads(tmp_path):
     write_make_cot(tmp_path, "demo")
     problems = _problems(tmp_path, "stage=sft", f"model.path={tmp_path / 'nope'}")
-    assert problems == [(f"model.path={tmp_path / 'nope'}: no such folder (expected a local model folder "
-                        "with config.json and a tokenizer)")]  # fmt: skip
+    assert problems == [
+        (
+            f"model.path={tmp_path / 'nope'}: no such folder (expected a local model folder "
+            "with config.json and a tokenizer)"
+        )
+    ]
     assert not (tmp_path / "demo" / "sft").exists()  # the stage never started
 
 
@@ -55,8 +59,9 @@ def test_qwen_preset_needs_a_model_path_and_every_problem_is_listed(tmp_path):
 
 def test_tiny_model_must_be_long_enough_for_max_length(tmp_path):
     problems = _problems(tmp_path, "stage=sft", "train.max_length=4096")
-    assert problems == [("train.max_length=4096: longer than the tiny model's train.tiny.max_positions=2048; "
-                        "raise that too")]  # fmt: skip
+    assert problems == [
+        ("train.max_length=4096: longer than the tiny model's train.tiny.max_positions=2048; raise that too")
+    ]
     longer = config(tmp_path, "stage=sft", "train.max_length=4096", "train.tiny.max_positions=4096")
     assert check(longer, methods()["sft"]) == []
 
@@ -129,8 +134,15 @@ def test_max_length_over_the_models_context_is_refused(tmp_path):
     (model / "tokenizer.json").write_text("{}")
     cfg = config(tmp_path, "train=qwen3_4b", f"model.path={model}")  # its 73,728 is for the 4B's 262,144
     found = [p for p in check(cfg, methods()["sft"]) if p.startswith("train.max_length")]
-    assert found == [(f"train.max_length=73728: longer than the context of model.path={model} (40960 tokens: "
-                     "config.json max_position_embeddings=40960); lower train.max_length, or extend the model's "
-                     "context (rope_scaling yarn in its config.json, as the model card describes)")]  # fmt: skip
-    assert not [p for p in check(config(tmp_path, "train=qwen3_8b", f"model.path={model}"), methods()["sft"])
-                if p.startswith("train.max_length")]  # fmt: skip
+    assert found == [
+        (
+            f"train.max_length=73728: longer than the context of model.path={model} (40960 tokens: "
+            "config.json max_position_embeddings=40960); lower train.max_length, or extend the model's "
+            "context (rope_scaling yarn in its config.json, as the model card describes)"
+        )
+    ]
+    assert not [
+        p
+        for p in check(config(tmp_path, "train=qwen3_8b", f"model.path={model}"), methods()["sft"])
+        if p.startswith("train.max_length")
+    ]

@@ -22,8 +22,10 @@ from pipeline.planners import solve
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures"
 CASES = [(d / "domain.pddl", p) for d in sorted(DOMAINS_DIR.iterdir()) for p in sorted((d / "problems").glob("*.pddl"))]
 CASES += [(FIXTURES / n / "domain.pddl", FIXTURES / n / "problem.pddl") for n in ("gripper_upper", "keys_neg")]
-CASES += [(FIXTURES / "logistics_typed" / "domain.pddl", p)
-          for p in sorted((FIXTURES / "logistics_typed" / "problems").glob("*.pddl"))]  # fmt: skip
+CASES += [
+    (FIXTURES / "logistics_typed" / "domain.pddl", p)
+    for p in sorted((FIXTURES / "logistics_typed" / "problems").glob("*.pddl"))
+]
 
 
 def _ours(task, plan: list[str]) -> str:

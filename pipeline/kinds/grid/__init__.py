@@ -63,8 +63,14 @@ class GridKind(TaskKind):
         from pipeline.kinds.grid.records import turn_records
 
         if style not in STYLES:
-            raise ConfigError([(f"cot.style={style}: the grid kind makes {' or '.join(STYLES)} records "
-                                "(template: CoT-D answers; plan: the coordinates alone)")])  # fmt: skip
+            raise ConfigError(
+                [
+                    (
+                        f"cot.style={style}: the grid kind makes {' or '.join(STYLES)} records "
+                        "(template: CoT-D answers; plan: the coordinates alone)"
+                    )
+                ]
+            )
         return turn_records(problem, solution, style, settings)
 
     def preference_pairs(self, problem, files, records, settings):

@@ -103,8 +103,10 @@ class _Resolver:
             raise ValueError(f"{self.where}: {desc.surface(self.env)!r} matches {len(objs)} objects, not one")
         name = self.name(objs[0])
         if self.counts.get(name, 0) != 1:
-            raise ValueError(f"{self.where}: its target class {name!r} is not unique on the grid "
-                             f"({self.counts.get(name, 0)} objects)")  # fmt: skip
+            raise ValueError(
+                f"{self.where}: its target class {name!r} is not unique on the grid "
+                f"({self.counts.get(name, 0)} objects)"
+            )
         return objs[0], name
 
     def unique(self, name: str) -> str:
@@ -172,10 +174,19 @@ def generate_level(seed: int, size: int, task_type: str, vocabulary: dict | None
     for _, name in subgoals:
         if not _allowed(name, vocabulary):
             raise ValueError(f"{where}: target {name!r} is not in the vocabulary's objects")
-    spec = {"source": "babyai", "seed": int(seed), "size": [env.grid.width, env.grid.height],
-            "task_type": task_type, "level": type(env).__name__, "house": _snapshot(env),
-            "agent": {"pos": [int(v) for v in env.agent_pos], "dir": int(env.agent_dir)}, "rooms": _rooms(env),
-            "instruction": str(env.mission), "subgoals": subgoals, "solvable": True}  # fmt: skip
+    spec = {
+        "source": "babyai",
+        "seed": int(seed),
+        "size": [env.grid.width, env.grid.height],
+        "task_type": task_type,
+        "level": type(env).__name__,
+        "house": _snapshot(env),
+        "agent": {"pos": [int(v) for v in env.agent_pos], "dir": int(env.agent_dir)},
+        "rooms": _rooms(env),
+        "instruction": str(env.mission),
+        "subgoals": subgoals,
+        "solvable": True,
+    }
     return finish_spec(spec)
 
 
@@ -185,4 +196,3 @@ def level_env(spec: dict):
     with contextlib.redirect_stdout(io.StringIO()):
         env.reset(seed=int(spec["seed"]))
     return env
-

@@ -32,6 +32,7 @@ def passable_name(name: str) -> bool:
     """Whether a class may be moved onto: open and closed doors ("red closed door"), nothing else."""
     return name.endswith(PASSABLE_DOORS)
 
+
 Cell = tuple[int, int]  # a board cell [x, y], 1-indexed: x the row (down), y the column (right)
 
 # The four moves of the action space (R2C: adjacent cells only), in the order prompts list them.
@@ -79,8 +80,12 @@ class Board:
     classes: tuple[str, ...]  # the name of code CLASS0 + i
 
     def __eq__(self, other: object) -> bool:
-        return (isinstance(other, Board) and self.classes == other.classes
-                and self.cells.shape == other.cells.shape and bool((self.cells == other.cells).all()))
+        return (
+            isinstance(other, Board)
+            and self.classes == other.classes
+            and self.cells.shape == other.cells.shape
+            and bool((self.cells == other.cells).all())
+        )
 
     __hash__ = None  # mutable array inside: not hashable
 
@@ -123,7 +128,7 @@ class Board:
         else:
             return []
         rows, cols = np.nonzero(self.cells == code)
-        return [(int(r) + 1, int(c) + 1) for r, c in zip(rows, cols)]
+        return [(int(r) + 1, int(c) + 1) for r, c in zip(rows, cols, strict=False)]
 
     def occupancy(self) -> dict[str, list[Cell]]:
         """Class name -> its cells, for every class on the board (obstacle first, then the classes in order)."""

@@ -13,7 +13,8 @@ it to answer in four linked parts before the move (CoT-D):
 then ``So the next position is [x, y].``. ``parts`` picks the parts (the paper's Table 4
 ablations: ``()`` is coordinates only, without ``"selection"`` no selection analysis).
 
-Every answer is written from :func:`facts`, computed on the turn's own board, and :func:`check_cotd` parses every claim of an answer back and
+Every answer is written from :func:`facts`, computed on the turn's own board, and :func:`check_cotd` parses every claim
+of an answer back and
 compares it with those facts, so make_cot keeps only answers whose every statement is true
 (and a flipped claim, a wrong direction word or distance, is caught). The goal cells and
 distances are the oracle's (:func:`pipeline.kinds.grid.oracle.plan`): the cells the subgoal can
@@ -52,8 +53,23 @@ ALL_PARTS = ("extraction", "direction", "prediction", "selection")
 FORMATS = ("paper", "compact")
 COMPACT_SYSTEM = "Move."  # one token or two: every compact row carries it
 # The checks check_cotd reports, in the order it runs them (record fields and stats use these names).
-CHECKS = ("format", "position", "target", "target_cells", "mode", "direction", "prediction", "candidates",
-          "occupancy", "legality", "distance", "decision", "move", "move_legal", "move_shortest")  # fmt: skip
+CHECKS = (
+    "format",
+    "position",
+    "target",
+    "target_cells",
+    "mode",
+    "direction",
+    "prediction",
+    "candidates",
+    "occupancy",
+    "legality",
+    "distance",
+    "decision",
+    "move",
+    "move_legal",
+    "move_shortest",
+)
 REJECTED_KINDS = ("illegal", "longer")
 
 # What a candidate cell holds, as an answer states it.
@@ -112,8 +128,9 @@ def facts(turn: Turn) -> Facts:
     mode, goals, dist = plan(turn)
     cands = tuple(_candidate(board, m, n, dist) for m, n in board.neighbours(agent))
     dists = [c.distance for c in cands if c.legal and c.distance is not None]
-    return Facts(mode, tuple(target_cells(board, turn.target)), frozenset(goals), dist, cands,
-                 min(dists) if dists else None)  # fmt: skip
+    return Facts(
+        mode, tuple(target_cells(board, turn.target)), frozenset(goals), dist, cands, min(dists) if dists else None
+    )
 
 
 def _manhattan(a: Cell, b: Cell) -> int:
@@ -160,7 +177,9 @@ def _board_text(board: Board, fmt: str, unexplored: bool) -> str:
     text = board_text(board, fmt=fmt)
     rows, cols = np.nonzero(board.cells == UNEXPLORED)
     if unexplored and len(rows):
-        text += "\n" + cells_text("unexplored", [(int(r) + 1, int(c) + 1) for r, c in zip(rows, cols)], fmt)
+        text += "\n" + cells_text(
+            "unexplored", [(int(r) + 1, int(c) + 1) for r, c in zip(rows, cols, strict=False)], fmt
+        )
     return text.strip("\n")
 
 
@@ -182,18 +201,18 @@ def _check_fmt(fmt: str, parts: tuple[str, ...]) -> tuple[str, ...]:
 
 
 _ANSWER_FORMS = {
-    "extraction": "key information extraction: \"The current position of the agent is [x, y], and the target is "
-                  "OBJECT, which is located at {[x, y], ...}.\" (or \"which has not been seen yet, so the agent "
-                  "explores.\")",
-    "direction": "direction judgment: \"The target is at [x, y], which is on the DIRECTION of the agent.\" (the "
-                 "nearest target cell; when the target has not been seen, \"The nearest frontier is at [x, y], "
-                 "...\")",
-    "prediction": "target prediction: \"Based on the chessboard analysis, the target is likely located near "
-                  "[x, y].\" (the cell to head for)",
-    "selection": "selection analysis, one line for each of the four adjacent positions: \"[x, y]: This position is "
-                 "on the DIRECTION of the agent, <free / occupied by OBJECT / unexplored / off the board>, "
-                 "<legal / illegal>, <N steps from the target>, <taken / not taken> because ...\"",
-}  # fmt: skip
+    "extraction": 'key information extraction: "The current position of the agent is [x, y], and the target is '
+    'OBJECT, which is located at {[x, y], ...}." (or "which has not been seen yet, so the agent '
+    'explores.")',
+    "direction": 'direction judgment: "The target is at [x, y], which is on the DIRECTION of the agent." (the '
+    'nearest target cell; when the target has not been seen, "The nearest frontier is at [x, y], '
+    '...")',
+    "prediction": 'target prediction: "Based on the chessboard analysis, the target is likely located near '
+    '[x, y]." (the cell to head for)',
+    "selection": 'selection analysis, one line for each of the four adjacent positions: "[x, y]: This position is '
+    "on the DIRECTION of the agent, <free / occupied by OBJECT / unexplored / off the board>, "
+    '<legal / illegal>, <N steps from the target>, <taken / not taken> because ..."',
+}
 
 
 # What reaching a subgoal means, in the prompt: only moves are asked for; interactions happen once adjacent.
@@ -210,24 +229,35 @@ def _rules_text(rows: int, cols: int, rules: Rules, unexplored: bool) -> str:
     lines = (
         "You are playing a chess game: you move a robot across a chessboard that maps a house.",
         f"The chessboard has {rows} rows and {cols} columns (board size W = {rows}x{cols}).",
-        ("Coordinate system: the top left grid is [1, 1]; a position is [x, y], 1-indexed, where x is the row, "
-         f"counted downward (1 to {rows}), and y is the column, counted to the right (1 to {cols})."),
+        (
+            "Coordinate system: the top left grid is [1, 1]; a position is [x, y], 1-indexed, where x is the row, "
+            f"counted downward (1 to {rows}), and y is the column, counted to the right (1 to {cols})."
+        ),
         "Directions are described with: up, down, left, right, leftup, rightup, leftdown, rightdown.",
-        ("Each turn the robot moves exactly one block, to one of its four adjacent positions: up [x-1, y], "
-         "down [x+1, y], left [x, y-1] or right [x, y+1]. Diagonal moves and jumps are not allowed."),
-        ("A position occupied by an object or an obstacle (walls), an unexplored position, and a position off the "
-         "board are illegal moves. Open and closed doors can be passed (a closed door is opened on the way); a "
-         "locked door cannot."),
+        (
+            "Each turn the robot moves exactly one block, to one of its four adjacent positions: up [x-1, y], "
+            "down [x+1, y], left [x, y-1] or right [x, y+1]. Diagonal moves and jumps are not allowed."
+        ),
+        (
+            "A position occupied by an object or an obstacle (walls), an unexplored position, and a position off the "
+            "board are illegal moves. Open and closed doors can be passed (a closed door is opened on the way); a "
+            "locked door cannot."
+        ),
         f"The game allows at most T = {rules.max_steps} steps and F = {rules.max_failures} failed moves.",
         "The chessboard lists each object with the set of positions it occupies.",
-        ("Positions listed as unexplored have not been seen yet and cannot be entered; any other position "
-         "listed under no object is free floor." if unexplored else "A position listed under no object is free floor."),
-    )  # fmt: skip
+        (
+            "Positions listed as unexplored have not been seen yet and cannot be entered; any other position "
+            "listed under no object is free floor."
+            if unexplored
+            else "A position listed under no object is free floor."
+        ),
+    )
     return "\n".join(lines)
 
 
-def prompt(turn: Turn, rules: Rules, fmt: str = "paper", parts: tuple[str, ...] = ALL_PARTS,
-           unexplored: bool = True) -> list[dict]:  # fmt: skip
+def prompt(
+    turn: Turn, rules: Rules, fmt: str = "paper", parts: tuple[str, ...] = ALL_PARTS, unexplored: bool = True
+) -> list[dict]:
     """System and user messages asking for the turn's next position (R2C §3.1.3), in ``fmt``; ``unexplored``
     lists the unexplored cells with the board (see :func:`_board_text`)."""
     parts = _check_fmt(fmt, parts)
@@ -236,16 +266,22 @@ def prompt(turn: Turn, rules: Rules, fmt: str = "paper", parts: tuple[str, ...] 
     action, obj = turn.subgoal
     board = _board_text(turn.board, fmt, unexplored)
     if fmt == "compact":
-        lines = [f"size {rows}x{cols} steps {turn.step}/{rules.max_steps} fails {turn.failures}/{rules.max_failures}",
-                 board, f"goal {action} {obj}", f"at {_cc(turn.agent)}",
-                 "hist " + (" ".join(_cc(c) for c in history) or "-")]  # fmt: skip
+        lines = [
+            f"size {rows}x{cols} steps {turn.step}/{rules.max_steps} fails {turn.failures}/{rules.max_failures}",
+            board,
+            f"goal {action} {obj}",
+            f"at {_cc(turn.agent)}",
+            "hist " + (" ".join(_cc(c) for c in history) or "-"),
+        ]
         if turn.carrying:
             lines.append(f"carry {turn.carrying}")
         return [{"role": "system", "content": COMPACT_SYSTEM}, {"role": "user", "content": "\n".join(lines)}]
     user = ["Chessboard state:", board, ""]
     if turn.subgoals:
         user.append("Task subgoals: " + "; ".join(f"{a} {o}" for a, o in turn.subgoals) + ".")
-    user.append(f"Current subgoal: {action} {obj} ({_SUBGOAL_AIMS.get(action, _SUBGOAL_AIMS['GOTO']).format(obj=obj)}).")
+    user.append(
+        f"Current subgoal: {action} {obj} ({_SUBGOAL_AIMS.get(action, _SUBGOAL_AIMS['GOTO']).format(obj=obj)})."
+    )
     if turn.carrying:
         user.append(f"The robot is carrying the {turn.carrying}.")
     user.append(f"Your position is at {_c(turn.agent)}.")
@@ -255,26 +291,35 @@ def prompt(turn: Turn, rules: Rules, fmt: str = "paper", parts: tuple[str, ...] 
         user.append("")
         user.append("Think step by step, in this order:")
         user.extend(f"{i}. {_ANSWER_FORMS[p]}" for i, p in enumerate(parts, 1))
-        user.append("Then end with the line \"So the next position is [x, y].\"")
+        user.append('Then end with the line "So the next position is [x, y]."')
     else:
-        user.append("Answer with the line \"So the next position is [x, y].\" only.")
-    return [{"role": "system", "content": _rules_text(rows, cols, rules, unexplored)}, {"role": "user", "content": "\n".join(user)}]
+        user.append('Answer with the line "So the next position is [x, y]." only.')
+    return [
+        {"role": "system", "content": _rules_text(rows, cols, rules, unexplored)},
+        {"role": "user", "content": "\n".join(user)},
+    ]
 
 
 # ---- answers ------------------------------------------------------------------------------------------------
 def _occupancy_words(c: Candidate, fmt: str) -> str:
     if fmt == "compact":
         return {OFF: "off", UNSEEN: "unexplored", FREE_CELL: "free"}.get(c.status) or c.name
-    return {OFF: "off the board", UNSEEN: "unexplored", FREE_CELL: "free", OCCUPIED: f"occupied by {c.name}",
-            PASSABLE: f"passable {c.name}"}[c.status]  # fmt: skip
+    return {
+        OFF: "off the board",
+        UNSEEN: "unexplored",
+        FREE_CELL: "free",
+        OCCUPIED: f"occupied by {c.name}",
+        PASSABLE: f"passable {c.name}",
+    }[c.status]
 
 
 def _steps(n: int) -> str:
     return f"{n} step" if n == 1 else f"{n} steps"
 
 
-def _write(turn: Turn, f: Facts, move: Cell, fmt: str, parts: tuple[str, ...],
-           claimed: dict[Cell, Candidate] | None = None) -> str:  # fmt: skip
+def _write(
+    turn: Turn, f: Facts, move: Cell, fmt: str, parts: tuple[str, ...], claimed: dict[Cell, Candidate] | None = None
+) -> str:
     """An answer choosing ``move``; ``claimed`` replaces what the selection analysis says of some candidates
     (a rejected answer written as if its move were good)."""
     board, agent, compact = turn.board, turn.agent, fmt == "compact"
@@ -287,11 +332,15 @@ def _write(turn: Turn, f: Facts, move: Cell, fmt: str, parts: tuple[str, ...],
             lines.append(f"at {_cc(agent)} target {turn.target} {where}")
         elif f.targets:
             tail = ", but no known path leads to it, so the agent explores" if f.mode == "frontier" else ""
-            lines.append(f"The current position of the agent is {_c(agent)}, and the target is {turn.target}, which "
-                         f"is located at {{{', '.join(_c(c) for c in f.targets)}}}{tail}.")  # fmt: skip
+            lines.append(
+                f"The current position of the agent is {_c(agent)}, and the target is {turn.target}, which "
+                f"is located at {{{', '.join(_c(c) for c in f.targets)}}}{tail}."
+            )
         else:
-            lines.append(f"The current position of the agent is {_c(agent)}, and the target is {turn.target}, which "
-                         "has not been seen yet, so the agent explores.")  # fmt: skip
+            lines.append(
+                f"The current position of the agent is {_c(agent)}, and the target is {turn.target}, which "
+                "has not been seen yet, so the agent explores."
+            )
     if "direction" in parts:
         cell = direction_cell(turn, f)
         word = direction(agent, cell)
@@ -358,8 +407,10 @@ def cotd_answer(turn: Turn, move: Cell, fmt: str = "paper", parts: tuple[str, ..
 _N = r"\s*(-?\d+)\s*"
 _CELL = r"\[" + _N + "," + _N + r"\]"
 _CCELL = r"(-?\d+),(-?\d+)"
-_FINAL = {"paper": re.compile(r"next position(?: is)?\s*:?\s*\**\s*" + _CELL, re.IGNORECASE),
-          "compact": re.compile(r"(?:^|\n)\s*next\s+" + _CCELL + r"\s*(?=\n|$)")}  # fmt: skip
+_FINAL = {
+    "paper": re.compile(r"next position(?: is)?\s*:?\s*\**\s*" + _CELL, re.IGNORECASE),
+    "compact": re.compile(r"(?:^|\n)\s*next\s+" + _CCELL + r"\s*(?=\n|$)"),
+}
 
 
 def read_move(text: str, fmt: str = "paper") -> Cell | None:
@@ -392,17 +443,23 @@ class _Parsed:
     order: list[str] | None = None
 
 
-_P_EXTRACT = re.compile(r"The current position of the agent is " + _CELL + r", and the target is (.+?), which "
-                        r"(?:is located at \{(.*)\}(, but no known path leads to it, so the agent explores)?"
-                        r"|(has not been seen yet, so the agent explores))\.")  # fmt: skip
+_P_EXTRACT = re.compile(
+    r"The current position of the agent is " + _CELL + r", and the target is (.+?), which "
+    r"(?:is located at \{(.*)\}(, but no known path leads to it, so the agent explores)?"
+    r"|(has not been seen yet, so the agent explores))\."
+)
 _P_DIRECTION = re.compile(r"The (target|nearest frontier) is at " + _CELL + r", which is on the (\w+) of the agent\.")
-_P_PREDICT = re.compile(r"Based on the chessboard analysis, the target is likely (located|beyond the unexplored area) "
-                        r"near " + _CELL + r"\.")  # fmt: skip
+_P_PREDICT = re.compile(
+    r"Based on the chessboard analysis, the target is likely (located|beyond the unexplored area) "
+    r"near " + _CELL + r"\."
+)
 _P_CAND = re.compile(_CELL + r": This position is on the (\w+) of the agent, (.+?), (legal|illegal)(?:, (.*))?\.")
-_P_DIST = re.compile(r"(\d+) steps? from the (\w+), (taken because it is on a shortest path"
-                     r"|not taken because " + _CELL + r" is as near and is taken"
-                     r"|not taken because " + _CELL + r" is nearer \((\d+) steps?\)"
-                     r"|not taken because " + _CELL + r" is taken)")  # fmt: skip
+_P_DIST = re.compile(
+    r"(\d+) steps? from the (\w+), (taken because it is on a shortest path"
+    r"|not taken because " + _CELL + r" is as near and is taken"
+    r"|not taken because " + _CELL + r" is nearer \((\d+) steps?\)"
+    r"|not taken because " + _CELL + r" is taken)"
+)
 _P_NOPATH = re.compile(r"no known path to the (\w+), not taken")
 _P_FINAL = re.compile(r"So the next position is " + _CELL + r"\.")
 _C_EXTRACT = re.compile(r"at " + _CCELL + r" target (.+?)((?: " + _CCELL + r")+| unseen)")
@@ -426,7 +483,8 @@ def _occupancy(text: str, fmt: str) -> tuple[str, str | None]:
         if text.startswith(prefix):
             return status, text[len(prefix) :]
     return {"off the board": (OFF, None), "unexplored": (UNSEEN, None), "free": (FREE_CELL, None)}.get(
-        text, ("?", text))
+        text, ("?", text)
+    )
 
 
 def _read_extraction(p: _Parsed, m: re.Match, compact: bool, problems: list[str]) -> None:
@@ -461,13 +519,30 @@ def _read_candidate(p: _Parsed, m: re.Match, compact: bool, problems: list[str])
     if compact:
         status, name = _occupancy(m.group(4), "compact")
         mark = m.group(5)
-        p.cands.append({"cell": _cell(m, 2), "word": m.group(1), "status": status, "name": name,
-                        "legal": mark != "x", "distance": int(mark) if mark.isdigit() else None,
-                        "mode": None, "decision": None})  # fmt: skip
+        p.cands.append(
+            {
+                "cell": _cell(m, 2),
+                "word": m.group(1),
+                "status": status,
+                "name": name,
+                "legal": mark != "x",
+                "distance": int(mark) if mark.isdigit() else None,
+                "mode": None,
+                "decision": None,
+            }
+        )
         return
     status, name = _occupancy(m.group(4), "paper")
-    cand = {"cell": _cell(m, 1), "word": m.group(3), "status": status, "name": name,
-            "legal": m.group(5) == "legal", "distance": None, "mode": None, "decision": None}  # fmt: skip
+    cand = {
+        "cell": _cell(m, 1),
+        "word": m.group(3),
+        "status": status,
+        "name": name,
+        "legal": m.group(5) == "legal",
+        "distance": None,
+        "mode": None,
+        "decision": None,
+    }
     rest = m.group(6)
     if rest is not None:
         m_dist, m_none = _P_DIST.fullmatch(rest), _P_NOPATH.fullmatch(rest)
@@ -488,13 +563,27 @@ def _read_candidate(p: _Parsed, m: re.Match, compact: bool, problems: list[str])
     p.cands.append(cand)
 
 
-_READ = {"extraction": _read_extraction, "direction": _read_direction, "prediction": _read_prediction,
-         "selection": _read_candidate}  # fmt: skip
+_READ = {
+    "extraction": _read_extraction,
+    "direction": _read_direction,
+    "prediction": _read_prediction,
+    "selection": _read_candidate,
+}
 # (part, pattern) in the order a line is tried: the candidate pattern is the loosest, so it comes last.
-_PAPER = (("extraction", _P_EXTRACT), ("direction", _P_DIRECTION), ("prediction", _P_PREDICT),
-          ("final", _P_FINAL), ("selection", _P_CAND))  # fmt: skip
-_COMPACT = (("extraction", _C_EXTRACT), ("direction", _C_DIRECTION), ("prediction", _C_PREDICT),
-            ("final", _C_FINAL), ("selection", _C_CAND))  # fmt: skip
+_PAPER = (
+    ("extraction", _P_EXTRACT),
+    ("direction", _P_DIRECTION),
+    ("prediction", _P_PREDICT),
+    ("final", _P_FINAL),
+    ("selection", _P_CAND),
+)
+_COMPACT = (
+    ("extraction", _C_EXTRACT),
+    ("direction", _C_DIRECTION),
+    ("prediction", _C_PREDICT),
+    ("final", _C_FINAL),
+    ("selection", _C_CAND),
+)
 
 
 def _parse(text: str, fmt: str) -> tuple[_Parsed, list[str]]:
@@ -577,24 +666,30 @@ def check_cotd(text: str, turn: Turn, fmt: str = "paper", parts: tuple[str, ...]
             found["direction"].append(f"{list(p.dir_cell)} is not a nearest frontier cell")
         word = direction(agent, p.dir_cell)
         if p.dir_word != word:
-            found["direction"].append(f"{list(p.dir_cell)} is said to be on the {p.dir_word} of the agent, "
-                                      f"but it is on the {word}")  # fmt: skip
+            found["direction"].append(
+                f"{list(p.dir_cell)} is said to be on the {p.dir_word} of the agent, but it is on the {word}"
+            )
     if p.pred_cell is not None and not _is_nearest_goal(board, f, p.pred_cell):
         found["prediction"].append(f"{list(p.pred_cell)} is not a nearest {f.mode} cell a shortest move heads to")
 
     if p.cands is not None:
         _check_candidates(p, f, agent, found)
     _check_move(p, f, turn, found)
-    return {name: problems[0] + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
-            for name, problems in found.items() if problems}  # fmt: skip
+    return {
+        name: problems[0] + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
+        for name, problems in found.items()
+        if problems
+    }
 
 
 def _check_candidates(p: _Parsed, f: Facts, agent: Cell, found: dict[str, list[str]]) -> None:
     listed = [c["cell"] for c in p.cands]
     truth = {c.cell: c for c in f.candidates}
     if sorted(listed) != sorted(truth):
-        found["candidates"].append(f"the candidates listed are {[list(c) for c in listed]}, expected the four "
-                                   f"neighbours {[list(c) for c in truth]}")  # fmt: skip
+        found["candidates"].append(
+            f"the candidates listed are {[list(c) for c in listed]}, expected the four "
+            f"neighbours {[list(c) for c in truth]}"
+        )
     for c in p.cands:
         cell, t = c["cell"], truth.get(c["cell"])
         if t is None:
@@ -608,8 +703,10 @@ def _check_candidates(p: _Parsed, f: Facts, agent: Cell, found: dict[str, list[s
             what = t.name if t.status in (OCCUPIED, PASSABLE) else t.status
             found["occupancy"].append(f"{list(cell)} is said to be {c['name'] or c['status']}, but is {what}")
         if c["legal"] != t.legal:
-            found["legality"].append(f"the move to {list(cell)} is said to be {'legal' if c['legal'] else 'illegal'}, "
-                                     f"but is {'legal' if t.legal else 'illegal'}")  # fmt: skip
+            found["legality"].append(
+                f"the move to {list(cell)} is said to be {'legal' if c['legal'] else 'illegal'}, "
+                f"but is {'legal' if t.legal else 'illegal'}"
+            )
         if c["legal"] and t.legal and c["distance"] != t.distance:
             said_d = "no known path" if c["distance"] is None else f"{c['distance']} steps"
             true_d = "no known path" if t.distance is None else f"{t.distance} steps"
@@ -626,8 +723,9 @@ def _check_candidates(p: _Parsed, f: Facts, agent: Cell, found: dict[str, list[s
         if kind == "taken" and (t.distance is None or t.distance != f.best):
             found["decision"].append(f"{list(cell)} is said to be on a shortest path, but is not")
         if kind in ("same", "nearer", "other") and p.move is not None and ref != p.move:
-            found["decision"].append(f"{list(cell)}: {list(ref)} is said to be taken, but the answer moves to "
-                                     f"{list(p.move)}")  # fmt: skip
+            found["decision"].append(
+                f"{list(cell)}: {list(ref)} is said to be taken, but the answer moves to {list(p.move)}"
+            )
         if kind in ("same", "nearer", "other") and cell == p.move:
             found["decision"].append(f"{list(cell)} is said not to be taken, but the answer moves there")
         if kind == "same" and (d_ref is None or t.distance != d_ref):
@@ -635,13 +733,15 @@ def _check_candidates(p: _Parsed, f: Facts, agent: Cell, found: dict[str, list[s
         if kind == "nearer" and (d_ref is None or t.distance is None or not d_ref < t.distance):
             found["decision"].append(f"{list(ref)} is said to be nearer than {list(cell)}, but is not")
         if kind == "nearer" and n != d_ref:
-            found["distance"].append(f"{list(ref)} is said to be {n} steps from the {f.mode}, but is "
-                                     f"{'unreachable' if d_ref is None else d_ref}")  # fmt: skip
+            found["distance"].append(
+                f"{list(ref)} is said to be {n} steps from the {f.mode}, but is "
+                f"{'unreachable' if d_ref is None else d_ref}"
+            )
 
 
 def _check_move(p: _Parsed, f: Facts, turn: Turn, found: dict[str, list[str]]) -> None:
     if p.move is None:
-        found["move"].append("no final move line (\"So the next position is [x, y].\" / \"next x,y\")")
+        found["move"].append('no final move line ("So the next position is [x, y]." / "next x,y")')
         return
     t = f.candidate(p.move)
     if t is None:
@@ -657,8 +757,9 @@ def _check_move(p: _Parsed, f: Facts, turn: Turn, found: dict[str, list[str]]) -
 
 
 # ---- rejected answers for preference pairs ----------------------------------------------------------------
-def rejected_answers(turn: Turn, move: Cell, fmt: str = "paper",
-                     parts: tuple[str, ...] = ALL_PARTS) -> list[tuple[str, str]]:  # fmt: skip
+def rejected_answers(
+    turn: Turn, move: Cell, fmt: str = "paper", parts: tuple[str, ...] = ALL_PARTS
+) -> list[tuple[str, str]]:
     """(kind, answer) for every worse neighbour: ``illegal`` (occupied, unexplored or off the board) and
     ``longer`` (legal, not on a shortest path). Each is written as if its move were the right one (an illegal
     cell claimed free and as near as the best; a longer move claimed on a shortest path), so every one is

@@ -44,13 +44,15 @@ def td_prompt(instruction: str, fmt: str = "paper", objects: list[str] | None = 
     if fmt == "compact":
         user = instruction if not objects else f"{instruction}\nobjects {', '.join(objects)}"
         return [{"role": "system", "content": COMPACT_SYSTEM}, {"role": "user", "content": user}]
-    system = "\n".join([
-        "You decompose a household instruction for a robot into a sequence of subgoals.",
-        "Each subgoal is one action and one object: ACTION object. The actions are:",
-        *(f"- {a}: {_MEANINGS[a]}" for a in ACTIONS),
-        "A robot must GOTO an object before it can PICKUP, PUT next to, OPEN or TOGGLE it.",
-        "Answer with the subgoals in order, one a line, numbered: \"1. GOTO mug\", \"2. PICKUP mug\", ...",
-    ])  # fmt: skip
+    system = "\n".join(
+        [
+            "You decompose a household instruction for a robot into a sequence of subgoals.",
+            "Each subgoal is one action and one object: ACTION object. The actions are:",
+            *(f"- {a}: {_MEANINGS[a]}" for a in ACTIONS),
+            "A robot must GOTO an object before it can PICKUP, PUT next to, OPEN or TOGGLE it.",
+            'Answer with the subgoals in order, one a line, numbered: "1. GOTO mug", "2. PICKUP mug", ...',
+        ]
+    )
     user = [f"Instruction: {instruction}"]
     if objects:
         user.append(f"Objects you may use: {', '.join(objects)}.")
@@ -98,7 +100,7 @@ def check_subgoals(subgoals: list | None, spec_subgoals: list) -> str | None:
         return "no subgoals could be read"
     got = [(str(a), str(o)) for a, o in subgoals]
     want = [(str(a), str(o)) for a, o in spec_subgoals]
-    for k, (g, w) in enumerate(zip(got, want), 1):
+    for k, (g, w) in enumerate(zip(got, want, strict=False), 1):
         if g != w:
             return f"subgoal {k} is {g[0]} {g[1]}, expected {w[0]} {w[1]}"
     if len(got) != len(want):

@@ -29,16 +29,24 @@ UNPARSABLE = "unparsable"
 
 def rules_of(grid: dict) -> Rules:
     r = grid.get("rules") or {}
-    return Rules(max_steps=int(r.get("max_steps", 120)), max_failures=int(r.get("max_failures", 10)),
-                 history=int(r.get("history", 5)))  # fmt: skip
+    return Rules(
+        max_steps=int(r.get("max_steps", 120)),
+        max_failures=int(r.get("max_failures", 10)),
+        history=int(r.get("history", 5)),
+    )
 
 
 def session_settings(grid: dict) -> dict:
     """What the session needs of conf/grid: the filter and the agent's view."""
     board = grid.get("board") or {}
-    return {"scale": int(board.get("scale", 1)), "dilation": int(board.get("dilation", 0)),
-            "map": str(board.get("map", "explored")), "keep": str(board.get("keep", "relevant")),
-            "view_size": int(grid.get("view_size", 7)), "look_around": bool(grid.get("look_around", True))}  # fmt: skip
+    return {
+        "scale": int(board.get("scale", 1)),
+        "dilation": int(board.get("dilation", 0)),
+        "map": str(board.get("map", "explored")),
+        "keep": str(board.get("keep", "relevant")),
+        "view_size": int(grid.get("view_size", 7)),
+        "look_around": bool(grid.get("look_around", True)),
+    }
 
 
 def cell_text(cell) -> str:
@@ -84,7 +92,9 @@ class GridEpisode(Episode):
         if self.decomposition not in (None, "ok"):
             return None  # a wrong decomposition ends the episode
         turn = self.turn()
-        return None if turn is None else prompt(turn, self.rules, self.fmt, parts=self.parts, unexplored=self.unexplored)
+        return (
+            None if turn is None else prompt(turn, self.rules, self.fmt, parts=self.parts, unexplored=self.unexplored)
+        )
 
     def feed(self, text: str) -> None:
         from pipeline.kinds.grid.cotd import read_move
@@ -153,17 +163,36 @@ class GridEpisode(Episode):
         else:
             reason = "the episode ended before every subgoal was done"
         metrics = {
-            "goal_condition": round(gc, 4), "spl": round(spl, 4), "steps": moves, "actions": int(s.actions),
-            "failed_moves": int(s.failures), "failure_reasons": reasons,
+            "goal_condition": round(gc, 4),
+            "spl": round(spl, 4),
+            "steps": moves,
+            "actions": int(s.actions),
+            "failed_moves": int(s.failures),
+            "failure_reasons": reasons,
             "calls": 0 if self.reference_row else self.calls,
-            "subgoals_done": done, "subgoals": total, "unsolvable": bool(s.unsolvable),
-            "shortest": shortest, "trajectory": [list(c) for c in s.trajectory],
+            "subgoals_done": done,
+            "subgoals": total,
+            "unsolvable": bool(s.unsolvable),
+            "shortest": shortest,
+            "trajectory": [list(c) for c in s.trajectory],
             "start": list(s.trajectory[0]) if s.trajectory else None,
-            "board": encode(s.board()) if s.trajectory else None, "full_board": self.full_board,
-            "split": self.spec.get("layout_split"), "instruction": self.spec.get("instruction"),
+            "board": encode(s.board()) if s.trajectory else None,
+            "full_board": self.full_board,
+            "split": self.spec.get("layout_split"),
+            "instruction": self.spec.get("instruction"),
             "targets": list(self.spec.get("target_classes") or []),
             **({"decomposition": self.decomposition} if self.decomposition is not None else {}),
-        }  # fmt: skip
-        return Score(plan=self.moves, valid=s.failures == 0, goal_reached=success, success=success, goal_fraction=gc,
-                     progress_score=gc, goal_progress_score=gc, scored_against="goal",
-                     first_invalid_step=self.first_failure, reason=reason, metrics=metrics)  # fmt: skip
+        }
+        return Score(
+            plan=self.moves,
+            valid=s.failures == 0,
+            goal_reached=success,
+            success=success,
+            goal_fraction=gc,
+            progress_score=gc,
+            goal_progress_score=gc,
+            scored_against="goal",
+            first_invalid_step=self.first_failure,
+            reason=reason,
+            metrics=metrics,
+        )

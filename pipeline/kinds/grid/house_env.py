@@ -33,22 +33,29 @@ def build_grid(house: dict, width: int, height: int) -> Grid:
 class HouseEnv(MiniGridEnv):
     """The env of one episode spec. ``self.episode`` is the spec (gymnasium's ``Env.spec`` is something else)."""
 
-    def __init__(self, episode: dict, agent_view_size: int = 7, max_steps: int | None = None, render_mode=None,
-                 **kwargs):  # fmt: skip
+    def __init__(
+        self, episode: dict, agent_view_size: int = 7, max_steps: int | None = None, render_mode=None, **kwargs
+    ):
         try:
             width, height = (int(v) for v in episode["size"])
             house = episode["house"]
             instruction = episode["instruction"]
         except (KeyError, TypeError, ValueError) as e:
             raise ValueError(f"not an episode spec (needs size [w, h], house, instruction): {e!r}") from e
-        register_types(furniture=[f["type"] for f in house["furniture"]],
-                       objects=[o["type"] for o in house["objects"]])  # fmt: skip
+        register_types(furniture=[f["type"] for f in house["furniture"]], objects=[o["type"] for o in house["objects"]])
         self.episode = episode
         # the session's own step limit (Rules.max_steps) ends episodes; MiniGrid's is only a backstop
         steps = max_steps if max_steps is not None else 10 * width * height
-        super().__init__(mission_space=MissionSpace(mission_func=lambda: instruction), width=width, height=height,
-                         max_steps=steps, see_through_walls=False, agent_view_size=agent_view_size,
-                         render_mode=render_mode, **kwargs)  # fmt: skip
+        super().__init__(
+            mission_space=MissionSpace(mission_func=lambda: instruction),
+            width=width,
+            height=height,
+            max_steps=steps,
+            see_through_walls=False,
+            agent_view_size=agent_view_size,
+            render_mode=render_mode,
+            **kwargs,
+        )
 
     def _gen_grid(self, width: int, height: int) -> None:
         self.grid = build_grid(self.episode["house"], width, height)

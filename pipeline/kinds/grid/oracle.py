@@ -46,8 +46,12 @@ def put_cells(board: Board, targets: list[Cell]) -> set[Cell]:
     """Passable cells with a free 4-neighbour that is 4-adjacent to a target cell: where the agent stands to drop
     what it carries next to the target (BabyAI's "next to" is 4-adjacency, and a drop lands on the cell ahead)."""
     targets_set = set(targets)
-    drops = {n for t in targets for _, n in board.neighbours(t)
-             if board.inside(n) and n not in targets_set and board.code(n) == FREE}  # fmt: skip
+    drops = {
+        n
+        for t in targets
+        for _, n in board.neighbours(t)
+        if board.inside(n) and n not in targets_set and board.code(n) == FREE
+    }
     return {n for d in drops for _, n in board.neighbours(d) if board.passable(n)}
 
 
@@ -60,8 +64,7 @@ def subgoal_cells(turn: Turn) -> set[Cell]:
 
 
 def _reachable(board: Board, agent: Cell, goals: set[Cell], dist: np.ndarray) -> bool:
-    return agent in goals or any(distance(dist, n) is not None for _, n in board.neighbours(agent)
-                                 if board.passable(n))  # fmt: skip
+    return agent in goals or any(distance(dist, n) is not None for _, n in board.neighbours(agent) if board.passable(n))
 
 
 def plan(turn: Turn) -> tuple[str, set[Cell], np.ndarray]:
@@ -85,10 +88,17 @@ def candidates(turn: Turn) -> list[dict]:
     out = []
     for move, cell in turn.board.neighbours(turn.agent):
         reason = illegal_reason(turn.board, turn.agent, cell)
-        out.append({"move": move, "cell": list(cell),
-                    "occupant": turn.board.name(cell) if turn.board.inside(cell) else "off the board",
-                    "legal": reason is None, "reason": reason,
-                    "distance": distance(dist, cell) if reason is None else None, "goal": kind})  # fmt: skip
+        out.append(
+            {
+                "move": move,
+                "cell": list(cell),
+                "occupant": turn.board.name(cell) if turn.board.inside(cell) else "off the board",
+                "legal": reason is None,
+                "reason": reason,
+                "distance": distance(dist, cell) if reason is None else None,
+                "goal": kind,
+            }
+        )
     return out
 
 
@@ -103,7 +113,9 @@ def oracle_move(turn: Turn) -> Cell | None:
 
 def random_legal_move(turn: Turn, rng) -> Cell | None:
     """A legal neighbour drawn uniformly (``rng``: random.Random or a numpy Generator); None when there is none."""
-    legal = [cell for _, cell in turn.board.neighbours(turn.agent) if illegal_reason(turn.board, turn.agent, cell) is None]
+    legal = [
+        cell for _, cell in turn.board.neighbours(turn.agent) if illegal_reason(turn.board, turn.agent, cell) is None
+    ]
     if not legal:
         return None
     return legal[int(rng.integers(len(legal))) if hasattr(rng, "integers") else rng.randrange(len(legal))]

@@ -42,7 +42,7 @@ def frontier_cells(board: Board) -> set[Cell]:
     near[:, 1:] |= unexplored[:, :-1]
     near[:, :-1] |= unexplored[:, 1:]
     rows, cols = np.nonzero(near & passable_mask(board))
-    return {(int(r) + 1, int(c) + 1) for r, c in zip(rows, cols)}
+    return {(int(r) + 1, int(c) + 1) for r, c in zip(rows, cols, strict=False)}
 
 
 def distance_map(board: Board, goals: set[Cell]) -> np.ndarray:

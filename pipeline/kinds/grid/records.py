@@ -43,8 +43,13 @@ def turn_records(problem, solution, style: str, settings: dict):
     if grid.get("decomposition", True) and problem.data.get("subgoals"):
         from pipeline.kinds.grid.decompose import td_answer, td_prompt
 
-        out.append((None, td_prompt(problem.data.get("instruction", ""), fmt),
-                    td_answer([tuple(s) for s in problem.data["subgoals"]], fmt)))  # fmt: skip
+        out.append(
+            (
+                None,
+                td_prompt(problem.data.get("instruction", ""), fmt),
+                td_answer([tuple(s) for s in problem.data["subgoals"]], fmt),
+            )
+        )
     for i, (turn, move) in enumerate(_steps(solution)):
         try:
             answer = cotd_answer(turn, move, fmt, parts=parts)
@@ -53,9 +58,15 @@ def turn_records(problem, solution, style: str, settings: dict):
         else:
             failed = check_cotd(answer, turn, fmt)
         if failed:
-            rejected.append(Rejection(Reason.CLAIMS_CONTRADICT, "; ".join(f"{k}: {v}" for k, v in failed.items()),
-                                      family=problem.family, problem_id=problem.id,
-                                      info={"split": problem.split, "turn": i, "checks": failed}))  # fmt: skip
+            rejected.append(
+                Rejection(
+                    Reason.CLAIMS_CONTRADICT,
+                    "; ".join(f"{k}: {v}" for k, v in failed.items()),
+                    family=problem.family,
+                    problem_id=problem.id,
+                    info={"split": problem.split, "turn": i, "checks": failed},
+                )
+            )
             continue
         out.append((i, prompt(turn, rules, fmt, parts=parts, unexplored=bool(grid.get("unexplored", True))), answer))
     return out, rejected
@@ -87,9 +98,18 @@ def preference_pairs(problem, records, settings: dict):
         rng = random.Random(content_hash(["grid pair", problem.id, r.turn, int(settings.get("seed", 0))]))
         rng.shuffle(options)
         for rejected_kind, text in options[:per_turn]:
-            pairs.append(PreferencePair(problem_id=problem.id, family=problem.family, split=problem.split,
-                                        length_bin=problem.length_bin, style=r.style, rejected_kind=rejected_kind,
-                                        prompt=r.messages[:-1], chosen=[r.messages[-1]],
-                                        rejected=[{"role": "assistant", "content": text}],
-                                        detail={"turn": r.turn}))  # fmt: skip
+            pairs.append(
+                PreferencePair(
+                    problem_id=problem.id,
+                    family=problem.family,
+                    split=problem.split,
+                    length_bin=problem.length_bin,
+                    style=r.style,
+                    rejected_kind=rejected_kind,
+                    prompt=r.messages[:-1],
+                    chosen=[r.messages[-1]],
+                    rejected=[{"role": "assistant", "content": text}],
+                    detail={"turn": r.turn},
+                )
+            )
     return pairs, []

@@ -1,4 +1,5 @@
-"""sample_problems for grid families: seeded episodes (layout, instruction, subgoals) with oracle lengths, split by layout seeds.
+"""sample_problems for grid families: seeded episodes (layout, instruction, subgoals) with oracle lengths, split by
+layout seeds.
 
 An episode is drawn by the family's generator (family.yaml ``generator``; default
 :func:`pipeline.kinds.grid.world.generate_house`, or the BabyAI levels of
@@ -62,11 +63,25 @@ def draw_one(d: Draw) -> Outcome:
         return Outcome.reject(Rejection(Reason.UNSOLVABLE, why, **where))
     moves = [f"[{x}, {y}]" for x, y in oracle["moves"]]
     spec = {**spec, "layout_split": f"{d.split}-layouts"}
-    return Outcome.keep(Problem(
-        id=f"{d.family}-{d.split}-{d.seed}", family=d.family, family_split=d.family_split, split=d.split,
-        task_kind="grid", task_type=d.task_type, size=d.size, reference_length=len(moves), optimal_length=None,
-        optimal=False, length_bin="", labeler="oracle", reference_plan=moves, key="", data=spec,
-    ))  # fmt: skip
+    return Outcome.keep(
+        Problem(
+            id=f"{d.family}-{d.split}-{d.seed}",
+            family=d.family,
+            family_split=d.family_split,
+            split=d.split,
+            task_kind="grid",
+            task_type=d.task_type,
+            size=d.size,
+            reference_length=len(moves),
+            optimal_length=None,
+            optimal=False,
+            length_bin="",
+            labeler="oracle",
+            reference_plan=moves,
+            key="",
+            data=spec,
+        )
+    )
 
 
 def _seed(base: int, family: str, split: str, i: int) -> int:
@@ -99,19 +114,33 @@ def sample_family(ctx, family) -> Sampled:
     drawn, dry = 0, 0
     while not plan.done() and drawn < budget and dry < int(s.give_up_after):
         draws = []
-        short = [sp for sp in SPLITS if sp in plan.quotas and any(
-            plan.quotas[sp][b] > plan.filled[sp][b] for b in range(len(plan.labels)))]  # fmt: skip
+        short = [
+            sp
+            for sp in SPLITS
+            if sp in plan.quotas and any(plan.quotas[sp][b] > plan.filled[sp][b] for b in range(len(plan.labels)))
+        ]
         for k in range(int(s.batch)):
             # In turn among the splits still short: one whose bin cannot fill must not starve the other.
             split = short[k % len(short)]
             i = next_index[split]
             next_index[split] += 1
             task_type = task_types[(i + SPLITS.index(split)) % len(task_types)]
-            draws.append(Draw(family.name, family.family_split, gen, _seed(int(s.seed), family.seed_name, split, i),
-                              plan.choose_size(rng), task_type, vocabulary, split, grid))  # fmt: skip
+            draws.append(
+                Draw(
+                    family.name,
+                    family.family_split,
+                    gen,
+                    _seed(int(s.seed), family.seed_name, split, i),
+                    plan.choose_size(rng),
+                    task_type,
+                    vocabulary,
+                    split,
+                    grid,
+                )
+            )
         items = [Item(ctx.key("grid sample", d.__dict__), d) for d in draws]
         drawn += len(items)
-        for item, outcome in zip(items, ctx.map(draw_one, items, progress=f"sample {family.name}")):
+        for item, outcome in zip(items, ctx.map(draw_one, items, progress=f"sample {family.name}"), strict=False):
             d = item.payload
             if not outcome.records:  # its rejection is collected by the runner
                 plan.record(d.size, None)
@@ -121,27 +150,53 @@ def sample_family(ctx, family) -> Sampled:
             plan.record(d.size, p.reference_length)
             b = plan.bin(p.reference_length)
             if b is None or (plan.max_length is not None and p.reference_length > plan.max_length):
-                ctx.reject(Rejection(Reason.OUTSIDE_BINS, f"oracle length {p.reference_length}", key=item.key,
-                                     family=family.name, problem_id=p.id))  # fmt: skip
+                ctx.reject(
+                    Rejection(
+                        Reason.OUTSIDE_BINS,
+                        f"oracle length {p.reference_length}",
+                        key=item.key,
+                        family=family.name,
+                        problem_id=p.id,
+                    )
+                )
                 dry += 1
                 continue
             if plan.filled[d.split][b] >= plan.quotas[d.split][b]:
-                ctx.reject(Rejection(Reason.BIN_FULL, f"bin {plan.labels[b]} of {d.split} is full", key=item.key,
-                                     family=family.name, problem_id=p.id))  # fmt: skip
+                ctx.reject(
+                    Rejection(
+                        Reason.BIN_FULL,
+                        f"bin {plan.labels[b]} of {d.split} is full",
+                        key=item.key,
+                        family=family.name,
+                        problem_id=p.id,
+                    )
+                )
                 dry += 1
                 continue
             layout = _layout_key(p.data)
             if layout in layouts:
-                ctx.reject(Rejection(Reason.DUPLICATE, "the same layout and task", key=item.key,
-                                     family=family.name, problem_id=p.id))  # fmt: skip
+                ctx.reject(
+                    Rejection(
+                        Reason.DUPLICATE, "the same layout and task", key=item.key, family=family.name, problem_id=p.id
+                    )
+                )
                 dry += 1
                 continue
             layouts.add(layout)
             plan.fill(d.split, b)
             kept.append(p.replace(key=item.key, length_bin=plan.label(p.reference_length)))
             dry = 0
-    unfilled = {sp: [plan.labels[b] for b in range(len(plan.labels)) if plan.filled[sp][b] < plan.quotas[sp][b]]
-                for sp in plan.quotas}  # fmt: skip
-    summary = {"quotas": plan.quotas, "filled": plan.filled, "unfilled_bins": {k: v for k, v in unfilled.items() if v},
-               "draws": drawn, "sizes": [lo, hi], "task_types": task_types, "generator": gen}  # fmt: skip
+    unfilled = {
+        sp: [plan.labels[b] for b in range(len(plan.labels)) if plan.filled[sp][b] < plan.quotas[sp][b]]
+        for sp in plan.quotas
+    }
+    summary = {
+        "quotas": plan.quotas,
+        "filled": plan.filled,
+        "unfilled_bins": {k: v for k, v in unfilled.items() if v},
+        "draws": drawn,
+        "sizes": [lo, hi],
+        "task_types": task_types,
+        "generator": gen,
+    }
     return Sampled(kept, summary)

@@ -87,7 +87,9 @@ class SemanticMap:
         if int(width) < 1 or int(height) < 1:
             raise ValueError(f"a semantic map needs a positive width and height, got {width}×{height}")
         if int(scale) < 1:
-            raise ValueError(f"semantic map scale is map pixels per MiniGrid cell: expected an integer ≥ 1, got {scale}")
+            raise ValueError(
+                f"semantic map scale is map pixels per MiniGrid cell: expected an integer ≥ 1, got {scale}"
+            )
         self.width, self.height, self.scale = int(width), int(height), int(scale)
         shape = (self.height * self.scale, self.width * self.scale)
         self.classes: list[str] = []
@@ -114,7 +116,11 @@ class SemanticMap:
     def copy(self) -> SemanticMap:
         other = SemanticMap(self.width, self.height, self.scale)
         other.classes = list(self.classes)
-        other.channels, other.obstacle, other.explored = self.channels.copy(), self.obstacle.copy(), self.explored.copy()
+        other.channels, other.obstacle, other.explored = (
+            self.channels.copy(),
+            self.obstacle.copy(),
+            self.explored.copy(),
+        )
         return other
 
     # ---- writing cells ------------------------------------------------------------------------------------
@@ -183,8 +189,10 @@ class SemanticMap:
             self.write(np.array([ax]), np.array([ay]), np.array([[1, 0, 0]]))  # OBJECT_TO_IDX["empty"] == 1
 
     def __repr__(self) -> str:
-        return (f"SemanticMap({self.width}×{self.height} cells, scale {self.scale}, {len(self.classes)} classes, "
-                f"{int(self.explored.sum())} explored pixels)")  # fmt: skip
+        return (
+            f"SemanticMap({self.width}×{self.height} cells, scale {self.scale}, {len(self.classes)} classes, "
+            f"{int(self.explored.sum())} explored pixels)"
+        )
 
 
 def full_map(env, scale: int = 1) -> SemanticMap:

@@ -83,8 +83,10 @@ class GridSession:
         self.subgoals: tuple[tuple[str, str], ...] = tuple((str(a), str(o)) for a, o in spec.get("subgoals") or ())
         bad = [a for a, _ in self.subgoals if a not in ACTIONS]
         if bad or not self.subgoals:
-            raise ValueError(f"episode spec subgoals {spec.get('subgoals')!r}: expected [ACTION, object] pairs with "
-                             f"ACTION in {', '.join(ACTIONS)}")  # fmt: skip
+            raise ValueError(
+                f"episode spec subgoals {spec.get('subgoals')!r}: expected [ACTION, object] pairs with "
+                f"ACTION in {', '.join(ACTIONS)}"
+            )
         self.env = build_env(spec, self.view_size)
         grid = self.env.unwrapped
         if grid.agent_pos is None or grid.agent_dir is None or grid.agent_dir < 0:
@@ -142,7 +144,7 @@ class GridSession:
     def _target_class(self, smap, obj: str) -> str:
         """The subgoal's object as the map names it now: a door by its current state ("red closed door" -> "red open
         door" once it was opened on the way; a class seen once stays in the map's list with no cells left)."""
-        areas = dict(zip(smap.classes, smap.areas().tolist()))
+        areas = dict(zip(smap.classes, smap.areas().tolist(), strict=False))
         if areas.get(obj):
             return obj
         return next((c for c, a in areas.items() if a and same_object(c, obj)), obj)
@@ -176,8 +178,12 @@ class GridSession:
 
     @property
     def done(self) -> bool:
-        return (self.success or self.steps >= self.rules.max_steps or self.failures >= self.rules.max_failures
-                or self.unsolvable)  # fmt: skip
+        return (
+            self.success
+            or self.steps >= self.rules.max_steps
+            or self.failures >= self.rules.max_failures
+            or self.unsolvable
+        )
 
     @property
     def path_length(self) -> int:
@@ -189,8 +195,9 @@ class GridSession:
             if not self._with_reference:
                 self._reference = (None, False)
             else:
-                self._reference = _reference(self.spec, self.rules, self.scale, self.dilation, self.keep,
-                                             self.view_size)  # fmt: skip
+                self._reference = _reference(
+                    self.spec, self.rules, self.scale, self.dilation, self.keep, self.view_size
+                )
         return self._reference
 
     @property
@@ -210,9 +217,16 @@ class GridSession:
             return None
         board = self.board()
         goal = self.subgoal
-        return Turn(board=board, agent=self.agent, subgoal=(goal[0], self._board_name(board, goal[1])),
-                    history=tuple(self.history), step=self.steps, failures=self.failures, carrying=self.carrying,
-                    subgoals=self.subgoals)  # fmt: skip
+        return Turn(
+            board=board,
+            agent=self.agent,
+            subgoal=(goal[0], self._board_name(board, goal[1])),
+            history=tuple(self.history),
+            step=self.steps,
+            failures=self.failures,
+            carrying=self.carrying,
+            subgoals=self.subgoals,
+        )
 
     def _board_name(self, board: Board, obj: str) -> str:
         if obj in board.classes:
@@ -343,8 +357,10 @@ class GridSession:
 
         for cell in self._adjacent(droppable):
             col, row = to_grid(cell)
-            if any(0 <= col + dc < g.width and 0 <= row + dr < g.height and is_obj(g.grid.get(col + dc, row + dr))
-                   for dc, dr in ((1, 0), (-1, 0), (0, 1), (0, -1))):  # fmt: skip
+            if any(
+                0 <= col + dc < g.width and 0 <= row + dr < g.height and is_obj(g.grid.get(col + dc, row + dr))
+                for dc, dr in ((1, 0), (-1, 0), (0, 1), (0, -1))
+            ):
                 carried = g.carrying
                 self._face(cell)
                 self._act(Actions.drop)
@@ -355,12 +371,29 @@ class GridSession:
         return False
 
 
-def _reference(spec: dict, rules: Rules, scale: int, dilation: int, keep: str, view_size: int) -> tuple[int | None, bool]:
-    key = hashlib.sha256(json.dumps([spec, [rules.max_steps, rules.max_failures, rules.history], scale, dilation,
-                                     keep, view_size], sort_keys=True, default=str).encode()).hexdigest()  # fmt: skip
+def _reference(
+    spec: dict, rules: Rules, scale: int, dilation: int, keep: str, view_size: int
+) -> tuple[int | None, bool]:
+    key = hashlib.sha256(
+        json.dumps(
+            [spec, [rules.max_steps, rules.max_failures, rules.history], scale, dilation, keep, view_size],
+            sort_keys=True,
+            default=str,
+        ).encode()
+    ).hexdigest()
     if key not in _REFERENCES:
-        s = GridSession(spec, rules, {"scale": scale, "dilation": dilation, "keep": keep, "view_size": view_size,
-                                      "map": "full", "reference": False})  # fmt: skip
+        s = GridSession(
+            spec,
+            rules,
+            {
+                "scale": scale,
+                "dilation": dilation,
+                "keep": keep,
+                "view_size": view_size,
+                "map": "full",
+                "reference": False,
+            },
+        )
         unsolvable = False
         while not s.done:
             move = oracle_move(s.turn())
@@ -393,7 +426,17 @@ def run_oracle(spec: dict, rules: Rules | None = None, settings: dict | None = N
         reason = s.move(move)
         if reason is None:
             moves.append(list(move))
-    return {"success": s.success, "unsolvable": s.unsolvable, "stuck": stuck, "moves": moves, "steps": steps,
-            "shortest": s.shortest, "actions": s.actions, "subgoals_done": s.subgoals_done,
-            "subgoals": len(s.subgoals), "failures": s.failures, "failure_reasons": dict(s.failure_reasons),
-            "trajectory": [list(c) for c in s.trajectory]}  # fmt: skip
+    return {
+        "success": s.success,
+        "unsolvable": s.unsolvable,
+        "stuck": stuck,
+        "moves": moves,
+        "steps": steps,
+        "shortest": s.shortest,
+        "actions": s.actions,
+        "subgoals_done": s.subgoals_done,
+        "subgoals": len(s.subgoals),
+        "failures": s.failures,
+        "failure_reasons": dict(s.failure_reasons),
+        "trajectory": [list(c) for c in s.trajectory],
+    }

@@ -24,11 +24,27 @@ def solve_episode(problem: Problem, grid: dict) -> Outcome:
     t0 = time.perf_counter()
     oracle = run_oracle(problem.data, rules_of(grid), session_settings(grid))
     if oracle.get("unsolvable") or not oracle.get("success"):
-        why = "no path to the target on the full map" if oracle.get("unsolvable") else \
-            "the oracle did not finish the episode within T steps and F failures"  # fmt: skip
+        why = (
+            "no path to the target on the full map"
+            if oracle.get("unsolvable")
+            else "the oracle did not finish the episode within T steps and F failures"
+        )
         return Outcome.reject(Rejection(Reason.UNSOLVED, why, family=problem.family, problem_id=problem.id))
     plan = [f"[{x}, {y}]" for x, y in oracle["moves"]]
     steps = [{"turn": s["turn"], "move": list(s["move"])} for s in oracle["steps"]]
-    return Outcome.keep(Solution(problem.id, problem.family, problem.split, problem.length_bin, problem.reference_length,
-                                 "oracle", plan, len(plan), [], "grid-oracle", round(time.perf_counter() - t0, 4),
-                                 data={"steps": steps}))  # fmt: skip
+    return Outcome.keep(
+        Solution(
+            problem.id,
+            problem.family,
+            problem.split,
+            problem.length_bin,
+            problem.reference_length,
+            "oracle",
+            plan,
+            len(plan),
+            [],
+            "grid-oracle",
+            round(time.perf_counter() - t0, 4),
+            data={"steps": steps},
+        )
+    )

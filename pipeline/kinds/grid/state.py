@@ -45,13 +45,26 @@ class Turn:
         return self.board.cells_of(self.target)
 
     def to_data(self) -> dict:
-        return {"board": encode(self.board), "agent": list(self.agent), "subgoal": list(self.subgoal),
-                "history": [list(c) for c in self.history], "step": self.step, "failures": self.failures,
-                "carrying": self.carrying, "subgoals": [list(s) for s in self.subgoals]}  # fmt: skip
+        return {
+            "board": encode(self.board),
+            "agent": list(self.agent),
+            "subgoal": list(self.subgoal),
+            "history": [list(c) for c in self.history],
+            "step": self.step,
+            "failures": self.failures,
+            "carrying": self.carrying,
+            "subgoals": [list(s) for s in self.subgoals],
+        }
 
     @classmethod
     def from_data(cls, data: dict) -> Turn:
-        return cls(board=decode(data["board"]), agent=tuple(data["agent"]), subgoal=tuple(data["subgoal"]),
-                   history=tuple(tuple(c) for c in data.get("history", ())), step=int(data.get("step", 0)),
-                   failures=int(data.get("failures", 0)), carrying=data.get("carrying"),
-                   subgoals=tuple(tuple(s) for s in data.get("subgoals", ())))  # fmt: skip
+        return cls(
+            board=decode(data["board"]),
+            agent=tuple(data["agent"]),
+            subgoal=tuple(data["subgoal"]),
+            history=tuple(tuple(c) for c in data.get("history", ())),
+            step=int(data.get("step", 0)),
+            failures=int(data.get("failures", 0)),
+            carrying=data.get("carrying"),
+            subgoals=tuple(tuple(s) for s in data.get("subgoals", ())),
+        )

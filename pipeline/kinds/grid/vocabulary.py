@@ -16,27 +16,64 @@ ROOM_TYPES = ("kitchen", "bedroom", "office", "living room", "bathroom", "corrid
 # the room walkable; "rooms": room type -> weight; "color": minigrid's color (the encoding's color channel);
 # "rgb": how env.render() draws it.
 FURNITURE: dict[str, dict] = {
-    "table": {"sizes": [(2, 2), (2, 3), (1, 2)], "rooms": {"kitchen": 3, "living room": 2, "office": 1},
-              "color": "yellow", "rgb": (160, 110, 60)},
-    "sofa": {"wall": True, "sizes": [(1, 3), (1, 2)], "rooms": {"living room": 4, "office": 1},
-             "color": "red", "rgb": (170, 60, 60)},
-    "bed": {"wall": True, "sizes": [(2, 3), (2, 2)], "rooms": {"bedroom": 5},
-            "color": "blue", "rgb": (90, 120, 200)},
-    "counter": {"wall": True, "sizes": [(1, 3), (1, 4), (1, 2)], "rooms": {"kitchen": 5, "bathroom": 1},
-                "color": "grey", "rgb": (150, 150, 150)},
-    "shelf": {"wall": True, "sizes": [(1, 2), (1, 3)],
-              "rooms": {"living room": 2, "office": 2, "bedroom": 1, "kitchen": 1, "corridor": 1},
-              "color": "purple", "rgb": (120, 70, 40)},
-    "desk": {"wall": True, "sizes": [(1, 2), (1, 3)], "rooms": {"office": 5, "bedroom": 1},
-             "color": "green", "rgb": (100, 140, 70)},
-    "wardrobe": {"wall": True, "sizes": [(1, 2)], "rooms": {"bedroom": 4, "corridor": 1},
-                 "color": "purple", "rgb": (90, 50, 120)},
-    "bathtub": {"wall": True, "sizes": [(2, 3), (1, 3)], "rooms": {"bathroom": 5},
-                "color": "blue", "rgb": (200, 230, 240)},
+    "table": {
+        "sizes": [(2, 2), (2, 3), (1, 2)],
+        "rooms": {"kitchen": 3, "living room": 2, "office": 1},
+        "color": "yellow",
+        "rgb": (160, 110, 60),
+    },
+    "sofa": {
+        "wall": True,
+        "sizes": [(1, 3), (1, 2)],
+        "rooms": {"living room": 4, "office": 1},
+        "color": "red",
+        "rgb": (170, 60, 60),
+    },
+    "bed": {"wall": True, "sizes": [(2, 3), (2, 2)], "rooms": {"bedroom": 5}, "color": "blue", "rgb": (90, 120, 200)},
+    "counter": {
+        "wall": True,
+        "sizes": [(1, 3), (1, 4), (1, 2)],
+        "rooms": {"kitchen": 5, "bathroom": 1},
+        "color": "grey",
+        "rgb": (150, 150, 150),
+    },
+    "shelf": {
+        "wall": True,
+        "sizes": [(1, 2), (1, 3)],
+        "rooms": {"living room": 2, "office": 2, "bedroom": 1, "kitchen": 1, "corridor": 1},
+        "color": "purple",
+        "rgb": (120, 70, 40),
+    },
+    "desk": {
+        "wall": True,
+        "sizes": [(1, 2), (1, 3)],
+        "rooms": {"office": 5, "bedroom": 1},
+        "color": "green",
+        "rgb": (100, 140, 70),
+    },
+    "wardrobe": {
+        "wall": True,
+        "sizes": [(1, 2)],
+        "rooms": {"bedroom": 4, "corridor": 1},
+        "color": "purple",
+        "rgb": (90, 50, 120),
+    },
+    "bathtub": {
+        "wall": True,
+        "sizes": [(2, 3), (1, 3)],
+        "rooms": {"bathroom": 5},
+        "color": "blue",
+        "rgb": (200, 230, 240),
+    },
     "toilet": {"wall": True, "sizes": [(1, 1)], "rooms": {"bathroom": 5}, "color": "grey", "rgb": (235, 235, 235)},
-    "tv stand": {"wall": True, "sizes": [(1, 2), (1, 3)], "rooms": {"living room": 4, "bedroom": 1},
-                 "color": "grey", "rgb": (40, 40, 40)},
-}  # fmt: skip
+    "tv stand": {
+        "wall": True,
+        "sizes": [(1, 2), (1, 3)],
+        "rooms": {"living room": 4, "bedroom": 1},
+        "color": "grey",
+        "rgb": (40, 40, 40),
+    },
+}
 
 # name -> furniture -> weight of being put next to it, minigrid color, RGB
 SMALL_OBJECTS: dict[str, dict] = {
@@ -48,7 +85,7 @@ SMALL_OBJECTS: dict[str, dict] = {
     "pillow": {"near": {"bed": 5, "sofa": 4}, "color": "purple", "rgb": (230, 190, 230)},
     "plant": {"near": {"shelf": 2, "tv stand": 2, "desk": 1, "table": 1}, "color": "green", "rgb": (40, 200, 90)},
     "towel": {"near": {"bathtub": 5, "toilet": 2, "counter": 1}, "color": "yellow", "rgb": (250, 220, 120)},
-}  # fmt: skip
+}
 
 # MiniGrid's own pickable objects (class "<color> <type>"): spread over any room, next to nothing in particular
 MINIGRID_OBJECTS = ("ball", "box")  # keys only come with locked doors, so a key's color names the door it opens

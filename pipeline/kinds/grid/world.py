@@ -44,15 +44,41 @@ def full_objects(spec: dict) -> list[dict]:
     house = spec["house"]
     out = []
     for f in house["furniture"]:
-        out.append({"class": class_name(f["type"], f["color"], None), "type": f["type"], "color": f["color"],
-                    "kind": "furniture", "cells": [list(c) for c in f["cells"]], "room": f.get("room"),
-                    "state": None})  # fmt: skip
+        out.append(
+            {
+                "class": class_name(f["type"], f["color"], None),
+                "type": f["type"],
+                "color": f["color"],
+                "kind": "furniture",
+                "cells": [list(c) for c in f["cells"]],
+                "room": f.get("room"),
+                "state": None,
+            }
+        )
     for o in house["objects"]:
-        out.append({"class": class_name(o["type"], o["color"], None), "type": o["type"], "color": o["color"],
-                    "kind": "object", "cells": [list(o["pos"])], "room": o.get("room"), "state": None})  # fmt: skip
+        out.append(
+            {
+                "class": class_name(o["type"], o["color"], None),
+                "type": o["type"],
+                "color": o["color"],
+                "kind": "object",
+                "cells": [list(o["pos"])],
+                "room": o.get("room"),
+                "state": None,
+            }
+        )
     for d in house["doors"]:
-        out.append({"class": class_name("door", d["color"], d["state"]), "type": "door", "color": d["color"],
-                    "kind": "door", "cells": [list(d["pos"])], "room": None, "state": d["state"]})  # fmt: skip
+        out.append(
+            {
+                "class": class_name("door", d["color"], d["state"]),
+                "type": "door",
+                "color": d["color"],
+                "kind": "door",
+                "cells": [list(d["pos"])],
+                "room": None,
+                "state": d["state"],
+            }
+        )
     return out
 
 
@@ -229,8 +255,10 @@ class _Builder:
             return False
         pieces = [f["cells"] for f in self.furniture if f["room"] == room] + [cells]
         pieces += [[o["pos"]] for o in self.objects if o["room"] == room]
-        return all(any((c + dc, r + dr) in free for c, r in map(tuple, piece)
-                       for dc, dr in ((1, 0), (-1, 0), (0, 1), (0, -1))) for piece in pieces)  # fmt: skip
+        return all(
+            any((c + dc, r + dr) in free for c, r in map(tuple, piece) for dc, dr in ((1, 0), (-1, 0), (0, 1), (0, -1)))
+            for piece in pieces
+        )
 
     def place_furniture(self, room: int, name: str) -> bool:
         """Place a piece in a room: its footprints in turn (each in both orientations, at random positions)."""
@@ -253,8 +281,9 @@ class _Builder:
             self.rng.shuffle(options)
             for cells in options[:TRIES]:
                 if self.connected_after(room, set(cells)):
-                    self.furniture.append({"type": name, "color": info["color"], "cells": [list(p) for p in cells],
-                                           "room": room})  # fmt: skip
+                    self.furniture.append(
+                        {"type": name, "color": info["color"], "cells": [list(p) for p in cells], "room": room}
+                    )
                     self.taken.update(cells)
                     return True
         return False
@@ -265,13 +294,13 @@ class _Builder:
         cells = free
         if near is not None:
             piece = {tuple(p) for p in self.furniture[near]["cells"]}
-            cells = [p for p in free if any((p[0] + dc, p[1] + dr) in piece
-                                            for dc, dr in ((1, 0), (-1, 0), (0, 1), (0, -1)))]  # fmt: skip
+            cells = [
+                p for p in free if any((p[0] + dc, p[1] + dr) in piece for dc, dr in ((1, 0), (-1, 0), (0, 1), (0, -1)))
+            ]
         self.rng.shuffle(cells)
         for pos in cells[:TRIES]:
             if self.connected_after(room, {pos}):
-                self.objects.append({"type": type_, "color": color, "pos": list(pos), "room": room,
-                                     "near": near})  # fmt: skip
+                self.objects.append({"type": type_, "color": color, "pos": list(pos), "room": room, "near": near})
                 self.taken.add(pos)
                 return True
         return False
@@ -317,11 +346,17 @@ def _doors(rng: random.Random, b: _Builder, start_room: int) -> None:
         i, j = chosen[k]
         pos = rng.choice(walls[(i, j)])
         if any(abs(pos[0] - d["pos"][0]) + abs(pos[1] - d["pos"][1]) <= 1 for d in b.doors):
-            pos = next((p for p in walls[(i, j)] if all(abs(p[0] - d["pos"][0]) + abs(p[1] - d["pos"][1]) > 1
-                                                        for d in b.doors)), None)  # fmt: skip
+            pos = next(
+                (
+                    p
+                    for p in walls[(i, j)]
+                    if all(abs(p[0] - d["pos"][0]) + abs(p[1] - d["pos"][1]) > 1 for d in b.doors)
+                ),
+                None,
+            )
             if pos is None:
                 continue
-        color = colors[rank] if rank < len(colors) else rng.choice(colors[len(locked):] or colors)
+        color = colors[rank] if rank < len(colors) else rng.choice(colors[len(locked) :] or colors)
         b.add_door(pos, color, states[k], (i, j))
     # the rooms reached from the agent's room without a locked door: where keys go
     side = {start_room}
@@ -427,12 +462,15 @@ def _task(rng: random.Random, spec: dict, task_type: str) -> tuple[str, list[lis
         if not pairs:
             raise ValueError(f"house seed {seed}: no pair of unique-class objects to put one next to the other")
         x, y = rng.choice(pairs)
-        return (f"put the {x['class']} next to the {y['class']}",
-                [["GOTO", x["class"]], ["PICKUP", x["class"]], ["GOTO", y["class"]], ["PUT", y["class"]]])
+        return (
+            f"put the {x['class']} next to the {y['class']}",
+            [["GOTO", x["class"]], ["PICKUP", x["class"]], ["GOTO", y["class"]], ["PUT", y["class"]]],
+        )
     if task_type == "open":
         door_colors = Counter(o["color"] for o in objs if o["kind"] == "door")
-        doors = [o for o in ok if o["kind"] == "door" and o["state"] in ("closed", "locked")
-                 and door_colors[o["color"]] == 1]  # fmt: skip
+        doors = [
+            o for o in ok if o["kind"] == "door" and o["state"] in ("closed", "locked") and door_colors[o["color"]] == 1
+        ]
         usable = []
         for d in doors:
             if d["state"] == "closed" or any(o["class"] == f"{d['color']} key" for o in pickable):
@@ -463,16 +501,18 @@ def _wall_off(spec: dict, target: str) -> None:
     house["doors"] = [d for d in house["doors"] if tuple(d["pos"]) not in ring]
     house["objects"] = [o for o in house["objects"] if tuple(o["pos"]) not in ring]
     if tuple(spec["agent"]["pos"]) in ring | cells:  # the agent stood by the target: move it to free floor outside
-        taken = walls | furniture | {tuple(o["pos"]) for o in house["objects"]} | {tuple(d["pos"]) for d in
-                                                                                  house["doors"]}  # fmt: skip
+        taken = (
+            walls | furniture | {tuple(o["pos"]) for o in house["objects"]} | {tuple(d["pos"]) for d in house["doors"]}
+        )
         outside = [(c, r) for r in range(height) for c in range(width) if (c, r) not in taken | cells]
         if not outside:
             raise ValueError(f"house seed {spec['seed']}: nowhere outside the walled-off {target} for the agent")
         spec["agent"]["pos"] = list(outside[0])
 
 
-def generate_house(seed: int, size: int | tuple[int, int], task_type: str, vocabulary: dict | None = None,
-                   walled_off: bool = False) -> dict:  # fmt: skip
+def generate_house(
+    seed: int, size: int | tuple[int, int], task_type: str, vocabulary: dict | None = None, walled_off: bool = False
+) -> dict:
     """An episode spec: a house of ``size`` x ``size`` MiniGrid cells (outer walls included; 8 is one room, 25
     about nine), a task of ``task_type`` (goto, pickup, put, open) and the agent's start, all drawn from ``seed``.
 
@@ -512,11 +552,21 @@ def generate_house(seed: int, size: int | tuple[int, int], task_type: str, vocab
         else:
             next(d for d in b.doors if d["color"] == color and d["state"] == "locked")["state"] = "closed"
     _populate(rng, b, voc, locked)
-    house = {"walls": [list(p) for p in sorted(b.walls)], "doors": b.doors, "furniture": b.furniture,
-             "objects": b.objects}  # fmt: skip
-    spec = {"source": "house", "seed": int(seed), "size": [width, height], "task_type": task_type, "house": house,
-            "agent": {"pos": list(agent_pos), "dir": rng.randrange(4)},
-            "rooms": [{"id": i, "type": t, "box": list(r)} for i, (r, t) in enumerate(zip(rects, types))]}  # fmt: skip
+    house = {
+        "walls": [list(p) for p in sorted(b.walls)],
+        "doors": b.doors,
+        "furniture": b.furniture,
+        "objects": b.objects,
+    }
+    spec = {
+        "source": "house",
+        "seed": int(seed),
+        "size": [width, height],
+        "task_type": task_type,
+        "house": house,
+        "agent": {"pos": list(agent_pos), "dir": rng.randrange(4)},
+        "rooms": [{"id": i, "type": t, "box": list(r)} for i, (r, t) in enumerate(zip(rects, types, strict=False))],
+    }
     spec["instruction"], spec["subgoals"] = _task(rng, spec, task_type)
     spec["solvable"] = True
     if walled_off:

@@ -54,7 +54,9 @@ class PddlKind(TaskKind):
         from pipeline.kinds.pddl.episode import PddlEpisode
 
         # evaluate passes eval.extract as params["extract"]; rows made before the key existed read leniently.
-        return PddlEpisode(problem, files, str(settings.get("extract", "lenient")), str(settings.get("format", "paper")))
+        return PddlEpisode(
+            problem, files, str(settings.get("extract", "lenient")), str(settings.get("format", "paper"))
+        )
 
     def oracle_answer(self, problem, files, settings, messages):
         from pipeline.kinds.pddl.episode import planner_answer
@@ -81,4 +83,3 @@ class PddlKind(TaskKind):
         if not family.example_problems and not family.generator:
             missing.append("problems/*.pddl (at least one example problem, since family.yaml names no generator)")
         return missing
-

@@ -56,13 +56,16 @@ def verify_answer(task: StripsTask, plan: list[str], answer: str) -> tuple[Reaso
     return None
 
 
-def _checked(problem: Problem, task: StripsTask, solution: Solution, answer: str) -> tuple[str | None, Rejection | None]:
+def _checked(
+    problem: Problem, task: StripsTask, solution: Solution, answer: str
+) -> tuple[str | None, Rejection | None]:
     why = verify_answer(task, solution.plan, answer)
     return (answer, None) if why is None else (None, _reject(problem, *why, solution))
 
 
-def cot_answer(problem: Problem, files: Path, solution: Solution, style: str, settings: dict,
-               rng: random.Random) -> tuple[str | None, Rejection | None]:  # fmt: skip
+def cot_answer(
+    problem: Problem, files: Path, solution: Solution, style: str, settings: dict, rng: random.Random
+) -> tuple[str | None, Rejection | None]:
     task = problem_task(problem, files).strips
     plan = solution.plan
     if style == "plan":
@@ -76,8 +79,14 @@ def cot_answer(problem: Problem, files: Path, solution: Solution, style: str, se
     if style == "template":
         t = settings["template"]
         try:
-            cot = template_cot(task, plan, rng, optimal=solution.plan_kind == "optimal",
-                               alternatives=int(t["alternatives"]), backtrack=float(t["backtrack"]))  # fmt: skip
+            cot = template_cot(
+                task,
+                plan,
+                rng,
+                optimal=solution.plan_kind == "optimal",
+                alternatives=int(t["alternatives"]),
+                backtrack=float(t["backtrack"]),
+            )
         except ValueError as exc:  # a solutions file edited by hand: the template replays the plan and says so
             return None, _reject(problem, Reason.PLAN_INVALID, f"solve's plan does not succeed: {exc}", solution)
         problems = check_claims(task, plan, cot.claims) + check_reasoning(task, plan, cot.text)
@@ -115,16 +124,18 @@ def _chosen(records: list[CotRecord]) -> CotRecord:
     return optimal if optimal is not None else min(records, key=lambda r: r.length)
 
 
-def _rejected_answer(kind: str, task: StripsTask, chosen: CotRecord, records: list[CotRecord],
-                     rng: random.Random) -> tuple[str, dict] | None:  # fmt: skip
+def _rejected_answer(
+    kind: str, task: StripsTask, chosen: CotRecord, records: list[CotRecord], rng: random.Random
+) -> tuple[str, dict] | None:
     if kind == "longer":
         longer = [r for r in records if r.length > chosen.length]
         return (longer[0].messages[-1]["content"], {"length": longer[0].length}) if longer else None
     return getattr(preference, kind)(task, chosen.plan, chosen.messages[-1]["content"], rng)
 
 
-def preference_pairs(problem: Problem, files: Path, records: list[CotRecord],
-                     settings: dict) -> tuple[list[PreferencePair], list[Rejection]]:  # fmt: skip
+def preference_pairs(
+    problem: Problem, files: Path, records: list[CotRecord], settings: dict
+) -> tuple[list[PreferencePair], list[Rejection]]:
     """Chosen: the verified answer for the best plan; rejected: kinds drawn from ``mix``, each checked worse."""
     if not records:
         return [], []
@@ -141,12 +152,27 @@ def preference_pairs(problem: Problem, files: Path, records: list[CotRecord],
             continue
         bad_answer, detail = out
         if not preference.is_worse(task, kind, bad_answer, chosen.length):
-            rejected.append(_reject(problem, Reason.PREFERENCE_NOT_WORSE,
-                                    f"rejected answer ({kind}) is not worse by the validator", kind=kind))  # fmt: skip
+            rejected.append(
+                _reject(
+                    problem,
+                    Reason.PREFERENCE_NOT_WORSE,
+                    f"rejected answer ({kind}) is not worse by the validator",
+                    kind=kind,
+                )
+            )
             continue
-        pairs.append(PreferencePair(
-            problem_id=problem.id, family=problem.family, split=problem.split, length_bin=problem.length_bin,
-            style=chosen.style, rejected_kind=kind, prompt=chosen.messages[:-1], chosen=[chosen.messages[-1]],
-            rejected=[{"role": "assistant", "content": bad_answer}], detail=detail,
-        ))  # fmt: skip
+        pairs.append(
+            PreferencePair(
+                problem_id=problem.id,
+                family=problem.family,
+                split=problem.split,
+                length_bin=problem.length_bin,
+                style=chosen.style,
+                rejected_kind=kind,
+                prompt=chosen.messages[:-1],
+                chosen=[chosen.messages[-1]],
+                rejected=[{"role": "assistant", "content": bad_answer}],
+                detail=detail,
+            )
+        )
     return pairs, rejected

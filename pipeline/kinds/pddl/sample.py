@@ -64,9 +64,18 @@ class FamilySampler:
     title) and the ``seen`` set it shares across one family's task types (no problem twice in a benchmark).
     """
 
-    def __init__(self, ctx, family: Family, *, plan: FamilyPlan | None = None, domain: Path | None = None,
-                 task_types: list[str] | None = None, seed: int | None = None, tag: str = "",
-                 seen: set[str] | None = None):  # fmt: skip
+    def __init__(
+        self,
+        ctx,
+        family: Family,
+        *,
+        plan: FamilyPlan | None = None,
+        domain: Path | None = None,
+        task_types: list[str] | None = None,
+        seed: int | None = None,
+        tag: str = "",
+        seen: set[str] | None = None,
+    ):
         self.ctx, self.family = ctx, family
         self.s = s = ctx.cfg.sample
         self.plan = plan if plan is not None else FamilyPlan.for_family(family, s)
@@ -104,8 +113,11 @@ class FamilySampler:
         unfilled = self.plan.unfilled()
         name = self.title.removeprefix("sample ")
         if unfilled:
-            why = f"no draw filled a bin for the last {self.stale} draws" if self.stale >= give_up \
-                else "the draw budget ran out"  # fmt: skip
+            why = (
+                f"no draw filled a bin for the last {self.stale} draws"
+                if self.stale >= give_up
+                else "the draw budget ran out"
+            )
             log.warning("sample %s: bins not filled after %d draws (%s): %s", name, self.index, why, unfilled)
         else:
             log.info("sample %s: %d problems, every bin filled (%d draws)", name, len(self.kept), self.index)
@@ -113,13 +125,24 @@ class FamilySampler:
     def _spec(self) -> DrawSpec:
         s, generic = self.s, self.s.generic
         draft = DraftSpec(
-            family=str(self.family.path), domain_file=str(self.domain_src), seed=self.seed, index=self.index,
-            size=self.plan.choose_size(self.rng), task_type=self.rng.choice(self.task_types),
-            max_walk=int(generic.max_walk), pre_walk=int(generic.pre_walk),
-        )  # fmt: skip
+            family=str(self.family.path),
+            domain_file=str(self.domain_src),
+            seed=self.seed,
+            index=self.index,
+            size=self.plan.choose_size(self.rng),
+            task_type=self.rng.choice(self.task_types),
+            max_walk=int(generic.max_walk),
+            pre_walk=int(generic.pre_walk),
+        )
         self.index += 1
-        return DrawSpec(draft, self.labeler, float(s.optimal_timeout), s.fallback_mode, float(s.fallback_timeout),
-                        int(self.ctx.cfg.planner.memory_mb))  # fmt: skip
+        return DrawSpec(
+            draft,
+            self.labeler,
+            float(s.optimal_timeout),
+            s.fallback_mode,
+            float(s.fallback_timeout),
+            int(self.ctx.cfg.planner.memory_mb),
+        )
 
     def _batch(self, bar) -> None:
         """Draw one batch (the runner fans it out and caches it), then take the results in draw order."""
@@ -127,7 +150,7 @@ class FamilySampler:
         items = [Item(draw_key(spec, self.domain_hash), spec) for spec in specs]
         # The family's bar counts kept problems, not draws: the map advances none of its own.
         outcomes = self.ctx.map(run_draw, items, progress=NullBar())
-        for item, outcome in zip(items, outcomes):
+        for item, outcome in zip(items, outcomes, strict=False):
             if self.plan.done():
                 continue  # drawn in this batch but not needed: cached for later runs
             self._take(item.key, outcome.records[0], bar)
@@ -200,13 +223,27 @@ class FamilySampler:
         problem_file = f"problems/{family.name}/{pid}.pddl"
         atomic_write_text(self.files / problem_file, draw.problem)
         return Problem(
-            id=pid, family=family.name, family_split=family.family_split, split=split, task_kind=family.kind,
-            task_type=draw.task_type, size=draw.size, reference_length=draw.reference_length,
-            optimal_length=draw.reference_length if draw.optimal else None, optimal=draw.optimal,
-            length_bin=label, labeler=draw.labeler, reference_plan=draw.plan, key=key,
-            domain_file=self.domain_file, problem_file=problem_file,
-            objects=draw.objects, init=draw.init, goal=draw.goal, target=draw.target,
-        )  # fmt: skip
+            id=pid,
+            family=family.name,
+            family_split=family.family_split,
+            split=split,
+            task_kind=family.kind,
+            task_type=draw.task_type,
+            size=draw.size,
+            reference_length=draw.reference_length,
+            optimal_length=draw.reference_length if draw.optimal else None,
+            optimal=draw.optimal,
+            length_bin=label,
+            labeler=draw.labeler,
+            reference_plan=draw.plan,
+            key=key,
+            domain_file=self.domain_file,
+            problem_file=problem_file,
+            objects=draw.objects,
+            init=draw.init,
+            goal=draw.goal,
+            target=draw.target,
+        )
 
     def summary(self) -> dict:
         plan, kept = self.plan, self.kept
@@ -231,8 +268,11 @@ class FamilySampler:
         (train_exact, train_renaming), (eval_exact, eval_renaming) = self.split_keys["train"], self.split_keys["eval"]
         eval_problems = [p for p in self.kept if p.split == "eval"]
         return {
-            "rule": str(self.s.get("holdout", "exact")), "dedupe": str(self.s.dedupe),
-            "train": sum(p.split == "train" for p in self.kept), "eval": len(eval_problems),
+            "rule": str(self.s.get("holdout", "exact")),
+            "dedupe": str(self.s.dedupe),
+            "train": sum(p.split == "train" for p in self.kept),
+            "eval": len(eval_problems),
             "eval_in_train": len(eval_exact & train_exact),
-            "eval_classes": len(eval_renaming), "eval_classes_in_train": len(eval_renaming & train_renaming),
+            "eval_classes": len(eval_renaming),
+            "eval_classes_in_train": len(eval_renaming & train_renaming),
         }

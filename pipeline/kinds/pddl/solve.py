@@ -48,11 +48,22 @@ class _Plans:
     def keep(self, plan_kind: str, plan: list[str], states, planner: str, seconds: float, **extra) -> None:
         p = self.problem
         self.seen.add(tuple(plan))
-        self.solutions.append(Solution(
-            problem_id=p.id, family=p.family, split=p.split, length_bin=p.length_bin,
-            reference_length=p.reference_length, plan_kind=plan_kind, plan=plan, length=len(plan), states=states,
-            planner=planner, seconds=round(seconds, 4), **extra,
-        ))  # fmt: skip
+        self.solutions.append(
+            Solution(
+                problem_id=p.id,
+                family=p.family,
+                split=p.split,
+                length_bin=p.length_bin,
+                reference_length=p.reference_length,
+                plan_kind=plan_kind,
+                plan=plan,
+                length=len(plan),
+                states=states,
+                planner=planner,
+                seconds=round(seconds, 4),
+                **extra,
+            )
+        )
 
     def fail(self, plan_kind: str, reason: Reason, detail: str, status: str) -> None:
         p = self.problem
@@ -78,8 +89,9 @@ def _reference(plans: _Plans, task: PlanningTask, problem: Problem) -> None:
     elif problem.optimal:
         plans.keep("optimal", problem.reference_plan, states, problem.labeler, time.monotonic() - t0)
     else:
-        plans.keep("suboptimal", problem.reference_plan, states, problem.labeler, time.monotonic() - t0,
-                   best_known=True)  # fmt: skip
+        plans.keep(
+            "suboptimal", problem.reference_plan, states, problem.labeler, time.monotonic() - t0, best_known=True
+        )
 
 
 def solve_problem(problem: Problem, files: Path, settings: dict) -> Outcome:

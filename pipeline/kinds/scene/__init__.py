@@ -5,7 +5,8 @@ kitchen", and its scenario A-D; :mod:`pipeline.kinds.scene.scenarios`) is played
 Algorithm 1 (:mod:`pipeline.kinds.scene.episode`): from MiniGrid's egocentric views the agent builds an occupancy
 grid and an object map whose detections DBSCAN associates into instances (:mod:`pipeline.kinds.scene.mapping`),
 clusters the objects into rooms (:mod:`pipeline.kinds.scene.rooms`), labels them (the LLM, or a room-type prior:
-:mod:`pipeline.kinds.scene.labels`) and serialises the tree floor -> rooms -> objects (:mod:`pipeline.kinds.scene.graph`)
+:mod:`pipeline.kinds.scene.labels`) and serialises the tree floor -> rooms -> objects
+(:mod:`pipeline.kinds.scene.graph`)
 into the planner prompt (:mod:`pipeline.kinds.scene.prompts`). The answer's command (goto / search_room /
 explore_globally, :mod:`pipeline.kinds.scene.commands`) runs on an A* and frontier-exploration executor
 (:mod:`pipeline.kinds.scene.executor`, :mod:`pipeline.kinds.scene.robot`, :mod:`pipeline.kinds.scene.frontiers`).
@@ -56,8 +57,14 @@ class SceneKind(TaskKind):
         from pipeline.kinds.scene.records import STYLES, turn_records
 
         if style not in STYLES:
-            raise ConfigError([(f"cot.style={style}: the scene kind makes {' or '.join(STYLES)} records "
-                                "(template: reasoning and command; plan: the command alone)")])  # fmt: skip
+            raise ConfigError(
+                [
+                    (
+                        f"cot.style={style}: the scene kind makes {' or '.join(STYLES)} records "
+                        "(template: reasoning and command; plan: the command alone)"
+                    )
+                ]
+            )
         return turn_records(problem, solution, style, settings)
 
     def preference_pairs(self, problem, files, records, settings):

@@ -50,8 +50,17 @@ from pipeline.kinds.scene.policies import (
 
 FORMATS = ("paper", "compact")
 CLAIMS = ("seen", "tried", "searched", "unsearched", "likely", "near", "so")
-REJECTED_KINDS = ("known elsewhere", "explore when known", "wrong room", "false unseen", "wrong label",
-                  "explore instead of search", "searched again", "search without it", "goto non-target")
+REJECTED_KINDS = (
+    "known elsewhere",
+    "explore when known",
+    "wrong room",
+    "false unseen",
+    "wrong label",
+    "explore instead of search",
+    "searched again",
+    "search without it",
+    "goto non-target",
+)
 
 
 def _check_fmt(fmt: str) -> str:
@@ -239,17 +248,23 @@ def check_answer(text: str, view: PlannerView, fmt: str | None = None) -> str | 
         if r not in facts["unsearched"]:
             problems.append(f"likely: {r} is not an unsearched room")
         elif best is not None and likelihood(graph.label(r), target) < likelihood(graph.label(best), target):
-            problems.append(f"likely: {r}'s label {graph.label(r)!r} makes a {target} less likely than "
-                            f"{best}'s ({graph.label(best)!r})")
+            problems.append(
+                f"likely: {r}'s label {graph.label(r)!r} makes a {target} less likely than "
+                f"{best}'s ({graph.label(best)!r})"
+            )
     if "near" in claims:
         o = claims["near"]["v"]
         best = near_choice(graph, target, set(facts["searched"]), view.agent)
         weights = near_weights(target)
         if not graph.has(o) or o in facts["searched"] or graph.label(o) not in weights:
             problems.append(f"near: {o} is no unsearched object a {target} stands next to")
-        elif best is not None and (weights[graph.label(o)] < weights[graph.label(best)] or (
-                view.agent is not None and math.dist(graph.location(o), view.agent)
-                > math.dist(graph.location(best), view.agent))):
+        elif best is not None and (
+            weights[graph.label(o)] < weights[graph.label(best)]
+            or (
+                view.agent is not None
+                and math.dist(graph.location(o), view.agent) > math.dist(graph.location(best), view.agent)
+            )
+        ):
             problems.append(f"near: {best} is the likelier or nearer choice than {o}")
     if "so" in claims and claims["so"].group(0) != _so(command):
         problems.append(f"so: {claims['so'].group(0)!r} does not say what {command.text()} does")
@@ -283,8 +298,7 @@ def _text(facts: dict, command: Command, fmt: str, **changes) -> str:
     return answer_text(Decision(command, {**facts, "likely": None, "near": None, **changes}), fmt)
 
 
-def rejected_answers(view: PlannerView, truth: dict, rng: random.Random, fmt: str = "paper"
-                     ) -> list[tuple[str, str]]:
+def rejected_answers(view: PlannerView, truth: dict, rng: random.Random, fmt: str = "paper") -> list[tuple[str, str]]:
     """Worse answers than the expert's for this view, each (text, why): ``why`` starts with its kind
     (REJECTED_KINDS) and says what makes it worse. Most have a false claim or a command the claims do not
     support (check_answer refuses them); ``explore instead of search`` and ``search without it`` state true
@@ -305,51 +319,82 @@ def rejected_answers(view: PlannerView, truth: dict, rng: random.Random, fmt: st
         elsewhere = [r for r in others if r != home]
         if elsewhere:
             r = rng.choice(elsewhere)
-            out.append((_text(facts, Command("search_room", (r,)), fmt, likely=r),
-                        f"known elsewhere: searches {r} while {dest} is known"
-                        + (f" in {home}" if home and home != dest else "")))
+            out.append(
+                (
+                    _text(facts, Command("search_room", (r,)), fmt, likely=r),
+                    f"known elsewhere: searches {r} while {dest} is known"
+                    + (f" in {home}" if home and home != dest else ""),
+                )
+            )
         out.append((_text(facts, EXPLORE, fmt), f"explore when known: explores while {dest} is in the graph"))
         if facts["query"] == "object":
             wrong = [r for r in graph.rooms() if r != home]
             if wrong:
                 r = rng.choice(wrong)
-                out.append((_text(facts, Command("goto", (r, dest)), fmt),
-                            f"wrong room: {dest} is in {home or 'no room'}, not {r}"))
+                out.append(
+                    (
+                        _text(facts, Command("goto", (r, dest)), fmt),
+                        f"wrong room: {dest} is in {home or 'no room'}, not {r}",
+                    )
+                )
             unseen = {**facts, "seen": [], "seen_in": {}, "tried": []}
             out.append((_text(unseen, EXPLORE, fmt), f"false unseen: claims no {t} is in the graph"))
         else:
             wrong = [r for r in graph.rooms() if graph.label(r) != t]
             if wrong:
                 r = rng.choice(wrong)
-                out.append((_text(facts, Command("goto", (r,)), fmt),
-                            f"wrong label: {r} is labelled {graph.label(r)}, not {t}"))
+                out.append(
+                    (
+                        _text(facts, Command("goto", (r,)), fmt),
+                        f"wrong label: {r} is labelled {graph.label(r)}, not {t}",
+                    )
+                )
     elif best.command.name == "search_room":
         chosen = best.command.args[0]
         p = likelihood(graph.label(chosen), t)
         lower = [r for r in others if likelihood(graph.label(r), t) < p]
         if lower:
             r = rng.choice(lower)
-            out.append((_text(facts, Command("search_room", (r,)), fmt, likely=r),
-                        (f"wrong label: {r}'s label ({graph.label(r)}) makes a {t} less likely than {chosen}'s "
-                         f"({graph.label(chosen)})")))
+            out.append(
+                (
+                    _text(facts, Command("search_room", (r,)), fmt, likely=r),
+                    (
+                        f"wrong label: {r}'s label ({graph.label(r)}) makes a {t} less likely than {chosen}'s "
+                        f"({graph.label(chosen)})"
+                    ),
+                )
+            )
         if any(of_region.get(r) in targets for r in others):
-            out.append((_text(facts, EXPLORE, fmt),
-                        f"explore instead of search: the {t} is in a room the graph has, not searched yet"))
+            out.append(
+                (
+                    _text(facts, EXPLORE, fmt),
+                    f"explore instead of search: the {t} is in a room the graph has, not searched yet",
+                )
+            )
         if facts["searched"]:
             r = rng.choice(facts["searched"])
-            out.append((_text(facts, Command("search_room", (r,)), fmt, likely=r),
-                        f"searched again: {r} was searched already"))
+            out.append(
+                (_text(facts, Command("search_room", (r,)), fmt, likely=r), f"searched again: {r} was searched already")
+            )
     elif best.command.name == EXPLORE.name and others and facts["query"] == "object" and not view.explored_all:
         r = likeliest_room(graph, others, t)
         if not any(of_region.get(x) in targets for x in others):
-            out.append((_text(facts, Command("search_room", (r,)), fmt, likely=r),
-                        f"search without it: no room the graph has left to search holds a {t}"))
+            out.append(
+                (
+                    _text(facts, Command("search_room", (r,)), fmt, likely=r),
+                    f"search without it: no room the graph has left to search holds a {t}",
+                )
+            )
     decoys = [o for o in graph.objects() if graph.label(o) != t] if facts["query"] == "object" else []
     if decoys:
         o = rng.choice(decoys)
         decoy_facts = {**facts, "seen_in": {**facts["seen_in"], o: graph.room_of(o)}}
-        out.append((_text(decoy_facts, goto_command(decoy_facts, o), fmt),
-                    f"goto non-target: {o} is a {graph.label(o)}, not a {t}"))
+        out.append(
+            (
+                _text(decoy_facts, goto_command(decoy_facts, o), fmt),
+                f"goto non-target: {o} is a {graph.label(o)}, not a {t}",
+            )
+        )
     seen, unique = set(), []
     for text, why in out:
         if text not in seen:
@@ -363,5 +408,3 @@ def expert_answer(view: PlannerView, truth: dict, fmt: str = "paper") -> tuple[D
     """The expert's decision and its answer text (a training record's target)."""
     d = expert(view, truth)
     return d, answer_text(d, fmt)
-
-

@@ -11,7 +11,8 @@ An answer is a reasoning part and exactly one line ``Command: <call>``. The call
   rooms: allowed only when the caller says so).
 
 Arguments are node ids (``kitchen-1``, ``red ball-2``); they may be quoted ('kitchen-1' or "kitchen-1") as a
-Python call would have them, and a full stop or backticks around the call are dropped; nothing else is forgiven. :func:`parse_answer` checks the syntax only (a ``CommandError`` with its
+Python call would have them, and a full stop or backticks around the call are dropped; nothing else is forgiven.
+:func:`parse_answer` checks the syntax only (a ``CommandError`` with its
 ``reason`` ``"syntax"`` or ``"unknown primitive"``); :func:`check` / :func:`diagnose` check a parsed command
 against the scene graph (arity, allowed primitive, unknown room or object, object not in that room) and give
 the feedback text the next planner call reads (the paper's error handling). :func:`read` does both. A bad
@@ -27,13 +28,24 @@ from dataclasses import dataclass
 from pipeline.kinds.scene.graph import OBJECT, ROOM, SceneGraph
 
 # name -> the arities it takes
-PRIMITIVES: dict[str, tuple[int, ...]] = {"goto": (1, 2), "search_room": (1,), "explore_globally": (0,),
-                                          "search_object": (1,)}
+PRIMITIVES: dict[str, tuple[int, ...]] = {
+    "goto": (1, 2),
+    "search_room": (1,),
+    "explore_globally": (0,),
+    "search_object": (1,),
+}
 ORION = ("goto", "search_room", "explore_globally")  # the paper's primitives (the LLM planner, the expert, oracle)
 OBJECT_MAP = ("goto", "search_object", "explore_globally")  # the Object-Map-Search baseline's
 # The reasons an answer is refused, as counted in the episode metrics' "errors".
-REASONS = ("syntax", "unknown primitive", "wrong arity", "not allowed", "unknown room", "unknown object",
-           "object not in room")
+REASONS = (
+    "syntax",
+    "unknown primitive",
+    "wrong arity",
+    "not allowed",
+    "unknown room",
+    "unknown object",
+    "object not in room",
+)
 
 _LINE = re.compile(r"^\s*Command:\s*(.*?)\s*$", re.MULTILINE)
 _CALL = re.compile(r"^([A-Za-z_]\w*)\s*\((.*)\)$", re.DOTALL)
@@ -73,13 +85,15 @@ def parse_command(call: str) -> Command:
         raise CommandError("syntax", f"Syntax error: {call!r} is not a call like goto(kitchen-1, mug-1).")
     name, inner = m[1], m[2].strip()
     if name not in PRIMITIVES:
-        raise CommandError("unknown primitive", f"Unknown command {name!r}: use one of "
-                                                f"{', '.join(p + '()' for p in PRIMITIVES)}.")
+        raise CommandError(
+            "unknown primitive", f"Unknown command {name!r}: use one of {', '.join(p + '()' for p in PRIMITIVES)}."
+        )
     args = tuple(_unquote(a.strip()) for a in inner.split(",")) if inner else ()
     for a in args:
         if not _ARG.match(a):
-            raise CommandError("syntax", f"Syntax error: argument {a!r} of {name} is not a node id like "
-                                         f"kitchen-1 or mug-2.")
+            raise CommandError(
+                "syntax", f"Syntax error: argument {a!r} of {name} is not a node id like kitchen-1 or mug-2."
+            )
     return Command(name, args)
 
 
@@ -94,12 +108,12 @@ def parse_answer(text: str) -> tuple[str, Command]:
     if len(lines) > 1:
         raise CommandError("syntax", f"Syntax error: the answer has {len(lines)} 'Command:' lines; give exactly one.")
     m = _LINE.search(text)
-    if text[m.end():].strip():
+    if text[m.end() :].strip():
         raise CommandError("syntax", "Syntax error: the 'Command: <call>' line must be the last line of the answer.")
     command = parse_command(m[1])
-    reasoning = text[:m.start()].strip()
+    reasoning = text[: m.start()].strip()
     if reasoning.startswith("Reasoning:"):
-        reasoning = reasoning[len("Reasoning:"):].strip()
+        reasoning = reasoning[len("Reasoning:") :].strip()
     return reasoning, command
 
 

@@ -37,10 +37,15 @@ ROW_GRAPH = {"object_map_search": "objects", "frontier_search": "rooms", "expert
 
 def robot_settings(scene: dict, seed: int) -> dict:
     """What the robot needs of conf/scene."""
-    return {"view_size": int(scene.get("view_size", 7)), "explore_steps": int(scene.get("explore_steps", 40)),
-            "frontier_score": str(scene.get("frontier_score", "intent")), "alpha": float(scene.get("alpha", 50.0)),
-            "visibility": int(scene.get("visibility", 2)), "seed": int(seed),
-            "eps": dict((scene.get("mapping") or {}).get("eps") or {})}  # fmt: skip
+    return {
+        "view_size": int(scene.get("view_size", 7)),
+        "explore_steps": int(scene.get("explore_steps", 40)),
+        "frontier_score": str(scene.get("frontier_score", "intent")),
+        "alpha": float(scene.get("alpha", 50.0)),
+        "visibility": int(scene.get("visibility", 2)),
+        "seed": int(seed),
+        "eps": dict((scene.get("mapping") or {}).get("eps") or {}),
+    }
 
 
 def candidate_rooms() -> list[str]:
@@ -124,10 +129,17 @@ class SceneEpisode(Episode):
 
         keep = int(self.scene.get("history", 5))  # what the prompt shows is all a decision may rest on
         objects = self._graph_kind() == "objects"
-        return PlannerView(query=self.query, graph=self.state().graph, history=self.history[-keep:] if keep else [],
-                           feedback=self.feedback, searched=set(self.searched), explored_all=not self._frontiers(),
-                           allowed=OBJECT_MAP if objects else ORION, graph_kind=self._graph_kind(),
-                           agent=tuple(self.robot.agent))  # fmt: skip
+        return PlannerView(
+            query=self.query,
+            graph=self.state().graph,
+            history=self.history[-keep:] if keep else [],
+            feedback=self.feedback,
+            searched=set(self.searched),
+            explored_all=not self._frontiers(),
+            allowed=OBJECT_MAP if objects else ORION,
+            graph_kind=self._graph_kind(),
+            agent=tuple(self.robot.agent),
+        )
 
     def _frontiers(self) -> list:
         from pipeline.kinds.scene.frontiers import find_frontiers
@@ -160,9 +172,15 @@ class SceneEpisode(Episode):
             return label_prompt(list(key), candidate_rooms(), self.fmt)
         self.pending = None
         keep = int(self.scene.get("history", 5))
-        return planner_prompt(self.query["instruction"], self.state().graph, self.history[-keep:] if keep else [],
-                              self.feedback, self.fmt, graph_kind=self._graph_kind(),
-                              style=str(self.scene.get("graph_style", "nested")))  # fmt: skip
+        return planner_prompt(
+            self.query["instruction"],
+            self.state().graph,
+            self.history[-keep:] if keep else [],
+            self.feedback,
+            self.fmt,
+            graph_kind=self._graph_kind(),
+            style=str(self.scene.get("graph_style", "nested")),
+        )
 
     def feed(self, text: str) -> None:
         text = text or ""
@@ -175,8 +193,11 @@ class SceneEpisode(Episode):
             self.errors[error] += 1
         self.feedbacks.append(self.feedback)
         self._changed()
-        if self.success or self.calls >= int(self.scene.get("max_calls", 8)) \
-                or self.robot.steps >= int(self.scene.get("max_steps", 400)):  # fmt: skip
+        if (
+            self.success
+            or self.calls >= int(self.scene.get("max_calls", 8))
+            or self.robot.steps >= int(self.scene.get("max_steps", 400))
+        ):
             self.over = True
 
     def _labelled(self, text: str) -> None:
@@ -280,20 +301,26 @@ class SceneEpisode(Episode):
         rooms = self.scene.get("rooms") or {}
         out = {"objects_ari": None, "connectivity_ari": None, "label_accuracy": None}
         if len(instances) >= 2:
-            by_objects = object_regions(instances, eps=float(rooms.get("eps", 3.0)),
-                                        min_samples=int(rooms.get("min_samples", 1)))  # fmt: skip
+            by_objects = object_regions(
+                instances, eps=float(rooms.get("eps", 3.0)), min_samples=int(rooms.get("min_samples", 1))
+            )
             by_doors = connectivity_regions(self.robot.occupancy(), self.robot.doors(), instances)
             out["objects_ari"] = round(float(ari(by_objects, instances, self.spec)), 4)
             out["connectivity_ari"] = round(float(ari(by_doors, instances, self.spec)), 4)
         state = self.state()
-        pairs = [(label, true_label(region, instances, self.spec)) for label, region in zip(state.labels, state.regions)]
+        pairs = [
+            (label, true_label(region, instances, self.spec))
+            for label, region in zip(state.labels, state.regions, strict=False)
+        ]
         pairs = [(p, t) for p, t in pairs if t is not None and p != "room"]
         if pairs and self._graph_kind() == "rooms":
             out["label_accuracy"] = round(float(label_accuracy(pairs)), 4)
         # The rule-based prior on the same rooms: the baseline the labels are compared with.
-        prior = [(prior_label(list(region_key(region, self.robot.objects)), candidate_rooms()), t)
-                 for region in state.regions if region_key(region, self.robot.objects)
-                 and (t := true_label(region, instances, self.spec)) is not None]  # fmt: skip
+        prior = [
+            (prior_label(list(region_key(region, self.robot.objects)), candidate_rooms()), t)
+            for region in state.regions
+            if region_key(region, self.robot.objects) and (t := true_label(region, instances, self.spec)) is not None
+        ]
         out["prior_label_accuracy"] = round(float(label_accuracy(prior)), 4) if prior else None
         return out
 
@@ -311,21 +338,42 @@ class SceneEpisode(Episode):
         occ = r.occupancy()
         chars = {-1: "?", 0: ".", 1: "#"}
         metrics = {
-            "scenario": self.query["scenario"], "query": self.query["instruction"], "query_kind": self.query["kind"],
-            "target": self.query["target"], "success": bool(self.success), "calls": self.calls,
-            "label_calls": self.label_calls, "errors": dict(self.errors), "commands": list(self.history),
-            "feedback": list(self.feedbacks), "steps": int(r.steps), "path_length": int(r.path_length),
-            "shortest": self.spec.get("shortest"), "rooms_found": len(state.regions), **self.mapping_scores(),
-            "size": list(self.spec["size"]), "occupancy": ["".join(chars[int(v)] for v in row) for row in occ],
+            "scenario": self.query["scenario"],
+            "query": self.query["instruction"],
+            "query_kind": self.query["kind"],
+            "target": self.query["target"],
+            "success": bool(self.success),
+            "calls": self.calls,
+            "label_calls": self.label_calls,
+            "errors": dict(self.errors),
+            "commands": list(self.history),
+            "feedback": list(self.feedbacks),
+            "steps": int(r.steps),
+            "path_length": int(r.path_length),
+            "shortest": self.spec.get("shortest"),
+            "rooms_found": len(state.regions),
+            **self.mapping_scores(),
+            "size": list(self.spec["size"]),
+            "occupancy": ["".join(chars[int(v)] for v in row) for row in occ],
             "regions": [sorted([list(c) for c in reg.cells]) for reg in state.regions],
             "region_labels": list(state.labels),
             "true_rooms": [{"type": x["type"], "box": list(x["box"])} for x in self.spec["rooms"]],
             "frontiers": [[round(f.centroid[0], 1), round(f.centroid[1], 1)] for f in r.frontiers],
-            "trajectory": [list(c) for c in r.trajectory], "targets": [list(c) for c in self.target_cells()],
+            "trajectory": [list(c) for c in r.trajectory],
+            "targets": [list(c) for c in self.target_cells()],
             "split": self.spec.get("layout_split"),
-        }  # fmt: skip
+        }
         done = 1.0 if self.success else 0.0
-        return Score(plan=list(self.history), valid=not self.errors, goal_reached=self.success, success=self.success,
-                     goal_fraction=done, progress_score=done, goal_progress_score=done, scored_against="goal",
-                     first_invalid_step=next((i for i, f in enumerate(self.feedbacks) if f not in (None, NOT_DONE)),
-                                             None), reason=reason, metrics=metrics)  # fmt: skip
+        return Score(
+            plan=list(self.history),
+            valid=not self.errors,
+            goal_reached=self.success,
+            success=self.success,
+            goal_fraction=done,
+            progress_score=done,
+            goal_progress_score=done,
+            scored_against="goal",
+            first_invalid_step=next((i for i, f in enumerate(self.feedbacks) if f not in (None, NOT_DONE)), None),
+            reason=reason,
+            metrics=metrics,
+        )

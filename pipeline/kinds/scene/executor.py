@@ -104,5 +104,7 @@ def execute(command, scene, robot, settings: dict | None = None, rng: random.Ran
         if log is None:
             robot.scan()
         return log
-    return f"{what} failed: not a primitive the robot can run (goto(room[, object]), search_room(room), " \
-           "search_object(object), explore_globally())"  # fmt: skip
+    return (
+        f"{what} failed: not a primitive the robot can run (goto(room[, object]), search_room(room), "
+        "search_object(object), explore_globally())"
+    )

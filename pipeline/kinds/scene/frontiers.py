@@ -60,7 +60,7 @@ def find_frontiers(occ: np.ndarray, agent: Cell) -> list[Frontier]:
     for k in range(1, count + 1):
         rows, cols = np.nonzero(labels == k)
         centroid = (round(float(cols.mean()), 3), round(float(rows.mean()), 3))
-        cells = frozenset((int(c), int(r)) for r, c in zip(rows, cols))
+        cells = frozenset((int(c), int(r)) for r, c in zip(rows, cols, strict=False))
         out.append(Frontier(cells, centroid, math.hypot(centroid[0] - ax, centroid[1] - ay), len(cells)))
     return sorted(out, key=lambda f: (f.distance, f.centroid[1], f.centroid[0]))
 
@@ -98,8 +98,9 @@ class Blacklist:
         return self.count
 
 
-def choose(frontiers: list[Frontier], rule: str = "intent", alpha: float = 50.0,
-           blacklist: Blacklist | None = None) -> Frontier | None:  # fmt: skip
+def choose(
+    frontiers: list[Frontier], rule: str = "intent", alpha: float = 50.0, blacklist: Blacklist | None = None
+) -> Frontier | None:
     """The frontier to go to next under a rule (ties: the nearest, then the first in reading order); None when
     every frontier is blacklisted or there is none."""
     if rule not in SCORES:
@@ -110,11 +111,12 @@ def choose(frontiers: list[Frontier], rule: str = "intent", alpha: float = 50.0,
     return max(left, key=lambda f: (score(f, rule, alpha), -f.distance, -f.centroid[1], -f.centroid[0]))
 
 
-def random_free_goal(occ: np.ndarray, reachable: set[Cell] | None, rng: random.Random,
-                     exclude: set[Cell] | None = None) -> Cell | None:  # fmt: skip
+def random_free_goal(
+    occ: np.ndarray, reachable: set[Cell] | None, rng: random.Random, exclude: set[Cell] | None = None
+) -> Cell | None:
     """A random FREE cell of the explored map, among ``reachable`` cells when given, none of ``exclude`` (the
     agent's own cell); None when there is none. The paper's change to m-explore, which stops instead."""
     rows, cols = np.nonzero(np.asarray(occ) == FREE)
-    cells = [(int(c), int(r)) for r, c in zip(rows, cols)]
+    cells = [(int(c), int(r)) for r, c in zip(rows, cols, strict=False)]
     cells = [c for c in cells if (reachable is None or c in reachable) and (not exclude or c not in exclude)]
     return rng.choice(cells) if cells else None

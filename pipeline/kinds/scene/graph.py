@@ -141,8 +141,9 @@ class SceneGraph:
             return cls(_from_node_link(data))
         if isinstance(data, dict) and "level" in data:
             return cls(_from_nested(data))
-        raise ValueError("scene graph JSON is neither a nested tree (a root with 'level') nor node_link data "
-                         "('nodes' and 'edges')")
+        raise ValueError(
+            "scene graph JSON is neither a nested tree (a root with 'level') nor node_link data ('nodes' and 'edges')"
+        )
 
     def compact(self) -> str:
         """One line per room, ``kitchen-1@3,4: table-1@2,3 mug-1@2,2``; objects in no room on a ``floor-1:`` line
@@ -166,14 +167,22 @@ class SceneGraph:
 
 
 # ---- building -------------------------------------------------------------------------------------------
-def _assemble(rooms: list[tuple[str, str, list[float]]], objects: list[tuple[str, str, list[float], str | None]]
-              ) -> SceneGraph:
+def _assemble(
+    rooms: list[tuple[str, str, list[float]]], objects: list[tuple[str, str, list[float], str | None]]
+) -> SceneGraph:
     """rooms: (id, label, location); objects: (id, label, location, room id or None)."""
     g = nx.DiGraph()
     room_locs = [loc for _, _, loc in rooms]
     loose_locs = [loc for _, _, loc, r in objects if r is None]
-    g.add_node(FLOOR_ID, id=FLOOR_ID, level=FLOOR, label="floor", location=_mean(room_locs + loose_locs),
-               parent=None, children=[])
+    g.add_node(
+        FLOOR_ID,
+        id=FLOOR_ID,
+        level=FLOOR,
+        label="floor",
+        location=_mean(room_locs + loose_locs),
+        parent=None,
+        children=[],
+    )
     for rid, label, loc in rooms:
         g.add_node(rid, id=rid, level=ROOM, label=label, location=_loc(loc), parent=FLOOR_ID, children=[])
         g.add_edge(FLOOR_ID, rid)
@@ -240,8 +249,11 @@ def _check_node(d: object, where: str) -> None:
     if not isinstance(d["label"], str) or _ID.match(d["id"])["label"] != d["label"]:
         raise ValueError(f"scene graph node {name!r}: label {d['label']!r} does not match its id")
     loc = d["location"]
-    if (not isinstance(loc, list) or len(loc) != 2
-            or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in loc)):
+    if (
+        not isinstance(loc, list)
+        or len(loc) != 2
+        or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in loc)
+    ):
         raise ValueError(f"scene graph node {name!r}: location must be [col, row] numbers, got {loc!r}")
     if d["parent"] is not None and not isinstance(d["parent"], str):
         raise ValueError(f"scene graph node {name!r}: parent must be an id or null, got {d['parent']!r}")
@@ -250,8 +262,15 @@ def _check_node(d: object, where: str) -> None:
 def _add(g: nx.DiGraph, d: dict, children: list[str]) -> None:
     if d["id"] in g and "level" in g.nodes[d["id"]]:
         raise ValueError(f"scene graph node {d['id']!r}: duplicate id")
-    g.add_node(d["id"], id=d["id"], level=d["level"], label=d["label"], location=_loc(d["location"]),
-               parent=d["parent"], children=children)
+    g.add_node(
+        d["id"],
+        id=d["id"],
+        level=d["level"],
+        label=d["label"],
+        location=_loc(d["location"]),
+        parent=d["parent"],
+        children=children,
+    )
 
 
 def _from_nested(root: dict) -> nx.DiGraph:
@@ -263,8 +282,10 @@ def _from_nested(root: dict) -> nx.DiGraph:
         if not isinstance(d["children"], list):
             raise ValueError(f"scene graph node {d['id']!r}: children must be a list of nodes")  # noqa: TRY004 (the documented error is ValueError)
         if d["parent"] != parent:
-            raise ValueError(f"scene graph node {d['id']!r}: child/parent mismatch: it says parent {d['parent']!r} "
-                             f"but is nested under {parent!r}")
+            raise ValueError(
+                f"scene graph node {d['id']!r}: child/parent mismatch: it says parent {d['parent']!r} "
+                f"but is nested under {parent!r}"
+            )
         kids = [c.get("id") if isinstance(c, dict) else None for c in d["children"]]
         _add(g, d, [k for k in kids if isinstance(k, str)])
         if parent is not None:
@@ -291,8 +312,10 @@ def _from_node_link(data: dict) -> nx.DiGraph:
     for n in g:
         kids = list(g.successors(n))
         if sorted(kids) != sorted(g.nodes[n]["children"]):
-            raise ValueError(f"scene graph node {n!r}: child/parent mismatch: children {g.nodes[n]['children']} "
-                             f"but edges to {sorted(kids)}")
+            raise ValueError(
+                f"scene graph node {n!r}: child/parent mismatch: children {g.nodes[n]['children']} "
+                f"but edges to {sorted(kids)}"
+            )
     return g
 
 
@@ -318,12 +341,14 @@ def _validate(g: nx.DiGraph) -> None:
         elif a["level"] == FLOOR:
             raise ValueError(f"scene graph node {n!r}: level out of order: only {FLOOR_ID!r} is at level {FLOOR}")
         if a["parent"] != parent:
-            raise ValueError(f"scene graph node {n!r}: child/parent mismatch: parent {a['parent']!r}, edge from "
-                             f"{parent!r}")
+            raise ValueError(
+                f"scene graph node {n!r}: child/parent mismatch: parent {a['parent']!r}, edge from {parent!r}"
+            )
         if list(dict.fromkeys(a["children"])) != a["children"] or sorted(a["children"]) != sorted(g.successors(n)):
             raise ValueError(f"scene graph node {n!r}: child/parent mismatch: children {a['children']}")
         if parent is not None:
             plevel = g.nodes[parent]["level"]
             if a["level"] <= plevel or (a["level"] == ROOM and plevel != FLOOR):
-                raise ValueError(f"scene graph node {n!r}: level out of order: level {a['level']} under "
-                                 f"{parent!r} at level {plevel}")
+                raise ValueError(
+                    f"scene graph node {n!r}: level out of order: level {a['level']} under {parent!r} at level {plevel}"
+                )

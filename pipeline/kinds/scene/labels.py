@@ -37,8 +37,10 @@ def _room_prior() -> dict[str, dict[str, float]]:
         furniture = {f: info["rooms"].get(room, UNLISTED_FURNITURE) for f, info in vocab.FURNITURE.items()}
         total_f = sum(furniture.values())
         p_furniture = {f: w / total_f for f, w in furniture.items()}
-        objects = {o: BASE_OBJECT + PIECES_PER_ROOM * sum(p_furniture.get(f, 0.0) * w for f, w in info["near"].items())
-                   for o, info in vocab.SMALL_OBJECTS.items()}  # fmt: skip
+        objects = {
+            o: BASE_OBJECT + PIECES_PER_ROOM * sum(p_furniture.get(f, 0.0) * w for f, w in info["near"].items())
+            for o, info in vocab.SMALL_OBJECTS.items()
+        }
         total_o = sum(objects.values())
         row = {f: 0.5 * p for f, p in p_furniture.items()}
         row.update({o: 0.5 * w / total_o for o, w in objects.items()})
@@ -110,13 +112,15 @@ def label_prompt(classes: list[str], candidates, fmt: str = "paper") -> list[dic
     if fmt == "compact":
         user = f"objects {_object_list(classes)}\nrooms {', '.join(candidates)}"
         return [{"role": "system", "content": COMPACT_SYSTEM}, {"role": "user", "content": user}]
-    system = "\n".join([
-        "You label the rooms of a robot's map of an indoor floor. The map's objects were clustered into areas;",
-        "you are given the labels of the objects in one area and a list of candidate room labels.",
-        "Guidelines:",
-        *(f"- {g}" for g in _GUIDELINES),
-        "Answer with one line: Label: <room label>",
-    ])  # fmt: skip
+    system = "\n".join(
+        [
+            "You label the rooms of a robot's map of an indoor floor. The map's objects were clustered into areas;",
+            "you are given the labels of the objects in one area and a list of candidate room labels.",
+            "Guidelines:",
+            *(f"- {g}" for g in _GUIDELINES),
+            "Answer with one line: Label: <room label>",
+        ]
+    )
     user = f"Objects in this area: {_object_list(classes)}.\nCandidate room labels: {', '.join(candidates)}."
     return [{"role": "system", "content": system}, {"role": "user", "content": user}]
 

@@ -83,7 +83,7 @@ def detections(image, agent_pos, agent_dir: int, view_size: int | None = None) -
     visible[view // 2, view - 1] = False
     out = []
     names: dict[tuple[int, int, int], str | None] = {}
-    for vx, vy in zip(*np.nonzero(visible)):
+    for vx, vy in zip(*np.nonzero(visible), strict=False):
         code = tuple(int(v) for v in image[vx, vy])
         if code not in names:
             names[code] = _name_of(code)
@@ -94,14 +94,15 @@ def detections(image, agent_pos, agent_dir: int, view_size: int | None = None) -
     return out
 
 
-def view_cells(image, agent_pos, agent_dir: int, view_size: int | None = None,
-               size: tuple[int, int] | None = None) -> set[Cell]:  # fmt: skip
+def view_cells(
+    image, agent_pos, agent_dir: int, view_size: int | None = None, size: tuple[int, int] | None = None
+) -> set[Cell]:
     """The cells a frame saw (what :meth:`ObjectMap.observe` takes as ``seen``), the agent's own cell included
     (nothing stands where the agent stands). ``size`` (width, height) drops MiniGrid's off-grid padding."""
     _, cols, rows, visible = _view_world(image, agent_pos, agent_dir, view_size)
     if size is not None:
         visible &= (cols < int(size[0])) & (rows < int(size[1]))
-    cells = {(int(c), int(r)) for c, r in zip(cols[visible], rows[visible])}
+    cells = {(int(c), int(r)) for c, r in zip(cols[visible], rows[visible], strict=False)}
     cells.add((int(agent_pos[0]), int(agent_pos[1])))
     return cells
 
@@ -262,10 +263,20 @@ class ObjectMap:
 
     # ---- serialisation -------------------------------------------------------------------------------
     def to_data(self) -> dict:
-        return {"eps": dict(self.eps), "next": dict(sorted(self._next.items())),
-                "instances": [{"id": i.id, "cls": i.cls, "cells": [list(c) for c in sorted(i.cells)],
-                               "first_seen": i.first_seen, "last_seen": i.last_seen}
-                              for i in self.instances()]}  # fmt: skip
+        return {
+            "eps": dict(self.eps),
+            "next": dict(sorted(self._next.items())),
+            "instances": [
+                {
+                    "id": i.id,
+                    "cls": i.cls,
+                    "cells": [list(c) for c in sorted(i.cells)],
+                    "first_seen": i.first_seen,
+                    "last_seen": i.last_seen,
+                }
+                for i in self.instances()
+            ],
+        }
 
     @classmethod
     def from_data(cls, data: dict) -> ObjectMap:
@@ -274,16 +285,24 @@ class ObjectMap:
         omap = cls(data.get("eps"))
         for k, item in enumerate(data["instances"]):
             try:
-                inst = Instance(str(item["id"]), str(item["cls"]), {(int(c), int(r)) for c, r in item["cells"]},
-                                int(item.get("first_seen", 0)), int(item.get("last_seen", 0)))  # fmt: skip
+                inst = Instance(
+                    str(item["id"]),
+                    str(item["cls"]),
+                    {(int(c), int(r)) for c, r in item["cells"]},
+                    int(item.get("first_seen", 0)),
+                    int(item.get("last_seen", 0)),
+                )
                 prefix, n = inst.id.rsplit("-", 1)
                 int(n)
             except (KeyError, TypeError, ValueError) as e:
-                raise ValueError(f"object map data: instance {k} {item!r} needs id '<class>-<n>', cls and "
-                                 f"cells [[col, row], ...]: {e!r}") from e  # fmt: skip
+                raise ValueError(
+                    f"object map data: instance {k} {item!r} needs id '<class>-<n>', cls and "
+                    f"cells [[col, row], ...]: {e!r}"
+                ) from e
             if prefix != inst.cls or not inst.cells or inst.id in omap._instances:
-                raise ValueError(f"object map data: instance {inst.id!r} must be '{inst.cls}-<n>', unique, "
-                                 "with at least one cell")  # fmt: skip
+                raise ValueError(
+                    f"object map data: instance {inst.id!r} must be '{inst.cls}-<n>', unique, with at least one cell"
+                )
             omap._instances[inst.id] = inst
             omap._next[inst.cls] = max(omap._next[inst.cls], inst.number + 1)
         for name, n in dict(data.get("next", {})).items():
@@ -328,8 +347,14 @@ def true_object_map(spec: dict, eps: dict | None = None) -> ObjectMap:
     from pipeline.kinds.grid.world import full_objects
 
     omap = ObjectMap(eps)
-    omap.observe([Detection(o["class"], (int(c), int(r))) for o in full_objects(spec) if o["kind"] != "door"
-                  for c, r in o["cells"]])  # fmt: skip
+    omap.observe(
+        [
+            Detection(o["class"], (int(c), int(r)))
+            for o in full_objects(spec)
+            if o["kind"] != "door"
+            for c, r in o["cells"]
+        ]
+    )
     return omap
 
 

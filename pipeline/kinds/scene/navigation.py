@@ -33,14 +33,14 @@ def free_graph(occ: np.ndarray, start: Cell | None = None):
         free[start[1], start[0]] = True
     g = nx.Graph()
     rows, cols = np.nonzero(free)
-    g.add_nodes_from((int(c), int(r)) for r, c in zip(rows, cols))
+    g.add_nodes_from((int(c), int(r)) for r, c in zip(rows, cols, strict=False))
     # Edges to the right and down neighbours cover every pair once.
     right = free[:, :-1] & free[:, 1:]
     r, c = np.nonzero(right)
-    g.add_edges_from(((int(cc), int(rr)), (int(cc) + 1, int(rr))) for rr, cc in zip(r, c))
+    g.add_edges_from(((int(cc), int(rr)), (int(cc) + 1, int(rr))) for rr, cc in zip(r, c, strict=False))
     down = free[:-1, :] & free[1:, :]
     r, c = np.nonzero(down)
-    g.add_edges_from(((int(cc), int(rr)), (int(cc), int(rr) + 1)) for rr, cc in zip(r, c))
+    g.add_edges_from(((int(cc), int(rr)), (int(cc), int(rr) + 1)) for rr, cc in zip(r, c, strict=False))
     return g
 
 

@@ -74,8 +74,10 @@ def room_prior() -> dict:
     try:
         from pipeline.kinds.scene import labels
     except ImportError as e:
-        raise RuntimeError("the expert's search_room needs pipeline.kinds.scene.labels.ROOM_PRIOR (the room-type "
-                           f"object prior), which could not be imported: {e}") from e
+        raise RuntimeError(
+            "the expert's search_room needs pipeline.kinds.scene.labels.ROOM_PRIOR (the room-type "
+            f"object prior), which could not be imported: {e}"
+        ) from e
     return labels.ROOM_PRIOR
 
 
@@ -153,8 +155,18 @@ def observe(view: PlannerView) -> dict:
         seen_in = {}
         tried = [r for r in seen if any(c.name == "goto" and c.args == (r,) for c in commands)]
     unsearched = [r for r in graph.rooms() if r not in searched] if view.graph_kind == "rooms" else []
-    return {"query": kind, "target": target, "graph": view.graph_kind, "seen": seen, "seen_in": seen_in,
-            "tried": tried, "searched": sorted(searched), "unsearched": unsearched, "likely": None, "near": None}
+    return {
+        "query": kind,
+        "target": target,
+        "graph": view.graph_kind,
+        "seen": seen,
+        "seen_in": seen_in,
+        "tried": tried,
+        "searched": sorted(searched),
+        "unsearched": unsearched,
+        "likely": None,
+        "near": None,
+    }
 
 
 def goto_command(facts: dict, node: str) -> Command:
@@ -228,8 +240,12 @@ def object_map_search(view: PlannerView, truth: dict | None = None) -> Decision:
     return _decide("object_map_search", facts, EXPLORE)
 
 
-REGISTRY = {"expert": expert, "oracle": oracle, "frontier_search": frontier_search,
-            "object_map_search": object_map_search}
+REGISTRY = {
+    "expert": expert,
+    "oracle": oracle,
+    "frontier_search": frontier_search,
+    "object_map_search": object_map_search,
+}
 
 
 def get(name: str):

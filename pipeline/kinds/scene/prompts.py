@@ -19,8 +19,10 @@ from pipeline.kinds.scene.graph import STYLES, SceneGraph
 FORMATS = ("paper", "compact")
 GRAPH_KINDS = ("rooms", "objects")
 
-ROLE = ("You are the high-level planner of a robot that looks for objects and rooms in a house it is mapping. "
-        "You read the scene graph of what the robot has mapped so far and give it one command at a time.")
+ROLE = (
+    "You are the high-level planner of a robot that looks for objects and rooms in a house it is mapping. "
+    "You read the scene graph of what the robot has mapped so far and give it one command at a time."
+)
 
 _GOTO_ROOMS = (
     "- goto(<room id>, <object id>): go to an object in a room. Use it when the object the task asks for is in the "
@@ -30,39 +32,48 @@ _GOTO_ROOMS = (
     "a room.\n"
     "- search_room(<room id>): go into a room and turn 360° to see what is in it. Use it when the target is not "
     "in the scene graph but a room not searched yet is likely to hold it (a microwave is likelier in a kitchen "
-    "than in an office), or a room may have changed since it was seen.\n")
+    "than in an office), or a room may have changed since it was seen.\n"
+)
 _GOTO_OBJECTS = (
     "- goto(<object id>): go to an object. Use it when the object the task asks for is in the map, e.g. "
     "goto(printer-1).\n"
     "- search_object(<object id>): go to an object and turn 360° there. Use it when the target is not in the map "
-    "but often stands next to an object that is (a mug next to a counter), e.g. search_object(counter-1).\n")
+    "but often stands next to an object that is (a mug next to a counter), e.g. search_object(counter-1).\n"
+)
 _EXPLORE = (
     "- explore_globally(): explore the unknown parts of the house for a while (frontier exploration), updating the "
     "map. Use it when the map is empty or holds nothing likely to lead to the target.\n"
     "After a goto the robot checks whether the task is done; the feedback says if it is not, or why a command "
-    "failed. Do not repeat a command that did not accomplish the task; use only ids that are in the map.")
+    "failed. Do not repeat a command that did not accomplish the task; use only ids that are in the map."
+)
 
 _MAP_ROOMS = {
     "nested": "The map is a JSON tree: the root is the floor (level 0), its children are the rooms (level 1), "
-              "their children the objects in them (level 2); an object in no room hangs under the floor.",
+    "their children the objects in them (level 2); an object in no room hangs under the floor.",
     "node_link": "The map is a JSON tree in node-link form: 'nodes' lists the floor (level 0), the rooms (level "
-                 "1) and the objects (level 2); 'edges' go from each node to its children; an object in no room "
-                 "is a child of the floor.",
+    "1) and the objects (level 2); 'edges' go from each node to its children; an object in no room "
+    "is a child of the floor.",
 }
 _MAP_OBJECTS = {
     "nested": "The map is a JSON tree: the root is the floor (level 0) and its children are the objects (level "
-              "2); it has no rooms.",
+    "2); it has no rooms.",
     "node_link": "The map is a JSON tree in node-link form: 'nodes' lists the floor (level 0) and the objects "
-                 "(level 2); 'edges' go from the floor to each object; it has no rooms.",
+    "(level 2); 'edges' go from the floor to each object; it has no rooms.",
 }
-_NODE = ("Each node has an 'id' (its label and a number: kitchen-1, mug-2), a 'level', a 'label' (room type or "
-         "object class), a 'location' [column, row] on the map's grid, a 'parent' id and its 'children'.")
-_ANSWER = ("Answer with your reasoning, a few claims about the map, then the command on its own last line:\n"
-           "Reasoning:\n- <what the map has of the target and where>\n- <what has been searched, what not>\n"
-           "- So I <what the command does>.\nCommand: <one command>")
+_NODE = (
+    "Each node has an 'id' (its label and a number: kitchen-1, mug-2), a 'level', a 'label' (room type or "
+    "object class), a 'location' [column, row] on the map's grid, a 'parent' id and its 'children'."
+)
+_ANSWER = (
+    "Answer with your reasoning, a few claims about the map, then the command on its own last line:\n"
+    "Reasoning:\n- <what the map has of the target and where>\n- <what has been searched, what not>\n"
+    "- So I <what the command does>.\nCommand: <one command>"
+)
 
-COMPACT_SYSTEM = {"rooms": "Plan: goto search_room explore_globally",
-                  "objects": "Plan: goto search_object explore_globally"}
+COMPACT_SYSTEM = {
+    "rooms": "Plan: goto search_room explore_globally",
+    "objects": "Plan: goto search_object explore_globally",
+}
 
 
 def _check(fmt: str, graph_kind: str, style: str) -> None:
@@ -84,8 +95,15 @@ def system_prompt(fmt: str = "paper", graph_kind: str = "rooms", style: str = "n
     return f"{ROLE}\n\nCommands:\n{primitives}\n\nMap format: {map_text} {_NODE}\n\n{_ANSWER}"
 
 
-def planner_prompt(query_text: str, graph: SceneGraph, history: list[str], feedback: str | None,
-                   fmt: str = "paper", graph_kind: str = "rooms", style: str = "nested") -> list[dict]:
+def planner_prompt(
+    query_text: str,
+    graph: SceneGraph,
+    history: list[str],
+    feedback: str | None,
+    fmt: str = "paper",
+    graph_kind: str = "rooms",
+    style: str = "nested",
+) -> list[dict]:
     """The chat messages of one planner call. ``graph_kind="objects"`` shows the graph's flat object map;
     ``style`` is the paper format's JSON style (nested: the paper's dict; node_link)."""
     _check(fmt, graph_kind, style)
@@ -104,5 +122,7 @@ def planner_prompt(query_text: str, graph: SceneGraph, history: list[str], feedb
         if feedback:
             lines.append(f"Feedback: {feedback}")
         lines.append(f"Task: {query_text}")
-    return [{"role": "system", "content": system_prompt(fmt, graph_kind, style)},
-            {"role": "user", "content": "\n".join(lines)}]
+    return [
+        {"role": "system", "content": system_prompt(fmt, graph_kind, style)},
+        {"role": "user", "content": "\n".join(lines)},
+    ]

@@ -39,9 +39,15 @@ def _planner_row(call: dict, fmt: str, style: str, scene: dict):
     failed = check_answer(answer, view)
     if style == "plan":
         answer = _command_only(answer)
-    messages = planner_prompt(view.query["instruction"], view.graph, view.history, view.feedback, fmt,
-                              graph_kind=str(scene.get("graph", "rooms")),
-                              style=str(scene.get("graph_style", "nested")))  # fmt: skip
+    messages = planner_prompt(
+        view.query["instruction"],
+        view.graph,
+        view.history,
+        view.feedback,
+        fmt,
+        graph_kind=str(scene.get("graph", "rooms")),
+        style=str(scene.get("graph_style", "nested")),
+    )
     return view, messages, answer, failed
 
 
@@ -56,16 +62,29 @@ def turn_records(problem, solution, style: str, settings: dict):
     for i, call in enumerate((solution.data or {}).get("calls", [])):
         if call["kind"] == "label":
             if call["label"] not in candidate_rooms():
-                rejected.append(Rejection(Reason.CLAIMS_CONTRADICT, f"room label {call['label']!r} is no candidate",
-                                          family=problem.family, problem_id=problem.id, info={"call": i}))  # fmt: skip
+                rejected.append(
+                    Rejection(
+                        Reason.CLAIMS_CONTRADICT,
+                        f"room label {call['label']!r} is no candidate",
+                        family=problem.family,
+                        problem_id=problem.id,
+                        info={"call": i},
+                    )
+                )
                 continue
-            out.append((i, [*label_prompt(call["classes"], candidate_rooms(), fmt)],
-                        label_answer(call["label"], fmt)))  # fmt: skip
+            out.append((i, [*label_prompt(call["classes"], candidate_rooms(), fmt)], label_answer(call["label"], fmt)))
             continue
         _, messages, answer, failed = _planner_row(call, fmt, style, scene)
         if failed:
-            rejected.append(Rejection(Reason.CLAIMS_CONTRADICT, failed, family=problem.family, problem_id=problem.id,
-                                      info={"split": problem.split, "call": i}))  # fmt: skip
+            rejected.append(
+                Rejection(
+                    Reason.CLAIMS_CONTRADICT,
+                    failed,
+                    family=problem.family,
+                    problem_id=problem.id,
+                    info={"split": problem.split, "call": i},
+                )
+            )
             continue
         out.append((i, messages, answer))
     return out, rejected
@@ -95,9 +114,18 @@ def preference_pairs(problem, records, settings: dict):
         rng = random.Random(content_hash(["scene pair", problem.id, r.turn, int(settings.get("seed", 0))]))
         options = rejected_answers(view_of(call["view"]), call["truth"], rng, fmt=str(settings.get("format", "paper")))
         for text, why in options[:per_call]:
-            pairs.append(PreferencePair(problem_id=problem.id, family=problem.family, split=problem.split,
-                                        length_bin=problem.length_bin, style=r.style, rejected_kind=why.split(":")[0],
-                                        prompt=r.messages[:-1], chosen=[r.messages[-1]],
-                                        rejected=[{"role": "assistant", "content": text}],
-                                        detail={"call": r.turn, "why": why}))  # fmt: skip
+            pairs.append(
+                PreferencePair(
+                    problem_id=problem.id,
+                    family=problem.family,
+                    split=problem.split,
+                    length_bin=problem.length_bin,
+                    style=r.style,
+                    rejected_kind=why.split(":")[0],
+                    prompt=r.messages[:-1],
+                    chosen=[r.messages[-1]],
+                    rejected=[{"role": "assistant", "content": text}],
+                    detail={"call": r.turn, "why": why},
+                )
+            )
     return pairs, []

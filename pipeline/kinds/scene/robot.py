@@ -47,8 +47,7 @@ from pipeline.kinds.scene.mapping import (
 from pipeline.kinds.scene.navigation import approach_cells, astar, free_graph
 
 Cell = tuple[int, int]  # MiniGrid's (col, row)
-DEFAULTS = {"view_size": 7, "explore_steps": 40, "frontier_score": "intent", "alpha": 50.0, "visibility": 2,
-            "seed": 0}  # fmt: skip
+DEFAULTS = {"view_size": 7, "explore_steps": 40, "frontier_score": "intent", "alpha": 50.0, "visibility": 2, "seed": 0}
 _ARRIVED, _STOPPED, _TIMEOUT = "arrived", "stopped", "time box over"
 
 
@@ -228,8 +227,9 @@ class Robot:
                 return _TIMEOUT if moved == _TIMEOUT else None
         return _ARRIVED
 
-    def _travel(self, goals: set[Cell], label: str, stop=None, limit: int | None = None,
-                path: list[Cell] | None = None) -> tuple[str, str | None]:  # fmt: skip
+    def _travel(
+        self, goals: set[Cell], label: str, stop=None, limit: int | None = None, path: list[Cell] | None = None
+    ) -> tuple[str, str | None]:
         """Go to any of ``goals``, replanning when blocked: (status, log line or None)."""
         goals = {(int(c), int(r)) for c, r in goals}
         for _ in range(4 * self.grid_env.width * self.grid_env.height):  # each replan follows a newly seen blocker
@@ -258,8 +258,9 @@ class Robot:
         """Go to any of ``goals`` (cells) by A* on the map; None when arrived, else the log line ("no path to ...").
         ``max_steps``: give up after that many env steps ("did not reach ... within N steps")."""
         goals = {(int(c), int(r)) for c, r in goals}
-        label = label or ("the cells " + ", ".join(str(list(c)) for c in sorted(goals)[:4])
-                          + (" ..." if len(goals) > 4 else ""))  # fmt: skip
+        label = label or (
+            "the cells " + ", ".join(str(list(c)) for c in sorted(goals)[:4]) + (" ..." if len(goals) > 4 else "")
+        )
         if not goals:
             return f"no path to {label}: no cell to go to"
         limit = None if max_steps is None else self.steps + int(max_steps)
@@ -273,8 +274,9 @@ class Robot:
 
         return set(nx.node_connected_component(free_graph(occ, self.agent), self.agent))
 
-    def explore(self, budget_steps: int | None = None, rng: random.Random | None = None,
-                until: Callable[[], bool] | None = None) -> str | None:  # fmt: skip
+    def explore(
+        self, budget_steps: int | None = None, rng: random.Random | None = None, until: Callable[[], bool] | None = None
+    ) -> str | None:
         """Frontier exploration for a time box of ``budget_steps`` env steps (default ``explore_steps``).
 
         Each round: find the frontiers, choose one by the score rule (blacklisted ones skipped), A* to a free cell
@@ -374,8 +376,10 @@ class Robot:
         target = query["target"]
         col, row = self.agent
         if query.get("kind") == "room":
-            return any(r["type"] == target and r["box"][0] < col < r["box"][2] and r["box"][1] < row < r["box"][3]
-                       for r in self.spec["rooms"])  # fmt: skip
+            return any(
+                r["type"] == target and r["box"][0] < col < r["box"][2] and r["box"][1] < row < r["box"][3]
+                for r in self.spec["rooms"]
+            )
         radius = self.settings["visibility"] if radius is None else int(radius)
         grid = self.grid_env.grid
         for c in range(max(0, col - radius), min(grid.width, col + radius + 1)):

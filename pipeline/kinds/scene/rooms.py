@@ -66,8 +66,9 @@ def object_regions(instances: list[Instance], eps: float = 3.0, min_samples: int
     return _ordered(regions)
 
 
-def connectivity_regions(occ: np.ndarray, doors: np.ndarray, instances: list[Instance],
-                         min_cells: int = 1) -> list[Region]:  # fmt: skip
+def connectivity_regions(
+    occ: np.ndarray, doors: np.ndarray, instances: list[Instance], min_cells: int = 1
+) -> list[Region]:
     """The 4-connected components (scipy.ndimage.label) of the known FREE cells with the door cells removed:
     a region each, its centre the mean of its cells, ordered by centre (row, col).
 
@@ -118,8 +119,8 @@ def connectivity_regions(occ: np.ndarray, doors: np.ndarray, instances: list[Ins
         rows, cols = np.nonzero(labels == k)
         if len(rows) < min_cells and not members[k]:
             continue
-        cells = frozenset((int(c), int(r)) for r, c in zip(rows, cols))
-        regions.append(Region(cells, tuple(sorted(members[k])), _mean(zip(cols, rows))))
+        cells = frozenset((int(c), int(r)) for r, c in zip(rows, cols, strict=False))
+        regions.append(Region(cells, tuple(sorted(members[k])), _mean(zip(cols, rows, strict=False))))
     return _ordered(regions)
 
 

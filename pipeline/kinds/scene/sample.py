@@ -44,12 +44,25 @@ def draw_one(d: Draw) -> Outcome:
     except ValueError as exc:  # a house that cannot hold the scenario
         return Outcome.reject(Rejection(Reason.DRAW_FAILED, str(exc), **where))
     spec = {**spec, "layout_split": f"{d.split}-layouts"}
-    return Outcome.keep(Problem(
-        id=f"{d.family}-{d.split}-{d.scenario}-{d.seed}", family=d.family, family_split=d.family_split, split=d.split,
-        task_kind="scene", task_type=d.scenario, size=d.size, reference_length=int(spec["shortest"]),
-        optimal_length=None, optimal=False, length_bin=d.scenario, labeler="oracle", reference_plan=[], key="",
-        data=spec,
-    ))  # fmt: skip
+    return Outcome.keep(
+        Problem(
+            id=f"{d.family}-{d.split}-{d.scenario}-{d.seed}",
+            family=d.family,
+            family_split=d.family_split,
+            split=d.split,
+            task_kind="scene",
+            task_type=d.scenario,
+            size=d.size,
+            reference_length=int(spec["shortest"]),
+            optimal_length=None,
+            optimal=False,
+            length_bin=d.scenario,
+            labeler="oracle",
+            reference_plan=[],
+            key="",
+            data=spec,
+        )
+    )
 
 
 def _seed(base: int, family: str, split: str, i: int) -> int:
@@ -72,9 +85,11 @@ def sample_family(ctx, family) -> Sampled:
     scenarios = list(family.task_types or SCENARIOS)
     unknown = [sc for sc in scenarios if sc not in SCENARIOS]
     if unknown:
-        raise ConfigError([f"family {family.name}: task_types {unknown} are no scenarios; expected some of {SCENARIOS}"])
+        raise ConfigError(
+            [f"family {family.name}: task_types {unknown} are no scenarios; expected some of {SCENARIOS}"]
+        )
     lo, hi = family.size_range((DEFAULT_SIZE, DEFAULT_SIZE))
-    counts = dict(zip(SPLITS, family_counts(family, s)))
+    counts = dict(zip(SPLITS, family_counts(family, s), strict=False))
     want = {split: quotas(n, scenarios) for split, n in counts.items() if n > 0}
     got = {split: dict.fromkeys(q, 0) for split, q in want.items()}
     gen = family.generator or DEFAULT_GENERATOR
@@ -95,24 +110,44 @@ def sample_family(ctx, family) -> Sampled:
             split, scenario = open_[k % len(open_)]  # in turn among the (split, scenario) pairs still short
             i = next_index[split]
             next_index[split] += 1
-            draws.append(Draw(family.name, family.family_split, gen, _seed(int(s.seed), family.seed_name, split, i),
-                              rng.randint(lo, hi), scenario, dict(family.vocabulary or {}), split))  # fmt: skip
+            draws.append(
+                Draw(
+                    family.name,
+                    family.family_split,
+                    gen,
+                    _seed(int(s.seed), family.seed_name, split, i),
+                    rng.randint(lo, hi),
+                    scenario,
+                    dict(family.vocabulary or {}),
+                    split,
+                )
+            )
         items = [Item(ctx.key("scene sample", d.__dict__), d) for d in draws]
         drawn += len(items)
-        for item, outcome in zip(items, ctx.map(draw_one, items, progress=f"sample {family.name}")):
+        for item, outcome in zip(items, ctx.map(draw_one, items, progress=f"sample {family.name}"), strict=False):
             d = item.payload
             if not outcome.records:  # its rejection is collected by the runner
                 dry += 1
                 continue
             p = outcome.records[0]
             if got[d.split][d.scenario] >= want[d.split][d.scenario]:
-                ctx.reject(Rejection(Reason.BIN_FULL, f"scenario {d.scenario} of {d.split} is full", key=item.key,
-                                     family=family.name, problem_id=p.id))  # fmt: skip
+                ctx.reject(
+                    Rejection(
+                        Reason.BIN_FULL,
+                        f"scenario {d.scenario} of {d.split} is full",
+                        key=item.key,
+                        family=family.name,
+                        problem_id=p.id,
+                    )
+                )
                 continue
             query = content_hash({k: v for k, v in p.data.items() if k not in ("seed", "layout_split")})
             if query in queries:
-                ctx.reject(Rejection(Reason.DUPLICATE, "the same house and query", key=item.key,
-                                     family=family.name, problem_id=p.id))  # fmt: skip
+                ctx.reject(
+                    Rejection(
+                        Reason.DUPLICATE, "the same house and query", key=item.key, family=family.name, problem_id=p.id
+                    )
+                )
                 dry += 1
                 continue
             queries.add(query)
@@ -120,6 +155,13 @@ def sample_family(ctx, family) -> Sampled:
             kept.append(p.replace(key=item.key))
             dry = 0
     unfilled = {split: [sc for sc, n in q.items() if got[split][sc] < n] for split, q in want.items()}
-    summary = {"quotas": want, "filled": got, "unfilled_bins": {k: v for k, v in unfilled.items() if v},
-               "draws": drawn, "sizes": [lo, hi], "task_types": scenarios, "generator": gen}  # fmt: skip
+    summary = {
+        "quotas": want,
+        "filled": got,
+        "unfilled_bins": {k: v for k, v in unfilled.items() if v},
+        "draws": drawn,
+        "sizes": [lo, hi],
+        "task_types": scenarios,
+        "generator": gen,
+    }
     return Sampled(kept, summary)

@@ -84,8 +84,13 @@ def target_goals(spec: dict) -> set[tuple[int, int]]:
     """Where the task is done: the cells next to any instance of the target class, or a target room's interior."""
     query = spec["query"]
     if query["kind"] == "room":
-        return {(c, r) for room in spec["rooms"] if room["type"] == query["target"]
-                for c in range(room["box"][0] + 1, room["box"][2]) for r in range(room["box"][1] + 1, room["box"][3])}  # fmt: skip
+        return {
+            (c, r)
+            for room in spec["rooms"]
+            if room["type"] == query["target"]
+            for c in range(room["box"][0] + 1, room["box"][2])
+            for r in range(room["box"][1] + 1, room["box"][3])
+        }
     cells = target_cells(spec)
     return {n for c in cells for n in _neighbours(c)} - set(cells)
 
@@ -130,16 +135,23 @@ def make_scene_episode(seed: int, size: int, scenario: str, vocabulary: dict | N
         target = rng.choice(types)
     else:
         counts = Counter(o["class"] for o in objects)
-        small = [o for o in spec["house"]["objects"] if o.get("room") not in (None, start_room)
-                 and counts.get(o["type"], 0) == 1]  # fmt: skip
+        small = [
+            o
+            for o in spec["house"]["objects"]
+            if o.get("room") not in (None, start_room) and counts.get(o["type"], 0) == 1
+        ]
         if not small:
             raise ValueError(f"house seed {seed}: no small object of a class of its own outside the start room (D)")
         hidden = rng.choice(sorted(small, key=lambda o: tuple(o["pos"])))
         spec["house"]["objects"] = [o for o in spec["house"]["objects"] if o is not hidden]
         target = hidden["type"]
         dynamic["hidden"] = {k: hidden[k] for k in ("type", "color", "pos", "room")}
-    spec["query"] = {"scenario": scenario, "kind": QUERIES[scenario], "target": target,
-                     "instruction": f"find {'an' if target[0] in 'aeiou' else 'a'} {target}"}  # fmt: skip
+    spec["query"] = {
+        "scenario": scenario,
+        "kind": QUERIES[scenario],
+        "target": target,
+        "instruction": f"find {'an' if target[0] in 'aeiou' else 'a'} {target}",
+    }
     spec["dynamic"] = dynamic
     spec["instruction"] = spec["query"]["instruction"]
     spec["target_classes"] = [target] if QUERIES[scenario] == "object" else []

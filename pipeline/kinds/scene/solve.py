@@ -34,33 +34,71 @@ def play(problem: Problem, scene: dict, row: str = TEACHER):
         if asked is not None:
             calls.append({"kind": "label", "classes": list(asked), "label": episode.last_label})
         else:
-            calls.append({"kind": "planner", "view": view_data(view, scene), "command": episode.last_decision.command.text(),
-                          "facts": episode.last_decision.facts, "truth": episode.last_truth})  # fmt: skip
+            calls.append(
+                {
+                    "kind": "planner",
+                    "view": view_data(view, scene),
+                    "command": episode.last_decision.command.text(),
+                    "facts": episode.last_decision.facts,
+                    "truth": episode.last_truth,
+                }
+            )
         episode.feed(text)
     return episode, calls
 
 
 def view_data(view, scene: dict) -> dict:
     keep = int(scene.get("history", 5))
-    return {"query": view.query, "graph": view.graph.to_json("node_link"), "history": view.history[-keep:] if keep else [],
-            "feedback": view.feedback, "searched": sorted(view.searched), "explored_all": bool(view.explored_all)}  # fmt: skip
+    return {
+        "query": view.query,
+        "graph": view.graph.to_json("node_link"),
+        "history": view.history[-keep:] if keep else [],
+        "feedback": view.feedback,
+        "searched": sorted(view.searched),
+        "explored_all": bool(view.explored_all),
+    }
 
 
 def view_of(data: dict):
     from pipeline.kinds.scene.graph import SceneGraph
     from pipeline.kinds.scene.policies import PlannerView
 
-    return PlannerView(query=data["query"], graph=SceneGraph.from_json(data["graph"]), history=list(data["history"]),
-                       feedback=data["feedback"], searched=set(data["searched"]), explored_all=data["explored_all"])  # fmt: skip
+    return PlannerView(
+        query=data["query"],
+        graph=SceneGraph.from_json(data["graph"]),
+        history=list(data["history"]),
+        feedback=data["feedback"],
+        searched=set(data["searched"]),
+        explored_all=data["explored_all"],
+    )
 
 
 def solve_query(problem: Problem, scene: dict) -> Outcome:
     t0 = time.perf_counter()
     episode, calls = play(problem, scene)
     if not episode.success:
-        return Outcome.reject(Rejection(Reason.UNSOLVED, f"the expert did not finish: {episode.score().reason}",
-                                        family=problem.family, problem_id=problem.id))  # fmt: skip
+        return Outcome.reject(
+            Rejection(
+                Reason.UNSOLVED,
+                f"the expert did not finish: {episode.score().reason}",
+                family=problem.family,
+                problem_id=problem.id,
+            )
+        )
     plan = list(episode.history)
-    return Outcome.keep(Solution(problem.id, problem.family, problem.split, problem.length_bin, problem.reference_length,
-                                 "oracle", plan, len(plan), [], "scene-expert", round(time.perf_counter() - t0, 4),
-                                 data={"calls": calls, "steps": int(episode.robot.steps)}))  # fmt: skip
+    return Outcome.keep(
+        Solution(
+            problem.id,
+            problem.family,
+            problem.split,
+            problem.length_bin,
+            problem.reference_length,
+            "oracle",
+            plan,
+            len(plan),
+            [],
+            "scene-expert",
+            round(time.perf_counter() - t0, 4),
+            data={"calls": calls, "steps": int(episode.robot.steps)},
+        )
+    )

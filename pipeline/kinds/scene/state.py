@@ -60,9 +60,9 @@ def perceive(robot, scene: dict, labels: dict[tuple[str, ...], str], truth: dict
 
     if truth is not None:
         regions, names = true_regions(truth, robot.objects.instances())
-        graph = build_graph(list(zip(names, regions)), robot.objects.instances())
+        graph = build_graph(list(zip(names, regions, strict=False)), robot.objects.instances())
         return SceneState(robot.objects, regions, names, graph)
     regions = find_regions(robot, scene.get("rooms") or {})
     names = [labels.get(region_key(r, robot.objects), UNLABELLED) for r in regions]
-    graph = build_graph(list(zip(names, regions)), robot.objects.instances())
+    graph = build_graph(list(zip(names, regions, strict=False)), robot.objects.instances())
     return SceneState(robot.objects, regions, names, graph)

@@ -44,8 +44,13 @@ def test_subgoals_name_unique_classes_that_match_the_mission(task_type, size):
     for o in full_objects(spec):
         counts[o["class"]] = counts.get(o["class"], 0) + 1
     actions = [a for a, _ in spec["subgoals"]]
-    expected = {"GoToLocal": ["GOTO"], "GoTo": ["GOTO"], "PickupLoc": ["GOTO", "PICKUP"],
-                "PutNextLocal": ["GOTO", "PICKUP", "GOTO", "PUT"], "Open": ["GOTO", "OPEN"]}[task_type]  # fmt: skip
+    expected = {
+        "GoToLocal": ["GOTO"],
+        "GoTo": ["GOTO"],
+        "PickupLoc": ["GOTO", "PICKUP"],
+        "PutNextLocal": ["GOTO", "PICKUP", "GOTO", "PUT"],
+        "Open": ["GOTO", "OPEN"],
+    }[task_type]
     assert actions == expected
     for _, cls in spec["subgoals"]:
         assert counts[cls] == 1

@@ -16,32 +16,10 @@ from pipeline.kinds.grid.state import Rules, Turn
 
 CLASSES = "table|mug|red closed door|blue locked door"
 # A: table, B: mug, C: red closed door (passable), D: blue locked door (blocks), ?: unexplored
-ROOM = ["########",
-        "#......#",
-        "#.AA...#",
-        "#.AA..B#",
-        "#......#",
-        "#.....?#",
-        "#....??#",
-        "########"]  # fmt: skip
-UNSEEN = ["########",
-          "#....???",
-          "#.AA.???",
-          "#.AA.???",
-          "#....???",
-          "#....???",
-          "#....???",
-          "########"]  # fmt: skip
-DOORS = ["#########",
-         "#......##",
-         "#......C?",
-         "#.....D##",
-         "#########"]  # fmt: skip
-WALLED = ["########",
-          "#....#B#",
-          "#....###",
-          "#......?",
-          "########"]  # fmt: skip
+ROOM = ["########", "#......#", "#.AA...#", "#.AA..B#", "#......#", "#.....?#", "#....??#", "########"]
+UNSEEN = ["########", "#....???", "#.AA.???", "#.AA.???", "#....???", "#....???", "#....???", "########"]
+DOORS = ["#########", "#......##", "#......C?", "#.....D##", "#########"]
+WALLED = ["########", "#....#B#", "#....###", "#......?", "########"]
 
 
 def _turn(rows, agent, subgoal=("GOTO", "mug"), **kw) -> Turn:
@@ -87,7 +65,11 @@ def test_facts_of_the_hand_made_boards():
     f = cotd.facts(TURNS["seen"])
     assert f.mode == "target" and f.targets == ((4, 7),) and f.goals == {(3, 7), (4, 6), (5, 7)}
     assert [(c.move, c.status, c.distance) for c in f.candidates] == [
-        ("up", "occupied", None), ("down", "free", 7), ("left", "occupied", None), ("right", "free", 5)]
+        ("up", "occupied", None),
+        ("down", "free", 7),
+        ("left", "occupied", None),
+        ("right", "free", 5),
+    ]
     assert cotd.facts(TURNS["unseen"]).mode == "frontier"
     walled = cotd.facts(TURNS["walled"])  # the mug is seen but walled off: the agent explores
     assert walled.mode == "frontier" and walled.targets == ((2, 7),)
@@ -100,13 +82,16 @@ def test_facts_of_the_hand_made_boards():
 def test_paper_answer_reads_as_the_paper_writes_it():
     _, text = _answer("seen")
     lines = text.splitlines()
-    assert lines[0] == ("The current position of the agent is [2, 2], and the target is mug, which is located at "
-                        "{[4, 7]}.")  # fmt: skip
+    assert lines[0] == (
+        "The current position of the agent is [2, 2], and the target is mug, which is located at {[4, 7]}."
+    )
     assert lines[1] == "The target is at [4, 7], which is on the rightdown of the agent."
     assert lines[2] == "Based on the chessboard analysis, the target is likely located near [3, 7]."
     assert lines[3] == "[1, 2]: This position is on the up of the agent, occupied by obstacle, illegal."
-    assert lines[4] == ("[3, 2]: This position is on the down of the agent, free, legal, 7 steps from the target, "
-                        "not taken because [2, 3] is nearer (5 steps).")  # fmt: skip
+    assert lines[4] == (
+        "[3, 2]: This position is on the down of the agent, free, legal, 7 steps from the target, "
+        "not taken because [2, 3] is nearer (5 steps)."
+    )
     assert lines[6].startswith("[2, 3]: This position is on the right of the agent, free, legal, 5 steps")
     assert lines[6].endswith("taken because it is on a shortest path.")
     assert lines[-1] == "So the next position is [2, 3]."
@@ -134,8 +119,16 @@ def test_doors_and_off_board_cells_in_the_selection():
 
 def test_compact_answer_lines():
     _, text = _answer("seen", "compact")
-    assert text.splitlines() == ["at 2,2 target mug 4,7", "dir 4,7 rightdown", "near 3,7", "up 1,2 obstacle x",
-                                 "down 3,2 free 7", "left 2,1 obstacle x", "right 2,3 free 5", "next 2,3"]  # fmt: skip
+    assert text.splitlines() == [
+        "at 2,2 target mug 4,7",
+        "dir 4,7 rightdown",
+        "near 3,7",
+        "up 1,2 obstacle x",
+        "down 3,2 free 7",
+        "left 2,1 obstacle x",
+        "right 2,3 free 5",
+        "next 2,3",
+    ]
     _, text = _answer("unseen", "compact")
     assert text.splitlines()[0] == "at 4,2 target mug unseen" and text.splitlines()[2].startswith("explore ")
 
@@ -178,10 +171,16 @@ PAPER_FLIPS = [
     ("candidates", "[1, 2]: This position is on the up", "[1, 2]: This position is on the down"),
     ("candidates", "[1, 2]: This position", "[1, 3]: This position"),
     ("occupancy", "occupied by obstacle, illegal.\n[3, 2]", "occupied by table, illegal.\n[3, 2]"),
-    ("occupancy", "[2, 1]: This position is on the left of the agent, occupied by obstacle",
-     "[2, 1]: This position is on the left of the agent, unexplored"),
-    ("legality", "[2, 1]: This position is on the left of the agent, occupied by obstacle, illegal",
-     "[2, 1]: This position is on the left of the agent, occupied by obstacle, legal"),
+    (
+        "occupancy",
+        "[2, 1]: This position is on the left of the agent, occupied by obstacle",
+        "[2, 1]: This position is on the left of the agent, unexplored",
+    ),
+    (
+        "legality",
+        "[2, 1]: This position is on the left of the agent, occupied by obstacle, illegal",
+        "[2, 1]: This position is on the left of the agent, occupied by obstacle, legal",
+    ),
     ("legality", "down of the agent, free, legal,", "down of the agent, free, illegal,"),
     ("distance", "free, legal, 7 steps from the target", "free, legal, 6 steps from the target"),
     ("distance", "is nearer (5 steps)", "is nearer (4 steps)"),
@@ -189,7 +188,7 @@ PAPER_FLIPS = [
     ("move", "So the next position is [2, 3].", "So the next position is [4, 4]."),
     ("move", "So the next position is [2, 3].", "So the position is [2, 3]."),
     ("format", "So the next position is [2, 3].", "So the next position is [2, 3].\nAnd then some."),
-]  # fmt: skip
+]
 
 
 @pytest.mark.parametrize(("check", "old", "new"), PAPER_FLIPS)
@@ -216,7 +215,7 @@ COMPACT_FLIPS = [
     ("move_legal", "next 2,3", "next 2,1"),
     ("move", "next 2,3", "next 5,5"),
     ("format", "dir 4,7 rightdown", "dir 4,7 right down"),
-]  # fmt: skip
+]
 
 
 @pytest.mark.parametrize(("check", "old", "new"), COMPACT_FLIPS)
@@ -303,8 +302,10 @@ def test_rejected_illegal_answer_is_written_as_if_chosen():
     assert set(kinds) == {"illegal", "longer"}
     rejected = next(t for _, t in cotd.rejected_answers(turn, (2, 3)) if t.endswith("[1, 2]."))
     assert "[1, 2]: This position is on the up of the agent, free, legal, 5 steps from the target, taken" in rejected
-    assert "[2, 3]: This position is on the right of the agent, free, legal, 5 steps from the target, not taken" \
+    assert (
+        "[2, 3]: This position is on the right of the agent, free, legal, 5 steps from the target, not taken"
         in rejected
+    )
     with pytest.raises(ValueError, match="shortest"):
         cotd.rejected_answers(turn, (3, 2))
 

@@ -39,7 +39,9 @@ def test_read_subgoals_refuses_what_is_not_a_decomposition():
 
 def test_check_subgoals_names_the_first_difference():
     assert check_subgoals(None, PUT) == "no subgoals could be read"
-    assert check_subgoals([("GOTO", "mug"), ("PICKUP", "apple")], PUT) == "subgoal 2 is PICKUP apple, expected PICKUP mug"
+    assert (
+        check_subgoals([("GOTO", "mug"), ("PICKUP", "apple")], PUT) == "subgoal 2 is PICKUP apple, expected PICKUP mug"
+    )
     assert check_subgoals([("GOTO", "mug")], PUT) == "1 subgoals, expected 4"
     assert check_subgoals([tuple(s) for s in PUT] + [("GOTO", "bed")], PUT) == "5 subgoals, expected 4"
 

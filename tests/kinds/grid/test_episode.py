@@ -1,4 +1,5 @@
-"""The closed-loop grid episode: answers read and played, failures counted with their reasons, the score and its metrics."""
+"""The closed-loop grid episode: answers read and played, failures counted with their reasons, the score and its
+metrics."""
 
 from __future__ import annotations
 
@@ -33,7 +34,10 @@ def test_the_oracle_through_the_prompts_succeeds_with_spl_one():
     assert m["spl"] == 1.0 and m["steps"] == m["shortest"] == len(s.plan) and m["failed_moves"] == 0
     assert m["calls"] == len(s.plan) and m["subgoals_done"] == m["subgoals"] == 2
     assert m["trajectory"][0] == m["start"] and len(m["trajectory"]) == len(s.plan) + 1
-    assert decode(m["full_board"]).size == (6, 6)  # the 8x8 room inside its walls and m["targets"] == _spec()["target_classes"]
+    assert decode(m["full_board"]).size == (
+        6,
+        6,
+    )  # the 8x8 room inside its walls and m["targets"] == _spec()["target_classes"]
 
 
 def test_unparsable_and_illegal_answers_are_counted_failures_that_end_the_episode():

@@ -12,15 +12,32 @@ from pipeline.kinds.grid.state import Turn
 from pipeline.kinds.grid.world import generate_house
 from pipeline.records import CotRecord, Problem
 
-GRID = {"rules": {"max_steps": 40, "max_failures": 5}, "parts": ["extraction", "direction", "prediction", "selection"],
-        "decomposition": True}  # fmt: skip
+GRID = {
+    "rules": {"max_steps": 40, "max_failures": 5},
+    "parts": ["extraction", "direction", "prediction", "selection"],
+    "decomposition": True,
+}
 
 
 def _problem(seed=5, task="pickup") -> Problem:
     spec = generate_house(seed, 8, task, None)
-    return Problem(id=f"p{seed}", family="grid_room", family_split="seen", split="train", task_kind="grid",
-                   task_type=task, size=8, reference_length=0, optimal_length=None, optimal=False, length_bin="1-3",
-                   labeler="oracle", reference_plan=[], key="", data=spec)  # fmt: skip
+    return Problem(
+        id=f"p{seed}",
+        family="grid_room",
+        family_split="seen",
+        split="train",
+        task_kind="grid",
+        task_type=task,
+        size=8,
+        reference_length=0,
+        optimal_length=None,
+        optimal=False,
+        length_bin="1-3",
+        labeler="oracle",
+        reference_plan=[],
+        key="",
+        data=spec,
+    )
 
 
 def _solution(problem):
@@ -38,7 +55,7 @@ def test_every_step_is_a_checked_record_and_the_decomposition_comes_first(fmt):
     (td_turn, td_chat, td_answer), steps = turns[0], turns[1:]
     assert td_turn is None and p.data["instruction"] in td_chat[-1]["content"] and "PICKUP" in td_answer
     assert [t for t, _, _ in steps] == list(range(len(sol.plan)))
-    for (t, chat, answer), step in zip(steps, sol.data["steps"]):
+    for (_t, chat, answer), step in zip(steps, sol.data["steps"], strict=False):
         assert check_cotd(answer, Turn.from_data(step["turn"]), fmt) == {}
         assert read_move(answer, fmt) == tuple(step["move"])
         assert chat[-1]["role"] == "user"
@@ -47,8 +64,9 @@ def test_every_step_is_a_checked_record_and_the_decomposition_comes_first(fmt):
 def test_plan_style_answers_the_coordinates_alone():
     p = _problem()
     sol = _solution(p)
-    turns, _ = kind("grid").cot_turns(p, None, sol, "plan", {"format": "compact", "grid": {**GRID, "decomposition": False}},
-                                      random.Random(0))  # fmt: skip
+    turns, _ = kind("grid").cot_turns(
+        p, None, sol, "plan", {"format": "compact", "grid": {**GRID, "decomposition": False}}, random.Random(0)
+    )
     assert all(answer.count("\n") == 0 and answer.startswith("next ") for _, _, answer in turns)
 
 
@@ -60,8 +78,9 @@ def test_a_step_whose_move_is_not_shortest_is_rejected_not_kept():
     worse = next(c for _, c in turn.board.neighbours(turn.agent) if c != tuple(steps[0]["move"]))
     steps[0] = {**steps[0], "move": list(worse)}
     bad = sol.replace(data={"steps": steps})
-    turns, rejected = kind("grid").cot_turns(p, None, bad, "template", {"format": "compact", "grid": GRID},
-                                             random.Random(0))  # fmt: skip
+    turns, rejected = kind("grid").cot_turns(
+        p, None, bad, "template", {"format": "compact", "grid": GRID}, random.Random(0)
+    )
     assert [r.info["turn"] for r in rejected] == [0] and str(rejected[0].reason) == "claims_contradict"
     assert 0 not in [t for t, _, _ in turns]
 
@@ -77,11 +96,26 @@ def test_preference_pairs_reject_an_illegal_or_longer_move():
     sol = _solution(p)
     settings = {"format": "compact", "grid": GRID}
     turns, _ = kind("grid").cot_turns(p, None, sol, "template", settings, random.Random(0))
-    records = [CotRecord(problem_id=p.id, family=p.family, split=p.split, length_bin=p.length_bin, style="template",
-                         plan_kind="oracle", reference_length=0, plan=sol.plan, length=len(sol.plan), verified=True,
-                         messages=[*chat, {"role": "assistant", "content": a}], turn=t) for t, chat, a in turns]  # fmt: skip
-    pairs, rejected = kind("grid").preference_pairs(p, None, records, {**settings, "pairs_per_problem": 1, "seed": 0,
-                                                                         "style": "template"})  # fmt: skip
+    records = [
+        CotRecord(
+            problem_id=p.id,
+            family=p.family,
+            split=p.split,
+            length_bin=p.length_bin,
+            style="template",
+            plan_kind="oracle",
+            reference_length=0,
+            plan=sol.plan,
+            length=len(sol.plan),
+            verified=True,
+            messages=[*chat, {"role": "assistant", "content": a}],
+            turn=t,
+        )
+        for t, chat, a in turns
+    ]
+    pairs, rejected = kind("grid").preference_pairs(
+        p, None, records, {**settings, "pairs_per_problem": 1, "seed": 0, "style": "template"}
+    )
     assert rejected == [] and len(pairs) == len(sol.plan)
     for pair in pairs:
         turn = Turn.from_data(sol.data["steps"][pair.detail["turn"]]["turn"])

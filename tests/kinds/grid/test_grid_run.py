@@ -16,17 +16,41 @@ def _lines(path):
 def test_a_grid_run_through_every_stage_but_training(tmp_path):
     answers = tmp_path / "answers.jsonl"
     # The first answer is no move at all; then, again and again, a move off the board (the outer wall's corner).
-    answers.write_text(json.dumps({"match": "", "answer": "I am lost"}) + "\n"
-                       + json.dumps({"match": "", "answer": "next 0,0"}) + "\n")  # fmt: skip
+    answers.write_text(
+        json.dumps({"match": "", "answer": "I am lost"}) + "\n" + json.dumps({"match": "", "answer": "next 0,0"}) + "\n"
+    )
     out = tmp_path / "out"
     r = subprocess.run(
-        [sys.executable, "-m", "pipeline", "stage=all", "families=[grid_room,grid_unseen]",
-         "stages=[sample_problems,solve,make_cot,evaluate,report]", "eval.models=[planner,random,llm]", "llm=replay",
-         f"llm.replay_file={answers}", "sample.n=12", "sample.bins=[1,4,7,13]", "sample.train_ratio=[1,1,1]",
-         "cot.format=compact", "cot.plans=[oracle]", "cot.paraphrase=none", "grid.rules.max_steps=24",
-         "grid.rules.max_failures=3", "grid.subgoals=truth", "run=grid", f"outputs_dir={out}", "workers=2"],
-        capture_output=True, text=True, check=False, cwd=tmp_path, env=dict(os.environ), timeout=300,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "pipeline",
+            "stage=all",
+            "families=[grid_room,grid_unseen]",
+            "stages=[sample_problems,solve,make_cot,evaluate,report]",
+            "eval.models=[planner,random,llm]",
+            "llm=replay",
+            f"llm.replay_file={answers}",
+            "sample.n=12",
+            "sample.bins=[1,4,7,13]",
+            "sample.train_ratio=[1,1,1]",
+            "cot.format=compact",
+            "cot.plans=[oracle]",
+            "cot.paraphrase=none",
+            "grid.rules.max_steps=24",
+            "grid.rules.max_failures=3",
+            "grid.subgoals=truth",
+            "run=grid",
+            f"outputs_dir={out}",
+            "workers=2",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=tmp_path,
+        env=dict(os.environ),
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr[-3000:]
     run = out / "grid"
     problems = _lines(run / "sample_problems" / "problems.jsonl")
@@ -36,7 +60,9 @@ def test_a_grid_run_through_every_stage_but_training(tmp_path):
     assert all(p["split"] == "eval" for p in problems if p["family"] == "grid_unseen")
     assert all(1 <= p["reference_length"] < 13 for p in problems)
     solutions = _lines(run / "solve" / "solutions.jsonl")
-    assert {s["plan_kind"] for s in solutions} == {"oracle"} and all(len(s["data"]["steps"]) == s["length"] for s in solutions)
+    assert {s["plan_kind"] for s in solutions} == {"oracle"} and all(
+        len(s["data"]["steps"]) == s["length"] for s in solutions
+    )
     sft = _lines(run / "make_cot" / "sft.jsonl")
     trained = [p for p in problems if p["split"] == "train"]
     steps = [x for x in sft if x["turn"] is not None]

@@ -23,11 +23,7 @@ def _turn(rows: list[str], classes: str, agent, subgoal=("GOTO", "mug")) -> Turn
     return Turn(board=decode([classes, *rows]), agent=agent, subgoal=subgoal)
 
 
-ROOM = ["#######",
-        "#.....#",
-        "#.###.#",
-        "#...#A#",
-        "#######"]  # fmt: skip
+ROOM = ["#######", "#.....#", "#.###.#", "#...#A#", "#######"]
 
 
 def test_shortest_path_to_a_seen_target():
@@ -75,8 +71,15 @@ def test_candidates_describe_every_neighbour():
     cands = candidates(turn)
     assert [c["move"] for c in cands] == ["up", "down", "left", "right"]
     by = {c["move"]: c for c in cands}
-    assert by["up"] == {"move": "up", "cell": [2, 2], "occupant": None, "legal": True, "reason": None,
-                        "distance": 0, "goal": "target"}  # fmt: skip
+    assert by["up"] == {
+        "move": "up",
+        "cell": [2, 2],
+        "occupant": None,
+        "legal": True,
+        "reason": None,
+        "distance": 0,
+        "goal": "target",
+    }
     assert by["left"]["occupant"] == "obstacle" and not by["left"]["legal"] and by["left"]["distance"] is None
     assert by["right"]["occupant"] == "red closed door" and by["right"]["legal"]  # a closed door is passable
     assert by["right"]["distance"] == 0  # the door [3, 3] is itself next to the mug [2, 3]

@@ -8,15 +8,11 @@ from pipeline.kinds.grid.board import Board
 from pipeline.kinds.grid.paths import approach_cells, distance, distance_map, frontier_cells, passable_mask
 
 # '#' obstacle, '.' free, '?' unexplored, 'A' a mug, 'B' a closed door (passable), 'C' a locked door (not)
-ROWS = ["#######",
-        "#..#..#",
-        "#.A#.?#",
-        "#..B..#",
-        "#..C..#",
-        "#######"]  # fmt: skip
+ROWS = ["#######", "#..#..#", "#.A#.?#", "#..B..#", "#..C..#", "#######"]
 CODES = {"#": 1, ".": 0, "?": -1, "A": 2, "B": 3, "C": 4}
-BOARD = Board(np.array([[CODES[c] for c in row] for row in ROWS], dtype=np.int16),
-              ("mug", "red closed door", "blue locked door"))  # fmt: skip
+BOARD = Board(
+    np.array([[CODES[c] for c in row] for row in ROWS], dtype=np.int16), ("mug", "red closed door", "blue locked door")
+)
 
 
 def test_distances_go_through_a_closed_door_not_a_locked_one_nor_the_unexplored():

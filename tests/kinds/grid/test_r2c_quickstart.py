@@ -9,8 +9,15 @@ import sys
 import pytest
 from support.pipeline_run import run_stage
 
-SHRINK = ["sample.counts.grid_room.train=8", "sample.counts.grid_room.eval=4", "sample.counts.grid_unseen.eval=4",
-          "train.max_steps=2", "eval.max_new_tokens=16", "grid.rules.max_steps=6", "grid.rules.max_failures=2"]  # fmt: skip
+SHRINK = [
+    "sample.counts.grid_room.train=8",
+    "sample.counts.grid_room.eval=4",
+    "sample.counts.grid_unseen.eval=4",
+    "train.max_steps=2",
+    "eval.max_new_tokens=16",
+    "grid.rules.max_steps=6",
+    "grid.rules.max_failures=2",
+]
 
 
 def test_the_r2c_quickstart_chain_trains_and_evaluates_every_row(tmp_path):
@@ -33,8 +40,14 @@ def test_the_r2c_quickstart_chain_trains_and_evaluates_every_row(tmp_path):
 @pytest.mark.slow
 def test_the_real_r2c_quickstart(tmp_path):
     """`python -m pipeline experiment=r2c_quickstart` as the README runs it (about 5 minutes on 2 cores)."""
-    proc = subprocess.run([sys.executable, "-m", "pipeline", "stage=all", "experiment=r2c_quickstart"], cwd=tmp_path,
-                          capture_output=True, text=True, check=False, timeout=1500)  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-m", "pipeline", "stage=all", "experiment=r2c_quickstart"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=1500,
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     summary = json.loads((tmp_path / "outputs" / "r2c_quickstart" / "evaluate" / "summary.json").read_text())["models"]
     seen = {row: summary[row]["by_family"]["grid_room"] for row in ("planner", "random", "base", "sft")}
@@ -48,9 +61,19 @@ def test_the_real_r2c_quickstart(tmp_path):
 
 def test_grid_rows_mix_with_pddl_rows_and_dpo_trains_on_the_grid_pairs(tmp_path):
     """The grid rows have the PDDL rows' shapes: one run of both kinds, one dataset, and DPO on the pairs."""
-    mixed = ["experiment=quickstart", "run=mixed", "families=[bw_classic,grid_room]", "sample.counts.bw_classic.train=6",
-             "sample.counts.bw_classic.eval=2", "++sample.counts.grid_room={train: 6, eval: 2}", "cot.plans=[optimal,oracle]",
-             "cot.style=template", "cot.preference.pairs_per_problem=1", "train.max_steps=2", "grid.rules.max_steps=8"]  # fmt: skip
+    mixed = [
+        "experiment=quickstart",
+        "run=mixed",
+        "families=[bw_classic,grid_room]",
+        "sample.counts.bw_classic.train=6",
+        "sample.counts.bw_classic.eval=2",
+        "++sample.counts.grid_room={train: 6, eval: 2}",
+        "cot.plans=[optimal,oracle]",
+        "cot.style=template",
+        "cot.preference.pairs_per_problem=1",
+        "train.max_steps=2",
+        "grid.rules.max_steps=8",
+    ]
     for stage in ("sample_problems", "solve", "make_cot", "base_model", "sft", "dpo"):  # dpo starts from sft
         manifest = run_stage(tmp_path, f"stage={stage}", *mixed)
     assert manifest["summary"]["counts"]["rows_trained"] > 0

@@ -1,4 +1,5 @@
-"""Grid sampling: oracle lengths in their bins, layout streams per split, and a bin that cannot fill starves no split."""
+"""Grid sampling: oracle lengths in their bins, layout streams per split, and a bin that cannot fill starves no
+split."""
 
 from __future__ import annotations
 
@@ -10,13 +11,31 @@ import sys
 def test_a_train_bin_that_cannot_fill_does_not_starve_the_eval_split(tmp_path):
     out = tmp_path / "out"
     r = subprocess.run(
-        [sys.executable, "-m", "pipeline", "stage=sample_problems", "families=[grid_room]", "sample.n=8",
-         "sample.eval_ratio=0.25", "sample.bins=[1,6,40,200]", "sample.train_ratio=[1,0,1]", "sample.give_up_after=40",
-         "sample.max_draws_per_problem=8", "run=s", f"outputs_dir={out}", "workers=1"],
-        capture_output=True, text=True, check=False, timeout=300,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "pipeline",
+            "stage=sample_problems",
+            "families=[grid_room]",
+            "sample.n=8",
+            "sample.eval_ratio=0.25",
+            "sample.bins=[1,6,40,200]",
+            "sample.train_ratio=[1,0,1]",
+            "sample.give_up_after=40",
+            "sample.max_draws_per_problem=8",
+            "run=s",
+            f"outputs_dir={out}",
+            "workers=1",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr[-2000:]
-    summary = json.loads((out / "s" / "sample_problems" / "manifest.json").read_text())["summary"]["families"]["grid_room"]
+    summary = json.loads((out / "s" / "sample_problems" / "manifest.json").read_text())["summary"]["families"][
+        "grid_room"
+    ]
     assert summary["unfilled_bins"] == {"train": ["40-200"]}  # no single room takes 40 moves
     assert sum(summary["filled"]["eval"]) == 2
     problems = [json.loads(x) for x in (out / "s" / "sample_problems" / "problems.jsonl").read_text().splitlines()]

@@ -20,7 +20,7 @@ def cells_of(smap: SemanticMap, name: str) -> set[tuple[int, int]]:
     if name not in smap.classes:
         return set()
     rows, cols = np.nonzero(smap.channels[smap.classes.index(name)])
-    return {(int(c), int(r)) for r, c in zip(rows, cols)}
+    return {(int(c), int(r)) for r, c in zip(rows, cols, strict=False)}
 
 
 def observe(env, smap: SemanticMap) -> None:
@@ -147,7 +147,9 @@ def test_door_that_opens_changes_class():
     assert smap.classes == ["red closed door", "red open door"]  # first sight order; the old channel stays, empty
 
 
-@pytest.mark.parametrize("make", [lambda: FetchEnv(size=8, numObjs=4), lambda: MultiRoomEnv(minNumRooms=2, maxNumRooms=3)])
+@pytest.mark.parametrize(
+    "make", [lambda: FetchEnv(size=8, numObjs=4), lambda: MultiRoomEnv(minNumRooms=2, maxNumRooms=3)]
+)
 def test_random_walk_map_always_agrees_with_the_grid(make):
     env = make()
     env.reset(seed=3)

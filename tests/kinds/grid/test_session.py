@@ -15,9 +15,15 @@ from pipeline.kinds.grid.session import GridSession, run_oracle
 from pipeline.kinds.grid.state import Rules
 
 # Legend of the hand-made layouts: '#' wall, '.' floor, '@' the agent, letters the objects below.
-THINGS = {"b": ("ball", "red", None), "x": ("box", "blue", None), "k": ("key", "yellow", None),
-          "c": ("door", "green", "closed"), "l": ("door", "yellow", "locked"), "o": ("door", "purple", "open"),
-          "T": ("table", "yellow", None)}  # fmt: skip
+THINGS = {
+    "b": ("ball", "red", None),
+    "x": ("box", "blue", None),
+    "k": ("key", "yellow", None),
+    "c": ("door", "green", "closed"),
+    "l": ("door", "yellow", "locked"),
+    "o": ("door", "purple", "open"),
+    "T": ("table", "yellow", None),
+}
 
 
 def layout(rows: list[str], subgoals, agent_dir: int = 0) -> dict:
@@ -41,8 +47,15 @@ def layout(rows: list[str], subgoals, agent_dir: int = 0) -> dict:
                     house["objects"].append({"type": type_, "color": color, "pos": [c, r]})
     if table:
         house["furniture"].append({"type": "table", "color": "yellow", "cells": table})
-    return {"source": "house", "seed": 0, "size": [len(rows[0]), len(rows)], "house": house,
-            "instruction": "test", "subgoals": [list(s) for s in subgoals], "agent": {"pos": agent, "dir": agent_dir}}
+    return {
+        "source": "house",
+        "seed": 0,
+        "size": [len(rows[0]), len(rows)],
+        "house": house,
+        "instruction": "test",
+        "subgoals": [list(s) for s in subgoals],
+        "agent": {"pos": agent, "dir": agent_dir},
+    }
 
 
 def play_oracle(s: GridSession) -> None:
@@ -52,9 +65,7 @@ def play_oracle(s: GridSession) -> None:
         assert s.move(move) is None
 
 
-CORRIDOR = ["#########",
-            "#@..c..b#",
-            "#########"]  # fmt: skip
+CORRIDOR = ["#########", "#@..c..b#", "#########"]
 
 
 def test_closed_door_is_toggled_and_passed():
@@ -68,10 +79,7 @@ def test_closed_door_is_toggled_and_passed():
 
 
 def test_locked_door_is_a_failure():
-    rows = ["#########",
-            "#@..l..b#",
-            "#.......#",
-            "#########"]  # fmt: skip
+    rows = ["#########", "#@..l..b#", "#.......#", "#########"]
     s = GridSession(layout(rows, [["GOTO", "red ball"]]), Rules(), {"keep": "all"})
     s.move((1, 2))
     s.move((1, 3))
@@ -84,11 +92,7 @@ def test_locked_door_is_a_failure():
     assert s.move((1, 4)) == "occupied by obstacle" and s.agent == (1, 3)
 
 
-ROOM = ["#######",
-        "#.....#",
-        "#..@.T#",
-        "#b...T#",
-        "#######"]  # fmt: skip
+ROOM = ["#######", "#.....#", "#..@.T#", "#b...T#", "#######"]
 
 
 def test_illegal_moves_give_their_reason_and_count():
@@ -104,8 +108,13 @@ def test_illegal_moves_give_their_reason_and_count():
     assert s.fail("unparsable") == "unparsable"
     s.move((2, 4))
     assert s.move((2, 5)) == "occupied by obstacle"  # keep="relevant": the table is not the target
-    assert dict(s.failure_reasons) == {"unexplored": 1, "off the board": 1, "not a neighbour": 2, "unparsable": 2,
-                                       "occupied by obstacle": 1}  # fmt: skip
+    assert dict(s.failure_reasons) == {
+        "unexplored": 1,
+        "off the board": 1,
+        "not a neighbour": 2,
+        "unparsable": 2,
+        "occupied by obstacle": 1,
+    }
     assert s.failures == 7 and s.steps == 8 and s.agent == (2, 4) and s.actions == actions + 1
     s = GridSession(layout(ROOM, [["GOTO", "red ball"]]), Rules(), {"keep": "all", "look_around": False})
     s.move((2, 4))
@@ -146,12 +155,7 @@ def test_steps_end_the_episode_and_history_keeps_the_last_moves():
 
 
 def test_pickup_then_put_next_to_the_target_with_the_envs_own_actions():
-    rows = ["########",
-            "#@.....#",
-            "#......#",
-            "#..b...#",
-            "#.....x#",
-            "########"]  # fmt: skip
+    rows = ["########", "#@.....#", "#......#", "#..b...#", "#.....x#", "########"]
     goals = [["GOTO", "red ball"], ["PICKUP", "red ball"], ["GOTO", "blue box"], ["PUT", "blue box"]]
     s = GridSession(layout(rows, goals), Rules(), {})
     seen = []
@@ -167,13 +171,13 @@ def test_pickup_then_put_next_to_the_target_with_the_envs_own_actions():
 
 
 def test_open_a_locked_door_with_its_key():
-    rows = ["#########",
-            "#@.....k#",
-            "####l####",
-            "#.......#",
-            "#########"]  # fmt: skip
-    goals = [["GOTO", "yellow key"], ["PICKUP", "yellow key"], ["GOTO", "yellow locked door"],
-             ["OPEN", "yellow locked door"]]  # fmt: skip
+    rows = ["#########", "#@.....k#", "####l####", "#.......#", "#########"]
+    goals = [
+        ["GOTO", "yellow key"],
+        ["PICKUP", "yellow key"],
+        ["GOTO", "yellow locked door"],
+        ["OPEN", "yellow locked door"],
+    ]
     s = GridSession(layout(rows, goals), Rules(), {})
     subgoals = []
     while (turn := s.turn()) is not None:
@@ -185,11 +189,7 @@ def test_open_a_locked_door_with_its_key():
 
 
 def test_open_a_closed_door_is_one_toggle():
-    rows = ["#######",
-            "#@....#",
-            "###c###",
-            "#.....#",
-            "#######"]  # fmt: skip
+    rows = ["#######", "#@....#", "###c###", "#.....#", "#######"]
     s = GridSession(layout(rows, [["GOTO", "green closed door"], ["OPEN", "green closed door"]]), Rules(), {})
     play_oracle(s)
     assert s.success and s.grid_env.grid.get(3, 2).is_open
@@ -219,9 +219,7 @@ def test_full_map_setting_and_shortest():
 
 
 def test_unsolvable_layout_is_reported_and_ends_at_once():
-    rows = ["#########",
-            "#@..#.b.#",
-            "#########"]  # fmt: skip
+    rows = ["#########", "#@..#.b.#", "#########"]
     spec = layout(rows, [["GOTO", "red ball"]])
     s = GridSession(spec, Rules(), {})
     assert s.unsolvable and s.done and s.turn() is None and s.shortest is None
@@ -282,10 +280,7 @@ def test_board_positions_match_the_env():
 
 
 def test_toggle_a_box_gives_its_content_and_a_failed_pickup_is_counted():
-    rows = ["#######",
-            "#@.x..#",
-            "#..b..#",
-            "#######"]  # fmt: skip
+    rows = ["#######", "#@.x..#", "#..b..#", "#######"]
     s = GridSession(layout(rows, [["GOTO", "blue box"], ["TOGGLE", "blue box"]]), Rules(), {})
     play_oracle(s)
     assert s.success and s.grid_env.grid.get(3, 1) is None  # an empty box toggled is gone (MiniGrid's Box.toggle)
@@ -316,9 +311,7 @@ def test_oracle_succeeds_on_babyai_levels():
 
 
 def test_a_door_opened_on_the_way_is_still_the_target():
-    rows = ["#########",
-            "#@..c...#",
-            "#########"]  # fmt: skip
+    rows = ["#########", "#@..c...#", "#########"]
     s = GridSession(layout(rows, [["GOTO", "green closed door"], ["OPEN", "green closed door"]]), Rules(), {})
     s.subgoals_done = 0
     s._complete = lambda: None  # walk through the door first, as exploring would, doing no subgoal

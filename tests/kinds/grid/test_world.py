@@ -53,7 +53,7 @@ def test_every_subgoal_target_is_unique_present_and_reachable():
         for o in full_objects(spec):
             counts[o["class"]] = counts.get(o["class"], 0) + 1
         reach = reachable(spec, locked="blocked")
-        for action, cls in spec["subgoals"]:
+        for _action, cls in spec["subgoals"]:
             assert counts.get(cls) == 1, (spec["seed"], spec["size"], cls)
             cells = next(o["cells"] for o in full_objects(spec) if o["class"] == cls)
             assert approachable(spec, cells, reach), (spec["seed"], cls)  # no locked door on the way
@@ -106,8 +106,11 @@ def test_doors_keep_their_sides_free_and_locked_doors_have_reachable_keys():
         behind = reachable(spec, locked="blocked")
         for d in spec["house"]["doors"]:
             c, r = d["pos"]
-            sides = [(c + dc, r + dr) for dc, dr in SIDES if (c + dc, r + dr) not in {tuple(x) for x in
-                                                                                    spec["house"]["walls"]}]
+            sides = [
+                (c + dc, r + dr)
+                for dc, dr in SIDES
+                if (c + dc, r + dr) not in {tuple(x) for x in spec["house"]["walls"]}
+            ]
             assert len(sides) == 2 and not set(sides) & taken, (spec["seed"], d)
             if d["state"] == "locked":
                 locked_seen += 1
@@ -140,13 +143,23 @@ def test_small_objects_stand_next_to_their_furniture_and_priors_show():
                 near_counts[key] = near_counts.get(key, 0) + 1
         for f in house["furniture"]:
             if f["type"] == "bed":
-                assert spec["rooms"][f["room"]]["type"] in ("bedroom", "living room", "office", "kitchen",
-                                                            "bathroom", "corridor")
+                assert spec["rooms"][f["room"]]["type"] in (
+                    "bedroom",
+                    "living room",
+                    "office",
+                    "kitchen",
+                    "bathroom",
+                    "corridor",
+                )
     mug_counter = near_counts.get(("mug", "counter"), 0)
     mug_bed = near_counts.get(("mug", "bed"), 0)
     assert mug_counter > mug_bed  # a mug is likelier by a counter than by a bed
-    beds = [(s["rooms"][f["room"]]["type"]) for s in _specs(sizes=(25,), tasks=("goto",), seeds=range(10))
-            for f in s["house"]["furniture"] if f["type"] == "bed"]  # fmt: skip
+    beds = [
+        (s["rooms"][f["room"]]["type"])
+        for s in _specs(sizes=(25,), tasks=("goto",), seeds=range(10))
+        for f in s["house"]["furniture"]
+        if f["type"] == "bed"
+    ]
     assert beds.count("bedroom") > len(beds) / 2
 
 

@@ -47,8 +47,9 @@ def test_compact_answers_through_the_kind_are_the_compact_ones_and_succeed(drawn
     for p in problems:
         task = problem_task(p, folder).strips
         solution = solution_of(p, states=trace(task, p.reference_plan))
-        answer, rejection = kind("pddl").cot_answer(p, folder, solution, style, {"format": "compact", **TEMPLATE},
-                                                    random.Random(0))  # fmt: skip
+        answer, rejection = kind("pddl").cot_answer(
+            p, folder, solution, style, {"format": "compact", **TEMPLATE}, random.Random(0)
+        )
         assert rejection is None and answer == compact_answer(task, p.reference_plan, style)
         final = extract_final(answer)
         assert [s.text for s in parse_plan(final)] == p.reference_plan and validate_plan_text(task, final).success
@@ -68,8 +69,9 @@ def test_the_paper_formats_trace_styles_are_not_the_compact_ones(drawn):
     solution = solution_of(p, states=trace(task, p.reference_plan))
     for style in ("symbolic", "template"):
         paper, _ = kind("pddl").cot_answer(p, folder, solution, style, TEMPLATE, random.Random(0))
-        compact, _ = kind("pddl").cot_answer(p, folder, solution, style, {"format": "compact", **TEMPLATE},
-                                             random.Random(0))  # fmt: skip
+        compact, _ = kind("pddl").cot_answer(
+            p, folder, solution, style, {"format": "compact", **TEMPLATE}, random.Random(0)
+        )
         assert paper and compact and paper != compact and len(compact) < len(paper)
 
 
@@ -78,8 +80,9 @@ def test_a_solution_that_does_not_succeed_is_rejected_not_kept(drawn, style):
     folder, problems = drawn
     p = next(p for p in problems if len(p.reference_plan) >= 4)
     broken = solution_of(p, plan=p.reference_plan[:2] + p.reference_plan[3:])
-    answer, rejection = kind("pddl").cot_answer(p, folder, broken, style, {"format": "compact", **TEMPLATE},
-                                                random.Random(0))  # fmt: skip
+    answer, rejection = kind("pddl").cot_answer(
+        p, folder, broken, style, {"format": "compact", **TEMPLATE}, random.Random(0)
+    )
     assert answer is None and rejection is not None and rejection.problem_id == p.id
     if style == "plan":  # the plan is not replayed to write it: the final check finds it fails
         assert rejection.reason == Reason.FINAL_FAILS

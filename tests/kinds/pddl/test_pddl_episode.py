@@ -44,12 +44,30 @@ def _draw_problems(folder, family: str) -> list[Problem]:
         assert d.labelled, d.detail
         pid = f"{family}-{i}"
         (folder / "problems" / f"{pid}.pddl").write_text(d.problem)
-        out.append(Problem(id=pid, family=family, family_split=fam.family_split, split="eval", task_kind="pddl",
-                           task_type=d.task_type, size=d.size, reference_length=d.reference_length,
-                           optimal_length=None, optimal=d.optimal, length_bin="0-10", labeler=d.labeler,
-                           reference_plan=d.plan, key=pid, domain_file=f"domains/{family}/domain.pddl",
-                           problem_file=f"problems/{pid}.pddl", objects=d.objects, init=d.init, goal=d.goal,
-                           target=d.target))  # fmt: skip
+        out.append(
+            Problem(
+                id=pid,
+                family=family,
+                family_split=fam.family_split,
+                split="eval",
+                task_kind="pddl",
+                task_type=d.task_type,
+                size=d.size,
+                reference_length=d.reference_length,
+                optimal_length=None,
+                optimal=d.optimal,
+                length_bin="0-10",
+                labeler=d.labeler,
+                reference_plan=d.plan,
+                key=pid,
+                domain_file=f"domains/{family}/domain.pddl",
+                problem_file=f"problems/{pid}.pddl",
+                objects=d.objects,
+                init=d.init,
+                goal=d.goal,
+                target=d.target,
+            )
+        )
     return out
 
 

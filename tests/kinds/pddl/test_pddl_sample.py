@@ -48,14 +48,19 @@ def test_a_draw_key_changes_with_the_spec_and_the_domain_text():
     assert key == draw_key(spec, "h")
     assert key != draw_key(spec, "other domain text")
     assert key != draw_key(DrawSpec(spec.draft, "optimal", 5.0, "lama", 5.0, 4096), "h")
-    assert key != draw_key(DrawSpec(DraftSpec("bw_classic", domain, 0, 1, 4, "stack", 400, 30), "bw-optimal", 5.0,
-                                    "lama", 5.0, 4096), "h")  # fmt: skip
+    assert key != draw_key(
+        DrawSpec(DraftSpec("bw_classic", domain, 0, 1, 4, "stack", 400, 30), "bw-optimal", 5.0, "lama", 5.0, 4096), "h"
+    )
 
 
 # 40 problems of 3 blocks (a few dozen renaming classes), named by their exact key (sample.dedupe=exact)
 LENGTH = "length: {max: 8, bins: [0, 8], closed: true, train_ratio: [1], eval_ratio: [1], labels: [0, 10]}"
-SMALL = ("families=[bw_classic]", "+sample.counts.bw_classic={train: 30, eval: 10}",
-         f"+sample.families.bw_classic={{sizes: {{min: 3, max: 3}}, {LENGTH}}}", "sample.dedupe=exact")  # fmt: skip
+SMALL = (
+    "families=[bw_classic]",
+    "+sample.counts.bw_classic={train: 30, eval: 10}",
+    f"+sample.families.bw_classic={{sizes: {{min: 3, max: 3}}, {LENGTH}}}",
+    "sample.dedupe=exact",
+)
 
 
 @pytest.fixture(scope="module")
@@ -72,8 +77,9 @@ def holdouts(tmp_path_factory):
             task = problem_task(Problem.from_json(p), run / "pddl").strips
             keyed.append((p, exact_key(task), renaming_key(task)))
         for p, exact, _ in keyed[::10]:  # ... which are their PDDL files' (parsing them all takes seconds)
-            assert exact_key(load_task(run / "pddl" / p["domain_file"], run / "pddl" / p["problem_file"]).strips) \
-                == exact  # fmt: skip
+            assert (
+                exact_key(load_task(run / "pddl" / p["domain_file"], run / "pddl" / p["problem_file"]).strips) == exact
+            )
         out[rule] = keyed, manifest["summary"]["families"]["bw_classic"]["holdout"]
     return out
 
@@ -87,8 +93,15 @@ def test_with_holdout_renaming_no_eval_problem_is_a_renaming_of_a_train_problem(
     train, held_out = set(_split_keys(keyed, "train", 2)), _split_keys(keyed, "eval", 2)
     assert len(held_out) == 10 and len(_split_keys(keyed, "train", 2)) == 30
     assert not set(held_out) & train
-    assert summary == {"rule": "renaming", "dedupe": "exact", "train": 30, "eval": 10, "eval_in_train": 0,
-                       "eval_classes": len(set(held_out)), "eval_classes_in_train": 0}  # fmt: skip
+    assert summary == {
+        "rule": "renaming",
+        "dedupe": "exact",
+        "train": 30,
+        "eval": 10,
+        "eval_in_train": 0,
+        "eval_classes": len(set(held_out)),
+        "eval_classes_in_train": 0,
+    }
     # dedupe=exact keeps several namings of one problem: some class holds more than one problem
     every = [k[2] for k in keyed]
     assert len(set(every)) < len(every)
@@ -98,9 +111,15 @@ def test_with_holdout_exact_the_renamings_shared_with_train_are_counted(holdouts
     keyed, summary = holdouts["exact"]
     train_exact, eval_exact = set(_split_keys(keyed, "train", 1)), set(_split_keys(keyed, "eval", 1))
     train_classes, eval_classes = set(_split_keys(keyed, "train", 2)), set(_split_keys(keyed, "eval", 2))
-    assert summary == {"rule": "exact", "dedupe": "exact", "train": 30, "eval": 10,
-                       "eval_in_train": len(eval_exact & train_exact), "eval_classes": len(eval_classes),
-                       "eval_classes_in_train": len(eval_classes & train_classes)}  # fmt: skip
+    assert summary == {
+        "rule": "exact",
+        "dedupe": "exact",
+        "train": 30,
+        "eval": 10,
+        "eval_in_train": len(eval_exact & train_exact),
+        "eval_classes": len(eval_classes),
+        "eval_classes_in_train": len(eval_classes & train_classes),
+    }
     assert summary["eval_in_train"] == 0  # dedupe: no problem in both splits
     # 3 blocks have few classes: with the same draws, only the renaming rule keeps them apart
     assert summary["eval_classes_in_train"] > 0

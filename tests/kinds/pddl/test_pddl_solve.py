@@ -11,8 +11,10 @@ from pipeline.kinds import kind
 from pipeline.records import Problem, Reason, Solution
 from pipeline.sampling.draws import DraftSpec, DrawSpec, draw
 
-SETTINGS = {"solve": {"variants": 2, "variant_modes": ["wastar", "gbfs-add", "gbfs-cg"]},
-            "planner": {"mode": "ff", "timeout": 30, "memory_mb": 2048}}  # fmt: skip
+SETTINGS = {
+    "solve": {"variants": 2, "variant_modes": ["wastar", "gbfs-add", "gbfs-cg"]},
+    "planner": {"mode": "ff", "timeout": 30, "memory_mb": 2048},
+}
 
 
 @pytest.fixture(scope="module")
@@ -30,11 +32,27 @@ def problem(files) -> Problem:
     domain = str(REPO / "domains" / "bw_classic" / "domain.pddl")
     d = draw(DrawSpec(DraftSpec("bw_classic", domain, 0, 7, 6, "reorder", 400, 30), "bw-optimal", 10, "ff", 10, 2048))
     (files / "problems" / "p.pddl").write_text(d.problem)
-    return Problem(id="p", family="bw", family_split="seen", split="train", task_kind="pddl", task_type=d.task_type,
-                   size=d.size, reference_length=d.reference_length, optimal_length=d.reference_length, optimal=True,
-                   length_bin="0-10", labeler=d.labeler, reference_plan=d.plan, key="k",
-                   domain_file="domains/bw/domain.pddl", problem_file="problems/p.pddl", objects=d.objects,
-                   init=d.init, goal=d.goal)  # fmt: skip
+    return Problem(
+        id="p",
+        family="bw",
+        family_split="seen",
+        split="train",
+        task_kind="pddl",
+        task_type=d.task_type,
+        size=d.size,
+        reference_length=d.reference_length,
+        optimal_length=d.reference_length,
+        optimal=True,
+        length_bin="0-10",
+        labeler=d.labeler,
+        reference_plan=d.plan,
+        key="k",
+        domain_file="domains/bw/domain.pddl",
+        problem_file="problems/p.pddl",
+        objects=d.objects,
+        init=d.init,
+        goal=d.goal,
+    )
 
 
 def test_reference_ff_and_variants(problem, files):
@@ -62,8 +80,10 @@ def test_a_reference_not_proved_optimal_is_the_best_known_suboptimal_plan(proble
 def test_failures_are_rejections_with_reasons(problem, files):
     broken = problem.replace(reference_plan=problem.reference_plan[1:])
     # pyperplan cannot even start within a millisecond: both of its calls time out.
-    settings = {"solve": {"variants": 1, "variant_modes": ["pyperplan"]},
-                "planner": {"mode": "pyperplan", "timeout": 0.001, "memory_mb": 2048}}  # fmt: skip
+    settings = {
+        "solve": {"variants": 1, "variant_modes": ["pyperplan"]},
+        "planner": {"mode": "pyperplan", "timeout": 0.001, "memory_mb": 2048},
+    }
     out = kind("pddl").solve(broken, files, settings)
     assert out.records == []
     reasons = [(r.reason, r.info["plan_kind"]) for r in out.rejections]

@@ -23,9 +23,11 @@ def test_paper_and_compact_answers_read_as_documented():
     assert answer_text(d, "paper") == (
         "Reasoning:\n- Objects of class mug in the scene graph: mug-1 in kitchen-1.\n- Rooms searched: none.\n"
         "- Rooms not searched yet: kitchen-1, office-1, bedroom-1.\n- So I go to mug-1 in kitchen-1.\n"
-        "Command: goto(kitchen-1, mug-1)")
-    assert answer_text(d, "compact") == ("seen mug-1@kitchen-1\nsearched none\nopen kitchen-1,office-1,bedroom-1\n"
-                                         "Command: goto(kitchen-1, mug-1)")
+        "Command: goto(kitchen-1, mug-1)"
+    )
+    assert answer_text(d, "compact") == (
+        "seen mug-1@kitchen-1\nsearched none\nopen kitchen-1,office-1,bedroom-1\nCommand: goto(kitchen-1, mug-1)"
+    )
     with pytest.raises(ValueError, match="expected one of"):
         answer_text(d, "json")
 
@@ -71,20 +73,23 @@ def test_check_answer_accepts_the_object_map_and_oracle_answers(fmt):
 SEARCH_VIEW = {"with_mug": False, "searched": ["office-1"]}  # the expert: search_room(kitchen-1)
 
 
-@pytest.mark.parametrize("old,new,problem", [
-    ("mug-1 in kitchen-1.", "mug-1 in office-1.", "seen: rooms"),
-    ("mug-1 in kitchen-1.", "none.", "seen: says []"),
-    ("Rooms searched: none.", "Rooms searched: office-1.", "searched: says"),
-    ("kitchen-1, office-1, bedroom-1.", "kitchen-1, office-1.", "unsearched: says"),
-    ("- So I go to mug-1 in kitchen-1.", "- So I explore to find new rooms and objects.", "so:"),
-    ("- Rooms searched: none.\n", "", "claim 'searched' missing"),
-    ("- Rooms searched: none.\n", "- Rooms searched: none.\n- Rooms searched: none.\n", "given twice"),
-    ("- Rooms searched: none.\n", "- Rooms searched: none.\n- The mug is surely there.\n", "unrecognised claim"),
-    ("Objects of class mug", "Objects of class cup", "about 'cup'"),
-    ("Command: goto(kitchen-1, mug-1)", "Command: goto(office-1, mug-1)", "mug-1 is not in office-1"),
-    ("Command: goto(kitchen-1, mug-1)", "Command: goto(kitchen-1, table-1)", "table-1 is not a mug"),
-    ("Command: goto(kitchen-1, mug-1)", "Command: goto kitchen", "command: Syntax error"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "old,new,problem",
+    [
+        ("mug-1 in kitchen-1.", "mug-1 in office-1.", "seen: rooms"),
+        ("mug-1 in kitchen-1.", "none.", "seen: says []"),
+        ("Rooms searched: none.", "Rooms searched: office-1.", "searched: says"),
+        ("kitchen-1, office-1, bedroom-1.", "kitchen-1, office-1.", "unsearched: says"),
+        ("- So I go to mug-1 in kitchen-1.", "- So I explore to find new rooms and objects.", "so:"),
+        ("- Rooms searched: none.\n", "", "claim 'searched' missing"),
+        ("- Rooms searched: none.\n", "- Rooms searched: none.\n- Rooms searched: none.\n", "given twice"),
+        ("- Rooms searched: none.\n", "- Rooms searched: none.\n- The mug is surely there.\n", "unrecognised claim"),
+        ("Objects of class mug", "Objects of class cup", "about 'cup'"),
+        ("Command: goto(kitchen-1, mug-1)", "Command: goto(office-1, mug-1)", "mug-1 is not in office-1"),
+        ("Command: goto(kitchen-1, mug-1)", "Command: goto(kitchen-1, table-1)", "table-1 is not a mug"),
+        ("Command: goto(kitchen-1, mug-1)", "Command: goto kitchen", "command: Syntax error"),
+    ],
+)
 def test_check_answer_rejects_each_false_claim_paper(old, new, problem):
     v = view(house())
     good = answer_text(expert(v, truth()), "paper")
@@ -94,14 +99,17 @@ def test_check_answer_rejects_each_false_claim_paper(old, new, problem):
     assert found is not None and problem in found, found
 
 
-@pytest.mark.parametrize("old,new,problem", [
-    ("likely kitchen-1", "likely bedroom-1", "less likely"),
-    ("likely kitchen-1", "likely office-1", "not an unsearched room"),
-    ("searched office-1", "searched none", "searched: says"),
-    ("Command: search_room(kitchen-1)", "Command: search_room(bedroom-1)", "the claims point to kitchen-1"),
-    ("Command: search_room(kitchen-1)", "Command: explore_globally()", "claim 'likely' does not apply"),
-    ("open kitchen-1,bedroom-1\n", "open kitchen-1,bedroom-1\ntried mug-1\n", "tried: says"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "old,new,problem",
+    [
+        ("likely kitchen-1", "likely bedroom-1", "less likely"),
+        ("likely kitchen-1", "likely office-1", "not an unsearched room"),
+        ("searched office-1", "searched none", "searched: says"),
+        ("Command: search_room(kitchen-1)", "Command: search_room(bedroom-1)", "the claims point to kitchen-1"),
+        ("Command: search_room(kitchen-1)", "Command: explore_globally()", "claim 'likely' does not apply"),
+        ("open kitchen-1,bedroom-1\n", "open kitchen-1,bedroom-1\ntried mug-1\n", "tried: says"),
+    ],
+)
 def test_check_answer_rejects_each_false_claim_compact(old, new, problem):
     v = _view(SEARCH_VIEW)
     good = answer_text(expert(v, truth(target_rooms=[0])), "compact")

@@ -46,7 +46,7 @@ def test_find_frontiers_groups_unknown_cells_next_to_free_space():
     assert near.cells == {(8, 1)} and near.size == 1 and near.distance == pytest.approx(7.0)
     ring = {(c, r) for c in range(7, 11) for r in range(4, 8)} - {(8, 5), (9, 5), (8, 6), (9, 6), (10, 5), (10, 6)}
     assert block.cells == ring and block.size == 10
-    cols, rows = zip(*ring)
+    cols, rows = zip(*ring, strict=False)
     assert block.centroid == pytest.approx((sum(cols) / 10, sum(rows) / 10))
     assert block.distance == pytest.approx(math.hypot(block.centroid[0] - 1, block.centroid[1] - 1))
     assert far.distance == pytest.approx(math.hypot(9, 8))
@@ -77,9 +77,11 @@ def test_no_frontier_on_a_fully_known_map_and_unknown_behind_walls_is_none():
 def test_each_score_rule_picks_its_frontier(rule, expected):
     fs = find_frontiers(HOUSE, AGENT)
     # The rules by hand: intent n - 50d (highest), printed 50d + n (highest), mexplore 3d - n (lowest).
-    hand = {"intent": max(fs, key=lambda f: f.size - 50 * f.distance),
-            "printed": max(fs, key=lambda f: 50 * f.distance + f.size),
-            "mexplore": min(fs, key=lambda f: 3 * f.distance - f.size)}
+    hand = {
+        "intent": max(fs, key=lambda f: f.size - 50 * f.distance),
+        "printed": max(fs, key=lambda f: 50 * f.distance + f.size),
+        "mexplore": min(fs, key=lambda f: 3 * f.distance - f.size),
+    }
     chosen = choose(fs, rule, 50.0)
     assert expected in chosen.cells and chosen is hand[rule]
 

@@ -28,8 +28,12 @@ def test_build_graph_puts_objects_under_their_rooms_and_loose_ones_under_the_flo
 
 def test_room_ids_are_numbered_per_label_in_region_order_and_unlabelled_rooms_are_room_n():
     objs = [inst("table-1", (1, 1)), inst("table-2", (9, 9)), inst("bed-1", (5, 5))]
-    regions = [("kitchen", Reg(frozenset(), ("table-1",), (1, 1))), (None, Reg(frozenset(), ("bed-1",), (5, 5))),
-               ("kitchen", Reg(frozenset(), ("table-2",), (9, 9))), ("", Reg(frozenset(), (), (3, 3)))]
+    regions = [
+        ("kitchen", Reg(frozenset(), ("table-1",), (1, 1))),
+        (None, Reg(frozenset(), ("bed-1",), (5, 5))),
+        ("kitchen", Reg(frozenset(), ("table-2",), (9, 9))),
+        ("", Reg(frozenset(), (), (3, 3))),
+    ]
     g = build_graph(regions, objs)
     assert g.rooms() == ["kitchen-1", "room-1", "kitchen-2", "room-2"]
     assert g.room_of("table-2") == "kitchen-2" and g.objects("room-2") == []
@@ -61,8 +65,10 @@ def test_nested_json_is_the_papers_tree_of_dicts():
 
 
 def test_compact_text_is_a_few_tokens_a_node():
-    assert house().compact() == ("kitchen-1@2,4: counter-1@2,5 mug-1@2,4 table-1@3,3\noffice-1@10,2: book-1@10,3 "
-                                 "desk-1@11,2\nbedroom-1@4,10: bed-1@4,10\nfloor-1: red ball-1@7,7")
+    assert house().compact() == (
+        "kitchen-1@2,4: counter-1@2,5 mug-1@2,4 table-1@3,3\noffice-1@10,2: book-1@10,3 "
+        "desk-1@11,2\nbedroom-1@4,10: bed-1@4,10\nfloor-1: red ball-1@7,7"
+    )
     assert build_graph([], []).compact() == "empty"
 
 

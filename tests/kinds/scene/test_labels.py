@@ -39,14 +39,17 @@ def test_the_prior_follows_the_vocabulary():
         class_likelihood("mug", "garage")
 
 
-@pytest.mark.parametrize("classes, room", [
-    (["bed", "pillow", "wardrobe"], "bedroom"),
-    (["counter", "mug", "plate", "table"], "kitchen"),
-    (["bathtub", "toilet", "towel"], "bathroom"),
-    (["desk", "laptop", "book"], "office"),
-    (["sofa", "tv stand", "pillow", "plant"], "living room"),
-    (["shelf", "wardrobe"], "corridor"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "classes, room",
+    [
+        (["bed", "pillow", "wardrobe"], "bedroom"),
+        (["counter", "mug", "plate", "table"], "kitchen"),
+        (["bathtub", "toilet", "towel"], "bathroom"),
+        (["desk", "laptop", "book"], "office"),
+        (["sofa", "tv stand", "pillow", "plant"], "living room"),
+        (["shelf", "wardrobe"], "corridor"),
+    ],
+)
 def test_prior_labels_clean_rooms(classes, room):
     assert prior_label(classes, ROOMS) == room
 
@@ -83,28 +86,34 @@ def test_the_prompt_has_the_objects_the_candidates_and_the_answer_format():
         label_prompt(["table"], ROOMS, fmt="long")
 
 
-@pytest.mark.parametrize("text, label", [
-    ("Label: kitchen", "kitchen"),
-    ("label: Kitchen.", "kitchen"),
-    ("The bed and pillows say bedroom.\nLabel: bedroom", "bedroom"),
-    ("**Label:** living room", "living room"),
-    ("Label: 'living  room'", "living room"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "text, label",
+    [
+        ("Label: kitchen", "kitchen"),
+        ("label: Kitchen.", "kitchen"),
+        ("The bed and pillows say bedroom.\nLabel: bedroom", "bedroom"),
+        ("**Label:** living room", "living room"),
+        ("Label: 'living  room'", "living room"),
+    ],
+)
 def test_read_label_good_answers(text, label):
     assert read_label(text, ROOMS) == (label, None)
 
 
-@pytest.mark.parametrize("text, reason", [
-    ("", "empty answer"),
-    (None, "empty answer"),
-    ("Label:", "empty answer"),
-    ("kitchen", "no label"),
-    ("Label: garage", "unknown label"),
-    ("Label: the kitchen area", "unknown label"),
-    ("Label: kitchen or office", "two labels"),
-    ("Label: kitchen, living room", "two labels"),
-    ("Label: kitchen\nLabel: office", "two labels"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "text, reason",
+    [
+        ("", "empty answer"),
+        (None, "empty answer"),
+        ("Label:", "empty answer"),
+        ("kitchen", "no label"),
+        ("Label: garage", "unknown label"),
+        ("Label: the kitchen area", "unknown label"),
+        ("Label: kitchen or office", "two labels"),
+        ("Label: kitchen, living room", "two labels"),
+        ("Label: kitchen\nLabel: office", "two labels"),
+    ],
+)
 def test_read_label_bad_answers(text, reason):
     label, error = read_label(text, ROOMS)
     assert label is None and error.startswith(reason) and reason in LABEL_ERRORS
@@ -122,12 +131,15 @@ def test_the_answer_reads_back():
         label_answer("garage")
 
 
-SPEC = {"rooms": [{"id": 0, "type": "kitchen", "box": [0, 0, 5, 5]},
-                  {"id": 1, "type": "office", "box": [5, 0, 10, 5]}]}  # fmt: skip
+SPEC = {"rooms": [{"id": 0, "type": "kitchen", "box": [0, 0, 5, 5]}, {"id": 1, "type": "office", "box": [5, 0, 10, 5]}]}
 
 
 def test_true_labels_and_accuracy():
-    a, b, c = Instance("mug-1", "mug", {(1, 1)}), Instance("plate-1", "plate", {(2, 2)}), Instance("desk-1", "desk", {(7, 1)})
+    a, b, c = (
+        Instance("mug-1", "mug", {(1, 1)}),
+        Instance("plate-1", "plate", {(2, 2)}),
+        Instance("desk-1", "desk", {(7, 1)}),
+    )
     mixed = Region(frozenset(), ("desk-1", "mug-1", "plate-1"), (3.0, 1.0))
     assert true_label(mixed, [a, b, c], SPEC) == "kitchen"  # most members stand in the kitchen
     tie = Region(frozenset(), ("desk-1", "mug-1"), (4.0, 1.0))
@@ -151,8 +163,9 @@ def test_prior_labels_on_generated_houses():
         instances = true_object_map(spec, {"large": 1.5}).instances()
         by_id = {i.id: i for i in instances}
         for region in connectivity_regions(*true_occupancy(spec), instances):
-            pairs.append((prior_label([by_id[m].cls for m in region.members], ROOMS),
-                          true_label(region, instances, spec)))  # fmt: skip
+            pairs.append(
+                (prior_label([by_id[m].cls for m in region.members], ROOMS), true_label(region, instances, spec))
+            )
     assert len(pairs) == 18 and all(t is not None for _, t in pairs)
     # the houses put some furniture in rooms it is unlikely in (a toilet in a corridor): not perfect, far above
     # chance (1/6)

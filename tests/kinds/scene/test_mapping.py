@@ -126,8 +126,12 @@ def test_skipping_dbscan_on_frames_that_only_re_see_known_cells_changes_nothing(
     import random
 
     rng = random.Random(0)
-    objects = {"table": [(2, 2), (3, 2), (2, 3), (3, 3)], "sofa": [(7, 1), (8, 1), (9, 1)], "mug": [(4, 4)],
-               "red ball": [(6, 6)]}  # fmt: skip
+    objects = {
+        "table": [(2, 2), (3, 2), (2, 3), (3, 3)],
+        "sofa": [(7, 1), (8, 1), (9, 1)],
+        "mug": [(4, 4)],
+        "red ball": [(6, 6)],
+    }
     fast, slow = ObjectMap(), ObjectMap(shortcut=False)
     for step in range(60):
         if step % 10 == 0:  # things move now and then
@@ -171,15 +175,19 @@ def test_occupancy_and_doors_from_a_hand_made_semantic_map():
     smap = SemanticMap(4, 3)
     smap.explored[:, :3] = True  # column 3 never seen
     smap.obstacle[0, :] = True
-    for name, cell in (("table", (1, 1)), ("red open door", (0, 1)), ("blue closed door", (2, 1)),
-                       ("green locked door", (0, 2))):  # fmt: skip
+    for name, cell in (
+        ("table", (1, 1)),
+        ("red open door", (0, 1)),
+        ("blue closed door", (2, 1)),
+        ("green locked door", (0, 2)),
+    ):
         k = smap.class_index(name)  # grows smap.channels: index it after
         smap.channels[k][cell[1], cell[0]] = True
     occ = occupancy(smap)
     assert occ.dtype == np.int8 and occ.shape == (3, 4)
-    expected = np.array([[OCCUPIED, OCCUPIED, OCCUPIED, UNKNOWN],
-                         [FREE, OCCUPIED, FREE, UNKNOWN],
-                         [OCCUPIED, FREE, FREE, UNKNOWN]])  # fmt: skip
+    expected = np.array(
+        [[OCCUPIED, OCCUPIED, OCCUPIED, UNKNOWN], [FREE, OCCUPIED, FREE, UNKNOWN], [OCCUPIED, FREE, FREE, UNKNOWN]]
+    )
     np.testing.assert_array_equal(occ, expected)
     np.testing.assert_array_equal(door_mask(smap), [[0, 0, 0, 0], [1, 0, 1, 0], [1, 0, 0, 0]])
     big = SemanticMap(4, 3, scale=2)  # a finer map reads back at one value per cell
@@ -223,10 +231,14 @@ def test_detections_from_a_real_minigrid_observation(house):
     for d in found:  # every detection is an object of the house, at its cell, never a door
         assert truth[d.cell] == d.cls and "door" not in d.cls
     # exactly the object cells the semantic map saw (same view transform): none missed
-    named = {(int(c), int(r)) for k, name in enumerate(smap.classes) if "door" not in name
-             for r, c in zip(*np.nonzero(smap.channels[k]))}  # fmt: skip
+    named = {
+        (int(c), int(r))
+        for k, name in enumerate(smap.classes)
+        if "door" not in name
+        for r, c in zip(*np.nonzero(smap.channels[k]), strict=False)
+    }
     assert {d.cell for d in found} == named
-    assert seen_all == {(int(c), int(r)) for r, c in zip(*np.nonzero(smap.explored))}
+    assert seen_all == {(int(c), int(r)) for r, c in zip(*np.nonzero(smap.explored), strict=False)}
     # the instances are the true objects seen, one each
     true_ids = {o["class"] for o in full_objects(spec) if set(map(tuple, o["cells"])) & {d.cell for d in found}}
     assert sorted(i.cls for i in omap.instances()) == sorted(true_ids)

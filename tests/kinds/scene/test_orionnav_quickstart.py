@@ -10,8 +10,13 @@ import sys
 import pytest
 from support.pipeline_run import run_stage
 
-SHRINK = ["sample.counts.scene_house.train=8", "sample.counts.scene_house.eval=4", "train.max_steps=2",
-          "eval.max_new_tokens=16", "scene.max_calls=2"]  # fmt: skip
+SHRINK = [
+    "sample.counts.scene_house.train=8",
+    "sample.counts.scene_house.eval=4",
+    "train.max_steps=2",
+    "eval.max_new_tokens=16",
+    "scene.max_calls=2",
+]
 ROWS = {"planner", "expert", "frontier_search", "object_map_search", "base", "sft"}
 
 
@@ -34,16 +39,24 @@ def test_dpo_trains_on_the_scene_pairs(tmp_path):
     for stage in ("sample_problems", "solve", "make_cot", "base_model", "sft", "dpo"):  # dpo starts from sft
         manifest = run_stage(tmp_path, f"stage={stage}", *args)
     assert manifest["summary"]["counts"]["rows_trained"] > 0
-    pairs = [json.loads(x) for x in (tmp_path / "orionnav_quickstart" / "make_cot" / "preference.jsonl")
-             .read_text().splitlines()]  # fmt: skip
+    pairs = [
+        json.loads(x)
+        for x in (tmp_path / "orionnav_quickstart" / "make_cot" / "preference.jsonl").read_text().splitlines()
+    ]
     assert pairs and all(p["chosen"][0]["content"] != p["rejected"][0]["content"] for p in pairs)
 
 
 @pytest.mark.slow
 def test_the_real_orionnav_quickstart(tmp_path):
     """`python -m pipeline experiment=orionnav_quickstart` as the README runs it (about 8 minutes on 2 cores)."""
-    proc = subprocess.run([sys.executable, "-m", "pipeline", "stage=all", "experiment=orionnav_quickstart"],
-                          cwd=tmp_path, capture_output=True, text=True, check=False, timeout=1500)  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-m", "pipeline", "stage=all", "experiment=orionnav_quickstart"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=1500,
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     run = tmp_path / "outputs" / "orionnav_quickstart"
     scene = json.loads((run / "report" / "results.json").read_text())["scene"]["models"]
@@ -57,6 +70,9 @@ def test_the_real_orionnav_quickstart(tmp_path):
 def test_the_connectivity_ablation_is_the_quickstart_with_rooms_between_doors(tmp_path):
     from support.pipeline_run import config
 
-    quick, ablation = config(tmp_path, "experiment=orionnav_quickstart"), config(tmp_path, "experiment=orionnav_connectivity")
+    quick, ablation = (
+        config(tmp_path, "experiment=orionnav_quickstart"),
+        config(tmp_path, "experiment=orionnav_connectivity"),
+    )
     assert ablation.scene.rooms.method == "connectivity" and quick.scene.rooms.method == "objects"
     assert ablation.run == "orionnav_connectivity" and ablation.sample == quick.sample and ablation.train == quick.train

@@ -21,7 +21,9 @@ def prior(monkeypatch):
 def test_expert_goes_to_a_seen_target_with_its_room():
     d = expert(view(house()), truth())
     assert d.command == Command("goto", ("kitchen-1", "mug-1"))
-    assert d.facts["seen"] == ["mug-1"] and d.facts["seen_in"] == {"mug-1": "kitchen-1"} and d.facts["policy"] == "expert"
+    assert (
+        d.facts["seen"] == ["mug-1"] and d.facts["seen_in"] == {"mug-1": "kitchen-1"} and d.facts["policy"] == "expert"
+    )
 
 
 def test_expert_goes_to_an_object_in_no_room_by_its_id_alone():

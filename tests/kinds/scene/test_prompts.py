@@ -13,8 +13,15 @@ def test_paper_prompt_has_role_primitives_map_format_and_the_task():
     system, user = planner_prompt("find a mug", house(), [], None)
     assert system["role"] == "system" and user["role"] == "user"
     s = system["content"]
-    for part in ("planner of a robot", "goto(<room id>, <object id>)", "goto(office-2, printer-1)", "search_room(",
-                 "explore_globally()", "Map format:", "Command: <one command>"):
+    for part in (
+        "planner of a robot",
+        "goto(<room id>, <object id>)",
+        "goto(office-2, printer-1)",
+        "search_room(",
+        "explore_globally()",
+        "Map format:",
+        "Command: <one command>",
+    ):
         assert part in s, part
     assert "search_object" not in s
     u = user["content"]
@@ -24,11 +31,15 @@ def test_paper_prompt_has_role_primitives_map_format_and_the_task():
 
 
 def test_later_calls_carry_history_and_feedback():
-    _, user = planner_prompt("find a mug", house(), ["explore_globally()", "goto(kitchen-1)"],
-                             "Task has not been accomplished.")
+    _, user = planner_prompt(
+        "find a mug", house(), ["explore_globally()", "goto(kitchen-1)"], "Task has not been accomplished."
+    )
     lines = user["content"].split("\n")
-    assert lines[2:] == ["Command history: explore_globally(); goto(kitchen-1)",
-                         "Feedback: Task has not been accomplished.", "Task: find a mug"]
+    assert lines[2:] == [
+        "Command history: explore_globally(); goto(kitchen-1)",
+        "Feedback: Task has not been accomplished.",
+        "Task: find a mug",
+    ]
 
 
 @pytest.mark.parametrize("style", ["nested", "node_link"])
@@ -46,19 +57,23 @@ def test_object_map_prompt_offers_search_object_and_shows_no_rooms():
 
 
 def test_compact_prompt_is_short():
-    system, user = planner_prompt("find a mug", house(), ["explore_globally()"], "Task has not been accomplished.",
-                                  fmt="compact")
+    system, user = planner_prompt(
+        "find a mug", house(), ["explore_globally()"], "Task has not been accomplished.", fmt="compact"
+    )
     assert system["content"] == "Plan: goto search_room explore_globally"
-    assert user["content"] == ("map\n" + house().compact()
-                               + "\nhist explore_globally()\nfb Task has not been accomplished.\ntask find a mug")
+    assert user["content"] == (
+        "map\n" + house().compact() + "\nhist explore_globally()\nfb Task has not been accomplished.\ntask find a mug"
+    )
     paper = planner_prompt("find a mug", house(), ["explore_globally()"], "Task has not been accomplished.")
     assert 5 * len(user["content"]) < len(paper[1]["content"])
     assert len(user["content"].split()) < 40
     assert system_prompt("compact", "objects") == "Plan: goto search_object explore_globally"
 
 
-@pytest.mark.parametrize("kw,words", [({"fmt": "json"}, "format 'json'"), ({"graph_kind": "rooms2"}, "graph_kind"),
-                                      ({"style": "yaml"}, "style 'yaml'")])
+@pytest.mark.parametrize(
+    "kw,words",
+    [({"fmt": "json"}, "format 'json'"), ({"graph_kind": "rooms2"}, "graph_kind"), ({"style": "yaml"}, "style 'yaml'")],
+)
 def test_bad_options_are_refused(kw, words):
     with pytest.raises(ValueError, match=words):
         planner_prompt("find a mug", house(), [], None, **kw)

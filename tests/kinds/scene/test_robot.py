@@ -157,8 +157,10 @@ def test_target_visible_is_the_ground_truth_within_radius_and_sight():
     assert not r.target_visible({"kind": "room", "target": "kitchen"})
 
 
-@pytest.mark.parametrize("key, value", [("view_size", 4), ("explore_steps", 0), ("frontier_score", "far"),
-                                        ("alpha", "big"), ("visibility", -1)])
+@pytest.mark.parametrize(
+    "key, value",
+    [("view_size", 4), ("explore_steps", 0), ("frontier_score", "far"), ("alpha", "big"), ("visibility", -1)],
+)
 def test_bad_settings_name_the_key(spec_b, key, value):
     with pytest.raises(ConfigError, match=f"scene.{key}"):
         Robot(spec_b, {key: value})

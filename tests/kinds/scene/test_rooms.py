@@ -23,8 +23,9 @@ def two_room_map():
     occ[3, 4] = FREE  # an open door
     doors = np.zeros_like(occ, dtype=bool)
     doors[3, 4] = True
-    spec = {"rooms": [{"id": 0, "type": "kitchen", "box": [0, 0, 4, 4]},
-                      {"id": 1, "type": "bedroom", "box": [4, 0, 8, 4]}]}  # fmt: skip
+    spec = {
+        "rooms": [{"id": 0, "type": "kitchen", "box": [0, 0, 4, 4]}, {"id": 1, "type": "bedroom", "box": [4, 0, 8, 4]}]
+    }
     counter, mug = inst("counter-1", (2, 1), (3, 1)), inst("mug-1", (2, 2))
     bed, pillow = inst("bed-1", (7, 1), (7, 2)), inst("pillow-1", (5, 1))
     for i in (counter, mug, bed, pillow):

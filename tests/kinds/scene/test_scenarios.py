@@ -32,8 +32,15 @@ def test_the_dynamic_query_hides_its_target_from_the_house_and_keeps_it_reachabl
         assert list(hidden["pos"]) in [list(c) for c in target_cells(spec)]
         door = spec["dynamic"]["lock_door"]
         if door is not None:  # locking it leaves a way round
-            trial = {**spec, "house": {**spec["house"], "doors": [
-                {**d, "state": "locked" if d["pos"] == door else d["state"]} for d in spec["house"]["doors"]]}}
+            trial = {
+                **spec,
+                "house": {
+                    **spec["house"],
+                    "doors": [
+                        {**d, "state": "locked" if d["pos"] == door else d["state"]} for d in spec["house"]["doors"]
+                    ],
+                },
+            }
             assert shortest(trial, target_goals(spec)) is not None
     assert any(s["dynamic"]["lock_door"] for s in specs) and not all(s["dynamic"]["lock_door"] for s in specs)
 

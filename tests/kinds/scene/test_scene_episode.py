@@ -71,11 +71,21 @@ def test_an_answer_that_never_finds_the_target_runs_out_of_calls():
 def test_the_llm_labeller_asks_each_new_room_once_and_a_bad_label_falls_back_to_the_prior():
     ep = SceneEpisode(make_scene_episode(0, 14, "A"), _settings(labeler="llm"))
     first = ep.messages()
-    assert ep.pending is not None and "kitchen" in first[-1]["content"] and "Label" in first[0]["content"] + first[-1]["content"]
+    assert (
+        ep.pending is not None
+        and "kitchen" in first[-1]["content"]
+        and "Label" in first[0]["content"] + first[-1]["content"]
+    )
     asked = ep.pending
     ep.feed("a very nice room")  # names no candidate
-    assert ep.errors["room label"] == 1 and ep.labels[asked] in ("kitchen", "bedroom", "office", "living room",
-                                                                  "bathroom", "corridor")  # fmt: skip
+    assert ep.errors["room label"] == 1 and ep.labels[asked] in (
+        "kitchen",
+        "bedroom",
+        "office",
+        "living room",
+        "bathroom",
+        "corridor",
+    )
     while ep.messages() is not None and ep.pending is not None:
         assert ep.pending != asked  # answered once, never asked again
         ep.feed("Label: kitchen")

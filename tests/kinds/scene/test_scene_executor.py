@@ -35,7 +35,7 @@ def mapped(spec, method="connectivity"):
         regions = object_regions(instances)
     regions = [g for g in regions if g.members]
     labels = ["bathroom" if g.center[1] < DOOR[1] else "kitchen" for g in regions]
-    graph = build_graph(list(zip(labels, regions)), instances)
+    graph = build_graph(list(zip(labels, regions, strict=False)), instances)
     return robot, SimpleNamespace(objects=robot.objects, regions=regions, labels=labels, graph=graph)
 
 
@@ -94,8 +94,10 @@ def test_explore_globally_with_nothing_to_explore_logs_it(spec):
     for n in ((c + 1, r), (c - 1, r), (c, r + 1), (c, r - 1)):  # walled in on the map: no frontier, no free goal
         robot.smap.write(np.array([n[0]]), np.array([n[1]]), np.array([[2, 5, 0]]))
     robot.map_changed()
-    assert run(robot, scene, "explore_globally") == "explore_globally() failed: nothing to explore (no frontier " \
-                                                    "left and no free cell to go to)"  # fmt: skip
+    assert (
+        run(robot, scene, "explore_globally") == "explore_globally() failed: nothing to explore (no frontier "
+        "left and no free cell to go to)"
+    )
 
 
 def test_the_room_node_region_attribute_is_honoured(spec):
@@ -103,8 +105,10 @@ def test_the_room_node_region_attribute_is_honoured(spec):
 
     class Graph:  # a graph whose room nodes carry their region index (the coordinator's SceneState)
         def node(self, node_id):
-            nodes = {"kitchen-1": {"level": 1, "id": "kitchen-1", "region": 0},
-                     "bathroom-1": {"level": 1, "id": "bathroom-1", "region": 1}}
+            nodes = {
+                "kitchen-1": {"level": 1, "id": "kitchen-1", "region": 0},
+                "bathroom-1": {"level": 1, "id": "bathroom-1", "region": 1},
+            }
             return nodes[node_id]
 
     swapped = SimpleNamespace(objects=scene.objects, regions=list(reversed(scene.regions)), graph=Graph())
@@ -112,13 +116,16 @@ def test_the_room_node_region_attribute_is_honoured(spec):
     assert in_kitchen(robot.agent)
 
 
-@pytest.mark.parametrize("args, log", [
-    (("goto", "kitchen-9"), "goto(kitchen-9) failed: kitchen-9 is not in the scene graph"),
-    (("goto", "kitchen-1", "mug-7"), "goto(kitchen-1, mug-7) failed: mug-7 is not in the object map"),
-    (("search_room", "shelf-1"), "search_room(shelf-1) failed: shelf-1 is not a room of the scene graph"),
-    (("search_object", "sofa-1"), "search_object(sofa-1) failed: sofa-1 is not in the object map"),
-    (("fly", "kitchen-1"), "fly(kitchen-1) failed: not a primitive the robot can run"),
-])
+@pytest.mark.parametrize(
+    "args, log",
+    [
+        (("goto", "kitchen-9"), "goto(kitchen-9) failed: kitchen-9 is not in the scene graph"),
+        (("goto", "kitchen-1", "mug-7"), "goto(kitchen-1, mug-7) failed: mug-7 is not in the object map"),
+        (("search_room", "shelf-1"), "search_room(shelf-1) failed: shelf-1 is not a room of the scene graph"),
+        (("search_object", "sofa-1"), "search_object(sofa-1) failed: sofa-1 is not in the object map"),
+        (("fly", "kitchen-1"), "fly(kitchen-1) failed: not a primitive the robot can run"),
+    ],
+)
 def test_commands_that_cannot_run_log_why_and_do_nothing(spec, args, log):
     robot, scene = mapped(spec)
     assert run(robot, scene, *args).startswith(log)

@@ -17,10 +17,23 @@ SCENE = OmegaConf.to_container(OmegaConf.load(REPO / "conf" / "scene" / "default
 
 def _problem(seed=1, scenario="B"):
     spec = make_scene_episode(seed, 14, scenario)
-    return Problem(id=f"p{seed}{scenario}", family="scene_house", family_split="seen", split="train",
-                   task_kind="scene", task_type=scenario, size=14, reference_length=spec["shortest"],
-                   optimal_length=None, optimal=False, length_bin=scenario, labeler="oracle", reference_plan=[],
-                   key="k", data=spec)  # fmt: skip
+    return Problem(
+        id=f"p{seed}{scenario}",
+        family="scene_house",
+        family_split="seen",
+        split="train",
+        task_kind="scene",
+        task_type=scenario,
+        size=14,
+        reference_length=spec["shortest"],
+        optimal_length=None,
+        optimal=False,
+        length_bin=scenario,
+        labeler="oracle",
+        reference_plan=[],
+        key="k",
+        data=spec,
+    )
 
 
 def _solution(problem):
@@ -59,11 +72,23 @@ def test_preference_pairs_reject_a_worse_command_for_the_same_prompt():
     solution = _solution(problem)
     settings = {"scene": SCENE, "format": "paper", "pairs_per_problem": 2, "seed": 0}
     rows, _ = turn_records(problem, solution, "template", settings)
-    records = [CotRecord(problem_id=problem.id, family=problem.family, split=problem.split,
-                         length_bin=problem.length_bin, style="template", plan_kind="oracle",
-                         reference_length=problem.reference_length, plan=solution.plan, length=solution.length,
-                         verified=True, messages=[*m, {"role": "assistant", "content": a}], turn=i)
-               for i, m, a in rows]  # fmt: skip
+    records = [
+        CotRecord(
+            problem_id=problem.id,
+            family=problem.family,
+            split=problem.split,
+            length_bin=problem.length_bin,
+            style="template",
+            plan_kind="oracle",
+            reference_length=problem.reference_length,
+            plan=solution.plan,
+            length=solution.length,
+            verified=True,
+            messages=[*m, {"role": "assistant", "content": a}],
+            turn=i,
+        )
+        for i, m, a in rows
+    ]
     pairs, _ = preference_pairs(problem, records, settings)
     assert pairs
     for pair in pairs:

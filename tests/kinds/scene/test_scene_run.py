@@ -17,20 +17,44 @@ def test_a_scene_run_through_every_stage_but_training(tmp_path):
     answers = tmp_path / "answers.jsonl"
     # Room label questions get a label that is no candidate; planner calls first an answer with no command, then
     # explore_globally() again and again (it never goes to the target).
-    answers.write_text("\n".join(json.dumps(x) for x in [
-        {"match": "Candidate room labels", "answer": "Label: garage"},
-        {"match": "Task:", "answer": "I am not sure."},
-        {"match": "Task:", "answer": "Reasoning:\n- So I explore.\nCommand: explore_globally()"},
-    ]) + "\n")  # fmt: skip
+    answers.write_text(
+        "\n".join(
+            json.dumps(x)
+            for x in [
+                {"match": "Candidate room labels", "answer": "Label: garage"},
+                {"match": "Task:", "answer": "I am not sure."},
+                {"match": "Task:", "answer": "Reasoning:\n- So I explore.\nCommand: explore_globally()"},
+            ]
+        )
+        + "\n"
+    )
     out = tmp_path / "out"
     r = subprocess.run(
-        [sys.executable, "-m", "pipeline", "stage=all", "families=[scene_house]",
-         "stages=[sample_problems,solve,make_cot,evaluate,report]",
-         "eval.models=[planner,expert,frontier_search,object_map_search,llm]", "llm=replay",
-         f"llm.replay_file={answers}", "+sample.counts.scene_house={train: 8, eval: 4}", "cot.plans=[oracle]",
-         "cot.paraphrase=none", "scene.max_calls=4", "run=scene", f"outputs_dir={out}", "workers=2"],
-        capture_output=True, text=True, check=False, cwd=tmp_path, env=dict(os.environ), timeout=300,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "pipeline",
+            "stage=all",
+            "families=[scene_house]",
+            "stages=[sample_problems,solve,make_cot,evaluate,report]",
+            "eval.models=[planner,expert,frontier_search,object_map_search,llm]",
+            "llm=replay",
+            f"llm.replay_file={answers}",
+            "+sample.counts.scene_house={train: 8, eval: 4}",
+            "cot.plans=[oracle]",
+            "cot.paraphrase=none",
+            "scene.max_calls=4",
+            "run=scene",
+            f"outputs_dir={out}",
+            "workers=2",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=tmp_path,
+        env=dict(os.environ),
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr[-3000:]
     run = out / "scene"
     problems = _lines(run / "sample_problems" / "problems.jsonl")
@@ -40,13 +64,16 @@ def test_a_scene_run_through_every_stage_but_training(tmp_path):
     calls = sum(len(s["data"]["calls"]) for s in solutions)
     assert len(sft) == calls  # every call of the expert a record, each claim checked (none rejected)
     planner_rows = [x for x in sft if x["messages"][-1]["content"].startswith("Reasoning:")]
-    assert planner_rows and all(x["messages"][-1]["content"].splitlines()[-1].startswith("Command: ")
-                                for x in planner_rows)  # fmt: skip
+    assert planner_rows and all(
+        x["messages"][-1]["content"].splitlines()[-1].startswith("Command: ") for x in planner_rows
+    )
     assert any(x["messages"][-1]["content"].startswith("Label: ") for x in sft)
     results = _lines(run / "evaluate" / "results.jsonl")
     evaluated = [p for p in problems if p["split"] == "eval"]
-    rows = {m: [x for x in results if x["model"] == m] for m in
-            ("planner", "expert", "frontier_search", "object_map_search", "replay")}  # fmt: skip
+    rows = {
+        m: [x for x in results if x["model"] == m]
+        for m in ("planner", "expert", "frontier_search", "object_map_search", "replay")
+    }
     assert all(len(v) == len(evaluated) for v in rows.values())
     assert all(x["success"] and x["metrics"]["calls"] == 1 for x in rows["planner"])
     assert all(x["success"] for x in rows["expert"])

@@ -17,10 +17,22 @@ def test_quotas_share_a_count_evenly_and_give_the_remainder_to_the_first():
 def test_sample_problems_fills_every_scenario_of_both_splits(tmp_path):
     out = tmp_path / "out"
     r = subprocess.run(
-        [sys.executable, "-m", "pipeline", "stage=sample_problems", "families=[scene_house]",
-         "+sample.counts.scene_house={train: 8, eval: 4}", "run=s", f"outputs_dir={out}", "workers=1"],
-        capture_output=True, text=True, check=False, timeout=300,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "pipeline",
+            "stage=sample_problems",
+            "families=[scene_house]",
+            "+sample.counts.scene_house={train: 8, eval: 4}",
+            "run=s",
+            f"outputs_dir={out}",
+            "workers=1",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr[-2000:]
     manifest = json.loads((out / "s" / "sample_problems" / "manifest.json").read_text())
     summary = manifest["summary"]["families"]["scene_house"]
