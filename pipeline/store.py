@@ -8,18 +8,12 @@ from pathlib import Path
 
 from pipeline.errors import InputFileError
 from pipeline.io import atomic_write_jsonl, read_jsonl_numbered
+from pipeline.work import BAD_ENTRY, Outcome
 
 REJECTED_FILE = "rejected.jsonl"
 
 
 CACHE_FILE = "cache.jsonl"
-
-# A cache line of the wrong shape is an error, not a silent recompute: only the runner writes
-# this file, so such a line means a hand edit or another program's file, which a user should see.
-BAD_ENTRY = (
-    'expected a cache entry, a JSON object {"key": ..., "records": [...], "rejections": [...]}; '
-    "delete the line, or rerun the stage with force=true"
-)
 
 
 class WorkCache:
@@ -32,8 +26,6 @@ class WorkCache:
     """
 
     def __init__(self, stage_dir: str | Path):
-        from pipeline.work import Outcome
-
         self.path = Path(stage_dir) / CACHE_FILE
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._entries: dict[str, dict] = {}
@@ -44,14 +36,13 @@ class WorkCache:
                 raise InputFileError(f"{where}: {BAD_ENTRY}")
             self._entries[entry["key"]] = entry
             self._where[entry["key"]] = where
-        self._outcome = Outcome
         self.used: list[str] = []
 
     def get(self, key: str):
         entry = self._entries.get(key)
         if entry is None:
             return None
-        return self._outcome.from_json(entry, self._where.get(key, f"{self.path} (key {key})"))
+        return Outcome.from_json(entry, self._where.get(key, f"{self.path} (key {key})"))
 
     def put(self, key: str, outcome) -> None:
         entry = {"key": key, **outcome.to_json()}

@@ -13,6 +13,13 @@ from typing import Any
 from pipeline.errors import InputFileError
 from pipeline.records import Record, Rejection, record_type
 
+# A cache line of the wrong shape is an error, not a silent recompute: only the runner writes
+# this file, so such a line means a hand edit or another program's file, which a user should see.
+BAD_ENTRY = (
+    'expected a cache entry, a JSON object {"key": ..., "records": [...], "rejections": [...]}; '
+    "delete the line, or rerun the stage with force=true"
+)
+
 
 @dataclass(frozen=True)
 class Item:
@@ -50,8 +57,6 @@ class Outcome:
     @classmethod
     def from_json(cls, data: dict, where: str = "") -> Outcome:
         """An outcome from its cache entry; an entry of the wrong shape is an error naming ``where``."""
-        from pipeline.store import BAD_ENTRY
-
         if not isinstance(data, dict) or not all(isinstance(data.get(k), list) for k in ("records", "rejections")):
             raise InputFileError(f"{where}: {BAD_ENTRY}")
         records = []
