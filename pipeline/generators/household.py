@@ -589,158 +589,194 @@ def constructive_plan(init: Iterable[Atom], goal: Iterable[Atom], max_steps: int
     Not optimal in general, but when its length equals :func:`lower_bound` it is, which certifies the
     optimal length of problems far beyond A* with LM-cut. None when it gets stuck.
     """
-    init, goal = set(init), list(goal)
-    twice = handled_twice(init, goal)
-    pos: dict[str, tuple[str, str]] = {a[1][0]: (a[0], a[1][1]) for a in init if a[0] in POSITION_PREDICATES}
-    final = {a[1][0]: (a[0], a[1][1]) for a in goal if a[0] in POSITION_PREDICATES}
-    assemble = {a[1][0] for a in goal if a[0] == "assembled" and a not in init}
-    base = {a[1][0]: a[1][1] for a in init if a[0] == "base-part"}
-    prev = {a[1][1]: a[1][0] for a in init if a[0] == "next-part"}
-    lid = {a[1][0]: a[0] for a in init if a[0] in ("open", "closed")}
-    close_at_end = {a[1][0] for a in goal if a[0] == "closed"}
-    tables = list(dict.fromkeys(f for kind, f in pos.values() if kind == "on-furniture"))
-    aside = tables[0] if tables else None
-    plan: list[str] = []
+    return _Construction(init, goal, max_steps).run()
 
-    def on_top(x: str) -> str | None:
-        return next((y for y, (k, s) in pos.items() if k == "on" and s == x), None)
 
-    def clear(x: str) -> bool:
-        return on_top(x) is None and lid.get(x) != "open"
+class _Construction:
+    """The state of :func:`constructive_plan` as it builds its plan: where each object is, the lids, the
+    steps so far; the tests on that state, and one method per kind of step."""
 
-    def placed(x: str) -> bool:  # in its final place, on objects in theirs
-        if x in assemble:
-            return pos.get(x, ("",))[0] == "mounted"
-        if x not in final:
+    def __init__(self, init: Iterable[Atom], goal: Iterable[Atom], max_steps: int) -> None:
+        init, goal = set(init), list(goal)
+        self.max_steps = max_steps
+        self.twice = handled_twice(init, goal)
+        self.pos: dict[str, tuple[str, str]] = {a[1][0]: (a[0], a[1][1]) for a in init if a[0] in POSITION_PREDICATES}
+        self.final = {a[1][0]: (a[0], a[1][1]) for a in goal if a[0] in POSITION_PREDICATES}
+        self.assemble = {a[1][0] for a in goal if a[0] == "assembled" and a not in init}
+        self.base = {a[1][0]: a[1][1] for a in init if a[0] == "base-part"}
+        self.prev = {a[1][1]: a[1][0] for a in init if a[0] == "next-part"}
+        self.lid = {a[1][0]: a[0] for a in init if a[0] in ("open", "closed")}
+        self.close_at_end = {a[1][0] for a in goal if a[0] == "closed"}
+        tables = list(dict.fromkeys(f for kind, f in self.pos.values() if kind == "on-furniture"))
+        self.aside = tables[0] if tables else None
+        self.plan: list[str] = []
+
+    def run(self) -> list[str] | None:
+        while len(self.plan) < self.max_steps:
+            objects = sorted(self.pos, key=lambda o: (o not in self.twice, o))
+            # 1. Straight to the final place; 2. lids; then, unless all is done, 3. out of the way.
+            if self.move_to_final(objects) or self.open_lid() or self.close_lid():
+                continue
+            if self.finished():
+                return self.plan
+            if not self.move_aside(objects):
+                return None
+        return None
+
+    # ---- tests on the current state ----
+    def on_top(self, x: str) -> str | None:
+        return next((y for y, (k, s) in self.pos.items() if k == "on" and s == x), None)
+
+    def clear(self, x: str) -> bool:
+        return self.on_top(x) is None and self.lid.get(x) != "open"
+
+    def placed(self, x: str) -> bool:  # in its final place, on objects in theirs
+        if x in self.assemble:
+            return self.pos.get(x, ("",))[0] == "mounted"
+        if x not in self.final:
             return True
-        if pos.get(x) != final[x]:
+        if self.pos.get(x) != self.final[x]:
             return False
-        return final[x][0] != "on" or done(final[x][1])
+        return self.final[x][0] != "on" or self.done(self.final[x][1])
 
-    def done(x: str) -> bool:  # placed, and a container packed and closed
-        return placed(x) and not (x in lid and (pending(x) or x in close_at_end and lid[x] == "open"))
+    def done(self, x: str) -> bool:  # placed, and a container packed and closed
+        lid = self.lid
+        return self.placed(x) and not (x in lid and (self.pending(x) or x in self.close_at_end and lid[x] == "open"))
 
-    def pending(c: str) -> bool:  # a container whose contents must still change
+    def pending(self, c: str) -> bool:  # a container whose contents must still change
+        pos, final = self.pos, self.final
         return any((final.get(t) == ("in", c)) != (pos.get(t) == ("in", c)) for t in pos if t != c)
 
-    def blocks(x: str) -> bool:  # lies above something that must move, be mounted or be opened
-        k, s = pos.get(x, ("", ""))
+    def blocks(self, x: str) -> bool:  # lies above something that must move, be mounted or be opened
+        k, s = self.pos.get(x, ("", ""))
         while k == "on":
-            if not done(s) or (s in lid and lid[s] == "closed" and pending(s)):
+            if not self.done(s) or (s in self.lid and self.lid[s] == "closed" and self.pending(s)):
                 return True
-            k, s = pos.get(s, ("", ""))
+            k, s = self.pos.get(s, ("", ""))
         return False
 
-    def wanted(y: str) -> bool:  # could go final (or be opened) at once if it were uncovered
-        if y in lid and lid[y] == "closed" and pending(y):
+    def wanted(self, y: str) -> bool:  # could go final (or be opened) at once if it were uncovered
+        if y in self.lid and self.lid[y] == "closed" and self.pending(y):
             return True
-        return not done(y) and (y in final or y in assemble) and ready(y) is not None
+        return not self.done(y) and (y in self.final or y in self.assemble) and self.ready(y) is not None
 
-    def depth_to_wanted(x: str) -> int:  # how many objects lie between x and the nearest wanted one below
-        depth, (k, s) = 0, pos[x]
+    def depth_to_wanted(self, x: str) -> int:  # how many objects lie between x and the nearest wanted one below
+        depth, (k, s) = 0, self.pos[x]
         while k == "on":
-            if wanted(s):
+            if self.wanted(s):
                 return depth
-            depth, (k, s) = depth + 1, pos.get(s, ("", ""))
-        return max_steps
+            depth, (k, s) = depth + 1, self.pos.get(s, ("", ""))
+        return self.max_steps
 
-    def takeable(x: str) -> bool:
-        k, s = pos[x]
-        return k in ("on-furniture", "on") and clear(x) or k == "in" and lid.get(s) == "open"
+    def takeable(self, x: str) -> bool:
+        k, s = self.pos[x]
+        return k in ("on-furniture", "on") and self.clear(x) or k == "in" and self.lid.get(s) == "open"
 
-    def ready(x: str) -> str | None:  # the step that puts the held x in its final place now, if any
-        if x in assemble:
-            if base.get(x):
-                return f"(assemble-base {x} {base[x]})"
-            p = prev.get(x)
-            if p is not None and pos.get(p, ("",))[0] == "mounted":
-                return f"(assemble {x} {p} {pos[p][1]})"
-            return None
-        k, s = final.get(x, ("on-furniture", aside))
+    def ready(self, x: str) -> str | None:  # the step that puts the held x in its final place now, if any
+        if x in self.assemble:
+            return self._assembly_step(x)
+        k, s = self.final.get(x, ("on-furniture", self.aside))
         if k == "on-furniture":
             return f"(put-down {x} {s})"
-        if k == "on" and done(s) and clear(s):
+        if k == "on" and self.done(s) and self.clear(s):
             return f"(stack {x} {s})"
-        if k == "in" and lid.get(s) == "open":
+        if k == "in" and self.lid.get(s) == "open":
             return f"(pack {x} {s})"
         return None
 
-    def take(x: str) -> None:
-        k, s = pos.pop(x)
-        plan.append(
+    def _assembly_step(self, x: str) -> str | None:  # the step that mounts the held part x now, if any
+        if self.base.get(x):
+            return f"(assemble-base {x} {self.base[x]})"
+        p = self.prev.get(x)
+        if p is not None and self.pos.get(p, ("",))[0] == "mounted":
+            return f"(assemble {x} {p} {self.pos[p][1]})"
+        return None
+
+    # ---- steps ----
+    def take(self, x: str) -> None:
+        k, s = self.pos.pop(x)
+        self.plan.append(
             {"on-furniture": "(pick-up {} {})", "on": "(unstack {} {})", "in": "(unpack {} {})"}[k].format(x, s)
         )
 
-    def place(x: str, step: str) -> None:
-        plan.append(step)
+    def place(self, x: str, step: str) -> None:
+        self.plan.append(step)
         words = step.strip("()").split()
         kind = {"put-down": "on-furniture", "stack": "on", "pack": "in"}.get(words[0], "mounted")
-        pos[x] = (kind, words[-1])
+        self.pos[x] = (kind, words[-1])
 
-    while len(plan) < max_steps:
-        objects = sorted(pos, key=lambda o: (o not in twice, o))
-        # 1. Straight to the final place.
-        move = next(
-            (
-                x
-                for x in objects
-                if not placed(x)
-                and (x in final or x in assemble)
-                and takeable(x)
-                and (lid.get(x) != "open")
-                and _ready_after_take(x, pos, ready, take, place)
-            ),
-            None,
+    def move_to_final(self, objects: list[str]) -> bool:
+        """Take the first object that can go straight to its final place and put it there."""
+        return any(
+            not self.placed(x)
+            and (x in self.final or x in self.assemble)
+            and self.takeable(x)
+            and (self.lid.get(x) != "open")
+            and self._ready_after_take(x)
+            for x in objects
         )
-        if move is not None:
-            continue
-        # 2. Lids: open what must change and is clear, close what is finished.
-        c = next((c for c in sorted(lid) if lid[c] == "closed" and pending(c) and clear(c)), None)
-        if c is not None:
-            lid[c] = "open"
-            plan.append(f"(open-container {c})")
-            continue
+
+    def _ready_after_take(self, x: str) -> bool:
+        """Take ``x`` and put it in its final place when that is possible now (checked before taking)."""
+        saved = self.pos[x]
+        del self.pos[x]  # the held x no longer covers anything
+        step = self.ready(x)
+        self.pos[x] = saved
+        if step is None:
+            return False
+        self.take(x)
+        self.place(x, step)
+        return True
+
+    def open_lid(self) -> bool:
+        """Open a closed container whose contents must change, once it is clear."""
+        lid = self.lid
+        c = next((c for c in sorted(lid) if lid[c] == "closed" and self.pending(c) and self.clear(c)), None)
+        if c is None:
+            return False
+        lid[c] = "open"
+        self.plan.append(f"(open-container {c})")
+        return True
+
+    def close_lid(self) -> bool:
+        """Close an open container whose contents are final, if it must end closed or is still to move."""
+        lid = self.lid
         c = next(
             (
                 c
                 for c in sorted(lid)
-                if lid[c] == "open" and not pending(c) and (c in close_at_end or pos.get(c) != final.get(c))
+                if lid[c] == "open"
+                and not self.pending(c)
+                and (c in self.close_at_end or self.pos.get(c) != self.final.get(c))
             ),
             None,
         )
-        if c is not None:
-            lid[c] = "closed"
-            plan.append(f"(close-container {c})")
-            continue
-        if (
-            all(done(x) for x in pos)
-            and not any(lid[c] == "open" for c in close_at_end)
-            and not any(x not in pos for x in assemble)
-        ):
-            return plan
-        # 3. Out of the way: the top of a pile that covers unfinished work, or what must leave an open
-        # container but has nowhere to go yet, goes aside.
+        if c is None:
+            return False
+        lid[c] = "closed"
+        self.plan.append(f"(close-container {c})")
+        return True
+
+    def finished(self) -> bool:
+        return (
+            all(self.done(x) for x in self.pos)
+            and not any(self.lid[c] == "open" for c in self.close_at_end)
+            and not any(x not in self.pos for x in self.assemble)
+        )
+
+    def move_aside(self, objects: list[str]) -> bool:
+        """The top of a pile that covers unfinished work, or what must leave an open container but has
+        nowhere to go yet, goes aside (to its final place if that has become possible). False when stuck."""
+        pos = self.pos
         cands = [
             x
             for x in objects
-            if takeable(x) and (pos[x][0] == "on" and blocks(x) or pos[x][0] == "in" and final.get(x) != pos[x])
+            if self.takeable(x)
+            and (pos[x][0] == "on" and self.blocks(x) or pos[x][0] == "in" and self.final.get(x) != pos[x])
         ]
-        x = min(cands, key=lambda o: (depth_to_wanted(o), cands.index(o)), default=None)
-        if x is None or aside is None:
-            return None
-        take(x)
-        place(x, ready(x) or f"(put-down {x} {aside})")
-    return None
-
-
-def _ready_after_take(x, pos, ready, take, place) -> bool:
-    """Take ``x`` and put it in its final place when that is possible now (checked before taking)."""
-    saved = pos[x]
-    del pos[x]  # the held x no longer covers anything
-    step = ready(x)
-    pos[x] = saved
-    if step is None:
-        return False
-    take(x)
-    place(x, step)
-    return True
+        x = min(cands, key=lambda o: (self.depth_to_wanted(o), cands.index(o)), default=None)
+        if x is None or self.aside is None:
+            return False
+        self.take(x)
+        self.place(x, self.ready(x) or f"(put-down {x} {self.aside})")
+        return True

@@ -434,6 +434,22 @@ def _learn_positive(sig: Signature, name: str, params, obs, static: frozenset[st
     for (s, _, t), g in zip(obs, grounded, strict=False):
         pre -= {k for k in pre if g[k] not in s}
         possible_add -= {k for k in possible_add if g[k] not in t}
+    certain_add, not_deleted = _certain_adds(name, cands, obs, grounded, possible_add, static)
+    delete = set(range(len(cands))) - not_deleted - certain_add
+    equal, not_equal = _observed_equalities(sig, params, obs) if sig.equality else ([], [])
+
+    def pick(ks):
+        return _sorted_atoms(cands[k] for k in ks)
+
+    return LearnedAction(
+        name, tuple(params), pick(pre), [], equal, not_equal, pick(certain_add), pick(delete), len(obs)
+    )
+
+
+def _certain_adds(name: str, cands, obs, grounded, possible_add: set[int], static: frozenset[str]):
+    """(certain_add, not_deleted): the candidates that must be add effects, since they alone explain an atom
+    that became true, and those that cannot be delete effects, since the atom is true after the action and
+    no other lifting could have re-added it."""
     certain_add: set[int] = set()
     not_deleted: set[int] = set()
     for (s, args, t), g in zip(obs, grounded, strict=False):
@@ -459,22 +475,20 @@ def _learn_positive(sig: Signature, name: str, params, obs, static: frozenset[st
                 for k in ks:
                     if not any(k2 != k for k2 in adders):
                         not_deleted.add(k)
-    delete = set(range(len(cands))) - not_deleted - certain_add
+    return certain_add, not_deleted
+
+
+def _observed_equalities(sig: Signature, params, obs) -> tuple[list, list]:
+    """(equal, not_equal): the reference pairs that named the same object in every observation, and those
+    that never did."""
     equal, not_equal = [], []
-    if sig.equality:
-        for a, b in _ref_pairs(sig, params):
-            same = [_resolve(a, args) == _resolve(b, args) for _, args, _ in obs]
-            if all(same):
-                equal.append((a, b))
-            elif not any(same):
-                not_equal.append((a, b))
-
-    def pick(ks):
-        return _sorted_atoms(cands[k] for k in ks)
-
-    return LearnedAction(
-        name, tuple(params), pick(pre), [], equal, not_equal, pick(certain_add), pick(delete), len(obs)
-    )
+    for a, b in _ref_pairs(sig, params):
+        same = [_resolve(a, args) == _resolve(b, args) for _, args, _ in obs]
+        if all(same):
+            equal.append((a, b))
+        elif not any(same):
+            not_equal.append((a, b))
+    return equal, not_equal
 
 
 def _learn_exact(sig: Signature, name: str, params, obs, static: frozenset[str] = frozenset()) -> LearnedAction:

@@ -93,6 +93,27 @@ def _resolve(ref: ArgRef, binding: Sequence[str]) -> str:
     return binding[ref] if isinstance(ref, int) else ref
 
 
+def _checks_by_last_param(s: Schema, static: set[str]) -> list[list]:
+    """checks[k]: the static preconditions and (in)equalities of ``s`` whose last parameter is k, so that
+    the grounder tests each as soon as it can (constant-only ones go first)."""
+
+    def last_param(refs) -> int:
+        return max((r for r in refs if isinstance(r, int)), default=0)
+
+    checks: list[list] = [[] for _ in range(max(len(s.params), 1))]
+    for a in s.pre_pos:
+        if a.predicate in static:
+            checks[last_param(a.args)].append(("pos", a))
+    for a in s.pre_neg:
+        if a.predicate in static:
+            checks[last_param(a.args)].append(("neg", a))
+    for pair in s.equal:
+        checks[last_param(pair)].append(("eq", pair))
+    for pair in s.not_equal:
+        checks[last_param(pair)].append(("neq", pair))
+    return checks
+
+
 def _literals(node: FNode, params: dict[str, int], out: dict[str, list]) -> None:
     """Flatten a precondition into positive, negative and (in)equality literals."""
     if node.is_and():
@@ -368,22 +389,7 @@ class StripsTask:
         n = len(s.params)
         domains = [self.objects_of_type(t) for t in s.param_types]
         init = self.init_atoms
-
-        def last_param(refs) -> int:
-            return max((r for r in refs if isinstance(r, int)), default=0)
-
-        # checks[k]: constraints whose last parameter is k (constant-only ones go first).
-        checks: list[list] = [[] for _ in range(max(n, 1))]
-        for a in s.pre_pos:
-            if a.predicate in static:
-                checks[last_param(a.args)].append(("pos", a))
-        for a in s.pre_neg:
-            if a.predicate in static:
-                checks[last_param(a.args)].append(("neg", a))
-        for pair in s.equal:
-            checks[last_param(pair)].append(("eq", pair))
-        for pair in s.not_equal:
-            checks[last_param(pair)].append(("neq", pair))
+        checks = _checks_by_last_param(s, static)
 
         def ok(kind, item, binding) -> bool:
             if kind == "pos":

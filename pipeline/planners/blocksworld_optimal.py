@@ -67,22 +67,27 @@ def _read_task(task: PlanningTask):
     if any(p not in allowed for p, _ in s.goal_pos):
         raise NotBlocksworld("goal atoms other than on, on-table, facing, clear, arm-empty")
 
-    turns: dict[int, list[str]] = {}  # block -> the orientations to pass through while held
-    if rotate:
-        edges: dict[str, list[str]] = {}
-        for pred, args in s.init_atoms:
-            if pred == "quarter-turn":
-                edges.setdefault(args[0], []).append(args[1])
-        facing = {index[a[0]]: a[1] for p, a in s.init_atoms if p == "facing"}
-        for pred, args in s.goal_pos:
-            if pred == "facing":
-                b, want = index[args[0]], args[1]
-                path = _turn_path(edges, facing.get(b), want)
-                if path is None:
-                    raise NotBlocksworld(f"block {args[0]} cannot be turned to {want}")
-                if path:
-                    turns[b] = [facing[b], *path]
+    turns = _goal_turns(s, index) if rotate else {}
     return blocks, init_below, goal_below, turns
+
+
+def _goal_turns(s, index: dict[str, int]) -> dict[int, list[str]]:
+    """bw_align: for each block the goal turns, the orientations it passes through while held (its own first)."""
+    turns: dict[int, list[str]] = {}
+    edges: dict[str, list[str]] = {}
+    for pred, args in s.init_atoms:
+        if pred == "quarter-turn":
+            edges.setdefault(args[0], []).append(args[1])
+    facing = {index[a[0]]: a[1] for p, a in s.init_atoms if p == "facing"}
+    for pred, args in s.goal_pos:
+        if pred == "facing":
+            b, want = index[args[0]], args[1]
+            path = _turn_path(edges, facing.get(b), want)
+            if path is None:
+                raise NotBlocksworld(f"block {args[0]} cannot be turned to {want}")
+            if path:
+                turns[b] = [facing[b], *path]
+    return turns
 
 
 def _turn_path(edges: dict[str, list[str]], start: str | None, goal: str) -> list[str] | None:
@@ -110,15 +115,59 @@ def optimal_moves(init_below, goal_below, turn_cost, max_nodes=500_000, deadline
     """A* in move space. Returns (moves, expanded) with moves as (block, destination), or (None, expanded)."""
     n = len(init_below)
     goal = tuple(goal_below[i] for i in range(n))
-    # goal_chain[x]: blocks strictly below x in its goal tower.
+    chain = _goal_chains(goal)
+    rot = tuple(turn_cost.get(i, 0) for i in range(n))
+    analyse = _analyser(goal, chain, rot)
+    start = (tuple(init_below[i] for i in range(n)), sum(1 << i for i in rot_blocks(rot)))
+    counter = itertools.count()
+    _, _, h0 = analyse(*start)
+    # Entries (f, -g, tie, g, state): among equal f, deeper nodes first.
+    frontier = [(h0, 0, next(counter), 0, start)]
+    best_g = {start: 0}
+    parent: dict = {start: None}
+    expanded = 0
+    while frontier:
+        _, _, _, g, node = heapq.heappop(frontier)
+        if g > best_g.get(node, g):
+            continue
+        below, pending = node
+        above, final, h = analyse(below, pending)
+        if h == 0:
+            return _moves_to(node, parent), expanded
+        expanded += 1
+        if expanded > max_nodes or (deadline is not None and expanded % 256 == 0 and time.monotonic() > deadline):
+            return None, expanded
+        for x, dest in _successor_moves(below, above, final, goal):
+            nb = list(below)
+            nb[x] = dest
+            npend = pending & ~(1 << x)
+            child = (tuple(nb), npend)
+            cost = 2 + (rot[x] if pending >> x & 1 else 0)
+            ng = g + cost
+            if ng < best_g.get(child, 1 << 60):
+                best_g[child] = ng
+                parent[child] = (node, (x, dest))
+                _, _, hc = analyse(*child)
+                heapq.heappush(frontier, (ng + hc, -ng, next(counter), ng, child))
+    return None, expanded
+
+
+def _goal_chains(goal: tuple[int, ...]) -> list[set[int]]:
+    """chain[x]: the blocks strictly below x in its goal tower."""
     chain = []
-    for x in range(n):
+    for x in range(len(goal)):
         c, y = set(), goal[x]
         while y != TABLE:
             c.add(y)
             y = goal[y]
         chain.append(c)
-    rot = tuple(turn_cost.get(i, 0) for i in range(n))
+    return chain
+
+
+def _analyser(goal, chain, rot):
+    """The search's node evaluation: analyse(below, pending) -> (above, final, h), with h the heuristic of
+    the module docstring (a closure over the goal, so that each call pays for nothing but the node)."""
+    n = len(goal)
 
     def analyse(below, pending):
         above = [None] * n
@@ -141,54 +190,30 @@ def optimal_moves(init_below, goal_below, turn_cost, max_nodes=500_000, deadline
                 x = above[x]
         return above, final, h
 
-    start = (tuple(init_below[i] for i in range(n)), sum(1 << i for i in rot_blocks(rot)))
-    counter = itertools.count()
-    _, _, h0 = analyse(*start)
-    # Entries (f, -g, tie, g, state): among equal f, deeper nodes first.
-    frontier = [(h0, 0, next(counter), 0, start)]
-    best_g = {start: 0}
-    parent: dict = {start: None}
-    expanded = 0
-    while frontier:
-        _, _, _, g, node = heapq.heappop(frontier)
-        if g > best_g.get(node, g):
+    return analyse
+
+
+def _successor_moves(below, above, final, goal) -> list[tuple[int, int]]:
+    """The moves to try from a node (Gupta & Nau): a constructive move if there is one, as it is all we
+    need to try, else each clear misplaced block that is not on the table goes there."""
+    clear = [x for x in range(len(below)) if above[x] is None]
+    for x in clear:
+        if final[x]:
             continue
-        below, pending = node
-        above, final, h = analyse(below, pending)
-        if h == 0:
-            moves = []
-            while parent[node] is not None:
-                node, move = parent[node]
-                moves.append(move)
-            return moves[::-1], expanded
-        expanded += 1
-        if expanded > max_nodes or (deadline is not None and expanded % 256 == 0 and time.monotonic() > deadline):
-            return None, expanded
-        clear = [x for x in range(n) if above[x] is None]
-        successors = []
-        for x in clear:  # a constructive move, if there is one, is all we need to try
-            if final[x]:
-                continue
-            dest = goal[x]
-            # x may already sit on its goal support and only need turning: it moves back onto it.
-            if dest == TABLE or (above[dest] in (None, x) and final[dest]):
-                successors = [(x, dest)]
-                break
-        else:
-            successors = [(x, TABLE) for x in clear if not final[x] and below[x] != TABLE]
-        for x, dest in successors:
-            nb = list(below)
-            nb[x] = dest
-            npend = pending & ~(1 << x)
-            child = (tuple(nb), npend)
-            cost = 2 + (rot[x] if pending >> x & 1 else 0)
-            ng = g + cost
-            if ng < best_g.get(child, 1 << 60):
-                best_g[child] = ng
-                parent[child] = (node, (x, dest))
-                _, _, hc = analyse(*child)
-                heapq.heappush(frontier, (ng + hc, -ng, next(counter), ng, child))
-    return None, expanded
+        dest = goal[x]
+        # x may already sit on its goal support and only need turning: it moves back onto it.
+        if dest == TABLE or (above[dest] in (None, x) and final[dest]):
+            return [(x, dest)]
+    return [(x, TABLE) for x in clear if not final[x] and below[x] != TABLE]
+
+
+def _moves_to(node, parent) -> list[tuple[int, int]]:
+    """The moves from the start to ``node``, following the search's parent links."""
+    moves = []
+    while parent[node] is not None:
+        node, move = parent[node]
+        moves.append(move)
+    return moves[::-1]
 
 
 def rot_blocks(rot):

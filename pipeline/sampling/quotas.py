@@ -182,16 +182,7 @@ def length_problems(family, sample) -> list[str]:
     """What is wrong with a family's ``length`` (family.yaml, or ``sample.families``) and its ``sample.counts``
     entry, as messages."""
     given = (sample.get("families") or {}).get(family.name) or {}
-    out = [
-        f"sample.families.{family.name}.{k}: unknown key; known: {', '.join(OVERRIDE_KEYS)}"
-        for k in given
-        if k not in OVERRIDE_KEYS
-    ]
-    sizes = given.get("sizes")
-    if sizes is not None and not _size_range(sizes):
-        out.append(
-            f"sample.families.{family.name}.sizes={_plain(sizes)!r}: expected {{min: N, max: M}} with 1 <= N <= M"
-        )
+    out = _override_problems(family.name, given)
     if out:
         return out
     where = (
@@ -203,9 +194,33 @@ def length_problems(family, sample) -> list[str]:
     length = family.length or {}
     if not isinstance(length, dict):
         return [f"{where}: expected a mapping of {', '.join(LENGTH_KEYS)}"]
-    out = [f"{where}.{k}: unknown key; known: {', '.join(LENGTH_KEYS)}" for k in length if k not in LENGTH_KEYS]
     edges = length.get("bins", list(sample.bins))
-    n_bins = len(edges) - 1
+    out = _length_key_problems(where, length, len(edges) - 1, sample)
+    labels = length.get("labels")
+    if not out and labels is not None:
+        out += _label_problems(where, labels, edges, bool(length.get("closed", False)))
+    given = (sample.get("counts") or {}).get(family.name)
+    if given is not None and family.unseen and int(given.train):
+        out.append(f"sample.counts.{family.name}.train={given.train}: an unseen family has no training problems")
+    return out
+
+
+def _override_problems(name: str, given) -> list[str]:
+    """Unknown keys and a malformed ``sizes`` in ``sample.families.<name>``."""
+    out = [
+        f"sample.families.{name}.{k}: unknown key; known: {', '.join(OVERRIDE_KEYS)}"
+        for k in given
+        if k not in OVERRIDE_KEYS
+    ]
+    sizes = given.get("sizes")
+    if sizes is not None and not _size_range(sizes):
+        out.append(f"sample.families.{name}.sizes={_plain(sizes)!r}: expected {{min: N, max: M}} with 1 <= N <= M")
+    return out
+
+
+def _length_key_problems(where: str, length: dict, n_bins: int, sample) -> list[str]:
+    """Each key of a ``length`` mapping on its own: unknown keys, edges, weights per bin, ``closed``."""
+    out = [f"{where}.{k}: unknown key; known: {', '.join(LENGTH_KEYS)}" for k in length if k not in LENGTH_KEYS]
     for key in ("bins", "labels"):
         v = length.get(key)
         if v is not None and not (_numbers(v) and len(v) >= 2 and all(b > a for a, b in pairwise(v))):
@@ -225,17 +240,16 @@ def length_problems(family, sample) -> list[str]:
         )
     if "closed" in length and not isinstance(length["closed"], bool):
         out.append(f"{where}.closed={length['closed']!r}: expected true or false")
-    labels = length.get("labels")
-    if not out and labels is not None:
-        closed = bool(length.get("closed", False))
-        for i, (lo, hi) in enumerate(pairwise(edges)):
-            if not _inside(lo, hi, labels, closed and i == n_bins - 1):
-                out.append(f"{where}.labels={labels!r}: the quota bin {lo:g}-{hi:g} is not inside one label bin")
-                break
-    given = (sample.get("counts") or {}).get(family.name)
-    if given is not None and family.unseen and int(given.train):
-        out.append(f"sample.counts.{family.name}.train={given.train}: an unseen family has no training problems")
     return out
+
+
+def _label_problems(where: str, labels, edges, closed: bool) -> list[str]:
+    """The first quota bin that straddles label bins (checked only once the edges themselves are sound)."""
+    n_bins = len(edges) - 1
+    for i, (lo, hi) in enumerate(pairwise(edges)):
+        if not _inside(lo, hi, labels, closed and i == n_bins - 1):
+            return [f"{where}.labels={labels!r}: the quota bin {lo:g}-{hi:g} is not inside one label bin"]
+    return []
 
 
 def _size_range(sizes) -> bool:
