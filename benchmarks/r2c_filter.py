@@ -35,9 +35,9 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline.kinds.grid.board import board_of_grid
 from pipeline.kinds.grid.chessboard import board_text, count_tokens, m2c, m2c_loops
-from pipeline.kinds.grid.semantic_map import SemanticMap
+from pipeline.worlds.board import board_of_grid
+from pipeline.worlds.semantic_map import SemanticMap
 
 W = 64
 FURNITURE = ("table", "sofa", "bed", "shelf", "desk", "counter")

@@ -4,7 +4,7 @@ succeeds.
     OMP_NUM_THREADS=1 python benchmarks/r2c_oracle.py [--sizes 8 16 25] [--episodes 24] [--json PATH]
 
 Each size gets the same episodes for both columns: houses of ``size`` x ``size`` MiniGrid
-cells from :func:`pipeline.kinds.grid.world.generate_house` (8 is one room, 25 about nine),
+cells from :func:`pipeline.worlds.houses.generate_house` (8 is one room, 25 about nine),
 the task types in turn (goto, pickup, put, open; a draw the generator refuses, such as an
 open task in a house without doors, is skipped for the next seed). An episode is what solve
 runs per problem, :func:`pipeline.kinds.grid.session.run_oracle` with the default rules
@@ -30,7 +30,7 @@ from pathlib import Path
 
 from pipeline.kinds.grid.session import run_oracle
 from pipeline.kinds.grid.state import Rules
-from pipeline.kinds.grid.world import TASK_TYPES, generate_house
+from pipeline.worlds.houses import TASK_TYPES, generate_house
 
 
 def specs_for(size: int, episodes: int) -> list[dict]:

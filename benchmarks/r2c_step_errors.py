@@ -58,9 +58,8 @@ def main(argv: list[str] | None = None) -> int:
         )
         return 2
 
-    from pipeline.kinds.grid.cotd import cotd_answer, prompt
-    from pipeline.kinds.grid.episode import rules_of
-    from pipeline.kinds.grid.records import parts_of
+    from pipeline.kinds.grid.cotd import cotd_answer, parts_of, prompt
+    from pipeline.kinds.grid.state import rules_of
 
     params = json.loads((args.run / "make_cot" / "manifest.json").read_text()).get("config", {})
     grid, style = params.get("grid") or {}, (params.get("cot") or {}).get("style", "template")

@@ -1,7 +1,7 @@
 # Evaluation only: object classes (plant, towel) and a room type (bathroom) no seen grid family trains on.
 kind: grid
 family_split: unseen
-generator: pipeline.kinds.grid.world:generate_house
+generator: pipeline.worlds.houses:generate_house
 sizes: {min: 7, max: 8}
 task_types: [goto, pickup]
 vocabulary:

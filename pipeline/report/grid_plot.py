@@ -26,10 +26,10 @@ from matplotlib.patches import Patch, Rectangle
 from matplotlib.ticker import MaxNLocator
 
 from pipeline.errors import ConfigError
-from pipeline.kinds.grid.board import CLASS0, OBSTACLE, UNEXPLORED, Board, decode
 from pipeline.records import EvalAnswer
 from pipeline.report.grid import Pictures, grid_answers, model_order
 from pipeline.report.plots import _save
+from pipeline.worlds.board import CLASS0, OBSTACLE, UNEXPLORED, Board, decode
 
 FILE = "grid_episode_{}.png"
 PATTERN = "grid_episode_*.png"  # every file this module may have written (stale ones are removed)

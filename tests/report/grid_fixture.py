@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.kinds.grid.board import CLASS0, FREE, OBSTACLE, UNEXPLORED, Board, encode
 from pipeline.records import EvalAnswer
+from pipeline.worlds.board import CLASS0, FREE, OBSTACLE, UNEXPLORED, Board, encode
 
 CLASSES = ("mug", "table", "red closed door")
 W, F, M, T, D = OBSTACLE, FREE, CLASS0, CLASS0 + 1, CLASS0 + 2

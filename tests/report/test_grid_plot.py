@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from pipeline.errors import ConfigError
-from pipeline.kinds.grid.board import decode, encode
 from pipeline.report import grid_plot
 from pipeline.report.build import Settings, render
 from pipeline.report.inputs import from_summary
+from pipeline.worlds.board import decode, encode
 from report.grid_fixture import CLASSES, FULL, answer, answers, pddl_answer
 from report.synthetic import records, summary
 

@@ -1,9 +1,9 @@
 """The grid navigation task kind (R2C on MiniGrid): an LLM moves an agent square by square on a textual chessboard.
 
 An episode (``Problem.data``: the house or BabyAI level, its instruction and subgoals;
-:mod:`pipeline.kinds.grid.world`, :mod:`pipeline.kinds.grid.babyai`) is played closed loop:
+:mod:`pipeline.worlds.houses`, :mod:`pipeline.worlds.babyai`) is played closed loop:
 every turn the agent's own map, built from MiniGrid's egocentric views only
-(:mod:`pipeline.kinds.grid.semantic_map`), goes through the environment filter
+(:mod:`pipeline.worlds.semantic_map`), goes through the environment filter
 (:mod:`pipeline.kinds.grid.chessboard`: M2C) into the R2C prompt
 (:mod:`pipeline.kinds.grid.cotd`), and the answer's next position is played
 (:mod:`pipeline.kinds.grid.session`). The stages:
@@ -50,8 +50,8 @@ class GridKind(TaskKind):
     def prompt(self, problem, files, fmt="paper"):
         """The first turn's question (make_cot and evaluate ask every turn's through the episode)."""
         from pipeline.kinds.grid.cotd import prompt
-        from pipeline.kinds.grid.episode import rules_of, session_settings
-        from pipeline.kinds.grid.session import GridSession
+        from pipeline.kinds.grid.session import GridSession, session_settings
+        from pipeline.kinds.grid.state import rules_of
 
         session = GridSession(problem.data, rules_of({}), session_settings({}))
         return prompt(session.turn(), rules_of({}), fmt)

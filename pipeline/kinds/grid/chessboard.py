@@ -21,7 +21,7 @@ and ``scale`` stay settings (at ``scale=5``, ``δ < 5`` pixels never fills a who
 max pooling still marks every cell the margin touches).
 
 The text is the paper's *object occupancy coordinate sets*: ``name: {[x, y], ...}``, 1-indexed,
-origin top-left, ``x`` down, ``y`` right (:mod:`pipeline.kinds.grid.board`), one line per
+origin top-left, ``x`` down, ``y`` right (:mod:`pipeline.worlds.board`), one line per
 class, obstacle first; free and unexplored cells are not listed. ``fmt="compact"`` writes
 each class's cells as rows of column ranges (``obstacle: 1:1-8 2:1,8``); both parse back with
 :func:`parse_board_text`.
@@ -36,8 +36,8 @@ import re
 
 import numpy as np
 
-from pipeline.kinds.grid.board import CLASS0, FREE, OBSTACLE, OBSTACLE_NAME, UNEXPLORED, Board, Cell, passable_name
-from pipeline.kinds.grid.semantic_map import SemanticMap
+from pipeline.worlds.board import CLASS0, FREE, OBSTACLE, OBSTACLE_NAME, UNEXPLORED, Board, Cell, passable_name
+from pipeline.worlds.semantic_map import SemanticMap
 
 KEEPS = ("relevant", "all")
 FORMATS = ("paper", "compact")

@@ -44,10 +44,11 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from pipeline.kinds.grid.board import FREE, UNEXPLORED, Board, Cell, direction
+from pipeline.kinds.grid.chessboard import board_text, cells_text
 from pipeline.kinds.grid.oracle import plan, target_cells
-from pipeline.kinds.grid.paths import distance, distance_map
 from pipeline.kinds.grid.state import Rules, Turn
+from pipeline.worlds.board import FREE, UNEXPLORED, Board, Cell, direction
+from pipeline.worlds.paths import distance, distance_map
 
 ALL_PARTS = ("extraction", "direction", "prediction", "selection")
 FORMATS = ("paper", "compact")
@@ -172,8 +173,6 @@ def _board_text(board: Board, fmt: str, unexplored: bool) -> str:
     """The board's occupancy coordinate sets (chessboard.board_text) and, with ``unexplored``, the cells not
     seen yet as one more set: free and unexplored cells are both unlisted there, and a move into an unexplored
     cell is a failed move, so a model must be told which is which."""
-    from pipeline.kinds.grid.chessboard import board_text, cells_text  # lazy: it pulls in the semantic map
-
     text = board_text(board, fmt=fmt)
     rows, cols = np.nonzero(board.cells == UNEXPLORED)
     if unexplored and len(rows):
@@ -198,6 +197,12 @@ def _check_fmt(fmt: str, parts: tuple[str, ...]) -> tuple[str, ...]:
     if unknown:
         raise ValueError(f"parts: unknown {unknown}; expected some of {', '.join(ALL_PARTS)}")
     return tuple(p for p in ALL_PARTS if p in parts)  # the paper's order, whatever order was given
+
+
+def parts_of(style: str, grid: dict) -> tuple[str, ...]:
+    """The CoT-D parts answers are written with and prompts ask for (conf/grid ``parts``): none for
+    ``cot.style=plan``."""
+    return () if style == "plan" else tuple(grid.get("parts") or ALL_PARTS)
 
 
 _ANSWER_FORMS = {

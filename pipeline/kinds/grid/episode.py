@@ -21,32 +21,14 @@ LLM calls, the trajectory and the boards the report draws.
 from __future__ import annotations
 
 from pipeline.kinds import Episode, Score
-from pipeline.kinds.grid.board import encode
-from pipeline.kinds.grid.state import Rules
+from pipeline.kinds.grid.cotd import move_line, parts_of, prompt, read_move
+from pipeline.kinds.grid.decompose import check_subgoals, read_subgoals, td_answer, td_prompt
+from pipeline.kinds.grid.oracle import oracle_move, random_legal_move
+from pipeline.kinds.grid.session import GridSession, session_settings
+from pipeline.kinds.grid.state import rules_of
+from pipeline.worlds.board import encode
 
 UNPARSABLE = "unparsable"
-
-
-def rules_of(grid: dict) -> Rules:
-    r = grid.get("rules") or {}
-    return Rules(
-        max_steps=int(r.get("max_steps", 120)),
-        max_failures=int(r.get("max_failures", 10)),
-        history=int(r.get("history", 5)),
-    )
-
-
-def session_settings(grid: dict) -> dict:
-    """What the session needs of conf/grid: the filter and the agent's view."""
-    board = grid.get("board") or {}
-    return {
-        "scale": int(board.get("scale", 1)),
-        "dilation": int(board.get("dilation", 0)),
-        "map": str(board.get("map", "explored")),
-        "keep": str(board.get("keep", "relevant")),
-        "view_size": int(grid.get("view_size", 7)),
-        "look_around": bool(grid.get("look_around", True)),
-    }
 
 
 def cell_text(cell) -> str:
@@ -55,9 +37,6 @@ def cell_text(cell) -> str:
 
 class GridEpisode(Episode):
     def __init__(self, spec: dict, settings: dict):
-        from pipeline.kinds.grid.records import parts_of
-        from pipeline.kinds.grid.session import GridSession
-
         grid = settings.get("grid") or {}
         self.rules, self.fmt = rules_of(grid), str(settings.get("format", "paper"))
         # The prompt the models were trained on: the CoT-D parts of cot.style, the unexplored cells listed or not.
@@ -84,9 +63,6 @@ class GridEpisode(Episode):
         return self._turn
 
     def messages(self):
-        from pipeline.kinds.grid.cotd import prompt
-        from pipeline.kinds.grid.decompose import td_prompt
-
         if self.decomposing:
             return td_prompt(self.spec.get("instruction", ""), self.fmt)
         if self.decomposition not in (None, "ok"):
@@ -97,8 +73,6 @@ class GridEpisode(Episode):
         )
 
     def feed(self, text: str) -> None:
-        from pipeline.kinds.grid.cotd import read_move
-
         self.calls += 1
         if self.decomposing:
             self._decomposed(text or "")
@@ -116,21 +90,14 @@ class GridEpisode(Episode):
         self._turn = None
 
     def _decomposed(self, text: str) -> None:
-        from pipeline.kinds.grid.decompose import check_subgoals, read_subgoals
-
         self.decomposing = False
         problem = check_subgoals(read_subgoals(text), [tuple(s) for s in self.spec.get("subgoals") or ()])
         self.decomposition = "ok" if problem is None else problem
 
     def reference_answer(self, row: str, rng):
         """The planner row's answer (the oracle on the agent's own map) or the random row's (a legal neighbour)."""
-        from pipeline.kinds.grid.cotd import move_line
-        from pipeline.kinds.grid.oracle import oracle_move, random_legal_move
-
         self.reference_row = True  # its answers are no LLM calls
         if self.decomposing:  # the reference rows are given the true subgoals
-            from pipeline.kinds.grid.decompose import td_answer
-
             return td_answer([tuple(x) for x in self.spec.get("subgoals") or ()], self.fmt), "stop", None
         turn = self.turn()
         move = random_legal_move(turn, rng) if row == "random" else oracle_move(turn)

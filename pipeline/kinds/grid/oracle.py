@@ -16,10 +16,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.kinds.grid.board import FREE, Board, Cell
-from pipeline.kinds.grid.moves import illegal_reason
-from pipeline.kinds.grid.paths import approach_cells, distance, distance_map, frontier_cells
 from pipeline.kinds.grid.state import Turn
+from pipeline.worlds.board import FREE, Board, Cell
+from pipeline.worlds.moves import illegal_reason
+from pipeline.worlds.paths import approach_cells, distance, distance_map, frontier_cells
 
 DOOR_STATES = ("open", "closed", "locked")
 

@@ -16,33 +16,23 @@ from __future__ import annotations
 import random
 
 from pipeline.io import content_hash
+from pipeline.kinds.grid.cotd import check_cotd, cotd_answer, parts_of, prompt, rejected_answers
+from pipeline.kinds.grid.decompose import td_answer, td_prompt
+from pipeline.kinds.grid.solve import solve_episode
+from pipeline.kinds.grid.state import Turn, rules_of
 from pipeline.records import PreferencePair, Reason, Rejection
-
-ALL_PARTS = ("extraction", "direction", "prediction", "selection")
-
-
-def parts_of(style: str, grid: dict) -> tuple[str, ...]:
-    """The CoT-D parts answers are written with and prompts ask for: none for ``cot.style=plan``."""
-    return () if style == "plan" else tuple(grid.get("parts") or ALL_PARTS)
 
 
 def _steps(solution) -> list[tuple]:
-    from pipeline.kinds.grid.state import Turn
-
     return [(Turn.from_data(s["turn"]), tuple(s["move"])) for s in (solution.data or {}).get("steps", [])]
 
 
 def turn_records(problem, solution, style: str, settings: dict):
     """(turn, question, answer) for every step that passes its checks, and a rejection for each that does not."""
-    from pipeline.kinds.grid.cotd import check_cotd, cotd_answer, prompt
-    from pipeline.kinds.grid.episode import rules_of
-
     grid = settings.get("grid") or {}
     fmt, rules, parts = str(settings.get("format", "paper")), rules_of(grid), parts_of(style, grid)
     out, rejected = [], []
     if grid.get("decomposition", True) and problem.data.get("subgoals"):
-        from pipeline.kinds.grid.decompose import td_answer, td_prompt
-
         out.append(
             (
                 None,
@@ -75,9 +65,6 @@ def turn_records(problem, solution, style: str, settings: dict):
 def preference_pairs(problem, records, settings: dict):
     """For each kept step record: its answer chosen, an illegal-move or longer-path answer rejected
     (``cot.preference.pairs_per_problem`` per step at most, the kind drawn from a seeded generator)."""
-    from pipeline.kinds.grid.cotd import rejected_answers
-    from pipeline.kinds.grid.solve import solve_episode
-
     grid = settings.get("grid") or {}
     fmt, style = str(settings.get("format", "paper")), str(settings.get("style", "template"))
     steps_records = [r for r in records if r.turn is not None]

@@ -2,8 +2,8 @@
 layout seeds.
 
 An episode is drawn by the family's generator (family.yaml ``generator``; default
-:func:`pipeline.kinds.grid.world.generate_house`, or the BabyAI levels of
-:func:`pipeline.kinds.grid.babyai.generate_level`) from a layout seed, a size
+:func:`pipeline.worlds.houses.generate_house`, or the BabyAI levels of
+:func:`pipeline.worlds.babyai.generate_level`) from a layout seed, a size
 (family.yaml ``sizes``, the house's side in cells) and a task type (``task_types``
 in turn). Its length is the oracle's number of moves on the agent's own map
 (:func:`pipeline.kinds.grid.session.run_oracle`), and it is binned like a PDDL
@@ -25,11 +25,13 @@ from dataclasses import dataclass, replace
 from pipeline.families import load_generator
 from pipeline.io import content_hash
 from pipeline.kinds import Sampled, kind_settings
+from pipeline.kinds.grid.session import run_oracle, session_settings
+from pipeline.kinds.grid.state import rules_of
 from pipeline.records import Problem, Reason, Rejection
 from pipeline.sampling.quotas import FamilyPlan, as_sampled, family_counts
 from pipeline.work import Item, Outcome
 
-DEFAULT_GENERATOR = "pipeline.kinds.grid.world:generate_house"
+DEFAULT_GENERATOR = "pipeline.worlds.houses:generate_house"
 DEFAULT_SIZE = 8  # a family.yaml without sizes: one 8x8 room
 SPLITS = ("train", "eval")
 
@@ -49,9 +51,6 @@ class Draw:
 
 def draw_one(d: Draw) -> Outcome:
     """One episode and its oracle length (pure: the runner fans it out and caches it by the draw)."""
-    from pipeline.kinds.grid.episode import rules_of, session_settings
-    from pipeline.kinds.grid.session import run_oracle
-
     where = {"family": d.family, "info": {"seed": d.seed, "size": d.size, "task_type": d.task_type, "split": d.split}}
     try:
         spec = load_generator(d.generator, f"family {d.family}")(d.seed, d.size, d.task_type, d.vocabulary)

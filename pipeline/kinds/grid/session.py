@@ -25,10 +25,13 @@ import hashlib
 import json
 from collections import Counter, deque
 
-from pipeline.kinds.grid.board import MOVES, Board, Cell, board_of_grid, to_board, to_grid
-from pipeline.kinds.grid.moves import actions_to, face, illegal_reason
+from pipeline.kinds.grid.chessboard import KEEPS, m2c
 from pipeline.kinds.grid.oracle import oracle_move, same_object
 from pipeline.kinds.grid.state import ACTIONS, Rules, Turn
+from pipeline.worlds.board import MOVES, Board, Cell, board_of_grid, to_board, to_grid
+from pipeline.worlds.houses import make_env
+from pipeline.worlds.moves import actions_to, face, illegal_reason
+from pipeline.worlds.semantic_map import SemanticMap, full_map, object_name
 
 MAPS = ("explored", "full")
 OVER = "the episode is over"
@@ -36,11 +39,17 @@ _REFERENCES: dict[str, tuple[int | None, bool]] = {}  # spec + rules + filter ->
 _REFERENCES_KEPT = 512
 
 
-def build_env(spec: dict, view_size: int):
-    """The episode's MiniGrid env, rebuilt from its spec by world.make_env (the one place that knows the layouts)."""
-    from pipeline.kinds.grid.world import make_env
-
-    return make_env(spec, agent_view_size=view_size)
+def session_settings(grid: dict) -> dict:
+    """What the session needs of conf/grid: the filter and the agent's view."""
+    board = grid.get("board") or {}
+    return {
+        "scale": int(board.get("scale", 1)),
+        "dilation": int(board.get("dilation", 0)),
+        "map": str(board.get("map", "explored")),
+        "keep": str(board.get("keep", "relevant")),
+        "view_size": int(grid.get("view_size", 7)),
+        "look_around": bool(grid.get("look_around", True)),
+    }
 
 
 def _cell(cell) -> Cell | None:
@@ -65,9 +74,6 @@ class GridSession:
     """
 
     def __init__(self, spec: dict, rules: Rules | None = None, settings: dict | None = None):
-        from pipeline.kinds.grid.chessboard import KEEPS
-        from pipeline.kinds.grid.semantic_map import SemanticMap
-
         settings = dict(settings or {})
         self.spec, self.rules = spec, rules or Rules()
         self.scale = int(settings.get("scale", 1))
@@ -87,7 +93,7 @@ class GridSession:
                 f"episode spec subgoals {spec.get('subgoals')!r}: expected [ACTION, object] pairs with "
                 f"ACTION in {', '.join(ACTIONS)}"
             )
-        self.env = build_env(spec, self.view_size)
+        self.env = make_env(spec, agent_view_size=self.view_size)  # the one place that knows the layouts
         grid = self.env.unwrapped
         if grid.agent_pos is None or grid.agent_dir is None or grid.agent_dir < 0:
             seed = spec.get("seed")  # a level re-made from its seed needs it; a house's layout is the spec's anyway
@@ -119,8 +125,6 @@ class GridSession:
 
     @property
     def carrying(self) -> str | None:
-        from pipeline.kinds.grid.semantic_map import object_name
-
         return object_name(self.grid_env.carrying)
 
     @property
@@ -150,15 +154,11 @@ class GridSession:
         return next((c for c, a in areas.items() if a and same_object(c, obj)), obj)
 
     def _m2c(self, smap, keep: str) -> Board:
-        from pipeline.kinds.grid.chessboard import m2c
-
         target = self._target_class(smap, self.subgoal[1]) if self.subgoal else None
         # M2C filters the whole grid; the board is the house inside its outer wall (board.py).
         return board_of_grid(m2c(smap, target, dilation=self.dilation, keep=keep))
 
     def _full_map(self):
-        from pipeline.kinds.grid.semantic_map import full_map
-
         return full_map(self.grid_env, self.scale)
 
     def board(self) -> Board:
@@ -265,8 +265,6 @@ class GridSession:
 
     def _walk(self, to: Cell) -> str | None:
         """Execute a legal board move in the env; a reason when the env refuses it (the board was out of date)."""
-        from pipeline.kinds.grid.semantic_map import object_name
-
         g = self.grid_env
         pos = to_grid(to)
         obj = g.grid.get(*pos)
@@ -308,8 +306,6 @@ class GridSession:
             self._act(action)
 
     def _is(self, obj: str):
-        from pipeline.kinds.grid.semantic_map import object_name
-
         return lambda o: o is not None and same_object(object_name(o) or "", obj)
 
     def _interact(self, action: str, obj: str) -> bool:

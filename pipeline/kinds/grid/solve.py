@@ -13,14 +13,13 @@ from __future__ import annotations
 
 import time
 
+from pipeline.kinds.grid.session import run_oracle, session_settings
+from pipeline.kinds.grid.state import rules_of
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.work import Outcome
 
 
 def solve_episode(problem: Problem, grid: dict) -> Outcome:
-    from pipeline.kinds.grid.episode import rules_of, session_settings
-    from pipeline.kinds.grid.session import run_oracle
-
     t0 = time.perf_counter()
     oracle = run_oracle(problem.data, rules_of(grid), session_settings(grid))
     if oracle.get("unsolvable") or not oracle.get("success"):

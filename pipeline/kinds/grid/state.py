@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from pipeline.kinds.grid.board import Board, Cell, decode, encode
+from pipeline.worlds.board import Board, Cell, decode, encode
 
 ACTIONS = ("GOTO", "PICKUP", "PUT", "OPEN", "TOGGLE")
 
@@ -24,6 +24,16 @@ class Rules:
     max_steps: int = 120
     max_failures: int = 10
     history: int = 5
+
+
+def rules_of(grid: dict) -> Rules:
+    """The rules conf/grid sets (``grid.rules``), the defaults where it sets none."""
+    r = grid.get("rules") or {}
+    return Rules(
+        max_steps=int(r.get("max_steps", 120)),
+        max_failures=int(r.get("max_failures", 10)),
+        history=int(r.get("history", 5)),
+    )
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 """The scene-graph object search task kind (OrionNav on MiniGrid): an LLM plans with a hierarchical scene graph.
 
-A query (``Problem.data``: a procedural house of the grid kind, the agent's start, "find a mug" or "find a
-kitchen", and its scenario A-D; :mod:`pipeline.kinds.scene.scenarios`) is played closed loop as OrionNav's
+A query (``Problem.data``: a procedural house (:mod:`pipeline.worlds.houses`), the agent's start, "find a mug" or
+"find a kitchen", and its scenario A-D; :mod:`pipeline.kinds.scene.scenarios`) is played closed loop as OrionNav's
 Algorithm 1 (:mod:`pipeline.kinds.scene.episode`): from MiniGrid's egocentric views the agent builds an occupancy
 grid and an object map whose detections DBSCAN associates into instances (:mod:`pipeline.kinds.scene.mapping`),
 clusters the objects into rooms (:mod:`pipeline.kinds.scene.rooms`), labels them (the LLM, or a room-type prior:

@@ -26,8 +26,21 @@ from __future__ import annotations
 import random
 from collections import Counter
 
+import pipeline.kinds.scene.policies as policies
 from pipeline.io import content_hash
 from pipeline.kinds import Episode, Score
+from pipeline.kinds.scene.answers import answer_text
+from pipeline.kinds.scene.commands import OBJECT_MAP, ORION, CommandError, diagnose, parse_answer
+from pipeline.kinds.scene.executor import execute
+from pipeline.kinds.scene.frontiers import find_frontiers
+from pipeline.kinds.scene.labels import label_accuracy, label_answer, label_prompt, prior_label, read_label, true_label
+from pipeline.kinds.scene.policies import PlannerView
+from pipeline.kinds.scene.prompts import planner_prompt
+from pipeline.kinds.scene.robot import Robot
+from pipeline.kinds.scene.rooms import ari, connectivity_regions, object_regions
+from pipeline.kinds.scene.scenarios import room_of, target_cells
+from pipeline.kinds.scene.state import perceive, region_key
+from pipeline.worlds.vocabulary import ROOM_TYPES
 
 NOT_DONE = "Task has not been accomplished."
 EXECUTION_FAILED = "execution failed"  # an error counted when the robot could not carry a checked command out
@@ -49,15 +62,11 @@ def robot_settings(scene: dict, seed: int) -> dict:
 
 
 def candidate_rooms() -> list[str]:
-    from pipeline.kinds.grid.vocabulary import ROOM_TYPES
-
     return list(ROOM_TYPES)
 
 
 class SceneEpisode(Episode):
     def __init__(self, spec: dict, settings: dict):
-        from pipeline.kinds.scene.robot import Robot
-
         self.spec, self.scene = spec, dict(settings.get("scene") or {})
         self.fmt = str(settings.get("format", "paper"))
         self.query = spec["query"]
@@ -87,8 +96,6 @@ class SceneEpisode(Episode):
 
     # ---- what the agent knows ------------------------------------------------------------------------------
     def state(self):
-        from pipeline.kinds.scene.state import perceive
-
         if self._state is None:
             truth = self.spec if self.row == "planner" else None  # the oracle's map has the true rooms
             self._state = perceive(self.robot, self.scene, self.labels, truth)
@@ -102,8 +109,6 @@ class SceneEpisode(Episode):
 
     def _unlabelled(self):
         """The first region whose objects have no label yet (llm labeller), as (key, classes)."""
-        from pipeline.kinds.scene.state import region_key
-
         if self.labeler != "llm" or self._graph_kind() == "objects" or self.row == "planner":
             return None  # no labels to ask: a flat object map, or the oracle's true rooms with their types
         for region in self.state().regions:
@@ -114,9 +119,6 @@ class SceneEpisode(Episode):
 
     def _label_prior(self) -> None:
         """scene.labeler=prior (and the reference rows that are not the oracle): every region labelled by the prior."""
-        from pipeline.kinds.scene.labels import prior_label
-        from pipeline.kinds.scene.state import region_key
-
         for region in self.state().regions:
             key = region_key(region, self.robot.objects)
             if key and key not in self.labels:
@@ -124,9 +126,6 @@ class SceneEpisode(Episode):
                 self._changed()
 
     def view(self):
-        from pipeline.kinds.scene.commands import OBJECT_MAP, ORION
-        from pipeline.kinds.scene.policies import PlannerView
-
         keep = int(self.scene.get("history", 5))  # what the prompt shows is all a decision may rest on
         objects = self._graph_kind() == "objects"
         return PlannerView(
@@ -142,21 +141,14 @@ class SceneEpisode(Episode):
         )
 
     def _frontiers(self) -> list:
-        from pipeline.kinds.scene.frontiers import find_frontiers
-
         return find_frontiers(self.robot.occupancy(), self.robot.agent)
 
     def target_cells(self) -> list[tuple[int, int]]:
         """The true target object's cells (every instance of its class, the hidden one included); none for rooms."""
-        from pipeline.kinds.scene.scenarios import target_cells
-
         return target_cells(self.spec)
 
     # ---- the loop -------------------------------------------------------------------------------------------
     def messages(self):
-        from pipeline.kinds.scene.labels import label_prompt
-        from pipeline.kinds.scene.prompts import planner_prompt
-
         if self.over:
             return None
         if not self.scanned:
@@ -201,8 +193,6 @@ class SceneEpisode(Episode):
             self.over = True
 
     def _labelled(self, text: str) -> None:
-        from pipeline.kinds.scene.labels import prior_label, read_label
-
         key, self.pending = self.pending, None
         # asked before a row without rooms (object_map_search) said what it is: no call of that row's
         self.label_calls += self._graph_kind() == "rooms"
@@ -221,9 +211,6 @@ class SceneEpisode(Episode):
     def _command(self, text: str) -> tuple[str | None, str | None]:
         """Parse, check and run one answer: (the feedback for the next call, None when the task is done; the error
         counted, None when the command ran)."""
-        from pipeline.kinds.scene.commands import CommandError, diagnose, parse_answer
-        from pipeline.kinds.scene.executor import execute
-
         try:
             _, command = parse_answer(text)
         except CommandError as exc:
@@ -248,8 +235,6 @@ class SceneEpisode(Episode):
     # ---- the reference rows -------------------------------------------------------------------------------
     def truth(self) -> dict:
         """What the teacher and the oracle may read of the true house (policies.py documents each key)."""
-        from pipeline.kinds.scene.scenarios import room_of
-
         q = self.query
         if q["kind"] == "room":
             target_rooms = [int(r["id"]) for r in self.spec["rooms"] if r["type"] == q["target"]]
@@ -265,11 +250,6 @@ class SceneEpisode(Episode):
         return {"target_rooms": target_rooms, "room_of_region": room_of_region, "full_graph": state.graph}
 
     def reference_answer(self, row: str, rng):
-        from pipeline.kinds.scene import policies
-        from pipeline.kinds.scene.answers import answer_text
-        from pipeline.kinds.scene.labels import label_answer, prior_label, true_label
-        from pipeline.kinds.scene.state import region_key
-
         if self.row is None:
             self.row = row
             if row == "planner":  # the oracle knows the true map: the whole house mapped, rooms truly labelled
@@ -293,10 +273,6 @@ class SceneEpisode(Episode):
 
     # ---- the score -------------------------------------------------------------------------------------------
     def mapping_scores(self) -> dict:
-        from pipeline.kinds.scene.labels import label_accuracy, prior_label, true_label
-        from pipeline.kinds.scene.rooms import ari, connectivity_regions, object_regions
-        from pipeline.kinds.scene.state import region_key
-
         instances = self.robot.objects.instances()
         rooms = self.scene.get("rooms") or {}
         out = {"objects_ari": None, "connectivity_ari": None, "label_accuracy": None}

@@ -4,8 +4,9 @@ The paper gives the LLM "the labels of all objects present in each area cluster 
 curated list of candidate room labels and general guidelines"; :func:`label_prompt` does that and
 :func:`read_label` reads the one-line answer ``Label: <room type>`` strictly (a bad answer is an
 error text, never an exception). :data:`ROOM_PRIOR` is how likely each class is in each room type,
-derived from the grid kind's vocabulary the houses are furnished from; :func:`prior_label` (naive
-Bayes over a region's classes) is the labeller's fallback and the baseline the LLM is compared with.
+derived from the vocabulary the houses are furnished from (:mod:`pipeline.worlds.vocabulary`);
+:func:`prior_label` (naive Bayes over a region's classes) is the labeller's fallback and the baseline the
+LLM is compared with.
 """
 
 from __future__ import annotations
@@ -14,13 +15,13 @@ import math
 import re
 from collections import Counter
 
-from pipeline.kinds.grid import vocabulary as vocab
 from pipeline.kinds.scene.rooms import Region, instance_room, true_room
+from pipeline.worlds import vocabulary as vocab
 
 FORMATS = ("paper", "compact")
-UNLISTED_FURNITURE = 0.2  # world._furnish's weight for a furniture piece its room type does not list
+UNLISTED_FURNITURE = 0.2  # houses._furnish's weight for a furniture piece its room type does not list
 PIECES_PER_ROOM = 3  # about how many furniture pieces a room holds: a small object's chances of a neighbour
-BASE_OBJECT = 0.5  # world._populate's weight of a small object next to no furniture it favours
+BASE_OBJECT = 0.5  # houses._populate's weight of a small object next to no furniture it favours
 SMOOTHING = 0.01  # additive smoothing of the naive Bayes likelihoods
 NO_EVIDENCE = "corridor"  # the prior's label for an area with no telling object
 # The reasons read_label gives, the first words of its error text (the planner counts errors by reason).

@@ -10,8 +10,8 @@ without one becomes a new instance with the next id of its class (``table-1``, `
 Unlike the paper's map, ours also forgets: a cell seen again without its object is dropped, and
 an instance left with no cells is removed (an object picked up or moved: scenario D).
 
-:func:`occupancy` and :func:`door_mask` read the grid kind's
-:class:`~pipeline.kinds.grid.semantic_map.SemanticMap` into the scene kind's occupancy codes.
+:func:`occupancy` and :func:`door_mask` read the agent's
+:class:`~pipeline.worlds.semantic_map.SemanticMap` into the scene kind's occupancy codes.
 Cells are MiniGrid's ``(col, row)``; arrays are ``[row, col]``.
 """
 
@@ -24,9 +24,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pipeline.errors import ConfigError
-from pipeline.kinds.grid import vocabulary as vocab
-from pipeline.kinds.grid.board import OBSTACLE_NAME
-from pipeline.kinds.grid.semantic_map import _DIR_VEC, _name_of
+from pipeline.worlds import vocabulary as vocab
+from pipeline.worlds.board import OBSTACLE_NAME
+from pipeline.worlds.houses import full_objects
+from pipeline.worlds.semantic_map import name_of, view_positions
 
 Cell = tuple[int, int]
 
@@ -45,7 +46,8 @@ def _is_door(cls: str) -> bool:
 # ---- detections ----------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Detection:
-    """One object cell seen in one frame: its class (the grid kind's class name) and MiniGrid cell."""
+    """One object cell seen in one frame: its class (as :func:`~pipeline.worlds.semantic_map.class_name` names it)
+    and MiniGrid cell."""
 
     cls: str
     cell: Cell
@@ -54,20 +56,15 @@ class Detection:
 def _view_world(image: np.ndarray, agent_pos, agent_dir: int, view_size: int | None):
     """(image, world cols, world rows, visible) of an egocentric view, all indexed ``[view col, view row]``.
 
-    The same transform as ``SemanticMap.update``: view cell ``(vx, vy)`` lies at ``agent + forward·(view-1-vy)
-    + right·(vx - view//2)``; visible means MiniGrid did not mark it 'unseen' (type index 0)."""
+    The same transform as ``SemanticMap.update`` (:func:`~pipeline.worlds.semantic_map.view_positions`); visible
+    means MiniGrid did not mark it 'unseen' (type index 0)."""
     image = np.asarray(image)
     view = int(view_size or image.shape[0])
     if image.ndim != 3 or image.shape[:2] != (view, view) or image.shape[2] != 3:
         raise ValueError(f"an observation image is (view, view, 3) with view {view}, got shape {image.shape}")
     if int(agent_dir) not in range(4):
         raise ValueError(f"agent_dir is MiniGrid's 0 right, 1 down, 2 left, 3 up; got {agent_dir!r}")
-    ax, ay = int(agent_pos[0]), int(agent_pos[1])
-    dx, dy = _DIR_VEC[int(agent_dir)]
-    rx, ry = -dy, dx  # MiniGrid's right_vec
-    vx, vy = np.meshgrid(np.arange(view), np.arange(view), indexing="ij")
-    ahead, side = view - 1 - vy, vx - view // 2
-    cols, rows = ax + dx * ahead + rx * side, ay + dy * ahead + ry * side
+    cols, rows = view_positions(agent_pos, agent_dir, view)
     visible = (image[:, :, 0] != 0) & (cols >= 0) & (rows >= 0)
     return image, cols, rows, visible
 
@@ -75,7 +72,7 @@ def _view_world(image: np.ndarray, agent_pos, agent_dir: int, view_size: int | N
 def detections(image, agent_pos, agent_dir: int, view_size: int | None = None) -> list[Detection]:
     """Every visible object cell of a MiniGrid egocentric ``obs["image"]``, in view order.
 
-    Objects are what :func:`~pipeline.kinds.grid.semantic_map.class_name` names other than walls and
+    Objects are what :func:`~pipeline.worlds.semantic_map.class_name` names other than walls and
     doors (furniture, small objects, keys, balls, boxes); floor, walls and doors are not detections. The
     agent's own cell is skipped: MiniGrid draws what the agent carries there."""
     image, cols, rows, visible = _view_world(image, agent_pos, agent_dir, view_size)
@@ -86,7 +83,7 @@ def detections(image, agent_pos, agent_dir: int, view_size: int | None = None) -
     for vx, vy in zip(*np.nonzero(visible), strict=False):
         code = tuple(int(v) for v in image[vx, vy])
         if code not in names:
-            names[code] = _name_of(code)
+            names[code] = name_of(code)
         cls = names[code]
         if cls is None or cls == OBSTACLE_NAME or _is_door(cls):
             continue
@@ -344,8 +341,6 @@ def door_mask(smap) -> np.ndarray:
 def true_object_map(spec: dict, eps: dict | None = None) -> ObjectMap:
     """The object map of the whole house as if every object were seen in one frame: each object's cells
     one frame's detections, associated like any frame (so ``eps`` can merge pieces as a real map would)."""
-    from pipeline.kinds.grid.world import full_objects
-
     omap = ObjectMap(eps)
     omap.observe(
         [

@@ -38,6 +38,7 @@ from dataclasses import dataclass, field, replace
 
 from pipeline.kinds.scene.commands import ORION, Command, CommandError, parse_command
 from pipeline.kinds.scene.graph import SceneGraph
+from pipeline.worlds.vocabulary import SMALL_OBJECTS
 
 GRAPH_KINDS = ("rooms", "objects")
 POLICIES = ("expert", "oracle", "frontier_search", "object_map_search")
@@ -72,13 +73,13 @@ class Decision:
 def room_prior() -> dict:
     """labels.ROOM_PRIOR (room type -> class -> probability), imported lazily."""
     try:
-        from pipeline.kinds.scene import labels
+        from pipeline.kinds.scene.labels import ROOM_PRIOR
     except ImportError as e:
         raise RuntimeError(
             "the expert's search_room needs pipeline.kinds.scene.labels.ROOM_PRIOR (the room-type "
             f"object prior), which could not be imported: {e}"
         ) from e
-    return labels.ROOM_PRIOR
+    return ROOM_PRIOR
 
 
 def likelihood(label: str, target: str) -> float:
@@ -98,8 +99,6 @@ def likeliest_room(graph: SceneGraph, rooms: Iterable[str], target: str) -> str 
 
 def near_weights(target: str) -> dict[str, float]:
     """Furniture class -> weight of the target standing next to it (the grid vocabulary's ``near``)."""
-    from pipeline.kinds.grid.vocabulary import SMALL_OBJECTS
-
     return {k: float(v) for k, v in SMALL_OBJECTS.get(target, {}).get("near", {}).items() if v > 0}
 
 

@@ -15,6 +15,13 @@ from __future__ import annotations
 import random
 
 from pipeline.io import content_hash
+from pipeline.kinds.scene.answers import answer_text, check_answer, rejected_answers
+from pipeline.kinds.scene.commands import parse_answer
+from pipeline.kinds.scene.episode import candidate_rooms
+from pipeline.kinds.scene.labels import label_answer, label_prompt
+from pipeline.kinds.scene.policies import Decision
+from pipeline.kinds.scene.prompts import planner_prompt
+from pipeline.kinds.scene.solve import solve_query, view_of
 from pipeline.records import PreferencePair, Reason, Rejection
 
 STYLES = ("template", "plan")  # reasoning and command, or the command alone
@@ -27,12 +34,6 @@ def _command_only(text: str) -> str:
 
 def _planner_row(call: dict, fmt: str, style: str, scene: dict):
     """(prompt, answer, failed claims or None) of one expert call."""
-    from pipeline.kinds.scene.answers import answer_text, check_answer
-    from pipeline.kinds.scene.commands import parse_answer
-    from pipeline.kinds.scene.policies import Decision
-    from pipeline.kinds.scene.prompts import planner_prompt
-    from pipeline.kinds.scene.solve import view_of
-
     view = view_of(call["view"])
     _, command = parse_answer(f"Command: {call['command']}")
     answer = answer_text(Decision(command=command, facts=call["facts"]), fmt)
@@ -53,9 +54,6 @@ def _planner_row(call: dict, fmt: str, style: str, scene: dict):
 
 def turn_records(problem, solution, style: str, settings: dict):
     """(call, question, answer) for every call that passes its checks, and a rejection for each that does not."""
-    from pipeline.kinds.scene.episode import candidate_rooms
-    from pipeline.kinds.scene.labels import label_answer, label_prompt
-
     scene = settings.get("scene") or {}
     fmt = str(settings.get("format", "paper"))
     out, rejected = [], []
@@ -94,9 +92,6 @@ def preference_pairs(problem, records, settings: dict):
     """For each kept planner record: its answer chosen, a worse command rejected (``cot.preference.pairs_per_problem``
     per call at most, drawn from a seeded generator). The calls are the solution's, replayed (the expert is
     deterministic) rather than stored twice."""
-    from pipeline.kinds.scene.answers import rejected_answers
-    from pipeline.kinds.scene.solve import solve_query, view_of
-
     scene = settings.get("scene") or {}
     kept = [r for r in records if r.turn is not None]
     if not kept:

@@ -1,8 +1,8 @@
 """The robot of the scene kind: a MiniGrid agent with its own maps, A* navigation and frontier exploration.
 
-OrionNav's "Safe Robot Controller" (§IV-C) on the grid kind's houses. The env is the grid kind's
-(``session.build_env``); every observation (each turn and each step) updates the agent's
-:class:`~pipeline.kinds.grid.semantic_map.SemanticMap` (scale 1) and the scene kind's
+OrionNav's "Safe Robot Controller" (§IV-C) on the shared MiniGrid houses. The env is the spec's
+(:func:`pipeline.worlds.houses.make_env`); every observation (each turn and each step) updates the agent's
+:class:`~pipeline.worlds.semantic_map.SemanticMap` (scale 1) and the scene kind's
 :class:`~pipeline.kinds.scene.mapping.ObjectMap`, from the egocentric view only. Navigation is A* on the
 map's occupancy (:mod:`navigation`), replanned whenever a newly seen cell blocks the rest of the path;
 a closed door on the way is toggled open (a quadruped pushes it), a locked one is a wall. Exploration is
@@ -45,6 +45,10 @@ from pipeline.kinds.scene.mapping import (
     view_cells,
 )
 from pipeline.kinds.scene.navigation import approach_cells, astar, free_graph
+from pipeline.worlds.board import OBSTACLE_NAME
+from pipeline.worlds.houses import make_env
+from pipeline.worlds.moves import face
+from pipeline.worlds.semantic_map import SemanticMap, full_map, name_of, object_name
 
 Cell = tuple[int, int]  # MiniGrid's (col, row)
 DEFAULTS = {"view_size": 7, "explore_steps": 40, "frontier_score": "intent", "alpha": 50.0, "visibility": 2, "seed": 0}
@@ -96,13 +100,10 @@ class Robot:
     """One agent in one house (see the module's docstring for ``settings``)."""
 
     def __init__(self, spec: dict, settings: dict | None = None):
-        from pipeline.kinds.grid.semantic_map import SemanticMap
-        from pipeline.kinds.grid.session import build_env
-
         self.spec = spec
         self.settings = robot_settings(settings)
         self.view_size = self.settings["view_size"]
-        self.env = build_env(spec, self.view_size)
+        self.env = make_env(spec, agent_view_size=self.view_size)
         self.grid_env = self.env.unwrapped
         seed = spec.get("seed")
         obs, _ = self.env.reset(seed=seed if isinstance(seed, int) and seed >= 0 else None)
@@ -179,8 +180,6 @@ class Robot:
         "moved"; "blocked" when the cell turns out blocked (seen occupied on the way, or the env refused the move);
         _TIMEOUT when the env step ``limit`` came first."""
         from minigrid.core.actions import Actions
-
-        from pipeline.kinds.grid.moves import face
 
         def act(action) -> bool:
             if limit is not None and self.steps >= limit:
@@ -322,9 +321,6 @@ class Robot:
     def prebuilt_map(self) -> None:
         """Map the whole house from the full grid as it is now (scenario D's map made before the task): the
         semantic map becomes the full map and every object cell is one detection frame of the ObjectMap."""
-        from pipeline.kinds.grid.board import OBSTACLE_NAME
-        from pipeline.kinds.grid.semantic_map import _name_of, full_map
-
         grid = self.grid_env.grid
         self.smap = full_map(self.grid_env, 1)
         codes = grid.encode()  # [col, row, 3]
@@ -332,7 +328,7 @@ class Robot:
         for col in range(grid.width):
             for row in range(grid.height):
                 seen.add((col, row))
-                name = _name_of(tuple(int(v) for v in codes[col, row]))
+                name = name_of(tuple(int(v) for v in codes[col, row]))
                 if name is not None and name != OBSTACLE_NAME and not name.endswith(" door"):
                     dets.append(Detection(name, (col, row)))
         self.objects.observe(dets, seen, self.steps)
@@ -342,7 +338,7 @@ class Robot:
         """Change the house after mapping (scenario D): place ``dynamic["hidden"]`` ({"type", "color", "pos"}) and
         lock the door at ``dynamic["lock_door"]``; nothing is observed, so the map is stale until seen.
         ``dynamic`` defaults to the spec's."""
-        from pipeline.kinds.grid.objects import make_object
+        from pipeline.worlds.objects import make_object
 
         dynamic = (self.spec.get("dynamic") or {}) if dynamic is None else dynamic
         grid = self.grid_env.grid
@@ -371,8 +367,6 @@ class Robot:
         """Whether the task is done here, by the env's full state (the paper's visual agent): an object of the target
         class within ``radius`` cells (Chebyshev; default ``visibility``) with a clear sight line (no wall or closed
         door between), or for a room query the agent inside a true room of that type."""
-        from pipeline.kinds.grid.semantic_map import object_name
-
         target = query["target"]
         col, row = self.agent
         if query.get("kind") == "room":

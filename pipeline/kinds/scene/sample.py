@@ -12,9 +12,11 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass
 
+from pipeline.errors import ConfigError
 from pipeline.families import load_generator
 from pipeline.io import content_hash
 from pipeline.kinds import Sampled
+from pipeline.kinds.scene.scenarios import SCENARIOS
 from pipeline.records import Problem, Reason, Rejection
 from pipeline.sampling.quotas import as_sampled, family_counts
 from pipeline.work import Item, Outcome
@@ -77,9 +79,6 @@ def quotas(total: int, scenarios: list[str]) -> dict[str, int]:
 
 
 def sample_family(ctx, family) -> Sampled:
-    from pipeline.errors import ConfigError
-    from pipeline.kinds.scene.scenarios import SCENARIOS
-
     s = ctx.cfg.sample
     family = as_sampled(family, s)
     scenarios = list(family.task_types or SCENARIOS)

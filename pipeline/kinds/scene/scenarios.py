@@ -1,4 +1,4 @@
-"""The four query scenarios of OrionNav §V on the grid kind's procedural houses: an episode spec from a seed.
+"""The four query scenarios of OrionNav §V on the shared procedural houses: an episode spec from a seed.
 
 - ``A`` short-range object retrieval: an object class with an instance in the agent's start room;
 - ``B`` long-range object retrieval: a class found only in other rooms;
@@ -9,8 +9,8 @@
   ``house.objects``); half the time a door not needed to reach it is locked after mapping too
   (``dynamic.lock_door``), so the map is stale twice.
 
-Houses come from :func:`pipeline.kinds.grid.world.generate_house` with every locked door unlocked (a quadruped
-opens no doors; closed ones the executor pushes open): every room is reachable. The spec is the grid kind's
+Houses come from :func:`pipeline.worlds.houses.generate_house` with every locked door unlocked (a quadruped
+opens no doors; closed ones the executor pushes open): every room is reachable. The spec is the
 house spec plus ``query``, ``dynamic`` and ``shortest`` (the path length to the nearest target on the full map,
 the problem's reference length). A seed whose house cannot hold the scenario raises ValueError: the sampler draws
 another.
@@ -21,6 +21,8 @@ from __future__ import annotations
 import copy
 import random
 from collections import Counter
+
+from pipeline.worlds.houses import MINIGRID_TYPES, full_objects, generate_house, reachable
 
 SCENARIOS = ("A", "B", "C", "D")
 QUERIES = {"A": "object", "B": "object", "C": "room", "D": "object"}
@@ -42,8 +44,6 @@ def room_of(spec: dict, cell) -> int | None:
 
 def _objects(spec: dict) -> list[dict]:
     """The house's searchable objects: furniture and small objects (keys, balls and boxes are not asked for)."""
-    from pipeline.kinds.grid.world import MINIGRID_TYPES, full_objects
-
     return [o for o in full_objects(spec) if o["kind"] != "door" and o["type"] not in MINIGRID_TYPES]
 
 
@@ -55,8 +55,6 @@ def _neighbours(cell):
 def shortest(spec: dict, goals: set[tuple[int, int]]) -> int | None:
     """Moves from the agent's start to the nearest goal cell over the full grid's walkable cells (None: none)."""
     import networkx as nx
-
-    from pipeline.kinds.grid.world import reachable
 
     reach = reachable(spec, locked="blocked")
     graph = nx.Graph()
@@ -105,8 +103,6 @@ def _unlock(spec: dict) -> dict:
 
 def make_scene_episode(seed: int, size: int, scenario: str, vocabulary: dict | None = None) -> dict:
     """An episode spec of ``scenario`` in the house of ``seed`` and ``size``; ValueError when it cannot hold one."""
-    from pipeline.kinds.grid.world import generate_house
-
     if scenario not in SCENARIOS:
         raise ValueError(f"scenario {scenario!r} unknown: expected one of {', '.join(SCENARIOS)}")
     spec = _unlock(generate_house(seed, size, "goto", vocabulary))

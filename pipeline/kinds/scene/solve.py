@@ -12,6 +12,9 @@ from __future__ import annotations
 
 import time
 
+from pipeline.kinds.scene.episode import SceneEpisode
+from pipeline.kinds.scene.graph import SceneGraph
+from pipeline.kinds.scene.policies import PlannerView
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.work import Outcome
 
@@ -21,8 +24,6 @@ TEACHER = "expert"
 def play(problem: Problem, scene: dict, row: str = TEACHER):
     """The row's episode played to its end: (the episode, every call as data)."""
     import random
-
-    from pipeline.kinds.scene.episode import SceneEpisode
 
     episode = SceneEpisode(problem.data, {"scene": scene, "format": "paper"})
     calls = []
@@ -60,9 +61,6 @@ def view_data(view, scene: dict) -> dict:
 
 
 def view_of(data: dict):
-    from pipeline.kinds.scene.graph import SceneGraph
-    from pipeline.kinds.scene.policies import PlannerView
-
     return PlannerView(
         query=data["query"],
         graph=SceneGraph.from_json(data["graph"]),

@@ -13,6 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from pipeline.kinds.scene.graph import build_graph
+from pipeline.kinds.scene.rooms import Region, connectivity_regions, instance_room, object_regions
+
 UNLABELLED = "room"
 
 
@@ -30,8 +33,6 @@ def region_key(region, objects) -> tuple[str, ...]:
 
 
 def find_regions(robot, rooms: dict) -> list:
-    from pipeline.kinds.scene.rooms import connectivity_regions, object_regions
-
     instances = robot.objects.instances()
     if str(rooms.get("method", "objects")) == "connectivity":
         return connectivity_regions(robot.occupancy(), robot.doors(), instances)
@@ -41,8 +42,6 @@ def find_regions(robot, rooms: dict) -> list:
 def true_regions(spec: dict, instances) -> tuple[list, list[str]]:
     """The house's own rooms as regions (their interior cells, the instances standing in them) and their types:
     the oracle's true map."""
-    from pipeline.kinds.scene.rooms import Region, instance_room
-
     regions, names = [], []
     for k, room in enumerate(spec["rooms"]):
         c0, r0, c1, r1 = room["box"]
@@ -56,8 +55,6 @@ def true_regions(spec: dict, instances) -> tuple[list, list[str]]:
 def perceive(robot, scene: dict, labels: dict[tuple[str, ...], str], truth: dict | None = None) -> SceneState:
     """The scene as the robot's maps hold it; regions whose key has no label yet are ``room`` until labelled.
     ``truth`` (a spec): the house's true rooms and types instead of the rooms found (the oracle's map)."""
-    from pipeline.kinds.scene.graph import build_graph
-
     if truth is not None:
         regions, names = true_regions(truth, robot.objects.instances())
         graph = build_graph(list(zip(names, regions, strict=False)), robot.objects.instances())

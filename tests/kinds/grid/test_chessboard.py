@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.kinds.grid.board import CLASS0, FREE, OBSTACLE, UNEXPLORED, Board
 from pipeline.kinds.grid.chessboard import board_text, count_tokens, m2c, m2c_loops, parse_board_text
-from pipeline.kinds.grid.semantic_map import SemanticMap
+from pipeline.worlds.board import CLASS0, FREE, OBSTACLE, UNEXPLORED, Board
+from pipeline.worlds.semantic_map import SemanticMap
 
 
 def explored_map(width: int, height: int, scale: int = 1) -> SemanticMap:
@@ -100,7 +100,7 @@ def test_orientation_a_minigrid_cell_col3_row1_is_board_2_4():
     from minigrid.core.world_object import Ball
     from minigrid.envs import EmptyEnv
 
-    from pipeline.kinds.grid.semantic_map import full_map
+    from pipeline.worlds.semantic_map import full_map
 
     env = EmptyEnv(size=8)
     env.reset(seed=0)

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from pipeline.kinds.grid import cotd
-from pipeline.kinds.grid.board import OBSTACLE, Board, decode
-from pipeline.kinds.grid.moves import illegal_reason
 from pipeline.kinds.grid.oracle import oracle_move
 from pipeline.kinds.grid.state import Rules, Turn
+from pipeline.worlds.board import OBSTACLE, Board, decode
+from pipeline.worlds.moves import illegal_reason
 
 CLASSES = "table|mug|red closed door|blue locked door"
 # A: table, B: mug, C: red closed door (passable), D: blue locked door (blocks), ?: unexplored
@@ -355,7 +355,7 @@ def test_prompt_refuses_unknown_format():
 @pytest.mark.parametrize(("seed", "size", "task"), [(1, 8, "pickup"), (2, 12, "put")])
 def test_every_oracle_step_of_a_house_episode_gives_a_checked_answer(seed, size, task):
     from pipeline.kinds.grid.session import run_oracle
-    from pipeline.kinds.grid.world import generate_house
+    from pipeline.worlds.houses import generate_house
 
     out = run_oracle(generate_house(seed, size, task), settings={"reference": False})
     assert out["success"] and out["steps"]

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import random
 
-from pipeline.kinds.grid.board import decode
 from pipeline.kinds.grid.cotd import move_line, read_move
 from pipeline.kinds.grid.episode import GridEpisode
 from pipeline.kinds.grid.oracle import oracle_move
-from pipeline.kinds.grid.world import generate_house
+from pipeline.worlds.board import decode
+from pipeline.worlds.houses import generate_house
 
 SETTINGS = {"format": "compact", "style": "template", "grid": {"rules": {"max_steps": 30, "max_failures": 3}}}
 

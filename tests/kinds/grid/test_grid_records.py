@@ -9,8 +9,8 @@ import pytest
 from pipeline.kinds import kind
 from pipeline.kinds.grid.cotd import check_cotd, read_move
 from pipeline.kinds.grid.state import Turn
-from pipeline.kinds.grid.world import generate_house
 from pipeline.records import CotRecord, Problem
+from pipeline.worlds.houses import generate_house
 
 GRID = {
     "rules": {"max_steps": 40, "max_failures": 5},

@@ -6,7 +6,6 @@ import random
 
 import numpy as np
 
-from pipeline.kinds.grid.board import decode
 from pipeline.kinds.grid.oracle import (
     candidates,
     oracle_move,
@@ -17,6 +16,7 @@ from pipeline.kinds.grid.oracle import (
     target_cells,
 )
 from pipeline.kinds.grid.state import Turn
+from pipeline.worlds.board import decode
 
 
 def _turn(rows: list[str], classes: str, agent, subgoal=("GOTO", "mug")) -> Turn:

@@ -1,4 +1,4 @@
-"""The running grid episode on hand-made layouts and on world.py's houses: moves, failures, ends, subgoals."""
+"""The running grid episode on hand-made layouts and on procedural houses: moves, failures, ends, subgoals."""
 
 from __future__ import annotations
 
@@ -8,11 +8,11 @@ import pytest
 
 pytest.importorskip("minigrid")
 
-from pipeline.kinds.grid.board import UNEXPLORED, to_board, to_grid
 from pipeline.kinds.grid.oracle import oracle_move
-from pipeline.kinds.grid.semantic_map import object_name
 from pipeline.kinds.grid.session import GridSession, run_oracle
 from pipeline.kinds.grid.state import Rules
+from pipeline.worlds.board import UNEXPLORED, to_board, to_grid
+from pipeline.worlds.semantic_map import object_name
 
 # Legend of the hand-made layouts: '#' wall, '.' floor, '@' the agent, letters the objects below.
 THINGS = {
@@ -237,7 +237,7 @@ def test_run_oracle_records_every_turn():
 
 
 def _houses(size: int, seeds: range):
-    from pipeline.kinds.grid.world import TASK_TYPES, generate_house
+    from pipeline.worlds.houses import TASK_TYPES, generate_house
 
     for task_type in TASK_TYPES:
         for seed in seeds:
@@ -264,7 +264,7 @@ def test_oracle_succeeds_on_thirty_houses_of_every_task_at_size_16():
 
 
 def test_walled_off_house_is_unsolvable():
-    from pipeline.kinds.grid.world import generate_house
+    from pipeline.worlds.houses import generate_house
 
     spec = generate_house(3, 16, "goto", walled_off=True)
     s = GridSession(spec, Rules(), {})
@@ -292,7 +292,7 @@ def test_toggle_a_box_gives_its_content_and_a_failed_pickup_is_counted():
 
 
 def test_oracle_succeeds_on_babyai_levels():
-    from pipeline.kinds.grid.babyai import LEVELS, generate_level
+    from pipeline.worlds.babyai import LEVELS, generate_level
 
     done = Counter()
     for level in LEVELS:

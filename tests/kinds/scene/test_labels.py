@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import pytest
 
-from pipeline.kinds.grid.vocabulary import ROOM_TYPES
 from pipeline.kinds.scene.labels import (
     LABEL_ERRORS,
     ROOM_PRIOR,
@@ -18,6 +17,7 @@ from pipeline.kinds.scene.labels import (
 )
 from pipeline.kinds.scene.mapping import Instance
 from pipeline.kinds.scene.rooms import Region
+from pipeline.worlds.vocabulary import ROOM_TYPES
 
 ROOMS = list(ROOM_TYPES)
 
@@ -153,13 +153,13 @@ def test_true_labels_and_accuracy():
 
 def test_prior_labels_on_generated_houses():
     pytest.importorskip("sklearn")
-    from pipeline.kinds.grid import world
     from pipeline.kinds.scene.mapping import true_object_map, true_occupancy
     from pipeline.kinds.scene.rooms import connectivity_regions
+    from pipeline.worlds import houses
 
     pairs = []
     for seed in range(6):
-        spec = world.generate_house(seed, 16, "goto")
+        spec = houses.generate_house(seed, 16, "goto")
         instances = true_object_map(spec, {"large": 1.5}).instances()
         by_id = {i.id: i for i in instances}
         for region in connectivity_regions(*true_occupancy(spec), instances):

@@ -8,7 +8,6 @@ import pytest
 pytest.importorskip("sklearn")
 
 from pipeline.errors import ConfigError
-from pipeline.kinds.grid.semantic_map import SemanticMap
 from pipeline.kinds.scene.mapping import (
     FREE,
     OCCUPIED,
@@ -22,6 +21,7 @@ from pipeline.kinds.scene.mapping import (
     true_object_map,
     true_occupancy,
 )
+from pipeline.worlds.semantic_map import SemanticMap
 
 
 def dets(cls: str, *cells) -> list[Detection]:
@@ -201,17 +201,17 @@ def test_occupancy_and_doors_from_a_hand_made_semantic_map():
 @pytest.fixture(scope="module")
 def house():
     pytest.importorskip("minigrid")
-    from pipeline.kinds.grid import world
+    from pipeline.worlds import houses
 
-    spec = world.generate_house(3, 16, "goto")
-    env = world.make_env(spec)
+    spec = houses.generate_house(3, 16, "goto")
+    env = houses.make_env(spec)
     env.reset(seed=0)
     return spec, env
 
 
 def test_detections_from_a_real_minigrid_observation(house):
-    from pipeline.kinds.grid.world import full_objects
     from pipeline.kinds.scene.mapping import detections, view_cells
+    from pipeline.worlds.houses import full_objects
 
     spec, env = house
     truth = {tuple(c): o["class"] for o in full_objects(spec) for c in o["cells"]}
@@ -245,7 +245,7 @@ def test_detections_from_a_real_minigrid_observation(house):
 
 
 def test_the_true_map_matches_a_fully_seen_env(house):
-    from pipeline.kinds.grid.semantic_map import full_map
+    from pipeline.worlds.semantic_map import full_map
 
     spec, env = house
     occ, doors = true_occupancy(spec)

@@ -115,9 +115,9 @@ def test_true_rooms_and_ari():
 
 # ---- a real generated house, everything known -------------------------------------------------------------
 def houses(seeds, size=16):
-    from pipeline.kinds.grid import world
+    from pipeline.worlds import houses
 
-    return [world.generate_house(seed, size, "goto") for seed in seeds]
+    return [houses.generate_house(seed, size, "goto") for seed in seeds]
 
 
 def test_connectivity_ari_is_1_on_clean_generated_houses():

@@ -11,8 +11,8 @@ from minigrid.core.actions import Actions
 from minigrid.core.world_object import Ball, Door, Key, Wall
 from minigrid.envs import EmptyEnv, FetchEnv, MultiRoomEnv
 
-from pipeline.kinds.grid.board import OBSTACLE_NAME
-from pipeline.kinds.grid.semantic_map import SemanticMap, class_name, full_map, object_name
+from pipeline.worlds.board import OBSTACLE_NAME
+from pipeline.worlds.semantic_map import SemanticMap, class_name, full_map, object_name
 
 
 def cells_of(smap: SemanticMap, name: str) -> set[tuple[int, int]]:
@@ -204,7 +204,7 @@ def test_bad_input_is_refused_with_a_clear_message():
 def test_house_views_carry_the_house_classes():
     """A procedural house (custom furniture and object types registered into minigrid): a random walk's map
     agrees with the grid everywhere it has seen, and names the house's own classes."""
-    world = pytest.importorskip("pipeline.kinds.grid.world")
+    world = pytest.importorskip("pipeline.worlds.houses")
     spec = world.generate_house(1, 16, "pickup")
     env = world.make_env(spec)
     env.reset()

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.kinds.grid.board import Board
-from pipeline.kinds.grid.paths import approach_cells, distance, distance_map, frontier_cells, passable_mask
+from pipeline.worlds.board import Board
+from pipeline.worlds.paths import approach_cells, distance, distance_map, frontier_cells, passable_mask
 
 # '#' obstacle, '.' free, '?' unexplored, 'A' a mug, 'B' a closed door (passable), 'C' a locked door (not)
 ROWS = ["#######", "#..#..#", "#.A#.?#", "#..B..#", "#..C..#", "#######"]

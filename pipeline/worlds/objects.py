@@ -20,7 +20,7 @@ from minigrid.core import constants
 from minigrid.core.world_object import WorldObj
 from minigrid.utils.rendering import fill_coords, point_in_circle, point_in_rect
 
-from pipeline.kinds.grid import vocabulary
+from pipeline.worlds import vocabulary
 
 # The registered names, kept on minigrid's constants module so a reload of this module keeps them
 if not hasattr(constants, "house_types"):

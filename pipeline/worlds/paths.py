@@ -12,7 +12,7 @@ from collections import deque
 
 import numpy as np
 
-from pipeline.kinds.grid.board import CLASS0, FREE, UNEXPLORED, Board, Cell, passable_name
+from pipeline.worlds.board import CLASS0, FREE, UNEXPLORED, Board, Cell, passable_name
 
 UNREACHABLE = -1
 

@@ -12,7 +12,7 @@ from minigrid.core.grid import Grid
 from minigrid.core.mission import MissionSpace
 from minigrid.minigrid_env import MiniGridEnv
 
-from pipeline.kinds.grid.objects import make_object, register_types
+from pipeline.worlds.objects import make_object, register_types
 
 
 def build_grid(house: dict, width: int, height: int) -> Grid:

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.kinds.grid.board import CLASS0, FREE, MOVES, OBSTACLE, UNEXPLORED, Board, to_board, to_grid
-from pipeline.kinds.grid.moves import actions_to, face, heading, illegal_reason
+from pipeline.worlds.board import CLASS0, FREE, MOVES, OBSTACLE, UNEXPLORED, Board, to_board, to_grid
+from pipeline.worlds.moves import actions_to, face, heading, illegal_reason
 
 pytest.importorskip("minigrid")
 

@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from pipeline.kinds.grid.babyai import generate_level, level_env
-from pipeline.kinds.grid.world import full_objects, make_env
+from pipeline.worlds.babyai import generate_level, level_env
+from pipeline.worlds.houses import full_objects, make_env
 
 CASES = [("GoToLocal", 8), ("PickupLoc", 8), ("PutNextLocal", 8), ("GoTo", 16), ("Open", 22)]
 

@@ -2,8 +2,8 @@
 
 :func:`generate_house` draws an EPISODE SPEC (the shared architecture's JSON-able dict:
 layout, instruction, subgoals, agent start) from a seed, deterministically, with no minigrid
-import; :func:`make_env` rebuilds that exact layout as a :class:`~pipeline.kinds.grid.house_env.HouseEnv`
-(for BabyAI snapshots too: :mod:`pipeline.kinds.grid.babyai` writes the same ``house`` data).
+import; :func:`make_env` rebuilds that exact layout as a :class:`~pipeline.worlds.house_env.HouseEnv`
+(for BabyAI snapshots too: :mod:`pipeline.worlds.babyai` writes the same ``house`` data).
 
 The house is a rectangle of ``size`` x ``size`` MiniGrid cells, outer walls included, cut
 into rooms by a binary space partition; a random spanning tree of the rooms' shared walls
@@ -21,8 +21,8 @@ from __future__ import annotations
 import random
 from collections import Counter, deque
 
-from pipeline.kinds.grid import vocabulary as vocab
-from pipeline.kinds.grid.semantic_map import class_name  # the one place that names things (grid_arch.md)
+from pipeline.worlds import vocabulary as vocab
+from pipeline.worlds.semantic_map import class_name  # the one place that names things (grid_arch.md)
 
 TASK_TYPES = ("goto", "pickup", "put", "open")
 COLORS = ("red", "green", "blue", "purple", "yellow", "grey")  # minigrid's COLOR_NAMES, sorted
@@ -587,6 +587,6 @@ def finish_spec(spec: dict) -> dict:
 def make_env(spec: dict, agent_view_size: int = 7, max_steps: int | None = None, render_mode=None):
     """The MiniGrid env of a spec (house or BabyAI snapshot): ``HouseEnv``; ``reset(seed=spec["seed"])`` (or any
     seed: the layout is the spec's) always gives the same state."""
-    from pipeline.kinds.grid.house_env import HouseEnv
+    from pipeline.worlds.house_env import HouseEnv
 
     return HouseEnv(spec, agent_view_size=agent_view_size, max_steps=max_steps, render_mode=render_mode)

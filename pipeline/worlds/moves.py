@@ -10,7 +10,7 @@ cells are used here, so no conversion to MiniGrid positions is needed.
 
 from __future__ import annotations
 
-from pipeline.kinds.grid.board import UNEXPLORED, Board, Cell
+from pipeline.worlds.board import UNEXPLORED, Board, Cell
 
 # A board step (dx rows, dy columns) -> the MiniGrid heading that faces it.
 HEADING: dict[Cell, int] = {(0, 1): 0, (1, 0): 1, (0, -1): 2, (-1, 0): 3}

@@ -4,7 +4,7 @@ The paper's map is an allocentric ``(C + 2) × M × M`` binary grid: one channel
 class seen so far, one for obstacles, one for explored space. Ours is the same at ``scale``
 map pixels per MiniGrid cell (``M = cells × scale``; the paper's ``M / W`` is 5): every pixel
 of a cell carries that cell's content, so ``scale`` only matters to the chessboard's
-dilation and pooling (:mod:`pipeline.kinds.grid.chessboard`). Arrays are indexed
+dilation and pooling (the grid kind's environment filter, M2C). Arrays are indexed
 ``[row, column]`` (pixel rows down, columns right), the board's orientation.
 
 :meth:`SemanticMap.update` reads only MiniGrid's partial observation (``obs["image"]``) and
@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.kinds.grid.board import OBSTACLE_NAME
+from pipeline.worlds.board import OBSTACLE_NAME
 
 # MiniGrid types that block without a name worth giving, and those that are floor.
 OBSTACLE_TYPES = frozenset({"wall", "lava"})
@@ -25,7 +25,22 @@ DOOR_STATES = ("open", "closed", "locked")  # MiniGrid's door state in the encod
 COLORED_TYPES = frozenset({"key", "ball", "box"})  # named "<color> <type>" as BabyAI's instructions do
 
 # MiniGrid's DIR_TO_VEC: 0 right (+col), 1 down (+row), 2 left, 3 up; (dcol, drow).
-_DIR_VEC = ((1, 0), (0, 1), (-1, 0), (0, -1))
+DIR_VEC = ((1, 0), (0, 1), (-1, 0), (0, -1))
+
+
+def view_positions(agent_pos, agent_dir: int, view: int) -> tuple[np.ndarray, np.ndarray]:
+    """(world columns, world rows) of every cell of an egocentric ``view`` x ``view`` observation, each indexed
+    ``[view column, view row]`` as ``obs["image"]`` is.
+
+    The agent stands at view cell ``[view // 2, view - 1]`` facing up (decreasing view row): view cell ``(vx, vy)``
+    lies at ``agent + forward·(view-1-vy) + right·(vx - view//2)``, forward being :data:`DIR_VEC` of ``agent_dir``
+    and right MiniGrid's ``right_vec``. Positions off the grid are not dropped here."""
+    ax, ay = int(agent_pos[0]), int(agent_pos[1])
+    dx, dy = DIR_VEC[int(agent_dir)]
+    rx, ry = -dy, dx  # MiniGrid's right_vec
+    vx, vy = np.meshgrid(np.arange(view), np.arange(view), indexing="ij")  # image[vx, vy]
+    ahead, side = view - 1 - vy, vx - view // 2
+    return ax + dx * ahead + rx * side, ay + dy * ahead + ry * side
 
 
 def class_name(type_name: str, color: str, state: int | str) -> str | None:
@@ -35,7 +50,7 @@ def class_name(type_name: str, color: str, state: int | str) -> str | None:
     cells, goal squares and unseen cells; ``"<color> open|closed|locked door"`` for doors (``state``
     as MiniGrid encodes it, 0 open, 1 closed, 2 locked, or by that name); ``"<color> <type>"`` for
     MiniGrid's keys, balls and boxes ("yellow key"); any other type (the house's furniture and
-    small objects, registered into minigrid's ``OBJECT_TO_IDX`` by :mod:`pipeline.kinds.grid.objects`)
+    small objects, registered into minigrid's ``OBJECT_TO_IDX`` by :mod:`pipeline.worlds.objects`)
     is its type name ("table", "mug").
     """
     if type_name in OBSTACLE_TYPES:
@@ -57,13 +72,13 @@ def object_name(obj) -> str | None:
     """The class of a MiniGrid ``WorldObj`` (e.g. what the agent carries); None for no object."""
     if obj is None:
         return None
-    return _name_of(tuple(int(v) for v in obj.encode()))
+    return name_of(tuple(int(v) for v in obj.encode()))
 
 
-def _name_of(code: tuple[int, int, int]) -> str | None:
+def name_of(code: tuple[int, int, int]) -> str | None:
     """The class of an encoded cell ``(type idx, color idx, state)``.
 
-    minigrid's tables are read at call time, not cached by index: world.py may register new
+    minigrid's tables are read at call time, not cached by index: :mod:`pipeline.worlds.objects` may register new
     types into ``OBJECT_TO_IDX`` after this module is imported.
     """
     from minigrid.core.constants import IDX_TO_COLOR, IDX_TO_OBJECT
@@ -142,7 +157,7 @@ class SemanticMap:
         slot = np.empty(len(uniq), dtype=np.intp)
         for k in np.argsort(first, kind="stable").tolist():
             key = int(uniq[k])
-            name = _name_of((key >> 16, (key >> 8) & 0xFF, key & 0xFF))
+            name = name_of((key >> 16, (key >> 8) & 0xFF, key & 0xFF))
             slot[k] = -2 if name is None else -1 if name == OBSTACLE_NAME else self.class_index(name)
         cell_slot = slot[inverse.reshape(-1)]
         # Pixel indices of every cell's scale×scale block: (n, s, s).
@@ -162,10 +177,10 @@ class SemanticMap:
         """Write one egocentric observation into the map.
 
         ``image`` is MiniGrid's ``obs["image"]``: ``(view, view, 3)`` indexed ``[view column,
-        view row]`` with the agent at ``[view // 2, view - 1]`` facing up (decreasing view row).
-        A view cell ``(vx, vy)`` lies in the world at ``agent + forward·(view-1-vy) +
-        right·(vx - view//2)``. Unseen cells (type 'unseen', occluded or behind walls) are left as
-        they were; view cells off the grid (MiniGrid pads them with walls) are dropped. The
+        view row]`` with the agent at ``[view // 2, view - 1]`` facing up (decreasing view row);
+        :func:`view_positions` says where each view cell lies in the world. Unseen cells (type
+        'unseen', occluded or behind walls) are left as they were; view cells off the grid
+        (MiniGrid pads them with walls) are dropped. The
         agent's own cell is not read (MiniGrid draws what it carries there, and hides an open
         door the agent stands in): it keeps what an earlier view saw, or is free floor if never seen.
         """
@@ -176,11 +191,7 @@ class SemanticMap:
         if int(agent_dir) not in range(4):
             raise ValueError(f"agent_dir is MiniGrid's 0 right, 1 down, 2 left, 3 up; got {agent_dir!r}")
         ax, ay = int(agent_pos[0]), int(agent_pos[1])
-        dx, dy = _DIR_VEC[int(agent_dir)]
-        rx, ry = -dy, dx  # MiniGrid's right_vec
-        vx, vy = np.meshgrid(np.arange(view), np.arange(view), indexing="ij")  # image[vx, vy]
-        ahead, side = view - 1 - vy, vx - view // 2
-        cols, rows = ax + dx * ahead + rx * side, ay + dy * ahead + ry * side
+        cols, rows = view_positions(agent_pos, agent_dir, view)
         seen = image[:, :, 0] != 0  # OBJECT_TO_IDX["unseen"] == 0: not visible
         seen &= (cols >= 0) & (cols < self.width) & (rows >= 0) & (rows < self.height)
         seen[view // 2, view - 1] = False  # the agent's cell, written below as free floor

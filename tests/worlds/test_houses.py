@@ -6,13 +6,13 @@ import json
 import numpy as np
 import pytest
 
-from pipeline.kinds.grid import world
-from pipeline.kinds.grid.world import approachable, full_objects, generate_house, make_env, reachable
+from pipeline.worlds import houses
+from pipeline.worlds.houses import approachable, full_objects, generate_house, make_env, reachable
 
 SIDES = ((1, 0), (-1, 0), (0, 1), (0, -1))
 
 
-def _specs(sizes=(8, 12, 16, 25), tasks=world.TASK_TYPES, seeds=range(6)):
+def _specs(sizes=(8, 12, 16, 25), tasks=houses.TASK_TYPES, seeds=range(6)):
     for size in sizes:
         for task in tasks:
             for seed in seeds:
@@ -186,7 +186,7 @@ def _facing(spec, kind):
     """The spec with the agent moved next to an object of ``kind``, facing it; and that object."""
     reach = reachable(spec, locked="blocked")
     for o in full_objects(spec):
-        if o["kind"] != kind or o["type"] in world.MINIGRID_TYPES:
+        if o["kind"] != kind or o["type"] in houses.MINIGRID_TYPES:
             continue  # the house's own types
         for c, r in o["cells"]:
             for d, (dc, dr) in enumerate(((1, 0), (0, 1), (-1, 0), (0, -1))):  # MiniGrid's directions
@@ -217,7 +217,7 @@ def test_registration_is_idempotent_and_render_works():
     from minigrid.core.constants import OBJECT_TO_IDX
     from minigrid.core.grid import Grid
 
-    from pipeline.kinds.grid import objects
+    from pipeline.worlds import objects
 
     before = dict(OBJECT_TO_IDX)
     importlib.reload(objects)
@@ -258,7 +258,7 @@ def test_same_spec_in_another_process_with_another_hash_seed():
     import subprocess
     import sys
 
-    code = "import json; from pipeline.kinds.grid.world import generate_house as g; print(json.dumps(g(11, 25, 'put')))"
+    code = "import json; from pipeline.worlds.houses import generate_house as g; print(json.dumps(g(11, 25, 'put')))"
     env = {**os.environ, "PYTHONHASHSEED": "12345"}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert json.loads(out) == generate_house(11, 25, "put")
@@ -266,7 +266,7 @@ def test_same_spec_in_another_process_with_another_hash_seed():
 
 def test_class_names_agree_with_the_semantic_map():
     """The spec's classes (oracles, scoring) are the names the agent's map gives the same cells."""
-    from pipeline.kinds.grid.semantic_map import object_name
+    from pipeline.worlds.semantic_map import object_name
 
     for spec in (generate_house(3, 25, "open"), generate_house(3, 8, "pickup")):
         env = make_env(spec)

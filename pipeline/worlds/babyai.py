@@ -5,7 +5,7 @@
 ``house`` data as a procedural house (walls, doors with color and state, keys/balls/boxes
 with colors), the agent's start, the mission text as the instruction, and the subgoals read
 off the level's instruction tree (``env.instrs``) with every description resolved to the one
-object it names (``ObjDesc.find_matching_objs``). :func:`pipeline.kinds.grid.world.make_env`
+object it names (``ObjDesc.find_matching_objs``). :func:`pipeline.worlds.houses.make_env`
 rebuilds the snapshot through ``HouseEnv``: nothing downstream is BabyAI-specific.
 
 A level whose description matches several objects ("go to a red ball"), or whose target's
@@ -18,8 +18,8 @@ from __future__ import annotations
 import contextlib
 import io
 
-from pipeline.kinds.grid.semantic_map import class_name
-from pipeline.kinds.grid.world import finish_spec
+from pipeline.worlds.houses import finish_spec
+from pipeline.worlds.semantic_map import class_name
 
 LEVELS = ("GoTo", "GoToLocal", "PickupLoc", "PutNextLocal", "Open")
 MULTI_ROOM = ("GoTo", "Open")  # 3 x 3 rooms; the others are one room
