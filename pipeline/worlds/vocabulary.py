@@ -1,8 +1,8 @@
 """What a procedural house is furnished with: room types, furniture, small objects and the priors tying them.
 
 Pure data (no minigrid import): :mod:`pipeline.worlds.objects` registers every name here as a
-MiniGrid object type and :mod:`pipeline.worlds.houses` draws houses from these priors. A furniture piece is a rectangle of
-cells (``sizes``: rows x columns before a random 90° turn, tried in order); ``rooms`` weights
+MiniGrid object type and :mod:`pipeline.worlds.houses` draws houses from these priors. A furniture
+piece is a rectangle of cells (``sizes``: rows x columns before a random 90° turn, tried in order); ``rooms`` weights
 which room types hold it (a bed in a bedroom). A small object's ``near`` weights which furniture it is put
 next to (a mug likelier by a kitchen counter), so a class tells where to look for it.
 Names outside these tables (a vocabulary that extends them) get the ``DEFAULT_*`` priors.
