@@ -435,55 +435,65 @@ def _task(rng: random.Random, spec: dict, task_type: str) -> tuple[str, list[lis
     reach = reachable(spec, locked="blocked")
     ok = [o for o in objs if counts[o["class"]] == 1 and approachable(spec, o["cells"], reach)]
     pickable = [o for o in ok if o["kind"] == "object"]
-    seed = spec["seed"]
-    if task_type == "goto":
-        things = [o for o in ok if o["kind"] != "door"]
-        if not things:
-            raise ValueError(f"house seed {seed}: no object of a unique class to go to")
-        t = rng.choice(things)
-        return f"go to the {t['class']}", [["GOTO", t["class"]]]
-    if task_type == "pickup":
-        if not pickable:
-            raise ValueError(f"house seed {seed}: no pickable object of a unique class")
-        t = rng.choice(pickable)
-        return f"pick up the {t['class']}", [["GOTO", t["class"]], ["PICKUP", t["class"]]]
-    if task_type == "put":
-        pairs = []
-        doors = {tuple(o["cells"][0]) for o in objs if o["kind"] == "door"}
-        for x in pickable:
-            for y in ok:
-                if y is x or y["kind"] == "door":
-                    continue
-                near = {(c + dc, r + dr) for c, r in y["cells"] for dc, dr in ((1, 0), (-1, 0), (0, 1), (0, -1))}
-                if any(tuple(cell) in near for cell in x["cells"]):
-                    continue  # already next to it
-                if near & reach - doors:  # a free floor cell by Y the agent can reach, where X is put down
-                    pairs.append((x, y))
-        if not pairs:
-            raise ValueError(f"house seed {seed}: no pair of unique-class objects to put one next to the other")
-        x, y = rng.choice(pairs)
-        return (
-            f"put the {x['class']} next to the {y['class']}",
-            [["GOTO", x["class"]], ["PICKUP", x["class"]], ["GOTO", y["class"]], ["PUT", y["class"]]],
-        )
-    if task_type == "open":
-        door_colors = Counter(o["color"] for o in objs if o["kind"] == "door")
-        doors = [
-            o for o in ok if o["kind"] == "door" and o["state"] in ("closed", "locked") and door_colors[o["color"]] == 1
-        ]
-        usable = []
-        for d in doors:
-            if d["state"] == "closed" or any(o["class"] == f"{d['color']} key" for o in pickable):
-                usable.append(d)
-        if not usable:
-            raise ValueError(f"house seed {seed}: no closed or locked door (of a color of its own) to open")
-        d = rng.choice(usable)
-        text = f"open the {d['color']} door"
-        if d["state"] == "locked":
-            key = f"{d['color']} key"
-            return text, [["GOTO", key], ["PICKUP", key], ["GOTO", d["class"]], ["OPEN", d["class"]]]
-        return text, [["GOTO", d["class"]], ["OPEN", d["class"]]]
-    raise ValueError(f"task_type {task_type!r} unknown: expected one of {TASK_TYPES}")
+    tasks = {"goto": _goto_task, "pickup": _pickup_task, "put": _put_task, "open": _open_task}
+    if task_type not in tasks:
+        raise ValueError(f"task_type {task_type!r} unknown: expected one of {TASK_TYPES}")
+    return tasks[task_type](rng, spec["seed"], objs, ok, pickable, reach)
+
+
+def _goto_task(rng, seed, objs, ok, pickable, reach) -> tuple[str, list[list[str]]]:
+    things = [o for o in ok if o["kind"] != "door"]
+    if not things:
+        raise ValueError(f"house seed {seed}: no object of a unique class to go to")
+    t = rng.choice(things)
+    return f"go to the {t['class']}", [["GOTO", t["class"]]]
+
+
+def _pickup_task(rng, seed, objs, ok, pickable, reach) -> tuple[str, list[list[str]]]:
+    if not pickable:
+        raise ValueError(f"house seed {seed}: no pickable object of a unique class")
+    t = rng.choice(pickable)
+    return f"pick up the {t['class']}", [["GOTO", t["class"]], ["PICKUP", t["class"]]]
+
+
+def _put_task(rng, seed, objs, ok, pickable, reach) -> tuple[str, list[list[str]]]:
+    pairs = []
+    doors = {tuple(o["cells"][0]) for o in objs if o["kind"] == "door"}
+    for x in pickable:
+        for y in ok:
+            if y is x or y["kind"] == "door":
+                continue
+            near = {(c + dc, r + dr) for c, r in y["cells"] for dc, dr in ((1, 0), (-1, 0), (0, 1), (0, -1))}
+            if any(tuple(cell) in near for cell in x["cells"]):
+                continue  # already next to it
+            if near & reach - doors:  # a free floor cell by Y the agent can reach, where X is put down
+                pairs.append((x, y))
+    if not pairs:
+        raise ValueError(f"house seed {seed}: no pair of unique-class objects to put one next to the other")
+    x, y = rng.choice(pairs)
+    return (
+        f"put the {x['class']} next to the {y['class']}",
+        [["GOTO", x["class"]], ["PICKUP", x["class"]], ["GOTO", y["class"]], ["PUT", y["class"]]],
+    )
+
+
+def _open_task(rng, seed, objs, ok, pickable, reach) -> tuple[str, list[list[str]]]:
+    door_colors = Counter(o["color"] for o in objs if o["kind"] == "door")
+    doors = [
+        o for o in ok if o["kind"] == "door" and o["state"] in ("closed", "locked") and door_colors[o["color"]] == 1
+    ]
+    usable = []
+    for d in doors:
+        if d["state"] == "closed" or any(o["class"] == f"{d['color']} key" for o in pickable):
+            usable.append(d)
+    if not usable:
+        raise ValueError(f"house seed {seed}: no closed or locked door (of a color of its own) to open")
+    d = rng.choice(usable)
+    text = f"open the {d['color']} door"
+    if d["state"] == "locked":
+        key = f"{d['color']} key"
+        return text, [["GOTO", key], ["PICKUP", key], ["GOTO", d["class"]], ["OPEN", d["class"]]]
+    return text, [["GOTO", d["class"]], ["OPEN", d["class"]]]
 
 
 def _wall_off(spec: dict, target: str) -> None:

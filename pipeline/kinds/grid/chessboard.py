@@ -117,6 +117,59 @@ def m2c(smap: SemanticMap, target: str | None, dilation: int = 0, keep: str = "r
     return _board(smap, layer_of[top], explored, target, keep)
 
 
+def _dilate_loops(layer: list, explored: list, d: int) -> list:
+    """One blocking layer grown by a (2δ+1)² square into explored pixels, pixel by pixel."""
+    rows, cols = len(layer), len(layer[0]) if layer else 0
+    grown = [[False] * cols for _ in range(rows)]
+    for r in range(rows):
+        for c in range(cols):
+            if explored[r][c]:
+                grown[r][c] = any(
+                    layer[rr][cc]
+                    for rr in range(max(0, r - d), min(rows, r + d + 1))
+                    for cc in range(max(0, c - d), min(cols, c + d + 1))
+                )
+    return grown
+
+
+def _order_loops(smap: SemanticMap, target: str | None) -> list[int]:
+    """:func:`_order` counting each class's pixels in Python."""
+    areas = [sum(1 for row in ch for v in row if v) for ch in smap.channels.tolist()]
+    order = [0] + [1 + i for i in sorted(range(len(smap.classes)), key=lambda i: (-areas[i], i))]
+    if target in smap.classes:
+        order.remove(1 + smap.classes.index(target))
+        order.append(1 + smap.classes.index(target))
+    return order
+
+
+def _pool_loops(layers: list, explored: list, order: list[int], s: int) -> tuple[list, list]:
+    """(winner, seen) per board cell: the top occupied layer of its scale × scale pixels (-1 none), and whether any of
+    them is explored."""
+    h, w = len(explored) // s, (len(explored[0]) if explored else 0) // s
+    winner = [[-1] * w for _ in range(h)]
+    seen = [[False] * w for _ in range(h)]
+    for x in range(h):
+        for y in range(w):
+            pixels = [(r, c) for r in range(x * s, x * s + s) for c in range(y * s, y * s + s)]
+            seen[x][y] = any(explored[r][c] for r, c in pixels)
+            for li in order:  # bottom to top: the last occupied layer wins
+                if any(layers[li][r][c] for r, c in pixels):
+                    winner[x][y] = li
+    return winner, seen
+
+
+def _cell_code_loops(smap: SemanticMap, li: int, classes: tuple[str, ...]) -> int:
+    """The board code of a cell whose top layer is ``li`` (-1 none, 0 obstacle, 1 + i class i)."""
+    if li == -1:
+        return FREE
+    if li == 0:
+        return OBSTACLE
+    name = smap.classes[li - 1]
+    if name in classes:
+        return CLASS0 + classes.index(name)
+    return FREE if passable_name(name) else OBSTACLE
+
+
 def m2c_loops(smap: SemanticMap, target: str | None, dilation: int = 0, keep: str = "relevant") -> Board:
     """:func:`m2c` with plain Python loops over pixels and cells (no numpy vectorization): the reference."""
     _check(smap, dilation, keep)
@@ -126,67 +179,18 @@ def m2c_loops(smap: SemanticMap, target: str | None, dilation: int = 0, keep: st
     layers = [smap.obstacle.tolist()] + [ch.tolist() for ch in smap.channels]
     blocking = [True] + [not passable_name(c) for c in smap.classes]
     if d > 0:
-        grown_layers = []
-        for li, layer in enumerate(layers):
-            if not blocking[li]:
-                grown_layers.append(layer)
-                continue
-            grown = [[False] * cols for _ in range(rows)]
-            for r in range(rows):
-                for c in range(cols):
-                    if not explored[r][c]:
-                        continue
-                    hit = False
-                    for rr in range(max(0, r - d), min(rows, r + d + 1)):
-                        for cc in range(max(0, c - d), min(cols, c + d + 1)):
-                            if layer[rr][cc]:
-                                hit = True
-                                break
-                        if hit:
-                            break
-                    grown[r][c] = hit
-            grown_layers.append(grown)
-        layers = grown_layers
-    areas = []
-    for ch in smap.channels.tolist():
-        areas.append(sum(1 for row in ch for v in row if v))
-    order = [0] + [1 + i for i in sorted(range(len(smap.classes)), key=lambda i: (-areas[i], i))]
-    if target in smap.classes:
-        order.remove(1 + smap.classes.index(target))
-        order.append(1 + smap.classes.index(target))
+        layers = [_dilate_loops(layer, explored, d) if blocking[li] else layer for li, layer in enumerate(layers)]
+    winner, seen = _pool_loops(layers, explored, _order_loops(smap, target), s)
     h, w = rows // s, cols // s
-    winner = [[-1] * w for _ in range(h)]
-    seen = [[False] * w for _ in range(h)]
-    for x in range(h):
-        for y in range(w):
-            for r in range(x * s, x * s + s):
-                for c in range(y * s, y * s + s):
-                    if explored[r][c]:
-                        seen[x][y] = True
-            for li in order:  # bottom to top: the last occupied layer wins
-                if any(layers[li][r][c] for r in range(x * s, x * s + s) for c in range(y * s, y * s + s)):
-                    winner[x][y] = li
     present = {v for row in winner for v in row}
     if keep == "all":
         classes = tuple(c for i, c in enumerate(smap.classes) if 1 + i in present)
     else:
         classes = (target,) if target in smap.classes and 1 + smap.classes.index(target) in present else ()
-    cells = [[UNEXPLORED] * w for _ in range(h)]
-    for x in range(h):
-        for y in range(w):
-            if not seen[x][y]:
-                continue
-            li = winner[x][y]
-            if li == -1:
-                cells[x][y] = FREE
-            elif li == 0:
-                cells[x][y] = OBSTACLE
-            else:
-                name = smap.classes[li - 1]
-                if name in classes:
-                    cells[x][y] = CLASS0 + classes.index(name)
-                else:
-                    cells[x][y] = FREE if passable_name(name) else OBSTACLE
+    cells = [
+        [_cell_code_loops(smap, winner[x][y], classes) if seen[x][y] else UNEXPLORED for y in range(w)]
+        for x in range(h)
+    ]
     return Board(np.array(cells, dtype=np.int16).reshape(h, w), classes)
 
 

@@ -640,10 +640,22 @@ def check_cotd(text: str, turn: Turn, fmt: str = "paper", parts: tuple[str, ...]
         want = [x for x in ALL_PARTS if x in parts]
         if p.order != want:
             found["format"].append(f"parts {p.order} present, expected {want}")
-    board, agent = turn.board, turn.agent
     f = facts(turn)
-    targets = set(f.targets)
+    _check_extraction(p, f, turn, found)
+    _check_direction(p, f, turn, found)
+    if p.cands is not None:
+        _check_candidates(p, f, turn.agent, found)
+    _check_move(p, f, turn, found)
+    return {
+        name: problems[0] + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
+        for name, problems in found.items()
+        if problems
+    }
 
+
+def _check_extraction(p: _Parsed, f: Facts, turn: Turn, found: dict[str, list[str]]) -> None:
+    """The agent's cell, the target and its cells, and the mode (target or frontier) every part heads for."""
+    agent, targets = turn.agent, set(f.targets)
     if p.agent is not None and p.agent != agent:
         found["position"].append(f"the agent is said to be at {list(p.agent)}, but it is at {list(agent)}")
     if p.target is not None and p.target != turn.target:
@@ -661,6 +673,10 @@ def check_cotd(text: str, turn: Turn, fmt: str = "paper", parts: tuple[str, ...]
         if mode is not None and mode != f.mode:
             found["mode"].append(f"{where} says the agent heads for the {mode}, but it heads for the {f.mode}")
 
+
+def _check_direction(p: _Parsed, f: Facts, turn: Turn, found: dict[str, list[str]]) -> None:
+    """The direction judged (its cell and word) and the predicted cell."""
+    board, agent, targets = turn.board, turn.agent, set(f.targets)
     if p.dir_cell is not None:
         subject = p.dir_subject or ("target" if f.targets else "frontier")
         if subject == "target" and p.dir_cell not in targets:
@@ -677,15 +693,6 @@ def check_cotd(text: str, turn: Turn, fmt: str = "paper", parts: tuple[str, ...]
     if p.pred_cell is not None and not _is_nearest_goal(board, f, p.pred_cell):
         found["prediction"].append(f"{list(p.pred_cell)} is not a nearest {f.mode} cell a shortest move heads to")
 
-    if p.cands is not None:
-        _check_candidates(p, f, agent, found)
-    _check_move(p, f, turn, found)
-    return {
-        name: problems[0] + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
-        for name, problems in found.items()
-        if problems
-    }
-
 
 def _check_candidates(p: _Parsed, f: Facts, agent: Cell, found: dict[str, list[str]]) -> None:
     listed = [c["cell"] for c in p.cands]
@@ -696,52 +703,64 @@ def _check_candidates(p: _Parsed, f: Facts, agent: Cell, found: dict[str, list[s
             f"neighbours {[list(c) for c in truth]}"
         )
     for c in p.cands:
-        cell, t = c["cell"], truth.get(c["cell"])
+        t = truth.get(c["cell"])
         if t is None:
             continue
-        if c["word"] != t.move:
-            found["candidates"].append(f"{list(cell)} is said to be on the {c['word']} of the agent, but is {t.move}")
-        said = (c["status"], c["name"])
-        if c["status"] == "named":  # compact: a class name; legality tells occupied from passable
-            said = (PASSABLE if c["legal"] else OCCUPIED, c["name"])
-        if said != (t.status, t.name):
-            what = t.name if t.status in (OCCUPIED, PASSABLE) else t.status
-            found["occupancy"].append(f"{list(cell)} is said to be {c['name'] or c['status']}, but is {what}")
-        if c["legal"] != t.legal:
-            found["legality"].append(
-                f"the move to {list(cell)} is said to be {'legal' if c['legal'] else 'illegal'}, "
-                f"but is {'legal' if t.legal else 'illegal'}"
-            )
-        if c["legal"] and t.legal and c["distance"] != t.distance:
-            said_d = "no known path" if c["distance"] is None else f"{c['distance']} steps"
-            true_d = "no known path" if t.distance is None else f"{t.distance} steps"
-            found["distance"].append(f"{list(cell)} is said to be {said_d} from the {f.mode}, but is {true_d}")
-        elif c["legal"] and not t.legal and c["distance"] is not None:
-            found["distance"].append(f"{list(cell)} is given a distance ({c['distance']}), but cannot be entered")
-        decision = c["decision"]
-        if decision is None:
-            continue
-        kind, ref, n = decision
-        d_ref = truth[ref].distance if ref in truth else None
-        if kind == "taken" and p.move is not None and cell != p.move:
-            found["decision"].append(f"{list(cell)} is said to be taken, but the answer moves to {list(p.move)}")
-        if kind == "taken" and (t.distance is None or t.distance != f.best):
-            found["decision"].append(f"{list(cell)} is said to be on a shortest path, but is not")
-        if kind in ("same", "nearer", "other") and p.move is not None and ref != p.move:
-            found["decision"].append(
-                f"{list(cell)}: {list(ref)} is said to be taken, but the answer moves to {list(p.move)}"
-            )
-        if kind in ("same", "nearer", "other") and cell == p.move:
-            found["decision"].append(f"{list(cell)} is said not to be taken, but the answer moves there")
-        if kind == "same" and (d_ref is None or t.distance != d_ref):
-            found["decision"].append(f"{list(ref)} is said to be as near as {list(cell)}, but is not")
-        if kind == "nearer" and (d_ref is None or t.distance is None or not d_ref < t.distance):
-            found["decision"].append(f"{list(ref)} is said to be nearer than {list(cell)}, but is not")
-        if kind == "nearer" and n != d_ref:
-            found["distance"].append(
-                f"{list(ref)} is said to be {n} steps from the {f.mode}, but is "
-                f"{'unreachable' if d_ref is None else d_ref}"
-            )
+        _check_candidate(c, t, f, found)
+        if c["decision"] is not None:
+            _check_decision(p, c, t, truth, f, found)
+
+
+def _check_candidate(c: dict, t: Candidate, f: Facts, found: dict[str, list[str]]) -> None:
+    """One listed neighbour's direction word, occupancy, legality and distance against the true candidate ``t``."""
+    cell = c["cell"]
+    if c["word"] != t.move:
+        found["candidates"].append(f"{list(cell)} is said to be on the {c['word']} of the agent, but is {t.move}")
+    said = (c["status"], c["name"])
+    if c["status"] == "named":  # compact: a class name; legality tells occupied from passable
+        said = (PASSABLE if c["legal"] else OCCUPIED, c["name"])
+    if said != (t.status, t.name):
+        what = t.name if t.status in (OCCUPIED, PASSABLE) else t.status
+        found["occupancy"].append(f"{list(cell)} is said to be {c['name'] or c['status']}, but is {what}")
+    if c["legal"] != t.legal:
+        found["legality"].append(
+            f"the move to {list(cell)} is said to be {'legal' if c['legal'] else 'illegal'}, "
+            f"but is {'legal' if t.legal else 'illegal'}"
+        )
+    if c["legal"] and t.legal and c["distance"] != t.distance:
+        said_d = "no known path" if c["distance"] is None else f"{c['distance']} steps"
+        true_d = "no known path" if t.distance is None else f"{t.distance} steps"
+        found["distance"].append(f"{list(cell)} is said to be {said_d} from the {f.mode}, but is {true_d}")
+    elif c["legal"] and not t.legal and c["distance"] is not None:
+        found["distance"].append(f"{list(cell)} is given a distance ({c['distance']}), but cannot be entered")
+
+
+def _check_decision(
+    p: _Parsed, c: dict, t: Candidate, truth: dict[Cell, Candidate], f: Facts, found: dict[str, list[str]]
+) -> None:
+    """One listed neighbour's decision (taken, as near as / nearer than another, or another taken) against the
+    answer's move and the true distances."""
+    cell = c["cell"]
+    kind, ref, n = c["decision"]
+    d_ref = truth[ref].distance if ref in truth else None
+    if kind == "taken" and p.move is not None and cell != p.move:
+        found["decision"].append(f"{list(cell)} is said to be taken, but the answer moves to {list(p.move)}")
+    if kind == "taken" and (t.distance is None or t.distance != f.best):
+        found["decision"].append(f"{list(cell)} is said to be on a shortest path, but is not")
+    if kind in ("same", "nearer", "other") and p.move is not None and ref != p.move:
+        found["decision"].append(
+            f"{list(cell)}: {list(ref)} is said to be taken, but the answer moves to {list(p.move)}"
+        )
+    if kind in ("same", "nearer", "other") and cell == p.move:
+        found["decision"].append(f"{list(cell)} is said not to be taken, but the answer moves there")
+    if kind == "same" and (d_ref is None or t.distance != d_ref):
+        found["decision"].append(f"{list(ref)} is said to be as near as {list(cell)}, but is not")
+    if kind == "nearer" and (d_ref is None or t.distance is None or not d_ref < t.distance):
+        found["decision"].append(f"{list(ref)} is said to be nearer than {list(cell)}, but is not")
+    if kind == "nearer" and n != d_ref:
+        found["distance"].append(
+            f"{list(ref)} is said to be {n} steps from the {f.mode}, but is {'unreachable' if d_ref is None else d_ref}"
+        )
 
 
 def _check_move(p: _Parsed, f: Facts, turn: Turn, found: dict[str, list[str]]) -> None:

@@ -220,16 +220,33 @@ def check_answer(text: str, view: PlannerView, fmt: str | None = None) -> str | 
     for name, m in claims.items():
         if "target" in m.groupdict() and m["target"] != target:
             problems.append(f"claim '{name}' is about {m['target']!r}, the target is {target!r}")
-    # the claims every answer has, and those it has exactly when they apply
+    problems.extend(_claim_set_problems(set(claims), facts, command, view, fmt))
+    problems.extend(_list_problems(claims, facts, fmt))
+    if "likely" in claims:
+        problems.extend(_likely_problems(claims["likely"]["v"], graph, facts))
+    if "near" in claims:
+        problems.extend(_near_problems(claims["near"]["v"], graph, facts, view))
+    if "so" in claims and claims["so"].group(0) != _so(command):
+        problems.append(f"so: {claims['so'].group(0)!r} does not say what {command.text()} does")
+    problems.extend(_check_command(command, claims, facts, view, graph))
+    return "; ".join(problems) if problems else None
+
+
+def _claim_set_problems(names: set[str], facts: dict, command: Command, view: PlannerView, fmt: str) -> list[str]:
+    """The claims every answer has, and those it has exactly when they apply: the missing and the extra ones."""
     required = {"seen", "searched"} | ({"unsearched"} if view.graph_kind == "rooms" else set())
     required |= {"tried"} if facts["tried"] else set()
     required |= {"so"} if fmt == "paper" else set()
     required |= {"likely"} if command.name == "search_room" else set()
     required |= {"near"} if command.name == "search_object" else set()
-    for name in sorted(required - set(claims)):
-        problems.append(f"claim '{name}' missing")
-    for name in sorted(set(claims) - required - {"so"}):
-        problems.append(f"claim '{name}' does not apply here")
+    problems = [f"claim '{name}' missing" for name in sorted(required - names)]
+    problems += [f"claim '{name}' does not apply here" for name in sorted(names - required - {"so"})]
+    return problems
+
+
+def _list_problems(claims: dict, facts: dict, fmt: str) -> list[str]:
+    """The listing claims (seen, with the objects' rooms; tried, searched, unsearched) against the view."""
+    problems = []
     sep = ", " if fmt == "paper" else ","
     if "seen" in claims:
         read = _read_seen(claims["seen"], facts, fmt)
@@ -242,34 +259,39 @@ def check_answer(text: str, view: PlannerView, fmt: str | None = None) -> str | 
     for name in ("tried", "searched", "unsearched"):
         if name in claims and sorted(_unlist(claims[name]["v"], sep)) != sorted(facts[name]):
             problems.append(f"{name}: says {_unlist(claims[name]['v'], sep)}, the view has {facts[name]}")
-    if "likely" in claims:
-        r = claims["likely"]["v"]
-        best = likeliest_room(graph, facts["unsearched"], target)
-        if r not in facts["unsearched"]:
-            problems.append(f"likely: {r} is not an unsearched room")
-        elif best is not None and likelihood(graph.label(r), target) < likelihood(graph.label(best), target):
-            problems.append(
-                f"likely: {r}'s label {graph.label(r)!r} makes a {target} less likely than "
-                f"{best}'s ({graph.label(best)!r})"
-            )
-    if "near" in claims:
-        o = claims["near"]["v"]
-        best = near_choice(graph, target, set(facts["searched"]), view.agent)
-        weights = near_weights(target)
-        if not graph.has(o) or o in facts["searched"] or graph.label(o) not in weights:
-            problems.append(f"near: {o} is no unsearched object a {target} stands next to")
-        elif best is not None and (
-            weights[graph.label(o)] < weights[graph.label(best)]
-            or (
-                view.agent is not None
-                and math.dist(graph.location(o), view.agent) > math.dist(graph.location(best), view.agent)
-            )
-        ):
-            problems.append(f"near: {best} is the likelier or nearer choice than {o}")
-    if "so" in claims and claims["so"].group(0) != _so(command):
-        problems.append(f"so: {claims['so'].group(0)!r} does not say what {command.text()} does")
-    problems.extend(_check_command(command, claims, facts, view, graph))
-    return "; ".join(problems) if problems else None
+    return problems
+
+
+def _likely_problems(r: str, graph, facts: dict) -> list[str]:
+    """The room claimed likeliest to hold the target: an unsearched one, none of the others likelier."""
+    target = facts["target"]
+    best = likeliest_room(graph, facts["unsearched"], target)
+    if r not in facts["unsearched"]:
+        return [f"likely: {r} is not an unsearched room"]
+    if best is not None and likelihood(graph.label(r), target) < likelihood(graph.label(best), target):
+        return [
+            f"likely: {r}'s label {graph.label(r)!r} makes a {target} less likely than {best}'s ({graph.label(best)!r})"
+        ]
+    return []
+
+
+def _near_problems(o: str, graph, facts: dict, view: PlannerView) -> list[str]:
+    """The object claimed the target likeliest stands next to: unsearched, of a class it stands by, the likeliest
+    and nearest such."""
+    target = facts["target"]
+    best = near_choice(graph, target, set(facts["searched"]), view.agent)
+    weights = near_weights(target)
+    if not graph.has(o) or o in facts["searched"] or graph.label(o) not in weights:
+        return [f"near: {o} is no unsearched object a {target} stands next to"]
+    if best is not None and (
+        weights[graph.label(o)] < weights[graph.label(best)]
+        or (
+            view.agent is not None
+            and math.dist(graph.location(o), view.agent) > math.dist(graph.location(best), view.agent)
+        )
+    ):
+        return [f"near: {best} is the likelier or nearer choice than {o}"]
+    return []
 
 
 def _check_command(command: Command, claims: dict, facts: dict, view: PlannerView, graph) -> list[str]:

@@ -199,64 +199,78 @@ class ObjectMap:
         in ``seen`` where the frame saw no object of the instance's class is dropped; an instance with no
         cell left is removed. Association runs first, so an object that moved within the radius keeps its id.
         """
-        from sklearn.cluster import DBSCAN
-
         seen = set() if seen is None else {(int(c), int(r)) for c, r in seen}
         by_class: dict[str, set[Cell]] = defaultdict(set)
         for d in dets:
             by_class[d.cls].add((int(d.cell[0]), int(d.cell[1])))
         new_ids: list[str] = []
         for cls in sorted(by_class):
-            det_cells = sorted(by_class[cls])
-            members = [i for i in self._instances.values() if i.cls == cls]
-            if self.shortcut:
-                owners = {cell: inst for inst in members for cell in inst.cells}
-                if all(cell in owners for cell in det_cells):
-                    for cell in det_cells:
-                        owners[cell].last_seen = max(owners[cell].last_seen, int(step))
-                    continue
-            points, owner = [], []  # owner: the instance a point belongs to, None for a detection
-            for inst in members:
-                for cell in sorted(inst.cells):
-                    points.append(cell)
-                    owner.append(inst)
-            points += det_cells
-            owner += [None] * len(det_cells)
-            eps = self.eps[size_class(cls)]
-            # kd_tree, not "auto": auto may pick brute force, whose OpenMP pool hangs a worker forked after it ran
-            labels = DBSCAN(eps=eps, min_samples=1, algorithm="kd_tree").fit(np.asarray(points, dtype=float)).labels_
-            clusters: dict[int, list[int]] = defaultdict(list)
-            for k, label in enumerate(labels.tolist()):
-                clusters[label].append(k)
-            fresh = []  # clusters without a map instance: new instances, numbered in reading order
-            for ks in clusters.values():
-                insts = {owner[k].id: owner[k] for k in ks if owner[k] is not None}
-                cells = {points[k] for k in ks if owner[k] is None}
-                if not insts:
-                    fresh.append(cells)
-                    continue
-                keep = min(insts.values(), key=lambda i: i.number)
-                for other in insts.values():  # "only one map object is retained"
-                    if other is not keep:
-                        keep.cells |= other.cells
-                        keep.first_seen = min(keep.first_seen, other.first_seen)
-                        keep.last_seen = max(keep.last_seen, other.last_seen)
-                        del self._instances[other.id]
-                if cells:
-                    keep.cells |= cells
-                    keep.last_seen = max(keep.last_seen, int(step))
-            for cells in sorted(fresh, key=lambda cs: min((r, c) for c, r in cs)):
-                inst = Instance(self._new_id(cls), cls, set(cells), int(step), int(step))
-                self._instances[inst.id] = inst
-                new_ids.append(inst.id)
+            new_ids += self._associate(cls, sorted(by_class[cls]), int(step))
         if seen:
-            for inst in list(self._instances.values()):
-                gone = {c for c in inst.cells & seen if c not in by_class.get(inst.cls, ())}
-                if gone:
-                    inst.cells -= gone
-                    if not inst.cells:
-                        del self._instances[inst.id]
+            self._forget(seen, by_class)
         return new_ids
+
+    def _associate(self, cls: str, det_cells: list[Cell], step: int) -> list[str]:
+        """One class's detections of a frame associated with its map instances (DBSCAN); the new instances' ids."""
+        from sklearn.cluster import DBSCAN
+
+        members = [i for i in self._instances.values() if i.cls == cls]
+        if self.shortcut:
+            owners = {cell: inst for inst in members for cell in inst.cells}
+            if all(cell in owners for cell in det_cells):
+                for cell in det_cells:
+                    owners[cell].last_seen = max(owners[cell].last_seen, step)
+                return []
+        points, owner = [], []  # owner: the instance a point belongs to, None for a detection
+        for inst in members:
+            for cell in sorted(inst.cells):
+                points.append(cell)
+                owner.append(inst)
+        points += det_cells
+        owner += [None] * len(det_cells)
+        eps = self.eps[size_class(cls)]
+        # kd_tree, not "auto": auto may pick brute force, whose OpenMP pool hangs a worker forked after it ran
+        labels = DBSCAN(eps=eps, min_samples=1, algorithm="kd_tree").fit(np.asarray(points, dtype=float)).labels_
+        clusters: dict[int, list[int]] = defaultdict(list)
+        for k, label in enumerate(labels.tolist()):
+            clusters[label].append(k)
+        fresh = []  # clusters without a map instance: new instances, numbered in reading order
+        for ks in clusters.values():
+            insts = {owner[k].id: owner[k] for k in ks if owner[k] is not None}
+            cells = {points[k] for k in ks if owner[k] is None}
+            if insts:
+                self._merge(list(insts.values()), cells, step)
+            else:
+                fresh.append(cells)
+        new_ids = []
+        for cells in sorted(fresh, key=lambda cs: min((r, c) for c, r in cs)):
+            inst = Instance(self._new_id(cls), cls, set(cells), step, step)
+            self._instances[inst.id] = inst
+            new_ids.append(inst.id)
+        return new_ids
+
+    def _merge(self, insts: list[Instance], cells: set[Cell], step: int) -> None:
+        """One cluster's map instances become the one with the lowest id ("only one map object is retained"), which
+        takes the others' cells and the cluster's detections."""
+        keep = min(insts, key=lambda i: i.number)
+        for other in insts:
+            if other is not keep:
+                keep.cells |= other.cells
+                keep.first_seen = min(keep.first_seen, other.first_seen)
+                keep.last_seen = max(keep.last_seen, other.last_seen)
+                del self._instances[other.id]
+        if cells:
+            keep.cells |= cells
+            keep.last_seen = max(keep.last_seen, step)
+
+    def _forget(self, seen: set[Cell], by_class: dict[str, set[Cell]]) -> None:
+        """Drop every seen cell where the frame saw no object of the instance's class; remove emptied instances."""
+        for inst in list(self._instances.values()):
+            gone = {c for c in inst.cells & seen if c not in by_class.get(inst.cls, ())}
+            if gone:
+                inst.cells -= gone
+                if not inst.cells:
+                    del self._instances[inst.id]
 
     # ---- serialisation -------------------------------------------------------------------------------
     def to_data(self) -> dict:

@@ -66,6 +66,30 @@ def object_regions(instances: list[Instance], eps: float = 3.0, min_samples: int
     return _ordered(regions)
 
 
+def _component_of(inst: Instance, labels: np.ndarray, near_r: np.ndarray, near_c: np.ndarray) -> int | None:
+    """The component (label) an instance goes to: the one its cells are most often 4-adjacent to (lowest label on a
+    tie), else the component of the free cell nearest its cells (``near_r``, ``near_c``: every cell's nearest free
+    cell); None when none of its cells is on the grid."""
+    height, width = labels.shape
+    adjacent = Counter()
+    for c, r in inst.cells:
+        for dc, dr in _STEPS:
+            n_c, n_r = c + dc, r + dr
+            if 0 <= n_c < width and 0 <= n_r < height and labels[n_r, n_c]:
+                adjacent[int(labels[n_r, n_c])] += 1
+    if adjacent:
+        return min(adjacent, key=lambda k: (-adjacent[k], k))
+    best = None
+    for c, r in sorted(inst.cells):
+        if not (0 <= c < width and 0 <= r < height):
+            continue
+        fr, fc = int(near_r[r, c]), int(near_c[r, c])
+        d = (fr - r) ** 2 + (fc - c) ** 2
+        if best is None or d < best[0]:
+            best = (d, int(labels[fr, fc]))
+    return None if best is None else best[1]
+
+
 def connectivity_regions(
     occ: np.ndarray, doors: np.ndarray, instances: list[Instance], min_cells: int = 1
 ) -> list[Region]:
@@ -85,7 +109,6 @@ def connectivity_regions(
         raise ValueError(f"scene.rooms.min_cells: expected an integer >= 1, got {min_cells!r}")
     free = (occ == FREE) & ~doors
     labels, count = ndimage.label(free)  # default structure: 4-connectivity
-    height, width = occ.shape
     members: dict[int, list[str]] = {k: [] for k in range(1, count + 1)}
     if count:
         # For the fallback: every cell's nearest free cell (Euclidean), from the distance transform.
@@ -93,27 +116,9 @@ def connectivity_regions(
     for inst in instances:
         if not inst.cells or not count:
             continue
-        adjacent = Counter()
-        for c, r in inst.cells:
-            for dc, dr in _STEPS:
-                n_c, n_r = c + dc, r + dr
-                if 0 <= n_c < width and 0 <= n_r < height and labels[n_r, n_c]:
-                    adjacent[int(labels[n_r, n_c])] += 1
-        if adjacent:
-            label = min(adjacent, key=lambda k: (-adjacent[k], k))
-        else:
-            best = None
-            for c, r in sorted(inst.cells):
-                if not (0 <= c < width and 0 <= r < height):
-                    continue
-                fr, fc = int(near_r[r, c]), int(near_c[r, c])
-                d = (fr - r) ** 2 + (fc - c) ** 2
-                if best is None or d < best[0]:
-                    best = (d, int(labels[fr, fc]))
-            if best is None:
-                continue
-            label = best[1]
-        members[label].append(inst.id)
+        label = _component_of(inst, labels, near_r, near_c)
+        if label is not None:
+            members[label].append(inst.id)
     regions = []
     for k in range(1, count + 1):
         rows, cols = np.nonzero(labels == k)
