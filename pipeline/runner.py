@@ -35,7 +35,7 @@ from pipeline.errors import ConfigError, MissingUpstreamError, PipelineError, St
 from pipeline.executor import Executor, make_executor
 from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash
 from pipeline.lock import clear_folder, stage_lock
-from pipeline.outputs import Output, read_output, write_output
+from pipeline.outputs import MANIFEST, Output, RunReader, write_output
 from pipeline.progress import Bar
 from pipeline.records import Rejection
 from pipeline.stages import Stage, chain, registry
@@ -44,7 +44,6 @@ from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline")
 
-MANIFEST = "manifest.json"
 VERSIONED_PACKAGES = (
     "plan2evolve",
     "unified-planning",
@@ -104,45 +103,61 @@ class StageContext:
         return self._executor
 
     # ---- declared outputs ------------------------------------------------------------------
-    def _declared(self, stage_name: str, output: str) -> Output:
-        if stage_name != self.stage.name and stage_name not in self.upstream:
-            optional = stage_name in self.stage.optional
+    @property
+    def reader(self) -> RunReader:
+        """This run's folder (the checks of ``read`` and ``path`` are the context's)."""
+        return RunReader(self.run_dir)
+
+    def _upstream_output(self, out: Output) -> Output:
+        """``out`` as its stage declares it, when this stage may read it (its own, or an upstream stage's)."""
+        if not isinstance(out, Output):
+            raise TypeError(
+                f"stage '{self.stage.name}': ctx.read and ctx.path take an output handle such as "
+                f"SampleProblems.problems, not {out!r}"
+            )
+        name = out.stage
+        if name is None:
+            raise PipelineError(f"stage '{self.stage.name}' reads output '{out.name}', which no stage declares")
+        if name != self.stage.name and name not in self.upstream:
+            optional = name in self.stage.optional
             why = "did not finish in this run" if optional else "is not among its upstream stages"
-            raise PipelineError(f"stage '{self.stage.name}' reads '{stage_name}', which {why}")
-        cls = registry().get(stage_name)
+            raise PipelineError(f"stage '{self.stage.name}' reads '{name}', which {why}")
+        cls = registry().get(name)
         if cls is None:
-            raise PipelineError(f"stage '{self.stage.name}' reads unknown stage '{stage_name}'")
-        for out in cls.outputs:
-            if out.name == output:
-                return out
-        names = ", ".join(o.name for o in cls.outputs) or "none"
-        raise PipelineError(f"stage '{stage_name}' declares no output '{output}' (it declares: {names})")
+            raise PipelineError(f"stage '{self.stage.name}' reads unknown stage '{name}'")
+        return cls.output(out.name)
 
-    def finished(self, stage_name: str) -> bool:
+    def _own(self, output: str | Output) -> Output:
+        """One of this stage's declared outputs, by name or handle."""
+        if isinstance(output, Output) and output.stage != self.stage.name:
+            raise PipelineError(f"stage '{self.stage.name}' writes only its own outputs, not {output.stage}'s")
+        return self.stage.output(output.name if isinstance(output, Output) else output)
+
+    def finished(self, stage: str | type[Stage]) -> bool:
         """True when an upstream (or optional upstream) stage's outputs can be read in this run."""
-        return stage_name in self.upstream
+        return (stage if isinstance(stage, str) else stage.name) in self.upstream
 
-    def read(self, stage_name: str, output: str):
-        """An upstream stage's declared output: records (jsonl), a dict (json), a text, or a folder's path."""
-        out = self._declared(stage_name, output)
-        return read_output(self.run_dir / stage_name / out.file, out)
+    def read(self, out: Output, keep: Callable[[dict], bool] | None = None):
+        """An upstream stage's declared output (``SampleProblems.problems``): records (jsonl), a dict (json), a
+        text, or a folder's path. ``keep``: only the jsonl lines it accepts become records."""
+        return self.reader.read(self._upstream_output(out), keep)
 
-    def path(self, stage_name: str, output: str) -> Path:
+    def path(self, out: Output) -> Path:
         """Where an upstream stage's declared output lies (for folders, and files another library reads)."""
-        return self.run_dir / stage_name / self._declared(stage_name, output).file
+        return self.reader.path(self._upstream_output(out))
 
-    def output_path(self, output: str) -> Path:
+    def output_path(self, output: str | Output) -> Path:
         """Where this stage's own declared output goes (the stage fills folders itself)."""
-        return self.dir / self._declared(self.stage.name, output).file
+        return self.dir / self._own(output).file
 
-    def write(self, output: str, value) -> Path:
+    def write(self, output: str | Output, value) -> Path:
         """Write one of this stage's declared outputs, atomically."""
-        out = self._declared(self.stage.name, output)
+        out = self._own(output)
         if out.format == "jsonl":
             value = list(value)
-            self.written[output] = len(value)
+            self.written[out.name] = len(value)
         else:
-            self.written[output] = 1
+            self.written[out.name] = 1
         return write_output(self.dir, out, value)
 
     # ---- work ------------------------------------------------------------------------------
@@ -238,7 +253,7 @@ def _import_plugins(cfg: DictConfig) -> None:
 
 
 def _stage_dir(cfg: DictConfig, name: str) -> Path:
-    return Path(cfg.outputs_dir) / cfg.run / name
+    return RunReader.of(cfg).folder(name)
 
 
 def _upstream(cfg: DictConfig, stage: Stage) -> tuple[dict[str, dict], dict[str, str]]:
@@ -413,21 +428,23 @@ def _finish_contract(ctx: StageContext, summary: dict) -> dict:
 
 def _log_cost(cfg: DictConfig, names: list[str]) -> None:
     """What the chain's LLM and model rows may generate at most, before the first stage starts."""
+    from omegaconf import open_dict
+
     from pipeline.cost import estimate, format_estimate
 
-    rows = [r for r in estimate(cfg) if r.stage in names]
+    chain_cfg = cfg.copy()  # the estimate counts the stages of `stages`: here every stage the chain runs
+    with open_dict(chain_cfg):
+        chain_cfg.stages = list(names)
+    rows = [r for r in estimate(chain_cfg) if r.stage in names]
     if rows:
         log.info("at most (stages already complete cost nothing):\n%s", format_estimate(rows))
 
 
 def run(cfg: DictConfig) -> list[dict]:
-    """Entry point of ``python -m pipeline``: one stage, or ``stage=all`` for the chain."""
+    """Entry point of ``python -m pipeline``: one stage, or ``stage=all`` for the chain (:func:`chain`)."""
     if cfg.get("stage") == "all":
         _import_plugins(cfg)
-        names = list(cfg.get("stages") or chain())
-        unknown = [n for n in names if n not in registry()]
-        if unknown:
-            raise ConfigError([f"stages: unknown stage(s) {', '.join(unknown)}; registered: {', '.join(registry())}"])
+        names = chain(cfg)
         stages = [registry()[name]() for name in names]
         check_config(cfg, stages)
         _log_cost(cfg, names)
@@ -441,9 +458,10 @@ def run(cfg: DictConfig) -> list[dict]:
             manifests.append(m)
             timings.append((stage.name, f"{m['timings']['seconds']:.1f}s"))
         log.info("timings: %s", ", ".join(f"{n} {t}" for n, t in timings) or "no stages registered")
-        report = _stage_dir(cfg, "report") / "report.md"
-        if "report" in names and report.exists():
-            log.info("report: %s", report)
+        last = stages[-1].outputs[:1] if stages else ()  # the chain's end product (report: report.md)
+        for out in last:
+            if RunReader.of(cfg).path(out).exists():
+                log.info("%s: %s", out.name, RunReader.of(cfg).path(out))
         return manifests
     stage = resolve_stage(cfg)
     check_config(cfg, [stage])

@@ -10,7 +10,7 @@
 - ``llm``: the run's ``llm`` config as it is (an OpenAI-compatible endpoint, recorded answers, ...);
 - anything else: a local model folder.
 
-Model folders of the run are read only through ``ctx.path``: the stages they come from are
+Model folders of the run are read only through ``ctx.path`` (``registry()["sft"].model``): the stages they come from are
 evaluate's upstream (:func:`row_stages`), so a retrained model makes the evaluation stale.
 """
 
@@ -23,9 +23,10 @@ from omegaconf import DictConfig, OmegaConf
 
 from pipeline.errors import ConfigError
 from pipeline.kinds import policy_rows
-from pipeline.models.base import base_model_path
 from pipeline.models.context import budget_problems
 from pipeline.models.folder import folder_fingerprint
+from pipeline.stages import registry
+from pipeline.stages.base_model import BaseModel, base_model_path
 from pipeline.train.methods import methods
 
 BASE_ROW = "base"
@@ -47,7 +48,7 @@ def row_stages(cfg: DictConfig) -> tuple[str, ...]:
         if spec in trained:
             stages.append(spec)
         elif spec == BASE_ROW:
-            stages.append("base_model")
+            stages.append(BaseModel.name)
     return tuple(dict.fromkeys(stages))
 
 
@@ -70,7 +71,9 @@ def _base_template(cfg: DictConfig) -> dict:
 def resolve_row(spec: str, ctx) -> Row:
     cfg = ctx.cfg
     if spec in methods():
-        return _folder_row(spec, "stage", ctx.path(spec, "model"), ctx.upstream_hashes[spec], _base_template(cfg))
+        return _folder_row(
+            spec, "stage", ctx.path(registry()[spec].model), ctx.upstream_hashes[spec], _base_template(cfg)
+        )
     if spec == BASE_ROW:
         path = Path(base_model_path(ctx))
         return _folder_row(BASE_ROW, "path", path, str(path), _base_template(cfg))

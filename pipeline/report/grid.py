@@ -16,10 +16,9 @@ from collections import Counter
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
-from pipeline.errors import InputFileError
-from pipeline.io import read_jsonl_numbered
 from pipeline.records import EvalAnswer
 from pipeline.report.document import MISSING, Block, Heading, Image, Row, Table, Text, fmt
+from pipeline.stages.evaluate import Evaluate
 
 # What marks a grid episode's metrics: PDDL answers have only metrics["extract"].
 GRID_KEYS = ("goal_condition", "spl")
@@ -60,12 +59,7 @@ def read_answers(ctx) -> list[EvalAnswer]:
 
     Only the grid lines become records: a PDDL-only run costs one JSON parse per line, and results written
     before a field was renamed (which EvalAnswer would refuse) still report as before."""
-    path = ctx.path("evaluate", "results")
-    if not path.exists():
-        raise InputFileError(f"{path}: missing (evaluate's results); rerun evaluate (force=true)")
-    return [
-        EvalAnswer.from_json(data, f"{path}:{lineno}") for lineno, data in read_jsonl_numbered(path) if _grid_data(data)
-    ]
+    return ctx.read(Evaluate.results, keep=_grid_data)
 
 
 def _number(value) -> float | None:

@@ -3,8 +3,8 @@
 The report never recomputes a metric: every number comes from evaluate's
 ``summary``, which aggregates the validator's verdicts. The optional inputs
 (gen_domains' domain results, make_cot's dataset statistics, each training
-method's metrics) are read through ``ctx.read`` only when their stage finished
-in this run; a stage that did not is simply left out.
+method's metrics) are read through ``ctx.read`` (``MakeCot.stats``, ...) only when their
+stage finished in this run; a stage that did not is simply left out.
 """
 
 from __future__ import annotations
@@ -15,6 +15,11 @@ from dataclasses import dataclass, field
 from pipeline.errors import InputFileError
 from pipeline.records import DomainResult
 from pipeline.report import published
+from pipeline.stages import registry
+from pipeline.stages.evaluate import Evaluate
+from pipeline.stages.gen_domains import GenDomains
+from pipeline.stages.make_cot import MakeCot
+from pipeline.stages.sample_problems import SampleProblems
 from pipeline.train.methods import methods
 
 SPLIT_ORDER = ("seen", "unseen")
@@ -105,17 +110,17 @@ def manifest_config(manifest, *keys: str) -> dict:
 
 def read_inputs(ctx) -> ReportInputs:
     """Everything the report shows, read through ``ctx`` (optional stages only when they finished)."""
-    inputs = from_summary(ctx.read("evaluate", "summary"), str(ctx.path("evaluate", "summary")), str(ctx.cfg.run))
-    inputs.eval_config = manifest_config(ctx.upstream.get("evaluate"), "eval").get("eval", {})
-    if ctx.finished("gen_domains"):
-        add_domains(inputs, ctx.read("gen_domains", "domains"))
-    if ctx.finished("sample_problems"):
-        manifest = ctx.upstream.get("sample_problems") or {}
+    inputs = from_summary(ctx.read(Evaluate.summary), str(ctx.path(Evaluate.summary)), str(ctx.cfg.run))
+    inputs.eval_config = manifest_config(ctx.upstream.get(Evaluate.name), "eval").get("eval", {})
+    if ctx.finished(GenDomains):
+        add_domains(inputs, ctx.read(GenDomains.domains))
+    if ctx.finished(SampleProblems):
+        manifest = ctx.upstream.get(SampleProblems.name) or {}
         inputs.sampling = clean(((manifest.get("summary") or {}).get("families")) or {})
-    if ctx.finished("make_cot"):
-        inputs.dataset = clean(ctx.read("make_cot", "stats"))
-        inputs.cot_config = manifest_config(ctx.upstream.get("make_cot"), "cot", "llm", "model")
+    if ctx.finished(MakeCot):
+        inputs.dataset = clean(ctx.read(MakeCot.stats))
+        inputs.cot_config = manifest_config(ctx.upstream.get(MakeCot.name), "cot", "llm", "model")
     for name in methods():
         if ctx.finished(name):
-            inputs.training[name] = clean(ctx.read(name, "metrics"))
+            inputs.training[name] = clean(ctx.read(registry()[name].metrics))
     return inputs

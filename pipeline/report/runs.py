@@ -7,23 +7,25 @@ issue 12 adds the comparison of ``paper`` (every LLM CoT kept) with
 read from its own folder: evaluate's summary and manifest (required), make_cot's
 manifest (its ``cot`` and ``llm`` config: the style, the checks switch, the
 aligner model) and stats.json (its ``checks``, pipeline/cot/verdicts.py:
-``{"mode", "judged", "passed", "kept", "failed": {check: n}}`` for LLM answers), each optional. The other runs are not
-this run's upstream: the
+``{"mode", "judged", "passed", "kept", "failed": {check: n}}`` for LLM answers), each optional, all through
+a :class:`~pipeline.outputs.RunReader` of the run's folder. The other runs are not this run's upstream: the
 report does not go stale when they change (rerun it), and its manifest lists the
 config hash of each compared evaluate.
 """
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from pipeline.errors import InputFileError
+from pipeline.outputs import RunReader
 from pipeline.report import overall
 from pipeline.report.inputs import ReportInputs, clean, from_summary, manifest_config
+from pipeline.stages.evaluate import Evaluate
+from pipeline.stages.make_cot import MakeCot
 
-MANIFEST = "manifest.json"
+KEY = "report.compare_runs"
 
 
 @dataclass
@@ -38,22 +40,14 @@ class Run:
     current: bool = False  # the run this report belongs to
 
 
-def _json(path: Path, what: str, key: str):
+def _read(read, key: str):
+    """``read()``, its errors naming the compared run (``key``)."""
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputFileError(f"{key}: {what} not found: {path}") from None
-    except (OSError, ValueError) as e:
-        raise InputFileError(f"{key}: {what} {path} is unreadable: {e}") from None
-
-
-def _finished(folder: Path, stage: str) -> dict | None:
-    """The stage's manifest when it finished (status complete), else None."""
-    path = folder / stage / MANIFEST
-    if not path.exists():
-        return None
-    m = _json(path, f"{stage}'s manifest", "report.compare_runs")
-    return m if isinstance(m, dict) and m.get("status", "complete") == "complete" else None
+        return read()
+    except InputFileError as e:
+        raise InputFileError(f"{key}: {e}") from None
+    except OSError as e:
+        raise InputFileError(f"{key}: unreadable: {e}") from None
 
 
 def folder_of(spec: str, outputs: Path) -> Path:
@@ -66,22 +60,23 @@ def folder_of(spec: str, outputs: Path) -> Path:
 
 def read_run(spec: str, outputs: Path, how: str, exclude: list[str]) -> Run:
     folder = folder_of(spec, outputs)
-    key = f"report.compare_runs: '{spec}'"
-    evaluate = _finished(folder, "evaluate")
+    other = RunReader(folder)
+    key = f"{KEY}: '{spec}'"
+    evaluate = _read(lambda: other.manifest(Evaluate), KEY)
     if evaluate is None:
         raise InputFileError(
-            f"{key}: no finished evaluate stage in {folder} (expected {folder / 'evaluate' / MANIFEST}"
+            f"{key}: no finished evaluate stage in {folder} (expected {other.manifest_path(Evaluate)}"
             f"; give a run name under {outputs} or a run folder)"
         )
-    summary_path = folder / "evaluate" / "summary.json"
-    got = from_summary(_json(summary_path, "evaluate's summary", key), str(summary_path), folder.name)
+    summary_path = other.path(Evaluate.summary)
+    got = from_summary(_read(lambda: other.read(Evaluate.summary), key), str(summary_path), folder.name)
     overall.apply(got.models, how, exclude)
     run = Run(spec, str(folder), got.models, got.families, eval_hash=evaluate.get("config_hash"))
-    make_cot = _finished(folder, "make_cot")
+    make_cot = _read(lambda: other.manifest(MakeCot), KEY)
     if make_cot is not None:
         run.cot_config = manifest_config(make_cot, "cot", "llm", "model")
-        stats = folder / "make_cot" / "stats.json"
-        run.stats = clean(_json(stats, "make_cot's stats.json", key)) if stats.exists() else None
+        stats = other.path(MakeCot.stats)
+        run.stats = clean(_read(lambda: other.read(MakeCot.stats), key)) if stats.exists() else None
     return run
 
 

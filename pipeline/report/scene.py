@@ -18,11 +18,10 @@ from dataclasses import dataclass, field
 
 from scipy import stats as sps
 
-from pipeline.errors import InputFileError
-from pipeline.io import read_jsonl_numbered
 from pipeline.records import EvalAnswer
 from pipeline.report.document import MISSING, Block, GroupLabel, Heading, Image, Row, Table, Text, fmt
 from pipeline.report.grid import Pictures, model_order
+from pipeline.stages.evaluate import Evaluate
 
 # What marks a scene episode's metrics: grid episodes have "calls" too, but no "scenario".
 SCENE_KEYS = ("scenario", "calls")
@@ -85,14 +84,9 @@ def scene_answers(answers: Iterable[EvalAnswer]) -> list[EvalAnswer]:
 def read_answers(ctx) -> list[EvalAnswer]:
     """evaluate's scene episodes of this run ([] when it evaluated none), from its results file (only those lines
     become records, as grid.read_answers does for the grid's)."""
-    path = ctx.path("evaluate", "results")
-    if not path.exists():
-        raise InputFileError(f"{path}: missing (evaluate's results); rerun evaluate (force=true)")
-    return [
-        EvalAnswer.from_json(data, f"{path}:{lineno}")
-        for lineno, data in read_jsonl_numbered(path)
-        if isinstance(data, dict) and _is_scene_metrics(data.get("metrics"))
-    ]
+    return ctx.read(
+        Evaluate.results, keep=lambda data: isinstance(data, dict) and _is_scene_metrics(data.get("metrics"))
+    )
 
 
 def scenario_of(answer: EvalAnswer) -> str:

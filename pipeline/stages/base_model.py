@@ -9,7 +9,7 @@
   ``model/`` (:mod:`pipeline.models.tiny`). The same texts and seed give the
   same model.
 
-Readers go through :func:`pipeline.models.base.base_model_path`.
+Readers go through :func:`base_model_path` (and :func:`base_model_source`).
 """
 
 from __future__ import annotations
@@ -20,9 +20,11 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
+from pipeline.errors import PipelineError
 from pipeline.models.base import given_source, tiny_source
 from pipeline.outputs import Output
 from pipeline.stages import Stage, register
+from pipeline.stages.make_cot import MakeCot
 from pipeline.train import data, settings
 
 log = logging.getLogger("pipeline.train")
@@ -33,10 +35,8 @@ class BaseModel(Stage):
     name = "base_model"
     requires = ("make_cot",)  # the tiny model's tokenizer learns from make_cot's texts (see upstream)
     config_keys = ("model", "train")
-    outputs = (
-        Output("model", "model", format="folder", optional=True),  # the tiny model; absent with model.path
-        Output("source", "source.json", format="json"),  # what the base model is (pipeline.models.base)
-    )
+    model = Output("model", "model", format="folder", optional=True)  # the tiny model; absent with model.path
+    source = Output("source", "source.json", format="json")  # what the base model is (pipeline.models.base)
 
     def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
         return () if cfg.model.path is not None else self.requires
@@ -76,8 +76,8 @@ def _tiny(ctx, model_dir: Path) -> dict:
 
 def training_texts(ctx) -> list[str]:
     """What the tiny tokenizer learns from: every message of both train splits, sft rows first."""
-    sft = data.load(ctx, "sft_dataset")["train"]
-    preference = data.load(ctx, "preference_dataset")["train"]
+    sft = data.load(ctx, MakeCot.sft_dataset)["train"]
+    preference = data.load(ctx, MakeCot.preference_dataset)["train"]
     texts = [m["content"] for row in sft for m in row["messages"]]
     texts += [m["content"] for row in preference for key in ("prompt", "chosen", "rejected") for m in row[key]]
     return texts
@@ -109,3 +109,27 @@ def build_tiny(ctx, model_dir: Path) -> None:
     )
     shutil.rmtree(model_dir, ignore_errors=True)
     tmp.rename(model_dir)
+
+
+def base_model_source(ctx) -> dict:
+    """The base_model stage's ``source.json``, checked against this run's ``model.path``."""
+    source = ctx.read(BaseModel.source)
+    wanted = ctx.cfg.model.path
+    held = source.get("model_path")
+    if (None if wanted is None else str(wanted)) != held:
+        what = f"model.path={held}" if held is not None else "the tiny model (model.path=null)"
+        asked = f"model.path={wanted}" if wanted is not None else "model.path=null (the tiny model)"
+        raise PipelineError(
+            f"stage '{ctx.stage.name}': the base_model stage of run '{ctx.cfg.run}' holds {what}, "
+            f"but this config asks for {asked}: rerun `python -m pipeline stage=base_model "
+            f"run={ctx.cfg.run}`"
+        )
+    return source
+
+
+def base_model_path(ctx) -> str:
+    """What ``from_pretrained`` gets for the run's base model: the tiny model's folder, or model.path."""
+    source = base_model_source(ctx)
+    if source["kind"] == "tiny":
+        return str(ctx.path(BaseModel.model))
+    return source["path"]

@@ -100,7 +100,8 @@ class Benchmark(Stage):
     name = "benchmark"
     config_keys = ("benchmark", "sample")
     config_ignore = SAMPLE_IGNORED
-    outputs = (Output("problems", "problems.jsonl", Problem), Output("pddl", "pddl", format="folder"))
+    problems = Output("problems", "problems.jsonl", Problem)
+    pddl = Output("pddl", "pddl", format="folder")
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         b, problems = cfg.benchmark, []

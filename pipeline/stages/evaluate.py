@@ -42,9 +42,12 @@ from pipeline.evaluation.scoring import SCORE_FORMAT, majority
 from pipeline.evaluation.summary import summarize
 from pipeline.io import content_hash
 from pipeline.kinds import KIND_GROUPS, Score, kind, kind_settings, unused_groups
-from pipeline.outputs import Output, read_output
+from pipeline.outputs import Output, RunReader
 from pipeline.records import EvalAnswer, Problem
 from pipeline.stages import Stage, register
+from pipeline.stages.benchmark import Benchmark
+from pipeline.stages.sample_problems import SampleProblems
+from pipeline.train.methods import methods
 from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.evaluate")
@@ -220,22 +223,21 @@ class _ModelAnswers:
             gc.collect()
 
 
-PROBLEMS = Output("problems", "problems.jsonl", Problem)
-
-
 def own_benchmark(cfg: DictConfig) -> bool:
     """Whether eval.benchmark is this run's own benchmark stage folder."""
     folder = Path(cfg.eval.benchmark).expanduser().resolve()
-    return folder == (Path(cfg.outputs_dir) / cfg.run / "benchmark").resolve()
+    return folder == RunReader.of(cfg).folder(Benchmark).resolve()
 
 
 def benchmark_problems(folder: Path) -> list[str]:
     """What is wrong with a benchmark folder, as messages naming eval.benchmark."""
-    if not (folder / "problems.jsonl").is_file() or not (folder / "pddl").is_dir():
+    bench = RunReader.stage_folder(Benchmark, folder)
+    if not bench.path(Benchmark.problems).is_file() or not bench.path(Benchmark.pddl).is_dir():
         return [
             (
-                f"eval.benchmark={folder}: expected a benchmark folder with problems.jsonl and pddl/ "
-                "(as `python -m pipeline stage=benchmark` writes them under outputs/<run>/benchmark)"
+                f"eval.benchmark={folder}: expected a benchmark folder with {Benchmark.problems.file} and "
+                f"{Benchmark.pddl.file}/ (as `python -m pipeline stage=benchmark` writes them under "
+                "outputs/<run>/benchmark)"
             )
         ]
     return []
@@ -262,7 +264,8 @@ class Evaluate(Stage):
     name = "evaluate"
     requires = ("sample_problems",)
     config_keys = ("eval", "model", "llm", "planner", "cot", *KIND_GROUPS)
-    outputs = (Output("results", "results.jsonl", EvalAnswer), Output("summary", "summary.json", format="json"))
+    results = Output("results", "results.jsonl", EvalAnswer)
+    summary = Output("summary", "summary.json", format="json")
 
     def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
         # Trained models are inputs too: a retrained sft must make a finished evaluation out of date.
@@ -272,6 +275,10 @@ class Evaluate(Stage):
             return (*self.requires, *row_stages(cfg))
         own = ("benchmark",) if own_benchmark(cfg) else ()
         return (*own, *row_stages(cfg))
+
+    def after(self) -> tuple[str, ...]:
+        # Whatever eval.benchmark and eval.models say, a chain evaluates after the benchmark and the models.
+        return (*self.requires, "benchmark", "base_model", *methods())
 
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         # Of cot, only the format: the prompt the models are asked in is the one they were trained on.
@@ -290,13 +297,14 @@ class Evaluate(Stage):
         """The problems to choose from and the folder their files are relative to."""
         folder = ctx.cfg.eval.get("benchmark")
         if folder is None:
-            return ctx.read("sample_problems", "problems"), ctx.path("sample_problems", "pddl")
+            return ctx.read(SampleProblems.problems), ctx.path(SampleProblems.pddl)
         if own_benchmark(ctx.cfg):
-            return ctx.read("benchmark", "problems"), ctx.path("benchmark", "pddl")
+            return ctx.read(Benchmark.problems), ctx.path(Benchmark.pddl)
         problems = benchmark_problems(Path(folder))
         if problems:
             raise InputFileError("; ".join(problems))
-        return read_output(Path(folder) / "problems.jsonl", PROBLEMS), Path(folder) / "pddl"
+        bench = RunReader.stage_folder(Benchmark, Path(folder))  # another run's, or a copy: not this run's upstream
+        return bench.read(Benchmark.problems), bench.path(Benchmark.pddl)
 
     def _problems(self, ctx) -> tuple[list[Problem], Path]:
         limit = ctx.cfg.eval.limit

@@ -150,11 +150,9 @@ class _LLMDomains:
 class GenDomains(Stage):
     name = "gen_domains"
     config_keys = ("families", "gen_domains", "llm")
-    outputs = (
-        Output("domains", "domains.jsonl", DomainResult),
-        Output("attempts", "attempts.jsonl", DomainAttempt),
-        Output("domain_files", "pddl", format="folder"),
-    )
+    domains = Output("domains", "domains.jsonl", DomainResult)
+    attempts = Output("attempts", "attempts.jsonl", DomainAttempt)
+    domain_files = Output("domain_files", "pddl", format="folder")  # <family>/domain.pddl
 
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         # Only an LLM-written domain depends on the llm settings.

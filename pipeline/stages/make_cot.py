@@ -56,6 +56,8 @@ from pipeline.kinds import KIND_GROUPS, kind, kind_settings, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import CotRecord, PreferencePair, Problem, Reason, Rejection, Solution
 from pipeline.stages import Stage, register
+from pipeline.stages.sample_problems import SampleProblems
+from pipeline.stages.solve import Solve
 from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.make_cot")
@@ -286,14 +288,12 @@ class MakeCot(Stage):
     name = "make_cot"
     requires = ("sample_problems", "solve")
     config_keys = ("cot", "llm", "model", "train", *KIND_GROUPS)
-    outputs = (
-        Output("sft", "sft.jsonl", CotRecord),
-        Output("preference", "preference.jsonl", PreferencePair),
-        Output("sft_dataset", "sft", format="folder"),
-        Output("preference_dataset", "preference", format="folder"),
-        Output("stats", "stats.json", format="json"),
-        Output("card", "README.md", format="text"),
-    )
+    sft = Output("sft", "sft.jsonl", CotRecord)
+    preference = Output("preference", "preference.jsonl", PreferencePair)
+    sft_dataset = Output("sft_dataset", "sft", format="folder")
+    preference_dataset = Output("preference_dataset", "preference", format="folder")
+    stats = Output("stats", "stats.json", format="json")
+    card = Output("card", "README.md", format="text")
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         # The schema checks the values (pipeline/schema/cot.py); an LLM, when one answers, must be usable.
@@ -353,12 +353,12 @@ class MakeCot(Stage):
 
     def items(self, ctx, descriptions: dict[str, str] | None = None) -> list[Item]:
         cfg = ctx.cfg
-        problems = {p.id: p for p in ctx.read("sample_problems", "problems")}
-        files = ctx.path("sample_problems", "pddl")
+        problems = {p.id: p for p in ctx.read(SampleProblems.problems)}
+        files = ctx.path(SampleProblems.pddl)
         settings = self._answer_settings(cfg, descriptions or {})
         plans = list(cfg.cot.plans)
         style = str(cfg.cot.style)
-        solutions = list(ctx.read("solve", "solutions"))
+        solutions = list(ctx.read(Solve.solutions))
         examples = None
         if style == "llm" and cfg.cot.example.source == "template":
             examples = Examples(

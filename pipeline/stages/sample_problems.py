@@ -51,7 +51,8 @@ class SampleProblems(Stage):
     name = "sample_problems"
     optional = ("gen_domains",)  # its domains, when it ran; else each family's reference domain
     config_keys = ("families", "sample", *KIND_GROUPS)
-    outputs = (Output("problems", "problems.jsonl", Problem), Output("pddl", "pddl", format="folder"))
+    problems = Output("problems", "problems.jsonl", Problem)
+    pddl = Output("pddl", "pddl", format="folder")  # the records' domain_file and problem_file are relative to it
 
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         return (*self.config_ignore, *unused_groups(cfg))

@@ -22,6 +22,7 @@ from pipeline.kinds import KIND_GROUPS, kind, kind_settings, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.stages import Stage, register
+from pipeline.stages.sample_problems import SampleProblems
 from pipeline.work import Item, Outcome
 
 log = logging.getLogger("pipeline.solve")
@@ -38,14 +39,14 @@ class Solve(Stage):
     name = "solve"
     requires = ("sample_problems",)
     config_keys = ("solve", "planner", *KIND_GROUPS)
-    outputs = (Output("solutions", "solutions.jsonl", Solution),)
+    solutions = Output("solutions", "solutions.jsonl", Solution)
     work = solve_one
 
     def config_ignored(self, cfg) -> tuple[str, ...]:
         return (*self.config_ignore, *unused_groups(cfg))
 
     def items(self, ctx) -> list[Item]:
-        files = str(ctx.path("sample_problems", "pddl"))
+        files = str(ctx.path(SampleProblems.pddl))
         settings = {
             "solve": OmegaConf.to_container(ctx.cfg.solve, resolve=True),
             "planner": OmegaConf.to_container(ctx.cfg.planner, resolve=True),
@@ -54,7 +55,7 @@ class Solve(Stage):
         # The key covers the whole record (its files' paths and its draw's key, which covers the domain's text).
         return [
             Item(ctx.key("solve", p.to_json(), settings), (p, files, settings))
-            for p in ctx.read("sample_problems", "problems")
+            for p in ctx.read(SampleProblems.problems)
         ]
 
     def finish(self, ctx, items: list[Item], outcomes: list[Outcome]) -> dict:

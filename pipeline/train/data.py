@@ -36,6 +36,8 @@ from dataclasses import dataclass, field
 
 from pipeline.cot.datasets import load_datasets
 from pipeline.errors import ConfigError, InputFileError, StageFailed
+from pipeline.outputs import Output
+from pipeline.stages.make_cot import MakeCot
 
 log = logging.getLogger("pipeline.train")
 
@@ -43,16 +45,21 @@ log = logging.getLogger("pipeline.train")
 DATASETS = {"sft_dataset": "sft", "preference_dataset": "preference"}
 
 
-def load(ctx, output: str):
-    """make_cot's DatasetDict ``output`` (splits train and eval), read through ``ctx.path``; the train split
-    cut to ``train.rows`` rows when that is set (:func:`select_rows`)."""
+def load(ctx, output: Output | str):
+    """make_cot's DatasetDict ``output`` (``MakeCot.sft_dataset``, or its name: a method's ``dataset``; splits
+    train and eval), read through ``ctx.path``; the train split cut to ``train.rows`` rows when that is set
+    (:func:`select_rows`)."""
+    out = MakeCot.output(output) if isinstance(output, str) else output
     hint = f"rerun `python -m pipeline stage=make_cot run={ctx.cfg.run} force=true`"
-    dd = load_datasets(ctx.path("make_cot", output), DATASETS[output], hint)
+    dd = load_datasets(ctx.path(out), DATASETS[out.name], hint)
     rows = ctx.cfg.train.get("rows")
     if rows is not None and hashes_rows(ctx.stage, ctx.cfg):
-        dd["train"] = select_rows(dd["train"], rows, ctx.cfg.train.seed, DATASETS[output])
+        dd["train"] = select_rows(dd["train"], rows, ctx.cfg.train.seed, DATASETS[out.name])
         log.info(
-            "train.rows=%d: training on %d seeded rows of the %s train split", rows, len(dd["train"]), DATASETS[output]
+            "train.rows=%d: training on %d seeded rows of the %s train split",
+            rows,
+            len(dd["train"]),
+            DATASETS[out.name],
         )
     return dd
 

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 from pipeline.errors import InputFileError
 from pipeline.evaluation.scoring import score
 from pipeline.pddl.plan_text import extract_final
+from pipeline.stages.sample_problems import SampleProblems
 
 log = logging.getLogger("pipeline.train")
 
@@ -186,9 +187,9 @@ def problem_tasks(ctx, problem_ids) -> dict:
     from pipeline.problems import problem_task
 
     wanted = set(problem_ids)
-    files = ctx.path("sample_problems", "pddl")
+    files = ctx.path(SampleProblems.pddl)
     tasks = {}
-    for p in ctx.read("sample_problems", "problems"):
+    for p in ctx.read(SampleProblems.problems):
         if p.id not in wanted:
             continue
         if not p.domain_file or not p.problem_file:

@@ -13,8 +13,9 @@ from dataclasses import dataclass
 from omegaconf import DictConfig
 
 from pipeline.errors import PipelineError
-from pipeline.models.base import base_model_path, base_model_source
 from pipeline.models.folder import check_model_path
+from pipeline.stages import registry
+from pipeline.stages.base_model import BaseModel, base_model_path, base_model_source
 from pipeline.train.methods import BASE, Method
 
 
@@ -25,18 +26,22 @@ class Start:
     stage: str  # the stage the model comes from: base_model or that method
 
 
+def start_stage(start: str) -> str:
+    """The stage holding a starting model: base_model's for ``base``, else that method's."""
+    return BaseModel.name if start == BASE else start
+
+
 def upstream_of(method: Method, cfg: DictConfig) -> str:
     """The stage holding the model this run of ``method`` starts from."""
-    start = method.start(cfg)
-    return "base_model" if start == BASE else start
+    return start_stage(method.start(cfg))
 
 
 def starting_model(ctx, method: Method) -> Start:
     start = method.start(ctx.cfg)
     if start == BASE:
         kind = base_model_source(ctx)["kind"]
-        return Start(base_model_path(ctx), kind, "base_model")
-    path = ctx.path(start, "model")
+        return Start(base_model_path(ctx), kind, BaseModel.name)
+    path = ctx.path(registry()[start].model)
     problem = check_model_path(str(path))
     if problem:
         raise PipelineError(

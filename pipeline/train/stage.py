@@ -17,23 +17,26 @@ from pipeline.outputs import Output
 from pipeline.stages import Stage
 from pipeline.train import driver, settings
 from pipeline.train.methods import Method, methods
-from pipeline.train.model import upstream_of
+from pipeline.train.model import start_stage, upstream_of
 
 
 class TrainingStage(Stage):
     method: ClassVar[Method]
     requires = ("make_cot",)  # and the stage of the starting model (see upstream)
     config_keys = ("train",)  # model.path reaches it through the base_model stage's manifest
-    outputs = (
-        Output("model", "model", format="folder"),  # merged, with its tokenizer: what evaluate loads
-        Output("metrics", "metrics.json", format="json"),
-        Output("adapter", "adapter", format="folder", optional=True),  # LoRA only
-        Output("loss_plot", "loss.png", format="folder"),  # a picture the stage draws (no record format)
-        Output("checkpoints", "checkpoints", format="folder", optional=True),  # per key: resume from the last
-    )
+    # Every training stage's outputs; each method's stage class binds them to itself (registry()["sft"].model).
+    model = Output("model", "model", format="folder")  # merged, with its tokenizer: what evaluate loads
+    metrics = Output("metrics", "metrics.json", format="json")
+    adapter = Output("adapter", "adapter", format="folder", optional=True)  # LoRA only
+    loss_plot = Output("loss_plot", "loss.png", format="folder")  # a picture the stage draws (no record format)
+    checkpoints = Output("checkpoints", "checkpoints", format="folder", optional=True)  # per key: resume from the last
 
     def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
         return (*self.requires, *self.method.reads, upstream_of(self.method, cfg))
+
+    def after(self) -> tuple[str, ...]:
+        # In a chain, after every model it may start from (train.init chooses one).
+        return (*self.requires, *self.method.reads, *(start_stage(s) for s in self.method.starts))
 
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         """Other methods' blocks, the tiny model's shape (base_model's), and train.init when there is no choice."""

@@ -9,8 +9,10 @@ from pathlib import Path
 import pytest
 
 from pipeline.errors import InputFileError
+from pipeline.outputs import read_output
 from pipeline.report import grid
 from pipeline.report.document import Heading, Table, to_markdown
+from pipeline.stages.evaluate import Evaluate
 from report import md
 from report.grid_fixture import answer, answers, pddl_answer
 
@@ -142,14 +144,14 @@ def test_results_json_holds_the_tables_numbers_at_full_precision():
 
 
 class _Ctx:
-    """What read_answers asks of the stage context: where evaluate's results lie."""
+    """What read_answers asks of the stage context: evaluate's results, read from a folder."""
 
     def __init__(self, folder: Path):
         self.folder = folder
 
-    def path(self, stage: str, output: str) -> Path:
-        assert (stage, output) == ("evaluate", "results")
-        return self.folder / "results.jsonl"
+    def read(self, out, keep=None):
+        assert out is Evaluate.results
+        return read_output(self.folder / out.file, out, keep)
 
 
 def test_read_answers_keeps_the_grid_lines_and_leaves_pddl_lines_unparsed(tmp_path):

@@ -11,8 +11,10 @@ import pytest
 from scipy import stats as sps
 
 from pipeline.errors import InputFileError
+from pipeline.outputs import read_output
 from pipeline.report import scene
 from pipeline.report.document import GroupLabel, Heading, Table, to_markdown
+from pipeline.stages.evaluate import Evaluate
 from report import md
 from report.grid_fixture import answers as grid_answers
 from report.grid_fixture import pddl_answer
@@ -212,9 +214,9 @@ def test_read_answers_keeps_the_scene_lines(tmp_path):
     path.write_text("".join(json.dumps(x) + "\n" for x in lines))
 
     class Ctx:
-        def path(self, stage, name):
-            assert (stage, name) == ("evaluate", "results")
-            return path
+        def read(self, out, keep=None):
+            assert out is Evaluate.results
+            return read_output(path, out, keep)
 
     got = scene.read_answers(Ctx())
     assert [a.problem_id for a in got] == ["a1", "a2", "a3"]

@@ -14,7 +14,7 @@ from omegaconf import DictConfig
 from pipeline.errors import StageFailed
 from pipeline.outputs import Output
 from pipeline.records import Reason, Record, Rejection
-from pipeline.stages import Stage, register
+from pipeline.stages import Stage, register, registry
 from pipeline.work import Item, Outcome
 
 
@@ -41,7 +41,7 @@ class CountStage(Stage):
 
     name = "count"
     config_keys = ("count",)
-    outputs = (Output("squares", "squares.jsonl", Square),)
+    squares = Output("squares", "squares.jsonl", Square)
     work = square
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
@@ -67,10 +67,10 @@ class AfterCountStage(Stage):
     name = "after_count"
     requires = ("count",)
     config_keys = ()
-    outputs = (Output("summary", "summary.json", format="json"),)
+    summary = Output("summary", "summary.json", format="json")
 
     def run(self, ctx):
-        n = len(ctx.read("count", "squares"))
+        n = len(ctx.read(CountStage.squares))
         if os.environ.get("AFTER_COUNT_FAIL"):
             raise StageFailed("every input failed")
         ctx.write("summary", {"upstream_records": n})
@@ -84,10 +84,10 @@ class PeekStage(Stage):
     name = "peek"
     requires = ("count",)
     config_keys = ()
-    outputs = (Output("summary", "summary.json", format="json"),)
+    summary = Output("summary", "summary.json", format="json")
 
     def run(self, ctx):
         target = os.environ.get("PEEK", "count:nothing")
         stage, output = target.split(":")
-        ctx.read(stage, output)
+        ctx.read(registry()[stage].output(output))
         ctx.write("summary", {})

@@ -30,6 +30,7 @@ from pipeline.records import Problem, Reason, Rejection
 from pipeline.records.draw import Draw
 from pipeline.sampling.draws import DraftSpec, DrawSpec, run_draw
 from pipeline.sampling.quotas import FamilyPlan
+from pipeline.stages.gen_domains import GenDomains
 from pipeline.work import Item
 
 log = logging.getLogger("pipeline.sample_problems")
@@ -43,8 +44,8 @@ def sample_family(ctx, family: Family) -> Sampled:
 
 def domain_source(ctx, family: Family) -> Path:
     """The domain the problems are written for: the run's generated one if gen_domains made it, else the reference."""
-    if ctx.finished("gen_domains"):
-        generated = ctx.path("gen_domains", "domain_files") / family.name / "domain.pddl"
+    if ctx.finished(GenDomains):
+        generated = ctx.path(GenDomains.domain_files) / family.name / "domain.pddl"
         if generated.exists():
             return generated
     return family.domain_file
