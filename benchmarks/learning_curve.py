@@ -63,12 +63,15 @@ QUICK_SIZES = ("50", "100", ALL)
 
 
 def quickstart_stages(overrides: list[str]) -> list[str]:
-    """The quickstart's chain (conf/experiment/quickstart.yaml's ``stages``), as composed with the overrides."""
+    """The quickstart's chain (conf/experiment/quickstart.yaml's targets and what they need), as composed with the
+    overrides."""
     from hydra import compose, initialize_config_dir
+
+    from pipeline.stages import chain
 
     with initialize_config_dir(str(REPO / "conf"), version_base="1.3"):
         cfg = compose("config", overrides=["experiment=quickstart", *overrides])
-    return [str(s) for s in cfg.stages]
+    return chain(cfg)
 
 
 def pipeline(out: Path, run: str, stages: list[str], overrides: list[str]) -> float:

@@ -24,7 +24,7 @@ families: [blocksworld]  # task families: a folder name under domains/ or a path
 force: false           # redo work a rerun would otherwise skip
 workers: 2             # worker processes for parallel stages
 plugins: []            # extra modules to import before the stage is looked up (they may register stages)
-stages: null           # stage=all runs these, in order (null: every registered stage, in chain order)
+stages: null           # stage=all runs these targets and every stage they need, in chain order (null: every stage)
 
 hydra:
   run:

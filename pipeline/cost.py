@@ -27,6 +27,8 @@ from dataclasses import dataclass
 
 from omegaconf import DictConfig, OmegaConf
 
+from pipeline.stages import chain
+
 SAMPLED = ("majority", "pass_k")  # baselines that answer k times a problem
 
 
@@ -92,8 +94,9 @@ def _label(model: str, baseline: str, k: int) -> str:
 
 
 def estimate(cfg: DictConfig) -> list[CostRow]:
-    """The generations and most new tokens of each stage and row of ``cfg``'s ``stages`` (every stage when null)."""
-    stages = _get(cfg, "stages")
+    """The generations and most new tokens of each stage and row of the chain ``stage=all`` runs: the targets of
+    ``cfg``'s ``stages`` and every stage they need (every stage when null)."""
+    stages = None if _get(cfg, "stages") is None else chain(cfg)
     wanted = (lambda s: True) if stages is None else (lambda s: s in stages)
     families = [str(f) for f in _get(cfg, "families", [])]
     budget = int(_get(cfg, "llm.sampling.max_new_tokens", 0))

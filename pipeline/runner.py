@@ -428,14 +428,9 @@ def _finish_contract(ctx: StageContext, summary: dict) -> dict:
 
 def _log_cost(cfg: DictConfig, names: list[str]) -> None:
     """What the chain's LLM and model rows may generate at most, before the first stage starts."""
-    from omegaconf import open_dict
-
     from pipeline.cost import estimate, format_estimate
 
-    chain_cfg = cfg.copy()  # the estimate counts the stages of `stages`: here every stage the chain runs
-    with open_dict(chain_cfg):
-        chain_cfg.stages = list(names)
-    rows = [r for r in estimate(chain_cfg) if r.stage in names]
+    rows = [r for r in estimate(cfg) if r.stage in names]
     if rows:
         log.info("at most (stages already complete cost nothing):\n%s", format_estimate(rows))
 

@@ -3,47 +3,93 @@ the distillation baselines (asserted on the composed config, which is what a GPU
 
 from __future__ import annotations
 
+import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from support.paths import REPO
 
 from pipeline.config import check_schema
+from pipeline.stages import chain
 
 SEEN = ["bw_classic", "bw_hard", "bw_align"]
 TEACHER = ("teacher_student", "distill")  # their llm is the served teacher, named on the command line
 
 
-def composed(experiment: str, *overrides: str):
+def composed_config(experiment: str, *overrides: str, model_path: str | None = "/models/student"):
     with initialize_config_dir(str(REPO / "conf"), version_base="1.3"):
         teacher = ["llm.model=teacher"] if experiment in TEACHER else []
+        model = [f"model.path={model_path}"] if model_path else []
         cfg = compose(
-            "config",
-            overrides=[
-                f"experiment={experiment}",
-                "outputs_dir=/out",
-                "model.path=/models/student",
-                *teacher,
-                *overrides,
-            ],
+            "config", overrides=[f"experiment={experiment}", "outputs_dir=/out", *model, *teacher, *overrides]
         )
     assert check_schema(cfg) == [], check_schema(cfg)
-    return OmegaConf.to_container(cfg, resolve=True)
+    return cfg
+
+
+def composed(experiment: str, *overrides: str):
+    """The resolved config, with the chain ``stage=all`` runs as ``"chain"``."""
+    cfg = composed_config(experiment, *overrides)
+    return {**OmegaConf.to_container(cfg, resolve=True), "chain": chain(cfg)}
+
+
+PAPER_CHAIN = [
+    "gen_domains",
+    "sample_problems",
+    "benchmark",
+    "solve",
+    "make_cot",
+    "base_model",
+    "sft",
+    "evaluate",
+    "report",
+]
+GRID_CHAIN = ["sample_problems", "solve", "make_cot", "base_model", "sft", "evaluate", "report"]
+# The chain each experiment ran when it listed its stages by hand: naming its targets derives the same.
+CHAINS = {
+    "quickstart": [
+        "gen_domains",
+        "sample_problems",
+        "solve",
+        "make_cot",
+        "base_model",
+        "sft",
+        "grpo",
+        "evaluate",
+        "report",
+    ],
+    "paper": PAPER_CHAIN,
+    "paper_verified": PAPER_CHAIN,
+    "teacher_student": PAPER_CHAIN,
+    "distill": PAPER_CHAIN[1:],
+    "self_distill": PAPER_CHAIN[1:],
+    "r2c_quickstart": GRID_CHAIN,
+    "r2c_four_parts": GRID_CHAIN,
+    "r2c_full_map": GRID_CHAIN,
+    "r2c_model_subgoals": GRID_CHAIN,
+    "r2c_no_cotd": GRID_CHAIN,
+    "r2c_no_selection": GRID_CHAIN,
+    "orionnav_quickstart": GRID_CHAIN,
+    "orionnav_connectivity": GRID_CHAIN,
+}
+
+
+def test_every_experiment_is_listed():
+    assert sorted(CHAINS) == sorted(p.stem for p in (REPO / "conf" / "experiment").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("experiment", sorted(CHAINS))
+def test_an_experiment_names_its_targets_and_runs_the_chain_they_need(experiment):
+    # with model.path (a real model: base_model only records it) and without (the tiny model, built from make_cot)
+    for model_path in ("/models/student", None):
+        cfg = composed_config(experiment, model_path=model_path)
+        assert chain(cfg) == CHAINS[experiment], (experiment, model_path, list(cfg.stages))
+    assert len(cfg.stages) <= 2  # targets, not the chain
 
 
 def test_paper_is_the_papers_protocol():
     c = composed("paper")
     assert (c["run"], c["families"]) == ("paper", SEEN)
-    assert c["stages"] == [
-        "gen_domains",
-        "sample_problems",
-        "benchmark",
-        "solve",
-        "make_cot",
-        "base_model",
-        "sft",
-        "evaluate",
-        "report",
-    ]
+    assert c["chain"] == PAPER_CHAIN
     assert c["model"]["name"] == "Qwen/Qwen3-4B-Instruct-2507" and c["llm"]["model"] == "/models/student"
     assert (c["train"]["method"], c["train"]["learning_rate"], c["train"]["epochs"]) == ("full", 1e-5, 5)
     assert c["llm"]["sampling"] == {
@@ -103,7 +149,7 @@ def test_teacher_student_is_p2ets_the_teacher_writes_domains_and_cots_with_the_p
     assert c["families"] == SEEN and c["gen_domains"]["source"] == "llm"  # the teacher writes the domains
     assert c["cot"]["style"] == "llm" and c["llm"]["sampling"]["max_new_tokens"] == 65536
     assert c["llm"]["sampling"]["temperature"] == 0.6 and c["llm"]["timeout"] >= 600
-    assert "gen_domains" in c["stages"] and "sft" in c["stages"]
+    assert "gen_domains" in c["chain"] and "sft" in c["chain"]
     assert c["model"]["path"] == "/models/student" and c["train"]["method"] == "full"
     assert c["eval"]["benchmark"] == "/out/p2ets/benchmark" and c["eval"]["extract"] == "strict"
 
@@ -112,5 +158,5 @@ def test_the_distillation_baselines_answer_directly_and_evaluate_on_the_benchmar
     for name, checks, backend in (("self_distill", "filter", "vllm"), ("distill", "record", "openai")):
         c = composed(name)
         assert (c["cot"]["style"], c["cot"]["checks"], c["llm"]["backend"]) == ("direct", checks, backend)
-        assert "benchmark" in c["stages"] and c["eval"]["benchmark"].endswith(f"/{c['run']}/benchmark")
-        assert c["gen_domains"]["source"] == "reference" and "gen_domains" not in c["stages"]
+        assert "benchmark" in c["chain"] and c["eval"]["benchmark"].endswith(f"/{c['run']}/benchmark")
+        assert c["gen_domains"]["source"] == "reference" and "gen_domains" not in c["chain"]

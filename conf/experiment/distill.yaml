@@ -14,7 +14,7 @@ defaults:
   - _self_
 
 run: distill
-stages: [sample_problems, benchmark, solve, make_cot, base_model, sft, evaluate, report]  # no domain to write
+stages: [report]  # and what it needs: the benchmark (eval.benchmark), sft and its data; no domain to write
 gen_domains:
   source: reference            # a baseline writes no domain: the training problems come from the reference domains
 cot:

@@ -8,7 +8,7 @@
 run: orionnav_quickstart
 stage: all           # the whole chain when no stage is given (a stage=NAME on the command line wins)
 families: [scene_house]
-stages: [sample_problems, solve, make_cot, base_model, sft, evaluate, report]
+stages: [report]     # the targets; stage=all also runs what they need (evaluate's rows: base, sft, and their data)
 
 sample:
   counts:

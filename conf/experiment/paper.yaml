@@ -16,7 +16,7 @@ run: paper
 # Trained on the three Blocks World families (B.3.1); the unseen families are only evaluated, on the
 # benchmark stage's fixed sets (benchmark.sets draws all six, whatever `families` lists).
 families: [bw_classic, bw_hard, bw_align]
-stages: [gen_domains, sample_problems, benchmark, solve, make_cot, base_model, sft, evaluate, report]
+stages: [gen_domains, report]  # the targets; stage=all also runs what they need (benchmark, sft and its data)
 
 llm:
   model: ${model.path}

@@ -10,7 +10,7 @@
 run: quickstart
 stage: all           # the whole chain when no stage is given (a stage=NAME on the command line wins)
 families: [bw_classic, prepare_experiment, reorganize_room, machine_parts_assembly]
-stages: [gen_domains, sample_problems, solve, make_cot, base_model, sft, grpo, evaluate, report]
+stages: [gen_domains, report]  # the targets; stage=all also runs what they need (the rows' sft, grpo, base)
 
 sample:
   counts:

@@ -8,7 +8,7 @@
 run: r2c_quickstart
 stage: all           # the whole chain when no stage is given (a stage=NAME on the command line wins)
 families: [grid_room, grid_unseen]
-stages: [sample_problems, solve, make_cot, base_model, sft, evaluate, report]
+stages: [report]     # the targets; stage=all also runs what they need (evaluate's rows: base, sft, and their data)
 
 sample:
   counts:
