@@ -45,6 +45,7 @@ from pipeline.kinds import KIND_GROUPS, Score, kind, kind_settings, unused_group
 from pipeline.outputs import Output, RunReader
 from pipeline.records import EvalAnswer, Problem
 from pipeline.stages import Stage, register
+from pipeline.stages.base_model import BaseModel
 from pipeline.stages.benchmark import Benchmark
 from pipeline.stages.sample_problems import SampleProblems
 from pipeline.train.methods import methods
@@ -273,12 +274,12 @@ class Evaluate(Stage):
         # upstream (its manifest hashed), another folder is read as it is.
         if cfg.eval.get("benchmark") is None:
             return (*self.requires, *row_stages(cfg))
-        own = ("benchmark",) if own_benchmark(cfg) else ()
+        own = (Benchmark.name,) if own_benchmark(cfg) else ()
         return (*own, *row_stages(cfg))
 
     def after(self) -> tuple[str, ...]:
         # Whatever eval.benchmark and eval.models say, a chain evaluates after the benchmark and the models.
-        return (*self.requires, "benchmark", "base_model", *methods())
+        return (*self.requires, Benchmark.name, BaseModel.name, *methods())
 
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         # Of cot, only the format: the prompt the models are asked in is the one they were trained on.

@@ -62,7 +62,8 @@ def chat_method():
 
 
 def test_a_registered_method_is_a_stage_the_rows_and_the_report_know(chat_method, tmp_path):
-    assert list(methods())[-1] == "sft_chat" and chain()[-1] == "sft_chat"
+    # after the other methods, and before evaluate and the report, which read its model and metrics
+    assert list(methods())[-1] == "sft_chat" and chain()[-3:] == ["sft_chat", "evaluate", "report"]
     stage = registry()["sft_chat"]()
     assert stage.upstream(config(tmp_path, "train.init=sft")) == ("make_cot", "sft")
     assert "train.sft_chat" in registry()["sft"]().config_ignored(config(tmp_path))  # not sft's setting

@@ -137,7 +137,7 @@ def _ctx(tmp_path, stage: str, *overrides: str):
 
     folder = tmp_path / "demo" / "make_cot"
     cfg = config(tmp_path, "run=demo", "train=tiny", *overrides)
-    return SimpleNamespace(cfg=cfg, stage=registry()[stage](), path=lambda _, output: folder / output.split("_")[0])
+    return SimpleNamespace(cfg=cfg, stage=registry()[stage](), path=lambda out: folder / out.file)
 
 
 def test_load_cuts_every_methods_train_split_the_same_way_and_leaves_eval_whole(tmp_path):

@@ -16,6 +16,7 @@ from pipeline.problems import problem_task
 from pipeline.records import Problem
 from pipeline.sampling.canonical import exact_key, renaming_key
 from pipeline.sampling.draws import DraftSpec, DrawSpec
+from pipeline.stages.gen_domains import GenDomains
 
 
 class _Ctx:
@@ -24,11 +25,11 @@ class _Ctx:
     def __init__(self, generated: Path | None):
         self.generated = generated
 
-    def finished(self, stage: str) -> bool:
-        return stage == "gen_domains" and self.generated is not None
+    def finished(self, stage) -> bool:
+        return stage is GenDomains and self.generated is not None
 
-    def path(self, stage: str, output: str) -> Path:
-        assert (stage, output) == ("gen_domains", "domain_files")
+    def path(self, out) -> Path:
+        assert out is GenDomains.domain_files
         return self.generated
 
 
