@@ -15,6 +15,7 @@ Tuning = choices("Tuning", ("lora", "full", "qlora"))  # which weights train (tr
 Precision = choices("Precision", ("auto", "bf16", "fp16", "fp32"))
 Extract = choices("Extract", ("lenient", "strict"))  # how a <FINAL> block is read (pipeline.pddl.plan_text)
 QuantType = choices("QuantType", ("nf4", "fp4"))
+CpoLoss = choices("CpoLoss", ("sigmoid", "hinge", "ipo", "simpo", "alphapo"))  # TRL CPOConfig.loss_type
 
 
 def _modules(value: Any) -> str | None:
@@ -77,9 +78,31 @@ class GrpoLagrangian:
     lr: float = field(metadata=rule(gt=0))  # the dual ascent step
 
 
+# A training method's own block train.<name> is a dataclass named by its entry (Method.block, pipeline.train.methods);
+# the built-in methods' blocks live here, a plugin method's in its own module.
+
+
+@dataclass
+class Dpo:
+    """train.dpo, the dpo stage's own block (TRL DPOConfig)."""
+
+    beta: float = field(metadata=rule(gt=0))  # strength of the pull towards the reference (starting) model
+    loss_type: str = field(metadata=rule(min_len=1))  # DPO's own loss; TRL lists the others (ipo, hinge, ...)
+
+
+@dataclass
+class Cpo:
+    """train.cpo, the cpo stage's own block (TRL's experimental CPOConfig)."""
+
+    beta: float = field(metadata=rule(gt=0))
+    loss_type: CpoLoss
+    cpo_alpha: float = field(metadata=rule(min=0))  # weight of the behaviour-cloning (NLL) term
+    simpo_gamma: float  # target reward margin, only for loss_type=simpo
+
+
 @dataclass
 class Grpo:
-    """train.grpo, the grpo stage's own block (checked by its method entry, pipeline.train.grpo.check_block)."""
+    """train.grpo, the grpo stage's own block (TRL GRPOConfig and our validator reward)."""
 
     num_generations: int = field(metadata=rule(min=2))  # GRPO's group: answers sampled per prompt
     max_completion_length: int = field(metadata=rule(min=1))

@@ -231,7 +231,7 @@ def _fit(ctx, method: Method, start: Start, tok, train: data.Filtered, evals: da
     bar = ProgressBar(method.name)
     parts = TrainerParts(
         cfg,
-        cfg.train.get(method.name),
+        settings.method_block(cfg, method),
         model,
         tok,
         train.dataset,

@@ -51,7 +51,7 @@ class Weights:
     @classmethod
     def from_block(cls, block) -> Weights:
         r, c = block.reward, block.cost
-        return cls(float(r.success), float(r.progress), float(c.invalid), float(c.unparsable), float(c.over_budget))
+        return cls(r.success, r.progress, c.invalid, c.unparsable, c.over_budget)
 
 
 @dataclass(frozen=True)
@@ -260,14 +260,6 @@ def prompt_length(tok):
     return length
 
 
-def check_block(block) -> list[str]:
-    """train.grpo against its schema (pipeline.schema.train.Grpo); paths relative to the block."""
-    from pipeline.schema.check import check
-    from pipeline.schema.train import Grpo
-
-    return check(block, Grpo)
-
-
 def _within_budget(ds, tok, room: int, max_length: int):
     """Drop prompts that leave less than max_completion_length tokens under train.max_length (a warning)."""
     measure = prompt_length(tok)
@@ -291,12 +283,12 @@ def own_schedule(args: dict, block, train) -> dict:
     noise) and a hundred-odd steps rather than sft's epochs over every prompt. A train.max_steps >= 1 (a
     command line's quick run) still wins over train.grpo.max_steps.
     """
-    if block.get("per_device_batch_size") is not None:
-        args["per_device_train_batch_size"] = int(block.per_device_batch_size)
-    if block.get("learning_rate") is not None:
-        args["learning_rate"] = float(block.learning_rate)
-    if block.get("max_steps") is not None and int(train.max_steps) < 1:
-        args["max_steps"] = int(block.max_steps)
+    if block.per_device_batch_size is not None:
+        args["per_device_train_batch_size"] = block.per_device_batch_size
+    if block.learning_rate is not None:
+        args["learning_rate"] = block.learning_rate
+    if block.max_steps is not None and train.max_steps < 1:
+        args["max_steps"] = block.max_steps
     return args
 
 
@@ -308,7 +300,7 @@ def make_trainer(p):
     b, t = p.block, p.cfg.train
     if p.ctx is None:
         raise RuntimeError("grpo needs the stage context (TrainerParts.ctx) to read sample_problems")
-    budget = int(b.max_completion_length)
+    budget = b.max_completion_length
     room = int(t.max_length) - budget
     train = _within_budget(p.train, p.tokenizer, room, int(t.max_length))
     evals = _within_budget(p.eval, p.tokenizer, room, int(t.max_length)) if p.eval is not None else None
@@ -320,9 +312,9 @@ def make_trainer(p):
         )
     ids = list(train["problem_id"]) + (list(evals["problem_id"]) if evals is not None else [])
     dual = DualAscent(b.cost.weight, b.lagrangian.d, b.lagrangian.lr, b.lagrangian.enabled)
-    reward = ValidatorReward(problem_tasks(p.ctx, ids), Weights.from_block(b), budget, dual, str(b.extract))
+    reward = ValidatorReward(problem_tasks(p.ctx, ids), Weights.from_block(b), budget, dual, b.extract)
     args = own_schedule(dict(p.args), b, t)
-    gens = int(b.num_generations)
+    gens = b.num_generations
     # Whole groups per evaluation batch (TRL requires them), as many as the train batch holds: one group a
     # batch made the quickstart's end-of-training evaluation (200 prompts x 8 answers) take most of the stage.
     per_device = int(args["per_device_train_batch_size"])
@@ -331,8 +323,8 @@ def make_trainer(p):
         **args,
         num_generations=gens,
         max_completion_length=budget,
-        temperature=float(b.temperature),
-        beta=float(b.beta),
+        temperature=b.temperature,
+        beta=b.beta,
         generation_batch_size=generation_batch(
             per_device, PartialState().num_processes, t.gradient_accumulation_steps, gens
         ),

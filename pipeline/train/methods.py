@@ -21,6 +21,7 @@ from typing import Any
 
 from omegaconf import DictConfig
 
+from pipeline.schema.train import Cpo, Dpo, Grpo
 from pipeline.train import data, grpo
 
 # The starting point that is no method: the base_model stage's model (model.path, or the tiny model).
@@ -32,7 +33,7 @@ class TrainerParts:
     """What a method's ``make_trainer`` gets: everything already loaded, checked and filtered."""
 
     cfg: DictConfig
-    block: Any  # the method's own train.<name> block (None when it has none)
+    block: Any  # the method's own train.<name> block, built as its Method.block dataclass (None when it has none)
     model: Any
     tokenizer: Any
     train: Any  # the train split, rows shaped by ``prepare`` and no longer than train.max_length
@@ -51,9 +52,8 @@ class Method:
     length: Callable  # tokenizer -> (row -> tokens of every sequence the trainer makes of the row)
     make_trainer: Callable[[TrainerParts], Any]  # -> a transformers Trainer
     starts: tuple[str, ...]  # where it may start: BASE or an earlier method; train.init picks among several
-    block: tuple[str, ...]  # keys its train.<name> block must have (empty: it needs no block)
+    block: type | None  # the dataclass of its train.<name> block (its keys, types and rules); None: no block
     summary: str  # one line: what the stage trains (its description in the docs and errors)
-    check: Callable[[Any], list[str]] | None = None  # semantic checks of its block (problems, empty when fine)
     reads: tuple[str, ...] = ()  # more upstream stages than make_cot and its start (grpo: sample_problems)
     metrics: Callable[[Any], dict] | None = None  # trainer -> its own entries of metrics.json (grpo: rewards)
 
@@ -108,13 +108,6 @@ def methods() -> dict[str, Method]:
 # ---- the built-in methods ------------------------------------------------------------------------------------
 
 
-def positive_beta(block) -> list[str]:
-    beta = block.get("beta")
-    if not isinstance(beta, (int, float)) or isinstance(beta, bool) or beta <= 0:
-        return [f"beta={beta!r}: expected a number > 0"]
-    return []
-
-
 def sft_trainer(p: TrainerParts):
     from trl import SFTConfig, SFTTrainer
 
@@ -134,9 +127,7 @@ def sft_trainer(p: TrainerParts):
 def dpo_trainer(p: TrainerParts):
     from trl import DPOConfig, DPOTrainer
 
-    config = DPOConfig(
-        **p.args, max_length=p.cfg.train.max_length, beta=float(p.block.beta), loss_type=[p.block.loss_type]
-    )
+    config = DPOConfig(**p.args, max_length=p.cfg.train.max_length, beta=p.block.beta, loss_type=[p.block.loss_type])
     # ref_model=None: with LoRA the reference is the starting model with the adapter off (no second copy).
     return DPOTrainer(
         model=p.model,
@@ -160,10 +151,10 @@ def cpo_trainer(p: TrainerParts):
     config = CPOConfig(
         **p.args,
         max_length=p.cfg.train.max_length,
-        beta=float(b.beta),
+        beta=b.beta,
         loss_type=b.loss_type,
-        cpo_alpha=float(b.cpo_alpha),
-        simpo_gamma=float(b.simpo_gamma),
+        cpo_alpha=b.cpo_alpha,
+        simpo_gamma=b.simpo_gamma,
         remove_unused_columns=False,
     )
     return CPOTrainer(
@@ -184,7 +175,7 @@ SFT = Method(
     length=data.sft_length,
     make_trainer=sft_trainer,
     starts=(BASE,),
-    block=(),
+    block=None,
     summary="supervised fine-tuning on make_cot's chains of thought (TRL SFTTrainer)",
 )
 DPO = Method(
@@ -194,9 +185,8 @@ DPO = Method(
     length=data.preference_length,
     make_trainer=dpo_trainer,
     starts=(BASE, "sft"),  # the paper's P2E-DPO is train.init=base
-    block=("beta", "loss_type"),
+    block=Dpo,
     summary="Direct Preference Optimization on make_cot's preference pairs (TRL DPOTrainer)",
-    check=positive_beta,
 )
 CPO = Method(
     name="cpo",
@@ -206,12 +196,11 @@ CPO = Method(
     length=partial(data.preference_length, adds_eos=True),
     make_trainer=cpo_trainer,
     starts=(BASE, "sft"),  # P2E-CPO is train.init=base, P2E-SFT-CPO train.init=sft
-    block=("beta", "loss_type", "cpo_alpha", "simpo_gamma"),
+    block=Cpo,
     summary=(
         "TRL's Contrastive Preference Optimization on make_cot's preference pairs (not the paper's "
         "Constrained Policy Optimization)"
     ),
-    check=positive_beta,
 )
 GRPO = Method(
     name="grpo",
@@ -220,22 +209,12 @@ GRPO = Method(
     length=grpo.prompt_length,
     make_trainer=grpo.make_trainer,
     starts=(BASE, "sft"),  # P2E-GRPO is train.init=base, P2E-SFT-GRPO train.init=sft
-    block=(
-        "num_generations",
-        "max_completion_length",
-        "temperature",
-        "beta",
-        "extract",
-        "reward",
-        "cost",
-        "lagrangian",
-    ),
+    block=Grpo,
     summary=(
         "GRPO (TRL GRPOTrainer) with the validator as reward: success and progress minus a cost for invalid, "
         "unparsable or cut-off answers, optionally a Lagrangian on the cost (the paper's Constrained Policy "
         "Optimization, read as RL)"
     ),
-    check=grpo.check_block,
     reads=("sample_problems",),  # the problems and their PDDL files, to build each validator task once
     metrics=grpo.metrics,
 )

@@ -12,10 +12,12 @@ import importlib.util
 from dataclasses import fields
 from pathlib import Path
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from pipeline.models.context import model_context
 from pipeline.models.folder import check_model_path
+from pipeline.schema.build import build
+from pipeline.schema.check import check as check_schema
 from pipeline.train.methods import BASE, Method
 
 
@@ -56,18 +58,21 @@ def context_length_problems(cfg: DictConfig) -> list[str]:
 
 
 def block_problems(cfg: DictConfig, method: Method) -> list[str]:
-    """The method's own ``train.<name>`` block: its keys, then the method's own checks of their values."""
-    if not method.block:
+    """The method's own ``train.<name>`` block against its dataclass (``Method.block``): keys, types, rules."""
+    if method.block is None:
         return []
     block = cfg.train.get(method.name)
     if block is None:
         return [f"train.{method.name}: missing from the preset (conf/train/)"]
-    missing = [
-        f"train.{method.name}.{k}: missing from the preset (conf/train/)" for k in method.block if k not in block
-    ]
-    if missing or method.check is None:
-        return missing
-    return [f"train.{method.name}.{p}" for p in method.check(block)]
+    problems = check_schema(OmegaConf.to_container(block, resolve=True), method.block, f"train.{method.name}")
+    return [f"{p} from the preset (conf/train/)" if p.endswith(": missing") else p for p in problems]
+
+
+def method_block(cfg: DictConfig, method: Method):
+    """The method's ``train.<name>`` block built as its dataclass (None for a method without one); checked first."""
+    if method.block is None:
+        return None
+    return build(OmegaConf.to_container(cfg.train[method.name], resolve=True), method.block, f"train.{method.name}")
 
 
 def _qlora_problems() -> list[str]:

@@ -9,7 +9,7 @@ model row and the report's training table come from the registry.
 from __future__ import annotations
 
 import json
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import pytest
 from support.cot_data import FAST, ready_to_train
@@ -28,7 +28,7 @@ def chat_trainer(p: TrainerParts):
         **p.args,
         max_length=p.cfg.train.max_length,
         packing=False,
-        completion_only_loss=bool(p.block.completion_only_loss),
+        completion_only_loss=p.block.completion_only_loss,  # the block arrives as its dataclass
     )
     return SFTTrainer(
         model=p.model,
@@ -41,6 +41,13 @@ def chat_trainer(p: TrainerParts):
     )
 
 
+@dataclass
+class ChatBlock:
+    """train.sft_chat: the method's own block (its keys and types; rules go in field metadata)."""
+
+    completion_only_loss: bool
+
+
 CHAT = Method(
     name="sft_chat",
     dataset="sft_dataset",
@@ -48,7 +55,7 @@ CHAT = Method(
     length=data.sft_length,
     make_trainer=chat_trainer,
     starts=(BASE, "sft"),
-    block=("completion_only_loss",),
+    block=ChatBlock,
     summary="supervised fine-tuning with the loss on the whole chat",
 )
 BLOCK = "+train.sft_chat.completion_only_loss=false"  # its YAML block, given on the command line here
@@ -86,6 +93,8 @@ def test_its_block_is_checked_with_the_rest_of_the_config(chat_method, tmp_path)
     ready_to_train(tmp_path, "demo")
     with pytest.raises(ConfigError, match=r"train.sft_chat: missing from the preset"):
         run_stage(tmp_path, "stage=sft_chat", "run=demo", "train.init=base")
+    with pytest.raises(ConfigError, match=r"train.sft_chat.completion_only_loss='yes': expected true or false"):
+        run_stage(tmp_path, "stage=sft_chat", "run=demo", "train.init=base", "+train.sft_chat.completion_only_loss=yes")
 
 
 def test_a_method_must_name_a_make_cot_dataset_and_earlier_starts():

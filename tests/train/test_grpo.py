@@ -5,7 +5,6 @@ from __future__ import annotations
 import shutil
 
 import pytest
-from omegaconf import OmegaConf
 
 from pipeline.families import DOMAINS_DIR
 from pipeline.problems import problem_task
@@ -14,7 +13,6 @@ from pipeline.train.grpo import (
     DualAscent,
     ValidatorReward,
     Weights,
-    check_block,
     generation_batch,
     reward_trend,
     score_answer,
@@ -156,11 +154,20 @@ def test_the_reward_trend_is_the_first_and_last_logged_mean_reward():
 def test_the_block_is_checked_against_its_schema():
     from support.pipeline_run import config
 
-    block = OmegaConf.to_container(config("/tmp", "train=tiny").train.grpo)
-    assert check_block(OmegaConf.create(block)) == []
-    bad = OmegaConf.create({**block, "num_generations": 1, "extract": "loose", "lagrangian": {"enabled": True}})
-    problems = "\n".join(check_block(bad))
-    assert "num_generations=1" in problems and "extract" in problems and "lagrangian.d" in problems
+    from pipeline.train.methods import methods
+    from pipeline.train.settings import block_problems, method_block
+
+    grpo = methods()["grpo"]
+    assert block_problems(config("/tmp", "train=tiny"), grpo) == []
+    bad = config(
+        "/tmp", "train=tiny", "train.grpo.num_generations=1", "train.grpo.extract=loose", "~train.grpo.lagrangian.d"
+    )
+    problems = "\n".join(block_problems(bad, grpo))
+    assert "train.grpo.num_generations=1" in problems and "train.grpo.extract" in problems
+    assert "train.grpo.lagrangian.d: missing from the preset" in problems
+    typed = method_block(config("/tmp", "train=tiny", "train.grpo.beta=0"), grpo)
+    assert type(typed.beta) is float and typed.beta == 0.0 and type(typed.num_generations) is int
+    assert typed.lagrangian.enabled in (True, False) and isinstance(typed.extract, str)
 
 
 def test_answers_scored_in_evaluation_leave_the_weight_alone(task):

@@ -75,9 +75,12 @@ def test_init_must_be_one_of_the_methods_starts(tmp_path):
 
 def test_a_methods_block_must_have_its_keys(tmp_path):
     cfg = config(tmp_path, "stage=cpo", "~train.cpo.cpo_alpha", "train.cpo.beta=0")
-    assert check(cfg, methods()["cpo"]) == ["train.cpo.cpo_alpha: missing from the preset (conf/train/)"]
-    cfg = config(tmp_path, "stage=cpo", "train.cpo.beta=0")
-    assert check(cfg, methods()["cpo"]) == ["train.cpo.beta=0: expected a number > 0"]
+    assert check(cfg, methods()["cpo"]) == [
+        "train.cpo.beta=0: expected a number > 0",
+        "train.cpo.cpo_alpha: missing from the preset (conf/train/)",
+    ]
+    cfg = config(tmp_path, "stage=cpo", "train.cpo.loss_type=squared")
+    assert [p.split(":")[0] for p in check(cfg, methods()["cpo"])] == ["train.cpo.loss_type='squared'"]
     assert check(config(tmp_path, "~train.dpo"), methods()["dpo"]) == [
         "train.dpo: missing from the preset (conf/train/)"
     ]
