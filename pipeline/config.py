@@ -14,6 +14,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from pipeline import schema
 from pipeline.errors import ConfigError, OutputLocationError
+from pipeline.families import family_problems
 
 # conf/config.yaml's hydra.run.dir calls this resolver, so the run name and outputs_dir are checked
 # before Hydra writes .hydra/ and pipeline.log (pipeline.__main__ turns its error into exit 2).
@@ -51,7 +52,10 @@ def check_schema(cfg: DictConfig) -> list[str]:
     ``train.<stage>`` likewise, when that stage hashes ``train`` (a training method's own settings).
     """
     values, failed = plain(cfg)
-    return [*failed.values(), *schema.check_run(values, _stage_keys(), unresolved=failed)]
+    problems = [*failed.values(), *schema.check_run(values, _stage_keys(), unresolved=failed)]
+    if not any(p.startswith("families") for p in problems) and "families" in values:
+        problems += family_problems(values["families"])  # a well-formed list: now whether each one exists
+    return problems
 
 
 def stage_config(cfg: DictConfig, keys: tuple[str, ...] | None, ignore: tuple[str, ...] = ()) -> dict:

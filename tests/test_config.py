@@ -79,6 +79,18 @@ def test_every_problem_is_listed_with_its_path():
     assert len(problems) == 9
 
 
+def test_families_are_checked_on_disk_after_the_schema(tmp_path):
+    twin = tmp_path / "blocksworld"  # a folder named like a bundled family: the stages would merge the two
+    twin.mkdir()
+    problems = check_schema(compose_with(f"families=[blocksworld,{twin}]"))
+    assert problems == [
+        f"families={['blocksworld', str(twin)]!r}: two families with the same folder name: "
+        f"blocksworld, {twin} (both 'blocksworld')"
+    ]
+    # a malformed list is the schema's to report: nothing is looked up on disk for it
+    assert check_schema(compose_with("families=[]")) == ["families=[]: expected a non-empty list such as [blocksworld]"]
+
+
 def test_a_plugin_group_passes_when_a_stage_hashes_it_or_a_schema_is_registered():
     from dataclasses import dataclass, field
 

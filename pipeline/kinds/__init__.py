@@ -24,7 +24,7 @@ kind may also name scripted rows of its own (``policies``: the scene kind's ``fr
 ``eval.models`` lists like ``random`` and the kind's episode answers (:meth:`Episode.reference_answer`). A kind
 with a config group of its own (``config_group``, ``conf/<group>/``) has it hashed by
 the stages that ask it, in runs that have a family of that kind
-(:func:`unused_groups`).
+(:func:`pipeline.kinds.groups.unused_groups`).
 
 A kind of your own is a subclass registered with :func:`register_kind`, in a
 module named in ``plugins=[...]`` (see docs/adding-a-task-kind.md).
@@ -209,29 +209,3 @@ def kind(name: str) -> TaskKind:
 def policy_rows() -> dict[str, str]:
     """Every registered kind's scripted rows: row name -> the kind that defines it."""
     return {row: name for name, k in kinds().items() for row in k.policies}
-
-
-def unused_groups(cfg) -> tuple[str, ...]:
-    """The config groups of kinds no family of the run has: not hashed (a grid setting does not make a PDDL run stale).
-
-    A family that cannot be read counts as PDDL here; the stages' checks report it.
-    """
-    from pipeline.errors import PipelineError
-    from pipeline.families import load_family
-
-    used = set()
-    for ref in cfg.get("families") or ():
-        try:
-            used.add(load_family(str(ref), require_domain=False).kind)
-        except (PipelineError, ConfigError, FileNotFoundError):
-            continue
-    own = {k.config_group for name, k in kinds().items() if name in used and k.config_group}
-    return tuple(g for g in KIND_GROUPS if g not in own)
-
-
-def kind_settings(cfg) -> dict[str, dict]:
-    """The own config groups of the run's kinds, as plain dicts (``settings[group]`` of the kinds' methods)."""
-    from omegaconf import OmegaConf
-
-    unused = unused_groups(cfg)
-    return {g: OmegaConf.to_container(cfg[g], resolve=True) for g in KIND_GROUPS if g not in unused}

@@ -8,27 +8,6 @@ from typing import Any
 from pipeline.schema.fields import rule
 
 
-def _family_problem(name: str) -> str | None:
-    from pipeline.families import resolve_family
-
-    try:
-        resolve_family(name)
-    except FileNotFoundError as exc:
-        return str(exc)
-    return None
-
-
-def _distinct_folders(names: list[str]) -> str | None:
-    # Stages key a family by its folder's name (its domain file, its problems): two alike would merge.
-    from pipeline.families import family_name
-
-    by_folder: dict[str, list[str]] = {}
-    for name in names:
-        by_folder.setdefault(family_name(name), []).append(name)
-    clashes = [f"{', '.join(given)} (both '{folder}')" for folder, given in by_folder.items() if len(given) > 1]
-    return f"two families with the same folder name: {'; '.join(clashes)}" if clashes else None
-
-
 @dataclass
 class Root:
     stage: str | None = field(metadata=rule(control=True))
@@ -38,11 +17,8 @@ class Root:
         )
     )
     outputs_dir: str = field(metadata=rule(min_len=1, control=True, expect="a folder path"))
-    families: list[str] = field(
-        metadata=rule(
-            min_len=1, each=_family_problem, check=_distinct_folders, expect="a non-empty list such as [blocksworld]"
-        )
-    )
+    # Whether each family exists is pipeline.families.family_problems' to say (it reads the disk), after this check.
+    families: list[str] = field(metadata=rule(min_len=1, expect="a non-empty list such as [blocksworld]"))
     force: bool = field(metadata=rule(control=True))
     workers: int = field(metadata=rule(min=1, speed=True))  # the runner gives the same outputs for 1 and N workers
     plugins: list[str] = field(metadata=rule(control=True))

@@ -41,7 +41,8 @@ from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows, row_sa
 from pipeline.evaluation.scoring import SCORE_FORMAT, majority
 from pipeline.evaluation.summary import summarize
 from pipeline.io import content_hash
-from pipeline.kinds import KIND_GROUPS, Score, kind, kind_settings, unused_groups
+from pipeline.kinds import KIND_GROUPS, Score, kind
+from pipeline.kinds.groups import kind_settings, unused_groups
 from pipeline.outputs import Output, RunReader
 from pipeline.records import EvalAnswer, Problem
 from pipeline.stages import Stage, register

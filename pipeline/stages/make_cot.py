@@ -52,7 +52,8 @@ from pipeline.cot.prompt import REQUEST, read_paraphrase, template_paraphrase, w
 from pipeline.errors import LLMError, PipelineError, StageFailed
 from pipeline.families import load_family
 from pipeline.io import content_hash, file_hash
-from pipeline.kinds import KIND_GROUPS, kind, kind_settings, unused_groups
+from pipeline.kinds import KIND_GROUPS, kind
+from pipeline.kinds.groups import kind_settings, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import CotRecord, PreferencePair, Problem, Reason, Rejection, Solution
 from pipeline.stages import Stage, register

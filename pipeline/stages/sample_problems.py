@@ -21,7 +21,8 @@ from omegaconf import DictConfig
 
 from pipeline.errors import ConfigError, PipelineError, StageFailed
 from pipeline.families import load_family
-from pipeline.kinds import KIND_GROUPS, kind, unused_groups
+from pipeline.kinds import KIND_GROUPS, kind
+from pipeline.kinds.groups import unused_groups
 from pipeline.outputs import Output
 from pipeline.planners import MODES
 from pipeline.records import Problem

@@ -18,7 +18,8 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from pipeline.errors import StageFailed
-from pipeline.kinds import KIND_GROUPS, kind, kind_settings, unused_groups
+from pipeline.kinds import KIND_GROUPS, kind
+from pipeline.kinds.groups import kind_settings, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.stages import Stage, register

@@ -6,7 +6,8 @@ take their place in the chain after base_model. The stage class is
 :mod:`pipeline.train.methods` (docs/adding-a-training-method.md).
 """
 
-from pipeline.train.methods import BUILTIN, register_method
+from pipeline.train.methods import BUILTIN
+from pipeline.train.stage import register_method
 
 for method in BUILTIN:
     register_method(method)

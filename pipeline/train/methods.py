@@ -6,7 +6,7 @@ measured in tokens, how its TRL trainer is built, where it may start from and
 the keys of its ``train.<name>`` config block. The rest (data, length filter,
 resume, export, metrics) is the same for all (:mod:`pipeline.train.driver`).
 
-Registering a method registers its stage (:mod:`pipeline.train.stage`);
+Registering a method (:func:`pipeline.train.stage.register_method`) registers its stage;
 evaluate's model rows and the report read this registry too, so no other list
 of "the stages that train" exists. Adding a method: docs/adding-a-training-method.md.
 """
@@ -65,13 +65,8 @@ class Method:
 _METHODS: dict[str, Method] = {}
 
 
-def register_method(method: Method) -> Method:
-    """Add a method and its stage (after the stages already registered)."""
-    from pipeline.stages import register, registry
-
-    stages = registry()  # the built-in stages first, so the chain keeps its order
-    if method.name in stages and method.name not in _METHODS:
-        raise ValueError(f"training method {method.name}: a stage of that name exists and is not a training method")
+def add_method(method: Method) -> None:
+    """Check a method and keep it; :func:`pipeline.train.stage.register_method` also makes its stage."""
     if method.dataset not in data.DATASETS:
         raise ValueError(
             f"training method {method.name}: dataset {method.dataset!r} is not one of "
@@ -82,19 +77,12 @@ def register_method(method: Method) -> Method:
         raise ValueError(
             f"training method {method.name}: starts {method.starts!r} must name {BASE} or methods registered before it"
         )
-    from pipeline.train.stage import training_stage  # that module imports this one
-
     _METHODS[method.name] = method
-    register(training_stage(method))
-    return method
 
 
-def unregister_method(name: str) -> None:
-    """Remove a method and its stage (for tests that register their own)."""
-    from pipeline.stages import unregister
-
-    if _METHODS.pop(name, None) is not None:
-        unregister(name)
+def drop_method(name: str) -> bool:
+    """Forget a method; True when it was registered."""
+    return _METHODS.pop(name, None) is not None
 
 
 def methods() -> dict[str, Method]:

@@ -14,9 +14,9 @@ from typing import ClassVar
 from omegaconf import DictConfig
 
 from pipeline.outputs import Output
-from pipeline.stages import Stage
+from pipeline.stages import Stage, register, registry, unregister
 from pipeline.train import driver, settings
-from pipeline.train.methods import Method, methods
+from pipeline.train.methods import Method, add_method, drop_method, methods
 from pipeline.train.model import start_stage, upstream_of
 
 
@@ -56,3 +56,19 @@ def training_stage(method: Method) -> type[TrainingStage]:
     doc = f"{method.name}: {method.summary}."
     attrs = {"name": method.name, "method": method, "__doc__": doc, "__module__": __name__}
     return type(f"{method.name.title().replace('_', '')}Stage", (TrainingStage,), attrs)
+
+
+def register_method(method: Method) -> Method:
+    """Add a training method and its stage (after the stages already registered)."""
+    stages = registry()  # the built-in stages first, so the chain keeps its order
+    if method.name in stages and method.name not in methods():
+        raise ValueError(f"training method {method.name}: a stage of that name exists and is not a training method")
+    add_method(method)
+    register(training_stage(method))
+    return method
+
+
+def unregister_method(name: str) -> None:
+    """Remove a method and its stage (for tests that register their own)."""
+    if drop_method(name):
+        unregister(name)

@@ -10,7 +10,7 @@ from hydra import compose, initialize_config_dir
 from support.paths import REPO
 
 from pipeline.config import stage_config
-from pipeline.kinds import unused_groups
+from pipeline.kinds.groups import unused_groups
 from pipeline.stages import registry
 
 ASKING = ("sample_problems", "solve", "make_cot", "evaluate")

@@ -18,7 +18,8 @@ from support.pipeline_run import config, run_stage
 from pipeline.evaluation.rows import row_stages
 from pipeline.stages import chain, registry
 from pipeline.train import data
-from pipeline.train.methods import BASE, Method, TrainerParts, methods, register_method, unregister_method
+from pipeline.train.methods import BASE, Method, TrainerParts, methods
+from pipeline.train.stage import register_method, unregister_method
 
 
 def chat_trainer(p: TrainerParts):

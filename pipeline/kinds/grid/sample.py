@@ -24,9 +24,10 @@ from dataclasses import dataclass, replace
 
 from pipeline.families import load_generator
 from pipeline.io import content_hash
-from pipeline.kinds import Sampled, kind_settings
+from pipeline.kinds import Sampled
 from pipeline.kinds.grid.session import run_oracle, session_settings
 from pipeline.kinds.grid.state import rules_of
+from pipeline.kinds.groups import kind_settings
 from pipeline.records import Problem, Reason, Rejection
 from pipeline.sampling.quotas import FamilyPlan, as_sampled, family_counts
 from pipeline.work import Item, Outcome
