@@ -51,7 +51,7 @@ def _describe(values: list[int]) -> dict:
 
 def over_max_length(sft: list[dict], lengths: list[int], max_length: int) -> dict:
     """Per plan-length bin: SFT rows (train and eval) and those longer than ``max_length`` tokens."""
-    from pipeline.train.data import bin_order
+    from pipeline.sampling.bins import bin_order
 
     bins = sorted({str(r["length_bin"]) for r in sft}, key=bin_order)
     rows = {b: sum(1 for r in sft if str(r["length_bin"]) == b) for b in bins}

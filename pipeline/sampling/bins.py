@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 from fractions import Fraction
 
 
@@ -31,6 +32,12 @@ def bin_of(length: int, edges: list[float], closed: bool = False) -> int | None:
     if closed and len(edges) >= 2 and length == edges[-1]:
         return len(edges) - 2
     return None
+
+
+def bin_order(label: str) -> tuple[float, str]:
+    """Bins in plan-length order ("0-5" < "5-10" < "30+"), then by name: a sort key for bin labels."""
+    m = re.match(r"(\d+)", label)
+    return (float(m.group(1)) if m else float("inf"), label)
 
 
 def split_by_ratio(n: int, ratio: list[float]) -> list[int]:

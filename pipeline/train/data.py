@@ -30,13 +30,13 @@ measured on the same rows.
 from __future__ import annotations
 
 import logging
-import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from pipeline.cot.datasets import load_datasets
 from pipeline.errors import ConfigError, InputFileError, StageFailed
 from pipeline.outputs import Output
+from pipeline.sampling.bins import bin_order
 from pipeline.stages.make_cot import MakeCot
 
 log = logging.getLogger("pipeline.train")
@@ -178,12 +178,6 @@ NO_BIN = "(no bin)"  # a row without a length_bin (a dataset written before rows
 def _bin(row: dict) -> str:
     b = row.get("length_bin")
     return str(b) if b not in (None, "") else NO_BIN
-
-
-def bin_order(label: str) -> tuple[float, str]:
-    """Bins in plan-length order ("0-5" < "5-10" < "30+"), then by name."""
-    m = re.match(r"(\d+)", label)
-    return (float(m.group(1)) if m else float("inf"), label)
 
 
 def fit_length(ds, length: Callable[[dict], list[int]], max_length: int, split: str) -> Filtered:
