@@ -87,7 +87,7 @@ def test_the_quickstart_chain_runs_end_to_end_and_resumes(tmp_path):
 
 @pytest.mark.slow
 def test_bare_command_is_the_quickstart(tmp_path):
-    """`python -m pipeline` with no arguments: the real quickstart, as the README runs it (minutes)."""
+    """`python -m pipeline` with no arguments: the real quickstart, as the README's set-up runs it (minutes)."""
     # outputs/ is relative to the working directory: run from tmp_path so the repo stays clean
     proc = subprocess.run(
         [sys.executable, "-m", "pipeline"], cwd=tmp_path, capture_output=True, text=True, check=False, timeout=1200
@@ -104,10 +104,10 @@ def test_bare_command_is_the_quickstart(tmp_path):
     assert sft["n"] >= 100
     assert (
         base["success_rate"] <= 0.05 and sft["success_rate"] >= 0.55
-    )  # the README run: 0.70 (2 threads), 0.72 (1 thread)
+    )  # docs/results.md: 0.69-0.70 (2 threads), 0.72 (1 thread)
     # grpo from that model, the validator as its reward: the sampled reward rose and so did held-out success
     grpo = summary["grpo"]["by_family"]["bw_classic"]
-    assert grpo["success_rate"] > sft["success_rate"]  # the README run: 0.70 -> 0.93
+    assert grpo["success_rate"] > sft["success_rate"]  # docs/results.md: 0.70 -> 0.93 and 0.69 -> 0.77
     metrics = json.loads((run / "grpo" / "metrics.json").read_text())
     assert metrics["reward_last"] > metrics["reward_first"]
     holdout = json.loads((run / "sample_problems" / "manifest.json").read_text())["summary"]["families"]

@@ -5,8 +5,8 @@
 #   python -m pipeline stage=all experiment=paper model.path=/models/Qwen3-4B-Instruct-2507
 # P2E-8B: add model=qwen3_8b train=qwen3_8b model.path=/models/Qwen3-8B (YaRN in its config.json for the
 # 65,536-token CoT budget; ZeRO-3: see conf/train/qwen3_8b.yaml). Needs the vllm extra.
-# Where the paper is ambiguous, the choice is said here and the other reading is one key away (README: "The
-# paper's protocol").
+# Where the paper is ambiguous, the choice is said here and the other reading is one key away (docs/paper-experiment.md:
+# "The paper's protocol").
 defaults:
   - override /model: qwen3_4b_instruct_2507  # the paper's "Qwen3-4B" (non-thinking; its card's sampling)
   - override /llm: vllm        # the base model itself answers in gen_domains and make_cot (self-teaching)

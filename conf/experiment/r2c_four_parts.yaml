@@ -1,7 +1,7 @@
 # @package _global_
 # The r2c_quickstart with the paper's whole CoT-D (§3.2.2: key information extraction, direction judgment, target
 # prediction, selection analysis, then the move) instead of the quickstart's selection analysis alone. Same
-# episodes, model and epochs: what the three leading parts cost a model trained from scratch (the README's
+# episodes, model and epochs: what the three leading parts cost a model trained from scratch (docs/results.md's
 # comparison: they lower its success).
 defaults:
   - r2c_quickstart

@@ -39,7 +39,7 @@ def test_the_r2c_quickstart_chain_trains_and_evaluates_every_row(tmp_path):
 
 @pytest.mark.slow
 def test_the_real_r2c_quickstart(tmp_path):
-    """`python -m pipeline experiment=r2c_quickstart` as the README runs it (about 5 minutes on 2 cores)."""
+    """`python -m pipeline experiment=r2c_quickstart` as docs/results.md runs it (about 5 minutes on 2 cores)."""
     proc = subprocess.run(
         [sys.executable, "-m", "pipeline", "stage=all", "experiment=r2c_quickstart"],
         cwd=tmp_path,
@@ -56,7 +56,7 @@ def test_the_real_r2c_quickstart(tmp_path):
     assert seen["base"]["success_rate"] == 0.0
     assert seen["sft"]["success_rate"] >= seen["random"]["success_rate"] + 0.15
     spl = {row: summary[row]["kind_metrics"]["by_family"]["grid_room"]["spl"] for row in ("random", "sft")}
-    assert spl["sft"] > spl["random"]  # the README's run: 0.63 against 0.22
+    assert spl["sft"] > spl["random"]  # docs/results.md's run: 0.63 against 0.22
 
 
 def test_grid_rows_mix_with_pddl_rows_and_dpo_trains_on_the_grid_pairs(tmp_path):

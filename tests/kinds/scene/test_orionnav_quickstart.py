@@ -48,7 +48,7 @@ def test_dpo_trains_on_the_scene_pairs(tmp_path):
 
 @pytest.mark.slow
 def test_the_real_orionnav_quickstart(tmp_path):
-    """`python -m pipeline experiment=orionnav_quickstart` as the README runs it (about 8 minutes on 2 cores)."""
+    """`python -m pipeline experiment=orionnav_quickstart` as docs/results.md runs it (about 8 minutes on 2 cores)."""
     proc = subprocess.run(
         [sys.executable, "-m", "pipeline", "stage=all", "experiment=orionnav_quickstart"],
         cwd=tmp_path,
@@ -62,7 +62,7 @@ def test_the_real_orionnav_quickstart(tmp_path):
     scene = json.loads((run / "report" / "results.json").read_text())["scene"]["models"]
     rate = {row: scene[row]["overall"]["success_rate"] for row in ROWS}
     assert rate["planner"] == 1.0 and rate["base"] == 0.0
-    assert rate["sft"] >= 0.1  # the README's run: 0.18
+    assert rate["sft"] >= 0.1  # docs/results.md's run: 0.18
     room = {row: scene[row]["by_scenario"]["C"]["success_rate"] for row in ("sft", "object_map_search")}
     assert room["sft"] > room["object_map_search"]  # 7/15 against 0/15
 
