@@ -69,9 +69,9 @@ class Examples:
                 continue
             k = kind(p.task_kind)
             rng = random.Random(content_hash(["cot_example", p.id, s.plan, self.seed]))
-            answer, rejection = k.cot_answer(p, self.files, s, "template", {"template": self.template}, rng)
-            if rejection is not None or answer is None:
+            got = k.cot_answer(p, self.files, s, "template", {"template": self.template}, rng)
+            if got.rejection is not None or got.text is None:
                 continue  # not verified: the next candidate
             request = k.cot_request(p, self.files, s, self.descriptions.get(p.family, ""))
-            return Example(p.id, example_block(request, answer))
+            return Example(p.id, example_block(request, got.text))
         return None

@@ -65,6 +65,52 @@ class Sampled:
     summary: dict[str, Any] = field(default_factory=dict)
 
 
+@dataclass(frozen=True)
+class Answer:
+    """A verified assistant answer (``text``), or why there is none (``rejection``); both: an LLM's answer that
+    only the mechanical checks object to (:meth:`TaskKind.cot_judge`)."""
+
+    text: str | None
+    rejection: Rejection | None = None
+
+
+@dataclass(frozen=True)
+class CotTurn:
+    """One record's question and verified answer: ``step`` is the turn's number in a closed loop (None: the
+    problem's one record, or a record of no turn such as grid's task decomposition); ``question`` None: make_cot
+    asks :meth:`TaskKind.prompt` (and may reword it)."""
+
+    step: int | None
+    question: list[dict] | None
+    answer: str
+
+
+@dataclass(frozen=True)
+class CotTurns:
+    """Every record one solution gives (:meth:`TaskKind.cot_turns`) and the turns rejected."""
+
+    turns: list[CotTurn]
+    rejections: list[Rejection] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Pairs:
+    """Preference pairs of one problem (:meth:`TaskKind.preference_pairs`) and what could not be paired."""
+
+    pairs: list[PreferencePair]
+    rejections: list[Rejection] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class RowAnswer:
+    """A reference row's answer to an episode's current turn: the text, the finish reason (the planner's status,
+    ``stop``), and why it failed (None when it did not: the episode goes on)."""
+
+    output: str
+    finish_reason: str
+    reason: str | None = None
+
+
 class Episode:
     """One problem being answered: a closed loop of prompts and answers that ends in a score.
 
@@ -81,7 +127,7 @@ class Episode:
     def score(self) -> Score:
         raise NotImplementedError
 
-    def reference_answer(self, row: str, rng: random.Random) -> tuple[str, str, str | None] | None:
+    def reference_answer(self, row: str, rng: random.Random) -> RowAnswer | None:
         """The ``planner`` or ``random`` row's answer to the current turn when the episode knows it itself (a
         closed loop's oracle reads the agent's own map); None: evaluate asks the kind
         (:meth:`TaskKind.oracle_answer`, :meth:`TaskKind.random_answer`)."""
@@ -115,55 +161,49 @@ class TaskKind:
 
     def cot_answer(
         self, problem: Problem, files: Path, solution: Solution, style: str, settings: dict, rng: random.Random
-    ) -> tuple[str | None, Rejection | None]:
+    ) -> Answer:
         """A verified assistant answer for one solution in ``style`` (not ``llm``), or why there is none."""
         raise NotImplementedError
 
     def cot_turns(
         self, problem: Problem, files: Path, solution: Solution, style: str, settings: dict, rng: random.Random
-    ) -> tuple[list[tuple[int | None, list[dict] | None, str]], list[Rejection]]:
-        """Every (turn, question, verified answer) one solution gives, and the turns rejected.
+    ) -> CotTurns:
+        """Every record (question and verified answer) one solution gives, and the turns rejected.
 
-        One-turn kinds give one, ``(None, None, answer)``: make_cot asks :meth:`prompt` for the question and
-        may reword it (the default, from :meth:`cot_answer`). A closed-loop kind gives one a turn, each with
+        One-turn kinds give one, ``CotTurn(None, None, answer)``: make_cot asks :meth:`prompt` for the question
+        and may reword it (the default, from :meth:`cot_answer`). A closed-loop kind gives one a turn, each with
         its step number and its own question.
         """
-        answer, rejection = self.cot_answer(problem, files, solution, style, settings, rng)
-        if rejection is not None:
-            return [], [rejection]
-        return [(None, None, answer)], []
+        got = self.cot_answer(problem, files, solution, style, settings, rng)
+        if got.rejection is not None:
+            return CotTurns([], [got.rejection])
+        return CotTurns([CotTurn(None, None, got.text)])
 
     def cot_request(self, problem: Problem, files: Path, solution: Solution, description: str) -> list[dict]:
         """The chat that asks an LLM to explain the solution (``cot.style=llm``)."""
         raise NotImplementedError
 
-    def cot_judge(
-        self, problem: Problem, files: Path, solution: Solution, text: str
-    ) -> tuple[str | None, Rejection | None]:
-        """An LLM's explanation, checked: the answer to keep, or why not."""
+    def cot_judge(self, problem: Problem, files: Path, solution: Solution, text: str) -> Answer:
+        """An LLM's explanation, checked: the answer to keep, or why not (both: kept or dropped by cot.checks)."""
         raise NotImplementedError
 
-    def preference_pairs(
-        self, problem: Problem, files: Path, records: list[CotRecord], settings: dict
-    ) -> tuple[list[PreferencePair], list[Rejection]]:
+    def preference_pairs(self, problem: Problem, files: Path, records: list[CotRecord], settings: dict) -> Pairs:
         """Pairs of a chosen (verified) and a rejected (checked worse) answer; none by default.
 
         ``settings`` is ``cot.preference`` plus ``seed``; choices are drawn from a generator seeded by them.
         """
-        return [], []
+        return Pairs([])
 
     def episode(self, problem: Problem, files: Path, settings: dict) -> Episode:
         raise NotImplementedError
 
-    def oracle_answer(
-        self, problem: Problem, files: Path, settings: dict, messages: list[dict[str, str]]
-    ) -> tuple[str, str, str | None]:
-        """The reference row's answer to the episode's current turn: (output, finish_reason, reason when it failed)."""
+    def oracle_answer(self, problem: Problem, files: Path, settings: dict, messages: list[dict[str, str]]) -> RowAnswer:
+        """The reference row's answer to the episode's current turn."""
         raise NotImplementedError
 
     def random_answer(
         self, problem: Problem, files: Path, settings: dict, messages: list[dict[str, str]], rng: random.Random
-    ) -> tuple[str, str, str | None]:
+    ) -> RowAnswer:
         """The ``random`` row's answer to the current turn (a uniformly drawn legal action), like oracle_answer."""
         raise ConfigError([f"eval.models: the random row is not defined for task kind '{self.name}'"])
 

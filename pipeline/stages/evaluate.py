@@ -113,9 +113,7 @@ def planner_one(job: EvalJob) -> Outcome:
     rng = random.Random(content_hash(["random row", job.params.get("seed", 0), job.problem.id]))
     while (messages := episode.messages()) is not None:
         answer = episode.reference_answer(job.label if job.model_kind == "policy" else job.model_kind, rng)
-        if answer is not None:
-            output, finish, why = answer
-        elif job.model_kind == "policy":
+        if answer is None and job.model_kind == "policy":
             raise ConfigError(
                 [
                     (
@@ -124,10 +122,11 @@ def planner_one(job: EvalJob) -> Outcome:
                     )
                 ]
             )
-        elif job.model_kind == "random":
-            output, finish, why = k.random_answer(job.problem, job.files, job.params, messages, rng)
-        else:
-            output, finish, why = k.oracle_answer(job.problem, job.files, job.params, messages)
+        if answer is None and job.model_kind == "random":
+            answer = k.random_answer(job.problem, job.files, job.params, messages, rng)
+        elif answer is None:
+            answer = k.oracle_answer(job.problem, job.files, job.params, messages)
+        output, finish, why = answer.output, answer.finish_reason, answer.reason
         outputs.append(output)
         episode.feed(output)
         if why:

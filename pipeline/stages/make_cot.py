@@ -122,17 +122,17 @@ def _chat(job: CotJob, reworded: str | None = None, fallback: str | None = None)
 def cot_one(job: CotJob) -> Outcome:
     """The verified SFT records of one plan (template and symbolic styles: no LLM, so it runs in any process):
     one for a one-turn kind, one a turn for a closed-loop kind (each turn asks its own question)."""
-    turns, rejections = kind(job.problem.task_kind).cot_turns(
+    made = kind(job.problem.task_kind).cot_turns(
         job.problem, job.files, job.solution, job.style, job.settings, random.Random(job.seed)
     )
     records = []
-    for turn, question, answer in turns:
-        if question is None:
+    for t in made.turns:
+        if t.question is None:
             chat, source = _chat(job)
-            records.append(_record(job, chat, answer, source))
+            records.append(_record(job, chat, t.answer, source))
         else:
-            records.append(_record(job, question, answer, {"source": "original"}).replace(turn=turn))
-    return Outcome(records=records, rejections=rejections)
+            records.append(_record(job, t.question, t.answer, {"source": "original"}).replace(turn=t.step))
+    return Outcome(records=records, rejections=made.rejections)
 
 
 def _row_seed(job: CotJob, what: str) -> int:
@@ -224,7 +224,8 @@ class _LLMAnswers:
                 self.failures += 1  # not cached: a failed call (rate limit, timeout) is retried on a rerun
                 outcomes.append(Outcome(transient=f"LLM call failed: {gen.error}"))
                 continue
-            answer, rejection = kind(job.problem.task_kind).cot_judge(job.problem, job.files, job.solution, gen.text)
+            judged = kind(job.problem.task_kind).cot_judge(job.problem, job.files, job.solution, gen.text)
+            answer, rejection = judged.text, judged.rejection
             if answer is None:
                 outcomes.append(Outcome.reject(rejection))
                 continue
@@ -528,10 +529,8 @@ class MakeCot(Stage):
             job = problems[pid]
             # A kind's own settings travel with the pairs' (grid: the rules and CoT-D parts its answers are made in).
             own = {k: job.settings[k] for k in (*KIND_GROUPS, "format", "style") if k in job.settings}
-            made, rejected = kind(job.problem.task_kind).preference_pairs(
-                job.problem, job.files, records, {**settings, **own}
-            )
-            pairs += made
-            for r in rejected:
+            made = kind(job.problem.task_kind).preference_pairs(job.problem, job.files, records, {**settings, **own})
+            pairs += made.pairs
+            for r in made.rejections:
                 ctx.reject(r)
         return pairs

@@ -42,7 +42,7 @@ def test_a_plugin_kind_runs_through_every_stage(tmp_path):
         text=True,
         check=False,
         cwd=tmp_path,
-        env={**os.environ, "PYTHONPATH": str(TESTS)},
+        env={**os.environ, "PYTHONPATH": os.pathsep.join(p for p in (str(TESTS), os.environ.get("PYTHONPATH")) if p)},
         timeout=300,
     )
     assert r.returncode == 0, r.stderr[-3000:]

@@ -11,7 +11,7 @@ from __future__ import annotations
 import random
 import re
 
-from pipeline.kinds import Episode, Sampled, Score, TaskKind, register_kind
+from pipeline.kinds import Answer, Episode, RowAnswer, Sampled, Score, TaskKind, register_kind
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.sampling.bins import bin_labels, bin_of
 from pipeline.work import Item, Outcome
@@ -149,11 +149,11 @@ class CounterKind(TaskKind):
 
     def cot_answer(self, problem, files, solution, style, settings, rng):
         first = solution.plan[0] if solution.plan else "(stop)"
-        return f"The goal is {problem.data['goal'] - problem.data['start']:+d} away, so: {first}", None
+        return Answer(f"The goal is {problem.data['goal'] - problem.data['start']:+d} away, so: {first}")
 
     def episode(self, problem, files, settings):
         return CounterEpisode(problem)
 
     def oracle_answer(self, problem, files, settings, messages):
         at, goal = (int(x) for x in re.findall(r"-?\d+", messages[-1]["content"])[:2])
-        return ("(inc)" if goal > at else "(dec)" if goal < at else "(stop)"), "stop", None
+        return RowAnswer("(inc)" if goal > at else "(dec)" if goal < at else "(stop)", "stop")

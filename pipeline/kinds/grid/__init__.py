@@ -23,7 +23,7 @@ family is used.
 from __future__ import annotations
 
 from pipeline.errors import ConfigError
-from pipeline.kinds import TaskKind, register_kind
+from pipeline.kinds import CotTurn, CotTurns, Pairs, TaskKind, register_kind
 
 STYLES = ("template", "plan")  # CoT-D answers, or the coordinates alone (Table 4's "- CoT")
 
@@ -71,12 +71,13 @@ class GridKind(TaskKind):
                     )
                 ]
             )
-        return turn_records(problem, solution, style, settings)
+        turns, rejected = turn_records(problem, solution, style, settings)
+        return CotTurns([CotTurn(*t) for t in turns], rejected)
 
     def preference_pairs(self, problem, files, records, settings):
         from pipeline.kinds.grid.records import preference_pairs
 
-        return preference_pairs(problem, records, settings)
+        return Pairs(*preference_pairs(problem, records, settings))
 
     def episode(self, problem, files, settings):
         from pipeline.kinds.grid.episode import GridEpisode

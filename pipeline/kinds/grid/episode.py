@@ -20,7 +20,7 @@ LLM calls, the trajectory and the boards the report draws.
 
 from __future__ import annotations
 
-from pipeline.kinds import Episode, Score
+from pipeline.kinds import Episode, RowAnswer, Score
 from pipeline.kinds.grid.cotd import move_line, parts_of, prompt, read_move
 from pipeline.kinds.grid.decompose import check_subgoals, read_subgoals, td_answer, td_prompt
 from pipeline.kinds.grid.oracle import oracle_move, random_legal_move
@@ -98,12 +98,13 @@ class GridEpisode(Episode):
         """The planner row's answer (the oracle on the agent's own map) or the random row's (a legal neighbour)."""
         self.reference_row = True  # its answers are no LLM calls
         if self.decomposing:  # the reference rows are given the true subgoals
-            return td_answer([tuple(x) for x in self.spec.get("subgoals") or ()], self.fmt), "stop", None
+            return RowAnswer(td_answer([tuple(x) for x in self.spec.get("subgoals") or ()], self.fmt), "stop")
         turn = self.turn()
         move = random_legal_move(turn, rng) if row == "random" else oracle_move(turn)
         if move is None:
-            return "", "stop", "no legal move" if row == "random" else "the oracle finds no path on the agent's map"
-        return move_line(move, self.fmt), "stop", None
+            why = "no legal move" if row == "random" else "the oracle finds no path on the agent's map"
+            return RowAnswer("", "stop", why)
+        return RowAnswer(move_line(move, self.fmt), "stop")
 
     def score(self) -> Score:
         s = self.session

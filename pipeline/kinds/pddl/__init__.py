@@ -8,7 +8,7 @@ in :mod:`pipeline.kinds.pddl.episode`.
 
 from __future__ import annotations
 
-from pipeline.kinds import TaskKind, register_kind
+from pipeline.kinds import Answer, Pairs, RowAnswer, TaskKind, register_kind
 
 
 @register_kind
@@ -33,7 +33,7 @@ class PddlKind(TaskKind):
     def cot_answer(self, problem, files, solution, style, settings, rng):
         from pipeline.kinds.pddl.cot import cot_answer
 
-        return cot_answer(problem, files, solution, style, settings, rng)
+        return Answer(*cot_answer(problem, files, solution, style, settings, rng))
 
     def cot_request(self, problem, files, solution, description):
         from pipeline.kinds.pddl.cot import cot_request
@@ -43,12 +43,12 @@ class PddlKind(TaskKind):
     def cot_judge(self, problem, files, solution, text):
         from pipeline.kinds.pddl.cot import cot_judge
 
-        return cot_judge(problem, files, solution, text)
+        return Answer(*cot_judge(problem, files, solution, text))
 
     def preference_pairs(self, problem, files, records, settings):
         from pipeline.kinds.pddl.cot import preference_pairs
 
-        return preference_pairs(problem, files, records, settings)
+        return Pairs(*preference_pairs(problem, files, records, settings))
 
     def episode(self, problem, files, settings):
         from pipeline.kinds.pddl.episode import PddlEpisode
@@ -61,7 +61,7 @@ class PddlKind(TaskKind):
     def oracle_answer(self, problem, files, settings, messages):
         from pipeline.kinds.pddl.episode import planner_answer
 
-        return planner_answer(problem, files, settings)
+        return RowAnswer(*planner_answer(problem, files, settings))
 
     def check_family(self, family):
         from pipeline.errors import PipelineError

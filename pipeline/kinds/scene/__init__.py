@@ -21,7 +21,7 @@ map), ``expert``, ``frontier_search`` and ``object_map_search``). Settings: the 
 from __future__ import annotations
 
 from pipeline.errors import ConfigError
-from pipeline.kinds import TaskKind, register_kind
+from pipeline.kinds import CotTurn, CotTurns, Pairs, TaskKind, register_kind
 
 
 def _scene(settings: dict) -> dict:
@@ -65,12 +65,13 @@ class SceneKind(TaskKind):
                     )
                 ]
             )
-        return turn_records(problem, solution, style, settings)
+        turns, rejected = turn_records(problem, solution, style, settings)
+        return CotTurns([CotTurn(*t) for t in turns], rejected)
 
     def preference_pairs(self, problem, files, records, settings):
         from pipeline.kinds.scene.records import preference_pairs
 
-        return preference_pairs(problem, records, settings)
+        return Pairs(*preference_pairs(problem, records, settings))
 
     def episode(self, problem, files, settings):
         from pipeline.kinds.scene.episode import SceneEpisode

@@ -28,7 +28,7 @@ from collections import Counter
 
 import pipeline.kinds.scene.policies as policies
 from pipeline.io import content_hash
-from pipeline.kinds import Episode, Score
+from pipeline.kinds import Episode, RowAnswer, Score
 from pipeline.kinds.scene.answers import answer_text
 from pipeline.kinds.scene.commands import OBJECT_MAP, ORION, CommandError, diagnose, parse_answer
 from pipeline.kinds.scene.executor import execute
@@ -262,14 +262,14 @@ class SceneEpisode(Episode):
             if row in ("planner", "expert") and region is not None:
                 label = true_label(region, self.robot.objects.instances(), self.spec)
             self.last_label = label or prior_label(list(self.pending), candidate_rooms())
-            return label_answer(self.last_label, self.fmt), "stop", None
+            return RowAnswer(label_answer(self.last_label, self.fmt), "stop")
         if row != "planner" and row not in POLICIES:
             return None
         view, truth = self.view(), self.truth()
         decision = policies.oracle(view, truth) if row == "planner" else getattr(policies, row)(view, truth)
         self.last_decision = decision
         self.last_truth = {k: v for k, v in truth.items() if k != "full_graph"}
-        return answer_text(decision, self.fmt), "stop", None
+        return RowAnswer(answer_text(decision, self.fmt), "stop")
 
     # ---- the score -------------------------------------------------------------------------------------------
     def mapping_scores(self) -> dict:

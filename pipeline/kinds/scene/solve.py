@@ -31,7 +31,7 @@ def play(problem: Problem, scene: dict, row: str = TEACHER):
     while episode.messages() is not None:
         asked = episode.pending
         view = None if asked is not None else episode.view()
-        text, _, _ = episode.reference_answer(row, rng)
+        text = episode.reference_answer(row, rng).output
         if asked is not None:
             calls.append({"kind": "label", "classes": list(asked), "label": episode.last_label})
         else:

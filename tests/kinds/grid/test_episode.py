@@ -71,9 +71,9 @@ def test_the_reference_rows_answer_themselves_and_make_no_llm_calls():
     ep = GridEpisode(_spec(), SETTINGS)
     rng = random.Random(0)
     while ep.messages() is not None:
-        out, _, why = ep.reference_answer("random", rng)
-        assert why is None and read_move(out, "compact") is not None
-        ep.feed(out)
+        answer = ep.reference_answer("random", rng)
+        assert answer.reason is None and read_move(answer.output, "compact") is not None
+        ep.feed(answer.output)
     s = ep.score()
     assert s.metrics["calls"] == 0 and s.metrics["failed_moves"] == 0  # a random legal move never fails
     assert 0.0 <= s.metrics["spl"] <= 1.0

@@ -50,24 +50,24 @@ def _solution(problem):
 def test_every_step_is_a_checked_record_and_the_decomposition_comes_first(fmt):
     p = _problem()
     sol = _solution(p)
-    turns, rejected = kind("grid").cot_turns(p, None, sol, "template", {"format": fmt, "grid": GRID}, random.Random(0))
-    assert rejected == []
-    (td_turn, td_chat, td_answer), steps = turns[0], turns[1:]
-    assert td_turn is None and p.data["instruction"] in td_chat[-1]["content"] and "PICKUP" in td_answer
-    assert [t for t, _, _ in steps] == list(range(len(sol.plan)))
-    for (_t, chat, answer), step in zip(steps, sol.data["steps"], strict=False):
-        assert check_cotd(answer, Turn.from_data(step["turn"]), fmt) == {}
-        assert read_move(answer, fmt) == tuple(step["move"])
-        assert chat[-1]["role"] == "user"
+    made = kind("grid").cot_turns(p, None, sol, "template", {"format": fmt, "grid": GRID}, random.Random(0))
+    assert made.rejections == []
+    td, steps = made.turns[0], made.turns[1:]
+    assert td.step is None and p.data["instruction"] in td.question[-1]["content"] and "PICKUP" in td.answer
+    assert [t.step for t in steps] == list(range(len(sol.plan)))
+    for t, step in zip(steps, sol.data["steps"], strict=False):
+        assert check_cotd(t.answer, Turn.from_data(step["turn"]), fmt) == {}
+        assert read_move(t.answer, fmt) == tuple(step["move"])
+        assert t.question[-1]["role"] == "user"
 
 
 def test_plan_style_answers_the_coordinates_alone():
     p = _problem()
     sol = _solution(p)
-    turns, _ = kind("grid").cot_turns(
+    made = kind("grid").cot_turns(
         p, None, sol, "plan", {"format": "compact", "grid": {**GRID, "decomposition": False}}, random.Random(0)
     )
-    assert all(answer.count("\n") == 0 and answer.startswith("next ") for _, _, answer in turns)
+    assert all(t.answer.count("\n") == 0 and t.answer.startswith("next ") for t in made.turns)
 
 
 def test_a_step_whose_move_is_not_shortest_is_rejected_not_kept():
@@ -78,11 +78,10 @@ def test_a_step_whose_move_is_not_shortest_is_rejected_not_kept():
     worse = next(c for _, c in turn.board.neighbours(turn.agent) if c != tuple(steps[0]["move"]))
     steps[0] = {**steps[0], "move": list(worse)}
     bad = sol.replace(data={"steps": steps})
-    turns, rejected = kind("grid").cot_turns(
-        p, None, bad, "template", {"format": "compact", "grid": GRID}, random.Random(0)
-    )
+    made = kind("grid").cot_turns(p, None, bad, "template", {"format": "compact", "grid": GRID}, random.Random(0))
+    rejected = made.rejections
     assert [r.info["turn"] for r in rejected] == [0] and str(rejected[0].reason) == "claims_contradict"
-    assert 0 not in [t for t, _, _ in turns]
+    assert 0 not in [t.step for t in made.turns]
 
 
 def test_other_styles_are_refused_with_the_ones_that_work():
@@ -95,7 +94,7 @@ def test_preference_pairs_reject_an_illegal_or_longer_move():
     p = _problem()
     sol = _solution(p)
     settings = {"format": "compact", "grid": GRID}
-    turns, _ = kind("grid").cot_turns(p, None, sol, "template", settings, random.Random(0))
+    turns = kind("grid").cot_turns(p, None, sol, "template", settings, random.Random(0)).turns
     records = [
         CotRecord(
             problem_id=p.id,
@@ -108,14 +107,15 @@ def test_preference_pairs_reject_an_illegal_or_longer_move():
             plan=sol.plan,
             length=len(sol.plan),
             verified=True,
-            messages=[*chat, {"role": "assistant", "content": a}],
-            turn=t,
+            messages=[*t.question, {"role": "assistant", "content": t.answer}],
+            turn=t.step,
         )
-        for t, chat, a in turns
+        for t in turns
     ]
-    pairs, rejected = kind("grid").preference_pairs(
+    made = kind("grid").preference_pairs(
         p, None, records, {**settings, "pairs_per_problem": 1, "seed": 0, "style": "template"}
     )
+    pairs, rejected = made.pairs, made.rejections
     assert rejected == [] and len(pairs) == len(sol.plan)
     for pair in pairs:
         turn = Turn.from_data(sol.data["steps"][pair.detail["turn"]]["turn"])

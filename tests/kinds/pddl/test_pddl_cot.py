@@ -47,10 +47,9 @@ def test_compact_answers_through_the_kind_are_the_compact_ones_and_succeed(drawn
     for p in problems:
         task = problem_task(p, folder).strips
         solution = solution_of(p, states=trace(task, p.reference_plan))
-        answer, rejection = kind("pddl").cot_answer(
-            p, folder, solution, style, {"format": "compact", **TEMPLATE}, random.Random(0)
-        )
-        assert rejection is None and answer == compact_answer(task, p.reference_plan, style)
+        got = kind("pddl").cot_answer(p, folder, solution, style, {"format": "compact", **TEMPLATE}, random.Random(0))
+        answer = got.text
+        assert got.rejection is None and answer == compact_answer(task, p.reference_plan, style)
         final = extract_final(answer)
         assert [s.text for s in parse_plan(final)] == p.reference_plan and validate_plan_text(task, final).success
 
@@ -58,8 +57,8 @@ def test_compact_answers_through_the_kind_are_the_compact_ones_and_succeed(drawn
 def test_the_plan_style_is_the_plan_alone_in_the_paper_format_too(drawn):
     folder, problems = drawn
     p = problems[0]
-    answer, rejection = kind("pddl").cot_answer(p, folder, solution_of(p), "plan", {}, random.Random(0))
-    assert rejection is None and answer == plan_answer(p.reference_plan)
+    got = kind("pddl").cot_answer(p, folder, solution_of(p), "plan", {}, random.Random(0))
+    assert got.rejection is None and got.text == plan_answer(p.reference_plan)
 
 
 def test_the_paper_formats_trace_styles_are_not_the_compact_ones(drawn):
@@ -68,9 +67,11 @@ def test_the_paper_formats_trace_styles_are_not_the_compact_ones(drawn):
     task = problem_task(p, folder).strips
     solution = solution_of(p, states=trace(task, p.reference_plan))
     for style in ("symbolic", "template"):
-        paper, _ = kind("pddl").cot_answer(p, folder, solution, style, TEMPLATE, random.Random(0))
-        compact, _ = kind("pddl").cot_answer(
-            p, folder, solution, style, {"format": "compact", **TEMPLATE}, random.Random(0)
+        paper = kind("pddl").cot_answer(p, folder, solution, style, TEMPLATE, random.Random(0)).text
+        compact = (
+            kind("pddl")
+            .cot_answer(p, folder, solution, style, {"format": "compact", **TEMPLATE}, random.Random(0))
+            .text
         )
         assert paper and compact and paper != compact and len(compact) < len(paper)
 
@@ -80,10 +81,9 @@ def test_a_solution_that_does_not_succeed_is_rejected_not_kept(drawn, style):
     folder, problems = drawn
     p = next(p for p in problems if len(p.reference_plan) >= 4)
     broken = solution_of(p, plan=p.reference_plan[:2] + p.reference_plan[3:])
-    answer, rejection = kind("pddl").cot_answer(
-        p, folder, broken, style, {"format": "compact", **TEMPLATE}, random.Random(0)
-    )
-    assert answer is None and rejection is not None and rejection.problem_id == p.id
+    got = kind("pddl").cot_answer(p, folder, broken, style, {"format": "compact", **TEMPLATE}, random.Random(0))
+    rejection = got.rejection
+    assert got.text is None and rejection is not None and rejection.problem_id == p.id
     if style == "plan":  # the plan is not replayed to write it: the final check finds it fails
         assert rejection.reason == Reason.FINAL_FAILS
     else:

@@ -81,9 +81,9 @@ def folder(tmp_path_factory):
 def _planner_score(problem: Problem, files, extract: str):
     k = kind("pddl")
     episode = k.episode(problem, files, {**PLANNER, "extract": extract})
-    output, _, why = k.oracle_answer(problem, files, PLANNER, episode.messages())
-    assert why is None, why
-    episode.feed(output)
+    answer = k.oracle_answer(problem, files, PLANNER, episode.messages())
+    assert answer.reason is None, answer.reason
+    episode.feed(answer.output)
     assert episode.messages() is None
     return episode.score()
 

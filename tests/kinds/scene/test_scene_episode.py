@@ -22,7 +22,7 @@ def _settings(**scene):
 def _play(episode, row, rng=None):
     rng = rng or random.Random(0)
     while episode.messages() is not None:
-        episode.feed(episode.reference_answer(row, rng)[0])
+        episode.feed(episode.reference_answer(row, rng).output)
     return episode.score()
 
 
