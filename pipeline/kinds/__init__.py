@@ -22,9 +22,9 @@ Closed-loop kinds make many records of one solution (one a turn) with
 (:meth:`TaskKind.random_answer`, the floor a model must beat). A kind with a
 kind may also name scripted rows of its own (``policies``: the scene kind's ``frontier_search``, ...), which
 ``eval.models`` lists like ``random`` and the kind's episode answers (:meth:`Episode.reference_answer`). A kind
-with a config group of its own (``config_group``, ``conf/<group>/``) has it hashed by
-the stages that ask it, in runs that have a family of that kind
-(:func:`pipeline.kinds.groups.unused_groups`).
+with a config group of its own (``config_group``, ``conf/<group>/`` or ``+group.key=value``, its schema registered
+with :func:`pipeline.schema.register`) has it hashed by the stages that ask it (:func:`kind_groups`), in runs that
+have a family of that kind (:func:`pipeline.kinds.groups.unused_groups`).
 
 A kind of your own is a subclass registered with :func:`register_kind`, in a
 module named in ``plugins=[...]`` (see docs/adding-a-task-kind.md).
@@ -50,8 +50,6 @@ if TYPE_CHECKING:
 
 # Built-in kinds, imported when the registry is first read.
 KIND_MODULES = ["pipeline.kinds.pddl", "pipeline.kinds.grid", "pipeline.kinds.scene"]
-# The built-in kinds' own config groups: the stages that ask a kind list them in config_keys.
-KIND_GROUPS = ("grid", "scene")
 
 _KINDS: dict[str, TaskKind] = {}
 _loaded = False
@@ -244,6 +242,12 @@ def kind(name: str) -> TaskKind:
             ]
         )
     return known[name]
+
+
+def kind_groups() -> tuple[str, ...]:
+    """Every registered kind's own config group, in registration order (the built-in kinds', then the plugins'):
+    what the stages that ask a kind hash (:func:`pipeline.stages.with_kind_groups`)."""
+    return tuple(k.config_group for k in kinds().values() if k.config_group)
 
 
 def policy_rows() -> dict[str, str]:

@@ -10,7 +10,7 @@ from omegaconf import OmegaConf
 
 from pipeline.errors import ConfigError, PipelineError
 from pipeline.families import load_family
-from pipeline.kinds import KIND_GROUPS, kinds
+from pipeline.kinds import kind_groups, kinds
 
 
 def unused_groups(cfg) -> tuple[str, ...]:
@@ -25,10 +25,10 @@ def unused_groups(cfg) -> tuple[str, ...]:
         except (PipelineError, ConfigError, FileNotFoundError):
             continue
     own = {k.config_group for name, k in kinds().items() if name in used and k.config_group}
-    return tuple(g for g in KIND_GROUPS if g not in own)
+    return tuple(g for g in kind_groups() if g not in own)
 
 
 def kind_settings(cfg) -> dict[str, dict]:
     """The own config groups of the run's kinds, as plain dicts (``settings[group]`` of the kinds' methods)."""
     unused = unused_groups(cfg)
-    return {g: OmegaConf.to_container(cfg[g], resolve=True) for g in KIND_GROUPS if g not in unused}
+    return {g: OmegaConf.to_container(cfg[g], resolve=True) for g in kind_groups() if g not in unused}

@@ -39,6 +39,7 @@ from omegaconf import DictConfig
 from omegaconf.errors import OmegaConfBaseException
 
 from pipeline.errors import ConfigError, PipelineError
+from pipeline.kinds import kind_groups
 from pipeline.outputs import Output
 
 if TYPE_CHECKING:
@@ -64,6 +65,19 @@ _ORIGIN: dict[str, str] = {}  # stage name -> the module that registered it (tie
 _importing: str | None = None
 _loaded = False
 _ordered: dict[str, type[Stage]] | None = None  # the registry in chain order, until a stage (un)registers
+
+
+class with_kind_groups:  # lower case: read as a value, config_keys = with_kind_groups("solve", "planner")
+    """``config_keys`` of a stage that asks the task kinds: its own keys, then every registered kind's config group
+    (:func:`pipeline.kinds.kind_groups`: the built-in kinds', then a plugin kind's), looked up when the keys are
+    read, not when the stage is defined (a plugin kind registers later). Each stage drops the groups of the kinds
+    its run has no family of (``config_ignored``: :func:`pipeline.kinds.groups.unused_groups`)."""
+
+    def __init__(self, *keys: str):
+        self.keys = keys
+
+    def __get__(self, obj, owner=None) -> tuple[str, ...]:
+        return (*self.keys, *kind_groups())
 
 
 class Stage:

@@ -41,11 +41,11 @@ from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows, row_sa
 from pipeline.evaluation.scoring import SCORE_FORMAT, majority
 from pipeline.evaluation.summary import summarize
 from pipeline.io import content_hash
-from pipeline.kinds import KIND_GROUPS, Score, kind
+from pipeline.kinds import Score, kind
 from pipeline.kinds.groups import kind_settings, unused_groups
 from pipeline.outputs import Output, RunReader
 from pipeline.records import EvalAnswer, Problem
-from pipeline.stages import Stage, register
+from pipeline.stages import Stage, register, with_kind_groups
 from pipeline.stages.base_model import BaseModel
 from pipeline.stages.benchmark import Benchmark
 from pipeline.stages.sample_problems import SampleProblems
@@ -264,7 +264,7 @@ def problem_text_hash(p: Problem, files: Path, texts: dict[str, str]) -> str:
 class Evaluate(Stage):
     name = "evaluate"
     requires = ("sample_problems",)
-    config_keys = ("eval", "model", "llm", "planner", "cot", *KIND_GROUPS)
+    config_keys = with_kind_groups("eval", "model", "llm", "planner", "cot")
     results = Output("results", "results.jsonl", EvalAnswer)
     summary = Output("summary", "summary.json", format="json")
 

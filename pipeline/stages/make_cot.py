@@ -52,11 +52,11 @@ from pipeline.cot.prompt import REQUEST, read_paraphrase, template_paraphrase, w
 from pipeline.errors import LLMError, PipelineError, StageFailed
 from pipeline.families import load_family
 from pipeline.io import content_hash, file_hash
-from pipeline.kinds import KIND_GROUPS, kind
+from pipeline.kinds import kind, kind_groups
 from pipeline.kinds.groups import kind_settings, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import CotRecord, PreferencePair, Problem, Reason, Rejection, Solution
-from pipeline.stages import Stage, register
+from pipeline.stages import Stage, register, with_kind_groups
 from pipeline.stages.sample_problems import SampleProblems
 from pipeline.stages.solve import Solve
 from pipeline.work import Item, Outcome
@@ -289,7 +289,7 @@ def one_plan_per_problem(solutions: list, plans: list[str], seed: int) -> list:
 class MakeCot(Stage):
     name = "make_cot"
     requires = ("sample_problems", "solve")
-    config_keys = ("cot", "llm", "model", "train", *KIND_GROUPS)
+    config_keys = with_kind_groups("cot", "llm", "model", "train")
     sft = Output("sft", "sft.jsonl", CotRecord)
     preference = Output("preference", "preference.jsonl", PreferencePair)
     sft_dataset = Output("sft_dataset", "sft", format="folder")
@@ -528,7 +528,7 @@ class MakeCot(Stage):
         for pid, records in by_problem.items():
             job = problems[pid]
             # A kind's own settings travel with the pairs' (grid: the rules and CoT-D parts its answers are made in).
-            own = {k: job.settings[k] for k in (*KIND_GROUPS, "format", "style") if k in job.settings}
+            own = {k: job.settings[k] for k in (*kind_groups(), "format", "style") if k in job.settings}
             made = kind(job.problem.task_kind).preference_pairs(job.problem, job.files, records, {**settings, **own})
             pairs += made.pairs
             for r in made.rejections:

@@ -21,13 +21,13 @@ from omegaconf import DictConfig
 
 from pipeline.errors import ConfigError, PipelineError, StageFailed
 from pipeline.families import load_family
-from pipeline.kinds import KIND_GROUPS, kind
+from pipeline.kinds import kind
 from pipeline.kinds.groups import unused_groups
 from pipeline.outputs import Output
 from pipeline.planners import MODES
 from pipeline.records import Problem
 from pipeline.sampling.quotas import length_problems
-from pipeline.stages import Stage, register
+from pipeline.stages import Stage, register, with_kind_groups
 
 
 def _family_problems(ref: str, sample) -> list[str]:
@@ -51,7 +51,7 @@ def _family_problems(ref: str, sample) -> list[str]:
 class SampleProblems(Stage):
     name = "sample_problems"
     optional = ("gen_domains",)  # its domains, when it ran; else each family's reference domain
-    config_keys = ("families", "sample", *KIND_GROUPS)
+    config_keys = with_kind_groups("families", "sample")
     problems = Output("problems", "problems.jsonl", Problem)
     pddl = Output("pddl", "pddl", format="folder")  # the records' domain_file and problem_file are relative to it
 

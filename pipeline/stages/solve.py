@@ -18,11 +18,11 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from pipeline.errors import StageFailed
-from pipeline.kinds import KIND_GROUPS, kind
+from pipeline.kinds import kind
 from pipeline.kinds.groups import kind_settings, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import Problem, Reason, Rejection, Solution
-from pipeline.stages import Stage, register
+from pipeline.stages import Stage, register, with_kind_groups
 from pipeline.stages.sample_problems import SampleProblems
 from pipeline.work import Item, Outcome
 
@@ -39,7 +39,7 @@ def solve_one(payload: tuple[Problem, str, dict]) -> Outcome:
 class Solve(Stage):
     name = "solve"
     requires = ("sample_problems",)
-    config_keys = ("solve", "planner", *KIND_GROUPS)
+    config_keys = with_kind_groups("solve", "planner")
     solutions = Output("solutions", "solutions.jsonl", Solution)
     work = solve_one
 
