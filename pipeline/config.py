@@ -15,6 +15,7 @@ from omegaconf.errors import OmegaConfBaseException
 from pipeline import schema
 from pipeline.errors import ConfigError, OutputLocationError
 from pipeline.families import family_problems
+from pipeline.kinds import kinds
 
 # conf/config.yaml's hydra.run.dir calls this resolver, so the run name and outputs_dir are checked
 # before Hydra writes .hydra/ and pipeline.log (pipeline.__main__ turns its error into exit 2).
@@ -51,6 +52,7 @@ def check_schema(cfg: DictConfig) -> list[str]:
     ``config_keys`` (a plugin stage's own group, which its validate_config checks); a block
     ``train.<stage>`` likewise, when that stage hashes ``train`` (a training method's own settings).
     """
+    kinds()  # the task kinds register their groups' schemas (the built-in ones when the registry is first read)
     values, failed = plain(cfg)
     problems = [*failed.values(), *schema.check_run(values, _stage_keys(), unresolved=failed)]
     if not any(p.startswith("families") for p in problems) and "families" in values:
@@ -65,6 +67,7 @@ def stage_config(cfg: DictConfig, keys: tuple[str, ...] | None, ignore: tuple[st
     control are dropped (``eval.batch_size`` does not rerun evaluate), and so are the
     dotted keys in ``ignore`` (``train.dpo``: a DPO setting does not make sft stale).
     """
+    kinds()  # their schemas say which of their keys are not hashed
     full, failed = plain(cfg)
     if failed:  # check_schema reports these before any stage runs; here only a bug
         raise ValueError(f"the config does not resolve: {'; '.join(failed.values())}")

@@ -11,6 +11,7 @@ from support.paths import REPO
 
 from pipeline import schema
 from pipeline.config import check_schema, stage_config
+from pipeline.kinds import kinds
 
 CONF = REPO / "conf"
 GROUPS = sorted(p.name for p in CONF.iterdir() if p.is_dir() and any(p.glob("*.yaml")))
@@ -40,6 +41,7 @@ def test_every_option_composes_and_validates(group, option):
 
 
 def test_every_schema_group_is_a_config_key_and_back():
+    kinds()  # the task kinds register their groups' schemas (grid, scene)
     cfg = compose_with()
     assert set(schema.groups()) | {f for f in schema.root_schema().__dataclass_fields__} == set(cfg)
 

@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
+from pipeline import schema
 from pipeline.errors import ConfigError
 from pipeline.records.evaluation import Score
 
@@ -134,8 +135,12 @@ class Episode:
 
 class TaskKind:
     name: ClassVar[str]
-    # The kind's own top-level config group (conf/<group>/), or None.
+    # The kind's own top-level config group (conf/<group>/, or +group.key=value overrides), or None.
     config_group: ClassVar[str | None] = None
+    # The group's schema (a dataclass, pipeline.schema): registered with the kind, checked like the built-in groups.
+    config_schema: ClassVar[type | None] = None
+    # Keys the kind adds to the report group (its report section's settings), a dataclass schema like config_schema.
+    report_keys: ClassVar[type | None] = None
     # Scripted evaluation rows the kind's episodes answer themselves (eval.models names them like ``random``).
     policies: ClassVar[tuple[str, ...]] = ()
 
@@ -215,8 +220,15 @@ class TaskKind:
 
 
 def register_kind(cls: type[TaskKind]) -> type[TaskKind]:
+    """Register a kind, and its config schemas (its own group's, its report keys') with the config schema."""
     if not getattr(cls, "name", None):
         raise TypeError(f"{cls.__name__} has no kind name")
+    if cls.config_schema is not None:
+        if not cls.config_group:
+            raise TypeError(f"{cls.__name__} has a config_schema but no config_group")
+        schema.register(cls.config_group, cls.config_schema)
+    if cls.report_keys is not None:
+        schema.register_keys("report", cls.report_keys)
     _KINDS[cls.name] = cls()
     return cls
 

@@ -8,7 +8,9 @@ The ConfigStore is the registry: the built-in groups are stored under
 ``schema/<group>`` (the llm group's backends under ``schema/llm/<backend>``),
 the shared top-level keys as ``schema``. A plugin registers the schema of its
 own top-level group the same way, ``register("count", CountSchema)``, and its
-keys are then checked like the built-in ones; a plugin stage that registers
+keys are then checked like the built-in ones (a task kind registers its group's
+schema when the kind registry imports it, and may add keys of its own to a shared
+group with :func:`register_keys`: its report settings); a plugin stage that registers
 none may still have its group, when it lists it in ``config_keys`` (its own
 ``validate_config`` checks it then); likewise a training stage's block ``train.<stage>``.
 
@@ -26,7 +28,7 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
-from pipeline.schema import cot, executor, gen_domains, grid, llm, planner, report, root, sample, scene, solve, train
+from pipeline.schema import cot, executor, gen_domains, llm, planner, report, root, sample, solve, train
 from pipeline.schema import eval as eval_
 from pipeline.schema.build import build
 from pipeline.schema.check import Variants, Walker, unhashed
@@ -38,6 +40,17 @@ TAG = "backend"  # the key that picks one of a group's variants (the llm group's
 def register(name: str, schema: type) -> None:
     """Register the schema of the top-level config group ``name`` (a plugin's, or a built-in one)."""
     ConfigStore.instance().store(group=GROUP, name=name, node=schema)
+
+
+def register_keys(name: str, keys: type) -> None:
+    """Add the fields of the dataclass ``keys`` to the registered schema of group ``name``: a task kind's own keys
+    in a shared group (its report section's settings in ``report``). The group's schema becomes a dataclass with
+    both sets of fields; registering keys it has already changes nothing."""
+    base = OmegaConf.get_type(ConfigStore.instance().repo[GROUP][f"{name}.yaml"].node)
+    if {f.name for f in dataclasses.fields(keys)} <= {f.name for f in dataclasses.fields(base)}:
+        return
+    merged = type(base.__name__, (keys, base), {"__module__": base.__module__, "__doc__": base.__doc__})
+    register(name, dataclasses.dataclass(merged))
 
 
 def register_variants(name: str, options: Mapping[str, type]) -> None:
@@ -127,8 +140,6 @@ for _name, _schema in {
     "train": train.Train,
     "eval": eval_.Eval,
     "report": report.Report,
-    "grid": grid.Grid,
-    "scene": scene.Scene,
     "executor": executor.Executor,
 }.items():
     register(_name, _schema)

@@ -26,5 +26,4 @@ class Report:
     overall: Overall
     overall_exclude: list[str]
     compare_runs: list[str] = field(metadata=rule(each=_run_name))
-    grid_episodes: int = field(metadata=rule(min=0))  # grid episodes drawn (pipeline.report.grid_plot)
-    scene_episodes: int = field(metadata=rule(min=0))  # scene episodes drawn (pipeline.report.scene_plot)
+    # A task kind adds keys of its own here, its report section's settings (pipeline.schema.register_keys).

@@ -130,7 +130,9 @@ def test_describe_states_the_bounds(meta, text):
 def test_schema_fields_have_no_defaults():
     """Every default lives in conf/: a schema field with a default would be a second one."""
     from pipeline import schema
+    from pipeline.kinds import kinds
 
+    kinds()  # the task kinds' groups too (they register their schemas)
     for group in [schema.root_schema(), *schema.groups().values()]:
         for cls in group.options.values() if isinstance(group, Variants) else [group]:
             for f in _all_fields(cls):

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from pipeline.errors import ConfigError
 from pipeline.kinds import CotTurn, CotTurns, Pairs, TaskKind, register_kind
+from pipeline.kinds.grid.schema import Grid, GridReport
 
 STYLES = ("template", "plan")  # CoT-D answers, or the coordinates alone (Table 4's "- CoT")
 
@@ -36,6 +37,8 @@ def _grid(settings: dict) -> dict:
 class GridKind(TaskKind):
     name = "grid"
     config_group = "grid"
+    config_schema = Grid
+    report_keys = GridReport
 
     def sample(self, ctx, family):
         from pipeline.kinds.grid.sample import sample_family

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from pipeline.errors import ConfigError
 from pipeline.kinds import CotTurn, CotTurns, Pairs, TaskKind, register_kind
+from pipeline.kinds.scene.schema import Scene, SceneReport
 
 
 def _scene(settings: dict) -> dict:
@@ -32,6 +33,8 @@ def _scene(settings: dict) -> dict:
 class SceneKind(TaskKind):
     name = "scene"
     config_group = "scene"
+    config_schema = Scene
+    report_keys = SceneReport
     policies = ("expert", "frontier_search", "object_map_search")
 
     def sample(self, ctx, family):

@@ -1,4 +1,5 @@
-"""scene: the scene-graph object search kind's settings (conf/scene/default.yaml; pipeline/kinds/scene/)."""
+"""The scene-graph object search kind's config schema: its own group ``scene`` (conf/scene/default.yaml) and its
+key in the report group (``report.scene_episodes``), registered by the kind (:mod:`pipeline.kinds.scene`)."""
 
 from __future__ import annotations
 
@@ -47,3 +48,10 @@ class Scene:
     max_calls: int = field(metadata=rule(min=1))
     max_steps: int = field(metadata=rule(min=1))
     history: int = field(metadata=rule(min=0))
+
+
+@dataclass
+class SceneReport:
+    """The scene kind's keys in the report group (conf/report/default.yaml)."""
+
+    scene_episodes: int = field(metadata=rule(min=0))  # scene episodes drawn (pipeline.kinds.scene.report_plot)

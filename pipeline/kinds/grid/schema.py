@@ -1,4 +1,5 @@
-"""grid: the grid navigation kind's settings (conf/grid/default.yaml; pipeline/kinds/grid/)."""
+"""The grid navigation kind's config schema: its own group ``grid`` (conf/grid/default.yaml) and its key in the
+report group (``report.grid_episodes``), registered by the kind (:mod:`pipeline.kinds.grid`)."""
 
 from __future__ import annotations
 
@@ -37,3 +38,10 @@ class Grid:
     unexplored: bool  # the prompt lists the unexplored cells
     decomposition: bool
     subgoals: Subgoals
+
+
+@dataclass
+class GridReport:
+    """The grid kind's keys in the report group (conf/report/default.yaml)."""
+
+    grid_episodes: int = field(metadata=rule(min=0))  # grid episodes drawn (pipeline.kinds.grid.report_plot)
