@@ -12,7 +12,12 @@ for what depends on the task:
   and :meth:`TaskKind.cot_judge` (LLM-written answers), :meth:`TaskKind.preference_pairs`;
 - ``evaluate``: :meth:`TaskKind.episode`, a closed loop of prompts and answers
   that ends in a score (one turn for PDDL, many for embodied kinds), and
-  :meth:`TaskKind.oracle_answer`, the reference row's answer to each turn.
+  :meth:`TaskKind.oracle_answer`, the reference row's answer to each turn;
+- ``report``: :meth:`TaskKind.report_keep` (which of evaluate's answers are the kind's episodes) and
+  :meth:`TaskKind.report_section` (the kind's tables, pictures and results.json entry, a :class:`ReportPart`).
+
+The methods return small frozen dataclasses (:class:`Answer`, :class:`CotTurns`, :class:`Pairs`,
+:class:`RowAnswer`, :class:`ReportPart`), not tuples.
 
 ``required_files`` says what a family folder of the kind must hold (PDDL:
 ``domain.pddl``, ``description.md`` and an example problem or a generator).
@@ -33,6 +38,7 @@ module named in ``plugins=[...]`` (see docs/adding-a-task-kind.md).
 from __future__ import annotations
 
 import importlib
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
@@ -45,7 +51,8 @@ if TYPE_CHECKING:
     import random
 
     from pipeline.families import Family
-    from pipeline.records import CotRecord, PreferencePair, Problem, Rejection, Solution
+    from pipeline.records import CotRecord, EvalAnswer, PreferencePair, Problem, Rejection, Solution
+    from pipeline.report.document import Block
     from pipeline.runner import StageContext
     from pipeline.work import Outcome
 
@@ -108,6 +115,30 @@ class RowAnswer:
     output: str
     finish_reason: str
     reason: str | None = None
+
+
+@dataclass(frozen=True)
+class ReportView:
+    """What a kind's report section is made with: the report's settings and evaluate's orders."""
+
+    digits: int  # report.digits: decimals of rates and scores in the tables
+    plots: bool  # report.plots: false draws nothing (and an earlier report's pictures are removed all the same)
+    dpi: int  # report.dpi
+    published: bool  # report.published: published figures shown beside the measured ones
+    models: tuple[str, ...]  # evaluate's row order
+    bins: tuple[str, ...]  # evaluate's length-bin order
+    settings: Mapping[str, Any]  # the report group as configured: the kind's own keys (``report_keys``) among them
+
+
+@dataclass(frozen=True)
+class ReportPart:
+    """A kind's part of the report: its blocks (:mod:`pipeline.report.document`, after the run-wide pictures),
+    its entry in results.json (``results[<kind name>]``; None: none) and the pictures it drew into the report
+    folder ((file, alt text), in order: the stage lists them)."""
+
+    blocks: tuple[Block, ...] = ()
+    results: dict | None = None
+    pictures: tuple[tuple[str, str], ...] = ()
 
 
 class Episode:
@@ -209,6 +240,18 @@ class TaskKind:
     ) -> RowAnswer:
         """The ``random`` row's answer to the current turn (a uniformly drawn legal action), like oracle_answer."""
         raise ConfigError([f"eval.models: the random row is not defined for task kind '{self.name}'"])
+
+    # ---- report ------------------------------------------------------------------------------------
+    def report_keep(self, line: dict) -> bool:
+        """Whether one line of evaluate's results (plain JSON) is an answer this kind's report section reads (one
+        of its episodes, told by its ``metrics``); only the lines some kind keeps become records. None by default."""
+        return False
+
+    def report_section(self, answers: list[EvalAnswer], view: ReportView, out_dir: Path) -> ReportPart:
+        """This kind's part of the report, from the answers the kinds kept (keep your own: ``report_keep``). Its
+        pictures go into ``out_dir``; called with plots off and without answers of the kind too, so that it can
+        remove the pictures an earlier report drew. Nothing by default."""
+        return ReportPart()
 
     def required_files(self, family: Family) -> list[str]:
         """What a family folder of this kind lacks (empty when it has what sampling, solving and evaluation need)."""

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
-from pipeline.report import compare, drops, grid, grid_plot, holdout, overall, plots, provenance, scene, scene_plot
+from pipeline.kinds import ReportPart, ReportView, kinds
+from pipeline.report import compare, drops, holdout, overall, plots, provenance
 from pipeline.report.document import Block, Heading, Image, Text, to_markdown
 from pipeline.report.html import to_html
 from pipeline.report.inputs import ReportInputs
@@ -46,11 +49,11 @@ class Settings:
     value_labels_max: int
     overall: str = "pooled"  # report.overall
     overall_exclude: tuple[str, ...] = ()  # report.overall_exclude
-    grid_episodes: int = 3  # report.grid_episodes: grid episodes drawn with their trajectories
-    scene_episodes: int = 4  # report.scene_episodes: scene-graph search episodes drawn (maps, rooms, paths)
+    # The report group as configured: the task kinds' sections read their own keys in it (TaskKind.report_keys).
+    config: Mapping[str, Any] = field(default_factory=dict)
 
 
-def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str], grid_section: list[Block] = ()) -> list[Block]:
+def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str], kind_sections: list[Block] = ()) -> list[Block]:
     d = s.digits
     out: list[Block] = [
         Heading(s.title, 1),
@@ -91,7 +94,7 @@ def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str], grid_secti
     if images:
         out.append(Heading("Pictures"))
         out += [Image(images[k], IMAGE_ALT[k]) for k in ("by_bin", "vs_tokens", "by_family") if k in images]
-    out += list(grid_section)  # grid episodes' own tables and pictures (grid.section: [] without any)
+    out += list(kind_sections)  # the task kinds' own sections (TaskKind.report_section: none without their episodes)
     if inputs.compared:
         out += [Heading(COMPARE_H), *compare.blocks([this_run(inputs), *inputs.compared], d)]
         if "cot_quality" in images:
@@ -116,30 +119,27 @@ class Rendered:
     images: dict[str, str]  # picture kind (plots.FILES) -> file name in the report folder
 
 
+def kind_parts(inputs: ReportInputs, out_dir: Path, s: Settings, answers: list) -> dict[str, ReportPart]:
+    """Every registered kind's part of the report (pictures drawn into out_dir), by kind name in registration order."""
+    view = ReportView(s.digits, s.plots, s.dpi, s.published, tuple(inputs.models), tuple(inputs.bins), s.config)
+    return {name: k.report_section(answers, view, out_dir) for name, k in kinds().items()}
+
+
 def render(inputs: ReportInputs, out_dir: Path, s: Settings, answers: list | None = None) -> Rendered:
     """Draw the pictures into out_dir and render the rest (the overall columns as ``s`` asks). ``answers``:
-    evaluate's results (grid.read_answers), for the grid navigation section; None or no grid episodes: none."""
+    evaluate's results that the task kinds' sections read (TaskKind.report_keep); None or none of a kind's: no
+    section of it."""
     overall.apply(inputs.models, s.overall, list(s.overall_exclude))
     inputs.overall = overall.describe(s.overall, list(s.overall_exclude), inputs.families)
     compared = [this_run(inputs), *inputs.compared] if inputs.compared else None
     images = plots.write_all(inputs, out_dir, s.dpi, s.value_labels_max, compared) if s.plots and inputs.models else {}
-    episodes = grid.grid_answers(answers or [])
-    # Always called: with plots off or no grid episodes it draws nothing and removes an earlier report's pictures.
-    drawn = grid_plot.write_all(episodes if s.plots else [], out_dir, s.grid_episodes, s.dpi, list(inputs.models))
-    section = grid.section(episodes, s.digits, inputs.models, inputs.bins, drawn)
-    scenes = scene.scene_answers(answers or [])
-    scene_drawn = scene_plot.write_all(scenes if s.plots else [], out_dir, s.scene_episodes, s.dpi, list(inputs.models))
-    scene_section = scene.section(scenes, s.digits, inputs.models, scene_drawn, s.published)
-    doc = blocks(inputs, s, images, [*section, *scene_section])
+    parts = kind_parts(inputs, out_dir, s, answers or [])
+    doc = blocks(inputs, s, images, [b for part in parts.values() for b in part.blocks])
     # the stage lists them all
-    images = {**images, **{Path(file).stem: file for file, _ in [*drawn.images, *scene_drawn.images]}}
+    images = {**images, **{Path(file).stem: file for part in parts.values() for file, _ in part.pictures}}
     html = to_html(doc, out_dir, s.title) if s.html else None
     results = build_results(inputs, s.published)
-    if section:  # grid episodes' numbers beside the summary's (PDDL-only results.json unchanged)
-        results["grid"] = {
-            **grid.results(episodes, inputs.models, inputs.bins),
-            "pictures": [f for f, _ in drawn.images],
-        }
-    if scene_section:  # scene episodes' numbers, with the OrionNav paper's figures marked "published"
-        results["scene"] = {**scene.results(scenes, inputs.models), "pictures": [f for f, _ in scene_drawn.images]}
+    for name, part in parts.items():  # a kind's numbers beside the summary's (PDDL-only results.json unchanged)
+        if part.results is not None:
+            results[name] = part.results
     return Rendered(to_markdown(doc), html, results, images)

@@ -13,14 +13,16 @@ from __future__ import annotations
 
 import logging
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
+from pipeline.kinds import kinds
 from pipeline.outputs import Output
-from pipeline.report import grid, plots, scene
+from pipeline.report import plots
 from pipeline.report.build import Settings, render
 from pipeline.report.inputs import read_inputs
 from pipeline.report.runs import folder_of, read_run
 from pipeline.stages import Stage, register
+from pipeline.stages.evaluate import Evaluate
 from pipeline.train.methods import methods
 
 log = logging.getLogger("pipeline.report")
@@ -37,9 +39,16 @@ def _settings(r: DictConfig) -> Settings:
         value_labels_max=int(r.value_labels_max),
         overall=str(r.overall),
         overall_exclude=tuple(str(f) for f in r.overall_exclude),
-        grid_episodes=int(r.grid_episodes),
-        scene_episodes=int(r.scene_episodes),
+        config=OmegaConf.to_container(r, resolve=True),
     )
+
+
+def kind_answers(ctx) -> list:
+    """evaluate's answers that a task kind's report section reads (TaskKind.report_keep: its episodes; none in a
+    PDDL-only run). Only those lines become records: a PDDL-only run costs one JSON parse per line, and results
+    written before a field was renamed (which EvalAnswer would refuse) still report as before."""
+    keeps = [k.report_keep for k in kinds().values()]
+    return ctx.read(Evaluate.results, keep=lambda line: any(keep(line) for keep in keeps))
 
 
 def _compared(ctx, s: Settings) -> list:
@@ -74,7 +83,7 @@ class Report(Stage):
         inputs = read_inputs(ctx)
         settings = _settings(ctx.cfg.report)
         inputs.compared = _compared(ctx, settings)
-        r = render(inputs, ctx.dir, settings, grid.read_answers(ctx) + scene.read_answers(ctx))
+        r = render(inputs, ctx.dir, settings, kind_answers(ctx))
         ctx.write("report", r.markdown)
         ctx.write("results", r.results)
         files = {"report": "report.md", "results": "results.json", **r.images}

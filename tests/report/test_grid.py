@@ -9,8 +9,9 @@ from pathlib import Path
 import pytest
 
 from pipeline.errors import InputFileError
+from pipeline.kinds import kind
+from pipeline.kinds.grid import report as grid
 from pipeline.outputs import read_output
-from pipeline.report import grid
 from pipeline.report.document import Heading, Table, to_markdown
 from pipeline.stages.evaluate import Evaluate
 from report import md
@@ -143,28 +144,22 @@ def test_results_json_holds_the_tables_numbers_at_full_precision():
     assert grid.results([pddl_answer()]) == {}
 
 
-class _Ctx:
-    """What read_answers asks of the stage context: evaluate's results, read from a folder."""
-
-    def __init__(self, folder: Path):
-        self.folder = folder
-
-    def read(self, out, keep=None):
-        assert out is Evaluate.results
-        return read_output(self.folder / out.file, out, keep)
+def _read(folder: Path):
+    """evaluate's results as the report stage reads them for the grid kind: only the lines the kind keeps."""
+    return read_output(folder / Evaluate.results.file, Evaluate.results, kind("grid").report_keep)
 
 
-def test_read_answers_keeps_the_grid_lines_and_leaves_pddl_lines_unparsed(tmp_path):
+def test_the_kind_keeps_the_grid_lines_and_leaves_pddl_lines_unparsed(tmp_path):
     old_pddl = {**pddl_answer().to_json(), "optimal_length": 3}  # a field EvalAnswer no longer has: never parsed
     lines = [old_pddl, *(a.to_json() for a in answers())]
     (tmp_path / "results.jsonl").write_text("".join(json.dumps(x) + "\n" for x in lines))
-    assert grid.read_answers(_Ctx(tmp_path)) == answers()
+    assert _read(tmp_path) == answers()
 
 
-def test_read_answers_names_the_line_of_a_bad_grid_record(tmp_path):
+def test_a_bad_grid_record_is_named_by_its_line(tmp_path):
     bad = {**answers()[0].to_json(), "unknown_field": 1}
     (tmp_path / "results.jsonl").write_text(json.dumps(pddl_answer().to_json()) + "\n" + json.dumps(bad) + "\n")
     with pytest.raises(InputFileError, match=r"results.jsonl:2: unknown field\(s\) unknown_field"):
-        grid.read_answers(_Ctx(tmp_path))
+        _read(tmp_path)
     with pytest.raises(InputFileError, match="missing"):
-        grid.read_answers(_Ctx(tmp_path / "nowhere"))
+        _read(tmp_path / "nowhere")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from pipeline.errors import ConfigError
-from pipeline.report import grid_plot
+from pipeline.kinds.grid import report_plot as grid_plot
 from pipeline.report.build import Settings, render
 from pipeline.report.inputs import from_summary
 from pipeline.worlds.board import decode, encode
@@ -107,7 +107,7 @@ def test_a_bad_count_is_a_config_error(tmp_path, count):
         grid_plot.write_all(answers(), tmp_path, count, 60)
 
 
-def _settings(**kw) -> Settings:
+def _settings(grid_episodes: int = 3, **kw) -> Settings:
     return Settings(
         **{
             "title": "t",
@@ -117,6 +117,7 @@ def _settings(**kw) -> Settings:
             "html": True,
             "dpi": 60,
             "value_labels_max": 4,
+            "config": {"grid_episodes": grid_episodes, "scene_episodes": 4},  # the kinds' keys of the report group
             **kw,
         }
     )

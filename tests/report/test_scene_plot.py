@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from pipeline.errors import ConfigError
-from pipeline.report import scene, scene_plot
+from pipeline.kinds.scene import report as scene
+from pipeline.kinds.scene import report_plot as scene_plot
 from pipeline.report.document import Image, to_markdown
 from report.grid_fixture import answers as grid_answers
 from report.grid_fixture import pddl_answer

@@ -11,8 +11,9 @@ import pytest
 from scipy import stats as sps
 
 from pipeline.errors import InputFileError
+from pipeline.kinds import kind
+from pipeline.kinds.scene import report as scene
 from pipeline.outputs import read_output
-from pipeline.report import scene
 from pipeline.report.document import GroupLabel, Heading, Table, to_markdown
 from pipeline.stages.evaluate import Evaluate
 from report import md
@@ -208,21 +209,15 @@ def test_the_episodes_own_verdict_is_the_success():
     assert scene.aggregate(recs).successes == 0
 
 
-def test_read_answers_keeps_the_scene_lines(tmp_path):
+def test_the_kind_keeps_the_scene_lines(tmp_path):
     path = tmp_path / "results.jsonl"
     lines = [a.to_json() for a in answers()[:3] + grid_answers()[:1] + [pddl_answer()]]
     path.write_text("".join(json.dumps(x) + "\n" for x in lines))
-
-    class Ctx:
-        def read(self, out, keep=None):
-            assert out is Evaluate.results
-            return read_output(path, out, keep)
-
-    got = scene.read_answers(Ctx())
+    got = read_output(path, Evaluate.results, kind("scene").report_keep)
     assert [a.problem_id for a in got] == ["a1", "a2", "a3"]
     path.unlink()
     with pytest.raises(InputFileError, match="evaluate's results"):
-        scene.read_answers(Ctx())
+        read_output(path, Evaluate.results, kind("scene").report_keep)
 
 
 def test_the_priors_label_accuracy_is_shown_beside_the_rows():

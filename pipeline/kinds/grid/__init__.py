@@ -14,10 +14,12 @@ every turn the agent's own map, built from MiniGrid's egocentric views only
   claim checked against the board; a task-decomposition record per problem; preference pairs with an illegal
   and a legal-but-longer move as the rejected answers;
 - evaluate: :class:`pipeline.kinds.grid.episode.GridEpisode`, with the oracle (``planner``) and the
-  random-legal-move (``random``) rows.
+  random-legal-move (``random``) rows;
+- report: the "Grid navigation" section (:mod:`pipeline.kinds.grid.report`) and pictures of a few episodes
+  (:mod:`pipeline.kinds.grid.report_plot`).
 
-Settings: the ``grid`` config group (conf/grid/default.yaml). minigrid is imported only when a grid
-family is used.
+Settings: the ``grid`` config group (conf/grid/default.yaml) and ``report.grid_episodes``, their schema in
+:mod:`pipeline.kinds.grid.schema`. minigrid is imported only when a grid family is used.
 """
 
 from __future__ import annotations
@@ -89,6 +91,23 @@ class GridKind(TaskKind):
 
     def oracle_answer(self, problem, files, settings, messages):
         raise ConfigError(["the grid kind's oracle answers through its episode (GridEpisode.reference_answer)"])
+
+    def report_keep(self, line):
+        from pipeline.kinds.grid.report import is_grid_line
+
+        return is_grid_line(line)
+
+    def report_section(self, answers, view, out_dir):
+        """The "Grid navigation" section (:mod:`pipeline.kinds.grid.report`) and ``report.grid_episodes`` episodes
+        drawn (:mod:`pipeline.kinds.grid.report_plot`)."""
+        from pipeline.kinds.grid.report import grid_answers, part
+        from pipeline.kinds.grid.report_plot import write_all
+
+        episodes = grid_answers(answers)
+        # Always drawn: with plots off or no grid episodes it draws nothing and removes an earlier report's pictures.
+        count = view.settings["grid_episodes"]
+        drawn = write_all(episodes if view.plots else [], out_dir, count, view.dpi, list(view.models))
+        return part(episodes, view, drawn)
 
     def check_family(self, family):
         from pipeline.families import generator_problems

@@ -14,8 +14,10 @@ explore_globally, :mod:`pipeline.kinds.scene.commands`) runs on an A* and fronti
 The stages: sample_problems (:mod:`pipeline.kinds.scene.sample`), solve (the expert's calls,
 :mod:`pipeline.kinds.scene.solve`), make_cot (one checked record a call, preference pairs with worse commands:
 :mod:`pipeline.kinds.scene.records`), evaluate (the episode, with the rows ``planner`` (the oracle with the true
-map), ``expert``, ``frontier_search`` and ``object_map_search``). Settings: the ``scene`` config group
-(conf/scene/default.yaml). minigrid is imported only when a scene family is used.
+map), ``expert``, ``frontier_search`` and ``object_map_search``), report (per-scenario tables with confidence
+intervals, :mod:`pipeline.kinds.scene.report`; pictures of a few queries, :mod:`pipeline.kinds.scene.report_plot`).
+Settings: the ``scene`` config group (conf/scene/default.yaml) and ``report.scene_episodes``, their schema in
+:mod:`pipeline.kinds.scene.schema`. minigrid is imported only when a scene family is used.
 """
 
 from __future__ import annotations
@@ -83,6 +85,23 @@ class SceneKind(TaskKind):
 
     def oracle_answer(self, problem, files, settings, messages):
         raise ConfigError(["the scene kind's oracle answers through its episode (SceneEpisode.reference_answer)"])
+
+    def report_keep(self, line):
+        from pipeline.kinds.scene.report import is_scene_line
+
+        return is_scene_line(line)
+
+    def report_section(self, answers, view, out_dir):
+        """The scene-graph search section (:mod:`pipeline.kinds.scene.report`) and ``report.scene_episodes``
+        episodes drawn (:mod:`pipeline.kinds.scene.report_plot`)."""
+        from pipeline.kinds.scene.report import part, scene_answers
+        from pipeline.kinds.scene.report_plot import write_all
+
+        episodes = scene_answers(answers)
+        # Always drawn: with plots off or no scene episodes it draws nothing and removes an earlier report's pictures.
+        count = view.settings["scene_episodes"]
+        drawn = write_all(episodes if view.plots else [], out_dir, count, view.dpi, list(view.models))
+        return part(episodes, view, drawn)
 
     def check_family(self, family):
         from pipeline.families import generator_problems

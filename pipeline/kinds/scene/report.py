@@ -18,10 +18,10 @@ from dataclasses import dataclass, field
 
 from scipy import stats as sps
 
+from pipeline.kinds import ReportPart, ReportView
 from pipeline.records import EvalAnswer
 from pipeline.report.document import MISSING, Block, GroupLabel, Heading, Image, Row, Table, Text, fmt
-from pipeline.report.grid import Pictures, model_order
-from pipeline.stages.evaluate import Evaluate
+from pipeline.report.episodes import Pictures, model_order
 
 # What marks a scene episode's metrics: grid episodes have "calls" too, but no "scenario".
 SCENE_KEYS = ("scenario", "calls")
@@ -81,12 +81,10 @@ def scene_answers(answers: Iterable[EvalAnswer]) -> list[EvalAnswer]:
     return [a for a in answers if is_scene(a)]
 
 
-def read_answers(ctx) -> list[EvalAnswer]:
-    """evaluate's scene episodes of this run ([] when it evaluated none), from its results file (only those lines
-    become records, as grid.read_answers does for the grid's)."""
-    return ctx.read(
-        Evaluate.results, keep=lambda data: isinstance(data, dict) and _is_scene_metrics(data.get("metrics"))
-    )
+def is_scene_line(data) -> bool:
+    """Whether one line of evaluate's results (plain JSON) is a scene episode (the report stage makes records of
+    those lines only: :meth:`pipeline.kinds.TaskKind.report_keep`)."""
+    return isinstance(data, dict) and _is_scene_metrics(data.get("metrics"))
 
 
 def scenario_of(answer: EvalAnswer) -> str:
@@ -516,3 +514,14 @@ def results(answers: list[EvalAnswer], models: Iterable[str] = ()) -> dict:
             },
         }
     return {"models": out, "scenarios": scenarios, "confidence": CONFIDENCE, "published": published_json()}
+
+
+def part(answers: list[EvalAnswer], view: ReportView, pictures: Pictures) -> ReportPart:
+    """The kind's part of the report: the section, results.json's "scene" (the section's numbers, the paper's
+    figures marked "published", the pictures' files) and the pictures drawn; nothing but the pictures without
+    scene episodes."""
+    blocks = section(answers, view.digits, view.models, pictures, view.published)
+    if not blocks:
+        return ReportPart(pictures=tuple(pictures.images))
+    numbers = {**results(answers, view.models), "pictures": [f for f, _ in pictures.images]}
+    return ReportPart(tuple(blocks), numbers, tuple(pictures.images))

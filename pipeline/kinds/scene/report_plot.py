@@ -25,11 +25,10 @@ from matplotlib.collections import PatchCollection
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
 
+from pipeline.kinds.scene.report import scenario_of, scenario_order, scene_answers
 from pipeline.records import EvalAnswer
-from pipeline.report.grid import Pictures, model_order
-from pipeline.report.grid_plot import write_episode_pictures
+from pipeline.report.episodes import Pictures, model_order, write_episode_pictures
 from pipeline.report.plots import _save
-from pipeline.report.scene import scenario_of, scenario_order, scene_answers
 
 FILE = "scene_episode_{}.png"
 PATTERN = "scene_episode_*.png"  # every file this module may have written (stale ones are removed)

@@ -25,9 +25,9 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
 from matplotlib.ticker import MaxNLocator
 
-from pipeline.errors import ConfigError
+from pipeline.kinds.grid.report import grid_answers
 from pipeline.records import EvalAnswer
-from pipeline.report.grid import Pictures, grid_answers, model_order
+from pipeline.report.episodes import Pictures, model_order, write_episode_pictures
 from pipeline.report.plots import _save
 from pipeline.worlds.board import CLASS0, OBSTACLE, UNEXPLORED, Board, decode
 
@@ -254,47 +254,6 @@ def episodes(answers: list[EvalAnswer], models: list[str]) -> dict[str, list[Pan
         if a.model not in rows or a.sample < rows[a.model].sample:
             rows[a.model] = a
     return {pid: [panel(rows[m]) for m in models if m in rows] for pid, rows in chosen.items()}
-
-
-def write_episode_pictures(
-    episodes: dict[str, list],
-    out_dir: Path,
-    count: int,
-    dpi: int,
-    *,
-    setting: str,
-    file: str,
-    pattern: str,
-    draw_one,
-    alt,
-    lacks: str,
-) -> Pictures:
-    """Draw the first ``count`` drawable episodes (problem id -> panels, each with ``.model``, ``.why``) as ``file``
-    (numbered from 1) with ``draw_one(pid, panels, path, dpi)``; removes the ``pattern`` files an earlier report
-    wrote and this one did not. The grid and scene sections' pictures both: ``setting`` is the report key of
-    ``count``, ``alt(pid, panels)`` a picture's text, ``lacks`` what an undrawable episode has none of."""
-    if isinstance(count, bool) or not isinstance(count, int) or count < 0:
-        raise ConfigError([f"{setting}: expected a whole number >= 0 (episodes drawn), got {count!r}"])
-    out = Pictures()
-    for pid, panels in episodes.items():
-        if len(out.images) >= count:
-            break
-        skipped = [p for p in panels if p.why is not None]
-        if len(skipped) == len(panels):
-            out.notes.append(
-                f"Episode {pid} is not drawn: no row has {lacks} to draw "
-                f"({'; '.join(f'{p.model}: {p.why}' for p in skipped)})."
-            )
-            continue
-        name = file.format(len(out.images) + 1)
-        draw_one(pid, panels, out_dir / name, dpi)
-        out.images.append((name, alt(pid, panels)))
-        out.notes += [f"Episode {pid}, row {p.model}: not drawn ({p.why})." for p in skipped]
-    written = {name for name, _ in out.images}
-    for old in out_dir.glob(pattern):
-        if old.name not in written:
-            old.unlink(missing_ok=True)
-    return out
 
 
 def _alt(pid: str, panels: list[Panel]) -> str:

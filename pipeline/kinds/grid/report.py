@@ -16,9 +16,10 @@ from collections import Counter
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
+from pipeline.kinds import ReportPart, ReportView
 from pipeline.records import EvalAnswer
 from pipeline.report.document import MISSING, Block, Heading, Image, Row, Table, Text, fmt
-from pipeline.stages.evaluate import Evaluate
+from pipeline.report.episodes import Pictures, model_order
 
 # What marks a grid episode's metrics: PDDL answers have only metrics["extract"].
 GRID_KEYS = ("goal_condition", "spl")
@@ -49,17 +50,12 @@ def grid_answers(answers: Iterable[EvalAnswer]) -> list[EvalAnswer]:
     return [a for a in answers if is_grid(a)]
 
 
-def _grid_data(data) -> bool:
+def is_grid_line(data) -> bool:
+    """Whether one line of evaluate's results (plain JSON) is a grid episode: the report stage makes records of
+    those lines only (:meth:`pipeline.kinds.TaskKind.report_keep`), so a PDDL-only run costs one JSON parse per
+    line, and results written before a field was renamed (which EvalAnswer would refuse) still report as before."""
     metrics = data.get("metrics") if isinstance(data, dict) else None
     return isinstance(metrics, dict) and all(k in metrics for k in GRID_KEYS)
-
-
-def read_answers(ctx) -> list[EvalAnswer]:
-    """evaluate's grid episodes of this run ([] when it evaluated no grid problems), from its results file.
-
-    Only the grid lines become records: a PDDL-only run costs one JSON parse per line, and results written
-    before a field was renamed (which EvalAnswer would refuse) still report as before."""
-    return ctx.read(Evaluate.results, keep=_grid_data)
 
 
 def _number(value) -> float | None:
@@ -113,12 +109,6 @@ def aggregate(answers: list[EvalAnswer]) -> Stats:
         tokens=_mean(float((a.tokens or 0) + (a.prompt_tokens or 0)) for a in answers),
         unsolvable=sum(1 for a in answers if a.metrics.get("unsolvable") is True),
     )
-
-
-def model_order(answers: list[EvalAnswer], first: Iterable[str] = ()) -> list[str]:
-    """The rows in ``first``'s order (evaluate's summary), then any other in the order the answers name them."""
-    seen = {a.model for a in answers}
-    return list(dict.fromkeys([m for m in first if m in seen] + [a.model for a in answers]))
 
 
 def _bin_key(label: str) -> tuple[float, str]:
@@ -263,14 +253,6 @@ INTRO = (
 )
 
 
-@dataclass
-class Pictures:
-    """What grid_plot drew: the images (file, alt text) in order and why some episodes or panels were skipped."""
-
-    images: list[tuple[str, str]] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)
-
-
 def section(
     answers: list[EvalAnswer],
     digits: int,
@@ -349,3 +331,13 @@ def results(answers: list[EvalAnswer], models: Iterable[str] = (), bins: Iterabl
             entry[part] = {v: stats_json(aggregate([a for a in got if key(a) == v])) for v in values}
         out[m] = entry
     return {"models": out, "floor": next((m for m, got in _by_model(answers, []).items() if is_random_row(got)), None)}
+
+
+def part(answers: list[EvalAnswer], view: ReportView, pictures: Pictures) -> ReportPart:
+    """The kind's part of the report: the section, results.json's "grid" (the section's numbers and the pictures'
+    files) and the pictures drawn; nothing but the pictures without grid episodes (a PDDL-only report is as it was)."""
+    blocks = section(answers, view.digits, view.models, view.bins, pictures)
+    if not blocks:
+        return ReportPart(pictures=tuple(pictures.images))
+    numbers = {**results(answers, view.models, view.bins), "pictures": [f for f, _ in pictures.images]}
+    return ReportPart(tuple(blocks), numbers, tuple(pictures.images))
