@@ -3,20 +3,34 @@
 A problem is a start and a goal; the actions are ``(inc)`` and ``(dec)``, and
 ``(stop)`` ends an episode. Evaluation is closed loop: every turn the model
 sees where the counter is and answers one action, until it stops or runs out
-of turns. It is what docs/adding-a-task-kind.md walks through.
+of turns (twice the distance plus ``counter.extra_turns``: the kind's own
+config group, given as ``+counter.extra_turns=2``). The report gets a
+"Counter episodes" section of the kind's own. It is what
+docs/adding-a-task-kind.md walks through.
 """
 
 from __future__ import annotations
 
 import random
 import re
+from dataclasses import dataclass, field
 
-from pipeline.kinds import Answer, Episode, RowAnswer, Sampled, Score, TaskKind, register_kind
+from pipeline.kinds import Answer, Episode, ReportPart, RowAnswer, Sampled, Score, TaskKind, register_kind
 from pipeline.records import Problem, Reason, Rejection, Solution
+from pipeline.report.document import Heading, Row, Table, Text, fmt
+from pipeline.report.episodes import model_order
 from pipeline.sampling.bins import bin_labels, bin_of
+from pipeline.schema.fields import rule
 from pipeline.work import Item, Outcome
 
 ACTIONS = {"(inc)": 1, "(dec)": -1}
+
+
+@dataclass
+class Counter:
+    """The kind's own config group, checked like the built-in ones (no defaults: they come from the config)."""
+
+    extra_turns: int = field(metadata=rule(min=0))  # turns an episode allows beyond twice the distance
 
 
 def draw(payload: tuple[str, int, int, list[float]]) -> Outcome:
@@ -60,11 +74,11 @@ def _question(at: int, goal: int) -> list[dict[str, str]]:
 
 
 class CounterEpisode(Episode):
-    def __init__(self, problem: Problem):
+    def __init__(self, problem: Problem, extra_turns: int):
         self.at, self.goal, self.start = problem.data["start"], problem.data["goal"], problem.data["start"]
         self.actions: list[str] = []
         self.stopped = False
-        self.turns = 2 * abs(self.goal - self.start) + 2
+        self.turns = 2 * abs(self.goal - self.start) + extra_turns
         self.invalid: int | None = None
 
     def messages(self):
@@ -99,12 +113,38 @@ class CounterEpisode(Episode):
             scored_against="goal",
             first_invalid_step=self.invalid,
             reason=None if there and self.stopped else "did not stop at the goal",
+            metrics={"counter_turns": len(self.actions), "stopped": self.stopped},  # what the report section reads
         )
+
+
+def section(answers, view) -> ReportPart:
+    """The report's "Counter episodes": per row, its episodes, how many stopped at the goal, the turns taken."""
+    mine = [a for a in answers if "counter_turns" in a.metrics]
+    if not mine:
+        return ReportPart()
+    rows, numbers = [], {}
+    for model in model_order(mine, view.models):
+        got = [a for a in mine if a.model == model]
+        numbers[model] = {
+            "episodes": len(got),
+            "success_rate": sum(a.success for a in got) / len(got),
+            "mean_turns": sum(a.metrics["counter_turns"] for a in got) / len(got),
+        }
+        row = numbers[model]
+        rows.append(Row([model, str(len(got)), fmt(row["success_rate"], view.digits), fmt(row["mean_turns"], 1)]))
+    blocks = (
+        Heading("Counter episodes"),
+        Text("One episode is one row moving the counter until it stops; success: it stopped at the goal."),
+        Table(["model", "episodes", "stopped at the goal", "mean turns"], rows),
+    )
+    return ReportPart(blocks, {"models": numbers})
 
 
 @register_kind
 class CounterKind(TaskKind):
     name = "counter"
+    config_group = "counter"  # hashed by the stages that ask the kind, handed to it as settings["counter"]
+    config_schema = Counter
 
     def sample(self, ctx, family):
         s = ctx.cfg.sample
@@ -152,8 +192,14 @@ class CounterKind(TaskKind):
         return Answer(f"The goal is {problem.data['goal'] - problem.data['start']:+d} away, so: {first}")
 
     def episode(self, problem, files, settings):
-        return CounterEpisode(problem)
+        return CounterEpisode(problem, settings["counter"]["extra_turns"])
 
     def oracle_answer(self, problem, files, settings, messages):
         at, goal = (int(x) for x in re.findall(r"-?\d+", messages[-1]["content"])[:2])
         return RowAnswer("(inc)" if goal > at else "(dec)" if goal < at else "(stop)", "stop")
+
+    def report_keep(self, line):
+        return "counter_turns" in (line.get("metrics") or {})
+
+    def report_section(self, answers, view, out_dir):
+        return section(answers, view)
