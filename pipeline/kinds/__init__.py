@@ -24,12 +24,12 @@ The methods return small frozen dataclasses (:class:`Answer`, :class:`CotTurns`,
 
 Closed-loop kinds make many records of one solution (one a turn) with
 :meth:`TaskKind.cot_turns`, and may answer the ``random`` evaluation row
-(:meth:`TaskKind.random_answer`, the floor a model must beat). A kind with a
-kind may also name scripted rows of its own (``policies``: the scene kind's ``frontier_search``, ...), which
-``eval.models`` lists like ``random`` and the kind's episode answers (:meth:`Episode.reference_answer`). A kind
-with a config group of its own (``config_group``, ``conf/<group>/`` or ``+group.key=value``, its schema registered
-with :func:`pipeline.schema.register`) has it hashed by the stages that ask it (:func:`kind_groups`), in runs that
-have a family of that kind (:func:`pipeline.kinds.groups.unused_groups`).
+(:meth:`TaskKind.random_answer`, the floor a model must beat). A kind may also name scripted rows of its own
+(``policies``: the scene kind's ``frontier_search``, ...), which ``eval.models`` lists like ``random`` and the
+kind's episode answers (:meth:`Episode.reference_answer`). A kind with a config group of its own
+(``config_group``, ``conf/<group>/`` or ``+group.key=value``; its schema ``config_schema``, registered with the
+kind) has it hashed by the stages that ask it (:func:`kind_groups`), in runs that have a family of that kind
+(:func:`pipeline.kinds.groups.unused_groups`); ``report_keys`` adds the kind's own keys to the report group.
 
 A kind of your own is a subclass registered with :func:`register_kind`, in a
 module named in ``plugins=[...]`` (see docs/adding-a-task-kind.md).
