@@ -6,19 +6,11 @@ at the start of ``stage=all``::
     from pipeline.cost import estimate, format_estimate
     log.info("%s", format_estimate(estimate(cfg)))
 
-Every number is an upper bound: a problem the sampler cannot fill, a plan kind equal to another (the FF plan is
-often the optimal one) or an answer that stops early makes the run cheaper. What is counted:
-
-- gen_domains (``gen_domains.source=llm``): per family one generation and up to ``gen_domains.max_repairs``
-  repairs, each up to ``llm.sampling.max_new_tokens``;
-- make_cot (``cot.style`` llm or direct): per problem of a seen family (train and eval splits, ``sample.counts``
-  or ``sample.n`` with ``sample.eval_ratio``) one answer per plan kind of ``cot.plans`` (direct, or
-  ``cot.per_problem=one``: one per problem);
-  with ``cot.paraphrase=llm`` one more generation per train-split record;
-- evaluate: per row of ``eval.models`` x ``eval.baselines`` one answer per problem (``k`` for majority and
-  pass_k), up to ``eval.max_new_tokens``, over the evaluation set: the eval split of the seen families and every
-  problem of the unseen ones, or with ``eval.benchmark`` the ``benchmark.sets`` sizes; at most ``eval.limit`` a
-  family. The planner row generates nothing and is left out.
+Each stage gives its own rows (:meth:`pipeline.stages.Stage.cost`; none by default): this module adds them up
+over the chain and holds what several stages count with (problems per split, per evaluated family). Every
+number is an upper bound: a problem the sampler cannot fill, a plan kind equal to another (the FF plan is
+often the optimal one) or an answer that stops early makes the run cheaper. What each built-in stage counts is
+in its ``cost`` docstring (gen_domains, make_cot and evaluate generate; the others do not).
 """
 
 from __future__ import annotations
@@ -27,9 +19,7 @@ from dataclasses import dataclass
 
 from omegaconf import DictConfig, OmegaConf
 
-from pipeline.stages import chain
-
-SAMPLED = ("majority", "pass_k")  # baselines that answer k times a problem
+from pipeline.stages import chain, registry
 
 
 @dataclass(frozen=True)
@@ -40,12 +30,13 @@ class CostRow:
     max_tokens: int  # new tokens at most (generations x the budget of each)
 
 
-def _get(cfg: DictConfig, dotted: str, default=None):
+def setting(cfg: DictConfig, dotted: str, default=None):
+    """A config value by dotted path, plain (the estimate reads configs that may lack a group)."""
     value = OmegaConf.select(cfg, dotted, default=default)
     return OmegaConf.to_container(value, resolve=True) if OmegaConf.is_config(value) else value
 
 
-def _unseen(family: str) -> bool:
+def unseen(family: str) -> bool:
     from pipeline.families import load_family
 
     return load_family(family, require_domain=False).unseen
@@ -60,78 +51,45 @@ def _family_name(family: str) -> str:
 def split_counts(cfg: DictConfig, family: str) -> dict[str, int]:
     """Problems sample_problems draws for ``family`` at most, per split (train, eval)."""
     name = _family_name(family)
-    counts = (_get(cfg, "sample.counts") or {}).get(name)
+    counts = (setting(cfg, "sample.counts") or {}).get(name)
     if isinstance(counts, dict):
         train, evals = int(counts.get("train") or 0), int(counts.get("eval") or 0)
     else:
-        n = int(_get(cfg, "sample.n", 0))
-        evals = round(n * float(_get(cfg, "sample.eval_ratio", 0.0)))
+        n = int(setting(cfg, "sample.n", 0))
+        evals = round(n * float(setting(cfg, "sample.eval_ratio", 0.0)))
         train = n - evals
-    if _unseen(family):
+    if unseen(family):
         return {"train": 0, "eval": train + evals}  # an unseen family is evaluated on, never trained on
     return {"train": train, "eval": evals}
 
 
 def eval_problems(cfg: DictConfig, family: str) -> int:
     """Problems of ``family`` each model row answers (before ``k``)."""
-    if _get(cfg, "eval.benchmark") is not None:
-        spec = (_get(cfg, "benchmark.sets") or {}).get(_family_name(family)) or {}
+    if setting(cfg, "eval.benchmark") is not None:
+        spec = (setting(cfg, "benchmark.sets") or {}).get(_family_name(family)) or {}
         per_type = spec.get("per_task_type") or {}
         n = sum(int(v) for v in per_type.values()) if per_type else int(spec.get("n") or 0)
     else:
         n = split_counts(cfg, family)["eval"]
-    limit = _get(cfg, "eval.limit")
+    limit = setting(cfg, "eval.limit")
     return min(n, int(limit)) if limit is not None else n
 
 
-def _llm_name(cfg: DictConfig) -> str:
-    return f"llm {_get(cfg, 'llm.model') or _get(cfg, 'llm.backend')}"
-
-
-def _label(model: str, baseline: str, k: int) -> str:
-    suffix = {"plain": "", "prompt_cot": "+prompt_cot", "majority": f"+majority@{k}", "pass_k": f"+pass@{k}"}
-    return f"{model}{suffix.get(baseline, '+' + baseline)}"
+def llm_name(cfg: DictConfig) -> str:
+    """The row label of the data stages' LLM."""
+    return f"llm {setting(cfg, 'llm.model') or setting(cfg, 'llm.backend')}"
 
 
 def estimate(cfg: DictConfig) -> list[CostRow]:
     """The generations and most new tokens of each stage and row of the chain ``stage=all`` runs: the targets of
     ``cfg``'s ``stages`` and every stage they need (every stage when null)."""
-    stages = None if _get(cfg, "stages") is None else chain(cfg)
-    wanted = (lambda s: True) if stages is None else (lambda s: s in stages)
-    families = [str(f) for f in _get(cfg, "families", [])]
-    budget = int(_get(cfg, "llm.sampling.max_new_tokens", 0))
-    rows: list[CostRow] = []
+    stages = registry()
+    return [row for name in chain(cfg) for row in stages[name]().cost(cfg)]
 
-    if wanted("gen_domains") and _get(cfg, "gen_domains.source") == "llm":
-        n = len(families) * (1 + int(_get(cfg, "gen_domains.max_repairs", 0)))
-        rows.append(CostRow("gen_domains", _llm_name(cfg), n, n * budget))
 
-    if wanted("make_cot"):
-        seen = [f for f in families if not _unseen(f)]
-        counts = {f: split_counts(cfg, f) for f in seen}
-        style = _get(cfg, "cot.style")
-        one = style == "direct" or _get(cfg, "cot.per_problem") == "one"
-        per_problem = 1 if one else len(_get(cfg, "cot.plans") or [])
-        if style in ("llm", "direct"):
-            n = sum((c["train"] + c["eval"]) * per_problem for c in counts.values())
-            rows.append(CostRow("make_cot", f"{_llm_name(cfg)} ({style} answers)", n, n * budget))
-        if _get(cfg, "cot.paraphrase") == "llm":
-            n = sum(c["train"] * per_problem for c in counts.values())
-            rows.append(CostRow("make_cot", f"{_llm_name(cfg)} (paraphrases)", n, n * budget))
-
-    if wanted("evaluate"):
-        # A benchmark is every family of its sets, whatever `families` (the training families) lists.
-        evaluated = list(_get(cfg, "benchmark.sets") or {}) if _get(cfg, "eval.benchmark") is not None else families
-        problems = sum(eval_problems(cfg, f) for f in evaluated)
-        k = int(_get(cfg, "eval.k", 1))
-        eval_budget = int(_get(cfg, "eval.max_new_tokens", 0))
-        for model in (str(m) for m in _get(cfg, "eval.models", [])):
-            if model == "planner":
-                continue  # the symbolic planner: no generation
-            for baseline in _get(cfg, "eval.baselines", []):
-                n = problems * (k if baseline in SAMPLED else 1)
-                rows.append(CostRow("evaluate", _label(model, baseline, k), n, n * eval_budget))
-    return rows
+def families(cfg: DictConfig) -> list[str]:
+    """The run's families, as given."""
+    return [str(f) for f in setting(cfg, "families", [])]
 
 
 def format_estimate(rows: list[CostRow]) -> str:

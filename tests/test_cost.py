@@ -82,3 +82,22 @@ def test_the_paper_experiment_prints_its_cost():
     assert evaluated == {str(m) for m in cfg.eval.models} - {"planner"}
     text = format_estimate(rows)
     assert text.splitlines()[-1].startswith("total") and f"{sum(r.generations for r in rows):,}" in text
+
+
+def test_a_stage_gives_its_own_rows_and_a_plugin_stage_is_counted_too():
+    from pipeline.stages import Stage, register, unregister
+
+    @register
+    class Asks(Stage):
+        name = "asks_llm"
+        requires = ("sample_problems",)
+
+        def cost(self, cfg):
+            return [CostRow(self.name, "llm m", 7, 70)]
+
+    try:
+        rows = estimate(_compose("stages=[asks_llm]", "cot.style=llm"))
+        # the target and what it needs: sample_problems generates nothing, make_cot is not needed
+        assert rows == [CostRow("asks_llm", "llm m", 7, 70)]
+    finally:
+        unregister("asks_llm")

@@ -43,6 +43,7 @@ from pipeline.kinds import kind_groups
 from pipeline.outputs import Output
 
 if TYPE_CHECKING:
+    from pipeline.cost import CostRow
     from pipeline.runner import StageContext
     from pipeline.work import Item, Outcome
 
@@ -131,6 +132,10 @@ class Stage:
         every stage it might add (evaluate: the benchmark, the base model and every training method).
         """
         return (*self.requires, *self.optional)
+
+    def cost(self, cfg: DictConfig) -> list[CostRow]:
+        """The LLM generations this stage makes at most, from the config alone (:mod:`pipeline.cost`); none here."""
+        return []
 
     def items(self, ctx: StageContext) -> list[Item]:
         """The items of this run, each keyed by a content hash of what determines its outcome."""

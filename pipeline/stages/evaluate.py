@@ -35,6 +35,8 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
+from pipeline import cost
+from pipeline.cost import CostRow
 from pipeline.cot.compact import format_key
 from pipeline.errors import ConfigError, InputFileError, LLMError, StageFailed
 from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows, row_sampling, row_stages
@@ -260,6 +262,14 @@ def problem_text_hash(p: Problem, files: Path, texts: dict[str, str]) -> str:
     return content_hash([text(rel) if rel is not None else None for rel in (p.domain_file, p.problem_file)])
 
 
+SAMPLED = ("majority", "pass_k")  # baselines that answer k times a problem
+
+
+def _cost_label(model: str, baseline: str, k: int) -> str:
+    suffix = {"plain": "", "prompt_cot": "+prompt_cot", "majority": f"+majority@{k}", "pass_k": f"+pass@{k}"}
+    return f"{model}{suffix.get(baseline, '+' + baseline)}"
+
+
 @register
 class Evaluate(Stage):
     name = "evaluate"
@@ -287,6 +297,26 @@ class Evaluate(Stage):
         unused = unused_groups(cfg)
         kept = ("format",) if unused else ("format", "style")
         return (*self.config_ignore, *(f"cot.{key}" for key in cfg.cot if key not in kept), *unused)
+
+    def cost(self, cfg: DictConfig) -> list[CostRow]:
+        """Per row of eval.models x eval.baselines one answer per problem (k for majority and pass_k), up to
+        eval.max_new_tokens, over the evaluation set (the eval split of the seen families and every problem of
+        the unseen ones, or with eval.benchmark the benchmark.sets sizes), at most eval.limit a family. The
+        planner row generates nothing."""
+        # A benchmark is every family of its sets, whatever `families` (the training families) lists.
+        benchmark = cost.setting(cfg, "eval.benchmark") is not None
+        evaluated = list(cost.setting(cfg, "benchmark.sets") or {}) if benchmark else cost.families(cfg)
+        problems = sum(cost.eval_problems(cfg, f) for f in evaluated)
+        k = int(cost.setting(cfg, "eval.k", 1))
+        budget = int(cost.setting(cfg, "eval.max_new_tokens", 0))
+        rows = []
+        for model in (str(m) for m in cost.setting(cfg, "eval.models", [])):
+            if model == "planner":
+                continue  # the symbolic planner: no generation
+            for baseline in cost.setting(cfg, "eval.baselines", []):
+                n = problems * (k if baseline in SAMPLED else 1)
+                rows.append(CostRow(self.name, _cost_label(model, baseline, k), n, n * budget))
+        return rows
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         folder = cfg.eval.get("benchmark")

@@ -30,7 +30,9 @@ from dataclasses import dataclass, replace
 
 from omegaconf import DictConfig, OmegaConf
 
+from pipeline import cost
 from pipeline.config import stage_config
+from pipeline.cost import CostRow
 from pipeline.domaingen.extract import ExtractionError, extract_domain
 from pipeline.domaingen.prune import prune
 from pipeline.domaingen.suite import Suite
@@ -157,6 +159,14 @@ class GenDomains(Stage):
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         # Only an LLM-written domain depends on the llm settings.
         return () if cfg.gen_domains.source == "llm" else ("llm",)
+
+    def cost(self, cfg: DictConfig) -> list[CostRow]:
+        """Per family one generation and up to gen_domains.max_repairs repairs (gen_domains.source=llm)."""
+        if cost.setting(cfg, "gen_domains.source") != "llm":
+            return []
+        n = len(cost.families(cfg)) * (1 + int(cost.setting(cfg, "gen_domains.max_repairs", 0)))
+        budget = int(cost.setting(cfg, "llm.sampling.max_new_tokens", 0))
+        return [CostRow(self.name, cost.llm_name(cfg), n, n * budget)]
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         # The schema checks the values (pipeline/schema/gen_domains.py); here: the families and the LLM.

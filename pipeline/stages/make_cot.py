@@ -42,7 +42,9 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
+from pipeline import cost
 from pipeline.config import stage_config
+from pipeline.cost import CostRow
 from pipeline.cot import card, verdicts
 from pipeline.cot.compact import format_key
 from pipeline.cot.datasets import save_datasets
@@ -296,6 +298,23 @@ class MakeCot(Stage):
     preference_dataset = Output("preference_dataset", "preference", format="folder")
     stats = Output("stats", "stats.json", format="json")
     card = Output("card", "README.md", format="text")
+
+    def cost(self, cfg: DictConfig) -> list[CostRow]:
+        """Per problem of a seen family one answer per plan kind of cot.plans (cot.style llm or direct; one a
+        problem for direct or cot.per_problem=one), and one paraphrase per train record with cot.paraphrase=llm."""
+        counts = [cost.split_counts(cfg, f) for f in cost.families(cfg) if not cost.unseen(f)]
+        style = cost.setting(cfg, "cot.style")
+        one = style == "direct" or cost.setting(cfg, "cot.per_problem") == "one"
+        per_problem = 1 if one else len(cost.setting(cfg, "cot.plans") or [])
+        budget = int(cost.setting(cfg, "llm.sampling.max_new_tokens", 0))
+        rows = []
+        if style in ("llm", "direct"):
+            n = sum((c["train"] + c["eval"]) * per_problem for c in counts)
+            rows.append(CostRow(self.name, f"{cost.llm_name(cfg)} ({style} answers)", n, n * budget))
+        if cost.setting(cfg, "cot.paraphrase") == "llm":
+            n = sum(c["train"] * per_problem for c in counts)
+            rows.append(CostRow(self.name, f"{cost.llm_name(cfg)} (paraphrases)", n, n * budget))
+        return rows
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         # The schema checks the values (pipeline/schema/cot.py); an LLM, when one answers, must be usable.
