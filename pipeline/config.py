@@ -45,6 +45,23 @@ def _stage_keys() -> dict[str, tuple[str, ...]]:
     return {name: tuple(cls.config_keys or ()) for name, cls in registry().items()}
 
 
+def _stage_blocks() -> dict[str, type]:
+    """The schemas of the registered stages' own blocks by dotted path (``train.grpo``: grpo's Method.block)."""
+    from pipeline.stages import registry
+
+    return {path: schema for cls in registry().values() for path, schema in cls.config_blocks.items()}
+
+
+def typed_config(cfg: DictConfig) -> Any:
+    """The run's config as the schema's dataclasses (:func:`pipeline.schema.build_run`): what stages and kinds read
+    (``ctx.cfg.solve.ff`` is a bool; a stage's own block is its dataclass). Only for a config that passed
+    :func:`check_schema`; hashes are taken from the composed config, never from this."""
+    values, failed = plain(cfg)
+    if failed:  # check_schema reports these before any stage runs; here only a bug
+        raise ValueError(f"the config does not resolve: {'; '.join(failed.values())}")
+    return schema.build_run(values, _stage_blocks())
+
+
 def check_schema(cfg: DictConfig) -> list[str]:
     """Every problem of the config against the schema (pipeline.schema), each naming its dotted key.
 

@@ -24,13 +24,14 @@ from collections.abc import Callable, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
+from functools import cached_property
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig
 
-from pipeline.config import check_folder, check_schema, stage_config
+from pipeline.config import check_folder, check_schema, stage_config, typed_config
 from pipeline.errors import ConfigError, MissingUpstreamError, PipelineError, StageFailed, UnknownStageError
 from pipeline.executor import Executor, make_executor
 from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash
@@ -72,9 +73,13 @@ def package_versions() -> dict[str, str]:
 
 @dataclass
 class StageContext:
-    """What a running stage sees: its config, its folder, its upstream outputs, and the runner's services."""
+    """What a running stage sees: its config, its folder, its upstream outputs, and the runner's services.
 
-    cfg: DictConfig
+    ``cfg`` is the run's config as the schema's dataclasses (typed, checked: ``ctx.cfg.solve.ff`` is a bool);
+    ``config`` the composed config it was built from, for what takes one (hashes, an LLM client's settings).
+    """
+
+    config: DictConfig
     stage: Stage
     run_dir: Path
     dir: Path
@@ -86,9 +91,13 @@ class StageContext:
     written: dict[str, int] = field(default_factory=dict)  # output name -> records written
     tally: Counter = field(default_factory=Counter)  # computed, reused, transient
 
+    @cached_property
+    def cfg(self) -> Any:
+        return typed_config(self.config)
+
     @property
     def force(self) -> bool:
-        return bool(self.cfg.force)
+        return self.cfg.force
 
     @property
     def cache(self) -> WorkCache:
@@ -99,7 +108,7 @@ class StageContext:
     @property
     def executor(self) -> Executor:
         if self._executor is None:
-            self._executor = make_executor(self.cfg)
+            self._executor = make_executor(self.config)
         return self._executor
 
     # ---- declared outputs ------------------------------------------------------------------

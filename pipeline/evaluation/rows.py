@@ -69,7 +69,7 @@ def _base_template(cfg: DictConfig) -> dict:
 
 
 def resolve_row(spec: str, ctx) -> Row:
-    cfg = ctx.cfg
+    cfg = ctx.config  # a row's fingerprint is part of every answer's key: from the config as composed
     if spec in methods():
         return _folder_row(
             spec, "stage", ctx.path(registry()[spec].model), ctx.upstream_hashes[spec], _base_template(cfg)
@@ -98,12 +98,12 @@ def resolve_row(spec: str, ctx) -> Row:
 
 def resolve_rows(ctx) -> list[Row]:
     """The rows of ``eval.models``, in order; two rows of one name, or a budget no row's model can hold, are refused."""
-    rows = [resolve_row(str(spec), ctx) for spec in ctx.cfg.eval.models]
+    rows = [resolve_row(spec, ctx) for spec in ctx.cfg.eval.models]
     names = [r.name for r in rows]
     dupes = sorted({n for n in names if names.count(n) > 1})
     if dupes:
         raise ConfigError([f"eval.models: two rows are both named {d!r}" for d in dupes])
-    problems = [p for r in rows for p in context_problems(r, ctx.cfg)]
+    problems = [p for r in rows for p in context_problems(r, ctx.config)]
     if problems:
         raise ConfigError(problems)
     return rows
@@ -157,8 +157,8 @@ def row_sampling(row: Row, cfg: DictConfig) -> dict | None:
     """
     if not (row.kind == "stage" or row.name == BASE_ROW):
         return None
-    model = cfg.get("model")
-    sampling = model.get("sampling") if model is not None else None
-    if sampling is None or float(sampling.temperature) == 0:
+    model = getattr(cfg, "model", None)
+    s = model.sampling if model is not None else None
+    if s is None or s.temperature == 0:
         return None
-    return {k: OmegaConf.to_container(sampling, resolve=True)[k] for k in ("temperature", "top_p", "top_k", "min_p")}
+    return {"temperature": s.temperature, "top_p": s.top_p, "top_k": s.top_k, "min_p": s.min_p}

@@ -37,7 +37,7 @@ def as_sampled(family, sample):
     Only sampling reads them (the size knob's range, the bins and quotas), so the family stays the same family
     everywhere else: its name, domain, generator and split.
     """
-    given = (sample.get("families") or {}).get(getattr(family, "name", None))
+    given = (sample.families or {}).get(getattr(family, "name", None))
     if not given:
         return family
     changes = {key: _plain(given[key]) for key in OVERRIDE_KEYS if given.get(key) is not None}
@@ -86,7 +86,7 @@ class FamilyPlan:
         ratio = list(length.get("train_ratio", sample.train_ratio))
         n_train, n_eval = counts if counts is not None else family_counts(family, sample)
         eval_weights = length.get("eval_ratio")
-        if eval_weights is None and sample.get("eval_lengths", "uniform") == "train":
+        if eval_weights is None and sample.eval_lengths == "train":
             eval_weights = ratio  # a random holdout has the training data's shape
         quotas = family_quotas(n_train, n_eval, ratio, eval_weights)
         lo, hi = family.size_range((sample.generic.goal_atoms.min, sample.generic.goal_atoms.max))
@@ -168,10 +168,10 @@ class FamilyPlan:
 
 def family_counts(family, sample) -> tuple[int, int]:
     """(train, eval) problems of ``family``: ``sample.counts[name]`` where given, else ``sample.n`` by eval_ratio."""
-    given = (sample.get("counts") or {}).get(getattr(family, "name", None))
+    given = (sample.counts or {}).get(getattr(family, "name", None))
     if given is not None:
-        return int(given.train), int(given.eval)
-    return split_counts(int(sample.n), float(sample.eval_ratio), family.unseen)
+        return given.train, given.eval
+    return split_counts(sample.n, sample.eval_ratio, family.unseen)
 
 
 def _numbers(value) -> bool:
@@ -181,7 +181,7 @@ def _numbers(value) -> bool:
 def length_problems(family, sample) -> list[str]:
     """What is wrong with a family's ``length`` (family.yaml, or ``sample.families``) and its ``sample.counts``
     entry, as messages."""
-    given = (sample.get("families") or {}).get(family.name) or {}
+    given = (sample.families or {}).get(family.name) or {}
     out = _override_problems(family.name, given)
     if out:
         return out
@@ -199,7 +199,7 @@ def length_problems(family, sample) -> list[str]:
     labels = length.get("labels")
     if not out and labels is not None:
         out += _label_problems(where, labels, edges, bool(length.get("closed", False)))
-    given = (sample.get("counts") or {}).get(family.name)
+    given = (sample.counts or {}).get(family.name)
     if given is not None and family.unseen and int(given.train):
         out.append(f"sample.counts.{family.name}.train={given.train}: an unseen family has no training problems")
     return out

@@ -30,7 +30,7 @@ from omegaconf import OmegaConf
 
 from pipeline.schema import cot, executor, gen_domains, llm, planner, report, root, sample, solve, train
 from pipeline.schema import eval as eval_
-from pipeline.schema.build import build
+from pipeline.schema.build import as_node, build
 from pipeline.schema.check import Variants, Walker, unhashed
 
 GROUP = "schema"
@@ -108,15 +108,15 @@ def check_run(
 def build_run(config: Mapping[str, Any], blocks: Mapping[str, type] | None = None) -> Any:
     """The typed run config of a plain config that :func:`check_run` passed: a :class:`~pipeline.schema.root.Root`
     whose groups are attributes of their schemas' types (``cfg.solve.ff``); a top-level key without a schema
-    (a plugin stage's own group) stays a plain mapping. ``blocks``: schemas of extra keys by dotted path
-    (``{"train.dpo": Dpo}``: a training method's own block)."""
+    (a plugin stage's own group) is a read-only config node of its values. ``blocks``: schemas of extra keys
+    by dotted path (``{"train.dpo": Dpo}``: a training method's own block)."""
     schemas = groups()
     root_keys = {f.name for f in dataclasses.fields(root_schema())}
     out = build({k: v for k, v in config.items() if k in root_keys}, root_schema(), "", blocks)
     for key, value in config.items():
         if key in root_keys or key == "hydra":
             continue
-        setattr(out, key, build(value, schemas[key], key, blocks) if key in schemas else value)
+        setattr(out, key, build(value, schemas[key], key, blocks) if key in schemas else as_node(value))
     return out
 
 

@@ -10,8 +10,8 @@ walker did not already accept, so it cannot fail on a checked config:
 - an Enum field keeps the YAML's text (``cfg.solve.mode == "ff"``): records, hashes and file names
   carry the same text, and the walker has checked that it is one of the choices;
 - keys a schema does not declare but allows (a training method's block ``train.<stage>``, a plugin's
-  group) are kept as plain mappings, as attributes of the same object (``cfg.train.dpo``), unless a
-  schema for them is passed in ``blocks`` (``{"train.dpo": Dpo}``).
+  group) are attributes of the same object (``cfg.train.dpo``): built as the schema passed for them in
+  ``blocks`` (``{"train.dpo": Dpo}``), else a read-only OmegaConf node of their values (``cfg.count.n``).
 
 The typed object is a snapshot: it is built once per run, and nothing writes to it. Hashes are still taken
 from the plain config (:func:`pipeline.config.stage_config`), so building changes no manifest.
@@ -23,6 +23,8 @@ import dataclasses
 from collections.abc import Mapping
 from enum import Enum
 from typing import Any, get_args, get_origin
+
+from omegaconf import OmegaConf
 
 from pipeline.schema.check import Variants, _hints, _optional
 
@@ -66,8 +68,17 @@ class _Builder:
             if key not in names:
                 where = _join(path, key)
                 block = self.blocks.get(where)
-                setattr(obj, key, self.node(value[key], block, where) if block else value[key])
+                setattr(obj, key, self.node(value[key], block, where) if block else as_node(value[key]))
         return obj
+
+
+def as_node(value: Any) -> Any:
+    """A value no schema describes, with attribute access and read-only (a plugin's group); scalars as they are."""
+    if isinstance(value, (dict, list)):
+        node = OmegaConf.create(value)
+        OmegaConf.set_readonly(node, True)
+        return node
+    return value
 
 
 def _join(path: str, key: Any) -> str:

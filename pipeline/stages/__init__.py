@@ -95,6 +95,9 @@ class Stage:
     config_keys: ClassVar[tuple[str, ...] | None] = None
     # Dotted keys inside config_keys that do not change this stage's results (not hashed).
     config_ignore: ClassVar[tuple[str, ...]] = ()
+    # The schemas of the stage's own blocks by dotted path (a training method's train.<name>): ctx.cfg builds
+    # them as these dataclasses (validate_config checks them).
+    config_blocks: ClassVar[dict[str, type]] = {}
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)

@@ -57,7 +57,7 @@ class BaseModel(Stage):
         if ctx.cfg.model.path is None:
             source = _tiny(ctx, model_dir)
         else:
-            source = given_source(str(ctx.cfg.model.path))
+            source = given_source(ctx.cfg.model.path)
             shutil.rmtree(model_dir, ignore_errors=True)  # a tiny model of an earlier run is not the base now
         ctx.write("source", source)
         log.info("base_model: %s (%s)", source["path"] or model_dir, source["kind"])
@@ -105,7 +105,7 @@ def build_tiny(ctx, model_dir: Path) -> None:
         seed=t.seed,
         max_positions=t.max_positions,
         init_std=t.init_std,
-        pieces=str(t.get("pieces", "gpt2")),
+        pieces=t.pieces,
     )
     shutil.rmtree(model_dir, ignore_errors=True)
     tmp.rename(model_dir)
@@ -116,7 +116,7 @@ def base_model_source(ctx) -> dict:
     source = ctx.read(BaseModel.source)
     wanted = ctx.cfg.model.path
     held = source.get("model_path")
-    if (None if wanted is None else str(wanted)) != held:
+    if wanted != held:
         what = f"model.path={held}" if held is not None else "the tiny model (model.path=null)"
         asked = f"model.path={wanted}" if wanted is not None else "model.path=null (the tiny model)"
         raise PipelineError(

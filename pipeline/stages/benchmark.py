@@ -66,9 +66,9 @@ def set_plan(family, spec, bench, sample, count: int) -> FamilyPlan:
     """The quotas of ``count`` problems of one set (all of split eval), as ``spec.lengths`` says."""
     lo, hi = family.size_range((sample.generic.goal_atoms.min, sample.generic.goal_atoms.max))
     if spec.lengths == "uniform":
-        edges = [float(v) for v in bench.bins]
+        edges = bench.bins
         quotas = {"eval": split_by_ratio(count, [1] * (len(edges) - 1))}
-        return FamilyPlan(edges, quotas, range(lo, hi + 1), int(bench.max_length))
+        return FamilyPlan(edges, quotas, range(lo, hi + 1), bench.max_length)
     length = family.length or {}
     edges = [float(v) for v in length.get("bins", sample.bins)]
     weights = list(length.get("eval_ratio") or [1] * (len(edges) - 1))
@@ -85,14 +85,14 @@ def set_plan(family, spec, bench, sample, count: int) -> FamilyPlan:
 
 def set_seed(seed: int, family: str, task_type: str | None) -> int:
     """The draws' seed of one set: from benchmark.seed, the family and the task type (31 bits)."""
-    return int(content_hash(["benchmark", int(seed), family, task_type or ""], length=8), 16) & 0x7FFFFFFF
+    return int(content_hash(["benchmark", seed, family, task_type or ""], length=8), 16) & 0x7FFFFFFF
 
 
 def groups(spec) -> list[tuple[str | None, int]]:
     """(task type or None for any, problems) of one set."""
     if spec.per_task_type is not None:
-        return [(str(t), int(n)) for t, n in spec.per_task_type.items()]
-    return [(None, int(spec.n))]
+        return list(spec.per_task_type.items())
+    return [(None, spec.n)]
 
 
 @register

@@ -33,7 +33,7 @@ import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
 from pipeline import cost
 from pipeline.cost import CostRow
@@ -326,7 +326,7 @@ class Evaluate(Stage):
 
     def _source(self, ctx) -> tuple[list[Problem], Path]:
         """The problems to choose from and the folder their files are relative to."""
-        folder = ctx.cfg.eval.get("benchmark")
+        folder = ctx.cfg.eval.benchmark
         if folder is None:
             return ctx.read(SampleProblems.problems), ctx.path(SampleProblems.pddl)
         if own_benchmark(ctx.cfg):
@@ -339,7 +339,7 @@ class Evaluate(Stage):
 
     def _problems(self, ctx) -> tuple[list[Problem], Path]:
         limit = ctx.cfg.eval.limit
-        benchmark = ctx.cfg.eval.get("benchmark") is not None
+        benchmark = ctx.cfg.eval.benchmark is not None
         source, files = self._source(ctx)
         out, per_family = [], {}
         for p in source:
@@ -355,37 +355,37 @@ class Evaluate(Stage):
     def _params(self, ctx, row: Row, baseline: str) -> dict:
         e = ctx.cfg.eval
         # The episode reads the plan with eval.extract and scores it before the answer is stored: in the key.
-        extract = str(e.get("extract", "lenient"))
+        extract = e.extract
         # The prompt's format (cot.format): the models are asked in the one they were trained on.
-        shape = format_key(str(OmegaConf.select(ctx.cfg, "cot.format", default="paper")))
+        shape = format_key(ctx.cfg.cot.format)
         # A kind's own settings (grid: the game rules and the filter), in the runs that have a family of that kind.
-        own = kind_settings(ctx.cfg)
+        own = kind_settings(ctx.config)
         if own:  # the style the models were trained in decides the parts a grid prompt asks for
-            own["style"] = str(ctx.cfg.cot.style)
+            own["style"] = ctx.cfg.cot.style
         if row.kind == "planner":
             return {
-                "planner_mode": str(e.planner_mode),
-                "planner_timeout": float(ctx.cfg.planner.timeout),
-                "memory_mb": int(ctx.cfg.planner.memory_mb),
+                "planner_mode": e.planner_mode,
+                "planner_timeout": ctx.cfg.planner.timeout,
+                "memory_mb": ctx.cfg.planner.memory_mb,
                 "extract": extract,
                 **own,
             }
         if row.kind in ("random", "policy"):
-            return {"seed": int(e.seed), "extract": extract, **shape, **own}
+            return {"seed": e.seed, "extract": extract, **shape, **own}
         sampled = baseline in ("majority", "pass_k")
-        temperature, cuts = float(e.sample_temperature) if sampled else 0.0, {}
+        temperature, cuts = e.sample_temperature if sampled else 0.0, {}
         # eval.decoding=model: the model card's sampling (model.sampling) for every answer of its rows,
         # greedy ones included; rows whose model has no preset keep the greedy / sample_temperature default.
-        card = row_sampling(row, ctx.cfg) if str(e.get("decoding", "greedy")) == "model" else None
+        card = row_sampling(row, ctx.cfg) if e.decoding == "model" else None
         if card is not None:
-            temperature = float(card["temperature"])
-            cuts = {"top_p": float(card["top_p"]), "top_k": int(card["top_k"]), "min_p": float(card["min_p"])}
+            temperature = card["temperature"]
+            cuts = {"top_p": card["top_p"], "top_k": card["top_k"], "min_p": card["min_p"]}
         params = {
-            "max_new_tokens": int(e.max_new_tokens),
-            "k": int(e.k) if sampled else 1,
-            "seed": int(e.seed),
-            "backend": str(e.backend),
-            "dtype": str(e.dtype),
+            "max_new_tokens": e.max_new_tokens,
+            "k": e.k if sampled else 1,
+            "seed": e.seed,
+            "backend": e.backend,
+            "dtype": e.dtype,
             "temperature": temperature,
             "instruction": e.prompt_cot_instruction if baseline == "prompt_cot" else None,
             "extract": extract,
@@ -420,11 +420,11 @@ class Evaluate(Stage):
         if not problems:
             where = (
                 f"eval.benchmark={e.benchmark} holds no problem"
-                if e.get("benchmark") is not None
+                if e.benchmark is not None
                 else "sample_problems kept no eval-split or unseen problem"
             )
             raise StageFailed(f"the evaluation set is empty: {where}")
-        if e.get("benchmark") is not None:
+        if e.benchmark is not None:
             log.info(
                 "evaluate: benchmark %s: %d problems of %s",
                 e.benchmark,
@@ -445,7 +445,7 @@ class Evaluate(Stage):
         # The reference rows answer once, as they are; the model rows with every baseline.
         fixed = {"planner": "planner", "random": "plain", "policy": "plain"}
         plan_rows = [(row, b) for row in rows for b in ([fixed[row.kind]] if row.kind in fixed else e.baselines)]
-        labels = [row_label(row, b, int(e.k)) for row, b in plan_rows]
+        labels = [row_label(row, b, e.k) for row, b in plan_rows]
         if len(set(labels)) != len(labels):
             raise ConfigError(["eval.models x eval.baselines: two rows get the same label"])
         records: list[EvalAnswer] = []
@@ -456,9 +456,9 @@ class Evaluate(Stage):
             if row.kind in fixed:
                 outcomes = ctx.map(planner_one, items, progress=f"evaluate {label}")
             else:
-                answers = _ModelAnswers(row, ctx.cfg, items[0].payload.params)
+                answers = _ModelAnswers(row, ctx.config, items[0].payload.params)
                 try:
-                    outcomes = ctx.map(answers, items, progress=f"evaluate {label}", batch=int(e.chunk))
+                    outcomes = ctx.map(answers, items, progress=f"evaluate {label}", batch=e.chunk)
                 finally:
                     answers.close()
             records += [r for o in outcomes for r in o.records]

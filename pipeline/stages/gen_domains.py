@@ -26,7 +26,7 @@ processes; LLM domains one family at a time in this process.
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -43,6 +43,7 @@ from pipeline.outputs import Output
 from pipeline.pddl.parse import domain_name_of
 from pipeline.prompts import render_chat
 from pipeline.records import DomainAttempt, DomainResult, Reason, Rejection
+from pipeline.schema.gen_domains import GenDomains as GenDomainsSettings
 from pipeline.stages import Stage, register
 from pipeline.work import Item, Outcome
 
@@ -56,7 +57,9 @@ def _family_files_hash(family: Family) -> str:
     return content_hash(parts)
 
 
-def sampled_problems(family_ref: str, family: Family, n: int, seed: int, g: dict) -> list[tuple[str, str]]:
+def sampled_problems(
+    family_ref: str, family: Family, n: int, seed: int, g: GenDomainsSettings
+) -> list[tuple[str, str]]:
     """``n`` small problems for the family's reference domain, as (name, PDDL text).
 
     They cycle through the ``gen_domains.validation.sizes`` smallest sizes of the family (of the generic
@@ -66,9 +69,9 @@ def sampled_problems(family_ref: str, family: Family, n: int, seed: int, g: dict
         return []
     from pipeline.sampling.draws import DraftSpec, make_draft
 
-    walk = g["walk"]
-    lo, hi = family.size_range((walk["goal_atoms"]["min"], walk["goal_atoms"]["max"]))
-    cycle = max(1, min(hi - lo + 1, int(g["validation"]["sizes"])))
+    walk = g.walk
+    lo, hi = family.size_range((walk.goal_atoms.min, walk.goal_atoms.max))
+    cycle = max(1, min(hi - lo + 1, g.validation.sizes))
     task_types = list(family.task_types) or [""]
     out = []
     for i in range(n):
@@ -79,8 +82,8 @@ def sampled_problems(family_ref: str, family: Family, n: int, seed: int, g: dict
             i,
             lo + i % cycle,
             task_types[i % len(task_types)],
-            int(walk["max_walk"]),
-            int(walk["pre_walk"]),
+            walk.max_walk,
+            walk.pre_walk,
         )
         out.append((f"sampled-{i}", make_draft(spec).problem))
     return out
@@ -99,7 +102,7 @@ class DomainJob:
 
     ref: str  # the family as named in families=[...]
     family: Family
-    settings: dict  # gen_domains
+    settings: GenDomainsSettings  # ctx.cfg.gen_domains
 
 
 def _outcome(result: DomainResult, attempts: list[DomainAttempt]) -> Outcome:
@@ -114,7 +117,7 @@ def _outcome(result: DomainResult, attempts: list[DomainAttempt]) -> Outcome:
 def domain_one(job: DomainJob) -> Outcome:
     """The reference or learned domain of one family (pure: no LLM, so it runs in worker processes)."""
     g, family = job.settings, job.family
-    if g["source"] == "reference":
+    if g.source == "reference":
         return _outcome(DomainResult(family.name, "reference", "ok", domain=family.domain_file.read_text()), [])
     domain, info = _learn(job.ref, family, g)
     return _outcome(_with_quality(job, DomainResult(family.name, "learn", "ok", domain=domain, learned=info)), [])
@@ -187,21 +190,21 @@ class GenDomains(Stage):
         return problems
 
     def items(self, ctx) -> list[Item]:
-        cfg = ctx.cfg
-        settings = OmegaConf.to_container(cfg.gen_domains, resolve=True)
+        g = ctx.cfg.gen_domains
+        hashed = OmegaConf.to_container(ctx.config.gen_domains, resolve=True)  # the item's key: as composed
         # without the llm keys that only change speed (concurrency, cache folder, ...)
-        llm_settings = stage_config(cfg, ("llm",))["llm"] if settings["source"] == "llm" else None
+        llm_settings = stage_config(ctx.config, ("llm",))["llm"] if g.source == "llm" else None
         items = []
-        for ref in cfg.families:
-            family = load_family(ref, require_domain=settings["source"] != "llm")
-            key = ctx.key("gen_domains", family.name, _family_files_hash(family), settings, llm_settings)
-            items.append(Item(key, DomainJob(str(ref), family, settings)))
+        for ref in ctx.cfg.families:
+            family = load_family(ref, require_domain=g.source != "llm")
+            key = ctx.key("gen_domains", family.name, _family_files_hash(family), hashed, llm_settings)
+            items.append(Item(key, DomainJob(ref, family, g)))
         return items
 
     def run(self, ctx) -> dict:
         items = self.items(ctx)
         if ctx.cfg.gen_domains.source == "llm":
-            answer = _LLMDomains(ctx.cfg)
+            answer = _LLMDomains(ctx.config)
             outcomes = ctx.map(answer, items, progress="gen_domains", batch=1)
             usage = answer.llm.usage.to_dict() if answer.llm is not None else None
         else:
@@ -233,11 +236,11 @@ class GenDomains(Stage):
 
 
 # ---- one family ----------------------------------------------------------------------------
-def _suite(ref: str, family: Family, g: dict, demos: list[dict]) -> Suite:
+def _suite(ref: str, family: Family, g: GenDomainsSettings, demos: list[dict]) -> Suite:
     problems = [(p.name, p.read_text()) for p in family.example_problems]
-    v = g["validation"]
-    problems += sampled_problems(ref, family, int(v["sampled_problems"]), int(v["seed"]), g)
-    return Suite(problems, demos, float(g["validation"]["timeout"]), g["validation"]["planner"])
+    v = g.validation
+    problems += sampled_problems(ref, family, v.sampled_problems, v.seed, g)
+    return Suite(problems, demos, v.timeout, v.planner)
 
 
 def _llm_domain(job: DomainJob, llm, params, attempts: list[DomainAttempt]) -> tuple[str | None, dict]:
@@ -250,12 +253,12 @@ def _llm_domain(job: DomainJob, llm, params, attempts: list[DomainAttempt]) -> t
     messages = render_chat(
         "gen_domain",
         description=family.description_file.read_text(),
-        examples=[p.read_text() for p in family.example_problems[: int(g["prompt_examples"])]],
-        demos=[_demo_lines(d) for d in demos[: int(g["prompt_demos"])]],
+        examples=[p.read_text() for p in family.example_problems[: g.prompt_examples]],
+        demos=[_demo_lines(d) for d in demos[: g.prompt_demos]],
         domain_name=family.name,
     )
     validated = None
-    rounds = 1 + int(g["max_repairs"])
+    rounds = 1 + g.max_repairs
     for rnd in range(rounds):
         # A new seed each round: a cached or replayed answer to the same request would repeat itself.
         gen = llm.generate([messages], replace(params, seed=params.seed + rnd))[0]
@@ -291,22 +294,22 @@ def _llm_domain(job: DomainJob, llm, params, attempts: list[DomainAttempt]) -> t
         messages = render_chat("repair_domain", domain=domain, problem=failure.problem or "(none)", error=failure.error)
     if validated is None:
         return None, {"reason": f"no valid domain after {rounds} round(s): {attempts[-1].error}"}
-    if not g["prune"]:
+    if not g.prune:
         return validated, {}
     trusted = replace(suite, trusted_domain=validated)
     pruned, removed = prune(
-        validated, domain_name_of(validated), lambda text: trusted.run(text) is None, int(g["max_prune_checks"])
+        validated, domain_name_of(validated), lambda text: trusted.run(text) is None, g.max_prune_checks
     )
     return pruned, {"pruned": removed}
 
 
-def _learn(ref: str, family: Family, g: dict) -> tuple[str, dict]:
+def _learn(ref: str, family: Family, g: GenDomainsSettings) -> tuple[str, dict]:
     from pipeline.learn import sam
 
     # The family's demos.jsonl, else problems sampled and solved with the reference domain.
-    demos = sam.family_demos(ref, int(g["demos"]), seed=int(g["demos_seed"]), walk=g["walk"])
+    demos = sam.family_demos(ref, g.demos, seed=g.demos_seed, walk=asdict(g.walk))
     signature = sam.Signature.from_domain(family.domain_file.read_text(), str(family.domain_file))
-    regime = g["sam_regime"]
+    regime = g.sam_regime
     if regime == "auto":
         # Untyped domains make the positive regime's conservative deletes explode (every lifted atom
         # over the parameters, type predicates included) and Fast Downward chokes on the result;
@@ -321,11 +324,11 @@ def _learn(ref: str, family: Family, g: dict) -> tuple[str, dict]:
     }
 
 
-def _quality(ref: str, family: Family, domain: str, g: dict) -> dict:
+def _quality(ref: str, family: Family, domain: str, g: GenDomainsSettings) -> dict:
     from pipeline.learn.quality import domain_quality
 
-    q = g["quality"]
-    problems = [text for _, text in sampled_problems(ref, family, int(q["problems"]), int(q["seed"]), g)]
-    result = domain_quality(domain, family.domain_file.read_text(), problems, timeout=float(q["timeout"]))
+    q = g.quality
+    problems = [text for _, text in sampled_problems(ref, family, q.problems, q.seed, g)]
+    result = domain_quality(domain, family.domain_file.read_text(), problems, timeout=q.timeout)
     keep = ("soundness", "completeness", "problems", "candidate_solved", "reference_solved")
     return {k: v for k, v in result.items() if k in keep}

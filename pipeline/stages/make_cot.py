@@ -376,9 +376,9 @@ class MakeCot(Stage):
         cfg = ctx.cfg
         problems = {p.id: p for p in ctx.read(SampleProblems.problems)}
         files = ctx.path(SampleProblems.pddl)
-        settings = self._answer_settings(cfg, descriptions or {})
-        plans = list(cfg.cot.plans)
-        style = str(cfg.cot.style)
+        settings = self._answer_settings(ctx.config, descriptions or {})  # part of each key: as composed
+        plans = cfg.cot.plans
+        style = cfg.cot.style
         solutions = list(ctx.read(Solve.solutions))
         examples = None
         if style == "llm" and cfg.cot.example.source == "template":
@@ -386,16 +386,16 @@ class MakeCot(Stage):
                 problems,
                 solutions,
                 files,
-                int(cfg.cot.example.steps),
-                OmegaConf.to_container(cfg.cot.template, resolve=True),
+                cfg.cot.example.steps,
+                settings["example"]["template"],  # the template's settings as composed (in the key)
                 descriptions or {},
-                int(cfg.cot.seed),
+                cfg.cot.seed,
             )
         self.examples: dict[str, str | None] = {}  # family -> the example problem most jobs got (stats)
         self.skipped: Counter = Counter()
         items, seen = [], set()
         if cfg.cot.per_problem == "one" and style != "direct":
-            solutions = one_plan_per_problem(solutions, plans, int(cfg.cot.seed))
+            solutions = one_plan_per_problem(solutions, plans, cfg.cot.seed)
         for sol in solutions:
             p = problems.get(sol.problem_id)
             if p is None:
@@ -426,7 +426,7 @@ class MakeCot(Stage):
                 if example is None:
                     self.skipped["no_example_for_family"] += 1
             text = example.text if example else ""
-            job = CotJob(p, sol, files, style, str(cfg.cot.paraphrase), settings, seed, text)
+            job = CotJob(p, sol, files, style, cfg.cot.paraphrase, settings, seed, text)
             extra = (content_hash(text),) if text else ()
             items.append(Item(ctx.key("make_cot", seed, content_hash(p.to_json()), sol.to_json(), *extra), job))
         return items
@@ -436,8 +436,8 @@ class MakeCot(Stage):
         items = self.items(ctx, descriptions)
         title = f"make_cot ({ctx.cfg.cot.style})"
         if self._uses_llm(ctx.cfg):
-            answer = _LLMAnswers(ctx.cfg, descriptions)
-            outcomes = ctx.map(answer, items, progress=title, batch=int(ctx.cfg.cot.llm.chunk))
+            answer = _LLMAnswers(ctx.config, descriptions)
+            outcomes = ctx.map(answer, items, progress=title, batch=ctx.cfg.cot.llm.chunk)
             failures = answer.failures
             del answer  # free the model (GPU memory) before later stages run in this process
             gc.collect()
@@ -461,10 +461,10 @@ class MakeCot(Stage):
         return self.finish(ctx, items, outcomes, failures)
 
     @staticmethod
-    def _descriptions(cfg: DictConfig) -> dict[str, str]:
+    def _descriptions(cfg) -> dict[str, str]:
         out = {}
         for ref in cfg.families:
-            fam = load_family(str(ref), require_domain=False)
+            fam = load_family(ref, require_domain=False)
             out[fam.name] = fam.description_file.read_text(encoding="utf-8")
         return out
 
@@ -483,20 +483,18 @@ class MakeCot(Stage):
             [r.to_json() for r in sft],
             [p.to_json() for p in pairs],
             tokenizer,
-            max_length=int(ctx.cfg.train.max_length),
+            max_length=ctx.cfg.train.max_length,
         )
         st["rejected"] = dict(Counter(str(r.reason) for r in ctx.rejections))
         st["skipped"] = dict(self.skipped)
-        st["checks"] = verdicts.checks_stats(judged, str(c.checks), str(c.style))
-        st["paraphrase"] = verdicts.paraphrase_stats(sft, str(c.paraphrase))
+        st["checks"] = verdicts.checks_stats(judged, c.checks, c.style)
+        st["paraphrase"] = verdicts.paraphrase_stats(sft, c.paraphrase)
         if getattr(self, "examples", None):
-            st["example"] = {"source": str(c.example.source), "steps": int(c.example.steps), "by_family": self.examples}
+            st["example"] = {"source": c.example.source, "steps": c.example.steps, "by_family": self.examples}
         ctx.write("stats", st)
         ctx.write(
             "card",
-            card.card_text(
-                ctx.cfg.run, st, [r.to_json() for r in sft], [p.to_json() for p in pairs], int(c.card_samples)
-            ),
+            card.card_text(ctx.cfg.run, st, [r.to_json() for r in sft], [p.to_json() for p in pairs], c.card_samples),
         )
         if items and not sft:
             raise StageFailed(f"make_cot kept no record; see {ctx.dir / 'rejected.jsonl'}")
@@ -538,7 +536,8 @@ class MakeCot(Stage):
         return kept
 
     def _pairs(self, ctx, items: list[Item], sft: list[CotRecord]) -> list[PreferencePair]:
-        settings = {**OmegaConf.to_container(ctx.cfg.cot.preference, resolve=True), "seed": int(ctx.cfg.cot.seed)}
+        # The kind draws its pairs' choices from these (plain, as composed: they seed its generator).
+        settings = {**OmegaConf.to_container(ctx.config.cot.preference, resolve=True), "seed": ctx.cfg.cot.seed}
         problems = {it.payload.problem.id: it.payload for it in items}
         by_problem: dict[str, list[CotRecord]] = {}
         for r in sft:

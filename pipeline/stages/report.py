@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import logging
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import OmegaConf
 
 from pipeline.kinds import kinds
 from pipeline.outputs import Output
@@ -28,18 +28,21 @@ from pipeline.train.methods import methods
 log = logging.getLogger("pipeline.report")
 
 
-def _settings(r: DictConfig) -> Settings:
+def _settings(ctx) -> Settings:
+    """The report's settings from its typed block (ctx.cfg.report); the kinds' sections read their own keys in the
+    group as composed (TaskKind.report_keys)."""
+    r = ctx.cfg.report
     return Settings(
-        title=str(r.title),
-        digits=int(r.digits),
-        published=bool(r.published),
-        plots=bool(r.plots),
-        html=bool(r.html),
-        dpi=int(r.dpi),
-        value_labels_max=int(r.value_labels_max),
-        overall=str(r.overall),
-        overall_exclude=tuple(str(f) for f in r.overall_exclude),
-        config=OmegaConf.to_container(r, resolve=True),
+        title=r.title,
+        digits=r.digits,
+        published=r.published,
+        plots=r.plots,
+        html=r.html,
+        dpi=r.dpi,
+        value_labels_max=r.value_labels_max,
+        overall=r.overall,
+        overall_exclude=tuple(r.overall_exclude),
+        config=OmegaConf.to_container(ctx.config.report, resolve=True),
     )
 
 
@@ -54,7 +57,7 @@ def kind_answers(ctx) -> list:
 def _compared(ctx, s: Settings) -> list:
     """The runs of report.compare_runs (this run's own folder skipped), each read from its folder."""
     outputs, out = ctx.run_dir.parent, []
-    for spec in dict.fromkeys(str(x) for x in ctx.cfg.report.compare_runs):
+    for spec in dict.fromkeys(ctx.cfg.report.compare_runs):
         if folder_of(spec, outputs).resolve() == ctx.run_dir.resolve():
             continue
         out.append(read_run(spec, outputs, s.overall, list(s.overall_exclude)))
@@ -81,7 +84,7 @@ class Report(Stage):
 
     def run(self, ctx) -> dict:
         inputs = read_inputs(ctx)
-        settings = _settings(ctx.cfg.report)
+        settings = _settings(ctx)
         inputs.compared = _compared(ctx, settings)
         r = render(inputs, ctx.dir, settings, kind_answers(ctx))
         ctx.write("report", r.markdown)

@@ -48,15 +48,17 @@ class Solve(Stage):
 
     def items(self, ctx) -> list[Item]:
         files = str(ctx.path(SampleProblems.pddl))
-        settings = {
-            "solve": OmegaConf.to_container(ctx.cfg.solve, resolve=True),
-            "planner": OmegaConf.to_container(ctx.cfg.planner, resolve=True),
-            **kind_settings(ctx.cfg),  # a kind's own settings, in the runs that have a family of that kind
+        own = kind_settings(ctx.config)  # a kind's own settings, in the runs that have a family of that kind
+        # The key: the settings as composed (plain); the work gets them typed.
+        hashed = {
+            "solve": OmegaConf.to_container(ctx.config.solve, resolve=True),
+            "planner": OmegaConf.to_container(ctx.config.planner, resolve=True),
+            **own,
         }
+        settings = {"solve": ctx.cfg.solve, "planner": ctx.cfg.planner, **own}
         # The key covers the whole record (its files' paths and its draw's key, which covers the domain's text).
         return [
-            Item(ctx.key("solve", p.to_json(), settings), (p, files, settings))
-            for p in ctx.read(SampleProblems.problems)
+            Item(ctx.key("solve", p.to_json(), hashed), (p, files, settings)) for p in ctx.read(SampleProblems.problems)
         ]
 
     def finish(self, ctx, items: list[Item], outcomes: list[Outcome]) -> dict:

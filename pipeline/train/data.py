@@ -52,8 +52,8 @@ def load(ctx, output: Output | str):
     out = MakeCot.output(output) if isinstance(output, str) else output
     hint = f"rerun `python -m pipeline stage=make_cot run={ctx.cfg.run} force=true`"
     dd = load_datasets(ctx.path(out), DATASETS[out.name], hint)
-    rows = ctx.cfg.train.get("rows")
-    if rows is not None and hashes_rows(ctx.stage, ctx.cfg):
+    rows = ctx.cfg.train.rows
+    if rows is not None and hashes_rows(ctx.stage, ctx.config):
         dd["train"] = select_rows(dd["train"], rows, ctx.cfg.train.seed, DATASETS[out.name])
         log.info(
             "train.rows=%d: training on %d seeded rows of the %s train split",

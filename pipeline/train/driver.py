@@ -68,8 +68,8 @@ def run(ctx, method: Method) -> dict:
     """Train (or find trained) this stage's model; returns the manifest summary."""
     _refuse_unseen_processes()
     _check_launch(ctx.cfg)
-    stage = ctx.stage
-    key = ctx.key("train", stage_config(ctx.cfg, stage.config_keys, stage.config_ignored(ctx.cfg)), ctx.upstream_hashes)
+    stage, config = ctx.stage, ctx.config  # the key: the stage's part of the config as composed
+    key = ctx.key("train", stage_config(config, stage.config_keys, stage.config_ignored(config)), ctx.upstream_hashes)
     [outcome] = ctx.map(lambda keys: [_train(ctx, method, k) for k in keys], [Item(key, key)], batch=1)
     done = outcome.records[0]
     if outcome.reused:
@@ -104,7 +104,7 @@ def _refuse_unseen_processes() -> None:
 def _check_launch(cfg) -> None:
     """A preset that expects ``accelerate launch --config_file X`` (train.accelerate_config) says so when it lacks
     it."""
-    expected = cfg.train.get("accelerate_config")
+    expected = cfg.train.accelerate_config
     if not expected:
         return
     from pipeline.train.model import under_deepspeed
@@ -222,7 +222,9 @@ def _fit(ctx, method: Method, start: Start, tok, train: data.Filtered, evals: da
     from pipeline.train.export import save_final
     from pipeline.train.progress import ProgressBar
 
-    cfg = ctx.cfg
+    # TRL's and PEFT's arguments are mapped from the composed config (pipeline.train.settings, model);
+    # the method's own block arrives typed, as ctx.cfg built it (its Method.block dataclass).
+    cfg = ctx.config
     precision = settings.precision(cfg)
     set_seed(cfg.train.seed)  # the LoRA init and the shuffling order follow the seed
     model = load_model(start.path, cfg, precision)
@@ -231,7 +233,7 @@ def _fit(ctx, method: Method, start: Start, tok, train: data.Filtered, evals: da
     bar = ProgressBar(method.name)
     parts = TrainerParts(
         cfg,
-        settings.method_block(cfg, method),
+        getattr(ctx.cfg.train, method.name) if method.block is not None else None,
         model,
         tok,
         train.dataset,

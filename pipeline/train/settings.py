@@ -16,7 +16,6 @@ from omegaconf import DictConfig, OmegaConf
 
 from pipeline.models.context import model_context
 from pipeline.models.folder import check_model_path
-from pipeline.schema.build import build
 from pipeline.schema.check import check as check_schema
 from pipeline.train.methods import BASE, Method
 
@@ -66,13 +65,6 @@ def block_problems(cfg: DictConfig, method: Method) -> list[str]:
         return [f"train.{method.name}: missing from the preset (conf/train/)"]
     problems = check_schema(OmegaConf.to_container(block, resolve=True), method.block, f"train.{method.name}")
     return [f"{p} from the preset (conf/train/)" if p.endswith(": missing") else p for p in problems]
-
-
-def method_block(cfg: DictConfig, method: Method):
-    """The method's ``train.<name>`` block built as its dataclass (None for a method without one); checked first."""
-    if method.block is None:
-        return None
-    return build(OmegaConf.to_container(cfg.train[method.name], resolve=True), method.block, f"train.{method.name}")
 
 
 def _qlora_problems() -> list[str]:

@@ -54,7 +54,8 @@ class TrainingStage(Stage):
 def training_stage(method: Method) -> type[TrainingStage]:
     """The stage class of one method."""
     doc = f"{method.name}: {method.summary}."
-    attrs = {"name": method.name, "method": method, "__doc__": doc, "__module__": __name__}
+    blocks = {f"train.{method.name}": method.block} if method.block is not None else {}
+    attrs = {"name": method.name, "method": method, "config_blocks": blocks, "__doc__": doc, "__module__": __name__}
     return type(f"{method.name.title().replace('_', '')}Stage", (TrainingStage,), attrs)
 
 

@@ -12,6 +12,11 @@ from pipeline.errors import ConfigError
 from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows, row_sampling
 
 
+def _ctx(cfg):
+    """A stage context's two views of one config (tests build it plain: attribute reads work on both)."""
+    return SimpleNamespace(cfg=cfg, config=cfg)
+
+
 def _folder(tmp_path, context: int):
     folder = tmp_path / "small"
     folder.mkdir()
@@ -42,13 +47,13 @@ def _cfg(models, budget, **model):
 def test_an_evaluation_budget_over_a_rows_context_is_refused_naming_the_keys(tmp_path):
     folder = _folder(tmp_path, 8192)
     with pytest.raises(ConfigError) as err:
-        resolve_rows(SimpleNamespace(cfg=_cfg([str(folder)], 16384)))
+        resolve_rows(_ctx(_cfg([str(folder)], 16384)))
     [problem] = err.value.problems
     assert problem.startswith(
         f"eval.max_new_tokens=16384: leaves no room for a prompt in the context of "
         f"eval.models row 'small': model={folder} (8192 tokens"
     )
-    assert [r.name for r in resolve_rows(SimpleNamespace(cfg=_cfg([str(folder)], 4096)))] == ["small"]
+    assert [r.name for r in resolve_rows(_ctx(_cfg([str(folder)], 4096)))] == ["small"]
 
 
 def test_the_tiny_models_rows_are_not_checked(tmp_path):
@@ -61,7 +66,7 @@ def test_the_tiny_models_rows_are_not_checked(tmp_path):
 
 
 def test_planner_and_server_rows_are_not_checked():
-    assert [r.name for r in resolve_rows(SimpleNamespace(cfg=_cfg(["planner"], 10**9)))] == ["planner"]
+    assert [r.name for r in resolve_rows(_ctx(_cfg(["planner"], 10**9)))] == ["planner"]
 
 
 def test_trained_rows_get_the_base_models_chat_template_kwargs_and_sampling():

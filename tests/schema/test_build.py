@@ -35,6 +35,8 @@ def to_plain(obj: Any) -> Any:
     """The typed config back to plain values, extra attributes included (what the YAML said)."""
     if dataclasses.is_dataclass(obj):
         return {k: to_plain(v) for k, v in vars(obj).items()}
+    if OmegaConf.is_config(obj):  # a key no schema describes: a read-only node of its values
+        return OmegaConf.to_container(obj)
     if isinstance(obj, list):
         return [to_plain(v) for v in obj]
     if isinstance(obj, dict):
@@ -61,7 +63,7 @@ def test_groups_are_their_schemas_types():
     typed = schema.build_run(composed("llm=openai"), blocks={"train.grpo": Grpo})
     assert isinstance(typed.train, Train) and isinstance(typed.train.lora, Lora)
     assert isinstance(typed.train.grpo, Grpo)  # a method's block, built as the schema passed for it
-    assert isinstance(typed.train.dpo, dict)  # no schema given: kept plain
+    assert OmegaConf.is_config(typed.train.dpo) and typed.train.dpo.beta == 0.1  # no schema given: a node
     assert isinstance(typed.llm, OpenAI)  # the variant its backend key picks
     assert isinstance(typed.solve.ff, bool)
     assert isinstance(schema.build_run(composed()).llm, Transformers) or typed.llm.backend == "openai"
@@ -92,7 +94,9 @@ def test_extra_blocks_stay_plain_unless_a_schema_is_given():
         n: int
 
     held = build({"n": 2, "toy": value}, Holder)
-    assert held.toy == value  # allowed extra key: kept as it is
+    assert OmegaConf.to_container(held.toy) == value and held.toy.other.x == 1  # allowed extra key: its values
+    with pytest.raises(Exception, match="read-only"):
+        held.toy.beta = 2  # the typed config is a snapshot: nothing writes to it
     typed = build({"n": 2, "toy": {"beta": 1}}, Holder, blocks={"toy": Toy})
     assert isinstance(typed.toy, Toy) and typed.toy.beta == 1.0 and type(typed.toy.beta) is float
 
@@ -102,3 +106,14 @@ def test_building_does_not_touch_the_plain_config_that_hashes_use():
     before = OmegaConf.to_yaml(OmegaConf.create(values))
     schema.build_run(values)
     assert OmegaConf.to_yaml(OmegaConf.create(values)) == before
+
+
+def test_the_run_config_builds_every_registered_stages_block():
+    from pipeline.config import typed_config
+    from pipeline.schema.train import Cpo, Dpo
+
+    with initialize_config_dir(str(CONF), version_base="1.3"):
+        cfg = compose("config", overrides=["train.dpo.beta=1"])
+    typed = typed_config(cfg)  # what ctx.cfg is: the training methods' blocks come from their Method.block
+    assert isinstance(typed.train.dpo, Dpo) and type(typed.train.dpo.beta) is float
+    assert isinstance(typed.train.cpo, Cpo) and isinstance(typed.train.grpo, Grpo)

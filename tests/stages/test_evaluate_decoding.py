@@ -6,6 +6,7 @@ from types import SimpleNamespace
 
 from support.pipeline_run import config
 
+from pipeline.config import typed_config
 from pipeline.evaluation.rows import Row
 from pipeline.stages.evaluate import Evaluate
 
@@ -14,7 +15,8 @@ FOLDER = Row("/models/x", "path", "/models/x", "g")
 
 
 def params(tmp_path, row, baseline, *overrides):
-    return Evaluate()._params(SimpleNamespace(cfg=config(tmp_path, *overrides)), row, baseline)
+    composed = config(tmp_path, *overrides)  # a stage context's two views: typed (ctx.cfg) and composed
+    return Evaluate()._params(SimpleNamespace(cfg=typed_config(composed), config=composed), row, baseline)
 
 
 def test_greedy_by_default_and_the_card_with_decoding_model(tmp_path):

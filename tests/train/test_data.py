@@ -133,11 +133,13 @@ def _ctx(tmp_path, stage: str, *overrides: str):
 
     from support.pipeline_run import config
 
+    from pipeline.config import typed_config
     from pipeline.stages import registry
 
     folder = tmp_path / "demo" / "make_cot"
     cfg = config(tmp_path, "run=demo", "train=tiny", *overrides)
-    return SimpleNamespace(cfg=cfg, stage=registry()[stage](), path=lambda out: folder / out.file)
+    stage = registry()[stage]()
+    return SimpleNamespace(cfg=typed_config(cfg), config=cfg, stage=stage, path=lambda out: folder / out.file)
 
 
 def test_load_cuts_every_methods_train_split_the_same_way_and_leaves_eval_whole(tmp_path):

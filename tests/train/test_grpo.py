@@ -154,8 +154,9 @@ def test_the_reward_trend_is_the_first_and_last_logged_mean_reward():
 def test_the_block_is_checked_against_its_schema():
     from support.pipeline_run import config
 
+    from pipeline.config import typed_config
     from pipeline.train.methods import methods
-    from pipeline.train.settings import block_problems, method_block
+    from pipeline.train.settings import block_problems
 
     grpo = methods()["grpo"]
     assert block_problems(config("/tmp", "train=tiny"), grpo) == []
@@ -165,7 +166,7 @@ def test_the_block_is_checked_against_its_schema():
     problems = "\n".join(block_problems(bad, grpo))
     assert "train.grpo.num_generations=1" in problems and "train.grpo.extract" in problems
     assert "train.grpo.lagrangian.d: missing from the preset" in problems
-    typed = method_block(config("/tmp", "train=tiny", "train.grpo.beta=0"), grpo)
+    typed = typed_config(config("/tmp", "train=tiny", "train.grpo.beta=0")).train.grpo  # ctx.cfg's block
     assert type(typed.beta) is float and typed.beta == 0.0 and type(typed.num_generations) is int
     assert typed.lagrangian.enabled in (True, False) and isinstance(typed.extract, str)
 

@@ -100,26 +100,26 @@ def sample_family(ctx, family) -> Sampled:
     family = as_sampled(family, s)
     if not family.sizes:  # the size knob of a grid family is the house's side in cells: one 8x8 room by default
         family = replace(family, sizes={"min": DEFAULT_SIZE, "max": DEFAULT_SIZE})
-    grid = kind_settings(ctx.cfg)["grid"]
+    grid = kind_settings(ctx.config)["grid"]
     plan = FamilyPlan.for_family(family, s, family_counts(family, s))
     lo, hi = family.size_range((DEFAULT_SIZE, DEFAULT_SIZE))
     task_types = list(family.task_types or ["goto"])
     vocabulary = dict(family.vocabulary or {})
     gen = family.generator or DEFAULT_GENERATOR
     rng = random.Random(f"{s.seed}/{family.seed_name}/grid")
-    budget = max(1, plan.total) * int(s.max_draws_per_problem)
+    budget = max(1, plan.total) * s.max_draws_per_problem
     next_index = {split: 0 for split in SPLITS}
     kept: list[Problem] = []
     layouts: set[str] = set()
     drawn, dry = 0, 0
-    while not plan.done() and drawn < budget and dry < int(s.give_up_after):
+    while not plan.done() and drawn < budget and dry < s.give_up_after:
         draws = []
         short = [
             sp
             for sp in SPLITS
             if sp in plan.quotas and any(plan.quotas[sp][b] > plan.filled[sp][b] for b in range(len(plan.labels)))
         ]
-        for k in range(int(s.batch)):
+        for k in range(s.batch):
             # In turn among the splits still short: one whose bin cannot fill must not starve the other.
             split = short[k % len(short)]
             i = next_index[split]
@@ -130,7 +130,7 @@ def sample_family(ctx, family) -> Sampled:
                     family.name,
                     family.family_split,
                     gen,
-                    _seed(int(s.seed), family.seed_name, split, i),
+                    _seed(s.seed, family.seed_name, split, i),
                     plan.choose_size(rng),
                     task_type,
                     vocabulary,

@@ -85,18 +85,18 @@ class FamilySampler:
         self.domain_file = f"domains/{family.name}/domain.pddl"  # relative to the pddl folder
         self.domain_hash = content_hash(self.domain_src.read_text())
         self.labeler = family.labeler or s.labeler
-        self.seed = int(s.seed) if seed is None else int(seed)
+        self.seed = s.seed if seed is None else seed
         self.title = f"sample {family.name}{tag}"
         name = family.seed_name  # a twin steers as its base does: the same draws, renamed
         steering = f"{self.seed}/{name}/steering" if not tag else f"{self.seed}/{name}{tag}/steering"
         self.rng = random.Random(steering)
         self.task_types = (list(task_types) if task_types is not None else list(family.task_types)) or [""]
-        self.budget = self.plan.total * int(s.max_draws_per_problem)
+        self.budget = self.plan.total * s.max_draws_per_problem
         self.index = 0
         self.seen: set[str] = seen if seen is not None else set()
         # sample.holdout=renaming: the split each renaming class went to, so a class is never in both splits
         self.class_split: dict[str, str] = {}
-        self.by_class = str(s.get("holdout", "exact")) == "renaming"
+        self.by_class = s.holdout == "renaming"
         # per split, the exact and renaming keys of the problems kept: the summary says how the splits overlap
         self.split_keys: dict[str, tuple[set[str], set[str]]] = {"train": (set(), set()), "eval": (set(), set())}
         self.kept: list[Problem] = []
@@ -107,7 +107,7 @@ class FamilySampler:
         target = self.files / self.domain_file
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(self.domain_src, target)
-        give_up = int(self.s.give_up_after)
+        give_up = self.s.give_up_after
         with progress_bar(self.plan.total, self.title) as bar:
             while not self.plan.done() and self.index < self.budget and self.stale < give_up:
                 self._batch(bar)
@@ -132,22 +132,22 @@ class FamilySampler:
             index=self.index,
             size=self.plan.choose_size(self.rng),
             task_type=self.rng.choice(self.task_types),
-            max_walk=int(generic.max_walk),
-            pre_walk=int(generic.pre_walk),
+            max_walk=generic.max_walk,
+            pre_walk=generic.pre_walk,
         )
         self.index += 1
         return DrawSpec(
             draft,
             self.labeler,
-            float(s.optimal_timeout),
+            s.optimal_timeout,
             s.fallback_mode,
-            float(s.fallback_timeout),
-            int(self.ctx.cfg.planner.memory_mb),
+            s.fallback_timeout,
+            self.ctx.cfg.planner.memory_mb,
         )
 
     def _batch(self, bar) -> None:
         """Draw one batch (the runner fans it out and caches it), then take the results in draw order."""
-        specs = [self._spec() for _ in range(min(int(self.s.batch), self.budget - self.index))]
+        specs = [self._spec() for _ in range(min(self.s.batch, self.budget - self.index))]
         items = [Item(draw_key(spec, self.domain_hash), spec) for spec in specs]
         # The family's bar counts kept problems, not draws: the map advances none of its own.
         outcomes = self.ctx.map(run_draw, items, progress=NullBar())
@@ -269,8 +269,8 @@ class FamilySampler:
         (train_exact, train_renaming), (eval_exact, eval_renaming) = self.split_keys["train"], self.split_keys["eval"]
         eval_problems = [p for p in self.kept if p.split == "eval"]
         return {
-            "rule": str(self.s.get("holdout", "exact")),
-            "dedupe": str(self.s.dedupe),
+            "rule": self.s.holdout,
+            "dedupe": self.s.dedupe,
             "train": sum(p.split == "train" for p in self.kept),
             "eval": len(eval_problems),
             "eval_in_train": len(eval_exact & train_exact),

@@ -97,26 +97,26 @@ def _reference(plans: _Plans, task: PlanningTask, problem: Problem) -> None:
 def solve_problem(problem: Problem, files: Path, settings: dict) -> Outcome:
     """Every plan of one problem (Solution records) and every planner call that found none (rejections).
 
-    ``settings``: ``{"solve": conf solve, "planner": conf planner}`` as plain dicts; every planner
-    call has ``planner.timeout`` seconds.
+    ``settings``: ``{"solve": ctx.cfg.solve, "planner": ctx.cfg.planner}`` (their schemas' dataclasses); every
+    planner call has ``planner.timeout`` seconds.
     """
     solve_cfg, planner_cfg = settings["solve"], settings["planner"]
     task = problem_task(problem, files)
     plans = _Plans(problem)
     if problem.reference_plan:
         _reference(plans, task, problem)
-    timeout = float(planner_cfg["timeout"])
-    want_ff = bool(solve_cfg.get("ff", True))
-    if not want_ff and int(solve_cfg["variants"]) == 0:
+    timeout = planner_cfg.timeout
+    want_ff = solve_cfg.ff
+    if not want_ff and solve_cfg.variants == 0:
         return Outcome(records=plans.solutions, rejections=plans.failures)  # the labelled plan only: no planner
-    with Session(task, int(planner_cfg["memory_mb"])) as session:
+    with Session(task, planner_cfg.memory_mb) as session:
         if want_ff:
-            mode = planner_cfg["mode"]
+            mode = planner_cfg.mode
             ff = session.solve(mode, timeout)
             # The FF plan is often the optimal one: say so.
             plans.planner("ff", mode, ff, **({"same_as": "optimal"} if tuple(ff.plan) in plans.seen else {}))
-        for mode in solve_cfg["variant_modes"]:
-            if plans.variants() >= int(solve_cfg["variants"]):
+        for mode in solve_cfg.variant_modes:
+            if plans.variants() >= solve_cfg.variants:
                 break
             r = session.solve(mode, timeout)
             if not r.status.found or tuple(r.plan) not in plans.seen:

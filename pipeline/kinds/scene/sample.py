@@ -93,7 +93,7 @@ def sample_family(ctx, family) -> Sampled:
     got = {split: dict.fromkeys(q, 0) for split, q in want.items()}
     gen = family.generator or DEFAULT_GENERATOR
     rng = random.Random(f"{s.seed}/{family.seed_name}/scene")
-    budget = max(1, sum(counts.values())) * int(s.max_draws_per_problem)
+    budget = max(1, sum(counts.values())) * s.max_draws_per_problem
     next_index = dict.fromkeys(SPLITS, 0)
     kept: list[Problem] = []
     queries: set[str] = set()
@@ -102,10 +102,10 @@ def sample_family(ctx, family) -> Sampled:
     def short():
         return [(split, sc) for split, q in want.items() for sc, n in q.items() if got[split][sc] < n]
 
-    while short() and drawn < budget and dry < int(s.give_up_after):
+    while short() and drawn < budget and dry < s.give_up_after:
         open_ = short()
         draws = []
-        for k in range(int(s.batch)):
+        for k in range(s.batch):
             split, scenario = open_[k % len(open_)]  # in turn among the (split, scenario) pairs still short
             i = next_index[split]
             next_index[split] += 1
@@ -114,7 +114,7 @@ def sample_family(ctx, family) -> Sampled:
                     family.name,
                     family.family_split,
                     gen,
-                    _seed(int(s.seed), family.seed_name, split, i),
+                    _seed(s.seed, family.seed_name, split, i),
                     rng.randint(lo, hi),
                     scenario,
                     dict(family.vocabulary or {}),
