@@ -59,6 +59,7 @@ def typed_config(cfg: DictConfig) -> Any:
     values, failed = plain(cfg)
     if failed:  # check_schema reports these before any stage runs; here only a bug
         raise ValueError(f"the config does not resolve: {'; '.join(failed.values())}")
+    kinds()  # the task kinds' groups and report keys are built as their schemas too
     return schema.build_run(values, _stage_blocks())
 
 
