@@ -19,7 +19,10 @@ SAMPLE = OmegaConf.create(
         "eval_ratio": 0.1,
         "bins": [0, 10, 20, float("inf")],
         "train_ratio": [2, 1, 1],
+        "eval_lengths": "uniform",
         "generic": {"goal_atoms": {"min": 1, "max": 12}},
+        "counts": {},  # every key the sample schema requires is there, as in a composed config
+        "families": {},
     }
 )
 
@@ -67,6 +70,8 @@ PAPER = OmegaConf.create(
         "eval_ratio": 0.1,
         "bins": [0, 10, 20, 30, float("inf")],
         "train_ratio": [6, 2, 1, 1],
+        "eval_lengths": "uniform",
+        "families": {},
         "generic": {"goal_atoms": {"min": 1, "max": 12}},
         # B.3.1: SFT examples per family and the held-out examples (80, 340, 227: an eval ratio of 0.1)
         "counts": {
