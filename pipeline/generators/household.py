@@ -597,15 +597,20 @@ class _Construction:
     steps so far; the tests on that state, and one method per kind of step."""
 
     def __init__(self, init: Iterable[Atom], goal: Iterable[Atom], max_steps: int) -> None:
-        init, goal = set(init), list(goal)
+        # The atoms in the order given, not a set's: a set of strings iterates in an order that changes with
+        # PYTHONHASHSEED, and the first table (where objects go aside) would change with it from run to run.
+        ordered, goal = list(dict.fromkeys(init)), list(goal)
+        init = set(ordered)
         self.max_steps = max_steps
         self.twice = handled_twice(init, goal)
-        self.pos: dict[str, tuple[str, str]] = {a[1][0]: (a[0], a[1][1]) for a in init if a[0] in POSITION_PREDICATES}
+        self.pos: dict[str, tuple[str, str]] = {
+            a[1][0]: (a[0], a[1][1]) for a in ordered if a[0] in POSITION_PREDICATES
+        }
         self.final = {a[1][0]: (a[0], a[1][1]) for a in goal if a[0] in POSITION_PREDICATES}
         self.assemble = {a[1][0] for a in goal if a[0] == "assembled" and a not in init}
-        self.base = {a[1][0]: a[1][1] for a in init if a[0] == "base-part"}
-        self.prev = {a[1][1]: a[1][0] for a in init if a[0] == "next-part"}
-        self.lid = {a[1][0]: a[0] for a in init if a[0] in ("open", "closed")}
+        self.base = {a[1][0]: a[1][1] for a in ordered if a[0] == "base-part"}
+        self.prev = {a[1][1]: a[1][0] for a in ordered if a[0] == "next-part"}
+        self.lid = {a[1][0]: a[0] for a in ordered if a[0] in ("open", "closed")}
         self.close_at_end = {a[1][0] for a in goal if a[0] == "closed"}
         tables = list(dict.fromkeys(f for kind, f in self.pos.values() if kind == "on-furniture"))
         self.aside = tables[0] if tables else None

@@ -3,6 +3,7 @@ and their generators in pipeline.generators.household."""
 
 from __future__ import annotations
 
+import os
 import random
 import re
 
@@ -130,3 +131,27 @@ def test_tiny_vocabularies_still_give_valid_problems(name):
 
 def test_vocabulary_names_drop_duplicates_after_conversion():
     assert hh.vocabulary_names(["Dining Table", "dining table", "tv stand"]) == ["dining-table", "tv-stand"]
+
+
+def test_the_certified_plans_do_not_depend_on_the_hash_seed():
+    """Set iteration order follows PYTHONHASHSEED: a plan built from a set's order would differ between runs."""
+    import subprocess
+    import sys
+
+    code = (
+        "import random\n"
+        "from pipeline.families import load_family\n"
+        "from pipeline.generators import household\n"
+        "for name in ('prepare_experiment', 'reorganize_room', 'machine_parts_assembly'):\n"
+        "    make, fam = getattr(household, name), load_family(name)\n"
+        "    for seed in range(15):\n"
+        "        print(make(random.Random(seed), 6, '', fam).meta.get('certified_plan'))\n"
+    )
+    runs = [
+        subprocess.run(
+            [sys.executable, "-c", code], env={**os.environ, "PYTHONHASHSEED": seed}, capture_output=True, text=True
+        )
+        for seed in ("1", "2")
+    ]
+    assert all(r.returncode == 0 for r in runs), runs[0].stderr
+    assert runs[0].stdout == runs[1].stdout and runs[0].stdout.count("(") > 100
