@@ -142,6 +142,8 @@ def test_later_stages_use_the_generated_domain(tmp_path):
     load_task(stage / "pddl" / rec["domain_file"], stage / "pddl" / rec["problem_file"])
 
 
+# slow (about 50 s on 2 cores): the fast suite keeps SAM's own soundness tests (tests/learn) and this stage's others
+@pytest.mark.slow
 def test_learn_is_sound_and_complete_on_100_problems(tmp_path):
     m = run_stage(
         tmp_path,

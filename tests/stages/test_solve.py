@@ -137,6 +137,8 @@ def _complete_lines(path: Path) -> int:
     return sum(1 for line in lines[:-1] if line.strip())  # the text after the last newline may be cut short
 
 
+# slow (about 65 s on 2 cores): the fast suite keeps test_runner's interrupted-run resume; this is the real SIGKILL
+@pytest.mark.slow
 def test_a_killed_solve_resumes_without_losing_or_repeating_a_record(solved, tmp_path):
     """SIGKILL `python -m pipeline stage=solve` once its cache has a few problems; the rerun (with one
     worker, not two) reuses them, computes the rest, and writes the uninterrupted run's solutions."""
