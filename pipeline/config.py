@@ -52,15 +52,21 @@ def _stage_blocks() -> dict[str, type]:
     return {path: schema for cls in registry().values() for path, schema in cls.config_blocks.items()}
 
 
+def _resolved(cfg: DictConfig) -> dict[str, Any]:
+    """The config as plain resolved values; check_schema reports a key that does not resolve before any stage
+    runs, so here one is only a bug."""
+    values, failed = plain(cfg)
+    if failed:
+        raise ValueError(f"the config does not resolve: {'; '.join(failed.values())}")
+    return values
+
+
 def typed_config(cfg: DictConfig) -> Any:
     """The run's config as the schema's dataclasses (:func:`pipeline.schema.build_run`): what stages and kinds read
     (``ctx.cfg.solve.ff`` is a bool; a stage's own block is its dataclass). Only for a config that passed
     :func:`check_schema`; hashes are taken from the composed config, never from this."""
-    values, failed = plain(cfg)
-    if failed:  # check_schema reports these before any stage runs; here only a bug
-        raise ValueError(f"the config does not resolve: {'; '.join(failed.values())}")
     kinds()  # the task kinds' groups and report keys are built as their schemas too
-    return schema.build_run(values, _stage_blocks())
+    return schema.build_run(_resolved(cfg), _stage_blocks())
 
 
 def check_schema(cfg: DictConfig) -> list[str]:
@@ -86,9 +92,7 @@ def stage_config(cfg: DictConfig, keys: tuple[str, ...] | None, ignore: tuple[st
     dotted keys in ``ignore`` (``train.dpo``: a DPO setting does not make sft stale).
     """
     kinds()  # their schemas say which of their keys are not hashed
-    full, failed = plain(cfg)
-    if failed:  # check_schema reports these before any stage runs; here only a bug
-        raise ValueError(f"the config does not resolve: {'; '.join(failed.values())}")
+    full = _resolved(cfg)
     out = full if keys is None else {k: full[k] for k in keys if k in full}
     for dotted in (*schema.unhashed_keys(out), *ignore):
         *parents, last = dotted.split(".")

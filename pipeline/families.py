@@ -339,16 +339,14 @@ def _load_twin(path: Path) -> ObfuscatedFamily:
 def family_problems(names: list[str]) -> list[str]:
     """Every problem of a run's ``families`` list on disk: a name that resolves to no family folder, and two
     names with the same folder name (stages key a family by it: its domain file, its problems would merge)."""
-    problems = []
+    problems: list[str] = []
+    by_folder: dict[str, list[str]] = {}  # folder name -> the names given for it
     for i, name in enumerate(names):
         try:
-            resolve_family(name)
+            by_folder.setdefault(resolve_family(name).name, []).append(name)  # family_name(), resolving once
         except FileNotFoundError as exc:
             problems.append(f"families[{i}]={name!r}: {exc}")
     if problems:
         return problems
-    by_folder: dict[str, list[str]] = {}
-    for name in names:
-        by_folder.setdefault(family_name(name), []).append(name)
     clashes = [f"{', '.join(given)} (both '{folder}')" for folder, given in by_folder.items() if len(given) > 1]
     return [f"families={names!r}: two families with the same folder name: {'; '.join(clashes)}"] if clashes else []
