@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import json
 import multiprocessing
 import statistics
@@ -29,7 +30,7 @@ import time
 from pathlib import Path
 
 from pipeline.kinds.grid.session import run_oracle
-from pipeline.kinds.grid.state import Rules
+from pipeline.kinds.groups import group_config
 from pipeline.worlds.houses import TASK_TYPES, generate_house
 
 
@@ -43,8 +44,13 @@ def specs_for(size: int, episodes: int) -> list[dict]:
     return out
 
 
+@functools.cache
+def _grid():
+    return group_config("grid")  # conf/grid's defaults, read once per process
+
+
 def episode(spec: dict) -> dict:
-    out = run_oracle(spec, Rules(), {})
+    out = run_oracle(spec, _grid())
     return {
         "success": out["success"],
         "unsolvable": out["unsolvable"],

@@ -59,12 +59,12 @@ def main(argv: list[str] | None = None) -> int:
         return 2
 
     from pipeline.kinds.grid.cotd import cotd_answer, parts_of, prompt
-    from pipeline.kinds.grid.state import rules_of
+    from pipeline.kinds.groups import group_config
 
     params = json.loads((args.run / "make_cot" / "manifest.json").read_text()).get("config", {})
-    grid, style = params.get("grid") or {}, (params.get("cot") or {}).get("style", "template")
-    rules, parts = rules_of(grid), parts_of(style, grid)
-    unexplored = bool(grid.get("unexplored", True))
+    # The run's grid settings as make_cot hashed them, over conf/grid's defaults (an older run may lack a key).
+    grid, style = group_config("grid", params.get("grid") or {}), (params.get("cot") or {}).get("style", "template")
+    rules, parts, unexplored = grid.rules, parts_of(style, grid), grid.unexplored
     items = [
         (i, prompt(t, rules, "compact", parts=parts, unexplored=unexplored), cotd_answer(t, m, "compact", parts=parts))
         for i, t, m in steps_of(args.run, args.family)

@@ -6,11 +6,18 @@ ask the registry what a folder of their kind must hold: one direction each, no i
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Any
+
 from omegaconf import OmegaConf
 
 from pipeline.errors import ConfigError, PipelineError
 from pipeline.families import load_family
 from pipeline.kinds import kind_groups, kinds
+from pipeline.schema.build import build
+from pipeline.schema.check import check
+
+CONF_DIR = Path(__file__).resolve().parents[2] / "conf"
 
 
 def unused_groups(cfg) -> tuple[str, ...]:
@@ -29,6 +36,31 @@ def unused_groups(cfg) -> tuple[str, ...]:
 
 
 def kind_settings(cfg) -> dict[str, dict]:
-    """The own config groups of the run's kinds, as plain dicts (``settings[group]`` of the kinds' methods)."""
+    """The own config groups of the run's kinds, as plain dicts: what an item's key holds (hashed as composed)."""
     unused = unused_groups(cfg)
     return {g: OmegaConf.to_container(cfg[g], resolve=True) for g in kind_groups() if g not in unused}
+
+
+def kind_configs(cfg, typed) -> dict[str, Any]:
+    """The own config groups of the run's kinds, typed (``typed``: the run's :func:`pipeline.config.typed_config`):
+    what the kinds' methods read as ``settings[group]`` (``settings["grid"].rules.max_steps`` is an int)."""
+    unused = unused_groups(cfg)
+    return {g: getattr(typed, g) for g in kind_groups() if g not in unused}
+
+
+def group_config(group: str, overrides: dict[str, Any] | None = None) -> Any:
+    """A kind's group as ``conf/<group>/default.yaml`` sets it, with ``overrides`` (dotted keys), typed: what code
+    outside a run (tests, benchmarks) hands the kind, so the YAML stays the one home of the defaults. A bad
+    override is a :class:`ConfigError` naming its key."""
+    owner = next((k for k in kinds().values() if k.config_group == group and k.config_schema), None)
+    if owner is None:
+        raise ConfigError(f"no task kind has the config group {group!r} with a schema")
+    default = CONF_DIR / group / "default.yaml"
+    node = OmegaConf.load(default) if default.is_file() else OmegaConf.create({})
+    for dotted, value in (overrides or {}).items():
+        OmegaConf.update(node, dotted, value, merge=False)
+    values = OmegaConf.to_container(node, resolve=True)
+    problems = check(values, owner.config_schema, group, needed=True)
+    if problems:
+        raise ConfigError(problems)
+    return build(values, owner.config_schema, group)

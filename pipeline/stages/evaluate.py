@@ -44,7 +44,7 @@ from pipeline.evaluation.scoring import SCORE_FORMAT, majority
 from pipeline.evaluation.summary import summarize
 from pipeline.io import content_hash
 from pipeline.kinds import Score, kind
-from pipeline.kinds.groups import kind_settings, unused_groups
+from pipeline.kinds.groups import kind_configs, kind_settings, unused_groups
 from pipeline.outputs import Output, RunReader
 from pipeline.records import EvalAnswer, Problem
 from pipeline.stages import Stage, register, with_kind_groups
@@ -402,13 +402,15 @@ class Evaluate(Stage):
         content (record, domain and problem text), not where its files lie: a benchmark evaluated from
         another folder, or a regenerated domain, is told apart by what it is."""
         params = self._params(ctx, row, baseline)
+        # The key holds the kinds' groups as composed; the episodes get them typed (settings["grid"].rules).
+        typed = {**params, **kind_configs(ctx.config, ctx.cfg)}
         # SCORE_FORMAT: answers scored by an older scorer are scored again, not loaded without its fields.
         fixed = ("evaluate", row.name, row.kind, row.source, row.fingerprint, baseline, params, SCORE_FORMAT)
         texts: dict[str, str] = {}
         return [
             Item(
                 ctx.key(*fixed, content_hash(p.to_json()), problem_text_hash(p, files, texts)),
-                EvalJob(p, files, label, row.kind, baseline, params),
+                EvalJob(p, files, label, row.kind, baseline, typed),
             )
             for p in problems
         ]

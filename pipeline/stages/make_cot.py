@@ -55,7 +55,7 @@ from pipeline.errors import LLMError, PipelineError, StageFailed
 from pipeline.families import load_family
 from pipeline.io import content_hash, file_hash
 from pipeline.kinds import kind, kind_groups
-from pipeline.kinds.groups import kind_settings, unused_groups
+from pipeline.kinds.groups import kind_configs, kind_settings, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import CotRecord, PreferencePair, Problem, Reason, Rejection, Solution
 from pipeline.stages import Stage, register, with_kind_groups
@@ -75,7 +75,7 @@ class CotJob:
     files: Path
     style: str
     paraphrase: str
-    settings: dict  # cot.template and the like: what the answer depends on
+    settings: dict  # cot.template and the like: what the answer depends on (a kind's group typed)
     seed: str  # the record's own random choices (phrasing, paraphrase) are drawn from it
     example: str = ""  # the EXAMPLE reasoning for the alignment prompt (cot.example), empty for none
 
@@ -377,6 +377,7 @@ class MakeCot(Stage):
         problems = {p.id: p for p in ctx.read(SampleProblems.problems)}
         files = ctx.path(SampleProblems.pddl)
         settings = self._answer_settings(ctx.config, descriptions or {})  # part of each key: as composed
+        given = {**settings, **kind_configs(ctx.config, cfg)}  # what the job reads: the kinds' groups typed
         plans = cfg.cot.plans
         style = cfg.cot.style
         solutions = list(ctx.read(Solve.solutions))
@@ -426,7 +427,7 @@ class MakeCot(Stage):
                 if example is None:
                     self.skipped["no_example_for_family"] += 1
             text = example.text if example else ""
-            job = CotJob(p, sol, files, style, cfg.cot.paraphrase, settings, seed, text)
+            job = CotJob(p, sol, files, style, cfg.cot.paraphrase, given, seed, text)
             extra = (content_hash(text),) if text else ()
             items.append(Item(ctx.key("make_cot", seed, content_hash(p.to_json()), sol.to_json(), *extra), job))
         return items

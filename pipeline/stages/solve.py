@@ -19,7 +19,7 @@ from omegaconf import OmegaConf
 
 from pipeline.errors import StageFailed
 from pipeline.kinds import kind
-from pipeline.kinds.groups import kind_settings, unused_groups
+from pipeline.kinds.groups import kind_configs, kind_settings, unused_groups
 from pipeline.outputs import Output
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.stages import Stage, register, with_kind_groups
@@ -55,7 +55,7 @@ class Solve(Stage):
             "planner": OmegaConf.to_container(ctx.config.planner, resolve=True),
             **own,
         }
-        settings = {"solve": ctx.cfg.solve, "planner": ctx.cfg.planner, **own}
+        settings = {"solve": ctx.cfg.solve, "planner": ctx.cfg.planner, **kind_configs(ctx.config, ctx.cfg)}
         # The key covers the whole record (its files' paths and its draw's key, which covers the domain's text).
         return [
             Item(ctx.key("solve", p.to_json(), hashed), (p, files, settings)) for p in ctx.read(SampleProblems.problems)

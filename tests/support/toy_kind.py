@@ -192,7 +192,7 @@ class CounterKind(TaskKind):
         return Answer(f"The goal is {problem.data['goal'] - problem.data['start']:+d} away, so: {first}")
 
     def episode(self, problem, files, settings):
-        return CounterEpisode(problem, settings["counter"]["extra_turns"])
+        return CounterEpisode(problem, settings["counter"].extra_turns)  # the group typed, as its schema says
 
     def oracle_answer(self, problem, files, settings, messages):
         at, goal = (int(x) for x in re.findall(r"-?\d+", messages[-1]["content"])[:2])

@@ -28,11 +28,7 @@ from pipeline.errors import ConfigError
 from pipeline.kinds import CotTurn, CotTurns, Pairs, TaskKind, register_kind
 from pipeline.kinds.grid.schema import Grid, GridReport
 
-STYLES = ("template", "plan")  # CoT-D answers, or the coordinates alone (Table 4's "- CoT")
-
-
-def _grid(settings: dict) -> dict:
-    return settings.get("grid") or {}
+STYLES = ("template", "plan")  # CoT-D answers, or the coordinates alone (Table 2's "- CoT")
 
 
 @register_kind
@@ -50,16 +46,16 @@ class GridKind(TaskKind):
     def solve(self, problem, files, settings):
         from pipeline.kinds.grid.solve import solve_episode
 
-        return solve_episode(problem, _grid(settings))
+        return solve_episode(problem, settings["grid"])
 
     def prompt(self, problem, files, fmt="paper"):
         """The first turn's question (make_cot and evaluate ask every turn's through the episode)."""
         from pipeline.kinds.grid.cotd import prompt
-        from pipeline.kinds.grid.session import GridSession, session_settings
-        from pipeline.kinds.grid.state import rules_of
+        from pipeline.kinds.grid.session import GridSession
+        from pipeline.kinds.groups import group_config
 
-        session = GridSession(problem.data, rules_of({}), session_settings({}))
-        return prompt(session.turn(), rules_of({}), fmt)
+        grid = group_config("grid")  # the prompt has no run's settings: conf/grid's defaults
+        return prompt(GridSession(problem.data, grid).turn(), grid.rules, fmt)
 
     def cot_answer(self, problem, files, solution, style, settings, rng):
         raise ConfigError(["the grid kind answers one record a turn (cot_turns), not one a problem"])

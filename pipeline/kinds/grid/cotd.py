@@ -46,7 +46,8 @@ import numpy as np
 
 from pipeline.kinds.grid.chessboard import board_text, cells_text
 from pipeline.kinds.grid.oracle import plan, target_cells
-from pipeline.kinds.grid.state import Rules, Turn
+from pipeline.kinds.grid.schema import Grid, Rules
+from pipeline.kinds.grid.state import Turn
 from pipeline.worlds.board import FREE, UNEXPLORED, Board, Cell, direction
 from pipeline.worlds.paths import distance, distance_map
 
@@ -199,10 +200,10 @@ def _check_fmt(fmt: str, parts: tuple[str, ...]) -> tuple[str, ...]:
     return tuple(p for p in ALL_PARTS if p in parts)  # the paper's order, whatever order was given
 
 
-def parts_of(style: str, grid: dict) -> tuple[str, ...]:
+def parts_of(style: str, grid: Grid) -> tuple[str, ...]:
     """The CoT-D parts answers are written with and prompts ask for (conf/grid ``parts``): none for
     ``cot.style=plan``."""
-    return () if style == "plan" else tuple(grid.get("parts") or ALL_PARTS)
+    return () if style == "plan" else tuple(grid.parts or ALL_PARTS)  # an empty list: every part
 
 
 _ANSWER_FORMS = {

@@ -24,8 +24,7 @@ from pipeline.kinds import Episode, RowAnswer, Score
 from pipeline.kinds.grid.cotd import move_line, parts_of, prompt, read_move
 from pipeline.kinds.grid.decompose import check_subgoals, read_subgoals, td_answer, td_prompt
 from pipeline.kinds.grid.oracle import oracle_move, random_legal_move
-from pipeline.kinds.grid.session import GridSession, session_settings
-from pipeline.kinds.grid.state import rules_of
+from pipeline.kinds.grid.session import GridSession
 from pipeline.worlds.board import encode
 
 UNPARSABLE = "unparsable"
@@ -37,12 +36,12 @@ def cell_text(cell) -> str:
 
 class GridEpisode(Episode):
     def __init__(self, spec: dict, settings: dict):
-        grid = settings.get("grid") or {}
-        self.rules, self.fmt = rules_of(grid), str(settings.get("format", "paper"))
+        grid = settings["grid"]
+        self.rules, self.fmt = grid.rules, str(settings.get("format", "paper"))
         # The prompt the models were trained on: the CoT-D parts of cot.style, the unexplored cells listed or not.
         self.parts = parts_of(str(settings.get("style", "template")), grid)
-        self.unexplored = bool(grid.get("unexplored", True))
-        self.session = GridSession(spec, self.rules, session_settings(grid))
+        self.unexplored = grid.unexplored
+        self.session = GridSession(spec, grid)
         # The whole house as it stands before the agent moves (a picked-up object is gone from the last one).
         self.full_board = encode(self.session.board_full())
         self.spec = spec
@@ -53,7 +52,7 @@ class GridEpisode(Episode):
         self._turn = None
         # grid.subgoals=model: the row decomposes the instruction first; decomposition: None (not asked),
         # "asked", "ok" or what is wrong with the answer.
-        self.decomposing = str(grid.get("subgoals", "truth")) == "model"
+        self.decomposing = grid.subgoals == "model"
         self.decomposition: str | None = "asked" if self.decomposing else None
 
     def turn(self):

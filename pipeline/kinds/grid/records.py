@@ -19,7 +19,7 @@ from pipeline.io import content_hash
 from pipeline.kinds.grid.cotd import check_cotd, cotd_answer, parts_of, prompt, rejected_answers
 from pipeline.kinds.grid.decompose import td_answer, td_prompt
 from pipeline.kinds.grid.solve import solve_episode
-from pipeline.kinds.grid.state import Turn, rules_of
+from pipeline.kinds.grid.state import Turn
 from pipeline.records import PreferencePair, Reason, Rejection
 
 
@@ -29,10 +29,10 @@ def _steps(solution) -> list[tuple]:
 
 def turn_records(problem, solution, style: str, settings: dict):
     """(turn, question, answer) for every step that passes its checks, and a rejection for each that does not."""
-    grid = settings.get("grid") or {}
-    fmt, rules, parts = str(settings.get("format", "paper")), rules_of(grid), parts_of(style, grid)
+    grid = settings["grid"]
+    fmt, parts = str(settings.get("format", "paper")), parts_of(style, grid)
     out, rejected = [], []
-    if grid.get("decomposition", True) and problem.data.get("subgoals"):
+    if grid.decomposition and problem.data.get("subgoals"):
         out.append(
             (
                 None,
@@ -58,14 +58,14 @@ def turn_records(problem, solution, style: str, settings: dict):
                 )
             )
             continue
-        out.append((i, prompt(turn, rules, fmt, parts=parts, unexplored=bool(grid.get("unexplored", True))), answer))
+        out.append((i, prompt(turn, grid.rules, fmt, parts=parts, unexplored=grid.unexplored), answer))
     return out, rejected
 
 
 def preference_pairs(problem, records, settings: dict):
     """For each kept step record: its answer chosen, an illegal-move or longer-path answer rejected
     (``cot.preference.pairs_per_problem`` per step at most, the kind drawn from a seeded generator)."""
-    grid = settings.get("grid") or {}
+    grid = settings["grid"]
     fmt, style = str(settings.get("format", "paper")), str(settings.get("style", "template"))
     steps_records = [r for r in records if r.turn is not None]
     if not steps_records:

@@ -25,8 +25,8 @@ from dataclasses import dataclass, replace
 from pipeline.families import load_generator
 from pipeline.io import content_hash
 from pipeline.kinds import Sampled
-from pipeline.kinds.grid.session import run_oracle, session_settings
-from pipeline.kinds.grid.state import rules_of
+from pipeline.kinds.grid.schema import Grid
+from pipeline.kinds.grid.session import run_oracle
 from pipeline.kinds.groups import kind_settings
 from pipeline.records import Problem, Reason, Rejection
 from pipeline.sampling.quotas import FamilyPlan, as_sampled, family_counts
@@ -47,7 +47,7 @@ class Draw:
     task_type: str
     vocabulary: dict
     split: str
-    grid: dict  # conf/grid (the oracle's rules and filter)
+    grid: Grid  # conf/grid (the oracle's rules and filter)
 
 
 def draw_one(d: Draw) -> Outcome:
@@ -57,7 +57,7 @@ def draw_one(d: Draw) -> Outcome:
         spec = load_generator(d.generator, f"family {d.family}")(d.seed, d.size, d.task_type, d.vocabulary)
     except ValueError as exc:  # a draw the generator refuses: an ambiguous level, a house too small for its rooms
         return Outcome.reject(Rejection(Reason.DRAW_FAILED, str(exc), **where))
-    oracle = run_oracle(spec, rules_of(d.grid), session_settings(d.grid))
+    oracle = run_oracle(spec, d.grid)
     if oracle.get("unsolvable") or not oracle.get("success"):
         why = "no path to the target" if oracle.get("unsolvable") else "the oracle did not finish the episode"
         return Outcome.reject(Rejection(Reason.UNSOLVABLE, why, **where))
@@ -100,7 +100,7 @@ def sample_family(ctx, family) -> Sampled:
     family = as_sampled(family, s)
     if not family.sizes:  # the size knob of a grid family is the house's side in cells: one 8x8 room by default
         family = replace(family, sizes={"min": DEFAULT_SIZE, "max": DEFAULT_SIZE})
-    grid = kind_settings(ctx.config)["grid"]
+    grid, hashed = ctx.cfg.grid, kind_settings(ctx.config)["grid"]  # typed for the draw; its key: as composed
     plan = FamilyPlan.for_family(family, s, family_counts(family, s))
     lo, hi = family.size_range((DEFAULT_SIZE, DEFAULT_SIZE))
     task_types = list(family.task_types or ["goto"])
@@ -138,7 +138,7 @@ def sample_family(ctx, family) -> Sampled:
                     grid,
                 )
             )
-        items = [Item(ctx.key("grid sample", d.__dict__), d) for d in draws]
+        items = [Item(ctx.key("grid sample", {**d.__dict__, "grid": hashed}), d) for d in draws]
         drawn += len(items)
         for item, outcome in zip(items, ctx.map(draw_one, items, progress=f"sample {family.name}"), strict=False):
             d = item.payload

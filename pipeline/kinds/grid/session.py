@@ -15,8 +15,8 @@ map finds no path (``unsolvable``). The same oracle run gives ``shortest``, the 
 length of SPL; it is computed once per episode spec in a process (a small cache), so
 rebuilding a session for every evaluation problem stays cheap.
 
-Arguments are plain data (a spec dict, :class:`Rules`, a settings dict): sessions are built
-inside worker processes, never sent to them.
+Arguments are data (a spec dict and the typed ``grid`` config, :class:`pipeline.kinds.grid.schema.Grid`): sessions
+are built inside worker processes, never sent to them.
 """
 
 from __future__ import annotations
@@ -24,32 +24,20 @@ from __future__ import annotations
 import hashlib
 import json
 from collections import Counter, deque
+from dataclasses import asdict, replace
 
-from pipeline.kinds.grid.chessboard import KEEPS, m2c
+from pipeline.kinds.grid.chessboard import m2c
 from pipeline.kinds.grid.oracle import oracle_move, same_object
-from pipeline.kinds.grid.state import ACTIONS, Rules, Turn
+from pipeline.kinds.grid.schema import Grid
+from pipeline.kinds.grid.state import ACTIONS, Turn
 from pipeline.worlds.board import MOVES, Board, Cell, board_of_grid, to_board, to_grid
 from pipeline.worlds.houses import make_env
 from pipeline.worlds.moves import actions_to, face, illegal_reason
 from pipeline.worlds.semantic_map import SemanticMap, full_map, object_name
 
-MAPS = ("explored", "full")
 OVER = "the episode is over"
 _REFERENCES: dict[str, tuple[int | None, bool]] = {}  # spec + rules + filter -> (shortest, unsolvable)
 _REFERENCES_KEPT = 512
-
-
-def session_settings(grid: dict) -> dict:
-    """What the session needs of conf/grid: the filter and the agent's view."""
-    board = grid.get("board") or {}
-    return {
-        "scale": int(board.get("scale", 1)),
-        "dilation": int(board.get("dilation", 0)),
-        "map": str(board.get("map", "explored")),
-        "keep": str(board.get("keep", "relevant")),
-        "view_size": int(grid.get("view_size", 7)),
-        "look_around": bool(grid.get("look_around", True)),
-    }
 
 
 def _cell(cell) -> Cell | None:
@@ -66,26 +54,18 @@ def _cell(cell) -> Cell | None:
 class GridSession:
     """One episode: ``turn()`` for the model's question, ``move(cell)`` / ``fail(reason)`` for its answer.
 
-    ``settings``: ``scale`` (map pixels per cell, 1), ``dilation`` (δ, 0), ``keep`` ("relevant": only the
-    subgoal's object is named on the board; "all"), ``map`` ("explored", the agent's own map; "full", the
-    whole grid as if seen: Table 4's ablation), ``view_size`` (MiniGrid's agent_view_size, 7),
-    ``look_around`` (turn a full circle before the first turn, True) and ``reference`` (run the full-map
-    oracle for ``shortest`` and ``unsolvable``, True; the reference run itself does not).
+    ``grid``: the run's ``grid`` config (conf/grid): the game's ``rules``, the filter (``board``: ``scale``,
+    ``dilation``, ``keep``, ``map``: the agent's own map, or ``full``: the whole grid as if seen, Table 2's "GT
+    Seg." ablation row), ``view_size`` (MiniGrid's agent_view_size) and ``look_around``. ``reference``: run the
+    full-map oracle for ``shortest`` and ``unsolvable`` (the reference run itself does not).
     """
 
-    def __init__(self, spec: dict, rules: Rules | None = None, settings: dict | None = None):
-        settings = dict(settings or {})
-        self.spec, self.rules = spec, rules or Rules()
-        self.scale = int(settings.get("scale", 1))
-        self.dilation = int(settings.get("dilation", 0))
-        self.keep = str(settings.get("keep", "relevant"))
-        self.map = str(settings.get("map", "explored"))
-        if self.map not in MAPS:
-            raise ValueError(f"grid session settings['map']={self.map!r}: expected one of {', '.join(MAPS)}")
-        if self.keep not in KEEPS:
-            raise ValueError(f"grid session settings['keep']={self.keep!r}: expected one of {', '.join(KEEPS)}")
-        self.view_size = int(settings.get("view_size", 7))
-        self._with_reference = bool(settings.get("reference", True))
+    def __init__(self, spec: dict, grid: Grid, *, reference: bool = True):
+        self.spec, self.grid, self.rules = spec, grid, grid.rules
+        self.scale, self.dilation = grid.board.scale, grid.board.dilation
+        self.keep, self.map = grid.board.keep, grid.board.map
+        self.view_size = grid.view_size
+        self._with_reference = reference
         self.subgoals: tuple[tuple[str, str], ...] = tuple((str(a), str(o)) for a, o in spec.get("subgoals") or ())
         bad = [a for a, _ in self.subgoals if a not in ACTIONS]
         if bad or not self.subgoals:
@@ -94,14 +74,14 @@ class GridSession:
                 f"ACTION in {', '.join(ACTIONS)}"
             )
         self.env = make_env(spec, agent_view_size=self.view_size)  # the one place that knows the layouts
-        grid = self.env.unwrapped
-        if grid.agent_pos is None or grid.agent_dir is None or grid.agent_dir < 0:
+        env = self.env.unwrapped
+        if env.agent_pos is None or env.agent_dir is None or env.agent_dir < 0:
             seed = spec.get("seed")  # a level re-made from its seed needs it; a house's layout is the spec's anyway
             obs, _ = self.env.reset(seed=seed if isinstance(seed, int) and seed >= 0 else None)
         else:
-            obs = grid.gen_obs()
-        self.grid_env = grid
-        self.smap = SemanticMap(grid.width, grid.height, self.scale)
+            obs = env.gen_obs()
+        self.grid_env = env
+        self.smap = SemanticMap(env.width, env.height, self.scale)
         self._see(obs)
         self.steps = 0  # moves asked (T counts them, failed ones included)
         self.failures = 0
@@ -114,7 +94,7 @@ class GridSession:
         self.trajectory: list[Cell] = [self.agent]
         self._board: Board | None = None
         self._reference: tuple[int | None, bool] | None = None
-        if settings.get("look_around", True):
+        if grid.look_around:
             self._look_around()
         self._complete()
 
@@ -162,7 +142,7 @@ class GridSession:
         return full_map(self.grid_env, self.scale)
 
     def board(self) -> Board:
-        """The board the model is shown now: the explored map through M2C (or the full map, settings map=full)."""
+        """The board the model is shown now: the explored map through M2C (or the full map, grid.board.map=full)."""
         if self._board is None:
             self._board = self._m2c(self.smap if self.map == "explored" else self._full_map(), self.keep)
         return self._board
@@ -195,9 +175,7 @@ class GridSession:
             if not self._with_reference:
                 self._reference = (None, False)
             else:
-                self._reference = _reference(
-                    self.spec, self.rules, self.scale, self.dilation, self.keep, self.view_size
-                )
+                self._reference = _reference(self.spec, self.grid)
         return self._reference
 
     @property
@@ -367,29 +345,12 @@ class GridSession:
         return False
 
 
-def _reference(
-    spec: dict, rules: Rules, scale: int, dilation: int, keep: str, view_size: int
-) -> tuple[int | None, bool]:
-    key = hashlib.sha256(
-        json.dumps(
-            [spec, [rules.max_steps, rules.max_failures, rules.history], scale, dilation, keep, view_size],
-            sort_keys=True,
-            default=str,
-        ).encode()
-    ).hexdigest()
+def _reference(spec: dict, grid: Grid) -> tuple[int | None, bool]:
+    # The whole house as if seen: what the agent has looked at (look_around, the map kept) does not change it.
+    full = replace(grid, look_around=True, board=replace(grid.board, map="full"))
+    key = hashlib.sha256(json.dumps([spec, asdict(full)], sort_keys=True, default=str).encode()).hexdigest()
     if key not in _REFERENCES:
-        s = GridSession(
-            spec,
-            rules,
-            {
-                "scale": scale,
-                "dilation": dilation,
-                "keep": keep,
-                "view_size": view_size,
-                "map": "full",
-                "reference": False,
-            },
-        )
+        s = GridSession(spec, full, reference=False)
         unsolvable = False
         while not s.done:
             move = oracle_move(s.turn())
@@ -403,7 +364,7 @@ def _reference(
     return _REFERENCES[key]
 
 
-def run_oracle(spec: dict, rules: Rules | None = None, settings: dict | None = None) -> dict:
+def run_oracle(spec: dict, grid: Grid, *, reference: bool = True) -> dict:
     """The oracle's whole episode on the agent's own map: what solve stores per problem.
 
     ``steps``: every turn's :meth:`Turn.to_data` and the move chosen; ``moves``: the cells moved to;
@@ -411,7 +372,7 @@ def run_oracle(spec: dict, rules: Rules | None = None, settings: dict | None = N
     oracle found no path on the agent's own map), ``shortest`` (the full-map oracle's moves), and the
     counts (``actions``, ``subgoals_done``, ``failures``).
     """
-    s = GridSession(spec, rules, settings)
+    s = GridSession(spec, grid, reference=reference)
     steps, moves, stuck = [], [], False
     while (turn := s.turn()) is not None:
         move = oracle_move(turn)

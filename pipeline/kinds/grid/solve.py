@@ -13,15 +13,15 @@ from __future__ import annotations
 
 import time
 
-from pipeline.kinds.grid.session import run_oracle, session_settings
-from pipeline.kinds.grid.state import rules_of
+from pipeline.kinds.grid.schema import Grid
+from pipeline.kinds.grid.session import run_oracle
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.work import Outcome
 
 
-def solve_episode(problem: Problem, grid: dict) -> Outcome:
+def solve_episode(problem: Problem, grid: Grid) -> Outcome:
     t0 = time.perf_counter()
-    oracle = run_oracle(problem.data, rules_of(grid), session_settings(grid))
+    oracle = run_oracle(problem.data, grid)
     if oracle.get("unsolvable") or not oracle.get("success"):
         why = (
             "no path to the target on the full map"

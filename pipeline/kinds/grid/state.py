@@ -18,25 +18,6 @@ ACTIONS = ("GOTO", "PICKUP", "PUT", "OPEN", "TOGGLE")
 
 
 @dataclass(frozen=True)
-class Rules:
-    """The game rules the prompt states (R2C: board size W, at most T steps and F failed moves, τ last moves)."""
-
-    max_steps: int = 120
-    max_failures: int = 10
-    history: int = 5
-
-
-def rules_of(grid: dict) -> Rules:
-    """The rules conf/grid sets (``grid.rules``), the defaults where it sets none."""
-    r = grid.get("rules") or {}
-    return Rules(
-        max_steps=int(r.get("max_steps", 120)),
-        max_failures=int(r.get("max_failures", 10)),
-        history=int(r.get("history", 5)),
-    )
-
-
-@dataclass(frozen=True)
 class Turn:
     board: Board
     agent: Cell

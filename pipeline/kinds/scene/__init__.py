@@ -27,10 +27,6 @@ from pipeline.kinds import CotTurn, CotTurns, Pairs, TaskKind, register_kind
 from pipeline.kinds.scene.schema import Scene, SceneReport
 
 
-def _scene(settings: dict) -> dict:
-    return settings.get("scene") or {}
-
-
 @register_kind
 class SceneKind(TaskKind):
     name = "scene"
@@ -47,13 +43,16 @@ class SceneKind(TaskKind):
     def solve(self, problem, files, settings):
         from pipeline.kinds.scene.solve import solve_query
 
-        return solve_query(problem, _scene(settings))
+        return solve_query(problem, settings["scene"])
 
     def prompt(self, problem, files, fmt="paper"):
         """The first call's question (make_cot and evaluate ask every call's through the episode)."""
+        from pipeline.kinds.groups import group_config
         from pipeline.kinds.scene.episode import SceneEpisode
 
-        return SceneEpisode(problem.data, {"scene": {"labeler": "prior"}, "format": fmt}).messages()
+        # No run's settings here: conf/scene's defaults, the rooms labelled by the prior (no question first).
+        scene = group_config("scene", {"labeler": "prior"})
+        return SceneEpisode(problem.data, {"scene": scene, "format": fmt}).messages()
 
     def cot_answer(self, problem, files, solution, style, settings, rng):
         raise ConfigError(["the scene kind answers one record a planner call (cot_turns), not one a problem"])

@@ -48,36 +48,22 @@ POLICIES = ("expert", "frontier_search", "object_map_search")
 ROW_GRAPH = {"object_map_search": "objects", "frontier_search": "rooms", "expert": "rooms", "planner": "rooms"}
 
 
-def robot_settings(scene: dict, seed: int) -> dict:
-    """What the robot needs of conf/scene."""
-    return {
-        "view_size": int(scene.get("view_size", 7)),
-        "explore_steps": int(scene.get("explore_steps", 40)),
-        "frontier_score": str(scene.get("frontier_score", "intent")),
-        "alpha": float(scene.get("alpha", 50.0)),
-        "visibility": int(scene.get("visibility", 2)),
-        "seed": int(seed),
-        "eps": dict((scene.get("mapping") or {}).get("eps") or {}),
-    }
-
-
 def candidate_rooms() -> list[str]:
     return list(ROOM_TYPES)
 
 
 class SceneEpisode(Episode):
     def __init__(self, spec: dict, settings: dict):
-        self.spec, self.scene = spec, dict(settings.get("scene") or {})
+        self.spec, self.scene = spec, settings["scene"]
         self.fmt = str(settings.get("format", "paper"))
         self.query = spec["query"]
         seed = int(settings.get("seed", 0))
         self.rng = random.Random(content_hash(["scene episode", seed, spec.get("seed"), self.query]))
-        self.robot = Robot(spec, robot_settings(self.scene, seed))
+        self.robot = Robot(spec, self.scene, seed)
         if self.query["scenario"] == "D":  # mapped beforehand without the target; then the house changes
             self.robot.prebuilt_map()
             self.robot.apply(spec.get("dynamic") or {})
-        self.labeler = str(self.scene.get("labeler", "llm"))
-        self.graph_kind = str(self.scene.get("graph", "rooms"))
+        self.labeler, self.graph_kind = self.scene.labeler, self.scene.graph
         self.labels: dict[tuple[str, ...], str] = {}
         self.history: list[str] = []
         self.feedbacks: list[str | None] = []
@@ -126,7 +112,7 @@ class SceneEpisode(Episode):
                 self._changed()
 
     def view(self):
-        keep = int(self.scene.get("history", 5))  # what the prompt shows is all a decision may rest on
+        keep = self.scene.history  # what the prompt shows is all a decision may rest on
         objects = self._graph_kind() == "objects"
         return PlannerView(
             query=self.query,
@@ -163,7 +149,7 @@ class SceneEpisode(Episode):
             self.pending = key
             return label_prompt(list(key), candidate_rooms(), self.fmt)
         self.pending = None
-        keep = int(self.scene.get("history", 5))
+        keep = self.scene.history
         return planner_prompt(
             self.query["instruction"],
             self.state().graph,
@@ -171,7 +157,7 @@ class SceneEpisode(Episode):
             self.feedback,
             self.fmt,
             graph_kind=self._graph_kind(),
-            style=str(self.scene.get("graph_style", "nested")),
+            style=self.scene.graph_style,
         )
 
     def feed(self, text: str) -> None:
@@ -185,11 +171,7 @@ class SceneEpisode(Episode):
             self.errors[error] += 1
         self.feedbacks.append(self.feedback)
         self._changed()
-        if (
-            self.success
-            or self.calls >= int(self.scene.get("max_calls", 8))
-            or self.robot.steps >= int(self.scene.get("max_steps", 400))
-        ):
+        if self.success or self.calls >= self.scene.max_calls or self.robot.steps >= self.scene.max_steps:
             self.over = True
 
     def _labelled(self, text: str) -> None:
@@ -221,13 +203,13 @@ class SceneEpisode(Episode):
         problem = diagnose(command, state.graph, self.allowed())
         if problem is not None:
             return problem[1], problem[0]
-        log = execute(command, state, self.robot, robot_settings(self.scene, 0), self.rng)
+        log = execute(command, state, self.robot, self.rng)
         self._changed()
         if log is not None:  # the robot's log: no path, a blocked door, ...
             return log, EXECUTION_FAILED
         if command.name in ("search_room", "search_object"):
             self.searched.add(command.args[0])
-        if command.name == "goto" and self.robot.target_visible(self.query, int(self.scene.get("visibility", 2))):
+        if command.name == "goto" and self.robot.target_visible(self.query, self.scene.visibility):
             self.success = True
             return None, None
         return NOT_DONE, None
@@ -274,12 +256,10 @@ class SceneEpisode(Episode):
     # ---- the score -------------------------------------------------------------------------------------------
     def mapping_scores(self) -> dict:
         instances = self.robot.objects.instances()
-        rooms = self.scene.get("rooms") or {}
+        rooms = self.scene.rooms
         out = {"objects_ari": None, "connectivity_ari": None, "label_accuracy": None}
         if len(instances) >= 2:
-            by_objects = object_regions(
-                instances, eps=float(rooms.get("eps", 3.0)), min_samples=int(rooms.get("min_samples", 1))
-            )
+            by_objects = object_regions(instances, eps=rooms.eps, min_samples=rooms.min_samples)
             by_doors = connectivity_regions(self.robot.occupancy(), self.robot.doors(), instances)
             out["objects_ari"] = round(float(ari(by_objects, instances, self.spec)), 4)
             out["connectivity_ari"] = round(float(ari(by_doors, instances, self.spec)), 4)
@@ -305,9 +285,9 @@ class SceneEpisode(Episode):
         state = self.state()
         if self.success:
             reason = None
-        elif self.calls >= int(self.scene.get("max_calls", 8)):
+        elif self.calls >= self.scene.max_calls:
             reason = f"not found in {self.calls} planner calls"
-        elif r.steps >= int(self.scene.get("max_steps", 400)):
+        elif r.steps >= self.scene.max_steps:
             reason = f"out of env steps ({r.steps})"
         else:
             reason = "the episode ended before the task was done"

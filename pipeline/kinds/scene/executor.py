@@ -11,7 +11,7 @@ and ``graph`` (SceneGraph)) and returns None when the action ran, or the robot's
   the commands' checker has already refused an object not in that room);
 - ``search_room(room)``: goto the room, then a 360° scan; ``search_object(object)`` (the Object-Map-Search
   baseline): goto the object, then a 360° scan;
-- ``explore_globally()``: frontier exploration for ``settings["explore_steps"]`` env steps.
+- ``explore_globally()``: frontier exploration for ``scene.explore_steps`` env steps.
 
 Whether the task is done is not decided here: the episode checks the ground truth after a goto.
 """
@@ -76,14 +76,12 @@ def _goto_object(scene, robot, obj: str, what: str) -> str | None:
     return None if log is None else f"{what} failed: {log}"
 
 
-def execute(command, scene, robot, settings: dict | None = None, rng: random.Random | None = None) -> str | None:
+def execute(command, scene, robot, rng: random.Random | None = None) -> str | None:
     """Run one command (see the module's docstring); None when it ran, else the log line for the planner."""
-    settings = dict(settings or {})
     name, args = str(command.name), tuple(str(a) for a in command.args)
     what = f"{name}({', '.join(args)})"
     if name == "explore_globally" and not args:
-        steps = int(settings.get("explore_steps", robot.settings["explore_steps"]))
-        log = robot.explore(steps, rng)
+        log = robot.explore(robot.scene.explore_steps, rng)
         return None if log is None else f"{what} failed: {log}"
     if name == "goto" and len(args) == 2:
         return _goto_object(scene, robot, args[1], what)

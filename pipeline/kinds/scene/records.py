@@ -21,6 +21,7 @@ from pipeline.kinds.scene.episode import candidate_rooms
 from pipeline.kinds.scene.labels import label_answer, label_prompt
 from pipeline.kinds.scene.policies import Decision
 from pipeline.kinds.scene.prompts import planner_prompt
+from pipeline.kinds.scene.schema import Scene
 from pipeline.kinds.scene.solve import solve_query, view_of
 from pipeline.records import PreferencePair, Reason, Rejection
 
@@ -32,7 +33,7 @@ def _command_only(text: str) -> str:
     return lines[-1].strip() if lines else text
 
 
-def _planner_row(call: dict, fmt: str, style: str, scene: dict):
+def _planner_row(call: dict, fmt: str, style: str, scene: Scene):
     """(prompt, answer, failed claims or None) of one expert call."""
     view = view_of(call["view"])
     _, command = parse_answer(f"Command: {call['command']}")
@@ -46,15 +47,15 @@ def _planner_row(call: dict, fmt: str, style: str, scene: dict):
         view.history,
         view.feedback,
         fmt,
-        graph_kind=str(scene.get("graph", "rooms")),
-        style=str(scene.get("graph_style", "nested")),
+        graph_kind=scene.graph,
+        style=scene.graph_style,
     )
     return view, messages, answer, failed
 
 
 def turn_records(problem, solution, style: str, settings: dict):
     """(call, question, answer) for every call that passes its checks, and a rejection for each that does not."""
-    scene = settings.get("scene") or {}
+    scene = settings["scene"]
     fmt = str(settings.get("format", "paper"))
     out, rejected = [], []
     for i, call in enumerate((solution.data or {}).get("calls", [])):
@@ -92,7 +93,7 @@ def preference_pairs(problem, records, settings: dict):
     """For each kept planner record: its answer chosen, a worse command rejected (``cot.preference.pairs_per_problem``
     per call at most, drawn from a seeded generator). The calls are the solution's, replayed (the expert is
     deterministic) rather than stored twice."""
-    scene = settings.get("scene") or {}
+    scene = settings["scene"]
     kept = [r for r in records if r.turn is not None]
     if not kept:
         return [], []

@@ -9,16 +9,11 @@ a closed door on the way is toggled open (a quadruped pushes it), a locked one i
 frontier-based (:mod:`frontiers`) for a time box in env steps. Every MiniGrid action is one env step
 (``steps``: turns, toggles and moves); ``path_length`` counts the cells moved.
 
-``settings`` (declared by the coordinator under ``conf/scene/``):
-
-- ``view_size`` (7): MiniGrid's ``agent_view_size``, odd, at least 3;
-- ``explore_steps`` (40): explore_globally()'s time box in env steps (the paper's "one minute");
-- ``frontier_score`` ("intent"): the frontier rule, one of :data:`frontiers.SCORES` (intent ``n - α·d``,
-  printed ``α·d + n``, mexplore ``3·d - n``);
-- ``alpha`` (50.0): the paper's α;
-- ``visibility`` (2): the ground-truth check's radius in cells (Chebyshev) for :meth:`Robot.target_visible`;
-- ``seed`` (0): the exploration's random goals when no ``rng`` is given;
-- ``eps`` (optional): the ObjectMap's DBSCAN eps by size class (``scene.mapping.eps``).
+``scene``: the run's ``scene`` config (conf/scene, typed: :class:`pipeline.kinds.scene.schema.Scene`); the robot
+reads ``view_size`` (MiniGrid's ``agent_view_size``), ``explore_steps`` (explore_globally()'s time box in env
+steps), ``frontier_score`` and ``alpha`` (the frontier rule, :data:`frontiers.SCORES`), ``visibility`` (the
+ground-truth check's radius in cells, :meth:`Robot.target_visible`) and ``mapping.eps`` (the ObjectMap's DBSCAN
+eps by size class); ``seed``: the exploration's random goals when no ``rng`` is given.
 
 Scenario D: the spec's ``dynamic.hidden`` object is not in the house at the start (scenarios.py leaves it
 out of ``house.objects``); :meth:`prebuilt_map` maps the whole house as it is, :meth:`apply` then places
@@ -29,11 +24,11 @@ from __future__ import annotations
 
 import random
 from collections.abc import Callable
+from dataclasses import asdict
 
 import numpy as np
 
-from pipeline.errors import ConfigError
-from pipeline.kinds.scene.frontiers import SCORES, Blacklist, choose, find_frontiers, random_free_goal
+from pipeline.kinds.scene.frontiers import Blacklist, choose, find_frontiers, random_free_goal
 from pipeline.kinds.scene.mapping import (
     FREE,
     UNKNOWN,
@@ -45,37 +40,14 @@ from pipeline.kinds.scene.mapping import (
     view_cells,
 )
 from pipeline.kinds.scene.navigation import approach_cells, astar, free_graph
+from pipeline.kinds.scene.schema import Scene
 from pipeline.worlds.board import OBSTACLE_NAME
 from pipeline.worlds.houses import make_env
 from pipeline.worlds.moves import face
 from pipeline.worlds.semantic_map import SemanticMap, full_map, name_of, object_name
 
 Cell = tuple[int, int]  # MiniGrid's (col, row)
-DEFAULTS = {"view_size": 7, "explore_steps": 40, "frontier_score": "intent", "alpha": 50.0, "visibility": 2, "seed": 0}
 _ARRIVED, _STOPPED, _TIMEOUT = "arrived", "stopped", "time box over"
-
-
-def robot_settings(settings: dict | None) -> dict:
-    """The settings with their defaults, checked: ConfigError naming each bad ``scene.<key>``."""
-    out = {**DEFAULTS, **dict(settings or {})}
-    problems = []
-    view = out["view_size"]
-    if isinstance(view, bool) or not isinstance(view, int) or view < 3 or view % 2 == 0:
-        problems.append(f"scene.view_size={view!r}: expected an odd integer >= 3 (MiniGrid's agent_view_size)")
-    for key, low in (("explore_steps", 1), ("visibility", 0)):
-        v = out[key]
-        if isinstance(v, bool) or not isinstance(v, int) or v < low:
-            problems.append(f"scene.{key}={v!r}: expected an integer >= {low}")
-    if out["frontier_score"] not in SCORES:
-        problems.append(f"scene.frontier_score={out['frontier_score']!r}: expected one of {', '.join(SCORES)}")
-    if isinstance(out["alpha"], bool) or not isinstance(out["alpha"], int | float) or out["alpha"] < 0:
-        problems.append(f"scene.alpha={out['alpha']!r}: expected a number >= 0")
-    if isinstance(out["seed"], bool) or not isinstance(out["seed"], int):
-        problems.append(f"scene.seed={out['seed']!r}: expected an integer")
-    if problems:
-        raise ConfigError(problems)
-    out["alpha"] = float(out["alpha"])
-    return out
 
 
 def _line(a: Cell, b: Cell) -> list[Cell]:
@@ -97,25 +69,23 @@ def _line(a: Cell, b: Cell) -> list[Cell]:
 
 
 class Robot:
-    """One agent in one house (see the module's docstring for ``settings``)."""
+    """One agent in one house (see the module's docstring for ``scene`` and ``seed``)."""
 
-    def __init__(self, spec: dict, settings: dict | None = None):
-        self.spec = spec
-        self.settings = robot_settings(settings)
-        self.view_size = self.settings["view_size"]
+    def __init__(self, spec: dict, scene: Scene, seed: int = 0):
+        self.spec, self.scene = spec, scene
+        self.view_size = scene.view_size
         self.env = make_env(spec, agent_view_size=self.view_size)
         self.grid_env = self.env.unwrapped
         seed = spec.get("seed")
         obs, _ = self.env.reset(seed=seed if isinstance(seed, int) and seed >= 0 else None)
         self.smap = SemanticMap(self.grid_env.width, self.grid_env.height, 1)
-        eps = self.settings.get("eps")
-        self.objects = ObjectMap(dict(eps) if eps else None)
+        self.objects = ObjectMap(asdict(scene.mapping.eps))
         self.steps = 0  # env steps: every MiniGrid action
         self.path_length = 0  # cells moved
         self.trajectory: list[Cell] = [self.agent]
         self.frontiers: list = []  # the frontiers last computed by explore()
         self.blacklist = Blacklist()
-        self.rng = random.Random(self.settings["seed"])
+        self.rng = random.Random(seed)
         self._occ: np.ndarray | None = None
         self._observe(obs)
 
@@ -286,9 +256,9 @@ class Robot:
         asked before every move and every scan turn.
         None when the time box ran; a log line when there was nothing at all to do."""
         rng = rng or self.rng
-        budget = self.settings["explore_steps"] if budget_steps is None else int(budget_steps)
+        budget = self.scene.explore_steps if budget_steps is None else int(budget_steps)
         end = self.steps + budget
-        rule, alpha = self.settings["frontier_score"], self.settings["alpha"]
+        rule, alpha = self.scene.frontier_score, self.scene.alpha
         idle = 0  # rounds without an env step (blacklisting): bounded, so a map with nothing to do returns
         while self.steps < end and idle < 1000:
             if until is not None and until():
@@ -374,7 +344,7 @@ class Robot:
                 r["type"] == target and r["box"][0] < col < r["box"][2] and r["box"][1] < row < r["box"][3]
                 for r in self.spec["rooms"]
             )
-        radius = self.settings["visibility"] if radius is None else int(radius)
+        radius = self.scene.visibility if radius is None else int(radius)
         grid = self.grid_env.grid
         for c in range(max(0, col - radius), min(grid.width, col + radius + 1)):
             for r in range(max(0, row - radius), min(grid.height, row + radius + 1)):

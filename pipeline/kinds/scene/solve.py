@@ -15,13 +15,14 @@ import time
 from pipeline.kinds.scene.episode import SceneEpisode
 from pipeline.kinds.scene.graph import SceneGraph
 from pipeline.kinds.scene.policies import PlannerView
+from pipeline.kinds.scene.schema import Scene
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.work import Outcome
 
 TEACHER = "expert"
 
 
-def play(problem: Problem, scene: dict, row: str = TEACHER):
+def play(problem: Problem, scene: Scene, row: str = TEACHER):
     """The row's episode played to its end: (the episode, every call as data)."""
     import random
 
@@ -48,8 +49,8 @@ def play(problem: Problem, scene: dict, row: str = TEACHER):
     return episode, calls
 
 
-def view_data(view, scene: dict) -> dict:
-    keep = int(scene.get("history", 5))
+def view_data(view, scene: Scene) -> dict:
+    keep = scene.history
     return {
         "query": view.query,
         "graph": view.graph.to_json("node_link"),
@@ -71,7 +72,7 @@ def view_of(data: dict):
     )
 
 
-def solve_query(problem: Problem, scene: dict) -> Outcome:
+def solve_query(problem: Problem, scene: Scene) -> Outcome:
     t0 = time.perf_counter()
     episode, calls = play(problem, scene)
     if not episode.success:

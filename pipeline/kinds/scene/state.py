@@ -15,6 +15,7 @@ from typing import Any
 
 from pipeline.kinds.scene.graph import build_graph
 from pipeline.kinds.scene.rooms import Region, connectivity_regions, instance_room, object_regions
+from pipeline.kinds.scene.schema import Rooms, Scene
 
 UNLABELLED = "room"
 
@@ -32,11 +33,11 @@ def region_key(region, objects) -> tuple[str, ...]:
     return tuple(sorted(objects.get(i).cls for i in region.members if objects.get(i) is not None))
 
 
-def find_regions(robot, rooms: dict) -> list:
+def find_regions(robot, rooms: Rooms) -> list:
     instances = robot.objects.instances()
-    if str(rooms.get("method", "objects")) == "connectivity":
+    if rooms.method == "connectivity":
         return connectivity_regions(robot.occupancy(), robot.doors(), instances)
-    return object_regions(instances, eps=float(rooms.get("eps", 3.0)), min_samples=int(rooms.get("min_samples", 1)))
+    return object_regions(instances, eps=rooms.eps, min_samples=rooms.min_samples)
 
 
 def true_regions(spec: dict, instances) -> tuple[list, list[str]]:
@@ -52,14 +53,14 @@ def true_regions(spec: dict, instances) -> tuple[list, list[str]]:
     return regions, names
 
 
-def perceive(robot, scene: dict, labels: dict[tuple[str, ...], str], truth: dict | None = None) -> SceneState:
+def perceive(robot, scene: Scene, labels: dict[tuple[str, ...], str], truth: dict | None = None) -> SceneState:
     """The scene as the robot's maps hold it; regions whose key has no label yet are ``room`` until labelled.
     ``truth`` (a spec): the house's true rooms and types instead of the rooms found (the oracle's map)."""
     if truth is not None:
         regions, names = true_regions(truth, robot.objects.instances())
         graph = build_graph(list(zip(names, regions, strict=False)), robot.objects.instances())
         return SceneState(robot.objects, regions, names, graph)
-    regions = find_regions(robot, scene.get("rooms") or {})
+    regions = find_regions(robot, scene.rooms)
     names = [labels.get(region_key(r, robot.objects), UNLABELLED) for r in regions]
     graph = build_graph(list(zip(names, regions, strict=False)), robot.objects.instances())
     return SceneState(robot.objects, regions, names, graph)

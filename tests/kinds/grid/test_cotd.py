@@ -4,15 +4,20 @@ and every kind of flipped claim is caught."""
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from pipeline.kinds.grid import cotd
 from pipeline.kinds.grid.oracle import oracle_move
-from pipeline.kinds.grid.state import Rules, Turn
+from pipeline.kinds.grid.schema import Rules
+from pipeline.kinds.grid.state import Turn
+from pipeline.kinds.groups import group_config
 from pipeline.worlds.board import OBSTACLE, Board, decode
 from pipeline.worlds.moves import illegal_reason
+
+RULES = group_config("grid").rules  # conf/grid's game rules
 
 CLASSES = "table|mug|red closed door|blue locked door"
 # A: table, B: mug, C: red closed door (passable), D: blue locked door (blocks), ?: unexplored
@@ -327,28 +332,28 @@ def test_paper_prompt_states_the_rules_board_and_state():
     assert "Your last moves (oldest first): [2, 3], [2, 2]." in user  # only the last Rules.history
     assert "Steps used: 0 of 50. Failed moves: 0 of 7." in user
     assert "So the next position is [x, y]." in user and "selection analysis" in user
-    bare = cotd.prompt(turn, Rules(), parts=())[1]["content"]
+    bare = cotd.prompt(turn, RULES, parts=())[1]["content"]
     assert "selection analysis" not in bare and "So the next position is [x, y]." in bare
-    nosel = cotd.prompt(turn, Rules(), parts=("extraction", "direction", "prediction"))[1]["content"]
+    nosel = cotd.prompt(turn, RULES, parts=("extraction", "direction", "prediction"))[1]["content"]
     assert "target prediction" in nosel and "selection analysis" not in nosel
-    hidden = cotd.prompt(turn, Rules(), unexplored=False)
+    hidden = cotd.prompt(turn, RULES, unexplored=False)
     assert "unexplored: {" not in hidden[1]["content"]
 
 
 def test_compact_prompt():
     turn = TURNS["put"]
-    msgs = cotd.prompt(turn, Rules(max_steps=40), "compact")
+    msgs = cotd.prompt(turn, replace(RULES, max_steps=40), "compact")
     assert msgs[0] == {"role": "system", "content": cotd.COMPACT_SYSTEM}
     lines = msgs[1]["content"].splitlines()
     assert lines[0] == "size 8x8 steps 0/40 fails 0/10"
     assert lines[1].startswith("obstacle: 1,1 1,2 1,3") and "mug: 4,7" in msgs[1]["content"]
     assert lines[-4:] == ["goal PUT table", "at 6,3", "hist -", "carry mug"]
-    assert len(msgs[1]["content"]) < len(cotd.prompt(turn, Rules())[1]["content"]) / 2
+    assert len(msgs[1]["content"]) < len(cotd.prompt(turn, RULES)[1]["content"]) / 2
 
 
 def test_prompt_refuses_unknown_format():
     with pytest.raises(ValueError, match="fmt"):
-        cotd.prompt(TURNS["seen"], Rules(), "yaml")
+        cotd.prompt(TURNS["seen"], RULES, "yaml")
 
 
 # ---- real episodes --------------------------------------------------------------------------------------------
@@ -357,7 +362,7 @@ def test_every_oracle_step_of_a_house_episode_gives_a_checked_answer(seed, size,
     from pipeline.kinds.grid.session import run_oracle
     from pipeline.worlds.houses import generate_house
 
-    out = run_oracle(generate_house(seed, size, task), settings={"reference": False})
+    out = run_oracle(generate_house(seed, size, task), group_config("grid"), reference=False)
     assert out["success"] and out["steps"]
     modes = set()
     for step in out["steps"]:

@@ -4,14 +4,17 @@ metrics."""
 from __future__ import annotations
 
 import random
+from dataclasses import replace
 
 from pipeline.kinds.grid.cotd import move_line, read_move
 from pipeline.kinds.grid.episode import GridEpisode
 from pipeline.kinds.grid.oracle import oracle_move
+from pipeline.kinds.groups import group_config
 from pipeline.worlds.board import decode
 from pipeline.worlds.houses import generate_house
 
-SETTINGS = {"format": "compact", "style": "template", "grid": {"rules": {"max_steps": 30, "max_failures": 3}}}
+GRID = group_config("grid", {"rules.max_steps": 30, "rules.max_failures": 3, "subgoals": "truth"})
+SETTINGS = {"format": "compact", "style": "template", "grid": GRID}
 
 
 def _spec(seed: int = 3, task: str = "pickup") -> dict:
@@ -53,7 +56,7 @@ def test_unparsable_and_illegal_answers_are_counted_failures_that_end_the_episod
 
 
 def test_an_episode_out_of_steps_says_so():
-    ep = GridEpisode(_spec(), {**SETTINGS, "grid": {"rules": {"max_steps": 2, "max_failures": 3}}})
+    ep = GridEpisode(_spec(), {**SETTINGS, "grid": replace(GRID, rules=replace(GRID.rules, max_steps=2))})
     here = ep.turn().agent
     moves = iter([])
 
@@ -83,7 +86,7 @@ def test_with_model_subgoals_a_right_decomposition_is_played_and_a_wrong_one_end
     from pipeline.kinds.grid.decompose import td_answer
 
     spec = _spec()
-    settings = {**SETTINGS, "grid": {**SETTINGS["grid"], "subgoals": "model"}}
+    settings = {**SETTINGS, "grid": replace(GRID, subgoals="model")}
     ep = GridEpisode(spec, settings)
     assert ep.messages()[0]["content"] == "Decompose." and spec["instruction"] in ep.messages()[1]["content"]
     ep.feed(td_answer([tuple(s) for s in spec["subgoals"]], "compact"))

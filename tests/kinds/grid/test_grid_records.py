@@ -3,20 +3,18 @@
 from __future__ import annotations
 
 import random
+from dataclasses import replace
 
 import pytest
 
 from pipeline.kinds import kind
 from pipeline.kinds.grid.cotd import check_cotd, read_move
 from pipeline.kinds.grid.state import Turn
+from pipeline.kinds.groups import group_config
 from pipeline.records import CotRecord, Problem
 from pipeline.worlds.houses import generate_house
 
-GRID = {
-    "rules": {"max_steps": 40, "max_failures": 5},
-    "parts": ["extraction", "direction", "prediction", "selection"],
-    "decomposition": True,
-}
+GRID = group_config("grid", {"rules.max_steps": 40, "rules.max_failures": 5})
 
 
 def _problem(seed=5, task="pickup") -> Problem:
@@ -65,7 +63,7 @@ def test_plan_style_answers_the_coordinates_alone():
     p = _problem()
     sol = _solution(p)
     made = kind("grid").cot_turns(
-        p, None, sol, "plan", {"format": "compact", "grid": {**GRID, "decomposition": False}}, random.Random(0)
+        p, None, sol, "plan", {"format": "compact", "grid": replace(GRID, decomposition=False)}, random.Random(0)
     )
     assert all(t.answer.count("\n") == 0 and t.answer.startswith("next ") for t in made.turns)
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from pipeline.errors import ConfigError
+from pipeline.kinds.groups import group_config
 from pipeline.kinds.scene.frontiers import find_frontiers
 from pipeline.kinds.scene.mapping import FREE, OCCUPIED, UNKNOWN
 from pipeline.kinds.scene.navigation import approach_cells
@@ -15,6 +16,7 @@ from pipeline.kinds.scene.scenarios import make_scene_episode
 # Size 12, seed 1: a bathroom (top, the agent at (5, 5)) and a kitchen (bottom) joined by a closed door at (3, 6);
 # the kitchen's shelf stands at (1, 9)-(2, 9), its tv stand at (8, 7)-(8, 8); scenario D hides a plant at (7, 8).
 DOOR, SHELF, TV = (3, 6), {(1, 9), (2, 9)}, {(8, 7), (8, 8)}
+SCENE = group_config("scene")
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +34,7 @@ def known(robot) -> int:
 
 
 def test_a_scan_turns_full_circle_and_updates_the_map(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     before, heading = known(r), r.grid_env.agent_dir
     r.scan()
     assert r.steps == 4 and r.grid_env.agent_dir == heading and r.path_length == 0
@@ -41,7 +43,7 @@ def test_a_scan_turns_full_circle_and_updates_the_map(spec_b):
 
 
 def test_goto_reaches_an_approach_cell_through_a_closed_door(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     r.prebuilt_map()
     goals = approach_cells(r.occupancy(), SHELF)
     assert r.goto(goals, label="shelf-1") is None
@@ -52,13 +54,13 @@ def test_goto_reaches_an_approach_cell_through_a_closed_door(spec_b):
 
 
 def test_goto_without_a_known_path_logs_no_path(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     assert r.goto({(9, 10)}, label="kitchen-1") == "no path to kitchen-1"  # never seen: no free cell to plan over
     assert r.steps == 0
 
 
 def test_walk_follows_a_given_path(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     r.prebuilt_map()
     path = [(5, 5), (4, 5), (3, 5), (2, 5)]
     assert r.walk(path) is None
@@ -66,7 +68,7 @@ def test_walk_follows_a_given_path(spec_b):
 
 
 def test_explore_grows_the_explored_area_within_its_time_box(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     before = known(r)
     assert r.explore(30, random.Random(0)) is None
     assert r.steps == 30  # the time box is used up, never overrun
@@ -75,7 +77,7 @@ def test_explore_grows_the_explored_area_within_its_time_box(spec_b):
 
 
 def test_explore_long_enough_maps_the_whole_house(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     r.explore(250, random.Random(0))
     assert find_frontiers(r.occupancy(), r.agent) == []
     assert (r.occupancy() != UNKNOWN).all()
@@ -83,7 +85,7 @@ def test_explore_long_enough_maps_the_whole_house(spec_b):
 
 
 def test_explore_blacklists_an_unreachable_frontier_then_takes_random_goals(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     r.prebuilt_map()
     # The map (not the house) gets a walled-in free cell F = (9, 10) whose only unknown neighbour U = (10, 10) is the
     # only frontier: no path reaches it, so it is blacklisted and the robot walks to random goals instead.
@@ -100,7 +102,7 @@ def test_explore_blacklists_an_unreachable_frontier_then_takes_random_goals(spec
 
 
 def test_explore_on_a_complete_map_walks_to_random_free_goals(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     r.prebuilt_map()
     assert r.explore(10, random.Random(0)) is None
     assert r.frontiers == [] and r.blacklisted == 0
@@ -108,7 +110,7 @@ def test_explore_on_a_complete_map_walks_to_random_free_goals(spec_b):
 
 
 def test_scenario_d_the_prebuilt_map_is_stale_until_seen(spec_d):
-    r = Robot(spec_d)
+    r = Robot(spec_d, SCENE)
     plant = tuple(spec_d["dynamic"]["hidden"]["pos"])
     assert plant == (7, 8) and r.grid_env.grid.get(*plant) is None  # not in the house before mapping
     r.prebuilt_map()
@@ -126,7 +128,7 @@ def test_scenario_d_the_prebuilt_map_is_stale_until_seen(spec_d):
 
 
 def test_a_door_locked_after_mapping_is_found_and_reported(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     r.prebuilt_map()
     r.apply({"hidden": None, "lock_door": list(DOOR)})
     assert r.occupancy()[DOOR[1], DOOR[0]] == FREE  # stale: the map still has it closed
@@ -137,7 +139,7 @@ def test_a_door_locked_after_mapping_is_found_and_reported(spec_b):
 
 
 def test_apply_refuses_a_bad_dynamic(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     with pytest.raises(ValueError, match="no door"):
         r.apply({"lock_door": [5, 3]})
     with pytest.raises(ValueError, match="not empty floor"):
@@ -146,7 +148,7 @@ def test_apply_refuses_a_bad_dynamic(spec_b):
 
 def test_target_visible_is_the_ground_truth_within_radius_and_sight():
     spec = make_scene_episode(2, 12, "A")  # a kitchen (left) and an office (right, the agent at (7, 7))
-    r = Robot(spec)
+    r = Robot(spec, SCENE)
     assert r.agent == (7, 7)
     assert r.target_visible({"kind": "object", "target": "laptop"})  # at (8, 6): one cell away
     assert not r.target_visible({"kind": "object", "target": "laptop"}, radius=0)
@@ -161,31 +163,31 @@ def test_target_visible_is_the_ground_truth_within_radius_and_sight():
     "key, value",
     [("view_size", 4), ("explore_steps", 0), ("frontier_score", "far"), ("alpha", "big"), ("visibility", -1)],
 )
-def test_bad_settings_name_the_key(spec_b, key, value):
+def test_bad_settings_name_the_key(key, value):
     with pytest.raises(ConfigError, match=f"scene.{key}"):
-        Robot(spec_b, {key: value})
+        group_config("scene", {key: value})
 
 
 def test_explore_stops_when_until_turns_true_and_is_seeded(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     assert r.explore(200, random.Random(0), until=lambda: r.steps >= 7) is None
     assert 7 <= r.steps <= 10  # asked before every move (a move is at most 2 turns, a toggle and a step)
-    a, b = Robot(spec_b), Robot(spec_b)
+    a, b = Robot(spec_b, SCENE), Robot(spec_b, SCENE)
     a.explore(40, random.Random(3))
     b.explore(40, random.Random(3))
     assert a.trajectory == b.trajectory
 
 
 def test_the_frontier_rule_reaches_the_robot(spec_b):
-    near, far = Robot(spec_b), Robot(spec_b, {"frontier_score": "printed"})
+    near, far = Robot(spec_b, SCENE), Robot(spec_b, group_config("scene", {"frontier_score": "printed"}))
     near.explore(15, random.Random(0))
     far.explore(15, random.Random(0))
     assert near.trajectory != far.trajectory
-    assert near.settings["frontier_score"] == "intent" and far.settings["alpha"] == 50.0
+    assert near.scene.frontier_score == "intent" and far.scene.alpha == 50.0
 
 
 def test_explore_with_nothing_to_do_says_so(spec_b):
-    r = Robot(spec_b)
+    r = Robot(spec_b, SCENE)
     r.prebuilt_map()
     c, rr = r.agent
     for n in ((c + 1, rr), (c - 1, rr), (c, rr + 1), (c, rr - 1)):  # the map walls the agent in: nowhere to go

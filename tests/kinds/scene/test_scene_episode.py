@@ -6,17 +6,14 @@ from __future__ import annotations
 import random
 
 import pytest
-from omegaconf import OmegaConf
-from support.paths import REPO
 
+from pipeline.kinds.groups import group_config
 from pipeline.kinds.scene.episode import NOT_DONE, SceneEpisode
 from pipeline.kinds.scene.scenarios import make_scene_episode
 
-SCENE = OmegaConf.to_container(OmegaConf.load(REPO / "conf" / "scene" / "default.yaml"))
-
 
 def _settings(**scene):
-    return {"scene": {**SCENE, **scene}, "format": "paper"}
+    return {"scene": group_config("scene", scene), "format": "paper"}
 
 
 def _play(episode, row, rng=None):

@@ -6,6 +6,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from pipeline.kinds.groups import group_config
 from pipeline.kinds.scene.commands import Command
 from pipeline.kinds.scene.executor import execute
 from pipeline.kinds.scene.graph import build_graph
@@ -16,7 +17,7 @@ from pipeline.kinds.scene.scenarios import make_scene_episode
 # Size 12, seed 1: the bathroom (rows 1-5, the agent at (5, 5)) above the kitchen (rows 7-10), a closed door at
 # (3, 6) between them; the kitchen's shelf is at (1, 9)-(2, 9).
 DOOR, SHELF = (3, 6), {(1, 9), (2, 9)}
-SETTINGS = {"explore_steps": 12}
+SCENE = group_config("scene", {"explore_steps": 12})
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +27,7 @@ def spec():
 
 def mapped(spec, method="connectivity"):
     """A robot with the whole house mapped and the scene the planner would be shown."""
-    robot = Robot(spec)
+    robot = Robot(spec, SCENE)
     robot.prebuilt_map()
     instances = robot.objects.instances()
     if method == "connectivity":
@@ -40,7 +41,7 @@ def mapped(spec, method="connectivity"):
 
 
 def run(robot, scene, name, *args):
-    return execute(Command(name, tuple(args)), scene, robot, SETTINGS, random.Random(0))
+    return execute(Command(name, tuple(args)), scene, robot, random.Random(0))
 
 
 def in_kitchen(cell):
@@ -80,11 +81,11 @@ def test_search_room_and_search_object_scan_after_going(spec):
 
 
 def test_explore_globally_runs_the_time_box(spec):
-    robot = Robot(spec)
+    robot = Robot(spec, SCENE)
     scene = SimpleNamespace(objects=robot.objects, regions=[], labels=[], graph=build_graph([], []))
     before = int((robot.occupancy() >= 0).sum())
     assert run(robot, scene, "explore_globally") is None
-    assert robot.steps == SETTINGS["explore_steps"]
+    assert robot.steps == SCENE.explore_steps == 12
     assert int((robot.occupancy() >= 0).sum()) > before
 
 

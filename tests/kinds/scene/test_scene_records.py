@@ -4,15 +4,13 @@ from __future__ import annotations
 
 import copy
 
-from omegaconf import OmegaConf
-from support.paths import REPO
-
+from pipeline.kinds.groups import group_config
 from pipeline.kinds.scene.records import preference_pairs, turn_records
 from pipeline.kinds.scene.scenarios import make_scene_episode
 from pipeline.kinds.scene.solve import solve_query
 from pipeline.records import CotRecord, Problem
 
-SCENE = OmegaConf.to_container(OmegaConf.load(REPO / "conf" / "scene" / "default.yaml"))
+SCENE = group_config("scene")
 
 
 def _problem(seed=1, scenario="B"):
