@@ -30,10 +30,10 @@ grid:
   # 0.64: the model trained from scratch often miscopied the extraction's target cells, and every later line
   # built on the wrong cells (benchmarks/r2c_step_errors.py counts the first wrong line of each held-out step).
   parts: [selection]
-  subgoals: truth      # the episode's own subgoals (Table 4's "GT Goal"): the quickstart measures the low-level
+  subgoals: truth      # the episode's own subgoals (Table 2's "GT Goal"): the quickstart measures the low-level
                        # planner; experiment=r2c_model_subgoals has the model decompose first
   rules:
-    # The paper's T=120 and F=10 are for 64x64 boards: in a room of 5x5 free cells a random walk finds its
+    # conf/grid's T=120 (ours; the paper keeps ALFRED's limits, F=10) suits large houses: in a room of 5x5 free cells a random walk finds its
     # target within 120 moves 70% of the time, which would make the floor look like planning. T=24 is about
     # three times the longest oracle episode here.
     max_steps: 24

@@ -10,7 +10,7 @@ it to answer in four linked parts before the move (CoT-D):
 4. selection analysis: each of the four neighbours, its direction, what is there, whether the
    move is legal, its shortest-path distance to the goal cells, and why it is taken or not;
 
-then ``So the next position is [x, y].``. ``parts`` picks the parts (the paper's Table 4
+then ``So the next position is [x, y].``. ``parts`` picks the parts (the paper's Table 2
 ablations: ``()`` is coordinates only, without ``"selection"`` no selection analysis).
 
 Every answer is written from :func:`facts`, computed on the turn's own board, and :func:`check_cotd` parses every claim

@@ -109,12 +109,16 @@ class GridEpisode(Episode):
         s = self.session
         total = max(1, len(self.spec.get("subgoals") or ()))
         done = int(s.subgoals_done)
-        gc = done / total
+        # GC: the share of the task's goal conditions that hold at the end (the env's state, not the subgoals
+        # walked through); SR: the session's end, every subgoal done (the oracle's episodes have GC 1 there).
+        conditions = s.conditions()
+        gc = sum(c.holds for c in conditions) / len(conditions) if conditions else float(s.success)
         success = bool(s.success)
-        moves = int(s.steps)
+        moves = int(s.steps)  # moves asked, failed ones included (T counts them)
         shortest = s.shortest
-        # SPL: success weighted by shortest / max(shortest, taken); done without a move is a perfect score.
-        longest = max(shortest, moves) if shortest is not None else None
+        # SPL: success weighted by shortest / max(shortest, path), the path being the moves executed (a failed
+        # move goes nowhere); done without a move is a perfect score.
+        longest = max(shortest, int(s.moves)) if shortest is not None else None
         spl = 0.0 if not success or longest is None else 1.0 if longest == 0 else shortest / longest
         reasons = dict(s.failure_reasons)
         if success:
@@ -131,8 +135,10 @@ class GridEpisode(Episode):
             reason = "the episode ended before every subgoal was done"
         metrics = {
             "goal_condition": round(gc, 4),
+            "goal_conditions": [[c.text, c.holds] for c in conditions],
             "spl": round(spl, 4),
             "steps": moves,
+            "moves": int(s.moves),  # executed (SPL's path)
             "actions": int(s.actions),
             "failed_moves": int(s.failures),
             "failure_reasons": reasons,

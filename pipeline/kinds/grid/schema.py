@@ -11,6 +11,7 @@ BoardMap = choices("BoardMap", ("explored", "full"))
 Keep = choices("Keep", ("relevant", "all"))
 Part = choices("Part", ("extraction", "direction", "prediction", "selection"))
 Subgoals = choices("Subgoals", ("truth", "model"))
+PerceptionKind = choices("PerceptionKind", ("gt", "noisy"))
 
 
 @dataclass
@@ -29,6 +30,16 @@ class Rules:
 
 
 @dataclass
+class Noise:
+    """grid.perception=noisy's detector (pipeline.worlds.perception): chances per object cell in view, per frame."""
+
+    miss_near: float = field(metadata=rule(min=0.0, max=1.0))
+    miss_far: float = field(metadata=rule(min=0.0, max=1.0))
+    confusion: float = field(metadata=rule(min=0.0, max=1.0))
+    false_positive: float = field(metadata=rule(min=0.0, max=1.0))
+
+
+@dataclass
 class Grid:
     look_around: bool  # a full turn in place before the first turn
     view_size: int = field(metadata=rule(min=3, check=odd_view))
@@ -38,6 +49,8 @@ class Grid:
     unexplored: bool  # the prompt lists the unexplored cells
     decomposition: bool
     subgoals: Subgoals
+    perception: PerceptionKind  # gt (MiniGrid's own view) | noisy (missed, confused and ghost objects)
+    noise: Noise
 
 
 @dataclass

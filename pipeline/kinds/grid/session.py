@@ -27,12 +27,14 @@ from collections import Counter, deque
 from dataclasses import asdict, replace
 
 from pipeline.kinds.grid.chessboard import m2c
+from pipeline.kinds.grid.goals import Condition, goal_conditions, start_cells
 from pipeline.kinds.grid.oracle import oracle_move, same_object
 from pipeline.kinds.grid.schema import Grid
 from pipeline.kinds.grid.state import ACTIONS, Turn
 from pipeline.worlds.board import MOVES, Board, Cell, board_of_grid, to_board, to_grid
 from pipeline.worlds.houses import make_env
 from pipeline.worlds.moves import actions_to, face, illegal_reason
+from pipeline.worlds.perception import Perception
 from pipeline.worlds.semantic_map import SemanticMap, full_map, object_name
 
 OVER = "the episode is over"
@@ -55,8 +57,8 @@ class GridSession:
     """One episode: ``turn()`` for the model's question, ``move(cell)`` / ``fail(reason)`` for its answer.
 
     ``grid``: the run's ``grid`` config (conf/grid): the game's ``rules``, the filter (``board``: ``scale``,
-    ``dilation``, ``keep``, ``map``: the agent's own map, or ``full``: the whole grid as if seen, Table 2's "GT
-    Seg." ablation row), ``view_size`` (MiniGrid's agent_view_size) and ``look_around``. ``reference``: run the
+    ``dilation``, ``keep``, ``map``: the agent's own map, or ``full``: the whole grid as if seen, ours: no row of the
+    paper), ``view_size`` (MiniGrid's agent_view_size) and ``look_around``. ``reference``: run the
     full-map oracle for ``shortest`` and ``unsolvable`` (the reference run itself does not).
     """
 
@@ -81,6 +83,10 @@ class GridSession:
         else:
             obs = env.gen_obs()
         self.grid_env = env
+        # grid.perception=noisy: the map is written from a noisy detector's frames (pipeline.worlds.perception).
+        seed = f"{spec.get('seed')}/{spec.get('size')}/{spec.get('instruction')}"
+        self.perception = Perception(grid.noise, seed) if grid.perception == "noisy" else None
+        self.started = start_cells(env, self.subgoals)  # where the task's objects are before the agent moves (GC)
         self.smap = SemanticMap(env.width, env.height, self.scale)
         self._see(obs)
         self.steps = 0  # moves asked (T counts them, failed ones included)
@@ -122,7 +128,8 @@ class GridSession:
 
     def _see(self, obs) -> None:
         if self.map == "explored":  # the full-map ablation reads the grid itself, every turn
-            self.smap.update(obs["image"], self.grid_env.agent_pos, self.grid_env.agent_dir, self.view_size)
+            image = obs["image"] if self.perception is None else self.perception.observe(obs["image"])
+            self.smap.update(image, self.grid_env.agent_pos, self.grid_env.agent_dir, self.view_size)
         self._board = None
 
     def _target_class(self, smap, obj: str) -> str:
@@ -168,6 +175,10 @@ class GridSession:
     @property
     def path_length(self) -> int:
         return self.moves
+
+    def conditions(self) -> list[Condition]:
+        """The task's goal conditions and whether each holds now (:mod:`pipeline.kinds.grid.goals`)."""
+        return goal_conditions(self.grid_env, self.subgoals, self.started, self.subgoals_done)
 
     def reference(self) -> tuple[int | None, bool]:
         """``(shortest, unsolvable)`` from the oracle on the full map from the start (once per spec in a process)."""

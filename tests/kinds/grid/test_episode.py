@@ -100,3 +100,47 @@ def test_with_model_subgoals_a_right_decomposition_is_played_and_a_wrong_one_end
     s = ep.score()
     assert not s.success and s.reason.startswith("decomposition: ") and s.metrics["decomposition"] != "ok"
     assert s.metrics["steps"] == 0 and s.metrics["calls"] == 1
+
+
+def test_spl_counts_the_moves_executed_not_the_failed_ones():
+    ep = GridEpisode(_spec(), SETTINGS)
+    ep.feed("next 1,1")  # into the wall: a failed move that goes nowhere
+    _play(ep, lambda e: move_line(oracle_move(e.turn()), "compact"))
+    s = ep.score()
+    m = s.metrics
+    assert s.success and m["failed_moves"] == 1 and m["steps"] == m["moves"] + 1
+    assert m["moves"] == m["shortest"] and m["spl"] == 1.0  # the path is the oracle's: failures add none
+
+
+def _house(task: str, size: int = 12):
+    """The first house of the task type the generator accepts (seeds in turn)."""
+    for seed in range(60):
+        try:
+            return generate_house(seed, size, task, None)
+        except ValueError:
+            continue
+    raise AssertionError(f"no {task} house in 60 seeds")
+
+
+def test_gc_reads_the_end_state_so_a_put_half_done_scores_half():
+    spec = _house("put")
+    ep = GridEpisode(spec, SETTINGS)
+    start = ep.score()
+    assert start.goal_fraction == 0.0 and [c for _, c in start.metrics["goal_conditions"]] == [False, False]
+    while ep.session.subgoals_done < 2:  # the oracle until the object is picked up, not put down
+        ep.feed(move_line(oracle_move(ep.turn()), "compact"))
+    half = ep.score()
+    assert not half.success and half.goal_fraction == 0.5 and half.metrics["goal_condition"] == 0.5
+    assert [c for _, c in half.metrics["goal_conditions"]] == [True, False]  # moved, not yet next to the target
+    _play(ep, lambda e: move_line(oracle_move(e.turn()), "compact"))
+    assert ep.score().success and ep.score().goal_fraction == 1.0
+
+
+def test_every_task_type_the_oracle_finishes_meets_all_its_goal_conditions_and_none_at_the_start():
+    for task in ("goto", "pickup", "put", "open"):
+        spec = _house(task)
+        ep = GridEpisode(spec, SETTINGS)
+        assert not any(c for _, c in ep.score().metrics["goal_conditions"]), task
+        _play(ep, lambda e: move_line(oracle_move(e.turn()), "compact"))
+        s = ep.score()
+        assert s.success and s.goal_fraction == 1.0 and s.metrics["goal_conditions"], task
