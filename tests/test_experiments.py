@@ -63,6 +63,7 @@ CHAINS = {
     "distill": PAPER_CHAIN[1:],
     "self_distill": PAPER_CHAIN[1:],
     "r2c_quickstart": GRID_CHAIN,
+    "r2c_houses": GRID_CHAIN,
     "r2c_four_parts": GRID_CHAIN,
     "r2c_full_map": GRID_CHAIN,
     "r2c_model_subgoals": GRID_CHAIN,

@@ -33,9 +33,9 @@ grid:
   subgoals: truth      # the episode's own subgoals (Table 2's "GT Goal"): the quickstart measures the low-level
                        # planner; experiment=r2c_model_subgoals has the model decompose first
   rules:
-    # conf/grid's T=120 (ours; the paper keeps ALFRED's limits, F=10) suits large houses: in a room of 5x5 free cells a random walk finds its
-    # target within 120 moves 70% of the time, which would make the floor look like planning. T=24 is about
-    # three times the longest oracle episode here.
+    # conf/grid's T=120 (ours; the paper keeps ALFRED's limits, F=10) is for large houses: in a room of 5x5 free
+    # cells a random walk finds its target within 120 moves 70% of the time, which would make the floor look like
+    # planning. T=24 is about three times the longest oracle episode here.
     max_steps: 24
     max_failures: 5
 cot:

@@ -18,8 +18,9 @@ rules:                 # the game rules the prompt states (R2C §3.1.3)
   history: 5           # τ: the last successful moves shown
 parts: [extraction, direction, prediction, selection]   # CoT-D parts of template answers (cot.style=template); without
                        # selection is Table 2's "- SA"; cot.style=plan answers the coordinates only ("- CoT")
-unexplored: true       # the prompt lists the unexplored cells (moving into one is a failed move, and the board text leaves
-                       # free and unexplored cells alike unlisted)
+unexplored: all        # the unexplored cells the prompt lists (moving into one is a failed move, and the board text
+                       # leaves free and unexplored cells alike unlisted): all | edge (those next to the known floor:
+                       # all a move and the distances to the frontier depend on; ours, far shorter in houses) | none
 decomposition: true    # make_cot also writes one task-decomposition record per problem (instruction -> subgoals)
 subgoals: model        # evaluate's subgoals: model (the row decomposes the instruction first, as R2C's LLM does; its
                        # subgoals are checked before they are used) | truth (the episode's own: Table 2's "GT Goal")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from collections import Counter
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -88,7 +89,7 @@ def test_a_family_table_where_a_split_has_several_families():
 def test_one_family_one_split_gives_one_table_not_copies_of_it():
     recs = [a for a in answers() if a.problem_id == "p1"]
     headings = [b.text for b in grid.section(recs, 2) if isinstance(b, Heading)]
-    assert headings == [grid.SECTION, ALL, BINS_H]
+    assert headings == [grid.SECTION, ALL, PAIRED, BINS_H]
 
 
 def test_the_bin_table():
@@ -109,7 +110,11 @@ def test_the_random_row_is_named_the_floor_under_the_table():
     table = next(b for b in grid.section(answers(), 2) if isinstance(b, Table))
     assert "random row" in table.note and "floor" in table.note and "0.33" in table.note
     assert "every other row is above it" in table.note
-    later = [b.note for b in grid.section(answers(), 2) if isinstance(b, Table)][1:-1]  # the bin table has its own
+    blocks, titles = grid.section(answers(), 2), []
+    for b in blocks:
+        titles.append(b.text if isinstance(b, Heading) else titles[-1] if titles else None)
+    own = {ALL, PAIRED, SPLITS, TASKS, BINS_H}  # the first part's table and the tables that carry their own notes
+    later = [b.note for b, t in zip(blocks, titles, strict=True) if isinstance(b, Table) and t not in own]
     assert later and all(n.startswith("Floor: the random row's success rate in this part is") for n in later)
     # A row that does not beat the floor is named.
     recs = answers() + [answer("sft", pid).replace(model="base", success=False) for pid in ("p1", "p2", "p3")]
@@ -163,3 +168,31 @@ def test_a_bad_grid_record_is_named_by_its_line(tmp_path):
         _read(tmp_path)
     with pytest.raises(InputFileError, match="missing"):
         _read(tmp_path / "nowhere")
+
+
+PAIRED = "Against the random-legal row, episode by episode"
+SPLITS = "Seen and unseen families (the shape of R2C Table 2)"
+TASKS = "Per task type (the shape of R2C Table 3)"
+
+
+def test_each_row_is_paired_with_the_random_row_by_a_sign_test():
+    sft = md.row(_md(), PAIRED, "sft")  # sft alone solves p1; both solve p2, both fail p3
+    assert sft["episodes"] == "3" and sft["wins"] == "1" and sft["losses"] == "0"
+    assert sft["success − random"] == "0.33" and sft["sign test p"] == "1.000"
+    assert "random" not in {r["model"] for r in md.tables(_md())[PAIRED]}
+    assert PAIRED not in md.tables(_md([a for a in answers() if a.model == "sft"]))  # no control row: no table
+
+
+def test_seen_and_unseen_columns_hold_sr_and_gc_of_each_split():
+    sft = md.row(_md(), SPLITS, "sft")
+    assert sft["SR (seen families)"] == "1.00" and sft["GC (seen families)"] == "1.00"
+    assert sft["SR (unseen families)"] == "0.00" and sft["GC (unseen families)"] == "0.50"
+    one_split = [a for a in answers() if a.family_split == "seen"]
+    assert SPLITS not in md.tables(_md(one_split))
+
+
+def test_a_task_type_table_when_there_are_several_types():
+    assert TASKS not in md.tables(_md())  # the fixture's episodes are all of one type
+    typed = [replace(a, task_type="put" if a.problem_id == "p1" else "goto") for a in answers()]
+    sft, rnd = md.row(_md(typed), TASKS, "sft"), md.row(_md(typed), TASKS, "random")
+    assert sft["put"] == "1.00 (n=1)" and sft["goto"] == "0.50 (n=2)" and rnd["put"] == "0.00 (n=1)"

@@ -31,10 +31,12 @@ claims in a few tokens a line, for a tiny model trained from scratch)::
     left 4,5 table x             path) or "x" for an illegal move
     next 5,6                     the move, always last
 
-The prompt lists the unexplored cells with the board (``unexplored=True``): the board text
+The prompt lists the unexplored cells with the board (``unexplored=all``): the board text
 leaves free and unexplored cells alike unlisted, and a move into an unexplored cell is a
 failed move, so without them a model could not tell a legal move from an illegal one. It
-costs tokens on large, little-explored paper-format boards (about 2x at 25x25 early on).
+costs tokens on large, little-explored boards (about 2x at 25x25 early on); ``unexplored=edge``
+lists only those next to the known floor (a legal move and the distances to the frontier
+depend on no other), a few dozen cells where a 14x14 house early on has over a hundred.
 """
 
 from __future__ import annotations
@@ -49,7 +51,7 @@ from pipeline.kinds.grid.oracle import plan, target_cells
 from pipeline.kinds.grid.schema import Grid, Rules
 from pipeline.kinds.grid.state import Turn
 from pipeline.worlds.board import FREE, UNEXPLORED, Board, Cell, direction
-from pipeline.worlds.paths import distance, distance_map
+from pipeline.worlds.paths import distance, distance_map, passable_mask
 
 ALL_PARTS = ("extraction", "direction", "prediction", "selection")
 FORMATS = ("paper", "compact")
@@ -170,13 +172,29 @@ def direction_cell(turn: Turn, f: Facts) -> Cell:
 
 
 # ---- the prompt -------------------------------------------------------------------------------------------
-def _board_text(board: Board, fmt: str, unexplored: bool) -> str:
-    """The board's occupancy coordinate sets (chessboard.board_text) and, with ``unexplored``, the cells not
-    seen yet as one more set: free and unexplored cells are both unlisted there, and a move into an unexplored
-    cell is a failed move, so a model must be told which is which."""
+def unexplored_listed(board: Board, unexplored: str) -> np.ndarray:
+    """The unexplored cells the prompt lists (a mask): ``all`` of them; ``edge``, those 4-adjacent to a known passable
+    cell (every unexplored neighbour of the agent is one, and the frontier is next to them: what a move and the
+    distances to the frontier depend on; the unseen rest of the house lies beyond them); ``none``."""
+    hidden = board.cells == UNEXPLORED
+    if unexplored == "all" or unexplored == "none":
+        return hidden if unexplored == "all" else np.zeros_like(hidden)
+    known = passable_mask(board) & ~hidden
+    near = np.zeros_like(hidden)
+    near[1:] |= known[:-1]
+    near[:-1] |= known[1:]
+    near[:, 1:] |= known[:, :-1]
+    near[:, :-1] |= known[:, 1:]
+    return hidden & near
+
+
+def _board_text(board: Board, fmt: str, unexplored: str) -> str:
+    """The board's occupancy coordinate sets (chessboard.board_text) and the unexplored cells
+    :func:`unexplored_listed` keeps as one more set: free and unexplored cells are both unlisted there, and a move
+    into an unexplored cell is a failed move, so a model must be told which is which."""
     text = board_text(board, fmt=fmt)
-    rows, cols = np.nonzero(board.cells == UNEXPLORED)
-    if unexplored and len(rows):
+    rows, cols = np.nonzero(unexplored_listed(board, unexplored))
+    if len(rows):
         text += "\n" + cells_text(
             "unexplored", [(int(r) + 1, int(c) + 1) for r, c in zip(rows, cols, strict=False)], fmt
         )
@@ -231,7 +249,7 @@ _SUBGOAL_AIMS = {
 }
 
 
-def _rules_text(rows: int, cols: int, rules: Rules, unexplored: bool) -> str:
+def _rules_text(rows: int, cols: int, rules: Rules, unexplored: str) -> str:
     lines = (
         "You are playing a chess game: you move a robot across a chessboard that maps a house.",
         f"The chessboard has {rows} rows and {cols} columns (board size W = {rows}x{cols}).",
@@ -251,21 +269,27 @@ def _rules_text(rows: int, cols: int, rules: Rules, unexplored: bool) -> str:
         ),
         f"The game allows at most T = {rules.max_steps} steps and F = {rules.max_failures} failed moves.",
         "The chessboard lists each object with the set of positions it occupies.",
-        (
-            "Positions listed as unexplored have not been seen yet and cannot be entered; any other position "
-            "listed under no object is free floor."
-            if unexplored
-            else "A position listed under no object is free floor."
-        ),
+        {
+            "all": (
+                "Positions listed as unexplored have not been seen yet and cannot be entered; any other position "
+                "listed under no object is free floor."
+            ),
+            "edge": (
+                "Positions listed as unexplored have not been seen yet and cannot be entered: those next to the known "
+                "floor are listed, the unseen rest of the house lies beyond them; any other position listed under no "
+                "object and next to the known floor is free floor."
+            ),
+            "none": "A position listed under no object is free floor.",
+        }[unexplored],
     )
     return "\n".join(lines)
 
 
 def prompt(
-    turn: Turn, rules: Rules, fmt: str = "paper", parts: tuple[str, ...] = ALL_PARTS, unexplored: bool = True
+    turn: Turn, rules: Rules, fmt: str = "paper", parts: tuple[str, ...] = ALL_PARTS, unexplored: str = "all"
 ) -> list[dict]:
     """System and user messages asking for the turn's next position (R2C §3.1.3), in ``fmt``; ``unexplored``
-    lists the unexplored cells with the board (see :func:`_board_text`)."""
+    says which unexplored cells the board lists (``all``, ``edge``, ``none``: see :func:`unexplored_listed`)."""
     parts = _check_fmt(fmt, parts)
     rows, cols = turn.board.size
     history = turn.history[-rules.history :] if rules.history > 0 else ()

@@ -20,6 +20,7 @@ from pipeline.kinds import ReportPart, ReportView
 from pipeline.records import EvalAnswer
 from pipeline.report.document import MISSING, Block, Heading, Image, Row, Table, Text, fmt
 from pipeline.report.episodes import Pictures, model_order
+from pipeline.report.stats import sign_test
 
 # What marks a grid episode's metrics: PDDL answers have only metrics["extract"].
 GRID_KEYS = ("goal_condition", "spl")
@@ -246,11 +247,82 @@ def parts(answers: list[EvalAnswer]) -> list[Part]:
 INTRO = (
     "One episode is one row's closed-loop run on one problem: the model is asked for the next cell, the move "
     "is executed in MiniGrid, until every subgoal is done, T steps or F failed moves. Success: every subgoal "
-    "done; goal-condition success: the share of subgoals done; SPL: success weighted by the oracle's shortest "
-    "length over the length taken; steps: moves asked; failed moves: moves refused (off the board, not a "
-    "neighbour, into an occupied or unexplored cell, an unparsable answer), with the most frequent reasons "
-    "and their counts over the row's episodes; LLM calls and tokens (prompt + completion) per episode."
+    "done; goal-condition success (GC): the share of the task's goal conditions that hold in the environment at "
+    "the end (next to X; holding X; X moved and lying next to Y; the door open); SPL: success weighted by the "
+    "oracle's shortest length over the moves executed; steps: moves asked; failed moves: moves refused (off the "
+    "board, not a neighbour, into an occupied or unexplored cell, an unparsable answer), with the most frequent "
+    "reasons and their counts over the row's episodes; LLM calls and tokens (prompt + completion) per episode."
 )
+
+
+def _wins(answers: list[EvalAnswer]) -> dict[str, bool]:
+    return {a.problem_id: bool(a.success) for a in answers}
+
+
+def paired_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Table | None:
+    """Each row against the random-legal row on the same episodes: the paired sign test (None without that row)."""
+    groups = _by_model(answers, order)
+    floors = [m for m, got in groups.items() if is_random_row(got)]
+    if not floors:
+        return None
+    floor = _wins(groups[floors[0]])
+    rows = []
+    for m, got in groups.items():
+        if m == floors[0]:
+            continue
+        mine = _wins(got)
+        t = sign_test(mine, floor)
+        shared = t.wins + t.losses + t.ties
+        diff = (t.wins - t.losses) / shared if shared else None  # the paired difference of success rates
+        p = MISSING if t.p is None else ("< 0.001" if t.p < 0.001 else fmt(t.p, 3))
+        rows.append(Row([m, str(shared), fmt(diff, digits), str(t.wins), str(t.losses), p]))
+    note = (
+        f"Paired on the same episodes against the {floors[0]} row: the difference of success rates, the episodes "
+        "only this row succeeds on (wins) and only the control does (losses), and the two-sided exact sign test "
+        "of wins against losses (ties carry no information)."
+    )
+    header = ["model", "episodes", f"success − {floors[0]}", "wins", "losses", "sign test p"]
+    return Table(header, rows, note=note)
+
+
+def split_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Table | None:
+    """SR and GC of seen and unseen families side by side, the shape of R2C's Table 2 (Val Seen / Val Unseen)."""
+    splits = [s for s in ("seen", "unseen") if any(a.family_split == s for a in answers)]
+    if len(splits) < 2:
+        return None
+    rows = []
+    for m, got in _by_model(answers, order).items():
+        cells = []
+        for s in splits:
+            st = aggregate([a for a in got if a.family_split == s])
+            cells += [fmt(st.success_rate, digits), fmt(st.goal_condition, digits)]
+        rows.append(Row([m, *cells]))
+    n = {s: len({a.problem_id for a in answers if a.family_split == s}) for s in splits}
+    note = (
+        "Ours against the paper's Val Seen / Val Unseen: every held-out episode here is a house layout no training "
+        "episode has (its own seeds); the unseen families also hold out object classes and a room type. "
+        + ", ".join(f"{s}: {k} episodes" for s, k in n.items())
+        + "."
+    )
+    groups_hdr = [("", 1), *((f"{s} families", 2) for s in splits)]
+    return Table(["model", *(x for _ in splits for x in ("SR", "GC"))], rows, groups=groups_hdr, note=note)
+
+
+def task_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Table | None:
+    """Success per task type (go to, pick up, put next to, open), the shape of R2C's Table 3."""
+    types = _values(answers, lambda a: a.task_type)
+    if len(types) < 2:
+        return None
+    rows = []
+    for m, got in _by_model(answers, order).items():
+        cells = []
+        for t in types:
+            eps = [a for a in got if a.task_type == t]
+            st = aggregate(eps)
+            cells.append(f"{fmt(st.success_rate, digits)} (n={st.episodes})" if eps else MISSING)
+        rows.append(Row([m, *cells]))
+    note = "Success rate per task type (R2C's Table 3 reports its ALFRED task types the same way)."
+    return Table(["model", *types], rows, note=note)
 
 
 def section(
@@ -280,6 +352,14 @@ def section(
         )
     for i, part in enumerate(parts(answers)):
         out += [Heading(part.title, 3), part_table([a for a in answers if part.keep(a)], order, digits, i == 0)]
+        if i == 0 and (paired := paired_table(answers, order, digits)) is not None:
+            out += [Heading("Against the random-legal row, episode by episode", 3), paired]
+    for title, table in (
+        ("Seen and unseen families (the shape of R2C Table 2)", split_table(answers, order, digits)),
+        ("Per task type (the shape of R2C Table 3)", task_table(answers, order, digits)),
+    ):
+        if table is not None:
+            out += [Heading(title, 3), table]
     out += [
         Heading("Grid episodes per oracle episode-length bin", 3),
         bin_table(answers, order, bin_order(answers, bins), digits),

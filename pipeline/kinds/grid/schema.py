@@ -11,6 +11,7 @@ BoardMap = choices("BoardMap", ("explored", "full"))
 Keep = choices("Keep", ("relevant", "all"))
 Part = choices("Part", ("extraction", "direction", "prediction", "selection"))
 Subgoals = choices("Subgoals", ("truth", "model"))
+Unexplored = choices("Unexplored", ("all", "edge", "none"))
 PerceptionKind = choices("PerceptionKind", ("gt", "noisy"))
 
 
@@ -46,7 +47,7 @@ class Grid:
     board: Board
     rules: Rules
     parts: list[Part]
-    unexplored: bool  # the prompt lists the unexplored cells
+    unexplored: Unexplored  # the unexplored cells the prompt lists: all, those next to the known floor, none
     decomposition: bool
     subgoals: Subgoals
     perception: PerceptionKind  # gt (MiniGrid's own view) | noisy (missed, confused and ghost objects)

@@ -22,10 +22,10 @@ from pipeline.kinds import ReportPart, ReportView
 from pipeline.records import EvalAnswer
 from pipeline.report.document import MISSING, Block, GroupLabel, Heading, Image, Row, Table, Text, fmt
 from pipeline.report.episodes import Pictures, model_order
+from pipeline.report.stats import CONFIDENCE, wilson
 
 # What marks a scene episode's metrics: grid episodes have "calls" too, but no "scenario".
 SCENE_KEYS = ("scenario", "calls")
-CONFIDENCE = 0.95
 TOP_REASONS = 3  # error reasons shown per row, the most frequent first
 SECTION = "Scene-graph object search (OrionNav)"
 SCENARIOS = {  # the paper's section V, and the dynamic setting of its section V-C
@@ -140,14 +140,6 @@ def t_interval(values: Iterable[float | None]) -> Interval:
         return Interval(n, mean, None)
     sd = math.sqrt(sum((v - mean) ** 2 for v in kept) / (n - 1))
     return Interval(n, mean, float(sps.t.ppf(0.5 + CONFIDENCE / 2, n - 1)) * sd / math.sqrt(n))
-
-
-def wilson(successes: int, trials: int) -> tuple[float, float] | None:
-    """The 95% Wilson score interval of a success rate (scipy's binomtest); None without trials."""
-    if trials <= 0:
-        return None
-    ci = sps.binomtest(successes, trials).proportion_ci(confidence_level=CONFIDENCE, method="wilson")
-    return float(ci.low), float(ci.high)
 
 
 def rate_cell(successes: int, trials: int, digits: int) -> str:

@@ -336,7 +336,7 @@ def test_paper_prompt_states_the_rules_board_and_state():
     assert "selection analysis" not in bare and "So the next position is [x, y]." in bare
     nosel = cotd.prompt(turn, RULES, parts=("extraction", "direction", "prediction"))[1]["content"]
     assert "target prediction" in nosel and "selection analysis" not in nosel
-    hidden = cotd.prompt(turn, RULES, unexplored=False)
+    hidden = cotd.prompt(turn, RULES, unexplored="none")
     assert "unexplored: {" not in hidden[1]["content"]
 
 
@@ -374,3 +374,16 @@ def test_every_oracle_step_of_a_house_episode_gives_a_checked_answer(seed, size,
             assert cotd.read_move(text, fmt) == move
             assert all(cotd.check_cotd(r, turn, fmt) for _, r in cotd.rejected_answers(turn, move, fmt))
     assert "target" in modes
+
+
+def test_unexplored_edge_lists_the_cells_next_to_known_floor_only_and_keeps_every_move_and_distance():
+    turn = TURNS["unseen"]  # columns 6-8 of rows 2-7 unexplored: column 6 touches the known floor
+    full = cotd.prompt(turn, RULES, "compact", unexplored="all")[1]["content"]
+    edge = cotd.prompt(turn, RULES, "compact", unexplored="edge")[1]["content"]
+    listed = {line.split(":")[0]: line for line in edge.splitlines()}["unexplored"]
+    assert listed == "unexplored: 2,6 3,6 4,6 5,6 6,6 7,6"
+    assert len(edge) < len(full) and "2,8" in full and "2,8" not in edge
+    system = cotd.prompt(turn, RULES, "compact", unexplored="edge")[0]["content"]
+    assert system == cotd.prompt(turn, RULES, "compact", unexplored="all")[0]["content"] == "Move."
+    # The answer is the same text either way: the neighbours and the distances to the frontier need no other cell.
+    assert cotd.check_cotd(cotd.cotd_answer(turn, oracle_move(turn), "compact"), turn, "compact") == {}
