@@ -428,6 +428,34 @@ def _populate(rng: random.Random, b: _Builder, voc: dict, locked_colors: list[st
 
 
 # ---- tasks ----------------------------------------------------------------------------------------------
+# The instruction's wordings per task (the first is the plain one), drawn from a generator of their own so the house
+# and its task are the same whatever the wording. A locked door is always said to be locked (with its key): the
+# instruction and the board are all a decomposition may rest on, and a closed and a locked door need different
+# subgoals.
+PHRASINGS = {
+    "goto": ("go to the {x}", "walk over to the {x}", "find the {x} and stand next to it", "head to the {x}"),
+    "pickup": ("pick up the {x}", "grab the {x}", "fetch the {x} and hold it", "get the {x}"),
+    "put": (
+        "put the {x} next to the {y}",
+        "place the {x} beside the {y}",
+        "bring the {x} over to the {y}",
+        "move the {x} so it lies next to the {y}",
+    ),
+    "open": ("open the {c} door", "go and open the {c} door", "open up the {c} door"),
+    "unlock": (
+        "unlock the {c} door with the {c} key and open it",
+        "fetch the {c} key and open the locked {c} door",
+        "the {c} door is locked: get its key and open it",
+    ),
+}
+
+
+def phrase(seed: int, task: str, **names: str) -> str:
+    """One wording of a task's instruction, drawn from its seed (:data:`PHRASINGS`)."""
+    options = PHRASINGS[task]
+    return random.Random(f"phrasing:{seed}:{task}").choice(options).format(**names)
+
+
 def _task(rng: random.Random, spec: dict, task_type: str) -> tuple[str, list[list[str]]]:
     """(instruction, subgoals) for a task type, with targets whose class is unique and reachable."""
     objs = full_objects(spec)
@@ -446,14 +474,14 @@ def _goto_task(rng, seed, objs, ok, pickable, reach) -> tuple[str, list[list[str
     if not things:
         raise ValueError(f"house seed {seed}: no object of a unique class to go to")
     t = rng.choice(things)
-    return f"go to the {t['class']}", [["GOTO", t["class"]]]
+    return phrase(seed, "goto", x=t["class"]), [["GOTO", t["class"]]]
 
 
 def _pickup_task(rng, seed, objs, ok, pickable, reach) -> tuple[str, list[list[str]]]:
     if not pickable:
         raise ValueError(f"house seed {seed}: no pickable object of a unique class")
     t = rng.choice(pickable)
-    return f"pick up the {t['class']}", [["GOTO", t["class"]], ["PICKUP", t["class"]]]
+    return phrase(seed, "pickup", x=t["class"]), [["GOTO", t["class"]], ["PICKUP", t["class"]]]
 
 
 def _put_task(rng, seed, objs, ok, pickable, reach) -> tuple[str, list[list[str]]]:
@@ -472,7 +500,7 @@ def _put_task(rng, seed, objs, ok, pickable, reach) -> tuple[str, list[list[str]
         raise ValueError(f"house seed {seed}: no pair of unique-class objects to put one next to the other")
     x, y = rng.choice(pairs)
     return (
-        f"put the {x['class']} next to the {y['class']}",
+        phrase(seed, "put", x=x["class"], y=y["class"]),
         [["GOTO", x["class"]], ["PICKUP", x["class"]], ["GOTO", y["class"]], ["PUT", y["class"]]],
     )
 
@@ -489,11 +517,11 @@ def _open_task(rng, seed, objs, ok, pickable, reach) -> tuple[str, list[list[str
     if not usable:
         raise ValueError(f"house seed {seed}: no closed or locked door (of a color of its own) to open")
     d = rng.choice(usable)
-    text = f"open the {d['color']} door"
     if d["state"] == "locked":
         key = f"{d['color']} key"
+        text = phrase(seed, "unlock", c=d["color"])
         return text, [["GOTO", key], ["PICKUP", key], ["GOTO", d["class"]], ["OPEN", d["class"]]]
-    return text, [["GOTO", d["class"]], ["OPEN", d["class"]]]
+    return phrase(seed, "open", c=d["color"]), [["GOTO", d["class"]], ["OPEN", d["class"]]]
 
 
 def _wall_off(spec: dict, target: str) -> None:

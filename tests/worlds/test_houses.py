@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from pipeline.worlds import houses
-from pipeline.worlds.houses import approachable, full_objects, generate_house, make_env, reachable
+from pipeline.worlds.houses import PHRASINGS, approachable, full_objects, generate_house, make_env, phrase, reachable
 
 SIDES = ((1, 0), (-1, 0), (0, 1), (0, -1))
 
@@ -66,18 +66,19 @@ def test_subgoals_by_task_type():
     assert generate_house(0, 8, "goto")["subgoals"][0][0] == "GOTO"
     pick = generate_house(0, 8, "pickup")
     cls = pick["subgoals"][0][1]
-    assert pick["subgoals"] == [["GOTO", cls], ["PICKUP", cls]] and pick["instruction"] == f"pick up the {cls}"
+    assert pick["subgoals"] == [["GOTO", cls], ["PICKUP", cls]] and pick["instruction"] == phrase(0, "pickup", x=cls)
     put = generate_house(0, 12, "put")
     assert [a for a, _ in put["subgoals"]] == ["GOTO", "PICKUP", "GOTO", "PUT"]
     x, y = put["subgoals"][0][1], put["subgoals"][3][1]
-    assert x != y and put["instruction"] == f"put the {x} next to the {y}"
+    assert x != y and put["instruction"] == phrase(0, "put", x=x, y=y)
     opens = [s for s in _specs(sizes=(16, 25), tasks=("open",), seeds=range(12))]
     kinds = {s["subgoals"][-1][1].split()[1] for s in opens}
     assert kinds == {"closed", "locked"}  # both kinds of door to open occur
     for s in opens:
         door = s["subgoals"][-1][1]
         color, state = door.split()[0], door.split()[1]
-        assert s["subgoals"][-1] == ["OPEN", door] and s["instruction"] == f"open the {color} door"
+        assert s["subgoals"][-1] == ["OPEN", door] and f"{color} door" in s["instruction"]
+        assert ("locked" in s["instruction"] or "unlock" in s["instruction"]) == (state == "locked")
         if state == "locked":
             assert s["subgoals"][:2] == [["GOTO", f"{color} key"], ["PICKUP", f"{color} key"]]
     with pytest.raises(ValueError, match="no closed or locked door"):
@@ -274,3 +275,21 @@ def test_class_names_agree_with_the_semantic_map():
         for o in full_objects(spec):
             for cell in o["cells"]:
                 assert object_name(env.grid.get(*cell)) == o["class"]
+
+
+def test_instructions_are_worded_several_ways_and_name_their_objects():
+    specs = _specs(sizes=(12, 16), tasks=("goto", "pickup", "put", "open"), seeds=range(40))
+    by_task: dict[str, set[str]] = {}
+    for spec in specs:
+        words = spec["instruction"]
+        for _, obj in spec["subgoals"]:
+            name = obj if not obj.endswith("door") else f"{obj.split()[0]} door"
+            if spec["task_type"] != "open" or obj.endswith("door"):
+                assert name in words, (words, obj)
+        template = words
+        for _, obj in spec["subgoals"]:
+            template = template.replace(obj, "X")
+        by_task.setdefault(spec["task_type"], set()).add(template.split()[0])
+    assert all(len(first_words) >= 2 for first_words in by_task.values()), by_task
+    assert set(PHRASINGS) == {"goto", "pickup", "put", "open", "unlock"}
+    assert phrase(3, "goto", x="mug") == phrase(3, "goto", x="mug")  # seeded: the same spec, the same words

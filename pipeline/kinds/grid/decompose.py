@@ -9,8 +9,8 @@ instruction ("put the mug next to the table"), its answer the subgoals, one a li
     4. PUT table
 
 with ACTION one of :data:`pipeline.kinds.grid.state.ACTIONS` (PUT names where the carried
-object goes). An LLM's subgoals are read back with :func:`read_subgoals` and compared with the
-episode spec's by :func:`check_subgoals` before they are used. The compact format
+object goes). An LLM's subgoals are read back with :func:`read_subgoals` and judged by what they
+do (:func:`pipeline.kinds.grid.achieve.decomposition_problem`) before they are used. The compact format
 (``fmt="compact"``) drops the numbers and the explanation for a model trained from scratch.
 """
 
@@ -92,17 +92,3 @@ def read_subgoals(text: str) -> list[tuple[str, str]] | None:
     if given and [int(n) for n in numbers if n is not None] != list(range(1, len(out) + 1)):
         return None  # numbered, but not every line or not 1..n in order
     return out
-
-
-def check_subgoals(subgoals: list | None, spec_subgoals: list) -> str | None:
-    """None when ``subgoals`` are the spec's (same actions and objects, in order), else the first difference."""
-    if subgoals is None:
-        return "no subgoals could be read"
-    got = [(str(a), str(o)) for a, o in subgoals]
-    want = [(str(a), str(o)) for a, o in spec_subgoals]
-    for k, (g, w) in enumerate(zip(got, want, strict=False), 1):
-        if g != w:
-            return f"subgoal {k} is {g[0]} {g[1]}, expected {w[0]} {w[1]}"
-    if len(got) != len(want):
-        return f"{len(got)} subgoals, expected {len(want)}"
-    return None

@@ -21,8 +21,9 @@ LLM calls, the trajectory and the boards the report draws.
 from __future__ import annotations
 
 from pipeline.kinds import Episode, RowAnswer, Score
+from pipeline.kinds.grid.achieve import decomposition_problem
 from pipeline.kinds.grid.cotd import move_line, parts_of, prompt, read_move
-from pipeline.kinds.grid.decompose import check_subgoals, read_subgoals, td_answer, td_prompt
+from pipeline.kinds.grid.decompose import read_subgoals, td_answer, td_prompt
 from pipeline.kinds.grid.oracle import oracle_move, random_legal_move
 from pipeline.kinds.grid.session import GridSession
 from pipeline.worlds.board import encode
@@ -40,8 +41,9 @@ class GridEpisode(Episode):
         self.rules, self.fmt = grid.rules, str(settings.get("format", "paper"))
         # The prompt the models were trained on: the CoT-D parts of cot.style, the unexplored cells listed or not.
         self.parts = parts_of(str(settings.get("style", "template")), grid)
-        self.unexplored = grid.unexplored
+        self.unexplored, self.grid = grid.unexplored, grid
         self.session = GridSession(spec, grid)
+        self.shortest: int | None = None  # the true task's reference length, kept when a decomposition replaces it
         # The whole house as it stands before the agent moves (a picked-up object is gone from the last one).
         self.full_board = encode(self.session.board_full())
         self.spec = spec
@@ -89,9 +91,18 @@ class GridEpisode(Episode):
         self._turn = None
 
     def _decomposed(self, text: str) -> None:
+        """The row's decomposition judged by what it does (:mod:`pipeline.kinds.grid.achieve`); a right one that
+        differs from the episode's own is the one played, the task's goal conditions still the episode's."""
         self.decomposing = False
-        problem = check_subgoals(read_subgoals(text), [tuple(s) for s in self.spec.get("subgoals") or ()])
+        subgoals = read_subgoals(text)
+        problem = decomposition_problem(self.spec, subgoals, self.grid)
         self.decomposition = "ok" if problem is None else problem
+        truth = [tuple(x) for x in self.spec.get("subgoals") or ()]
+        if problem is None and subgoals != truth:
+            self.shortest = self.session.shortest
+            played = {**self.spec, "subgoals": [list(x) for x in subgoals]}
+            self.session = GridSession(played, self.grid, task=truth)
+            self._turn = None
 
     def reference_answer(self, row: str, rng):
         """The planner row's answer (the oracle on the agent's own map) or the random row's (a legal neighbour)."""
@@ -115,7 +126,7 @@ class GridEpisode(Episode):
         gc = sum(c.holds for c in conditions) / len(conditions) if conditions else float(s.success)
         success = bool(s.success)
         moves = int(s.steps)  # moves asked, failed ones included (T counts them)
-        shortest = s.shortest
+        shortest = self.shortest if self.shortest is not None else s.shortest
         # SPL: success weighted by shortest / max(shortest, path), the path being the moves executed (a failed
         # move goes nowhere); done without a move is a perfect score.
         longest = max(shortest, int(s.moves)) if shortest is not None else None

@@ -59,10 +59,12 @@ class GridSession:
     ``grid``: the run's ``grid`` config (conf/grid): the game's ``rules``, the filter (``board``: ``scale``,
     ``dilation``, ``keep``, ``map``: the agent's own map, or ``full``: the whole grid as if seen, ours: no row of the
     paper), ``view_size`` (MiniGrid's agent_view_size) and ``look_around``. ``reference``: run the
-    full-map oracle for ``shortest`` and ``unsolvable`` (the reference run itself does not).
+    full-map oracle for ``shortest`` and ``unsolvable`` (the reference run itself does not). ``task``: the subgoals
+    whose goal conditions are the task's (GC), when the session plays others (a model's decomposition); by default
+    its own.
     """
 
-    def __init__(self, spec: dict, grid: Grid, *, reference: bool = True):
+    def __init__(self, spec: dict, grid: Grid, *, reference: bool = True, task=None):
         self.spec, self.grid, self.rules = spec, grid, grid.rules
         self.scale, self.dilation = grid.board.scale, grid.board.dilation
         self.keep, self.map = grid.board.keep, grid.board.map
@@ -86,7 +88,8 @@ class GridSession:
         # grid.perception=noisy: the map is written from a noisy detector's frames (pipeline.worlds.perception).
         seed = f"{spec.get('seed')}/{spec.get('size')}/{spec.get('instruction')}"
         self.perception = Perception(grid.noise, seed) if grid.perception == "noisy" else None
-        self.started = start_cells(env, self.subgoals)  # where the task's objects are before the agent moves (GC)
+        self.task = tuple((str(a), str(o)) for a, o in task) if task else self.subgoals
+        self.started = start_cells(env, self.task)  # where the task's objects are before the agent moves (GC)
         self.smap = SemanticMap(env.width, env.height, self.scale)
         self._see(obs)
         self.steps = 0  # moves asked (T counts them, failed ones included)
@@ -178,7 +181,9 @@ class GridSession:
 
     def conditions(self) -> list[Condition]:
         """The task's goal conditions and whether each holds now (:mod:`pipeline.kinds.grid.goals`)."""
-        return goal_conditions(self.grid_env, self.subgoals, self.started, self.subgoals_done)
+        own = self.task == self.subgoals
+        done = self.subgoals_done if own else len(self.task) if self.success else 0
+        return goal_conditions(self.grid_env, self.task, self.started, done)
 
     def reference(self) -> tuple[int | None, bool]:
         """``(shortest, unsolvable)`` from the oracle on the full map from the start (once per spec in a process)."""

@@ -144,3 +144,16 @@ def test_every_task_type_the_oracle_finishes_meets_all_its_goal_conditions_and_n
         _play(ep, lambda e: move_line(oracle_move(e.turn()), "compact"))
         s = ep.score()
         assert s.success and s.goal_fraction == 1.0 and s.metrics["goal_conditions"], task
+
+
+def test_a_right_decomposition_unlike_the_reference_is_played_and_scored_on_the_task():
+    spec = _spec()  # pick up: [GOTO x, PICKUP x]
+    (_, obj), _ = spec["subgoals"]
+    ep = GridEpisode(spec, {**SETTINGS, "grid": replace(GRID, subgoals="model")})
+    ep.feed(f"PICKUP {obj}")  # the GOTO left out: walked to anyway
+    assert ep.decomposition == "ok" and ep.session.subgoals == (("PICKUP", obj),)
+    _play(ep, lambda e: move_line(oracle_move(e.turn()), "compact"))
+    s = ep.score()
+    assert s.success and s.goal_fraction == 1.0
+    assert s.metrics["goal_conditions"] == [[f"the agent holds the {obj}", True]]
+    assert s.metrics["shortest"] == GridEpisode(spec, SETTINGS).session.shortest  # the task's reference length
