@@ -64,6 +64,7 @@ CHAINS = {
     "self_distill": PAPER_CHAIN[1:],
     "r2c_quickstart": GRID_CHAIN,
     "r2c_houses": GRID_CHAIN,
+    "r2c_base": GRID_CHAIN,
     "r2c_four_parts": GRID_CHAIN,
     "r2c_full_map": GRID_CHAIN,
     "r2c_model_subgoals": GRID_CHAIN,

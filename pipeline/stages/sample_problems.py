@@ -26,7 +26,7 @@ from pipeline.kinds.groups import unused_groups
 from pipeline.outputs import Output
 from pipeline.planners import MODES
 from pipeline.records import Problem
-from pipeline.sampling.quotas import length_problems
+from pipeline.sampling.quotas import as_sampled, length_problems
 from pipeline.stages import Stage, register, with_kind_groups
 
 
@@ -40,7 +40,7 @@ def _family_problems(ref: str, sample) -> list[str]:
         lengths = length_problems(family, sample)
         if lengths:
             return lengths
-        return [f"family '{ref}': {p}" for p in kind(family.kind).check_family(family)]
+        return [f"family '{ref}': {p}" for p in kind(family.kind).check_family(as_sampled(family, sample))]
     except ConfigError as exc:  # an unknown kind
         return [f"family '{ref}': {p}" for p in exc.problems]
     except PipelineError as exc:

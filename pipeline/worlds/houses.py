@@ -25,6 +25,7 @@ from pipeline.worlds import vocabulary as vocab
 from pipeline.worlds.semantic_map import class_name  # the one place that names things (grid_arch.md)
 
 TASK_TYPES = ("goto", "pickup", "put", "open")
+MIN_SIZE = 5  # cells a side, the outer walls included: 3 of floor inside them
 COLORS = ("red", "green", "blue", "purple", "yellow", "grey")  # minigrid's COLOR_NAMES, sorted
 MINIGRID_TYPES = ("key", "ball", "box")
 MIN_ROOM = 3  # interior cells across: the narrowest room (or corridor) a split may leave
@@ -561,7 +562,7 @@ def generate_house(
     if task_type not in TASK_TYPES:
         raise ValueError(f"task_type {task_type!r} unknown: expected one of {TASK_TYPES}")
     width, height = (size, size) if isinstance(size, int) else (int(size[0]), int(size[1]))
-    if width < 5 or height < 5:
+    if width < MIN_SIZE or height < MIN_SIZE:
         raise ValueError(f"house size {size!r} too small: at least 5 cells across (3 of floor inside the walls)")
     voc = vocab.resolve(vocabulary)
     for name in voc["furniture"]:

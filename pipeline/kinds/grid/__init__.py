@@ -38,6 +38,29 @@ class GridKind(TaskKind):
     config_schema = Grid
     report_keys = GridReport
 
+    def check_family(self, family) -> list[str]:
+        """The family's generator loads, and a house family's size range (as this run samples it) is one the
+        generator draws: checked before any draw, each of which it would refuse."""
+        from pipeline.families import generator_problems
+        from pipeline.kinds.grid.sample import DEFAULT_GENERATOR
+        from pipeline.worlds.houses import MIN_SIZE
+
+        problems = generator_problems(family, DEFAULT_GENERATOR, " (is minigrid installed? pip install -e '.[grid]')")
+        if problems:
+            return problems
+        sizes = family.sizes or {}
+        if (family.generator or DEFAULT_GENERATOR) != DEFAULT_GENERATOR or not sizes:
+            return []
+        lo, hi = sizes.get("min"), sizes.get("max")
+        if not all(isinstance(v, int) and not isinstance(v, bool) for v in (lo, hi)):
+            return [f"sizes={sizes!r}: expected whole numbers min and max (cells a side, walls included)"]
+        if lo < MIN_SIZE or lo > hi:
+            return [
+                f"sizes={{min: {lo}, max: {hi}}}: expected {MIN_SIZE} <= min <= max (cells a side, the outer walls "
+                "included; family.yaml sizes or sample.families.<family>.sizes)"
+            ]
+        return []
+
     def sample(self, ctx, family):
         from pipeline.kinds.grid.sample import sample_family
 
@@ -104,9 +127,3 @@ class GridKind(TaskKind):
         count = view.settings["grid_episodes"]
         drawn = write_all(episodes if view.plots else [], out_dir, count, view.dpi, list(view.models))
         return part(episodes, view, drawn)
-
-    def check_family(self, family):
-        from pipeline.families import generator_problems
-        from pipeline.kinds.grid.sample import DEFAULT_GENERATOR
-
-        return generator_problems(family, DEFAULT_GENERATOR, " (is minigrid installed? pip install -e '.[grid]')")

@@ -7,6 +7,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 
 def test_a_train_bin_that_cannot_fill_does_not_starve_the_eval_split(tmp_path):
     out = tmp_path / "out"
@@ -41,3 +43,21 @@ def test_a_train_bin_that_cannot_fill_does_not_starve_the_eval_split(tmp_path):
     problems = [json.loads(x) for x in (out / "s" / "sample_problems" / "problems.jsonl").read_text().splitlines()]
     assert all(1 <= p["reference_length"] < 6 for p in problems if p["split"] == "train")  # bin 6-40 has no train quota
     assert all(p["id"] == f"grid_room-{p['split']}-{p['data']['seed']}" for p in problems)
+
+
+@pytest.mark.parametrize(
+    ("sizes", "said"),
+    [
+        ("{min:2,max:3}", "sizes={min: 2, max: 3}: expected 5 <= min <= max"),
+        ("{min:4,max:9}", "sizes={min: 4, max: 9}: expected 5 <= min <= max"),
+    ],
+)
+def test_a_bad_house_size_is_one_line_naming_the_family_before_any_draw(tmp_path, sizes, said):
+    from support.pipeline_run import config
+
+    from pipeline.stages import registry
+
+    cfg = config(tmp_path, "experiment=r2c_houses", f"+sample.families.grid_house.sizes={sizes}")
+    problems = registry()["sample_problems"]().validate_config(cfg)
+    assert len(problems) == 1 and problems[0].startswith(f"family 'grid_house': {said}")
+    assert registry()["sample_problems"]().validate_config(config(tmp_path, "experiment=r2c_houses")) == []
