@@ -51,6 +51,7 @@ from pipeline.kinds.grid.oracle import plan, target_cells
 from pipeline.kinds.grid.schema import Grid, Rules
 from pipeline.kinds.grid.state import Turn
 from pipeline.worlds.board import FREE, UNEXPLORED, Board, Cell, direction
+from pipeline.worlds.moves import illegal_reason
 from pipeline.worlds.paths import distance, distance_map, passable_mask
 
 ALL_PARTS = ("extraction", "direction", "prediction", "selection")
@@ -315,6 +316,12 @@ def prompt(
     if turn.carrying:
         user.append(f"The robot is carrying the {turn.carrying}.")
     user.append(f"Your position is at {_c(turn.agent)}.")
+    # R2C's GPT-4 prompt (§6.5): "the blocks immediately adjacent (up, down, left, right) to the current position,
+    # ensuring no objects occupy these blocks"; an unexplored or off-board neighbour is not one either.
+    free = [
+        cell for _, cell in turn.board.neighbours(turn.agent) if illegal_reason(turn.board, turn.agent, cell) is None
+    ]
+    user.append("Available positions: " + (", ".join(_c(c) for c in free) or "none") + ".")
     user.append("Your last moves (oldest first): " + (", ".join(_c(c) for c in history) or "none") + ".")
     user.append(f"Steps used: {turn.step} of {rules.max_steps}. Failed moves: {turn.failures} of {rules.max_failures}.")
     if parts:

@@ -329,6 +329,7 @@ def test_paper_prompt_states_the_rules_board_and_state():
     assert "obstacle: {[1, 1], [1, 2]" in user and "mug: {[4, 7]}" in user and "table: {[3, 3], [3, 4]" in user
     assert "unexplored: {[6, 7], [7, 6], [7, 7]}" in user
     assert "Current subgoal: GOTO mug" in user and "Your position is at [2, 2]." in user
+    assert "Available positions: [3, 2], [2, 3]." in user  # the paper's GPT-4 prompt: free neighbours, walls not
     assert "Your last moves (oldest first): [2, 3], [2, 2]." in user  # only the last Rules.history
     assert "Steps used: 0 of 50. Failed moves: 0 of 7." in user
     assert "So the next position is [x, y]." in user and "selection analysis" in user
