@@ -4,6 +4,9 @@ models: [sft]          # rows to compare: sft | dpo | cpo (that stage's model), 
                        # endpoint with llm=openai, recorded answers with llm=replay), or a local model folder path
 baselines: [plain]     # per model row: plain | prompt_cot (a think-step-by-step instruction added) |
                        # majority (vote over k sampled answers) | pass_k (success when any of k samples succeeds)
+variants: {}           # more rows: a label -> {row: an eval.models entry, settings: a partial kind group}, the same
+                       # model evaluated again with those settings, e.g. {sft+hlp: {row: sft, settings: {grid:
+                       # {subgoals: model}}}}: the high-level planner a row of the main table
 k: 5                   # samples for majority and pass_k
 sample_temperature: 0.7  # temperature of those samples (plain and prompt_cot are greedy)
 prompt_cot_instruction: "Think step by step: track the state after every action and check each action's preconditions before you give the final plan."

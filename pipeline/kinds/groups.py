@@ -48,6 +48,39 @@ def kind_configs(cfg, typed) -> dict[str, Any]:
     return {g: getattr(typed, g) for g in kind_groups() if g not in unused}
 
 
+def _merged(base: dict, over: dict) -> dict:
+    out = dict(base)
+    for key, value in over.items():
+        out[key] = _merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
+
+
+def with_settings(cfg, settings: dict, where: str) -> tuple[dict[str, dict], dict[str, Any]]:
+    """The run's kind groups with ``settings`` (a partial group per key, ``{"grid": {"subgoals": "model"}}``) merged
+    on: (plain, for keys; typed, for the kinds). A group no kind of the run has, or a value its schema refuses, is a
+    :class:`ConfigError` naming ``where`` (the config path of ``settings``)."""
+    plain = kind_settings(cfg)
+    owners = {k.config_group: k for k in kinds().values() if k.config_group and k.config_schema}
+    problems, typed = [], {}
+    for group, over in settings.items():
+        if group not in plain or group not in owners:
+            used = ", ".join(sorted(plain)) or "none"
+            problems.append(f"{where}.{group}: not a config group of this run's task kinds (theirs: {used})")
+            continue
+        if not isinstance(over, dict):
+            problems.append(f"{where}.{group}={over!r}: expected a mapping of {group} keys")
+            continue
+        values = _merged(plain[group], over)
+        found = check(values, owners[group].config_schema, f"{where}.{group}", needed=True)
+        if found:
+            problems += found
+            continue
+        plain[group], typed[group] = values, build(values, owners[group].config_schema, group)
+    if problems:
+        raise ConfigError(problems)
+    return {g: plain[g] for g in settings}, typed
+
+
 def group_config(group: str, overrides: dict[str, Any] | None = None) -> Any:
     """A kind's group as ``conf/<group>/default.yaml`` sets it, with ``overrides`` (dotted keys), typed: what code
     outside a run (tests, benchmarks) hands the kind, so the YAML stays the one home of the defaults. A bad

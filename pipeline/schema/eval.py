@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 from pipeline.schema.fields import choices, rule
 from pipeline.schema.llm import DEVICE, DType
@@ -16,10 +17,19 @@ Extract = choices("Extract", ("lenient", "strict"))
 
 
 @dataclass
+class Variant:
+    """One more row: ``row`` (an entry of eval.models) evaluated again with some of its kind's settings changed."""
+
+    row: str = field(metadata=rule(min_len=1))
+    settings: dict[str, Any]  # a partial kind group, merged onto the run's: {grid: {subgoals: model}}
+
+
+@dataclass
 class Eval:
     # Row names (sft, base, planner, ...) or model folders: evaluate resolves them.
     models: list[str] = field(metadata=rule(min_len=1))
     baselines: list[Baseline]
+    variants: dict[str, Variant]  # label -> a model row evaluated with other kind settings (same trained model)
     k: int = field(metadata=rule(min=1))
     sample_temperature: float = field(metadata=rule(min=0))
     prompt_cot_instruction: str = field(metadata=rule(min_len=1))

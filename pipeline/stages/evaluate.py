@@ -33,7 +33,7 @@ import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from pipeline import cost
 from pipeline.cost import CostRow
@@ -44,7 +44,7 @@ from pipeline.evaluation.scoring import SCORE_FORMAT, majority
 from pipeline.evaluation.summary import summarize
 from pipeline.io import content_hash
 from pipeline.kinds import Score, kind
-from pipeline.kinds.groups import kind_configs, kind_settings, unused_groups
+from pipeline.kinds.groups import kind_configs, kind_settings, unused_groups, with_settings
 from pipeline.outputs import Output, RunReader
 from pipeline.records import EvalAnswer, Problem
 from pipeline.stages import Stage, register, with_kind_groups
@@ -319,10 +319,27 @@ class Evaluate(Stage):
         return rows
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
+        problems = self._variant_problems(cfg)
         folder = cfg.eval.get("benchmark")
         if folder is None or own_benchmark(cfg):  # the run's own is checked when it has run
-            return []
-        return benchmark_problems(Path(folder))
+            return problems
+        return problems + benchmark_problems(Path(folder))
+
+    def _variant_problems(self, cfg: DictConfig) -> list[str]:
+        """Each variant names a row of eval.models, its label is its own, and its settings are its kinds' keys."""
+        models = [str(m) for m in cfg.eval.models]
+        out = []
+        for label, v in (cfg.eval.get("variants") or {}).items():
+            where = f"eval.variants.{label}"
+            if str(v.row) not in models:
+                out.append(f"{where}.row={v.row!r}: not one of eval.models ({', '.join(models)})")
+            if label in models:
+                out.append(f"{where}: the label is a row of eval.models already")
+            try:
+                with_settings(cfg, OmegaConf.to_container(v.settings, resolve=True), f"{where}.settings")
+            except ConfigError as exc:
+                out += exc.problems
+        return out
 
     def _source(self, ctx) -> tuple[list[Problem], Path]:
         """The problems to choose from and the folder their files are relative to."""
@@ -396,7 +413,16 @@ class Evaluate(Stage):
             params["cuts"] = cuts
         return params
 
-    def _items(self, ctx, row: Row, baseline: str, label: str, problems: list[Problem], files: Path) -> list[Item]:
+    def _items(
+        self,
+        ctx,
+        row: Row,
+        baseline: str,
+        label: str,
+        problems: list[Problem],
+        files: Path,
+        settings: dict | None = None,
+    ) -> list[Item]:
         """One item per problem. The key holds the row's name and source, not only its fingerprint:
         ``base`` and ``sft`` may share a fingerprint and must not share answers. It holds the problem's
         content (record, domain and problem text), not where its files lie: a benchmark evaluated from
@@ -404,6 +430,10 @@ class Evaluate(Stage):
         params = self._params(ctx, row, baseline)
         # The key holds the kinds' groups as composed; the episodes get them typed (settings["grid"].rules).
         typed = {**params, **kind_configs(ctx.config, ctx.cfg)}
+        if settings:  # a variant's groups, changed (in its key and its episodes)
+            plain, changed = with_settings(ctx.config, settings, f"eval.variants.{label}.settings")
+            params.update(plain)
+            typed.update(changed)
         # SCORE_FORMAT: answers scored by an older scorer are scored again, not loaded without its fields.
         fixed = ("evaluate", row.name, row.kind, row.source, row.fingerprint, baseline, params, SCORE_FORMAT)
         texts: dict[str, str] = {}
@@ -448,12 +478,20 @@ class Evaluate(Stage):
         fixed = {"planner": "planner", "random": "plain", "policy": "plain"}
         plan_rows = [(row, b) for row in rows for b in ([fixed[row.kind]] if row.kind in fixed else e.baselines)]
         labels = [row_label(row, b, e.k) for row, b in plan_rows]
+        # eval.variants: a row evaluated again with other kind settings (greedy, as its plain row), its own label.
+        by_spec = dict(zip((str(m) for m in e.models), rows, strict=True))
+        changed: dict[str, dict] = {}
+        for label, v in (ctx.config.eval.get("variants") or {}).items():
+            row = by_spec[str(v.row)]
+            plan_rows.append((row, fixed.get(row.kind, "plain")))
+            labels.append(str(label))
+            changed[str(label)] = OmegaConf.to_container(v.settings, resolve=True)
         if len(set(labels)) != len(labels):
-            raise ConfigError(["eval.models x eval.baselines: two rows get the same label"])
+            raise ConfigError(["eval.models x eval.baselines (and eval.variants): two rows get the same label"])
         records: list[EvalAnswer] = []
         transient = 0
         for (row, baseline), label in zip(plan_rows, labels, strict=False):
-            items = self._items(ctx, row, baseline, label, problems, files)
+            items = self._items(ctx, row, baseline, label, problems, files, changed.get(label))
             log.info("evaluate %s: %d problems (%s)", label, len(items), row.source)
             if row.kind in fixed:
                 outcomes = ctx.map(planner_one, items, progress=f"evaluate {label}")

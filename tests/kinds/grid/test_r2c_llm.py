@@ -25,18 +25,39 @@ def test_the_llm_row_is_asked_the_papers_prompt_and_scored_closed_loop(tmp_path)
         "grid.subgoals=truth",
         "grid.rules.max_failures=2",
         "report.plots=false",
+        "+eval.variants.hlp={row:llm,settings:{grid:{subgoals:model}}}",  # the same row, decomposing first
     ]
     with ScriptedServer(default=("ok", answer)) as srv:
         run_stage(tmp_path, *args, f"llm.base_url={srv.url}")
     results = [json.loads(x) for x in (tmp_path / "r2c_llm" / "evaluate" / "results.jsonl").read_text().splitlines()]
     llm = [r for r in results if r["model"] == "m"]  # the row is named by its model
-    assert len(llm) == 2 and {r["model"] for r in results} == {"planner", "random", "m"}
+    assert len(llm) == 2 and {r["model"] for r in results} == {"planner", "random", "m", "hlp"}
     assert all(not r["success"] and r["metrics"]["failed_moves"] == 2 for r in llm)
     assert all(r["metrics"]["failure_reasons"] == {"not a neighbour": 2} for r in llm)
-    assert len(srv.requests) == 4  # two episodes, F = 2 failed moves each
+    hlp = [r for r in results if r["model"] == "hlp"]
+    assert len(hlp) == 2 and all(r["reason"] == "decomposition: no subgoals could be read" for r in hlp)
+    assert len(srv.requests) == 4 + 2  # two episodes, F = 2 failed moves each; then one decomposition each
     user = srv.requests[0]["body"]["messages"][-1]["content"]
     assert "Chessboard state:" in user and "Available positions: [" in user and "selection analysis" in user
     system = srv.requests[0]["body"]["messages"][0]["content"]
     assert "You are playing a chess game" in system
     report = (tmp_path / "r2c_llm" / "report" / "report.md").read_text()
     assert "| m | 2 | 0.00 |" in report
+
+
+@pytest.mark.parametrize(
+    ("variants", "said"),
+    [
+        ("{row:sft,settings:{grid:{subgoals:model}}}", "eval.variants.hlp.row='sft': not one of eval.models"),
+        ("{row:llm,settings:{grid:{subgoals:always}}}", "eval.variants.hlp.settings.grid.subgoals='always'"),
+        ("{row:llm,settings:{scene:{max_calls:3}}}", "eval.variants.hlp.settings.scene: not a config group"),
+    ],
+)
+def test_a_bad_variant_is_one_line_naming_its_key(tmp_path, variants, said):
+    from support.pipeline_run import config
+
+    from pipeline.stages import registry
+
+    cfg = config(tmp_path, "experiment=r2c_llm", "llm.model=m", f"+eval.variants.hlp={variants}")
+    problems = registry()["evaluate"]().validate_config(cfg)
+    assert len(problems) == 1 and problems[0].startswith(said), problems
