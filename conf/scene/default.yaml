@@ -26,3 +26,12 @@ visibility: 2            # task check after a goto: the target within this many 
 max_calls: 8             # planner calls per query before the episode ends as a failure
 max_steps: 400           # env steps per query before the episode ends as a failure (the paper's 10 minutes)
 history: 5               # the last commands shown in the prompt
+perception: gt           # the object map's detections: gt (every visible object cell with its true class) | noisy (a
+                         # detector's errors, frame by frame; the occupancy stays exact, as from depth)
+noise:                   # scene.perception=noisy (pipeline/worlds/perception.py); the rates are ours, not the paper's
+  miss_near: 0.05        # chance a detection next to the robot is missed in a frame ...
+  miss_far: 0.35         # ... growing linearly to this at the view's edge
+  small_miss: 0.15       # added for small objects (a mug is missed more often than a sofa)
+  confusion: 0.1         # chance a detection gets another class of its size (a mug read as a cup)
+  jitter: 0.1            # chance it lands on a neighbouring free cell
+  false_positive: 0.005  # chance a free floor cell in view shows an object that is not there

@@ -76,3 +76,56 @@ class Perception:
             return (t, self.rng.choice([c for c in self._colors if c != color]), state)
         others = [x for x in self._types if x != t]
         return (self.rng.choice(others), color, state) if others else (t, color, state)
+
+
+# ---- detections (the scene kind's object map) -----------------------------------------------------------------
+def noisy_detections(
+    found: list,
+    free: set[tuple[int, int]],
+    agent: tuple[int, int],
+    radius: int,
+    noise,
+    classes: list[str],
+    size_of,
+    rng: random.Random,
+    make,
+) -> list:
+    """One frame's object detections as a noisy detector reports them (the scene kind's counterpart of
+    :meth:`Perception.observe`, on detections ``(cls, cell)`` instead of image cells; ours, as the rates are):
+
+    - a detection is missed with a chance growing linearly with its distance from the agent (``miss_near`` to
+      ``miss_far`` at ``radius``), plus ``small_miss`` for small objects (``size_of(cls) == "small"``);
+    - a kept one gets another class with chance ``confusion`` (one of ``classes`` of the same size class: a
+      detector confuses a mug with a cup, not with a wardrobe) and is moved to a neighbouring free cell with
+      chance ``jitter``;
+    - and each free floor cell in view (``free``) shows a spurious one with chance ``false_positive``.
+
+    ``make(cls, cell)`` builds a detection; ``found`` holds objects with ``cls`` and ``cell``."""
+    out = []
+    by_size: dict[str, list[str]] = {}
+    for c in classes:
+        by_size.setdefault(size_of(c), []).append(c)
+    occupied = {d.cell for d in found}
+    for d in found:
+        far = min(1.0, max(abs(d.cell[0] - agent[0]), abs(d.cell[1] - agent[1])) / max(1, radius))
+        miss = noise.miss_near + (noise.miss_far - noise.miss_near) * far
+        if size_of(d.cls) == "small":
+            miss += noise.small_miss
+        if rng.random() < miss:
+            continue
+        cls, cell = d.cls, d.cell
+        if noise.confusion and rng.random() < noise.confusion:
+            others = [c for c in by_size.get(size_of(cls), []) if c != cls]
+            cls = rng.choice(others) if others else cls
+        if noise.jitter and rng.random() < noise.jitter:
+            near = [(cell[0] + dx, cell[1] + dy) for dx, dy in NEIGHBOUR_STEPS if (cell[0] + dx, cell[1] + dy) in free]
+            cell = rng.choice(near) if near else cell
+        out.append(make(cls, cell))
+    if noise.false_positive and classes:
+        for cell in sorted(free - occupied - {tuple(agent)}):
+            if rng.random() < noise.false_positive:
+                out.append(make(rng.choice(classes), cell))
+    return out
+
+
+NEIGHBOUR_STEPS = ((1, 0), (-1, 0), (0, 1), (0, -1))

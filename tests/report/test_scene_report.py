@@ -225,3 +225,13 @@ def test_the_priors_label_accuracy_is_shown_beside_the_rows():
     row = md.row(_md(recs), "Scenario A: mapping and room labels", "sft")
     assert row["prior's label accuracy"] == f"0.50 ± {_t_half([1.0, 0.5, 0.0]):.2f}"
     assert row["label accuracy"] != row["prior's label accuracy"]
+
+
+def test_association_precision_and_recall_are_means_over_the_episodes_that_have_them():
+    recs = [a for a in answers() if a.model == "sft" and a.metrics["scenario"] == "A"]
+    for a, (p, r) in zip(recs, [(1.0, 0.5), (0.5, 1.0), (None, None), (0.0, 0.0)], strict=True):
+        a.metrics.update({"association_precision": p, "association_recall": r})
+    s = scene.aggregate(recs)
+    assert s.association_precision.mean == pytest.approx(0.5) and s.association_recall.mean == pytest.approx(0.5)
+    assert s.association_precision.n == 3  # an episode without the score is left out, not counted as zero
+    assert "association precision" in scene.MAP_HEADER and "association recall" in scene.MAP_HEADER

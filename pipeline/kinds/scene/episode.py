@@ -26,6 +26,8 @@ from __future__ import annotations
 import random
 from collections import Counter
 
+import numpy as np
+
 import pipeline.kinds.scene.policies as policies
 from pipeline.io import content_hash
 from pipeline.kinds import Episode, RowAnswer, Score
@@ -34,6 +36,7 @@ from pipeline.kinds.scene.commands import OBJECT_MAP, ORION, CommandError, diagn
 from pipeline.kinds.scene.executor import execute
 from pipeline.kinds.scene.frontiers import find_frontiers
 from pipeline.kinds.scene.labels import label_accuracy, label_answer, label_prompt, prior_label, read_label, true_label
+from pipeline.kinds.scene.mapping import UNKNOWN, association_scores
 from pipeline.kinds.scene.policies import PlannerView
 from pipeline.kinds.scene.prompts import planner_prompt
 from pipeline.kinds.scene.robot import Robot
@@ -258,6 +261,8 @@ class SceneEpisode(Episode):
         instances = self.robot.objects.instances()
         rooms = self.scene.rooms
         out = {"objects_ari": None, "connectivity_ari": None, "label_accuracy": None}
+        known = {(int(c), int(r)) for r, c in zip(*np.nonzero(self.robot.occupancy() != UNKNOWN), strict=False)}
+        out.update(association_scores(instances, self.spec, known))
         if len(instances) >= 2:
             by_objects = object_regions(instances, eps=rooms.eps, min_samples=rooms.min_samples)
             by_doors = connectivity_regions(self.robot.occupancy(), self.robot.doors(), instances)

@@ -33,6 +33,7 @@ Cell = tuple[int, int]
 
 UNKNOWN, FREE, OCCUPIED = -1, 0, 1  # occupancy codes (np.int8)
 SIZE_CLASSES = ("large", "small", "other")
+FLOOR_TYPES = (1, 3)  # MiniGrid's OBJECT_TO_IDX "empty" and "floor"
 # The paper's radii (2 m large, 0.5 m small, 1 m other) in cells: scene.mapping.eps.
 DEFAULT_EPS = {"large": 2.0, "small": 0.5, "other": 1.0}
 _PASSABLE_DOORS = (" open door", " closed door")  # the executor toggles a closed door on its way
@@ -102,6 +103,16 @@ def view_cells(
     cells = {(int(c), int(r)) for c, r in zip(cols[visible], rows[visible], strict=False)}
     cells.add((int(agent_pos[0]), int(agent_pos[1])))
     return cells
+
+
+def free_view_cells(image, agent_pos, agent_dir: int, view_size: int | None = None) -> set[Cell]:
+    """The empty floor cells a frame saw (where a noisy detector can report an object that is not there), the agent's
+    own cell left out."""
+    image, cols, rows, visible = _view_world(image, agent_pos, agent_dir, view_size)
+    view = image.shape[0]
+    visible[view // 2, view - 1] = False
+    free = visible & np.isin(image[:, :, 0], FLOOR_TYPES)
+    return {(int(c), int(r)) for c, r in zip(cols[free], rows[free], strict=False)}
 
 
 def size_class(cls: str) -> str:
@@ -386,3 +397,27 @@ def true_occupancy(spec: dict) -> tuple[np.ndarray, np.ndarray]:
         doors[r, c] = True
         occ[r, c] = OCCUPIED if d["state"] == "locked" else FREE
     return occ, doors
+
+
+# ---- association quality --------------------------------------------------------------------------------------
+def association_scores(instances: list[Instance], spec: dict, known: set[Cell]) -> dict[str, float | None]:
+    """How well the map's instances match the house's objects (full-state access: scoring only).
+
+    An instance is right when one of its cells lies on a true object of its class; each true object justifies one
+    instance, so a split object's second instance, a ghost and a confused class count against ``precision``
+    (objects matched / instances). ``recall``: the objects matched among those with a cell in ``known`` (the
+    cells the robot has seen). None where there is nothing to divide by."""
+    from pipeline.worlds.houses import full_objects
+
+    truth = [(o["class"], {tuple(c) for c in o["cells"]}) for o in full_objects(spec) if o["kind"] != "door"]
+    matched: set[int] = set()
+    for inst in instances:
+        for i, (cls, cells) in enumerate(truth):
+            if i not in matched and cls == inst.cls and inst.cells & cells:
+                matched.add(i)
+                break
+    seen = {i for i, (_, cells) in enumerate(truth) if cells & known}
+    return {
+        "association_precision": round(len(matched) / len(instances), 4) if instances else None,
+        "association_recall": round(len(matched & seen) / len(seen), 4) if seen else None,
+    }

@@ -55,6 +55,8 @@ HEADER = [
 MAP_HEADER = [
     "model",
     "episodes",
+    "association precision",
+    "association recall",
     "objects ARI",
     "connectivity ARI",
     "label accuracy",
@@ -160,6 +162,8 @@ class Stats:
     steps: Interval
     tokens: Interval  # prompt + completion tokens per query
     errors: Counter = field(default_factory=Counter)  # reason -> count, summed over the episodes
+    association_precision: Interval = field(default_factory=lambda: Interval(0, None, None))
+    association_recall: Interval = field(default_factory=lambda: Interval(0, None, None))
     objects_ari: Interval = field(default_factory=lambda: Interval(0, None, None))
     connectivity_ari: Interval = field(default_factory=lambda: Interval(0, None, None))
     label_accuracy: Interval = field(default_factory=lambda: Interval(0, None, None))
@@ -210,6 +214,8 @@ def aggregate(answers: list[EvalAnswer]) -> Stats:
         steps=metric("steps"),
         tokens=t_interval(float((a.tokens or 0) + (a.prompt_tokens or 0)) for a in answers),
         errors=errors,
+        association_precision=metric("association_precision"),
+        association_recall=metric("association_recall"),
         objects_ari=metric("objects_ari"),
         connectivity_ari=metric("connectivity_ari"),
         label_accuracy=metric("label_accuracy"),
@@ -259,6 +265,8 @@ def mapping_row(model: str, s: Stats, digits: int) -> Row:
         [
             model,
             fmt(s.episodes, 0),
+            s.association_precision.cell(digits),
+            s.association_recall.cell(digits),
             s.objects_ari.cell(digits),
             s.connectivity_ari.cell(digits),
             s.label_accuracy.cell(digits),
@@ -474,6 +482,8 @@ def stats_json(s: Stats) -> dict:
         "path_length",
         "steps",
         "tokens",
+        "association_precision",
+        "association_recall",
         "objects_ari",
         "connectivity_ari",
         "label_accuracy",

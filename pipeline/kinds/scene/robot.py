@@ -36,14 +36,18 @@ from pipeline.kinds.scene.mapping import (
     ObjectMap,
     detections,
     door_mask,
+    free_view_cells,
     occupancy,
+    size_class,
     view_cells,
 )
 from pipeline.kinds.scene.navigation import approach_cells, astar, free_graph
 from pipeline.kinds.scene.schema import Scene
+from pipeline.worlds import vocabulary as vocab
 from pipeline.worlds.board import OBSTACLE_NAME
 from pipeline.worlds.houses import make_env
 from pipeline.worlds.moves import face
+from pipeline.worlds.perception import noisy_detections
 from pipeline.worlds.semantic_map import SemanticMap, full_map, name_of, object_name
 
 Cell = tuple[int, int]  # MiniGrid's (col, row)
@@ -86,6 +90,9 @@ class Robot:
         self.frontiers: list = []  # the frontiers last computed by explore()
         self.blacklist = Blacklist()
         self.rng = random.Random(seed)
+        # scene.perception=noisy: the object map is built from a noisy detector's frames (its own seeded draws).
+        self.noise_rng = random.Random(f"perception/{seed}/{spec.get('seed')}") if scene.perception == "noisy" else None
+        self.classes = sorted({*vocab.FURNITURE, *vocab.SMALL_OBJECTS})
         self._occ: np.ndarray | None = None
         self._observe(obs)
 
@@ -118,7 +125,22 @@ class Robot:
         image, pos, heading = obs["image"], self.grid_env.agent_pos, self.grid_env.agent_dir
         self.smap.update(image, pos, heading, self.view_size)
         seen = view_cells(image, pos, heading, self.view_size, size=(self.grid_env.width, self.grid_env.height))
-        self.objects.observe(detections(image, pos, heading, self.view_size), seen, self.steps)
+        found = detections(image, pos, heading, self.view_size)
+        if self.noise_rng is not None:
+            free = free_view_cells(image, pos, heading, self.view_size)
+            agent = (int(pos[0]), int(pos[1]))
+            found = noisy_detections(
+                found,
+                free,
+                agent,
+                self.view_size - 1,
+                self.scene.noise,
+                self.classes,
+                size_class,
+                self.noise_rng,
+                Detection,
+            )
+        self.objects.observe(found, seen, self.steps)
         self._occ = None
 
     def _act(self, action) -> None:

@@ -12,6 +12,7 @@ Labeler = choices("Labeler", ("llm", "prior"))
 GraphKind = choices("GraphKind", ("rooms", "objects"))
 GraphStyle = choices("GraphStyle", ("nested", "node_link"))
 FrontierScore = choices("FrontierScore", ("intent", "printed", "mexplore"))
+ScenePerception = choices("ScenePerception", ("gt", "noisy"))
 
 
 @dataclass
@@ -34,6 +35,18 @@ class Rooms:
 
 
 @dataclass
+class SceneNoise:
+    """scene.perception=noisy's detector (pipeline.worlds.perception.noisy_detections): chances per detection."""
+
+    miss_near: float = field(metadata=rule(min=0.0, max=1.0))
+    miss_far: float = field(metadata=rule(min=0.0, max=1.0))
+    small_miss: float = field(metadata=rule(min=0.0, max=1.0))
+    confusion: float = field(metadata=rule(min=0.0, max=1.0))
+    jitter: float = field(metadata=rule(min=0.0, max=1.0))
+    false_positive: float = field(metadata=rule(min=0.0, max=1.0))
+
+
+@dataclass
 class Scene:
     view_size: int = field(metadata=rule(min=3, check=odd_view))
     mapping: Mapping
@@ -48,6 +61,8 @@ class Scene:
     max_calls: int = field(metadata=rule(min=1))
     max_steps: int = field(metadata=rule(min=1))
     history: int = field(metadata=rule(min=0))
+    perception: ScenePerception  # gt (every visible object cell, its true class) | noisy (a detector's errors)
+    noise: SceneNoise
 
 
 @dataclass
