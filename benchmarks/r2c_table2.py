@@ -2,11 +2,12 @@
 
     python benchmarks/r2c_table2.py [--seeds 0 1] [--outputs outputs] [--table-only] [--markdown PATH]
 
-Each paper row is an experiment of ours (pipeline/kinds/grid/published.py): ``r2c_base`` (noisy perception,
-the model decomposes), ``r2c_model_subgoals`` (+ GT Seg.: ground-truth perception), ``r2c_quickstart`` (+ GT
-Seg., GT Goal), ``r2c_no_selection`` (- SA) and ``r2c_no_cotd`` (- CoT). Every (experiment, seed) pair runs as
+Each paper row is a row of one of our experiments (pipeline/kinds/grid/published.py): the quickstart's model
+evaluated three ways, as the paper evaluates one model (``sft+hlp+noisy``: noisy perception and its own subgoals,
+the Base row; ``sft+hlp``: + GT Seg.; ``sft``: + GT Seg., GT Goal), and the CoT ablations trained on their own
+records (``r2c_no_selection``: - SA; ``r2c_no_cotd``: - CoT). Every (experiment, seed) pair runs as
 ``python -m pipeline experiment=E train.tiny.seed=S run=E__seed_S`` (a finished run is not redone: its stages
-are complete and skipped), then the table is read from each run's ``report/results.json``: the sft row's SR and
+are complete and skipped), then the table is read from each run's ``report/results.json``: the row's SR and
 GC on the seen and unseen families, as the mean over seeds with the range (min-max) beside it, the random row's
 (the floor) and the paper's published figures beside them. ``--table-only`` reads existing runs and trains
 nothing.
@@ -25,7 +26,7 @@ from pipeline.kinds.grid.published import COLUMNS, ROWS, TABLE
 
 REPO = Path(__file__).resolve().parents[1]
 
-MODEL, FLOOR = "sft", "random"
+FLOOR = "random"
 
 
 def run_name(experiment: str, seed: int) -> str:
@@ -77,28 +78,27 @@ def cell(values: list[float | None]) -> str:
 
 
 def table(outputs: Path, seeds: list[int]) -> str:
-    head = ["R2C Table 2 row", "ours: experiment", "seeds", *(f"ours {c}" for c in COLUMNS)]
+    head = ["R2C Table 2 row", "ours: experiment, row", "seeds", *(f"ours {c}" for c in COLUMNS)]
     head += [f"paper {c}" for c in COLUMNS]
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
-    floors: list[tuple] = []
-    for paper_row, (experiment, published) in ROWS.items():
-        runs = [figures(outputs / run_name(experiment, s) / "report" / "results.json", MODEL) for s in seeds]
-        floors += [
-            f
-            for s in seeds
-            if (f := figures(outputs / run_name(experiment, s) / "report" / "results.json", FLOOR)) is not None
-        ]
+    floors: dict[str, tuple] = {}  # run -> its random row's figures (one run holds several paper rows)
+    for paper_row, (experiment, model, published) in ROWS.items():
+        runs = [figures(outputs / run_name(experiment, s) / "report" / "results.json", model) for s in seeds]
+        for s in seeds:
+            f = figures(outputs / run_name(experiment, s) / "report" / "results.json", FLOOR)
+            if f is not None:
+                floors[run_name(experiment, s)] = f
         got = [r for r in runs if r is not None]
         ours = [cell([r[i] for r in got]) for i in range(len(COLUMNS))]
-        row = [paper_row, f"`{experiment}`", str(len(got)), *ours, *(f"{v:.2f}" for v in published)]
+        row = [paper_row, f"`{experiment}` {model}", str(len(got)), *ours, *(f"{v:.2f}" for v in published)]
         lines.append("| " + " | ".join(row) + " |")
     if floors:
-        ours = [cell([f[i] for f in floors]) for i in range(len(COLUMNS))]
+        ours = [cell([f[i] for f in floors.values()]) for i in range(len(COLUMNS))]
         lines.append("| random legal move (our floor) | every row's runs | " + f"{len(floors)} | " + " | ".join(ours))
         lines[-1] += " | – | – | – | – |"
     note = (
         f"\nSR and GC in percent: ours the mean over init seeds {', '.join(map(str, seeds))} (min–max in brackets), "
-        f"the sft row on each run's held-out episodes (seen: grid_room's unseen layouts; unseen: grid_unseen's "
+        f"the row on each run's held-out episodes (seen: grid_room's unseen layouts; unseen: grid_unseen's "
         f"held-out classes and room type); the paper's {TABLE} on ALFRED (Val Seen / Val Unseen) beside them, "
         "context rather than a like-for-like comparison."
     )
@@ -113,7 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--markdown", type=Path, default=None, help="also write the table here")
     args = ap.parse_args(argv)
     if not args.table_only:
-        for experiment, _ in ROWS.values():
+        for experiment in dict.fromkeys(e for e, _, _ in ROWS.values()):  # each experiment once
             for seed in args.seeds:
                 took = train(experiment, seed, args.outputs)
                 print(f"{run_name(experiment, seed)}: {took:.0f} s", file=sys.stderr, flush=True)

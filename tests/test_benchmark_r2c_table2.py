@@ -34,12 +34,13 @@ def test_each_row_is_its_experiments_seeds_with_the_range_and_the_papers_figures
     text = bench.table(tmp_path, [0, 1])
     rows = {line.split(" | ")[0].strip("| "): line.split(" | ") for line in text.splitlines() if line.startswith("|")}
     goal = rows["+ GT Seg., GT Goal"]
-    assert goal[1] == "`r2c_quickstart`" and goal[2] == "2"
+    assert goal[1] == "`r2c_quickstart` sft" and goal[2] == "2"
     assert goal[3:7] == ["75.0 (70–80)", "80.0 (75–85)", "55.0 (50–60)", "60.0 (55–65)"]
     assert goal[7:11] == ["48.18", "55.13", "53.33", "58.18 |"]
     cot = rows["+ GT Seg., GT Goal, - CoT"]
     assert cot[2] == "1" and cot[3] == "10.0"  # one seed's run: no range
-    assert rows["Base Model"][2] == "0" and rows["Base Model"][3] == "–"  # not run: said, not invented
+    assert rows["Base Model"][1] == "`r2c_quickstart` sft+hlp+noisy"
+    assert rows["Base Model"][2] == "0" and rows["Base Model"][3] == "–"  # no such row in the runs: said, not invented
     assert (
         rows["random legal move (our floor)"][2] == "3" and rows["random legal move (our floor)"][3] == "40.0 (40–40)"
     )

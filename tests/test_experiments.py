@@ -64,7 +64,6 @@ CHAINS = {
     "self_distill": PAPER_CHAIN[1:],
     "r2c_quickstart": GRID_CHAIN,
     "r2c_houses": GRID_CHAIN,
-    "r2c_base": GRID_CHAIN,
     "r2c_llm": ["sample_problems", "evaluate", "report"],
     "r2c_four_parts": GRID_CHAIN,
     "r2c_full_map": GRID_CHAIN,

@@ -67,6 +67,9 @@ train:
     max_positions: 512
 eval:
   models: [planner, random, base, sft]
+  variants:            # the same trained model evaluated as R2C's Table 2 rows (pipeline/kinds/grid/published.py)
+    sft+hlp: {row: sft, settings: {grid: {subgoals: model}}}                       # it decomposes first: "+ GT Seg."
+    sft+hlp+noisy: {row: sft, settings: {grid: {subgoals: model, perception: noisy}}}  # and noisy perception: "Base"
   max_new_tokens: 96
   limit: null
   batch_size: 64

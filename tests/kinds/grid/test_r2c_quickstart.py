@@ -26,12 +26,15 @@ def test_the_r2c_quickstart_chain_trains_and_evaluates_every_row(tmp_path):
     for stage in ("sample_problems", "solve", "make_cot", "base_model", "sft", "evaluate", "report"):
         assert (run / stage / "manifest.json").exists(), stage
     summary = json.loads((run / "evaluate" / "summary.json").read_text())["models"]
-    assert set(summary) == {"planner", "random", "base", "sft"}
+    assert set(summary) == {"planner", "random", "base", "sft", "sft+hlp", "sft+hlp+noisy"}
     assert summary["planner"]["overall"]["success_rate"] == 1.0 and summary["planner"]["overall"]["n"] >= 4
     for row in ("base", "sft"):  # the models answered every turn themselves: one call a step
         km = summary[row]["kind_metrics"]["overall"]
         assert km["calls"] == km["steps"] > 0
     assert summary["random"]["kind_metrics"]["overall"]["calls"] == 0
+    # The variants are the same model asked to decompose first: one call more an episode than its moves.
+    hlp = summary["sft+hlp"]["kind_metrics"]["overall"]
+    assert hlp["calls"] > hlp["steps"]
     sft = [json.loads(x) for x in (run / "make_cot" / "sft.jsonl").read_text().splitlines()]
     assert any(x["turn"] is None for x in sft) and any(x["turn"] == 0 for x in sft)  # decomposition and step rows
     assert "## Grid navigation" in (run / "report" / "report.md").read_text()
