@@ -35,9 +35,9 @@ def steps_of(run: Path, family: str) -> list[tuple]:
 
 def first_wrong(answer: str, reference: str) -> str | None:
     """The first word of the first reference line the answer does not match (None: the answer is the reference)."""
-    got, ref = answer.strip().split("\n"), reference.split("\n")
-    bad = next((k for k in range(len(ref)) if k >= len(got) or got[k].strip() != ref[k]), None)
-    return None if bad is None else ref[bad].split()[0]
+    from pipeline.kinds.grid.cotd import first_wrong_line
+
+    return first_wrong_line(answer, reference)
 
 
 def main(argv: list[str] | None = None) -> int:

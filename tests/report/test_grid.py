@@ -171,6 +171,7 @@ def test_a_bad_grid_record_is_named_by_its_line(tmp_path):
 
 
 PAIRED = "Against the random-legal row, episode by episode"
+PROBLEMS_ORDER = ("p1", "p2", "p3")
 SPLITS = "Seen and unseen families (the shape of R2C Table 2)"
 TASKS = "Per task type (the shape of R2C Table 3)"
 
@@ -196,3 +197,22 @@ def test_a_task_type_table_when_there_are_several_types():
     typed = [replace(a, task_type="put" if a.problem_id == "p1" else "goto") for a in answers()]
     sft, rnd = md.row(_md(typed), TASKS, "sft"), md.row(_md(typed), TASKS, "random")
     assert sft["put"] == "1.00 (n=1)" and sft["goto"] == "0.50 (n=2)" and rnd["put"] == "0.00 (n=1)"
+
+
+WRONG = "Where the answers go wrong"
+
+
+def test_the_first_wrong_lines_are_counted_over_the_rows_turns():
+    recs = [
+        answer("sft", "p1", first_wrong={"right": 3, "near": 1, "next": 1}),
+        answer("sft", "p2", first_wrong={"right": 1, "near": 2}),
+        *(answer("random", pid) for pid in PROBLEMS_ORDER),
+    ]
+    sft = md.row(_md(recs), WRONG, "sft")
+    assert (
+        sft["turns"] == "8"
+        and sft["as the oracle"] == "0.50"
+        and sft["first wrong line (turns)"] == "near (3), next (1)"
+    )
+    assert "random" not in {r["model"] for r in md.tables(_md(recs))[WRONG]}  # no counts: no row
+    assert WRONG not in md.tables(_md())  # the fixture's episodes have none

@@ -427,6 +427,14 @@ def _reason(c: Candidate, chosen: Candidate | None) -> str:
     return f"not taken because {_c(chosen.cell)} is nearer ({_steps(chosen.distance)})"
 
 
+def first_wrong_line(answer: str, reference: str) -> str | None:
+    """The first word of the first line of ``reference`` that ``answer`` does not match ("up", "near", "next", ...:
+    which CoT-D line goes wrong first); None when the answer is the reference."""
+    got, ref = (answer or "").strip().split("\n"), reference.split("\n")
+    bad = next((k for k in range(len(ref)) if k >= len(got) or got[k].strip() != ref[k]), None)
+    return None if bad is None else (ref[bad].split() or ["?"])[0]
+
+
 def cotd_answer(turn: Turn, move: Cell, fmt: str = "paper", parts: tuple[str, ...] = ALL_PARTS) -> str:
     """The CoT-D answer that chooses ``move``; ValueError when ``move`` is not on a shortest path (a rejected
     answer is :func:`rejected_answers`' job) or no move leads anywhere."""

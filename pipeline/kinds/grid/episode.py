@@ -20,9 +20,11 @@ LLM calls, the trajectory and the boards the report draws.
 
 from __future__ import annotations
 
+from collections import Counter
+
 from pipeline.kinds import Episode, RowAnswer, Score
 from pipeline.kinds.grid.achieve import decomposition_problem
-from pipeline.kinds.grid.cotd import move_line, parts_of, prompt, read_move
+from pipeline.kinds.grid.cotd import cotd_answer, first_wrong_line, move_line, parts_of, prompt, read_move
 from pipeline.kinds.grid.decompose import read_subgoals, td_answer, td_prompt
 from pipeline.kinds.grid.oracle import oracle_move, random_legal_move
 from pipeline.kinds.grid.session import GridSession
@@ -50,6 +52,7 @@ class GridEpisode(Episode):
         self.calls = 0
         self.moves: list[str] = []
         self.first_failure: int | None = None
+        self.wrong: Counter = Counter()  # first wrong line of each answered turn (or "right"), model rows only
         self.reference_row = False
         self._turn = None
         # grid.subgoals=model: the row decomposes the instruction first; decomposition: None (not asked),
@@ -78,6 +81,7 @@ class GridEpisode(Episode):
         if self.decomposing:
             self._decomposed(text or "")
             return
+        self._judge(text or "")
         move = read_move(text or "", self.fmt)
         if move is None:
             self.moves.append("?")
@@ -89,6 +93,22 @@ class GridEpisode(Episode):
         if failed and self.first_failure is None:
             self.first_failure = len(self.moves) - 1
         self._turn = None
+
+    def _judge(self, text: str) -> None:
+        """Where a model's answer first departs from the oracle's answer for the same turn (the report's "where it
+        goes wrong", as benchmarks/r2c_step_errors.py counts it on the oracle's own states): its first wrong line's
+        first word, or "right"."""
+        if self.reference_row:
+            return
+        turn = self.turn()
+        move = oracle_move(turn) if turn is not None else None
+        if move is None:
+            return
+        try:
+            reference = cotd_answer(turn, move, self.fmt, parts=self.parts)
+        except ValueError:  # no shortest move to write an answer for
+            return
+        self.wrong[first_wrong_line(text, reference) or "right"] += 1
 
     def _decomposed(self, text: str) -> None:
         """The row's decomposition judged by what it does (:mod:`pipeline.kinds.grid.achieve`); a right one that
@@ -153,6 +173,7 @@ class GridEpisode(Episode):
             "actions": int(s.actions),
             "failed_moves": int(s.failures),
             "failure_reasons": reasons,
+            **({"first_wrong": dict(self.wrong)} if self.wrong else {}),
             "calls": 0 if self.reference_row else self.calls,
             "subgoals_done": done,
             "subgoals": total,

@@ -285,6 +285,33 @@ def paired_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Ta
     return Table(header, rows, note=note)
 
 
+def wrong_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Table | None:
+    """Where the model rows go wrong: each answered turn against the oracle's answer for the same turn, by the
+    first line that differs (None when no row has the counts)."""
+    rows = []
+    for m, got in _by_model(answers, order).items():
+        counts: Counter = Counter()
+        for a in got:
+            found = a.metrics.get("first_wrong")
+            if isinstance(found, dict):
+                counts.update({str(k): int(v) for k, v in found.items() if _number(v)})
+        turns = sum(counts.values())
+        if not turns:
+            continue
+        wrong = Counter({k: v for k, v in counts.items() if k != "right"})
+        top = ", ".join(f"{k} ({v})" for k, v in sorted(wrong.items(), key=lambda kv: (-kv[1], kv[0]))[:TOP_REASONS])
+        rows.append(Row([m, str(turns), fmt(counts["right"] / turns, digits), top or MISSING]))
+    if not rows:
+        return None
+    note = (
+        "Every answered turn against the oracle's answer for the same board: the share written exactly as the "
+        "oracle would, and the first line that differs, by its first word (near: the predicted cell; up, down, "
+        "left, right: a neighbour's analysis; next: the move), as benchmarks/r2c_step_errors.py counts on the "
+        "oracle's own states. On the model's own states a wrong move changes every later board."
+    )
+    return Table(["model", "turns", "as the oracle", "first wrong line (turns)"], rows, note=note)
+
+
 def split_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Table | None:
     """SR and GC of seen and unseen families side by side, the shape of R2C's Table 2 (Val Seen / Val Unseen)."""
     splits = [s for s in ("seen", "unseen") if any(a.family_split == s for a in answers)]
@@ -354,6 +381,8 @@ def section(
         out += [Heading(part.title, 3), part_table([a for a in answers if part.keep(a)], order, digits, i == 0)]
         if i == 0 and (paired := paired_table(answers, order, digits)) is not None:
             out += [Heading("Against the random-legal row, episode by episode", 3), paired]
+        if i == 0 and (wrong := wrong_table(answers, order, digits)) is not None:
+            out += [Heading("Where the answers go wrong", 3), wrong]
     for title, table in (
         ("Seen and unseen families (the shape of R2C Table 2)", split_table(answers, order, digits)),
         ("Per task type (the shape of R2C Table 3)", task_table(answers, order, digits)),

@@ -157,3 +157,17 @@ def test_a_right_decomposition_unlike_the_reference_is_played_and_scored_on_the_
     assert s.success and s.goal_fraction == 1.0
     assert s.metrics["goal_conditions"] == [[f"the agent holds the {obj}", True]]
     assert s.metrics["shortest"] == GridEpisode(spec, SETTINGS).session.shortest  # the task's reference length
+
+
+def test_each_model_answer_is_judged_against_the_oracles_answer_for_the_same_turn():
+    from pipeline.kinds.grid.cotd import cotd_answer
+
+    ep = GridEpisode(_spec(), SETTINGS)
+    ep.feed("next 1,1")  # a bare move: the oracle's answer starts with the selection analysis
+    _play(ep, lambda e: cotd_answer(e.turn(), oracle_move(e.turn()), "compact", parts=e.parts))
+    s = ep.score()
+    wrong = s.metrics["first_wrong"]
+    assert wrong["right"] == len(s.plan) - 1 and sum(wrong.values()) == len(s.plan) and len(wrong) == 2
+    ref = GridEpisode(_spec(), SETTINGS)
+    _play(ref, lambda e: e.reference_answer("planner", random.Random(0)).output)
+    assert "first_wrong" not in ref.score().metrics  # the reference rows are not judged
