@@ -65,6 +65,7 @@ CHAINS = {
     "r2c_quickstart": GRID_CHAIN,
     "r2c_houses": GRID_CHAIN,
     "r2c_llm": ["sample_problems", "evaluate", "report"],
+    "r2c_rooms": ["sample_problems", "evaluate", "report"],
     "r2c_four_parts": GRID_CHAIN,
     "r2c_full_map": GRID_CHAIN,
     "r2c_model_subgoals": GRID_CHAIN,

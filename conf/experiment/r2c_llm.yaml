@@ -5,7 +5,7 @@
 # instruction first; no example, no training. `python -m pipeline experiment=r2c_llm llm.model=NAME
 # llm.base_url=http://HOST:PORT/v1` (docs/grid.md#an-llm-row); the planner and random rows are its controls.
 defaults:
-  - r2c_quickstart
+  - r2c_rooms
   - override /llm: openai
 run: r2c_llm
 stages: [report]
@@ -17,6 +17,7 @@ grid:
   subgoals: model      # the LLM decomposes the instruction, as R2C-GPT-4 does
 cot:
   format: paper
+  style: template
 eval:
   models: [planner, random, llm]
   max_new_tokens: 512

@@ -5,25 +5,11 @@
 # with TRL, then every row played closed loop in MiniGrid: the oracle (planner), a random legal move each turn
 # (the floor), and the model before (base) and after (sft) training; grid_unseen holds out object classes
 # (plant, towel) and a room type (bathroom). `python -m pipeline experiment=r2c_quickstart`.
+defaults:
+  - r2c_rooms        # the rooms, their bins and the game's budget (T=24, F=5)
 run: r2c_quickstart
-stage: all           # the whole chain when no stage is given (a stage=NAME on the command line wins)
-families: [grid_room, grid_unseen]
 stages: [report]     # the targets; stage=all also runs what they need (evaluate's rows: base, sft, and their data)
 
-sample:
-  counts:
-    grid_room: {train: 1200, eval: 100}   # 600 episodes scored the same (0.52) with the four-part CoT-D
-    grid_unseen: {train: 0, eval: 40}
-  families:
-    grid_room:
-      length:            # oracle moves: an agent that starts next to its target (0 moves) is no episode
-        bins: [1, 3, 5, 7, 13]
-        train_ratio: [1, 1, 1, 1]
-    grid_unseen:
-      length:
-        bins: [1, 3, 5, 7, 13]
-        train_ratio: [1, 1, 1, 1]
-  batch: 64
 grid:
   # The selection analysis alone (each neighbour: cell, what is there, its distance to the goal, then the move).
   # The paper's four parts (experiment=r2c_four_parts) scored 0.52 on the same episodes and compute, against
@@ -32,12 +18,6 @@ grid:
   parts: [selection]
   subgoals: truth      # the episode's own subgoals (Table 2's "GT Goal"): the quickstart measures the low-level
                        # planner; experiment=r2c_model_subgoals has the model decompose first
-  rules:
-    # conf/grid's T=120 (ours; the paper keeps ALFRED's limits, F=10) is for large houses: in a room of 5x5 free
-    # cells a random walk finds its target within 120 moves 70% of the time, which would make the floor look like
-    # planning. T=24 is about three times the longest oracle episode here.
-    max_steps: 24
-    max_failures: 5
 cot:
   format: compact
   style: template        # CoT-D answers: the parts in grid.parts, then the move

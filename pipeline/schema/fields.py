@@ -22,6 +22,7 @@ reads them:
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from dataclasses import field
 from enum import Enum
 from typing import Any
 
@@ -75,3 +76,8 @@ def choices(name: str, values: Iterable[str]) -> type[Enum]:
 
 def values(enum: type[Enum]) -> tuple[str, ...]:
     return tuple(m.value for m in enum)
+
+
+def probability() -> Any:
+    """A dataclass field holding a chance, a float in [0, 1] (the perception noise rates)."""
+    return field(metadata=rule(min=0.0, max=1.0))

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from pipeline.schema.fields import choices, odd_view, rule
+from pipeline.schema.fields import choices, odd_view, probability, rule
 
 BoardMap = choices("BoardMap", ("explored", "full"))
 Keep = choices("Keep", ("relevant", "all"))
@@ -34,10 +34,10 @@ class Rules:
 class Noise:
     """grid.perception=noisy's detector (pipeline.worlds.perception): chances per object cell in view, per frame."""
 
-    miss_near: float = field(metadata=rule(min=0.0, max=1.0))
-    miss_far: float = field(metadata=rule(min=0.0, max=1.0))
-    confusion: float = field(metadata=rule(min=0.0, max=1.0))
-    false_positive: float = field(metadata=rule(min=0.0, max=1.0))
+    miss_near: float = probability()
+    miss_far: float = probability()
+    confusion: float = probability()
+    false_positive: float = probability()
 
 
 @dataclass

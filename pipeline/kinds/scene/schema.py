@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from pipeline.schema.fields import choices, odd_view, rule
+from pipeline.schema.fields import choices, odd_view, probability, rule
 
 RoomMethod = choices("RoomMethod", ("objects", "connectivity"))
 Labeler = choices("Labeler", ("llm", "prior"))
@@ -38,12 +38,12 @@ class Rooms:
 class SceneNoise:
     """scene.perception=noisy's detector (pipeline.worlds.perception.noisy_detections): chances per detection."""
 
-    miss_near: float = field(metadata=rule(min=0.0, max=1.0))
-    miss_far: float = field(metadata=rule(min=0.0, max=1.0))
-    small_miss: float = field(metadata=rule(min=0.0, max=1.0))
-    confusion: float = field(metadata=rule(min=0.0, max=1.0))
-    jitter: float = field(metadata=rule(min=0.0, max=1.0))
-    false_positive: float = field(metadata=rule(min=0.0, max=1.0))
+    miss_near: float = probability()
+    miss_far: float = probability()
+    small_miss: float = probability()
+    confusion: float = probability()
+    jitter: float = probability()
+    false_positive: float = probability()
 
 
 @dataclass
