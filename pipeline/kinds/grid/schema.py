@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from pipeline.schema.fields import choices, odd_view, probability, rule
+from pipeline.schema.fields import choices, odd_view, rule
+from pipeline.schema.perception import Noise  # grid.perception=noisy: the shared rates, per object cell in view
 
 BoardMap = choices("BoardMap", ("explored", "full"))
 Keep = choices("Keep", ("relevant", "all"))
@@ -28,16 +29,6 @@ class Rules:
     max_steps: int = field(metadata=rule(min=1))
     max_failures: int = field(metadata=rule(min=1))
     history: int = field(metadata=rule(min=0))
-
-
-@dataclass
-class Noise:
-    """grid.perception=noisy's detector (pipeline.worlds.perception): chances per object cell in view, per frame."""
-
-    miss_near: float = probability()
-    miss_far: float = probability()
-    confusion: float = probability()
-    false_positive: float = probability()
 
 
 @dataclass

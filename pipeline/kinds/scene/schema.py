@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from pipeline.schema.fields import choices, odd_view, probability, rule
+from pipeline.schema.perception import Noise
 
 RoomMethod = choices("RoomMethod", ("objects", "connectivity"))
 Labeler = choices("Labeler", ("llm", "prior"))
@@ -35,15 +36,12 @@ class Rooms:
 
 
 @dataclass
-class SceneNoise:
-    """scene.perception=noisy's detector (pipeline.worlds.perception.noisy_detections): chances per detection."""
+class SceneNoise(Noise):
+    """scene.perception=noisy's detector (pipeline.worlds.perception.noisy_detections): the shared rates, per
+    detection, and the scene kind's own."""
 
-    miss_near: float = probability()
-    miss_far: float = probability()
-    small_miss: float = probability()
-    confusion: float = probability()
-    jitter: float = probability()
-    false_positive: float = probability()
+    small_miss: float = probability()  # added for small objects
+    jitter: float = probability()  # moved to a neighbouring free cell
 
 
 @dataclass
