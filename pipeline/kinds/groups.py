@@ -48,34 +48,38 @@ def kind_configs(cfg, typed) -> dict[str, Any]:
     return {g: getattr(typed, g) for g in kind_groups() if g not in unused}
 
 
-def _merged(base: dict, over: dict) -> dict:
-    out = dict(base)
-    for key, value in over.items():
-        out[key] = _merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
-    return out
+def _schemas() -> dict[str, type]:
+    """Each kind's own config group and its schema (the kinds that have both)."""
+    return {k.config_group: k.config_schema for k in kinds().values() if k.config_group and k.config_schema}
+
+
+def _built(values: dict, schema: type, group: str, path: str) -> tuple[list[str], Any]:
+    """(the problems of ``values`` against ``schema``, each named from ``path``; the typed object when there are
+    none)."""
+    problems = check(values, schema, path, needed=True)
+    return problems, None if problems else build(values, schema, group)
 
 
 def with_settings(cfg, settings: dict, where: str) -> tuple[dict[str, dict], dict[str, Any]]:
     """The run's kind groups with ``settings`` (a partial group per key, ``{"grid": {"subgoals": "model"}}``) merged
     on: (plain, for keys; typed, for the kinds). A group no kind of the run has, or a value its schema refuses, is a
     :class:`ConfigError` naming ``where`` (the config path of ``settings``)."""
-    plain = kind_settings(cfg)
-    owners = {k.config_group: k for k in kinds().values() if k.config_group and k.config_schema}
+    plain, schemas = kind_settings(cfg), _schemas()
     problems, typed = [], {}
     for group, over in settings.items():
-        if group not in plain or group not in owners:
+        if group not in plain or group not in schemas:
             used = ", ".join(sorted(plain)) or "none"
             problems.append(f"{where}.{group}: not a config group of this run's task kinds (theirs: {used})")
             continue
         if not isinstance(over, dict):
             problems.append(f"{where}.{group}={over!r}: expected a mapping of {group} keys")
             continue
-        values = _merged(plain[group], over)
-        found = check(values, owners[group].config_schema, f"{where}.{group}", needed=True)
+        values = OmegaConf.to_container(OmegaConf.merge(plain[group], over), resolve=True)
+        found, built = _built(values, schemas[group], group, f"{where}.{group}")
         if found:
             problems += found
             continue
-        plain[group], typed[group] = values, build(values, owners[group].config_schema, group)
+        plain[group], typed[group] = values, built
     if problems:
         raise ConfigError(problems)
     return {g: plain[g] for g in settings}, typed
@@ -85,15 +89,14 @@ def group_config(group: str, overrides: dict[str, Any] | None = None) -> Any:
     """A kind's group as ``conf/<group>/default.yaml`` sets it, with ``overrides`` (dotted keys), typed: what code
     outside a run (tests, benchmarks) hands the kind, so the YAML stays the one home of the defaults. A bad
     override is a :class:`ConfigError` naming its key."""
-    owner = next((k for k in kinds().values() if k.config_group == group and k.config_schema), None)
-    if owner is None:
-        raise ConfigError(f"no task kind has the config group {group!r} with a schema")
+    schema = _schemas().get(group)
+    if schema is None:
+        raise ConfigError([f"no task kind has the config group {group!r} with a schema"])
     default = CONF_DIR / group / "default.yaml"
     node = OmegaConf.load(default) if default.is_file() else OmegaConf.create({})
     for dotted, value in (overrides or {}).items():
         OmegaConf.update(node, dotted, value, merge=False)
-    values = OmegaConf.to_container(node, resolve=True)
-    problems = check(values, owner.config_schema, group, needed=True)
+    problems, built = _built(OmegaConf.to_container(node, resolve=True), schema, group, group)
     if problems:
         raise ConfigError(problems)
-    return build(values, owner.config_schema, group)
+    return built

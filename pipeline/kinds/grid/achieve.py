@@ -16,7 +16,6 @@ from pipeline.kinds.grid.oracle import oracle_move
 from pipeline.kinds.grid.schema import Grid
 
 BUDGET_PER_CELL = 4  # moves allowed per cell of the house: no right decomposition needs more
-# A subgoal not done after as many moves as the house has cells will not be: the oracle has been next to its object.
 
 
 def decomposition_problem(spec: dict, subgoals: list | None, grid: Grid) -> str | None:
@@ -39,6 +38,8 @@ def decomposition_problem(spec: dict, subgoals: list | None, grid: Grid) -> str 
         session = GridSession(trial, full, reference=False, task=spec.get("subgoals"))
     except ValueError as exc:  # an action the game does not have
         return str(exc)
+    # A subgoal not done after as many moves as the house has cells will not be: the oracle has been next to its
+    # object (a locked door without its key), so the loop stops there rather than at the whole budget.
     since, done = 0, session.subgoals_done
     while not session.done and since <= int(width) * int(height):
         move = oracle_move(session.turn())

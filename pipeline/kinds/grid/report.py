@@ -91,13 +91,19 @@ def _metric(answers: list[EvalAnswer], key: str) -> float | None:
     return _mean(_number(a.metrics.get(key)) for a in answers)
 
 
+def _summed(answers: list[EvalAnswer], key: str) -> Counter:
+    """A per-episode count metric (``failure_reasons``, ``first_wrong``: name -> count) summed over the episodes."""
+    out: Counter = Counter()
+    for a in answers:
+        got = a.metrics.get(key)
+        if isinstance(got, dict):
+            out.update({str(k): int(v) for k, v in got.items() if _number(v)})
+    return out
+
+
 def aggregate(answers: list[EvalAnswer]) -> Stats:
     """Means over the episodes (a metric an episode lacks is left out of its mean, not counted as zero)."""
-    reasons: Counter = Counter()
-    for a in answers:
-        got = a.metrics.get("failure_reasons")
-        if isinstance(got, dict):
-            reasons.update({str(k): int(v) for k, v in got.items() if _number(v)})
+    reasons = _summed(answers, "failure_reasons")
     return Stats(
         episodes=len(answers),
         success_rate=_mean(float(bool(a.success)) for a in answers),
@@ -290,17 +296,12 @@ def wrong_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Tab
     first line that differs (None when no row has the counts)."""
     rows = []
     for m, got in _by_model(answers, order).items():
-        counts: Counter = Counter()
-        for a in got:
-            found = a.metrics.get("first_wrong")
-            if isinstance(found, dict):
-                counts.update({str(k): int(v) for k, v in found.items() if _number(v)})
+        counts = _summed(got, "first_wrong")
         turns = sum(counts.values())
         if not turns:
             continue
         wrong = Counter({k: v for k, v in counts.items() if k != "right"})
-        top = ", ".join(f"{k} ({v})" for k, v in sorted(wrong.items(), key=lambda kv: (-kv[1], kv[0]))[:TOP_REASONS])
-        rows.append(Row([m, str(turns), fmt(counts["right"] / turns, digits), top or MISSING]))
+        rows.append(Row([m, str(turns), fmt(counts["right"] / turns, digits), _reasons(wrong)]))
     if not rows:
         return None
     note = (
