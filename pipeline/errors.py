@@ -21,6 +21,11 @@ class ConfigError(PipelineError):
         lines = "\n".join(f"  - {p}" for p in self.problems)
         super().__init__(f"invalid configuration ({len(self.problems)} problem(s)):\n{lines}")
 
+    def __reduce__(self):
+        # Rebuilt from its problems, not its message: one raised in a worker process would come back with one
+        # "problem" per character of the message.
+        return (type(self), (self.problems,))
+
 
 class UnknownStageError(PipelineError):
     def __init__(self, name: str | None, valid: list[str]):

@@ -5,8 +5,8 @@
 - ``base``: the base_model stage's model (``model.path``, or the tiny model it built);
 - ``planner``: the symbolic planner (``eval.planner_mode``), the upper reference (a closed-loop kind's oracle);
 - ``random``: a uniformly drawn legal action each turn (the floor; kinds that define it, such as grid);
-- a kind's scripted policy (``TaskKind.policies``: the scene kind's ``frontier_search``, ``object_map_search``,
-  ``expert``): its episodes answer it themselves;
+- a kind's scripted policy (``TaskKind.policies``: the scene kind's ``frontier_search``, ``random_valid``,
+  ``expert``, ...): its episodes answer it themselves;
 - ``llm``: the run's ``llm`` config as it is (an OpenAI-compatible endpoint, recorded answers, ...);
 - anything else: a local model folder.
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import random
 from collections import Counter, deque
+from dataclasses import dataclass
 
 from pipeline.worlds import vocabulary as vocab
 from pipeline.worlds.semantic_map import class_name  # the one place that names things (grid_arch.md)
@@ -34,6 +35,23 @@ DOOR_STATES = (("open", 0.45), ("closed", 0.4), ("locked", 0.15))
 MAX_LOCKED = 2
 TRIES = 40  # positions tried per piece before it is left out
 DUPLICATE = 0.02  # prior factor of a small object class already in the house: unique classes make targets
+
+
+@dataclass(frozen=True)
+class Furnishing:
+    """How closely what stands in a room follows its type: the weight of a furniture piece the room type does not
+    list, the weight every small object class has in any room on top of the furniture it stands near, and the
+    weight of a key, ball or box (smaller is more typical: a towel in the bathroom, a mug in the kitchen); the
+    prior factor of a small object class already in the house, and the most small objects a room gets."""
+
+    unlisted: float = 0.2
+    object_base: float = 0.5
+    native: float = 1.0
+    duplicate: float = DUPLICATE
+    max_objects: int = 4
+
+
+FURNISHING = Furnishing()  # the grid kind's houses
 
 
 # ---- the full state, for oracles and scoring only --------------------------------------------------------
@@ -133,9 +151,12 @@ def approachable(spec: dict, cells: list, reach: set[tuple[int, int]]) -> bool:
 
 
 # ---- the layout ---------------------------------------------------------------------------------------
-def _partition(rng: random.Random, width: int, height: int) -> list[tuple[int, int, int, int]]:
-    """Rooms as wall rectangles (x0, y0, x1, y1) inclusive, by splitting the largest splittable room in two."""
-    target = max(1, round((width - 2) * (height - 2) / ROOM_AREA))
+def _partition(
+    rng: random.Random, width: int, height: int, room_area: int = ROOM_AREA
+) -> list[tuple[int, int, int, int]]:
+    """Rooms as wall rectangles (x0, y0, x1, y1) inclusive, by splitting the largest splittable room in two until
+    there are about one per ``room_area`` interior cells."""
+    target = max(1, round((width - 2) * (height - 2) / room_area))
     rects = [(0, 0, width - 1, height - 1)]
 
     def splits(rect):
@@ -372,7 +393,7 @@ def _doors(rng: random.Random, b: _Builder, start_room: int) -> None:
     b.key_rooms = sorted(side)
 
 
-def _furnish(rng: random.Random, b: _Builder, types: list[str], voc: dict) -> None:
+def _furnish(rng: random.Random, b: _Builder, types: list[str], voc: dict, how: Furnishing) -> None:
     used: Counter = Counter()
     for room, rtype in enumerate(types):
         area = len(b.interior(room))
@@ -383,7 +404,7 @@ def _furnish(rng: random.Random, b: _Builder, types: list[str], voc: dict) -> No
             weights = {}
             for name in voc["furniture"]:
                 prior = vocab.furniture_info(name)["rooms"]
-                w = prior.get(rtype, 0.2 if name in vocab.FURNITURE else 1.0)
+                w = prior.get(rtype, how.unlisted if name in vocab.FURNITURE else 1.0)
                 if any(f["type"] == name and f["room"] == room for f in b.furniture):
                     w = 0  # one of each per room
                 weights[name] = w * (0.3 if used[name] else 1.0)
@@ -392,13 +413,13 @@ def _furnish(rng: random.Random, b: _Builder, types: list[str], voc: dict) -> No
                 used[name] += 1
 
 
-def _populate(rng: random.Random, b: _Builder, voc: dict, locked_colors: list[str]) -> None:
+def _populate(rng: random.Random, b: _Builder, voc: dict, locked_colors: list[str], how: Furnishing) -> None:
     used: Counter = Counter()
     small = [o for o in voc["objects"] if o not in MINIGRID_TYPES]
     native = [o for o in voc["objects"] if o in MINIGRID_TYPES]
     for room in range(len(b.rects)):
         area = len(b.interior(room))
-        count = max(1, min(4, area // 10))
+        count = max(1, min(how.max_objects, area // 10))
         pieces = [k for k, f in enumerate(b.furniture) if f["room"] == room]
         for _ in range(count):
             weights = {}
@@ -407,9 +428,9 @@ def _populate(rng: random.Random, b: _Builder, voc: dict, locked_colors: list[st
                 w = sum(near.get(b.furniture[k]["type"], 0) for k in pieces)
                 if name not in vocab.SMALL_OBJECTS:
                     w = 1.0 if pieces else 0.0  # an extension: next to any furniture
-                weights[name] = (w + 0.1) * DUPLICATE if used[name] else w + 0.5
+                weights[name] = (w + 0.1) * how.duplicate if used[name] else w + how.object_base
             for name in native:  # a ball or box of another color is another class: no penalty for the type
-                weights[name] = 1.0
+                weights[name] = how.native
             name = _weighted(rng, weights)
             if name is None:
                 break
@@ -550,14 +571,22 @@ def _wall_off(spec: dict, target: str) -> None:
 
 
 def generate_house(
-    seed: int, size: int | tuple[int, int], task_type: str, vocabulary: dict | None = None, walled_off: bool = False
+    seed: int,
+    size: int | tuple[int, int],
+    task_type: str,
+    vocabulary: dict | None = None,
+    walled_off: bool = False,
+    room_area: int = ROOM_AREA,
+    furnishing: Furnishing = FURNISHING,
 ) -> dict:
     """An episode spec: a house of ``size`` x ``size`` MiniGrid cells (outer walls included; 8 is one room, 25
     about nine), a task of ``task_type`` (goto, pickup, put, open) and the agent's start, all drawn from ``seed``.
 
     ``vocabulary`` ({"rooms", "furniture", "objects"}, each a list of names, missing keys the defaults of
     :mod:`vocabulary`) restricts or extends what the house holds. ``walled_off=True`` walls the first subgoal's
-    target in (an unsolvable spec: ``spec["solvable"]`` is False). Raises ValueError when the drawn house has no
+    target in (an unsolvable spec: ``spec["solvable"]`` is False). ``room_area``: interior cells per room, roughly
+    (the default gives the sizes above; larger makes fewer, bigger rooms); ``furnishing``: how typical of its type
+    a room's contents are (:class:`Furnishing`). Raises ValueError when the drawn house has no
     target for the task (a single room has no door to open): the sampler draws another seed."""
     if task_type not in TASK_TYPES:
         raise ValueError(f"task_type {task_type!r} unknown: expected one of {TASK_TYPES}")
@@ -569,7 +598,7 @@ def generate_house(
         if name in MINIGRID_TYPES or name in ("wall", "door", "floor", "goal", "lava"):
             raise ValueError(f"vocabulary['furniture'] has {name!r}, a MiniGrid type: furniture needs its own name")
     rng = random.Random(f"house:{seed}:{width}x{height}:{task_type}")
-    rects = _partition(rng, width, height)
+    rects = _partition(rng, width, height, room_area)
     types = _room_types(rng, rects, voc["rooms"])
     b = _Builder(rng, width, height, rects)
     start_candidates = [i for i, t in enumerate(types) if t != "corridor"] or list(range(len(rects)))
@@ -580,7 +609,7 @@ def generate_house(
     # the agent's cell first, so nothing is put there
     agent_pos = rng.choice([p for p in b.interior(start_room) if p not in b.reserved])
     b.reserved.add(agent_pos)
-    _furnish(rng, b, types, voc)
+    _furnish(rng, b, types, voc, furnishing)
     locked = [d["color"] for d in b.doors if d["state"] == "locked"]
     for color in locked:  # each locked door's key, in a room reached without a locked door
         for room in rng.sample(b.key_rooms, len(b.key_rooms)):
@@ -590,7 +619,7 @@ def generate_house(
                 break
         else:
             next(d for d in b.doors if d["color"] == color and d["state"] == "locked")["state"] = "closed"
-    _populate(rng, b, voc, locked)
+    _populate(rng, b, voc, locked, furnishing)
     house = {
         "walls": [list(p) for p in sorted(b.walls)],
         "doors": b.doors,

@@ -21,9 +21,9 @@ from report.grid_fixture import answers as grid_answers
 from report.grid_fixture import pddl_answer
 from report.scene_fixture import answer, answers
 
-A = "Scenario A: short-range object retrieval (target in the start room)"
-B = "Scenario B: long-range object retrieval (target in another room)"
-C = "Scenario C: room navigation (find a room of a type)"
+A = f"Scenario A: {scene.SCENARIOS['A']}"
+B = f"Scenario B: {scene.SCENARIOS['B']}"
+C = f"Scenario C: {scene.SCENARIOS['C']}"
 RATE = "success rate [95% Wilson CI]"
 CALLS = "planner calls / query"
 
@@ -143,15 +143,61 @@ def test_the_papers_figures_are_a_table_of_their_own_and_marked():
     assert by[("A", "OrionNav [paper]")]["successes"] == "32/36" and by[("A", "OrionNav [paper]")][CALLS] == "1.25"
     assert by[("B", "OrionNav [paper]")]["successes"] == "41/45" and by[("B", "OrionNav [paper]")][CALLS] == "2.97"
     assert by[("C", "OrionNav [paper]")]["successes"] == "12/15" and by[("C", "OrionNav [paper]")][CALLS] == "3.71"
-    assert by[("D", "OrionNav [paper]")]["successes"] == "9/9"
-    assert by[("D", "Frontier-Search [paper]")]["successes"] == "1/9"
-    assert by[("D", "Object-Map-Search [paper]")]["successes"] == "5/9"
+    assert by[("prebuilt, scratch", "OrionNav [paper]")]["successes"] == "9/9"
+    assert by[("prebuilt, scratch", "Frontier-Search [paper]")]["successes"] == "1/9"
+    assert by[("prebuilt, scratch", "Object-Map-Search [paper]")]["successes"] == "5/9"
     lo, hi = sps.binomtest(32, 36).proportion_ci(method="wilson")
     assert by[("A", "OrionNav [paper]")][RATE] == f"0.89 [{lo:.2f}, {hi:.2f}]"
     assert by[("A-C", "OrionNav [paper]")]["successes"] == "85/96"  # Table II's total
-    # Every paper row says it is the paper's; no measured table has a [paper] row.
+    # Every paper row says it is the paper's; no measured table has a [paper] row, but for the Fig. 7 table's, under
+    # a label that says so.
     assert len(rows) == 7 and all(r["method [paper]"].endswith(" [paper]") for r in rows)
-    assert not any("[paper]" in r.get("model", "") for h, t in md.tables(_md()).items() for r in t)
+    tables = md.tables(_md())
+    fig7 = tables.pop(scene.CAUSE_H)
+    assert not any("[paper]" in r.get("model", "") for h, t in tables.items() for r in t)
+    assert [r["model"] for r in fig7][-2:] == ["*the paper's Fig. 7, not measured here*", "OrionNav [paper]"]
+
+
+def test_the_failure_causes_are_counted_per_row_beside_fig_7():
+    recs = [
+        answer("sft", "a1", success=False, failure_cause="exploration"),
+        answer("sft", "a2", success=False, failure_cause="exploration").replace(problem_id="a2"),
+        answer("sft", "a3", success=False, failure_cause="planner").replace(problem_id="a3"),
+        answer("sft", "a4", success=True).replace(problem_id="a4"),
+    ]
+    rows = md.tables(_md(recs))[scene.CAUSE_H]
+    sft = next(r for r in rows if r["model"] == "sft")
+    assert (sft["episodes"], sft["successes"], sft["exploration"], sft["planner"], sft["perception"]) == (
+        "4",
+        "1",
+        "2",
+        "1",
+        "0",
+    )
+    paper = rows[-1]
+    got = (paper["successes"], paper["perception"], paper["localization"], paper["unfinished"])
+    assert got == ("85", "4", "3", "–")
+    assert scene.stats_json(scene.aggregate(recs))["failure_causes"] == {"exploration": 2, "planner": 1}
+
+
+def test_each_row_is_paired_with_the_controls_on_the_same_episodes():
+    def ep(model, pid, ok):
+        return answer("sft", "a1", success=ok).replace(problem_id=pid, model=model)
+
+    recs = [ep("sft", f"p{i}", i < 7) for i in range(10)]
+    recs += [ep("random_valid", f"p{i}", i in (0, 8)) for i in range(10)]
+    rows = md.tables(_md(recs))["Against random_valid, episode by episode"]
+    assert rows == [
+        {
+            "model": "sft",
+            "episodes": "10",
+            "success − random_valid": "0.50",
+            "wins": "6",
+            "losses": "1",
+            "sign test p": f"{sps.binomtest(6, 7).pvalue:.3f}",
+        }
+    ]
+    assert "Against goto_if_seen, episode by episode" not in _md(recs)
     assert not any(
         isinstance(b, Heading) and b.text == scene.PUBLISHED_H for b in scene.section(answers(), 2, published=False)
     )
@@ -189,19 +235,19 @@ def test_results_json_per_row_and_scenario():
         ("A", "OrionNav"): (32, 36),
         ("B", "OrionNav"): (41, 45),
         ("C", "OrionNav"): (12, 15),
-        ("D", "OrionNav"): (9, 9),
-        ("D", "Frontier-Search"): (1, 9),
-        ("D", "Object-Map-Search"): (5, 9),
+        ("prebuilt, scratch", "OrionNav"): (9, 9),
+        ("prebuilt, scratch", "Frontier-Search"): (1, 9),
+        ("prebuilt, scratch", "Object-Map-Search"): (5, 9),
     }
 
 
 def test_a_dynamic_scenario_and_an_unknown_one_are_tabled_in_order():
     recs = answers() + [
-        answer("sft", "a1", scenario="D").replace(problem_id="d1"),
+        answer("sft", "a1", scenario="prebuilt").replace(problem_id="d1"),
         answer("sft", "a1", scenario="E").replace(problem_id="e1"),
     ]
     headings = [b.text for b in scene.section(recs, 2) if isinstance(b, Heading) and b.level == 3]
-    assert headings[:5] == [A, B, C, f"Scenario D: {scene.SCENARIOS['D']}", "Scenario E"]
+    assert headings[:5] == [A, B, C, f"Scenario prebuilt: {scene.SCENARIOS['prebuilt']}", "Scenario E"]
 
 
 def test_the_episodes_own_verdict_is_the_success():

@@ -18,9 +18,9 @@ from dataclasses import dataclass, field
 
 from pipeline.kinds import ReportPart, ReportView
 from pipeline.records import EvalAnswer
+from pipeline.report import paired
 from pipeline.report.document import MISSING, Block, Heading, Image, Row, Table, Text, fmt
 from pipeline.report.episodes import Pictures, model_order
-from pipeline.report.stats import sign_test
 
 # What marks a grid episode's metrics: PDDL answers have only metrics["extract"].
 GRID_KEYS = ("goal_condition", "spl")
@@ -271,24 +271,7 @@ def paired_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Ta
     floors = [m for m, got in groups.items() if is_random_row(got)]
     if not floors:
         return None
-    floor = _wins(groups[floors[0]])
-    rows = []
-    for m, got in groups.items():
-        if m == floors[0]:
-            continue
-        mine = _wins(got)
-        t = sign_test(mine, floor)
-        shared = t.wins + t.losses + t.ties
-        diff = (t.wins - t.losses) / shared if shared else None  # the paired difference of success rates
-        p = MISSING if t.p is None else ("< 0.001" if t.p < 0.001 else fmt(t.p, 3))
-        rows.append(Row([m, str(shared), fmt(diff, digits), str(t.wins), str(t.losses), p]))
-    note = (
-        f"Paired on the same episodes against the {floors[0]} row: the difference of success rates, the episodes "
-        "only this row succeeds on (wins) and only the control does (losses), and the two-sided exact sign test "
-        "of wins against losses (ties carry no information)."
-    )
-    header = ["model", "episodes", f"success − {floors[0]}", "wins", "losses", "sign test p"]
-    return Table(header, rows, note=note)
+    return paired.paired_table({m: _wins(got) for m, got in groups.items()}, floors[0], digits)
 
 
 def wrong_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Table | None:

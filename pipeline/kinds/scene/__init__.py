@@ -33,7 +33,7 @@ class SceneKind(TaskKind):
     config_group = "scene"
     config_schema = Scene
     report_keys = SceneReport
-    policies = ("expert", "frontier_search", "object_map_search")
+    policies = ("expert", "frontier_search", "goto_if_seen", "object_map_rule", "random_valid")
 
     def sample(self, ctx, family):
         from pipeline.kinds.scene.sample import sample_family

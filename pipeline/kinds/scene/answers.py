@@ -42,9 +42,12 @@ from pipeline.kinds.scene.policies import (
     goto_command,
     likeliest_room,
     likelihood,
+    likelihood_ratio,
+    likely_rooms,
     near_choice,
     near_weights,
     observe,
+    search_choice,
     view_graph,
 )
 
@@ -223,7 +226,7 @@ def check_answer(text: str, view: PlannerView, fmt: str | None = None) -> str | 
     problems.extend(_claim_set_problems(set(claims), facts, command, view, fmt))
     problems.extend(_list_problems(claims, facts, fmt))
     if "likely" in claims:
-        problems.extend(_likely_problems(claims["likely"]["v"], graph, facts))
+        problems.extend(_likely_problems(claims["likely"]["v"], view, facts))
     if "near" in claims:
         problems.extend(_near_problems(claims["near"]["v"], graph, facts, view))
     if "so" in claims and claims["so"].group(0) != _so(command):
@@ -262,16 +265,25 @@ def _list_problems(claims: dict, facts: dict, fmt: str) -> list[str]:
     return problems
 
 
-def _likely_problems(r: str, graph, facts: dict) -> list[str]:
-    """The room claimed likeliest to hold the target: an unsearched one, none of the others likelier."""
-    target = facts["target"]
-    best = likeliest_room(graph, facts["unsearched"], target)
+def _likely_problems(r: str, view: PlannerView, facts: dict) -> list[str]:
+    """The room claimed to be searched: an unsearched one, the expert's choice (policies.search_choice: the nearest
+    room whose label clears the search ratio, else with no frontier left the likeliest)."""
+    target, graph = facts["target"], view.graph
     if r not in facts["unsearched"]:
         return [f"likely: {r} is not an unsearched room"]
-    if best is not None and likelihood(graph.label(r), target) < likelihood(graph.label(best), target):
-        return [
-            f"likely: {r}'s label {graph.label(r)!r} makes a {target} less likely than {best}'s ({graph.label(best)!r})"
-        ]
+    best = search_choice(view, facts)
+    if best is None or r == best:
+        return []
+    if likelihood_ratio(graph.label(r), target) < view.search_ratio:
+        if likelihood(graph.label(r), target) < likelihood(graph.label(best), target):
+            return [f"likely: {r}'s label {graph.label(r)!r} makes a {target} less likely than {best}'s"]
+        if likely_rooms(graph, facts["unsearched"], target, view.search_ratio):
+            return [f"likely: {r}'s label {graph.label(r)!r} does not make a {target} likely, {best}'s does"]
+        return []
+    if view.agent is not None and math.dist(graph.location(r), view.agent) > math.dist(
+        graph.location(best), view.agent
+    ):
+        return [f"likely: {best} is nearer than {r} and as likely to hold a {target}"]
     return []
 
 

@@ -8,7 +8,8 @@ and ``graph`` (SceneGraph)) and returns None when the action ran, or the robot's
 - ``goto(room)``: to the room region's free cell nearest its center (an objects-method region holds only object
   cells: then the free cells next to them), any of its free cells when that one cannot be reached;
 - ``goto(room, object)`` / ``goto(object)``: to a free cell next to the instance (the room names where it is;
-  the commands' checker has already refused an object not in that room);
+  the commands' checker has already refused an object not in that room); an object seen from afar, with no
+  known free cell next to it yet, is approached first (the known free cells nearest it), then gone to;
 - ``search_room(room)``: goto the room, then a 360° scan; ``search_object(object)`` (the Object-Map-Search
   baseline): goto the object, then a 360° scan;
 - ``explore_globally()``: frontier exploration for ``scene.explore_steps`` env steps.
@@ -65,11 +66,27 @@ def _goto_room(scene, robot, room: str, what: str) -> str | None:
     return None if log is None else f"{what} failed: {log}"
 
 
+def _closer(robot, cells) -> str | None:
+    """Go to the reachable known free cells nearest ``cells`` (an object seen from afar); None when there."""
+    import networkx as nx
+
+    from pipeline.kinds.scene.navigation import free_graph
+
+    reach = nx.node_connected_component(free_graph(robot.occupancy(), robot.agent), robot.agent)
+    dist = {c: min(math.dist(c, o) for o in cells) for c in reach}
+    best = min(dist.values())
+    return robot.goto({c for c, d in dist.items() if d <= best + 1e-9}, label="the cells nearest it")
+
+
 def _goto_object(scene, robot, obj: str, what: str) -> str | None:
     inst = scene.objects.get(obj)
     if inst is None or not inst.cells:
         return f"{what} failed: {obj} is not in the object map"
-    goals = approach_cells(robot.occupancy(), inst.cells)
+    cells = [tuple(c) for c in inst.cells]
+    goals = approach_cells(robot.occupancy(), cells)
+    if not goals:  # seen from afar: go as near as the map allows, then look again
+        _closer(robot, cells)
+        goals = approach_cells(robot.occupancy(), cells)
     if not goals:
         return f"{what} failed: no known free cell next to {obj}"
     log = robot.goto(goals, label=obj)

@@ -19,27 +19,29 @@ from pipeline.kinds.scene.rooms import Region, instance_room, true_room
 from pipeline.worlds import vocabulary as vocab
 
 FORMATS = ("paper", "compact")
-UNLISTED_FURNITURE = 0.2  # houses._furnish's weight for a furniture piece its room type does not list
 PIECES_PER_ROOM = 3  # about how many furniture pieces a room holds: a small object's chances of a neighbour
-BASE_OBJECT = 0.5  # houses._populate's weight of a small object next to no furniture it favours
 SMOOTHING = 0.01  # additive smoothing of the naive Bayes likelihoods
 NO_EVIDENCE = "corridor"  # the prior's label for an area with no telling object
 # The reasons read_label gives, the first words of its error text (the planner counts errors by reason).
 LABEL_ERRORS = ("empty answer", "no label", "two labels", "unknown label")
 
 
-def _room_prior() -> dict[str, dict[str, float]]:
-    """room type -> class -> probability. Furniture by the type's ``rooms`` weights (unlisted pieces 0.2, as the
-    generator draws them); a small object by the furniture it stands ``near``, weighted by how likely that
-    furniture is in the room. Each kind is half of a room's distribution (a room holds both), so rows sum to 1.
-    Keys, balls and boxes are spread over any room: they carry no evidence and are left out."""
+def _room_prior(how=None) -> dict[str, dict[str, float]]:
+    """room type -> class -> probability, for the scene kind's houses (``how``: their
+    :class:`~pipeline.worlds.houses.Furnishing`, scenarios.FURNISHING). Furniture by the type's ``rooms`` weights
+    (unlisted pieces ``how.unlisted``, as the generator draws them); a small object by the furniture it stands
+    ``near``, weighted by how likely that furniture is in the room, plus ``how.object_base``. Each kind is half of
+    a room's distribution (a room holds both), so rows sum to 1. Keys, balls and boxes are spread over any room:
+    they carry no evidence and are left out."""
+    if how is None:
+        from pipeline.kinds.scene.scenarios import FURNISHING as how
     out = {}
     for room in vocab.ROOM_TYPES:
-        furniture = {f: info["rooms"].get(room, UNLISTED_FURNITURE) for f, info in vocab.FURNITURE.items()}
+        furniture = {f: info["rooms"].get(room, how.unlisted) for f, info in vocab.FURNITURE.items()}
         total_f = sum(furniture.values())
         p_furniture = {f: w / total_f for f, w in furniture.items()}
         objects = {
-            o: BASE_OBJECT + PIECES_PER_ROOM * sum(p_furniture.get(f, 0.0) * w for f, w in info["near"].items())
+            o: how.object_base + PIECES_PER_ROOM * sum(p_furniture.get(f, 0.0) * w for f, w in info["near"].items())
             for o, info in vocab.SMALL_OBJECTS.items()
         }
         total_o = sum(objects.values())

@@ -8,7 +8,7 @@ objects' positions of one class, with a radius by size class (the paper's 2 m / 
 one cell ≈ one metre); each cluster keeps ONE map instance, the lowest id, and a cluster
 without one becomes a new instance with the next id of its class (``table-1``, ``table-2``).
 Unlike the paper's map, ours also forgets: a cell seen again without its object is dropped, and
-an instance left with no cells is removed (an object picked up or moved: scenario D).
+an instance left with no cells is removed (an object picked up or moved: scenario prebuilt).
 
 :func:`occupancy` and :func:`door_mask` read the agent's
 :class:`~pipeline.worlds.semantic_map.SemanticMap` into the scene kind's occupancy codes.
@@ -172,8 +172,14 @@ def resolve_eps(eps: dict | None) -> dict[str, float]:
 class ObjectMap:
     """The semantic object map: instances of each class, associated frame by frame with DBSCAN."""
 
-    def __init__(self, eps: dict | None = None, *, shortcut: bool = True):
+    def __init__(self, eps: dict | None = None, *, shortcut: bool = True, forget_after: int = 1):
         self.eps = resolve_eps(eps)
+        # A cell is dropped once this many frames in a row saw it without an object of its class: 1 trusts every
+        # frame (exact perception); more rides out a noisy detector's misses (scene.mapping.forget_after).
+        if int(forget_after) < 1:
+            raise ValueError(f"forget_after={forget_after!r}: expected a whole number of frames >= 1")
+        self.forget_after = int(forget_after)
+        self._misses: dict[tuple[str, Cell], int] = defaultdict(int)
         # A frame that only re-sees cells the class's instances hold cannot change the clustering (no two
         # instances of a class are within eps: every DBSCAN pass merges them), so DBSCAN is skipped for it.
         # Exact, and most frames of a walk are such frames; shortcut=False always clusters (the tests compare).
@@ -275,11 +281,23 @@ class ObjectMap:
             keep.last_seen = max(keep.last_seen, step)
 
     def _forget(self, seen: set[Cell], by_class: dict[str, set[Cell]]) -> None:
-        """Drop every seen cell where the frame saw no object of the instance's class; remove emptied instances."""
+        """Drop every cell that ``forget_after`` frames in a row saw without an object of the instance's class (a
+        detection of it resets the count); remove emptied instances."""
         for inst in list(self._instances.values()):
-            gone = {c for c in inst.cells & seen if c not in by_class.get(inst.cls, ())}
+            here = by_class.get(inst.cls, ())
+            gone = set()
+            for c in inst.cells & seen:
+                key = (inst.id, c)
+                if c in here:
+                    self._misses.pop(key, None)
+                    continue
+                self._misses[key] += 1
+                if self._misses[key] >= self.forget_after:
+                    gone.add(c)
             if gone:
                 inst.cells -= gone
+                for c in gone:
+                    self._misses.pop((inst.id, c), None)
                 if not inst.cells:
                     del self._instances[inst.id]
 

@@ -1,11 +1,11 @@
-"""The planners that are not an LLM: the expert (the teacher of the training records), the oracle, and the
-paper's two baselines (§V): Frontier-Search and Object-Map-Search.
+"""The planners that are not an LLM: the expert (the teacher of the training records), the oracle, the paper's two
+baselines (§V-C) and the controls.
 
 Each policy is ``(view, truth) -> Decision``: the command and the facts its answer text is written from
 (:mod:`pipeline.kinds.scene.answers` templates the reasoning from ``Decision.facts``, and checks an answer's
 every claim against the view's graph). ``facts`` (all JSON-able)::
 
-    policy      "expert" | "oracle" | "frontier_search" | "object_map_search"
+    policy      the policy's name (POLICIES)
     query       "object" | "room";  target: the class ("mug") or room type ("kitchen")
     graph       "rooms" (the scene graph) | "objects" (the flat object map) | "full" (the oracle's true map)
     seen        object query: the target's instance ids; room query: the ids of the rooms with that label
@@ -16,18 +16,30 @@ every claim against the view's graph). ``facts`` (all JSON-able)::
     likely      the room a search_room goes to (the unsearched room whose label makes the target likeliest)
     near        the object a search_object goes to (of the furniture class the target is likeliest next to)
 
-What each policy reads from ``truth`` (the coordinator builds it from the episode spec):
+The rows:
 
-- ``expert``: ``truth["target_rooms"]`` (the true room indices, spec["rooms"], that hold the target) and
-  ``truth["room_of_region"]`` ({room node id: the true room index of that region, or None}); it decides whether
-  a search_room can find the target in a room the graph has (otherwise it explores). Nothing else.
-- ``oracle``: ``truth["full_graph"]`` only (the SceneGraph of the whole house); its answer's claims hold on that
-  graph, so check it with a PlannerView whose graph is the full one.
-- ``frontier_search`` and ``object_map_search``: nothing (``truth`` may be None).
+- ``expert``: the teacher. It decides from what its prompt shows only (the graph with its labels and locations,
+  the robot's cell, the rooms searched, the frontiers left, the history): goto the target when the graph has it;
+  else search_room the nearest unsearched room whose label makes the target at least ``search_ratio`` times
+  likelier than the average room type does (ours: the paper's planner reasons the same way in words); else,
+  with no frontier left, the likeliest unsearched room; else explore_globally(). On the flat object map it
+  teaches ``object_map_rule``.
+- ``oracle``: ``truth["full_graph"]`` (the SceneGraph of the whole house) and ``truth["distance"]`` ({object id:
+  moves from the agent to it on the true map}): it goes to the nearest target instance at once. Its answer's
+  claims hold on the full graph, so check it with a PlannerView whose graph is the full one.
+- ``frontier_search``: the paper's Frontier-Search: explore_globally() and nothing else (no labels, no goto);
+  the episode checks its object map for the target once its time is up (:mod:`pipeline.kinds.scene.episode`).
+- ``goto_if_seen`` (a control: the simplest rule that could pass): explore until the target is in the graph,
+  then go to it; a room query is answered with the rooms' prior labels.
+- ``object_map_rule`` (scripted, ours): a rule on the flat object map: goto the target when seen; else
+  search_object the nearest unsearched object of the furniture class the target is likeliest next to (the grid
+  vocabulary's ``near`` weights); else explore. The paper's Object-Map-Search is the same planner as
+  OrionNav's on the flat map: a model row with ``scene.graph=objects``.
+- ``random_valid`` (a control): a uniformly random command that the graph makes valid (every goto, every
+  search_room, explore_globally()); its rooms are labelled at random. ``truth["rng"]`` draws it.
 
-The room prior P(class | room type) is ``pipeline.kinds.scene.labels.ROOM_PRIOR`` (imported when first needed:
-only the expert's search needs it); the furniture a small object stands next to is the grid vocabulary's
-``near`` weights.
+The room prior P(class | room type) is ``pipeline.kinds.scene.labels.ROOM_PRIOR`` (imported when first needed);
+the furniture a small object stands next to is the grid vocabulary's ``near`` weights.
 """
 
 from __future__ import annotations
@@ -41,7 +53,8 @@ from pipeline.kinds.scene.graph import SceneGraph
 from pipeline.worlds.vocabulary import SMALL_OBJECTS
 
 GRAPH_KINDS = ("rooms", "objects")
-POLICIES = ("expert", "oracle", "frontier_search", "object_map_search")
+POLICIES = ("expert", "oracle", "frontier_search", "goto_if_seen", "object_map_rule", "random_valid")
+SEARCH_RATIO = 1.5  # the expert's default scene.search_ratio
 EXPLORE = Command("explore_globally")
 
 
@@ -50,7 +63,9 @@ class PlannerView:
     """What a planner call sees. ``query``: the episode spec's query dict (``kind``, ``target``, ``instruction``).
     ``searched``: room ids searched (search_room), or on the object map object ids searched (search_object);
     the history's search commands count too. ``agent``: the agent's (col, row) when the caller gives it (the
-    object-map baseline's 'nearest'); ``allowed``: the primitives the planner may use."""
+    object-map rule's 'nearest'); ``allowed``: the primitives the planner may use. ``frontiers``: the frontiers
+    left on the map (the prompt shows their count; ``explored_all`` is none left). ``search_ratio``: the
+    expert's threshold (``scene.search_ratio``)."""
 
     query: dict
     graph: SceneGraph
@@ -61,6 +76,8 @@ class PlannerView:
     allowed: tuple[str, ...] = ORION
     graph_kind: str = "rooms"
     agent: tuple[float, float] | None = None
+    frontiers: int = 0
+    search_ratio: float = SEARCH_RATIO
 
 
 @dataclass(frozen=True)
@@ -85,6 +102,28 @@ def room_prior() -> dict:
 def likelihood(label: str, target: str) -> float:
     """P(target class | room label) from the room prior; 0 for a label the prior does not know ('room')."""
     return float(room_prior().get(label, {}).get(target, 0.0))
+
+
+def likelihood_ratio(label: str, target: str) -> float:
+    """How many times likelier the label makes the target than the average room type does (0: unknown label)."""
+    prior = room_prior()
+    mean = sum(row.get(target, 0.0) for row in prior.values()) / max(1, len(prior))
+    return likelihood(label, target) / mean if mean > 0 else 0.0
+
+
+def likely_rooms(graph: SceneGraph, rooms: Iterable[str], target: str, ratio: float) -> list[str]:
+    """The rooms whose label makes the target at least ``ratio`` times likelier than the average room type."""
+    return [r for r in rooms if likelihood_ratio(graph.label(r), target) >= ratio]
+
+
+def nearest(graph: SceneGraph, nodes: Iterable[str], agent) -> str | None:
+    """The node whose location is nearest the agent (Euclidean; the first when ``agent`` is None or on ties)."""
+    nodes = list(nodes)
+    if not nodes:
+        return None
+    if agent is None:
+        return nodes[0]
+    return min(nodes, key=lambda n: math.dist(graph.location(n), agent))
 
 
 def likeliest_room(graph: SceneGraph, rooms: Iterable[str], target: str) -> str | None:
@@ -183,67 +222,110 @@ def _decide(policy: str, facts: dict, command: Command) -> Decision:
 
 
 # ---- the policies ---------------------------------------------------------------------------------------
-def expert(view: PlannerView, truth: dict) -> Decision:
-    """The teacher: goto the target when the graph has it (the first not visited yet); for a room query goto a
-    room of that label; else, for an object query, search_room the unsearched room whose label makes the
-    target likeliest when truth says the target is in one of the unsearched rooms the graph has (or the whole
-    house is explored), else explore_globally()."""
+def search_choice(view: PlannerView, facts: dict) -> str | None:
+    """The room the expert searches (None: it explores): the nearest unsearched room whose label clears
+    ``view.search_ratio``; else, with no frontier left, the likeliest unsearched room."""
+    if facts["query"] != "object" or not facts["unsearched"]:
+        return None
+    likely = likely_rooms(view.graph, facts["unsearched"], facts["target"], view.search_ratio)
+    if likely:
+        return nearest(view.graph, likely, view.agent)
+    return likeliest_room(view.graph, facts["unsearched"], facts["target"]) if view.explored_all else None
+
+
+def expert(view: PlannerView, truth: dict | None = None) -> Decision:
+    """The teacher, from its prompt alone (the module's docstring): goto the target when the graph has it (the
+    nearest not visited yet; for a room query a room of that label); else search_room :func:`search_choice`;
+    else explore_globally(). On the flat object map (no rooms to search) it teaches :func:`object_map_rule`."""
+    if view.graph_kind == "objects":
+        d = object_map_rule(view)
+        return Decision(d.command, {**d.facts, "policy": "expert"})
     facts = observe(view)
     untried = _untried(facts)
     if untried:
-        return _decide("expert", facts, goto_command(facts, untried[0]))
-    if facts["query"] == "object" and facts["unsearched"]:
-        targets = set(truth.get("target_rooms") or [])
-        of_region = truth.get("room_of_region") or {}
-        holds = any(of_region.get(r) in targets for r in facts["unsearched"])
-        if holds or view.explored_all:
-            room = likeliest_room(view.graph, facts["unsearched"], facts["target"])
-            facts["likely"] = room
-            return _decide("expert", facts, Command("search_room", (room,)))
+        return _decide("expert", facts, goto_command(facts, nearest(view_graph(view), untried, view.agent)))
+    room = search_choice(view, facts)
+    if room is not None:
+        facts["likely"] = room
+        return _decide("expert", facts, Command("search_room", (room,)))
     return _decide("expert", facts, EXPLORE)
 
 
 def oracle(view: PlannerView, truth: dict) -> Decision:
-    """The true map: reads the whole house's graph (truth['full_graph']) and goes to the target at once
-    (explore_globally() only when even the true map lacks it, or every instance was visited)."""
+    """The true map: reads the whole house's graph (truth['full_graph']) and goes to the nearest target instance
+    by truth['distance'] (explore_globally() only when even the true map lacks it, or every instance was
+    visited)."""
     full = truth.get("full_graph") if truth else None
     if not isinstance(full, SceneGraph):
         raise ValueError("oracle needs truth['full_graph'], the SceneGraph of the whole house")  # noqa: TRY004 (the documented error is ValueError)
     facts = observe(replace(view, graph=full, graph_kind="rooms"))
     facts["graph"] = "full"
-    untried = _untried(facts)
+    distance = truth.get("distance") or {}
+    untried = sorted(_untried(facts), key=lambda o: (distance.get(o, math.inf), facts["seen"].index(o)))
     return _decide("oracle", facts, goto_command(facts, untried[0]) if untried else EXPLORE)
 
 
 def frontier_search(view: PlannerView, truth: dict | None = None) -> Decision:
-    """Frontier-Search: explore_globally() until the target is in the graph, then goto it."""
+    """Frontier-Search as the paper runs it: explore_globally(), always (the map is checked afterwards)."""
+    return _decide("frontier_search", observe(view), EXPLORE)
+
+
+def goto_if_seen(view: PlannerView, truth: dict | None = None) -> Decision:
+    """The control rule: explore_globally() until the target is in the graph, then goto it."""
     facts = observe(view)
     untried = _untried(facts)
-    return _decide("frontier_search", facts, goto_command(facts, untried[0]) if untried else EXPLORE)
+    return _decide("goto_if_seen", facts, goto_command(facts, untried[0]) if untried else EXPLORE)
 
 
-def object_map_search(view: PlannerView, truth: dict | None = None) -> Decision:
-    """Object-Map-Search: the flat object map (no rooms). goto(target) when seen; else search_object(the nearest
+def object_map_rule(view: PlannerView, truth: dict | None = None) -> Decision:
+    """A scripted rule on the flat object map (no rooms): goto(target) when seen; else search_object(the nearest
     unsearched object of the furniture class the target is likeliest next to); else explore_globally(). A room
     query has no rooms to go to here: it explores."""
     flat = replace(view, graph_kind="objects")
     facts = observe(flat)
     untried = _untried(facts)
     if untried:
-        return _decide("object_map_search", facts, goto_command(facts, untried[0]))
+        return _decide("object_map_rule", facts, goto_command(facts, untried[0]))
     if facts["query"] == "object":
         obj = near_choice(view_graph(flat), facts["target"], set(facts["searched"]), view.agent)
         if obj is not None:
             facts["near"] = obj
-            return _decide("object_map_search", facts, Command("search_object", (obj,)))
-    return _decide("object_map_search", facts, EXPLORE)
+            return _decide("object_map_rule", facts, Command("search_object", (obj,)))
+    return _decide("object_map_rule", facts, EXPLORE)
+
+
+def valid_commands(view: PlannerView) -> list[Command]:
+    """Every command the view's graph makes valid: goto each room and each object (in its room), search_room each
+    room (search_object each object on the flat map), and explore_globally()."""
+    graph = view_graph(view)
+    out = [EXPLORE]
+    for o in graph.objects():
+        room = graph.room_of(o) if view.graph_kind == "rooms" else None
+        out.append(Command("goto", (room, o) if room else (o,)))
+        if view.graph_kind == "objects":
+            out.append(Command("search_object", (o,)))
+    if view.graph_kind == "rooms":
+        for r in graph.rooms():
+            out += [Command("goto", (r,)), Command("search_room", (r,))]
+    return out
+
+
+def random_valid(view: PlannerView, truth: dict) -> Decision:
+    """The control: a uniformly random valid command (truth['rng'], a random.Random, draws it)."""
+    rng = (truth or {}).get("rng")
+    if rng is None:
+        raise ValueError("random_valid needs truth['rng'], the episode's random.Random")
+    options = valid_commands(view)
+    return _decide("random_valid", observe(view), options[rng.randrange(len(options))])
 
 
 REGISTRY = {
     "expert": expert,
     "oracle": oracle,
     "frontier_search": frontier_search,
-    "object_map_search": object_map_search,
+    "goto_if_seen": goto_if_seen,
+    "object_map_rule": object_map_rule,
+    "random_valid": random_valid,
 }
 
 

@@ -1,13 +1,16 @@
 """The planner prompt (OrionNav Fig. 4): a system prompt with the agent's role, the primitives' documentation and
-use cases, and the map format; a user prompt with the map, the command history, the feedback and the task.
+use cases, and the map format; a user prompt with the map, the rooms (objects) searched, the frontiers left, the
+command history, the feedback and the task.
 
 The paper's figure gives the prompt's parts, not its words: the text here is written from §IV-B (the primitives'
 descriptions and the ``goto(office-2, printer-1)`` / ``goto(office-1)`` examples). As in the figure, the first
-call has no command history and no feedback: those lines are left out while empty. The answer format asked for
-is :mod:`pipeline.kinds.scene.answers`'s (claims, then one ``Command:`` line).
+call has no command history and no feedback: those lines are left out while empty. The searched and frontier
+lines are ours: what the robot's controller knows and the history (its last few commands) may no longer show, so
+that a decision can rest on the prompt alone. The answer format asked for is
+:mod:`pipeline.kinds.scene.answers`'s (claims, then one ``Command:`` line).
 
 ``fmt="compact"`` is the same content in a few tokens for a tiny model trained from scratch: a one-line system
-prompt (the primitives' names) and ``task`` / ``map`` / ``hist`` / ``fb`` lines, the map as
+prompt (the primitives' names) and ``map`` / ``srch`` / ``front`` / ``hist`` / ``fb`` / ``task`` lines, the map as
 :meth:`SceneGraph.compact`. ``graph_kind="objects"`` is the Object-Map-Search baseline's prompt: the flat object
 map, and ``search_object`` in place of ``search_room``.
 """
@@ -42,7 +45,8 @@ _GOTO_OBJECTS = (
 )
 _EXPLORE = (
     "- explore_globally(): explore the unknown parts of the house for a while (frontier exploration), updating the "
-    "map. Use it when the map is empty or holds nothing likely to lead to the target.\n"
+    "map. Use it when the map is empty or holds nothing likely to lead to the target; 'Frontiers left' says how "
+    "many unknown edges the map still has (0: the house is mapped).\n"
     "After a goto the robot checks whether the task is done; the feedback says if it is not, or why a command "
     "failed. Do not repeat a command that did not accomplish the task; use only ids that are in the map."
 )
@@ -103,13 +107,21 @@ def planner_prompt(
     fmt: str = "paper",
     graph_kind: str = "rooms",
     style: str = "nested",
+    searched: list[str] | None = None,
+    frontiers: int | None = None,
 ) -> list[dict]:
     """The chat messages of one planner call. ``graph_kind="objects"`` shows the graph's flat object map;
-    ``style`` is the paper format's JSON style (nested: the paper's dict; node_link)."""
+    ``style`` is the paper format's JSON style (nested: the paper's dict; node_link). ``searched``: the ids
+    searched so far; ``frontiers``: how many frontiers the map has left (each line left out when None)."""
     _check(fmt, graph_kind, style)
     shown = graph.object_map() if graph_kind == "objects" else graph
+    things = "Objects" if graph_kind == "objects" else "Rooms"
     if fmt == "compact":  # the task last, as in the paper's order: next to the answer a small model writes
         lines = ["map", shown.compact()]
+        if searched is not None:
+            lines.append("srch " + (",".join(searched) or "none"))
+        if frontiers is not None:
+            lines.append(f"front {frontiers}")
         if history:
             lines.append("hist " + ";".join(history))
         if feedback:
@@ -117,6 +129,10 @@ def planner_prompt(
         lines.append(f"task {query_text}")
     else:
         lines = ["Map:", shown.to_json(style)]
+        if searched is not None:
+            lines.append(f"{things} searched: " + (", ".join(searched) or "none"))
+        if frontiers is not None:
+            lines.append(f"Frontiers left: {frontiers}")
         if history:
             lines.append("Command history: " + "; ".join(history))
         if feedback:
@@ -126,3 +142,21 @@ def planner_prompt(
         {"role": "system", "content": system_prompt(fmt, graph_kind, style)},
         {"role": "user", "content": "\n".join(lines)},
     ]
+
+
+def view_prompt(view, fmt: str = "paper", style: str = "nested") -> list[dict]:
+    """The planner prompt of a :class:`~pipeline.kinds.scene.policies.PlannerView`: what the episode asks and what
+    make_cot trains on, from the one view (its searched ids as the answer's claims count them)."""
+    from pipeline.kinds.scene.policies import observe
+
+    return planner_prompt(
+        view.query["instruction"],
+        view.graph,
+        view.history,
+        view.feedback,
+        fmt,
+        graph_kind=view.graph_kind,
+        style=style,
+        searched=observe(view)["searched"],
+        frontiers=view.frontiers,
+    )

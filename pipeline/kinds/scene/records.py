@@ -5,9 +5,10 @@ SFT row: the planner prompt of what it saw (the query, the scene graph, the hist
 ``cot.style=template``, its reasoning and command (:func:`pipeline.kinds.scene.answers.answer_text`), for ``plan``
 the command line alone. Every claim of the reasoning about the graph is checked against that call's graph
 (:func:`pipeline.kinds.scene.answers.check_answer`) before the row is kept; a row that fails is rejected with the
-failed claim. Each room label question becomes a row of its own, answered with the room's true type. Preference
-pairs: the same prompt, the kept answer chosen, a worse command rejected (a room not yet explored when the target's
-room is known, a room of the wrong label, ...: :func:`pipeline.kinds.scene.answers.rejected_answers`).
+failed claim. Each room label question becomes a row of its own, answered with the label the labeller row gave
+(the prior's). Preference pairs: the same prompt, the kept answer chosen, a worse command rejected (a room not yet
+explored when the target's room is known, a room of the wrong label, ...:
+:func:`pipeline.kinds.scene.answers.rejected_answers`).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from pipeline.kinds.scene.commands import parse_answer
 from pipeline.kinds.scene.episode import candidate_rooms
 from pipeline.kinds.scene.labels import label_answer, label_prompt
 from pipeline.kinds.scene.policies import Decision
-from pipeline.kinds.scene.prompts import planner_prompt
+from pipeline.kinds.scene.prompts import view_prompt
 from pipeline.kinds.scene.schema import Scene
 from pipeline.kinds.scene.solve import solve_query, view_of
 from pipeline.records import PreferencePair, Reason, Rejection
@@ -41,15 +42,7 @@ def _planner_row(call: dict, fmt: str, style: str, scene: Scene):
     failed = check_answer(answer, view)
     if style == "plan":
         answer = _command_only(answer)
-    messages = planner_prompt(
-        view.query["instruction"],
-        view.graph,
-        view.history,
-        view.feedback,
-        fmt,
-        graph_kind=scene.graph,
-        style=scene.graph_style,
-    )
+    messages = view_prompt(view, fmt, scene.graph_style)
     return view, messages, answer, failed
 
 

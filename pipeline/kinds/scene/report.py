@@ -19,35 +19,47 @@ from dataclasses import dataclass, field
 from scipy import stats as sps
 
 from pipeline.kinds import ReportPart, ReportView
+from pipeline.kinds.scene.failures import FAILURE_CAUSES
 from pipeline.records import EvalAnswer
 from pipeline.report.document import MISSING, Block, GroupLabel, Heading, Image, Row, Table, Text, fmt
 from pipeline.report.episodes import Pictures, model_order
+from pipeline.report.paired import paired_table
 from pipeline.report.stats import CONFIDENCE, wilson
+
+CAUSES = tuple(FAILURE_CAUSES)  # the report's column order
 
 # What marks a scene episode's metrics: grid episodes have "calls" too, but no "scenario".
 SCENE_KEYS = ("scenario", "calls")
 TOP_REASONS = 3  # error reasons shown per row, the most frequent first
 SECTION = "Scene-graph object search (OrionNav)"
-SCENARIOS = {  # the paper's section V, and the dynamic setting of its section V-C
-    "A": "short-range object retrieval (target in the start room)",
-    "B": "long-range object retrieval (target in another room)",
-    "C": "room navigation (find a room of a type)",
-    "D": "dynamic (a pre-built map of the whole house, the target placed after mapping, a door on the way may lock)",
+SCENARIOS = {  # the paper's Table I/II scenarios, and the two settings of its section V-C
+    "A": "Table II, short-range object retrieval (the target in the start room, within the first scan)",
+    "B": "Table II, long-range object retrieval (the target in another room)",
+    "C": "Table II, room navigation (find a room of a type)",
+    "prebuilt": "section V-C, pre-built map (the whole house mapped, the target placed after; a door may lock)",
+    "scratch": "section V-C, map built from scratch (the same kind of target, no map at the start)",
 }
 ROW_NOTES = {  # what the rows of eval.models are, for the ones the scene kind knows by label
-    "planner": "the oracle with the true map",
-    "expert": "the teacher policy of the training records",
-    "frontier_search": "the paper's Frontier-Search baseline (explore until the target is mapped, then go)",
-    "object_map_search": "the paper's Object-Map-Search baseline (a flat object map without rooms, search_object)",
+    "planner": "the oracle with the true map (to the nearest instance)",
+    "expert": "the teacher of the training records (decides from its prompt alone)",
+    "frontier_search": "the paper's Frontier-Search (exploration only, no labels; its map checked for the target "
+    "once the exploration has finished, within the step budget)",
+    "goto_if_seen": "a control: explore until the target is mapped, then go to it (ours)",
+    "random_valid": "a control: a random valid command each call, random room labels (ours)",
+    "object_map_rule": "a scripted rule on the flat object map: search_object by the near priors (ours)",
+    "object_map_search": "the paper's Object-Map-Search: the same planner on a flat object map (scene.graph=objects)",
 }
+CONTROLS = {"random_valid": "random valid commands", "goto_if_seen": "explore until the target is mapped, then go"}
 HEADER = [
     "model",
     "episodes",
     "successes",
     "success rate [95% Wilson CI]",
+    "SPL",
     "planner calls / query",
     "path length (cells)",
     "steps",
+    "minutes (time model)",
     "LLM tokens / query (prompt + completion)",
     "errors / query",
     "top error reasons (per query)",
@@ -94,7 +106,7 @@ def scenario_of(answer: EvalAnswer) -> str:
 
 
 def scenario_order(answers: Iterable[EvalAnswer]) -> list[str]:
-    """A, B, C, D (those present), then any other scenario name in sorted order."""
+    """A, B, C, prebuilt, scratch (those present), then any other scenario name in sorted order."""
     present = {scenario_of(a) for a in answers}
     return [s for s in SCENARIOS if s in present] + sorted(present - set(SCENARIOS))
 
@@ -162,6 +174,9 @@ class Stats:
     steps: Interval
     tokens: Interval  # prompt + completion tokens per query
     errors: Counter = field(default_factory=Counter)  # reason -> count, summed over the episodes
+    causes: Counter = field(default_factory=Counter)  # failure cause -> failed episodes
+    spl: Interval = field(default_factory=lambda: Interval(0, None, None))
+    minutes: Interval = field(default_factory=lambda: Interval(0, None, None))
     association_precision: Interval = field(default_factory=lambda: Interval(0, None, None))
     association_recall: Interval = field(default_factory=lambda: Interval(0, None, None))
     objects_ari: Interval = field(default_factory=lambda: Interval(0, None, None))
@@ -200,8 +215,11 @@ def _count(value) -> float | None:
 def aggregate(answers: list[EvalAnswer]) -> Stats:
     """The episodes' counts and means (a metric an episode lacks is left out of its mean, not counted as zero)."""
     errors: Counter = Counter()
+    causes: Counter = Counter()
     for a in answers:
         errors.update(_errors(a))
+        if not _success(a) and isinstance(a.metrics.get("failure_cause"), str):
+            causes[a.metrics["failure_cause"]] += 1
 
     def metric(key: str) -> Interval:
         return t_interval(_number(a.metrics.get(key)) for a in answers)
@@ -214,6 +232,9 @@ def aggregate(answers: list[EvalAnswer]) -> Stats:
         steps=metric("steps"),
         tokens=t_interval(float((a.tokens or 0) + (a.prompt_tokens or 0)) for a in answers),
         errors=errors,
+        causes=causes,
+        spl=metric("spl"),
+        minutes=metric("minutes"),
         association_precision=metric("association_precision"),
         association_recall=metric("association_recall"),
         objects_ari=metric("objects_ari"),
@@ -250,9 +271,11 @@ def search_row(model: str, s: Stats, digits: int) -> Row:
             fmt(s.episodes, 0),
             f"{s.successes}/{s.episodes}",
             rate_cell(s.successes, s.episodes, digits),
+            s.spl.cell(digits),
             s.calls.cell(2),
             s.path_length.cell(1),
             s.steps.cell(1),
+            s.minutes.cell(1),
             s.tokens.cell(0),
             fmt(s.per_query(sum(s.errors.values())), 2),
             top_errors(s, 2),
@@ -280,9 +303,11 @@ def mapping_row(model: str, s: Stats, digits: int) -> Row:
 
 SEARCH_NOTE = (
     "Success rate: successes / episodes with its 95% Wilson score interval; a ± is the half-width of the "
-    "95% Student-t interval of the mean over the episodes (none with a single episode). Errors: the bad "
-    "planner answers (unparsable, an unknown room or object, a primitive not allowed, an unreachable "
-    "target) per query, each fed back to the planner and counted."
+    "95% Student-t interval of the mean over the episodes (none with a single episode). SPL: success weighted by "
+    "the shortest path's length over the path walked (0 on a failure). Minutes: the time model's (scene.time: "
+    "seconds per planner or label call, per cell moved and per turn; ours), to set beside the paper's Fig. 12. "
+    "Errors: the bad planner answers (unparsable, an unknown room or object, a primitive not allowed, an "
+    "unreachable target) per query, each fed back to the planner and counted."
 )
 MAP_NOTE = (
     "Objects ARI: the adjusted Rand index of the rooms found by DBSCAN on the mapped objects' coordinates (the "
@@ -303,6 +328,44 @@ def search_table(answers: list[EvalAnswer], order: list[str], digits: int, first
 def mapping_table(answers: list[EvalAnswer], order: list[str], digits: int, first: bool = True) -> Table:
     rows = [mapping_row(m, aggregate(got), digits) for m, got in _by_model(answers, order).items()]
     return Table(list(MAP_HEADER), rows, note=MAP_NOTE if first else "")
+
+
+CAUSE_H = "Why the episodes failed (Fig. 7)"
+CAUSE_HEADER = ["model", "episodes", "successes", *CAUSES, "localization"]
+CAUSE_NOTE = (
+    "Why each failed episode failed, read from its end state (the scene episode's FAILURE_CAUSES): exploration, "
+    "the target never in view; perception, in view but never mapped as a true instance of its class; labelling, "
+    "the room seen but no room of the graph carrying its type; navigation, the last command could not be carried "
+    "out; planner, the target in the map and not reached; unfinished, Frontier-Search's exploration not done "
+    "within the budget; no labels, a room query for a row without room labels. The paper's Fig. 7 counts "
+    "(96 trials of OrionNav on the robot) are mapped onto ours: SLAM map and odometry errors are localization "
+    "(our pose is exact: never), segmentation errors perception, the CBF collision navigation, 'the exploration "
+    "failed to guide the robot' exploration; it found no planner or scene-graph failure."
+)
+FIG7 = {"successes": 85, "exploration": 3, "perception": 4, "navigation": 1, "planner": 0, "localization": 3}
+
+
+def cause_table(answers: list[EvalAnswer], order: list[str], published: bool) -> Table:
+    rows: list[Row | GroupLabel] = []
+    for m, got in _by_model(answers, order).items():
+        s = aggregate(got)
+        rows.append(Row([m, str(s.episodes), str(s.successes), *(str(s.causes.get(c, 0)) for c in CAUSES), "0"]))
+    if published:
+        rows.append(GroupLabel("the paper's Fig. 7, not measured here"))
+        cells = [str(FIG7.get(c, 0)) if c in FIG7 else MISSING for c in CAUSES]
+        rows.append(Row(["OrionNav [paper]", "96", str(FIG7["successes"]), *cells, str(FIG7["localization"])]))
+    return Table(list(CAUSE_HEADER), rows, note=CAUSE_NOTE)
+
+
+def paired_tables(answers: list[EvalAnswer], order: list[str], digits: int) -> list[Block]:
+    """Every row against each control row present, episode by episode."""
+    groups = _by_model(answers, order)
+    wins = {m: {a.problem_id: _success(a) for a in got} for m, got in groups.items()}
+    out: list[Block] = []
+    for control, what in CONTROLS.items():
+        if control in wins and len(wins) > 1:
+            out += [Heading(f"Against {control}, episode by episode", 3), paired_table(wins, control, digits, what)]
+    return out
 
 
 # ---------------------------------------------------------------------------------- the paper's published figures
@@ -328,9 +391,9 @@ PUBLISHED: tuple[Published, ...] = (
     Published(TABLE_II, "A", "OrionNav", 36, 32, 1.25),
     Published(TABLE_II, "B", "OrionNav", 45, 41, 2.97),
     Published(TABLE_II, "C", "OrionNav", 15, 12, 3.71),
-    Published(DYNAMIC, "D", "OrionNav", 9, 9, None, "100%"),
-    Published(DYNAMIC, "D", "Frontier-Search", 9, 1, None, "one of nine trials"),
-    Published(DYNAMIC, "D", "Object-Map-Search", 9, 5, None, "printed as 'about 56%': 5/9 assumed"),
+    Published(DYNAMIC, "prebuilt, scratch", "OrionNav", 9, 9, None, "100%"),
+    Published(DYNAMIC, "prebuilt, scratch", "Frontier-Search", 9, 1, None, "one of nine trials, about 3 minutes"),
+    Published(DYNAMIC, "prebuilt, scratch", "Object-Map-Search", 9, 5, None, "printed as 'about 56%': 5/9 assumed"),
 )
 PUBLISHED_H = "The OrionNav paper's published figures (not measured here)"
 PUBLISHED_NOTE = (
@@ -338,8 +401,8 @@ PUBLISHED_NOTE = (
     "three trials per target location; section V-C: nine trials where the object is placed after "
     "mapping, a trial over 10 minutes counted a failure). They are context for this run's MiniGrid "
     "houses, not a like-for-like comparison: other environments, perception, models and time limits. "
-    "The Wilson intervals are computed here from the printed counts. This run's scenario D is the "
-    "pre-built-map setting of section V-C."
+    "The Wilson intervals are computed here from the printed counts. Section V-C's nine trials span both of its "
+    "settings (a pre-built map and a map built from scratch), this run's prebuilt and scratch."
 )
 PUBLISHED_HEADER = [
     "scenario",
@@ -459,6 +522,8 @@ def section(
         ]
     if len(scenarios) > 1:
         out += [Heading("All scene scenarios", 3), search_table(answers, order, digits, False)]
+    out += paired_tables(answers, order, digits)
+    out += [Heading(CAUSE_H, 3), cause_table(answers, order, published)]
     if published:
         out += [Heading(PUBLISHED_H, 3), published_table(digits)]
     if pictures is not None and (pictures.images or pictures.notes):
@@ -481,6 +546,8 @@ def stats_json(s: Stats) -> dict:
         "calls",
         "path_length",
         "steps",
+        "spl",
+        "minutes",
         "tokens",
         "association_precision",
         "association_recall",
@@ -494,6 +561,7 @@ def stats_json(s: Stats) -> dict:
     ):
         out[key] = getattr(s, key).to_json()
     out["errors"] = dict(sorted(s.errors.items(), key=lambda kv: (-kv[1], kv[0])))
+    out["failure_causes"] = dict(sorted(s.causes.items(), key=lambda kv: (-kv[1], kv[0])))
     out["errors_per_query"] = s.per_query(sum(s.errors.values()))
     return out
 

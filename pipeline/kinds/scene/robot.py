@@ -15,7 +15,7 @@ steps), ``frontier_score`` and ``alpha`` (the frontier rule, :data:`frontiers.SC
 ground-truth check's radius in cells, :meth:`Robot.target_visible`) and ``mapping.eps`` (the ObjectMap's DBSCAN
 eps by size class); ``seed``: the exploration's random goals when no ``rng`` is given.
 
-Scenario D: the spec's ``dynamic.hidden`` object is not in the house at the start (scenarios.py leaves it
+Scenario prebuilt: the spec's ``dynamic.hidden`` object is not in the house at the start (scenarios.py leaves it
 out of ``house.objects``); :meth:`prebuilt_map` maps the whole house as it is, :meth:`apply` then places
 the object and locks ``dynamic.lock_door``, so the map is stale until the agent sees those cells again.
 """
@@ -83,7 +83,7 @@ class Robot:
         seed = spec.get("seed")
         obs, _ = self.env.reset(seed=seed if isinstance(seed, int) and seed >= 0 else None)
         self.smap = SemanticMap(self.grid_env.width, self.grid_env.height, 1)
-        self.objects = ObjectMap(asdict(scene.mapping.eps))
+        self.objects = ObjectMap(asdict(scene.mapping.eps), forget_after=scene.mapping.forget_after)
         self.steps = 0  # env steps: every MiniGrid action
         self.path_length = 0  # cells moved
         self.trajectory: list[Cell] = [self.agent]
@@ -93,6 +93,8 @@ class Robot:
         # scene.perception=noisy: the object map is built from a noisy detector's frames (its own seeded draws).
         self.noise_rng = random.Random(f"perception/{seed}/{spec.get('seed')}") if scene.perception == "noisy" else None
         self.classes = sorted({*vocab.FURNITURE, *vocab.SMALL_OBJECTS})
+        self.limit: int | None = None  # the episode's step budget: no action runs past it (None: no limit)
+        self.viewed: set[Cell] = set()  # every cell a frame has shown (what a failure's cause is read from)
         self._occ: np.ndarray | None = None
         self._observe(obs)
 
@@ -125,6 +127,7 @@ class Robot:
         image, pos, heading = obs["image"], self.grid_env.agent_pos, self.grid_env.agent_dir
         self.smap.update(image, pos, heading, self.view_size)
         seen = view_cells(image, pos, heading, self.view_size, size=(self.grid_env.width, self.grid_env.height))
+        self.viewed.update((int(c), int(r)) for c, r in seen)
         found = detections(image, pos, heading, self.view_size)
         if self.noise_rng is not None:
             free = free_view_cells(image, pos, heading, self.view_size)
@@ -142,6 +145,12 @@ class Robot:
             )
         self.objects.observe(found, seen, self.steps)
         self._occ = None
+
+    def _capped(self, end: int | None) -> int | None:
+        """An env step limit, capped at the episode's budget ``limit``."""
+        if self.limit is None:
+            return end
+        return self.limit if end is None else min(end, self.limit)
 
     def _act(self, action) -> None:
         obs, *_ = self.env.step(action)  # MiniGrid's own terminated/truncated are not the episode's end
@@ -162,6 +171,7 @@ class Robot:
         ``stop()`` turns true)."""
         from minigrid.core.actions import Actions
 
+        limit = self._capped(limit)
         for _ in range(4):
             if (limit is not None and self.steps >= limit) or (stop is not None and stop()):
                 return
@@ -254,9 +264,11 @@ class Robot:
         )
         if not goals:
             return f"no path to {label}: no cell to go to"
-        limit = None if max_steps is None else self.steps + int(max_steps)
+        limit = self._capped(None if max_steps is None else self.steps + int(max_steps))
         status, log = self._travel(goals, label, limit=limit)
         if status == _TIMEOUT:
+            if max_steps is None:
+                return f"did not reach {label}: the step budget ({self.limit}) ran out"
             return f"did not reach {label} within {max_steps} steps"
         return log
 
@@ -279,7 +291,7 @@ class Robot:
         None when the time box ran; a log line when there was nothing at all to do."""
         rng = rng or self.rng
         budget = self.scene.explore_steps if budget_steps is None else int(budget_steps)
-        end = self.steps + budget
+        end = self._capped(self.steps + budget)
         rule, alpha = self.scene.frontier_score, self.scene.alpha
         idle = 0  # rounds without an env step (blacklisting): bounded, so a map with nothing to do returns
         while self.steps < end and idle < 1000:
@@ -309,12 +321,14 @@ class Robot:
             idle = idle + 1 if self.steps == before else 0
         return None
 
-    # ---- scenario D --------------------------------------------------------------------------------------
+    # ---- the pre-built map -------------------------------------------------------------------------------
     def prebuilt_map(self) -> None:
-        """Map the whole house from the full grid as it is now (scenario D's map made before the task): the
-        semantic map becomes the full map and every object cell is one detection frame of the ObjectMap."""
+        """Map the whole house from the full grid as it is now (scenario prebuilt's map made before the task, the
+        oracle's true map): the semantic map becomes the full map and a fresh ObjectMap holds every object cell as
+        detected (what a noisy first frame made up is gone)."""
         grid = self.grid_env.grid
         self.smap = full_map(self.grid_env, 1)
+        self.objects = ObjectMap(asdict(self.scene.mapping.eps), forget_after=self.scene.mapping.forget_after)
         codes = grid.encode()  # [col, row, 3]
         dets, seen = [], set()
         for col in range(grid.width):
@@ -327,8 +341,8 @@ class Robot:
         self._occ = None
 
     def apply(self, dynamic: dict | None = None) -> None:
-        """Change the house after mapping (scenario D): place ``dynamic["hidden"]`` ({"type", "color", "pos"}) and
-        lock the door at ``dynamic["lock_door"]``; nothing is observed, so the map is stale until seen.
+        """Change the house after mapping (scenario prebuilt): place ``dynamic["hidden"]`` ({"type", "color",
+        "pos"}) and lock the door at ``dynamic["lock_door"]``; nothing is observed, so the map is stale until seen.
         ``dynamic`` defaults to the spec's."""
         from pipeline.worlds.objects import make_object
 
@@ -370,9 +384,15 @@ class Robot:
         grid = self.grid_env.grid
         for c in range(max(0, col - radius), min(grid.width, col + radius + 1)):
             for r in range(max(0, row - radius), min(grid.height, row + radius + 1)):
-                if object_name(grid.get(c, r)) != target:
-                    continue
-                between = _line((col, row), (c, r))
-                if all(grid.get(*p) is None or grid.get(*p).see_behind() for p in between):
+                if object_name(grid.get(c, r)) == target and self.sees((c, r), radius):
                     return True
         return False
+
+    def sees(self, cell: Cell, radius: int | None = None) -> bool:
+        """Whether ``cell`` is within ``radius`` cells of the agent (Chebyshev; default ``visibility``) with a clear
+        sight line (no wall or closed door between), by the env's full state."""
+        radius = self.scene.visibility if radius is None else int(radius)
+        here, grid = self.agent, self.grid_env.grid
+        if max(abs(cell[0] - here[0]), abs(cell[1] - here[1])) > radius:
+            return False
+        return all(grid.get(*p) is None or grid.get(*p).see_behind() for p in _line(here, tuple(cell)))

@@ -26,6 +26,7 @@ class Eps:
 @dataclass
 class Mapping:
     eps: Eps
+    forget_after: int = field(metadata=rule(min=1))  # frames in a row without it before a mapped cell is dropped
 
 
 @dataclass
@@ -45,12 +46,23 @@ class SceneNoise(Noise):
 
 
 @dataclass
+class TimeModel:
+    """What an episode would take on a robot (ours, for Fig. 12's minutes): seconds per planner call, per cell
+    moved and per other env step (a quarter turn or a door push)."""
+
+    call_s: float = field(metadata=rule(min=0.0))
+    move_s: float = field(metadata=rule(min=0.0))
+    turn_s: float = field(metadata=rule(min=0.0))
+
+
+@dataclass
 class Scene:
     view_size: int = field(metadata=rule(min=3, check=odd_view))
     mapping: Mapping
     rooms: Rooms
     labeler: Labeler
     graph: GraphKind
+    object_map_share: float = probability()  # the training queries the teacher plays on the flat object map
     graph_style: GraphStyle
     explore_steps: int = field(metadata=rule(min=1))
     frontier_score: FrontierScore
@@ -58,9 +70,13 @@ class Scene:
     visibility: int = field(metadata=rule(min=0))
     max_calls: int = field(metadata=rule(min=1))
     max_steps: int = field(metadata=rule(min=1))
+    step_budget: float = field(metadata=rule(min=1.0))  # env steps per query: this many times the oracle's
+    min_steps: int = field(metadata=rule(min=1))  # ... but at least this many
+    search_ratio: float = field(metadata=rule(min=0.0))  # the expert searches a room this much likelier than average
     history: int = field(metadata=rule(min=0))
     perception: ScenePerception  # gt (every visible object cell, its true class) | noisy (a detector's errors)
     noise: SceneNoise
+    time: TimeModel
 
 
 @dataclass

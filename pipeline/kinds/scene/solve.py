@@ -1,20 +1,24 @@
 """solve for scene queries: the expert plays the query closed loop on the agent's own map; every call is kept.
 
-The expert (:func:`pipeline.kinds.scene.policies.expert`) reads the agent's scene graph and, to choose which
-known room to search, the true house; the oracle planner of evaluate knows the whole map instead. Each of the
-expert's planner calls is kept with what it saw (the query, the scene graph as JSON, the command history, the
-feedback, the rooms searched) and what it decided (the command and the facts its reasoning states), each room
-label question with the classes asked about and the true label: make_cot builds and checks each record from these
-alone. A query the expert does not finish within the limits is rejected with the reason, never looped on.
+The expert (:func:`pipeline.kinds.scene.policies.expert`) decides from what its prompt shows: the agent's scene
+graph, the robot's cell, the rooms searched, the frontiers left, the history; the oracle planner of evaluate knows
+the whole map instead. Each of the expert's planner calls is kept with what it saw (that view) and what it decided
+(the command and the facts its reasoning states), each room label question with the classes asked about and the
+label the labeller row (the prior) gave: make_cot builds and checks each record from these alone. A share of the
+queries (``scene.object_map_share``) is played on the flat object map instead (:func:`teacher_graph`). A query the
+expert does not finish within the limits is rejected with the reason, never looped on.
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
+from pipeline.io import content_hash
+from pipeline.kinds.scene.commands import OBJECT_MAP, ORION
 from pipeline.kinds.scene.episode import SceneEpisode
 from pipeline.kinds.scene.graph import SceneGraph
-from pipeline.kinds.scene.policies import PlannerView
+from pipeline.kinds.scene.policies import SEARCH_RATIO, PlannerView
 from pipeline.kinds.scene.schema import Scene
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.work import Outcome
@@ -58,6 +62,10 @@ def view_data(view, scene: Scene) -> dict:
         "feedback": view.feedback,
         "searched": sorted(view.searched),
         "explored_all": bool(view.explored_all),
+        "frontiers": int(view.frontiers),
+        "agent": list(view.agent) if view.agent is not None else None,
+        "graph_kind": view.graph_kind,
+        "search_ratio": float(view.search_ratio),
     }
 
 
@@ -69,11 +77,28 @@ def view_of(data: dict):
         feedback=data["feedback"],
         searched=set(data["searched"]),
         explored_all=data["explored_all"],
+        allowed=OBJECT_MAP if data.get("graph_kind") == "objects" else ORION,
+        graph_kind=data.get("graph_kind", "rooms"),
+        agent=tuple(data["agent"]) if data.get("agent") is not None else None,
+        frontiers=int(data.get("frontiers", 0)),
+        search_ratio=float(data.get("search_ratio", SEARCH_RATIO)),
     )
+
+
+def teacher_graph(problem: Problem, scene: Scene) -> str:
+    """The map the teacher plays a query on: ``scene.graph``, or for a ``scene.object_map_share`` of the queries
+    (drawn by the problem's id) the flat object map, so that one model learns to plan on both (the paper's
+    Object-Map-Search is the same planner given a flat map)."""
+    if scene.object_map_share > 0 and scene.graph != "objects":
+        draw = int(content_hash(["object map share", problem.id])[:8], 16) / 0xFFFFFFFF
+        if draw < scene.object_map_share:
+            return "objects"
+    return scene.graph
 
 
 def solve_query(problem: Problem, scene: Scene) -> Outcome:
     t0 = time.perf_counter()
+    scene = replace(scene, graph=teacher_graph(problem, scene))
     episode, calls = play(problem, scene)
     if not episode.success:
         return Outcome.reject(

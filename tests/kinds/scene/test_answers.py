@@ -10,7 +10,7 @@ from kinds.scene.planner_fixture import PRIOR, house, truth, view
 from pipeline.kinds.scene import policies
 from pipeline.kinds.scene.answers import REJECTED_KINDS, answer_text, check_answer, rejected_answers
 from pipeline.kinds.scene.commands import OBJECT_MAP, parse_answer
-from pipeline.kinds.scene.policies import expert, object_map_search, oracle
+from pipeline.kinds.scene.policies import expert, object_map_rule, oracle
 
 
 @pytest.fixture(autouse=True)
@@ -62,7 +62,7 @@ def test_check_answer_accepts_the_experts_answers(case, fmt):
 @pytest.mark.parametrize("fmt", ["paper", "compact"])
 def test_check_answer_accepts_the_object_map_and_oracle_answers(fmt):
     v = view(house(with_mug=False), allowed=OBJECT_MAP, graph_kind="objects")
-    text = answer_text(object_map_search(v, None), fmt)
+    text = answer_text(object_map_rule(v, None), fmt)
     assert "counter-1" in text and check_answer(text, v) is None, text
     full = house()
     d = oracle(view(house(with_mug=False)), truth(full=full))
@@ -131,7 +131,7 @@ def test_check_answer_requires_the_tried_claim_and_refuses_repeating_a_failed_go
 
 def test_check_answer_near_claim_checks_the_furniture_and_the_distance():
     v = view(house(with_mug=False), allowed=OBJECT_MAP, graph_kind="objects", searched=["counter-1"], agent=(11, 2))
-    good = answer_text(object_map_search(v, None), "compact")
+    good = answer_text(object_map_rule(v, None), "compact")
     assert "near desk-1" in good and check_answer(good, v) is None
     farther = good.replace("desk-1", "table-1")
     assert "likelier or nearer" in check_answer(farther, v)

@@ -63,9 +63,10 @@ def test_prior_label_edge_cases():
     # no telling object: a corridor, else the first candidate
     assert prior_label([], ROOMS) == prior_label(["red ball", "grey box"], ROOMS) == "corridor"
     assert prior_label([], ["office", "kitchen"]) == "office"
-    # each instance counts: a bed with a desk is a bedroom, two laptops more make it an office
+    # each instance counts: a bed with a desk is a bedroom, three laptops more make it an office
     assert prior_label(["desk", "bed"], ROOMS) == "bedroom"
-    assert prior_label(["desk", "bed", "laptop", "laptop"], ROOMS) == "office"
+    assert prior_label(["desk", "bed", "laptop", "laptop"], ROOMS) == "bedroom"
+    assert prior_label(["desk", "bed", "laptop", "laptop", "laptop"], ROOMS) == "office"
     with pytest.raises(ValueError, match="garage"):
         prior_label(["bed"], ["bedroom", "garage"])
     with pytest.raises(ValueError, match="non-empty"):

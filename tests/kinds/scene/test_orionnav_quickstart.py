@@ -17,7 +17,17 @@ SHRINK = [
     "eval.max_new_tokens=16",
     "scene.max_calls=2",
 ]
-ROWS = {"planner", "expert", "frontier_search", "object_map_search", "base", "sft"}
+ROWS = {
+    "planner",
+    "expert",
+    "frontier_search",
+    "goto_if_seen",
+    "random_valid",
+    "object_map_rule",
+    "base",
+    "sft",
+    "object_map_search",
+}
 
 
 def test_the_orionnav_quickstart_chain_trains_and_evaluates_every_row(tmp_path):
@@ -29,8 +39,10 @@ def test_the_orionnav_quickstart_chain_trains_and_evaluates_every_row(tmp_path):
     assert {x["model"] for x in results} == ROWS
     assert all(x["success"] and x["metrics"]["calls"] == 1 for x in results if x["model"] == "planner")
     for x in results:
-        if x["model"] in ("base", "sft"):  # the models answered every call themselves, up to scene.max_calls
+        if x["model"] in ("base", "sft", "object_map_search"):  # the models answered every call, up to max_calls
             assert 1 <= x["metrics"]["calls"] <= 2 and x["tokens"] > 0
+        if x["model"] == "object_map_search":  # the sft model on the flat object map: no room labels asked
+            assert x["metrics"]["label_calls"] == 0
     assert "## Scene-graph object search (OrionNav)" in (run / "report" / "report.md").read_text()
 
 

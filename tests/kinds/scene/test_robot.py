@@ -4,6 +4,7 @@ import random
 
 import numpy as np
 import pytest
+from kinds.scene.small_houses import SMALL
 
 from pipeline.errors import ConfigError
 from pipeline.kinds.groups import group_config
@@ -14,19 +15,20 @@ from pipeline.kinds.scene.robot import Robot
 from pipeline.kinds.scene.scenarios import make_scene_episode
 
 # Size 12, seed 1: a bathroom (top, the agent at (5, 5)) and a kitchen (bottom) joined by a closed door at (3, 6);
-# the kitchen's shelf stands at (1, 9)-(2, 9), its tv stand at (8, 7)-(8, 8); scenario D hides a plant at (7, 8).
+# the kitchen's shelf stands at (1, 9)-(2, 9), its tv stand at (8, 7)-(8, 8); scenario prebuilt hides a plate at
+# (5, 9).
 DOOR, SHELF, TV = (3, 6), {(1, 9), (2, 9)}, {(8, 7), (8, 8)}
 SCENE = group_config("scene")
 
 
 @pytest.fixture(scope="module")
 def spec_b():
-    return make_scene_episode(1, 12, "B")
+    return make_scene_episode(1, 12, "B", **SMALL)
 
 
 @pytest.fixture(scope="module")
 def spec_d():
-    return make_scene_episode(1, 12, "D")
+    return make_scene_episode(1, 12, "prebuilt", **SMALL)
 
 
 def known(robot) -> int:
@@ -109,22 +111,24 @@ def test_explore_on_a_complete_map_walks_to_random_free_goals(spec_b):
     assert r.steps == 10 and r.path_length > 0
 
 
-def test_scenario_d_the_prebuilt_map_is_stale_until_seen(spec_d):
+def test_the_prebuilt_map_is_stale_until_seen(spec_d):
     r = Robot(spec_d, SCENE)
     plant = tuple(spec_d["dynamic"]["hidden"]["pos"])
-    assert plant == (7, 8) and r.grid_env.grid.get(*plant) is None  # not in the house before mapping
+    assert plant == (5, 9) and r.grid_env.grid.get(*plant) is None  # not in the house before mapping
     r.prebuilt_map()
     assert r.occupancy()[plant[1], plant[0]] == FREE and (r.occupancy() != UNKNOWN).all()
     assert {i.cls for i in r.objects.instances()} >= {"shelf", "tv stand", "bathtub"}
     r.apply()
-    assert r.grid_env.grid.get(*plant).type == "plant"  # in the house now ...
+    assert r.grid_env.grid.get(*plant).type == "plate"  # in the house now ...
     assert r.occupancy()[plant[1], plant[0]] == FREE  # ... but not in the map
-    assert "plant" not in {i.cls for i in r.objects.instances()}
+    assert "plate" not in {i.cls for i in r.objects.instances()}
     assert not r.target_visible(spec_d["query"])
-    assert r.goto(approach_cells(r.occupancy(), TV), label="tv stand-1") is None
+    assert r.goto(approach_cells(r.occupancy(), SHELF), label="shelf-1") is None
     assert r.occupancy()[plant[1], plant[0]] == OCCUPIED  # seen on the way
-    assert any(i.cls == "plant" and plant in i.cells for i in r.objects.instances())
-    assert r.target_visible(spec_d["query"])
+    assert any(i.cls == "plate" and plant in i.cells for i in r.objects.instances())
+    assert not r.target_visible(spec_d["query"])  # seen from afar: not within the visibility radius yet
+    assert r.goto(approach_cells(r.occupancy(), {plant}), label="plate-1") is None
+    assert r.target_visible(spec_d["query"]) and r.sees(plant) and not r.sees(plant, radius=0)
 
 
 def test_a_door_locked_after_mapping_is_found_and_reported(spec_b):
@@ -147,7 +151,7 @@ def test_apply_refuses_a_bad_dynamic(spec_b):
 
 
 def test_target_visible_is_the_ground_truth_within_radius_and_sight():
-    spec = make_scene_episode(2, 12, "A")  # a kitchen (left) and an office (right, the agent at (7, 7))
+    spec = make_scene_episode(2, 12, "A", **SMALL)  # a kitchen (left) and an office (right, the agent at (7, 7))
     r = Robot(spec, SCENE)
     assert r.agent == (7, 7)
     assert r.target_visible({"kind": "object", "target": "laptop"})  # at (8, 6): one cell away
@@ -183,7 +187,7 @@ def test_the_frontier_rule_reaches_the_robot(spec_b):
     near.explore(15, random.Random(0))
     far.explore(15, random.Random(0))
     assert near.trajectory != far.trajectory
-    assert near.scene.frontier_score == "intent" and far.scene.alpha == 50.0
+    assert near.scene.frontier_score == "intent" and far.scene.alpha == 2.5
 
 
 def test_explore_with_nothing_to_do_says_so(spec_b):

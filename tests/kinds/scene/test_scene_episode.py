@@ -6,6 +6,7 @@ from __future__ import annotations
 import random
 
 import pytest
+from kinds.scene.small_houses import SMALL
 
 from pipeline.kinds.groups import group_config
 from pipeline.kinds.scene.episode import NOT_DONE, SceneEpisode
@@ -23,10 +24,10 @@ def _play(episode, row, rng=None):
     return episode.score()
 
 
-@pytest.mark.parametrize("scenario", ["A", "B", "C", "D"])
+@pytest.mark.parametrize("scenario", ["A", "B", "C", "prebuilt"])
 def test_bad_answers_are_feedback_and_counted_then_the_expert_finishes(scenario):
-    spec = make_scene_episode(2, 14, scenario)
-    ep = SceneEpisode(spec, _settings(labeler="prior", max_calls=16))
+    spec = make_scene_episode(2, 14, scenario, **SMALL)
+    ep = SceneEpisode(spec, _settings(labeler="prior", max_calls=16, step_budget=10.0))
     assert ep.messages() is not None
     ep.feed("I would look around first.")  # no Command line
     assert ep.feedback.startswith("Syntax error") and ep.errors == {"syntax": 1}
@@ -47,17 +48,18 @@ def test_bad_answers_are_feedback_and_counted_then_the_expert_finishes(scenario)
     assert score.first_invalid_step == 0 and not score.valid
 
 
-@pytest.mark.parametrize("scenario", ["A", "B", "C", "D"])
+@pytest.mark.parametrize("scenario", ["A", "B", "C", "prebuilt"])
 def test_the_oracle_with_the_true_map_finds_the_target_in_one_call(scenario):
     for seed in range(3):
-        score = _play(SceneEpisode(make_scene_episode(seed, 14, scenario), _settings()), "planner")
+        score = _play(SceneEpisode(make_scene_episode(seed, 14, scenario, **SMALL), _settings()), "planner")
         assert score.success and score.metrics["calls"] == 1 and score.metrics["errors"] == {}
         assert score.metrics["label_calls"] <= 1  # at most the question asked before the row answered
         assert score.metrics["label_accuracy"] in (None, 1.0)
 
 
 def test_an_answer_that_never_finds_the_target_runs_out_of_calls():
-    ep = SceneEpisode(make_scene_episode(1, 14, "B"), _settings(labeler="prior", max_calls=3))
+    settings = _settings(labeler="prior", max_calls=3, step_budget=50.0)  # the calls run out before the steps
+    ep = SceneEpisode(make_scene_episode(1, 14, "B", **SMALL), settings)
     while ep.messages() is not None:
         ep.feed("Command: explore_globally()")
     score = ep.score()
@@ -66,7 +68,7 @@ def test_an_answer_that_never_finds_the_target_runs_out_of_calls():
 
 
 def test_the_llm_labeller_asks_each_new_room_once_and_a_bad_label_falls_back_to_the_prior():
-    ep = SceneEpisode(make_scene_episode(0, 14, "A"), _settings(labeler="llm"))
+    ep = SceneEpisode(make_scene_episode(0, 14, "A", **SMALL), _settings(labeler="llm"))
     first = ep.messages()
     assert (
         ep.pending is not None
@@ -89,14 +91,14 @@ def test_the_llm_labeller_asks_each_new_room_once_and_a_bad_label_falls_back_to_
     assert ep.label_calls == len(ep.labels)
 
 
-def test_object_map_search_sees_no_rooms_and_uses_search_object():
-    score = _play(SceneEpisode(make_scene_episode(0, 14, "D"), _settings()), "object_map_search")
+def test_the_object_map_rule_sees_no_rooms_and_uses_search_object():
+    score = _play(SceneEpisode(make_scene_episode(0, 14, "prebuilt", **SMALL), _settings()), "object_map_rule")
     assert score.metrics["label_calls"] == 0
     assert all(not c.startswith("search_room") for c in score.metrics["commands"])
 
 
 def test_a_room_query_is_done_only_inside_a_room_of_that_type():
-    spec = make_scene_episode(0, 14, "C")
+    spec = make_scene_episode(0, 14, "C", **SMALL)
     ep = SceneEpisode(spec, _settings(labeler="prior"))
     ep.messages()
     start_room = ep.state().graph.rooms()[0]

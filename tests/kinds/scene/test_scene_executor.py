@@ -5,6 +5,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from kinds.scene.small_houses import SMALL
 
 from pipeline.kinds.groups import group_config
 from pipeline.kinds.scene.commands import Command
@@ -22,7 +23,7 @@ SCENE = group_config("scene", {"explore_steps": 12})
 
 @pytest.fixture(scope="module")
 def spec():
-    return make_scene_episode(1, 12, "B")
+    return make_scene_episode(1, 12, "B", **SMALL)
 
 
 def mapped(spec, method="connectivity"):

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import copy
 
+from kinds.scene.small_houses import SMALL
+
 from pipeline.kinds.groups import group_config
 from pipeline.kinds.scene.records import preference_pairs, turn_records
 from pipeline.kinds.scene.scenarios import make_scene_episode
@@ -14,7 +16,7 @@ SCENE = group_config("scene")
 
 
 def _problem(seed=1, scenario="B"):
-    spec = make_scene_episode(seed, 14, scenario)
+    spec = make_scene_episode(seed, 14, scenario, **SMALL)
     return Problem(
         id=f"p{seed}{scenario}",
         family="scene_house",
@@ -66,7 +68,7 @@ def test_a_false_claim_is_rejected_and_the_plan_style_keeps_only_the_command():
 
 
 def test_preference_pairs_reject_a_worse_command_for_the_same_prompt():
-    problem = _problem(seed=2, scenario="D")
+    problem = _problem(seed=2, scenario="prebuilt")
     solution = _solution(problem)
     settings = {"scene": SCENE, "format": "paper", "pairs_per_problem": 2, "seed": 0}
     rows, _ = turn_records(problem, solution, "template", settings)

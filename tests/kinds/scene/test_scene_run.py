@@ -37,7 +37,7 @@ def test_a_scene_run_through_every_stage_but_training(tmp_path):
             "stage=all",
             "families=[scene_house]",
             "stages=[sample_problems,solve,make_cot,evaluate,report]",
-            "eval.models=[planner,expert,frontier_search,object_map_search,llm]",
+            "eval.models=[planner,expert,frontier_search,random_valid,llm]",
             "llm=replay",
             f"llm.replay_file={answers}",
             "+sample.counts.scene_house={train: 8, eval: 4}",
@@ -72,16 +72,19 @@ def test_a_scene_run_through_every_stage_but_training(tmp_path):
     evaluated = [p for p in problems if p["split"] == "eval"]
     rows = {
         m: [x for x in results if x["model"] == m]
-        for m in ("planner", "expert", "frontier_search", "object_map_search", "replay")
+        for m in ("planner", "expert", "frontier_search", "random_valid", "replay")
     }
     assert all(len(v) == len(evaluated) for v in rows.values())
     assert all(x["success"] and x["metrics"]["calls"] == 1 for x in rows["planner"])
-    assert all(x["success"] for x in rows["expert"])
+    assert any(x["success"] for x in rows["expert"])
+    assert all(x["success"] or x["metrics"]["failure_cause"] for x in results)  # every failure has its cause
+    assert all(x["metrics"]["steps"] <= x["metrics"]["step_budget"] for x in results)
     # The first planner call of the run has no command (the scripted answers are handed out across episodes);
-    # every other one explores, until scene.max_calls ends the episode unfinished.
+    # every other one explores, until scene.max_calls or the step budget ends the episode unfinished.
     for x in rows["replay"]:
         m = x["metrics"]
-        assert not x["success"] and m["calls"] == 4 and set(m["commands"]) <= {"(unparsable)", "explore_globally()"}
+        assert not x["success"] and set(m["commands"]) <= {"(unparsable)", "explore_globally()"}
+        assert m["calls"] == 4 or m["steps"] == m["step_budget"]
         assert m["errors"].get("room label", 0) == m["label_calls"]  # "garage" is no candidate: the prior's label
         assert m["errors"].get("syntax", 0) == m["commands"].count("(unparsable)")
     assert sum(x["metrics"]["commands"].count("(unparsable)") for x in rows["replay"]) == 1
@@ -89,4 +92,4 @@ def test_a_scene_run_through_every_stage_but_training(tmp_path):
     assert "## Scene-graph object search (OrionNav)" in report and "scene_episode_1.png" in report
     assert "published figures (not measured here)" in report
     scene = json.loads((run / "report" / "results.json").read_text())["scene"]
-    assert scene["pictures"] and set(scene["models"]) == set(rows) and scene["scenarios"] == ["A", "B", "C", "D"]
+    assert scene["pictures"] and set(scene["models"]) == set(rows) and scene["scenarios"] == ["A", "B", "C", "prebuilt"]

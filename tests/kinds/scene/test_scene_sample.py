@@ -10,7 +10,7 @@ from pipeline.kinds.scene.sample import quotas
 
 
 def test_quotas_share_a_count_evenly_and_give_the_remainder_to_the_first():
-    assert quotas(10, ["A", "B", "C", "D"]) == {"A": 3, "B": 3, "C": 2, "D": 2}
+    assert quotas(10, ["A", "B", "C", "prebuilt"]) == {"A": 3, "B": 3, "C": 2, "prebuilt": 2}
     assert quotas(0, ["A"]) == {"A": 0}
 
 
@@ -23,7 +23,7 @@ def test_sample_problems_fills_every_scenario_of_both_splits(tmp_path):
             "pipeline",
             "stage=sample_problems",
             "families=[scene_house]",
-            "+sample.counts.scene_house={train: 8, eval: 4}",
+            "+sample.counts.scene_house={train: 10, eval: 5}",
             "run=s",
             f"outputs_dir={out}",
             "workers=1",
@@ -36,14 +36,16 @@ def test_sample_problems_fills_every_scenario_of_both_splits(tmp_path):
     assert r.returncode == 0, r.stderr[-2000:]
     manifest = json.loads((out / "s" / "sample_problems" / "manifest.json").read_text())
     summary = manifest["summary"]["families"]["scene_house"]
-    assert summary["filled"] == {"train": {"A": 2, "B": 2, "C": 2, "D": 2}, "eval": {"A": 1, "B": 1, "C": 1, "D": 1}}
+    scenarios = ("A", "B", "C", "prebuilt", "scratch")
+    assert summary["filled"] == {"train": dict.fromkeys(scenarios, 2), "eval": dict.fromkeys(scenarios, 1)}
     problems = [json.loads(x) for x in (out / "s" / "sample_problems" / "problems.jsonl").read_text().splitlines()]
-    assert len(problems) == 12
+    assert len(problems) == 15
     for p in problems:
         assert p["task_kind"] == "scene" and p["length_bin"] == p["task_type"] == p["data"]["query"]["scenario"]
         assert p["id"] == f"scene_house-{p['split']}-{p['task_type']}-{p['data']['seed']}"
         assert p["reference_length"] == p["data"]["shortest"]
-        assert 12 <= p["data"]["size"][0] <= 16
+        assert 25 <= p["data"]["size"][0] <= 32
+        assert p["data"]["oracle_steps"] >= p["data"]["shortest"]
     train = {p["data"]["seed"] for p in problems if p["split"] == "train"}
     assert train.isdisjoint(p["data"]["seed"] for p in problems if p["split"] == "eval")
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from kinds.scene.small_houses import SMALL
+
 from pipeline.kinds.scene.mapping import true_object_map
 from pipeline.kinds.scene.rooms import instance_room
 from pipeline.kinds.scene.scenarios import make_scene_episode
@@ -9,7 +11,7 @@ from pipeline.kinds.scene.state import region_key, true_regions
 
 
 def test_the_true_map_has_every_room_of_the_house_with_its_type_and_objects():
-    spec = make_scene_episode(4, 16, "C")
+    spec = make_scene_episode(4, 16, "C", **SMALL)
     instances = true_object_map(spec).instances()
     regions, names = true_regions(spec, instances)
     assert names == [r["type"] for r in spec["rooms"]]
@@ -21,7 +23,7 @@ def test_the_true_map_has_every_room_of_the_house_with_its_type_and_objects():
 
 
 def test_a_region_is_labelled_by_the_classes_it_holds():
-    spec = make_scene_episode(4, 16, "C")
+    spec = make_scene_episode(4, 16, "C", **SMALL)
     objects = true_object_map(spec)
     regions, _ = true_regions(spec, objects.instances())
     key = region_key(regions[0], objects)
