@@ -145,18 +145,23 @@ class SceneGraph:
             "scene graph JSON is neither a nested tree (a root with 'level') nor node_link data ('nodes' and 'edges')"
         )
 
-    def compact(self) -> str:
+    def compact(self, object_locations: bool = True) -> str:
         """One line per room, ``kitchen-1@3,4: table-1@2,3 mug-1@2,2``; objects in no room on a ``floor-1:`` line
-        after them; ``empty`` for a graph with nothing. Locations rounded to whole cells."""
+        after them; ``empty`` for a graph with nothing. Locations rounded to whole cells; ``object_locations``
+        False gives the rooms' only (``kitchen-1@3,4: table-1 mug-1``: a whole house's map in a tiny model's
+        context)."""
 
         def at(n: str) -> str:
             x, y = self.g.nodes[n]["location"]
             return f"{n}@{math.floor(x + 0.5)},{math.floor(y + 0.5)}"  # halves up (round() would go to even)
 
-        lines = [f"{at(r)}: {' '.join(at(o) for o in self.objects(r))}".rstrip() for r in self.rooms()]
+        def obj(n: str) -> str:
+            return at(n) if object_locations else n
+
+        lines = [f"{at(r)}: {' '.join(obj(o) for o in self.objects(r))}".rstrip() for r in self.rooms()]
         loose = self.objects(FLOOR_ID)
         if loose:
-            lines.append(f"{FLOOR_ID}: {' '.join(at(o) for o in loose)}")
+            lines.append(f"{FLOOR_ID}: {' '.join(obj(o) for o in loose)}")
         return "\n".join(lines) if lines else "empty"
 
     def __eq__(self, other: object) -> bool:

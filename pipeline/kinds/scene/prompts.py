@@ -5,12 +5,12 @@ command history, the feedback and the task.
 The paper's figure gives the prompt's parts, not its words: the text here is written from §IV-B (the primitives'
 descriptions and the ``goto(office-2, printer-1)`` / ``goto(office-1)`` examples). As in the figure, the first
 call has no command history and no feedback: those lines are left out while empty. The searched and frontier
-lines are ours: what the robot's controller knows and the history (its last few commands) may no longer show, so
-that a decision can rest on the prompt alone. The answer format asked for is
+lines and the robot's cell are ours: what the robot's controller knows and the history (its last few commands) may
+no longer show, so that a decision can rest on the prompt alone. The answer format asked for is
 :mod:`pipeline.kinds.scene.answers`'s (claims, then one ``Command:`` line).
 
 ``fmt="compact"`` is the same content in a few tokens for a tiny model trained from scratch: a one-line system
-prompt (the primitives' names) and ``map`` / ``srch`` / ``front`` / ``hist`` / ``fb`` / ``task`` lines, the map as
+prompt (the primitives' names) and ``map`` / ``at`` / ``srch`` / ``front`` / ``hist`` / ``fb`` / ``task`` lines, the map as
 :meth:`SceneGraph.compact`. ``graph_kind="objects"`` is the Object-Map-Search baseline's prompt: the flat object
 map, and ``search_object`` in place of ``search_room``.
 """
@@ -109,15 +109,19 @@ def planner_prompt(
     style: str = "nested",
     searched: list[str] | None = None,
     frontiers: int | None = None,
+    robot: tuple[float, float] | None = None,
 ) -> list[dict]:
     """The chat messages of one planner call. ``graph_kind="objects"`` shows the graph's flat object map;
     ``style`` is the paper format's JSON style (nested: the paper's dict; node_link). ``searched``: the ids
-    searched so far; ``frontiers``: how many frontiers the map has left (each line left out when None)."""
+    searched so far; ``frontiers``: how many frontiers the map has left; ``robot``: its (col, row) (each line left out
+    when None). The compact map gives the rooms' locations only (a whole house in a tiny model's context)."""
     _check(fmt, graph_kind, style)
     shown = graph.object_map() if graph_kind == "objects" else graph
     things = "Objects" if graph_kind == "objects" else "Rooms"
     if fmt == "compact":  # the task last, as in the paper's order: next to the answer a small model writes
-        lines = ["map", shown.compact()]
+        lines = ["map", shown.compact(object_locations=False)]
+        if robot is not None:
+            lines.append(f"at {_cell(robot)}")
         if searched is not None:
             lines.append("srch " + (",".join(searched) or "none"))
         if frontiers is not None:
@@ -129,6 +133,8 @@ def planner_prompt(
         lines.append(f"task {query_text}")
     else:
         lines = ["Map:", shown.to_json(style)]
+        if robot is not None:
+            lines.append(f"Robot at: [{_cell(robot)}]")
         if searched is not None:
             lines.append(f"{things} searched: " + (", ".join(searched) or "none"))
         if frontiers is not None:
@@ -142,6 +148,10 @@ def planner_prompt(
         {"role": "system", "content": system_prompt(fmt, graph_kind, style)},
         {"role": "user", "content": "\n".join(lines)},
     ]
+
+
+def _cell(at) -> str:
+    return ", ".join(str(int(round(float(v)))) for v in at)
 
 
 def view_prompt(view, fmt: str = "paper", style: str = "nested") -> list[dict]:
@@ -159,4 +169,5 @@ def view_prompt(view, fmt: str = "paper", style: str = "nested") -> list[dict]:
         style=style,
         searched=observe(view)["searched"],
         frontiers=view.frontiers,
+        robot=view.agent,
     )

@@ -69,6 +69,7 @@ def test_compact_text_is_a_few_tokens_a_node():
         "kitchen-1@2,4: counter-1@2,5 mug-1@2,4 table-1@3,3\noffice-1@10,2: book-1@10,3 "
         "desk-1@11,2\nbedroom-1@4,10: bed-1@4,10\nfloor-1: red ball-1@7,7"
     )
+    assert house().compact(object_locations=False).splitlines()[0] == "kitchen-1@2,4: counter-1 mug-1 table-1"
     assert build_graph([], []).compact() == "empty"
 
 

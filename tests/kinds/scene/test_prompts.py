@@ -62,8 +62,14 @@ def test_compact_prompt_is_short():
     )
     assert system["content"] == "Plan: goto search_room explore_globally"
     assert user["content"] == (
-        "map\n" + house().compact() + "\nhist explore_globally()\nfb Task has not been accomplished.\ntask find a mug"
+        "map\n"
+        + house().compact(object_locations=False)
+        + "\nhist explore_globally()\nfb Task has not been accomplished.\ntask find a mug"
     )
+    _, more = planner_prompt("find a mug", house(), [], None, fmt="compact", searched=[], frontiers=2, robot=(3.0, 4))
+    assert more["content"].splitlines()[-4:] == ["at 3, 4", "srch none", "front 2", "task find a mug"]
+    _, more = planner_prompt("find a mug", house(), [], None, searched=["kitchen-1"], frontiers=0, robot=(3, 4))
+    assert "\nRobot at: [3, 4]\nRooms searched: kitchen-1\nFrontiers left: 0\nTask: find a mug" in more["content"]
     paper = planner_prompt("find a mug", house(), ["explore_globally()"], "Task has not been accomplished.")
     assert 5 * len(user["content"]) < len(paper[1]["content"])
     assert len(user["content"].split()) < 40
