@@ -43,7 +43,7 @@ eval:
   models: [planner, expert, frontier_search, goto_if_seen, random_valid, object_map_rule, base, sft]
   variants:
     object_map_search: {row: sft, settings: {scene: {graph: objects}}}   # the paper's: the same planner, a flat map
-  max_new_tokens: 96
+  max_new_tokens: 160    # a compact answer lists the unsearched rooms: up to 11 ids in a pre-built house
   limit: null
   batch_size: 64
   chunk: 256
