@@ -1,12 +1,12 @@
 """How hard the scene kind's held-out queries are, and whether its scripted rows separate (issue 29's point 2).
 
     python benchmarks/orion_difficulty.py [--experiment orionnav_quickstart] [--run RUN] [--limit N]
-        [--rows planner expert ...] [--set scene.key=value ...] [--json PATH]
+        [--rows planner expert ...] [--seeds 1] [--set scene.key=value ...] [--json PATH]
 
 The queries are an experiment's held-out ones: ``--run`` reads a run's (``sample_problems/problems.jsonl``, its
 eval split), else ``sample_problems`` of ``--experiment`` is run into a temporary folder (seconds), so they are
-exactly the ones its evaluate plays. The scene settings are conf/scene with the experiment's ``scene:`` block and
-``--set`` overrides (``scene.``-prefixed or not). Every row is played closed loop as evaluate plays it
+exactly the ones its evaluate plays. The scene settings are the experiment's as Hydra composes them, with ``--set``
+overrides (``scene.``-prefixed or not). Every row is played closed loop as evaluate plays it
 (:meth:`SceneEpisode.reference_answer`), and for each query it prints what makes it hard before any model:
 
 - what the agent knows after its first 360° scan: the share of the house's floor mapped, and whether a true
@@ -14,6 +14,10 @@ exactly the ones its evaluate plays. The scene settings are conf/scene with the 
 - the oracle's path (moves, and its env steps: the step budget's unit) and the budget each query gets;
 - each row's success per scenario and overall, SPL, planner calls, and its failure causes;
 - the paired sign test of the expert against each control (goto_if_seen, random_valid), on the same queries.
+
+``--seeds N`` plays every query with the episode seeds 0..N-1 (evaluate's ``eval.seed`` is 0): the noisy
+detector's draws, the exploration's random goals and random_valid's commands; the tables pool them (the paired
+tests pair each query and seed) and each row's success per seed is listed, so its spread shows.
 
 It ends with issue 29's two figures, each as ``holds`` or ``does not hold``: random_valid at most 0.3, and the
 scripted frontier rule (goto_if_seen) at least 0.15 below the expert.
@@ -31,8 +35,6 @@ import tempfile
 from collections import Counter
 from pathlib import Path
 
-from omegaconf import OmegaConf
-
 REPO = Path(__file__).resolve().parents[1]
 ROWS = ("planner", "expert", "frontier_search", "goto_if_seen", "random_valid", "object_map_rule")
 RANDOM_MAX, GAP_MIN = 0.3, 0.15  # the issue's figures
@@ -44,32 +46,17 @@ def _yaml(text: str):
     return yaml.safe_load(text)
 
 
-def _flat(block: dict, prefix: str = "") -> dict:
-    out = {}
-    for k, v in block.items():
-        if isinstance(v, dict):
-            out.update(_flat(v, f"{prefix}{k}."))
-        else:
-            out[f"{prefix}{k}"] = v
-    return out
-
-
 def scene_settings(experiment: str | None, sets: list[str]):
-    """conf/scene with the experiment's scene block and the overrides, typed."""
+    """The scene group as the experiment composes it (its defaults included), with the overrides, typed."""
     from pipeline.kinds.groups import group_config
 
     over: dict = {}
-    if experiment:
-        path = REPO / "conf" / "experiment" / f"{experiment}.yaml"
-        if not path.is_file():
-            raise SystemExit(f"orion_difficulty: no experiment {experiment!r} ({path} does not exist)")
-        over.update(_flat(OmegaConf.to_container(OmegaConf.load(path)).get("scene") or {}))
     for item in sets:
         key, sep, value = item.partition("=")
         if not sep:
             raise SystemExit(f"orion_difficulty: --set {item!r}: expected KEY=VALUE (a key of conf/scene)")
         over[key.removeprefix("scene.")] = _yaml(value)
-    return group_config("scene", over)
+    return group_config("scene", over, experiment=experiment)
 
 
 def held_out(experiment: str, run: Path | None) -> list:
@@ -91,7 +78,7 @@ def held_out(experiment: str, run: Path | None) -> list:
     return [p for p in rows if p.task_kind == "scene" and p.split == "eval"]
 
 
-def first_scan(problem, scene) -> dict:
+def first_scan(problem, scene) -> dict:  # seed 0: what evaluate's episodes see first
     """What the agent knows after the first 360° scan: the floor mapped, the target in the map."""
     import numpy as np
 
@@ -117,10 +104,10 @@ def _interior(box):
     return [(c, r) for c in range(c0 + 1, c1) for r in range(r0 + 1, r1)]
 
 
-def play(problem, scene, row: str) -> dict:
+def play(problem, scene, row: str, seed: int = 0) -> dict:
     from pipeline.kinds.scene.episode import SceneEpisode
 
-    ep = SceneEpisode(problem.data, {"scene": scene, "format": "compact"})
+    ep = SceneEpisode(problem.data, {"scene": scene, "format": "compact", "seed": seed})
     rng = random.Random(0)
     while ep.messages() is not None:
         ep.feed(ep.reference_answer(row, rng).output)
@@ -135,9 +122,9 @@ def sign(a: dict[str, bool], b: dict[str, bool]) -> dict:
     return {"wins": t.wins, "losses": t.losses, "ties": t.ties, "p": t.p}
 
 
-def measure(problems: list, scene, rows: list[str]) -> dict:
+def measure(problems: list, scene, rows: list[str], seeds: int = 1) -> dict:
     looks = [first_scan(p, scene) for p in problems]
-    played = {row: {p.id: play(p, scene, row) for p in problems} for row in rows}
+    played = {row: {f"{p.id}/{k}": play(p, scene, row, k) for p in problems for k in range(seeds)} for row in rows}
     scenarios = sorted({p.task_type for p in problems}, key=lambda s: (len(s) > 1, s))
     out: dict = {
         "queries": len(problems),
@@ -146,7 +133,8 @@ def measure(problems: list, scene, rows: list[str]) -> dict:
         "target_known_after_scan": statistics.mean(x["target_known"] for x in looks),
         "oracle_moves": statistics.mean(p.data["shortest"] for p in problems),
         "oracle_steps": statistics.mean(p.data["oracle_steps"] for p in problems),
-        "budget": statistics.mean(next(iter(played.values()))[p.id]["step_budget"] for p in problems),
+        "budget": statistics.mean(e["step_budget"] for e in next(iter(played.values())).values()),
+        "seeds": seeds,
         "rooms": statistics.mean(len(p.data["rooms"]) for p in problems),
         "rows": {},
     }
@@ -159,6 +147,9 @@ def measure(problems: list, scene, rows: list[str]) -> dict:
                 for s in scenarios
                 if any(e["scenario"] == s for e in eps)
             },
+            "per_seed": [
+                statistics.mean(e["success"] for key, e in got.items() if key.endswith(f"/{k}")) for k in range(seeds)
+            ],
             "spl": statistics.mean(e["spl"] for e in eps),
             "calls": statistics.mean(e["calls"] for e in eps),
             "causes": dict(Counter(e["failure_cause"] for e in eps if not e["success"]).most_common()),
@@ -188,7 +179,8 @@ def _f(x) -> str:
 def render(m: dict) -> str:
     scen = list(next(iter(m["rows"].values()))["by_scenario"])
     lines = [
-        f"## {m['queries']} held-out queries ({', '.join(f'{k} {v}' for k, v in m['scenarios'].items())})",
+        f"## {m['queries']} held-out queries ({', '.join(f'{k} {v}' for k, v in m['scenarios'].items())}), "
+        f"{m['seeds']} seed(s) each",
         "",
         "| measure | value |",
         "|---|---|",
@@ -199,13 +191,14 @@ def render(m: dict) -> str:
         f"| oracle env steps (mean) | {m['oracle_steps']:.1f} |",
         f"| step budget (mean) | {m['budget']:.1f} |",
         "",
-        "| row | " + " | ".join(scen) + " | all | SPL | calls | failure causes |",
-        "|---|" + "---|" * (len(scen) + 4),
+        "| row | " + " | ".join(scen) + " | all | per seed | SPL | calls | failure causes |",
+        "|---|" + "---|" * (len(scen) + 5),
     ]
     for row, r in m["rows"].items():
         causes = ", ".join(f"{k} {v}" for k, v in r["causes"].items()) or "–"
         cells = " | ".join(_f(r["by_scenario"].get(s)) for s in scen)
-        lines.append(f"| {row} | {cells} | {r['success']:.2f} | {r['spl']:.2f} | {r['calls']:.2f} | {causes} |")
+        per = " ".join(_f(x) for x in r["per_seed"])
+        lines.append(f"| {row} | {cells} | {r['success']:.2f} | {per} | {r['spl']:.2f} | {r['calls']:.2f} | {causes} |")
     for control, t in (m.get("expert_vs") or {}).items():
         p = "–" if t["p"] is None else f"{t['p']:.3g}"
         lines.append(f"\nexpert against {control}: {t['wins']} wins, {t['losses']} losses, sign test p = {p}")
@@ -220,14 +213,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--run", type=Path, default=None, help="read this run's held-out queries instead")
     ap.add_argument("--limit", type=int, default=None, help="the first N queries only")
     ap.add_argument("--rows", nargs="+", default=list(ROWS))
+    ap.add_argument("--seeds", type=int, default=1, help="episode seeds per query (0..N-1)")
     ap.add_argument("--set", dest="sets", nargs="*", default=[], metavar="KEY=VALUE")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args(argv)
-    scene = scene_settings(args.experiment, args.sets)
+    from pipeline.errors import ConfigError
+
+    try:
+        scene = scene_settings(args.experiment, args.sets)
+    except ConfigError as exc:
+        print(f"orion_difficulty: {exc}", file=sys.stderr)
+        return 2
     problems = held_out(args.experiment, args.run)[: args.limit]
     if not problems:
         raise SystemExit("orion_difficulty: no held-out scene query")
-    m = measure(problems, scene, args.rows)
+    m = measure(problems, scene, args.rows, args.seeds)
     print(render(m))
     if args.json:
         args.json.write_text(json.dumps(m, indent=2) + "\n")

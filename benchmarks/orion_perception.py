@@ -1,6 +1,6 @@
 """Object association and room clustering against perception noise (issue 29's point 1), on explored houses.
 
-    python benchmarks/orion_perception.py [--episodes 20] [--size 14] [--steps 120] [--scales 0 0.5 1 2]
+    python benchmarks/orion_perception.py [--episodes 20] [--size 28] [--steps 120] [--scales 0 0.5 1 2]
         [--plot PATH] [--json PATH]
 
 For each noise scale s, every rate of conf/scene's ``noise`` block is multiplied by s (capped at 1) and
@@ -121,7 +121,7 @@ def plot(rows: list[dict], path: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--episodes", type=int, default=20)
-    ap.add_argument("--size", type=int, default=14)
+    ap.add_argument("--size", type=int, default=28)
     ap.add_argument("--steps", type=int, default=120)
     ap.add_argument("--scales", type=float, nargs="+", default=[0.0, 0.5, 1.0, 2.0])
     ap.add_argument("--plot", type=Path, default=None)

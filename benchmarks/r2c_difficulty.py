@@ -36,23 +36,18 @@ BINS = (1, 3, 5, 9, 17, 33)  # oracle-length bin edges of the printed table (mov
 
 
 def grid_settings(experiment: str | None, sets: list[str]):
-    """conf/grid with the experiment's grid block and the ``key=value`` overrides (YAML values), typed."""
+    """The grid group as the experiment composes it (an experiment may build on another: r2c_quickstart on
+    r2c_rooms), with the ``key=value`` overrides (YAML values), typed."""
     from pipeline.kinds.groups import group_config
 
     over: dict = {}
-    if experiment:
-        path = REPO / "conf" / "experiment" / f"{experiment}.yaml"
-        if not path.is_file():
-            raise SystemExit(f"r2c_difficulty: no experiment {experiment!r} ({path} does not exist)")
-        block = OmegaConf.to_container(OmegaConf.load(path)).get("grid") or {}
-        over.update(_flat(block))
     for item in sets:
         key, sep, value = item.partition("=")
         if not sep:
             raise SystemExit(f"r2c_difficulty: --set {item!r}: expected KEY=VALUE (a key of conf/grid)")
         over[key] = _yaml(value)
     # The episodes are scored on the low-level planner: the reference rows are given the true subgoals anyway.
-    return group_config("grid", {**over, "subgoals": "truth"})
+    return group_config("grid", {**over, "subgoals": "truth"}, experiment=experiment)
 
 
 def _yaml(text: str):

@@ -72,6 +72,8 @@ CHAINS = {
     "r2c_no_cotd": GRID_CHAIN,
     "r2c_no_selection": GRID_CHAIN,
     "orionnav_quickstart": GRID_CHAIN,
+    "orionnav_houses": ["sample_problems", "evaluate", "report"],  # the world and its scripted rows
+    "orionnav_llm": ["sample_problems", "evaluate", "report"],
     "orionnav_connectivity": GRID_CHAIN,
 }
 

@@ -11,8 +11,6 @@ defaults:
 run: orionnav_quickstart
 
 sample:
-  counts:
-    scene_house: {train: 240, eval: 60}   # shared evenly among the five scenarios
   batch: 64
 scene:
   object_map_share: 0.25 # a quarter of the training queries on the flat object map: the object_map_search row

@@ -85,15 +85,29 @@ def with_settings(cfg, settings: dict, where: str) -> tuple[dict[str, dict], dic
     return {g: plain[g] for g in settings}, typed
 
 
-def group_config(group: str, overrides: dict[str, Any] | None = None) -> Any:
-    """A kind's group as ``conf/<group>/default.yaml`` sets it, with ``overrides`` (dotted keys), typed: what code
-    outside a run (tests, benchmarks) hands the kind, so the YAML stays the one home of the defaults. A bad
-    override is a :class:`ConfigError` naming its key."""
+def _composed(group: str, experiment: str):
+    """The group of ``experiment=NAME`` as Hydra composes the run's config (an experiment may build on another)."""
+    from hydra import compose, initialize_config_dir
+
+    if not (CONF_DIR / "experiment" / f"{experiment}.yaml").is_file():
+        raise ConfigError([f"experiment={experiment}: no {CONF_DIR / 'experiment' / experiment}.yaml"])
+    with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
+        cfg = compose("config", overrides=[f"experiment={experiment}"])
+    return OmegaConf.create(OmegaConf.to_container(cfg[group], resolve=True))
+
+
+def group_config(group: str, overrides: dict[str, Any] | None = None, experiment: str | None = None) -> Any:
+    """A kind's group as ``conf/<group>/default.yaml`` sets it (``experiment``: as that experiment composes it, its
+    defaults list included), with ``overrides`` (dotted keys), typed: what code outside a run (tests, benchmarks)
+    hands the kind, so the YAML stays the one home of the defaults. A bad override is a :class:`ConfigError`
+    naming its key."""
     schema = _schemas().get(group)
     if schema is None:
         raise ConfigError([f"no task kind has the config group {group!r} with a schema"])
     default = CONF_DIR / group / "default.yaml"
     node = OmegaConf.load(default) if default.is_file() else OmegaConf.create({})
+    if experiment is not None:
+        node = _composed(group, experiment)
     for dotted, value in (overrides or {}).items():
         OmegaConf.update(node, dotted, value, merge=False)
     problems, built = _built(OmegaConf.to_container(node, resolve=True), schema, group, group)

@@ -10,7 +10,8 @@ from hydra import compose, initialize_config_dir
 from support.paths import REPO
 
 from pipeline.config import stage_config
-from pipeline.kinds.groups import unused_groups
+from pipeline.errors import ConfigError
+from pipeline.kinds.groups import group_config, unused_groups
 from pipeline.stages import registry
 
 ASKING = ("sample_problems", "solve", "make_cot", "evaluate")
@@ -49,3 +50,19 @@ def test_a_scene_run_hashes_its_group_and_not_the_grid_one(stage):
     assert unused_groups(cfg) == ("grid",)
     assert "grid" not in _hashed(cfg, stage)
     assert _hashed(cfg, stage) != _hashed(_cfg("families=[scene_house]", "scene.explore_steps=7"), stage)
+
+
+def test_an_experiment_is_composed_with_the_experiments_it_builds_on():
+    # r2c_quickstart's game rules live in r2c_rooms, which it builds on; its own file sets the parts only
+    quick, rooms = group_config("grid", experiment="r2c_quickstart"), group_config("grid", experiment="r2c_rooms")
+    assert quick.rules == rooms.rules != group_config("grid").rules and quick.parts == ["selection"]
+    quick = group_config("scene", {"max_calls": 3}, experiment="orionnav_quickstart")
+    assert (quick.perception, quick.max_calls, quick.object_map_share) == ("noisy", 3, 0.25)
+    assert group_config("scene").perception == "gt"
+
+
+def test_an_unknown_experiment_or_a_bad_override_is_a_config_error():
+    with pytest.raises(ConfigError, match="experiment=nope"):
+        group_config("scene", experiment="nope")
+    with pytest.raises(ConfigError, match="scene.step_budget"):
+        group_config("scene", {"step_budget": 0.5})

@@ -10,9 +10,9 @@ no longer show, so that a decision can rest on the prompt alone. The answer form
 :mod:`pipeline.kinds.scene.answers`'s (claims, then one ``Command:`` line).
 
 ``fmt="compact"`` is the same content in a few tokens for a tiny model trained from scratch: a one-line system
-prompt (the primitives' names) and ``map`` / ``at`` / ``srch`` / ``front`` / ``hist`` / ``fb`` / ``task`` lines, the map as
-:meth:`SceneGraph.compact`. ``graph_kind="objects"`` is the Object-Map-Search baseline's prompt: the flat object
-map, and ``search_object`` in place of ``search_room``.
+prompt (the primitives' names) and ``map`` / ``at`` / ``srch`` / ``front`` / ``hist`` / ``fb`` / ``task`` lines,
+the map as :meth:`SceneGraph.compact`. ``graph_kind="objects"`` is the Object-Map-Search baseline's prompt: the
+flat object map, and ``search_object`` in place of ``search_room``.
 """
 
 from __future__ import annotations

@@ -80,8 +80,8 @@ class Robot:
         self.view_size = scene.view_size
         self.env = make_env(spec, agent_view_size=self.view_size)
         self.grid_env = self.env.unwrapped
-        seed = spec.get("seed")
-        obs, _ = self.env.reset(seed=seed if isinstance(seed, int) and seed >= 0 else None)
+        house = spec.get("seed")  # the layout's seed resets the env; ``seed`` (the episode's) draws the robot's own
+        obs, _ = self.env.reset(seed=house if isinstance(house, int) and house >= 0 else None)
         self.smap = SemanticMap(self.grid_env.width, self.grid_env.height, 1)
         self.objects = ObjectMap(asdict(scene.mapping.eps), forget_after=scene.mapping.forget_after)
         self.steps = 0  # env steps: every MiniGrid action
@@ -89,9 +89,9 @@ class Robot:
         self.trajectory: list[Cell] = [self.agent]
         self.frontiers: list = []  # the frontiers last computed by explore()
         self.blacklist = Blacklist()
-        self.rng = random.Random(seed)
+        self.rng = random.Random(f"explore/{seed}/{house}")
         # scene.perception=noisy: the object map is built from a noisy detector's frames (its own seeded draws).
-        self.noise_rng = random.Random(f"perception/{seed}/{spec.get('seed')}") if scene.perception == "noisy" else None
+        self.noise_rng = random.Random(f"perception/{seed}/{house}") if scene.perception == "noisy" else None
         self.classes = sorted({*vocab.FURNITURE, *vocab.SMALL_OBJECTS})
         self.limit: int | None = None  # the episode's step budget: no action runs past it (None: no limit)
         self.viewed: set[Cell] = set()  # every cell a frame has shown (what a failure's cause is read from)

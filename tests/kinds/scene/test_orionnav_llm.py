@@ -28,7 +28,9 @@ def test_the_llm_row_plans_and_labels_through_the_endpoint(tmp_path):
     ]
     with ScriptedServer(default=("ok", ANSWER)) as srv:
         run_stage(tmp_path, *args, f"llm.base_url={srv.url}")
-    results = [json.loads(x) for x in (tmp_path / "orionnav_llm" / "evaluate" / "results.jsonl").read_text().splitlines()]
+    results = [
+        json.loads(x) for x in (tmp_path / "orionnav_llm" / "evaluate" / "results.jsonl").read_text().splitlines()
+    ]
     assert {r["model"] for r in results} == {"planner", "expert", "goto_if_seen", "random_valid", "m"}
     llm = [r for r in results if r["model"] == "m"]  # the row is named by its model
     assert len(llm) == 2

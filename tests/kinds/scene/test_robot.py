@@ -199,3 +199,16 @@ def test_explore_with_nothing_to_do_says_so(spec_b):
     r.map_changed()
     assert r.explore(10, random.Random(0)) == "nothing to explore (no frontier left and no free cell to go to)"
     assert r.steps == 0
+
+
+def test_the_episode_seed_draws_the_noisy_detector_and_the_house_seed_the_house(spec_b):
+    noisy = group_config("scene", {"perception": "noisy", "noise.false_positive": 0.2})
+
+    def explored(seed):
+        r = Robot(spec_b, noisy, seed)
+        r.explore(30, random.Random(0))
+        return r.trajectory, sorted((i.cls, tuple(sorted(i.cells))) for i in r.objects.instances())
+
+    a, b, c = explored(0), explored(0), explored(1)
+    assert a == b and a[1] != c[1]  # same seed, same detections; another seed, other ghosts
+    assert Robot(spec_b, noisy, 0).grid_env.agent_pos == Robot(spec_b, noisy, 1).grid_env.agent_pos
