@@ -22,7 +22,7 @@ cot:
   preference:
     pairs_per_problem: 0
 train:
-  epochs: 8
+  epochs: 6            # ours: the quickstart stays under 10 minutes with margin
   max_length: 512      # a pre-built map of a whole house is a long prompt (the compact map: room locations only)
   learning_rate: 3.0e-3
   per_device_batch_size: 32
