@@ -15,8 +15,8 @@ For each held-out episode it plays what every closed-loop table needs as its con
 
 The episodes are the family's eval-split draws as sample_problems makes them (its layout seeds, sizes and task
 types; an unsolvable draw is skipped), before length balancing; ``--run`` reads a run's held-out problems
-instead (``sample_problems/problems.jsonl``, the eval split of FAMILY). The grid settings are conf/grid's, with
-an experiment's ``grid:`` block (``--experiment``) and then ``--set`` overrides applied.
+instead (``sample_problems/problems.jsonl``, the eval split of FAMILY). The grid settings are conf/grid's, or an
+experiment's as Hydra composes them (``--experiment``, its defaults included), then the ``--set`` overrides.
 """
 
 from __future__ import annotations
@@ -54,16 +54,6 @@ def _yaml(text: str):
     import yaml
 
     return yaml.safe_load(text)
-
-
-def _flat(block: dict, prefix: str = "") -> dict:
-    out = {}
-    for k, v in block.items():
-        if isinstance(v, dict):
-            out.update(_flat(v, f"{prefix}{k}."))
-        else:
-            out[f"{prefix}{k}"] = v
-    return out
 
 
 def drawn_problems(family_name: str, episodes: int, grid) -> list:
@@ -214,7 +204,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("family")
     ap.add_argument("--episodes", type=int, default=100)
     ap.add_argument("--seeds", type=int, default=3, help="random-legal plays per episode")
-    ap.add_argument("--experiment", default=None, help="apply conf/experiment/NAME.yaml's grid: block")
+    ap.add_argument("--experiment", default=None, help="the grid settings as experiment=NAME composes them")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a conf/grid key")
     ap.add_argument("--run", type=Path, default=None, help="a run's held-out problems instead of fresh draws")
     ap.add_argument("--json", type=Path, default=None)
