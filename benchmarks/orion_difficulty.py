@@ -84,24 +84,18 @@ def first_scan(problem, scene) -> dict:  # seed 0: what evaluate's episodes see 
 
     from pipeline.kinds.scene.episode import SceneEpisode
     from pipeline.kinds.scene.mapping import UNKNOWN
+    from pipeline.kinds.scene.scenarios import room_cells, target_goals
 
     ep = SceneEpisode(problem.data, {"scene": scene, "format": "compact"})
     ep.messages()  # the scan Algorithm 1 starts with
     occ = ep.robot.occupancy()
-    c0 = {(c, r) for x in problem.data["rooms"] for c, r in _interior(x["box"])}
-    known = sum(occ[r, c] != UNKNOWN for c, r in c0) / max(1, len(c0))
-    if problem.data["query"]["kind"] == "room":
-        target = problem.data["query"]["target"]
-        cells = {c for x in problem.data["rooms"] if x["type"] == target for c in _interior(x["box"])}
-        seen = bool(cells & ep.robot.viewed)
+    floor = {cell for x in problem.data["rooms"] for cell in room_cells(x["box"])}
+    known = sum(occ[r, c] != UNKNOWN for c, r in floor) / max(1, len(floor))
+    if problem.data["query"]["kind"] == "room":  # a room query's goals: the target rooms' interior
+        seen = bool(target_goals(problem.data) & ep.robot.viewed)
     else:
         seen = ep.target_mapped()
     return {"floor_known": float(known), "target_known": seen, "prebuilt": bool(np.all(occ != UNKNOWN))}
-
-
-def _interior(box):
-    c0, r0, c1, r1 = box
-    return [(c, r) for c in range(c0 + 1, c1) for r in range(r0 + 1, r1)]
 
 
 def play(problem, scene, row: str, seed: int = 0) -> dict:

@@ -42,12 +42,11 @@ from pipeline.kinds.scene.policies import (
     goto_command,
     likeliest_room,
     likelihood,
-    likelihood_ratio,
-    likely_rooms,
     near_choice,
     near_weights,
     observe,
     search_choice,
+    search_rank,
     view_graph,
 )
 
@@ -266,25 +265,19 @@ def _list_problems(claims: dict, facts: dict, fmt: str) -> list[str]:
 
 
 def _likely_problems(r: str, view: PlannerView, facts: dict) -> list[str]:
-    """The room claimed to be searched: an unsearched one, the expert's choice (policies.search_choice: the nearest
-    room whose label clears the search ratio, else with no frontier left the likeliest)."""
+    """The room claimed to be searched: an unsearched one, as good as the expert's choice by
+    :func:`~pipeline.kinds.scene.policies.search_rank` (a tie is no problem)."""
     target, graph = facts["target"], view.graph
     if r not in facts["unsearched"]:
         return [f"likely: {r} is not an unsearched room"]
     best = search_choice(view, facts)
-    if best is None or r == best:
+    if best is None or search_rank(view, r, target) <= search_rank(view, best, target):
         return []
-    if likelihood_ratio(graph.label(r), target) < view.search_ratio:
-        if likelihood(graph.label(r), target) < likelihood(graph.label(best), target):
-            return [f"likely: {r}'s label {graph.label(r)!r} makes a {target} less likely than {best}'s"]
-        if likely_rooms(graph, facts["unsearched"], target, view.search_ratio):
-            return [f"likely: {r}'s label {graph.label(r)!r} does not make a {target} likely, {best}'s does"]
-        return []
-    if view.agent is not None and math.dist(graph.location(r), view.agent) > math.dist(
-        graph.location(best), view.agent
-    ):
+    if search_rank(view, r, target)[0] == 0:  # both make it likely: the claimed one is farther
         return [f"likely: {best} is nearer than {r} and as likely to hold a {target}"]
-    return []
+    if likelihood(graph.label(r), target) < likelihood(graph.label(best), target):
+        return [f"likely: {r}'s label {graph.label(r)!r} makes a {target} less likely than {best}'s"]
+    return [f"likely: {r}'s label {graph.label(r)!r} does not make a {target} likely, {best}'s does"]
 
 
 def _near_problems(o: str, graph, facts: dict, view: PlannerView) -> list[str]:

@@ -11,8 +11,7 @@ ground-truth check of the task: for an object query the object gone to must be a
 ``scene.visibility`` cells; for a room query the robot must stand in a true room of that type. Otherwise the
 feedback is "Task has not been accomplished.". The episode ends on success, ``scene.max_calls`` planner calls or
 its step budget (``scene.step_budget`` times the spec's ``oracle_steps`` and a scan, at least ``scene.min_steps``
-and at most ``scene.max_steps``). A 360°
-scan comes first when the graph is empty.
+and at most ``scene.max_steps``). A 360° scan comes first when the graph is empty.
 
 With ``scene.labeler=llm`` a room whose objects have no label yet is a question of its own first (the paper's LLM
 labeller: the cluster's object labels and the candidate room types); an answer that names no candidate is a
@@ -24,8 +23,8 @@ call; it goes to the nearest instance), ``expert`` the teacher whose calls make 
 map, decisions from its prompt alone, labels from the prior labeller), ``frontier_search`` the paper's baseline
 (exploration only, no labels; its object map is checked for the target when its time is up), and the controls
 ``goto_if_seen``, ``random_valid`` (random valid commands, random room labels) and the scripted
-``object_map_rule`` (on the flat object map). Each row's failure is given a cause (:data:`FAILURE_CAUSES`, Fig.
-7's categories in our terms).
+``object_map_rule`` (on the flat object map). Each failed episode is given a cause
+(:data:`pipeline.kinds.scene.failures.FAILURE_CAUSES`, Fig. 7's categories in our terms).
 """
 
 from __future__ import annotations
@@ -42,7 +41,6 @@ from pipeline.kinds import Episode, RowAnswer, Score
 from pipeline.kinds.scene.answers import answer_text
 from pipeline.kinds.scene.commands import OBJECT_MAP, ORION, CommandError, diagnose, parse_answer
 from pipeline.kinds.scene.executor import execute
-from pipeline.kinds.scene.failures import FAILURE_CAUSES  # noqa: F401 (re-exported: the causes an episode gives)
 from pipeline.kinds.scene.frontiers import find_frontiers
 from pipeline.kinds.scene.labels import label_accuracy, label_answer, label_prompt, prior_label, read_label, true_label
 from pipeline.kinds.scene.mapping import UNKNOWN, association_scores
@@ -50,7 +48,7 @@ from pipeline.kinds.scene.policies import PlannerView
 from pipeline.kinds.scene.prompts import view_prompt
 from pipeline.kinds.scene.robot import Robot
 from pipeline.kinds.scene.rooms import ari, connectivity_regions, object_regions
-from pipeline.kinds.scene.scenarios import room_of, target_cells
+from pipeline.kinds.scene.scenarios import room_of, target_cells, target_goals
 from pipeline.kinds.scene.state import perceive, region_key
 from pipeline.worlds.vocabulary import ROOM_TYPES
 
@@ -64,11 +62,6 @@ NO_LABELS = ("planner", "frontier_search", "object_map_rule")  # rows asked no r
 
 def candidate_rooms() -> list[str]:
     return list(ROOM_TYPES)
-
-
-def _interior(box) -> list[tuple[int, int]]:
-    c0, r0, c1, r1 = box
-    return [(c, r) for c in range(c0 + 1, c1) for r in range(r0 + 1, r1)]
 
 
 class SceneEpisode(Episode):
@@ -280,7 +273,7 @@ class SceneEpisode(Episode):
             "target_rooms": target_rooms,
             "room_of_region": room_of_region,
             "full_graph": state.graph,
-            "distance": self._distances(state),
+            "distance": self._distances(state) if self.row == "planner" else {},  # only the oracle reads it
             "rng": self.rng,
         }
 
@@ -355,7 +348,8 @@ class SceneEpisode(Episode):
         return out
 
     def failure_cause(self) -> str:
-        """Why the episode failed (:data:`FAILURE_CAUSES`), read from the end state."""
+        """Why the episode failed (a key of :data:`pipeline.kinds.scene.failures.FAILURE_CAUSES`), read from the end
+        state."""
         if self.row == "frontier_search" and self.query["kind"] == "room":
             return "no labels"
         last = self.feedbacks[-1] if self.feedbacks else None
@@ -365,8 +359,8 @@ class SceneEpisode(Episode):
         if self.query["kind"] == "room":
             if self.state().graph.rooms_labelled(self.query["target"]):
                 return "planner"
-            cells = {c for x in self.spec["rooms"] if x["type"] == self.query["target"] for c in _interior(x["box"])}
-            return "labelling" if cells & self.robot.viewed else "exploration"
+            # the target rooms' interior cells: the room query's goals
+            return "labelling" if target_goals(self.spec) & self.robot.viewed else "exploration"
         if self.target_mapped():
             return "unfinished" if self.row == "frontier_search" else "planner"
         return "perception" if set(self.target_cells()) & self.robot.viewed else "exploration"

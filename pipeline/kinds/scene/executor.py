@@ -68,12 +68,7 @@ def _goto_room(scene, robot, room: str, what: str) -> str | None:
 
 def _closer(robot, cells) -> str | None:
     """Go to the reachable known free cells nearest ``cells`` (an object seen from afar); None when there."""
-    import networkx as nx
-
-    from pipeline.kinds.scene.navigation import free_graph
-
-    reach = nx.node_connected_component(free_graph(robot.occupancy(), robot.agent), robot.agent)
-    dist = {c: min(math.dist(c, o) for o in cells) for c in reach}
+    dist = {c: min(math.dist(c, o) for o in cells) for c in robot.reachable()}
     best = min(dist.values())
     return robot.goto({c for c, d in dist.items() if d <= best + 1e-9}, label="the cells nearest it")
 

@@ -111,11 +111,6 @@ def likelihood_ratio(label: str, target: str) -> float:
     return likelihood(label, target) / mean if mean > 0 else 0.0
 
 
-def likely_rooms(graph: SceneGraph, rooms: Iterable[str], target: str, ratio: float) -> list[str]:
-    """The rooms whose label makes the target at least ``ratio`` times likelier than the average room type."""
-    return [r for r in rooms if likelihood_ratio(graph.label(r), target) >= ratio]
-
-
 def nearest(graph: SceneGraph, nodes: Iterable[str], agent) -> str | None:
     """The node whose location is nearest the agent (Euclidean; the first when ``agent`` is None or on ties)."""
     nodes = list(nodes)
@@ -222,15 +217,23 @@ def _decide(policy: str, facts: dict, command: Command) -> Decision:
 
 
 # ---- the policies ---------------------------------------------------------------------------------------
+def search_rank(view: PlannerView, room: str, target: str) -> tuple[int, float]:
+    """How the expert orders the rooms to search, lowest first: those whose label makes the target at least
+    ``view.search_ratio`` times likelier than the average room type, nearest the agent first (``(0, distance)``;
+    0 without an agent); then the others, likeliest first (``(1, -P(target | label))``)."""
+    label = view.graph.label(room)
+    if likelihood_ratio(label, target) >= view.search_ratio:
+        return 0, math.dist(view.graph.location(room), view.agent) if view.agent is not None else 0.0
+    return 1, -likelihood(label, target)
+
+
 def search_choice(view: PlannerView, facts: dict) -> str | None:
-    """The room the expert searches (None: it explores): the nearest unsearched room whose label clears
-    ``view.search_ratio``; else, with no frontier left, the likeliest unsearched room."""
+    """The room the expert searches (None: it explores): the best unsearched room by :func:`search_rank` (region
+    order breaks ties) when its label clears ``view.search_ratio``, or with no frontier left."""
     if facts["query"] != "object" or not facts["unsearched"]:
         return None
-    likely = likely_rooms(view.graph, facts["unsearched"], facts["target"], view.search_ratio)
-    if likely:
-        return nearest(view.graph, likely, view.agent)
-    return likeliest_room(view.graph, facts["unsearched"], facts["target"]) if view.explored_all else None
+    best = min(facts["unsearched"], key=lambda r: search_rank(view, r, facts["target"]))
+    return best if search_rank(view, best, facts["target"])[0] == 0 or view.explored_all else None
 
 
 def expert(view: PlannerView, truth: dict | None = None) -> Decision:

@@ -272,9 +272,11 @@ class Robot:
             return f"did not reach {label} within {max_steps} steps"
         return log
 
-    def _reachable(self, occ: np.ndarray) -> set[Cell]:
+    def reachable(self, occ: np.ndarray | None = None) -> set[Cell]:
+        """The free cells of the map (``occ``, default the occupancy) connected to the agent's."""
         import networkx as nx
 
+        occ = self.occupancy() if occ is None else occ
         return set(nx.node_connected_component(free_graph(occ, self.agent), self.agent))
 
     def explore(
@@ -302,7 +304,7 @@ class Robot:
             self.frontiers = find_frontiers(occ, self.agent)
             frontier = choose(self.frontiers, rule, alpha, self.blacklist)
             if frontier is None:
-                goal = random_free_goal(occ, self._reachable(occ), rng, exclude={self.agent})
+                goal = random_free_goal(occ, self.reachable(occ), rng, exclude={self.agent})
                 if goal is None:
                     return "nothing to explore (no frontier left and no free cell to go to)"
                 self._travel({goal}, f"cell {list(goal)}", stop=until, limit=end)

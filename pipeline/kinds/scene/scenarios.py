@@ -35,12 +35,17 @@ from pipeline.worlds.houses import MINIGRID_TYPES, Furnishing, full_objects, gen
 SCENARIOS = ("A", "B", "C", "prebuilt", "scratch")
 QUERIES = {"A": "object", "B": "object", "C": "room", "prebuilt": "object", "scratch": "object"}
 SCAN_REACH = 3  # cells (Chebyshev) a 360° scan with MiniGrid's 7-cell view sees all round
-DYNAMIC = ("prebuilt", "scratch")  # §V-C: a small object of a class of its own, added after mapping
 UNASKED_ROOMS = ("corridor",)
 # Ours: rooms whose contents follow their type (a towel in a bathroom more often than not), as in the homes and
 # offices a planner's commonsense is for; the grid kind's houses are looser (houses.FURNISHING).
 FURNISHING = Furnishing(unlisted=0.02, object_base=0.02, native=0.2, duplicate=0.5, max_objects=2)
 ROOM_AREA = 80  # interior cells per room (ours): 6-11 rooms at sides 25-32, bigger rooms than the grid kind's 60
+
+
+def room_cells(box) -> list[tuple[int, int]]:
+    """A room's interior cells, from its wall rectangle ``(c0, r0, c1, r1)``."""
+    c0, r0, c1, r1 = box
+    return [(c, r) for c in range(c0 + 1, c1) for r in range(r0 + 1, r1)]
 
 
 def _in_room(box, cell) -> bool:
@@ -127,13 +132,7 @@ def target_goals(spec: dict) -> set[tuple[int, int]]:
     """Where the task is done: the cells next to any instance of the target class, or a target room's interior."""
     query = spec["query"]
     if query["kind"] == "room":
-        return {
-            (c, r)
-            for room in spec["rooms"]
-            if room["type"] == query["target"]
-            for c in range(room["box"][0] + 1, room["box"][2])
-            for r in range(room["box"][1] + 1, room["box"][3])
-        }
+        return {cell for room in spec["rooms"] if room["type"] == query["target"] for cell in room_cells(room["box"])}
     cells = target_cells(spec)
     return {n for c in cells for n in _neighbours(c)} - set(cells)
 

@@ -15,6 +15,7 @@ from typing import Any
 
 from pipeline.kinds.scene.graph import build_graph
 from pipeline.kinds.scene.rooms import Region, connectivity_regions, instance_room, object_regions
+from pipeline.kinds.scene.scenarios import room_cells
 from pipeline.kinds.scene.schema import Rooms, Scene
 
 UNLABELLED = "room"
@@ -46,7 +47,7 @@ def true_regions(spec: dict, instances) -> tuple[list, list[str]]:
     regions, names = [], []
     for k, room in enumerate(spec["rooms"]):
         c0, r0, c1, r1 = room["box"]
-        cells = frozenset((c, r) for c in range(c0 + 1, c1) for r in range(r0 + 1, r1))
+        cells = frozenset(room_cells(room["box"]))
         members = tuple(i.id for i in instances if instance_room(spec, i) == k)
         regions.append(Region(cells, members, ((c0 + c1) / 2, (r0 + r1) / 2)))
         names.append(room["type"])
