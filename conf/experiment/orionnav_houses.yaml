@@ -4,6 +4,7 @@
 # and both settings of §V-C (prebuilt, scratch), a step budget of 3x the oracle's (conf/scene). On its own
 # (`python -m pipeline experiment=orionnav_houses`, about a minute) it plays the scripted rows and controls on the
 # held-out queries; the experiments built on it add their model rows.
+run: orionnav_houses
 stage: all           # the whole chain when no stage is given (a stage=NAME on the command line wins)
 families: [scene_house]
 stages: [report]     # the targets; stage=all also runs what they need
