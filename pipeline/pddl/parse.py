@@ -14,11 +14,14 @@ from __future__ import annotations
 
 import logging
 import re
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from pipeline.errors import InputFileError, PDDLError, UnsupportedRequirementError
+from pipeline.pddl import normalise
+from pipeline.pddl.normalise import Rewritten
 
 if TYPE_CHECKING:  # unified-planning is imported lazily: it is slow to import.
     from unified_planning.model import Problem
@@ -121,10 +124,26 @@ def check_declared_requirements(text: str, file: str) -> None:
     for req, line, col in declared_requirements(text, file):
         if req not in SUPPORTED_REQUIREMENTS:
             raise UnsupportedRequirementError(f"{file}:{line}:{col}", req, "declared in :requirements")
+    # unified-planning's reader has no :derived (its grammar stops there with "Expected ')'"), so a rule used
+    # without the requirement declared would read as a syntax error: name the requirement instead.
+    derived = _DERIVED.search(strip_comments(text))
+    if derived is not None:
+        line, col = _line_col(text, derived.start())
+        raise UnsupportedRequirementError(
+            f"{file}:{line}:{col}", ":derived-predicates", "the PDDL uses a :derived rule"
+        )
 
 
-def _translate_up_error(exc: Exception, file: str, text: str) -> PDDLError:
-    """Turn whatever unified-planning raised into FILE:LINE:COL: what is wrong, in words."""
+_DERIVED = re.compile(r"\(\s*:derived\b", re.IGNORECASE)
+
+
+def _translate_up_error(exc: Exception, file: str, text: str, rewritten: Rewritten | None = None) -> PDDLError:
+    """Turn whatever unified-planning raised into FILE:LINE:COL: what is wrong, in words.
+
+    ``rewritten`` is the text unified-planning read (:func:`reader_text`): its positions are mapped back to
+    ``text``, the user's.
+    """
+    at = rewritten.original if rewritten is not None else (lambda line, col: (line, col))
     non_ascii = _first_non_ascii(text, file)
     if non_ascii is not None:  # pyparsing's names are ASCII: its own message would only blame what follows
         return non_ascii
@@ -141,14 +160,20 @@ def _translate_up_error(exc: Exception, file: str, text: str) -> PDDLError:
         pyparsing = None
     if pyparsing is not None and isinstance(exc, pyparsing.ParseBaseException):
         msg = exc.msg
-        found = text[exc.loc : exc.loc + 20].split("\n")[0].strip()
+        line, col = at(exc.lineno, exc.col)
+        offset = _offset(text, line, col)
+        found = text[offset : offset + 20].split("\n")[0].strip()
         if found and "found" not in msg:
             msg = f"{msg}, found '{found}'"
-        return PDDLError(file, exc.lineno, exc.col, msg)
+        return PDDLError(file, line, col, msg)
     message = str(exc).strip() or type(exc).__name__
+    duplicate = _DUPLICATE.search(message)
+    if duplicate:
+        return _duplicate_name(duplicate.group(1), file, text)
     m = _UP_POSITION.search(message)
     if m:
-        return PDDLError(file, int(m.group(1)), int(m.group(2)), _in_words(_UP_POSITION.split(message)[0]))
+        line, col = at(int(m.group(1)), int(m.group(2)))
+        return PDDLError(file, line, col, _in_words(_UP_POSITION.split(message)[0]))
     # No position in the message: point at the first mention of a quoted name, if any.
     names = re.findall(r"'([^'\s]+)'|\b(?:type|object|fluent|action)\s+([\w-]+)", message)
     for quoted, bare in names:
@@ -158,6 +183,38 @@ def _translate_up_error(exc: Exception, file: str, text: str) -> PDDLError:
             line, col = _line_col(text, pos)
             return PDDLError(file, line, col, message)
     return PDDLError(file, 1, 1, message)
+
+
+def _offset(text: str, line: int, col: int) -> int:
+    starts = [0] + [m.end() for m in re.finditer("\n", text)]
+    return starts[min(max(line, 1), len(starts)) - 1] + col - 1
+
+
+# With error_used_name off (PDDL's separate namespaces), unified-planning still refuses one name declared twice
+# as the same kind of thing; its message names the flag, which is ours to set, not the user's.
+_DUPLICATE = re.compile(r"Name (\S+) already defined!")
+_DECLARING = re.compile(r"\(\s*(:predicates|:types|:constants|:objects|:functions)\b")
+
+
+def _duplicate_name(name: str, file: str, text: str) -> PDDLError:
+    """The error for a name declared twice in one of PDDL's namespaces, at its second declaration."""
+    clean = strip_comments(text).lower()
+    word = re.compile(r"(?<![\w?\-])" + re.escape(name) + r"(?![\w\-])")
+    for section in _DECLARING.finditer(clean):
+        end = normalise.closing(clean, section.start())
+        hits = [m.start() for m in word.finditer(clean, section.end(), end)]
+        if len(hits) > 1:
+            line, col = _line_col(text, hits[1])
+            what = section.group(1).removeprefix(":").rstrip("s")
+            return PDDLError(file, line, col, f"{name} is declared twice in :{what}s")
+    line, col = _line_col(text, max(clean.find(name), 0))
+    return PDDLError(
+        file,
+        line,
+        col,
+        f"{name} is declared twice as the same kind of name (PDDL keeps predicates, actions, types and objects "
+        "apart, but not two of one kind)",
+    )
 
 
 # unified-planning's messages (before their position), and what they mean in words.
@@ -330,17 +387,37 @@ def _reader():
 
     from pipeline.pddl.up_env import environment
 
-    return PDDLReader(environment())
+    env = environment()
+    # PDDL keeps predicates, actions, types and objects in separate namespaces (floortile's predicate and
+    # action "up", tidybot's type and object "cart"); unified-planning refuses a shared name unless this is off.
+    env.error_used_name = False
+    return PDDLReader(env)
+
+
+def reader_text(text: str, file: str) -> Rewritten:
+    """What unified-planning is given for ``text``: lower case (PDDL is case-insensitive), comments blanked,
+    nested ``and`` flattened, and the legal PDDL it refuses rewritten (:mod:`pipeline.pddl.normalise`)."""
+    return normalise.normalise(flatten_nested_and(strip_comments(text)).lower(), file)
+
+
+def _read(reader, domain: Rewritten, problem: Rewritten | None = None) -> Problem:
+    with warnings.catch_warnings():
+        # error_used_name off: unified-planning warns of each shared name, which PDDL allows
+        warnings.filterwarnings("ignore", message=r"Name \S+ already defined", category=UserWarning)
+        if problem is None:
+            return reader.parse_problem_string(domain.text)
+        return reader.parse_problem_string(domain.text, problem.text)
 
 
 def parse_domain(domain_text: str, domain_file: str = "domain.pddl") -> Problem:
     """Parse a domain alone (a unified-planning Problem without objects or goals)."""
     domain_text = domain_text.removeprefix(BOM)  # text read by other code may still carry one
     check_declared_requirements(domain_text, domain_file)
+    domain = reader_text(domain_text, domain_file)
     try:
-        problem = _reader().parse_problem_string(flatten_nested_and(domain_text).lower())
+        problem = _read(_reader(), domain)
     except Exception as exc:  # noqa: BLE001 -- unified-planning raises many unrelated types; all mean bad input
-        raise _translate_up_error(exc, domain_file, domain_text) from None
+        raise _translate_up_error(exc, domain_file, domain_text, domain) from None
     _check_features(problem, domain_file, domain_text)
     return problem
 
@@ -354,14 +431,13 @@ def parse_task(
     """Parse a domain and a problem from text. Names are case-insensitive, as in PDDL."""
     domain_text, problem_text = domain_text.removeprefix(BOM), problem_text.removeprefix(BOM)
     check_declared_requirements(domain_text, domain_file)
+    domain, problem_rw = reader_text(domain_text, domain_file), reader_text(problem_text, problem_file)
     try:
-        problem = _reader().parse_problem_string(
-            flatten_nested_and(domain_text).lower(), flatten_nested_and(problem_text).lower()
-        )
+        problem = _read(_reader(), domain, problem_rw)
     except Exception as exc:  # noqa: BLE001 -- as in parse_domain
         # Blame the right file: if the domain alone fails, the error is the domain's.
         parse_domain(domain_text, domain_file)
-        raise _translate_up_error(exc, problem_file, problem_text) from None
+        raise _translate_up_error(exc, problem_file, problem_text, problem_rw) from None
     try:
         _check_features(problem, problem_file, problem_text)
     except UnsupportedRequirementError:

@@ -56,6 +56,7 @@ def test_untyped_domain_written_by_others():
         ("numeric_undeclared.pddl", ":numeric-fluents"),
         ("durative.pddl", ":durative-actions"),
         ("derived.pddl", ":derived-predicates"),
+        ("derived_undeclared.pddl", ":derived-predicates"),  # optical-telegraphs, philosophers
         ("disjunctive_undeclared.pddl", ":disjunctive-preconditions"),
     ],
 )
