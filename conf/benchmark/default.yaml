@@ -12,3 +12,12 @@ sets:                         # family -> n (task types at random) or per_task_t
   prepare_experiment: {n: 200, per_task_type: null, lengths: uniform}
   reorganize_room: {n: 200, per_task_type: null, lengths: uniform}
   machine_parts_assembly: {n: 200, per_task_type: null, lengths: uniform}
+folder: null                  # a plain PDDL folder to import instead of drawing the sets: a domain file (recognised by
+                              # its (define (domain ...)) beside its problems (IPC: domain.pddl, domain_pNN.pddl or
+                              # pNN-domain.pddl per problem; PlanBench: generated_domain.pddl and instance-N.pddl)
+labels:                       # how such a folder's problems are labelled (eval.benchmark=<plain folder> too)
+  mode: optimal               # per problem: this search first; an optimal mode's plan is the reference (optimal)
+  timeout: 10                 # seconds for it per problem
+  fallback_mode: ff           # no plan in time: this planner's plan is the reference (best-known); none: reference none
+  fallback_timeout: 10
+  bins: ${benchmark.bins}     # the length bins of the labelled problems

@@ -20,7 +20,15 @@ planner_mode: ${planner.mode}   # the planner row's search (each call has planne
 limit: null            # at most this many problems per family (null: all of the evaluation set)
 seed: 0
 benchmark: null       # a benchmark folder to evaluate on (stage=benchmark's: outputs/<run>/benchmark, or any folder with
-                      # its problems.jsonl and pddl/); null: sample_problems' eval split and unseen families
+                      # its problems.jsonl and pddl/, or a plain folder of PDDL as PlanBench and IPC ship it: a
+                      # domain beside its problems, labelled by eval.labels); null: sample_problems' eval split and
+                      # unseen families
+labels:               # how a plain PDDL folder given as eval.benchmark is labelled: benchmark.labels' (see there),
+  mode: ${benchmark.labels.mode}                  # unless set here
+  timeout: ${benchmark.labels.timeout}
+  fallback_mode: ${benchmark.labels.fallback_mode}
+  fallback_timeout: ${benchmark.labels.fallback_timeout}
+  bins: ${benchmark.labels.bins}
 extract: lenient      # how the plan is read from an answer: lenient | strict (the paper's extractor: an unterminated
                       # <FINAL> block is no answer)
 decoding: greedy      # greedy: plain and prompt_cot answers greedy, majority/pass_k at sample_temperature | model: every

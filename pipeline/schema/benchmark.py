@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from itertools import pairwise
 
 from pipeline.schema.fields import choices, rule
+from pipeline.schema.planner import PlannerMode
 
 Lengths = choices("BenchmarkLengths", ("uniform", "family"))
 
@@ -27,9 +28,26 @@ class BenchmarkSet:
 
 
 @dataclass
+class Labels:
+    """How a plain PDDL folder's problems are labelled (benchmark.folder, or eval.benchmark=<a plain folder>)."""
+
+    # The first search, per problem: an optimal mode's plan is the optimal length (reference: optimal).
+    mode: PlannerMode
+    timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    # When the first search finds no plan in time: this planner's plan is the best-known length.
+    fallback_mode: PlannerMode
+    fallback_timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    # Plan-length bins of the labelled problems (their length_bin in the report).
+    bins: list[float] = field(metadata=rule(check=_increasing))
+
+
+@dataclass
 class Benchmark:
     seed: int
     bins: list[float] = field(metadata=rule(check=_increasing))
     max_length: int = field(metadata=rule(min=1))
     # Family (a folder under domains/ or a path) -> its set.
     sets: dict[str, BenchmarkSet]
+    # A plain PDDL folder (PlanBench's, an IPC domain's) to import instead of drawing the sets; null: draw them.
+    folder: str | None = field(metadata=rule(min_len=1, expect="a folder of PDDL files (a domain and its problems)"))
+    labels: Labels

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from pipeline.schema.benchmark import Labels
 from pipeline.schema.fields import choices, rule
 from pipeline.schema.llm import DEVICE, DType
 from pipeline.schema.planner import PlannerMode
@@ -43,8 +44,12 @@ class Eval:
     planner_mode: PlannerMode
     limit: int | None = field(metadata=rule(min=1))
     seed: int
-    # A benchmark folder (stage=benchmark's, or one with its problems.jsonl and pddl/): evaluate on its problems
-    # instead of sample_problems' evaluation split; null: the run's own.
-    benchmark: str | None = field(metadata=rule(min_len=1, expect="a benchmark folder (problems.jsonl and pddl/)"))
+    # A benchmark folder (stage=benchmark's, or one with its problems.jsonl and pddl/, or a plain folder of PDDL):
+    # evaluate on its problems instead of sample_problems' evaluation split; null: the run's own.
+    benchmark: str | None = field(
+        metadata=rule(min_len=1, expect="a benchmark folder (problems.jsonl and pddl/, or a domain and problems)")
+    )
+    # How a plain PDDL folder given as eval.benchmark is labelled (benchmark.labels unless set apart).
+    labels: Labels
     extract: Extract
     decoding: Decoding

@@ -3,7 +3,9 @@
 The evaluation set is the ``eval`` split of the seen families plus every
 problem of the unseen families (``sample_problems``), or with ``eval.benchmark``
 every problem of that benchmark folder (``stage=benchmark``'s fixed sets on the
-reference domains, of this run or any other), at most ``eval.limit`` per
+reference domains, of this run or any other, or a plain folder of PDDL as PlanBench
+and the IPC collections ship it, labelled by ``eval.labels`` through
+:mod:`pipeline.benchmark_folder` and cached here), at most ``eval.limit`` per
 family. Each problem is an episode of its task kind: for PDDL one turn,
 the paper's B.2.3 system and user prompts (``prompt_cot`` adds one
 instruction), the answer's last ``<FINAL>...</FINAL>`` block read by the
@@ -30,12 +32,14 @@ import gc
 import logging
 import random
 import re
+from collections import Counter
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
 from pipeline import cost
+from pipeline.benchmark_folder import folder_tasks, import_folder, references, stage_shaped
 from pipeline.cost import CostRow
 from pipeline.cot.compact import format_key
 from pipeline.errors import ConfigError, InputFileError, LLMError, StageFailed
@@ -232,15 +236,27 @@ def own_benchmark(cfg: DictConfig) -> bool:
     return folder == RunReader.of(cfg).folder(Benchmark).resolve()
 
 
+def plain_benchmark(cfg: DictConfig) -> bool:
+    """Whether eval.benchmark is a plain folder of PDDL (PlanBench's, an IPC domain's), not a benchmark stage's."""
+    folder = cfg.eval.benchmark
+    return folder is not None and not own_benchmark(cfg) and not stage_shaped(Path(folder).expanduser())
+
+
 def benchmark_problems(folder: Path) -> list[str]:
     """What is wrong with a benchmark folder, as messages naming eval.benchmark."""
-    bench = RunReader.stage_folder(Benchmark, folder)
-    if not bench.path(Benchmark.problems).is_file() or not bench.path(Benchmark.pddl).is_dir():
+    if stage_shaped(folder):
+        bench = RunReader.stage_folder(Benchmark, folder)
+        if bench.path(Benchmark.pddl).is_dir():
+            return []
+        return [f"eval.benchmark={folder}: {Benchmark.problems.file} but no {Benchmark.pddl.file}/ beside it"]
+    try:
+        folder_tasks(folder)  # the layout only: the files are parsed when they are labelled
+    except InputFileError as exc:
         return [
             (
                 f"eval.benchmark={folder}: expected a benchmark folder with {Benchmark.problems.file} and "
                 f"{Benchmark.pddl.file}/ (as `python -m pipeline stage=benchmark` writes them under "
-                "outputs/<run>/benchmark)"
+                f"outputs/<run>/benchmark) or a plain folder of PDDL (a domain and its problems): {exc}"
             )
         ]
     return []
@@ -260,6 +276,17 @@ def problem_text_hash(p: Problem, files: Path, texts: dict[str, str]) -> str:
 
     # A kind without PDDL files (its problem lives in the record's data) has nothing more to hash.
     return content_hash([text(rel) if rel is not None else None for rel in (p.domain_file, p.problem_file)])
+
+
+def _plain_count(folder: Path, limit: int | None) -> int:
+    """The problems a plain PDDL folder gives, at most ``limit`` a family (0 when its layout is wrong: the config
+    check says why)."""
+    try:
+        tasks = folder_tasks(folder)
+    except InputFileError:
+        return 0
+    per_family = Counter(t.family for t in tasks)
+    return sum(min(n, limit) if limit is not None else n for n in per_family.values())
 
 
 SAMPLED = ("majority", "pass_k")  # baselines that answer k times a problem
@@ -296,7 +323,9 @@ class Evaluate(Stage):
         # A grid prompt also says which CoT-D parts to answer (cot.style=plan: none): the style is then kept too.
         unused = unused_groups(cfg)
         kept = ("format",) if unused else ("format", "style")
-        return (*self.config_ignore, *(f"cot.{key}" for key in cfg.cot if key not in kept), *unused)
+        # eval.labels label a plain PDDL folder only: with any other evaluation set they change nothing.
+        labels = () if plain_benchmark(cfg) else ("eval.labels",)
+        return (*self.config_ignore, *(f"cot.{key}" for key in cfg.cot if key not in kept), *unused, *labels)
 
     def cost(self, cfg: DictConfig) -> list[CostRow]:
         """Per row of eval.models x eval.baselines one answer per problem (k for majority and pass_k), up to
@@ -304,9 +333,11 @@ class Evaluate(Stage):
         the unseen ones, or with eval.benchmark the benchmark.sets sizes), at most eval.limit a family. The
         planner row generates nothing."""
         # A benchmark is every family of its sets, whatever `families` (the training families) lists.
-        benchmark = cost.setting(cfg, "eval.benchmark") is not None
-        evaluated = list(cost.setting(cfg, "benchmark.sets") or {}) if benchmark else cost.families(cfg)
+        folder = cost.setting(cfg, "eval.benchmark")
+        evaluated = list(cost.setting(cfg, "benchmark.sets") or {}) if folder is not None else cost.families(cfg)
         problems = sum(cost.eval_problems(cfg, f) for f in evaluated)
+        if folder is not None and Path(folder).expanduser().is_dir() and not stage_shaped(Path(folder).expanduser()):
+            problems = _plain_count(Path(folder).expanduser(), cost.setting(cfg, "eval.limit"))
         k = int(cost.setting(cfg, "eval.k", 1))
         budget = int(cost.setting(cfg, "eval.max_new_tokens", 0))
         rows = []
@@ -348,6 +379,10 @@ class Evaluate(Stage):
             return ctx.read(SampleProblems.problems), ctx.path(SampleProblems.pddl)
         if own_benchmark(ctx.cfg):
             return ctx.read(Benchmark.problems), ctx.path(Benchmark.pddl)
+        if plain_benchmark(ctx.cfg):
+            # Imported as stage=benchmark would (labelled and cached in this stage): the files stay where they are.
+            path = Path(folder).expanduser().resolve()
+            return import_folder(ctx, path, ctx.cfg.eval.labels, f"label {path.name}"), path
         problems = benchmark_problems(Path(folder))
         if problems:
             raise InputFileError("; ".join(problems))
@@ -457,11 +492,13 @@ class Evaluate(Stage):
             )
             raise StageFailed(f"the evaluation set is empty: {where}")
         if e.benchmark is not None:
+            refs = references(problems)
             log.info(
-                "evaluate: benchmark %s: %d problems of %s",
+                "evaluate: benchmark %s: %d problems of %s (reference lengths: %s)",
                 e.benchmark,
                 len(problems),
                 ", ".join(sorted({p.family for p in problems})),
+                ", ".join(f"{n} {ref}" for ref, n in refs.items()),
             )
         for row in rows:  # a scripted row plays only its own kind's episodes
             other = sorted({p.family for p in problems if row.kind == "policy" and p.task_kind != row.source})
@@ -535,6 +572,8 @@ class Evaluate(Stage):
         return {
             "models": {name: m["overall"] for name, m in summary["models"].items()},
             "problems": len(problems),
+            # how the problems' reference lengths were found (a plain folder's: labelled by eval.labels)
+            "references": references(problems),
             "rows": len(labels),
             "generation_errors": transient,
         }
