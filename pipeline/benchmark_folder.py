@@ -166,7 +166,7 @@ def _length_bin(length: int, edges: list[float]) -> str:
 def label_problem(job: LabelJob) -> Outcome:
     """Parse one problem and label it with the first planner that finds a plan (pure: runs in workers)."""
     from pipeline.pddl import format_atom, parse_task
-    from pipeline.planners import Session, SolveStatus
+    from pipeline.planners import SolveStatus, solve
 
     t, folder, lab = job.task, Path(job.folder), job.labels
     domain, problem = folder / t.domain_file, folder / t.problem_file
@@ -177,13 +177,13 @@ def label_problem(job: LabelJob) -> Outcome:
         raise InputFileError(str(exc)) from None
     except ValueError as exc:  # grounding refuses what the parser let through
         raise InputFileError(f"{problem}: {exc}") from None
-    with Session(task, job.memory_mb) as session:  # the two searches share Fast Downward's translation
-        r = session.solve(lab["mode"], lab["timeout"])
-        labeler = r.planner
-        if not r.status.found and r.status is not SolveStatus.UNSOLVABLE:
-            first = f"{lab['mode']} search: {r.status.value}"
-            r = session.solve(lab["fallback_mode"], lab["fallback_timeout"])
-            labeler = f"{r.planner} ({first})"
+    r = solve(task, lab["mode"], lab["timeout"], job.memory_mb)
+    labeler = r.planner
+    if not r.status.found and r.status is not SolveStatus.UNSOLVABLE:
+        # A call of its own, not a Session's: a translation the first limit cut short would fail it too.
+        first = f"{lab['mode']} search: {r.status.value}"
+        r = solve(task, lab["fallback_mode"], lab["fallback_timeout"], job.memory_mb)
+        labeler = f"{r.planner} ({first})"
     if r.status.found:
         reference = "optimal" if r.optimal else "best-known"
         length, plan, bin_ = len(r.plan), list(r.plan), _length_bin(len(r.plan), lab["bins"])

@@ -15,15 +15,24 @@ the folder: ``eval.benchmark=<run>/benchmark``): ``problems.jsonl`` (Problem
 records, all of split ``eval``) and ``pddl/`` (``domains/<family>/domain.pddl``,
 ``problems/<family>/<id>.pddl``). The manifest's summary gives each set's quotas,
 what was filled and what could not be.
+
+With ``benchmark.folder`` the stage imports a plain folder of PDDL instead (PlanBench's, an IPC
+domain's: :mod:`pipeline.benchmark_folder`), labelled by ``benchmark.labels`` (cached: a rerun labels
+nothing again), into the same outputs: ``pddl/domains/<family>/<its domain files>`` and
+``pddl/problems/<family>/<its problem files>``, each record's ``data`` saying its ``reference``
+(optimal, best-known or none) and the file it came from (``source``).
 """
 
 from __future__ import annotations
 
 import logging
+import shutil
+from pathlib import Path
 
 from omegaconf import DictConfig
 
-from pipeline.errors import PipelineError, StageFailed
+from pipeline.benchmark_folder import folder_tasks, import_folder, references
+from pipeline.errors import InputFileError, PipelineError, StageFailed
 from pipeline.families import load_family
 from pipeline.io import content_hash
 from pipeline.outputs import Output
@@ -103,8 +112,22 @@ class Benchmark(Stage):
     problems = Output("problems", "problems.jsonl", Problem)
     pddl = Output("pddl", "pddl", format="folder")
 
+    def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
+        # Drawing the sets: the import's keys change nothing (and runs drawn before they existed stay complete).
+        if cfg.benchmark.folder is None:
+            return (*self.config_ignore, "benchmark.folder", "benchmark.labels")
+        # Importing a folder: what it holds and how it is labelled, none of the draws' keys.
+        drawn = ("benchmark.seed", "benchmark.bins", "benchmark.max_length", "benchmark.sets")
+        return (*self.config_ignore, *drawn, *(f"sample.{k}" for k in cfg.sample))
+
     def validate_config(self, cfg: DictConfig) -> list[str]:
         b, problems = cfg.benchmark, []
+        if b.folder is not None:
+            try:
+                folder_tasks(Path(b.folder).expanduser())  # the layout only: the files are parsed when labelled
+            except InputFileError as exc:
+                return [f"benchmark.folder={b.folder}: {exc}"]
+            return []
         if not b.sets:
             return ["benchmark.sets: empty; expected family -> {n, per_task_type, lengths}"]
         for ref, spec in b.sets.items():
@@ -132,6 +155,37 @@ class Benchmark(Stage):
         return problems
 
     def run(self, ctx) -> dict:
+        if ctx.cfg.benchmark.folder is not None:
+            return self.import_folder(ctx, Path(ctx.cfg.benchmark.folder).expanduser().resolve())
+        return self.draw(ctx)
+
+    def import_folder(self, ctx, folder: Path) -> dict:
+        """A plain PDDL folder, labelled, copied into pddl/ as the draws would be (domains/ and problems/ by family)."""
+        files = ctx.output_path("pddl")
+        problems = []
+        for p in import_folder(ctx, folder, ctx.cfg.benchmark.labels, f"benchmark {folder.name}"):
+            copied = {
+                "domain_file": f"domains/{p.family}/{p.domain_file}",
+                "problem_file": f"problems/{p.family}/{p.problem_file}",
+            }
+            for field, rel in copied.items():
+                (files / rel).parent.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(folder / getattr(p, field), files / rel)
+            problems.append(p.replace(**copied))
+        ctx.write("problems", problems)
+        families: dict[str, int] = {}
+        for p in problems:
+            families[p.family] = families.get(p.family, 0) + 1
+        log.info("benchmark %s: %d problems, reference lengths: %s", folder, len(problems), references(problems))
+        return {
+            "folder": str(folder),
+            "problems": len(problems),
+            "families": families,
+            "references": references(problems),
+        }
+
+    def draw(self, ctx) -> dict:
+        """The sets of benchmark.sets, drawn on the families' reference domains."""
         from pipeline.kinds.pddl.sample import FamilySampler
 
         b, sample = ctx.cfg.benchmark, ctx.cfg.sample
