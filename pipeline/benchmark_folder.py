@@ -93,7 +93,7 @@ def _domain_for(problem: Path, domains: list[Path], folder: Path) -> Path:
         if len(near) == 1:
             return near[0]
         if near:
-            names = ", ".join(d.name for d in near)
+            names = ", ".join(d.name for d in near[:3]) + (f" and {len(near) - 3} more" if len(near) > 3 else "")
             raise InputFileError(
                 f"{problem}: which domain? {where} holds several ({names}) and none is named for this problem "
                 f"(expected domain_{problem.stem}.pddl, domain-{problem.stem}.pddl or {problem.stem}-domain.pddl)"
@@ -217,12 +217,17 @@ def label_problem(job: LabelJob) -> Outcome:
     )
 
 
-def import_folder(ctx, folder: Path, labels, progress: str) -> list[Problem]:
-    """Every problem of a plain folder as a labelled Problem record (files relative to ``folder``), in file order.
+def import_folder(ctx, folder: Path, labels, progress: str, limit: int | None = None) -> list[Problem]:
+    """Every problem of a plain folder as a labelled Problem record (files relative to ``folder``), in file order;
+    with ``limit`` the first that many of each family only (the others are not labelled at all).
 
     ``labels``: the typed ``benchmark.labels`` block. The labels are computed through ``ctx.map``, keyed by the
     files' content and the label settings: a rerun of the stage reads them back."""
-    tasks = folder_tasks(folder)
+    tasks, per_family = [], {}
+    for t in folder_tasks(folder):
+        per_family[t.family] = per_family.get(t.family, 0) + 1
+        if limit is None or per_family[t.family] <= limit:
+            tasks.append(t)
     settings = {
         "mode": str(labels.mode),
         "timeout": float(labels.timeout),

@@ -382,7 +382,8 @@ class Evaluate(Stage):
         if plain_benchmark(ctx.cfg):
             # Imported as stage=benchmark would (labelled and cached in this stage): the files stay where they are.
             path = Path(folder).expanduser().resolve()
-            return import_folder(ctx, path, ctx.cfg.eval.labels, f"label {path.name}"), path
+            # eval.limit before labelling: the problems it leaves out are not worth a planner's time
+            return import_folder(ctx, path, ctx.cfg.eval.labels, f"label {path.name}", ctx.cfg.eval.limit), path
         problems = benchmark_problems(Path(folder))
         if problems:
             raise InputFileError("; ".join(problems))

@@ -186,6 +186,11 @@ def test_evaluate_on_a_plain_folder_scores_the_planner_and_labels_once(tmp_path)
     # a rerun labels nothing again and answers nothing again
     again = run_stage(tmp_path, *args, "force=false")
     assert again["counts"]["computed"] == 0
+    # eval.limit applies before labelling: the problems it leaves out cost no planner call
+    first = run_stage(
+        tmp_path, "stage=evaluate", "run=one", "eval.models=[planner]", f"eval.benchmark={IPC}", "eval.limit=1"
+    )
+    assert first["summary"]["problems"] == 1 and first["counts"]["computed"] == 2  # one label, one answer
 
 
 @pytest.mark.slow
