@@ -225,3 +225,10 @@ def test_stage_benchmark_imports_a_planbench_folder_for_any_run(tmp_path):
     assert again["counts"]["computed"] == 3  # force redoes the labels ...
     e = run_stage(tmp_path, "stage=evaluate", "run=other", "eval.models=[planner]", f"eval.benchmark={bench}")
     assert e["summary"]["models"]["planner"]["success_rate"] == 1.0  # ... and the folder evaluates as any benchmark
+
+
+def test_the_cost_estimate_counts_a_plain_folders_problems(tmp_path):
+    cfg = config(tmp_path, "stage=evaluate", "eval.models=[sft,planner]", f"eval.benchmark={IPC}")
+    assert [(r.row, r.generations) for r in Evaluate().cost(cfg)] == [("sft", 3)]
+    limited = config(tmp_path, "stage=evaluate", "eval.models=[sft]", f"eval.benchmark={IPC}", "eval.limit=2")
+    assert [r.generations for r in Evaluate().cost(limited)] == [2]
