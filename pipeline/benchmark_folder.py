@@ -160,7 +160,7 @@ def _length_bin(length: int, edges: list[float]) -> str:
     from pipeline.sampling.bins import bin_labels, bin_of
 
     b = bin_of(length, edges)
-    return bin_labels(edges)[b] if b is not None else f"{length}"
+    return bin_labels(edges)[b] if b is not None else f"{length}"  # past the last edge: a bin of its own
 
 
 def label_problem(job: LabelJob) -> Outcome:
