@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from pipeline.errors import InputFileError, PDDLError, UnsupportedRequirementError
+from pipeline.pddl.derived import axioms_as_actions
 
 if TYPE_CHECKING:  # unified-planning is imported lazily: it is slow to import.
     from unified_planning.model import Problem
@@ -27,11 +28,60 @@ if TYPE_CHECKING:  # unified-planning is imported lazily: it is slow to import.
 
 log = logging.getLogger("pipeline.pddl")
 
-SUPPORTED_REQUIREMENTS = frozenset({":strips", ":typing", ":negative-preconditions", ":equality"})
+SUPPORTED_REQUIREMENTS = frozenset(
+    {
+        ":strips",
+        ":typing",
+        ":negative-preconditions",
+        ":equality",
+        # ADL, all of it grounded by pipeline.pddl.ground / formula:
+        ":adl",
+        ":disjunctive-preconditions",
+        ":existential-preconditions",
+        ":universal-preconditions",
+        ":quantified-preconditions",
+        ":conditional-effects",
+        ":derived-predicates",  # read by pipeline.pddl.derived
+        ":action-costs",  # (increase (total-cost) N) with N a number or a function of :init
+    }
+)
 
 # unified-planning ProblemKind features that the fragment allows.
 ALLOWED_FEATURES = frozenset(
-    {"ACTION_BASED", "FLAT_TYPING", "HIERARCHICAL_TYPING", "NEGATIVE_CONDITIONS", "EQUALITIES"}
+    {
+        "ACTION_BASED",
+        "FLAT_TYPING",
+        "HIERARCHICAL_TYPING",
+        "NEGATIVE_CONDITIONS",
+        "EQUALITIES",
+        "DISJUNCTIVE_CONDITIONS",
+        "EXISTENTIAL_CONDITIONS",
+        "UNIVERSAL_CONDITIONS",
+        "CONDITIONAL_EFFECTS",
+        "FORALL_EFFECTS",
+        # A (:metric minimize (total-cost)) whose costs are numbers or static functions.
+        "ACTIONS_COST",
+        "INT_NUMBERS_IN_ACTIONS_COST",
+        "REAL_NUMBERS_IN_ACTIONS_COST",
+        "STATIC_FLUENTS_IN_ACTIONS_COST",
+    }
+)
+
+# What unified-planning reports for (increase (total-cost) ...) when no :metric turns it into action costs
+# (a domain read alone, a problem without a metric): allowed when total-cost is the only numeric fluent
+# that changes and no condition reads a number (_costs_only).
+COST_AS_NUMERIC_FEATURES = frozenset(
+    {
+        "INCREASE_EFFECTS",
+        "INT_FLUENTS",
+        "REAL_FLUENTS",
+        "NUMERIC_FLUENTS",
+        "FLUENTS_IN_NUMERIC_ASSIGNMENTS",
+        "STATIC_FLUENTS_IN_NUMERIC_ASSIGNMENTS",
+        "SIMPLE_NUMERIC_PLANNING",
+        "GENERAL_NUMERIC_PLANNING",
+        "UNDEFINED_INITIAL_NUMERIC",
+    }
 )
 
 # For features used without being declared: the requirement a user would recognise.
@@ -50,6 +100,8 @@ FEATURE_TO_REQUIREMENT = {
     "TIMED_EFFECTS": ":timed-initial-literals",
     "TIMED_GOALS": ":timed-initial-literals",
     "ACTIONS_COST": ":action-costs",
+    "FLUENTS_IN_ACTIONS_COST": ":numeric-fluents",  # a cost read from a function that actions change
+    "UNDEFINED_INITIAL_NUMERIC": ":numeric-fluents",
     "TRAJECTORY_CONSTRAINTS": ":constraints",
     "STATE_INVARIANTS": ":constraints",
     "HIERARCHICAL": ":hierarchy (HDDL)",
@@ -278,9 +330,31 @@ def _locate(text: str, requirement: str) -> tuple[int, int] | None:
     return _line_col(text, min(hits)) if hits else None
 
 
+def _costs_only(problem: Problem) -> bool:
+    """Whether every numeric effect is an increase of total-cost and no condition or value reads a changing number."""
+    from pipeline.pddl.ground import TOTAL_COST
+
+    fluents_of = problem.environment.free_vars_extractor.get
+    for action in problem.actions:
+        for eff in action.effects:
+            if eff.value.is_bool_constant() and eff.fluent.type.is_bool_type():
+                continue
+            if not (eff.is_increase() and eff.fluent.fluent().name == TOTAL_COST):
+                return False
+            if any(f.fluent().name == TOTAL_COST for f in fluents_of(eff.value)):
+                return False
+        if any(not f.type.is_bool_type() for c in action.preconditions for f in fluents_of(c)):
+            return False
+    return not any(not f.type.is_bool_type() for g in problem.goals for f in fluents_of(g))
+
+
 def _check_features(problem: Problem, file: str, text: str) -> None:
-    for feature in sorted(problem.kind.features):
-        if feature not in ALLOWED_FEATURES:
+    features = set(problem.kind.features)
+    allowed = ALLOWED_FEATURES
+    if features & COST_AS_NUMERIC_FEATURES and _costs_only(problem):
+        allowed = ALLOWED_FEATURES | COST_AS_NUMERIC_FEATURES
+    for feature in sorted(features):
+        if feature not in allowed:
             req = _requirement_for(feature)
             where = _locate(text, req)
             place = f"{file}:{where[0]}:{where[1]}" if where else file
@@ -338,7 +412,7 @@ def parse_domain(domain_text: str, domain_file: str = "domain.pddl") -> Problem:
     domain_text = domain_text.removeprefix(BOM)  # text read by other code may still carry one
     check_declared_requirements(domain_text, domain_file)
     try:
-        problem = _reader().parse_problem_string(flatten_nested_and(domain_text).lower())
+        problem = _reader().parse_problem_string(flatten_nested_and(axioms_as_actions(domain_text)).lower())
     except Exception as exc:  # noqa: BLE001 -- unified-planning raises many unrelated types; all mean bad input
         raise _translate_up_error(exc, domain_file, domain_text) from None
     _check_features(problem, domain_file, domain_text)
@@ -356,7 +430,7 @@ def parse_task(
     check_declared_requirements(domain_text, domain_file)
     try:
         problem = _reader().parse_problem_string(
-            flatten_nested_and(domain_text).lower(), flatten_nested_and(problem_text).lower()
+            flatten_nested_and(axioms_as_actions(domain_text)).lower(), flatten_nested_and(problem_text).lower()
         )
     except Exception as exc:  # noqa: BLE001 -- as in parse_domain
         # Blame the right file: if the domain alone fails, the error is the domain's.

@@ -24,7 +24,10 @@ Verdict fields:
 - ``first_invalid_step``: 0-based index of the first bad step, or None;
 - ``reason``: why that step is bad (unmet preconditions or an unknown name), or
   why the goal (or target) is not reached;
-- ``final_state``: the state after the last valid step (the paper's X_m);
+- ``cost``: the summed cost of the steps applied (with ``:action-costs`` each step's
+  ``(increase (total-cost) N)``, else 1 per step): for a valid plan the metric value VAL
+  reports as "Value"; after an invalid step, the cost of the valid prefix;
+- ``final_state``: the state after the last valid step (the paper's X_m), derived atoms included;
 - ``goal_fraction``: share of goal literals true in that state;
 - ``progress_score``: the paper's eq. 10, the Jaccard similarity between that
   state and the target, both restricted to the target's predicates (without a
@@ -36,6 +39,11 @@ Verdict fields:
   ``not p`` exactly when ``p`` is false. A plan that reaches a partial goal
   scores below 1 here when the state holds goal-predicate atoms the goal does not
   ask for (every block faces some way).
+
+A goal conjunct that is a formula (or, forall, ...) counts as one literal in
+``goal_fraction`` and ``unsatisfied_goals`` (its PDDL text, grounded); the Jaccard
+scores see only the goal's literals. A precondition formula that fails is listed in
+``unmet_preconditions`` as its PDDL text with the step's arguments in place.
 """
 
 from __future__ import annotations
@@ -62,6 +70,7 @@ class Verdict:
     progress_score: float
     goal_progress_score: float
     scored_against: str  # "target" or "goal"
+    cost: int | float = 0
     final_state: list[str] = field(default_factory=list)
     unsatisfied_goals: list[str] = field(default_factory=list)
     target_differences: list[str] = field(default_factory=list)  # "+(atom)" missing, "-(atom)" extra
@@ -93,7 +102,8 @@ def _goal_scores(task: StripsTask, state: int) -> tuple[float, float, list[str]]
     goal_preds = {p for p, _ in task.goal_pos} | {p for p, _ in task.goal_neg}
     unsatisfied = [format_atom(a) for a in task.goal_pos if not task.holds(state, a)]
     unsatisfied += [f"(not {format_atom(a)})" for a in task.goal_neg if task.holds(state, a)]
-    n_goal = len(task.goal_pos) + len(task.goal_neg)
+    unsatisfied += [text for formula, text in task.goal_parts if not formula.holds(state)]
+    n_goal = len(task.goal_pos) + len(task.goal_neg) + len(task.goal_parts)
     goal_fraction = 1.0 if n_goal == 0 else (n_goal - len(unsatisfied)) / n_goal
 
     goal_set: set[tuple[bool, Atom]] = {(True, a) for a in task.goal_pos} | {(False, a) for a in task.goal_neg}
@@ -169,17 +179,21 @@ def validate_steps(task: StripsTask, steps: list[PlanStep], target: Iterable[str
     goal_target = target_atoms(task, target) if target else frozenset()
     state = task.init
     first_invalid, reason, unmet = None, None, []
-    applied = 0
+    applied = cost = 0
     for step in steps:
         problem = check_step(task, step)
         if problem is None:
             action = task.instantiate(step.name, step.args)
-            if action.applicable(state):
+            if action.applicable(state) and action.cost is not None:
                 state = action.apply(state)
                 applied += 1
+                cost += action.cost
                 continue
-            unmet = task.unmet_preconditions(action, state)
-            problem = f"step {step.index} {action.text}: unmet precondition(s) " + " ".join(unmet)
+            if action.cost is None:  # VAL too stops at a step whose cost reads an undefined value
+                problem = f"step {step.index} {action.text}: its cost reads a function value the :init does not give"
+            else:
+                unmet = task.unmet_preconditions(action, state)
+                problem = f"step {step.index} {action.text}: unmet precondition(s) " + " ".join(unmet)
         else:
             problem = f"step {step.index} {step.raw!r}: {problem}"
         first_invalid, reason = step.index, problem
@@ -209,6 +223,7 @@ def validate_steps(task: StripsTask, steps: list[PlanStep], target: Iterable[str
         progress_score=progress,
         goal_progress_score=goal_progress,
         scored_against=against,
+        cost=cost,
         final_state=task.state_strings(state),
         unsatisfied_goals=unsatisfied,
         target_differences=diffs,

@@ -50,13 +50,9 @@ def test_untyped_domain_written_by_others():
 @pytest.mark.parametrize(
     "file, requirement",
     [
-        ("conditional.pddl", ":conditional-effects"),
-        ("conditional_undeclared.pddl", ":conditional-effects"),
         ("numeric.pddl", ":numeric-fluents"),
         ("numeric_undeclared.pddl", ":numeric-fluents"),
         ("durative.pddl", ":durative-actions"),
-        ("derived.pddl", ":derived-predicates"),
-        ("disjunctive_undeclared.pddl", ":disjunctive-preconditions"),
     ],
 )
 def test_unsupported_requirements_are_named(file, requirement):
@@ -68,7 +64,7 @@ def test_unsupported_requirements_are_named(file, requirement):
     assert str(err.value).startswith(str(path) + ":")  # with a line where the text shows it
 
 
-@pytest.mark.parametrize("domain", ["citycar", "matchcellar", "safe_road", "miconic"])
+@pytest.mark.parametrize("domain", ["matchcellar"])  # durative; the ADL ones: test_ground_adl.py
 def test_others_domains_outside_the_fragment_are_refused(domain):
     with pytest.raises(UnsupportedRequirementError):
         parse_domain((UP_PDDL / domain / "domain.pddl").read_text(), domain)
