@@ -11,6 +11,9 @@ never reach the schemas. The unified-planning Problem itself still holds them, s
 code that hands that Problem to unified-planning's engines sees actions that are not
 the domain's: this pipeline's planners read the PDDL text instead.
 
+The ``:derived-predicates`` requirement, which the reader does not know, is blanked
+out the same way.
+
 Semantics (PDDL 2.2, VAL): derived atoms are false unless an axiom derives them;
 after the initial state and after every step, the strata are evaluated in order,
 each to its fixpoint; a predicate used negatively sits in a higher stratum than the
@@ -33,6 +36,7 @@ if TYPE_CHECKING:
 AXIOM_PREFIX = "derived--axiom-"
 _DERIVED = re.compile(r"\(\s*:derived\b", re.IGNORECASE)
 _HEAD = re.compile(r"\s*\(\s*([^\s()]+)([^()]*)\)")
+_REQUIREMENT = re.compile(r":derived-predicates\b", re.IGNORECASE)
 
 
 def _blank_comments(text: str) -> str:
@@ -56,6 +60,9 @@ def _closing(clean: str, start: int) -> int:
 def axioms_as_actions(domain_text: str) -> str:
     """The domain with every ``(:derived ...)`` written as an action unified-planning reads (see module doc)."""
     clean = _blank_comments(domain_text)
+    # unified-planning's grammar knows no :derived-predicates requirement: blank it (positions stay).
+    for m in _REQUIREMENT.finditer(clean):
+        domain_text = domain_text[: m.start()] + " " * len(m.group(0)) + domain_text[m.end() :]
     if not _DERIVED.search(clean):
         return domain_text
     out, pos = [], 0

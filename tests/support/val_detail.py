@@ -52,7 +52,8 @@ def val_details(domain: Path, problem: Path, plans: list[list[str]]) -> list[Det
             found[path] = Detail(True, True, None, float(value.group(1)) if value else None)
         elif "Goal not satisfied" in text:
             found[path] = Detail(True, False, None, None)
-        elif "Plan failed" in text:
+        elif "Plan failed" in text or "Error occurred in validation attempt" in text:
+            # The second: a step whose effect (its cost) reads an undefined function value.
             times = _HAPPENING.findall(text)
             found[path] = Detail(False, False, int(times[-1]) - 1 if times else 0, None)
         else:
