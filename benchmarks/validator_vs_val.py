@@ -127,7 +127,8 @@ def main(argv=None) -> int:
             n, wrong = n + count, wrong + w
         total, bad = total + n, bad + len(wrong)
         print(
-            f"{folder.name}: {n} plans, {len(wrong)} disagreements, {unsolved} unsolved, {time.perf_counter() - t0:.1f} s"
+            f"{folder.name}: {n} plans, {len(wrong)} disagreements, {unsolved} unsolved,"
+            f" {time.perf_counter() - t0:.1f} s"
         )
         for w in wrong:
             print("  " + w[:600])

@@ -494,6 +494,18 @@ class StripsTask:
             out.append("action costs")
         return out
 
+    @property
+    def has_costs(self) -> bool:
+        """Whether some action has an :action-costs expression (else every step costs 1)."""
+        has = self._adl.get("has_costs")
+        if has is None:
+            has = self._adl["has_costs"] = any(s.cost is not None for s in self.schemas.values())
+        return has
+
+    def plan_cost(self, steps) -> int | float:
+        """The summed cost of steps (PlanStep or GroundAction: a name and args) known to be applicable."""
+        return sum(self.instantiate(s.name, s.args).cost for s in steps)
+
     def _grounder(self) -> fml.Grounder:
         g = self._adl.get("grounder")
         if g is None:
@@ -592,7 +604,9 @@ class StripsTask:
             violated_equalities=violated,
             cost=1 if s.cost is None else _evaluate(s.cost, binding, self.functions),
         )
-        if s.is_strips and not self.axioms:
+        if common["cost"] is None:  # a cost :init does not define: VAL cannot apply the step, nor can we
+            inst = AdlGroundAction(**common, formula=fml.FALSE)
+        elif s.is_strips and not self.axioms:
             inst = GroundAction(**common)
         else:
             inst = self._adl_action(s, binding, common)

@@ -179,18 +179,17 @@ def validate_steps(task: StripsTask, steps: list[PlanStep], target: Iterable[str
     goal_target = target_atoms(task, target) if target else frozenset()
     state = task.init
     first_invalid, reason, unmet = None, None, []
-    applied = cost = 0
+    applied = 0
     for step in steps:
         problem = check_step(task, step)
         if problem is None:
             action = task.instantiate(step.name, step.args)
-            if action.applicable(state) and action.cost is not None:
+            if action.applicable(state):
                 state = action.apply(state)
                 applied += 1
-                cost += action.cost
                 continue
-            if action.cost is None:  # VAL too stops at a step whose cost reads an undefined value
-                problem = f"step {step.index} {action.text}: its cost reads a function value the :init does not give"
+            if action.cost is None:  # never applicable: VAL too stops at a step whose cost it cannot read
+                problem = f"step {step.index} {action.text}: its cost reads a function value :init does not give"
             else:
                 unmet = task.unmet_preconditions(action, state)
                 problem = f"step {step.index} {action.text}: unmet precondition(s) " + " ".join(unmet)
@@ -199,6 +198,8 @@ def validate_steps(task: StripsTask, steps: list[PlanStep], target: Iterable[str
         first_invalid, reason = step.index, problem
         break
     valid = first_invalid is None
+    # Summed after the loop, so that the STRIPS loop is the one it was before costs (steps[:applied] ran).
+    cost = task.plan_cost(steps[:applied]) if task.has_costs else applied
     goal_fraction, goal_progress, unsatisfied = _goal_scores(task, state)
     goal_reached = valid and not unsatisfied
     if goal_target:

@@ -126,7 +126,7 @@ def test_a_domain_that_negates_its_own_derived_predicate_is_refused():
     domain = (UNSUPPORTED / "derived.pddl").read_text().replace("(:derived (q) (p))", "(:derived (q) (not (q)))")
     task = parse_task(domain, "(define (problem x) (:domain der) (:init) (:goal (p)))")
     with pytest.raises(SchemaError, match="not stratifiable"):
-        task.strips.init
+        _ = task.strips.init
 
 
 def test_derived_rewrite_keeps_line_numbers():

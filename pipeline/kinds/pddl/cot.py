@@ -77,6 +77,11 @@ def cot_answer(
             return None, _reject(problem, Reason.PLAN_INVALID, f"solve's plan does not succeed: {exc}", solution)
         return _checked(problem, task, solution, answer)
     if style == "template":
+        beyond = task.adl_features()
+        if beyond and beyond != ["action costs"]:  # its claims read a schema's literal lists: STRIPS only
+            return None, _reject(
+                problem, Reason.OTHER, "the template CoT needs STRIPS; this task uses " + ", ".join(beyond), solution
+            )
         t = settings["template"]
         try:
             cot = template_cot(
