@@ -62,11 +62,11 @@ class UnsupportedRequirementError(PipelineError):
 
     def __init__(self, file: str, requirement: str, detail: str = ""):
         self.file, self.requirement = file, requirement
+        from pipeline.pddl.parse import SUPPORTED_REQUIREMENTS  # here: parse imports this module
+
         extra = f" ({detail})" if detail else ""
-        super().__init__(
-            f"{file}: requirement {requirement} is not supported{extra}; supported: "
-            ":strips :typing :negative-preconditions :equality (and constants)"
-        )
+        supported = " ".join(sorted(SUPPORTED_REQUIREMENTS))
+        super().__init__(f"{file}: requirement {requirement} is not supported{extra}; supported: {supported}")
 
 
 class InputFileError(PipelineError):

@@ -1,9 +1,12 @@
-"""Read PDDL domains and problems with unified-planning, inside the supported fragment.
+"""Read PDDL domains and problems with unified-planning.
 
-The fragment is STRIPS with typing (type hierarchies included), constants,
-negative preconditions and equality. Anything else is refused with an error
-that names the PDDL requirement, because the grounded simulator, the CoT
-writer and the validator all assume it.
+Read: STRIPS with typing (type hierarchies included), constants, negative preconditions and equality; ADL
+(quantified and disjunctive preconditions and goals, conditional effects: grounded by
+:mod:`pipeline.pddl.ground` and :mod:`pipeline.pddl.formula`); derived predicates (unified-planning has no
+``:derived``: :mod:`pipeline.pddl.derived` rewrites them first); action costs. Legal PDDL the library's reader
+refuses (a glued ``name?var``, ``either`` in a declaration, repeated names) is rewritten first by
+:mod:`pipeline.pddl.normalise`. Numeric fluents other than ``total-cost``, and durative actions, are refused
+with an error that names the PDDL requirement and where the text uses it.
 
 Errors carry FILE:LINE:COL. unified-planning reports syntax errors through
 pyparsing (with line and column) and unknown names through SyntaxError with the
@@ -21,6 +24,7 @@ from typing import TYPE_CHECKING
 
 from pipeline.errors import InputFileError, PDDLError, UnsupportedRequirementError
 from pipeline.pddl import normalise
+from pipeline.pddl.derived import axioms_as_actions
 from pipeline.pddl.normalise import Rewritten
 
 if TYPE_CHECKING:  # unified-planning is imported lazily: it is slow to import.
@@ -30,11 +34,60 @@ if TYPE_CHECKING:  # unified-planning is imported lazily: it is slow to import.
 
 log = logging.getLogger("pipeline.pddl")
 
-SUPPORTED_REQUIREMENTS = frozenset({":strips", ":typing", ":negative-preconditions", ":equality"})
+SUPPORTED_REQUIREMENTS = frozenset(
+    {
+        ":strips",
+        ":typing",
+        ":negative-preconditions",
+        ":equality",
+        # ADL, all of it grounded by pipeline.pddl.ground / formula:
+        ":adl",
+        ":disjunctive-preconditions",
+        ":existential-preconditions",
+        ":universal-preconditions",
+        ":quantified-preconditions",
+        ":conditional-effects",
+        ":derived-predicates",  # read by pipeline.pddl.derived
+        ":action-costs",  # (increase (total-cost) N) with N a number or a function of :init
+    }
+)
 
 # unified-planning ProblemKind features that the fragment allows.
 ALLOWED_FEATURES = frozenset(
-    {"ACTION_BASED", "FLAT_TYPING", "HIERARCHICAL_TYPING", "NEGATIVE_CONDITIONS", "EQUALITIES"}
+    {
+        "ACTION_BASED",
+        "FLAT_TYPING",
+        "HIERARCHICAL_TYPING",
+        "NEGATIVE_CONDITIONS",
+        "EQUALITIES",
+        "DISJUNCTIVE_CONDITIONS",
+        "EXISTENTIAL_CONDITIONS",
+        "UNIVERSAL_CONDITIONS",
+        "CONDITIONAL_EFFECTS",
+        "FORALL_EFFECTS",
+        # A (:metric minimize (total-cost)) whose costs are numbers or static functions.
+        "ACTIONS_COST",
+        "INT_NUMBERS_IN_ACTIONS_COST",
+        "REAL_NUMBERS_IN_ACTIONS_COST",
+        "STATIC_FLUENTS_IN_ACTIONS_COST",
+    }
+)
+
+# What unified-planning reports for (increase (total-cost) ...) when no :metric turns it into action costs
+# (a domain read alone, a problem without a metric): allowed when total-cost is the only numeric fluent
+# that changes and no condition reads a number (_costs_only).
+COST_AS_NUMERIC_FEATURES = frozenset(
+    {
+        "INCREASE_EFFECTS",
+        "INT_FLUENTS",
+        "REAL_FLUENTS",
+        "NUMERIC_FLUENTS",
+        "FLUENTS_IN_NUMERIC_ASSIGNMENTS",
+        "STATIC_FLUENTS_IN_NUMERIC_ASSIGNMENTS",
+        "SIMPLE_NUMERIC_PLANNING",
+        "GENERAL_NUMERIC_PLANNING",
+        "UNDEFINED_INITIAL_NUMERIC",
+    }
 )
 
 # For features used without being declared: the requirement a user would recognise.
@@ -53,6 +106,8 @@ FEATURE_TO_REQUIREMENT = {
     "TIMED_EFFECTS": ":timed-initial-literals",
     "TIMED_GOALS": ":timed-initial-literals",
     "ACTIONS_COST": ":action-costs",
+    "FLUENTS_IN_ACTIONS_COST": ":numeric-fluents",  # a cost read from a function that actions change
+    "UNDEFINED_INITIAL_NUMERIC": ":numeric-fluents",
     "TRAJECTORY_CONSTRAINTS": ":constraints",
     "STATE_INVARIANTS": ":constraints",
     "HIERARCHICAL": ":hierarchy (HDDL)",
@@ -124,14 +179,13 @@ def check_declared_requirements(text: str, file: str) -> None:
     for req, line, col in declared_requirements(text, file):
         if req not in SUPPORTED_REQUIREMENTS:
             raise UnsupportedRequirementError(f"{file}:{line}:{col}", req, "declared in :requirements")
-    # unified-planning's reader has no :derived (its grammar stops there with "Expected ')'"), so a rule used
-    # without the requirement declared would read as a syntax error: name the requirement instead.
+    # Fast Downward and VAL read a :derived rule whatever :requirements says (IPC's optical-telegraphs and
+    # philosophers declare only :equality), and so do we; the warning names what the domain should declare.
     derived = _DERIVED.search(strip_comments(text))
-    if derived is not None:
+    declared = {req for req, _, _ in declared_requirements(text, file)}
+    if derived is not None and ":derived-predicates" not in declared:
         line, col = _line_col(text, derived.start())
-        raise UnsupportedRequirementError(
-            f"{file}:{line}:{col}", ":derived-predicates", "the PDDL uses a :derived rule"
-        )
+        log.warning("warning: %s:%d:%d: a :derived rule, but :requirements has no :derived-predicates", file, line, col)
 
 
 _DERIVED = re.compile(r"\(\s*:derived\b", re.IGNORECASE)
@@ -335,9 +389,31 @@ def _locate(text: str, requirement: str) -> tuple[int, int] | None:
     return _line_col(text, min(hits)) if hits else None
 
 
+def _costs_only(problem: Problem) -> bool:
+    """Whether every numeric effect is an increase of total-cost and no condition or value reads a changing number."""
+    from pipeline.pddl.ground import TOTAL_COST
+
+    fluents_of = problem.environment.free_vars_extractor.get
+    for action in problem.actions:
+        for eff in action.effects:
+            if eff.value.is_bool_constant() and eff.fluent.type.is_bool_type():
+                continue
+            if not (eff.is_increase() and eff.fluent.fluent().name == TOTAL_COST):
+                return False
+            if any(f.fluent().name == TOTAL_COST for f in fluents_of(eff.value)):
+                return False
+        if any(not f.type.is_bool_type() for c in action.preconditions for f in fluents_of(c)):
+            return False
+    return not any(not f.type.is_bool_type() for g in problem.goals for f in fluents_of(g))
+
+
 def _check_features(problem: Problem, file: str, text: str) -> None:
-    for feature in sorted(problem.kind.features):
-        if feature not in ALLOWED_FEATURES:
+    features = set(problem.kind.features)
+    allowed = ALLOWED_FEATURES
+    if features & COST_AS_NUMERIC_FEATURES and _costs_only(problem):
+        allowed = ALLOWED_FEATURES | COST_AS_NUMERIC_FEATURES
+    for feature in sorted(features):
+        if feature not in allowed:
             req = _requirement_for(feature)
             where = _locate(text, req)
             place = f"{file}:{where[0]}:{where[1]}" if where else file
@@ -397,7 +473,8 @@ def _reader():
 def reader_text(text: str, file: str) -> Rewritten:
     """What unified-planning is given for ``text``: lower case (PDDL is case-insensitive), comments blanked,
     nested ``and`` flattened, and the legal PDDL it refuses rewritten (:mod:`pipeline.pddl.normalise`)."""
-    return normalise.normalise(flatten_nested_and(strip_comments(text)).lower(), file)
+    # derived rules first, as actions the reader parses (pipeline.pddl.derived; a no-op on a problem)
+    return normalise.normalise(flatten_nested_and(strip_comments(axioms_as_actions(text))).lower(), file)
 
 
 def _read(reader, domain: Rewritten, problem: Rewritten | None = None) -> Problem:

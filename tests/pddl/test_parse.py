@@ -50,14 +50,9 @@ def test_untyped_domain_written_by_others():
 @pytest.mark.parametrize(
     "file, requirement",
     [
-        ("conditional.pddl", ":conditional-effects"),
-        ("conditional_undeclared.pddl", ":conditional-effects"),
         ("numeric.pddl", ":numeric-fluents"),
         ("numeric_undeclared.pddl", ":numeric-fluents"),
         ("durative.pddl", ":durative-actions"),
-        ("derived.pddl", ":derived-predicates"),
-        ("derived_undeclared.pddl", ":derived-predicates"),  # optical-telegraphs, philosophers
-        ("disjunctive_undeclared.pddl", ":disjunctive-preconditions"),
     ],
 )
 def test_unsupported_requirements_are_named(file, requirement):
@@ -69,7 +64,7 @@ def test_unsupported_requirements_are_named(file, requirement):
     assert str(err.value).startswith(str(path) + ":")  # with a line where the text shows it
 
 
-@pytest.mark.parametrize("domain", ["citycar", "matchcellar", "safe_road", "miconic"])
+@pytest.mark.parametrize("domain", ["matchcellar"])  # durative; the ADL ones: test_ground_adl.py
 def test_others_domains_outside_the_fragment_are_refused(domain):
     with pytest.raises(UnsupportedRequirementError):
         parse_domain((UP_PDDL / domain / "domain.pddl").read_text(), domain)
@@ -104,3 +99,16 @@ def test_missing_file_is_a_clear_error(tmp_path):
 
     with pytest.raises(InputFileError, match="no such file"):
         load_task(tmp_path / "nope.pddl", BLOCKSWORLD / "problems" / "p01.pddl")
+
+
+def test_a_derived_rule_without_its_requirement_is_read_with_a_warning(caplog):
+    # IPC's optical-telegraphs and philosophers use :derived and declare only :equality; Fast Downward and VAL read
+    # them, and so do we, naming the requirement the domain should declare.
+    path = FIXTURES / "derived_undeclared.pddl"
+    with caplog.at_level("WARNING", logger="pipeline.pddl"):
+        problem = parse_domain(path.read_text(), str(path))
+    assert {f.name for f in problem.fluents} == {"p", "q"}
+    assert any(
+        f"{path}:4:3: a :derived rule" in r.getMessage() and ":derived-predicates" in r.getMessage()
+        for r in caplog.records
+    )
