@@ -7,6 +7,8 @@ Downward's aliases:
   heuristic and helpful actions (preferred operators), falling back to greedy
   best-first search with the same heuristic when hill-climbing gets stuck;
 - ``lama``: LAMA 2011 (anytime), returns the best plan found within the time limit;
+- ``lama-first``: LAMA 2011's first iteration only (Fast Downward's ``lama-first``
+  alias), which stops at its first plan;
 - ``optimal``: A* with LM-cut (admissible, so the plan is optimal);
 - ``wastar``, ``gbfs-add``, ``gbfs-cg``: other satisficing searches, which
   give other plans (the solve stage's suboptimal variants);
@@ -15,6 +17,10 @@ Downward's aliases:
 - ``pyperplan-optimal``: pyperplan's A* with LM-cut (the baseline for benchmarks);
 - ``bw-optimal``: blocksworld and bw_align only, an optimal search over block
   moves that reaches 30+ blocks (see ``blocksworld_optimal``).
+
+``eliminate=True`` passes a found plan through greedy action elimination
+(:mod:`pipeline.planners.eliminate`): the result's ``plan`` is the shortened one,
+``length_raw`` the planner's own length, and ``seconds`` includes the pass.
 
 Every call runs in its own process group with a time and memory limit; on
 timeout the whole group is killed. No planner outlives its caller, whether the
@@ -25,11 +31,13 @@ pipeline's validator, which also produces the state trace.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Self
 
 from pipeline.pddl import PlanningTask, load_task
+from pipeline.planners.eliminate import eliminate as eliminate_steps
 from pipeline.planners.types import SolveResult, SolveStatus
 
 
@@ -48,6 +56,7 @@ MODES: dict[str, Mode] = {
             "ff", "fast_downward", False, "Fast Downward: enforced hill-climbing, hFF, helpful actions; GBFS fallback"
         ),
         Mode("lama", "fast_downward", False, "Fast Downward: LAMA 2011 anytime, best plan within the time limit"),
+        Mode("lama-first", "fast_downward", False, "Fast Downward: LAMA 2011, first plan only (alias lama-first)"),
         Mode("optimal", "fast_downward", True, "Fast Downward: A* with LM-cut"),
         Mode("wastar", "fast_downward", False, "Fast Downward: lazy weighted A* (w=3), hFF, helpful actions"),
         Mode("gbfs-add", "fast_downward", False, "Fast Downward: eager greedy best-first with h_add"),
@@ -79,7 +88,7 @@ class Session:
         if self._fd is not None:
             self._fd.__exit__(*exc)
 
-    def solve(self, mode: str = "ff", timeout: float = 60.0) -> SolveResult:
+    def solve(self, mode: str = "ff", timeout: float = 60.0, eliminate: bool = False) -> SolveResult:
         if mode not in MODES:
             raise ValueError(f"unknown planner mode '{mode}'; choose one of {', '.join(MODES)}")
         spec = MODES[mode]
@@ -98,7 +107,7 @@ class Session:
 
             result = run_blocksworld_optimal(self.task, mode, timeout, self.memory_mb)
         if result.status.found:
-            _attach_trace(self.task, result, spec)
+            _attach_trace(self.task, result, spec, eliminate)
         return result
 
 
@@ -107,14 +116,18 @@ def solve(
     mode: str = "ff",
     timeout: float = 60.0,
     memory_mb: int = 4096,
+    eliminate: bool = False,
 ) -> SolveResult:
     """Solve a task (a parsed task, or a (domain file, problem file) pair)."""
     with Session(task, memory_mb) as session:
-        return session.solve(mode, timeout)
+        return session.solve(mode, timeout, eliminate)
 
 
-def _attach_trace(task: PlanningTask, result: SolveResult, spec: Mode) -> None:
-    """Replay the plan in the pipeline's simulator: the trace, and a check that the planner was right."""
+def _attach_trace(task: PlanningTask, result: SolveResult, spec: Mode, eliminate: bool = False) -> None:
+    """Replay the plan in the pipeline's simulator: the trace, and a check that the planner was right.
+
+    With ``eliminate``, the checked plan is then shortened and its own trace replaces the planner's.
+    """
     from pipeline.pddl import simulate
 
     strips = task.strips
@@ -127,6 +140,15 @@ def _attach_trace(task: PlanningTask, result: SolveResult, spec: Mode) -> None:
         result.status = SolveStatus.ERROR
         result.message = f"planner returned a plan the validator rejects: {exc}"
         return
+    if eliminate:
+        t0 = time.monotonic()
+        shorter = eliminate_steps(strips, result.plan, states)
+        result.length_raw = len(result.plan)
+        if len(shorter) < len(result.plan):
+            result.plan, states = shorter, simulate(strips, shorter)
+        spent = time.monotonic() - t0
+        result.stats["eliminate_seconds"] = round(spent, 4)
+        result.seconds += spent
     result.states = [strips.state_strings(s) for s in states]
     result.optimal = spec.optimal
 

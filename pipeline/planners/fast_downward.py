@@ -20,6 +20,7 @@ FF_GBFS = ["--evaluator", "h=ff()", "--search", "lazy_greedy([h], preferred=[h])
 CONFIGS = {
     "ff": FF_EHC,
     "lama": ["--alias", "seq-sat-lama-2011"],
+    "lama-first": ["--alias", "lama-first"],
     "optimal": ["--search", "astar(lmcut())"],
     # Other satisficing searches: different plans for the same problem (the solve stage's variants).
     "wastar": ["--evaluator", "h=ff()", "--search", "lazy_wastar([h], preferred=[h], w=3)"],

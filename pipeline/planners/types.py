@@ -54,6 +54,7 @@ class SolveResult:
     seconds: float = 0.0
     stats: dict = field(default_factory=dict)
     message: str = ""
+    length_raw: int | None = None  # the planner's plan length before action elimination (None: not run)
 
     @property
     def length(self) -> int | None:
