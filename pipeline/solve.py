@@ -1,10 +1,11 @@
 """Solve a PDDL problem with a symbolic planner and print the plan.
 
-usage: python -m pipeline.solve DOMAIN PROBLEM [--mode ff|lama|optimal|pyperplan] [--timeout S] [--json]
+usage: python -m pipeline.solve DOMAIN PROBLEM [--mode MODE] [--timeout S] [--eliminate] [--json]
 
 Prints one ``(action arg ...)`` a line (with --json: status, plan, length,
-seconds, stats). Exit status: 0 plan found, 1 unsolvable or not found in time,
-2 bad input.
+seconds, stats). --eliminate drops the steps the plan does not need (greedy action
+elimination); --json then gives the planner's own length as ``length_raw``.
+Exit status: 0 plan found, 1 unsolvable or not found in time, 2 bad input.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from pipeline.planners import MODES, SolveStatus, solve
 EXAMPLES = """examples:
   python -m pipeline.solve domains/blocksworld/domain.pddl domains/blocksworld/problems/p03.pddl
   python -m pipeline.solve domains/blocksworld/domain.pddl domains/blocksworld/problems/p03.pddl --mode optimal --json
+  python -m pipeline.solve domains/blocksworld/domain.pddl domains/blocksworld/problems/p03.pddl --eliminate --json
 
 modes:
 """ + "".join(f"  {m.name:<18} {m.description}\n" for m in MODES.values())
@@ -69,6 +71,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--memory", type=megabytes, default=4096, help=f"memory limit in MB, at least {MIN_MEMORY_MB} (default 4096)"
     )
+    p.add_argument(
+        "--eliminate", action="store_true", help="drop the steps the plan does not need (greedy action elimination)"
+    )
     p.add_argument("--json", action="store_true", help="print status, plan, length, seconds and stats as JSON")
     return p
 
@@ -76,7 +81,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     task = load_task(args.domain, args.problem)
-    result = solve(task, mode=args.mode, timeout=args.timeout, memory_mb=args.memory)
+    result = solve(task, mode=args.mode, timeout=args.timeout, memory_mb=args.memory, eliminate=args.eliminate)
     if result.status is SolveStatus.ERROR:
         print(f"error: {result.message}", file=sys.stderr)
     if args.json:

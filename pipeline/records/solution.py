@@ -16,7 +16,9 @@ class Solution(Record):
     """One valid plan. ``plan_kind``: optimal | ff | suboptimal | oracle; ``states``: the trace, one atom list a step.
 
     ``best_known``: a suboptimal plan that is the problem's reference (its labeller could not prove
-    optimality); ``same_as``: this plan equals the one of that kind (the FF plan is often optimal).
+    optimality); ``same_as``: this plan equals the one of that kind (the FF plan is often optimal);
+    ``length_raw``: the planner's own length when action elimination (``solve.eliminate``) shortened
+    its plan to ``length`` (equal when nothing went; None: no elimination ran).
     """
 
     problem_id: str
@@ -32,5 +34,6 @@ class Solution(Record):
     seconds: float
     best_known: bool = False
     same_as: str | None = None
+    length_raw: int | None = None
     # What a kind keeps beyond the plan and its states (grid: every step's Turn, the move chosen there).
     data: dict[str, Any] = field(default_factory=dict)

@@ -16,3 +16,4 @@ class Solve:
     ff: bool  # the FF-style plan of planner.mode (false: the labelled plan and the variants only)
     variants: int = field(metadata=rule(min=0))
     variant_modes: list[PlannerMode]
+    eliminate: bool  # greedy action elimination on every planner plan (the record keeps length_raw)

@@ -133,3 +133,16 @@ def test_real_planner_plans_stay_valid_and_never_grow():
         r = solve(task, "ff", timeout=30, eliminate=True)
         assert r.status is SolveStatus.SOLVED, r.message
         assert r.length <= r.length_raw and validate_actions(task.strips, r.plan).success
+
+
+def test_the_command_line_eliminates_and_reports_the_raw_length(capsys):
+    import json
+
+    from pipeline.solve import main
+
+    domain, problem = BLOCKSWORLD / "domain.pddl", BLOCKSWORLD / "problems" / "p03.pddl"
+    assert main([str(domain), str(problem), "--eliminate", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "solved" and out["length"] <= out["length_raw"]
+    assert main([str(domain), str(problem), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["length_raw"] is None

@@ -197,3 +197,21 @@ def test_solve_ff_false_and_no_variants_writes_the_labelled_plans_without_a_plan
     for s in solutions:
         p = problems[s["problem_id"]]
         assert s["plan_kind"] == "optimal" and s["plan"] == p["reference_plan"] and s["planner"] == p["labeler"]
+
+
+def test_solve_eliminate_records_the_raw_length_of_every_planner_plan(tmp_path):
+    run_stage(tmp_path, "stage=sample_problems", "run=t", "families=[bw_classic]", "sample.n=3")
+    run_stage(tmp_path, "stage=solve", "run=t", "solve.eliminate=true")
+    stage = tmp_path / "t" / "sample_problems"
+    problems = {
+        p["id"]: Problem.from_json(p) for p in map(json.loads, (stage / "problems.jsonl").read_text().splitlines())
+    }
+    sols = solutions(tmp_path)
+    planned = [s for s in sols if s.plan_kind != "optimal" and not s.best_known]
+    assert planned and all(s.length_raw is not None and s.length <= s.length_raw for s in planned)
+    assert all(s.length_raw is None for s in sols if s not in planned)  # the labelled plans are left as labelled
+    for s in planned:
+        p = problems[s.problem_id]
+        task = load_task(stage / "pddl" / p.domain_file, stage / "pddl" / p.problem_file)
+        pairs = [(a.strip("()").split()[0], tuple(a.strip("()").split()[1:])) for a in s.plan]
+        assert up_validate(task.problem, pairs).success and len(s.states) == s.length + 1

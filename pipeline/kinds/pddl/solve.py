@@ -8,6 +8,9 @@
 - up to ``solve.variants`` further distinct plans from the satisficing searches
   in ``solve.variant_modes`` (plan kind ``suboptimal``).
 
+With ``solve.eliminate`` every planner plan (not the labelled one) goes through greedy
+action elimination first; its record keeps the planner's length in ``length_raw``.
+
 The planner wrapper replays every plan it returns and gives its trace, so a
 planner's plan is checked exactly once; the labelled plan is replayed once
 here. Pure: runs in worker processes, never raises for planner trouble.
@@ -75,7 +78,7 @@ class _Plans:
         if not r.status.found:
             self.fail(plan_kind, r.status.reason, f"{mode}: {r.message}", r.status.value)
         else:
-            self.keep(plan_kind, r.plan, r.states, r.planner, r.seconds, **extra)
+            self.keep(plan_kind, r.plan, r.states, r.planner, r.seconds, length_raw=r.length_raw, **extra)
 
     def variants(self) -> int:
         return sum(1 for s in self.solutions if s.plan_kind == "suboptimal" and not s.best_known)
@@ -109,16 +112,17 @@ def solve_problem(problem: Problem, files: Path, settings: dict) -> Outcome:
     want_ff = solve_cfg.ff
     if not want_ff and solve_cfg.variants == 0:
         return Outcome(records=plans.solutions, rejections=plans.failures)  # the labelled plan only: no planner
+    eliminate = solve_cfg.eliminate
     with Session(task, planner_cfg.memory_mb) as session:
         if want_ff:
             mode = planner_cfg.mode
-            ff = session.solve(mode, timeout)
+            ff = session.solve(mode, timeout, eliminate)
             # The FF plan is often the optimal one: say so.
             plans.planner("ff", mode, ff, **({"same_as": "optimal"} if tuple(ff.plan) in plans.seen else {}))
         for mode in solve_cfg.variant_modes:
             if plans.variants() >= solve_cfg.variants:
                 break
-            r = session.solve(mode, timeout)
+            r = session.solve(mode, timeout, eliminate)
             if not r.status.found or tuple(r.plan) not in plans.seen:
                 plans.planner("suboptimal", mode, r)
     return Outcome(records=plans.solutions, rejections=plans.failures)

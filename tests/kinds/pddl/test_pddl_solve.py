@@ -14,7 +14,7 @@ from pipeline.schema.planner import Planner
 from pipeline.schema.solve import Solve
 
 SETTINGS = {  # as the solve stage hands them over: ctx.cfg's blocks, the schema's dataclasses
-    "solve": Solve(ff=True, variants=2, variant_modes=["wastar", "gbfs-add", "gbfs-cg"]),
+    "solve": Solve(ff=True, variants=2, variant_modes=["wastar", "gbfs-add", "gbfs-cg"], eliminate=False),
     "planner": Planner(mode="ff", timeout=30.0, memory_mb=2048),
 }
 
@@ -74,7 +74,9 @@ def test_reference_ff_and_variants(problem, files):
 
 def test_a_reference_not_proved_optimal_is_the_best_known_suboptimal_plan(problem, files):
     p = problem.replace(optimal=False, optimal_length=None)
-    out = kind("pddl").solve(p, files, {**SETTINGS, "solve": Solve(ff=True, variants=0, variant_modes=[])})
+    out = kind("pddl").solve(
+        p, files, {**SETTINGS, "solve": Solve(ff=True, variants=0, variant_modes=[], eliminate=False)}
+    )
     (ref,) = [s for s in out.records if s.plan == p.reference_plan and s.plan_kind != "ff"]
     assert ref.plan_kind == "suboptimal" and ref.best_known
 
@@ -83,7 +85,7 @@ def test_failures_are_rejections_with_reasons(problem, files):
     broken = problem.replace(reference_plan=problem.reference_plan[1:])
     # pyperplan cannot even start within a millisecond: both of its calls time out.
     settings = {
-        "solve": Solve(ff=True, variants=1, variant_modes=["pyperplan"]),
+        "solve": Solve(ff=True, variants=1, variant_modes=["pyperplan"], eliminate=False),
         "planner": Planner(mode="pyperplan", timeout=0.001, memory_mb=2048),
     }
     out = kind("pddl").solve(broken, files, settings)
@@ -108,7 +110,7 @@ def no_planner(monkeypatch):
 
 
 def test_without_ff_and_variants_only_the_labelled_plan_and_no_planner(problem, files, no_planner):
-    settings = {**SETTINGS, "solve": Solve(ff=False, variants=0, variant_modes=["wastar"])}
+    settings = {**SETTINGS, "solve": Solve(ff=False, variants=0, variant_modes=["wastar"], eliminate=False)}
     out = kind("pddl").solve(problem, files, settings)
     assert not out.rejections
     (opt,) = out.records
@@ -120,7 +122,10 @@ def test_without_ff_and_variants_only_the_labelled_plan_and_no_planner(problem, 
 
 
 def test_without_ff_the_variants_still_come_from_the_planner(problem, files):
-    settings = {**SETTINGS, "solve": Solve(ff=False, variants=1, variant_modes=["wastar", "gbfs-add", "gbfs-cg"])}
+    settings = {
+        **SETTINGS,
+        "solve": Solve(ff=False, variants=1, variant_modes=["wastar", "gbfs-add", "gbfs-cg"], eliminate=False),
+    }
     out = kind("pddl").solve(problem, files, settings)
     kinds = [s.plan_kind for s in out.records]
     assert "ff" not in kinds and kinds[0] == "optimal" and kinds.count("suboptimal") <= 1
