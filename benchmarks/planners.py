@@ -152,7 +152,8 @@ def ipc_rows(runs: list[dict], timeout: float, baseline: str = BASELINE) -> list
             for elim in (False, True):
                 got = [_variant(r, elim) for r in of[mode]]
                 solved = [length for _, length in got if length is not None]
-                secs = [min(s, timeout) for s, _ in got]
+                # A problem that did not parse ran no planner: it has no time to count.
+                secs = [min(s, timeout) for (s, _), r in zip(got, of[mode], strict=True) if r["status"] != "unparsed"]
                 row = {
                     "domain": name,
                     "mode": mode + ("+elim" if elim else ""),
@@ -167,8 +168,10 @@ def ipc_rows(runs: list[dict], timeout: float, baseline: str = BASELINE) -> list
                 both = [(g[1], b[1]) for g, b in zip(got, base, strict=True) if g[1] is not None and b[1] is not None]
                 if both:
                     row["length_ratio"] = sum(g for g, _ in both) / sum(b for _, b in both)
-                base_secs = [min(s, timeout) for s, _ in base]
-                if base_secs and secs and row["unparsed"] < len(got):
+                base_secs = [
+                    min(s, timeout) for (s, _), r in zip(base, of[baseline], strict=True) if r["status"] != "unparsed"
+                ]
+                if base_secs and secs:
                     row["time_ratio"] = statistics.median(secs) / statistics.median(base_secs)
                 rows.append(row)
     return rows

@@ -17,10 +17,19 @@ from pipeline.planners.types import SolveResult, SolveStatus
 # Search configurations, as Fast Downward's own aliases keep them: data, not code.
 FF_EHC = ["--evaluator", "h=ff()", "--search", "ehc(h, preferred=[h])"]
 FF_GBFS = ["--evaluator", "h=ff()", "--search", "lazy_greedy([h], preferred=[h])"]
+# Fast Downward's lama-first alias (driver/aliases.py of the installed build; a test keeps them equal), given to
+# the search binary itself: through the driver every call would pay a second Python start-up.
+LAMA_FIRST = [
+    "--search",
+    "let(hlm, eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false),cost_type=one),"
+    "let(hff, eval_modify_costs(ff(),cost_type=one),"
+    """lazy_greedy([hff,hlm],preferred=[hff,hlm],
+                               cost_type=one,reopen_closed=false)))""",
+]
 CONFIGS = {
     "ff": FF_EHC,
     "lama": ["--alias", "seq-sat-lama-2011"],
-    "lama-first": ["--alias", "lama-first"],
+    "lama-first": LAMA_FIRST,
     "optimal": ["--search", "astar(lmcut())"],
     # Other satisficing searches: different plans for the same problem (the solve stage's variants).
     "wastar": ["--evaluator", "h=ff()", "--search", "lazy_wastar([h], preferred=[h], w=3)"],

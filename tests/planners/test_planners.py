@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import importlib.util
 import os
 import sys
 import time
@@ -162,3 +163,19 @@ def test_every_failed_status_has_a_rejection_reason():
     }
     with pytest.raises(ValueError):
         _ = SolveStatus.SOLVED.reason
+
+
+def test_lama_first_is_fast_downwards_own_alias():
+    """The installed driver's lama-first, loaded from its aliases.py (a package of its own, hence the spec)."""
+    driver = fast_downward.driver_path().parent / "driver"
+    spec = importlib.util.spec_from_file_location("p2e_fd_driver", driver / "__init__.py")
+    package = importlib.util.module_from_spec(spec)
+    package.__path__ = [str(driver)]
+    sys.modules["p2e_fd_driver"] = package
+    try:
+        spec.loader.exec_module(package)
+        aliases = importlib.import_module("p2e_fd_driver.aliases")
+    finally:
+        for name in [m for m in sys.modules if m.startswith("p2e_fd_driver")]:
+            del sys.modules[name]
+    assert fast_downward.CONFIGS["lama-first"] == aliases.ALIASES["lama-first"]
