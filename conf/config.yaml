@@ -1,6 +1,6 @@
 # plan2evolve: one config for every stage. `python -m pipeline stage=NAME key=value ...`
 defaults:
-  - planner: ff
+  - planner: lama-first   # the symbolic planner (conf/planner/): lama-first gives shorter plans than ff (benchmarks/planners.py --ipc)
   - model: default   # the base model and how it is talked to (conf/model/: the paper's Qwen3 presets)
   - llm: replay
   - gen_domains: default

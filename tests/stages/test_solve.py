@@ -53,6 +53,8 @@ def test_every_problem_has_optimal_and_ff_plans_and_variants(solved):
         assert tuple(optimal.plan) not in variants
         ff = next(p for p in plans if p.plan_kind == "ff")
         assert (ff.same_as == "optimal") == (ff.plan == optimal.plan)
+        # The defaults: LAMA's first plan, shortened by action elimination.
+        assert ff.planner == "fast-downward:lama-first" and ff.length <= ff.length_raw
     assert manifest["counts"]["kept"] == len(sols) and manifest["counts"]["computed"] == 40
     assert manifest["summary"]["plans"]["optimal"] == 40
 

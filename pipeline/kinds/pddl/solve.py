@@ -3,7 +3,8 @@
 - ``optimal``: the plan sample_problems labelled the problem with, replayed here
   for its trace (plan kind ``optimal`` when the labeller proved it optimal;
   else ``suboptimal`` with ``best_known: true``);
-- ``ff``: Fast Downward's FF-style search (``planner.mode``), within ``planner.timeout``
+- ``ff``: the satisficing plan of ``planner.mode`` (lama-first by default; the plan kind keeps
+  the name of the FF-style search it once was), within ``planner.timeout``
   (``solve.ff=false`` skips it; with ``solve.variants=0`` too no planner runs at all);
 - up to ``solve.variants`` further distinct plans from the satisficing searches
   in ``solve.variant_modes`` (plan kind ``suboptimal``).
