@@ -2,6 +2,7 @@
 
 usage: python -m pipeline.validate DOMAIN PROBLEM PLAN [PLAN ...] [--strict]
        python -m pipeline.validate DOMAIN PROBLEM --jsonl PLANS.jsonl [--strict]
+       python -m pipeline.validate DOMAIN PROBLEM --answers ANSWERS.jsonl [--extract lenient|strict]
 
 PLAN is a file (``-`` for standard input). One plan: its verdict as an indented
 JSON object. Several plans, or ``--jsonl`` (one JSON object a line with a
@@ -11,6 +12,14 @@ and problem are parsed once for all plans, so a batch costs what validation
 costs. Exit status: 0 when every plan is valid and reaches the goal, 1 when one
 does not, 2 on bad input (unreadable or malformed PDDL or JSONL, unsupported
 requirements); bad input stops before any verdict is printed.
+
+``--answers`` scores a model's answers as evaluate scores them
+(``pipeline.evaluation.scoring.score``: the answer's last <FINAL> block, read
+by ``--extract``, eval.extract's reader): one JSON object a line with an
+``answer`` (its whole text) and an optional ``id``. One line a verdict (id,
+success, valid, length, first invalid step, reason, the lines the lenient
+reader skipped) and the total on standard error; exit status 0 once the file
+is read, whatever the verdicts, 2 on bad input.
 """
 
 from __future__ import annotations
@@ -22,15 +31,18 @@ from dataclasses import dataclass
 
 from pipeline.cli import run_tool
 from pipeline.errors import InputFileError
+from pipeline.evaluation.scoring import score
 from pipeline.pddl import load_task, validate_plan_text
 from pipeline.pddl.parse import read_capped, read_text
+from pipeline.pddl.plan_text import EXTRACTORS
 
 EXAMPLES = """examples:
   python -m pipeline.validate domains/blocksworld/domain.pddl domains/blocksworld/problems/p01.pddl plan.txt
   python -m pipeline.solve domains/blocksworld/domain.pddl domains/blocksworld/problems/p01.pddl \\
       | python -m pipeline.validate domains/blocksworld/domain.pddl domains/blocksworld/problems/p01.pddl -
   python -m pipeline.validate domain.pddl problem.pddl plans/*.txt            # one verdict a line
-  python -m pipeline.validate domain.pddl problem.pddl --jsonl answers.jsonl  # {"id": ..., "plan": [...]} a line
+  python -m pipeline.validate domain.pddl problem.pddl --jsonl plans.jsonl    # {"id": ..., "plan": [...]} a line
+  python -m pipeline.validate domain.pddl problem.pddl --answers answers.jsonl  # {"id": ..., "answer": "..."}
 """
 
 
@@ -55,7 +67,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--jsonl", metavar="FILE", help="plans as JSON lines ({'plan': [...] or text, 'id': ...}); - for stdin"
     )
+    p.add_argument(
+        "--answers",
+        metavar="FILE",
+        help="model answers as JSON lines ({'answer': text, 'id': ...}), scored as evaluate scores them; - for stdin",
+    )
     p.add_argument("--strict", action="store_true", help="accept only PDDL action lines '(name arg ...)'")
+    p.add_argument(
+        "--extract",
+        choices=EXTRACTORS,
+        default="lenient",
+        help="with --answers: how the <FINAL> block is read (eval.extract; strict is the paper's reader)",
+    )
     return p
 
 
@@ -65,10 +88,9 @@ def read_source(path: str) -> str:
     return read_capped(sys.stdin.buffer, "standard input") if path == "-" else read_text(path)
 
 
-def jsonl_plans(path: str) -> list[PlanInput]:
-    """The plans of a JSONL file, every line checked before any is validated."""
+def _jsonl_objects(path: str, expected: str):
+    """(where, line number, object) of each non-blank line of a JSONL file; a line that is not JSON raises."""
     name = "standard input" if path == "-" else path
-    plans = []
     for number, line in enumerate(read_source(path).splitlines(), 1):
         if not line.strip():
             continue
@@ -76,7 +98,14 @@ def jsonl_plans(path: str) -> list[PlanInput]:
         try:
             obj = json.loads(line)
         except json.JSONDecodeError as exc:
-            raise InputFileError(f"{where}: not JSON ({exc.msg}), expected an object with a 'plan'") from None
+            raise InputFileError(f"{where}: not JSON ({exc.msg}), expected {expected}") from None
+        yield where, number, obj
+
+
+def jsonl_plans(path: str) -> list[PlanInput]:
+    """The plans of a JSONL file, every line checked before any is validated."""
+    plans = []
+    for where, number, obj in _jsonl_objects(path, "an object with a 'plan'"):
         plan = obj.get("plan") if isinstance(obj, dict) else None
         if isinstance(plan, list) and all(isinstance(step, str) for step in plan):
             text = "\n".join(plan)
@@ -91,15 +120,46 @@ def jsonl_plans(path: str) -> list[PlanInput]:
     return plans
 
 
+def jsonl_answers(path: str) -> list[PlanInput]:
+    """The answers of a JSONL file ({"id": ..., "answer": text} a line), every line checked before any is scored."""
+    answers = []
+    for where, number, obj in _jsonl_objects(path, "an object with an 'answer'"):
+        if not isinstance(obj, dict) or not isinstance(obj.get("answer"), str):
+            raise InputFileError(f"{where}: expected an object with an 'answer' (the model's text)")
+        answers.append(PlanInput({"line": number} | ({"id": obj["id"]} if "id" in obj else {}), obj["answer"]))
+    return answers
+
+
+def score_answers(task, answers: list[PlanInput], extract: str) -> int:
+    """One verdict line per answer, as evaluate scores it (against the PDDL goal), and the total on stderr."""
+    succeeded = 0
+    for answer in answers:
+        s = score(task.strips, answer.text, None, extract)
+        succeeded += s["success"]
+        verdict = {
+            "success": s["success"],
+            "valid": s["valid"],
+            "length": len(s["plan"]),
+            "first_invalid_step": s["first_invalid_step"],
+            "reason": s["reason"],
+            "skipped": s["metrics"].get("skipped", []),
+        }
+        sys.stdout.write(json.dumps(answer.source | verdict) + "\n")
+    print(f"{succeeded} of {len(answers)} answers valid and reaching the goal ({extract} reader)", file=sys.stderr)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    if bool(args.plans) == bool(args.jsonl):
-        parser.error("give plan files or --jsonl FILE (one of the two)")
-    if args.plans.count("-") + (args.jsonl == "-") > 1:
+    if bool(args.plans) + bool(args.jsonl) + bool(args.answers) != 1:
+        parser.error("give plan files, --jsonl FILE or --answers FILE (one of the three)")
+    if args.plans.count("-") > 1:
         parser.error("standard input (-) can be read once")
     # Read every input before the first verdict: bad input is exit 2 with nothing half printed.
     task = load_task(args.domain, args.problem)
+    if args.answers:
+        return score_answers(task, jsonl_answers(args.answers), args.extract)
     plans = jsonl_plans(args.jsonl) if args.jsonl else [PlanInput({"plan_file": p}, read_source(p)) for p in args.plans]
     if len(plans) == 1 and not args.jsonl:
         verdict = validate_plan_text(task.strips, plans[0].text, strict=args.strict)

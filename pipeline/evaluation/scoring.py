@@ -9,22 +9,27 @@ definitions): ``success`` (eq. 9) and ``progress_score`` (eq. 10) compare the
 final state with the problem's target state when it is known, with the PDDL
 goal otherwise (``scored_against`` says which); ``goal_reached``,
 ``goal_fraction`` and ``goal_progress_score`` always compare with the goal.
-``metrics["extract"]`` names the <FINAL> reader used (eval.extract).
+``metrics["extract"]`` names the <FINAL> reader used (eval.extract); the lenient
+one reads the block with ``plan_text.read_answer`` (past code fences, prose and
+markers) and ``metrics["skipped"]`` lists the lines it skipped, each
+``{"line", "text", "why"}``; the strict one is the paper's reader, unchanged.
 """
 
 from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Sequence
+from dataclasses import asdict
 
 from pipeline.pddl.ground import StripsTask
-from pipeline.pddl.plan_text import extract_final, parse_plan
+from pipeline.pddl.plan_text import Answer, extract_final, parse_plan, read_answer
 from pipeline.pddl.validate import Verdict, validate_steps
 
 # For evaluate's cache key: bump when the Score fields or their meaning change, so that answers scored by older
 # code are scored again, not loaded (a missing field is an error) or reused with another meaning.
 # 2: success/progress_score against the target state; goal_progress_score and scored_against added.
-SCORE_FORMAT = 2
+# 3: the lenient reader skips code fences, prose and markers (metrics["skipped"]): its verdicts changed.
+SCORE_FORMAT = 3
 
 
 def score(task: StripsTask, output: str, target: Sequence[str] | None = None, extract: str = "lenient") -> dict:
@@ -39,7 +44,8 @@ def score(task: StripsTask, output: str, target: Sequence[str] | None = None, ex
         if extract == "strict" and "<FINAL>" in output:
             why = "no complete <FINAL>...</FINAL> block in the answer (strict extraction)"
         return _failed(why, task, target, extract)
-    steps = parse_plan(final)
+    answer = read_final(task, output, final, extract)
+    steps = answer.steps
     verdict = validate_steps(task, steps, target)
     reason = verdict.reason
     if not steps and not verdict.goal_reached:
@@ -53,15 +59,25 @@ def score(task: StripsTask, output: str, target: Sequence[str] | None = None, ex
         verdict.first_invalid_step,
         reason,
         extract,
+        answer,
     )
+
+
+def read_final(task: StripsTask, output: str, final: str, extract: str) -> Answer:
+    """The plan of an answer's <FINAL> text as ``extract`` reads it (strict: the paper's, nothing skipped)."""
+    if extract == "strict":
+        return Answer(parse_plan(final))
+    # Line numbers into the whole answer, so a skipped line can be found in it.
+    first_line = output[: output.rfind(final)].count("\n") + 1 if final else 1
+    return read_answer(final, task.schemas, task.objects, first_line)
 
 
 def _failed(reason: str, task: StripsTask, target: Sequence[str] | None, extract: str) -> dict:
     verdict = validate_steps(task, [], target)  # scores of the initial state: nothing was done
-    return _fields(verdict, [], False, False, False, None, reason, extract)
+    return _fields(verdict, [], False, False, False, None, reason, extract, Answer([]))
 
 
-def _fields(verdict: Verdict, plan, valid, goal_reached, success, first_invalid, reason, extract) -> dict:
+def _fields(verdict: Verdict, plan, valid, goal_reached, success, first_invalid, reason, extract, answer) -> dict:
     return {
         "plan": plan,
         "valid": valid,
@@ -73,7 +89,8 @@ def _fields(verdict: Verdict, plan, valid, goal_reached, success, first_invalid,
         "scored_against": verdict.scored_against,
         "first_invalid_step": first_invalid,
         "reason": reason,
-        "metrics": {"extract": extract},
+        "metrics": {"extract": extract}
+        | ({"skipped": [asdict(k) for k in answer.skipped]} if extract == "lenient" else {}),
     }
 
 

@@ -11,12 +11,34 @@ lenient and the paper's strict reading of it). Strict accepts only PDDL
 action lines ``(name arg ...)``. A line that cannot be read is still a step: it
 carries an ``error`` so the validator reports it as the first invalid step with
 its index, instead of raising.
+
+``read_answer`` is the lenient reader of a model's answer (what evaluate scores):
+``parse_plan``'s lenient reading, plus it skips the lines around the plan that
+cannot be actions and says which it skipped and why (``Skipped``). A line,
+once its ``;`` comment and a trailing markdown line break (``\\``) are gone, is
+skipped when it is
+
+- a code fence: ```` ``` ```` or ``~~~``, with or without a language tag (```` ```pddl ````);
+- a marker line: one bracketed tag, ``[PLAN]``, ``[PLAN_END]``, ``[QUERY PLAN]``;
+- a plan wrapper: ``(plan`` (or ``(:plan``) alone, or a lone ``)``;
+- prose: a line ending with ``:`` that is no action of the domain without it
+  ("Here is the plan (in PDDL):"); a markdown heading (``# Plan``) without
+  parentheses; or, before the first step or after the last, a sentence: a line
+  without parentheses of at least three words, the first no action name of the
+  domain (nor its first part: "pick" of ``pick-up``), fewer than half of them
+  objects of the problem ("Note that p0 is already at l1-0.").
+
+Anything else is a step, read or failed as ``parse_plan`` reads it. What could
+be a step in the model's own words ("put a on b", "move a to b", a sentence
+between two steps) stays a failed step: skipping drops only the text around
+the plan, so it cannot take a bad step out of the middle of a wrong plan.
 """
 
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from collections.abc import Collection
+from dataclasses import dataclass, field
 
 from pipeline.errors import ConfigError
 
@@ -36,6 +58,13 @@ _TOKEN = re.compile(r"^[A-Za-z_][\w\-]*$")
 # Several PDDL actions on one line, "(a x)(b y)" or "(a x) (b y)": VAL reads them as separate steps.
 _SEVERAL = re.compile(r"^\s*(?:\([^()]*\)\s*){2,}$")
 _ONE = re.compile(r"\([^()]*\)")
+# What read_answer skips (see the module docstring).
+_FENCE = re.compile(r"^(?:```|~~~)[\w+.\-]*$")
+_MARKER = re.compile(r"^\[[A-Za-z][\w \-]*\]$")
+_WRAPPER = re.compile(r"^(?:\(\s*:?plan|\))$", re.IGNORECASE)
+_HEADING = re.compile(r"^#{1,6}\s")
+_EMPHASIS = "*_`"  # markdown bold/italic/code around a line: "**Plan:**"
+_PUNCTUATION = ".,;:!?\"'()*_`"
 
 
 @dataclass(frozen=True)
@@ -52,6 +81,23 @@ class PlanStep:
         if self.name is None:
             return self.raw
         return f"({self.name}{''.join(' ' + a for a in self.args)})"
+
+
+@dataclass(frozen=True)
+class Skipped:
+    """A line of an answer that read_answer did not read as a step: where, what, and why."""
+
+    line: int  # 1-based line in the answer
+    text: str
+    why: str
+
+
+@dataclass(frozen=True)
+class Answer:
+    """An answer's plan as read_answer reads it: its steps and the lines it skipped."""
+
+    steps: list[PlanStep]
+    skipped: list[Skipped] = field(default_factory=list)
 
 
 def extract_final(text: str, mode: str = "lenient") -> str | None:
@@ -92,15 +138,15 @@ def strip_final(text: str) -> str:
 
 def _read_lenient(line: str) -> tuple[str | None, tuple[str, ...], str | None]:
     m = _PAREN.match(line.strip())
-    if m:  # fast path: already a PDDL action line
-        return m.group(1).lower(), tuple(m.group(2).lower().split()), None
+    if m:  # fast path: already a PDDL action line ("(stack a, b)": commas separate arguments too)
+        return m.group(1).lower(), _words(m.group(2)), None
     s = line.strip().strip("`").strip()
     s = _TIMESTAMP.sub("", s)
     s = _NUMBERING.sub("", s)
     s = _DURATION.sub("", s).strip().rstrip(".,;").strip()
     m = _PAREN.match(s)
     if m:
-        return m.group(1).lower(), tuple(m.group(2).lower().split()), None
+        return m.group(1).lower(), _words(m.group(2)), None
     m = _CALL.match(s)
     if m:
         args = tuple(a.strip().lower() for a in m.group(2).split(",") if a.strip())
@@ -113,6 +159,10 @@ def _read_lenient(line: str) -> tuple[str | None, tuple[str, ...], str | None]:
     if several > 1:  # say why, rather than only that: "(a x)(b y)" reads; mixed with other text it does not
         return None, (), f"cannot read an action from {line.strip()!r}: {several} actions mixed with other text"
     return None, (), f"cannot read an action from {line.strip()!r}"
+
+
+def _words(args: str) -> tuple[str, ...]:
+    return tuple(a for a in re.split(r"[\s,]+", args.lower()) if a)
 
 
 def _read_strict(line: str) -> tuple[str | None, tuple[str, ...], str | None]:
@@ -142,6 +192,71 @@ def parse_plan(text: str, strict: bool = False) -> list[PlanStep]:
             name, args, error = reader(part)
             steps.append(PlanStep(len(steps), first_line + offset, part.strip(), name, args, error))
     return steps
+
+
+def read_answer(text: str, actions: Collection[str], objects: Collection[str] = (), first_line: int = 1) -> Answer:
+    """The plan of an answer's <FINAL> text, read leniently past the lines that cannot be actions.
+
+    ``actions``/``objects``: the domain's action names and the problem's objects, which tell prose from a
+    step (see the module docstring). ``first_line``: the answer's line number of the text's first line, so
+    that steps and skipped lines point into the whole answer.
+    """
+    words = _Words(actions, objects)
+    lines = []  # (line number, text, why skipped or None, skipped only outside the plan)
+    for offset, raw in enumerate(text.removeprefix("\ufeff").splitlines()):
+        line = raw.split(";", 1)[0].strip().removesuffix("\\").rstrip()
+        if line:
+            lines.append((first_line + offset, line, *_skip_reason(line, words)))
+    kept = [k for k, (_, _, why, _) in enumerate(lines) if why is None]
+    first, last = (kept[0], kept[-1]) if kept else (len(lines), -1)
+    steps: list[PlanStep] = []
+    skipped: list[Skipped] = []
+    for k, (number, line, why, edges_only) in enumerate(lines):
+        if why is not None and not (edges_only and first < k < last):
+            skipped.append(Skipped(number, line, why))
+            continue
+        for part in _split_actions(line):
+            name, args, error = _read_lenient(part)
+            steps.append(PlanStep(len(steps), number, part.strip(), name, args, error))
+    return Answer(steps, skipped)
+
+
+class _Words:
+    """What tells prose from a step: the domain's action names (and their first parts), the problem's objects."""
+
+    def __init__(self, actions: Collection[str], objects: Collection[str]):
+        self.actions = {a.lower() for a in actions}
+        # "pick" of pick-up and "pickup": a sentence starting so may be a step in the model's own words.
+        self.starts = self.actions | {re.split(r"[-_]", a)[0] for a in self.actions}
+        self.starts |= {re.sub(r"[-_]", "", a) for a in self.actions}
+        self.objects = {o.lower() for o in objects}
+
+
+def _skip_reason(line: str, words: _Words) -> tuple[str | None, bool]:
+    """Why read_answer skips a (stripped, comment-free) line, or None when it is a step; and whether it is
+    skipped only before the first step and after the last (a sentence between two steps stays a step)."""
+    if _FENCE.match(line):
+        return "code fence", False
+    if _MARKER.match(line):
+        return "marker line", False
+    if _WRAPPER.match(line):
+        return "plan wrapper", False
+    bare = line.strip(_EMPHASIS).strip()
+    if bare.endswith(":"):
+        name, _, error = _read_lenient(bare[:-1])
+        if error is not None or name not in words.actions:  # "(stack a b):" stays a step
+            return "prose: a line ending with ':'", False
+    if "(" in line or ")" in line:  # could be an action: read it (and fail it) rather than guess
+        return None, False
+    if _HEADING.match(line):
+        return "prose: a markdown heading", False
+    tokens = [w.strip(_PUNCTUATION).lower() for w in _NUMBERING.sub("", bare).split()]
+    tokens = [w for w in tokens if w]
+    if len(tokens) < 3 or tokens[0] in words.starts:
+        return None, False
+    if 2 * sum(w in words.objects for w in tokens) >= len(tokens):
+        return None, False  # mostly objects: an action in other words ("move a to b"), not prose
+    return f"prose: {len(tokens)} words, the first ({tokens[0]!r}) no action of the domain", True
 
 
 def _split_actions(line: str) -> list[str]:
