@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from pipeline.cli import run_tool
 from pipeline.errors import InputFileError
 from pipeline.evaluation.scoring import score
-from pipeline.pddl import load_task, validate_plan_text
+from pipeline.pddl import StripsTask, load_task, validate_plan_text
 from pipeline.pddl.parse import read_capped, read_text
 from pipeline.pddl.plan_text import EXTRACTORS
 
@@ -130,20 +130,25 @@ def jsonl_answers(path: str) -> list[PlanInput]:
     return answers
 
 
-def score_answers(task, answers: list[PlanInput], extract: str) -> int:
-    """One verdict line per answer, as evaluate scores it (against the PDDL goal), and the total on stderr."""
+def answer_verdict(task: StripsTask, answer: str, extract: str) -> dict:
+    """An answer's verdict as evaluate scores it (against the PDDL goal: a PDDL problem names no target state)."""
+    s = score(task, answer, None, extract)
+    return {
+        "success": s["success"],
+        "valid": s["valid"],
+        "length": len(s["plan"]),
+        "first_invalid_step": s["first_invalid_step"],
+        "reason": s["reason"],
+        "skipped": s["metrics"].get("skipped", []),
+    }
+
+
+def score_answers(task: StripsTask, answers: list[PlanInput], extract: str) -> int:
+    """One verdict line per answer and the total on stderr; 0: the answers were read, whatever their verdicts."""
     succeeded = 0
     for answer in answers:
-        s = score(task.strips, answer.text, None, extract)
-        succeeded += s["success"]
-        verdict = {
-            "success": s["success"],
-            "valid": s["valid"],
-            "length": len(s["plan"]),
-            "first_invalid_step": s["first_invalid_step"],
-            "reason": s["reason"],
-            "skipped": s["metrics"].get("skipped", []),
-        }
+        verdict = answer_verdict(task, answer.text, extract)
+        succeeded += verdict["success"]
         sys.stdout.write(json.dumps(answer.source | verdict) + "\n")
     print(f"{succeeded} of {len(answers)} answers valid and reaching the goal ({extract} reader)", file=sys.stderr)
     return 0
@@ -159,7 +164,7 @@ def main(argv: list[str] | None = None) -> int:
     # Read every input before the first verdict: bad input is exit 2 with nothing half printed.
     task = load_task(args.domain, args.problem)
     if args.answers:
-        return score_answers(task, jsonl_answers(args.answers), args.extract)
+        return score_answers(task.strips, jsonl_answers(args.answers), args.extract)
     plans = jsonl_plans(args.jsonl) if args.jsonl else [PlanInput({"plan_file": p}, read_source(p)) for p in args.plans]
     if len(plans) == 1 and not args.jsonl:
         verdict = validate_plan_text(task.strips, plans[0].text, strict=args.strict)
