@@ -19,10 +19,11 @@ once its ``;`` comment and a trailing markdown line break (``\\``) are gone, is
 skipped when it is
 
 - a code fence: ```` ``` ```` or ``~~~``, with or without a language tag (```` ```pddl ````);
-- a marker line: one bracketed tag, ``[PLAN]``, ``[PLAN_END]``, ``[QUERY PLAN]``;
+- a marker line: one bracketed tag, ``[PLAN]``, ``[PLAN_END]``, ``[QUERY PLAN]``,
+  whose first word is no action of the domain;
 - a plan wrapper: ``(plan`` (or ``(:plan``) alone, or a lone ``)``;
 - prose: a line ending with ``:`` that is no action of the domain without it
-  ("Here is the plan (in PDDL):"); a markdown heading (``# Plan``) without
+  and has no ``(`` before an action name ("Here is the plan (in PDDL):"); a markdown heading (``# Plan``) without
   parentheses; or, before the first step or after the last, a sentence: a line
   without parentheses of at least three words, the first no action name of the
   domain (nor its first part: "pick" of ``pick-up``), fewer than half of them
@@ -63,6 +64,7 @@ _FENCE = re.compile(r"^(?:```|~~~)[\w+.\-]*$")
 _MARKER = re.compile(r"^\[[A-Za-z][\w \-]*\]$")
 _WRAPPER = re.compile(r"^(?:\(\s*:?plan|\))$", re.IGNORECASE)
 _HEADING = re.compile(r"^#{1,6}\s")
+_OPENED = re.compile(r"\(\s*([^()\s]+)")  # the name after each "(": "(stack a b)" -> stack
 _EMPHASIS = "*_`"  # markdown bold/italic/code around a line: "**Plan:**"
 _PUNCTUATION = ".,;:!?\"'()*_`"
 
@@ -237,14 +239,15 @@ def _skip_reason(line: str, words: _Words) -> tuple[str | None, bool]:
     skipped only before the first step and after the last (a sentence between two steps stays a step)."""
     if _FENCE.match(line):
         return "code fence", False
-    if _MARKER.match(line):
+    if _MARKER.match(line) and line[1:].split()[0].strip("]").lower() not in words.starts:  # "[stack a b]" is read
         return "marker line", False
     if _WRAPPER.match(line):
         return "plan wrapper", False
     bare = line.strip(_EMPHASIS).strip()
-    if bare.endswith(":"):
+    # A lead-in, unless it names an action: "(stack a b):", "1. (stack a b) frees a:" stay steps.
+    if bare.endswith(":") and not any(n.lower() in words.actions for n in _OPENED.findall(bare)):
         name, _, error = _read_lenient(bare[:-1])
-        if error is not None or name not in words.actions:  # "(stack a b):" stays a step
+        if error is not None or name not in words.actions:
             return "prose: a line ending with ':'", False
     if "(" in line or ")" in line:  # could be an action: read it (and fail it) rather than guess
         return None, False

@@ -147,6 +147,8 @@ def test_read_answer_says_what_it_skipped_where_and_why():
         "Unstack block a from block b.\n(stack a c)",  # starts with an action name
         "(unstack a b):\n(stack a c)",  # an action with a colon is no lead-in
         "(unstack a b)\n(this plan is optimal)",  # parentheses: could be an action, so it is read
+        "(unstack a b)\n2. (stack a c) frees b:\n(pick-up b)",  # a colon after an action is no lead-in
+        "(unstack a b)\n[put-down a]\n(pick-up c)",  # a bracketed action is no marker
     ],
 )
 def test_read_answer_keeps_what_could_be_a_step_as_a_step(text):
