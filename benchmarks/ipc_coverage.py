@@ -164,7 +164,8 @@ def main(argv=None) -> int:
         for w in row.disagreements:
             print("  disagreement: " + w[:600], file=sys.stderr)
     print(table(rows, modes))
-    print(f"\n{time.perf_counter() - t0:.0f} s; timeout {args.timeout:g} s a planner call; first {args.problems} problems")
+    spent = time.perf_counter() - t0
+    print(f"\n{spent:.0f} s; timeout {args.timeout:g} s a planner call; first {args.problems} problems a domain")
     if args.json:
         args.json.write_text(json.dumps([asdict(r) for r in rows], indent=1))
     return 1 if any(r.disagreements for r in rows) else 0

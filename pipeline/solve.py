@@ -1,10 +1,11 @@
 """Solve a PDDL problem with a symbolic planner and print the plan.
 
-usage: python -m pipeline.solve DOMAIN PROBLEM [--mode MODE] [--timeout S] [--eliminate] [--json]
+usage: python -m pipeline.solve DOMAIN PROBLEM [--mode MODE] [--timeout S] [--eliminate] [--unit-costs] [--json]
 
 Prints one ``(action arg ...)`` a line (with --json: status, plan, length,
-seconds, stats). --eliminate drops the steps the plan does not need (greedy action
-elimination); --json then gives the planner's own length as ``length_raw``.
+seconds, cost, stats). --eliminate drops the steps the plan does not need (greedy action
+elimination); --json then gives the planner's own length as ``length_raw``. --unit-costs ignores
+the domain's :action-costs.
 Exit status: 0 plan found, 1 unsolvable or not found in time, 2 bad input.
 """
 
@@ -74,6 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--eliminate", action="store_true", help="drop the steps the plan does not need (greedy action elimination)"
     )
+    p.add_argument("--unit-costs", action="store_true", help="ignore the domain's :action-costs (every step costs 1)")
     p.add_argument("--json", action="store_true", help="print status, plan, length, seconds and stats as JSON")
     return p
 
@@ -81,6 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     task = load_task(args.domain, args.problem)
+    if args.unit_costs:
+        task = task.without_costs()
     result = solve(task, mode=args.mode, timeout=args.timeout, memory_mb=args.memory, eliminate=args.eliminate)
     if result.status is SolveStatus.ERROR:
         print(f"error: {result.message}", file=sys.stderr)

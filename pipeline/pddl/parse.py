@@ -451,6 +451,37 @@ class PlanningTask:
     def domain_name(self) -> str:
         return domain_name_of(self.domain_text)
 
+    def without_costs(self) -> PlanningTask:
+        """The same task with unit costs (``solve.unit_costs``): its ``(increase (total-cost) ...)`` effects,
+        ``(= (total-cost) N)`` and ``:metric`` gone from the texts, so every planner and the validator see a
+        step as costing 1 (the optimal mode then minimises length)."""
+        if not self.strips.has_costs:
+            return self
+        return parse_task(
+            unit_cost_text(self.domain_text), unit_cost_text(self.problem_text), self.domain_file, self.problem_file
+        )
+
+
+# (increase (total-cost) 5), (increase (total-cost) (road-length ?a ?b)), (= (total-cost) 0), (:metric ...): what
+# action costs add to a text. A cost read from a function keeps the function's declaration and values (unused).
+_COST_PARTS = re.compile(
+    r"\(\s*increase\s+\(\s*total-cost\s*\)\s+(?:[^()\s]+|\([^()]*\))\s*\)"
+    r"|\(\s*=\s*\(\s*total-cost\s*\)\s*[^()\s]+\s*\)"
+    r"|\(\s*:metric\s+\w+\s+(?:\(\s*total-cost\s*\)|total-cost)\s*\)",
+    re.IGNORECASE,
+)
+
+
+def unit_cost_text(text: str) -> str:
+    """``text`` without its action-cost parts (blanked, so every other position stays where it was)."""
+    clean = strip_comments(text)
+    chars = list(text)
+    for m in _COST_PARTS.finditer(clean):
+        # an increase may be an action's whole :effect: an empty conjunction keeps the action well-formed
+        keep = "(and)" if m.group(0).lstrip("( \t\n").lower().startswith("increase") else ""
+        chars[m.start() : m.end()] = keep + " " * (m.end() - m.start() - len(keep))
+    return "".join(chars)
+
 
 def _declared_types(decl: str) -> list[str]:
     """The type names in a typed list 'a b - t c - u' (the token after each '-')."""

@@ -151,6 +151,14 @@ def _attach_trace(task: PlanningTask, result: SolveResult, spec: Mode, eliminate
         result.seconds += spent
     result.states = [strips.state_strings(s) for s in states]
     result.optimal = spec.optimal
+    result.cost = plan_cost(strips, result.plan)
 
 
-__all__ = ["MODES", "Mode", "Session", "SolveResult", "SolveStatus", "solve"]
+def plan_cost(strips, plan: list[str]) -> int | float:
+    """A valid plan's total cost (its length when the domain has no :action-costs)."""
+    from pipeline.pddl import parse_plan
+
+    return strips.plan_cost(parse_plan("\n".join(plan), strict=True)) if strips.has_costs else len(plan)
+
+
+__all__ = ["MODES", "Mode", "Session", "SolveResult", "SolveStatus", "plan_cost", "solve"]

@@ -55,6 +55,7 @@ class SolveResult:
     stats: dict = field(default_factory=dict)
     message: str = ""
     length_raw: int | None = None  # the planner's plan length before action elimination (None: not run)
+    cost: float | None = None  # the plan's :action-costs total as the validator sums it (its length without costs)
 
     @property
     def length(self) -> int | None:

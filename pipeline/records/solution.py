@@ -18,7 +18,8 @@ class Solution(Record):
     ``best_known``: a suboptimal plan that is the problem's reference (its labeller could not prove
     optimality); ``same_as``: this plan equals the one of that kind (the FF plan is often optimal);
     ``length_raw``: the planner's own length when action elimination (``solve.eliminate``) shortened
-    its plan to ``length`` (equal when nothing went; None: no elimination ran).
+    its plan to ``length`` (equal when nothing went; None: no elimination ran); ``cost``: the plan's
+    ``:action-costs`` total (its length in a domain without costs; None in records written before costs).
     """
 
     problem_id: str
@@ -35,5 +36,6 @@ class Solution(Record):
     best_known: bool = False
     same_as: str | None = None
     length_raw: int | None = None
+    cost: float | None = None
     # What a kind keeps beyond the plan and its states (grid: every step's Turn, the move chosen there).
     data: dict[str, Any] = field(default_factory=dict)

@@ -17,3 +17,4 @@ class Solve:
     variants: int = field(metadata=rule(min=0))
     variant_modes: list[PlannerMode]
     eliminate: bool  # greedy action elimination on every planner plan (the record keeps length_raw)
+    unit_costs: bool  # ignore :action-costs: every step costs 1 for the planners and the records' cost

@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 from pipeline.pddl import PlanningTask, simulate
-from pipeline.planners import Session, SolveResult
+from pipeline.planners import Session, SolveResult, plan_cost
 from pipeline.problems import problem_task
 from pipeline.records import Problem, Reason, Rejection, Solution
 from pipeline.work import Outcome
@@ -43,8 +43,8 @@ def _replay(task: PlanningTask, plan: list[str]) -> list[list[str]] | None:
 class _Plans:
     """The plans of one problem being collected: no plan twice, failures kept with their reason."""
 
-    def __init__(self, problem: Problem):
-        self.problem = problem
+    def __init__(self, problem: Problem, task: PlanningTask):
+        self.problem, self.task = problem, task
         self.solutions: list[Solution] = []
         self.failures: list[Rejection] = []
         self.seen: set[tuple[str, ...]] = set()
@@ -65,6 +65,7 @@ class _Plans:
                 states=states,
                 planner=planner,
                 seconds=round(seconds, 4),
+                cost=plan_cost(self.task.strips, plan),
                 **extra,
             )
         )
@@ -106,7 +107,9 @@ def solve_problem(problem: Problem, files: Path, settings: dict) -> Outcome:
     """
     solve_cfg, planner_cfg = settings["solve"], settings["planner"]
     task = problem_task(problem, files)
-    plans = _Plans(problem)
+    if solve_cfg.unit_costs:
+        task = task.without_costs()
+    plans = _Plans(problem, task)
     if problem.reference_plan:
         _reference(plans, task, problem)
     timeout = planner_cfg.timeout

@@ -14,7 +14,9 @@ from pipeline.schema.planner import Planner
 from pipeline.schema.solve import Solve
 
 SETTINGS = {  # as the solve stage hands them over: ctx.cfg's blocks, the schema's dataclasses
-    "solve": Solve(ff=True, variants=2, variant_modes=["wastar", "gbfs-add", "gbfs-cg"], eliminate=False),
+    "solve": Solve(
+        ff=True, variants=2, variant_modes=["wastar", "gbfs-add", "gbfs-cg"], eliminate=False, unit_costs=False
+    ),
     "planner": Planner(mode="ff", timeout=30.0, memory_mb=2048),
 }
 
@@ -64,6 +66,7 @@ def test_reference_ff_and_variants(problem, files):
     for s in out.records:
         assert isinstance(s, Solution) and s.problem_id == "p" and s.reference_length == problem.reference_length
         assert len(s.states) == s.length + 1 == len(s.plan) + 1
+        assert s.cost == s.length  # blocksworld has no :action-costs: a step costs 1
         by_kind.setdefault(s.plan_kind, []).append(s)
     (opt,), (ff,) = by_kind["optimal"], by_kind["ff"]
     assert opt.plan == problem.reference_plan and opt.planner == problem.labeler and not opt.best_known
@@ -75,7 +78,7 @@ def test_reference_ff_and_variants(problem, files):
 def test_a_reference_not_proved_optimal_is_the_best_known_suboptimal_plan(problem, files):
     p = problem.replace(optimal=False, optimal_length=None)
     out = kind("pddl").solve(
-        p, files, {**SETTINGS, "solve": Solve(ff=True, variants=0, variant_modes=[], eliminate=False)}
+        p, files, {**SETTINGS, "solve": Solve(ff=True, variants=0, variant_modes=[], eliminate=False, unit_costs=False)}
     )
     (ref,) = [s for s in out.records if s.plan == p.reference_plan and s.plan_kind != "ff"]
     assert ref.plan_kind == "suboptimal" and ref.best_known
@@ -85,7 +88,7 @@ def test_failures_are_rejections_with_reasons(problem, files):
     broken = problem.replace(reference_plan=problem.reference_plan[1:])
     # pyperplan cannot even start within a millisecond: both of its calls time out.
     settings = {
-        "solve": Solve(ff=True, variants=1, variant_modes=["pyperplan"], eliminate=False),
+        "solve": Solve(ff=True, variants=1, variant_modes=["pyperplan"], eliminate=False, unit_costs=False),
         "planner": Planner(mode="pyperplan", timeout=0.001, memory_mb=2048),
     }
     out = kind("pddl").solve(broken, files, settings)
@@ -110,7 +113,10 @@ def no_planner(monkeypatch):
 
 
 def test_without_ff_and_variants_only_the_labelled_plan_and_no_planner(problem, files, no_planner):
-    settings = {**SETTINGS, "solve": Solve(ff=False, variants=0, variant_modes=["wastar"], eliminate=False)}
+    settings = {
+        **SETTINGS,
+        "solve": Solve(ff=False, variants=0, variant_modes=["wastar"], eliminate=False, unit_costs=False),
+    }
     out = kind("pddl").solve(problem, files, settings)
     assert not out.rejections
     (opt,) = out.records
@@ -124,7 +130,9 @@ def test_without_ff_and_variants_only_the_labelled_plan_and_no_planner(problem, 
 def test_without_ff_the_variants_still_come_from_the_planner(problem, files):
     settings = {
         **SETTINGS,
-        "solve": Solve(ff=False, variants=1, variant_modes=["wastar", "gbfs-add", "gbfs-cg"], eliminate=False),
+        "solve": Solve(
+            ff=False, variants=1, variant_modes=["wastar", "gbfs-add", "gbfs-cg"], eliminate=False, unit_costs=False
+        ),
     }
     out = kind("pddl").solve(problem, files, settings)
     kinds = [s.plan_kind for s in out.records]
