@@ -28,7 +28,8 @@ from pipeline.pddl.validate import Verdict, validate_steps
 # For evaluate's cache key: bump when the Score fields or their meaning change, so that answers scored by older
 # code are scored again, not loaded (a missing field is an error) or reused with another meaning.
 # 2: success/progress_score against the target state; goal_progress_score and scored_against added.
-# 3: the lenient reader skips code fences, prose and markers (metrics["skipped"]): its verdicts changed.
+# 3: the lenient reader skips code fences, prose and markers (metrics["skipped"]): its verdicts changed; a solved
+#    answer's metrics carry its length and cost.
 SCORE_FORMAT = 3
 
 
@@ -90,7 +91,9 @@ def _fields(verdict: Verdict, plan, valid, goal_reached, success, first_invalid,
         "first_invalid_step": first_invalid,
         "reason": reason,
         "metrics": {"extract": extract}
-        | ({"skipped": [asdict(k) for k in answer.skipped]} if extract == "lenient" else {}),
+        | ({"skipped": [asdict(k) for k in answer.skipped]} if extract == "lenient" else {})
+        # a solved answer's length and :action-costs total (the length without costs): the report's means
+        | ({"length": len(plan), "cost": verdict.cost} if success else {}),
     }
 
 

@@ -39,7 +39,8 @@ def test_a_right_answer_scores_one_against_the_target_the_goal_score_below(task,
     assert out["success"] and out["progress_score"] == 1.0 and out["scored_against"] == "target"
     # Goal: on-table b1, on b2 b1, on b3 b2, facing b3 north; the state adds two facings the goal leaves open.
     assert out["goal_reached"] and out["goal_progress_score"] == pytest.approx(4 / 6)
-    assert out["metrics"] == {"extract": "lenient", "skipped": []}
+    steps = len([line for line in PLAN.splitlines() if line.strip()])
+    assert out["metrics"] == {"extract": "lenient", "skipped": [], "length": steps, "cost": steps}  # no costs
     assert Score(**out).goal_progress_score == out["goal_progress_score"]  # the record takes every field
 
 
