@@ -33,10 +33,13 @@ def overall_table(inputs: ReportInputs, digits: int) -> Table:
         "valid rate",
         "mean tokens",
         "goal progress score",
+        "mean length (solved)",
+        "mean cost (solved)",
     ]
     rows = []
     for name, m in inputs.models.items():
         o = m["overall"]
+        solved = (m.get("kind_metrics") or {}).get("overall") or {}  # the solved answers' length and cost
         rows.append(
             Row(
                 [
@@ -49,12 +52,15 @@ def overall_table(inputs: ReportInputs, digits: int) -> Table:
                     fmt(o.get("valid_rate"), digits),
                     fmt(o.get("mean_tokens"), 1),
                     fmt(o.get("goal_progress_score"), digits),
+                    fmt(solved.get("length"), 1),
+                    fmt(solved.get("cost"), 1),
                 ]
             )
         )
     note = (
         "Success and progress score are the paper's two metrics (eqs. 9-10); the goal progress score is the "
-        "progress score against the PDDL goal atoms only (– where the results predate it)."
+        "progress score against the PDDL goal atoms only (– where the results predate it). Length and cost are "
+        "means over the solved answers (cost: the domain's :action-costs total, the length without costs)."
     )
     return Table(header, rows, note=note)
 
