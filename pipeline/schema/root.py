@@ -22,7 +22,8 @@ class Root:
     force: bool = field(metadata=rule(control=True))
     workers: int = field(metadata=rule(min=1, speed=True))  # the runner gives the same outputs for 1 and N workers
     plugins: list[str] = field(metadata=rule(control=True))
-    stages: list[str] | None = field(metadata=rule(control=True))
+    # null means every stage; an empty list is refused, not read as null (stage=all would run the whole chain).
+    stages: list[str] | None = field(metadata=rule(min_len=1, control=True, expect="a non-empty list of stage names"))
 
 
 @dataclass

@@ -268,7 +268,10 @@ def chain(cfg: DictConfig | None = None) -> list[str]:
     stages = registry()
     if cfg is None:
         return list(stages)
-    targets = [str(s) for s in (cfg.get("stages") or stages)]
+    given = cfg.get("stages")
+    if given is not None and len(given) == 0:  # not null: `or` would make an empty list the whole chain
+        raise ConfigError(["stages=[]: expected a non-empty list of stage names or null (every stage)"])
+    targets = [str(s) for s in (stages if given is None else given)]
     unknown = [n for n in targets if n not in stages]
     if unknown:
         raise ConfigError([f"stages: unknown stage(s) {', '.join(unknown)}; registered: {', '.join(stages)}"])

@@ -206,3 +206,19 @@ def test_the_issues_bad_values_are_exit_2_each_named(tmp_path):
     assert f"invalid configuration ({len(bad)} problem(s))" in r.stderr
     for override in bad:
         assert f"  - {override.split('=')[0]}=" in r.stderr, override
+
+
+def test_an_empty_stages_list_is_exit_2_naming_stages_not_the_whole_chain(tmp_path, monkeypatch):
+    """``stages=[]`` once fell through to every stage (with experiment=paper: GPU training); families=[] is refused."""
+
+    def no_stage_runs(cfg, stage):
+        raise AssertionError(f"stage {stage.name} started")
+
+    monkeypatch.setattr(runner, "execute", no_stage_runs)
+    cfg = compose_with("stage=all", "stages=[]", f"outputs_dir={tmp_path / 'out'}")
+    with pytest.raises(ConfigError) as raised:
+        runner.run(cfg)
+    assert raised.value.exit_code == 2
+    assert raised.value.problems == ["stages=[]: expected a non-empty list of stage names or null (every stage)"]
+    assert any(p.startswith("stages=[]: expected a non-empty list") for p in check_schema(cfg))
+    assert check_schema(compose_with("stages=null")) == []
