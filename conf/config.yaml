@@ -25,6 +25,7 @@ force: false           # redo work a rerun would otherwise skip
 workers: 2             # worker processes for parallel stages
 plugins: []            # extra modules to import before the stage is looked up (they may register stages)
 stages: null           # stage=all runs these targets and every stage they need, in chain order (null: every stage)
+trust_remote_code: false  # let a model folder's own code (auto_map in config.json, modeling_*.py) run when it is loaded
 
 hydra:
   run:

@@ -92,6 +92,20 @@ class LLMError(PipelineError):
     """
 
 
+class RemoteCodeRefused(PipelineError):
+    """A model folder needs its own code to load (auto_map) and the run does not allow it (models/remote_code.py)."""
+
+    def __init__(self, what: str):
+        self.what = what
+        super().__init__(
+            f"{what}: the folder ships its own code (auto_map in its config.json), which runs only with "
+            "trust_remote_code=true; set it if you trust that code, or use a folder transformers loads by itself"
+        )
+
+    def __reduce__(self):  # rebuilt from its subject in a worker's parent, not from the whole message
+        return (type(self), (self.what,))
+
+
 class InconsistentDemosError(PipelineError):
     """The demonstrations cannot come from one STRIPS model with the given signature (action-model learning)."""
 

@@ -155,6 +155,7 @@ def test_speed_and_control_keys_are_not_hashed():
             "workers",
             "plugins",
             "stages",
+            "trust_remote_code",
             "llm.record",
             "llm.cache_dir",
             "cot.llm.chunk",

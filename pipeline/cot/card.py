@@ -19,12 +19,14 @@ _PIECES = re.compile(r"\w+|[^\w\s]")
 FALLBACK = "fallback: regex word/punctuation pieces (no tokenizer given)"
 
 
-def token_counter(path: str | None):
-    """(name, function from a chat to its token count)."""
+def token_counter(path: str | None, trust_remote_code: bool = False):
+    """(name, function from a chat to its token count); a folder's own code runs only with ``trust_remote_code``."""
     if path:
         from transformers import AutoTokenizer
 
-        tok = AutoTokenizer.from_pretrained(path)
+        from pipeline.models import remote_code
+
+        tok = remote_code.load(AutoTokenizer.from_pretrained, path, trust_remote_code, f"the card's tokenizer {path}")
 
         def count(messages: list[dict]) -> int:
             if tok.chat_template:
@@ -62,9 +64,15 @@ def over_max_length(sft: list[dict], lengths: list[int], max_length: int) -> dic
     return {"max_length": int(max_length), "rows": rows, "over": over, "total_over": sum(over.values())}
 
 
-def stats(sft: list[dict], preference: list[dict], tokenizer: str | None, max_length: int | None = None) -> dict:
+def stats(
+    sft: list[dict],
+    preference: list[dict],
+    tokenizer: str | None,
+    max_length: int | None = None,
+    trust_remote_code: bool = False,
+) -> dict:
     """The card's numbers; ``max_length`` (train.max_length) adds the rows over it per bin."""
-    name, count = token_counter(tokenizer)
+    name, count = token_counter(tokenizer, trust_remote_code)
     lengths = [count(r["messages"]) for r in sft]
     extra = {"over_max_length": over_max_length(sft, lengths, max_length)} if max_length is not None else {}
     return {

@@ -13,7 +13,7 @@ from pipeline.llm.config import resolve
 from pipeline.llm.record import RecordingLLM
 
 
-def make_backend(cfg: dict):
+def make_backend(cfg: dict, trust_remote_code: bool = False):
     b = cfg["backend"]
     template = dict(cfg.get("chat_template_kwargs") or {})
     if b == "replay":
@@ -24,7 +24,12 @@ def make_backend(cfg: dict):
         from pipeline.llm.transformers_backend import TransformersBackend
 
         return TransformersBackend(
-            cfg["model"], cfg["device"], cfg["dtype"], cfg["batch_size"], chat_template_kwargs=template
+            cfg["model"],
+            cfg["device"],
+            cfg["dtype"],
+            cfg["batch_size"],
+            chat_template_kwargs=template,
+            trust_remote_code=trust_remote_code,
         )
     if b == "openai":
         from pipeline.llm.openai_backend import OpenAIBackend
@@ -51,14 +56,18 @@ def make_backend(cfg: dict):
             cfg["gpu_memory_utilization"],
             cfg.get("max_model_len"),
             chat_template_kwargs=template,
+            trust_remote_code=trust_remote_code,
         )
     raise AssertionError(b)  # resolve() admits only the backends above
 
 
-def make_llm(cfg):
-    """An LLM for an llm config (DictConfig or dict shaped like conf/llm/*.yaml, or a run config with ``llm``)."""
+def make_llm(cfg, trust_remote_code: bool = False):
+    """An LLM for an llm config (DictConfig or dict shaped like conf/llm/*.yaml, or a run config with ``llm``).
+
+    ``trust_remote_code``: the run's key of that name; a local model folder's own code runs only when it is true.
+    """
     cfg = resolve(cfg)
-    llm = make_backend(cfg)
+    llm = make_backend(cfg, trust_remote_code)
     if cfg.get("cache_dir"):
         llm = CachedLLM(llm, cfg["cache_dir"])
     if cfg.get("record"):

@@ -16,10 +16,11 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
-from pipeline.errors import LLMError
+from pipeline.errors import LLMError, RemoteCodeRefused
 from pipeline.llm.base import Backend
 from pipeline.llm.types import Generation, apply_stop
 from pipeline.llm.usage import Usage
+from pipeline.models import remote_code
 from pipeline.models.context import limit as context_limit
 from pipeline.models.context import prompt_problem
 
@@ -64,6 +65,7 @@ class TransformersBackend(Backend):
         batch_size: int,
         usage: Usage | None = None,
         chat_template_kwargs: dict | None = None,
+        trust_remote_code: bool = False,
     ):
         path = check_model_dir(model)
         super().__init__(str(model), usage, chat_template_kwargs)
@@ -75,8 +77,11 @@ class TransformersBackend(Backend):
         self.torch = torch
         self.device = _device(device)
         self.batch_size = batch_size
+        what = f"llm.model={model}"
         try:
-            self.tokenizer = AutoTokenizer.from_pretrained(path)
+            self.tokenizer = remote_code.load(AutoTokenizer.from_pretrained, path, trust_remote_code, what)
+        except RemoteCodeRefused:
+            raise
         except Exception as exc:  # noqa: BLE001 -- a broken tokenizer folder is the user's to fix: one line
             raise LLMError(f"llm.model={model}: cannot load its tokenizer: {exc}") from None
         if not getattr(self.tokenizer, "chat_template", None):
@@ -85,7 +90,8 @@ class TransformersBackend(Backend):
         if self.tokenizer.pad_token is None:
             self.tokenizer.pad_token = self.tokenizer.eos_token
         torch_dtype = "auto" if dtype == "auto" else getattr(torch, dtype)
-        self.net = AutoModelForCausalLM.from_pretrained(path, dtype=torch_dtype).to(self.device).eval()
+        net = remote_code.load(AutoModelForCausalLM.from_pretrained, path, trust_remote_code, what, dtype=torch_dtype)
+        self.net = net.to(self.device).eval()
         eos = self.net.generation_config.eos_token_id
         eos = eos if eos is not None else self.tokenizer.eos_token_id
         self.eos_ids = set(eos if isinstance(eos, list) else [eos]) - {None}

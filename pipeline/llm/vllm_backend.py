@@ -9,10 +9,11 @@ what else is in the batch.
 
 from __future__ import annotations
 
-from pipeline.errors import ConfigError, LLMError
+from pipeline.errors import ConfigError, LLMError, RemoteCodeRefused
 from pipeline.llm.base import Backend
 from pipeline.llm.types import Generation, apply_stop
 from pipeline.llm.usage import Usage
+from pipeline.models import remote_code
 from pipeline.models.context import limit as context_limit
 from pipeline.models.context import prompt_problem
 
@@ -43,6 +44,7 @@ class VLLMBackend(Backend):
         max_model_len: int | None,
         usage: Usage | None = None,
         chat_template_kwargs: dict | None = None,
+        trust_remote_code: bool = False,
     ):
         self.vllm = import_vllm()
         super().__init__(str(model), usage, chat_template_kwargs)
@@ -52,12 +54,15 @@ class VLLMBackend(Backend):
             "dtype": dtype,
             "tensor_parallel_size": tensor_parallel_size,
             "gpu_memory_utilization": gpu_memory_utilization,
+            "trust_remote_code": bool(trust_remote_code),  # the run's key: vLLM's own default may change
         }
         if max_model_len is not None:
             engine_args["max_model_len"] = max_model_len
         try:
             self.engine = self.vllm.LLM(**engine_args)
         except (OSError, ValueError) as exc:  # unknown model folder / id, bad engine settings
+            if not trust_remote_code and remote_code.is_refusal(exc):
+                raise RemoteCodeRefused(f"llm.model={model}") from None
             raise LLMError(f"vllm cannot load llm.model={model}: {exc}".splitlines()[0]) from None
 
     def _check_prompts(self, chats, params) -> None:

@@ -24,6 +24,9 @@ class Root:
     plugins: list[str] = field(metadata=rule(control=True))
     # null means every stage; an empty list is refused, not read as null (stage=all would run the whole chain).
     stages: list[str] | None = field(metadata=rule(min_len=1, control=True, expect="a non-empty list of stage names"))
+    # Whether a model folder's own code may run when it is loaded (pipeline.models.remote_code); not hashed: it
+    # decides whether such a folder loads at all, and the folders that load either way load the same.
+    trust_remote_code: bool = field(metadata=rule(control=True))
 
 
 @dataclass

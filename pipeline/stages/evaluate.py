@@ -163,7 +163,7 @@ class _ModelAnswers:
         if self._llm is None:
             from pipeline.llm import make_llm
 
-            self._llm = make_llm(model_llm_config(self.row, self.cfg))
+            self._llm = make_llm(model_llm_config(self.row, self.cfg), trust_remote_code=self.cfg.trust_remote_code)
         return self._llm
 
     def _chat(self, chat: list[dict]) -> list[dict]:

@@ -140,7 +140,8 @@ class _LLMDomains:
         from pipeline.llm import make_llm, sampling_params
 
         if self.llm is None:
-            self.llm, self.params = make_llm(self.cfg.llm), sampling_params(self.cfg.llm)
+            self.llm = make_llm(self.cfg.llm, trust_remote_code=self.cfg.trust_remote_code)
+            self.params = sampling_params(self.cfg.llm)
         outcomes = []
         for job in jobs:
             attempts: list[DomainAttempt] = []

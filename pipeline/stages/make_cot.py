@@ -156,7 +156,7 @@ class _LLMAnswers:
         from pipeline.llm.types import normalize_chat
 
         if self.llm is None:
-            self.llm = make_llm(self.cfg.llm)
+            self.llm = make_llm(self.cfg.llm, trust_remote_code=self.cfg.trust_remote_code)
         params = sampling_params(self.cfg.llm)
         seeds = [params.seed + s for s in seeds]
         gens = generate_rows(self.llm, [normalize_chat(c, i) for i, c in enumerate(chats)], params, seeds)
@@ -485,6 +485,7 @@ class MakeCot(Stage):
             [p.to_json() for p in pairs],
             tokenizer,
             max_length=ctx.cfg.train.max_length,
+            trust_remote_code=ctx.cfg.trust_remote_code,
         )
         st["rejected"] = dict(Counter(str(r.reason) for r in ctx.rejections))
         st["skipped"] = dict(self.skipped)

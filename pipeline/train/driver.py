@@ -180,7 +180,7 @@ def _train(ctx, method: Method, key: str) -> Outcome:
         _start_clean(ctx, key)
     state.wait_for_everyone()
     start = starting_model(ctx, method)
-    tok = load_tokenizer(start.path)
+    tok = load_tokenizer(start.path, ctx.cfg.trust_remote_code)
     max_length = ctx.cfg.train.max_length
     dd = data.load(ctx, method.dataset)
     measure = method.length(tok)
@@ -264,6 +264,7 @@ def _fit(ctx, method: Method, start: Start, tok, train: data.Filtered, evals: da
         peft is not None,
         ctx.output_path("model"),
         ctx.output_path("adapter"),
+        cfg.trust_remote_code,
     )
     return Fit(trainer, output, last, epoch_before, seconds, eval_loss, precision)
 

@@ -17,14 +17,23 @@ from pathlib import Path
 log = logging.getLogger("pipeline.train")
 
 
-def save_final(trainer, tokenizer, base_path: str, dtype, is_peft: bool, model_dir: Path, adapter_dir: Path) -> Path:
+def save_final(
+    trainer,
+    tokenizer,
+    base_path: str,
+    dtype,
+    is_peft: bool,
+    model_dir: Path,
+    adapter_dir: Path,
+    trust_remote_code: bool,
+) -> Path:
     """Write ``model_dir`` (and ``adapter_dir`` for LoRA): the stage's declared outputs; returns ``model_dir``."""
     tmp = model_dir.with_name(f".{model_dir.name}.tmp")
     target = adapter_dir if is_peft else tmp
     trainer.save_model(str(target))  # collective: every process takes part
     if trainer.accelerator.is_main_process:
         if is_peft:
-            _merge(base_path, adapter_dir, dtype, tmp)
+            _merge(base_path, adapter_dir, dtype, tmp, trust_remote_code)
         tokenizer.save_pretrained(tmp)  # with its chat template, so the model folder stands alone
         if model_dir.exists():
             shutil.rmtree(model_dir)
@@ -34,10 +43,15 @@ def save_final(trainer, tokenizer, base_path: str, dtype, is_peft: bool, model_d
     return model_dir
 
 
-def _merge(base_path: str, adapter_dir: Path, dtype, out: Path) -> None:
+def _merge(base_path: str, adapter_dir: Path, dtype, out: Path, trust_remote_code: bool) -> None:
     from peft import PeftModel
     from transformers import AutoModelForCausalLM
 
-    base = AutoModelForCausalLM.from_pretrained(base_path, dtype=dtype)
+    from pipeline.models import remote_code
+
+    # The same setting the training copy was loaded with: a base that loaded then loads now.
+    base = remote_code.load(
+        AutoModelForCausalLM.from_pretrained, base_path, trust_remote_code, f"model {base_path}", dtype=dtype
+    )
     merged = PeftModel.from_pretrained(base, str(adapter_dir)).merge_and_unload()
     merged.save_pretrained(out)

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 from omegaconf import DictConfig
 
-from pipeline.errors import PipelineError
+from pipeline.errors import PipelineError, RemoteCodeRefused
+from pipeline.models import remote_code
 from pipeline.models.folder import check_model_path
 from pipeline.stages import registry
 from pipeline.stages.base_model import BaseModel, base_model_path, base_model_source
@@ -51,11 +52,13 @@ def starting_model(ctx, method: Method) -> Start:
     return Start(str(path), start, start)
 
 
-def load_tokenizer(path: str):
+def load_tokenizer(path: str, trust_remote_code: bool):
     from transformers import AutoTokenizer
 
     try:
-        tok = AutoTokenizer.from_pretrained(path)
+        tok = remote_code.load(AutoTokenizer.from_pretrained, path, trust_remote_code, f"model {path}")
+    except RemoteCodeRefused:
+        raise
     except Exception as exc:  # noqa: BLE001 - tokenizer classes raise many kinds; the user's to fix: one line
         raise PipelineError(f"model {path}: cannot load its tokenizer: {exc}".splitlines()[0]) from None
     if not getattr(tok, "chat_template", None):
@@ -111,7 +114,11 @@ def load_model(path: str, cfg: DictConfig, precision: str):
         )
         kwargs["device_map"] = {"": PartialState().process_index}  # each process holds its own quantized copy
     try:
-        return AutoModelForCausalLM.from_pretrained(path, **kwargs)
+        return remote_code.load(
+            AutoModelForCausalLM.from_pretrained, path, cfg.trust_remote_code, f"model {path}", **kwargs
+        )
+    except RemoteCodeRefused:
+        raise
     except (OSError, ValueError) as exc:  # unreachable hub id, unknown architecture, broken weights
         raise PipelineError(f"model {path}: cannot load it: {exc}".splitlines()[0]) from None
 
