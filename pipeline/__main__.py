@@ -35,14 +35,18 @@ EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 1, 2, 3
 def _main(cfg: DictConfig) -> None:
     global _composed
     _composed = True
-    from pipeline import runner, sweep
+    from pipeline import runner, signals, sweep
 
+    signals.install()  # SIGTERM unwinds as Ctrl-C does; a generator's own KeyboardInterrupt is told apart
     try:
         sweep.name_job(cfg)  # a job of a sweep (-m) gets a run of its own: jobs never share a stage folder
         runner.run(cfg)
     except PipelineError as exc:
         log.error("error: %s", exc)
         sys.exit(exc.exit_code)
+    except signals.Terminated:
+        log.error("terminated (SIGTERM): finished records are kept; rerun the same command to resume")
+        signals.end_as_terminated()  # as SIGTERM says: the caller (a scheduler, `timeout`) sees the signal
     except KeyboardInterrupt:
         log.error("interrupted: finished records are kept; rerun the same command to resume")
         sys.exit(130)

@@ -106,6 +106,14 @@ class RemoteCodeRefused(PipelineError):
         return (type(self), (self.what,))
 
 
+class ForeignExit(PipelineError):
+    """A family's generator or a plugin tried to end the process (sys.exit, a KeyboardInterrupt of its own).
+
+    Let through, a ``sys.exit(0)`` ended the stage with exit status 0 and no manifest, which a chain or a script
+    reads as done. The message names whose code it was and what it did.
+    """
+
+
 class InconsistentDemosError(PipelineError):
     """The demonstrations cannot come from one STRIPS model with the given signature (action-model learning)."""
 

@@ -44,7 +44,7 @@ READY_FACTOR = 4
 class Executor(Protocol):
     def map(self, fn: Callable[[Any], Any], payloads: Sequence[Any], chunksize: int = 1) -> Iterator[Any]: ...
 
-    def close(self) -> None: ...
+    def close(self, wait: bool = True) -> None: ...
 
 
 class LocalExecutor:
@@ -62,9 +62,9 @@ class LocalExecutor:
             )
         return self._pool.map(fn, payloads, chunksize=max(1, chunksize))
 
-    def close(self) -> None:
+    def close(self, wait: bool = True) -> None:
         if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool.shutdown(wait=wait, cancel_futures=True)
             self._pool = None
 
 
@@ -170,9 +170,9 @@ class RayExecutor:
             for ref in order:
                 ray.cancel(ref)
 
-    def close(self) -> None:
+    def close(self, wait: bool = True) -> None:
         """Cancel what this executor's unfinished maps still run; Ray itself stays up for the next stage
-        (a local Ray ends with this process: Ray ties its processes to the driver's life)."""
+        (a local Ray ends with this process: Ray ties its processes to the driver's life). Nothing to ``wait`` for."""
         while self._open:
             self._open.pop().close()
 

@@ -38,6 +38,7 @@ from typing import Any
 
 import yaml
 
+from pipeline import signals
 from pipeline.errors import InputFileError, PipelineError
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
@@ -140,6 +141,11 @@ def load_generator(spec: str, where: Path | str) -> Callable:
         return getattr(importlib.import_module(module), attr or "generate")
     except (ImportError, AttributeError) as exc:
         raise InputFileError(f"{where}: generator '{spec}' cannot be loaded: {exc}") from None
+    except (SystemExit, KeyboardInterrupt) as exc:  # its module tried to end the process on import
+        if signals.from_signal(exc):
+            raise
+        words = signals.exit_words(exc)
+        raise InputFileError(f"{where}: generator '{spec}' cannot be loaded: importing it {words}") from None
 
 
 def generator_problems(family: Family, default: str, hint: str = "") -> list[str]:

@@ -31,8 +31,16 @@ from typing import Any
 
 from omegaconf import DictConfig
 
+from pipeline import signals
 from pipeline.config import check_folder, check_schema, stage_config, typed_config
-from pipeline.errors import ConfigError, MissingUpstreamError, PipelineError, StageFailed, UnknownStageError
+from pipeline.errors import (
+    ConfigError,
+    ForeignExit,
+    MissingUpstreamError,
+    PipelineError,
+    StageFailed,
+    UnknownStageError,
+)
 from pipeline.executor import Executor, make_executor
 from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash
 from pipeline.lock import clear_folder, stage_lock
@@ -235,9 +243,11 @@ class StageContext:
                     self.rejections += outcome.rejections
         return ordered
 
-    def close(self) -> None:
+    def close(self, wait: bool = True) -> None:
+        """End the executor; ``wait=False`` on an interrupt: running items are not waited for."""
         if self._executor is not None:
-            self._executor.close()
+            self._executor.close(wait)
+            self._executor = None
 
 
 @contextmanager
@@ -259,6 +269,10 @@ def _import_plugins(cfg: DictConfig) -> None:
             importlib.import_module(module)
         except ImportError as exc:
             raise ConfigError([f"plugins: cannot import '{module}': {exc}"]) from None
+        except (SystemExit, KeyboardInterrupt) as exc:  # its module tried to end the process on import
+            if signals.from_signal(exc):
+                raise
+            raise ConfigError([f"plugins: importing '{module}' {signals.exit_words(exc)}"]) from None
 
 
 def _stage_dir(cfg: DictConfig, name: str) -> Path:
@@ -364,6 +378,12 @@ def _execute(cfg: DictConfig, stage: Stage, stage_dir: Path, upstream: dict, has
         # The stage ran and could not do its job: what it dropped, and why, is what the user reads next.
         _write_rejected(ctx)
         raise
+    except (SystemExit, KeyboardInterrupt) as exc:
+        if signals.from_signal(exc):
+            ctx.close(wait=False)  # the pool's workers die with this process: finishing their items is for nothing
+            raise
+        # A plugin stage's (or a kind's) own sys.exit: exit 0 without a manifest would read as done.
+        raise ForeignExit(f"stage '{stage.name}' {signals.exit_words(exc)} before it finished (no manifest)") from None
     finally:
         ctx.close()
     counts = _finish_contract(ctx, summary)

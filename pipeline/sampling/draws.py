@@ -16,7 +16,8 @@ import random
 from dataclasses import asdict, dataclass
 from functools import cache
 
-from pipeline.errors import PipelineError
+from pipeline import signals
+from pipeline.errors import ForeignExit, PipelineError
 from pipeline.families import Family, load_family
 from pipeline.generators import Draft
 from pipeline.pddl import PlanningTask, load_task, parse_task, simulate
@@ -123,7 +124,15 @@ def make_draft(spec: DraftSpec) -> Draft:
     gen = family.generator_fn()
     if gen is None:
         return generic_draft(rng, spec)
-    return gen(rng, spec.size, spec.task_type, family)
+    try:
+        return gen(rng, spec.size, spec.task_type, family)
+    except (SystemExit, KeyboardInterrupt) as exc:
+        if signals.from_signal(exc):
+            raise
+        raise ForeignExit(
+            f"family '{family.name}': its generator {family.generator} {signals.exit_words(exc)} while drawing "
+            f"problem {spec.index} (size {spec.size}); a generator returns a Draft or raises an error"
+        ) from None
 
 
 def _task(draft: Draft, domain_file: str) -> PlanningTask:
@@ -144,6 +153,8 @@ def draw(spec: DrawSpec) -> Draw:
     try:
         draft = make_draft(d)
         task = _task(draft, d.domain_file)
+    except ForeignExit:
+        raise  # not a bad draw: the family's code tried to end the run
     except (PipelineError, ValueError) as exc:
         return Draw(d.index, d.size, d.task_type, Reason.DRAW_FAILED, f"generator produced an unusable problem: {exc}")
     s = task.strips

@@ -1,0 +1,63 @@
+"""A family's generator and a plugin are code the pipeline calls but did not write: whatever they do, the stage
+ends with a clear error or a rejected draw, never with exit status 0 and no manifest, never silently hung."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+from support.pipeline_run import config
+
+from pipeline import runner
+from pipeline.errors import PipelineError
+
+
+def family(tmp_path: Path, generator: str) -> Path:
+    """A one-example family whose problems come from ``support.misbehaving_family:<generator>``."""
+    folder = tmp_path / generator
+    (folder / "problems").mkdir(parents=True)
+    (folder / "domain.pddl").write_text(
+        "(define (domain d) (:predicates (p ?x) (q ?x))"
+        " (:action a :parameters (?x) :precondition (p ?x) :effect (and (q ?x) (not (p ?x)))))"
+    )
+    (folder / "problems" / "p.pddl").write_text(
+        "(define (problem s) (:domain d) (:objects o) (:init (p o)) (:goal (q o)))"
+    )
+    (folder / "description.md").write_text("p becomes q.\n")
+    (folder / "family.yaml").write_text(
+        f"generator: support.misbehaving_family:{generator}\nsizes: {{min: 1, max: 1}}\n"
+    )
+    return folder
+
+
+def raised_by(cfg) -> BaseException | None:
+    try:
+        runner.run(cfg)
+    except BaseException as exc:  # noqa: BLE001 -- a SystemExit or KeyboardInterrupt must not escape the test
+        return exc
+    return None
+
+
+@pytest.mark.parametrize(
+    "generator, words", [("exits", "called sys.exit(0)"), ("interrupts", "raised KeyboardInterrupt")]
+)
+def test_a_generator_that_ends_the_process_is_the_familys_error_not_exit_0(tmp_path, monkeypatch, generator, words):
+    # As under `python -m pipeline`: the handlers are installed and no signal came, so the interrupt is the code's.
+    monkeypatch.setattr("pipeline.signals._installed_pid", os.getpid())
+    monkeypatch.setattr("pipeline.signals._received", None)
+    folder = family(tmp_path, generator)
+    cfg = config(tmp_path, "stage=sample_problems", "run=t", f"families=[{folder}]", "sample.n=2")
+    exc = raised_by(cfg)
+    assert isinstance(exc, PipelineError) and exc.exit_code == 2, repr(exc)
+    assert str(exc).startswith(f"family '{generator}': its generator support.misbehaving_family:{generator} {words}")
+    assert not (tmp_path / "t" / "sample_problems" / "manifest.json").exists()
+    if generator == "interrupts":  # while a user's Ctrl-C (SIGINT came) is still the interrupt it is
+        monkeypatch.setattr("pipeline.signals._received", 2)
+        assert type(raised_by(cfg)) is KeyboardInterrupt
+
+
+def test_a_plugin_that_exits_on_import_is_a_config_error_naming_it(tmp_path):
+    exc = raised_by(config(tmp_path, "stage=sample_problems", "run=t", "plugins=[support.exiting_plugin]"))
+    assert isinstance(exc, PipelineError) and exc.exit_code == 2, repr(exc)
+    assert "plugins: importing 'support.exiting_plugin' called sys.exit(0)" in str(exc)
