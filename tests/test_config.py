@@ -158,6 +158,7 @@ def test_speed_and_control_keys_are_not_hashed():
             "trust_remote_code",
             "llm.record",
             "llm.cache_dir",
+            "sample.generator_timeout",
             "cot.llm.chunk",
             "train.activation_checkpointing",
             "train.save_steps",

@@ -20,6 +20,7 @@ labeler: optimal       # planner mode that labels optimal lengths, for families 
 optimal_timeout: 10    # seconds for the optimal planner per draw
 fallback_mode: lama    # when the optimal budget runs out: best plan of this planner, optimal=false
 fallback_timeout: 10
+generator_timeout: 10  # seconds a family's generator may take for one draw; past it the draw is rejected (timeout)
 generic:               # families without a generator: random walks from an example problem
   goal_atoms: {min: 1, max: 12}   # size knob: atoms of the goal's predicates the walk must make true
   max_walk: 400        # steps at most per walk

@@ -30,6 +30,7 @@ from pipeline.problems import cached_domain
 from pipeline.records.draw import Draw
 from pipeline.records.rejection import Reason
 from pipeline.sampling.canonical import exact_key, renaming_key
+from pipeline.sampling.deadline import Overtime, deadline
 from pipeline.work import Outcome
 
 # Part of every draw's cache key: bump it when what a draw records changes, so that cached draws made by older
@@ -63,9 +64,14 @@ class DrawSpec:
     fallback_mode: str
     fallback_timeout: float
     memory_mb: int
+    # Seconds the generator may take for the draft (sample.generator_timeout; None: no limit). Not in the key: a
+    # draft past it is a transient outcome, never cached, so the limit never changes a cached draw.
+    generator_timeout: float | None = None
 
     def key_parts(self) -> dict:
-        return {**asdict(self), "format": DRAW_FORMAT}
+        parts = {**asdict(self), "format": DRAW_FORMAT}
+        del parts["generator_timeout"]
+        return parts
 
 
 @cache
@@ -144,14 +150,25 @@ def _task(draft: Draft, domain_file: str) -> PlanningTask:
 
 
 def run_draw(spec: DrawSpec) -> Outcome:
-    """Generate and label one problem: an outcome with one Draw. Never raises for a bad draw: the Draw says why."""
-    return Outcome.keep(draw(spec))
+    """Generate and label one problem: an outcome with one Draw. Never raises for a bad draw: the Draw says why.
+
+    A draft the generator does not give within ``generator_timeout`` is a rejected draw (reason timeout) and a
+    transient outcome: not cached, so a rerun draws it again.
+    """
+    try:
+        return Outcome.keep(draw(spec))
+    except Overtime:
+        d = spec.draft
+        why = f"the generator gave no problem within sample.generator_timeout={spec.generator_timeout:g}s"
+        late = Draw(d.index, d.size, d.task_type, Reason.TIMEOUT, why)
+        return Outcome(records=[late], transient="generator timeout")
 
 
 def draw(spec: DrawSpec) -> Draw:
     d = spec.draft
     try:
-        draft = make_draft(d)
+        with deadline(spec.generator_timeout):
+            draft = make_draft(d)
         task = _task(draft, d.domain_file)
     except ForeignExit:
         raise  # not a bad draw: the family's code tried to end the run

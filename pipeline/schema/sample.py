@@ -67,4 +67,7 @@ class Sample:
     optimal_timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
     fallback_mode: PlannerMode
     fallback_timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    # Seconds a family's generator may take for one draw (pipeline.sampling.deadline). Speed, as llm.timeout: a
+    # draw past it is rejected for this run but never cached, so the limit changes no cached draw.
+    generator_timeout: float = field(metadata=rule(gt=0, speed=True, expect="seconds > 0"))
     generic: Generic

@@ -3,7 +3,10 @@ ends with a clear error or a rejected draw, never with exit status 0 and no mani
 
 from __future__ import annotations
 
+import _thread
+import json
 import os
+import threading
 from pathlib import Path
 
 import pytest
@@ -11,6 +14,9 @@ from support.pipeline_run import config
 
 from pipeline import runner
 from pipeline.errors import PipelineError
+
+# Seconds after which a stage that should have given up on a hung generator is taken for hung itself.
+HUNG = 20
 
 
 def family(tmp_path: Path, generator: str) -> Path:
@@ -61,3 +67,33 @@ def test_a_plugin_that_exits_on_import_is_a_config_error_naming_it(tmp_path):
     exc = raised_by(config(tmp_path, "stage=sample_problems", "run=t", "plugins=[support.exiting_plugin]"))
     assert isinstance(exc, PipelineError) and exc.exit_code == 2, repr(exc)
     assert "plugins: importing 'support.exiting_plugin' called sys.exit(0)" in str(exc)
+
+
+def test_a_generator_that_never_returns_is_a_rejected_draw_not_a_hung_stage(tmp_path):
+    from pipeline.errors import StageFailed
+    from pipeline.records import Reason
+
+    folder = family(tmp_path, "hangs")
+    cfg = config(
+        tmp_path,
+        "stage=sample_problems",
+        "run=t",
+        f"families=[{folder}]",
+        "sample.n=1",
+        "sample.max_draws_per_problem=2",
+        "sample.generator_timeout=0.2",
+    )
+    # Without a limit the stage never returns: after a while the test interrupts it (a KeyboardInterrupt).
+    watchdog = threading.Timer(HUNG, _thread.interrupt_main)
+    watchdog.start()
+    try:
+        exc = raised_by(cfg)
+    finally:
+        watchdog.cancel()
+    assert isinstance(exc, StageFailed) and "timeout" in str(exc), repr(exc)
+    rejected = [json.loads(line) for line in (tmp_path / "t" / "sample_problems" / "rejected.jsonl").open()]
+    assert [r["reason"] for r in rejected] == [Reason.TIMEOUT] * 2
+    assert rejected[0]["detail"] == "the generator gave no problem within sample.generator_timeout=0.2s"
+    # Not cached: a rerun (with a longer limit, say) draws them again
+    cache = tmp_path / "t" / "sample_problems" / "cache.jsonl"
+    assert not cache.exists() or not cache.read_text().strip()

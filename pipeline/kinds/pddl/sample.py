@@ -143,6 +143,7 @@ class FamilySampler:
             s.fallback_mode,
             s.fallback_timeout,
             self.ctx.cfg.planner.memory_mb,
+            s.generator_timeout,
         )
 
     def _batch(self, bar) -> None:
