@@ -7,9 +7,9 @@ import _thread
 import json
 import os
 import threading
-from pathlib import Path
 
 import pytest
+from support.misbehaving_family import family
 from support.pipeline_run import config
 
 from pipeline import runner
@@ -17,24 +17,6 @@ from pipeline.errors import PipelineError
 
 # Seconds after which a stage that should have given up on a hung generator is taken for hung itself.
 HUNG = 20
-
-
-def family(tmp_path: Path, generator: str) -> Path:
-    """A one-example family whose problems come from ``support.misbehaving_family:<generator>``."""
-    folder = tmp_path / generator
-    (folder / "problems").mkdir(parents=True)
-    (folder / "domain.pddl").write_text(
-        "(define (domain d) (:predicates (p ?x) (q ?x))"
-        " (:action a :parameters (?x) :precondition (p ?x) :effect (and (q ?x) (not (p ?x)))))"
-    )
-    (folder / "problems" / "p.pddl").write_text(
-        "(define (problem s) (:domain d) (:objects o) (:init (p o)) (:goal (q o)))"
-    )
-    (folder / "description.md").write_text("p becomes q.\n")
-    (folder / "family.yaml").write_text(
-        f"generator: support.misbehaving_family:{generator}\nsizes: {{min: 1, max: 1}}\n"
-    )
-    return folder
 
 
 def raised_by(cfg) -> BaseException | None:

@@ -267,3 +267,37 @@ def test_the_watchdog_cleans_what_is_still_listed_at_end_of_file_and_ignores_sig
         sleeper.wait()
         watchdog.kill()
         watchdog.wait()
+
+
+@pytest.mark.slow  # a CLI start (imports, config) and the signal: 5-10 s on a loaded machine
+def test_sigterm_of_a_stage_says_what_ctrl_c_says_and_still_ends_as_sigterm(tmp_path):
+    """`timeout`, Slurm and `docker stop` send SIGTERM: the run once ended with no word of what was kept."""
+    from support.misbehaving_family import family
+
+    out = tmp_path / "out"
+    env = {**os.environ, "TMPDIR": str(tmp_path), "PYTHONPATH": str(REPO / "tests")}
+    cmd = [
+        sys.executable,
+        "-m",
+        "pipeline",
+        "stage=sample_problems",
+        "run=t",
+        f"outputs_dir={out}",
+        f"families=[{family(tmp_path, 'hangs')}]",  # busy in its generator until the signal comes
+        "sample.generator_timeout=600",
+        "workers=1",
+    ]
+    proc = subprocess.Popen(cmd, cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    lock = out / "t" / "sample_problems" / ".lock"
+    try:
+        _wait_for(lock.exists, STARTUP, "the stage to start")
+        time.sleep(0.5)  # into the generator
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=10)
+    finally:
+        proc.kill()
+        proc.wait()
+    assert proc.returncode == -signal.SIGTERM, err[-2000:]  # a shell sees 143, as for a plain SIGTERM
+    assert "terminated (SIGTERM): finished records are kept; rerun the same command to resume" in err, err[-2000:]
+    assert "Traceback" not in err
+    assert not lock.exists()  # unwound: the lock is released for the rerun

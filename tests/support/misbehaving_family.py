@@ -2,6 +2,7 @@
 
 import sys
 import time
+from pathlib import Path
 
 
 def exits(rng, size, task_type, family):
@@ -18,3 +19,21 @@ def hangs(rng, size, task_type, family):
             time.sleep(0.01)
         except Exception:  # noqa: BLE001, S112 -- the point: the time limit is not an Exception
             continue
+
+
+def family(tmp_path: Path, generator: str) -> Path:
+    """A one-example family folder whose problems come from ``support.misbehaving_family:<generator>``."""
+    folder = tmp_path / generator
+    (folder / "problems").mkdir(parents=True)
+    (folder / "domain.pddl").write_text(
+        "(define (domain d) (:predicates (p ?x) (q ?x))"
+        " (:action a :parameters (?x) :precondition (p ?x) :effect (and (q ?x) (not (p ?x)))))"
+    )
+    (folder / "problems" / "p.pddl").write_text(
+        "(define (problem s) (:domain d) (:objects o) (:init (p o)) (:goal (q o)))"
+    )
+    (folder / "description.md").write_text("p becomes q.\n")
+    (folder / "family.yaml").write_text(
+        f"generator: support.misbehaving_family:{generator}\nsizes: {{min: 1, max: 1}}\n"
+    )
+    return folder
