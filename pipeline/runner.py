@@ -378,10 +378,12 @@ def _execute(cfg: DictConfig, stage: Stage, stage_dir: Path, upstream: dict, has
         # The stage ran and could not do its job: what it dropped, and why, is what the user reads next.
         _write_rejected(ctx)
         raise
-    except (SystemExit, KeyboardInterrupt) as exc:
-        if signals.from_signal(exc):
-            ctx.close(wait=False)  # the pool's workers die with this process: finishing their items is for nothing
-            raise
+    except KeyboardInterrupt:
+        # Ctrl-C or SIGTERM (a generator's own KeyboardInterrupt was told apart where it was called, in make_draft;
+        # a test stage raises one to stand for Ctrl-C). The pool's workers die with this process: not waited for.
+        ctx.close(wait=False)
+        raise
+    except SystemExit as exc:
         # A plugin stage's (or a kind's) own sys.exit: exit 0 without a manifest would read as done.
         raise ForeignExit(f"stage '{stage.name}' {signals.exit_words(exc)} before it finished (no manifest)") from None
     finally:
