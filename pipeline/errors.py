@@ -125,6 +125,18 @@ class StageRunning(PipelineError):
         super().__init__(f"stage {stage} of run {run} is running (pid {pid}); wait for it to end, or use another run=")
 
 
+class RelatedStageRunning(StageRunning):
+    """A stage of the same run that this one reads, or that reads this one, is running (the run-level lock)."""
+
+    def __init__(self, stage: str, other: str, upstream: bool, run: str, pid: str):
+        why = f"stage {stage} reads what it writes" if upstream else f"it reads what stage {stage} writes"
+        PipelineError.__init__(
+            self,
+            f"stage {other} of run {run} is running (pid {pid}), and {why}: wait for it to end before "
+            f"starting {stage}, or use another run=",
+        )
+
+
 class OutputLocationError(PipelineError):
     """An output folder cannot be created or written."""
 

@@ -8,8 +8,9 @@
 - ``manifest.json`` is written last and atomically: config, config hash,
   upstream manifest hashes, counts, timings, package versions. A stage folder
   without a manifest is an unfinished stage.
-- one process runs a stage folder at a time (:mod:`pipeline.lock`); a folder that cannot be
-  written is a clear error before any work.
+- one process runs a stage folder at a time (:mod:`pipeline.lock`), and a stage does not start
+  while a stage of the same run that it reads, or that reads it, is running (the run-level lock);
+  a folder that cannot be written is a clear error before any work.
 """
 
 from __future__ import annotations
@@ -38,16 +39,17 @@ from pipeline.errors import (
     ForeignExit,
     MissingUpstreamError,
     PipelineError,
+    RelatedStageRunning,
     StageFailed,
     UnknownStageError,
 )
 from pipeline.executor import Executor, make_executor
 from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash
-from pipeline.lock import clear_folder, stage_lock
+from pipeline.lock import clear_folder, running, stage_lock
 from pipeline.outputs import MANIFEST, Output, RunReader, write_output
 from pipeline.progress import Bar
 from pipeline.records import Rejection
-from pipeline.stages import Stage, chain, registry
+from pipeline.stages import Stage, chain, registry, related
 from pipeline.store import CACHE_FILE, REJECTED_FILE, WorkCache
 from pipeline.work import Item, Outcome
 
@@ -351,13 +353,32 @@ def execute(cfg: DictConfig, stage: Stage) -> dict:
     Under a multi-process launch every rank runs the stage (training shards its batches over
     them), but only the main process clears the folder and writes the manifest.
     """
+    main = is_main_process()
+    if main:  # before the upstream manifests are read: a running upstream stage has none, and is the cause
+        _refuse_if_related_running(cfg, stage)
     upstream, hashes = _upstream(cfg, stage)
     stage_dir = _stage_dir(cfg, stage.name)
-    if not is_main_process():  # the main process holds the folder's lock for every rank
+    if not main:  # the main process holds the folder's lock for every rank
         return _execute(cfg, stage, stage_dir, upstream, hashes)
     check_folder(stage_dir, "the stage folder")  # before any work: a folder we cannot write is exit 2
     with stage_lock(stage_dir, stage.name, cfg.run):
+        # Again under our own lock: of two related stages started at once, each sees the other.
+        _refuse_if_related_running(cfg, stage)
         return _execute(cfg, stage, stage_dir, upstream, hashes)
+
+
+def _refuse_if_related_running(cfg: DictConfig, stage: Stage) -> None:
+    """The run-level lock: a stage does not start while a stage it reads, or one that reads it, runs in the run.
+
+    Each running stage holds its own folder's lock (:mod:`pipeline.lock`); this asks the folders of the stages
+    related to this one (:func:`pipeline.stages.related`, from each stage's reads), so unrelated stages of one
+    run (benchmark and solve) still run side by side.
+    """
+    upstream, downstream = related(stage.name, cfg)
+    for name, is_upstream in [*((n, True) for n in upstream), *((n, False) for n in downstream)]:
+        pid = running(_stage_dir(cfg, name))
+        if pid is not None:
+            raise RelatedStageRunning(stage.name, name, is_upstream, cfg.run, pid)
 
 
 def _execute(cfg: DictConfig, stage: Stage, stage_dir: Path, upstream: dict, hashes: dict) -> dict:

@@ -288,6 +288,31 @@ def chain(cfg: DictConfig | None = None) -> list[str]:
     return _order(made, lambda n: (*made[n].after(), *_needs(made[n], cfg)))
 
 
+def _reads(name: str, cfg: DictConfig, stages: dict[str, type[Stage]]) -> set[str]:
+    """Every stage ``name`` reads in this run, directly or through others (its needs and its optional stages)."""
+    seen: set[str] = set()
+    todo = [name]
+    while todo:
+        stage = stages[todo.pop()]()
+        for up in (*_needs(stage, cfg), *stage.optional):
+            if up in stages and up not in seen and up != name:
+                seen.add(up)
+                todo.append(up)
+    return seen
+
+
+def related(name: str, cfg: DictConfig) -> tuple[list[str], list[str]]:
+    """The stages ``name`` reads in this run (upstream), and those that read it (downstream), in chain order.
+
+    The run-level lock's question (pipeline.runner): while one of them runs, ``name`` must not start, or one would
+    read what the other is rewriting (``force=true`` of sample_problems wiped the solutions solve was writing).
+    """
+    stages = registry()
+    up = _reads(name, cfg, stages)
+    down = {other for other in stages if other != name and name in _reads(other, cfg, stages)}
+    return [n for n in stages if n in up], [n for n in stages if n in down]
+
+
 def unregister(name: str) -> None:
     """Remove a stage (for tests that register their own)."""
     global _ordered

@@ -89,3 +89,42 @@ def test_a_read_only_stage_folder_is_exit_2_naming_it():
         assert list(stage_dir.iterdir()) == []  # refused before any work
     finally:
         shutil.rmtree(out)
+
+
+def _hold(stage_dir) -> subprocess.Popen:
+    proc = subprocess.Popen([sys.executable, "-c", HOLD, str(stage_dir)], stdout=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "held"
+    return proc
+
+
+def test_a_stage_does_not_start_while_a_stage_of_the_run_it_reads_or_that_reads_it_runs(tmp_path):
+    """The issue's case: sample_problems force=true while solve ran wiped the solutions solve was writing."""
+    runner.run(config(tmp_path, *COUNT))
+    work = tmp_path / "demo" / "count" / "squares.jsonl"
+    before = work.read_text()
+    downstream = _hold(tmp_path / "demo" / "after_count")  # after_count reads count: it is running
+    try:
+        expected = (
+            f"stage after_count of run demo is running \\(pid {downstream.pid}\\), and it reads what stage count writes"
+        )
+        with pytest.raises(StageRunning, match=expected) as raised:
+            runner.run(config(tmp_path, *COUNT, "force=true"))
+        assert raised.value.exit_code == 2
+        assert work.read_text() == before  # nothing wiped under the reader
+    finally:
+        downstream.kill()
+        downstream.wait()
+    upstream = _hold(tmp_path / "demo" / "count")  # and the other way: count rewriting what after_count reads
+    try:
+        with pytest.raises(StageRunning, match=f"stage count of run demo is running \\(pid {upstream.pid}\\), and "):
+            runner.run(config(tmp_path, *COUNT, "stage=after_count"))
+        assert not (tmp_path / "demo" / "after_count" / "summary.json").exists()
+    finally:
+        upstream.kill()
+        upstream.wait()
+    sibling = _hold(tmp_path / "demo" / "peek")  # reads count too, but neither reads the other: both may run
+    try:
+        assert runner.run(config(tmp_path, *COUNT, "stage=after_count"))[-1]["stage"] == "after_count"
+    finally:
+        sibling.kill()
+        sibling.wait()
