@@ -92,6 +92,28 @@ class LLMError(PipelineError):
     """
 
 
+class RemoteCodeRefused(PipelineError):
+    """A model folder needs its own code to load (auto_map) and the run does not allow it (models/remote_code.py)."""
+
+    def __init__(self, what: str):
+        self.what = what
+        super().__init__(
+            f"{what}: the folder ships its own code (auto_map in its config.json), which runs only with "
+            "trust_remote_code=true; set it if you trust that code, or use a folder transformers loads by itself"
+        )
+
+    def __reduce__(self):  # rebuilt from its subject in a worker's parent, not from the whole message
+        return (type(self), (self.what,))
+
+
+class ForeignExit(PipelineError):
+    """A family's generator or a plugin tried to end the process (sys.exit, a KeyboardInterrupt of its own).
+
+    Let through, a ``sys.exit(0)`` ended the stage with exit status 0 and no manifest, which a chain or a script
+    reads as done. The message names whose code it was and what it did.
+    """
+
+
 class InconsistentDemosError(PipelineError):
     """The demonstrations cannot come from one STRIPS model with the given signature (action-model learning)."""
 
@@ -101,6 +123,18 @@ class StageRunning(PipelineError):
 
     def __init__(self, stage: str, run: str, pid: str):
         super().__init__(f"stage {stage} of run {run} is running (pid {pid}); wait for it to end, or use another run=")
+
+
+class RelatedStageRunning(StageRunning):
+    """A stage of the same run that this one reads, or that reads this one, is running (the run-level lock)."""
+
+    def __init__(self, stage: str, other: str, upstream: bool, run: str, pid: str):
+        why = f"stage {stage} reads what it writes" if upstream else f"it reads what stage {stage} writes"
+        PipelineError.__init__(
+            self,
+            f"stage {other} of run {run} is running (pid {pid}), and {why}: wait for it to end before "
+            f"starting {stage}, or use another run=",
+        )
 
 
 class OutputLocationError(PipelineError):
