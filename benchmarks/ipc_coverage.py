@@ -40,6 +40,7 @@ class DomainRow:
     solved: dict[str, int] = field(default_factory=dict)  # mode -> problems solved
     seconds: dict[str, float] = field(default_factory=dict)  # mode -> summed time of the solved ones
     plans: int = 0  # plans checked against VAL (found plans and their variants)
+    val_unread: int = 0  # problems VAL itself cannot read ("Problem in domain definition!"): nothing to compare
     disagreements: list[str] = field(default_factory=list)
 
 
@@ -96,7 +97,13 @@ def domain_row(folder: Path, modes: list[str], n: int, timeout: float, rng: rand
             if plan not in checked:
                 checked += [plan, *fuzzed(plan, by_type, strips.objects, rng)]
         if checked:
-            count, wrong = compare(domain, problem, checked)
+            try:
+                count, wrong = compare(domain, problem, checked)
+            except AssertionError as exc:  # VAL printed no verdict: it could not read the domain or problem
+                if "VAL gave no verdict" not in str(exc):
+                    raise
+                row.val_unread += 1
+                continue
             row.plans += count
             row.disagreements += wrong
     return row
@@ -108,7 +115,10 @@ def table(rows: list[DomainRow], modes: list[str]) -> str:
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for r in rows:
         cells = [r.domain, f"{r.parsed}/{r.problems}", *[str(r.solved.get(m, 0)) for m in cols]]
-        cells += [f"{r.plans - len(r.disagreements)}/{r.plans}", r.refused.replace("|", "/")[:90]]
+        agree = f"{r.plans - len(r.disagreements)}/{r.plans}" + (
+            f" (VAL cannot read {r.val_unread})" if r.val_unread else ""
+        )
+        cells += [agree, r.refused.replace("|", "/")[:90]]
         lines.append("| " + " | ".join(cells) + " |")
     classical = [r for r in rows if r.classical]
     totals = [
@@ -151,7 +161,10 @@ def main(argv=None) -> int:
     rows = []
     t0 = time.perf_counter()
     for i, folder in enumerate(folders, 1):
-        row = domain_row(folder, modes, args.problems, args.timeout, rng)
+        try:
+            row = domain_row(folder, modes, args.problems, args.timeout, rng)
+        except Exception as exc:  # noqa: BLE001 -- one domain's crash is a finding of this benchmark, not its end
+            row = DomainRow(folder.name, refused=f"crash: {type(exc).__name__}: {_first_line(exc)}")
         rows.append(row)
         solved = " ".join(f"{m}={v}" for m, v in row.solved.items())
         print(
