@@ -109,6 +109,18 @@ def domain_row(folder: Path, modes: list[str], n: int, timeout: float, rng: rand
     return row
 
 
+def distinct(folders: list[Path]) -> list[Path]:
+    """The first folder (in name order) of each domain name its domain files define."""
+    from pipeline.pddl.parse import domain_name_of, read_text
+
+    seen: dict[str, Path] = {}
+    for folder in folders:
+        domains = sorted(p for p in folder.glob("*domain*.pddl"))
+        name = domain_name_of(read_text(domains[0])) if domains else folder.name
+        seen.setdefault(name, folder)
+    return sorted(seen.values())
+
+
 def table(rows: list[DomainRow], modes: list[str]) -> str:
     cols = [*modes, "fd-lama-first"]
     head = ["domain", "parsed", *[f"solved: {m}" for m in cols], "plans vs VAL", "refused"]
@@ -141,6 +153,11 @@ def main(argv=None) -> int:
     ap.add_argument("--modes", nargs="+", default=None, help="pipeline.solve modes (default: ff lama-first)")
     ap.add_argument("--seed", type=int, default=0, help="the broken variants' seed")
     ap.add_argument("--json", type=Path, help="also write the rows as JSON")
+    ap.add_argument(
+        "--distinct",
+        action="store_true",
+        help="one folder a domain name (IPC ships one domain in several tracks: barman-opt11, barman-sat11, ...)",
+    )
     args = ap.parse_args(argv)
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))  # the VAL oracle lives with the tests
     from pipeline.planners import MODES
@@ -157,6 +174,8 @@ def main(argv=None) -> int:
         if missing:
             ap.error(f"--domains: no folder {', '.join(missing)} under {args.dir}")
         folders = [p for p in folders if p.name in args.domains]
+    if args.distinct:
+        folders = distinct(folders)
     rng = random.Random(args.seed)
     rows = []
     t0 = time.perf_counter()
