@@ -6,6 +6,8 @@ exit codes (2 for bad input or configuration), so helpers never call sys.exit.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 
 class PipelineError(Exception):
     """Root of every error the pipeline reports as a clear message (no traceback)."""
@@ -60,13 +62,11 @@ class PDDLError(PipelineError):
 class UnsupportedRequirementError(PipelineError):
     """The PDDL uses a feature outside the supported STRIPS fragment."""
 
-    def __init__(self, file: str, requirement: str, detail: str = ""):
+    def __init__(self, file: str, requirement: str, detail: str = "", supported: Iterable[str] = ()):
         self.file, self.requirement = file, requirement
-        from pipeline.pddl.parse import SUPPORTED_REQUIREMENTS  # here: parse imports this module
-
         extra = f" ({detail})" if detail else ""
-        supported = " ".join(sorted(SUPPORTED_REQUIREMENTS))
-        super().__init__(f"{file}: requirement {requirement} is not supported{extra}; supported: {supported}")
+        listed = f"; supported: {' '.join(sorted(supported))}" if supported else ""
+        super().__init__(f"{file}: requirement {requirement} is not supported{extra}{listed}")
 
 
 class InputFileError(PipelineError):

@@ -85,10 +85,10 @@ def test_malformed_pddl_is_file_line_col_and_exit_2(tmp_path, name):
 
 @pytest.mark.parametrize("name", ["solve", "validate"])
 def test_unsupported_requirement_exit_2(name):
-    dom = FIXTURES / "unsupported" / "conditional.pddl"
+    dom = FIXTURES / "unsupported" / "numeric.pddl"
     args = [dom, P03] + (["/dev/null"] if name == "validate" else [])
     r = tool(name, *args)
-    assert r.returncode == 2 and ":conditional-effects" in r.stderr and "Traceback" not in r.stderr
+    assert r.returncode == 2 and ":numeric-fluents" in r.stderr and "Traceback" not in r.stderr
 
 
 def test_missing_plan_file_exit_2(tmp_path):

@@ -85,7 +85,7 @@ def axioms_as_actions(domain_text: str) -> str:
 
 def axiom_from_up(action) -> Axiom:
     """The Axiom an action made by :func:`axioms_as_actions` stands for."""
-    from pipeline.pddl.ground import Axiom, LiftedAtom
+    from pipeline.pddl.atoms import Axiom, LiftedAtom
 
     params = {p.name: i for i, p in enumerate(action.parameters)}
     (effect,) = action.effects

@@ -28,7 +28,7 @@ from pipeline.errors import SchemaError
 if TYPE_CHECKING:
     from unified_planning.model import FNode
 
-    from pipeline.pddl.ground import Atom
+    from pipeline.pddl.atoms import Atom
 
 Lifted = tuple
 
@@ -90,7 +90,7 @@ def disj(parts: Sequence[Conj]) -> Conj:
 
 def from_up(node: FNode, scope: dict[str, int], depth: int | None = None) -> Lifted:
     """A lifted formula of an expression; ``scope`` maps parameter (and variable) names to binding slots."""
-    from pipeline.pddl.ground import LiftedAtom
+    from pipeline.pddl.atoms import LiftedAtom
 
     depth = len(scope) if depth is None else depth
     if node.is_true():

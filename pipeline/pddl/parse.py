@@ -178,7 +178,9 @@ def declared_requirements(text: str, file: str) -> list[tuple[str, int, int]]:
 def check_declared_requirements(text: str, file: str) -> None:
     for req, line, col in declared_requirements(text, file):
         if req not in SUPPORTED_REQUIREMENTS:
-            raise UnsupportedRequirementError(f"{file}:{line}:{col}", req, "declared in :requirements")
+            raise UnsupportedRequirementError(
+                f"{file}:{line}:{col}", req, "declared in :requirements", SUPPORTED_REQUIREMENTS
+            )
     # Fast Downward and VAL read a :derived rule whatever :requirements says (IPC's optical-telegraphs and
     # philosophers declare only :equality), and so do we; the warning names what the domain should declare.
     derived = _DERIVED.search(strip_comments(text))
@@ -417,7 +419,9 @@ def _check_features(problem: Problem, file: str, text: str) -> None:
             req = _requirement_for(feature)
             where = _locate(text, req)
             place = f"{file}:{where[0]}:{where[1]}" if where else file
-            raise UnsupportedRequirementError(place, req, f"the PDDL uses {feature.lower().replace('_', ' ')}")
+            raise UnsupportedRequirementError(
+                place, req, f"the PDDL uses {feature.lower().replace('_', ' ')}", SUPPORTED_REQUIREMENTS
+            )
 
 
 @dataclass

@@ -19,6 +19,13 @@ CONFIGS = {
 def run_pyperplan(task: PlanningTask, mode: str, timeout: float, memory_mb: int) -> SolveResult:
     search, heuristic = CONFIGS[mode]
     result = SolveResult(status=SolveStatus.ERROR, mode=mode, planner=f"pyperplan:{search}+{heuristic}")
+    beyond = task.strips.adl_features()
+    if beyond:  # pyperplan's parser reads STRIPS only: say so instead of quoting its parse error
+        result.message = (
+            f"pyperplan reads STRIPS only; this task uses {', '.join(beyond)}: use a Fast Downward mode "
+            "(lama-first, ff, lama, optimal)"
+        )
+        return result
     start = time.monotonic()
     with TempDir("pyperplan") as tmp:
         domain, problem = tmp / "domain.pddl", tmp / "problem.pddl"

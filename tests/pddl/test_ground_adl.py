@@ -16,7 +16,8 @@ from pipeline.pddl.derived import axioms_as_actions, strata
 from pipeline.pddl.ground import AdlGroundAction, GroundAction, StripsTask
 
 ADL = Path(__file__).resolve().parents[1] / "fixtures" / "adl"
-UNSUPPORTED = Path(__file__).resolve().parents[1] / "fixtures" / "unsupported"
+FIXTURES = Path(__file__).resolve().parents[1] / "fixtures"
+UNSUPPORTED = FIXTURES / "unsupported"
 UP_PDDL = Path(unified_planning.__file__).parent / "test" / "pddl"
 BW = Path(__file__).resolve().parents[2] / "domains" / "blocksworld"
 
@@ -123,7 +124,7 @@ def test_derived_atoms_follow_every_step():
 
 
 def test_a_domain_that_negates_its_own_derived_predicate_is_refused():
-    domain = (UNSUPPORTED / "derived.pddl").read_text().replace("(:derived (q) (p))", "(:derived (q) (not (q)))")
+    domain = (FIXTURES / "derived.pddl").read_text().replace("(:derived (q) (p))", "(:derived (q) (not (q)))")
     task = parse_task(domain, "(define (problem x) (:domain der) (:init) (:goal (p)))")
     with pytest.raises(SchemaError, match="not stratifiable"):
         _ = task.strips.init

@@ -47,3 +47,10 @@ def test_unit_cost_text_keeps_an_action_whose_only_effect_was_its_cost():
     assert not plain.strips.has_costs
     assert {a.name for a in plain.problem.actions} == {"tick", "go"}
     assert len(unit_cost_text(domain)) == len(domain)  # blanked in place: positions in errors stay right
+
+
+def test_pyperplan_says_it_reads_strips_only():
+    task = load_task(ELEVATORS / "domain.pddl", ELEVATORS / "problem.pddl")
+    result = solve(task, mode="pyperplan", timeout=10)
+    assert result.status.value == "error"
+    assert "pyperplan reads STRIPS only; this task uses action costs" in result.message
