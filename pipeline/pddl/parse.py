@@ -409,11 +409,26 @@ def _costs_only(problem: Problem) -> bool:
     return not any(not f.type.is_bool_type() for g in problem.goals for f in fluents_of(g))
 
 
+def _minimises_total_cost(problem: Problem) -> bool:
+    """Whether the problem's only metric is ``minimize (total-cost)`` read as an expression on the final state."""
+    from pipeline.pddl.ground import TOTAL_COST
+
+    metrics = problem.quality_metrics
+    if len(metrics) != 1 or not metrics[0].is_minimize_expression_on_final_state():
+        return False
+    expr = metrics[0].expression
+    return expr.is_fluent_exp() and expr.fluent().name == TOTAL_COST
+
+
 def _check_features(problem: Problem, file: str, text: str) -> None:
     features = set(problem.kind.features)
     allowed = ALLOWED_FEATURES
     if features & COST_AS_NUMERIC_FEATURES and _costs_only(problem):
         allowed = ALLOWED_FEATURES | COST_AS_NUMERIC_FEATURES
+        if _minimises_total_cost(problem):
+            # unified-planning reads (:metric minimize (total-cost)) as a final-state metric, not action
+            # costs, when a cost reads a function (agricola's (group_worker_cost ?w)): the same costs
+            allowed = allowed | {"FINAL_VALUE"}
     for feature in sorted(features):
         if feature not in allowed:
             req = _requirement_for(feature)

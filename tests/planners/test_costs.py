@@ -54,3 +54,24 @@ def test_pyperplan_says_it_reads_strips_only():
     result = solve(task, mode="pyperplan", timeout=10)
     assert result.status.value == "error"
     assert "pyperplan reads STRIPS only; this task uses action costs" in result.message
+
+
+def test_costs_without_a_total_cost_init_are_costs(tmp_path):
+    # agricola's problems set no (= (total-cost) 0): unified-planning then reads the metric as a final-state
+    # expression, not action costs; Fast Downward and VAL read the same costs either way.
+    domain = """(define (domain c) (:requirements :strips :typing :action-costs)
+    (:types w) (:predicates (p ?x - w) (done))
+    (:functions (total-cost) - number (wc ?x - w) - number)
+    (:action a :parameters (?x - w) :precondition (p ?x) :effect (and (done) (increase (total-cost) (wc ?x))))
+    (:action b :parameters () :precondition () :effect (and (increase (total-cost) 1))))"""
+    problem = """(define (problem q) (:domain c) (:objects w1 w2 - w) (:init (p w1) (p w2) (= (wc w1) 5) (= (wc w2) 3))
+    (:goal (done)) (:metric minimize (total-cost)))"""
+    (tmp_path / "d.pddl").write_text(domain)
+    (tmp_path / "p.pddl").write_text(problem)
+    task = load_task(tmp_path / "d.pddl", tmp_path / "p.pddl")
+    assert task.strips.has_costs
+    best = solve(task, mode="optimal", timeout=30)
+    assert best.plan == ["(a w2)"] and best.cost == 3
+    plans = [["(b)", "(a w1)"], ["(a w2)"]]
+    vals = val_details(tmp_path / "d.pddl", tmp_path / "p.pddl", plans)
+    assert [plan_cost(task.strips, p) for p in plans] == [v.cost for v in vals] == [6, 3]
