@@ -104,30 +104,32 @@ def _sections(text: str):
         yield m.group(1), m.end(), closing(text, m.start())
 
 
-def _type_declarations(text: str) -> list[tuple[str, str, int]]:
-    """(type, parent, offset of the type's name) of each name in ``(:types a b - t c - u d)``, in order."""
+def _type_declarations(text: str) -> list[tuple[str, str, int, tuple[int, int] | None]]:
+    """(type, parent, offset of the type's name, span of its group's ``- parent``) of each name in
+    ``(:types a b - t c - u d)``, in order (the span None for the names under ``object`` by default)."""
     out = []
     for keyword, start, end in _sections(text):
         if keyword != ":types":
             continue
         pending: list[tuple[str, int]] = []
-        tokens = [(m.group(0), m.start()) for m in re.finditer(r"[^\s()]+", text[start : end - 1])]
+        tokens = [(m.group(0), m.start(), m.end()) for m in re.finditer(r"[^\s()]+", text[start : end - 1])]
         i = 0
         while i < len(tokens):
             if tokens[i][0] == "-" and i + 1 < len(tokens):
-                out += [(t, tokens[i + 1][0], start + at) for t, at in pending]
+                dash = (start + tokens[i][1], start + tokens[i + 1][2])
+                out += [(t, tokens[i + 1][0], start + at, dash) for t, at in pending]
                 pending, i = [], i + 2
                 continue
-            pending.append(tokens[i])
+            pending.append(tokens[i][:2])
             i += 1
-        out += [(t, "object", start + at) for t, at in pending]
+        out += [(t, "object", start + at, None) for t, at in pending]
     return out
 
 
 def type_parents(text: str) -> dict[str, str]:
     """Each declared type's parent (``object`` where none is given; a type given twice: its other parent)."""
     parents: dict[str, str] = {}
-    for name, parent, _ in _type_declarations(text):
+    for name, parent, _, _ in _type_declarations(text):
         if parents.get(name, "object") == "object":
             parents[name] = parent
     return parents
@@ -210,10 +212,11 @@ def _repeated_types(text: str, file: str) -> list[tuple[int, int, str]]:
     """Blank the extra declarations of a type declared twice, once under ``object`` and once under another
     parent (storage's ``area - object`` then ``area crate - surface``): read as the one parent, as Fast
     Downward does. Two parents other than ``object`` are multiple inheritance, which the reader has not."""
+    declared = _type_declarations(text)
     by_name: dict[str, list[tuple[str, int]]] = {}
-    for name, parent, at in _type_declarations(text):
+    for name, parent, at, _ in declared:
         by_name.setdefault(name, []).append((parent, at))
-    edits = []
+    blanked: set[int] = set()
     for name, declarations in by_name.items():
         if len(declarations) < 2:
             continue
@@ -224,11 +227,18 @@ def _repeated_types(text: str, file: str) -> list[tuple[int, int, str]]:
                 file, line, col, f"type {name} is declared under {' and '.join(sorted(specific))}: one parent a type"
             )
         keep = next((at for p, at in declarations if p != "object"), declarations[0][1])
-        for _, at in declarations:
-            if at != keep:
-                edits.append((at, at + len(name), " " * len(name)))
+        blanked |= {at for _, at in declarations if at != keep}
         line, col = _line_col(text, declarations[1][1])
         log.warning("warning: %s:%d:%d: type %s is declared twice (read as one type)", file, line, col, name)
+    edits = [(at, at + len(name), " " * len(name)) for name, _, at, _ in declared if at in blanked]
+    # A group left with no name ("area - object" when area goes) loses its "- object" too.
+    groups: dict[tuple[int, int], list[int]] = {}
+    for _, _, at, dash in declared:
+        if dash is not None:
+            groups.setdefault(dash, []).append(at)
+    for (start, end), members in groups.items():
+        if all(at in blanked for at in members):
+            edits.append((start, end, " " * (end - start)))
     return edits
 
 

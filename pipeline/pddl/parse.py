@@ -263,7 +263,12 @@ def _duplicate_name(name: str, file: str, text: str) -> PDDLError:
             line, col = _line_col(text, hits[1])
             what = section.group(1).removeprefix(":").rstrip("s")
             return PDDLError(file, line, col, f"{name} is declared twice in :{what}s")
-    line, col = _line_col(text, max(clean.find(name), 0))
+    actions = [m.start() for m in re.finditer(r"\(\s*:action\s+" + re.escape(name) + r"(?![\w\-])", clean)]
+    if len(actions) > 1:
+        line, col = _line_col(text, actions[1])
+        return PDDLError(file, line, col, f"action {name} is declared twice")
+    first = word.search(clean)
+    line, col = _line_col(text, first.start() if first else 0)
     return PDDLError(
         file,
         line,

@@ -133,3 +133,20 @@ def test_common_ancestor():
     assert common_ancestor(["a", "b"], parents) == "t"
     assert common_ancestor(["a", "c"], parents) == "v"
     assert common_ancestor(["a", "zzz"], parents) == "object"
+
+
+def test_a_type_alone_under_object_then_declared_again_is_read():
+    # "area - object" loses its only name, so its "- object" goes too (else a dangling "-" would not parse).
+    text = DOMAIN.replace(
+        "(:types crate area place - object\n        depot - place",
+        "(:types crate place - object\n        area - object\n        depot - place",
+    )
+    task = parse_task(text, PROBLEM, "shelf.pddl", "p1.pddl").strips
+    assert task.is_of_type("s1", "surface") and task.is_of_type("s1", "area")
+
+
+def test_an_action_declared_twice_is_an_error_at_the_second():
+    text = DOMAIN.replace("(:action down", "(:action up")
+    with pytest.raises(PDDLError) as err:
+        parse_task(text, PROBLEM, "shelf.pddl", "p1.pddl")
+    assert str(err.value) == "shelf.pddl:15:1: action up is declared twice"
