@@ -19,6 +19,7 @@ import sys
 from pipeline.cli import run_tool
 from pipeline.pddl import format_plan, load_task
 from pipeline.planners import MODES, SolveStatus, solve
+from pipeline.schema.fields import MAX_SECONDS
 
 EXAMPLES = """examples:
   python -m pipeline.solve domains/blocksworld/domain.pddl domains/blocksworld/problems/p03.pddl
@@ -40,8 +41,10 @@ def seconds(text: str) -> float:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
-    if not math.isfinite(value) or value <= 0:
-        raise argparse.ArgumentTypeError(f"expected a finite, positive number of seconds, got {text!r}")
+    if not math.isfinite(value) or value <= 0 or value > MAX_SECONDS:
+        raise argparse.ArgumentTypeError(
+            f"expected a positive number of seconds, at most {MAX_SECONDS} (a week), got {text!r}"
+        )
     return value
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from itertools import pairwise
 
-from pipeline.schema.fields import choices, rule
+from pipeline.schema.fields import MAX_SECONDS, choices, rule
 from pipeline.schema.planner import PlannerMode
 
 Lengths = choices("BenchmarkLengths", ("uniform", "family"))
@@ -33,10 +33,10 @@ class Labels:
 
     # The first search, per problem: an optimal mode's plan is the optimal length (reference: optimal).
     mode: PlannerMode
-    timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    timeout: float = field(metadata=rule(gt=0, max=MAX_SECONDS, expect="seconds > 0, at most a week"))
     # When the first search finds no plan in time: this planner's plan is the best-known length.
     fallback_mode: PlannerMode
-    fallback_timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    fallback_timeout: float = field(metadata=rule(gt=0, max=MAX_SECONDS, expect="seconds > 0, at most a week"))
     # Plan-length bins of the labelled problems (their length_bin in the report).
     bins: list[float] = field(metadata=rule(check=_increasing))
 

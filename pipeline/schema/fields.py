@@ -26,6 +26,10 @@ from dataclasses import field
 from enum import Enum
 from typing import Any
 
+# The longest time limit a key takes: a week. Longer is a typo (1e9 s is 31 years), and Python's and the OS's
+# timers overflow on such values (an OverflowError deep in a planner call instead of a message naming the key).
+MAX_SECONDS = 7 * 24 * 3600
+
 
 def rule(
     *,

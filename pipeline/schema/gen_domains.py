@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from pipeline.schema.fields import choices, rule
+from pipeline.schema.fields import MAX_SECONDS, choices, rule
 from pipeline.schema.planner import PlannerMode
 from pipeline.schema.sample import Generic
 
@@ -18,14 +18,14 @@ class Validation:
     sizes: int = field(metadata=rule(min=1))  # the sampled problems cycle through the family's smallest sizes
     seed: int
     # Not speed: a domain whose check times out fails the suite.
-    timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    timeout: float = field(metadata=rule(gt=0, max=MAX_SECONDS, expect="seconds > 0, at most a week"))
     planner: PlannerMode
 
 
 @dataclass
 class Quality:
     problems: int = field(metadata=rule(min=0))
-    timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    timeout: float = field(metadata=rule(gt=0, max=MAX_SECONDS, expect="seconds > 0, at most a week"))
     seed: int
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from pipeline.schema.fields import choices, rule
+from pipeline.schema.fields import MAX_SECONDS, choices, rule
 
 DType = choices("DType", ("auto", "float32", "float16", "bfloat16"))
 DEVICE = {"pattern": r"auto|cpu|cuda(:\d+)?", "expect": "auto, cpu, cuda or cuda:N"}
@@ -74,7 +74,7 @@ class OpenAI(LLM):
     api_key_env: str | None = field(metadata=rule(min_len=1, speed=True, expect="the name of an environment variable"))
     concurrency: int = field(metadata=rule(min=1, speed=True))
     # A request that times out is transient: asked again on a rerun, never cached.
-    timeout: float = field(metadata=rule(gt=0, speed=True))
+    timeout: float = field(metadata=rule(gt=0, max=MAX_SECONDS, speed=True, expect="seconds > 0, at most a week"))
     max_retries: int = field(metadata=rule(min=0, speed=True))
     retry_backoff: float = field(metadata=rule(gt=0, speed=True))
     retry_backoff_max: float = field(metadata=rule(gt=0, speed=True))

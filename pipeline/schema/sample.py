@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from itertools import pairwise
 from typing import Any
 
-from pipeline.schema.fields import choices, rule
+from pipeline.schema.fields import MAX_SECONDS, choices, rule
 from pipeline.schema.planner import PlannerMode
 
 Dedupe = choices("Dedupe", ("exact", "renaming"))
@@ -64,10 +64,12 @@ class Sample:
     # in one split is a renaming of one in the other: a class of renamings stays in the split it first went to).
     holdout: Holdout
     labeler: PlannerMode  # labels optimal lengths, for a family whose family.yaml names no labeler
-    optimal_timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    optimal_timeout: float = field(metadata=rule(gt=0, max=MAX_SECONDS, expect="seconds > 0, at most a week"))
     fallback_mode: PlannerMode
-    fallback_timeout: float = field(metadata=rule(gt=0, expect="seconds > 0"))
+    fallback_timeout: float = field(metadata=rule(gt=0, max=MAX_SECONDS, expect="seconds > 0, at most a week"))
     # Seconds a family's generator may take for one draw (pipeline.sampling.deadline). Speed, as llm.timeout: a
     # draw past it is rejected for this run but never cached, so the limit changes no cached draw.
-    generator_timeout: float = field(metadata=rule(gt=0, speed=True, expect="seconds > 0"))
+    generator_timeout: float = field(
+        metadata=rule(gt=0, max=MAX_SECONDS, speed=True, expect="seconds > 0, at most a week")
+    )
     generic: Generic

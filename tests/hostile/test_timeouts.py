@@ -1,0 +1,49 @@
+"""Time limits are bounded (issue 30): a timeout past a week is a typo, refused naming its key, not an
+OverflowError deep in a planner call (exit 1 read as "no plan") or an exit 3."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+from hydra import compose, initialize_config_dir
+from support.paths import BLOCKSWORLD, REPO
+
+from pipeline.config import check_schema
+
+
+def problems(*overrides: str) -> list[str]:
+    with initialize_config_dir(str(REPO / "conf"), version_base="1.3"):
+        return check_schema(compose("config", overrides=list(overrides)))
+
+
+SERVED = ["llm=openai", "llm.model=m", "llm.base_url=http://localhost:1"]  # llm.timeout is the served backend's
+
+
+@pytest.mark.parametrize(
+    "base, key, value",
+    [
+        ([], "planner.timeout", "1e9"),
+        ([], "sample.optimal_timeout", "1e10"),
+        ([], "sample.generator_timeout", "1e9"),
+        (SERVED, "llm.timeout", "1e12"),
+    ],
+)
+def test_a_timeout_past_a_week_is_a_config_problem_naming_the_key(base, key, value):
+    found = problems(*base, f"{key}={value}")
+    assert any(p.startswith(f"{key}=") and "at most a week" in p for p in found), found
+    assert problems(*base, f"{key}=600000") == []  # a week less a bit is allowed
+
+
+def test_solve_timeout_past_a_week_is_exit_2_in_one_line():
+    domain, problem = BLOCKSWORLD / "domain.pddl", BLOCKSWORLD / "problems" / "p01.pddl"
+    r = subprocess.run(
+        [sys.executable, "-m", "pipeline.solve", str(domain), str(problem), "--timeout", "1e9"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "--timeout: expected a positive number of seconds, at most 604800 (a week), got '1e9'" in r.stderr
