@@ -101,6 +101,22 @@ def read_output(path: Path, out: Output, keep: Callable[[dict], bool] | None = N
 MANIFEST = "manifest.json"  # in every finished stage's folder, written last (pipeline.runner)
 
 
+def read_manifest(path: Path, stage: str) -> dict:
+    """A stage's manifest.json as a dict; a truncated or foreign file is an InputFileError saying how to redo it."""
+    try:
+        m = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:
+        raise InputFileError(
+            f"{path}: {stage}'s manifest is unreadable ({e}); rerun `stage={stage} force=true`"
+        ) from None
+    if not isinstance(m, dict):
+        raise InputFileError(
+            f"{path}: {stage}'s manifest is a JSON {type(m).__name__}, expected an object; "
+            f"rerun `stage={stage} force=true`"
+        )
+    return m
+
+
 def stage_name(stage: str | type[Stage] | Stage) -> str:
     """A stage's name, given the name, the class or an instance."""
     return stage if isinstance(stage, str) else stage.name
@@ -157,8 +173,5 @@ class RunReader:
         path = self.manifest_path(stage)
         if not path.exists():
             return None
-        try:
-            m = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as e:
-            raise InputFileError(f"{path}: {stage_name(stage)}'s manifest is unreadable: {e}") from None
-        return m if isinstance(m, dict) and m.get("status", "complete") == "complete" else None
+        m = read_manifest(path, stage_name(stage))
+        return m if m.get("status", "complete") == "complete" else None

@@ -46,7 +46,7 @@ from pipeline.errors import (
 from pipeline.executor import Executor, make_executor
 from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash
 from pipeline.lock import clear_folder, running, stage_lock
-from pipeline.outputs import MANIFEST, Output, RunReader, write_output
+from pipeline.outputs import MANIFEST, Output, RunReader, read_manifest, write_output
 from pipeline.progress import Bar
 from pipeline.records import Rejection
 from pipeline.stages import Stage, chain, registry, related
@@ -283,19 +283,18 @@ def _stage_dir(cfg: DictConfig, name: str) -> Path:
 
 def _upstream(cfg: DictConfig, stage: Stage) -> tuple[dict[str, dict], dict[str, str]]:
     """Manifests and hashes of the stages this one reads: every required one, and optional ones that finished."""
-    import json
 
     manifests, hashes = {}, {}
     for name in stage.upstream(cfg):
         path = _stage_dir(cfg, name) / MANIFEST
         if not path.exists():
             raise MissingUpstreamError(stage.name, name, cfg.run, str(path))
-        manifests[name] = json.loads(path.read_text())
+        manifests[name] = read_manifest(path, name)
         hashes[name] = file_hash(path)
     for name in stage.optional:
         path = _stage_dir(cfg, name) / MANIFEST
         if name not in manifests and path.exists():
-            manifests[name] = json.loads(path.read_text())
+            manifests[name] = read_manifest(path, name)
             hashes[name] = file_hash(path)
     return manifests, hashes
 
