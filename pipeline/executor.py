@@ -24,6 +24,7 @@ only when ``executor.kind=ray`` is used.
 
 from __future__ import annotations
 
+import logging
 import os
 from collections import deque
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -34,6 +35,8 @@ from omegaconf import OmegaConf
 
 from pipeline.errors import ConfigError
 from pipeline.planners.procgroup import die_with_parent
+
+log = logging.getLogger("pipeline")
 
 INSTALL_HINT = "pip install -e '.[ray]'"
 # Finished results waiting behind an earlier, slower item: at most this many times max_in_flight tasks' worth.
@@ -47,19 +50,39 @@ class Executor(Protocol):
     def close(self, wait: bool = True) -> None: ...
 
 
+def cores() -> int:
+    """The CPU cores this process may run on (its affinity, which a container or Slurm may narrow)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
 class LocalExecutor:
     def __init__(self, workers: int):
         self.workers = max(1, int(workers))
         self._pool: ProcessPoolExecutor | None = None
+        self._size = 0
+
+    def _processes(self, payloads: int, chunksize: int) -> int:
+        """``workers``, but no more than the map has chunks or the machine has cores: a forked process per
+        worker is started at once, and more than either only costs memory and start-up."""
+        return max(1, min(self.workers, -(-payloads // max(1, chunksize)), cores()))
 
     def map(self, fn: Callable[[Any], Any], payloads: Sequence[Any], chunksize: int = 1) -> Iterator[Any]:
-        if self.workers == 1 or len(payloads) <= 1:
+        size = self._processes(len(payloads), chunksize)
+        if size == 1:
             return map(fn, payloads)
+        if self._pool is not None and self._size < size:
+            self.close()  # a later map with more chunks: a larger pool
         if self._pool is None:
+            if size < self.workers and self._size == 0:
+                log.info(
+                    "workers=%d: %d processes (the map's chunks, the machine's %d cores)", self.workers, size, cores()
+                )
             # Workers are forked from this thread (the caller's), which lives as long as the pool.
-            self._pool = ProcessPoolExecutor(
-                max_workers=self.workers, initializer=die_with_parent, initargs=(os.getpid(),)
-            )
+            self._pool = ProcessPoolExecutor(max_workers=size, initializer=die_with_parent, initargs=(os.getpid(),))
+            self._size = size
         return self._pool.map(fn, payloads, chunksize=max(1, chunksize))
 
     def close(self, wait: bool = True) -> None:
