@@ -28,6 +28,7 @@ folder): ``plan2evolve/families/<hash of the base's path and files, style and se
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import os
 import tempfile
 from collections.abc import Callable
@@ -148,13 +149,22 @@ def load_generator(spec: str, where: Path | str) -> Callable:
         raise InputFileError(f"{where}: generator '{spec}' cannot be loaded: importing it {words}") from None
 
 
-def generator_problems(family: Family, default: str, hint: str = "") -> list[str]:
-    """What is wrong with loading a family's generator (family.yaml's, else ``default``), as messages; ``hint`` is
-    added to the message (how to install what the generator needs)."""
+# What the embodied kinds' generators import when they draw, and how to get it.
+MINIGRID = ("minigrid", "pip install -e '.[grid]' (minigrid and gymnasium)")
+
+
+def generator_problems(family: Family, default: str, needs: tuple[str, str] | None = None) -> list[str]:
+    """What is wrong with loading a family's generator (family.yaml's, else ``default``), as messages.
+
+    ``needs``: (module, how to install it) that the generator imports only when it draws (minigrid for the
+    embodied kinds), so its absence would show only mid-draw as a ModuleNotFoundError: checked here first.
+    """
+    if needs is not None and importlib.util.find_spec(needs[0]) is None:
+        return [f"family {family.name}: its generator needs the {needs[0]} package, which is not installed: {needs[1]}"]
     try:
         load_generator(family.generator or default, family.path / "family.yaml")
     except InputFileError as exc:
-        return [f"{exc}{hint}"]
+        return [str(exc)]
     return []
 
 

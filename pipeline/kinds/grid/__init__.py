@@ -41,11 +41,11 @@ class GridKind(TaskKind):
     def check_family(self, family) -> list[str]:
         """The family's generator loads, and a house family's size range (as this run samples it) is one the
         generator draws: checked before any draw, each of which it would refuse."""
-        from pipeline.families import generator_problems
+        from pipeline.families import MINIGRID, generator_problems
         from pipeline.kinds.grid.sample import DEFAULT_GENERATOR
         from pipeline.worlds.houses import MIN_SIZE
 
-        problems = generator_problems(family, DEFAULT_GENERATOR, " (is minigrid installed? pip install -e '.[grid]')")
+        problems = generator_problems(family, DEFAULT_GENERATOR, MINIGRID)
         if problems:
             return problems
         sizes = family.sizes or {}

@@ -103,7 +103,7 @@ class SceneKind(TaskKind):
         return part(episodes, view, drawn)
 
     def check_family(self, family):
-        from pipeline.families import generator_problems
+        from pipeline.families import MINIGRID, generator_problems
         from pipeline.kinds.scene.sample import DEFAULT_GENERATOR
 
-        return generator_problems(family, DEFAULT_GENERATOR, " (is minigrid installed? pip install -e '.[grid]')")
+        return generator_problems(family, DEFAULT_GENERATOR, MINIGRID)
