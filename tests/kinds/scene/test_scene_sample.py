@@ -50,12 +50,13 @@ def test_sample_problems_fills_every_scenario_of_both_splits(tmp_path):
     assert train.isdisjoint(p["data"]["seed"] for p in problems if p["split"] == "eval")
 
 
-def test_a_family_whose_generator_cannot_load_is_named_with_the_install_hint(tmp_path):
+def test_a_family_whose_generator_cannot_load_is_named(tmp_path):
+    # (minigrid missing is its own message, before the generator is loaded: tests/hostile/test_missing_extra.py)
     from pipeline.families import Family
     from pipeline.kinds import kind
 
     bad = Family(name="x", path=tmp_path, kind="scene", generator="no_such_module:draw")
     (problem,) = kind("scene").check_family(bad)
-    assert "family.yaml: generator 'no_such_module:draw' cannot be loaded" in problem and "pip install" in problem
+    assert "family.yaml: generator 'no_such_module:draw' cannot be loaded" in problem
     assert kind("scene").check_family(Family(name="y", path=tmp_path, kind="scene")) == []
     assert kind("grid").check_family(bad)[0].startswith(str(tmp_path / "family.yaml"))
