@@ -11,6 +11,7 @@ from typing import Self
 
 from pipeline.errors import PlannerError
 from pipeline.pddl import PlanningTask, parse_plan
+from pipeline.pddl.parse import flatten_nested_and
 from pipeline.planners.procgroup import TempDir, run_in_group
 from pipeline.planners.types import SolveResult, SolveStatus
 
@@ -138,8 +139,11 @@ class FastDownwardSession:
 
     def _translate(self, timeout: float) -> int | None:
         if self.translated is None:
-            (self.dir / "domain.pddl").write_text(self.task.domain_text)
-            (self.dir / "problem.pddl").write_text(_with_domain_name(self.task.problem_text, self.task.domain_name))
+            # Nested (and (and ...)) flattened, as the reader reads them: Fast Downward's translator recurses on
+            # them and a goal 500 levels deep ended in a RecursionError dump (issue 30).
+            (self.dir / "domain.pddl").write_text(flatten_nested_and(self.task.domain_text))
+            problem = _with_domain_name(self.task.problem_text, self.task.domain_name)
+            (self.dir / "problem.pddl").write_text(flatten_nested_and(problem))
             t0 = time.monotonic()
             proc = _driver(["--translate", "domain.pddl", "problem.pddl"], self.dir, timeout, self.memory_mb)
             self.translate_seconds = time.monotonic() - t0

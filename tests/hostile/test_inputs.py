@@ -273,3 +273,18 @@ def test_a_key_error_that_is_not_about_a_type_is_not_called_one():
 
     message = str(_translate_up_error(KeyError("b"), "prob.pddl", BW_P))
     assert message.startswith("prob.pddl:") and "type" not in message
+
+
+def test_a_goal_nested_500_ands_deep_is_solved_not_a_planner_recursion_dump():
+    # The reader flattens nested ands (associative); Fast Downward's translator recursed on them (issue 30).
+    import re
+
+    from pipeline.pddl import parse_task
+    from pipeline.planners import solve
+
+    domain = (BLOCKSWORLD / "domain.pddl").read_text()
+    problem = (BLOCKSWORLD / "problems" / "p01.pddl").read_text()
+    goal = re.search(r"\(:goal\s*(\(.*\))\s*\)\s*\)\s*$", problem, re.S)
+    deep = problem[: goal.start(1)] + "(and " * 500 + goal.group(1) + ")" * 500 + problem[goal.end(1) :]
+    result = solve(parse_task(domain, deep), mode="lama-first", timeout=60)
+    assert result.status.found and result.plan == solve(parse_task(domain, problem), mode="lama-first").plan
