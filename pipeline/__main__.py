@@ -12,6 +12,7 @@ traceback is printed and logged).
 from __future__ import annotations
 
 import difflib
+import errno
 import logging
 import sys
 from pathlib import Path
@@ -20,7 +21,7 @@ import hydra
 from omegaconf import DictConfig, OmegaConf
 
 from pipeline import config
-from pipeline.errors import PipelineError
+from pipeline.errors import PipelineError, disk_full
 from pipeline.sweep import override_key
 
 log = logging.getLogger("pipeline")
@@ -50,6 +51,12 @@ def _main(cfg: DictConfig) -> None:
     except KeyboardInterrupt:
         log.error("interrupted: finished records are kept; rerun the same command to resume")
         sys.exit(130)
+    except OSError as exc:
+        if exc.errno != errno.ENOSPC:
+            log.exception("internal error:")
+            sys.exit(EXIT_INTERNAL)
+        log.error("error: %s", disk_full(exc))
+        sys.exit(EXIT_BAD_INPUT)
     except Exception:  # a bug: keep the traceback (logged with it), but in our exit-code band
         log.exception("internal error:")
         sys.exit(EXIT_INTERNAL)

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import errno
 import sys
 from collections.abc import Callable
 
-from pipeline.errors import PipelineError
+from pipeline.errors import PipelineError, disk_full
 
 
 def run_tool(main: Callable[[list[str] | None], int], argv: list[str] | None = None) -> int:
@@ -18,3 +19,8 @@ def run_tool(main: Callable[[list[str] | None], int], argv: list[str] | None = N
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except OSError as exc:
+        if exc.errno != errno.ENOSPC:
+            raise
+        print(f"error: {disk_full(exc)}", file=sys.stderr)
+        return 2

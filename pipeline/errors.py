@@ -166,3 +166,10 @@ class SchemaError(PipelineError, ValueError):
 
 class NotBlocksworld(PipelineError, ValueError):
     """The optimal blocksworld solver was given a task it cannot solve (the caller falls back or reports it)."""
+
+
+def disk_full(exc: OSError) -> str:
+    """The one line for a full disk (ENOSPC): what could not be written, and that nothing finished is lost
+    (records are appended whole and flushed, outputs and the manifest are written atomically, last)."""
+    where = f" writing {exc.filename}" if exc.filename else ""
+    return f"no space left on the device{where}: finished records are kept; free space and rerun the same command"

@@ -6,6 +6,7 @@ with content keys, a pure per-item function, and a finish step.
 
 from __future__ import annotations
 
+import errno
 import os
 from dataclasses import dataclass
 
@@ -73,6 +74,8 @@ class AfterCountStage(Stage):
         n = len(ctx.read(CountStage.squares))
         if os.environ.get("AFTER_COUNT_FAIL"):
             raise StageFailed("every input failed")
+        if os.environ.get("AFTER_COUNT_DISK_FULL"):  # what a write on a full disk raises
+            raise OSError(errno.ENOSPC, "No space left on device", str(ctx.dir / "summary.json"))
         ctx.write("summary", {"upstream_records": n})
         return {"upstream_records": n}
 
