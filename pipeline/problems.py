@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from functools import cache
 from pathlib import Path
 
@@ -22,6 +23,19 @@ def cached_domain(domain_file: str) -> tuple[str, StripsTask]:
 _TASKS: dict[tuple[str, str], PlanningTask] = {}
 
 
+def inside(files: str | Path, relative: str, problem: Problem, key: str) -> str:
+    """``files/relative``, refused when ``relative`` leaves ``files`` (``../../etc/hostname``, an absolute
+    path): a record names files of its run, never others (symbolic links inside are the folder's own)."""
+    base = os.path.normpath(str(files))
+    path = os.path.normpath(os.path.join(base, str(relative)))
+    if os.path.isabs(str(relative)) or not path.startswith(base + os.sep):
+        raise InputFileError(
+            f"problem record {problem.id!r}: {key} {relative!r} is outside {base}; a record's files are relative "
+            "to its run's pddl folder and stay inside it"
+        )
+    return path
+
+
 def problem_task(problem: Problem, files: str | Path) -> PlanningTask:
     """The problem's task, built from its record's atoms (the PDDL file is for the planners).
 
@@ -32,8 +46,8 @@ def problem_task(problem: Problem, files: str | Path) -> PlanningTask:
     task = _TASKS.get(cache_key)
     if task is not None:
         return task
-    domain_text, dom = cached_domain(f"{files}/{problem.domain_file}")
-    with open(f"{files}/{problem.problem_file}", encoding="utf-8-sig") as f:
+    domain_text, dom = cached_domain(inside(files, problem.domain_file, problem, "domain_file"))
+    with open(inside(files, problem.problem_file, problem, "problem_file"), encoding="utf-8-sig") as f:
         problem_text = f.read()
     try:
         goal = [parse_literal(g) for g in problem.goal]

@@ -288,3 +288,19 @@ def test_a_goal_nested_500_ands_deep_is_solved_not_a_planner_recursion_dump():
     deep = problem[: goal.start(1)] + "(and " * 500 + goal.group(1) + ")" * 500 + problem[goal.end(1) :]
     result = solve(parse_task(domain, deep), mode="lama-first", timeout=60)
     assert result.status.found and result.plan == solve(parse_task(domain, problem), mode="lama-first").plan
+
+
+@pytest.mark.parametrize("field, value", [("problem_file", "../../../etc/hostname"), ("domain_file", "/etc/hostname")])
+def test_a_record_path_outside_its_run_is_refused_naming_it(tmp_path, field, value):
+    # problems.jsonl is the run's own; a path that leaves its pddl folder was read and its first bytes shown in
+    # rejected.jsonl (issue 30).
+    from support.bw_problems import bw_classic_problems
+
+    from pipeline.errors import InputFileError
+    from pipeline.problems import problem_task
+
+    problem = bw_classic_problems(tmp_path, sizes=(3,))[0]
+    with pytest.raises(InputFileError) as err:
+        problem_task(problem.replace(id="p-out", **{field: value}), tmp_path)
+    assert f"{field} {value!r} is outside {tmp_path}" in str(err.value)
+    assert problem_task(problem, tmp_path).strips  # the record's own paths still read
