@@ -242,8 +242,27 @@ def _repeated_types(text: str, file: str) -> list[tuple[int, int, str]]:
     return edits
 
 
+def _check_type_cycle(text: str, file: str) -> None:
+    """A type that is its own ancestor (``a - b b - a``): unified-planning recurses on it until Python's stack
+    is gone, which reads as "nested too deeply"; say what it is, at the type's declaration."""
+    parents = type_parents(text)
+    where = {name: at for name, _, at, _ in _type_declarations(text)}
+    for start in parents:
+        chain, t = [start], start
+        while t in parents and parents[t] != "object":
+            t = parents[t]
+            if t == start:
+                line, col = _line_col(text, where[start])
+                path = " - ".join([*chain, start])
+                raise PDDLError(file, line, col, f"type {start} is its own ancestor ({path}): types form a tree")
+            if t in chain:
+                break  # a cycle further up: reported from its own types
+            chain.append(t)
+
+
 def normalise(text: str, file: str) -> Rewritten:
     """``text`` (lower case, comments blanked) rewritten into what unified-planning reads; see the module."""
+    _check_type_cycle(text, file)
     edits = (
         _glued_variables(text)
         + _either_types(text, file)

@@ -150,3 +150,11 @@ def test_an_action_declared_twice_is_an_error_at_the_second():
     with pytest.raises(PDDLError) as err:
         parse_task(text, PROBLEM, "shelf.pddl", "p1.pddl")
     assert str(err.value) == "shelf.pddl:15:1: action up is declared twice"
+
+
+def test_a_type_cycle_is_named_not_nested_too_deeply():
+    text = DOMAIN.replace("depot - place", "depot - place\n        place - depot")
+    with pytest.raises(PDDLError) as err:
+        parse_task(text, PROBLEM, "shelf.pddl", "p1.pddl")
+    assert "is its own ancestor" in str(err.value) and "types form a tree" in str(err.value)
+    assert "nested too deeply" not in str(err.value)
