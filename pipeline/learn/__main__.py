@@ -21,6 +21,7 @@ import sys
 from pathlib import Path
 
 from pipeline.errors import PipelineError
+from pipeline.solve import seconds
 
 
 def _demos(args):
@@ -62,6 +63,21 @@ def _problems(args) -> list[str]:
     return texts
 
 
+def whole(least: int):
+    """An argparse type: a whole number, at least ``least`` (argparse turns the error into exit 2)."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        if value < least:
+            raise argparse.ArgumentTypeError(f"expected a whole number >= {least}, got {text!r}")
+        return value
+
+    return parse
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pipeline.learn", description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -71,14 +87,14 @@ def main(argv: list[str] | None = None) -> int:
         p.add_argument("--sizes", type=int, nargs=2, metavar=("LO", "HI"))
         p.add_argument("--mode", default="ff", help="planner mode for the candidate (and reference) in quality")
         p.add_argument("--demo-mode", default="ff", help="planner mode that solves the demo problems (default ff)")
-        p.add_argument("--timeout", type=float, default=10.0)
+        p.add_argument("--timeout", type=seconds, default=10.0)
         if not family_required:
             p.add_argument("--family")
 
     def demo_options(p):  # learn and eval both learn from demonstrations first
         p.add_argument("family")
         common(p, True)
-        p.add_argument("--demos", type=int, default=40)
+        p.add_argument("--demos", type=whole(1), default=40)
         p.add_argument("--demos-file")
         p.add_argument("--fresh", action="store_true", help="ignore the family's demos.jsonl")
         p.add_argument("--save-demos")
@@ -91,17 +107,19 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("reference")
     p.add_argument("problem", nargs="*")
     common(p, False)
-    p.add_argument("--problems", type=int, default=0, help="how many problems to sample from --family")
+    p.add_argument("--problems", type=whole(0), default=0, help="how many problems to sample from --family")
     p.add_argument("--problem-seed", type=int, default=1)
     p.add_argument("--reference-mode")
 
     p = sub.add_parser("eval", help="learn from a family's demos, then score on fresh problems")
     demo_options(p)
-    p.add_argument("--problems", type=int, default=100)
+    p.add_argument("--problems", type=whole(1), default=100)
     p.add_argument("--problem-seed", type=int, default=1)
     p.add_argument("--reference-mode")
 
     args = ap.parse_args(argv)
+    if args.sizes and not 1 <= args.sizes[0] <= args.sizes[1]:
+        ap.error(f"--sizes {args.sizes[0]} {args.sizes[1]}: expected LO HI with 1 <= LO <= HI")
     try:
         if args.cmd in ("learn", "eval"):
             text = _learn(args)
