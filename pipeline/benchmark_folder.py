@@ -92,6 +92,11 @@ def _domain_for(problem: Path, domains: list[Path], folder: Path) -> Path:
         near = [d for d in domains if d.parent == where]
         if len(near) == 1:
             return near[0]
+        # IPC's schedule and miconic-fulladl keep the original beside the domain the track ran (orig-domain.pddl,
+        # domain.pddl): the one named domain.pddl is the folder's domain, as in Fast Downward's benchmark suite.
+        named_domain = [d for d in near if d.name.lower() == "domain.pddl"]
+        if len(named_domain) == 1:
+            return named_domain[0]
         if near:
             names = ", ".join(d.name for d in near[:3]) + (f" and {len(near) - 3} more" if len(near) > 3 else "")
             raise InputFileError(

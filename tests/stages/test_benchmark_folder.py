@@ -103,8 +103,11 @@ def test_problems_of_the_same_name_in_two_subfolders_get_ids_by_path(tmp_path):
             r"ipc_blocks: a domain \(domain.pddl\) but no problem file",
         ),
         (
-            lambda f: shutil.copy(f / "domain.pddl", f / "other-domain.pddl"),
-            r"probBLOCKS-4-0.pddl: which domain\? .* holds several \(domain.pddl, other-domain.pddl\)",
+            lambda f: (
+                shutil.copy(f / "domain.pddl", f / "b-domain.pddl"),
+                (f / "domain.pddl").rename(f / "a-domain.pddl"),
+            ),
+            r"probBLOCKS-4-0.pddl: which domain\? .* holds several \(a-domain.pddl, b-domain.pddl\)",
         ),
     ],
     ids=["no domain", "neither", "mismatch", "no problem", "two domains"],
@@ -232,3 +235,11 @@ def test_the_cost_estimate_counts_a_plain_folders_problems(tmp_path):
     assert [(r.row, r.generations) for r in Evaluate().cost(cfg)] == [("sft", 3)]
     limited = config(tmp_path, "stage=evaluate", "eval.models=[sft]", f"eval.benchmark={IPC}", "eval.limit=2")
     assert [r.generations for r in Evaluate().cost(limited)] == [2]
+
+
+def test_domain_pddl_is_the_folders_domain_beside_another(tmp_path):
+    # IPC's schedule and miconic-fulladl keep orig-domain.pddl beside the domain.pddl the track ran.
+    folder = tmp_path / "ipc_blocks"
+    shutil.copytree(IPC, folder)
+    shutil.copy(folder / "domain.pddl", folder / "orig-domain.pddl")
+    assert {t.domain_file for t in folder_tasks(folder)} == {"domain.pddl"}
