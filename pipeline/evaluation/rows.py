@@ -93,6 +93,9 @@ def resolve_row(spec: str, ctx) -> Row:
         name = str(llm.get("model") or llm.get("backend"))
         return Row(name, kind, str(source), repr(sorted(llm.items())))
     path = Path(spec).expanduser()
+    if not path.is_dir():  # neither a row nor a folder: say which rows there are, not llm.model's message
+        rows = ", ".join([*sorted(methods()), BASE_ROW, "planner", "random", "llm", *sorted(policy_rows())])
+        raise ConfigError([f"eval.models: {spec!r} is neither a row ({rows}) nor a model folder (no such folder)"])
     return _folder_row(path.name or spec, "path", path, f"{path.resolve()}")
 
 

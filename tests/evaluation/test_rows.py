@@ -108,3 +108,12 @@ def test_a_model_rows_llm_config_carries_the_evaluation_budget_to_the_context_ch
     # a budget the model cannot hold is still refused, under the number given
     [said] = problems(model_llm_config(sft, _cfg(["sft"], 600)))
     assert said.startswith("llm.sampling.max_new_tokens=600")
+
+
+def test_a_name_that_is_no_row_and_no_folder_lists_the_rows(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # "nosuchrow" is no folder here
+    with pytest.raises(ConfigError) as err:
+        resolve_rows(_ctx(_cfg(["nosuchrow"], 64)))
+    [problem] = err.value.problems
+    assert problem.startswith("eval.models: 'nosuchrow' is neither a row (") and "planner, random, llm" in problem
+    assert "llm.model" not in problem  # issue 30: the old message named llm.model, which the user never set
