@@ -103,6 +103,20 @@ def unknown_option(args: list[str], conf_dir: Path = CONF_DIR) -> str | None:
     return None
 
 
+def merged_experiments(args: list[str]) -> str | None:
+    """Why the overrides would merge experiments silently (``experiment=a experiment=b``, ``experiment=[a,b]``:
+    Hydra composes both, the later one winning key by key), or None. A sweep's ``-m experiment=a,b`` is fine."""
+    given = [a.split("=", 1)[1] for a in args if not a.startswith("-") and "=" in a and override_key(a) == "experiment"]
+    if len(given) > 1:
+        return (
+            f"experiment= given {len(given)} times ({', '.join(given)}): one experiment a run "
+            "(an experiment builds on another through its defaults)"
+        )
+    if given and given[0].startswith("["):
+        return f"experiment={given[0]}: one experiment a run, not a list (Hydra would merge them key by key)"
+    return None
+
+
 def _run_dir_or_exit(outputs_dir, run) -> str:
     # Hydra resolves hydra.run.dir before it writes anything; an exception here would reach the
     # user as Hydra's stripped traceback, so the message is printed and the exit is ours.
@@ -115,7 +129,7 @@ def _run_dir_or_exit(outputs_dir, run) -> str:
 
 def entry() -> None:
     sys.argv[1:] = with_quickstart(sys.argv[1:])
-    problem = unknown_option(sys.argv[1:])
+    problem = merged_experiments(sys.argv[1:]) or unknown_option(sys.argv[1:])
     if problem:
         print(f"error: {problem}", file=sys.stderr)
         sys.exit(EXIT_BAD_INPUT)

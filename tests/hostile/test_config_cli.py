@@ -222,3 +222,20 @@ def test_an_empty_stages_list_is_exit_2_naming_stages_not_the_whole_chain(tmp_pa
     assert raised.value.problems == ["stages=[]: expected a non-empty list of stage names or null (every stage)"]
     assert any(p.startswith("stages=[]: expected a non-empty list") for p in check_schema(cfg))
     assert check_schema(compose_with("stages=null")) == []
+
+
+@pytest.mark.parametrize(
+    "args, said",
+    [
+        (
+            ["experiment=quickstart", "experiment=r2c_quickstart"],
+            "experiment= given 2 times (quickstart, r2c_quickstart)",
+        ),
+        (["experiment=[quickstart,r2c_quickstart]"], "experiment=[quickstart,r2c_quickstart]: one experiment a run"),
+    ],
+)
+def test_two_experiments_are_refused_not_merged(tmp_path, args, said):
+    # Hydra composed both, the later winning key by key (issue 30).
+    r = cli(tmp_path, *args)
+    assert r.returncode == 2 and said in r.stderr and "Traceback" not in r.stderr
+    assert not any(tmp_path.iterdir())  # nothing written
