@@ -64,8 +64,10 @@ def resolve_family(name: str) -> Path:
     as_path = Path(name).expanduser()
     if as_path.is_dir():
         return as_path.resolve()
-    bundled = DOMAINS_DIR / name
-    if bundled.is_dir():
+    # A bundled family is a folder directly under domains/: "bw_classic/.." is domains/ itself, not a family
+    # named "..", and "../x" is no bundled family.
+    bundled = (DOMAINS_DIR / name).resolve()
+    if bundled.is_dir() and bundled.parent == DOMAINS_DIR.resolve():
         return bundled
     twin = twin_spec(name)
     if twin is not None:

@@ -239,3 +239,10 @@ def test_two_experiments_are_refused_not_merged(tmp_path, args, said):
     r = cli(tmp_path, *args)
     assert r.returncode == 2 and said in r.stderr and "Traceback" not in r.stderr
     assert not any(tmp_path.iterdir())  # nothing written
+
+
+def test_a_family_path_through_dot_dot_is_no_family_named_dot_dot():
+    # "bw_classic/.." was domains/ itself, read as a family named ".." (issue 30).
+    problems = check_schema(compose_with("families=[bw_classic/..]"))
+    assert any("family 'bw_classic/..' is neither a folder under" in p for p in problems), problems
+    assert check_schema(compose_with("families=[bw_classic]")) == []
