@@ -109,16 +109,16 @@ def domain_row(folder: Path, modes: list[str], n: int, timeout: float, rng: rand
     return row
 
 
-def distinct(folders: list[Path]) -> list[Path]:
-    """The first folder (in name order) of each domain name its domain files define."""
+def distinct(folders: list[Path]) -> list[list[Path]]:
+    """The folders grouped by the domain name their domain files define, each group in name order."""
     from pipeline.pddl.parse import domain_name_of, read_text
 
-    seen: dict[str, Path] = {}
+    groups: dict[str, list[Path]] = {}
     for folder in folders:
         domains = sorted(p for p in folder.glob("*domain*.pddl"))
         name = domain_name_of(read_text(domains[0])) if domains else folder.name
-        seen.setdefault(name, folder)
-    return sorted(seen.values())
+        groups.setdefault(name, []).append(folder)
+    return sorted(groups.values())
 
 
 def table(rows: list[DomainRow], modes: list[str]) -> str:
@@ -174,20 +174,24 @@ def main(argv=None) -> int:
         if missing:
             ap.error(f"--domains: no folder {', '.join(missing)} under {args.dir}")
         folders = [p for p in folders if p.name in args.domains]
-    if args.distinct:
-        folders = distinct(folders)
+    # --distinct: one folder a domain name, the next of its tracks when a folder's layout cannot be read (a copy
+    # that lacks some files)
+    groups = distinct(folders) if args.distinct else [[f] for f in folders]
     rng = random.Random(args.seed)
     rows = []
     t0 = time.perf_counter()
-    for i, folder in enumerate(folders, 1):
-        try:
-            row = domain_row(folder, modes, args.problems, args.timeout, rng)
-        except Exception as exc:  # noqa: BLE001 -- one domain's crash is a finding of this benchmark, not its end
-            row = DomainRow(folder.name, refused=f"crash: {type(exc).__name__}: {_first_line(exc)}")
+    for i, group in enumerate(groups, 1):
+        for folder in group:
+            try:
+                row = domain_row(folder, modes, args.problems, args.timeout, rng)
+            except Exception as exc:  # noqa: BLE001 -- one domain's crash is a finding of this benchmark, not its end
+                row = DomainRow(folder.name, refused=f"crash: {type(exc).__name__}: {_first_line(exc)}")
+            if not row.refused.startswith("layout:"):
+                break
         rows.append(row)
         solved = " ".join(f"{m}={v}" for m, v in row.solved.items())
         print(
-            f"[{i}/{len(folders)}] {row.domain}: parsed {row.parsed}/{row.problems}, {solved}, "
+            f"[{i}/{len(groups)}] {row.domain}: parsed {row.parsed}/{row.problems}, {solved}, "
             f"{row.plans - len(row.disagreements)}/{row.plans} plans agree with VAL"
             + (f"; refused: {row.refused[:120]}" if row.refused else ""),
             file=sys.stderr,

@@ -73,7 +73,7 @@ def lama_first(domain: Path, problem: Path, timeout: float) -> list[str] | None:
 
 def compare(domain: Path, problem: Path, plans: list[list[str]]) -> tuple[int, list[str]]:
     """(plans compared, disagreements as text) of the pipeline's validator and VAL on the same plans."""
-    from support.val_detail import val_details
+    from support.val_detail import BAD_PLAN, val_details
 
     from pipeline.pddl import load_task, validate_actions
 
@@ -83,7 +83,8 @@ def compare(domain: Path, problem: Path, plans: list[list[str]]) -> tuple[int, l
     for plan, val in zip(plans, theirs, strict=True):
         ours = validate_actions(task, plan)
         cost_ok = not val.goal_reached or val.cost is None or abs(val.cost - ours.cost) < 1e-6
-        if (ours.valid, ours.goal_reached, ours.first_invalid_step) != (
+        step = ours.first_invalid_step if val.first_invalid_step != BAD_PLAN or ours.valid else BAD_PLAN
+        if (ours.valid, ours.goal_reached, step) != (
             val.valid,
             val.goal_reached,
             val.first_invalid_step,

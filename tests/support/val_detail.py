@@ -22,6 +22,9 @@ _HAPPENING = re.compile(r"Checking next happening \(time (\d+)\)")
 _VALUE = re.compile(r"Final value: (\S+)")
 
 
+BAD_PLAN = -1  # Detail.first_invalid_step when VAL refused the plan as a whole ("Bad plan description!")
+
+
 @dataclass(frozen=True)
 class Detail:
     valid: bool  # every step applicable (the goal may still fail)
@@ -52,6 +55,10 @@ def val_details(domain: Path, problem: Path, plans: list[list[str]]) -> list[Det
             found[path] = Detail(True, True, None, float(value.group(1)) if value else None)
         elif "Goal not satisfied" in text:
             found[path] = Detail(True, False, None, None)
+        elif "Bad plan description!" in text:
+            # VAL's type check refused a step before running the plan (tidybot declares a type named object,
+            # which VAL keeps apart from the root type, as Fast Downward and we do not): invalid, at no step.
+            found[path] = Detail(False, False, BAD_PLAN, None)
         elif "Plan failed" in text or "Error occurred in validation attempt" in text:
             # The second: a step whose effect (its cost) reads an undefined function value.
             times = _HAPPENING.findall(text)
