@@ -557,7 +557,9 @@ class StripsTask:
             add=self.mask([a.bind(binding) for a in s.add]),
             delete=self.mask([a.bind(binding) for a in s.delete]),
             violated_equalities=violated,
-            cost=1 if s.cost is None else _evaluate(s.cost, binding, self.functions),
+            # An action with no cost effect costs 0 in a task with costs (settlers' saw-wood, as VAL and Fast
+            # Downward count it), 1 in a task without.
+            cost=(0 if self.has_costs else 1) if s.cost is None else _evaluate(s.cost, binding, self.functions),
         )
         if common["cost"] is None:  # a cost :init does not define: VAL cannot apply the step, nor can we
             inst = AdlGroundAction(**common, formula=fml.FALSE)

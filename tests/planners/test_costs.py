@@ -75,3 +75,18 @@ def test_costs_without_a_total_cost_init_are_costs(tmp_path):
     plans = [["(b)", "(a w1)"], ["(a w2)"]]
     vals = val_details(tmp_path / "d.pddl", tmp_path / "p.pddl", plans)
     assert [plan_cost(task.strips, p) for p in plans] == [v.cost for v in vals] == [6, 3]
+
+
+def test_an_action_without_a_cost_effect_costs_nothing_in_a_cost_domain(tmp_path):
+    # settlers' saw-wood and build-house have no (increase (total-cost) ...): VAL counts them 0, not 1.
+    domain = """(define (domain c) (:requirements :strips :action-costs)
+    (:predicates (p) (q)) (:functions (total-cost) - number)
+    (:action paid :parameters () :precondition () :effect (and (p) (increase (total-cost) 4)))
+    (:action free :parameters () :precondition (p) :effect (q)))"""
+    for init in ("(= (total-cost) 0)", ""):  # the metric as action costs, and as a final-state expression
+        problem = f"(define (problem q) (:domain c) (:init {init}) (:goal (q)) (:metric minimize (total-cost)))"
+        (tmp_path / "d.pddl").write_text(domain)
+        (tmp_path / "p.pddl").write_text(problem)
+        task = load_task(tmp_path / "d.pddl", tmp_path / "p.pddl")
+        (val,) = val_details(tmp_path / "d.pddl", tmp_path / "p.pddl", [["(paid)", "(free)"]])
+        assert plan_cost(task.strips, ["(paid)", "(free)"]) == val.cost == 4
