@@ -43,7 +43,7 @@ def seconds(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
     if not math.isfinite(value) or value <= 0 or value > MAX_SECONDS:
         raise argparse.ArgumentTypeError(
-            f"expected a positive number of seconds, at most {MAX_SECONDS} (a week), got {text!r}"
+            f"expected a finite, positive number of seconds, at most {MAX_SECONDS} (a week), got {text!r}"
         )
     return value
 

@@ -24,6 +24,8 @@ def test_the_settings_are_the_experiments_as_composed(bench):
     assert bench.scene_settings(None, []).perception == "gt"  # conf/scene alone
 
 
+# slow (about 20-25 s on 2 cores): the scene kind's own tests play every row; this is the benchmark's table
+@pytest.mark.slow
 def test_the_held_out_queries_are_played_by_every_row(bench, tmp_path, capsys):
     out = tmp_path / "m.json"
     args = ["--limit", "5", "--rows", "planner", "expert", "random_valid", "--seeds", "2", "--json", str(out)]

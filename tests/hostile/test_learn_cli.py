@@ -14,7 +14,10 @@ from pipeline.learn.__main__ import main
         (["learn", "bw_classic", "--sizes", "5", "2"], "--sizes 5 2: expected LO HI with 1 <= LO <= HI"),
         (["learn", "bw_classic", "--demos", "-3"], "argument --demos: expected a whole number >= 1, got '-3'"),
         (["eval", "bw_classic", "--problems", "0"], "argument --problems: expected a whole number >= 1, got '0'"),
-        (["learn", "bw_classic", "--timeout", "1e9"], "argument --timeout: expected a positive number of seconds"),
+        (
+            ["learn", "bw_classic", "--timeout", "1e9"],
+            "argument --timeout: expected a finite, positive number of seconds",
+        ),
     ],
 )
 def test_bad_numbers_are_exit_2_naming_the_option(args, said, capsys, tmp_path):

@@ -46,4 +46,4 @@ def test_solve_timeout_past_a_week_is_exit_2_in_one_line():
         check=False,
     )
     assert r.returncode == 2 and "Traceback" not in r.stderr
-    assert "--timeout: expected a positive number of seconds, at most 604800 (a week), got '1e9'" in r.stderr
+    assert "--timeout: expected a finite, positive number of seconds, at most 604800 (a week), got '1e9'" in r.stderr

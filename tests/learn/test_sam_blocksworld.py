@@ -33,6 +33,8 @@ def test_learned_domain_parses_and_recovers_the_model(learned, bw_reference, bw_
         assert not g.pre_neg and g.param_types == s.param_types
 
 
+# slow (about 20-35 s on 2 cores): the fast suite keeps test_sam_typed's soundness and completeness checks
+@pytest.mark.slow
 def test_learned_blocksworld_is_sound_and_complete(learned, bw_reference, bw_test_problems):
     n = len(bw_test_problems)  # 100 problems of 3-7 blocks
     q = domain_quality(learned, bw_reference, bw_test_problems, timeout=10, reference_mode="bw-optimal")

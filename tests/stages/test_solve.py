@@ -24,8 +24,10 @@ from pipeline.records import Problem, Reason, Rejection, Solution
 @pytest.fixture(scope="module")
 def solved(tmp_path_factory):
     out = tmp_path_factory.mktemp("solve")
-    run_stage(out, "stage=sample_problems", "run=t", "families=[bw_hard,bw_align]", "sample.n=20")
-    manifest = run_stage(out, "stage=solve", "run=t", "workers=2")
+    # 8 a family: enough for the plan kinds and variants, small enough for the fast suite (20 took 50 s)
+    run_stage(out, "stage=sample_problems", "run=t", "families=[bw_hard,bw_align]", "sample.n=8")
+    # planner.timeout 5: a variant search that finds nothing (wastar on a bw_align problem) gives up in 5 s, not 30
+    manifest = run_stage(out, "stage=solve", "run=t", "workers=2", "planner.timeout=5")
     return out, manifest
 
 
@@ -41,7 +43,7 @@ def test_every_problem_has_optimal_and_ff_plans_and_variants(solved):
     by_problem: dict[str, list[Solution]] = {}
     for s in sols:
         by_problem.setdefault(s.problem_id, []).append(s)
-    assert len(by_problem) == 40
+    assert len(by_problem) == 16
     for pid, plans in by_problem.items():
         kinds = [p.plan_kind for p in plans]
         assert kinds.count("optimal") == 1 and kinds.count("ff") == 1, pid
@@ -55,8 +57,8 @@ def test_every_problem_has_optimal_and_ff_plans_and_variants(solved):
         assert (ff.same_as == "optimal") == (ff.plan == optimal.plan)
         # The defaults: LAMA's first plan, shortened by action elimination.
         assert ff.planner == "fast-downward:lama-first" and ff.length <= ff.length_raw
-    assert manifest["counts"]["kept"] == len(sols) and manifest["counts"]["computed"] == 40
-    assert manifest["summary"]["plans"]["optimal"] == 40
+    assert manifest["counts"]["kept"] == len(sols) and manifest["counts"]["computed"] == 16
+    assert manifest["summary"]["plans"]["optimal"] == 16
 
 
 def test_traces_and_plans_check_out_with_unified_planning(solved):
@@ -91,8 +93,8 @@ def test_solutions_load_with_datasets(solved):
 
 def test_rerun_is_cached(solved):
     out, first = solved
-    again = run_stage(out, "stage=solve", "run=t")
-    assert again["counts"]["computed"] == 0 and again["counts"]["reused"] == 40
+    again = run_stage(out, "stage=solve", "run=t", "planner.timeout=5")
+    assert again["counts"]["computed"] == 0 and again["counts"]["reused"] == 16
     assert again["counts"]["kept"] == len(solutions(out)) == first["counts"]["kept"]
 
 
@@ -148,6 +150,7 @@ def test_a_killed_solve_resumes_without_losing_or_repeating_a_record(solved, tmp
     shutil.copytree(out / "t" / "sample_problems", tmp_path / "k" / "sample_problems")
     cache = tmp_path / "k" / "solve" / "cache.jsonl"
     cmd = [sys.executable, "-m", "pipeline", "stage=solve", "run=k", f"outputs_dir={tmp_path}", "workers=2"]
+    cmd.append("planner.timeout=5")  # as the fixture's run
     proc = subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
         deadline = time.monotonic() + 120
@@ -159,12 +162,12 @@ def test_a_killed_solve_resumes_without_losing_or_repeating_a_record(solved, tmp
         proc.wait()
     assert not (tmp_path / "k" / "solve" / "manifest.json").exists()
     done = _complete_lines(cache)
-    assert 3 <= done < 40
-    again = run_stage(tmp_path, "stage=solve", "run=k", "workers=1")
-    assert again["counts"]["reused"] == done and again["counts"]["computed"] == 40 - done
+    assert 3 <= done < 16
+    again = run_stage(tmp_path, "stage=solve", "run=k", "workers=1", "planner.timeout=5")
+    assert again["counts"]["reused"] == done and again["counts"]["computed"] == 16 - done
     assert _plans(tmp_path / "k" / "solve" / "solutions.jsonl") == _plans(out / "t" / "solve" / "solutions.jsonl")
     keys = [json.loads(x)["key"] for x in cache.read_text().splitlines()]
-    assert len(keys) == len(set(keys)) == 40
+    assert len(keys) == len(set(keys)) == 16
     assert again["counts"]["kept"] == first["counts"]["kept"]
 
 
