@@ -164,6 +164,8 @@ def _read_lenient(line: str) -> tuple[str | None, tuple[str, ...], str | None]:
 
 
 def _words(args: str) -> tuple[str, ...]:
+    if "," not in args:  # the hot path (every plan the validator reads): str.split, no regex
+        return tuple(args.lower().split())
     return tuple(a for a in re.split(r"[\s,]+", args.lower()) if a)
 
 
