@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import pytest
 from support.paths import BLOCKSWORLD
 
 from pipeline.domaingen.prune import prune
@@ -62,6 +63,8 @@ def test_demo_state_mismatch():
     assert f.check == "demo" and "missing (arm-empty)" in f.error
 
 
+# slow (about 25-30 s on 2 cores): the fast suite prunes through tests/stages/test_gen_domains.py's LLM loop
+@pytest.mark.slow
 def test_prune_drops_what_is_unused_and_keeps_what_matters():
     padded = (
         BW.replace("(:predicates", "(:predicates (shiny ?x)")

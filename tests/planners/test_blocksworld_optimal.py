@@ -33,6 +33,8 @@ def test_lengths_match_fast_downward_optimal(task_type):
         assert ours.optimal and validate_actions(task.strips, ours.plan).success
 
 
+# slow (about 16 s on 2 cores): the fast suite keeps the classic-blocksworld cross-checks of this file
+@pytest.mark.slow
 def test_align_lengths_match_fast_downward_optimal():
     rng = random.Random(11)
     for _ in range(25):

@@ -8,11 +8,15 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 
 def _lines(path):
     return [json.loads(x) for x in path.read_text().splitlines()]
 
 
+# slow (about 20-25 s on 2 cores): the fast suite runs the scene chain in test_orionnav_quickstart.py
+@pytest.mark.slow
 def test_a_scene_run_through_every_stage_but_training(tmp_path):
     answers = tmp_path / "answers.jsonl"
     # Room label questions get a label that is no candidate; planner calls first an answer with no command, then
