@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING
 
 from pipeline.errors import SchemaError
 from pipeline.pddl import formula as fml
+from pipeline.pddl.normalise import closing, strip_comments
 
 if TYPE_CHECKING:
     from pipeline.pddl.formula import Conj
@@ -39,27 +40,9 @@ _HEAD = re.compile(r"\s*\(\s*([^\s()]+)([^()]*)\)")
 _REQUIREMENT = re.compile(r":derived-predicates\b", re.IGNORECASE)
 
 
-def _blank_comments(text: str) -> str:
-    return re.sub(r";[^\n]*", lambda m: " " * len(m.group(0)), text)
-
-
-def _closing(clean: str, start: int) -> int:
-    """Index of the parenthesis that closes the one at ``start`` (-1 if none)."""
-    depth = 0
-    for i in range(start, len(clean)):
-        c = clean[i]
-        if c == "(":
-            depth += 1
-        elif c == ")":
-            depth -= 1
-            if depth == 0:
-                return i
-    return -1
-
-
 def axioms_as_actions(domain_text: str) -> str:
     """The domain with every ``(:derived ...)`` written as an action unified-planning reads (see module doc)."""
-    clean = _blank_comments(domain_text)
+    clean = strip_comments(domain_text)
     # unified-planning's grammar knows no :derived-predicates requirement: blank it (positions stay).
     for m in _REQUIREMENT.finditer(clean):
         domain_text = domain_text[: m.start()] + " " * len(m.group(0)) + domain_text[m.end() :]
@@ -67,11 +50,12 @@ def axioms_as_actions(domain_text: str) -> str:
         return domain_text
     out, pos = [], 0
     for n, m in enumerate(_DERIVED.finditer(clean)):
-        end = _closing(clean, m.start())
+        past = closing(clean, m.start())
         head = _HEAD.match(clean, m.end())
-        if end < 0 or head is None or head.end() > end:
+        if past is None or head is None or head.end() >= past:
             continue  # malformed: leave it for the reader to report where it is
         variables = re.findall(r"\?[^\s()]+", head.group(2))
+        end = past - 1  # the closing parenthesis
         body = domain_text[head.end() : end]
         out.append(domain_text[pos : m.start()])
         out.append(

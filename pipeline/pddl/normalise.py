@@ -88,23 +88,36 @@ def _apply(text: str, edits: list[tuple[int, int, str]]) -> Rewritten:
     return Rewritten(text, "".join(out), kept)
 
 
-def closing(text: str, open_at: int) -> int:
-    """The offset just past the parenthesis that closes the one at ``open_at`` (the text's end if none)."""
+_COMMENT = re.compile(r";[^\n]*")
+
+
+def strip_comments(text: str) -> str:
+    """Blank out `;` comments, keeping every other character where it was (positions stay valid)."""
+    return _COMMENT.sub(lambda m: " " * len(m.group(0)), text)
+
+
+def closing(text: str, open_at: int) -> int | None:
+    """The offset just past the parenthesis that closes the one at ``open_at`` (None if none does)."""
     depth = 0
     for m in re.finditer(r"[()]", text[open_at:]):
         depth += 1 if m.group(0) == "(" else -1
         if depth == 0:
             return open_at + m.end()
-    return len(text)
+    return None
 
 
 def _sections(text: str):
     """(keyword, start, end) of each top-level-ish section of a domain: predicates, functions, actions, types."""
     for m in _SECTION.finditer(text):
-        yield m.group(1), m.end(), closing(text, m.start())
+        end = closing(text, m.start())
+        yield m.group(1), m.end(), len(text) if end is None else end
 
 
-def _type_declarations(text: str) -> list[tuple[str, str, int, tuple[int, int] | None]]:
+# (type, parent, offset of the type's name, span of its group's "- parent") of each name in :types
+Declarations = list[tuple[str, str, int, tuple[int, int] | None]]
+
+
+def _type_declarations(text: str) -> Declarations:
     """(type, parent, offset of the type's name, span of its group's ``- parent``) of each name in
     ``(:types a b - t c - u d)``, in order (the span None for the names under ``object`` by default)."""
     out = []
@@ -126,10 +139,11 @@ def _type_declarations(text: str) -> list[tuple[str, str, int, tuple[int, int] |
     return out
 
 
-def type_parents(text: str) -> dict[str, str]:
-    """Each declared type's parent (``object`` where none is given; a type given twice: its other parent)."""
+def type_parents(text: str, declared: Declarations | None = None) -> dict[str, str]:
+    """Each declared type's parent (``object`` where none is given; a type given twice: its other parent);
+    ``declared``: the text's :func:`_type_declarations`, when the caller has read them already."""
     parents: dict[str, str] = {}
-    for name, parent, _, _ in _type_declarations(text):
+    for name, parent, _, _ in _type_declarations(text) if declared is None else declared:
         if parents.get(name, "object") == "object":
             parents[name] = parent
     return parents
@@ -156,8 +170,7 @@ def _glued_variables(text: str) -> list[tuple[int, int, str]]:
     return [(m.start(), m.start(), " ") for m in _VAR_GLUED.finditer(text)]
 
 
-def _either_types(text: str, file: str) -> list[tuple[int, int, str]]:
-    parents = None
+def _either_types(text: str, file: str, parents: dict[str, str]) -> list[tuple[int, int, str]]:
     edits = []
     for keyword, start, end in _sections(text):
         for m in _EITHER.finditer(text, start, end):
@@ -173,7 +186,6 @@ def _either_types(text: str, file: str) -> list[tuple[int, int, str]]:
                 )
             if keyword not in (":predicates", ":functions"):
                 continue
-            parents = type_parents(text) if parents is None else parents
             edits.append((m.start(), m.end(), common_ancestor(m.group(1).split(), parents)))
     return edits
 
@@ -208,11 +220,10 @@ def _repeated_parameters(text: str, file: str) -> list[tuple[int, int, str]]:
     return edits
 
 
-def _repeated_types(text: str, file: str) -> list[tuple[int, int, str]]:
+def _repeated_types(text: str, file: str, declared: Declarations) -> list[tuple[int, int, str]]:
     """Blank the extra declarations of a type declared twice, once under ``object`` and once under another
     parent (storage's ``area - object`` then ``area crate - surface``): read as the one parent, as Fast
     Downward does. Two parents other than ``object`` are multiple inheritance, which the reader has not."""
-    declared = _type_declarations(text)
     by_name: dict[str, list[tuple[str, int]]] = {}
     for name, parent, at, _ in declared:
         by_name.setdefault(name, []).append((parent, at))
@@ -242,11 +253,10 @@ def _repeated_types(text: str, file: str) -> list[tuple[int, int, str]]:
     return edits
 
 
-def _check_type_cycle(text: str, file: str) -> None:
+def _check_type_cycle(text: str, file: str, declared: Declarations, parents: dict[str, str]) -> None:
     """A type that is its own ancestor (``a - b b - a``): unified-planning recurses on it until Python's stack
     is gone, which reads as "nested too deeply"; say what it is, at the type's declaration."""
-    parents = type_parents(text)
-    where = {name: at for name, _, at, _ in _type_declarations(text)}
+    where = {name: at for name, _, at, _ in declared}
     for start in parents:
         chain, t = [start], start
         while t in parents and parents[t] != "object":
@@ -262,11 +272,13 @@ def _check_type_cycle(text: str, file: str) -> None:
 
 def normalise(text: str, file: str) -> Rewritten:
     """``text`` (lower case, comments blanked) rewritten into what unified-planning reads; see the module."""
-    _check_type_cycle(text, file)
+    declared = _type_declarations(text)  # read once, for the three checks that need the :types
+    parents = type_parents(text, declared)
+    _check_type_cycle(text, file, declared, parents)
     edits = (
         _glued_variables(text)
-        + _either_types(text, file)
+        + _either_types(text, file, parents)
         + _repeated_parameters(text, file)
-        + _repeated_types(text, file)
+        + _repeated_types(text, file, declared)
     )
     return _apply(text, edits)

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 from pipeline.errors import InputFileError, PDDLError, UnsupportedRequirementError
 from pipeline.pddl import normalise
 from pipeline.pddl.derived import axioms_as_actions
-from pipeline.pddl.normalise import Rewritten
+from pipeline.pddl.normalise import Rewritten, strip_comments
 
 if TYPE_CHECKING:  # unified-planning is imported lazily: it is slow to import.
     from unified_planning.model import Problem
@@ -113,7 +113,6 @@ FEATURE_TO_REQUIREMENT = {
     "HIERARCHICAL": ":hierarchy (HDDL)",
 }
 
-_COMMENT = re.compile(r";[^\n]*")
 _REQUIREMENTS = re.compile(r"\(\s*:requirements\b([^)]*)\)", re.IGNORECASE)
 _UP_POSITION = re.compile(r"line:?\s*(\d+),?\s*col:?\s*(\d+)", re.IGNORECASE)
 
@@ -151,11 +150,6 @@ def warn_domain_mismatch(domain_text: str, problem_text: str, domain_file: str, 
         domain_file,
         wanted,
     )
-
-
-def strip_comments(text: str) -> str:
-    """Blank out `;` comments, keeping every other character where it was (positions stay valid)."""
-    return _COMMENT.sub(lambda m: " " * len(m.group(0)), text)
 
 
 def _line_col(text: str, offset: int) -> tuple[int, int]:
@@ -257,7 +251,7 @@ def _duplicate_name(name: str, file: str, text: str) -> PDDLError:
     clean = strip_comments(text).lower()
     word = re.compile(r"(?<![\w?\-])" + re.escape(name) + r"(?![\w\-])")
     for section in _DECLARING.finditer(clean):
-        end = normalise.closing(clean, section.start())
+        end = normalise.closing(clean, section.start()) or len(clean)
         hits = [m.start() for m in word.finditer(clean, section.end(), end)]
         if len(hits) > 1:
             line, col = _line_col(text, hits[1])
