@@ -20,7 +20,8 @@ llm:
   model: null                  # the teacher's name on its server: required (llm.model=...)
   max_model_len: null          # the server's own setting
   chat_template_kwargs: {}     # the server applies the teacher's template
-  timeout: 3600                # a 65,536-token answer takes minutes: seconds per request
+  timeout: 3600                # the deadline of a whole answer (65,536 tokens at 20 tokens/s: 55 minutes); a hung
+                               # teacher is cut sooner, after llm.read_timeout (120 s) of silence in its stream
   sampling:                    # Qwen3-30B-A3B-Thinking-2507's card: Temperature=0.6, TopP=0.95, TopK=20, MinP=0
     temperature: 0.6
     top_p: 0.95

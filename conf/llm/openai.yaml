@@ -7,7 +7,9 @@ base_url: http://127.0.0.1:8000/v1 # as an OpenAI client takes it; /chat/complet
 api_key_env: OPENAI_API_KEY        # environment variable holding the key (may be unset for local servers)
 concurrency: 8                     # requests in flight at once, over all servers of base_url
 concurrency_per_server: null       # the most in flight on one server (null: no bound but concurrency); speed only
-timeout: 120                       # seconds per request
+timeout: 600                       # seconds: the whole request's deadline, from connect to the answer's end
+read_timeout: 120                  # seconds: the longest silence from the server (with stream, between pieces)
+stream: true                       # the answer as server-sent events (false: one JSON body); speed only
 max_retries: 4                     # extra tries on 429, 5xx, timeouts and dropped connections
 retry_backoff: 1.0                 # seconds before the first retry, doubled for each next one
 retry_backoff_max: 30.0            # longest wait between tries

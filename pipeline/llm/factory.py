@@ -45,6 +45,8 @@ def make_backend(cfg: dict, trust_remote_code: bool = False):
             cfg["retry_backoff_max"],
             chat_template_kwargs=template,
             concurrency_per_server=cfg.get("concurrency_per_server"),
+            read_timeout=cfg["read_timeout"],
+            stream=cfg["stream"],
         )
     if b == "vllm":
         from pipeline.llm.vllm_backend import VLLMBackend

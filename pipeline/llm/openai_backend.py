@@ -1,9 +1,16 @@
 """OpenAI-compatible backend: POST /v1/chat/completions to any such server.
 
 Works with vLLM's and SGLang's servers, llama.cpp, Ollama and hosted APIs.
-Standard library only (urllib + a thread pool), so no client package is
+Standard library only (http.client + a thread pool), so no client package is
 needed. ``base_url`` is what an OpenAI client takes (``http://host:8000/v1``);
 a bare ``http://host:8000`` gets ``/v1`` added.
+
+Each server's connections are kept alive and reused (pipeline/llm/connections.py).
+With ``stream`` (the default) the answer comes as server-sent events
+(pipeline/llm/chat_reply.py), so ``read_timeout``, the longest silence, can be
+short however long an answer takes; ``timeout`` is the whole request's
+deadline. A server that ignores ``stream`` and answers one JSON body works too
+(its silence lasts the whole generation, so ``read_timeout`` must cover that).
 
 ``base_url`` may also be a list: several servers of one model (vLLM replicas)
 are then one pool (:class:`ServerPool`). Each request goes to the server with
@@ -20,7 +27,9 @@ What can go wrong, and what happens:
   try of each, then ``LLMError`` naming the URLs, for the whole batch: every
   request would fail the same way, so failing fast beats a batch of errors;
 - 401/403 (key) or 404 (wrong URL or model): ``LLMError``, a configuration to fix;
-- 408, 429, 5xx, timeouts, dropped connections: retried up to ``max_retries`` times
+- 408, 429, 5xx, timeouts (a silence past ``read_timeout``, a request past
+  its deadline ``timeout``), dropped connections, a stream cut short or an
+  ``error`` event in it: retried up to ``max_retries`` times
   in all. In a pool the retry goes at once to a server that has not failed
   this request yet (the one that failed rests); once every server has, or
   with one server, after exponential backoff (``retry_backoff * 2**n``,
@@ -40,15 +49,15 @@ import os
 import socket
 import threading
 import time
-import urllib.error
 import urllib.parse
-import urllib.request
 from collections.abc import Sequence
 from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 
 from pipeline.errors import LLMError
 from pipeline.llm.base import Backend
-from pipeline.llm.types import Generation, apply_stop
+from pipeline.llm.chat_reply import StreamCut, StreamError, parse_reply, parse_stream, snippet
+from pipeline.llm.connections import Connections, Deadline
+from pipeline.llm.types import Generation
 from pipeline.llm.usage import Usage
 
 _DROPPED = (
@@ -68,11 +77,6 @@ def chat_url(base_url: str) -> str:
     return urllib.parse.urlunsplit((parts.scheme, parts.netloc, path + "/chat/completions", "", ""))
 
 
-def _snippet(raw: bytes | str, n: int = 200) -> str:
-    text = raw.decode("utf-8", "replace") if isinstance(raw, bytes) else raw
-    return " ".join(text.split())[:n]
-
-
 class _Retry(Exception):
     """A failure worth another try; carries the message and an optional server-given delay."""
 
@@ -89,37 +93,15 @@ class _Unreachable(Exception):
     """No server answers at the URL."""
 
 
+class _Stale(Exception):
+    """A kept-alive connection was closed by the server before this request's reply began: not a failure."""
+
+
 def _retry_after(headers) -> float | None:
     try:
         return max(0.0, float(headers.get("Retry-After")))
     except (TypeError, ValueError, AttributeError):
         return None
-
-
-def _int(value) -> int:
-    try:
-        return max(0, int(value or 0))
-    except (TypeError, ValueError):
-        return 0
-
-
-def parse_reply(raw: bytes, stop: tuple[str, ...]) -> Generation:
-    """A chat completion reply as a Generation; a malformed one is an error Generation, never an exception."""
-    try:
-        obj = json.loads(raw)
-    except ValueError:
-        return Generation.failed(f"malformed reply (not JSON): {_snippet(raw)!r}")
-    choices = obj.get("choices") if isinstance(obj, dict) else None
-    if not isinstance(choices, list) or not choices or not isinstance(choices[0], dict):
-        return Generation.failed(f"malformed reply (no choices): {_snippet(raw)!r}")
-    message = choices[0].get("message")
-    content = message.get("content") if isinstance(message, dict) else None
-    if not isinstance(message, dict) or not isinstance(content, (str, type(None))):
-        return Generation.failed(f"malformed reply (no message content): {_snippet(raw)!r}")
-    usage = obj.get("usage") if isinstance(obj.get("usage"), dict) else {}
-    text, stopped = apply_stop(content or "", stop)  # servers that ignore "stop" are cut here
-    reason = "length" if choices[0].get("finish_reason") == "length" and not stopped else "stop"
-    return Generation(text, _int(usage.get("prompt_tokens")), _int(usage.get("completion_tokens")), reason)
 
 
 def base_urls(base_url) -> list[str]:
@@ -140,6 +122,7 @@ class Server:
 
     def __init__(self, base_url: str):
         self.url = chat_url(base_url)
+        self.connections = Connections(self.url)
         self.in_flight = 0
         self.rest_until = 0.0
         self.answered = 0
@@ -221,6 +204,9 @@ class OpenAIBackend(Backend):
         usage: Usage | None = None,
         chat_template_kwargs: dict | None = None,
         concurrency_per_server: int | None = None,
+        *,
+        read_timeout: float,
+        stream: bool,
     ):
         super().__init__(str(model), usage, chat_template_kwargs)
         self.pool = ServerPool(base_url, concurrency_per_server)
@@ -228,6 +214,7 @@ class OpenAIBackend(Backend):
         self.api_key_env = api_key_env
         self.api_key = os.environ.get(api_key_env) if api_key_env else None  # unset is fine for local servers
         self.concurrency, self.timeout, self.max_retries = concurrency, timeout, max_retries
+        self.read_timeout, self.stream = min(read_timeout, timeout), stream  # no silence outlasts the deadline
         self.retry_backoff, self.retry_backoff_max = retry_backoff, retry_backoff_max
 
     def _generate(self, chats, params, seeds):
@@ -270,11 +257,15 @@ class OpenAIBackend(Backend):
             body["min_p"] = params.min_p
         if self.chat_template_kwargs:
             body["chat_template_kwargs"] = self.chat_template_kwargs
+        if self.stream:  # how the answer travels, not what it is: in no request key
+            body["stream"] = True
+            body["stream_options"] = {"include_usage": True}
         return json.dumps(body).encode("utf-8")
 
     def _one(self, chat, params, seed, abort: threading.Event) -> Generation:
         data = self._body(chat, params, seed)
-        headers = {"Content-Type": "application/json", "Accept": "application/json"}
+        accept = "text/event-stream, application/json" if self.stream else "application/json"
+        headers = {"Content-Type": "application/json", "Accept": accept}
         if self.api_key:
             headers["Authorization"] = f"Bearer {self.api_key}"
         servers = self.pool.servers
@@ -289,7 +280,7 @@ class OpenAIBackend(Backend):
                 return Generation.failed("abandoned: the batch failed")
             url, ok = servers[i].url, False
             try:
-                gen = parse_reply(self._post(url, data, headers), params.stop)
+                gen = self._post(servers[i], data, headers, params.stop)
                 ok = True
                 # Name the server in every failure: the stage's message is often all a user reads.
                 return gen if gen.finish_reason != "error" else Generation.failed(f"{url}: {gen.error}")
@@ -308,7 +299,8 @@ class OpenAIBackend(Backend):
                 if failures > self.max_retries:
                     return Generation.failed(
                         f"{url}: {exc} (gave up after {failures} attempts; "
-                        f"llm.timeout={self.timeout}, llm.max_retries={self.max_retries})"
+                        f"llm.timeout={self.timeout}, llm.read_timeout={self.read_timeout}, "
+                        f"llm.max_retries={self.max_retries})"
                     )
                 self.usage.add(retries=1)
                 pause = self.retry_backoff * 2**pauses
@@ -330,42 +322,83 @@ class OpenAIBackend(Backend):
         why = "; ".join(f"{self.pool.servers[i].url}: {refused[i]}" for i in sorted(refused))
         return f"cannot reach any of the {len(self.pool)} LLM servers ({why}): start them or fix llm.base_url"
 
-    def _post(self, url: str, data: bytes, headers: dict) -> bytes:
-        """One HTTP attempt: the reply body, or one of _Retry / _Final / _Unreachable / LLMError."""
-        req = urllib.request.Request(url, data=data, headers=headers, method="POST")
+    def _post(self, server: Server, data: bytes, headers: dict, stop: tuple[str, ...]) -> Generation:
+        """One attempt on one server: its answer, or one of _Retry / _Final / _Unreachable / LLMError."""
+        conns = server.connections
         try:
-            with urllib.request.urlopen(req, timeout=self.timeout) as resp:
-                return resp.read()
-        except urllib.error.HTTPError as exc:
+            return self._exchange(server, conns.take(self.read_timeout), data, headers, stop)
+        except _Stale:  # a kept-alive connection the server closed while it was idle: once more on a new one
+            return self._exchange(server, conns.take(self.read_timeout, fresh=True), data, headers, stop)
+
+    def _exchange(self, server: Server, conn, data: bytes, headers: dict, stop: tuple[str, ...]) -> Generation:
+        reused, answered = conn.sock is not None, False  # an open connection is a kept-alive one
+        with Deadline(conn, self.timeout) as deadline:
             try:
-                text = _snippet(exc.read() or b"")
-            except OSError:
-                text = ""
-            status = exc.code
-            if status in (401, 403):
-                key = f"${self.api_key_env}" if self.api_key_env else "the API key"
-                raise LLMError(f"{url} refused the request (HTTP {status}): check {key}") from None
-            if status == 404:
-                raise LLMError(
-                    f"{url} answered HTTP 404 ({text[:100]}): check llm.base_url and llm.model={self.model}"
-                ) from None
-            if status in (408, 429) or status >= 500:
-                raise _Retry(f"HTTP {status}: {text[:100]}", _retry_after(exc.headers)) from None
-            raise _Final(f"HTTP {status}: {text}") from None
-        except urllib.error.URLError as exc:
-            reason = exc.reason
-            if isinstance(reason, TimeoutError):
-                raise _Retry(f"timed out after {self.timeout}s") from None
-            if isinstance(reason, ConnectionRefusedError):
-                raise _Unreachable("connection refused") from None
-            if isinstance(reason, _DROPPED):
-                raise _Retry(f"connection dropped ({type(reason).__name__})") from None
-            if isinstance(reason, socket.gaierror):
-                raise _Unreachable(f"unknown host: {reason}") from None
-            if isinstance(reason, OSError) and reason.errno in (errno.EHOSTUNREACH, errno.ENETUNREACH):
-                raise _Unreachable(f"no route to the host: {reason}") from None  # a node of a pool lost
-            raise LLMError(f"cannot reach the LLM server at {url}: {reason}") from None
-        except TimeoutError:  # the reply did not come in time (socket.timeout is TimeoutError)
-            raise _Retry(f"timed out after {self.timeout}s") from None
-        except _DROPPED as exc:
-            raise _Retry(f"connection dropped ({type(exc).__name__})") from None
+                deadline.connect()
+                conn.request("POST", server.connections.path, body=data, headers=headers)
+                resp = conn.getresponse()
+                answered = True
+                gen = self._read(server.url, resp, stop)
+                server.connections.give_back(conn, resp)
+                return gen
+            except (_Retry, _Final, LLMError):
+                conn.close()
+                raise
+            except Exception as exc:
+                conn.close()
+                if deadline.expired:
+                    raise _Retry(f"timed out: no whole answer within llm.timeout={self.timeout}s") from None
+                if reused and not answered and isinstance(exc, _DROPPED):
+                    raise _Stale from None
+                raise self._failure(server.url, exc) from None
+
+    def _read(self, url: str, resp: http.client.HTTPResponse, stop: tuple[str, ...]) -> Generation:
+        if resp.status != 200:
+            text = snippet(resp.read() or b"")
+            self._status(url, resp.status, text, resp.headers)
+        if "text/event-stream" not in (resp.getheader("Content-Type") or ""):
+            return parse_reply(resp.read(), stop)  # a server that does not stream (or was not asked to)
+        try:
+            gen = parse_stream(iter(resp.readline, b""), stop)
+        except StreamCut as exc:
+            raise _Retry(str(exc)) from None
+        except StreamError as exc:
+            if exc.status is not None and 400 <= exc.status < 500 and exc.status not in (408, 429):
+                raise _Final(str(exc)) from None
+            raise _Retry(str(exc)) from None
+        resp.read()  # what follows [DONE] (the chunked body's end), so the connection can carry the next request
+        return gen
+
+    def _status(self, url: str, status: int, text: str, headers) -> None:
+        """A reply that is not 200: raise what it means."""
+        if status in (401, 403):
+            key = f"${self.api_key_env}" if self.api_key_env else "the API key"
+            raise LLMError(f"{url} refused the request (HTTP {status}): check {key}")
+        if status == 404:
+            raise LLMError(f"{url} answered HTTP 404 ({text[:100]}): check llm.base_url and llm.model={self.model}")
+        if status in (408, 429) or status >= 500:
+            raise _Retry(f"HTTP {status}: {text[:100]}", _retry_after(headers))
+        raise _Final(f"HTTP {status}: {text}")
+
+    def _failure(self, url: str, exc: Exception) -> Exception:
+        """What a failed exchange (no deadline passed) means: _Retry, _Unreachable, _Final or LLMError."""
+        if isinstance(exc, TimeoutError):  # socket.timeout is TimeoutError
+            return _Retry(f"timed out: the server was silent for llm.read_timeout={self.read_timeout}s")
+        if isinstance(exc, ConnectionRefusedError):
+            return _Unreachable("connection refused")
+        if isinstance(exc, _DROPPED):
+            return _Retry(f"connection dropped ({type(exc).__name__})")
+        if isinstance(exc, socket.gaierror):
+            return _Unreachable(f"unknown host: {exc}")
+        if isinstance(exc, OSError) and exc.errno in (errno.EHOSTUNREACH, errno.ENETUNREACH):
+            return _Unreachable(f"no route to the host: {exc}")  # a node of a pool lost
+        if isinstance(exc, http.client.HTTPException):  # not HTTP at all (a bad status line, a header too long)
+            return _Final(f"malformed reply ({type(exc).__name__}: {snippet(str(exc), 100)})")
+        if isinstance(exc, OSError):
+            return LLMError(f"cannot reach the LLM server at {url}: {exc}")
+        return exc
+
+    def close(self) -> None:
+        """Close the kept-alive connections (they also close when the backend is garbage)."""
+        for server in self.pool.servers:
+            server.connections.close()

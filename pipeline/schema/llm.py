@@ -73,8 +73,12 @@ class OpenAI(LLM):
     base_url: Any = field(metadata=rule(check=_base_url))
     api_key_env: str | None = field(metadata=rule(min_len=1, speed=True, expect="the name of an environment variable"))
     concurrency: int = field(metadata=rule(min=1, speed=True))
-    # A request that times out is transient: asked again on a rerun, never cached.
+    # A request that times out is transient: asked again on a rerun, never cached. timeout: the whole request's
+    # deadline; read_timeout: the longest silence in it (with stream, between two pieces of the answer).
     timeout: float = field(metadata=rule(gt=0, max=MAX_SECONDS, speed=True, expect="seconds > 0, at most a week"))
+    read_timeout: float = field(metadata=rule(gt=0, max=MAX_SECONDS, speed=True, expect="seconds > 0, at most a week"))
+    # Ask for the answer as server-sent events (false: one JSON body, for a server that refuses "stream").
+    stream: bool = field(metadata=rule(speed=True))
     max_retries: int = field(metadata=rule(min=0, speed=True))
     retry_backoff: float = field(metadata=rule(gt=0, speed=True))
     retry_backoff_max: float = field(metadata=rule(gt=0, speed=True))

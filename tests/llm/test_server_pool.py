@@ -43,6 +43,8 @@ def backend(urls, concurrency, per_server, **over):
         args["retry_backoff"],
         args["retry_backoff_max"],
         concurrency_per_server=per_server,
+        read_timeout=args["timeout"],
+        stream=True,
     )
 
 
