@@ -102,5 +102,10 @@ def main(argv: list[str] | None = None) -> int:
     return 0 if result.status.found else 1
 
 
-if __name__ == "__main__":
+def entry() -> None:
+    """The console script (plan2evolve-solve)."""
     sys.exit(run_tool(main))
+
+
+if __name__ == "__main__":
+    entry()

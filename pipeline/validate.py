@@ -180,5 +180,10 @@ def main(argv: list[str] | None = None) -> int:
     return 0 if succeeded == len(plans) else 1
 
 
-if __name__ == "__main__":
+def entry() -> None:
+    """The console script (plan2evolve-validate)."""
     sys.exit(run_tool(main))
+
+
+if __name__ == "__main__":
+    entry()

@@ -149,5 +149,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
 
 
-if __name__ == "__main__":
+def entry() -> None:
+    """The console script (plan2evolve-learn)."""
     sys.exit(main())
+
+
+if __name__ == "__main__":
+    entry()
