@@ -1,6 +1,6 @@
 """Check plans like VAL's Validate and print JSON verdicts.
 
-usage: python -m pipeline.validate DOMAIN PROBLEM PLAN [PLAN ...] [--strict]
+usage: python -m pipeline.validate DOMAIN PROBLEM PLAN [PLAN ...] [--strict] [--format json|val [-v]]
        python -m pipeline.validate DOMAIN PROBLEM --jsonl PLANS.jsonl [--strict]
        python -m pipeline.validate DOMAIN PROBLEM --answers ANSWERS.jsonl [--extract lenient|strict]
 
@@ -12,6 +12,11 @@ and problem are parsed once for all plans, so a batch costs what validation
 costs. Exit status: 0 when every plan is valid and reaches the goal, 1 when one
 does not, 2 on bad input (unreadable or malformed PDDL or JSONL, unsupported
 requirements); bad input stops before any verdict is printed.
+
+``--format val`` prints VAL's text instead (pipeline/pddl/val_text.py: "Plan
+valid", "Plan failed to execute", "Goal not satisfied", the lists of successful
+and failed plans), ``-v`` VAL's verbose form (each step's effects, the failing
+step and its unsatisfied preconditions), with the exit status above.
 
 ``--answers`` scores a model's answers as evaluate scores them
 (``pipeline.evaluation.scoring.score``: the answer's last <FINAL> block, read
@@ -34,7 +39,9 @@ from pipeline.errors import InputFileError
 from pipeline.evaluation.scoring import score
 from pipeline.pddl import StripsTask, load_task, validate_plan_text
 from pipeline.pddl.parse import read_capped, read_text
-from pipeline.pddl.plan_text import EXTRACTORS
+from pipeline.pddl.plan_text import EXTRACTORS, parse_plan
+from pipeline.pddl.val_text import plan_block, summary
+from pipeline.pddl.validate import validate_steps
 
 EXAMPLES = """examples:
   python -m pipeline.validate domains/blocksworld/domain.pddl domains/blocksworld/problems/p01.pddl plan.txt
@@ -73,6 +80,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="model answers as JSON lines ({'answer': text, 'id': ...}), scored as evaluate scores them; - for stdin",
     )
     p.add_argument("--strict", action="store_true", help="accept only PDDL action lines '(name arg ...)'")
+    p.add_argument(
+        "--format", choices=("json", "val"), default="json", help="val: VAL's text (plan files only), not JSON"
+    )
+    p.add_argument("-v", "--verbose", action="store_true", help="with --format val: VAL's -v (each step's effects)")
     p.add_argument(
         "--extract",
         choices=EXTRACTORS,
@@ -154,6 +165,18 @@ def score_answers(task: StripsTask, answers: list[PlanInput], extract: str) -> i
     return 0
 
 
+def val_text(task: StripsTask, plans: list[PlanInput], strict: bool, verbose: bool) -> int:
+    """Each plan's verdict in VAL's words, then VAL's lists; 0 when every plan is valid and reaches the goal."""
+    results = []
+    for plan in plans:
+        steps = parse_plan(plan.text, strict=strict)
+        verdict = validate_steps(task, steps)
+        sys.stdout.write(plan_block(task, plan.source["plan_file"], steps, verdict, verbose))
+        results.append((plan.source["plan_file"], verdict))
+    sys.stdout.write(summary(results))
+    return 0 if all(v.success for _, v in results) else 1
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -161,11 +184,17 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("give plan files, --jsonl FILE or --answers FILE (one of the three)")
     if args.plans.count("-") > 1:
         parser.error("standard input (-) can be read once")
+    if args.format == "val" and not args.plans:
+        parser.error("--format val checks plan files (VAL's input), not --jsonl or --answers")
+    if args.verbose and args.format != "val":
+        parser.error("-v is VAL's verbose text: give --format val")
     # Read every input before the first verdict: bad input is exit 2 with nothing half printed.
     task = load_task(args.domain, args.problem)
     if args.answers:
         return score_answers(task.strips, jsonl_answers(args.answers), args.extract)
     plans = jsonl_plans(args.jsonl) if args.jsonl else [PlanInput({"plan_file": p}, read_source(p)) for p in args.plans]
+    if args.format == "val":
+        return val_text(task.strips, plans, args.strict, args.verbose)
     if len(plans) == 1 and not args.jsonl:
         verdict = validate_plan_text(task.strips, plans[0].text, strict=args.strict)
         print(json.dumps(verdict.to_dict(), indent=2))
