@@ -44,12 +44,30 @@ def _best(recs: list[dict], key: str):
     return max(values) if values else None
 
 
-def _per_problem(records: list[dict]) -> list[dict]:
+def _by_problem(records: list[dict]) -> dict[str, list[dict]]:
     by: dict[str, list[dict]] = {}
     for r in records:
         by.setdefault(r["problem_id"], []).append(r)
+    return by
+
+
+def _solved(recs: list[dict]) -> bool:
+    """One row's answers to one problem: solved when any sample is (pass@k; every other row has one answer)."""
+    return any(r["success"] for r in recs)
+
+
+def solved(records: list[dict]) -> dict[str, dict[str, bool]]:
+    """{row: {problem id: solved}}, rows in first-met order: the per-problem successes behind the success rates
+    (what a paired test between two rows on the same problems reads)."""
+    by_row: dict[str, list[dict]] = {}
+    for r in records:
+        by_row.setdefault(r["model"], []).append(r)
+    return {m: {pid: _solved(recs) for pid, recs in _by_problem(mine).items()} for m, mine in by_row.items()}
+
+
+def _per_problem(records: list[dict]) -> list[dict]:
     out = []
-    for recs in by.values():
+    for recs in _by_problem(records).values():
         first = recs[0]
         out.append(
             {
@@ -57,7 +75,7 @@ def _per_problem(records: list[dict]) -> list[dict]:
                 "family_split": first["family_split"],
                 "length_bin": first["length_bin"],
                 "task_type": first.get("task_type") or None,  # results written before task types: no breakdown
-                "success": any(r["success"] for r in recs),
+                "success": _solved(recs),
                 "progress_score": max(r["progress_score"] for r in recs),
                 "goal_progress_score": _best(recs, "goal_progress_score"),
                 "goal_fraction": max(r["goal_fraction"] for r in recs),

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from pipeline.kinds import ReportPart, ReportView, kinds
-from pipeline.report import compare, drops, holdout, overall, plots, provenance
+from pipeline.report import compare, drops, holdout, overall, plots, problem_pairs, provenance
 from pipeline.report.document import Block, Heading, Image, Text, to_markdown
 from pipeline.report.html import to_html
 from pipeline.report.inputs import ReportInputs
@@ -17,6 +17,7 @@ from pipeline.report.runs import this_run
 from pipeline.report.tables import (
     bin_table,
     dataset_blocks,
+    family_success_table,
     overall_table,
     per_family_table,
     published_tables,
@@ -72,10 +73,12 @@ def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str], kind_secti
         Text(provenance.extractor_sentence(inputs.eval_config, inputs.models)),
     ]
     out += [Heading("Overall"), Text(overall.sentence(inputs.overall)), overall_table(inputs, d)]
+    out += problem_pairs.blocks(inputs, d)
     split = holdout.blocks(inputs.sampling)
     if split:
         out += [Heading("Train and held-out problems"), *split]
     out += [Heading("Success per task family (shaped like the paper's Table 1)"), table1(inputs, d, s.published)]
+    out += [Heading("Success per task family with 95% Wilson intervals", 3), family_success_table(inputs, d)]
     if s.published:
         out += [Heading("The paper's Tables 2-4 beside this run's rows"), published_tables(inputs, d)]
     out += [Heading("Progress score per task family"), per_family_table(inputs, "progress_score", d)]
@@ -139,6 +142,9 @@ def render(inputs: ReportInputs, out_dir: Path, s: Settings, answers: list | Non
     images = {**images, **{Path(file).stem: file for part in parts.values() for file, _ in part.pictures}}
     html = to_html(doc, out_dir, s.title) if s.html else None
     results = build_results(inputs, s.published)
+    pairs = problem_pairs.results(inputs)
+    if pairs:  # beside "models", which keeps evaluate's numbers as they were
+        results["paired"] = pairs
     for name, part in parts.items():  # a kind's numbers beside the summary's (PDDL-only results.json unchanged)
         if part.results is not None:
             results[name] = part.results

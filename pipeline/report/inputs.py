@@ -40,6 +40,8 @@ class ReportInputs:
     overall: dict = field(default_factory=dict)  # how the overall columns aggregate (report.overall*, see overall.py)
     sampling: dict[str, dict] = field(default_factory=dict)  # sample_problems' per-family summary, when it ran
     compared: list = field(default_factory=list)  # report.compare_runs: runs.Run of the other runs, in order
+    # per row, {problem id: solved} of the answers no task kind's section reads (summary.solved); {}: not read
+    solved: dict[str, dict[str, bool]] = field(default_factory=dict)
 
 
 def clean(value):

@@ -6,11 +6,15 @@ aggregated there); this module only chooses rows, columns and rounding.
 
 from __future__ import annotations
 
+from pipeline.evaluation.summary import POOLED
 from pipeline.report import published
 from pipeline.report.document import MISSING, Block, GroupLabel, Heading, Row, Table, Text, fmt
 from pipeline.report.inputs import ReportInputs, order_families
+from pipeline.report.stats import CI_LABEL, group_interval, group_rate
 
 PUBLISHED_LABEL = "published figures (paper Table 1), not measured here"
+CI = "95% CI"  # the column beside a success rate: its Wilson interval (pipeline.report.stats)
+CI_NOTE = "95% CI: the success rate's 95% Wilson score interval over its problems."
 TASK_TYPE_ORDER = ("stack", "unstack", "reorder")  # the paper's bw test sets (B.2.1); other types follow as met
 
 
@@ -22,6 +26,11 @@ def _group(m: dict, part: str, key: str) -> dict:
     return (m.get(part) or {}).get(key) or {}
 
 
+def pooled(inputs: ReportInputs) -> bool:
+    """Whether the overall figures are shares of their problems (a mean of family rates has no Wilson interval)."""
+    return (inputs.overall or {}).get("how", POOLED) == POOLED
+
+
 def overall_table(inputs: ReportInputs, digits: int) -> Table:
     header = [
         "model",
@@ -29,6 +38,7 @@ def overall_table(inputs: ReportInputs, digits: int) -> Table:
         "baseline",
         "n",
         "success rate",
+        CI,
         "progress score",
         "valid rate",
         "mean tokens",
@@ -48,6 +58,7 @@ def overall_table(inputs: ReportInputs, digits: int) -> Table:
                     str(m.get("baseline", MISSING)),
                     fmt(o.get("n"), 0),
                     fmt(o.get("success_rate"), digits),
+                    group_interval(o, digits) if pooled(inputs) else MISSING,
                     fmt(o.get("progress_score"), digits),
                     fmt(o.get("valid_rate"), digits),
                     fmt(o.get("mean_tokens"), 1),
@@ -60,7 +71,9 @@ def overall_table(inputs: ReportInputs, digits: int) -> Table:
     note = (
         "Success and progress score are the paper's two metrics (eqs. 9-10); the goal progress score is the "
         "progress score against the PDDL goal atoms only (– where the results predate it). Length and cost are "
-        "means over the solved answers (cost: the domain's :action-costs total, the length without costs)."
+        "means over the solved answers (cost: the domain's :action-costs total, the length without costs). "
+        + CI_NOTE
+        + ("" if pooled(inputs) else " None here: the overall rate is a mean of family rates, not a share.")
     )
     return Table(header, rows, note=note)
 
@@ -126,6 +139,24 @@ def table1(inputs: ReportInputs, digits: int, with_published: bool) -> Table:
     return Table(header, rows, groups=groups, note=note)
 
 
+def family_success_table(inputs: ReportInputs, digits: int) -> Table:
+    """Table 1's success rates of this run with their 95% Wilson intervals, per family and overall."""
+    families = inputs.families
+    header = ["model"] + [family_label(f) for f in families] + ["overall"]
+    groups = [("", 1)] + _split_groups(families) + [("", 1)]
+    rows = []
+    for name, m in inputs.models.items():
+        cells = [
+            group_rate(_group(m, "by_family", f), digits) if _group(m, "by_family", f) else MISSING for f in families
+        ]
+        o = m["overall"]
+        rows.append(
+            Row([name, *cells, group_rate(o, digits) if pooled(inputs) else fmt(o.get("success_rate"), digits)])
+        )
+    note = f"Success rate {CI_LABEL}: the 95% Wilson score interval over the family's problems."
+    return Table(header, rows, groups=groups, note=note)
+
+
 def published_tables(inputs: ReportInputs, digits: int) -> Table:
     """This run's rows, then the paper's Tables 2-4 as published (baselines, teacher-student, RL variants)."""
     families = _paper_families(inputs, True)
@@ -155,15 +186,21 @@ def task_type_tables(inputs: ReportInputs, digits: int) -> list[Block]:
         )
         if len(types) < 2:
             continue
-        header = ["model"] + [f"{t} {what}" for t in types for what in ("success rate", "progress score", "n")]
+        whats = ("success rate", CI, "progress score", "n")
+        header = ["model"] + [f"{t} {what}" for t in types for what in whats]
         rows = []
         for name, m in inputs.models.items():
             cells = [name]
             for t in types:
                 g = _group(m, "by_task_type", fam).get(t) or {}
-                cells += [fmt(g.get("success_rate"), digits), fmt(g.get("progress_score"), digits), fmt(g.get("n"), 0)]
+                cells += [
+                    fmt(g.get("success_rate"), digits),
+                    group_interval(g, digits),
+                    fmt(g.get("progress_score"), digits),
+                    fmt(g.get("n"), 0),
+                ]
             rows.append(Row(cells))
-        blocks += [Heading(family_label(fam), 3), Table(header, rows)]
+        blocks += [Heading(family_label(fam), 3), Table(header, rows, note=CI_NOTE)]
     if not blocks:
         return [
             Text(
@@ -198,6 +235,8 @@ def twin_gap_table(inputs: ReportInputs, digits: int) -> Table | None:
         "progress (twin)",
         "n (family)",
         "n (twin)",
+        f"{CI} (family)",
+        f"{CI} (twin)",
     ]
     rows = []
     for name, m in inputs.models.items():
@@ -221,13 +260,15 @@ def twin_gap_table(inputs: ReportInputs, digits: int) -> Table | None:
                         fmt(t.get("progress_score"), digits),
                         fmt(b.get("n"), 0),
                         fmt(t.get("n"), 0),
+                        group_interval(b, digits),
+                        group_interval(t, digits),
                     ]
                 )
             )
     note = (
         "A twin is its family with every name renamed (families=[<family>@mystery]); it draws its base's "
         "problems, renamed, so the gap is the cost of meaningless names. The n differ where the family's "
-        "evaluation split is a share of its problems and the twin's (unseen) is all of them."
+        "evaluation split is a share of its problems and the twin's (unseen) is all of them. " + CI_NOTE
     )
     return Table(header, rows, note=note)
 
@@ -254,25 +295,29 @@ def bin_table(inputs: ReportInputs, digits: int) -> Table:
             if not g.get("n"):
                 cells.append(MISSING)
             else:
-                cells.append(f"{fmt(g.get('success_rate'), digits)} (n={g['n']})")
+                cells.append(f"{group_rate(g, digits)} (n={g['n']})")
         rows.append(Row([name, *cells]))
-    return Table(
-        ["model"] + list(inputs.bins), rows, note="Bins are optimal plan lengths; – marks a bin without problems."
-    )
+    note = f"Bins are optimal plan lengths; – marks a bin without problems. Success rate {CI_LABEL} (n=problems)."
+    return Table(["model"] + list(inputs.bins), rows, note=note)
 
 
 def split_table(inputs: ReportInputs, digits: int) -> Table:
     header = ["model"]
     for split in ("seen", "unseen"):
-        header += [f"{split} n", f"{split} success rate", f"{split} progress score"]
+        header += [f"{split} n", f"{split} success rate", f"{split} {CI}", f"{split} progress score"]
     rows = []
     for name, m in inputs.models.items():
         cells = [name]
         for split in ("seen", "unseen"):
             g = _group(m, "by_split", split)
-            cells += [fmt(g.get("n"), 0), fmt(g.get("success_rate"), digits), fmt(g.get("progress_score"), digits)]
+            cells += [
+                fmt(g.get("n"), 0),
+                fmt(g.get("success_rate"), digits),
+                group_interval(g, digits),
+                fmt(g.get("progress_score"), digits),
+            ]
         rows.append(Row(cells))
-    return Table(header, rows)
+    return Table(header, rows, note=CI_NOTE)
 
 
 def quality_blocks(inputs: ReportInputs, digits: int) -> list[Block]:

@@ -15,6 +15,7 @@ import logging
 
 from omegaconf import OmegaConf
 
+from pipeline.evaluation.summary import solved
 from pipeline.kinds import kinds
 from pipeline.outputs import Output
 from pipeline.report import plots
@@ -46,12 +47,24 @@ def _settings(ctx) -> Settings:
     )
 
 
-def kind_answers(ctx) -> list:
+def kind_answers(ctx, exclude=()) -> tuple[list, dict[str, dict[str, bool]]]:
     """evaluate's answers that a task kind's report section reads (TaskKind.report_keep: its episodes; none in a
-    PDDL-only run). Only those lines become records: a PDDL-only run costs one JSON parse per line, and results
+    PDDL-only run), and per row the problems the other answers solved (summary.solved: what the PDDL rows' paired
+    tests read; the families ``exclude`` names left out, as the overall columns leave them out). Only the kinds'
+    lines become records: a PDDL-only run costs one JSON parse per line, and results
     written before a field was renamed (which EvalAnswer would refuse) still report as before."""
     keeps = [k.report_keep for k in kinds().values()]
-    return ctx.read(Evaluate.results, keep=lambda line: any(keep(line) for keep in keeps))
+    others: list[dict] = []
+
+    def keep(line: dict) -> bool:  # one pass over the file: the lines no kind keeps are set aside as they are
+        if any(k(line) for k in keeps):
+            return True
+        if line.get("family") not in exclude:
+            others.append(line)
+        return False
+
+    answers = ctx.read(Evaluate.results, keep=keep)
+    return answers, solved(others)
 
 
 def _compared(ctx, s: Settings) -> list:
@@ -86,7 +99,8 @@ class Report(Stage):
         inputs = read_inputs(ctx)
         settings = _settings(ctx)
         inputs.compared = _compared(ctx, settings)
-        r = render(inputs, ctx.dir, settings, kind_answers(ctx))
+        answers, inputs.solved = kind_answers(ctx, set(settings.overall_exclude))
+        r = render(inputs, ctx.dir, settings, answers)
         ctx.write("report", r.markdown)
         ctx.write("results", r.results)
         files = {"report": "report.md", "results": "results.json", **r.images}

@@ -48,6 +48,8 @@ def test_the_all_episodes_table_holds_those_means():
     sft, rnd = md.row(text, ALL, "sft"), md.row(text, ALL, "random")
     assert sft["episodes"] == "3" and rnd["episodes"] == "3"
     assert sft["success rate"] == "0.67" and rnd["success rate"] == "0.33"
+    # 2 of 3 and 1 of 3 episodes: the Wilson score intervals of those counts (z = 1.96)
+    assert sft["95% CI"] == "[0.21, 0.94]" and rnd["95% CI"] == "[0.06, 0.79]"
     assert sft["SPL"] == "0.60" and rnd["SPL"] == "0.08"
     assert sft["goal-condition success"] == "0.83" and rnd["goal-condition success"] == "0.50"
     assert sft["mean steps"] == "9.3" and sft["mean failed moves"] == "3.7"
@@ -94,7 +96,8 @@ def test_one_family_one_split_gives_one_table_not_copies_of_it():
 
 def test_the_bin_table():
     sft = md.row(_md(), BINS_H, "sft")
-    assert sft["1-8 (success rate)"] == "1.00 (n=2)" and sft["9-16 (success rate)"] == "0.00 (n=1)"
+    assert sft["1-8 (success rate)"] == "1.00 [0.34, 1.00] (n=2)"  # 2 of 2, with its Wilson interval
+    assert sft["9-16 (success rate)"] == "0.00 [0.00, 0.79] (n=1)"
     assert sft["1-8 (SPL)"] == "0.90" and sft["9-16 (goal-condition success)"] == "0.50"
     no_p3 = md.row(_md([a for a in answers() if a.model == "random" or a.problem_id != "p3"]), BINS_H, "sft")
     assert no_p3["9-16 (success rate)"] == "–"  # sft has no episode of that bin
@@ -187,6 +190,7 @@ def test_each_row_is_paired_with_the_random_row_by_a_sign_test():
 def test_seen_and_unseen_columns_hold_sr_and_gc_of_each_split():
     sft = md.row(_md(), SPLITS, "sft")
     assert sft["SR (seen families)"] == "1.00" and sft["GC (seen families)"] == "1.00"
+    assert sft["SR 95% CI (seen families)"] == "[0.34, 1.00]"  # 2 of 2 seen episodes
     assert sft["SR (unseen families)"] == "0.00" and sft["GC (unseen families)"] == "0.50"
     one_split = [a for a in answers() if a.family_split == "seen"]
     assert SPLITS not in md.tables(_md(one_split))
@@ -196,7 +200,8 @@ def test_a_task_type_table_when_there_are_several_types():
     assert TASKS not in md.tables(_md())  # the fixture's episodes are all of one type
     typed = [replace(a, task_type="put" if a.problem_id == "p1" else "goto") for a in answers()]
     sft, rnd = md.row(_md(typed), TASKS, "sft"), md.row(_md(typed), TASKS, "random")
-    assert sft["put"] == "1.00 (n=1)" and sft["goto"] == "0.50 (n=2)" and rnd["put"] == "0.00 (n=1)"
+    assert sft["put"] == "1.00 [0.21, 1.00] (n=1)" and sft["goto"] == "0.50 [0.09, 0.91] (n=2)"
+    assert rnd["put"] == "0.00 [0.00, 0.79] (n=1)"
 
 
 WRONG = "Where the answers go wrong"

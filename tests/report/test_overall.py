@@ -45,6 +45,11 @@ def test_the_papers_reading_leaves_bw_classic_out(tmp_path):
     sft = results["models"]["sft"]
     assert sft["n"] == 11 and sft["overall_all"]["n"] == 16  # evaluate's overall kept beside
     assert sft["success_rate"] == pytest.approx(sum(r["success"] for r in recs if r["model"] == "sft") / 11)
+    # the paired tests pair the problems the overall pools: 11, of which sft solves the even-indexed
+    against = md.row(text, "Against base, problem by problem", "sft")
+    assert against["problems"] == "11" and against["wins"] == str(
+        sum(r["success"] for r in recs if r["model"] == "sft")
+    )
 
 
 def test_family_mean_counts_every_family_once(tmp_path):
@@ -54,7 +59,9 @@ def test_family_mean_counts_every_family_once(tmp_path):
     rates = [sum(r["success"] for r in recs if r["family"] == f) / sum(r["family"] == f for r in recs) for f in fams]
     results = json.loads((folder / "results.json").read_text())
     assert results["models"]["sft"]["success_rate"] == pytest.approx(sum(rates) / len(rates), abs=1e-4)
-    assert "every family counts once" in (folder / "report.md").read_text()
+    text = (folder / "report.md").read_text()
+    assert "every family counts once" in text
+    assert md.row(text, "Overall", "sft")["95% CI"] == "–"  # a mean of family rates is no share: no interval
 
 
 def test_an_excluded_family_the_run_lacks_is_said(tmp_path):

@@ -6,6 +6,7 @@ import json
 import re
 
 import pytest
+from scipy.stats import binomtest
 
 from pipeline.report import published
 from pipeline.report.tables import PUBLISHED_LABEL
@@ -18,6 +19,13 @@ TABLE1 = "Success per task family (shaped like the paper's Table 1)"
 BINS_H = "Success per plan-length bin"
 SPLITS_H = "Seen vs unseen families"
 PROGRESS_H = "Progress score per task family"
+FAMILY_CI_H = "Success per task family with 95% Wilson intervals"
+
+
+def _ci(s: int, n: int) -> str:
+    """The 95% Wilson interval of s successes in n, from scipy directly (not through the report's code)."""
+    ci = binomtest(s, n).proportion_ci(confidence_level=0.95, method="wilson")
+    return f"[{ci.low:.2f}, {ci.high:.2f}]"
 
 
 def _records(folder) -> list[dict]:
@@ -133,7 +141,7 @@ def test_bins_with_counts_and_an_empty_bin(report):
         row = md.row(text, BINS_H, model)
         for b in BINS:
             n, s, *_ = _count(recs, model, length_bin=b)
-            assert row[b] == (f"{s / n:.2f} (n={n})" if n else "–"), (model, b)
+            assert row[b] == (f"{s / n:.2f} {_ci(s, n)} (n={n})" if n else "–"), (model, b)
         # the empty bin: evaluate wrote NaN there; results.json carries null, never NaN
         assert results["models"][model]["by_bin"]["20-30"]["success_rate"] is None
     assert all("20-30" not in bins for bins in LAYOUT.values())
@@ -173,3 +181,35 @@ def test_digits_and_published_off(tmp_path):
     results = json.loads((folder / "results.json").read_text())
     assert "published" not in results
     assert not list(folder.glob("*.png")) and not (folder / "report.html").exists() and "![" not in text
+
+
+def test_every_success_rate_has_its_wilson_interval(report):
+    _, text, _, recs = report
+    for model in MODELS:
+        n, s, *_ = _count(recs, model)
+        assert md.row(text, OVERALL, model)["95% CI"] == _ci(s, n)
+        row = md.row(text, FAMILY_CI_H, model)
+        for fam, split in FAMILIES.items():
+            n, s, *_ = _count(recs, model, family=fam)
+            assert row[f"{published.DISPLAY_NAMES.get(fam, fam)} ({split})"] == f"{s / n:.2f} {_ci(s, n)}"
+        for split in ("seen", "unseen"):
+            n, s, *_ = _count(recs, model, family_split=split)
+            assert md.row(text, SPLITS_H, model)[f"{split} 95% CI"] == _ci(s, n)
+    # the synthetic base solves none of its 16 problems: the interval still says how much that tells
+    assert md.row(text, OVERALL, "base")["95% CI"] == "[0.00, 0.19]"
+
+
+def test_rows_are_paired_with_the_base_and_planner_rows_by_an_exact_sign_test(report):
+    _, text, results, recs = report
+    tables = md.tables(text)
+    # sft solves the 8 even-indexed of the 16 problems, base none, the planner all: 8 wins, 0 losses against base
+    sft = md.row(text, "Against base, problem by problem", "sft")
+    assert (sft["problems"], sft["wins"], sft["losses"], sft["success − base"]) == ("16", "8", "0", "0.50")
+    assert sft["sign test p"] == f"{binomtest(8, 8, 0.5).pvalue:.3f}" == "0.008"
+    assert md.row(text, "Against planner, problem by problem", "base")["sign test p"] == "< 0.001"  # 0 of 16
+    assert {r["model"] for r in tables["Against planner, problem by problem"]} == {"sft", "base"}
+    got = results["paired"]["planner"]["sft"]
+    assert (got["wins"], got["losses"], got["ties"]) == (0, 8, 8)
+    assert got["p"] == pytest.approx(binomtest(0, 8, 0.5).pvalue)
+    assert set(results["paired"]) == {"base", "planner"}  # the controls present, and no more
+    assert set(results["models"]["sft"]) >= {"n", "success_rate"} and "success_ci" not in results["models"]["sft"]

@@ -21,6 +21,7 @@ from pipeline.records import EvalAnswer
 from pipeline.report import paired
 from pipeline.report.document import MISSING, Block, Heading, Image, Row, Table, Text, fmt
 from pipeline.report.episodes import Pictures, model_order
+from pipeline.report.stats import CI_LABEL, interval_cell, rate_cell, wilson
 
 # What marks a grid episode's metrics: PDDL answers have only metrics["extract"].
 GRID_KEYS = ("goal_condition", "spl")
@@ -30,6 +31,7 @@ HEADER = [
     "model",
     "episodes",
     "success rate",
+    "95% CI",
     "goal-condition success",
     "SPL",
     "mean steps",
@@ -83,6 +85,7 @@ class Stats:
     failed_moves: float | None
     reasons: Counter = field(default_factory=Counter)  # failure reason -> count, summed over the episodes
     calls: float | None = None
+    successes: int = 0
     tokens: float | None = None  # prompt + completion tokens per episode
     unsolvable: int = 0
 
@@ -107,6 +110,7 @@ def aggregate(answers: list[EvalAnswer]) -> Stats:
     return Stats(
         episodes=len(answers),
         success_rate=_mean(float(bool(a.success)) for a in answers),
+        successes=sum(1 for a in answers if a.success),
         goal_condition=_metric(answers, "goal_condition"),
         spl=_metric(answers, "spl"),
         steps=_metric(answers, "steps"),
@@ -148,6 +152,7 @@ def stats_row(model: str, s: Stats, digits: int) -> Row:
             model,
             fmt(s.episodes, 0),
             fmt(s.success_rate, digits),
+            interval_cell(s.successes, s.episodes, digits),
             fmt(s.goal_condition, digits),
             fmt(s.spl, digits),
             fmt(s.steps, 1),
@@ -188,7 +193,8 @@ def floor_sentence(groups: dict[str, list[EvalAnswer]], digits: int, first: bool
 def part_table(answers: list[EvalAnswer], order: list[str], digits: int, first: bool = True) -> Table:
     groups = _by_model(answers, order)
     rows = [stats_row(m, aggregate(got), digits) for m, got in groups.items()]
-    return Table(list(HEADER), rows, note=floor_sentence(groups, digits, first))
+    note = floor_sentence(groups, digits, first) + " 95% CI: the success rate's 95% Wilson score interval."
+    return Table(list(HEADER), rows, note=note)
 
 
 def bin_table(answers: list[EvalAnswer], order: list[str], bins: list[str], digits: int) -> Table:
@@ -199,7 +205,10 @@ def bin_table(answers: list[EvalAnswer], order: list[str], bins: list[str], digi
         per_bin = {b: [a for a in got if a.length_bin == b] for b in bins}
         stats = {b: aggregate(eps) for b, eps in per_bin.items() if eps}
         success = [
-            f"{fmt(stats[b].success_rate, digits)} (n={stats[b].episodes})" if b in stats else MISSING for b in bins
+            f"{rate_cell(stats[b].successes, stats[b].episodes, digits)} (n={stats[b].episodes})"
+            if b in stats
+            else MISSING
+            for b in bins
         ]
         goal = [fmt(stats[b].goal_condition, digits) if b in stats else MISSING for b in bins]
         spl = [fmt(stats[b].spl, digits) if b in stats else MISSING for b in bins]
@@ -207,7 +216,10 @@ def bin_table(answers: list[EvalAnswer], order: list[str], bins: list[str], digi
     header = ["model", *bins, *bins, *bins]
     span = len(bins)
     groups_hdr = [("", 1), ("success rate", span), ("goal-condition success", span), ("SPL", span)]
-    note = "Bins are the oracle's episode lengths (moves on the full map); – marks a bin without episodes of a row."
+    note = (
+        "Bins are the oracle's episode lengths (moves on the full map); – marks a bin without episodes of a row. "
+        f"Success rate {CI_LABEL} (n=episodes)."
+    )
     return Table(header, rows, groups=groups_hdr, note=note)
 
 
@@ -306,17 +318,18 @@ def split_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Tab
         cells = []
         for s in splits:
             st = aggregate([a for a in got if a.family_split == s])
-            cells += [fmt(st.success_rate, digits), fmt(st.goal_condition, digits)]
+            cells += [fmt(st.success_rate, digits), interval_cell(st.successes, st.episodes, digits)]
+            cells.append(fmt(st.goal_condition, digits))
         rows.append(Row([m, *cells]))
     n = {s: len({a.problem_id for a in answers if a.family_split == s}) for s in splits}
     note = (
         "Ours against the paper's Val Seen / Val Unseen: every held-out episode here is a house layout no training "
         "episode has (its own seeds); the unseen families also hold out object classes and a room type. "
         + ", ".join(f"{s}: {k} episodes" for s, k in n.items())
-        + "."
+        + ". SR 95% CI: the success rate's 95% Wilson score interval."
     )
-    groups_hdr = [("", 1), *((f"{s} families", 2) for s in splits)]
-    return Table(["model", *(x for _ in splits for x in ("SR", "GC"))], rows, groups=groups_hdr, note=note)
+    groups_hdr = [("", 1), *((f"{s} families", 3) for s in splits)]
+    return Table(["model", *(x for _ in splits for x in ("SR", "SR 95% CI", "GC"))], rows, groups=groups_hdr, note=note)
 
 
 def task_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Table | None:
@@ -330,9 +343,9 @@ def task_table(answers: list[EvalAnswer], order: list[str], digits: int) -> Tabl
         for t in types:
             eps = [a for a in got if a.task_type == t]
             st = aggregate(eps)
-            cells.append(f"{fmt(st.success_rate, digits)} (n={st.episodes})" if eps else MISSING)
+            cells.append(f"{rate_cell(st.successes, st.episodes, digits)} (n={st.episodes})" if eps else MISSING)
         rows.append(Row([m, *cells]))
-    note = "Success rate per task type (R2C's Table 3 reports its ALFRED task types the same way)."
+    note = f"Success rate {CI_LABEL} per task type (R2C's Table 3 reports its ALFRED task types the same way)."
     return Table(["model", *types], rows, note=note)
 
 
@@ -400,6 +413,8 @@ def stats_json(s: Stats) -> dict:
             "unsolvable",
         )
     }
+    ci = wilson(s.successes, s.episodes)
+    out["successes"], out["success_ci"] = s.successes, list(ci) if ci else None
     out["failure_reasons"] = dict(sorted(s.reasons.items(), key=lambda kv: (-kv[1], kv[0])))
     return out
 

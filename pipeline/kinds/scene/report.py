@@ -23,8 +23,8 @@ from pipeline.kinds.scene.failures import FAILURE_CAUSES
 from pipeline.records import EvalAnswer
 from pipeline.report.document import MISSING, Block, GroupLabel, Heading, Image, Row, Table, Text, fmt
 from pipeline.report.episodes import Pictures, model_order
-from pipeline.report.paired import paired_table
-from pipeline.report.stats import CONFIDENCE, wilson
+from pipeline.report.paired import control_blocks
+from pipeline.report.stats import CONFIDENCE, rate_cell, wilson
 
 CAUSES = tuple(FAILURE_CAUSES)  # the report's column order
 
@@ -154,13 +154,6 @@ def t_interval(values: Iterable[float | None]) -> Interval:
         return Interval(n, mean, None)
     sd = math.sqrt(sum((v - mean) ** 2 for v in kept) / (n - 1))
     return Interval(n, mean, float(sps.t.ppf(0.5 + CONFIDENCE / 2, n - 1)) * sd / math.sqrt(n))
-
-
-def rate_cell(successes: int, trials: int, digits: int) -> str:
-    ci = wilson(successes, trials)
-    if ci is None:
-        return MISSING
-    return f"{fmt(successes / trials, digits)} [{fmt(ci[0], digits)}, {fmt(ci[1], digits)}]"
 
 
 @dataclass
@@ -361,11 +354,7 @@ def paired_tables(answers: list[EvalAnswer], order: list[str], digits: int) -> l
     """Every row against each control row present, episode by episode."""
     groups = _by_model(answers, order)
     wins = {m: {a.problem_id: _success(a) for a in got} for m, got in groups.items()}
-    out: list[Block] = []
-    for control, what in CONTROLS.items():
-        if control in wins and len(wins) > 1:
-            out += [Heading(f"Against {control}, episode by episode", 3), paired_table(wins, control, digits, what)]
-    return out
+    return control_blocks(wins, CONTROLS, digits)
 
 
 # ---------------------------------------------------------------------------------- the paper's published figures
