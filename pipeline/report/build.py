@@ -20,6 +20,7 @@ from pipeline.report.tables import (
     family_success_table,
     overall_table,
     per_family_table,
+    pooled,
     published_tables,
     quality_blocks,
     split_table,
@@ -99,7 +100,7 @@ def blocks(inputs: ReportInputs, s: Settings, images: dict[str, str], kind_secti
         out += [Image(images[k], IMAGE_ALT[k]) for k in ("by_bin", "vs_tokens", "by_family") if k in images]
     out += list(kind_sections)  # the task kinds' own sections (TaskKind.report_section: none without their episodes)
     if inputs.compared:
-        out += [Heading(COMPARE_H), *compare.blocks([this_run(inputs), *inputs.compared], d)]
+        out += [Heading(COMPARE_H), *compare.blocks([this_run(inputs), *inputs.compared], d, pooled(inputs))]
         if "cot_quality" in images:
             out.append(Image(images["cot_quality"], IMAGE_ALT["cot_quality"]))
     out += [Heading("Domain quality (gen_domains)"), *quality_blocks(inputs, d)]

@@ -10,6 +10,7 @@ from __future__ import annotations
 from pipeline.report import runs
 from pipeline.report.document import MISSING, Block, Row, Table, Text, fmt
 from pipeline.report.runs import Run
+from pipeline.report.stats import group_interval
 
 
 def _failed(c: dict | None) -> str:
@@ -25,7 +26,8 @@ def _sft_records(run: Run):
     return sft.get("train") if isinstance(sft, dict) else None
 
 
-def table(all_runs: list[Run], digits: int) -> Table:
+def table(all_runs: list[Run], digits: int, pooled: bool = True) -> Table:
+    """``pooled``: the overall figures are shares of their problems (report.overall=pooled): they have an interval."""
     header = [
         "run",
         "model",
@@ -36,6 +38,7 @@ def table(all_runs: list[Run], digits: int) -> Table:
         "CoTs passing checks",
         "failed checks",
         "success rate",
+        "95% CI",
         "progress score",
     ]
     rows = []
@@ -63,6 +66,7 @@ def table(all_runs: list[Run], digits: int) -> Table:
                         passing,
                         _failed(c),
                         fmt(o.get("success_rate"), digits),
+                        group_interval(o, digits) if pooled else MISSING,
                         fmt(o.get("progress_score"), digits),
                     ]
                 )
@@ -70,7 +74,8 @@ def table(all_runs: list[Run], digits: int) -> Table:
     note = (
         "Per run, its trained models (every row where it has none). CoTs passing checks: make_cot's mechanical "
         "checks of LLM CoTs (actions in order, no false claims, the stated plan equals the ground truth), "
-        "counted whether or not cot.checks filtered them; one CoT may fail several checks."
+        "counted whether or not cot.checks filtered them; one CoT may fail several checks. 95% CI: the overall "
+        "success rate's 95% Wilson score interval (each run's own problems: runs on other problems are not paired)."
     )
     return Table(header, rows, note=note)
 
@@ -99,8 +104,8 @@ def kept_vs_filtered(all_runs: list[Run], digits: int) -> Text | None:
     )
 
 
-def blocks(all_runs: list[Run], digits: int) -> list[Block]:
-    out: list[Block] = [table(all_runs, digits)]
+def blocks(all_runs: list[Run], digits: int, pooled: bool = True) -> list[Block]:
+    out: list[Block] = [table(all_runs, digits, pooled)]
     text = kept_vs_filtered(all_runs, digits)
     if text is not None:
         out.append(text)

@@ -87,6 +87,7 @@ def test_one_row_per_trained_model_of_each_run(compared):
     assert paper["SFT records (train)"] == "120" and verified["SFT records (train)"] == "80"
     assert verified["CoTs passing checks"] == "–"  # stats.json without a checks block: tolerated
     assert paper["success rate"] == "0.50" and verified["success rate"] == "0.00"  # synthetic sft vs base outcomes
+    assert paper["95% CI"] == "[0.28, 0.72]" and verified["95% CI"] == "[0.00, 0.19]"  # 8 and 0 of 16, Wilson
 
 
 def test_kept_vs_filtered_is_said_when_cot_checks_differ(compared):
