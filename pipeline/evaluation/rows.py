@@ -8,7 +8,13 @@
 - a kind's scripted policy (``TaskKind.policies``: the scene kind's ``frontier_search``, ``random_valid``,
   ``expert``, ...): its episodes answer it themselves;
 - ``llm``: the run's ``llm`` config as it is (an OpenAI-compatible endpoint, recorded answers, ...);
-- anything else: a local model folder.
+- anything else: a local model folder, named by its last part, or ``<run>/<stage>`` when that part is ``model``
+  (a stage's folder of a run, ``outputs/<run>/sft/model``), so two runs' models tell apart.
+
+A model folder takes a name of its own as ``name=folder`` (``a=/runs/x/sft/model``; the name has no ``/``, so a
+folder ``/runs/lr=0.1/model`` stays a folder); on the command line Hydra wants such an entry quoted:
+``'eval.models=["a=/runs/x/sft/model","b=/runs/y/sft/model"]'``. The other rows keep their own names (the
+report finds the base, planner and random rows by them).
 
 Model folders of the run are read only through ``ctx.path`` (``registry()["sft"].model``): the stages they come from are
 evaluate's upstream (:func:`row_stages`), so a retrained model makes the evaluation stale.
@@ -16,7 +22,7 @@ evaluate's upstream (:func:`row_stages`), so a retrained model makes the evaluat
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
@@ -30,6 +36,43 @@ from pipeline.stages.base_model import BaseModel, base_model_path
 from pipeline.train.methods import methods
 
 BASE_ROW = "base"
+KEY = "eval.models"
+
+
+def row_words() -> list[str]:
+    """The entries that are rows of their own (not folders), as an error lists them."""
+    return [*sorted(methods()), BASE_ROW, "planner", "random", "llm", *sorted(policy_rows())]
+
+
+def split_spec(spec: str) -> tuple[str | None, str]:
+    """``name=folder`` -> (name, folder); an entry without a name (or a path with ``=`` in it) -> (None, entry)."""
+    name, sep, entry = str(spec).partition("=")
+    if not sep or "/" in name:
+        return None, str(spec)
+    return name.strip(), entry.strip()
+
+
+def spec_problems(models) -> list[str]:
+    """The syntax of eval.models' names, checked before any stage runs: a name and a folder on both sides of ``=``,
+    the name no row's own, no name twice."""
+    out, named = [], []
+    words = row_words()
+    for spec in (str(m) for m in models):
+        name, entry = split_spec(spec)
+        if name is None:
+            continue
+        example = "(name=folder, e.g. a=/runs/x/sft/model)"
+        if not name:
+            out.append(f"{KEY}: {spec!r}: the name before '=' is empty {example}")
+        elif name in words:
+            out.append(f"{KEY}: {spec!r}: {name!r} is a row of its own ({', '.join(words)}); pick another name")
+        if not entry:
+            out.append(f"{KEY}: {spec!r}: no model folder after '=' {example}")
+        elif entry in words:
+            out.append(f"{KEY}: {spec!r}: only a model folder takes a name; the {entry} row is named {entry!r}")
+        named.append(name)
+    out += [f"{KEY}: two rows are both named {d!r}" for d in sorted({n for n in named if n and named.count(n) > 1})]
+    return out
 
 
 @dataclass(frozen=True)
@@ -68,7 +111,21 @@ def _base_template(cfg: DictConfig) -> dict:
     return dict(OmegaConf.to_container(kwargs, resolve=True)) if kwargs else {}
 
 
+def folder_name(path: Path) -> str:
+    """An unnamed folder row's name: its last part, or ``<run>/<stage>`` for a stage's ``model`` folder of a run."""
+    if path.name == "model" and path.parent.name and path.parent.parent.name:
+        return f"{path.parent.parent.name}/{path.parent.name}"
+    return path.name
+
+
 def resolve_row(spec: str, ctx) -> Row:
+    """The row of one eval.models entry; ``name=entry`` names it."""
+    name, entry = split_spec(spec)
+    row = _resolve(entry, ctx)
+    return row if name is None else replace(row, name=name)
+
+
+def _resolve(spec: str, ctx) -> Row:
     cfg = ctx.config  # a row's fingerprint is part of every answer's key: from the config as composed
     if spec in methods():
         return _folder_row(
@@ -94,9 +151,9 @@ def resolve_row(spec: str, ctx) -> Row:
         return Row(name, kind, str(source), repr(sorted(llm.items())))
     path = Path(spec).expanduser()
     if not path.is_dir():  # neither a row nor a folder: say which rows there are, not llm.model's message
-        rows = ", ".join([*sorted(methods()), BASE_ROW, "planner", "random", "llm", *sorted(policy_rows())])
+        rows = ", ".join(row_words())
         raise ConfigError([f"eval.models: {spec!r} is neither a row ({rows}) nor a model folder (no such folder)"])
-    return _folder_row(path.name or spec, "path", path, f"{path.resolve()}")
+    return _folder_row(folder_name(path) or spec, "path", path, f"{path.resolve()}")
 
 
 def resolve_rows(ctx) -> list[Row]:
@@ -105,7 +162,8 @@ def resolve_rows(ctx) -> list[Row]:
     names = [r.name for r in rows]
     dupes = sorted({n for n in names if names.count(n) > 1})
     if dupes:
-        raise ConfigError([f"eval.models: two rows are both named {d!r}" for d in dupes])
+        said = "; name them: eval.models=['a=<folder>','b=<folder>']"
+        raise ConfigError([f"{KEY}: two rows are both named {d!r}{said}" for d in dupes])
     problems = [p for r in rows for p in context_problems(r, ctx.config)]
     if problems:
         raise ConfigError(problems)

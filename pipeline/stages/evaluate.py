@@ -43,7 +43,7 @@ from pipeline.benchmark_folder import folder_tasks, import_folder, references, s
 from pipeline.cost import CostRow
 from pipeline.cot.compact import format_key
 from pipeline.errors import ConfigError, InputFileError, LLMError, StageFailed
-from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows, row_sampling, row_stages
+from pipeline.evaluation.rows import Row, model_llm_config, resolve_rows, row_sampling, row_stages, spec_problems
 from pipeline.evaluation.scoring import SCORE_FORMAT, majority
 from pipeline.evaluation.summary import summarize
 from pipeline.io import content_hash
@@ -350,7 +350,7 @@ class Evaluate(Stage):
         return rows
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
-        problems = self._variant_problems(cfg)
+        problems = spec_problems(cfg.eval.models) + self._variant_problems(cfg)
         folder = cfg.eval.get("benchmark")
         if folder is None or own_benchmark(cfg):  # the run's own is checked when it has run
             return problems

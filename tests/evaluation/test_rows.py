@@ -117,3 +117,41 @@ def test_a_name_that_is_no_row_and_no_folder_lists_the_rows(tmp_path, monkeypatc
     [problem] = err.value.problems
     assert problem.startswith("eval.models: 'nosuchrow' is neither a row (") and "planner, random, llm" in problem
     assert "llm.model" not in problem  # issue 30: the old message named llm.model, which the user never set
+
+
+def _model_folder(root, *parts):
+    folder = root.joinpath(*parts)
+    folder.mkdir(parents=True)
+    (folder / "config.json").write_text(json.dumps({"max_position_embeddings": 4096}))
+    (folder / "tokenizer.json").write_text("{}")
+    return folder
+
+
+def test_two_runs_model_folders_are_told_apart_by_run_and_stage(tmp_path):
+    a, b = _model_folder(tmp_path, "run_a", "sft", "model"), _model_folder(tmp_path, "run_b", "sft", "model")
+    rows = resolve_rows(_ctx(_cfg([str(a), str(b), str(_folder(tmp_path, 4096))], 64)))
+    assert [r.name for r in rows] == ["run_a/sft", "run_b/sft", "small"]  # another folder keeps its last part
+    assert [r.source for r in rows[:2]] == [str(a), str(b)]
+
+
+def test_a_folder_row_takes_the_name_given_and_a_path_with_an_equals_sign_stays_a_folder(tmp_path):
+    a, odd = _model_folder(tmp_path, "x", "sft", "model"), _model_folder(tmp_path, "lr=0.1", "ckpt")
+    rows = resolve_rows(_ctx(_cfg([f"mine={a}", str(odd), "planner"], 64)))
+    assert [(r.name, r.source) for r in rows] == [("mine", str(a)), ("ckpt", str(odd)), ("planner", "lama")]
+    same = _model_folder(tmp_path, "y", "sft", "model")
+    with pytest.raises(ConfigError, match="two rows are both named 'small'; name them"):
+        resolve_rows(_ctx(_cfg([f"small={a}", str(_folder(tmp_path, 4096))], 64)))  # a name meets a folder's
+    assert [r.name for r in resolve_rows(_ctx(_cfg([f"a={a}", f"b={same}"], 64)))] == ["a", "b"]
+
+
+def test_bad_names_are_one_line_each_naming_the_key():
+    from pipeline.evaluation.rows import spec_problems
+
+    assert spec_problems(["planner", "a=/r/x/sft/model", "/runs/lr=0.1/model"]) == []
+    said = spec_problems(["=/r/x", "a=", "b=/r/x", "b=/r/y", "base=/r/z", "c=planner"])
+    assert said[0] == "eval.models: '=/r/x': the name before '=' is empty (name=folder, e.g. a=/runs/x/sft/model)"
+    assert said[1].startswith("eval.models: 'a=': no model folder after '='")
+    assert said[2].startswith("eval.models: 'base=/r/z': 'base' is a row of its own (")
+    assert said[3] == "eval.models: 'c=planner': only a model folder takes a name; the planner row is named 'planner'"
+    assert said[4] == "eval.models: two rows are both named 'b'"
+    assert len(said) == 5 and all("\n" not in s for s in said)
