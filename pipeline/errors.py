@@ -114,6 +114,10 @@ class ForeignExit(PipelineError):
     """
 
 
+class GeneratorContractError(PipelineError):
+    """A family's generator returned something that is not a Draft: the family's error (exit 2), not one bad draw."""
+
+
 class InconsistentDemosError(PipelineError):
     """The demonstrations cannot come from one STRIPS model with the given signature (action-model learning)."""
 

@@ -29,7 +29,9 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import inspect
 import os
+import re
 import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -41,21 +43,10 @@ import yaml
 
 from pipeline import signals
 from pipeline.errors import InputFileError, PipelineError
+from pipeline.yamlfile import read_yaml
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 DOMAINS_DIR = REPO_ROOT / "domains"
-
-FAMILY_KEYS = {
-    "kind",
-    "family_split",
-    "generator",
-    "labeler",
-    "sizes",
-    "task_types",
-    "vocabulary",
-    "length",
-    "description",
-}
 
 
 def resolve_family(name: str) -> Path:
@@ -163,11 +154,33 @@ def generator_problems(family: Family, default: str, needs: tuple[str, str] | No
     """
     if needs is not None and importlib.util.find_spec(needs[0]) is None:
         return [f"family {family.name}: its generator needs the {needs[0]} package, which is not installed: {needs[1]}"]
+    where = family.path / "family.yaml"
+    spec = family.generator or default
     try:
-        load_generator(family.generator or default, family.path / "family.yaml")
+        fn = load_generator(spec, where)
     except InputFileError as exc:
         return [str(exc)]
+    try:  # every generator is called with four arguments: (rng or seed, size, task_type, family or vocabulary)
+        inspect.signature(fn).bind(None, None, None, None)
+    except TypeError:
+        return [f"{where}: generator '{spec}' takes {_signature(fn)}; it is called with 4 arguments: {GENERATOR_CALL}"]
+    except ValueError:  # a builtin without a signature to read: left to the draw
+        pass
+    known = getattr(fn, "task_types", None)
+    unknown = [t for t in family.task_types if known is not None and t not in known]
+    if unknown:
+        return [f"{where}: task_types: {', '.join(unknown)} not drawn by '{spec}' (it draws {', '.join(known)})"]
     return []
+
+
+GENERATOR_CALL = "(rng or seed, size, task_type, family or vocabulary)"
+
+
+def _signature(fn: Callable) -> str:
+    try:
+        return str(inspect.signature(fn))
+    except (TypeError, ValueError):
+        return "other arguments"
 
 
 def load_family(name: str, require_domain: bool = True) -> Family:
@@ -181,23 +194,9 @@ def load_family(name: str, require_domain: bool = True) -> Family:
     spec: dict[str, Any] = {}
     yaml_file = path / "family.yaml"
     if yaml_file.exists():
-        try:
-            spec = yaml.safe_load(yaml_file.read_text()) or {}
-        except yaml.YAMLError as exc:
-            mark = getattr(exc, "problem_mark", None)
-            where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
-            raise InputFileError(f"{yaml_file}{where}: not valid YAML ({getattr(exc, 'problem', exc)})") from None
-        if not isinstance(spec, dict):
-            raise InputFileError(f"{yaml_file}: expected a mapping of keys such as split, sizes, vocabulary")
-        unknown = sorted(set(spec) - FAMILY_KEYS)
-        if unknown:
-            raise InputFileError(
-                f"{yaml_file}: unknown key(s) {', '.join(unknown)}; known: {', '.join(sorted(FAMILY_KEYS))}"
-            )
+        spec = _read_spec(yaml_file)
     spec.pop("description", None)
     family = Family(name=path.name, path=path, **spec)
-    if family.family_split not in ("seen", "unseen"):
-        raise InputFileError(f"{yaml_file}: family_split must be 'seen' or 'unseen', got {family.family_split!r}")
     if family.generator and not (family.sizes and "min" in family.sizes and "max" in family.sizes):
         raise InputFileError(f"{yaml_file}: a family with a generator gives its size range: sizes: {{min: N, max: M}}")
     from pipeline.kinds import kind
@@ -208,6 +207,32 @@ def load_family(name: str, require_domain: bool = True) -> Family:
     if missing:
         raise InputFileError(f"family folder {path} is missing: " + "; ".join(missing))
     return family
+
+
+def _read_spec(yaml_file: Path) -> dict[str, Any]:
+    """family.yaml's keys, checked against :class:`pipeline.schema.family.FamilyFile`; InputFileError naming
+    ``FILE:LINE`` and the key of each problem (on one line) before any of it is used."""
+    from pipeline.schema.family import family_file_problems
+
+    spec, lines = read_yaml(yaml_file)
+    if spec is None:
+        return {}
+    if not isinstance(spec, dict):
+        raise InputFileError(f"{yaml_file}: expected a mapping of keys such as family_split, sizes, vocabulary")
+    problems = family_file_problems(spec)
+    if problems:
+        raise InputFileError("; ".join(f"{yaml_file}{_line_of(p, lines)}: {p}" for p in problems))
+    return spec
+
+
+def _line_of(problem: str, lines: dict[str, int]) -> str:
+    """``:LINE`` of the key a schema problem names (``sizes.min=-3: ...``), or of its nearest parent given."""
+    key = re.split(r"[=:]", problem, maxsplit=1)[0]
+    while key:
+        if key in lines:
+            return f":{lines[key]}"
+        key = re.sub(r"(\.[^.\[]*|\[\d+\])$", "", key)  # its parent: sizes.min -> sizes, x[0] -> x
+    return ""
 
 
 # ---- obfuscated twins -------------------------------------------------------------------------------

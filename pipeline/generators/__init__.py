@@ -12,6 +12,7 @@ generators only have to produce valid, solvable problems with varied sizes.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 
@@ -35,6 +36,18 @@ class Draft:
     # The full target state (the paper's s_g of eqs. 9-10) as atoms, when the generator knows it: the goal
     # is often partial (bw_align asks some blocks to face a way), the target says where everything ends.
     target: list | None = None
+
+
+def accepts(*task_types: str) -> Callable[[Callable], Callable]:
+    """Declare the task types a generator draws (``@accepts("stack", "unstack")``): family.yaml's ``task_types``
+    are checked against them before any draw (:func:`pipeline.families.generator_problems`), where an unknown one
+    would otherwise fail every draw, or be drawn as some other type without a word."""
+
+    def mark(fn: Callable) -> Callable:
+        fn.task_types = task_types
+        return fn
+
+    return mark
 
 
 def pddl_name(text: str) -> str:

@@ -39,7 +39,7 @@ import math
 import random
 from functools import cache
 
-from pipeline.generators import Draft
+from pipeline.generators import Draft, accepts
 from pipeline.pddl.write import problem_text as write_problem
 
 Towers = list[list[str]]  # each tower bottom to top
@@ -166,6 +166,9 @@ def block_names(n: int) -> list[str]:
     return [f"b{i}" for i in range(1, n + 1)]
 
 
+TASK_TYPES = ("stack", "unstack", "reorder")
+
+
 def sample_task(rng: random.Random, n: int, task_type: str) -> tuple[Towers, Towers]:
     """Initial and goal towers of one task of the given type; the goal never equals the start."""
     blocks = block_names(n)
@@ -179,12 +182,13 @@ def sample_task(rng: random.Random, n: int, task_type: str) -> tuple[Towers, Tow
         elif task_type == "reorder":
             init, goal = uniform_towers(blocks, rng), uniform_towers(blocks, rng)
         else:
-            raise ValueError(f"unknown blocksworld task type '{task_type}' (stack, unstack, reorder)")
+            raise ValueError(f"unknown blocksworld task type '{task_type}' ({', '.join(TASK_TYPES)})")
         if canonical(init) != canonical(goal):
             return init, goal
     raise RuntimeError("could not draw a non-trivial task")  # pragma: no cover - needs n < 2
 
 
+@accepts(*TASK_TYPES)
 def generate(rng: random.Random, size: int, task_type: str, family) -> Draft:
     """Generator for bw_classic and bw_hard (family.yaml names it)."""
     task_type = task_type or "reorder"
@@ -192,6 +196,7 @@ def generate(rng: random.Random, size: int, task_type: str, family) -> Draft:
     return make_draft(f"{family.name}-{task_type}-{size}", task_type, init, goal)
 
 
+@accepts(*TASK_TYPES)
 def generate_align(rng: random.Random, size: int, task_type: str, family) -> Draft:
     """Generator for bw_align: a blocksworld task plus orientation goals for some blocks."""
     task_type = task_type or "reorder"

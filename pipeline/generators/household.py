@@ -61,7 +61,7 @@ import random
 import re
 from collections.abc import Iterable, Sequence
 
-from pipeline.generators import Draft, pddl_name
+from pipeline.generators import Draft, accepts, pddl_name
 
 Atom = tuple[str, tuple[str, ...]]
 Pile = tuple[str, list[str]]  # (furniture, items bottom to top)
@@ -260,6 +260,7 @@ def _position(piles: Sequence[Pile]) -> dict[str, Atom]:
 
 
 # ---- prepare_experiment -----------------------------------------------------------------------
+@accepts("fetch", "arrange")
 def prepare_experiment(rng: random.Random, size: int, task_type: str, family) -> Draft:
     """``size`` pieces of equipment to fetch from storage and set up on the platform.
 
@@ -334,6 +335,7 @@ def prepare_experiment(rng: random.Random, size: int, task_type: str, family) ->
 
 
 # ---- reorganize_room --------------------------------------------------------------------------
+@accepts("tidy", "pack", "mixed")
 def reorganize_room(rng: random.Random, size: int, task_type: str, family) -> Draft:
     """``size`` household items to put at their designated place, every container closed at the end.
 
@@ -424,6 +426,7 @@ def reorganize_room(rng: random.Random, size: int, task_type: str, family) -> Dr
 
 
 # ---- machine_parts_assembly ---------------------------------------------------------------------
+@accepts("single", "multi")
 def machine_parts_assembly(rng: random.Random, size: int, task_type: str, family) -> Draft:
     """``size`` parts to collect and assemble, split over one to three products.
 

@@ -17,7 +17,7 @@ from dataclasses import asdict, dataclass
 from functools import cache
 
 from pipeline import signals
-from pipeline.errors import ForeignExit, PipelineError
+from pipeline.errors import ForeignExit, GeneratorContractError, PipelineError
 from pipeline.families import Family, load_family
 from pipeline.generators import Draft
 from pipeline.pddl import PlanningTask, load_task, parse_task, simulate
@@ -131,7 +131,7 @@ def make_draft(spec: DraftSpec) -> Draft:
     if gen is None:
         return generic_draft(rng, spec)
     try:
-        return gen(rng, spec.size, spec.task_type, family)
+        draft = gen(rng, spec.size, spec.task_type, family)
     except (SystemExit, KeyboardInterrupt) as exc:
         if signals.from_signal(exc):
             raise
@@ -139,6 +139,12 @@ def make_draft(spec: DraftSpec) -> Draft:
             f"family '{family.name}': its generator {family.generator} {signals.exit_words(exc)} while drawing "
             f"problem {spec.index} (size {spec.size}); a generator returns a Draft or raises an error"
         ) from None
+    if not isinstance(draft, Draft):  # the family's code, not this draw, is wrong: every draw would fail alike
+        raise GeneratorContractError(
+            f"{family.path / 'family.yaml'}: generator: {family.generator} returned a {type(draft).__name__}, "
+            "expected a pipeline.generators.Draft"
+        )
+    return draft
 
 
 def _task(draft: Draft, domain_file: str) -> PlanningTask:
@@ -170,8 +176,8 @@ def draw(spec: DrawSpec) -> Draw:
         with deadline(spec.generator_timeout):
             draft = make_draft(d)
         task = _task(draft, d.domain_file)
-    except ForeignExit:
-        raise  # not a bad draw: the family's code tried to end the run
+    except (ForeignExit, GeneratorContractError):
+        raise  # not a bad draw: the family's code tried to end the run, or broke its contract
     except (PipelineError, ValueError) as exc:
         return Draw(d.index, d.size, d.task_type, Reason.DRAW_FAILED, f"generator produced an unusable problem: {exc}")
     s = task.strips

@@ -238,6 +238,10 @@ def _length_key_problems(where: str, length: dict, n_bins: int, sample) -> list[
             f"{where}.bins has {n_bins} bins: give train_ratio for them (sample.train_ratio has "
             f"{len(sample.train_ratio)})"
         )
+    top = length.get("max")
+    if top is not None and not (isinstance(top, int) and not isinstance(top, bool) and top >= 0):
+        # -1 (say, for "no limit") would drop every draw as too long, each one after a planner call
+        out.append(f"{where}.max={top!r}: expected a whole number >= 0 (the longest optimal plan kept) or null")
     if "closed" in length and not isinstance(length["closed"], bool):
         out.append(f"{where}.closed={length['closed']!r}: expected true or false")
     return out

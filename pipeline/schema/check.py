@@ -164,11 +164,14 @@ class Walker:
             return
         key_type, elem = get_args(hint) or (str, Any)
         inner = {k: v for k, v in meta.items() if k not in _CONTAINER_RULES}
+        before = len(self.problems)
         for key, item in value.items():
             if isinstance(key_type, type) and issubclass(key_type, Enum) and key not in values(key_type):
                 self.problems.append(f"{_join(path, key)}: unknown key; known: {', '.join(values(key_type))}")
             else:
                 self.node(item, elem, inner, _join(path, key))
+        if len(self.problems) == before:  # as for a list: a rule on the whole, once its parts are sound
+            self._custom(value, meta.get("check"), path)
 
     def scalar(self, value: Any, hint: Any, meta: Mapping, path: str, optional: bool) -> None:
         if not (_type_ok(value, hint) and _rules_ok(value, meta)):

@@ -37,3 +37,11 @@ def family(tmp_path: Path, generator: str) -> Path:
         f"generator: support.misbehaving_family:{generator}\nsizes: {{min: 1, max: 1}}\n"
     )
     return folder
+
+
+def returns_dict(rng, size, task_type, family):
+    return {"problem": "(define (problem s) (:domain d) (:objects o) (:init (p o)) (:goal (q o)))"}
+
+
+def two_arguments(rng, size):
+    raise AssertionError("never called: its signature is refused before any draw")

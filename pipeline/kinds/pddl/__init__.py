@@ -65,8 +65,13 @@ class PddlKind(TaskKind):
 
     def check_family(self, family):
         from pipeline.errors import PipelineError
+        from pipeline.families import generator_problems
         from pipeline.pddl import load_task
 
+        if family.generator:  # else the generic sampler draws (random walks from the examples)
+            problems = generator_problems(family, family.generator)
+            if problems:
+                return problems
         try:
             for example in family.example_problems:
                 load_task(family.domain_file, example)
