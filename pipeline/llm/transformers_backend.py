@@ -20,7 +20,7 @@ from pipeline.errors import LLMError, RemoteCodeRefused
 from pipeline.llm.base import Backend
 from pipeline.llm.types import Generation, apply_stop
 from pipeline.llm.usage import Usage
-from pipeline.models import remote_code
+from pipeline.models import remote_code, weights
 from pipeline.models.context import limit as context_limit
 from pipeline.models.context import prompt_problem
 
@@ -41,6 +41,7 @@ def check_model_dir(model: str) -> Path:
         raise LLMError(f"llm.model={model}: the folder has no tokenizer (none of {', '.join(TOKENIZER_FILES)})")
     if not (path / "config.json").is_file():
         raise LLMError(f"llm.model={model}: the folder has no config.json, so it holds no transformers model")
+    weights.refuse_pickle(path, f"llm.model={model}")
     return path
 
 
@@ -90,7 +91,14 @@ class TransformersBackend(Backend):
         if self.tokenizer.pad_token is None:
             self.tokenizer.pad_token = self.tokenizer.eos_token
         torch_dtype = "auto" if dtype == "auto" else getattr(torch, dtype)
-        net = remote_code.load(AutoModelForCausalLM.from_pretrained, path, trust_remote_code, what, dtype=torch_dtype)
+        net = remote_code.load(
+            AutoModelForCausalLM.from_pretrained,
+            path,
+            trust_remote_code,
+            what,
+            dtype=torch_dtype,
+            **weights.LOAD_KWARGS,
+        )
         self.net = net.to(self.device).eval()
         eos = self.net.generation_config.eos_token_id
         eos = eos if eos is not None else self.tokenizer.eos_token_id

@@ -13,7 +13,7 @@ from pipeline.errors import ConfigError, LLMError, RemoteCodeRefused
 from pipeline.llm.base import Backend
 from pipeline.llm.types import Generation, apply_stop
 from pipeline.llm.usage import Usage
-from pipeline.models import remote_code
+from pipeline.models import remote_code, weights
 from pipeline.models.context import limit as context_limit
 from pipeline.models.context import prompt_problem
 
@@ -46,6 +46,7 @@ class VLLMBackend(Backend):
         chat_template_kwargs: dict | None = None,
         trust_remote_code: bool = False,
     ):
+        weights.refuse_pickle(model, f"llm.model={model}")  # a hub id (no local folder) passes: vLLM reads it
         self.vllm = import_vllm()
         super().__init__(str(model), usage, chat_template_kwargs)
         self.limit = context_limit(model, max_model_len)  # checked per batch: prompt + budget must fit

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from pipeline.io import content_hash
 from pipeline.llm.transformers_backend import TOKENIZER_FILES
+from pipeline.models.weights import PickleWeightsRefused, pickle_only
 
 # "owner/name": what the hub calls a model. Only tried when no such local folder exists.
 _HUB_ID = re.compile(r"^[A-Za-z0-9][\w.-]*/[\w.-]+$")
@@ -30,7 +31,8 @@ def check_model_path(path: str) -> str | None:
         return f"model.path={path}: the folder has no config.json, so it holds no transformers model"
     if not any((p / f).is_file() for f in TOKENIZER_FILES):
         return f"model.path={path}: the folder has no tokenizer (none of {', '.join(TOKENIZER_FILES)})"
-    return None
+    found = pickle_only(p)
+    return str(PickleWeightsRefused(f"model.path={path}", path, found)) if found else None
 
 
 def folder_fingerprint(path: Path) -> str:

@@ -47,11 +47,17 @@ def _merge(base_path: str, adapter_dir: Path, dtype, out: Path, trust_remote_cod
     from peft import PeftModel
     from transformers import AutoModelForCausalLM
 
-    from pipeline.models import remote_code
+    from pipeline.models import remote_code, weights
 
+    weights.refuse_pickle(base_path, f"model {base_path}")
     # The same setting the training copy was loaded with: a base that loaded then loads now.
     base = remote_code.load(
-        AutoModelForCausalLM.from_pretrained, base_path, trust_remote_code, f"model {base_path}", dtype=dtype
+        AutoModelForCausalLM.from_pretrained,
+        base_path,
+        trust_remote_code,
+        f"model {base_path}",
+        dtype=dtype,
+        **weights.LOAD_KWARGS,
     )
     merged = PeftModel.from_pretrained(base, str(adapter_dir)).merge_and_unload()
     merged.save_pretrained(out)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from omegaconf import DictConfig
 
 from pipeline.errors import PipelineError, RemoteCodeRefused
-from pipeline.models import remote_code
+from pipeline.models import remote_code, weights
 from pipeline.models.folder import check_model_path
 from pipeline.stages import registry
 from pipeline.stages.base_model import BaseModel, base_model_path, base_model_source
@@ -113,6 +113,8 @@ def load_model(path: str, cfg: DictConfig, precision: str):
             bnb_4bit_compute_dtype=torch.bfloat16 if precision == "bf16" else torch.float16,
         )
         kwargs["device_map"] = {"": PartialState().process_index}  # each process holds its own quantized copy
+    weights.refuse_pickle(path, f"model {path}")
+    kwargs.update(weights.LOAD_KWARGS)
     try:
         return remote_code.load(
             AutoModelForCausalLM.from_pretrained, path, cfg.trust_remote_code, f"model {path}", **kwargs
