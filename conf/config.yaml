@@ -34,6 +34,9 @@ hydra:
     dir: ${p2e_run_dir:${outputs_dir},${run}}
     subdir: multirun/${hydra.job.num}
   output_subdir: .hydra
+  callbacks:
+    check_jobs:   # a sweep (-m) checks every job's config before the first runs (pipeline/sweep.py)
+      _target_: pipeline.sweep.CheckJobs
   job:
     name: pipeline
     chdir: false

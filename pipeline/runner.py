@@ -486,14 +486,23 @@ def _log_cost(cfg: DictConfig, names: list[str]) -> None:
         log.info("at most (stages already complete cost nothing):\n%s", format_estimate(rows))
 
 
-def run(cfg: DictConfig) -> list[dict]:
-    """Entry point of ``python -m pipeline``: one stage, or ``stage=all`` for the chain (:func:`chain`)."""
+def planned(cfg: DictConfig) -> list[Stage]:
+    """The stages :func:`run` runs for ``cfg`` (one, or ``stage=all``'s chain), its config checked for them:
+    every problem at once (ConfigError). What a sweep checks of each job before the first runs."""
     if cfg.get("stage") == "all":
         _import_plugins(cfg)
-        names = chain(cfg)
-        stages = [registry()[name]() for name in names]
-        check_config(cfg, stages)
-        _log_cost(cfg, names)
+        stages = [registry()[name]() for name in chain(cfg)]
+    else:
+        stages = [resolve_stage(cfg)]
+    check_config(cfg, stages)
+    return stages
+
+
+def run(cfg: DictConfig) -> list[dict]:
+    """Entry point of ``python -m pipeline``: one stage, or ``stage=all`` for the chain (:func:`chain`)."""
+    stages = planned(cfg)
+    if cfg.get("stage") == "all":
+        _log_cost(cfg, [stage.name for stage in stages])
         manifests, timings = [], []
         for stage in stages:
             if not cfg.force and is_complete(cfg, stage):
@@ -509,6 +518,4 @@ def run(cfg: DictConfig) -> list[dict]:
             if RunReader.of(cfg).path(out).exists():
                 log.info("%s: %s", out.name, RunReader.of(cfg).path(out))
         return manifests
-    stage = resolve_stage(cfg)
-    check_config(cfg, [stage])
-    return [execute(cfg, stage)]
+    return [execute(cfg, stages[0])]

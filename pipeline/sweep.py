@@ -10,6 +10,10 @@ Overrides of keys that are not hashed (``stage``, ``force``, ``workers``, ``exec
 schema's speed and control keys) are left out of the name: they do not change what a stage writes, so a rerun
 with ``stage=report`` or ``workers=8`` reaches the same runs, and jobs that differ only in them share a run
 (the stage lock refuses two of them in one stage folder at once).
+
+Before the first job runs, :class:`CheckJobs` (a Hydra callback, conf/config.yaml) composes every job's config and
+checks it as a single run would (:func:`pipeline.runner.planned`): a bad value in the fourth job is exit 2 naming
+that job and the key, not a failure hours later after three jobs ran.
 """
 
 from __future__ import annotations
@@ -17,9 +21,11 @@ from __future__ import annotations
 import hashlib
 import logging
 import re
+import sys
 from collections.abc import Iterable, Mapping
 from typing import Any
 
+from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
 from pipeline import schema
@@ -114,3 +120,53 @@ def name_job(cfg: DictConfig) -> str | None:
         "sweep job %s: run '%s' (%s)", hydra_cfg.job.num, name, " ".join(hydra_cfg.overrides.task) or "no overrides"
     )
     return name
+
+
+def job_overrides(sweep: DictConfig) -> list[list[str]] | None:
+    """Each job's overrides of a sweep (its config as Hydra composed it for ``-m``), in job order, as Hydra's
+    basic sweeper makes them; None for another sweeper (it picks its jobs as it goes: nothing to check ahead)."""
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    if not str(sweep.hydra.sweeper.get("_target_", "")).endswith(".BasicSweeper"):
+        return None
+    params = sweep.hydra.sweeper.get("params") or {}
+    given = [f"{k}={v}" for k, v in params.items()] + list(sweep.hydra.overrides.task)
+    batches = BasicSweeper.split_arguments(OverridesParser.create().parse_overrides(given), None)
+    return [job for batch in batches for job in batch]
+
+
+def job_problems(config_name: str, jobs: list[list[str]]) -> list[str]:
+    """Every problem of every job's config, each line naming the job (number and overrides) and the key."""
+    from hydra import compose
+
+    from pipeline import runner
+    from pipeline.errors import ConfigError, PipelineError
+
+    problems = []
+    for num, overrides in enumerate(jobs):
+        where = f"sweep job {num} ({' '.join(overrides) or 'no overrides'})"
+        try:
+            runner.planned(compose(config_name, overrides=overrides))
+        except ConfigError as exc:
+            problems += [f"{where}: {p}" for p in exc.problems]
+        except PipelineError as exc:
+            problems.append(f"{where}: {exc}")
+    return problems
+
+
+class CheckJobs(Callback):
+    """Checks every job of a sweep before Hydra launches the first (here, or as a Slurm array)."""
+
+    def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
+        jobs = job_overrides(config)
+        if not jobs:
+            return
+        problems = job_problems(str(kwargs.get("config_name") or "config"), jobs)
+        if problems:
+            # Raised from a Hydra callback, an exception becomes Hydra's stripped traceback and exit 1: the
+            # message is ours, and so is the exit (as for the run folder, pipeline/__main__.py).
+            lines = "\n".join(f"  - {p}" for p in problems)
+            print(f"error: the sweep has {len(problems)} problem(s), no job was run:\n{lines}", file=sys.stderr)
+            raise SystemExit(2)
+        log.info("sweep: the %d jobs' configs are checked", len(jobs))

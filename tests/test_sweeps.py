@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -119,6 +120,14 @@ def test_a_local_sweep_gives_every_job_its_own_run_and_resumes(tmp_path):
     for folder in by_job.values():
         counts = json.loads((folder / "sample_problems" / "manifest.json").read_text())["counts"]
         assert counts["computed"] == 0 and counts["reused"] > 0, folder.name
+
+
+def test_a_bad_value_in_a_later_job_stops_the_sweep_before_job_0_runs(tmp_path):
+    r = sweep(tmp_path, *SAMPLE, "sample.n=2,0")
+    assert r.returncode == 2, r.stderr
+    assert re.search(r"sweep job 1 \(.* sample\.n=0\): sample\.n=0: expected a whole number >= 1\n", r.stderr)
+    assert "sweep job 0" not in r.stderr and "Traceback" not in r.stderr
+    assert not [p.name for p in tmp_path.iterdir() if (p / "sample_problems").exists()]  # no job ran, not even 0
 
 
 # ---- the Slurm launcher (hydra-submitit-launcher, the optional extra `slurm`) ---------------------
