@@ -221,6 +221,8 @@ GOOD_ENTRY = json.dumps({"key": "k1", **Outcome.keep(SOL).to_json()})
         '{"key": "k2", "records": [{"type": "NoSuchRecord"}], "rejections": []}',
         '{"key": "k2", "records": [{"type": "Solution", "problem_id": "p"}], "rejections": []}',
         '{"key": "k2", "records": [], "rejections": [{"reason": "no-such-reason", "detail": "x"}]}',
+        # a field of the wrong type (issue 30: passed, and make_cot ended in exit 3)
+        json.dumps({"key": "k2", **Outcome.keep(SOL).to_json()}).replace('["(a)", "(b)"]', "5"),
     ],
 )
 def test_a_cache_line_of_the_wrong_shape_names_cache_jsonl_and_its_line(tmp_path, line):
@@ -238,6 +240,9 @@ def test_a_cache_line_of_the_wrong_shape_names_cache_jsonl_and_its_line(tmp_path
         ('{"foo": 1}', "unknown field(s) foo"),
         ("[1, 2]", "expected a JSON object"),
         (json.dumps({k: v for k, v in SOL.to_json().items() if k != "plan"}), "missing field(s) plan"),
+        (json.dumps({**SOL.to_json(), "plan": 5}), "a Solution record: plan=5: expected list[str]"),
+        (json.dumps({**SOL.to_json(), "states": [["x"], [7]]}), "states=[['x'], [7]]: expected list[list[str]]"),
+        (json.dumps({**SOL.to_json(), "length": True, "same_as": 1}), "length=True: expected int; same_as=1: expected"),
     ],
 )
 def test_an_upstream_line_of_the_wrong_shape_names_its_file_and_line(tmp_path, line, expected):
