@@ -15,10 +15,13 @@ import argparse
 import json
 import math
 import sys
+import time
 
 from pipeline.cli import run_tool
 from pipeline.pddl import format_plan, load_task
 from pipeline.planners import MODES, SolveStatus, solve
+from pipeline.planners.types import SolveResult
+from pipeline.sampling.deadline import Overtime, deadline
 from pipeline.schema.fields import MAX_SECONDS
 
 EXAMPLES = """examples:
@@ -85,10 +88,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    task = load_task(args.domain, args.problem)
-    if args.unit_costs:
-        task = task.without_costs()
-    result = solve(task, mode=args.mode, timeout=args.timeout, memory_mb=args.memory, eliminate=args.eliminate)
+    start = time.monotonic()
+    try:
+        # --timeout is the command's, reading included: unified-planning's reader took 50 s on 1,000 blocks,
+        # and the planner's own limit started only after it (issue 30: --timeout 20 returned after 30.5 s).
+        with deadline(args.timeout):
+            task = load_task(args.domain, args.problem)
+            if args.unit_costs:
+                task = task.without_costs()
+    except Overtime:
+        why = f"reading the problem took all of --timeout {args.timeout:g}s"
+        result = SolveResult(SolveStatus.TIMEOUT, args.mode, "none", seconds=time.monotonic() - start, message=why)
+    else:
+        left = max(args.timeout - (time.monotonic() - start), 0.1)
+        result = solve(task, mode=args.mode, timeout=left, memory_mb=args.memory, eliminate=args.eliminate)
     if result.status is SolveStatus.ERROR:
         print(f"error: {result.message}", file=sys.stderr)
     if args.json:

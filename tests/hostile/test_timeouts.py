@@ -47,3 +47,22 @@ def test_solve_timeout_past_a_week_is_exit_2_in_one_line():
     )
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert "--timeout: expected a finite, positive number of seconds, at most 604800 (a week), got '1e9'" in r.stderr
+
+
+def test_solve_timeout_covers_reading_the_problem(tmp_path, capsys):
+    # Issue 30: `solve --timeout 20` took 30.5 s on 1,000 objects; reading such a problem takes seconds, and the
+    # planner's own limit started only after it.
+    import json
+    import time
+
+    from pipeline import solve as solve_tool
+    from pipeline.generators.blocksworld import random_problem
+
+    problem = tmp_path / "bw-1000.pddl"
+    problem.write_text(random_problem(1000, seed=0))
+    start = time.monotonic()
+    code = solve_tool.main([str(BLOCKSWORLD / "domain.pddl"), str(problem), "--timeout", "0.5", "--json"])
+    elapsed = time.monotonic() - start
+    assert code == 1 and elapsed < 0.5 + 3, elapsed  # not found in time, and returned close to the limit
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "timeout" and out["message"] == "reading the problem took all of --timeout 0.5s"
