@@ -12,6 +12,7 @@ Exit status: 0 plan found, 1 unsolvable or not found in time, 2 bad input.
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import math
 import sys
@@ -116,4 +117,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(run_tool(main))
+    code = run_tool(main)
+    # A big problem is millions of parsed objects, and the interpreter's exit collects them: 2.5 s after
+    # the answer on 1,000 blocks (benchmarks/big_problem.py). Frozen, the exit's collections skip them.
+    gc.freeze()
+    sys.exit(code)
