@@ -12,13 +12,17 @@ Exit status: 0 plan found, 1 unsolvable or not found in time, 2 bad input.
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import math
 import sys
+import time
 
 from pipeline.cli import run_tool
 from pipeline.pddl import format_plan, load_task
 from pipeline.planners import MODES, SolveStatus, solve
+from pipeline.planners.types import SolveResult
+from pipeline.sampling.deadline import Overtime, deadline
 from pipeline.schema.fields import MAX_SECONDS
 
 EXAMPLES = """examples:
@@ -85,10 +89,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    task = load_task(args.domain, args.problem)
-    if args.unit_costs:
-        task = task.without_costs()
-    result = solve(task, mode=args.mode, timeout=args.timeout, memory_mb=args.memory, eliminate=args.eliminate)
+    start = time.monotonic()
+    try:
+        # --timeout is the command's, reading included: unified-planning's reader took 50 s on 1,000 blocks,
+        # and the planner's own limit started only after it (issue 30: --timeout 20 returned after 30.5 s).
+        with deadline(args.timeout):
+            task = load_task(args.domain, args.problem)
+            if args.unit_costs:
+                task = task.without_costs()
+    except Overtime:
+        why = f"reading the problem took all of --timeout {args.timeout:g}s"
+        result = SolveResult(SolveStatus.TIMEOUT, args.mode, "none", seconds=time.monotonic() - start, message=why)
+    else:
+        left = max(args.timeout - (time.monotonic() - start), 0.1)
+        result = solve(task, mode=args.mode, timeout=left, memory_mb=args.memory, eliminate=args.eliminate)
     if result.status is SolveStatus.ERROR:
         print(f"error: {result.message}", file=sys.stderr)
     if args.json:
@@ -103,8 +117,12 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def entry() -> None:
-    """The console script (plan2evolve-solve)."""
-    sys.exit(run_tool(main))
+    """The console script (plan2evolve-solve), and ``python -m``."""
+    code = run_tool(main)
+    # A big problem is millions of parsed objects, and the interpreter's exit collects them: 2.5 s after
+    # the answer on 1,000 blocks (benchmarks/big_problem.py). Frozen, the exit's collections skip them.
+    gc.freeze()
+    sys.exit(code)
 
 
 if __name__ == "__main__":

@@ -30,6 +30,7 @@ is read, whatever the verdicts, 2 on bad input.
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import sys
 from dataclasses import dataclass
@@ -210,8 +211,12 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def entry() -> None:
-    """The console script (plan2evolve-validate)."""
-    sys.exit(run_tool(main))
+    """The console script (plan2evolve-validate), and ``python -m``."""
+    code = run_tool(main)
+    # A big problem is millions of parsed objects, and the interpreter's exit collects them: 2.5 s after
+    # the answer on 1,000 blocks (benchmarks/big_problem.py). Frozen, the exit's collections skip them.
+    gc.freeze()
+    sys.exit(code)
 
 
 if __name__ == "__main__":
