@@ -45,11 +45,11 @@ def ours(out: Path, method: str, epochs: int) -> dict:
 
 def bare_trl(out: Path, method: str, epochs: int) -> float:
     """Tokens per second of SFTTrainer on the stage's own prepared rows and base model, without the stage."""
-    import datasets
     from support.pipeline_run import config
     from transformers import AutoModelForCausalLM, AutoTokenizer, PrinterCallback
     from trl import SFTConfig, SFTTrainer
 
+    from pipeline.cot.datasets import load_datasets
     from pipeline.train import data
     from pipeline.train.model import peft_config
 
@@ -58,7 +58,7 @@ def bare_trl(out: Path, method: str, epochs: int) -> float:
     )
     base = out / method / "base_model" / "model"
     tok = AutoTokenizer.from_pretrained(base)
-    train = data.to_prompt_completion(datasets.load_from_disk(str(out / method / "make_cot" / "sft"))["train"])
+    train = data.to_prompt_completion(load_datasets(out / method / "make_cot", "sft")["train"])
     tokens = sum(data.sft_length(tok)(row)[0] for row in train) * epochs
     t = cfg.train
     args = SFTConfig(

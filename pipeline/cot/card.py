@@ -1,4 +1,4 @@
-"""The dataset card: counts per family, bin and style, token-length statistics and sample records.
+"""The dataset card: its Hub YAML header, counts per family, bin and style, token-length statistics and sample records.
 
 Token lengths use the target model's tokenizer when one is given
 (``cot.tokenizer`` or ``model.path``); otherwise a stated fallback: regex
@@ -111,14 +111,30 @@ def _table(title: str, counts: dict) -> str:
     return f"| {title} | records |\n| --- | --- |\n{rows}"
 
 
-def card_text(run: str, st: dict, sft: list[dict], preference: list[dict], samples: int) -> str:
+def header(data, run: str) -> str:
+    """The card's YAML header: the datasets writer's ``configs`` and ``dataset_info``
+    (:func:`pipeline.cot.datasets.save_datasets`) and what the Hub shows of a dataset."""
+    from huggingface_hub import DatasetCard
+
+    data.pretty_name = f"plan2evolve make_cot ({run})"
+    data.task_categories = ["text-generation"]
+    data.tags = ["planning", "chain-of-thought", "plan2evolve"]
+    # DatasetCard parses the header back: a header it cannot read fails here, not on the Hub.
+    return str(DatasetCard(f"---\n{data.to_yaml()}\n---\n"))
+
+
+def card_text(run: str, st: dict, sft: list[dict], preference: list[dict], samples: int, data=None) -> str:
+    """The card; ``data`` (the datasets writer's ``DatasetCardData``) becomes its YAML header."""
     tok = st["tokens"]
     parts = [
+        *([header(data, run)] if data is not None else []),
         f"# make_cot datasets (run `{run}`)\n",
         (
-            "Chain-of-thought records for supervised fine-tuning (`sft/`, TRL `messages` shape) and preference "
-            "pairs (`preference/`, TRL `prompt`/`chosen`/`rejected` shape). Every record's final plan was replayed "
-            "by the pipeline's validator; the train/eval split is sample_problems'.\n"
+            "Chain-of-thought records for supervised fine-tuning (config `sft`, TRL `messages` shape) and "
+            "preference pairs (config `preference`, TRL `prompt`/`chosen`/`rejected` shape), one Parquet file a "
+            "split. Every record's final plan was replayed by the pipeline's validator; the train/eval split is "
+            'sample_problems\'. Load with `datasets.load_dataset(<this folder>, "sft")` (a config or split '
+            "without rows is not declared: `datasets` cannot load one).\n"
         ),
         "## Counts\n",
         f"SFT: {st['counts']['sft']}; preference pairs: {st['counts']['preference']}.\n",

@@ -1,8 +1,23 @@
-"""make_cot's training data as ``datasets`` folders: the schema (once), the writer and the reader.
+"""make_cot's training data as one dataset in the Hugging Face Hub's layout: the schema (once), the writer, the reader.
 
-``sft/``: rows of ``messages`` (system, user, assistant) with metadata;
-``preference/``: TRL's conversational preference rows (``prompt``, ``chosen``,
+The stage folder is the dataset: ``sft/`` and ``preference/`` hold one Parquet
+file per split (``<split>-00000-of-00001.parquet``, the names ``push_to_hub``
+gives), and the dataset card (``README.md``) opens with the YAML header the
+Hub reads, ``configs:`` (each config's data files per split) and
+``dataset_info:`` (features, rows per split), written with ``datasets``' own
+classes as ``push_to_hub`` writes them. So ``datasets.load_dataset(folder,
+"sft")`` loads it offline, and the folder can be pushed as it is.
+
+``sft``: rows of ``messages`` (system, user, assistant) with metadata;
+``preference``: TRL's conversational preference rows (``prompt``, ``chosen``,
 ``rejected``) with metadata. Both have the splits ``train`` and ``eval``.
+``datasets`` cannot load a split without rows (its builder finds "no data"),
+so an empty split has no file and is left out of the header, and a config
+without any rows (no preference pairs from direct answers) is left out whole;
+:func:`load_datasets` gives such splits back empty, with their columns.
+
+A run made before this layout has ``save_to_disk`` folders (``sft/dataset_dict.json``):
+:func:`load_datasets` still reads those.
 """
 
 from __future__ import annotations
@@ -14,8 +29,10 @@ from pipeline.errors import InputFileError, PipelineError
 from pipeline.records import CotRecord, PreferencePair
 
 SPLITS = ("train", "eval")
+CONFIGS = ("sft", "preference")
 COLUMNS = {"sft": ("messages",), "preference": ("prompt", "chosen", "rejected")}
 _META = ("problem_id", "family", "length_bin", "style")
+CARD = "README.md"  # the Hub's dataset card: its YAML header makes the folder one dataset
 
 
 def features(name: str):
@@ -26,6 +43,11 @@ def features(name: str):
     if name == "sft":
         return Features({"messages": msg, **meta, "plan_kind": Value("string")})
     return Features({"prompt": msg, "chosen": msg, "rejected": msg, **meta, "rejected_kind": Value("string")})
+
+
+def shard_name(split: str) -> str:
+    """A split's one Parquet file, named as ``push_to_hub`` names a single shard."""
+    return f"{split}-00000-of-00001.parquet"
 
 
 def _import_datasets():
@@ -39,37 +61,111 @@ def _import_datasets():
     return datasets
 
 
-def save_datasets(sft_dir: Path, preference_dir: Path, sft: list[CotRecord], pairs: list[PreferencePair]) -> None:
-    """Both folders, each replaced atomically (written beside, then renamed)."""
+def save_datasets(root: Path, sft: list[CotRecord], pairs: list[PreferencePair]):
+    """``root/sft/`` and ``root/preference/`` (each replaced atomically: written beside, then renamed); returns
+    the dataset card's header (a ``huggingface_hub.DatasetCardData`` with ``configs`` and ``dataset_info``) for
+    the card in ``root/README.md``, which the caller writes."""
     datasets = _import_datasets()
-    for name, rows, final in (("sft", sft, sft_dir), ("preference", pairs, preference_dir)):
+    from datasets.info import DatasetInfosDict
+    from datasets.splits import SplitDict, SplitInfo
+    from datasets.utils.metadata import MetadataConfigs
+    from huggingface_hub import DatasetCardData
+
+    infos, configs = {}, {}
+    for name, rows in (("sft", sft), ("preference", pairs)):
         feats = features(name)
-        splits = {}
-        for split in SPLITS:
-            chosen = [r.to_json() for r in rows if r.split == split]
-            # from_dict with explicit features: an empty split still has its columns
-            splits[split] = datasets.Dataset.from_dict({k: [r[k] for r in chosen] for k in feats}, features=feats)
+        final = Path(root) / name
         tmp = final.parent / f".{final.name}.tmp"
         shutil.rmtree(tmp, ignore_errors=True)
-        # one shard per split: datasets writes an empty split as 0 shards, which load_from_disk cannot read
-        datasets.DatasetDict(splits).save_to_disk(str(tmp), num_shards={split: 1 for split in splits})
+        tmp.mkdir(parents=True)
+        info = datasets.DatasetInfo(
+            config_name=name, features=feats, splits=SplitDict(), download_size=0, dataset_size=0
+        )
+        files = []
+        for split in SPLITS:
+            chosen = [r.to_json() for r in rows if r.split == split]
+            if not chosen:
+                continue
+            ds = datasets.Dataset.from_dict({k: [r[k] for r in chosen] for k in feats}, features=feats)
+            ds.to_parquet(str(tmp / shard_name(split)))
+            # The sizes push_to_hub records: the rows' Arrow bytes, and the bytes of the file to download.
+            nbytes = ds.data.nbytes
+            info.splits.add(SplitInfo(name=split, num_bytes=nbytes, num_examples=len(ds)))
+            info.download_size += (tmp / shard_name(split)).stat().st_size
+            info.dataset_size += nbytes
+            files.append({"split": split, "path": f"{name}/{split}-*"})
         shutil.rmtree(final, ignore_errors=True)
         tmp.rename(final)
+        if files:
+            info.size_in_bytes = info.download_size + info.dataset_size
+            infos[name] = info
+            configs[name] = {"data_files": files}
+    data = DatasetCardData()
+    DatasetInfosDict(infos).to_dataset_card_data(data)
+    MetadataConfigs(configs).to_dataset_card_data(data)
+    return data
 
 
-def load_datasets(folder: Path, name: str, hint: str = "rerun make_cot (force=true)"):
-    """The DatasetDict in ``folder`` (``name``: sft | preference), checked for its splits and columns."""
+def _empty(datasets, name: str):
+    return datasets.Dataset.from_dict({k: [] for k in features(name)}, features=features(name))
+
+
+def _one_line(exc: Exception) -> str:
+    return (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+
+
+def load_datasets(root: Path, name: str, hint: str = "rerun make_cot (force=true)"):
+    """The DatasetDict ``name`` (sft | preference) of the make_cot folder ``root``, checked for its splits and
+    columns; a split (or a whole config) without rows comes back empty. Reads an old run's ``save_to_disk``
+    folder ``root/<name>/`` too."""
     datasets = _import_datasets()
-    if not folder.is_dir():
-        raise InputFileError(f"{folder}: missing (make_cot finished without its {name} dataset); {hint}")
+    root = Path(root)
+    if (root / name / "dataset_dict.json").is_file():  # a run made before the Hub layout
+        return _checked(_load_from_disk(datasets, root / name), root / name, name)
+    card = root / CARD
+    if not card.is_file():
+        raise InputFileError(f"{card}: missing (make_cot finished without its dataset card); {hint}")
+    from datasets.utils.metadata import MetadataConfigs
+    from huggingface_hub import DatasetCard
+
     try:
-        dd = datasets.load_from_disk(str(folder))
+        configs = MetadataConfigs.from_dataset_card_data(DatasetCard.load(card).data)
+    except (OSError, ValueError) as exc:
+        raise InputFileError(f"{card}: not a dataset card: {_one_line(exc)}; {hint}") from None
+    if not configs:
+        raise InputFileError(f"{card}: its YAML header declares no `configs:` (not make_cot's dataset); {hint}")
+    # datasets resolves every declared config's files to load any one of them: each folder must be there
+    for declared in configs:
+        if not (root / declared).is_dir():
+            raise InputFileError(
+                f"{root / declared}: missing (make_cot finished without its {declared} dataset); {hint}"
+            )
+    if name not in configs:  # make_cot leaves out a config without rows
+        dd = datasets.DatasetDict({split: _empty(datasets, name) for split in SPLITS})
+    else:
+        try:
+            dd = datasets.load_dataset(str(root), name)
+        except (OSError, ValueError, datasets.exceptions.DatasetsError) as exc:
+            raise InputFileError(f"{root} ({name}): the dataset does not load: {_one_line(exc)}; {hint}") from None
+        for split in SPLITS:
+            if split not in dd:  # a split without rows has no file
+                dd[split] = _empty(datasets, name)
+    return _checked(dd, root, name)
+
+
+def _load_from_disk(datasets, folder: Path):
+    try:
+        return datasets.load_from_disk(str(folder))
     except (OSError, ValueError) as exc:  # not a saved dataset: say which folder
-        raise InputFileError(f"{folder}: not a saved datasets folder: {exc}".splitlines()[0]) from None
+        raise InputFileError(f"{folder}: not a saved datasets folder: {_one_line(exc)}") from None
+
+
+def _checked(dd, where: Path, name: str):
+    datasets = _import_datasets()
     if not isinstance(dd, datasets.DatasetDict) or any(s not in dd for s in SPLITS):
-        raise InputFileError(f"{folder}: expected a DatasetDict with splits {', '.join(SPLITS)}")
+        raise InputFileError(f"{where}: expected a DatasetDict with splits {', '.join(SPLITS)}")
     for split in SPLITS:
         lacking = [c for c in COLUMNS[name] if c not in dd[split].column_names]
         if lacking:
-            raise InputFileError(f"{folder} ({split}): missing column(s) {', '.join(lacking)}")
+            raise InputFileError(f"{where} ({split}): missing column(s) {', '.join(lacking)}")
     return dd

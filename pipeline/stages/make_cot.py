@@ -26,9 +26,10 @@ Preference pairs per problem come from the kind (PDDL: chosen is the answer for
 the optimal or best known plan; rejected is drawn from ``cot.preference.mix``
 and checked worse); none are made from direct answers or unverified rows.
 
-Outputs: ``sft.jsonl``, ``preference.jsonl``, the same as ``datasets`` folders
-``sft/`` and ``preference/`` (splits ``train`` and ``eval``), ``stats.json`` and
-a dataset card ``README.md``.
+Outputs: ``sft.jsonl``, ``preference.jsonl``, the same as one Hub-layout dataset
+(``sft/`` and ``preference/``: Parquet files of the splits ``train`` and ``eval``, and
+the dataset card ``README.md`` whose YAML header declares them as configs; see
+:mod:`pipeline.cot.datasets`), and ``stats.json``.
 """
 
 from __future__ import annotations
@@ -478,7 +479,7 @@ class MakeCot(Stage):
         pairs = [] if c.style == "direct" else self._pairs(ctx, items, [r for r in sft if r.verified])
         ctx.write("sft", sft)
         ctx.write("preference", pairs)
-        save_datasets(ctx.output_path("sft_dataset"), ctx.output_path("preference_dataset"), sft, pairs)
+        header = save_datasets(ctx.dir, sft, pairs)  # sft/ and preference/; their configs go in the card
         tokenizer = c.tokenizer or ctx.cfg.model.path
         st = card.stats(
             [r.to_json() for r in sft],
@@ -496,7 +497,9 @@ class MakeCot(Stage):
         ctx.write("stats", st)
         ctx.write(
             "card",
-            card.card_text(ctx.cfg.run, st, [r.to_json() for r in sft], [p.to_json() for p in pairs], c.card_samples),
+            card.card_text(
+                ctx.cfg.run, st, [r.to_json() for r in sft], [p.to_json() for p in pairs], c.card_samples, header
+            ),
         )
         if items and not sft:
             raise StageFailed(f"make_cot kept no record; see {ctx.dir / 'rejected.jsonl'}")

@@ -51,7 +51,8 @@ def load(ctx, output: Output | str):
     (:func:`select_rows`)."""
     out = MakeCot.output(output) if isinstance(output, str) else output
     hint = f"rerun `python -m pipeline stage=make_cot run={ctx.cfg.run} force=true`"
-    dd = load_datasets(ctx.path(out), DATASETS[out.name], hint)
+    # The configs' folders lie in the dataset's root, make_cot's folder, beside the card that declares them.
+    dd = load_datasets(ctx.path(out).parent, DATASETS[out.name], hint)
     rows = ctx.cfg.train.rows
     if rows is not None and hashes_rows(ctx.stage, ctx.config):
         dd["train"] = select_rows(dd["train"], rows, ctx.cfg.train.seed, DATASETS[out.name])

@@ -100,19 +100,31 @@ def test_preference_pairs_have_a_verified_chosen_and_a_worse_rejected(template_r
         assert [m["role"] for m in pair["prompt"]] == ["system", "user"]
 
 
-def test_datasets_load_in_trl_shapes(template_run):
-    from datasets import load_from_disk
+def test_the_folder_is_one_hub_dataset_in_trl_shapes(template_run, monkeypatch):
+    """datasets.load_dataset reads make_cot's folder by its card's configs, offline, in TRL's shapes."""
+    from datasets import load_dataset
+    from huggingface_hub import DatasetCard
     from trl.data_utils import is_conversational
 
+    monkeypatch.setenv("HF_HUB_OFFLINE", "1")
     run, _ = template_run
-    sft = load_from_disk(str(run / "make_cot" / "sft"))
-    pref = load_from_disk(str(run / "make_cot" / "preference"))
+    folder = run / "make_cot"
+    sft = load_dataset(str(folder), "sft")
+    pref = load_dataset(str(folder), "preference")
     assert set(sft) == {"train", "eval"} and set(pref) == {"train", "eval"}
-    counts = {s: sum(1 for r in _jsonl(run / "make_cot" / "sft.jsonl") if r["split"] == s) for s in ("train", "eval")}
+    counts = {s: sum(1 for r in _jsonl(folder / "sft.jsonl") if r["split"] == s) for s in ("train", "eval")}
     assert {s: len(sft[s]) for s in sft} == counts
     assert is_conversational(sft["train"][0]) and is_conversational(pref["train"][0])
     assert {"prompt", "chosen", "rejected", "problem_id", "family"} <= set(pref["train"].column_names)
     assert {"messages", "problem_id", "family"} <= set(sft["train"].column_names)
+    header = DatasetCard.load(folder / "README.md").data.to_dict()
+    assert [c["config_name"] for c in header["configs"]] == ["preference", "sft"]
+    rows = {i["config_name"]: {s["name"]: s["num_examples"] for s in i["splits"]} for i in header["dataset_info"]}
+    assert rows["sft"] == counts
+    assert sorted(p.name for p in (folder / "sft").iterdir()) == [
+        "eval-00000-of-00001.parquet",
+        "train-00000-of-00001.parquet",
+    ]
 
 
 def test_the_dataset_card_states_counts_and_tokens(template_run):
@@ -256,12 +268,14 @@ def test_llm_paraphrase_rewords_train_prompts_only(solved, tmp_path):
     assert all("Possible Actions ###: (:action" in r["messages"][1]["content"] for r in sft)
 
 
-def test_an_empty_eval_split_saves_and_loads_back(tmp_path):
-    from datasets import load_from_disk
+def test_an_empty_split_or_config_is_left_out_of_the_card_and_loads_back_empty(tmp_path, monkeypatch):
+    from datasets import load_dataset
 
-    from pipeline.cot.datasets import save_datasets
+    from pipeline.cot.card import header
+    from pipeline.cot.datasets import load_datasets, save_datasets
     from pipeline.records import CotRecord
 
+    monkeypatch.setenv("HF_HUB_OFFLINE", "1")
     msg = [{"role": "system", "content": "s"}, {"role": "user", "content": "u"}]
     sft = [
         CotRecord(
@@ -278,11 +292,16 @@ def test_an_empty_eval_split_saves_and_loads_back(tmp_path):
             messages=[*msg, {"role": "assistant", "content": "a"}],
         )
     ]
-    save_datasets(tmp_path / "sft", tmp_path / "preference", sft, [])
-    loaded = load_from_disk(str(tmp_path / "sft"))
+    (tmp_path / "README.md").write_text(header(save_datasets(tmp_path, sft, []), "t"), encoding="utf-8")
+    # datasets cannot load a split without rows: the card declares only the train split of sft
+    assert set(load_dataset(str(tmp_path), "sft")) == {"train"}
+    with pytest.raises(ValueError, match="preference"):
+        load_dataset(str(tmp_path), "preference")
+    loaded = load_datasets(tmp_path, "sft")
     assert len(loaded["train"]) == 1 and len(loaded["eval"]) == 0
     assert "messages" in loaded["eval"].column_names
-    assert len(load_from_disk(str(tmp_path / "preference"))["train"]) == 0
+    pref = load_datasets(tmp_path, "preference")
+    assert len(pref["train"]) == 0 and "chosen" in pref["train"].column_names
 
 
 def test_a_solution_whose_plan_does_not_validate_is_rejected_not_a_crash(solved, tmp_path):

@@ -3,7 +3,7 @@
 ``write_make_cot(tmp_path, "demo")`` writes ``<tmp>/<run>/make_cot/`` as the
 stage does: its ``sft`` and ``preference`` datasets through make_cot's own
 writer (:func:`pipeline.cot.datasets.save_datasets`, splits ``train`` and
-``eval``) and a ``manifest.json`` written last. The records are short
+``eval``) with the dataset card's header, and a ``manifest.json`` written last. The records are short
 blocksworld-like problems with a chain of thought ending in
 ``<FINAL>...</FINAL>``: small enough for a tiny model to overfit in a few steps.
 ``ready_to_train`` adds the base_model stage (the tiny model), which every
@@ -92,12 +92,13 @@ def dataset(rows: list, name: str):
 
 def write_make_cot(out: Path, run: str, n_train: int = 8, n_eval: int = 2, long_every: int = 0) -> Path:
     """Write ``<out>/<run>/make_cot/`` (datasets, then the manifest); returns that folder."""
+    from pipeline.cot.card import header
     from pipeline.cot.datasets import save_datasets
 
     stage = Path(out) / run / "make_cot"
     stage.mkdir(parents=True, exist_ok=True)
     sft, pref = records(n_train + n_eval, long_every=long_every, n_train=n_train)
-    save_datasets(stage / "sft", stage / "preference", sft, pref)
+    (stage / "README.md").write_text(header(save_datasets(stage, sft, pref), run), encoding="utf-8")
     manifest = {"stage": "make_cot", "run": run, "status": "complete", "counts": {"sft": n_train + n_eval}}
     (stage / "manifest.json").write_text(json.dumps(manifest))
     return stage

@@ -67,6 +67,29 @@ def test_missing_dataset_folder_names_make_cot(tmp_path):
         run_stage(tmp_path, "stage=base_model", "run=demo")
 
 
+def test_an_old_runs_save_to_disk_folders_still_load(tmp_path):
+    # a make_cot folder written before the Hub layout: save_to_disk folders, a card without a YAML header
+    import datasets
+
+    stage = tmp_path / "demo" / "make_cot"
+    stage.mkdir(parents=True)
+    sft, pref = records(5, n_train=4)
+    for name, rows in (("sft", sft), ("preference", pref)):
+        splits = {s: dataset([r for r in rows if r.split == s], name) for s in ("train", "eval")}
+        datasets.DatasetDict(splits).save_to_disk(str(stage / name), num_shards={"train": 1, "eval": 1})
+    (stage / "README.md").write_text("# make_cot datasets\n")
+    ctx = _ctx(tmp_path, "dpo")
+    dd = data.load(ctx, "preference_dataset")
+    assert len(dd["train"]) == 4 and len(dd["eval"]) == 1 and "chosen" in dd["train"].column_names
+
+
+def test_a_card_without_configs_names_the_card_and_the_stage_to_rerun(tmp_path):
+    stage = write_make_cot(tmp_path, "demo")
+    (stage / "README.md").write_text("# make_cot datasets\n")
+    with pytest.raises(InputFileError, match=r"README.md: its YAML header declares no `configs:`.*stage=make_cot"):
+        data.load(_ctx(tmp_path, "sft"), "sft_dataset")
+
+
 def test_rows_and_drops_are_counted_per_length_bin_and_logged(tok, caplog):
     sft, _ = records(8, long_every=4)  # rows 3 and 7 are long
     for i, r in enumerate(sft):

@@ -105,6 +105,7 @@ def write_compact_run(out: Path, run: str) -> None:
     bw_classic problems of 3-5 blocks: what the learning quickstart's grpo reads."""
     from support.bw_problems import bw_classic_problems
 
+    from pipeline.cot.card import header
     from pipeline.cot.compact import compact_chat, plan_answer
     from pipeline.cot.datasets import save_datasets
     from pipeline.problems import problem_task
@@ -136,7 +137,7 @@ def write_compact_run(out: Path, run: str) -> None:
     (stage / "manifest.json").write_text(json.dumps({"stage": "sample_problems", "run": run, "status": "complete"}))
     cot = out / run / "make_cot"
     cot.mkdir(parents=True)
-    save_datasets(cot / "sft", cot / "preference", rows, [])
+    (cot / "README.md").write_text(header(save_datasets(cot, rows, []), run), encoding="utf-8")
     (cot / "manifest.json").write_text(json.dumps({"stage": "make_cot", "run": run, "status": "complete"}))
 
 
