@@ -33,6 +33,8 @@ max_grad_norm: 1.0
 seed: 0
 precision: auto         # auto: bf16 on a CUDA GPU that has it (else fp16), fp32 on CPU | bf16 | fp16 | fp32
 activation_checkpointing: true   # recompute activations in the backward pass: saves GPU memory, costs ~20% time
+report_to: none         # trainer logs besides metrics.json: none | tensorboard | wandb | ... | a list of them
+                        # (TensorBoard: under <stage>/checkpoints/<key>/runs/)
 logging_steps: 10       # optimizer steps between loss logs (the curve in loss.png has this resolution)
 save_steps: 200         # optimizer steps between checkpoints (resume starts from the last one)
 save_total_limit: 2     # checkpoints kept (null: all)
@@ -63,6 +65,8 @@ grpo:                   # stage grpo: TRL GRPOTrainer, the validator as reward (
   per_device_batch_size: null  # grpo's own answers per device per step (null: train.per_device_batch_size)
   max_steps: null       # grpo's own length in optimizer steps (null: train.epochs); a train.max_steps >= 1 wins
   extract: lenient      # how <FINAL> is read: lenient (an unterminated block counts) | strict (the paper's)
+  use_vllm: false       # sample the answers with vLLM (TRL's GRPOConfig.use_vllm; needs the vllm extra and a GPU)
+  vllm_mode: colocate   # colocate: vLLM in the training process | server: a `trl vllm-serve` beside it
   reward:               # reward = success * success + progress * progress_score (eq. 9, eq. 10) - cost term
     success: 1.0
     progress: 1.0

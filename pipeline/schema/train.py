@@ -28,7 +28,17 @@ def _steps(value: int) -> str | None:
     return None if value == -1 or value >= 1 else "expected -1 (use epochs) or a whole number >= 1"
 
 
+def _report_to(value: Any) -> str | None:
+    """none, one integration's name, or a list of names (which ones exist and are installed: the stage checks)."""
+    if isinstance(value, str) and value.strip():
+        return None
+    if isinstance(value, list) and all(isinstance(v, str) and v.strip() for v in value):
+        return None
+    return "expected none, an integration's name (tensorboard, wandb, ...) or a list of them"
+
+
 TinyPieces = choices("TinyPieces", ("gpt2", "atoms"))
+VllmMode = choices("VllmMode", ("colocate", "server"))  # TRL GRPOConfig.vllm_mode
 
 
 @dataclass
@@ -115,6 +125,11 @@ class Grpo:
     per_device_batch_size: int | None = field(metadata=rule(min=1))
     max_steps: int | None = field(metadata=rule(min=1))
     extract: Extract
+    # Generate the answers with vLLM (TRL's GRPOConfig.use_vllm): hashed, since its sampling is not
+    # transformers' (other answers, so another model). vllm_mode: colocate (in the training process) or
+    # server (a `trl vllm-serve` started beside it); only how it runs.
+    use_vllm: bool
+    vllm_mode: VllmMode = field(metadata=rule(speed=True))
     reward: GrpoReward
     cost: GrpoCost
     lagrangian: GrpoLagrangian
@@ -145,6 +160,8 @@ class Train:
     precision: Precision
     # Recomputes the same activations in the backward pass: memory for time.
     activation_checkpointing: bool = field(metadata=rule(speed=True))
+    # Where the trainer's logs go besides metrics.json (TrainingArguments.report_to): only how a stage runs.
+    report_to: Any = field(metadata=rule(check=_report_to, speed=True))
     logging_steps: int = field(metadata=rule(min=1))  # not speed: the loss curve in metrics.json has this resolution
     save_steps: int = field(metadata=rule(min=1, speed=True))  # checkpoints only decide how much a resume redoes
     save_total_limit: int | None = field(metadata=rule(min=1, speed=True))  # null keeps all

@@ -15,5 +15,6 @@ trainers, not a training loop of our own:
 - ``driver``: one training run of a stage: resume, train, export, metrics;
 - ``progress``: a progress bar with ETA driven by the trainer;
 - ``report``: the losses and the loss curve;
-- ``export``: the final model folder (LoRA merged into its base) with its tokenizer.
+- ``export``: the final model folder (LoRA merged into its base) with its tokenizer;
+- ``card``: that folder's model card (README.md with the Hub's YAML header).
 """

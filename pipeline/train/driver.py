@@ -14,8 +14,8 @@ hashes (the stage's config and its upstream manifests):
   bin (a warning in the log, metrics.json's ``rows_per_bin`` and
   ``dropped_over_max_length``, the manifest summary) and listed in
   rejected.jsonl with reason ``too_long``;
-- outputs: ``model/`` (merged), ``metrics.json``, ``adapter/`` (LoRA only),
-  ``loss.png``, ``checkpoints/``.
+- outputs: ``model/`` (merged, with its model card README.md: pipeline.train.card),
+  ``metrics.json``, ``adapter/`` (LoRA only), ``loss.png``, ``checkpoints/``.
 """
 
 from __future__ import annotations
@@ -35,6 +35,8 @@ from pipeline.errors import ConfigError, PipelineError
 from pipeline.models.folder import folder_fingerprint
 from pipeline.records import Reason, Record, Rejection
 from pipeline.train import data, report, settings
+from pipeline.train.card import model_card
+from pipeline.train.export import save_final
 from pipeline.train.methods import Method, TrainerParts
 from pipeline.train.model import Start, load_model, load_tokenizer, peft_config, starting_model, torch_dtype
 from pipeline.work import Item, Outcome
@@ -62,6 +64,7 @@ class Fit:
     seconds: float
     eval_loss: float | None
     precision: str
+    peft: bool  # LoRA: the adapter is merged into model/
 
 
 def run(ctx, method: Method) -> dict:
@@ -189,6 +192,17 @@ def _train(ctx, method: Method, key: str) -> Outcome:
     evals = data.fit_length(method.prepare(dd["eval"]), measure, max_length, "eval")
     fit = _fit(ctx, method, start, tok, train, evals, ctx.output_path("checkpoints") / key)
     metrics = _metrics(ctx, method, start, fit, train, evals)
+    save_final(
+        fit.trainer,
+        tok,
+        start.path,
+        torch_dtype(fit.precision),
+        fit.peft,
+        ctx.output_path("model"),
+        ctx.output_path("adapter"),
+        ctx.cfg.trust_remote_code,
+        model_card(ctx.config, method, metrics, ctx.upstream_hashes.get("make_cot")),
+    )
     if state.is_main_process:
         train_losses, eval_losses = report.losses(fit.trainer.state.log_history)
         report.plot_losses(
@@ -219,7 +233,6 @@ def _fit(ctx, method: Method, start: Start, tok, train: data.Filtered, evals: da
     from transformers.trainer_callback import PrinterCallback
     from transformers.trainer_utils import get_last_checkpoint
 
-    from pipeline.train.export import save_final
     from pipeline.train.progress import ProgressBar
 
     # TRL's and PEFT's arguments are mapped from the composed config (pipeline.train.settings, model);
@@ -256,17 +269,7 @@ def _fit(ctx, method: Method, start: Start, tok, train: data.Filtered, evals: da
         bar.close()
     seconds = time.monotonic() - t0
     eval_loss = trainer.evaluate()["eval_loss"] if eval_ds is not None else None
-    save_final(
-        trainer,
-        tok,
-        start.path,
-        torch_dtype(precision),
-        peft is not None,
-        ctx.output_path("model"),
-        ctx.output_path("adapter"),
-        cfg.trust_remote_code,
-    )
-    return Fit(trainer, output, last, epoch_before, seconds, eval_loss, precision)
+    return Fit(trainer, output, last, epoch_before, seconds, eval_loss, precision, peft is not None)
 
 
 def _metrics(ctx, method: Method, start: Start, fit: Fit, train: data.Filtered, evals: data.Filtered) -> dict:

@@ -4,7 +4,7 @@
 gathers the sharded weights); the merge then runs on the main process alone, on
 a fresh copy of the base loaded on the CPU, so it never depends on how the
 training copy was sharded or quantized (a QLoRA adapter is merged into the
-unquantized base). The folder is written under a temporary name and renamed,
+unquantized base). The model card goes in as README.md. The folder is written under a temporary name and renamed,
 so ``model/`` is either complete or absent.
 """
 
@@ -26,8 +26,10 @@ def save_final(
     model_dir: Path,
     adapter_dir: Path,
     trust_remote_code: bool,
+    card: str | None = None,
 ) -> Path:
-    """Write ``model_dir`` (and ``adapter_dir`` for LoRA): the stage's declared outputs; returns ``model_dir``."""
+    """Write ``model_dir`` (and ``adapter_dir`` for LoRA): the stage's declared outputs, with the model card
+    ``card`` as its README.md; returns ``model_dir``."""
     tmp = model_dir.with_name(f".{model_dir.name}.tmp")
     target = adapter_dir if is_peft else tmp
     trainer.save_model(str(target))  # collective: every process takes part
@@ -35,6 +37,8 @@ def save_final(
         if is_peft:
             _merge(base_path, adapter_dir, dtype, tmp, trust_remote_code)
         tokenizer.save_pretrained(tmp)  # with its chat template, so the model folder stands alone
+        if card is not None:  # in before the rename: model/ is whole with its card or absent
+            (tmp / "README.md").write_text(card, encoding="utf-8")
         if model_dir.exists():
             shutil.rmtree(model_dir)
         tmp.rename(model_dir)

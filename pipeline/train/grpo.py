@@ -292,6 +292,18 @@ def own_schedule(args: dict, block, train) -> dict:
     return args
 
 
+def check(cfg) -> list[str]:
+    """train.grpo.use_vllm needs vLLM importable here (TRL would fail deep in the trainer)."""
+    import importlib.util
+
+    if cfg.train.grpo.use_vllm and importlib.util.find_spec("vllm") is None:
+        return [
+            "train.grpo.use_vllm=true: vLLM is not installed here (pip install -e '.[vllm]', on a CUDA machine); "
+            "or set train.grpo.use_vllm=false"
+        ]
+    return []
+
+
 def make_trainer(p):
     """GRPOTrainer on the train split's prompts, the validator as its one reward function."""
     from accelerate import PartialState
@@ -329,6 +341,8 @@ def make_trainer(p):
             per_device, PartialState().num_processes, t.gradient_accumulation_steps, gens
         ),
         remove_unused_columns=False,  # problem_id goes to the reward function
+        use_vllm=b.use_vllm,
+        vllm_mode=b.vllm_mode,
     )
     trainer = GRPOTrainer(
         model=p.model,

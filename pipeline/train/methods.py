@@ -56,6 +56,9 @@ class Method:
     summary: str  # one line: what the stage trains (its description in the docs and errors)
     reads: tuple[str, ...] = ()  # more upstream stages than make_cot and its start (grpo: sample_problems)
     metrics: Callable[[Any], dict] | None = None  # trainer -> its own entries of metrics.json (grpo: rewards)
+    check: Callable[[DictConfig], list[str]] | None = (
+        None  # config -> problems of its valid block the schema cannot see
+    )
 
     def start(self, cfg: DictConfig) -> str:
         """Where this run of the method starts: ``train.init`` when it has a choice, else its only start."""
@@ -205,6 +208,7 @@ GRPO = Method(
     ),
     reads=("sample_problems",),  # the problems and their PDDL files, to build each validator task once
     metrics=grpo.metrics,
+    check=grpo.check,
 )
 # Registered by pipeline.stages.training, in this order (the chain's order of the training stages).
 BUILTIN = (SFT, DPO, CPO, GRPO)

@@ -39,7 +39,32 @@ def check(cfg: DictConfig, method: Method) -> list[str]:
         problems.append(f"train.precision={t.precision}: needs a CUDA GPU; on CPU use auto or fp32")
     if method.start(cfg) == BASE:
         problems += base_model_problems(cfg) + tiny_length_problems(cfg)
-    return problems + context_length_problems(cfg) + block_problems(cfg, method)
+    problems += report_to_problems(t.report_to)
+    blocks = block_problems(cfg, method)
+    if not blocks and method.check is not None:  # the method's own checks read its block: a valid one
+        blocks = method.check(cfg)
+    return problems + context_length_problems(cfg) + blocks
+
+
+def report_targets(value) -> list[str]:
+    """train.report_to as TrainingArguments takes it: a list of integration names, empty for none."""
+    names = [value] if isinstance(value, str) else list(value)
+    return [n for n in names if n != "none"]
+
+
+def report_to_problems(value) -> list[str]:
+    """Every name of train.report_to must be an integration transformers has, and installed here."""
+    from transformers.integrations import integration_utils as hf
+
+    problems = []
+    installed = set(hf.get_available_reporting_integrations())
+    for name in report_targets(value):
+        if name not in hf.INTEGRATION_TO_CALLBACK:
+            known = ", ".join(sorted(hf.INTEGRATION_TO_CALLBACK))
+            problems.append(f"train.report_to: {name!r} is not one of none, {known}")
+        elif name not in installed:
+            problems.append(f"train.report_to={name}: needs the {name} package (pip install {name}); or set none")
+    return problems
 
 
 def context_length_problems(cfg: DictConfig) -> list[str]:
@@ -153,7 +178,7 @@ def training_arguments(cfg: DictConfig, output_dir: Path) -> dict:
         "save_steps": t.save_steps,
         "save_total_limit": t.save_total_limit,
         "eval_strategy": "no",  # evaluated once at the end (train.eval), so checkpoints stay cheap
-        "report_to": [],
+        "report_to": report_targets(t.report_to),
         "disable_tqdm": True,  # our progress bar (pipeline.train.progress) replaces transformers' tqdm
         "dataloader_num_workers": 0,
     }

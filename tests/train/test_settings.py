@@ -149,3 +149,34 @@ def test_max_length_over_the_models_context_is_refused(tmp_path):
         for p in check(config(tmp_path, "train=qwen3_8b", f"model.path={model}"), methods()["sft"])
         if p.startswith("train.max_length")
     ]
+
+
+def test_report_to_names_an_installed_integration_and_maps_onto_training_arguments(tmp_path):
+    import importlib.util
+
+    assert training_arguments(config(tmp_path, "stage=sft"), tmp_path)["report_to"] == []  # none by default
+    problems = check(config(tmp_path, "stage=sft", "train.report_to=[tensorboard,nosuch]"), methods()["sft"])
+    assert "train.report_to: 'nosuch' is not one of none, " in problems[-1] and "wandb" in problems[-1]
+    if importlib.util.find_spec("tensorboard") is None:
+        assert problems[0] == (
+            "train.report_to=tensorboard: needs the tensorboard package (pip install tensorboard); or set none"
+        )
+    else:
+        assert len(problems) == 1
+    args = training_arguments(config(tmp_path, "stage=sft", "train.report_to=tensorboard"), tmp_path)
+    assert args["report_to"] == ["tensorboard"]
+    assert _problems(tmp_path, "stage=sft", "train.report_to=7") == [
+        "train.report_to=7: expected none, an integration's name (tensorboard, wandb, ...) or a list of them"
+    ]
+
+
+def test_grpo_use_vllm_without_vllm_is_a_config_error_naming_the_key(tmp_path):
+    import importlib.util
+
+    cfg = config(tmp_path, "stage=grpo", "train.grpo.use_vllm=true")
+    problems = check(cfg, methods()["grpo"])
+    if importlib.util.find_spec("vllm") is None:
+        assert len(problems) == 1 and problems[0].startswith("train.grpo.use_vllm=true: vLLM is not installed")
+    else:
+        assert problems == []
+    assert check(config(tmp_path, "stage=grpo"), methods()["grpo"]) == []
