@@ -52,6 +52,10 @@ def build_tiny_model(
     max_positions: int = 2048,
     init_std: float = 0.02,
     pieces: str = "gpt2",
+    architecture: str = "llama",
+    kv_heads: int | None = None,
+    intermediate_size: int | None = None,
+    model_vocab_size: int | None = None,
 ) -> Path:
     """Train a tokenizer on ``texts``, make a random Llama of the given size, save both in ``out_dir``.
 
@@ -64,12 +68,18 @@ def build_tiny_model(
     GPT-2 byte-level regex (letters, digits and punctuation apart: ``(on-table b1)``
     is seven pieces), or ``atoms``, whole parts of PDDL text (``(on-table``, `` b1)``:
     an atom is one token per part once the vocabulary holds them, so a small model
-    reads a state in a third of the tokens). Returns ``out_dir``.
+    reads a state in a third of the tokens). ``architecture``: ``llama`` (the base_model
+    stage's) or ``qwen2`` (Qwen2.5's layers, for benchmarks/gpu_check.py's Qwen-shaped model);
+    ``kv_heads`` (grouped-query attention) and ``intermediate_size`` default to ``heads`` and
+    twice ``hidden_size``; ``model_vocab_size`` (at least the tokenizer's) gives the embedding a
+    real model's rows, which a speed check must pay for (the tokenizer uses only its own ids).
+    Returns ``out_dir``.
     """
     import torch
     from tokenizers import Regex, Tokenizer, decoders, models, pre_tokenizers, trainers
-    from transformers import GenerationConfig, LlamaConfig, LlamaForCausalLM, PreTrainedTokenizerFast
+    from transformers import GenerationConfig, PreTrainedTokenizerFast
 
+    config_class = _config_class(architecture)  # a wrong name fails before any work
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
 
@@ -109,13 +119,13 @@ def build_tiny_model(
     tokenizer.chat_template = CHAT_TEMPLATE
     tokenizer.save_pretrained(out)
 
-    config = LlamaConfig(
-        vocab_size=len(tokenizer),
+    config = config_class(
+        vocab_size=max(len(tokenizer), model_vocab_size or 0),
         hidden_size=hidden_size,
-        intermediate_size=hidden_size * 2,
+        intermediate_size=intermediate_size or hidden_size * 2,
         num_hidden_layers=layers,
         num_attention_heads=heads,
-        num_key_value_heads=heads,
+        num_key_value_heads=kv_heads or heads,
         max_position_embeddings=max_positions,
         bos_token_id=tokenizer.bos_token_id,
         eos_token_id=tokenizer.eos_token_id,
@@ -124,7 +134,9 @@ def build_tiny_model(
         initializer_range=init_std,
     )
     torch.manual_seed(seed)
-    model = LlamaForCausalLM(config)
+    from transformers import AutoModelForCausalLM
+
+    model = AutoModelForCausalLM.from_config(config)
     model.generation_config = GenerationConfig(
         bos_token_id=tokenizer.bos_token_id,
         eos_token_id=tokenizer.eos_token_id,
@@ -132,3 +144,12 @@ def build_tiny_model(
     )
     model.save_pretrained(out)
     return out
+
+
+def _config_class(architecture: str):
+    from transformers import LlamaConfig, Qwen2Config
+
+    configs = {"llama": LlamaConfig, "qwen2": Qwen2Config}
+    if architecture not in configs:
+        raise ValueError(f"architecture: expected one of {', '.join(configs)}, got {architecture!r}")
+    return configs[architecture]

@@ -106,3 +106,22 @@ def test_the_generation_prompt_ends_where_the_trained_answer_starts(tokenizers, 
     prompt, whole = (list(x["input_ids"]) if hasattr(x, "keys") else list(x) for x in (prompt, whole))
     assert whole[: len(prompt)] == prompt
     assert tok.decode(whole[len(prompt) :], skip_special_tokens=True).strip() == answer
+
+
+def test_a_qwen2_model_with_grouped_query_heads_and_a_larger_embedding(tmp_path):
+    # benchmarks/gpu_check.py's model: Qwen2's layers, and a real model's embedding rows for its speed figures
+    import json
+
+    from transformers import AutoModelForCausalLM, AutoTokenizer
+
+    from pipeline.models.tiny import build_tiny_model
+
+    out = build_tiny_model(
+        tmp_path / "q", ["(on a b) (clear a)"], vocab_size=300, architecture="qwen2", kv_heads=2, model_vocab_size=1000
+    )
+    config = json.loads((out / "config.json").read_text())
+    assert config["architectures"] == ["Qwen2ForCausalLM"] and config["num_key_value_heads"] == 2
+    assert config["vocab_size"] == 1000 > len(AutoTokenizer.from_pretrained(out))
+    assert AutoModelForCausalLM.from_pretrained(out).get_input_embeddings().weight.shape[0] == 1000
+    with pytest.raises(ValueError, match="architecture: expected one of llama, qwen2"):
+        build_tiny_model(tmp_path / "x", ["a"], architecture="gpt2")

@@ -8,6 +8,7 @@ import shutil
 from pathlib import Path
 
 import pytest
+from support.compact_run import write_compact_run
 from support.cot_data import FAST, ready_to_train, records
 from support.pipeline_run import run_stage
 
@@ -98,47 +99,6 @@ def test_grpo_steps_on_the_tiny_model_change_the_weights_and_report_the_reward(t
     before = _weights(trained / "demo" / "base_model" / "model")
     after = _weights(stage / "model")
     assert any(not before[k].equal(after[k]) for k in before)
-
-
-def write_compact_run(out: Path, run: str) -> None:
-    """make_cot's compact rows (cot.format=compact, cot.style=plan) and sample_problems' records and files for
-    bw_classic problems of 3-5 blocks: what the learning quickstart's grpo reads."""
-    from support.bw_problems import bw_classic_problems
-
-    from pipeline.cot.card import header
-    from pipeline.cot.compact import compact_chat, plan_answer
-    from pipeline.cot.datasets import save_datasets
-    from pipeline.problems import problem_task
-    from pipeline.records import CotRecord
-
-    stage = out / run / "sample_problems"
-    problems = bw_classic_problems(stage / "pddl")
-    rows = []
-    for i, p in enumerate(problems):
-        split = "eval" if i == len(problems) - 1 else "train"
-        problems[i] = p = type(p)(**{**p.to_json(), "split": split})
-        chat = compact_chat(problem_task(p, stage / "pddl").strips)
-        rows.append(
-            CotRecord(
-                problem_id=p.id,
-                family=p.family,
-                split=split,
-                length_bin=p.length_bin,
-                style="plan",
-                plan_kind="optimal",
-                reference_length=p.reference_length,
-                plan=list(p.reference_plan),
-                length=len(p.reference_plan),
-                verified=True,
-                messages=chat + [{"role": "assistant", "content": plan_answer(list(p.reference_plan))}],
-            )
-        )
-    (stage / "problems.jsonl").write_text("".join(json.dumps(p.to_json()) + "\n" for p in problems))
-    (stage / "manifest.json").write_text(json.dumps({"stage": "sample_problems", "run": run, "status": "complete"}))
-    cot = out / run / "make_cot"
-    cot.mkdir(parents=True)
-    (cot / "README.md").write_text(header(save_datasets(cot, rows, []), run), encoding="utf-8")
-    (cot / "manifest.json").write_text(json.dumps({"stage": "make_cot", "run": run, "status": "complete"}))
 
 
 def test_grpo_on_compact_prompts_takes_its_own_steps_and_learning_rate_and_changes_the_weights(tmp_path):
