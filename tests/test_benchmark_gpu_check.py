@@ -64,7 +64,7 @@ def test_cuda_asked_for_on_a_machine_without_one_fails(gc, tmp_path, capsys):
     assert capsys.readouterr().out.splitlines()[-1].startswith("gpu_check device: FAIL")
 
 
-@pytest.mark.slow  # base_model, sft, grpo and evaluate on the tiny model: about a minute on 2 cores
+@pytest.mark.slow  # base_model, sft, grpo and evaluate on the tiny model: ~3 min on 2 shared cores
 def test_the_whole_check_passes_on_cpu_with_the_tiny_model(tmp_path):
     done = subprocess.run(
         [sys.executable, str(REPO / "benchmarks" / "gpu_check.py"), "--device", "cpu", "--keep", str(tmp_path)],

@@ -125,15 +125,19 @@ def load_datasets(root: Path, name: str, hint: str = "rerun make_cot (force=true
     card = root / CARD
     if not card.is_file():
         raise InputFileError(f"{card}: missing (make_cot finished without its dataset card); {hint}")
+    import yaml
     from datasets.utils.metadata import MetadataConfigs
     from huggingface_hub import DatasetCard
 
+    no_configs = f"{card}: its YAML header declares no `configs:` (not make_cot's dataset); {hint}"
+    if not card.read_text(encoding="utf-8").startswith("---"):  # no header at all (huggingface_hub would warn)
+        raise InputFileError(no_configs)
     try:
         configs = MetadataConfigs.from_dataset_card_data(DatasetCard.load(card).data)
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, yaml.YAMLError) as exc:
         raise InputFileError(f"{card}: not a dataset card: {_one_line(exc)}; {hint}") from None
     if not configs:
-        raise InputFileError(f"{card}: its YAML header declares no `configs:` (not make_cot's dataset); {hint}")
+        raise InputFileError(no_configs)
     # datasets resolves every declared config's files to load any one of them: each folder must be there
     for declared in configs:
         if not (root / declared).is_dir():
