@@ -31,5 +31,8 @@ labels:               # how a plain PDDL folder given as eval.benchmark is label
   bins: ${benchmark.labels.bins}
 extract: lenient      # how the plan is read from an answer: lenient | strict (the paper's extractor: an unterminated
                       # <FINAL> block is no answer)
+progress: target      # eq. 10's sets: target (the target state's predicates, static atoms left out: an answer is
+                      # scored on what it can change) | paper (full states, statics included, as eq. 10 prints them;
+                      # what a predicate the target leaves open holds comes from the reference plan's end state)
 decoding: greedy      # greedy: plain and prompt_cot answers greedy, majority/pass_k at sample_temperature | model: every
                       # answer of the base and trained rows with the model preset's sampling (model.sampling, its card's)

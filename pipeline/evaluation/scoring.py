@@ -9,6 +9,9 @@ definitions): ``success`` (eq. 9) and ``progress_score`` (eq. 10) compare the
 final state with the problem's target state when it is known, with the PDDL
 goal otherwise (``scored_against`` says which); ``goal_reached``,
 ``goal_fraction`` and ``goal_progress_score`` always compare with the goal.
+``eval.progress`` picks eq. 10's reading: ``target`` (the target's predicates, statics
+left out) or ``paper`` (full states, statics included: validate.full_state_progress, which
+needs the problem's reference plan); ``metrics["progress"]`` says ``paper`` when used.
 ``metrics["extract"]`` names the <FINAL> reader used (eval.extract); the lenient
 one reads the block with ``plan_text.read_answer`` (past code fences, prose and
 markers) and ``metrics["skipped"]`` lists the lines it skipped, each
@@ -23,7 +26,7 @@ from dataclasses import asdict
 
 from pipeline.pddl.ground import StripsTask
 from pipeline.pddl.plan_text import Answer, extract_final, parse_plan, read_answer
-from pipeline.pddl.validate import Verdict, validate_steps
+from pipeline.pddl.validate import Verdict, simulate, validate_steps
 
 # For evaluate's cache key: bump when the Score fields or their meaning change, so that answers scored by older
 # code are scored again, not loaded (a missing field is an error) or reused with another meaning.
@@ -32,22 +35,36 @@ from pipeline.pddl.validate import Verdict, validate_steps
 #    answer's metrics carry its length and cost.
 SCORE_FORMAT = 3
 
+PROGRESS_READINGS = ("target", "paper")  # the values of eval.progress
 
-def score(task: StripsTask, output: str, target: Sequence[str] | None = None, extract: str = "lenient") -> dict:
+
+def score(
+    task: StripsTask,
+    output: str,
+    target: Sequence[str] | None = None,
+    extract: str = "lenient",
+    progress: str = "target",
+    reference: Sequence[str] | None = None,
+) -> dict:
     """The eval record fields for one answer.
 
     ``target``: the problem's full target state (Problem.target; empty when unknown). ``extract``: "lenient"
     (an unterminated <FINAL> counts to the end of the text) or "strict" (the paper's: it is no answer).
+    ``progress``: eq. 10's reading, "target" or "paper"; ``reference``: the problem's reference plan, whose
+    end state the paper reading completes the target with (ValueError when it is not a valid plan).
     """
+    if progress not in PROGRESS_READINGS:
+        raise ValueError(f"eval.progress: expected one of {', '.join(PROGRESS_READINGS)}, got {progress!r}")
+    end = simulate(task, list(reference or []))[-1] if progress == "paper" and target else None
     final = extract_final(output, extract)
     if final is None:
         why = "no <FINAL> block in the answer"
         if extract == "strict" and "<FINAL>" in output:
             why = "no complete <FINAL>...</FINAL> block in the answer (strict extraction)"
-        return _failed(why, task, target, extract)
+        return _failed(why, task, target, extract, end)
     answer = read_final(task, output, final, extract)
     steps = answer.steps
-    verdict = validate_steps(task, steps, target)
+    verdict = validate_steps(task, steps, target, end)
     reason = verdict.reason
     if not steps and not verdict.goal_reached:
         reason = "empty plan in <FINAL> (the goal does not hold initially)"
@@ -61,6 +78,7 @@ def score(task: StripsTask, output: str, target: Sequence[str] | None = None, ex
         reason,
         extract,
         answer,
+        end is not None,
     )
 
 
@@ -73,12 +91,14 @@ def read_final(task: StripsTask, output: str, final: str, extract: str) -> Answe
     return read_answer(final, task.schemas, task.objects, first_line)
 
 
-def _failed(reason: str, task: StripsTask, target: Sequence[str] | None, extract: str) -> dict:
-    verdict = validate_steps(task, [], target)  # scores of the initial state: nothing was done
-    return _fields(verdict, [], False, False, False, None, reason, extract, Answer([]))
+def _failed(reason: str, task: StripsTask, target: Sequence[str] | None, extract: str, end: int | None) -> dict:
+    verdict = validate_steps(task, [], target, end)  # scores of the initial state: nothing was done
+    return _fields(verdict, [], False, False, False, None, reason, extract, Answer([]), end is not None)
 
 
-def _fields(verdict: Verdict, plan, valid, goal_reached, success, first_invalid, reason, extract, answer) -> dict:
+def _fields(
+    verdict: Verdict, plan, valid, goal_reached, success, first_invalid, reason, extract, answer, full=False
+) -> dict:
     return {
         "plan": plan,
         "valid": valid,
@@ -91,6 +111,7 @@ def _fields(verdict: Verdict, plan, valid, goal_reached, success, first_invalid,
         "first_invalid_step": first_invalid,
         "reason": reason,
         "metrics": {"extract": extract}
+        | ({"progress": "paper"} if full else {})  # eq. 10 on full states (eval.progress=paper)
         | ({"skipped": [asdict(k) for k in answer.skipped]} if extract == "lenient" else {})
         # a solved answer's length and :action-costs total (the length without costs): the report's means
         | ({"length": len(plan), "cost": verdict.cost} if success else {}),

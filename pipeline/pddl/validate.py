@@ -31,7 +31,8 @@ Verdict fields:
 - ``goal_fraction``: share of goal literals true in that state;
 - ``progress_score``: the paper's eq. 10, the Jaccard similarity between that
   state and the target, both restricted to the target's predicates (without a
-  target: ``goal_progress_score``);
+  target: ``goal_progress_score``); under the full-state reading (``reference_end``
+  given: eval.progress=paper) see :func:`full_state_progress`;
 - ``goal_progress_score``: the Jaccard similarity between that state and the
   goal, both restricted to atoms of predicates that occur in the goal (always
   computed; the score before targets existed). A negative goal literal
@@ -171,10 +172,34 @@ def target_conflicts(task: StripsTask, target: frozenset[Atom]) -> list[str]:
     return out
 
 
-def validate_steps(task: StripsTask, steps: list[PlanStep], target: Iterable[str | Atom] | None = None) -> Verdict:
+def full_state_progress(task: StripsTask, state: int, target: frozenset[Atom], reference_end: int) -> float:
+    """Eq. 10 on full states (eval.progress=paper): the Jaccard of every atom that holds, statics included.
+
+    X_m is every atom of ``state``. X^(goal) is the target's atoms plus, on each predicate the target does not
+    name (statics such as bw_align's ``quarter-turn``, ``holding``, the household domains' ``clear`` and
+    ``hand-empty``, machine_parts_assembly's stock places), the atoms of ``reference_end``, the state the
+    problem's reference plan ends in. Ours: the paper prints the sets as full states but not its generators'
+    goal states, and where our target leaves a predicate open the reference plan's end is one goal state.
+    """
+    preds = {p for p, _ in target}
+    goal = set(target) | {a for a in task.state_atoms(reference_end) if a[0] not in preds}
+    mine = set(task.state_atoms(state))
+    union = goal | mine
+    return 1.0 if not union else len(goal & mine) / len(union)
+
+
+def validate_steps(
+    task: StripsTask,
+    steps: list[PlanStep],
+    target: Iterable[str | Atom] | None = None,
+    reference_end: int | None = None,
+) -> Verdict:
     """The verdict of a plan; ``target`` (the problem's full target state) makes eqs. 9-10 compare with it.
 
     An empty or missing ``target`` means "unknown": success and progress score use the PDDL goal.
+    ``reference_end`` (the state the reference plan ends in) switches eq. 10 to full states
+    (:func:`full_state_progress`); a plan that reaches the target scores 1 there, its end being a goal state
+    (eq. 9's equality), whichever way it leaves what the target leaves open.
     """
     goal_target = target_atoms(task, target) if target else frozenset()
     state = task.init
@@ -205,6 +230,8 @@ def validate_steps(task: StripsTask, steps: list[PlanStep], target: Iterable[str
     if goal_target:
         equal, progress, diffs = target_scores(task, state, goal_target)
         success, against = valid and equal, "target"
+        if reference_end is not None:
+            progress = 1.0 if success else full_state_progress(task, state, goal_target, reference_end)
     else:
         progress, diffs, success, against = goal_progress, [], goal_reached, "goal"
     if valid and not goal_reached:

@@ -15,6 +15,8 @@ Decoding = choices("Decoding", ("greedy", "model"))
 Backend = choices("EvalBackend", ("transformers", "vllm"))
 # How an answer's plan is read: lenient (today's reader) | strict (an unterminated <FINAL> is no answer).
 Extract = choices("Extract", ("lenient", "strict"))
+# Eq. 10's sets: target (the target's predicates, statics left out) | paper (full states, statics included).
+Progress = choices("Progress", ("target", "paper"))
 
 
 @dataclass
@@ -52,4 +54,5 @@ class Eval:
     # How a plain PDDL folder given as eval.benchmark is labelled (benchmark.labels unless set apart).
     labels: Labels
     extract: Extract
+    progress: Progress
     decoding: Decoding

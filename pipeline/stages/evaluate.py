@@ -409,6 +409,9 @@ class Evaluate(Stage):
         e = ctx.cfg.eval
         # The episode reads the plan with eval.extract and scores it before the answer is stored: in the key.
         extract = e.extract
+        # eq. 10's reading (eval.progress): keyed only when it is not the target reading, so that answers
+        # stored before the key existed keep their keys.
+        reading = {"progress": e.progress} if e.progress != "target" else {}
         # The prompt's format (cot.format): the models are asked in the one they were trained on.
         shape = format_key(ctx.cfg.cot.format)
         # A kind's own settings (grid: the game rules and the filter), in the runs that have a family of that kind.
@@ -421,10 +424,11 @@ class Evaluate(Stage):
                 "planner_timeout": ctx.cfg.planner.timeout,
                 "memory_mb": ctx.cfg.planner.memory_mb,
                 "extract": extract,
+                **reading,
                 **own,
             }
         if row.kind in ("random", "policy"):
-            return {"seed": e.seed, "extract": extract, **shape, **own}
+            return {"seed": e.seed, "extract": extract, **reading, **shape, **own}
         sampled = baseline in ("majority", "pass_k")
         temperature, cuts = e.sample_temperature if sampled else 0.0, {}
         # eval.decoding=model: the model card's sampling (model.sampling) for every answer of its rows,
@@ -442,6 +446,7 @@ class Evaluate(Stage):
             "temperature": temperature,
             "instruction": e.prompt_cot_instruction if baseline == "prompt_cot" else None,
             "extract": extract,
+            **reading,
             **shape,
             **own,
         }

@@ -54,8 +54,13 @@ class PddlKind(TaskKind):
         from pipeline.kinds.pddl.episode import PddlEpisode
 
         # evaluate passes eval.extract as params["extract"]; rows made before the key existed read leniently.
+        # params["progress"] only when eval.progress is not the target reading (older keys stay valid).
         return PddlEpisode(
-            problem, files, str(settings.get("extract", "lenient")), str(settings.get("format", "paper"))
+            problem,
+            files,
+            str(settings.get("extract", "lenient")),
+            str(settings.get("format", "paper")),
+            str(settings.get("progress", "target")),
         )
 
     def oracle_answer(self, problem, files, settings, messages):

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from pipeline.errors import AtomError, ConfigError, InputFileError
-from pipeline.evaluation.scoring import score
+from pipeline.evaluation.scoring import PROGRESS_READINGS, score
 from pipeline.kinds import Episode, Score
 from pipeline.kinds.pddl.cot import prompt
 from pipeline.pddl.plan_text import EXTRACTORS, format_plan
@@ -15,12 +15,18 @@ from pipeline.records import Problem
 
 class PddlEpisode(Episode):
     """``extract``: the <FINAL> reader, "lenient" or "strict" (eval.extract; see plan_text.extract_final);
-    ``fmt``: the prompt's format, "paper" or "compact" (cot.format: the format the model was trained on)."""
+    ``fmt``: the prompt's format, "paper" or "compact" (cot.format: the format the model was trained on);
+    ``progress``: eq. 10's reading, "target" or "paper" (eval.progress; see pipeline.evaluation.scoring)."""
 
-    def __init__(self, problem: Problem, files: Path, extract: str = "lenient", fmt: str = "paper"):
+    def __init__(
+        self, problem: Problem, files: Path, extract: str = "lenient", fmt: str = "paper", progress: str = "target"
+    ):
         if extract not in EXTRACTORS:
             raise ConfigError([f"eval.extract: expected one of {', '.join(EXTRACTORS)}, got {extract!r}"])
+        if progress not in PROGRESS_READINGS:
+            raise ConfigError([f"eval.progress: expected one of {', '.join(PROGRESS_READINGS)}, got {progress!r}"])
         self.problem, self.files, self.extract, self.fmt = problem, files, extract, fmt
+        self.progress = progress
         self.answer: str | None = None
         self._chat: list[dict[str, str]] | None = None
 
@@ -37,10 +43,13 @@ class PddlEpisode(Episode):
     def score(self) -> Score:
         # Scored against the problem's target state (eqs. 9-10); [] (unknown) falls back to the goal.
         task = problem_task(self.problem, self.files).strips
+        p = self.problem
         try:
-            return Score(**score(task, self.answer or "", self.problem.target, self.extract))
+            return Score(**score(task, self.answer or "", p.target, self.extract, self.progress, p.reference_plan))
         except AtomError as exc:  # problems.jsonl edited by hand, or written for another domain
-            raise InputFileError(f"sample_problems' problems.jsonl: problem {self.problem.id}: {exc}") from None
+            raise InputFileError(f"sample_problems' problems.jsonl: problem {p.id}: {exc}") from None
+        except ValueError as exc:  # eval.progress=paper replays the reference plan: a record edited by hand
+            raise InputFileError(f"problems.jsonl: problem {p.id}: reference_plan: {exc}") from None
 
 
 def planner_answer(problem: Problem, files: Path, settings: dict) -> tuple[str, str, str | None]:
