@@ -32,10 +32,10 @@ def composed(experiment: str, *overrides: str):
     return {**OmegaConf.to_container(cfg, resolve=True), "chain": chain(cfg)}
 
 
-PAPER_CHAIN = [
+PAPER_CHAIN = [  # the benchmark first: sample.benchmark_holdout keeps its problems out of training
     "gen_domains",
-    "sample_problems",
     "benchmark",
+    "sample_problems",
     "solve",
     "make_cot",
     "base_model",
@@ -106,7 +106,7 @@ def test_paper_is_the_papers_protocol():
         "seed": 0,
         "stop": [],
     }
-    assert c["gen_domains"]["source"] == "llm"
+    assert c["gen_domains"]["source"] == "llm" and c["sample"]["benchmark_holdout"] is True
     assert c["sample"]["counts"] == {
         "bw_classic": {"train": 2038, "eval": 227},
         "bw_hard": {"train": 3048, "eval": 340},
@@ -121,11 +121,12 @@ def test_paper_is_the_papers_protocol():
         "template",
     )
     e = c["eval"]
-    assert (e["max_new_tokens"], e["extract"], e["decoding"], e["benchmark"]) == (
+    assert (e["max_new_tokens"], e["extract"], e["decoding"], e["benchmark"], e["progress"]) == (
         16384,
         "strict",
         "model",
         "/out/paper/benchmark",
+        "paper",
     )
     assert c["report"]["overall_exclude"] == ["bw_classic"]
     # The benchmark is the paper's B.2.1 sets, on all six families.

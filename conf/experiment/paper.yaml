@@ -36,6 +36,7 @@ sample:
     bw_hard: {train: 3048, eval: 340}
     bw_align: {train: 719, eval: 80}
   eval_lengths: train          # the holdout is a random 10% (eval loss only): shaped like the training data
+  benchmark_holdout: true      # ours: no training draw is a renaming of a test problem (the paper does not say it checked)
 cot:
   style: llm                   # the paper's alignment prompt (B.3.2)
   checks: record               # keep every alignment, as the paper does; record what the checks say (paper_verified filters)
@@ -52,6 +53,8 @@ eval:
   limit: null
   benchmark: ${outputs_dir}/${run}/benchmark   # the fixed test sets of B.2.1, drawn by this run's benchmark stage
   extract: strict              # B.2.3's extractor: an unterminated <FINAL> is no answer (lenient: the tolerant reader)
+  progress: paper              # eq. 10 on full states, statics included, as B.2.4 prints the sets (target: the
+                               # target's predicates only; docs/paper-experiment.md lists each family's floor under both)
   decoding: model              # the model card's sampling for every answer (greedy: plain answers greedy)
 report:
   overall: pooled              # the paper's Overall (Tables 1, 5-7): problems pooled ...

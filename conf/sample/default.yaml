@@ -16,6 +16,8 @@ dedupe: renaming       # exact | renaming (also drops problems equal up to renam
 holdout: exact         # what keeps eval apart from train: exact (no problem in both; dedupe sees to it) | renaming (no
                        # eval problem is a renaming of a train one, even when dedupe=exact keeps several renamings
                        # in train; eval keeps one problem per renaming class)
+benchmark_holdout: false  # true: the benchmark stage runs first and every draw that is a renaming of one of its problems
+                       # is rejected (in_benchmark), so no test problem is in training (experiment=paper sets it)
 labeler: optimal       # planner mode that labels optimal lengths, for families whose family.yaml names none
 optimal_timeout: 10    # seconds for the optimal planner per draw
 fallback_mode: lama    # when the optimal budget runs out: best plan of this planner, optimal=false

@@ -26,6 +26,7 @@ class Reason(StrEnum):
     OUTSIDE_BINS = "outside_bins"
     DUPLICATE = "duplicate"
     BIN_FULL = "bin_full"
+    IN_BENCHMARK = "in_benchmark"  # a renaming of a benchmark problem (sample.benchmark_holdout)
     # solve
     INVALID_REFERENCE = "invalid_reference"
     UNSOLVED = "unsolved"

@@ -63,6 +63,9 @@ class Sample:
     # What keeps the eval split apart from the train split: exact (no problem in both) or renaming (no problem
     # in one split is a renaming of one in the other: a class of renamings stays in the split it first went to).
     holdout: Holdout
+    # True: the run's benchmark stage runs first and no training draw is a renaming of one of its problems
+    # (the same fingerprint as holdout=renaming), so that no test problem is trained on.
+    benchmark_holdout: bool
     labeler: PlannerMode  # labels optimal lengths, for a family whose family.yaml names no labeler
     optimal_timeout: float = field(metadata=rule(gt=0, max=MAX_SECONDS, expect="seconds > 0, at most a week"))
     fallback_mode: PlannerMode

@@ -54,6 +54,7 @@ SAMPLE_IGNORED = (
     "sample.counts",
     "sample.families",
     "sample.holdout",
+    "sample.benchmark_holdout",
     "sample.seed",
     "sample.eval_ratio",
     "sample.bins",

@@ -58,6 +58,13 @@ class SampleProblems(Stage):
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         return (*self.config_ignore, *unused_groups(cfg))
 
+    def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
+        # sample.benchmark_holdout: the benchmark is drawn first, and its problems are kept out of training.
+        return (*self.requires, "benchmark") if cfg.sample.benchmark_holdout else self.requires
+
+    def after(self) -> tuple[str, ...]:
+        return (*super().after(), "benchmark")
+
     def validate_config(self, cfg: DictConfig) -> list[str]:
         # The schema checks each value (pipeline/schema/sample.py); here what spans keys, and the families.
         s = cfg.sample

@@ -17,6 +17,8 @@ CLEAN = {
     "eval_in_train": 0,
     "eval_classes": 173,
     "eval_classes_in_train": 0,
+    "benchmark_classes": 700,
+    "in_benchmark": 0,
 }
 SHARED = {
     "rule": "exact",
@@ -49,15 +51,19 @@ def _parts(sampling):
 
 def test_the_table_has_one_row_per_seen_family_with_its_counts_and_rule():
     said, table = _parts(_sampling(bw_classic=CLEAN, bw_hard=SHARED))
-    assert said == "No held-out (init, goal) pair was trained on."
+    assert said.startswith("No held-out (init, goal) pair was trained on. The benchmark was not checked")
     assert table.header == HEADER
     assert [r.cells for r in table.rows] == [
-        ["bw_classic", "4000", "200", "0", "173", "0", "no renaming of a train problem"],
-        ["bw_hard", "90", "10", "0", "10", "3", "no train problem"],
+        ["bw_classic", "4000", "200", "0", "173", "0", "no renaming of a train problem", "0"],
+        ["bw_hard", "90", "10", "0", "10", "3", "no train problem", "not checked"],
     ]
     assert "unseen families have no train split" in table.note
     text = table_markdown(table)
-    assert "| bw_classic | 4000 | 200 | 0 | 173 | 0 | no renaming of a train problem |" in text
+    assert "| bw_classic | 4000 | 200 | 0 | 173 | 0 | no renaming of a train problem | 0 |" in text
+    said, _ = _parts(_sampling(bw_classic=CLEAN))
+    assert said.endswith("No training problem is a renaming of a benchmark problem.")
+    said, _ = _parts(_sampling(bw_classic={**CLEAN, "in_benchmark": 3}))
+    assert "some are renamings of its problems" in said
 
 
 def test_a_held_out_problem_in_train_anywhere_is_a_warning():
@@ -67,7 +73,7 @@ def test_a_held_out_problem_in_train_anywhere_is_a_warning():
     assert "No held-out" not in said
     # shared renamings alone are not a leak of (init, goal) pairs: they are counted in the table, not warned of
     said, _ = _parts(_sampling(bw_hard=SHARED))
-    assert said == "No held-out (init, goal) pair was trained on."
+    assert said.startswith("No held-out (init, goal) pair was trained on.")
 
 
 def test_no_table_without_the_counts():
@@ -86,11 +92,15 @@ def test_the_report_shows_the_split_when_sample_problems_finished(tmp_path):
         )
     )
     text = (make_report(tmp_path) / "report.md").read_text()
-    assert "No held-out (init, goal) pair was trained on." in text
+    assert "No held-out (init, goal) pair was trained on. No training problem is a renaming" in text
     rows = md.tables(text)["Train and held-out problems"]
     assert rows == [
         dict(
-            zip(HEADER, ["bw_classic", "4000", "200", "0", "173", "0", "no renaming of a train problem"], strict=False)
+            zip(
+                HEADER,
+                ["bw_classic", "4000", "200", "0", "173", "0", "no renaming of a train problem", "0"],
+                strict=False,
+            )
         )
     ]
     stage.joinpath("manifest.json").unlink()  # not run: no section, no claim

@@ -99,6 +99,10 @@ class FamilySampler:
         self.by_class = s.holdout == "renaming"
         # per split, the exact and renaming keys of the problems kept: the summary says how the splits overlap
         self.split_keys: dict[str, tuple[set[str], set[str]]] = {"train": (set(), set()), "eval": (set(), set())}
+        # sample.benchmark_holdout: the renaming keys of the run's benchmark problems of this family (training only)
+        self.benchmark: set[str] | None = None
+        if plan is None and s.benchmark_holdout:
+            self.benchmark = benchmark_keys(ctx, family, self.domain_src)
         self.kept: list[Problem] = []
         self.reasons: Counter = Counter()
         self.stale = 0  # draws in a row that filled nothing
@@ -208,6 +212,8 @@ class FamilySampler:
         if self._fingerprint(draw) in self.seen:
             upto = " (up to renaming)" if self.s.dedupe == "renaming" else ""
             return Reason.DUPLICATE, f"same problem as one already kept{upto}"
+        if self.benchmark is not None and draw.renaming_key in self.benchmark:
+            return Reason.IN_BENCHMARK, "a renaming of a benchmark problem (sample.benchmark_holdout)"
         fixed = self._class_split(draw)
         if fixed == "eval":
             # held out: one problem a renaming class, so that n held-out problems are n different problems
@@ -266,9 +272,16 @@ class FamilySampler:
     def holdout(self) -> dict:
         """How the eval split stands apart from the train split, counted on the kept problems' fingerprints:
         eval problems equal to a train problem (by dedupe none are), and eval problems that are a renaming of one
-        (by ``sample.holdout=renaming`` none are; with ``exact`` some may be)."""
+        (by ``sample.holdout=renaming`` none are; with ``exact`` some may be); with sample.benchmark_holdout,
+        the kept problems that are a renaming of a benchmark problem (none) and the benchmark's classes checked."""
         (train_exact, train_renaming), (eval_exact, eval_renaming) = self.split_keys["train"], self.split_keys["eval"]
         eval_problems = [p for p in self.kept if p.split == "eval"]
+        against = {}
+        if self.benchmark is not None:
+            against = {
+                "benchmark_classes": len(self.benchmark),
+                "in_benchmark": len((train_renaming | eval_renaming) & self.benchmark),
+            }
         return {
             "rule": self.s.holdout,
             "dedupe": self.s.dedupe,
@@ -277,4 +290,34 @@ class FamilySampler:
             "eval_in_train": len(eval_exact & train_exact),
             "eval_classes": len(eval_renaming),
             "eval_classes_in_train": len(eval_renaming & train_renaming),
+            **against,
         }
+
+
+def benchmark_keys(ctx, family: Family, domain: Path) -> set[str]:
+    """The renaming keys of the run's benchmark problems of ``family``, read against ``domain`` (the one the
+    training draws are written for), so that a training draw and a benchmark problem alike up to renaming
+    objects get the same key whichever domain file each was written for."""
+    from pipeline.errors import AtomError, StageFailed
+    from pipeline.pddl.ground import parse_literal
+    from pipeline.problems import cached_domain
+    from pipeline.sampling.canonical import renaming_key
+    from pipeline.stages.benchmark import Benchmark
+
+    _, dom = cached_domain(str(domain))
+    keys = set()
+    for p in ctx.read(Benchmark.problems, keep=lambda line: line.get("family") == family.name):
+        try:
+            goal = [parse_literal(g) for g in p.goal]
+            task = dom.instance(
+                p.objects,
+                [parse_literal(a)[1] for a in p.init],
+                [a for pos, a in goal if pos],
+                [a for pos, a in goal if not pos],
+            )
+        except AtomError as exc:
+            raise StageFailed(
+                f"sample.benchmark_holdout: benchmark problem {p.id} cannot be read against {domain}: {exc}"
+            ) from None
+        keys.add(renaming_key(task))
+    return keys
