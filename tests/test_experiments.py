@@ -4,6 +4,7 @@ the distillation baselines (asserted on the composed config, which is what a GPU
 from __future__ import annotations
 
 import pytest
+import yaml
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from support.paths import REPO
@@ -59,6 +60,7 @@ CHAINS = {
     ],
     "paper": PAPER_CHAIN,
     "paper_verified": PAPER_CHAIN,
+    "paper_1gpu": PAPER_CHAIN,
     "teacher_student": PAPER_CHAIN,
     "distill": PAPER_CHAIN[1:],
     "self_distill": PAPER_CHAIN[1:],
@@ -139,6 +141,22 @@ def test_paper_is_the_papers_protocol():
         "reorganize_room": 200,
         "machine_parts_assembly": 200,
     }
+
+
+def test_paper_1gpu_keeps_the_papers_training_and_pins_the_batch_for_its_accelerate_file():
+    one, paper = composed("paper_1gpu"), composed("paper")
+    assert one["run"] == "paper_1gpu" and {k: v for k, v in one.items() if k not in ("run", "eval")} == {
+        k: v for k, v in paper.items() if k not in ("run", "eval")
+    }
+    t = one["train"]
+    assert (t["method"], t["max_length"], t["per_device_batch_size"], t["gradient_accumulation_steps"]) == (
+        "full",
+        73728,
+        2,
+        2,
+    )
+    acc = yaml.safe_load((REPO / "conf" / "accelerate" / "deepspeed_zero3_offload_1gpu.yml").read_text())
+    assert acc["num_processes"] == 1 and acc["deepspeed_config"]["offload_optimizer_device"] == "cpu"
 
 
 def test_paper_verified_differs_from_paper_only_in_the_filter():
