@@ -10,6 +10,7 @@ A folder holds ``domain.pddl``, ``description.md``, example problems under
     sizes: {min: 3, max: 30}      # range of the size knob (objects, blocks, ...); required with a generator
     task_types: [stack, unstack, reorder]
     vocabulary: {objects: [...], furniture: [...]}   # names the generator may use
+    generator_args: {goal_moves: {share: 0.5, max: 10}}   # the generator's own settings (its module's check_args)
     length: {max: 60}             # optional: drop problems whose optimal length exceeds this
 
 Only ``domain.pddl``, ``description.md`` and one example problem are required.
@@ -53,6 +54,7 @@ FAMILY_KEYS = {
     "sizes",
     "task_types",
     "vocabulary",
+    "generator_args",
     "length",
     "description",
 }
@@ -95,6 +97,9 @@ class Family:
     sizes: dict[str, int] | None = None
     task_types: list[str] = field(default_factory=list)
     vocabulary: dict[str, list[str]] = field(default_factory=dict)
+    # The generator's own settings, read by it from the family; its module's check_args(args) says what is
+    # wrong with them, and they are part of every draw's cache key (pipeline.sampling.draws).
+    generator_args: dict[str, Any] = field(default_factory=dict)
     length: dict[str, Any] = field(default_factory=dict)
 
     @property

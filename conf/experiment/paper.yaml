@@ -36,6 +36,7 @@ sample:
     bw_hard: {train: 3048, eval: 340}
     bw_align: {train: 719, eval: 80}
   eval_lengths: train          # the holdout is a random 10% (eval loss only): shaped like the training data
+  allow_shortfall: false       # the paper's counts exactly, or the stage fails naming family, bin and shortfall
   benchmark_holdout: true      # ours: no training draw is a renaming of a test problem (the paper does not say it checked)
 cot:
   style: llm                   # the paper's alignment prompt (B.3.2)

@@ -18,6 +18,8 @@ holdout: exact         # what keeps eval apart from train: exact (no problem in 
                        # in train; eval keeps one problem per renaming class)
 benchmark_holdout: false  # true: the benchmark stage runs first and every draw that is a renaming of one of its problems
                        # is rejected (in_benchmark), so no test problem is in training (experiment=paper sets it)
+allow_shortfall: true  # false: a bin short of its quota fails the stage (naming family, bin and shortfall) rather than
+                       # a warning; experiment=paper sets false, so its counts are the paper's or the run stops
 labeler: optimal       # planner mode that labels optimal lengths, for families whose family.yaml names none
 optimal_timeout: 10    # seconds for the optimal planner per draw
 fallback_mode: lama    # when the optimal budget runs out: best plan of this planner, optimal=false

@@ -5,6 +5,11 @@ labeler: bw-optimal
 # 3-8 blocks gives optimal lengths of about 2-20 steps, bunched in the middle.
 sizes: {min: 3, max: 8}
 task_types: [stack, unstack, reorder]
+# Ours (the paper says only that problems are sampled, B.3.1): half the draws put the goal 1..max random block
+# moves from the initial state (at most 2 * max steps). Uniform states of many blocks almost never give short
+# plans, and few blocks have few short problems up to renaming, so the short bins ran dry.
+generator_args:
+  goal_moves: {share: 0.5, max: 5}
 # Optimal lengths roughly normal over 0-20, 20 included (B.3.1, B.2.1): narrow quota bins, one even length each
 # (every move is two actions), the last closed ([18, 20] holds 18 and 20); weights 100 * exp(-(x - 10)^2 / 32)
 # at the bin's lengths (a normal of mean 10 and sd 4; length 0, a goal that already holds, gets none).

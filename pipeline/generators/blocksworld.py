@@ -185,17 +185,98 @@ def sample_task(rng: random.Random, n: int, task_type: str) -> tuple[Towers, Tow
     raise RuntimeError("could not draw a non-trivial task")  # pragma: no cover - needs n < 2
 
 
+def move_block(towers: Towers, rng: random.Random) -> Towers:
+    """The state after one random block move: a clear block onto another clear block or the table.
+
+    One move is at most two actions (pick up or unstack, then stack or put down), so k moves make a plan of at
+    most 2k steps. A block alone on the table only goes onto another tower (it is on the table already).
+    """
+    state = [list(t) for t in towers]
+    tops = [i for i, t in enumerate(state) if len(t) > 1 or len(state) > 1]
+    src = rng.choice(tops)
+    block = state[src].pop()
+    dests = [i for i in range(len(state)) if i != src and state[i]]
+    to_table = bool(state[src])  # the block was on another block: the table is a place it can go
+    pick = rng.randrange(len(dests) + to_table)
+    if pick < len(dests):
+        state[dests[pick]].append(block)
+    else:
+        state.append([block])
+    return [t for t in state if t]
+
+
+def moved(towers: Towers, moves: int, rng: random.Random) -> Towers:
+    for _ in range(moves):
+        towers = move_block(towers, rng)
+    return towers
+
+
+def sample_near_task(rng: random.Random, n: int, task_type: str, moves: int) -> tuple[Towers, Towers]:
+    """A task whose two states are ``moves`` random block moves apart (so its optimal plan has at most 2 *
+    moves steps), of the given type: stack builds towers from blocks on the table, unstack takes towers built
+    so down, reorder moves blocks of a uniform state. Ours: the paper says only that problems are sampled
+    (B.3.1); uniform states of many blocks almost never give short plans, and few blocks have few short
+    problems up to renaming (stack and unstack: one per shape of towers), so short bins ran dry."""
+    blocks = block_names(n)
+    if n < 2:
+        raise ValueError("blocksworld tasks need at least 2 blocks")
+    for _ in range(1000):
+        if task_type == "stack":
+            init = [[b] for b in blocks]
+            goal = moved(init, moves, rng)
+        elif task_type == "unstack":
+            goal = [[b] for b in blocks]
+            init = moved(goal, moves, rng)
+        elif task_type == "reorder":
+            init = uniform_towers(blocks, rng)
+            goal = moved(init, moves, rng)
+        else:
+            raise ValueError(f"unknown blocksworld task type '{task_type}' (stack, unstack, reorder)")
+        if canonical(init) != canonical(goal):
+            return init, goal
+    raise RuntimeError("could not draw a non-trivial task")  # pragma: no cover - moves undo each other 1000 times
+
+
+GOAL_MOVES_KEYS = {"share", "max"}
+
+
+def check_args(args: dict) -> list[str]:
+    """What is wrong with family.yaml's ``generator_args`` for these generators (``goal_moves`` only)."""
+    out = [f"generator_args.{k}: unknown key; known: goal_moves" for k in args if k != "goal_moves"]
+    near = args.get("goal_moves")
+    if near is None:
+        return out
+    if not isinstance(near, dict) or set(near) != GOAL_MOVES_KEYS:
+        return [*out, f"generator_args.goal_moves={near!r}: expected {{share: 0..1, max: moves >= 1}}"]
+    share, most = near["share"], near["max"]
+    if not (isinstance(share, int | float) and not isinstance(share, bool) and 0 <= share <= 1):
+        out.append(f"generator_args.goal_moves.share={share!r}: expected a number from 0 to 1")
+    if not (isinstance(most, int) and not isinstance(most, bool) and most >= 1):
+        out.append(f"generator_args.goal_moves.max={most!r}: expected a whole number of moves >= 1")
+    return out
+
+
+def draw_task(rng: random.Random, size: int, task_type: str, family) -> tuple[Towers, Towers]:
+    """The task's two states: with family.yaml's ``generator_args.goal_moves`` (share, max), that share of the
+    draws puts the two states 1..max random moves apart (:func:`sample_near_task`); the rest, and every draw
+    without it, are the uniform states of :func:`sample_task`. Without it the draws are unchanged."""
+    near = (getattr(family, "generator_args", None) or {}).get("goal_moves")
+    if near and rng.random() < near["share"]:
+        return sample_near_task(rng, size, task_type, rng.randint(1, near["max"]))
+    return sample_task(rng, size, task_type)
+
+
 def generate(rng: random.Random, size: int, task_type: str, family) -> Draft:
     """Generator for bw_classic and bw_hard (family.yaml names it)."""
     task_type = task_type or "reorder"
-    init, goal = sample_task(rng, size, task_type)
+    init, goal = draw_task(rng, size, task_type, family)
     return make_draft(f"{family.name}-{task_type}-{size}", task_type, init, goal)
 
 
 def generate_align(rng: random.Random, size: int, task_type: str, family) -> Draft:
     """Generator for bw_align: a blocksworld task plus orientation goals for some blocks."""
     task_type = task_type or "reorder"
-    init, goal = sample_task(rng, size, task_type)
+    init, goal = draw_task(rng, size, task_type, family)
     blocks = block_names(size)
     init_facing = {b: rng.choice(ORIENTATIONS) for b in blocks}
     chosen = rng.sample(blocks, rng.randint(1, size))

@@ -71,6 +71,11 @@ class DrawSpec:
     def key_parts(self) -> dict:
         parts = {**asdict(self), "format": DRAW_FORMAT}
         del parts["generator_timeout"]
+        # family.yaml's generator_args change what the generator draws: keyed, but only where given, so that
+        # the draws of every family without them keep the keys they had.
+        args = _family(self.draft.family).generator_args
+        if args:
+            parts["generator_args"] = args
         return parts
 
 

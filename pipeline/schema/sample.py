@@ -66,6 +66,10 @@ class Sample:
     # True: the run's benchmark stage runs first and no training draw is a renaming of one of its problems
     # (the same fingerprint as holdout=renaming), so that no test problem is trained on.
     benchmark_holdout: bool
+    # False: a family bin short of its quota fails sample_problems and benchmark (exit 1, naming family, bin and
+    # shortfall) instead of a warning (pipeline.sampling.shortfall); experiment=paper sets it. Not hashed (speed):
+    # it says whether a stage ends, never what it draws.
+    allow_shortfall: bool = field(metadata=rule(speed=True))
     labeler: PlannerMode  # labels optimal lengths, for a family whose family.yaml names no labeler
     optimal_timeout: float = field(metadata=rule(gt=0, max=MAX_SECONDS, expect="seconds > 0, at most a week"))
     fallback_mode: PlannerMode

@@ -39,6 +39,8 @@ from pipeline.outputs import Output
 from pipeline.records import Problem
 from pipeline.sampling.bins import split_by_ratio
 from pipeline.sampling.quotas import FamilyPlan, length_problems
+from pipeline.sampling.shortfall import check as check_shortfall
+from pipeline.sampling.shortfall import shortfalls
 from pipeline.schema import register as register_schema
 from pipeline.schema.benchmark import Benchmark as BenchmarkSchema
 from pipeline.stages import Stage, register
@@ -235,6 +237,8 @@ class Benchmark(Stage):
         if len(set(ids)) != len(ids):  # ids name files: two alike would overwrite each other
             raise StageFailed("two benchmark problems got the same id; use sample.dedupe=renaming")
         ctx.write("problems", problems)
+        short = [s for f, v in sets.items() for t, u in v["unfilled"].items() for s in shortfalls(u, f, t)]
+        check_shortfall("benchmark", short, sample.allow_shortfall)
         return {
             "sets": sets,
             "problems": len(problems),

@@ -27,6 +27,8 @@ from pipeline.outputs import Output
 from pipeline.planners import MODES
 from pipeline.records import Problem
 from pipeline.sampling.quotas import as_sampled, length_problems
+from pipeline.sampling.shortfall import check as check_shortfall
+from pipeline.sampling.shortfall import shortfalls
 from pipeline.stages import Stage, register, with_kind_groups
 
 
@@ -84,7 +86,12 @@ class SampleProblems(Stage):
             sampled = kind(family.kind).sample(ctx, family)
             problems += sampled.problems
             families[family.name] = {**sampled.summary, "problems": len(sampled.problems)}
-        ctx.write("problems", problems)
+        ctx.write("problems", problems)  # written first: what was drawn stays there to read when quotas fail
+        check_shortfall(
+            "sample_problems",
+            [s for name, f in families.items() for s in shortfalls(f.get("unfilled") or {}, name)],
+            ctx.cfg.sample.allow_shortfall,
+        )
         failed = [name for name, f in families.items() if f["problems"] == 0]
         if failed and len(failed) == len(families):
             dropped = "; ".join(f"{name}: {f.get('dropped') or 'no draws'}" for name, f in families.items())

@@ -77,7 +77,7 @@ class PddlKind(TaskKind):
                 load_task(family.domain_file, example)
         except PipelineError as exc:
             return [str(exc)]
-        return []
+        return generator_args_problems(family)
 
     def required_files(self, family):
         missing = []
@@ -88,3 +88,19 @@ class PddlKind(TaskKind):
         if not family.example_problems and not family.generator:
             missing.append("problems/*.pddl (at least one example problem, since family.yaml names no generator)")
         return missing
+
+
+def generator_args_problems(family) -> list[str]:
+    """What is wrong with family.yaml's ``generator_args``, as its generator's module says (``check_args``)."""
+    import importlib
+
+    if not family.generator_args:
+        return []
+    where = f"{family.path / 'family.yaml'}"
+    if not isinstance(family.generator_args, dict):
+        return [f"{where}: generator_args: expected a mapping of the generator's settings"]
+    module = importlib.import_module(family.generator.partition(":")[0]) if family.generator else None
+    check = getattr(module, "check_args", None)
+    if check is None:
+        return [f"{where}: generator_args: the generator {family.generator or '(generic walks)'} takes none"]
+    return [f"{where}: {p}" for p in check(family.generator_args)]
