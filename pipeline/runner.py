@@ -480,10 +480,14 @@ def _finish_contract(ctx: StageContext, summary: dict) -> dict:
 def _log_cost(cfg: DictConfig, names: list[str]) -> None:
     """What the chain's LLM and model rows may generate at most, before the first stage starts."""
     from pipeline.cost import estimate, format_estimate
+    from pipeline.training_budget import lines
 
     rows = [r for r in estimate(cfg) if r.stage in names]
     if rows:
         log.info("at most (stages already complete cost nothing):\n%s", format_estimate(rows))
+    training = lines(cfg, names)
+    if training:
+        log.info("%s", "\n".join(training))
 
 
 def run(cfg: DictConfig) -> list[dict]:

@@ -13,3 +13,4 @@ train:
   per_device_batch_size: 2       # B.3.2
   gradient_accumulation_steps: 2 # B.3.2; on one process the effective batch is 4
   activation_checkpointing: true # needed for 73,728-token rows on one GPU
+  accelerate_config: conf/accelerate/deepspeed_zero3_offload_1gpu.yml  # the launch it expects (one process)
