@@ -145,6 +145,9 @@ def test_paper_is_the_papers_protocol():
 
 def test_paper_1gpu_keeps_the_papers_training_and_pins_the_batch_for_its_accelerate_file():
     one, paper = composed("paper_1gpu"), composed("paper")
+    # the one preset it adds: the launch it expects, which the training print reads its process count from
+    assert one["train"].pop("accelerate_config") == "conf/accelerate/deepspeed_zero3_offload_1gpu.yml"
+    paper["train"].pop("accelerate_config")
     assert one["run"] == "paper_1gpu" and {k: v for k, v in one.items() if k not in ("run", "eval")} == {
         k: v for k, v in paper.items() if k not in ("run", "eval")
     }
