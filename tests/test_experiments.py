@@ -4,6 +4,7 @@ the distillation baselines (asserted on the composed config, which is what a GPU
 from __future__ import annotations
 
 import pytest
+import yaml
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from support.paths import REPO
@@ -32,10 +33,10 @@ def composed(experiment: str, *overrides: str):
     return {**OmegaConf.to_container(cfg, resolve=True), "chain": chain(cfg)}
 
 
-PAPER_CHAIN = [
+PAPER_CHAIN = [  # the benchmark first: sample.benchmark_holdout keeps its problems out of training
     "gen_domains",
-    "sample_problems",
     "benchmark",
+    "sample_problems",
     "solve",
     "make_cot",
     "base_model",
@@ -59,6 +60,7 @@ CHAINS = {
     ],
     "paper": PAPER_CHAIN,
     "paper_verified": PAPER_CHAIN,
+    "paper_1gpu": PAPER_CHAIN,
     "teacher_student": PAPER_CHAIN,
     "distill": PAPER_CHAIN[1:],
     "self_distill": PAPER_CHAIN[1:],
@@ -106,7 +108,7 @@ def test_paper_is_the_papers_protocol():
         "seed": 0,
         "stop": [],
     }
-    assert c["gen_domains"]["source"] == "llm"
+    assert c["gen_domains"]["source"] == "llm" and c["sample"]["benchmark_holdout"] is True
     assert c["sample"]["counts"] == {
         "bw_classic": {"train": 2038, "eval": 227},
         "bw_hard": {"train": 3048, "eval": 340},
@@ -121,11 +123,12 @@ def test_paper_is_the_papers_protocol():
         "template",
     )
     e = c["eval"]
-    assert (e["max_new_tokens"], e["extract"], e["decoding"], e["benchmark"]) == (
+    assert (e["max_new_tokens"], e["extract"], e["decoding"], e["benchmark"], e["progress"]) == (
         16384,
         "strict",
         "model",
         "/out/paper/benchmark",
+        "paper",
     )
     assert c["report"]["overall_exclude"] == ["bw_classic"]
     # The benchmark is the paper's B.2.1 sets, on all six families.
@@ -138,6 +141,25 @@ def test_paper_is_the_papers_protocol():
         "reorganize_room": 200,
         "machine_parts_assembly": 200,
     }
+
+
+def test_paper_1gpu_keeps_the_papers_training_and_pins_the_batch_for_its_accelerate_file():
+    one, paper = composed("paper_1gpu"), composed("paper")
+    # the one preset it adds: the launch it expects, which the training print reads its process count from
+    assert one["train"].pop("accelerate_config") == "conf/accelerate/deepspeed_zero3_offload_1gpu.yml"
+    paper["train"].pop("accelerate_config")
+    assert one["run"] == "paper_1gpu" and {k: v for k, v in one.items() if k not in ("run", "eval")} == {
+        k: v for k, v in paper.items() if k not in ("run", "eval")
+    }
+    t = one["train"]
+    assert (t["method"], t["max_length"], t["per_device_batch_size"], t["gradient_accumulation_steps"]) == (
+        "full",
+        73728,
+        2,
+        2,
+    )
+    acc = yaml.safe_load((REPO / "conf" / "accelerate" / "deepspeed_zero3_offload_1gpu.yml").read_text())
+    assert acc["num_processes"] == 1 and acc["deepspeed_config"]["offload_optimizer_device"] == "cpu"
 
 
 def test_paper_verified_differs_from_paper_only_in_the_filter():

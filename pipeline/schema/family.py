@@ -40,6 +40,8 @@ class FamilyFile:
     )
     task_types: list[str] = field(metadata=rule(each=_name, expect="a list of task type names such as [stack]"))
     vocabulary: dict[str, list[str]] = field(metadata=rule(expect="a mapping of name lists: {objects: [...]}"))
+    # the generator's own settings, checked by its module's check_args (pipeline.kinds.pddl)
+    generator_args: dict[str, Any] = field(metadata=rule(expect="a mapping of the generator's settings"))
     length: dict[str, Any]
     description: str
 

@@ -27,6 +27,8 @@ from pipeline.outputs import Output
 from pipeline.planners import MODES
 from pipeline.records import Problem
 from pipeline.sampling.quotas import as_sampled, length_problems
+from pipeline.sampling.shortfall import check as check_shortfall
+from pipeline.sampling.shortfall import shortfalls
 from pipeline.stages import Stage, register, with_kind_groups
 
 
@@ -58,6 +60,13 @@ class SampleProblems(Stage):
     def config_ignored(self, cfg: DictConfig) -> tuple[str, ...]:
         return (*self.config_ignore, *unused_groups(cfg))
 
+    def upstream(self, cfg: DictConfig) -> tuple[str, ...]:
+        # sample.benchmark_holdout: the benchmark is drawn first, and its problems are kept out of training.
+        return (*self.requires, "benchmark") if cfg.sample.benchmark_holdout else self.requires
+
+    def after(self) -> tuple[str, ...]:
+        return (*super().after(), "benchmark")
+
     def validate_config(self, cfg: DictConfig) -> list[str]:
         # The schema checks each value (pipeline/schema/sample.py); here what spans keys, and the families.
         s = cfg.sample
@@ -77,7 +86,12 @@ class SampleProblems(Stage):
             sampled = kind(family.kind).sample(ctx, family)
             problems += sampled.problems
             families[family.name] = {**sampled.summary, "problems": len(sampled.problems)}
-        ctx.write("problems", problems)
+        ctx.write("problems", problems)  # written first: what was drawn stays there to read when quotas fail
+        check_shortfall(
+            "sample_problems",
+            [s for name, f in families.items() for s in shortfalls(f.get("unfilled") or {}, name)],
+            ctx.cfg.sample.allow_shortfall,
+        )
         failed = [name for name, f in families.items() if f["problems"] == 0]
         if failed and len(failed) == len(families):
             dropped = "; ".join(f"{name}: {f.get('dropped') or 'no draws'}" for name, f in families.items())
