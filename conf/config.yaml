@@ -16,6 +16,7 @@ defaults:
   - executor: local   # how stages fan out their items: local (a process pool of `workers`) | ray (docs/scaling.md)
   - _self_
   - experiment: null
+  - eval_rows: null   # a paper baseline row preset (conf/eval_rows/: gpt4o, gemma3_4b, llama31_8b), over the experiment
 
 stage: null            # which stage to run (see the README for the list)
 run: default           # outputs go to <outputs_dir>/<run>/<stage>/

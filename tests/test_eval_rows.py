@@ -1,4 +1,4 @@
-"""+eval_rows presets: the paper's GPT-4o, Gemma-3 and Llama-3.1 rows compose with experiment=paper and refuse
+"""eval_rows presets: the paper's GPT-4o, Gemma-3 and Llama-3.1 rows compose with experiment=paper and refuse
 to run with their placeholders unset."""
 
 from __future__ import annotations
@@ -16,10 +16,10 @@ def composed(*overrides: str):
 
 
 def test_gpt4o_row_is_the_served_llm_and_an_unset_endpoint_is_refused():
-    cfg = composed("+eval_rows=gpt4o", "model.path=/models/none")
+    cfg = composed("eval_rows=gpt4o", "model.path=/models/none")
     assert (cfg.llm.backend, list(cfg.eval.models), cfg.llm.model) == ("openai", ["llm"], None)
     assert any(p.startswith("llm.base_url=None") for p in check_schema(cfg))
-    cfg = composed("+eval_rows=gpt4o", "model.path=/models/none", "llm.model=gpt-4o", "llm.base_url=http://h/v1")
+    cfg = composed("eval_rows=gpt4o", "model.path=/models/none", "llm.model=gpt-4o", "llm.base_url=http://h/v1")
     assert check_schema(cfg) == [] and cfg.eval.benchmark == "/out/paper/benchmark"
 
 
@@ -28,7 +28,7 @@ def test_gpt4o_row_is_the_served_llm_and_an_unset_endpoint_is_refused():
     [("gemma3_4b", "google/gemma-3-4b-it", 1.0), ("llama31_8b", "meta-llama/Llama-3.1-8B-Instruct", 0.6)],
 )
 def test_local_rows_are_the_base_row_with_the_cards_sampling_and_need_model_path(row, name, temperature):
-    cfg = composed(f"+eval_rows={row}", "model.path=/models/x")
+    cfg = composed(f"eval_rows={row}", "model.path=/models/x")
     assert (list(cfg.eval.models), cfg.model.name, cfg.model.sampling.temperature) == (["base"], name, temperature)
     assert cfg.train.tiny is None and cfg.train.suggested_model == name  # no tiny stand-in for an unset path
     assert check_schema(cfg) == []

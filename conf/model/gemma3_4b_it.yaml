@@ -1,5 +1,5 @@
 # google/gemma-3-4b-it: a baseline row of the paper's Tables 1 and 5-7 ("Gemma3-4B"), evaluated as it is.
-# Pass model.path=<its local folder>; +eval_rows=gemma3_4b makes it the base row of an evaluation-only run.
+# Pass model.path=<its local folder>; eval_rows=gemma3_4b makes it the base row of an evaluation-only run.
 defaults:
   - default
   - _self_

@@ -1,5 +1,5 @@
 # meta-llama/Llama-3.1-8B-Instruct: a baseline row of the paper's tables ("Llama3.1-8B"), evaluated as it is.
-# Pass model.path=<its local folder>; +eval_rows=llama31_8b makes it the base row of an evaluation-only run.
+# Pass model.path=<its local folder>; eval_rows=llama31_8b makes it the base row of an evaluation-only run.
 defaults:
   - default
   - _self_
