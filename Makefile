@@ -5,6 +5,7 @@
 #   make quickstart                          # every stage, offline, small (python -m pipeline)
 #   make test                                # ruff check and ruff format --check, then the fast test suite
 #   make test PYTEST_ARGS="-m slow"          # pytest arguments: the slow tests, one file, -k ...
+#   make test WORKERS=1                      # the suite in one process (default: one pytest-xdist worker a core)
 #   make test VENV=/tmp/venv                 # another environment folder
 #
 # TORCH pins the CPU build of torch in the same pip command, so pip does not pull the multi-GB CUDA
@@ -14,6 +15,9 @@ VENV ?= .venv
 PYTHON ?= python3
 TORCH ?= torch==2.13.0
 PYTEST_ARGS ?=
+# pytest-xdist workers: `auto` is one a core. Files go to workers whole (--dist loadfile), so a module's fixture
+# (a stage run several tests read) is built once, not once a worker.
+WORKERS ?= auto
 
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.plan2evolve-installed
@@ -27,7 +31,7 @@ quickstart: $(STAMP)
 test: $(STAMP)
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
-	$(PY) -m pytest $(PYTEST_ARGS)
+	$(PY) -m pytest -n $(WORKERS) --dist loadfile $(PYTEST_ARGS)
 
 # The environment alone (what quickstart and test do first).
 setup: $(STAMP)

@@ -1,9 +1,17 @@
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
 import pytest
+
+# Under pytest-xdist (`make test` runs `-n auto`) every worker is a process of its own on a core of its own: torch's
+# intra-op threads would spin against the other workers (on 2 cores a run then slows several times over), so each
+# worker and the pipelines it starts use one thread. Set before anything imports torch.
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 TESTS = Path(__file__).resolve().parent
 # tests/ on sys.path: support/ holds helpers and stages registered only by the tests (plugins=[support.stages]).
