@@ -24,13 +24,19 @@ _UMASK = _current_umask()
 
 def atomic_write_text(path: str | Path, text: str) -> None:
     """Write via a temporary file in the same folder and rename: readers never see half a file."""
+    atomic_write_lines(path, (text,))
+
+
+def atomic_write_lines(path: str | Path, chunks: Iterable[str]) -> None:
+    """:func:`atomic_write_text` of the chunks, written as they come: a large output is never one string."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600 files; outputs should read like any other
         with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
+            for chunk in chunks:
+                f.write(chunk)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
@@ -44,7 +50,7 @@ def atomic_write_json(path: str | Path, obj: Any) -> None:
 
 
 def atomic_write_jsonl(path: str | Path, records: Iterable[dict]) -> None:
-    atomic_write_text(path, "".join(json.dumps(r, default=str) + "\n" for r in records))
+    atomic_write_lines(path, (json.dumps(r, default=str) + "\n" for r in records))
 
 
 def read_jsonl(path: str | Path, repair: bool = False) -> Iterator[Any]:
@@ -58,33 +64,39 @@ def read_jsonl(path: str | Path, repair: bool = False) -> Iterator[Any]:
 
 
 def read_jsonl_numbered(path: str | Path, repair: bool = False) -> Iterator[tuple[int, Any]]:
-    """``(line number, value)`` for each non-blank line, so a caller can name FILE:LINE of a bad value."""
+    """``(line number, value)`` for each non-blank line, so a caller can name FILE:LINE of a bad value.
+
+    The file is read a line at a time (outputs and caches run to hundreds of MB), the line number kept
+    as it goes.
+    """
     path = Path(path)
     if not path.exists():
         return
-    data = path.read_bytes()
-    good_end = 0
-    pos = 0
-    for line in data.splitlines(keepends=True):
-        end = pos + len(line)
-        text = line.strip()
-        if text:
-            lineno = data.count(b"\n", 0, pos) + 1
-            try:
-                record = json.loads(text)
-            except json.JSONDecodeError:
-                if repair and end == len(data):
-                    with open(path, "r+b") as f:
-                        f.truncate(good_end)
-                    return
-                raise InputFileError(f"{path}:{lineno}: expected one JSON object a line") from None
-            if not line.endswith(b"\n") and repair:
-                # A complete object without its newline: keep it, finish the line.
-                with open(path, "ab") as f:
-                    f.write(b"\n")
-            yield lineno, record
-        good_end = end
-        pos = end
+    good_end = 0  # the byte offset after the last line that read as JSON (or was blank)
+    cut = False  # a bad last line to drop (repair)
+    unfinished = False  # a complete last object without its newline (repair)
+    with open(path, "rb") as f:
+        lineno = 0
+        while line := f.readline():
+            lineno += 1
+            text = line.strip()
+            if text:
+                try:
+                    record = json.loads(text)
+                except json.JSONDecodeError:
+                    if repair and not f.peek(1):  # the last line: an append cut short
+                        cut = True
+                        break
+                    raise InputFileError(f"{path}:{lineno}: expected one JSON object a line") from None
+                unfinished = not line.endswith(b"\n")
+                yield lineno, record
+            good_end += len(line)
+    if cut:
+        with open(path, "r+b") as f:
+            f.truncate(good_end)
+    elif unfinished and repair:
+        with open(path, "ab") as f:  # keep the object, finish its line: the next append starts clean
+            f.write(b"\n")
 
 
 def canonical_json(obj: Any) -> str:
@@ -97,4 +109,5 @@ def content_hash(obj: Any, length: int = 16) -> str:
 
 
 def file_hash(path: str | Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    with open(path, "rb") as f:
+        return hashlib.file_digest(f, "sha256").hexdigest()
