@@ -17,14 +17,17 @@ baselines) has the LLM answer the question itself, one record per problem,
 scored by the task kind's evaluation scorer; ``filter`` keeps only answers that
 succeed. Unseen families are evaluation-only.
 
-Answers without an LLM are made in parallel by a pure function (``cot_one``)
-and not cached (a rerun makes them again, in seconds); LLM answers are
-generated in chunks of ``cot.llm.chunk`` in this process and cached with their
-verdict (so ``cot.checks`` is applied afterwards and switching it asks the LLM
-nothing), and a failed call is transient: not cached, so a rerun asks again.
-Preference pairs per problem come from the kind (PDDL: chosen is the answer for
-the optimal or best known plan; rejected is drawn from ``cot.preference.mix``
-and checked worse); none are made from direct answers or unverified rows.
+Answers without an LLM are made in parallel by a pure function (``cot_one``);
+LLM answers are generated in chunks of ``cot.llm.chunk`` in this process and
+cached with their verdict (so ``cot.checks`` is applied afterwards and
+switching it asks the LLM nothing), and a failed call is transient: not
+cached, so a rerun asks again. Preference pairs per problem come from the kind
+(PDDL: chosen is the answer for the optimal or best known plan; rejected is
+drawn from ``cot.preference.mix`` and checked worse), in parallel too
+(``pairs_one``); none are made from direct answers or unverified rows. Every
+answer and every problem's pairs are cached by the content key of what made
+them, so an unchanged rerun reuses them all and a changed input or setting
+makes only its own rows again.
 
 Outputs: ``sft.jsonl``, ``preference.jsonl``, the same as ``datasets`` folders
 ``sft/`` and ``preference/`` (splits ``train`` and ``eval``), ``stats.json`` and
@@ -443,9 +446,10 @@ class MakeCot(Stage):
             del answer  # free the model (GPU memory) before later stages run in this process
             gc.collect()
         else:
-            # Template and symbolic answers cost less to redo than to store: not cached (the rows stay on
-            # disk twice, as sft.jsonl and as the datasets folder, not three times).
-            outcomes, failures = ctx.map(cot_one, items, progress=title, chunksize=4, cache=False), 0
+            # Template and symbolic answers are cached too: making them again costs more than reading them
+            # back (issue 33: an unchanged rerun of 5,555 rows redid them all in 157 s), at the price of the
+            # rows' third copy on disk (cache.jsonl, beside sft.jsonl and the datasets folder).
+            outcomes, failures = ctx.map(cot_one, items, progress=title, chunksize=4), 0
         for it, o in zip(items, outcomes, strict=False):
             if o.transient:
                 job = it.payload
@@ -544,13 +548,34 @@ class MakeCot(Stage):
         by_problem: dict[str, list[CotRecord]] = {}
         for r in sft:
             by_problem.setdefault(r.problem_id, []).append(r)
-        pairs = []
+        work = []
         for pid, records in by_problem.items():
             job = problems[pid]
             # A kind's own settings travel with the pairs' (grid: the rules and CoT-D parts its answers are made in).
             own = {k: job.settings[k] for k in (*kind_groups(), "format", "style") if k in job.settings}
-            made = kind(job.problem.task_kind).preference_pairs(job.problem, job.files, records, {**settings, **own})
-            pairs += made.pairs
-            for r in made.rejections:
-                ctx.reject(r)
-        return pairs
+            given = {**settings, **own}
+            # Keyed by what the pairs are made of: the problem, its records as kept, the settings.
+            key = ctx.key(
+                "make_cot_pairs",
+                content_hash(job.problem.to_json()),
+                [content_hash(r.to_json()) for r in records],
+                given,
+            )
+            work.append(Item(key, PairsJob(job.problem, job.files, records, given)))
+        return [p for o in ctx.map(pairs_one, work, chunksize=4) for p in o.records]
+
+
+@dataclass(frozen=True)
+class PairsJob:
+    """One problem's kept records on their way to preference pairs (the payload of ``pairs_one``)."""
+
+    problem: Problem
+    files: Path
+    records: list[CotRecord]
+    settings: dict
+
+
+def pairs_one(job: PairsJob) -> Outcome:
+    """One problem's preference pairs, and the rejected answers that were not worse (a pure function)."""
+    made = kind(job.problem.task_kind).preference_pairs(job.problem, job.files, job.records, job.settings)
+    return Outcome(records=list(made.pairs), rejections=list(made.rejections))

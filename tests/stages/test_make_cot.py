@@ -616,3 +616,28 @@ def test_compact_records_are_made_end_to_end(compact_solved, tmp_path, style):
         assert validate_plan_text(load_task(pddl / p.domain_file, pddl / p.problem_file).strips, final).success
     for pair in _jsonl(run / "make_cot" / "preference.jsonl"):  # preference prompts are compact too
         assert pair["prompt"][0]["content"] == SYSTEM and pair["prompt"][1]["content"].startswith("init: ")
+
+
+def test_an_unchanged_rerun_reuses_every_row_and_a_changed_setting_remakes_only_what_it_changes(solved, tmp_path):
+    out = _copy_run(solved, tmp_path)
+    shutil.rmtree(out / "t" / "make_cot", ignore_errors=True)
+    folder = out / "t" / "make_cot"
+    first = run_stage(out, "stage=make_cot", "run=t", FAMILIES)
+    sft, pairs = (folder / "sft.jsonl").read_text(), (folder / "preference.jsonl").read_text()
+    answers = first["counts"]["kept"]  # template answers: one record an item here, none rejected
+    problems = len({json.loads(x)["problem_id"] for x in sft.splitlines()})  # one pairs item a problem
+    assert first["counts"]["computed"] == answers + problems and first["counts"]["reused"] == 0
+
+    again = run_stage(out, "stage=make_cot", "run=t", FAMILIES)
+    assert (again["counts"]["computed"], again["counts"]["reused"]) == (0, answers + problems)
+    assert (folder / "sft.jsonl").read_text() == sft and (folder / "preference.jsonl").read_text() == pairs
+
+    # The pairs' own setting: the answers are reused, every problem's pairs made again.
+    more = run_stage(out, "stage=make_cot", "run=t", FAMILIES, "cot.preference.pairs_per_problem=2")
+    assert (more["counts"]["computed"], more["counts"]["reused"]) == (problems, answers)
+    assert (folder / "sft.jsonl").read_text() == sft and (folder / "preference.jsonl").read_text() != pairs
+
+    # An answer's setting: no answer is reused.
+    other = run_stage(out, "stage=make_cot", "run=t", FAMILIES, "cot.template.alternatives=0")
+    assert other["counts"]["computed"] >= answers and other["counts"]["reused"] <= problems
+    assert (folder / "sft.jsonl").read_text() != sft
