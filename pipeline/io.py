@@ -27,6 +27,22 @@ def atomic_write_text(path: str | Path, text: str) -> None:
     atomic_write_lines(path, (text,))
 
 
+def write_if_changed(path: str | Path, text: str) -> bool:
+    """:func:`atomic_write_text` unless the file already holds exactly ``text``; True when it wrote.
+
+    A rerun that makes the same thousands of small files (a stage's PDDL problems) rewrites none: each write's
+    fsync costs more than the read that shows it is not needed.
+    """
+    path = Path(path)
+    try:
+        if path.read_bytes() == text.encode("utf-8"):
+            return False
+    except FileNotFoundError:
+        pass
+    atomic_write_text(path, text)
+    return True
+
+
 def atomic_write_lines(path: str | Path, chunks: Iterable[str]) -> None:
     """:func:`atomic_write_text` of the chunks, written as they come: a large output is never one string."""
     path = Path(path)

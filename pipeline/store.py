@@ -30,12 +30,16 @@ class WorkCache:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._entries: dict[str, dict] = {}
         self._where: dict[str, str] = {}  # key -> FILE:LINE it was read from, for errors in its outcome
+        lines = 0
         for lineno, entry in read_jsonl_numbered(self.path, repair=True):
+            lines += 1
             where = f"{self.path}:{lineno}"
             if not isinstance(entry, dict) or not isinstance(entry.get("key"), str):
                 raise InputFileError(f"{where}: {BAD_ENTRY}")
             self._entries[entry["key"]] = entry
             self._where[entry["key"]] = where
+        # The file's keys in order, while it holds nothing else (a key written twice: compact rewrites it).
+        self._on_disk = list(self._entries) if lines == len(self._entries) else None
         self.used: list[str] = []
 
     def get(self, key: str):
@@ -47,6 +51,7 @@ class WorkCache:
     def put(self, key: str, outcome) -> None:
         entry = {"key": key, **outcome.to_json()}
         self._entries[key] = entry
+        self._on_disk = None  # appended: compact rewrites the file
         with open(self.path, "a", encoding="utf-8") as f:
             f.write(json.dumps(entry, default=str) + "\n")
             f.flush()
@@ -56,4 +61,6 @@ class WorkCache:
 
     def compact(self) -> None:
         keep = dict.fromkeys(k for k in self.used if k in self._entries)
+        if self._on_disk is not None and list(keep) == self._on_disk:
+            return  # an unchanged rerun: the file holds these entries in this order already
         atomic_write_jsonl(self.path, (self._entries[k] for k in keep))

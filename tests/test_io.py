@@ -7,7 +7,7 @@ import hashlib
 import pytest
 
 from pipeline.errors import InputFileError
-from pipeline.io import atomic_write_jsonl, file_hash, read_jsonl, read_jsonl_numbered
+from pipeline.io import atomic_write_jsonl, file_hash, read_jsonl, read_jsonl_numbered, write_if_changed
 
 
 def test_line_numbers_count_blank_lines_and_crlf(tmp_path):
@@ -54,3 +54,13 @@ def test_written_records_read_back_in_order_and_hash_as_their_bytes(tmp_path):
     atomic_write_jsonl(path, iter(records))  # a generator: written as it comes
     assert list(read_jsonl(path)) == records
     assert file_hash(path) == hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_write_if_changed_leaves_a_file_that_holds_the_text_alone(tmp_path):
+    path = tmp_path / "p.pddl"
+    assert write_if_changed(path, "(define (problem a))\n")
+    before = path.stat().st_mtime_ns, path.stat().st_ino
+    assert not write_if_changed(path, "(define (problem a))\n")
+    assert (path.stat().st_mtime_ns, path.stat().st_ino) == before  # not replaced
+    assert write_if_changed(path, "(define (problem b))\n")
+    assert path.read_text() == "(define (problem b))\n"

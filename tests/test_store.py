@@ -53,3 +53,25 @@ def test_atomic_json_write_replaces_whole_files(tmp_path):
     atomic_write_json(path, {"b": 2})
     assert json.loads(path.read_text()) == {"b": 2}
     assert [p.name for p in tmp_path.iterdir()] == ["x.json"]
+
+
+def test_compact_leaves_a_file_that_holds_just_the_used_keys_alone(tmp_path):
+    c = WorkCache(tmp_path)
+    for k in ("a", "b"):
+        c.put(k, Outcome.keep(SOL))
+    c.use(["a", "b"])
+    c.compact()
+    again = WorkCache(tmp_path)
+    again.use(["a", "b"])
+    before = c.path.stat().st_ino
+    again.compact()
+    assert c.path.stat().st_ino == before  # an unchanged rerun: not rewritten
+    c.path.write_text(c.path.read_text() * 2)  # a key written twice is rewritten once
+    twice = WorkCache(tmp_path)
+    twice.use(["a", "b"])
+    twice.compact()
+    assert [r["key"] for r in read_jsonl(c.path)] == ["a", "b"]
+    other = WorkCache(tmp_path)
+    other.use(["b", "a"])  # another order (items listed differently): rewritten in it
+    other.compact()
+    assert [r["key"] for r in read_jsonl(c.path)] == ["b", "a"]

@@ -23,7 +23,7 @@ from collections import Counter
 from pathlib import Path
 
 from pipeline.families import Family
-from pipeline.io import atomic_write_text, content_hash
+from pipeline.io import content_hash, write_if_changed
 from pipeline.kinds import Sampled
 from pipeline.progress import NullBar, progress_bar
 from pipeline.records import Problem, Reason, Rejection
@@ -223,7 +223,7 @@ class FamilySampler:
         # may hold several problems, so they are named by their exact key.
         pid = f"{family.name}-{(draw.exact_key if self.s.dedupe == 'exact' else draw.renaming_key)[:12]}"
         problem_file = f"problems/{family.name}/{pid}.pddl"
-        atomic_write_text(self.files / problem_file, draw.problem)
+        write_if_changed(self.files / problem_file, draw.problem)  # a rerun's files are there already
         return Problem(
             id=pid,
             family=family.name,
