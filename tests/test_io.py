@@ -7,7 +7,14 @@ import hashlib
 import pytest
 
 from pipeline.errors import InputFileError
-from pipeline.io import atomic_write_jsonl, file_hash, read_jsonl, read_jsonl_numbered, write_if_changed
+from pipeline.io import (
+    atomic_write_jsonl,
+    file_hash,
+    read_jsonl,
+    read_jsonl_lines,
+    read_jsonl_numbered,
+    write_if_changed,
+)
 
 
 def test_line_numbers_count_blank_lines_and_crlf(tmp_path):
@@ -64,3 +71,12 @@ def test_write_if_changed_leaves_a_file_that_holds_the_text_alone(tmp_path):
     assert (path.stat().st_mtime_ns, path.stat().st_ino) == before  # not replaced
     assert write_if_changed(path, "(define (problem b))\n")
     assert path.read_text() == "(define (problem b))\n"
+
+
+def test_the_lines_come_with_their_text_as_written(tmp_path):
+    path = tmp_path / "a.jsonl"
+    path.write_text('{"b": 1,  "a": [2]}\r\n\n{"c": null}')
+    assert list(read_jsonl_lines(path)) == [
+        (1, '{"b": 1,  "a": [2]}', {"b": 1, "a": [2]}),
+        (3, '{"c": null}', {"c": None}),
+    ]
