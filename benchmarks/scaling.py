@@ -139,7 +139,7 @@ def plot(summary: dict, path: Path, dpi: int = 120) -> None:
 
     points = summary["points"]
     ns = [pt["problems"] for pt in points]
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
     cmap = plt.get_cmap("tab10")
     for i, (stage, _) in enumerate(CHAIN):
         for p, style in zip(PASSES, ("-", "--"), strict=True):

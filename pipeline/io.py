@@ -81,16 +81,19 @@ def read_jsonl(path: str | Path, repair: bool = False) -> Iterator[Any]:
 
 def read_jsonl_numbered(path: str | Path, repair: bool = False) -> Iterator[tuple[int, Any]]:
     """``(line number, value)`` for each non-blank line, so a caller can name FILE:LINE of a bad value."""
-    for lineno, _, value in read_jsonl_lines(path, repair):
+    for lineno, _, value in _read_jsonl(path, repair):
         yield lineno, value
 
 
 def read_jsonl_lines(path: str | Path, repair: bool = False) -> Iterator[tuple[int, str, Any]]:
-    """``(line number, the line's JSON text, value)`` for each non-blank line (see :func:`read_jsonl`).
+    """``(line number, the line's JSON text, value)`` for each non-blank line, for a caller that keeps lines
+    as they are (the runner's cache)."""
+    for lineno, text, value in _read_jsonl(path, repair):
+        yield lineno, text.decode("utf-8"), value
 
-    The file is read a line at a time (outputs and caches run to hundreds of MB), the line number kept
-    as it goes; the text is for a caller that keeps lines as they are (the runner's cache).
-    """
+
+def _read_jsonl(path: str | Path, repair: bool) -> Iterator[tuple[int, bytes, Any]]:
+    """The file a line at a time (outputs and caches run to hundreds of MB), its line number kept as it goes."""
     path = Path(path)
     if not path.exists():
         return
@@ -111,7 +114,7 @@ def read_jsonl_lines(path: str | Path, repair: bool = False) -> Iterator[tuple[i
                         break
                     raise InputFileError(f"{path}:{lineno}: expected one JSON object a line") from None
                 unfinished = not line.endswith(b"\n")
-                yield lineno, text.decode("utf-8"), record
+                yield lineno, text, record
             good_end += len(line)
     if cut:
         with open(path, "r+b") as f:
