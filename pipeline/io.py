@@ -24,13 +24,35 @@ _UMASK = _current_umask()
 
 def atomic_write_text(path: str | Path, text: str) -> None:
     """Write via a temporary file in the same folder and rename: readers never see half a file."""
+    atomic_write_lines(path, (text,))
+
+
+def write_if_changed(path: str | Path, text: str) -> bool:
+    """:func:`atomic_write_text` unless the file already holds exactly ``text``; True when it wrote.
+
+    A rerun that makes the same thousands of small files (a stage's PDDL problems) rewrites none: each write's
+    fsync costs more than the read that shows it is not needed.
+    """
+    path = Path(path)
+    try:
+        if path.read_bytes() == text.encode("utf-8"):
+            return False
+    except FileNotFoundError:
+        pass
+    atomic_write_text(path, text)
+    return True
+
+
+def atomic_write_lines(path: str | Path, chunks: Iterable[str]) -> None:
+    """:func:`atomic_write_text` of the chunks, written as they come: a large output is never one string."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600 files; outputs should read like any other
         with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
+            for chunk in chunks:
+                f.write(chunk)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
@@ -44,7 +66,7 @@ def atomic_write_json(path: str | Path, obj: Any) -> None:
 
 
 def atomic_write_jsonl(path: str | Path, records: Iterable[dict]) -> None:
-    atomic_write_text(path, "".join(json.dumps(r, default=str) + "\n" for r in records))
+    atomic_write_lines(path, (json.dumps(r, default=str) + "\n" for r in records))
 
 
 def read_jsonl(path: str | Path, repair: bool = False) -> Iterator[Any]:
@@ -59,32 +81,47 @@ def read_jsonl(path: str | Path, repair: bool = False) -> Iterator[Any]:
 
 def read_jsonl_numbered(path: str | Path, repair: bool = False) -> Iterator[tuple[int, Any]]:
     """``(line number, value)`` for each non-blank line, so a caller can name FILE:LINE of a bad value."""
+    for lineno, _, value in _read_jsonl(path, repair):
+        yield lineno, value
+
+
+def read_jsonl_lines(path: str | Path, repair: bool = False) -> Iterator[tuple[int, str, Any]]:
+    """``(line number, the line's JSON text, value)`` for each non-blank line, for a caller that keeps lines
+    as they are (the runner's cache)."""
+    for lineno, text, value in _read_jsonl(path, repair):
+        yield lineno, text.decode("utf-8"), value
+
+
+def _read_jsonl(path: str | Path, repair: bool) -> Iterator[tuple[int, bytes, Any]]:
+    """The file a line at a time (outputs and caches run to hundreds of MB), its line number kept as it goes."""
     path = Path(path)
     if not path.exists():
         return
-    data = path.read_bytes()
-    good_end = 0
-    pos = 0
-    for line in data.splitlines(keepends=True):
-        end = pos + len(line)
-        text = line.strip()
-        if text:
-            lineno = data.count(b"\n", 0, pos) + 1
-            try:
-                record = json.loads(text)
-            except json.JSONDecodeError:
-                if repair and end == len(data):
-                    with open(path, "r+b") as f:
-                        f.truncate(good_end)
-                    return
-                raise InputFileError(f"{path}:{lineno}: expected one JSON object a line") from None
-            if not line.endswith(b"\n") and repair:
-                # A complete object without its newline: keep it, finish the line.
-                with open(path, "ab") as f:
-                    f.write(b"\n")
-            yield lineno, record
-        good_end = end
-        pos = end
+    good_end = 0  # the byte offset after the last line that read as JSON (or was blank)
+    cut = False  # a bad last line to drop (repair)
+    unfinished = False  # a complete last object without its newline (repair)
+    with open(path, "rb") as f:
+        lineno = 0
+        while line := f.readline():
+            lineno += 1
+            text = line.strip()
+            if text:
+                try:
+                    record = json.loads(text)
+                except json.JSONDecodeError:
+                    if repair and not f.peek(1):  # the last line: an append cut short
+                        cut = True
+                        break
+                    raise InputFileError(f"{path}:{lineno}: expected one JSON object a line") from None
+                unfinished = not line.endswith(b"\n")
+                yield lineno, text, record
+            good_end += len(line)
+    if cut:
+        with open(path, "r+b") as f:
+            f.truncate(good_end)
+    elif unfinished and repair:
+        with open(path, "ab") as f:  # keep the object, finish its line: the next append starts clean
+            f.write(b"\n")
 
 
 def canonical_json(obj: Any) -> str:
@@ -97,4 +134,5 @@ def content_hash(obj: Any, length: int = 16) -> str:
 
 
 def file_hash(path: str | Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    with open(path, "rb") as f:
+        return hashlib.file_digest(f, "sha256").hexdigest()
