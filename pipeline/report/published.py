@@ -7,9 +7,11 @@ dropped); a test checks them against the paper's text, so a typo fails. Every
 table has the same columns: success per family in :data:`FAMILIES` order (Table
 2 heads BW Align "Align"), then the overall success rate and progress score.
 
-The paper is not consistent with itself in two places, kept as printed: P2E-4B's
-overall progress score reads 0.67 in Table 1 and 0.75 in Tables 2 and 4, and
-P2E-4B-SFT-CPO's 0.84 in Table 4 and 0.76 in Table 6 (B.4).
+The paper is not consistent with itself in three places, kept as printed and
+said under the report's tables (:data:`DISAGREEMENTS`): P2E-4B's overall
+progress score reads 0.67 in Table 1 and 0.75 in Tables 2 and 4,
+P2E-4B-SFT-CPO's 0.84 in Table 4 and 0.76 in Table 6 (B.4), and Gemma3-4B's
+Prepare Experiment success 0.01 in Table 1 and 0.00 in Table 5 (B.4).
 """
 
 from __future__ import annotations
@@ -71,6 +73,24 @@ _TABLE4: list[Row] = [
     ("P2E-4B-DPO (ours)", (0.47, 0.27, 0.49, 0.27, 0.16, 0.36), 0.29, 0.67),
     ("Qwen3-4B (Baseline)", (0.41, 0.24, 0.42, 0.24, 0.12, 0.34), 0.26, 0.59),
 ]
+
+# Table -> where its printed figures disagree with another of the paper's tables (both kept as printed: picking
+# one would be our choice, not the paper's).
+DISAGREEMENTS: dict[str, tuple[str, ...]] = {
+    "Table 1": (
+        "P2E-4B's overall progress score reads 0.67 in Table 1 and 0.75 in Tables 2 and 4",
+        "Gemma3-4B's Prepare Experiment success reads 0.01 in Table 1 and 0.00 in Table 5 (B.4)",
+    ),
+    "Table 2": ("P2E-4B's overall progress score reads 0.75 in Tables 2 and 4 and 0.67 in Table 1",),
+    "Table 4": ("P2E-4B-SFT-CPO's overall progress score reads 0.84 in Table 4 and 0.76 in Table 6 (B.4)",),
+}
+
+
+def disagreements(*tables: str) -> str:
+    """The sentence under a report table that shows these published tables: where the paper disagrees with itself."""
+    said = list(dict.fromkeys(d for t in tables for d in DISAGREEMENTS.get(t, ())))
+    return f" The paper disagrees with itself here (both kept as printed): {'; '.join(said)}." if said else ""
+
 
 # Table -> (what it compares, as its caption says, its rows). The report shows each beside the measured rows.
 TABLES: dict[str, tuple[str, list[Row]]] = {

@@ -134,7 +134,7 @@ def table1(inputs: ReportInputs, digits: int, with_published: bool) -> Table:
         rows += _published_rows(published.table1(), families)
         note = (
             f"Rows marked [paper] are {PUBLISHED_LABEL}: {published.SOURCE}, measured by the paper's "
-            "authors with their models and problem sets."
+            "authors with their models and problem sets." + published.disagreements("Table 1")
         )
     return Table(header, rows, groups=groups, note=note)
 
@@ -168,8 +168,7 @@ def published_tables(inputs: ReportInputs, digits: int) -> Table:
         rows += _published_rows(published.table(name), families)
     note = (
         "Rows marked [paper] were measured by the paper's authors (Tables 2-4 as printed; Table 2 heads BW Align "
-        "'Align'). The paper prints P2E-4B's overall progress score as 0.67 in Table 1 and 0.75 in Tables 2 "
-        "and 4."
+        "'Align')." + published.disagreements(*(name for name in published.TABLES if name != "Table 1"))
     )
     return Table(header, rows, groups=groups, note=note)
 

@@ -99,3 +99,31 @@ def test_every_published_table_is_in_results_json_and_labelled():
     assert list(block["tables"]) == ["Table 1", "Table 2", "Table 3", "Table 4"]
     assert block["tables"]["Table 3"]["models"]["Distill-4B(30B)"]["progress_score"] == 0.54
     assert published.display_label("P2E-4B (Ours)") == "P2E-4B [paper]"  # the capital "Ours" of Table 2 too
+
+
+def _paper_b4_table(start_text: str, end_text: str) -> dict[str, list[float]]:
+    """Rows of a B.4 table (Tables 5, 6: six families then the overall, 8 cells a row)."""
+    if not PAPER.exists():
+        pytest.skip(f"paper text not found at {PAPER}")
+    text = PAPER.read_text(encoding="utf-8")
+    start = text.index(start_text)
+    part = text[start : text.index(end_text, start)]
+    return {
+        cells[0]: [float(c) for c in cells[1:]]
+        for cells in (line.split("\t") for line in part.splitlines())
+        if len(cells) == 8 and re.fullmatch(r"[0-9.]+", cells[1])
+    }
+
+
+def test_the_disagreements_the_report_names_are_in_the_paper_text():
+    """Each published disagreement, read from both tables of the paper's own text: the note is not a guess."""
+    table5 = _paper_b4_table("Table 5: Planning success rate across tasks", "Table 6:")
+    table6 = _paper_b4_table("Table 6: Planning progress score across tasks", "Table 7")
+    prepare = list(published.FAMILIES).index("Prepare Experiment")
+    assert _paper_table1()["Gemma3-4B"][prepare] == 0.01 and table5["Gemma-3-4b"][prepare] == 0.00
+    assert published.table("Table 4")["P2E-4B-SFT-CPO (ours)"]["progress_score"] == 0.84
+    assert table6["P2E-4B-SFT-CPO"][-1] == 0.76
+    p2e4 = [published.table(t)["P2E-4B (ours)" if t == "Table 1" else "P2E-4B (Ours)"] for t in ("Table 1", "Table 2")]
+    assert [p["progress_score"] for p in p2e4] == [0.67, 0.75]
+    assert "0.00 in Table 5" in published.disagreements("Table 1")
+    assert published.disagreements("Table 3") == ""  # a table that agrees gets no sentence
