@@ -8,6 +8,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from support.paths import REPO
+from support.placeholders import FILLED
 
 from pipeline import schema
 from pipeline.config import check_schema, stage_config
@@ -37,7 +38,8 @@ def test_default_config_is_valid():
 @pytest.mark.parametrize("group, option", list(options()))
 def test_every_option_composes_and_validates(group, option):
     # every key of every preset and experiment is one the schema knows, of the type it states
-    assert check_schema(compose_with(f"{group}={option}", "model.path=/models/m")) == []
+    filled = FILLED.get(f"{group}={option}", ())
+    assert check_schema(compose_with(f"{group}={option}", "model.path=/models/m", *filled)) == []
 
 
 def test_every_schema_group_is_a_config_key_and_back():
@@ -159,8 +161,10 @@ def test_speed_and_control_keys_are_not_hashed():
             "llm.record",
             "llm.cache_dir",
             "sample.generator_timeout",
+            "sample.allow_shortfall",
             "cot.llm.chunk",
             "train.activation_checkpointing",
+            "train.report_to",
             "train.save_steps",
             "train.save_total_limit",
             "eval.device",

@@ -21,7 +21,7 @@ FAST_FAIL = ["llm=openai", "llm.model=m", "llm.timeout=1", "llm.max_retries=0"]
 def test_a_silent_server_costs_gen_domains_one_request_not_every_repair_round(tmp_path):
     with ScriptedServer(default=("sleep", 30)) as srv:
         t0 = time.monotonic()
-        with pytest.raises(LLMError, match=r"127\.0\.0\.1.*timed out after 1"):
+        with pytest.raises(LLMError, match=r"127\.0\.0\.1.*timed out: no whole answer within llm.timeout=1s"):
             run_stage(
                 tmp_path,
                 "stage=gen_domains",

@@ -10,6 +10,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from support.paths import REPO
+from support.placeholders import FILLED
 
 from pipeline import schema
 from pipeline.config import check_schema, plain
@@ -45,10 +46,6 @@ def to_plain(obj: Any) -> Any:
     return obj
 
 
-# Options whose placeholders the user must fill (the schema refuses them unset, which tests/test_eval_rows.py checks).
-NEEDS = {"eval_rows=gpt4o": ("llm.base_url=http://localhost:8000/v1", "llm.model=gpt-4o")}
-
-
 def options():
     for group in GROUPS:
         for f in sorted((CONF / group).glob("*.yaml")):
@@ -57,7 +54,7 @@ def options():
 
 @pytest.mark.parametrize("override", list(options()))
 def test_every_option_builds_and_keeps_every_value(override):
-    values = composed(override, *NEEDS.get(override, ()))
+    values = composed(override, *FILLED.get(override, ()))
     typed = schema.build_run(values)
     # the same values (floats may have been whole numbers in the YAML: 1 == 1.0)
     assert to_plain(typed) == {k: v for k, v in values.items() if k != "hydra"}

@@ -48,7 +48,7 @@ def _cfg(stages=None, **more):
 
 def test_the_chain_is_todays_order_and_every_stage_runs_after_what_it_may_read():
     names = chain()
-    assert names[:6] == ["gen_domains", "sample_problems", "benchmark", "solve", "make_cot", "base_model"]
+    assert names[:6] == ["gen_domains", "benchmark", "sample_problems", "solve", "make_cot", "base_model"]
     assert names[-2:] == ["evaluate", "report"]
     stages = registry()
     for i, name in enumerate(names):

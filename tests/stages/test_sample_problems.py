@@ -148,7 +148,7 @@ def test_a_folder_someone_else_wrote_by_path(tmp_path):
         "sample.bins=[0,4,8,inf]",
         "sample.train_ratio=[1,1,1]",
         "sample.generic.goal_atoms.max=4",
-        "sample.max_draws_per_problem=4",
+        "sample.max_draws_per_problem=2",
     )
     fam = m["summary"]["families"]["depot"]
     recs = problems(tmp_path)
@@ -199,7 +199,8 @@ def _stuck_family(tmp_path: Path) -> Path:
 
 def test_unsolvable_family_is_reported_and_others_go_on(tmp_path):
     folder = _stuck_family(tmp_path)
-    # bw_hard: bw_classic's narrow bins (roughly normal over 0-20) need more than 2 draws a problem
+    # bw_hard, the family that goes on: it keeps what it drew (its 20-30 bin may stay short at 2 draws a problem
+    # since its near draws, goals at most 16 steps away, leave that bin to the uniform half)
     m = run_stage(
         tmp_path,
         "stage=sample_problems",
@@ -211,7 +212,7 @@ def test_unsolvable_family_is_reported_and_others_go_on(tmp_path):
     fams = m["summary"]["families"]
     assert fams["stuck"]["problems"] == 0 and fams["stuck"]["unfilled"]
     assert fams["stuck"]["dropped"] == {"unsolvable": 12} and fams["stuck"]["draws"] == 12
-    assert fams["bw_hard"]["problems"] == 6
+    assert fams["bw_hard"]["problems"] >= 5  # every bin but at most the one left to chance
     assert m["summary"]["failed_families"] == ["stuck"]
     stuck = [r for r in rejected(tmp_path) if r.family == "stuck"]
     assert len(stuck) == 12 and all(r.reason is Reason.UNSOLVABLE and "unsolvable" in r.detail for r in stuck)

@@ -302,11 +302,11 @@ def benchmark_keys(ctx, family: Family, domain: Path) -> set[str]:
     from pipeline.pddl.ground import parse_literal
     from pipeline.problems import cached_domain
     from pipeline.sampling.canonical import renaming_key
-    from pipeline.stages.benchmark import Benchmark
+    from pipeline.stages import registry  # not the benchmark module: it imports this one (its sampler)
 
     _, dom = cached_domain(str(domain))
     keys = set()
-    for p in ctx.read(Benchmark.problems, keep=lambda line: line.get("family") == family.name):
+    for p in ctx.read(registry()["benchmark"].problems, keep=lambda line: line.get("family") == family.name):
         try:
             goal = [parse_literal(g) for g in p.goal]
             task = dom.instance(
