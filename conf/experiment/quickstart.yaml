@@ -21,6 +21,7 @@ sample:
   families:
     bw_classic:          # 3-5 blocks: optimal plans of 2-16 steps (every move is two actions)
       sizes: {min: 3, max: 5}
+      generator_args: {}   # uniform draws, as the bins below are shaped to (not family.yaml's near-goal half)
       length:
         max: 16
         bins: [0, 4, 8, 12, 16]

@@ -12,8 +12,9 @@ it is labelled.
 
 from __future__ import annotations
 
+import json
 import random
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from functools import cache
 
 from pipeline import signals
@@ -52,6 +53,20 @@ class DraftSpec:
     task_type: str
     max_walk: int  # the generic sampler's walk (sample.generic); generators ignore both
     pre_walk: int
+    # sample.families.<name>.generator_args, as canonical JSON, where the run replaces the folder's (None: the
+    # folder's family.yaml says; the benchmark always draws by the folder's)
+    generator_args: str | None = None
+
+    def args(self) -> dict:
+        """The generator's settings this draft is drawn with: the run's override, else family.yaml's."""
+        if self.generator_args is not None:
+            return json.loads(self.generator_args)
+        return _family(self.family).generator_args
+
+    def family_drawn(self) -> Family:
+        """The family as the generator sees it: with the run's generator_args where it gives its own."""
+        family = _family(self.family)
+        return family if self.generator_args is None else replace(family, generator_args=self.args())
 
 
 @dataclass(frozen=True)
@@ -71,9 +86,10 @@ class DrawSpec:
     def key_parts(self) -> dict:
         parts = {**asdict(self), "format": DRAW_FORMAT}
         del parts["generator_timeout"]
-        # family.yaml's generator_args change what the generator draws: keyed, but only where given, so that
-        # the draws of every family without them keep the keys they had.
-        args = _family(self.draft.family).generator_args
+        del parts["draft"]["generator_args"]
+        # generator_args change what the generator draws: keyed, but only where given, so that the draws of
+        # every family without them keep the keys they had.
+        args = self.draft.args()
         if args:
             parts["generator_args"] = args
         return parts
@@ -130,7 +146,7 @@ def _domain_name(domain_file: str) -> str:
 
 def make_draft(spec: DraftSpec) -> Draft:
     """The problem a spec names: the family's generator's, or a random walk's."""
-    family = _family(spec.family)
+    family = spec.family_drawn()
     rng = random.Random(f"{spec.seed}/{family.seed_name}/{spec.index}")
     gen = family.generator_fn()
     if gen is None:

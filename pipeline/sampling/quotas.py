@@ -28,14 +28,17 @@ from itertools import pairwise
 from pipeline.sampling.bins import bin_labels, bin_of, family_quotas, split_counts
 
 LENGTH_KEYS = ("max", "bins", "closed", "train_ratio", "eval_ratio", "labels")
-OVERRIDE_KEYS = ("sizes", "length")  # what sample.families[name] may replace of a family folder's family.yaml
+# what sample.families[name] may replace of a family folder's family.yaml (generator_args: {} draws as if the
+# folder gave none, e.g. the quickstart's uniform bw_classic draws)
+OVERRIDE_KEYS = ("sizes", "length", "generator_args")
 
 
 def as_sampled(family, sample):
-    """The family as this run samples it: ``sample.families[name]``'s ``sizes`` and ``length`` replace the folder's.
+    """The family as this run samples it: ``sample.families[name]``'s ``sizes``, ``length`` and
+    ``generator_args`` replace the folder's.
 
-    Only sampling reads them (the size knob's range, the bins and quotas), so the family stays the same family
-    everywhere else: its name, domain, generator and split.
+    Only sampling reads them (the size knob's range, the bins and quotas, the generator's own settings), so the
+    family stays the same family everywhere else: its name, domain, generator and split.
     """
     given = (sample.families or {}).get(getattr(family, "name", None))
     if not given:
@@ -212,6 +215,11 @@ def _override_problems(name: str, given) -> list[str]:
         for k in given
         if k not in OVERRIDE_KEYS
     ]
+    args = given.get("generator_args")
+    if args is not None and not isinstance(_plain(args), dict):
+        out.append(
+            f"sample.families.{name}.generator_args={_plain(args)!r}: expected a mapping of the generator's settings"
+        )
     sizes = given.get("sizes")
     if sizes is not None and not _size_range(sizes):
         out.append(f"sample.families.{name}.sizes={_plain(sizes)!r}: expected {{min: N, max: M}} with 1 <= N <= M")

@@ -218,7 +218,7 @@ def test_bad_sample_families_entries_are_reported_with_the_key_path():
 
     assert problems(SMALL) == []
     assert problems({"sizes": {"min": 3, "max": 5}, "labeler": "optimal"}) == [
-        "sample.families.bw_classic.labeler: unknown key; known: sizes, length"
+        "sample.families.bw_classic.labeler: unknown key; known: sizes, length, generator_args"
     ]
     for sizes in (
         {"min": 5, "max": 3},

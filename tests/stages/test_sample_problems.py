@@ -300,7 +300,7 @@ def test_a_bad_sample_families_entry_is_refused_naming_the_key(tmp_path):
             "+sample.families.bw_classic={sizes: {min: 4, max: 2}, sizez: 1}",
         )
     assert err.value.problems == [
-        "sample.families.bw_classic.sizez: unknown key; known: sizes, length",
+        "sample.families.bw_classic.sizez: unknown key; known: sizes, length, generator_args",
         "sample.families.bw_classic.sizes={'min': 4, 'max': 2}: expected {min: N, max: M} with 1 <= N <= M",
     ]
     assert not stage_dir(tmp_path).exists()

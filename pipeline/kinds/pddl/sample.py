@@ -16,6 +16,7 @@ domain the problems are written for) and ``problems/<family>/<id>.pddl``.
 
 from __future__ import annotations
 
+import json
 import logging
 import random
 import shutil
@@ -29,7 +30,7 @@ from pipeline.progress import NullBar, progress_bar
 from pipeline.records import Problem, Reason, Rejection
 from pipeline.records.draw import Draw
 from pipeline.sampling.draws import DraftSpec, DrawSpec, run_draw
-from pipeline.sampling.quotas import FamilyPlan
+from pipeline.sampling.quotas import FamilyPlan, as_sampled
 from pipeline.stages.gen_domains import GenDomains
 from pipeline.work import Item
 
@@ -103,6 +104,12 @@ class FamilySampler:
         self.benchmark: set[str] | None = None
         if plan is None and s.benchmark_holdout:
             self.benchmark = benchmark_keys(ctx, family, self.domain_src)
+        # sample.families.<name>.generator_args (training draws only: a benchmark draws by the folder's)
+        self.generator_args: str | None = None
+        if plan is None:
+            sampled = as_sampled(family, s).generator_args
+            if sampled != family.generator_args:
+                self.generator_args = json.dumps(sampled, sort_keys=True)
         self.kept: list[Problem] = []
         self.reasons: Counter = Counter()
         self.stale = 0  # draws in a row that filled nothing
@@ -138,6 +145,7 @@ class FamilySampler:
             task_type=self.rng.choice(self.task_types),
             max_walk=generic.max_walk,
             pre_walk=generic.pre_walk,
+            generator_args=self.generator_args,
         )
         self.index += 1
         return DrawSpec(
