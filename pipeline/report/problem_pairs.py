@@ -1,4 +1,4 @@
-"""The PDDL rows paired on the same problems: every row against the base, random and planner rows present.
+"""The PDDL rows paired on the same problems: every row against the base, sft, random and planner rows present.
 
 Success rates of two rows evaluated on the same problems are compared problem by problem (the paired sign test of
 :mod:`pipeline.report.paired`, as the grid and scene sections compare their episodes). The per-problem successes
@@ -20,9 +20,15 @@ CONTROLS = {  # a row kind (evaluate's summary) -> a few words on it; the base r
 }
 
 
+SFT_ROW = "sft"  # the row grpo and the preference methods go on from (docs/training.md), where both are evaluated
+
+
 def controls(models: dict[str, dict]) -> dict[str, str]:
-    """The control rows of this evaluation, {label: what it is}: the base row, then the random and planner rows."""
+    """The control rows of this evaluation, {label: what it is}: the base row, the sft row (what a second training
+    method adds to it: grpo against sft), then the random and planner rows."""
     out = {BASE_ROW: "the model before training"} if BASE_ROW in models else {}
+    if SFT_ROW in models and len(models) > 1:
+        out[SFT_ROW] = "the model after sft, which grpo and the preference methods go on from"
     for kind, what in CONTROLS.items():
         out.update({name: what for name, m in models.items() if m.get("kind") == kind})
     return out

@@ -211,5 +211,9 @@ def test_rows_are_paired_with_the_base_and_planner_rows_by_an_exact_sign_test(re
     got = results["paired"]["planner"]["sft"]
     assert (got["wins"], got["losses"], got["ties"]) == (0, 8, 8)
     assert got["p"] == pytest.approx(binomtest(0, 8, 0.5).pvalue)
-    assert set(results["paired"]) == {"base", "planner"}  # the controls present, and no more
+    # against sft (what grpo or a preference method adds to it): the planner solves the 8 sft misses, loses none
+    planner = md.row(text, "Against sft, problem by problem", "planner")
+    assert (planner["wins"], planner["losses"], planner["sign test p"]) == ("8", "0", "0.008")
+    assert results["paired"]["sft"]["base"]["losses"] == 8
+    assert set(results["paired"]) == {"base", "sft", "planner"}  # the controls present, and no more
     assert set(results["models"]["sft"]) >= {"n", "success_rate"} and "success_ci" not in results["models"]["sft"]
