@@ -162,6 +162,15 @@ def test_paper_1gpu_keeps_the_papers_training_and_pins_the_batch_for_its_acceler
     assert acc["num_processes"] == 1 and acc["deepspeed_config"]["offload_optimizer_device"] == "cpu"
 
 
+def test_paper_names_the_multi_gpu_zero3_launch_it_needs():
+    # the paper's 73,728-token rows are trained fully under ZeRO-3 over 8 GPUs, nothing offloaded
+    assert composed("paper")["train"]["accelerate_config"] == "conf/accelerate/deepspeed_zero3.yml"
+    acc = yaml.safe_load((REPO / "conf" / "accelerate" / "deepspeed_zero3.yml").read_text())
+    ds = acc["deepspeed_config"]
+    assert (acc["distributed_type"], ds["zero_stage"], acc["num_processes"]) == ("DEEPSPEED", 3, 8)
+    assert ds["offload_optimizer_device"] == ds["offload_param_device"] == "none"
+
+
 def test_paper_verified_differs_from_paper_only_in_the_filter():
     paper, verified = composed("paper"), composed("paper_verified")
     assert verified["cot"]["checks"] == "filter" and verified["run"] == "paper_verified"

@@ -50,14 +50,15 @@ def test_one_gpu_offload_preset_prints_batch_4_and_what_lives_in_host_memory(tmp
     assert "GPU-hours: unknown" in text and "5,805 rows x 5 epochs x train.max_length 73728" in text
 
 
-def test_eight_gpu_preset_shards_the_state_and_no_config_json_is_unknown(tmp_path):
-    text = printed(
-        tmp_path,
-        "experiment=paper",
-        f"model.path={model(tmp_path)}",
-        "train.accelerate_config=conf/accelerate/deepspeed_zero3.yml",
-    )
-    assert "x 8 process(es) = 32 rows" in text and "= 7.5 GiB a process (ZeRO-3 over 8); all on the GPU" in text
+def test_paper_prints_its_eight_gpu_zero3_preset_sharding_the_state(tmp_path):
+    text = printed(tmp_path, "experiment=paper", f"model.path={model(tmp_path)}")  # the preset it names itself
+    assert "under conf/accelerate/deepspeed_zero3.yml" in text
+    assert "2 per device x 2 accumulation x 8 process(es) = 32 rows" in text
+    assert "weights 0.9, gradients 0.9, Adam states 5.6 = 7.5 GiB a process (ZeRO-3 over 8); all on the GPU" in text
+    assert "5,805 rows x 5 epochs" in text  # the same data as paper_1gpu
+
+
+def test_an_adapter_or_no_training_stage_prints_no_full_fine_tuning_estimate(tmp_path):
     text = printed(tmp_path, "experiment=paper", f"model.path={tmp_path}", "train=qwen3_4b_lora")
     assert "train.method=lora trains an adapter" in text
     assert printed(tmp_path, "stages=[sample_problems]") == ""  # no training stage, no print

@@ -30,6 +30,11 @@ llm:
     max_new_tokens: 65536      # B.3.2: CoT generation up to 65,536 tokens
 gen_domains:
   source: llm                  # generate, validate, repair and prune (B.1)
+train:
+  # Ours: the paper gives batch 2 x accumulation 2 per device, not its GPUs. Full fine-tuning with 73,728-token
+  # rows needs ZeRO-3 over several: one machine of 8 GPUs (its num_processes: 8), 2 x 2 x 8 = 32 rows a step.
+  # One GPU: experiment=paper_1gpu. Launch sft with it (docs/training.md "Many GPUs").
+  accelerate_config: conf/accelerate/deepspeed_zero3.yml
 sample:
   counts:                      # B.3.1: training examples per family and the 0.1 eval-loss holdout
     bw_classic: {train: 2038, eval: 227}   # the paper's "Blocks World Reorder" row: bw_classic's problems

@@ -3,7 +3,7 @@
 # under DeepSpeed ZeRO-3 with CPU offload (conf/accelerate/deepspeed_zero3_offload_1gpu.yml; launch the sft stage
 # with it, docs/training.md "One GPU"). The effective batch is pinned to the paper's per-device batch x
 # accumulation on one process: 2 x 2 x 1 = 4 rows an optimizer step (ours: the paper's 2 x 2 is per device on
-# an unstated number of GPUs). The multi-GPU run is experiment=paper with deepspeed_zero3.yml (2 x 2 x 8 = 32).
+# an unstated number of GPUs). The multi-GPU run is experiment=paper itself (deepspeed_zero3.yml: 2 x 2 x 8 = 32).
 defaults:
   - paper
   - _self_
