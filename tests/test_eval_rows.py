@@ -3,11 +3,16 @@ to run with their placeholders unset."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import pytest
 from hydra import compose, initialize_config_dir
 from support.paths import REPO
 
 from pipeline.config import check_schema
+from pipeline.errors import ConfigError
+from pipeline.runner import planned
 
 
 def composed(*overrides: str):
@@ -21,6 +26,33 @@ def test_gpt4o_row_is_the_served_llm_and_an_unset_endpoint_is_refused():
     assert any(p.startswith("llm.base_url=None") for p in check_schema(cfg))
     cfg = composed("eval_rows=gpt4o", "model.path=/models/none", "llm.model=gpt-4o", "llm.base_url=http://h/v1")
     assert check_schema(cfg) == [] and cfg.eval.benchmark == "/out/paper/benchmark"
+
+
+def test_gpt4o_row_with_its_model_unset_is_refused_before_the_first_stage():
+    row = ["eval_rows=gpt4o", "model.path=/models/none", "llm.base_url=http://h/v1", "stage=all", "stages=[evaluate]"]
+    cfg = composed(*row)
+    assert check_schema(cfg) == []  # the schema alone lets it by: llm.model is needed only where an llm is built
+    with pytest.raises(ConfigError) as refused:
+        planned(cfg)
+    assert refused.value.problems == ["llm.model=None: needs the served model's name"]
+    assert [s.name for s in planned(composed(*row, "llm.model=gpt-4o"))] == ["benchmark", "evaluate"]
+    # a run whose rows do not include llm does not need it
+    assert [s.name for s in planned(composed(*row, "eval.models=[planner]"))] == ["benchmark", "evaluate"]
+
+
+def test_gpt4o_row_with_its_model_unset_is_exit_2_in_one_line_and_no_stage_runs(tmp_path):
+    r = subprocess.run(
+        [sys.executable, "-m", "pipeline", "stage=all", "experiment=paper", "eval_rows=gpt4o", "stages=[evaluate]"]
+        + ["model.path=/models/none", "llm.base_url=http://h/v1", f"outputs_dir={tmp_path}"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+        cwd=REPO,
+    )
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert "llm.model=None: needs the served model's name" in r.stderr
+    assert not (tmp_path / "paper" / "benchmark").exists()  # refused before the benchmark was drawn
 
 
 @pytest.mark.parametrize(

@@ -351,6 +351,12 @@ class Evaluate(Stage):
 
     def validate_config(self, cfg: DictConfig) -> list[str]:
         problems = spec_problems(cfg.eval.models) + self._variant_problems(cfg)
+        if "llm" in [str(m) for m in cfg.eval.models]:
+            # The llm row builds the run's llm when it answers: what make_llm would refuse then (an unset
+            # llm.model, say), refused before the first stage rather than after the benchmark is drawn.
+            from pipeline.llm.config import problems as llm_problems
+
+            problems += llm_problems(cfg)
         folder = cfg.eval.get("benchmark")
         if folder is None or own_benchmark(cfg):  # the run's own is checked when it has run
             return problems
