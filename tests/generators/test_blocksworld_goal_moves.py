@@ -23,14 +23,15 @@ class _Family:
     generator_args: dict = field(default_factory=dict)
 
 
-def short_classes(family, task_type: str, sizes: range, draws: int) -> set[str]:
-    """Renaming classes of the seeded draws whose optimal plan is under 10 steps (bw_hard's 0-10 bin)."""
+def short_classes(family, task_type: str, sizes: range, draws: int, lengths=range(10)) -> set[str]:
+    """Renaming classes of the seeded draws whose optimal length is in ``lengths`` (default: under 10 steps,
+    bw_hard's 0-10 bin)."""
     rng, out = random.Random(7), set()
     for i in range(draws):
         task = _task(generate(rng, sizes[i % len(sizes)], task_type, family), DOMAIN)
         result = solve(task, "bw-optimal", timeout=10)
         assert result.status.found
-        if len(result.plan) < 10:
+        if len(result.plan) in lengths:
             out.add(renaming_key(task.strips))
     return out
 
@@ -42,6 +43,18 @@ def test_goal_moves_give_distinct_short_stack_and_unstack_problems_where_uniform
     for task_type in ("stack", "unstack"):
         assert len(short_classes(near, task_type, range(12, 25), 120)) >= 50
         assert len(short_classes(_Family(), task_type, range(12, 25), 15)) == 0
+
+
+def test_bw_classic_goal_moves_give_distinct_ten_step_reorder_problems_at_its_largest_sizes():
+    # experiment=paper's BW Classic length-10 bin (its largest quota) ran dry with max 5: at 7-8 blocks five random
+    # moves seldom make a 10-step plan, uniform states mostly make longer ones, and stack/unstack have few classes.
+    moves = load_family("bw_classic").generator_args["goal_moves"]
+    assert moves == {"share": 0.5, "max": 7}
+    near = _Family(generator_args={"goal_moves": {**moves, "share": 1.0}})
+    five = _Family(generator_args={"goal_moves": {"share": 1.0, "max": 5}})
+    ten = range(10, 11)
+    assert len(short_classes(near, "reorder", range(7, 9), 300, ten)) >= 10  # seed 7: 16
+    assert len(short_classes(five, "reorder", range(7, 9), 300, ten)) <= 4  # seed 7: 2
 
 
 def test_without_goal_moves_the_draws_are_unchanged():
