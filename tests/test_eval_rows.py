@@ -40,6 +40,7 @@ def test_gpt4o_row_with_its_model_unset_is_refused_before_the_first_stage():
     assert [s.name for s in planned(composed(*row, "eval.models=[planner]"))] == ["benchmark", "evaluate"]
 
 
+@pytest.mark.slow  # a subprocess (~5-7 s); the test above covers the refusal in-process
 def test_gpt4o_row_with_its_model_unset_is_exit_2_in_one_line_and_no_stage_runs(tmp_path):
     r = subprocess.run(
         [sys.executable, "-m", "pipeline", "stage=all", "experiment=paper", "eval_rows=gpt4o", "stages=[evaluate]"]
