@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from dataclasses import replace
 
 from omegaconf import OmegaConf
@@ -25,7 +26,7 @@ def test_an_empty_override_draws_and_keys_as_a_folder_without_generator_args():
     assert "generator_args" in folder.key_parts()
     plain = replace(load_family("bw_classic"), generator_args={})
     assert uniform.draft.family_drawn() == plain
-    same = _spec(generator_args='{"goal_moves": {"max": 5, "share": 0.5}}')
+    same = _spec(generator_args=json.dumps(load_family("bw_classic").generator_args))
     assert same.key_parts() == folder.key_parts()  # the override that says what the folder says is the same draw
     assert make_draft(same.draft) == make_draft(folder.draft)
     differs = [
