@@ -61,6 +61,15 @@ def atomic_write_lines(path: str | Path, chunks: Iterable[str]) -> None:
         raise
 
 
+def remove_stale_temps(path: str | Path) -> None:
+    """The temporary files :func:`atomic_write_lines` left beside ``path`` when its process was killed outright
+    (SIGKILL mid-write: a stage that writes its records as they come spends most of its run writing). Only for a
+    caller that owns the folder (a stage under its lock): another writer's temporary file would go too."""
+    path = Path(path)
+    for stale in path.parent.glob(f".{path.name}.*.tmp"):
+        stale.unlink(missing_ok=True)
+
+
 def atomic_write_json(path: str | Path, obj: Any) -> None:
     atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=False, default=str) + "\n")
 
@@ -81,18 +90,32 @@ def read_jsonl(path: str | Path, repair: bool = False) -> Iterator[Any]:
 
 def read_jsonl_numbered(path: str | Path, repair: bool = False) -> Iterator[tuple[int, Any]]:
     """``(line number, value)`` for each non-blank line, so a caller can name FILE:LINE of a bad value."""
-    for lineno, _, value in _read_jsonl(path, repair):
+    for lineno, _, _, value in _read_jsonl(path, repair):
         yield lineno, value
 
 
 def read_jsonl_lines(path: str | Path, repair: bool = False) -> Iterator[tuple[int, str, Any]]:
     """``(line number, the line's JSON text, value)`` for each non-blank line, for a caller that keeps lines
     as they are (the runner's cache)."""
-    for lineno, text, value in _read_jsonl(path, repair):
+    for lineno, _, text, value in _read_jsonl(path, repair):
         yield lineno, text.decode("utf-8"), value
 
 
-def _read_jsonl(path: str | Path, repair: bool) -> Iterator[tuple[int, bytes, Any]]:
+def read_jsonl_spans(path: str | Path, repair: bool = False) -> Iterator[tuple[int, int, int, Any]]:
+    """``(line number, byte offset, byte length, value)`` of each non-blank line's JSON text, for a caller that
+    reads a line again later from the file instead of holding it (the runner's cache)."""
+    for lineno, offset, text, value in _read_jsonl(path, repair):
+        yield lineno, offset, len(text), value
+
+
+def read_span(path: str | Path, offset: int, length: int) -> bytes:
+    """The ``length`` bytes of ``path`` at ``offset`` (a line :func:`read_jsonl_spans` pointed at)."""
+    with open(path, "rb") as f:
+        f.seek(offset)
+        return f.read(length)
+
+
+def _read_jsonl(path: str | Path, repair: bool) -> Iterator[tuple[int, int, bytes, Any]]:
     """The file a line at a time (outputs and caches run to hundreds of MB), its line number kept as it goes."""
     path = Path(path)
     if not path.exists():
@@ -114,7 +137,7 @@ def _read_jsonl(path: str | Path, repair: bool) -> Iterator[tuple[int, bytes, An
                         break
                     raise InputFileError(f"{path}:{lineno}: expected one JSON object a line") from None
                 unfinished = not line.endswith(b"\n")
-                yield lineno, text, record
+                yield lineno, good_end + len(line) - len(line.lstrip()), text, record
             good_end += len(line)
     if cut:
         with open(path, "r+b") as f:

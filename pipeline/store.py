@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Iterable
 from pathlib import Path
 
 from pipeline.errors import InputFileError
-from pipeline.io import atomic_write_lines, read_jsonl_lines
+from pipeline.io import atomic_write_lines, read_jsonl_spans, read_span
 from pipeline.work import BAD_ENTRY, Outcome
 
 REJECTED_FILE = "rejected.jsonl"
@@ -28,35 +29,43 @@ class WorkCache:
     def __init__(self, stage_dir: str | Path):
         self.path = Path(stage_dir) / CACHE_FILE
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        # key -> its line as JSON text, parsed again when asked for: a parsed entry takes several times its
-        # text's memory, and a stage's cache can hold every row it made (make_cot: hundreds of MB).
-        self._entries: dict[str, str] = {}
-        self._where: dict[str, str] = {}  # key -> FILE:LINE it was read from, for errors in its outcome
-        lines = 0
-        for lineno, line, entry in read_jsonl_lines(self.path, repair=True):
+        # key -> (line number, byte offset, byte length) of its line in the file, read again when asked for:
+        # a stage's cache can hold every row it made (make_cot, solve's state traces: hundreds of MB), and
+        # holding even the lines' text made a stage's memory grow with n (issue 33).
+        self._entries: dict[str, tuple[int, int, int]] = {}
+        lines = self._last = 0  # entries read; the last one's line number
+        for lineno, offset, length, entry in read_jsonl_spans(self.path, repair=True):
             lines += 1
-            where = f"{self.path}:{lineno}"
+            self._last = lineno
             if not isinstance(entry, dict) or not isinstance(entry.get("key"), str):
-                raise InputFileError(f"{where}: {BAD_ENTRY}")
-            self._entries[entry["key"]] = line
-            self._where[entry["key"]] = where
+                raise InputFileError(f"{self.path}:{lineno}: {BAD_ENTRY}")
+            self._entries[entry["key"]] = (lineno, offset, length)
         # The file's keys in order, while it holds nothing else (a key written twice: compact rewrites it).
         self._on_disk = list(self._entries) if lines == len(self._entries) else None
         self.used: list[str] = []
 
+    def __contains__(self, key: str) -> bool:
+        return key in self._entries
+
+    def _line(self, key: str) -> bytes:
+        _, offset, length = self._entries[key]
+        return read_span(self.path, offset, length)
+
     def get(self, key: str):
-        line = self._entries.get(key)
-        if line is None:
+        if key not in self._entries:
             return None
-        return Outcome.from_json(json.loads(line), self._where.get(key, f"{self.path} (key {key})"))
+        lineno = self._entries[key][0]
+        return Outcome.from_json(json.loads(self._line(key)), f"{self.path}:{lineno}")
 
     def put(self, key: str, outcome) -> None:
-        line = json.dumps({"key": key, **outcome.to_json()}, default=str)
-        self._entries[key] = line
-        self._on_disk = None  # appended: compact rewrites the file
-        with open(self.path, "a", encoding="utf-8") as f:
-            f.write(line + "\n")
+        line = json.dumps({"key": key, **outcome.to_json()}, default=str).encode("utf-8")
+        with open(self.path, "ab") as f:
+            offset = f.seek(0, os.SEEK_END)
+            f.write(line + b"\n")
             f.flush()
+        self._last += 1
+        self._entries[key] = (self._last, offset, len(line))
+        self._on_disk = None  # appended: compact rewrites the file
 
     def use(self, keys: Iterable[str]) -> None:
         self.used.extend(keys)
@@ -65,4 +74,19 @@ class WorkCache:
         keep = dict.fromkeys(k for k in self.used if k in self._entries)
         if self._on_disk is not None and list(keep) == self._on_disk:
             return  # an unchanged rerun: the file holds these entries in this order already
-        atomic_write_lines(self.path, (self._entries[k] + "\n" for k in keep))
+        with open(self.path, "rb") as f:
+
+            def lines():
+                for k in keep:
+                    _, offset, length = self._entries[k]
+                    f.seek(offset)
+                    yield f.read(length).decode("utf-8") + "\n"
+
+            atomic_write_lines(self.path, lines())
+        # Where each kept line lies now: one after another, as written.
+        entries, offset = {}, 0
+        for lineno, k in enumerate(keep, 1):
+            length = self._entries[k][2]
+            entries[k] = (lineno, offset, length)
+            offset += length + 1
+        self._entries, self._last, self._on_disk = entries, len(entries), list(entries)

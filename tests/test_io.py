@@ -80,3 +80,12 @@ def test_the_lines_come_with_their_text_as_written(tmp_path):
         (1, '{"b": 1,  "a": [2]}', {"b": 1, "a": [2]}),
         (3, '{"c": null}', {"c": None}),
     ]
+
+
+def test_remove_stale_temps_removes_only_the_temporary_files_of_that_output(tmp_path):
+    from pipeline.io import remove_stale_temps
+
+    for name in (".solutions.jsonl.abc123.tmp", ".rejected.jsonl.abc123.tmp", "solutions.jsonl"):
+        (tmp_path / name).write_text("x")
+    remove_stale_temps(tmp_path / "solutions.jsonl")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".rejected.jsonl.abc123.tmp", "solutions.jsonl"]

@@ -75,3 +75,20 @@ def test_compact_leaves_a_file_that_holds_just_the_used_keys_alone(tmp_path):
     other.use(["b", "a"])  # another order (items listed differently): rewritten in it
     other.compact()
     assert [r["key"] for r in read_jsonl(c.path)] == ["b", "a"]
+
+
+def test_entries_are_read_back_from_the_file_after_appends_and_a_compaction(tmp_path):
+    """The cache keeps where each line lies, not its text: every read must find its own line again."""
+    (tmp_path / "cache.jsonl").write_text("\n   \n")  # blank lines before the first entry
+    c = WorkCache(tmp_path)
+    outcomes = {k: Outcome.reject(Rejection(Reason.TIMEOUT, f"{k}: 30 s", key=k)) for k in ("a", "b", "c")}
+    for k, o in outcomes.items():
+        c.put(k, o)
+    assert all(c.get(k).rejections[0].detail == f"{k}: 30 s" for k in outcomes)
+    c.use(["c", "a"])
+    c.compact()
+    assert c.get("b") is None and "b" not in c
+    assert [c.get(k).rejections[0].detail for k in ("c", "a")] == ["c: 30 s", "a: 30 s"]
+    c.put("d", outcomes["b"])  # appended after the compacted lines
+    again = WorkCache(tmp_path)
+    assert [again.get(k).rejections[0].detail for k in ("c", "a", "d")] == ["c: 30 s", "a: 30 s", "b: 30 s"]
