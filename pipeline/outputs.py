@@ -48,11 +48,15 @@ class Output:
 def write_output(stage_dir: Path, out: Output, value: Any) -> Path:
     path = stage_dir / out.file
     if out.format == "jsonl":
-        records = list(value)
-        wrong = [type(r).__name__ for r in records if not isinstance(r, out.record)]
-        if wrong:
-            raise PipelineError(f"output {out.name}: expected {out.record.__name__} records, got {wrong[0]}")
-        atomic_write_jsonl(path, (r.to_json() for r in records))
+
+        def checked():  # record by record: a stage may hand them over as they come (ctx.stream)
+            for r in value:
+                if not isinstance(r, out.record):
+                    got = type(r).__name__
+                    raise PipelineError(f"output {out.name}: expected {out.record.__name__} records, got {got}")
+                yield r.to_json()
+
+        atomic_write_jsonl(path, checked())
     elif out.format == "json":
         atomic_write_json(path, value)
     elif out.format == "text":

@@ -21,7 +21,7 @@ import os
 import platform
 import time
 from collections import Counter
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
@@ -44,7 +44,7 @@ from pipeline.errors import (
     UnknownStageError,
 )
 from pipeline.executor import Executor, make_executor
-from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash
+from pipeline.io import atomic_write_json, atomic_write_jsonl, content_hash, file_hash, remove_stale_temps
 from pipeline.lock import clear_folder, running, stage_lock
 from pipeline.outputs import MANIFEST, Output, RunReader, read_manifest, write_output
 from pipeline.progress import Bar
@@ -170,14 +170,21 @@ class StageContext:
         return self.dir / self._own(output).file
 
     def write(self, output: str | Output, value) -> Path:
-        """Write one of this stage's declared outputs, atomically."""
+        """Write one of this stage's declared outputs, atomically; a jsonl output's records may be any iterable
+        (a generator: written as they come, never all held)."""
         out = self._own(output)
-        if out.format == "jsonl":
-            value = list(value)
-            self.written[out.name] = len(value)
-        else:
+        remove_stale_temps(self.dir / out.file)  # under the stage's lock: the folder is this run's alone
+        if out.format != "jsonl":
             self.written[out.name] = 1
-        return write_output(self.dir, out, value)
+            return write_output(self.dir, out, value)
+        self.written[out.name] = 0
+
+        def counted():  # records may come one by one (ctx.stream): counted as they are written
+            for record in value:
+                self.written[out.name] += 1
+                yield record
+
+        return write_output(self.dir, out, counted())
 
     # ---- work ------------------------------------------------------------------------------
     def key(self, *parts: Any) -> str:
@@ -207,43 +214,69 @@ class StageContext:
         as they arrive, except transient ones. ``progress``: a bar's title, or a bar to
         advance. ``collect``: add the outcomes' rejections to rejected.jsonl. ``cache=False``: work
         that costs less to redo than to store (a rerun computes it again; nothing is written).
+        A stage that need not hold every outcome at once takes them one by one from :meth:`stream`.
         """
+        opts = {"progress": progress, "batch": batch, "chunksize": chunksize, "collect": collect, "cache": cache}
+        return [outcome for _, outcome in self.stream(fn, items, **opts)]
+
+    def stream(
+        self,
+        fn: Callable,
+        items: Sequence[Item],
+        *,
+        progress: str | Bar | None = None,
+        batch: int | None = None,
+        chunksize: int = 1,
+        collect: bool = True,
+        cache: bool = True,
+    ) -> Iterator[tuple[Item, Outcome]]:
+        """:meth:`map`'s outcomes as ``(item, outcome)`` pairs in item order, each as soon as it and those before
+        it are known, holding none of them after it is yielded (a cached one is read back from the file when its
+        turn comes): what a stage needs whose outputs grow with n (solve's state traces, issue 33). Only an
+        outcome whose key comes again later in ``items`` is kept until then. Consume it to the end: the cache
+        learns which keys this run used only then."""
         store = self.cache if cache else None
-        outcomes: dict[str, Outcome] = {}
-        for it in items:
-            if store is not None and it.key not in outcomes:
-                hit = None if self.force else store.get(it.key)
-                if hit is not None:
-                    outcomes[it.key] = hit
-        todo = list({it.key: it for it in items if it.key not in outcomes}.values())
-        self.tally["reused"] += len(outcomes)
+        cached = set() if store is None or self.force else {it.key for it in items if it.key in store}
+        todo = list({it.key: it for it in items if it.key not in cached}.values())
+        self.tally["reused"] += len(cached)
+        counts = Counter(it.key for it in items)
+        again: dict[str, Outcome] = {}  # the outcomes of keys that come again later
+        seen: set[str] = set()
         with _bar(progress, len(items)) as bar:
-            bar.advance(len(items) - len(todo))
             if batch:
                 results = (o for i in range(0, len(todo), batch) for o in fn([t.payload for t in todo[i : i + batch]]))
             else:
                 results = self.executor.map(fn, [t.payload for t in todo], chunksize)
-            for it, outcome in zip(todo, results, strict=False):
-                for r in outcome.rejections:
-                    r.key = r.key or it.key
-                if outcome.transient:
-                    self.tally["transient"] += 1
+            results = iter(results)
+            for it in items:
+                first = it.key not in seen
+                if not first:
+                    outcome = again[it.key]
+                elif it.key in cached:
+                    outcome = store.get(it.key)
                 else:
-                    if store is not None:
-                        store.put(it.key, outcome)
-                    self.tally["computed"] += 1
-                outcomes[it.key] = outcome
+                    outcome = next(results)
+                    for r in outcome.rejections:
+                        r.key = r.key or it.key
+                    if outcome.transient:
+                        self.tally["transient"] += 1
+                    else:
+                        if store is not None:
+                            store.put(it.key, outcome)
+                        self.tally["computed"] += 1
+                if first:
+                    seen.add(it.key)
+                    if collect:
+                        self.rejections += outcome.rejections
+                counts[it.key] -= 1
+                if counts[it.key]:
+                    again[it.key] = outcome
+                else:
+                    again.pop(it.key, None)
                 bar.advance()
+                yield it, outcome
         if store is not None:
             store.use(it.key for it in items)
-        ordered = [outcomes[it.key] for it in items]
-        if collect:
-            seen: set[str] = set()
-            for it, outcome in zip(items, ordered, strict=False):
-                if it.key not in seen:
-                    seen.add(it.key)
-                    self.rejections += outcome.rejections
-        return ordered
 
     def close(self, wait: bool = True) -> None:
         """End the executor; ``wait=False`` on an interrupt: running items are not waited for."""
