@@ -4,9 +4,10 @@ One item per problem, keyed by the problem's content and the solve and planner
 settings; the work is the problem's task kind's ``solve`` (for PDDL,
 :mod:`pipeline.kinds.pddl.solve`), fanned out over ``workers`` processes and
 cached by the runner in ``cache.jsonl``, so an interrupted run resumes.
-Output: ``solutions.jsonl`` (one Solution a plan). ``rejected.jsonl`` has the
-planner calls that found nothing (with their status) and every problem
-without any plan (``unsolved``).
+Output: ``solutions.jsonl`` (one Solution a plan, in problem order), written as the
+outcomes come (``ctx.stream``): no more than one problem's plans are held at a time.
+``rejected.jsonl`` has the planner calls that found nothing (with their status) and
+every problem without any plan (``unsolved``).
 """
 
 from __future__ import annotations
@@ -61,31 +62,36 @@ class Solve(Stage):
             Item(ctx.key("solve", p.to_json(), hashed), (p, files, settings)) for p in ctx.read(SampleProblems.problems)
         ]
 
-    def finish(self, ctx, items: list[Item], outcomes: list[Outcome]) -> dict:
-        solutions: list[Solution] = []
+    def run(self, ctx) -> dict:
+        # Each outcome is written as it comes (ctx.stream) and let go: the plans with their state traces are
+        # most of solve's memory, which grew with n while they were held until the end (issue 33).
+        items = self.items(ctx)
         per_family: dict[str, Counter] = {}
-        for item, outcome in zip(items, outcomes, strict=False):
-            p = item.payload[0]
-            c = per_family.setdefault(p.family, Counter())
-            c["problems"] += 1
-            solutions += outcome.records
-            if not outcome.records:
-                c["unsolved"] += 1
-                ctx.reject(
-                    Rejection(
-                        Reason.UNSOLVED, "no planner found a valid plan", key=item.key, family=p.family, problem_id=p.id
-                    )
-                )
-            for sol in outcome.records:
-                c[sol.plan_kind] += 1
-        ctx.write("solutions", solutions)
+        plans: Counter = Counter()
+        by_reason: Counter = Counter()
+        unsolved: list[Rejection] = []  # after the planners' own rejections in rejected.jsonl, as before
+
+        def solutions():
+            for item, outcome in ctx.stream(type(self).work, items, progress=self.name):
+                p = item.payload[0]
+                c = per_family.setdefault(p.family, Counter())
+                c["problems"] += 1
+                by_reason.update(str(r.reason) for r in outcome.rejections)
+                if not outcome.records:
+                    c["unsolved"] += 1
+                    why = "no planner found a valid plan"
+                    unsolved.append(Rejection(Reason.UNSOLVED, why, key=item.key, family=p.family, problem_id=p.id))
+                for sol in outcome.records:
+                    c[sol.plan_kind] += 1
+                    plans[sol.plan_kind] += 1
+                    yield sol
+
+        ctx.write("solutions", solutions())
+        for rejection in unsolved:
+            ctx.reject(rejection)
         if items and all(c["unsolved"] == c["problems"] for c in per_family.values()):
-            by_reason = Counter(str(r.reason) for o in outcomes for r in o.rejections)
             raise StageFailed(f"no problem was solved ({len(items)} problems; planner failures: {dict(by_reason)})")
         for fam, c in per_family.items():
             if c["unsolved"]:
                 log.warning("solve %s: %d of %d problems have no plan", fam, c["unsolved"], c["problems"])
-        return {
-            "families": {f: dict(c) for f, c in per_family.items()},
-            "plans": dict(Counter(s.plan_kind for s in solutions)),
-        }
+        return {"families": {f: dict(c) for f, c in per_family.items()}, "plans": dict(plans)}

@@ -169,6 +169,7 @@ def test_a_killed_solve_resumes_without_losing_or_repeating_a_record(solved, tmp
     keys = [json.loads(x)["key"] for x in cache.read_text().splitlines()]
     assert len(keys) == len(set(keys)) == 16
     assert again["counts"]["kept"] == first["counts"]["kept"]
+    assert not list((tmp_path / "k" / "solve").glob(".*.tmp"))  # the killed run's half-written solutions
 
 
 def test_one_and_two_workers_write_the_same_solutions(tmp_path):
