@@ -14,6 +14,7 @@ from __future__ import annotations
 import re
 import statistics
 from collections import Counter
+from collections.abc import Iterable
 
 _PIECES = re.compile(r"\w+|[^\w\s]")
 FALLBACK = "fallback: regex word/punctuation pieces (no tokenizer given)"
@@ -51,40 +52,52 @@ def _describe(values: list[int]) -> dict:
     }
 
 
-def over_max_length(sft: list[dict], lengths: list[int], max_length: int) -> dict:
-    """Per plan-length bin: SFT rows (train and eval) and those longer than ``max_length`` tokens."""
+def over_max_length(bins: list[str], lengths: list[int], max_length: int) -> dict:
+    """Per plan-length bin: SFT rows (train and eval; ``bins``: each row's bin) and those longer than
+    ``max_length`` tokens (``lengths``: each row's)."""
     from pipeline.sampling.bins import bin_order
 
-    bins = sorted({str(r["length_bin"]) for r in sft}, key=bin_order)
-    rows = {b: sum(1 for r in sft if str(r["length_bin"]) == b) for b in bins}
-    over = {
-        b: sum(1 for r, n in zip(sft, lengths, strict=False) if str(r["length_bin"]) == b and n > max_length)
-        for b in bins
+    order = sorted(set(bins), key=bin_order)
+    rows = Counter(bins)
+    over = Counter(b for b, n in zip(bins, lengths, strict=True) if n > max_length)
+    return {
+        "max_length": int(max_length),
+        "rows": {b: rows[b] for b in order},
+        "over": {b: over[b] for b in order},
+        "total_over": sum(over.values()),
     }
-    return {"max_length": int(max_length), "rows": rows, "over": over, "total_over": sum(over.values())}
 
 
 def stats(
-    sft: list[dict],
-    preference: list[dict],
+    sft: Iterable[dict],
+    preference: Iterable[dict],
     tokenizer: str | None,
     max_length: int | None = None,
     trust_remote_code: bool = False,
 ) -> dict:
-    """The card's numbers; ``max_length`` (train.max_length) adds the rows over it per bin."""
+    """The card's numbers, in one pass over each of the rows (any iterable: make_cot hands them over one by one,
+    never all as JSON at once); ``max_length`` (train.max_length) adds the rows over it per bin."""
     name, count = token_counter(tokenizer, trust_remote_code)
-    lengths = [count(r["messages"]) for r in sft]
-    extra = {"over_max_length": over_max_length(sft, lengths, max_length)} if max_length is not None else {}
+    lengths: list[int] = []
+    bins: list[str] = []  # each row's bin as text, for over_max_length
+    tally = {k: Counter() for k in ("split", "family", "length_bin", "style", "plan_kind")}
+    for r in sft:
+        lengths.append(count(r["messages"]))
+        bins.append(str(r["length_bin"]))
+        for k, c in tally.items():
+            c[r[k]] += 1
+    pairs, rejected = Counter(), Counter()
+    for r in preference:
+        pairs[r["split"]] += 1
+        rejected[r["rejected_kind"]] += 1
+    extra = {"over_max_length": over_max_length(bins, lengths, max_length)} if max_length is not None else {}
     return {
-        "counts": {
-            "sft": dict(Counter(r["split"] for r in sft)),
-            "preference": dict(Counter(r["split"] for r in preference)),
-        },
-        "by_family": dict(Counter(r["family"] for r in sft)),
-        "by_bin": dict(Counter(r["length_bin"] for r in sft)),
-        "by_style": dict(Counter(r["style"] for r in sft)),
-        "by_plan_kind": dict(Counter(r["plan_kind"] for r in sft)),
-        "rejected_kinds": dict(Counter(r["rejected_kind"] for r in preference)),
+        "counts": {"sft": dict(tally["split"]), "preference": dict(pairs)},
+        "by_family": dict(tally["family"]),
+        "by_bin": dict(tally["length_bin"]),
+        "by_style": dict(tally["style"]),
+        "by_plan_kind": dict(tally["plan_kind"]),
+        "rejected_kinds": dict(rejected),
         "tokens": {"tokenizer": name, **_describe(lengths)},
         **extra,
     }
@@ -111,11 +124,15 @@ def _table(title: str, counts: dict) -> str:
     return f"| {title} | records |\n| --- | --- |\n{rows}"
 
 
-def header(data, run: str) -> str:
+def header(data, run: str, rows: str | None = None) -> str:
     """The card's YAML header: the datasets writer's ``configs`` and ``dataset_info``
-    (:func:`pipeline.cot.datasets.save_datasets`) and what the Hub shows of a dataset."""
+    (:func:`pipeline.cot.datasets.save_datasets`), what the Hub shows of a dataset, and ``rows``: the digest of
+    the rows the files were written from (:func:`pipeline.cot.datasets.rows_digest`), so an unchanged rerun
+    keeps them."""
     from huggingface_hub import DatasetCard
 
+    if rows is not None:
+        data.plan2evolve_rows = rows
     data.pretty_name = f"plan2evolve make_cot ({run})"
     data.task_categories = ["text-generation"]
     data.tags = ["planning", "chain-of-thought", "plan2evolve"]
@@ -123,11 +140,12 @@ def header(data, run: str) -> str:
     return str(DatasetCard(f"---\n{data.to_yaml()}\n---\n"))
 
 
-def card_text(run: str, st: dict, sft: list[dict], preference: list[dict], samples: int, data=None) -> str:
-    """The card; ``data`` (the datasets writer's ``DatasetCardData``) becomes its YAML header."""
+def card_text(run: str, st: dict, sft: list[dict], preference: list[dict], samples: int, head: str = "") -> str:
+    """The card; ``head``: its YAML header (:func:`header`); ``sft``, ``preference``: at least the first
+    ``samples`` rows of each, shown as samples."""
     tok = st["tokens"]
     parts = [
-        *([header(data, run)] if data is not None else []),
+        *([head] if head else []),
         f"# make_cot datasets (run `{run}`)\n",
         (
             "Chain-of-thought records for supervised fine-tuning (config `sft`, TRL `messages` shape) and "

@@ -16,16 +16,24 @@ so an empty split has no file and is left out of the header, and a config
 without any rows (no preference pairs from direct answers) is left out whole;
 :func:`load_datasets` gives such splits back empty, with their columns.
 
+The header also records ``plan2evolve_rows``, a digest of the rows the files were written from
+(:func:`rows_digest`): a rerun whose rows are the same finds it (:func:`written_header`) and keeps the
+files as they are, without importing ``datasets``.
+
 A run made before this layout has ``save_to_disk`` folders (``sft/dataset_dict.json``):
 :func:`load_datasets` still reads those.
 """
 
 from __future__ import annotations
 
+import hashlib
+import re
 import shutil
+from collections.abc import Iterable
 from pathlib import Path
 
 from pipeline.errors import InputFileError, PipelineError
+from pipeline.io import canonical_json
 from pipeline.records import CotRecord, PreferencePair
 
 SPLITS = ("train", "eval")
@@ -61,10 +69,19 @@ def _import_datasets():
     return datasets
 
 
-def save_datasets(root: Path, sft: list[CotRecord], pairs: list[PreferencePair]):
+# Rows a Parquet batch: what the writer holds as Arrow at a time (the rows' JSON of one batch, never a split's).
+BATCH = 1000
+# Bump when features() or the files' layout changes: an unchanged rerun then rewrites the files all the same.
+LAYOUT = 2
+
+
+def save_datasets(root: Path, sft: Iterable[CotRecord], pairs: Iterable[PreferencePair], batch: int = BATCH):
     """``root/sft/`` and ``root/preference/`` (each replaced atomically: written beside, then renamed); returns
     the dataset card's header (a ``huggingface_hub.DatasetCardData`` with ``configs`` and ``dataset_info``) for
-    the card in ``root/README.md``, which the caller writes."""
+    the card in ``root/README.md``, which the caller writes.
+
+    The rows go to their split's Parquet file ``batch`` at a time, through ``datasets``' own writer (the features'
+    schema and metadata ``to_parquet`` gives), so the rows are never all held as JSON or Arrow at once."""
     datasets = _import_datasets()
     from datasets.info import DatasetInfosDict
     from datasets.splits import SplitDict, SplitInfo
@@ -82,15 +99,9 @@ def save_datasets(root: Path, sft: list[CotRecord], pairs: list[PreferencePair])
             config_name=name, features=feats, splits=SplitDict(), download_size=0, dataset_size=0
         )
         files = []
-        for split in SPLITS:
-            chosen = [r.to_json() for r in rows if r.split == split]
-            if not chosen:
-                continue
-            ds = datasets.Dataset.from_dict({k: [r[k] for r in chosen] for k in feats}, features=feats)
-            ds.to_parquet(str(tmp / shard_name(split)))
+        for split, (n, nbytes) in _write_splits(tmp, feats, rows, batch).items():
             # The sizes push_to_hub records: the rows' Arrow bytes, and the bytes of the file to download.
-            nbytes = ds.data.nbytes
-            info.splits.add(SplitInfo(name=split, num_bytes=nbytes, num_examples=len(ds)))
+            info.splits.add(SplitInfo(name=split, num_bytes=nbytes, num_examples=n))
             info.download_size += (tmp / shard_name(split)).stat().st_size
             info.dataset_size += nbytes
             files.append({"split": split, "path": f"{name}/{split}-*"})
@@ -104,6 +115,71 @@ def save_datasets(root: Path, sft: list[CotRecord], pairs: list[PreferencePair])
     DatasetInfosDict(infos).to_dataset_card_data(data)
     MetadataConfigs(configs).to_dataset_card_data(data)
     return data
+
+
+def _write_splits(folder: Path, feats, rows: Iterable, batch: int) -> dict[str, tuple[int, int]]:
+    """Each split's rows into ``folder/<split>-00000-of-00001.parquet``, ``batch`` at a time; per split with rows
+    (in SPLITS order), its rows and their Arrow bytes. A split without rows gets no file."""
+    from datasets.arrow_writer import ParquetWriter
+
+    writers: dict[str, ParquetWriter] = {}  # split -> its file's writer, opened at the split's first row
+    pending: dict[str, list[dict]] = {split: [] for split in SPLITS}
+
+    def flush(split: str) -> None:
+        if split not in writers:
+            writers[split] = ParquetWriter(features=feats, path=str(folder / shard_name(split)))
+        writers[split].write_batch({k: [r[k] for r in pending[split]] for k in feats})
+        pending[split].clear()
+
+    for row in rows:
+        pending[row.split].append(row.to_json())
+        if len(pending[row.split]) >= batch:
+            flush(row.split)
+    for split in SPLITS:
+        if pending[split]:
+            flush(split)
+    return {split: writers[split].finalize() for split in SPLITS if split in writers}
+
+
+def rows_digest(run: str, sft: Iterable[CotRecord], pairs: Iterable[PreferencePair]) -> str:
+    """A digest of everything the dataset files and the card's header are made from: the rows, the run (the
+    header's name), the layout and the ``datasets`` version (read from its metadata: nothing imported)."""
+    from importlib import metadata
+
+    h = hashlib.sha256(canonical_json([LAYOUT, metadata.version("datasets"), run]).encode())
+    for name, rows in (("sft", sft), ("preference", pairs)):
+        h.update(name.encode())
+        for r in rows:
+            h.update(canonical_json(r.to_json()).encode())
+            h.update(b"\n")
+    return f"sha256:{h.hexdigest()}"
+
+
+_HEAD_END = "\n---\n"
+_ROWS = re.compile(r"^plan2evolve_rows: ['\"]?(sha256:[0-9a-f]{64})['\"]?$", re.MULTILINE)
+
+
+def written_header(root: Path, digest: str, splits: dict[str, set[str]]) -> str | None:
+    """The YAML header of the card in ``root`` when it records ``digest`` and the files it declares are there
+    (``splits``: config -> the splits with rows): the dataset is written already, and an unchanged rerun neither
+    writes it again nor imports ``datasets`` (4-10 s, most of such a rerun: issue 33). Else None."""
+    card = Path(root) / CARD
+    try:
+        text = card.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return None
+    end = text.find(_HEAD_END, 4)
+    if not text.startswith("---\n") or end < 0:
+        return None
+    head = text[: end + len(_HEAD_END)]
+    found = _ROWS.search(head)
+    if found is None or found.group(1) != digest:
+        return None
+    for name in CONFIGS:
+        folder = Path(root) / name
+        if not folder.is_dir() or any(not (folder / shard_name(s)).is_file() for s in splits.get(name, ())):
+            return None
+    return head
 
 
 def _empty(datasets, name: str):

@@ -51,7 +51,7 @@ from pipeline.config import stage_config
 from pipeline.cost import CostRow
 from pipeline.cot import card, verdicts
 from pipeline.cot.compact import format_key
-from pipeline.cot.datasets import save_datasets
+from pipeline.cot.datasets import rows_digest, save_datasets, written_header
 from pipeline.cot.example import Examples
 from pipeline.cot.llm_cot import with_example
 from pipeline.cot.prompt import REQUEST, read_paraphrase, template_paraphrase, with_request
@@ -483,11 +483,17 @@ class MakeCot(Stage):
         pairs = [] if c.style == "direct" else self._pairs(ctx, items, [r for r in sft if r.verified])
         ctx.write("sft", sft)
         ctx.write("preference", pairs)
-        header = save_datasets(ctx.dir, sft, pairs)  # sft/ and preference/; their configs go in the card
+        # sft/, preference/ and the card's header, unless the card says they hold these rows already.
+        digest = rows_digest(ctx.cfg.run, sft, pairs)
+        splits = {"sft": {r.split for r in sft}, "preference": {p.split for p in pairs}}
+        head = written_header(ctx.dir, digest, splits)
+        if head is None:
+            head = card.header(save_datasets(ctx.dir, sft, pairs), ctx.cfg.run, digest)
         tokenizer = c.tokenizer or ctx.cfg.model.path
+        # The rows as JSON one at a time (stats) or only the samples (the card): never all at once.
         st = card.stats(
-            [r.to_json() for r in sft],
-            [p.to_json() for p in pairs],
+            (r.to_json() for r in sft),
+            (p.to_json() for p in pairs),
             tokenizer,
             max_length=ctx.cfg.train.max_length,
             trust_remote_code=ctx.cfg.trust_remote_code,
@@ -499,11 +505,10 @@ class MakeCot(Stage):
         if getattr(self, "examples", None):
             st["example"] = {"source": c.example.source, "steps": c.example.steps, "by_family": self.examples}
         ctx.write("stats", st)
+        n = c.card_samples
         ctx.write(
             "card",
-            card.card_text(
-                ctx.cfg.run, st, [r.to_json() for r in sft], [p.to_json() for p in pairs], c.card_samples, header
-            ),
+            card.card_text(ctx.cfg.run, st, [r.to_json() for r in sft[:n]], [p.to_json() for p in pairs[:n]], n, head),
         )
         if items and not sft:
             raise StageFailed(f"make_cot kept no record; see {ctx.dir / 'rejected.jsonl'}")

@@ -637,7 +637,19 @@ def test_compact_records_are_made_end_to_end(compact_solved, tmp_path, style):
         assert pair["prompt"][0]["content"] == SYSTEM and pair["prompt"][1]["content"].startswith("init: ")
 
 
-def test_an_unchanged_rerun_reuses_every_row_and_a_changed_setting_remakes_only_what_it_changes(solved, tmp_path):
+def _files(folder: Path) -> dict[str, int]:
+    """The dataset's Parquet files by name, with their inodes (a rewrite is a new file: written beside, renamed)."""
+    return {str(p.relative_to(folder)): p.stat().st_ino for p in sorted(folder.glob("*/*.parquet"))}
+
+
+def test_an_unchanged_rerun_reuses_every_row_and_a_changed_setting_remakes_only_what_it_changes(
+    solved, tmp_path, monkeypatch
+):
+    from datasets import load_dataset
+
+    import pipeline.cot.datasets
+
+    monkeypatch.setenv("HF_HUB_OFFLINE", "1")
     out = _copy_run(solved, tmp_path)
     shutil.rmtree(out / "t" / "make_cot", ignore_errors=True)
     folder = out / "t" / "make_cot"
@@ -647,14 +659,25 @@ def test_an_unchanged_rerun_reuses_every_row_and_a_changed_setting_remakes_only_
     problems = len({json.loads(x)["problem_id"] for x in sft.splitlines()})  # one pairs item a problem
     assert first["counts"]["computed"] == answers + problems and first["counts"]["reused"] == 0
 
-    again = run_stage(out, "stage=make_cot", "run=t", FAMILIES)
+    files, card = _files(folder), (folder / "README.md").read_text()
+
+    def no_datasets():
+        raise AssertionError("an unchanged rerun imported datasets")
+
+    with monkeypatch.context() as m:  # the rows are the same: the card says the files hold them already
+        m.setattr(pipeline.cot.datasets, "_import_datasets", no_datasets)
+        again = run_stage(out, "stage=make_cot", "run=t", FAMILIES)
     assert (again["counts"]["computed"], again["counts"]["reused"]) == (0, answers + problems)
     assert (folder / "sft.jsonl").read_text() == sft and (folder / "preference.jsonl").read_text() == pairs
+    assert _files(folder) == files and (folder / "README.md").read_text() == card
 
     # The pairs' own setting: the answers are reused, every problem's pairs made again.
     more = run_stage(out, "stage=make_cot", "run=t", FAMILIES, "cot.preference.pairs_per_problem=2")
     assert (more["counts"]["computed"], more["counts"]["reused"]) == (problems, answers)
     assert (folder / "sft.jsonl").read_text() == sft and (folder / "preference.jsonl").read_text() != pairs
+    assert _files(folder) != files  # other rows: written again, and the folder loads them
+    loaded = load_dataset(str(folder), "preference")
+    assert sum(len(loaded[s]) for s in loaded) == len((folder / "preference.jsonl").read_text().splitlines())
 
     # An answer's setting: no answer is reused.
     other = run_stage(out, "stage=make_cot", "run=t", FAMILIES, "cot.template.alternatives=0")
