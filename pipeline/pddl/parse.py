@@ -8,6 +8,10 @@ refuses (a glued ``name?var``, ``either`` in a declaration, repeated names) is r
 :mod:`pipeline.pddl.normalise`. Numeric fluents other than ``total-cost``, and durative actions, are refused
 with an error that names the PDDL requirement and where the text uses it.
 
+A problem in the plain subset (typed objects, ground atoms, a conjunctive goal) is read by
+:mod:`pipeline.pddl.plain_problem` into the same Problem in linear time; unified-planning's reader is
+quadratic in the objects. Any other problem, and any with an error, is read by unified-planning.
+
 Errors carry FILE:LINE:COL. unified-planning reports syntax errors through
 pyparsing (with line and column) and unknown names through SyntaxError with the
 position in its message; both are turned into :class:`PDDLError`.
@@ -23,7 +27,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from pipeline.errors import InputFileError, PDDLError, UnsupportedRequirementError
-from pipeline.pddl import normalise
+from pipeline.pddl import normalise, plain_problem
 from pipeline.pddl.derived import axioms_as_actions
 from pipeline.pddl.normalise import Rewritten, strip_comments
 
@@ -532,7 +536,11 @@ def _read(reader, domain: Rewritten, problem: Rewritten | None = None) -> Proble
         warnings.filterwarnings("ignore", message=r"Name \S+ already defined", category=UserWarning)
         if problem is None:
             return reader.parse_problem_string(domain.text)
-        return reader.parse_problem_string(domain.text, problem.text)
+        # A plain problem (every big one we know of) is read in linear time, into the Problem the library's
+        # reader makes; any other, and any with an error, by the library's reader, which says where it is.
+        # The reader is reused: what it keeps between reads comes from the domain, the same text both times.
+        plain = plain_problem.read(reader, domain.text, problem.text)
+        return plain if plain is not None else reader.parse_problem_string(domain.text, problem.text)
 
 
 def parse_domain(domain_text: str, domain_file: str = "domain.pddl") -> Problem:
