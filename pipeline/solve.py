@@ -93,6 +93,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         # --timeout is the command's, reading included: unified-planning's reader took 50 s on 1,000 blocks,
         # and the planner's own limit started only after it (issue 30: --timeout 20 returned after 30.5 s).
+        # The reader's libraries are imported before the clock starts: an alarm inside an import leaves a
+        # half-made module behind (networkx's, in a caller that goes on, such as a test), and is no reading.
+        import unified_planning.io  # noqa: F401
+        import unified_planning.model  # noqa: F401
+
         with deadline(args.timeout):
             task = load_task(args.domain, args.problem)
             if args.unit_costs:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import re
+import signal
 import sys
 import time
 from pathlib import Path
@@ -43,7 +44,10 @@ FOUND = {0, 1, 2, 3}  # 1-3: a plan was found before running out of memory or ti
 UNSOLVABLE = {10, 11}
 INCOMPLETE = {12}
 OUT_OF_MEMORY = {20, 22, 24}
-OUT_OF_TIME = {21, 23}
+# The driver passes on a component killed by its CPU-time limit (RLIMIT_CPU, how --overall-time-limit binds) as
+# the signal's exit status: translate killed by SIGXCPU is -24, which the driver exits with as 232. A short
+# limit can end the translator before it reports code 21 itself.
+OUT_OF_TIME = {21, 23, -signal.SIGXCPU, 256 - signal.SIGXCPU}
 
 # Seconds beyond Fast Downward's own limit before we kill its process group ourselves.
 GRACE_SECONDS = 2.0

@@ -61,8 +61,20 @@ def test_solve_timeout_covers_reading_the_problem(tmp_path, capsys):
     problem = tmp_path / "bw-1000.pddl"
     problem.write_text(random_problem(1000, seed=0))
     start = time.monotonic()
-    code = solve_tool.main([str(BLOCKSWORLD / "domain.pddl"), str(problem), "--timeout", "0.5", "--json"])
+    # 0.05 s: the plain-problem reader reads 1,000 blocks in well under a second, but not in 0.05 s
+    code = solve_tool.main([str(BLOCKSWORLD / "domain.pddl"), str(problem), "--timeout", "0.05", "--json"])
     elapsed = time.monotonic() - start
-    assert code == 1 and elapsed < 0.5 + 3, elapsed  # not found in time, and returned close to the limit
+    assert code == 1 and elapsed < 0.05 + 3, elapsed  # not found in time, and returned close to the limit
     out = json.loads(capsys.readouterr().out)
-    assert out["status"] == "timeout" and out["message"] == "reading the problem took all of --timeout 0.5s"
+    assert out["status"] == "timeout" and out["message"] == "reading the problem took all of --timeout 0.05s"
+
+
+def test_a_translator_killed_at_its_time_limit_is_a_timeout_not_an_error():
+    # Found when reading got fast: with 0.1 s left, Fast Downward's translator was killed by SIGXCPU (its CPU
+    # limit) and the driver exited 232, which read as "error" (exit 2) instead of "no plan in time" (exit 1).
+    from pipeline.planners.fast_downward import _result
+    from pipeline.planners.types import SolveResult, SolveStatus
+
+    for code in (232, -24, 21, 23):
+        result = _result(SolveResult(status=SolveStatus.ERROR, mode="ff", planner="fd"), code, None, "", 0.5, 4096)
+        assert result.status == SolveStatus.TIMEOUT, code
