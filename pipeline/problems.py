@@ -36,6 +36,18 @@ def inside(files: str | Path, relative: str, problem: Problem, key: str) -> str:
     return path
 
 
+def record_instance(dom: StripsTask, problem: Problem) -> StripsTask:
+    """The grounded task of a Problem record's objects, init and goal on a parsed domain (AtomError when they do
+    not fit it)."""
+    goal = [parse_literal(g) for g in problem.goal]
+    return dom.instance(
+        problem.objects,
+        [parse_literal(a)[1] for a in problem.init],
+        [a for pos, a in goal if pos],
+        [a for pos, a in goal if not pos],
+    )
+
+
 def problem_task(problem: Problem, files: str | Path) -> PlanningTask:
     """The problem's task, built from its record's atoms (the PDDL file is for the planners).
 
@@ -50,13 +62,7 @@ def problem_task(problem: Problem, files: str | Path) -> PlanningTask:
     with open(inside(files, problem.problem_file, problem, "problem_file"), encoding="utf-8-sig") as f:
         problem_text = f.read()
     try:
-        goal = [parse_literal(g) for g in problem.goal]
-        strips = dom.instance(
-            problem.objects,
-            [parse_literal(a)[1] for a in problem.init],
-            [a for pos, a in goal if pos],
-            [a for pos, a in goal if not pos],
-        )
+        strips = record_instance(dom, problem)
     except AtomError as exc:  # problems.jsonl edited by hand, or written for another domain
         raise InputFileError(f"sample_problems' problems.jsonl: problem {problem.id}: {exc}") from None
     task = PlanningTask(domain_text, problem_text, problem.domain_file, problem.problem_file, None, strips)

@@ -307,8 +307,7 @@ def benchmark_keys(ctx, family: Family, domain: Path) -> set[str]:
     training draws are written for), so that a training draw and a benchmark problem alike up to renaming
     objects get the same key whichever domain file each was written for."""
     from pipeline.errors import AtomError, StageFailed
-    from pipeline.pddl.ground import parse_literal
-    from pipeline.problems import cached_domain
+    from pipeline.problems import cached_domain, record_instance
     from pipeline.sampling.canonical import renaming_key
     from pipeline.stages import registry  # not the benchmark module: it imports this one (its sampler)
 
@@ -316,13 +315,7 @@ def benchmark_keys(ctx, family: Family, domain: Path) -> set[str]:
     keys = set()
     for p in ctx.read(registry()["benchmark"].problems, keep=lambda line: line.get("family") == family.name):
         try:
-            goal = [parse_literal(g) for g in p.goal]
-            task = dom.instance(
-                p.objects,
-                [parse_literal(a)[1] for a in p.init],
-                [a for pos, a in goal if pos],
-                [a for pos, a in goal if not pos],
-            )
+            task = record_instance(dom, p)
         except AtomError as exc:
             raise StageFailed(
                 f"sample.benchmark_holdout: benchmark problem {p.id} cannot be read against {domain}: {exc}"
