@@ -94,13 +94,6 @@ def read_jsonl_numbered(path: str | Path, repair: bool = False) -> Iterator[tupl
         yield lineno, value
 
 
-def read_jsonl_lines(path: str | Path, repair: bool = False) -> Iterator[tuple[int, str, Any]]:
-    """``(line number, the line's JSON text, value)`` for each non-blank line, for a caller that keeps lines
-    as they are (the runner's cache)."""
-    for lineno, _, text, value in _read_jsonl(path, repair):
-        yield lineno, text.decode("utf-8"), value
-
-
 def read_jsonl_spans(path: str | Path, repair: bool = False) -> Iterator[tuple[int, int, int, Any]]:
     """``(line number, byte offset, byte length, value)`` of each non-blank line's JSON text, for a caller that
     reads a line again later from the file instead of holding it (the runner's cache)."""

@@ -11,8 +11,9 @@ from pipeline.io import (
     atomic_write_jsonl,
     file_hash,
     read_jsonl,
-    read_jsonl_lines,
     read_jsonl_numbered,
+    read_jsonl_spans,
+    read_span,
     write_if_changed,
 )
 
@@ -76,7 +77,9 @@ def test_write_if_changed_leaves_a_file_that_holds_the_text_alone(tmp_path):
 def test_the_lines_come_with_their_text_as_written(tmp_path):
     path = tmp_path / "a.jsonl"
     path.write_text('{"b": 1,  "a": [2]}\r\n\n{"c": null}')
-    assert list(read_jsonl_lines(path)) == [
+    spans = list(read_jsonl_spans(path))
+    texts = [(lineno, read_span(path, offset, length).decode(), value) for lineno, offset, length, value in spans]
+    assert texts == [
         (1, '{"b": 1,  "a": [2]}', {"b": 1, "a": [2]}),
         (3, '{"c": null}', {"c": None}),
     ]
