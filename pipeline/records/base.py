@@ -55,7 +55,7 @@ class Record:
                 f"{where or cls.__name__}: missing field(s) {', '.join(missing)} for a {cls.__name__} record"
             )
         hints = _hints(cls)
-        wrong = [f"{k}={_short(v)}: expected {_words(hints[k])}" for k, v in data.items() if not _fits(v, hints[k])]
+        wrong = [f"{k}={_short(v)}: expected {_words(hints[k])}" for k, v in data.items() if not _test(hints[k])(v)]
         if wrong:  # caught here, not as a TypeError deep in the stage that reads the field (plan: 5 in make_cot)
             raise RecordValueError(f"{where or cls.__name__}: a {cls.__name__} record: {'; '.join(wrong)}")
         try:
@@ -71,10 +71,6 @@ class Record:
 @cache
 def _hints(cls: type) -> dict[str, Any]:
     return {f.name: get_type_hints(cls)[f.name] for f in dataclasses.fields(cls)}
-
-
-def _fits(value: Any, hint: Any) -> bool:
-    return _test(hint)(value)
 
 
 # The JSON types that hold a scalar field's values (a bool is no int here: True is not a length).
@@ -107,9 +103,9 @@ def _test(hint: Any) -> Callable[[Any], bool]:
         return lambda v: isinstance(v, dict) and all(map(each, v.values()))
     if hint is bool:
         return lambda v: v is True or v is False
-    if hint in (int, float, str):
-        ok = (int, float) if hint is float else (hint,)
-        return lambda v: isinstance(v, ok) and not isinstance(v, bool)
+    if hint in _EXACT:
+        allowed = _EXACT[hint]
+        return lambda v: type(v) in allowed
     if isinstance(hint, type) and issubclass(hint, Enum):  # its own constructor names a bad value
         return lambda v: isinstance(v, str | hint)
     if isinstance(hint, type) and issubclass(hint, Record):
