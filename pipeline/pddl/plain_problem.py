@@ -59,9 +59,8 @@ def read(reader: PDDLReader, domain_text: str, problem_text: str) -> Problem | N
         sections = _sections(problem_text)
         problem = reader.parse_problem_string(domain_text, _skeleton(sections))
         _fill(problem, sections)
-    except NotPlain:
-        return None
-    except Exception:  # noqa: BLE001 -- whatever unified-planning refuses, its own reader says why, with positions
+    # NotPlain, or whatever unified-planning refuses: its own reader, run next, says why, with positions
+    except Exception:  # noqa: BLE001
         return None
     return problem
 
