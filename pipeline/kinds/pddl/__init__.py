@@ -97,14 +97,17 @@ class PddlKind(TaskKind):
 
 def generator_args_problems(family) -> list[str]:
     """What is wrong with family.yaml's ``generator_args``, as its generator's module says (``check_args``)."""
-    import importlib
+    import inspect
+
+    from pipeline.families import load_generator
 
     if not family.generator_args:
         return []
     where = f"{family.path / 'family.yaml'}"
     if not isinstance(family.generator_args, dict):
         return [f"{where}: generator_args: expected a mapping of the generator's settings"]
-    module = importlib.import_module(family.generator.partition(":")[0]) if family.generator else None
+    # the module of the generator family.yaml names, loaded as sampling loads it (check_family loaded it first)
+    module = inspect.getmodule(load_generator(family.generator, where)) if family.generator else None
     check = getattr(module, "check_args", None)
     if check is None:
         return [f"{where}: generator_args: the generator {family.generator or '(generic walks)'} takes none"]
